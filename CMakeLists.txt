@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.20)
+project(vantage VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VANTAGE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(VANTAGE_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCVParts REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(PROJ REQUIRED CONFIG)
+find_package(pugixml REQUIRED)
+# libzip's CMake package insists on its command-line tools (zipcmp …), which Debian ships
+# separately; pkg-config needs only the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+
+# Warnings for everything the project compiles.
+add_library(vantage_warnings INTERFACE)
+target_compile_options(vantage_warnings INTERFACE -Wall -Wextra -Wshadow)
+if(VANTAGE_WERROR)
+  target_compile_options(vantage_warnings INTERFACE -Werror)
+endif()
+
+if(VANTAGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Sources.cmake)
+
+add_library(vantage ${VANTAGE_SOURCES})
+add_library(vantage::vantage ALIAS vantage)
+target_include_directories(vantage
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(vantage
+  PUBLIC Eigen3::Eigen
+  PRIVATE vantage_warnings embree assimp::assimp TBB::tbb OpenCVParts::OpenCVParts NLopt::nlopt
+          nlohmann_json::nlohmann_json spdlog::spdlog GDAL::GDAL PROJ::proj pugixml::pugixml
+          PkgConfig::LIBZIP)
+
+add_executable(vantage_cli ${VANTAGE_CLI_SOURCES})
+set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage)
+target_link_libraries(vantage_cli PRIVATE vantage vantage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
+                                          spdlog::spdlog TBB::tbb)
+
+if(VANTAGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(vantage_tests ${VANTAGE_TEST_SOURCES})
+  target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(vantage_tests PRIVATE vantage vantage_warnings GTest::gtest_main
+                                              nlohmann_json::nlohmann_json)
+  target_compile_definitions(vantage_tests PRIVATE
+    VANTAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"
+    VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
+  add_dependencies(vantage_tests vantage_cli)
+  gtest_discover_tests(vantage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS vantage vantage_warnings EXPORT vantageTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS vantage_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/vantage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/vantageConfig.cmake.in ${CMAKE_BINARY_DIR}/vantageConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+install(FILES ${CMAKE_BINARY_DIR}/vantageConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)

@@ -1,0 +1,27 @@
+// vantage — occlusion-aware UAV camera coverage: audit, optimize, plan.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "vantage/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vantage: what does the camera really see from these waypoints?\n"
+               "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vantage 0.1.0");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);  // usage errors exit 1 (CLI11's own codes map --help to 0)
+  } catch (const vantage::Error& e) {
+    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,43 @@
+#pragma once
+/// Small value types shared by every stage. Frame: local metric ENU (x east, y north, z up),
+/// metres, in the coordinates of the input files unless a name says otherwise.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace vantage {
+
+using Vec3 = Eigen::Vector3d;
+using Vec2 = Eigen::Vector2d;
+
+/// How a waypoint's z was obtained; reported per waypoint by the audit.
+enum class AltitudeReference { kLocal, kAmsl, kRelativeToHome, kAboveTerrain };
+
+/// A camera position of a plan. `position` is in the input's coordinates (metres).
+struct Waypoint {
+  Vec3 position = Vec3::Zero();
+  std::optional<double> yaw_deg;  ///< heading, clockwise from north, when the plan gives one
+  AltitudeReference altitude_reference = AltitudeReference::kLocal;
+};
+
+/// Axis-aligned box in the local frame.
+struct Aabb3 {
+  Vec3 min = Vec3::Constant(INFINITY);
+  Vec3 max = Vec3::Constant(-INFINITY);
+
+  bool empty() const { return !(min.x() <= max.x() && min.y() <= max.y() && min.z() <= max.z()); }
+  void extend(const Vec3& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  void extend(const Aabb3& b) {
+    if (b.empty()) return;
+    extend(b.min);
+    extend(b.max);
+  }
+  Vec3 size() const { return max - min; }
+};
+
+}  // namespace vantage

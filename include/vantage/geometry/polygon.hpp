@@ -1,0 +1,38 @@
+#pragma once
+/// Planar polygons with holes, in the XY plane of the local frame (metres).
+#include <vector>
+
+#include "vantage/core/types.hpp"
+
+namespace vantage::geometry {
+
+using Ring = std::vector<Vec2>;  ///< closed implicitly: the last vertex connects to the first
+
+struct Polygon {
+  Ring outer;
+  std::vector<Ring> holes;
+};
+
+/// One or more disjoint polygons (a GeoJSON MultiPolygon; a Polygon is a one-element set).
+struct MultiPolygon {
+  std::vector<Polygon> polygons;
+
+  bool empty() const { return polygons.empty(); }
+  /// True when p is inside some outer ring and inside none of its holes. O(vertices).
+  bool contains(const Vec2& p) const;
+  /// Area of the outer rings minus the holes (m²).
+  double area() const;
+  /// XY bounds of all outer rings as (min, max).
+  std::pair<Vec2, Vec2> bounds() const;
+};
+
+/// Signed area of a ring (positive when counter-clockwise).
+double signed_area(const Ring& ring);
+/// Even-odd point-in-ring test.
+bool ring_contains(const Ring& ring, const Vec2& p);
+/// True when two edges of the ring cross (not counting shared endpoints of neighbours). O(n²).
+bool ring_self_intersects(const Ring& ring);
+/// An axis-aligned rectangle as a one-polygon MultiPolygon.
+MultiPolygon rectangle(const Vec2& min, const Vec2& max);
+
+}  // namespace vantage::geometry

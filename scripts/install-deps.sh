@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages vantage needs that are not installed yet.
+# Non-interactive; uses sudo only when not root. Does nothing when all are present.
+set -euo pipefail
+packages=(
+  cmake make g++ pkg-config
+  libembree-dev libassimp-dev libeigen3-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libnlopt-cxx-dev libtbb-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
+  libgtest-dev libbenchmark-dev
+  libgdal-dev libproj-dev libpugixml-dev libzip-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "installing missing packages: ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
