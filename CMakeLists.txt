@@ -70,7 +70,8 @@ if(VANTAGE_BUILD_TESTS)
   add_executable(vantage_tests ${VANTAGE_TEST_SOURCES})
   target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(vantage_tests PRIVATE vantage vantage_warnings GTest::gtest_main
-                                              nlohmann_json::nlohmann_json)
+                                              nlohmann_json::nlohmann_json
+                                              OpenCVParts::OpenCVParts)
   target_compile_definitions(vantage_tests PRIVATE
     VANTAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"

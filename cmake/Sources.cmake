@@ -6,15 +6,56 @@ set(VANTAGE_SOURCES
   # geometry
   src/geometry/triangle_mesh.cpp
   src/geometry/polygon.cpp
+  src/geometry/procedural.cpp
   # io
   src/io/atomic_file.cpp
   src/io/obj_writer.cpp
+  src/io/mesh.cpp
+  src/io/waypoints_csv.cpp
+  src/io/area_geojson.cpp
+  src/io/input_text.cpp
+  src/io/georeference.cpp
+  src/io/georeference_sidecar.cpp
+  src/io/flight_plan.cpp
+  src/io/plan_mavlink.cpp
+  src/io/plan_zip.cpp
+  src/io/plan_qgc.cpp
+  src/io/plan_wpl.cpp
+  src/io/plan_kml.cpp
+  src/io/plan_dji.cpp
+  src/io/plan_litchi.cpp
+  src/io/plan_csv.cpp
+  src/io/plan_resolve.cpp
+  # camera
+  src/camera/cone.cpp
+  # scene
+  src/scene/scene.cpp
+  # coverage
+  src/coverage/target.cpp
+  src/coverage/sampling.cpp
+  src/coverage/visibility.cpp
+  src/coverage/metrics.cpp
+  src/coverage/trajectory.cpp
+  # report
+  src/report/coverage_json.cpp
+  src/report/heatmap.cpp
+  src/report/heatmap_render.cpp
+  src/report/heatmap_labels.cpp
 )
 
 set(VANTAGE_CLI_SOURCES
   apps/vantage/main.cpp
+  apps/vantage/common_options.cpp
+  apps/vantage/cmd_audit.cpp
+  apps/vantage/cmd_mesh.cpp
 )
 
 set(VANTAGE_TEST_SOURCES
+  tests/io/georeference_test.cpp
+  tests/io/flight_plan_test.cpp
   tests/geometry/polygon_test.cpp
+  tests/scene/scene_test.cpp
+  tests/coverage/visibility_test.cpp
+  tests/geometry/procedural_test.cpp
+  tests/report/heatmap_test.cpp
 )

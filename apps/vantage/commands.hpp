@@ -4,5 +4,9 @@
 
 namespace vantage::cli {
 
+void setup_audit(CLI::App& app);
+/// `vantage mesh city|mountains|plane`: procedural meshes (cmd_mesh.cpp).
+void setup_mesh(CLI::App& app);
+
 
 }  // namespace vantage::cli

@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage: what does the camera really see from these waypoints?\n"
                "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
   app.require_subcommand(1);
+  vantage::cli::setup_mesh(app);
   app.set_version_flag("--version", "vantage 0.1.0");
+  vantage::cli::setup_audit(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 /// Small value types shared by every stage. Frame: local metric ENU (x east, y north, z up),
 /// metres, in the coordinates of the input files unless a name says otherwise.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <optional>

@@ -1,0 +1,89 @@
+#include "common_options.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "vantage/core/error.hpp"
+#include "vantage/io/area_geojson.hpp"
+#include "vantage/io/mesh.hpp"
+
+namespace vantage::cli {
+
+void add_scene_options(CLI::App* app, SceneInputs& in) {
+  app->add_option("--mesh", in.meshes, "Mesh file(s) assimp reads (OBJ, PLY, STL, glTF/GLB, DAE, 3DS, FBX …); repeatable")
+      ->required();
+  app->add_option("--up", in.up, "Up axis of the mesh files: z (default) or y (glTF)")
+      ->check(CLI::IsMember({"z", "y"}));
+  app->add_option("--scale", in.scale, "Scale factor applied to mesh coordinates (default 1)");
+}
+
+void add_camera_options(CLI::App* app, CameraInputs& in) {
+  app->add_option("--camera-fov", in.fov_deg, "Full cone angle α of the downward camera, degrees (default 90)");
+  app->add_option("--max-range", in.max_range_m, "Ignore samples farther than this slant range, metres (default: no limit)");
+  app->add_option("--max-gsd", in.max_gsd_cm, "Ignore samples seen coarser than this GSD, cm (default: no limit)");
+  app->add_option("--max-incidence", in.max_incidence_deg,
+                  "Ignore samples seen at more than this angle from their normal, degrees (default 90 = off)");
+  app->add_option("--pixel-pitch", in.pixel_pitch_um, "Sensor pixel pitch, µm, for GSD (default 2.41)");
+  app->add_option("--focal", in.focal_mm, "Lens focal length, mm, for GSD (default 8.8)");
+}
+
+void add_target_options(CLI::App* app, TargetInputs& in) {
+  app->add_option("--area", in.area, "Area of interest: GeoJSON Polygon/MultiPolygon in mesh coordinates (default: mesh XY bounds)");
+  app->add_option("--resolution", in.resolution_m, "Target sample spacing, metres (default: about 250k cells over the area)");
+}
+
+SceneLoad load_scene(const SceneInputs& in, bool verbose) {
+  io::MeshLoadOptions mo;
+  mo.up = in.up == "y" ? io::UpAxis::kY : io::UpAxis::kZ;
+  mo.scale = in.scale;
+  SceneLoad out;
+  for (const auto& path : in.meshes) {
+    auto r = io::load_mesh(path, mo);
+    const Aabb3 b = r.mesh.bounds();
+    if (verbose) {
+      std::printf("mesh %s: %zu triangles", path.c_str(), r.mesh.triangle_count());
+      if (r.degenerate_dropped) std::printf(" (%zu degenerate dropped)", r.degenerate_dropped);
+      std::printf(", bounds x %.2f..%.2f y %.2f..%.2f z %.2f..%.2f\n", b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(),
+                  b.max.z());
+    }
+    out.triangles += r.mesh.triangle_count();
+    out.degenerate_dropped += r.degenerate_dropped;
+    out.inputs.push_back(path);
+    out.scene.add_mesh(std::move(r.mesh));
+  }
+  out.scene.commit();
+  return out;
+}
+
+coverage::VisibilityOptions visibility_options(const CameraInputs& in) {
+  coverage::VisibilityOptions o;
+  o.cone.fov_deg = in.fov_deg;
+  if (in.max_range_m && !(*in.max_range_m > 0 && std::isfinite(*in.max_range_m)))
+    throw_usage_error("--max-range must be a positive number of metres");
+  if (in.max_gsd_cm && !(*in.max_gsd_cm > 0 && std::isfinite(*in.max_gsd_cm)))
+    throw_usage_error("--max-gsd must be a positive number of centimetres");
+  o.max_range_m = in.max_range_m.value_or(INFINITY);
+  o.max_gsd_cm = in.max_gsd_cm.value_or(INFINITY);
+  o.max_incidence_deg = in.max_incidence_deg;
+  o.optics.pixel_pitch_um = in.pixel_pitch_um;
+  o.optics.focal_mm = in.focal_mm;
+  o.validate();
+  return o;
+}
+
+coverage::SamplingOptions sampling_options(const TargetInputs& in) {
+  coverage::SamplingOptions s;
+  if (in.resolution_m) {
+    if (!(*in.resolution_m > 0 && std::isfinite(*in.resolution_m)))
+      throw_usage_error("--resolution must be a positive number of metres");
+    s.resolution_m = *in.resolution_m;
+  }
+  if (!in.area.empty()) s.area = io::read_area_geojson(in.area);
+  return s;
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace vantage::cli

@@ -1,0 +1,54 @@
+#pragma once
+// Option groups shared by the subcommands that load a scene and trace cameras.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/scene/scene.hpp"
+
+namespace vantage::cli {
+
+struct SceneInputs {
+  std::vector<std::string> meshes;
+  std::string up = "z";
+  double scale = 1.0;
+};
+
+struct SceneLoad {
+  scene::Scene scene;
+  std::size_t triangles = 0;
+  std::size_t degenerate_dropped = 0;
+  std::vector<std::string> inputs;
+};
+
+struct CameraInputs {
+  double fov_deg = 90.0;
+  std::optional<double> max_range_m;  // unset = no limit
+  std::optional<double> max_gsd_cm;
+  double max_incidence_deg = 90.0;
+  double pixel_pitch_um = 2.41;
+  double focal_mm = 8.8;
+};
+
+struct TargetInputs {
+  std::string area;
+  std::optional<double> resolution_m;  // unset = default_resolution()
+};
+
+void add_scene_options(CLI::App* app, SceneInputs& in);
+void add_camera_options(CLI::App* app, CameraInputs& in);
+void add_target_options(CLI::App* app, TargetInputs& in);
+
+/// Loads and commits every --mesh; prints what was loaded when `verbose`.
+SceneLoad load_scene(const SceneInputs& in, bool verbose);
+coverage::VisibilityOptions visibility_options(const CameraInputs& in);
+coverage::SamplingOptions sampling_options(const TargetInputs& in);
+
+/// True when stderr is a terminal (progress lines go there only then).
+bool stderr_is_terminal();
+
+}  // namespace vantage::cli

@@ -1,0 +1,27 @@
+#pragma once
+/// Builds the default 2.5D raster target: one sample per XY cell of the area, on the highest
+/// surface under the cell centre.
+#include <optional>
+
+#include "vantage/coverage/target.hpp"
+#include "vantage/geometry/polygon.hpp"
+#include "vantage/scene/scene.hpp"
+
+namespace vantage::coverage {
+
+struct SamplingOptions {
+  double resolution_m = 0.0;                   ///< cell size; 0 = default_resolution()
+  std::optional<geometry::MultiPolygon> area;  ///< area of interest; default: the scene's XY bounds
+  std::size_t max_samples = 50'000'000;        ///< refuse finer rasters (memory guard)
+};
+
+/// A round cell size (1, 2 or 5 × 10^k m) giving at most about 250 000 cells over `area_m2`:
+/// fine enough for metre-scale holes on a city block, a second of tracing per few cameras.
+double default_resolution(double area_m2);
+
+/// Samples the area on the raster of SamplingOptions. Cells inside the area without surface
+/// are kNoSurface. Throws vantage::Error when the resolution is not positive, the raster would be
+/// too large, or no cell of the area has a surface ("area misses the mesh").
+Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options);
+
+}  // namespace vantage::coverage

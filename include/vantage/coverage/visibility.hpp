@@ -1,0 +1,83 @@
+#pragma once
+/// The visibility kernel (the hot path): which target samples each camera position sees, with
+/// occlusion, by batched Embree occlusion rays. Never loops over all (sample, camera) pairs:
+/// samples are indexed in 4×4-cell buckets and each camera visits only the buckets inside its
+/// footprint bound; surviving rays are traced 16 at a time with the COHERENT flag.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "vantage/camera/cone.hpp"
+#include "vantage/coverage/result.hpp"
+#include "vantage/coverage/target.hpp"
+#include "vantage/scene/ray_packet.hpp"
+#include "vantage/scene/scene.hpp"
+
+namespace vantage::coverage {
+
+/// The four criteria of DESIGN.md's coverage model.
+struct VisibilityOptions {
+  camera::ConeCamera cone;                ///< 1. field of view
+  double max_incidence_deg = 90.0;        ///< 2. facing: angle between normal and view ray < this
+  double max_range_m = INFINITY;          ///< 4. slant range limit (m)
+  double max_gsd_cm = INFINITY;           ///< 4. GSD limit (cm), with `optics`
+  camera::Optics optics;                  ///< for GSD = range · pitch / focal
+  /// Throws a usage error naming the option that is out of range.
+  void validate() const;
+};
+
+/// Per-camera visible sets in CSR form: samples of camera c are ids[offsets[c] .. offsets[c+1]),
+/// ascending.
+struct VisibleSets {
+  std::vector<std::uint64_t> offsets;
+  std::vector<std::uint32_t> ids;
+  std::uint64_t rays_cast = 0;
+  std::size_t cameras() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+
+/// The rays accumulate() traces, in its order, for the benchmark's bare-Embree comparison.
+struct RecordedRays {
+  std::vector<scene::RayPacket16> packets;
+  std::vector<scene::PacketMask16> masks;
+  std::vector<std::size_t> chunk_begin;  ///< packets of one parallel work item are contiguous
+  std::uint64_t rays = 0;
+};
+
+class VisibilityKernel {
+ public:
+  /// Builds the bucket index over `target` (O(samples)). Scene and target must outlive the kernel.
+  VisibilityKernel(const scene::Scene& scene, const Target& target, const VisibilityOptions& options);
+  ~VisibilityKernel();
+  VisibilityKernel(const VisibilityKernel&) = delete;
+  VisibilityKernel& operator=(const VisibilityKernel&) = delete;
+
+  /// Coverage of all camera positions: per-sample counts, best GSD/range, per-camera seen and
+  /// unique areas. Parallel over sample blocks; identical results on 1 or N threads.
+  CoverageResult accumulate(const std::vector<Vec3>& cameras) const;
+
+  /// Samples seen from one camera position, ascending, appended to `out`; returns rays traced.
+  /// Sequential and thread-safe: callers parallelise over cameras.
+  std::uint64_t visible_samples(const Vec3& camera, std::vector<std::uint32_t>& out) const;
+
+  /// visible_samples for many cameras, in parallel, as CSR.
+  VisibleSets visible_sets(const std::vector<Vec3>& cameras) const;
+
+  /// True when the camera is under the scene's top surface (inside a building or the ground):
+  /// such a camera sees nothing.
+  bool below_surface(const Vec3& camera) const;
+
+  /// Benchmark support: the exact packets accumulate() would trace, in the same order.
+  RecordedRays record_rays(const std::vector<Vec3>& cameras) const;
+  /// Benchmark support: traces recorded packets with bare occluded16 calls (no culling, no
+  /// bookkeeping), parallel over the same work items; returns the number of occluded rays.
+  std::uint64_t trace_recorded(RecordedRays& rays) const;
+
+  const Target& target() const;
+  const VisibilityOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage::coverage

@@ -1,0 +1,136 @@
+#pragma once
+/// A neutral flight-plan model with readers and writers for the mission formats vantage meets:
+/// QGroundControl .plan, MAVLink "QGC WPL 110" text, KML / KMZ, Litchi CSV, DJI WPML KMZ and a
+/// local `x,y,z[,yaw]` CSV. Readers keep each format's altitude semantics (AltitudeFrame);
+/// plan_resolve.hpp turns them into local z. Format notes: shared/reference/flight-plan-formats.md.
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vantage::io {
+
+enum class PlanFormat {
+  kQgcPlan,    ///< QGroundControl .plan (JSON)
+  kWpl,        ///< MAVLink text waypoints, "QGC WPL 110" (Mission Planner .waypoints)
+  kKml,        ///< KML: Placemark Points, else LineString vertices
+  kKmz,        ///< zipped KML (doc.kml, else the first .kml inside)
+  kLitchiCsv,  ///< Litchi Mission Hub CSV
+  kDjiWpml,    ///< DJI WPML KMZ (wpmz/template.kml + wpmz/waylines.wpml)
+  kLocalCsv,   ///< x,y,z[,yaw] in the input's local frame (metres, degrees)
+};
+
+/// What an item's altitude is measured from.
+enum class AltitudeFrame {
+  kAmsl,            ///< metres above mean sea level = the input's vertical datum (georeference.hpp)
+  kRelativeToHome,  ///< metres above the home / takeoff point
+  kAboveTerrain,    ///< metres above the surface under the item
+  kClampToGround,   ///< on the surface; the altitude value is ignored (KML clampToGround)
+  kLocal,           ///< local z of the input frame (metres); only with local positions
+};
+
+enum class PositionKind {
+  kNone,        ///< a command without a vehicle position (camera trigger, speed, RTL, …)
+  kGeographic,  ///< WGS84 lat/lon in degrees
+  kLocal,       ///< x east / y north in the input's local frame, metres
+};
+
+/// Home / takeoff point. The altitude is AMSL (metres); unknown when the format stores none.
+struct HomePosition {
+  double lat_deg = 0;
+  double lon_deg = 0;
+  std::optional<double> alt_amsl_m;
+};
+
+/// One mission item. Position items carry lat/lon (or local x/y) and an altitude in `frame`;
+/// other items carry only what is needed to write them back (MAVLink command and params).
+struct PlanItem {
+  PositionKind position = PositionKind::kNone;
+  double lat_deg = 0;  ///< when position == kGeographic
+  double lon_deg = 0;  ///< when position == kGeographic
+  double x_m = 0;      ///< when position == kLocal
+  double y_m = 0;      ///< when position == kLocal
+  double altitude_m = 0;  ///< in `frame` (metres)
+  AltitudeFrame frame = AltitudeFrame::kAmsl;
+  std::optional<double> yaw_deg;  ///< heading, degrees clockwise from north
+  std::optional<int> mav_command;  ///< MAV_CMD where the format has one (QGC, WPL)
+  int mav_frame = 0;               ///< MAV_FRAME as read (non-position items keep it on write)
+  /// MAVLink params 1–7 as read (NaN = unset). For position items 4 (yaw) and 5–7 are rewritten
+  /// from yaw_deg and the position on output.
+  std::array<double, 7> mav_params{0, 0, 0, NAN, 0, 0, 0};
+  bool auto_continue = true;
+  std::string name;  ///< KML placemark name and the like; may be empty
+  /// .plan pass-through: the item's original JSON (re-serialised, same values and key order)
+  /// and its JSON pointer in FlightPlan::source_document. Empty for other formats.
+  std::string source_json;
+  std::string source_pointer;
+  /// Where the item came from, for messages: "item 3", "item 2 (survey) row 5", "line 7".
+  std::string source_location;
+
+  bool has_position() const { return position != PositionKind::kNone; }
+};
+
+/// A mission in one neutral form. Built by read_flight_plan or plan_from_waypoints.
+struct FlightPlan {
+  std::vector<PlanItem> items;
+  std::optional<HomePosition> home;  ///< the format's home (QGC plannedHomePosition, WPL row 0)
+  std::optional<PlanFormat> source_format;
+  std::string source_path;  ///< the file read, for messages
+  /// .plan pass-through: the whole original document. The .plan writer starts from it, so that
+  /// geofence, rally points, complex items and every item vantage did not move stay as they were.
+  std::string source_document;
+  /// Assumptions the reader made that a report must state (DJI "relativeToGround" read as
+  /// takeoff-relative, swapped lat/lon columns, ignored LineStrings, …).
+  std::vector<std::string> notes;
+
+  /// Number of items with a position. O(items).
+  std::size_t position_count() const;
+};
+
+/// How DJI-legacy KML's "relativeToGround" is read (the format notes, §3.3).
+enum class KmlRelativeMode {
+  kAuto,               ///< takeoff-relative when the file uses the DJI "mis" namespace, else terrain
+  kAboveTerrain,       ///< KML's own meaning: above the terrain under each point
+  kRelativeToTakeoff,  ///< what DJI Pilot / GS Pro mean
+};
+
+struct PlanReadOptions {
+  std::optional<PlanFormat> format;  ///< nullopt: detect_plan_format
+  KmlRelativeMode kml_relative = KmlRelativeMode::kAuto;
+};
+
+/// Format of an existing file, from its extension and, where that is ambiguous or missing, its
+/// content (.kmz is opened to tell WPML from plain KMZ; .csv is told by its header). Throws
+/// vantage::Error (kInput) "unknown flight-plan format" naming the file.
+PlanFormat detect_plan_format(const std::string& path);
+
+/// Format for writing `path`, from its extension only (.plan .waypoints .txt .kml .kmz .csv);
+/// .kmz gives kKmz and .csv kLocalCsv (pass kDjiWpml / kLitchiCsv explicitly). nullopt if unknown.
+std::optional<PlanFormat> plan_format_from_extension(const std::string& path);
+
+/// Short names for the CLI: "qgc", "wpl", "kml", "kmz", "litchi", "wpml", "csv".
+std::optional<PlanFormat> plan_format_from_name(std::string_view name);
+std::string_view plan_format_name(PlanFormat format);
+std::string_view altitude_frame_name(AltitudeFrame frame);
+
+/// Whether `format` can store positions of `kind` with altitudes in `frame`.
+bool plan_format_supports(PlanFormat format, PositionKind kind, AltitudeFrame frame);
+
+/// The frame a new plan in `format` is written in when the caller does not choose one
+/// (AMSL for MAVLink and KML, takeoff-relative for Litchi and WPML, local for local CSV).
+AltitudeFrame default_altitude_frame(PlanFormat format);
+
+/// Reads a flight plan. Throws vantage::Error (kInput) naming the file and line or item for
+/// malformed content, unsupported items or frames, and a plan with no position item; kIo when
+/// the file cannot be read.
+FlightPlan read_flight_plan(const std::string& path, const PlanReadOptions& options = {});
+
+/// Writes `plan` as `format`, atomically (temporary file + rename). Throws vantage::Error
+/// (kUsage) when an item cannot be stored in that format (see plan_format_supports), kInput
+/// for an empty plan, kIo on write failure. A .plan read earlier is written back from its
+/// source_document, changing only the position and altitude of items whose values changed.
+void write_flight_plan(const std::string& path, const FlightPlan& plan, PlanFormat format);
+
+}  // namespace vantage::io

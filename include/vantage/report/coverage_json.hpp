@@ -1,0 +1,37 @@
+#pragma once
+/// coverage.json and samples.csv: the machine-readable results of an audit.
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/result.hpp"
+#include "vantage/coverage/target.hpp"
+
+namespace vantage::report {
+
+/// What the audit knew besides the kernel's result.
+struct AuditContext {
+  std::vector<std::string> inputs;   ///< mesh / DEM / plan files
+  std::vector<Waypoint> waypoints;   ///< the plan's waypoints (photo positions)
+  std::size_t cameras = 0;           ///< camera positions traced (= waypoints in photo mode)
+  std::string mode = "photo";        ///< "photo" or "video"
+  double along_track_step_m = 0.0;   ///< video mode only
+  double fov_deg = 90.0;
+  double pixel_pitch_um = 0.0, focal_mm = 0.0;
+  double max_range_m = 0.0, max_gsd_cm = 0.0, max_incidence_deg = 90.0;  ///< 0 / 90 = no limit
+  std::size_t triangles = 0;
+  int threads = 0;
+  double seconds = 0.0;              ///< wall time of the whole audit
+  double trace_seconds = 0.0;        ///< wall time of the visibility kernel
+  std::vector<std::string> warnings;
+};
+
+/// Writes coverage.json (keys documented in the README), atomically.
+void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                         const coverage::CoverageMetrics& metrics, const AuditContext& context);
+
+/// Writes samples.csv: one row per target sample `i,j,x,y,z,count`, atomically.
+void write_samples_csv(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result);
+
+}  // namespace vantage::report

@@ -1,0 +1,35 @@
+#pragma once
+/// Coverage heatmaps as PNG (OpenCV). Pure rendering: takes a raster target, per-sample values
+/// and overlays, writes one image atomically.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/target.hpp"
+
+namespace vantage::report {
+
+/// A marker the map should show (an unsafe leg spot, a hole centroid …), input coordinates.
+struct MapMarker {
+  Vec2 xy;
+  std::string label;
+};
+
+struct HeatmapInput {
+  const coverage::Target* target = nullptr;   ///< must be a raster target
+  std::vector<std::uint32_t> count;           ///< per sample multiplicity (size = target samples)
+  std::vector<Vec3> waypoints;                ///< drawn as numbered dots (1-based numbers)
+  bool draw_path = false;                     ///< connect the waypoints in order
+  std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
+  std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
+  std::vector<MapMarker> warnings;            ///< drawn as red crosses with labels
+  int long_side_px = 1400;                    ///< output size of the long side of the map (≥ 1000)
+};
+
+/// Renders a multiplicity heatmap: discrete colours for 1, 2, … seen counts with a colour bar,
+/// never-seen target cells in a distinct colour, no-target cells in another, waypoints numbered,
+/// a scale bar in metres and the title. Writes PNG to `path` atomically.
+void write_coverage_heatmap(const std::string& path, const HeatmapInput& input);
+
+}  // namespace vantage::report

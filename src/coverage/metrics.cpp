@@ -1,0 +1,105 @@
+#include "vantage/coverage/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace vantage::coverage {
+
+std::vector<Hole> find_holes(const Target& t, const std::vector<std::uint32_t>& count, std::vector<std::int32_t>* labels) {
+  std::vector<Hole> holes;
+  if (!t.is_raster()) return holes;
+  const std::size_t cells = static_cast<std::size_t>(t.nx) * t.ny;
+  std::vector<std::int32_t> label(cells, -1);
+  auto uncovered = [&](std::size_t c) {
+    const std::int32_t s = t.cell_sample[c];
+    return s >= 0 && count[static_cast<std::size_t>(s)] == 0;
+  };
+  std::vector<std::size_t> stack;
+  std::vector<std::int32_t> raw_index;  // region id in discovery order
+  for (std::size_t c0 = 0; c0 < cells; ++c0) {
+    if (label[c0] >= 0 || !uncovered(c0)) continue;
+    const auto id = static_cast<std::int32_t>(holes.size());
+    Hole h;
+    double sx = 0, sy = 0;
+    stack.assign(1, c0);
+    label[c0] = id;
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      const auto s = static_cast<std::size_t>(t.cell_sample[c]);
+      const double a = t.area_m2[s];
+      h.area_m2 += a;
+      sx += a * t.x[s];
+      sy += a * t.y[s];
+      ++h.cells;
+      const int i = static_cast<int>(c % t.nx), j = static_cast<int>(c / t.nx);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj;
+          if (ii < 0 || jj < 0 || ii >= t.nx || jj >= t.ny) continue;
+          const std::size_t n = static_cast<std::size_t>(jj) * t.nx + ii;
+          if (label[n] < 0 && uncovered(n)) {
+            label[n] = id;
+            stack.push_back(n);
+          }
+        }
+    }
+    h.centroid = Vec2(sx / h.area_m2, sy / h.area_m2);
+    holes.push_back(h);
+  }
+  // Largest first; ties by discovery order (raster order) for determinism.
+  std::vector<std::int32_t> order(holes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return holes[a].area_m2 > holes[b].area_m2; });
+  std::vector<Hole> sorted;
+  std::vector<std::int32_t> rank(holes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted.push_back(holes[order[k]]);
+    rank[order[k]] = static_cast<std::int32_t>(k);
+  }
+  if (labels) {
+    for (auto& l : label)
+      if (l >= 0) l = rank[l];
+    *labels = std::move(label);
+  }
+  return sorted;
+}
+
+CoverageMetrics compute_metrics(const Target& t, const CoverageResult& r, std::size_t max_holes) {
+  CoverageMetrics m;
+  m.samples = t.size();
+  std::uint32_t kmax = 0;
+  for (auto c : r.count) kmax = std::max(kmax, c);
+  m.multiplicity_histogram_m2.assign(kmax + 1, 0.0);
+  std::vector<float> gsd;
+  for (std::size_t s = 0; s < t.size(); ++s) {
+    const double a = t.area_m2[s];
+    m.target_area_m2 += a;
+    m.multiplicity_histogram_m2[r.count[s]] += a;
+    if (r.count[s] > 0) {
+      m.covered_area_m2 += a;
+      ++m.covered_samples;
+      gsd.push_back(r.best_gsd_cm[s]);
+    }
+  }
+  m.uncovered_area_m2 = m.target_area_m2 - m.covered_area_m2;
+  m.coverage = m.target_area_m2 > 0 ? m.covered_area_m2 / m.target_area_m2 : 0.0;
+  if (!gsd.empty()) {
+    std::sort(gsd.begin(), gsd.end());
+    m.gsd_min_cm = gsd.front();
+    m.gsd_max_cm = gsd.back();
+    m.gsd_median_cm = gsd[gsd.size() / 2];
+    m.gsd_p95_cm = gsd[std::min(gsd.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * gsd.size())) - 1)];
+    double sum = 0;
+    for (float g : gsd) sum += g;
+    m.gsd_mean_cm = sum / static_cast<double>(gsd.size());
+  }
+  auto holes = find_holes(t, r.count);
+  m.hole_count = holes.size();
+  if (holes.size() > max_holes) holes.resize(max_holes);
+  m.holes = std::move(holes);
+  return m;
+}
+
+}  // namespace vantage::coverage

@@ -1,0 +1,108 @@
+#include "vantage/coverage/sampling.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vantage/core/error.hpp"
+
+namespace vantage::coverage {
+
+double default_resolution(double area_m2) {
+  constexpr double kTargetCells = 250'000.0;
+  const double raw = std::sqrt(std::max(area_m2, 1e-6) / kTargetCells);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * decade >= raw * (1.0 - 1e-9)) return m * decade;
+  return 10.0 * decade;
+}
+
+namespace {
+
+// Scanline fill of the area: per row, the x-crossings of every ring edge, sorted; even-odd
+// between them. O(edges · rows + cells) instead of a point-in-polygon test per cell.
+void mark_inside(const geometry::MultiPolygon& area, Target& t) {
+  std::vector<double> xs;
+  for (int j = 0; j < t.ny; ++j) {
+    const double y = t.y0 + (j + 0.5) * t.resolution_m;
+    xs.clear();
+    auto add_ring = [&](const geometry::Ring& ring) {
+      const std::size_t n = ring.size();
+      for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
+        const Vec2& p = ring[a];
+        const Vec2& q = ring[b];
+        if ((p.y() > y) != (q.y() > y)) xs.push_back(p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
+      }
+    };
+    for (const auto& poly : area.polygons) {
+      add_ring(poly.outer);
+      for (const auto& h : poly.holes) add_ring(h);
+    }
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      // Cells whose centre x lies in [xs[k], xs[k+1]).
+      const int i0 = std::max(0, static_cast<int>(std::ceil((xs[k] - t.x0) / t.resolution_m - 0.5)));
+      const int i1 = std::min(t.nx - 1, static_cast<int>(std::ceil((xs[k + 1] - t.x0) / t.resolution_m - 0.5)) - 1);
+      for (int i = i0; i <= i1; ++i) t.cell_state[static_cast<std::size_t>(j) * t.nx + i] = CellState::kNoSurface;
+    }
+  }
+}
+
+}  // namespace
+
+Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options) {
+  const Aabb3& sb = scene.bounds();
+  geometry::MultiPolygon area =
+      options.area ? *options.area : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
+  if (area.empty()) throw_usage_error("the area of interest is empty");
+  const double r = options.resolution_m > 0.0 ? options.resolution_m : default_resolution(area.area());
+  if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("--resolution must be a positive number of metres");
+  const auto [lo, hi] = area.bounds();
+  Target t;
+  t.x0 = lo.x();
+  t.y0 = lo.y();
+  t.resolution_m = r;
+  const double nxd = std::ceil((hi.x() - lo.x()) / r - 1e-9), nyd = std::ceil((hi.y() - lo.y()) / r - 1e-9);
+  if (nxd * nyd > static_cast<double>(options.max_samples))
+    throw_usage_error("--resolution " + std::to_string(r) + " m gives " + std::to_string(static_cast<long long>(nxd * nyd)) +
+                      " cells, more than the limit of " + std::to_string(options.max_samples) + "; use a coarser resolution");
+  t.nx = std::max(1, static_cast<int>(nxd));
+  t.ny = std::max(1, static_cast<int>(nyd));
+  const std::size_t cells = static_cast<std::size_t>(t.nx) * t.ny;
+  t.cell_state.assign(cells, CellState::kOutside);
+  t.cell_sample.assign(cells, -1);
+  mark_inside(area, t);
+
+  std::vector<double> cx, cy;
+  std::vector<std::int32_t> cell_of;
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (t.cell_state[c] == CellState::kOutside) continue;
+    const int i = static_cast<int>(c % t.nx), j = static_cast<int>(c / t.nx);
+    const Vec2 p = t.cell_centre(i, j);
+    cx.push_back(p.x());
+    cy.push_back(p.y());
+    cell_of.push_back(static_cast<std::int32_t>(c));
+  }
+  const std::size_t n = cx.size();
+  std::vector<double> z(n);
+  std::vector<float> nx(n), ny(n), nz(n);
+  scene.top_surface_many(n, cx.data(), cy.data(), z.data(), nx.data(), ny.data(), nz.data());
+  const float cell_area = static_cast<float>(r * r);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::isnan(z[k])) continue;
+    const auto c = static_cast<std::size_t>(cell_of[k]);
+    t.cell_state[c] = CellState::kTarget;
+    t.cell_sample[c] = static_cast<std::int32_t>(t.x.size());
+    t.x.push_back(cx[k]);
+    t.y.push_back(cy[k]);
+    t.z.push_back(z[k]);
+    t.nx_.push_back(nx[k]);
+    t.ny_.push_back(ny[k]);
+    t.nz_.push_back(nz[k]);
+    t.area_m2.push_back(cell_area);
+    t.cell.push_back(cell_of[k]);
+  }
+  if (t.x.empty()) throw Error(ErrorCategory::kInput, "the area of interest misses the surface: no cell has geometry under it");
+  return t;
+}
+
+}  // namespace vantage::coverage

@@ -1,0 +1,26 @@
+#include "vantage/coverage/trajectory.hpp"
+
+#include <cmath>
+
+#include "vantage/core/error.hpp"
+
+namespace vantage::coverage {
+
+std::vector<Vec3> along_track_positions(const std::vector<Vec3>& wps, double step_m, bool closed) {
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--along-track step must be a positive number of metres");
+  std::vector<Vec3> out;
+  if (wps.empty()) return out;
+  const std::size_t legs = closed && wps.size() > 1 ? wps.size() : wps.size() - 1;
+  out.push_back(wps[0]);
+  for (std::size_t l = 0; l < legs; ++l) {
+    const Vec3& a = wps[l];
+    const Vec3& b = wps[(l + 1) % wps.size()];
+    const double len = (b - a).norm();
+    // Evenly spaced, no farther apart than step_m, ending exactly on the waypoint.
+    const auto pieces = static_cast<std::size_t>(std::ceil(len / step_m - 1e-9));
+    for (std::size_t k = 1; k <= pieces; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+  }
+  return out;
+}
+
+}  // namespace vantage::coverage

@@ -1,0 +1,502 @@
+#include "vantage/coverage/visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vantage/core/error.hpp"
+#include "vantage/core/parallel.hpp"
+
+namespace vantage::coverage {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Ray origins are lifted off the surface along the normal so that a sample does not occlude
+// itself: 1 cm is far above float rounding (≈ 2 mm at 20 km from the scene origin) and far
+// below any sampling resolution we use.
+constexpr float kSurfaceOffsetM = 0.01f;
+// Buckets of 4×4 samples: one bucket fills one 16-ray packet (STYLE.md: 4×4 tiles).
+constexpr int kBucketCells = 4;
+// Blocks of 16×16 buckets (64×64 cells) are the parallel work items of accumulate().
+constexpr int kBlockBuckets = 16;
+}  // namespace
+
+void VisibilityOptions::validate() const {
+  cone.validate();
+  optics.validate();
+  if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
+    throw_usage_error("--max-incidence must be in (0, 90] degrees");
+  if (!(max_range_m > 0.0)) throw_usage_error("--max-range must be positive");
+  if (!(max_gsd_cm > 0.0)) throw_usage_error("--max-gsd must be positive");
+}
+
+struct VisibilityKernel::Impl {
+  const scene::Scene& scene;
+  const Target& target;
+  VisibilityOptions opt;
+
+  // Bucket grid in the scene's float frame.
+  float bx0 = 0, by0 = 0, bsize = 1;
+  int nbx = 0, nby = 0;
+  int nblx = 0, nbly = 0;
+  std::vector<std::uint32_t> bucket_start;  // nbx·nby + 1
+  std::vector<float> bucket_zmin;
+  // Samples in bucket order, float frame.
+  std::vector<float> px, py, pz, qx, qy, qz;  // q = normal
+  std::vector<float> area;
+  std::vector<std::uint32_t> id;  // target sample index
+  float zmin = 0;
+  Vec3 origin;
+  // Culling constants.
+  float tan_half = 1, tan2 = 1, cos2_inc = 0, max_range2 = kInf, max_reach = kInf;
+  bool limit_incidence = false;
+  double gsd_cm_per_m = 0;
+
+  Impl(const scene::Scene& s, const Target& t, const VisibilityOptions& o) : scene(s), target(t), opt(o) {
+    opt.validate();
+    origin = scene.origin();
+    tan_half = static_cast<float>(opt.cone.tan_half());
+    tan2 = tan_half * tan_half;
+    limit_incidence = opt.max_incidence_deg < 90.0;
+    const double ci = std::cos(opt.max_incidence_deg * M_PI / 180.0);
+    cos2_inc = static_cast<float>(ci * ci);
+    double range = opt.max_range_m;
+    if (std::isfinite(opt.max_gsd_cm)) range = std::min(range, opt.optics.range_for_gsd_m(opt.max_gsd_cm));
+    if (std::isfinite(range)) {
+      max_range2 = static_cast<float>(range * range);
+      max_reach = static_cast<float>(range);
+    }
+    gsd_cm_per_m = opt.optics.gsd_cm(1.0);
+    build_index();
+  }
+
+  void build_index() {
+    const std::size_t n = target.size();
+    double x0, y0, bs;
+    if (target.is_raster()) {
+      x0 = target.x0;
+      y0 = target.y0;
+      bs = kBucketCells * target.resolution_m;
+      nbx = (target.nx + kBucketCells - 1) / kBucketCells;
+      nby = (target.ny + kBucketCells - 1) / kBucketCells;
+    } else {
+      double xl = INFINITY, yl = INFINITY, xh = -INFINITY, yh = -INFINITY;
+      for (std::size_t s = 0; s < n; ++s) {
+        xl = std::min(xl, target.x[s]);
+        xh = std::max(xh, target.x[s]);
+        yl = std::min(yl, target.y[s]);
+        yh = std::max(yh, target.y[s]);
+      }
+      if (n == 0) xl = yl = xh = yh = 0;
+      const double ext = std::max({xh - xl, yh - yl, 1e-3});
+      // About 16 samples per bucket for evenly spread samples.
+      const double cells = std::max(1.0, std::sqrt(static_cast<double>(n) / 16.0));
+      bs = ext / cells * 1.0001;
+      x0 = xl;
+      y0 = yl;
+      nbx = std::max(1, static_cast<int>(std::ceil((xh - xl) / bs + 1e-9)));
+      nby = std::max(1, static_cast<int>(std::ceil((yh - yl) / bs + 1e-9)));
+    }
+    bx0 = static_cast<float>(x0 - origin.x());
+    by0 = static_cast<float>(y0 - origin.y());
+    bsize = static_cast<float>(bs);
+    nblx = (nbx + kBlockBuckets - 1) / kBlockBuckets;
+    nbly = (nby + kBlockBuckets - 1) / kBlockBuckets;
+
+    // Counting sort of samples into buckets; within a bucket samples keep raster order.
+    const std::size_t nb = static_cast<std::size_t>(nbx) * nby;
+    std::vector<std::uint32_t> bucket_of(n);
+    bucket_start.assign(nb + 1, 0);
+    for (std::size_t s = 0; s < n; ++s) {
+      int i, j;
+      if (target.is_raster() && target.cell[s] >= 0) {
+        i = (target.cell[s] % target.nx) / kBucketCells;
+        j = (target.cell[s] / target.nx) / kBucketCells;
+      } else {
+        i = std::clamp(static_cast<int>((target.x[s] - x0) / bs), 0, nbx - 1);
+        j = std::clamp(static_cast<int>((target.y[s] - y0) / bs), 0, nby - 1);
+      }
+      bucket_of[s] = static_cast<std::uint32_t>(j) * nbx + i;
+      ++bucket_start[bucket_of[s] + 1];
+    }
+    for (std::size_t b = 0; b < nb; ++b) bucket_start[b + 1] += bucket_start[b];
+    std::vector<std::uint32_t> fill(bucket_start.begin(), bucket_start.end() - 1);
+    id.resize(n);
+    for (std::size_t s = 0; s < n; ++s) id[fill[bucket_of[s]]++] = static_cast<std::uint32_t>(s);
+
+    px.resize(n), py.resize(n), pz.resize(n), qx.resize(n), qy.resize(n), qz.resize(n), area.resize(n);
+    bucket_zmin.assign(nb, kInf);
+    zmin = kInf;
+    for (std::size_t b = 0; b < nb; ++b) {
+      for (std::uint32_t k = bucket_start[b]; k < bucket_start[b + 1]; ++k) {
+        const std::uint32_t s = id[k];
+        px[k] = static_cast<float>(target.x[s] - origin.x());
+        py[k] = static_cast<float>(target.y[s] - origin.y());
+        pz[k] = static_cast<float>(target.z[s] - origin.z());
+        qx[k] = target.nx_[s];
+        qy[k] = target.ny_[s];
+        qz[k] = target.nz_[s];
+        area[k] = target.area_m2[s];
+        bucket_zmin[b] = std::min(bucket_zmin[b], pz[k]);
+      }
+      zmin = std::min(zmin, bucket_zmin[b]);
+    }
+  }
+
+  struct BucketRange {
+    int i0, i1, j0, j1;  // inclusive; empty when i0 > i1
+    bool empty() const { return i0 > i1 || j0 > j1; }
+  };
+
+  // Buckets that can hold samples inside the camera's footprint bound.
+  BucketRange footprint(float cx, float cy, float cz) const {
+    const float h = cz - zmin;
+    if (!(h > 0) || id.empty()) return {0, -1, 0, -1};
+    const float r = std::min(h * tan_half, max_reach);
+    const int i0 = std::max(0, static_cast<int>(std::floor((cx - r - bx0) / bsize)));
+    const int i1 = std::min(nbx - 1, static_cast<int>(std::floor((cx + r - bx0) / bsize)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((cy - r - by0) / bsize)));
+    const int j1 = std::min(nby - 1, static_cast<int>(std::floor((cy + r - by0) / bsize)));
+    return {i0, i1, j0, j1};
+  }
+
+  struct Lanes {
+    scene::RayPacket16 packet;
+    scene::PacketMask16 mask;
+    std::uint32_t slot[16];
+    float d2[16];
+    int n = 0;
+    Lanes() {
+      for (int k = 0; k < 16; ++k) {
+        packet.tnear[k] = 0.0f;
+        packet.time[k] = 0.0f;
+        packet.mask[k] = 0xFFFFFFFFu;
+        packet.id[k] = static_cast<std::uint32_t>(k);
+        packet.flags[k] = 0;
+      }
+    }
+  };
+
+  // The hot loop. Sink provides on_packet(mask, packet), seen(camera, slot, range_m) and a
+  // footprint counter; it is a template parameter so nothing is dispatched per sample.
+  template <class Sink>
+  std::uint64_t trace_camera(std::uint32_t cam, float cx, float cy, float cz, const BucketRange& br, Sink& sink) const {
+    Lanes L;
+    std::uint64_t rays = 0;
+    auto flush = [&]() {
+      for (int k = 0; k < 16; ++k) L.mask.valid[k] = k < L.n ? -1 : 0;
+      for (int k = L.n; k < 16; ++k) L.packet.tfar[k] = -kInf;  // unused lanes never read as seen
+      sink.on_packet(L.mask, L.packet);
+      scene.occluded16(L.mask, L.packet, true);
+      rays += static_cast<std::uint64_t>(L.n);
+      for (int k = 0; k < L.n; ++k)
+        if (L.packet.tfar[k] != -kInf) sink.seen(cam, L.slot[k], std::sqrt(L.d2[k]));
+      L.n = 0;
+    };
+    for (int jb = br.j0; jb <= br.j1; ++jb) {
+      const float ylo = by0 + jb * bsize, yhi = ylo + bsize;
+      const float ddy = cy < ylo ? ylo - cy : (cy > yhi ? cy - yhi : 0.0f);
+      for (int ib = br.i0; ib <= br.i1; ++ib) {
+        const std::size_t b = static_cast<std::size_t>(jb) * nbx + ib;
+        const std::uint32_t s0 = bucket_start[b], s1 = bucket_start[b + 1];
+        if (s0 == s1) continue;
+        const float hb = cz - bucket_zmin[b];
+        if (!(hb > 0)) continue;
+        const float xlo = bx0 + ib * bsize, xhi = xlo + bsize;
+        const float ddx = cx < xlo ? xlo - cx : (cx > xhi ? cx - xhi : 0.0f);
+        const float reach = std::min(hb * tan_half, max_reach);
+        if (ddx * ddx + ddy * ddy > reach * reach) continue;
+        for (std::uint32_t s = s0; s < s1; ++s) {
+          const float dx = cx - px[s], dy = cy - py[s], dz = cz - pz[s];
+          if (!(dz > 0)) continue;
+          const float rh2 = dx * dx + dy * dy;
+          if (rh2 > dz * dz * tan2) continue;  // 1. outside the cone (eq. 6)
+          sink.footprint();
+          const float dot = qx[s] * dx + qy[s] * dy + qz[s] * dz;
+          if (!(dot > 0)) continue;  // 2. back-facing
+          const float d2 = rh2 + dz * dz;
+          if (d2 > max_range2) continue;  // 4. range / GSD
+          if (limit_incidence && dot * dot < cos2_inc * d2) continue;  // 2. grazing
+          // 3. occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
+          const float ox = px[s] + kSurfaceOffsetM * qx[s];
+          const float oy = py[s] + kSurfaceOffsetM * qy[s];
+          const float oz = pz[s] + kSurfaceOffsetM * qz[s];
+          const int k = L.n++;
+          L.packet.org_x[k] = ox;
+          L.packet.org_y[k] = oy;
+          L.packet.org_z[k] = oz;
+          L.packet.dir_x[k] = cx - ox;
+          L.packet.dir_y[k] = cy - oy;
+          L.packet.dir_z[k] = cz - oz;
+          L.packet.tfar[k] = 1.0f;
+          L.slot[k] = s;
+          L.d2[k] = d2;
+          if (L.n == 16) flush();
+        }
+      }
+    }
+    if (L.n > 0) flush();
+    return rays;
+  }
+
+  Vec3 to_float_frame(const Vec3& p) const { return p - origin; }
+
+  bool below_surface(const Vec3& p) const {
+    const auto top = scene.top_surface(p.x(), p.y());
+    return top && top->position.z() > p.z();
+  }
+
+  // Cameras overlapping each block, ascending (the order every block traces them in).
+  std::vector<std::vector<std::uint32_t>> cameras_per_block(const std::vector<Vec3>& cams,
+                                                           std::vector<char>& below) const {
+    std::vector<std::vector<std::uint32_t>> per_block(static_cast<std::size_t>(nblx) * nbly);
+    below.assign(cams.size(), 0);
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      if (below_surface(cams[c])) {
+        below[c] = 1;
+        continue;
+      }
+      const Vec3 f = to_float_frame(cams[c]);
+      const BucketRange br = footprint(static_cast<float>(f.x()), static_cast<float>(f.y()), static_cast<float>(f.z()));
+      if (br.empty()) continue;
+      for (int bj = br.j0 / kBlockBuckets; bj <= br.j1 / kBlockBuckets; ++bj)
+        for (int bi = br.i0 / kBlockBuckets; bi <= br.i1 / kBlockBuckets; ++bi)
+          per_block[static_cast<std::size_t>(bj) * nblx + bi].push_back(static_cast<std::uint32_t>(c));
+    }
+    return per_block;
+  }
+
+  BucketRange block_range(std::size_t block) const {
+    const int bi = static_cast<int>(block % nblx), bj = static_cast<int>(block / nblx);
+    return {bi * kBlockBuckets, std::min(nbx - 1, (bi + 1) * kBlockBuckets - 1), bj * kBlockBuckets,
+            std::min(nby - 1, (bj + 1) * kBlockBuckets - 1)};
+  }
+
+  static BucketRange intersect(const BucketRange& a, const BucketRange& b) {
+    return {std::max(a.i0, b.i0), std::min(a.i1, b.i1), std::max(a.j0, b.j0), std::min(a.j1, b.j1)};
+  }
+
+  // Runs `make_sink(block)`'s sink over every (block, camera) pair, in parallel over blocks.
+  template <class SinkFactory>
+  void for_each_block(const std::vector<Vec3>& cams, const std::vector<std::vector<std::uint32_t>>& per_block,
+                      SinkFactory&& make_sink) const {
+    parallel_for(per_block.size(), 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        if (per_block[blk].empty()) continue;
+        auto sink = make_sink(blk);
+        const BucketRange block = block_range(blk);
+        for (std::uint32_t c : per_block[blk]) {
+          const Vec3 f = to_float_frame(cams[c]);
+          const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
+          const BucketRange br = intersect(footprint(cx, cy, cz), block);
+          if (br.empty()) continue;
+          sink.rays += trace_camera(c, cx, cy, cz, br, sink);
+          sink.end_camera(c);
+        }
+        sink.finish();
+      }
+    });
+  }
+};
+
+namespace {
+
+// Per-block accumulation sink: writes only the samples of its own block.
+struct AccumulateSink {
+  std::uint32_t* count;
+  float* best_range;
+  std::uint32_t* first;
+  const float* area;
+  struct CameraTally {
+    std::uint32_t camera;
+    std::uint64_t seen;
+    double area_m2;
+  };
+  std::vector<CameraTally>* tallies;
+  std::uint64_t rays = 0;
+  std::uint64_t footprint_pairs = 0;
+  std::uint64_t* rays_out;
+  std::uint64_t* pairs_out;
+  std::uint64_t cur_seen = 0;
+  double cur_area = 0;
+
+  void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
+  void footprint() { ++footprint_pairs; }
+  void seen(std::uint32_t cam, std::uint32_t slot, float range) {
+    ++count[slot];
+    if (range < best_range[slot]) best_range[slot] = range;
+    if (first[slot] == kNoCamera) first[slot] = cam;
+    ++cur_seen;
+    cur_area += area[slot];
+  }
+  void end_camera(std::uint32_t cam) {
+    if (cur_seen > 0) tallies->push_back({cam, cur_seen, cur_area});
+    cur_seen = 0;
+    cur_area = 0;
+  }
+  void finish() {
+    *rays_out = rays;
+    *pairs_out = footprint_pairs;
+  }
+};
+
+struct ListSink {
+  const std::uint32_t* id;
+  std::vector<std::uint32_t>* out;
+  void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
+  void footprint() {}
+  void seen(std::uint32_t, std::uint32_t slot, float) { out->push_back(id[slot]); }
+};
+
+struct RecordSink {
+  std::vector<scene::RayPacket16>* packets;
+  std::vector<scene::PacketMask16>* masks;
+  std::uint64_t rays = 0;
+  void on_packet(const scene::PacketMask16& m, const scene::RayPacket16& p) {
+    packets->push_back(p);
+    masks->push_back(m);
+  }
+  void footprint() {}
+  void seen(std::uint32_t, std::uint32_t, float) {}
+  void end_camera(std::uint32_t) {}
+  void finish() {}
+};
+
+}  // namespace
+
+VisibilityKernel::VisibilityKernel(const scene::Scene& scene, const Target& target, const VisibilityOptions& options)
+    : impl_(std::make_unique<Impl>(scene, target, options)) {}
+VisibilityKernel::~VisibilityKernel() = default;
+
+const Target& VisibilityKernel::target() const { return impl_->target; }
+const VisibilityOptions& VisibilityKernel::options() const { return impl_->opt; }
+bool VisibilityKernel::below_surface(const Vec3& camera) const { return impl_->below_surface(camera); }
+
+CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras) const {
+  const Impl& im = *impl_;
+  const std::size_t n = im.id.size();
+  std::vector<std::uint32_t> count(n, 0), first(n, kNoCamera);
+  std::vector<float> best_range(n, kInf);
+  std::vector<char> below;
+  const auto per_block = im.cameras_per_block(cameras, below);
+  const std::size_t nblocks = per_block.size();
+  std::vector<std::vector<AccumulateSink::CameraTally>> tallies(nblocks);
+  std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
+  im.for_each_block(cameras, per_block, [&](std::size_t blk) {
+    return AccumulateSink{count.data(), best_range.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
+                          &block_rays[blk], &block_pairs[blk]};
+  });
+
+  CoverageResult r;
+  const std::size_t nc = cameras.size();
+  r.camera_seen.assign(nc, 0);
+  r.camera_unique.assign(nc, 0);
+  r.camera_seen_area_m2.assign(nc, 0.0);
+  r.camera_unique_area_m2.assign(nc, 0.0);
+  // Sequential reductions in block order: the same sums whatever the thread count.
+  for (std::size_t blk = 0; blk < nblocks; ++blk) {
+    r.rays_cast += block_rays[blk];
+    r.footprint_pairs += block_pairs[blk];
+    for (const auto& t : tallies[blk]) {
+      r.camera_seen[t.camera] += t.seen;
+      r.camera_seen_area_m2[t.camera] += t.area_m2;
+    }
+  }
+  for (char b : below) r.cameras_below_surface += static_cast<std::uint64_t>(b);
+  const std::size_t ns = im.target.size();
+  r.count.assign(ns, 0);
+  r.best_range_m.assign(ns, kInf);
+  r.best_gsd_cm.assign(ns, kInf);
+  r.first_camera.assign(ns, kNoCamera);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t s = im.id[k];
+    r.count[s] = count[k];
+    r.best_range_m[s] = best_range[k];
+    r.first_camera[s] = first[k];
+    if (count[k] > 0) r.best_gsd_cm[s] = static_cast<float>(best_range[k] * im.gsd_cm_per_m);
+    if (count[k] == 1) {
+      ++r.camera_unique[first[k]];
+      r.camera_unique_area_m2[first[k]] += im.area[k];
+    }
+  }
+  return r;
+}
+
+std::uint64_t VisibilityKernel::visible_samples(const Vec3& camera, std::vector<std::uint32_t>& out) const {
+  const Impl& im = *impl_;
+  if (im.below_surface(camera)) return 0;
+  const Vec3 f = im.to_float_frame(camera);
+  const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
+  const auto br = im.footprint(cx, cy, cz);
+  if (br.empty()) return 0;
+  const std::size_t start = out.size();
+  ListSink sink{im.id.data(), &out};
+  const std::uint64_t rays = im.trace_camera(0, cx, cy, cz, br, sink);
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+  return rays;
+}
+
+VisibleSets VisibilityKernel::visible_sets(const std::vector<Vec3>& cameras) const {
+  std::vector<std::vector<std::uint32_t>> lists(cameras.size());
+  std::vector<std::uint64_t> rays(cameras.size(), 0);
+  parallel_for(cameras.size(), 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c) rays[c] = visible_samples(cameras[c], lists[c]);
+  });
+  VisibleSets vs;
+  vs.offsets.assign(cameras.size() + 1, 0);
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    vs.offsets[c + 1] = vs.offsets[c] + lists[c].size();
+    vs.rays_cast += rays[c];
+  }
+  vs.ids.reserve(vs.offsets.back());
+  for (auto& l : lists) {
+    vs.ids.insert(vs.ids.end(), l.begin(), l.end());
+    std::vector<std::uint32_t>().swap(l);
+  }
+  return vs;
+}
+
+RecordedRays VisibilityKernel::record_rays(const std::vector<Vec3>& cameras) const {
+  const Impl& im = *impl_;
+  std::vector<char> below;
+  const auto per_block = im.cameras_per_block(cameras, below);
+  std::vector<std::vector<scene::RayPacket16>> packets(per_block.size());
+  std::vector<std::vector<scene::PacketMask16>> masks(per_block.size());
+  std::vector<std::uint64_t> rays(per_block.size(), 0);
+  im.for_each_block(cameras, per_block, [&](std::size_t blk) {
+    return RecordSink{&packets[blk], &masks[blk], 0};
+  });
+  RecordedRays rec;
+  for (std::size_t blk = 0; blk < per_block.size(); ++blk) {
+    if (packets[blk].empty()) continue;
+    rec.chunk_begin.push_back(rec.packets.size());
+    rec.packets.insert(rec.packets.end(), packets[blk].begin(), packets[blk].end());
+    rec.masks.insert(rec.masks.end(), masks[blk].begin(), masks[blk].end());
+  }
+  rec.chunk_begin.push_back(rec.packets.size());
+  for (const auto& m : rec.masks)
+    for (int k = 0; k < 16; ++k) rec.rays += m.valid[k] != 0 ? 1u : 0u;
+  return rec;
+}
+
+std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec) const {
+  const Impl& im = *impl_;
+  const std::size_t chunks = rec.chunk_begin.empty() ? 0 : rec.chunk_begin.size() - 1;
+  std::vector<std::uint64_t> hits(chunks, 0);
+  parallel_for(chunks, 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c) {
+      std::uint64_t h = 0;
+      for (std::size_t p = rec.chunk_begin[c]; p < rec.chunk_begin[c + 1]; ++p) {
+        scene::RayPacket16 packet = rec.packets[p];  // fresh tfar each run
+        im.scene.occluded16(rec.masks[p], packet, true);
+        for (int k = 0; k < 16; ++k) h += (rec.masks[p].valid[k] != 0 && packet.tfar[k] == -kInf) ? 1u : 0u;
+      }
+      hits[c] = h;
+    }
+  });
+  std::uint64_t total = 0;
+  for (auto h : hits) total += h;
+  return total;
+}
+
+}  // namespace vantage::coverage

@@ -1,0 +1,295 @@
+// DJI WPML KMZ: wpmz/template.kml (the editable template) and wpmz/waylines.wpml (the route
+// the aircraft executes); format notes §3.4.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "plan_formats.hpp"
+#include "plan_xml.hpp"
+
+namespace vantage::io::detail {
+namespace {
+
+constexpr const char* kTemplateEntry = "wpmz/template.kml";
+constexpr const char* kWaylinesEntry = "wpmz/waylines.wpml";
+constexpr const char* kWpmlNamespace = "http://www.dji.com/wpmz/1.0.2";
+
+struct Source {
+  std::string file;  // "mission.kmz/wpmz/template.kml", for messages
+  std::string text;
+};
+
+double number_of(const pugi::xml_node& node, const Source& src, std::string_view what) {
+  double v = 0;
+  if (!node) throw_input_error(src.file, 0, "missing " + std::string(what));
+  if (!parse_number(text_of(node), v)) {
+    throw_input_error(src.file, line_of(node, src.text), std::string(what) + " '" + text_of(node) + "' is not a number");
+  }
+  return v;
+}
+
+/// DJI headings run −180…180, clockwise from north; ours 0…360.
+double yaw_from_dji(double angle_deg) { return angle_deg < 0 ? angle_deg + 360.0 : angle_deg; }
+double dji_from_yaw(double yaw_deg) {
+  const double a = std::fmod(yaw_deg, 360.0);
+  return a > 180.0 ? a - 360.0 : (a <= -180.0 ? a + 360.0 : a);
+}
+
+std::optional<double> heading_of(const pugi::xml_node& param, const Source& src) {
+  if (!param) return std::nullopt;
+  const std::string mode = text_of(child_named(param, "waypointHeadingMode"));
+  if (mode != "fixed" && mode != "smoothTransition") return std::nullopt;  // the others follow the route or a POI
+  const pugi::xml_node angle = child_named(param, "waypointHeadingAngle");
+  if (!angle) return std::nullopt;
+  return yaw_from_dji(number_of(angle, src, "waypointHeadingAngle"));
+}
+
+AltitudeFrame frame_of_mode(const std::string& mode, const pugi::xml_node& node, const Source& src) {
+  if (mode == "EGM96") return AltitudeFrame::kAmsl;
+  if (mode == "relativeToStartPoint") return AltitudeFrame::kRelativeToHome;
+  if (mode == "aboveGroundLevel" || mode == "realTimeFollowSurface") return AltitudeFrame::kAboveTerrain;
+  if (mode == "WGS84") {
+    throw_input_error(src.file, line_of(node, src.text),
+                      "height mode WGS84 (ellipsoidal heights) needs a geoid model, which vantage does not apply");
+  }
+  throw_input_error(src.file, line_of(node, src.text), "unknown height mode '" + mode + "'");
+}
+
+struct Indexed {
+  double index;
+  PlanItem item;
+};
+
+PlanItem placemark_item(const pugi::xml_node& pm, const Source& src) {
+  const pugi::xml_node coords = child_named(child_named(pm, "Point"), "coordinates");
+  if (!coords) throw_input_error(src.file, line_of(pm, src.text), "Placemark has no Point coordinates");
+  const auto parts = split(text_of(coords), ',');
+  double lon = 0, lat = 0;
+  if (parts.size() < 2 || !parse_number(parts[0], lon) || !parse_number(parts[1], lat) || std::fabs(lat) > 90.0 ||
+      std::fabs(lon) > 180.0) {
+    throw_input_error(src.file, line_of(coords, src.text), "bad coordinates '" + text_of(coords) + "' (expected lon,lat)");
+  }
+  PlanItem item;
+  item.position = PositionKind::kGeographic;
+  item.lat_deg = lat;
+  item.lon_deg = lon;
+  item.source_location = "line " + std::to_string(line_of(pm, src.text));
+  return item;
+}
+
+void append_in_index_order(std::vector<Indexed>& folder_items, FlightPlan& plan) {
+  std::stable_sort(folder_items.begin(), folder_items.end(),
+                   [](const Indexed& a, const Indexed& b) { return a.index < b.index; });
+  for (auto& e : folder_items) plan.items.push_back(std::move(e.item));
+}
+
+void read_template(const Source& src, FlightPlan& plan) {
+  pugi::xml_document doc;
+  load_xml(doc, src.file, src.text);
+  const pugi::xml_node document = child_named(doc.document_element(), "Document");
+  // takeOffRefPoint is "lat,lon,ellipsoidHeight": the position is home, the height is not AMSL.
+  const pugi::xml_node ref = child_named(child_named(document, "missionConfig"), "takeOffRefPoint");
+  if (ref) {
+    const auto parts = split(text_of(ref), ',');
+    double lat = 0, lon = 0;
+    if (parts.size() >= 2 && parse_number(parts[0], lat) && parse_number(parts[1], lon)) {
+      plan.home = HomePosition{lat, lon, std::nullopt};
+      plan.notes.push_back("WPML takeOffRefPoint gives the home position; its ellipsoidal height is not used");
+    }
+  }
+  std::vector<pugi::xml_node> folders;
+  descendants_named(document, "Folder", folders);
+  for (const auto& folder : folders) {
+    const pugi::xml_node mode = child_named(child_named(folder, "waylineCoordinateSysParam"), "heightMode");
+    std::vector<pugi::xml_node> placemarks;
+    descendants_named(folder, "Placemark", placemarks);
+    if (placemarks.empty()) continue;  // mapping templates: the route is in waylines.wpml
+    if (!mode) throw_input_error(src.file, line_of(folder, src.text), "Folder has no waylineCoordinateSysParam/heightMode");
+    const AltitudeFrame frame = frame_of_mode(text_of(mode), mode, src);
+    const pugi::xml_node global_height = child_named(folder, "globalHeight");
+    const std::optional<double> global_yaw = heading_of(child_named(folder, "globalWaypointHeadingParam"), src);
+    std::vector<Indexed> items;
+    for (const auto& pm : placemarks) {
+      PlanItem item = placemark_item(pm, src);
+      const bool use_global = text_of(child_named(pm, "useGlobalHeight")) == "1";
+      item.altitude_m = use_global ? number_of(global_height, src, "globalHeight")
+                                   : number_of(child_named(pm, "height"), src, "height");
+      item.frame = frame;
+      item.yaw_deg = text_of(child_named(pm, "useGlobalHeadingParam")) == "1"
+                         ? global_yaw
+                         : heading_of(child_named(pm, "waypointHeadingParam"), src);
+      const pugi::xml_node index = child_named(pm, "index");
+      items.push_back({index ? number_of(index, src, "index") : static_cast<double>(items.size()), std::move(item)});
+    }
+    append_in_index_order(items, plan);
+  }
+}
+
+void read_waylines(const Source& src, FlightPlan& plan) {
+  pugi::xml_document doc;
+  load_xml(doc, src.file, src.text);
+  std::vector<pugi::xml_node> folders;
+  descendants_named(doc.document_element(), "Folder", folders);
+  for (const auto& folder : folders) {
+    const pugi::xml_node mode = child_named(folder, "executeHeightMode");
+    if (!mode) throw_input_error(src.file, line_of(folder, src.text), "Folder has no executeHeightMode");
+    const AltitudeFrame frame = frame_of_mode(text_of(mode), mode, src);
+    std::vector<pugi::xml_node> placemarks;
+    descendants_named(folder, "Placemark", placemarks);
+    std::vector<Indexed> items;
+    for (const auto& pm : placemarks) {
+      PlanItem item = placemark_item(pm, src);
+      item.altitude_m = number_of(child_named(pm, "executeHeight"), src, "executeHeight");
+      item.frame = frame;
+      item.yaw_deg = heading_of(child_named(pm, "waypointHeadingParam"), src);
+      const pugi::xml_node index = child_named(pm, "index");
+      items.push_back({index ? number_of(index, src, "index") : static_cast<double>(items.size()), std::move(item)});
+    }
+    append_in_index_order(items, plan);
+  }
+}
+
+void add_mission_config(pugi::xml_node document) {
+  pugi::xml_node config = document.append_child("wpml:missionConfig");
+  add_text(config, "wpml:flyToWaylineMode", "safely");
+  add_text(config, "wpml:finishAction", "goHome");
+  add_text(config, "wpml:exitOnRCLost", "executeLostAction");
+  add_text(config, "wpml:executeRCLostAction", "goBack");
+  add_text(config, "wpml:takeOffSecurityHeight", "20");
+  add_text(config, "wpml:globalTransitionalSpeed", "8");
+  // The aircraft is not known to vantage; 77/0 (Mavic 3 Enterprise) as in DJI's own examples.
+  pugi::xml_node drone = config.append_child("wpml:droneInfo");
+  add_text(drone, "wpml:droneEnumValue", "77");
+  add_text(drone, "wpml:droneSubEnumValue", "0");
+}
+
+pugi::xml_node new_document(pugi::xml_document& doc) {
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  pugi::xml_node kml = doc.append_child("kml");
+  kml.append_attribute("xmlns") = "http://www.opengis.net/kml/2.2";
+  kml.append_attribute("xmlns:wpml") = kWpmlNamespace;
+  return kml.append_child("Document");
+}
+
+void add_point(pugi::xml_node pm, const PlanItem& item, int index) {
+  add_text(pm.append_child("Point"), "coordinates", format_number(item.lon_deg) + "," + format_number(item.lat_deg));
+  add_text(pm, "wpml:index", std::to_string(index));
+}
+
+void add_heading(pugi::xml_node parent, const PlanItem& item) {
+  pugi::xml_node heading = parent.append_child("wpml:waypointHeadingParam");
+  if (item.yaw_deg) {
+    add_text(heading, "wpml:waypointHeadingMode", "smoothTransition");
+    add_text(heading, "wpml:waypointHeadingAngle", format_number(dji_from_yaw(*item.yaw_deg)));
+  } else {
+    add_text(heading, "wpml:waypointHeadingMode", "followWayline");
+  }
+}
+
+/// Each vantage waypoint is a photo position: take one photo on reaching it.
+void add_photo_action(pugi::xml_node pm, int index) {
+  pugi::xml_node group = pm.append_child("wpml:actionGroup");
+  add_text(group, "wpml:actionGroupId", std::to_string(index));
+  add_text(group, "wpml:actionGroupStartIndex", std::to_string(index));
+  add_text(group, "wpml:actionGroupEndIndex", std::to_string(index));
+  add_text(group, "wpml:actionGroupMode", "sequence");
+  add_text(group.append_child("wpml:actionTrigger"), "wpml:actionTriggerType", "reachPoint");
+  pugi::xml_node action = group.append_child("wpml:action");
+  add_text(action, "wpml:actionId", "0");
+  add_text(action, "wpml:actionActuatorFunc", "takePhoto");
+  add_text(action.append_child("wpml:actionActuatorFuncParam"), "wpml:payloadPositionIndex", "0");
+}
+
+std::string saved(const pugi::xml_document& doc) {
+  std::ostringstream out;
+  doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+  return out.str();
+}
+
+}  // namespace
+
+FlightPlan read_dji_wpml(const std::string& path) {
+  const std::vector<std::string> names = zip_entry_names(path);
+  const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  if (!has(kTemplateEntry) && !has(kWaylinesEntry)) {
+    throw_input_error(path, 0, std::string("not a DJI WPML package (no ") + kTemplateEntry + " or " + kWaylinesEntry + ")");
+  }
+  FlightPlan plan;
+  // Pilot 2 regenerates the route from the template when the two disagree, so the template
+  // wins; mapping templates carry no Placemarks and then the executable route is read.
+  if (has(kTemplateEntry)) read_template({path + "/" + kTemplateEntry, read_zip_entry(path, kTemplateEntry)}, plan);
+  if (plan.position_count() == 0 && has(kWaylinesEntry)) {
+    read_waylines({path + "/" + kWaylinesEntry, read_zip_entry(path, kWaylinesEntry)}, plan);
+  }
+  return plan;
+}
+
+void write_dji_wpml(const FlightPlan& plan, const std::string& tmp_path) {
+  const std::string now_ms = std::to_string(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  std::vector<const PlanItem*> items;
+  for (const PlanItem& item : plan.items) {
+    if (item.has_position()) items.push_back(&item);
+  }
+
+  pugi::xml_document tpl;
+  pugi::xml_node tdoc = new_document(tpl);
+  add_text(tdoc, "wpml:author", "vantage");
+  add_text(tdoc, "wpml:createTime", now_ms);
+  add_text(tdoc, "wpml:updateTime", now_ms);
+  add_mission_config(tdoc);
+  pugi::xml_node tfolder = tdoc.append_child("Folder");
+  add_text(tfolder, "wpml:templateType", "waypoint");
+  add_text(tfolder, "wpml:templateId", "0");
+  pugi::xml_node sys = tfolder.append_child("wpml:waylineCoordinateSysParam");
+  add_text(sys, "wpml:coordinateMode", "WGS84");
+  add_text(sys, "wpml:heightMode", "relativeToStartPoint");  // the only mode written (flight_plan.cpp)
+  add_text(tfolder, "wpml:autoFlightSpeed", "5");
+  add_text(tfolder, "wpml:globalHeight", format_number(items.front()->altitude_m));
+  add_text(tfolder, "wpml:gimbalPitchMode", "usePointSetting");
+  add_text(tfolder, "wpml:globalWaypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
+  add_text(tfolder, "wpml:globalUseStraightLine", "1");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const PlanItem& item = *items[i];
+    const int index = static_cast<int>(i);
+    pugi::xml_node pm = tfolder.append_child("Placemark");
+    add_point(pm, item, index);
+    add_text(pm, "wpml:height", format_number(item.altitude_m));
+    add_text(pm, "wpml:useGlobalHeight", "0");
+    add_text(pm, "wpml:useGlobalSpeed", "1");
+    add_text(pm, "wpml:useGlobalHeadingParam", "0");
+    add_heading(pm, item);
+    add_text(pm, "wpml:useGlobalTurnParam", "1");
+    add_text(pm, "wpml:gimbalPitchAngle", "-90");
+    add_photo_action(pm, index);
+  }
+
+  pugi::xml_document way;
+  pugi::xml_node wdoc = new_document(way);
+  add_mission_config(wdoc);
+  pugi::xml_node wfolder = wdoc.append_child("Folder");
+  add_text(wfolder, "wpml:templateId", "0");
+  add_text(wfolder, "wpml:executeHeightMode", "relativeToStartPoint");
+  add_text(wfolder, "wpml:waylineId", "0");
+  add_text(wfolder, "wpml:autoFlightSpeed", "5");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const PlanItem& item = *items[i];
+    const int index = static_cast<int>(i);
+    pugi::xml_node pm = wfolder.append_child("Placemark");
+    add_point(pm, item, index);
+    add_text(pm, "wpml:executeHeight", format_number(item.altitude_m));
+    add_text(pm, "wpml:waypointSpeed", "5");
+    add_heading(pm, item);
+    pugi::xml_node turn = pm.append_child("wpml:waypointTurnParam");
+    add_text(turn, "wpml:waypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
+    add_text(turn, "wpml:waypointTurnDampingDist", "0");
+    add_text(pm, "wpml:useStraightLine", "1");
+    add_photo_action(pm, index);
+  }
+  write_zip(tmp_path, {{kTemplateEntry, saved(tpl)}, {kWaylinesEntry, saved(way)}});
+}
+
+}  // namespace vantage::io::detail

@@ -1,0 +1,203 @@
+// KML and KMZ: Placemark Points, else LineString vertices; format notes §3.3.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "plan_formats.hpp"
+#include "plan_xml.hpp"
+
+namespace vantage::io::detail {
+namespace {
+
+struct KmlContext {
+  const std::string& file;
+  const std::string& text;
+  bool relative_is_takeoff;
+  bool used_takeoff_reading = false;
+};
+
+AltitudeFrame frame_of(const pugi::xml_node& geometry, KmlContext& ctx) {
+  const pugi::xml_node mode = child_named(geometry, "altitudeMode");  // kml: or gx:
+  const std::string value = mode ? text_of(mode) : "clampToGround";   // KML's default
+  if (value == "clampToGround" || value == "clampToSeaFloor") return AltitudeFrame::kClampToGround;
+  if (value == "absolute") return AltitudeFrame::kAmsl;
+  if (value == "relativeToGround" || value == "relativeToSeaFloor") {
+    if (ctx.relative_is_takeoff) {
+      ctx.used_takeoff_reading = true;
+      return AltitudeFrame::kRelativeToHome;
+    }
+    return AltitudeFrame::kAboveTerrain;
+  }
+  throw_input_error(ctx.file, line_of(mode, ctx.text), "unknown altitudeMode '" + value + "'");
+}
+
+std::vector<PlanItem> items_of(const pugi::xml_node& geometry, const std::string& name, KmlContext& ctx) {
+  const pugi::xml_node coords = child_named(geometry, "coordinates");
+  const long line = line_of(coords ? coords : geometry, ctx.text);
+  if (!coords) throw_input_error(ctx.file, line, std::string(local_name(geometry)) + " has no coordinates");
+  const AltitudeFrame frame = frame_of(geometry, ctx);
+  std::vector<PlanItem> out;
+  for (const auto tuple : split_blanks(coords.text().get())) {
+    const auto parts = split(tuple, ',');
+    double v[3] = {0, 0, 0};
+    bool ok = parts.size() == 2 || parts.size() == 3;
+    for (std::size_t k = 0; ok && k < parts.size(); ++k) ok = parse_number(parts[k], v[k]);
+    if (!ok) throw_input_error(ctx.file, line, "bad coordinate tuple '" + std::string(tuple) + "' (expected lon,lat[,alt])");
+    if (std::fabs(v[0]) > 180.0 || std::fabs(v[1]) > 90.0) {
+      throw_input_error(ctx.file, line, "coordinate '" + std::string(tuple) + "' out of range (KML is lon,lat)");
+    }
+    PlanItem item;
+    item.position = PositionKind::kGeographic;
+    item.lon_deg = v[0];
+    item.lat_deg = v[1];
+    item.altitude_m = v[2];
+    item.frame = frame;
+    item.name = name;
+    item.source_location = "line " + std::to_string(line);
+    out.push_back(std::move(item));
+  }
+  if (out.empty()) throw_input_error(ctx.file, line, "empty coordinates");
+  return out;
+}
+
+/// DJI legacy KML declares xmlns:mis="www.dji.com" (not the wpmz namespace of WPML).
+bool declares_dji(const pugi::xml_node& node) {
+  for (const pugi::xml_attribute a : node.attributes()) {
+    const std::string_view value = a.value();
+    if (std::string_view(a.name()).rfind("xmlns", 0) == 0 && value.find("dji.com") != std::string_view::npos &&
+        value.find("wpmz") == std::string_view::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool is_dji_legacy(const pugi::xml_node& root) {
+  return declares_dji(root) || declares_dji(child_named(root, "Document"));
+}
+
+std::string_view kml_mode(AltitudeFrame frame) {
+  switch (frame) {
+    case AltitudeFrame::kAmsl: return "absolute";
+    case AltitudeFrame::kAboveTerrain: return "relativeToGround";
+    default: return "clampToGround";
+  }
+}
+
+std::string coordinate(const PlanItem& item) {
+  return format_number(item.lon_deg) + "," + format_number(item.lat_deg) + "," + format_number(item.altitude_m);
+}
+
+}  // namespace
+
+FlightPlan read_kml(const std::string& path, const std::string& text, const PlanReadOptions& options) {
+  pugi::xml_document doc;
+  load_xml(doc, path, text);
+  const pugi::xml_node root = doc.document_element();
+  if (local_name(root) != "kml") {
+    throw_input_error(path, line_of(root, text), "not a KML document (root element <" + std::string(root.name()) + ">)");
+  }
+  const bool dji = is_dji_legacy(root);
+  KmlContext ctx{path, text,
+                 options.kml_relative == KmlRelativeMode::kRelativeToTakeoff ||
+                     (options.kml_relative == KmlRelativeMode::kAuto && dji)};
+
+  std::vector<pugi::xml_node> placemarks;
+  descendants_named(root, "Placemark", placemarks);
+  std::vector<PlanItem> points, lines;
+  for (const pugi::xml_node& pm : placemarks) {
+    const std::string name = text_of(child_named(pm, "name"));
+    std::vector<pugi::xml_node> geometries;
+    descendants_named(pm, "Point", geometries);
+    for (const auto& g : geometries) {
+      auto items = items_of(g, name, ctx);
+      if (items.size() != 1) throw_input_error(path, line_of(g, text), "Point with more than one coordinate");
+      // DJI legacy: <mis:heading> in ExtendedData.
+      if (dji) {
+        std::vector<pugi::xml_node> heading;
+        descendants_named(pm, "heading", heading);
+        double yaw = 0;
+        if (!heading.empty() && parse_number(text_of(heading.front()), yaw)) items[0].yaw_deg = yaw;
+      }
+      points.push_back(std::move(items[0]));
+    }
+    geometries.clear();
+    descendants_named(pm, "LineString", geometries);
+    for (const auto& g : geometries) {
+      for (auto& item : items_of(g, name, ctx)) lines.push_back(std::move(item));
+    }
+  }
+  FlightPlan plan;
+  if (!points.empty()) {
+    plan.items = std::move(points);
+    if (!lines.empty()) plan.notes.push_back("KML LineString paths ignored: the Placemark Points are the waypoints");
+  } else {
+    plan.items = std::move(lines);
+  }
+  if (ctx.used_takeoff_reading) {
+    plan.notes.push_back(dji ? "DJI KML 'relativeToGround' read as relative to takeoff (DJI's meaning), not above terrain"
+                             : "KML 'relativeToGround' read as relative to takeoff, as requested");
+  }
+  return plan;
+}
+
+FlightPlan read_kmz(const std::string& path, const PlanReadOptions& options) {
+  const std::vector<std::string> names = zip_entry_names(path);
+  std::string entry;
+  if (std::find(names.begin(), names.end(), "doc.kml") != names.end()) {
+    entry = "doc.kml";
+  } else {
+    for (const std::string& n : names) {
+      if (n.size() > 4 && to_lower(n.substr(n.size() - 4)) == ".kml") {
+        entry = n;
+        break;
+      }
+    }
+  }
+  if (entry.empty()) throw_input_error(path, 0, "KMZ holds no .kml document");
+  // Messages name the entry inside the archive like a path: "route.kmz/doc.kml:12: …".
+  return read_kml(path + "/" + entry, read_zip_entry(path, entry), options);
+}
+
+std::string write_kml(const FlightPlan& plan) {
+  pugi::xml_document doc;
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  pugi::xml_node kml = doc.append_child("kml");
+  kml.append_attribute("xmlns") = "http://www.opengis.net/kml/2.2";
+  pugi::xml_node document = kml.append_child("Document");
+  add_text(document, "name", "vantage flight plan");
+  std::string path_coords;
+  std::optional<AltitudeFrame> path_frame;
+  bool one_frame = true;
+  int n = 0;
+  for (const PlanItem& item : plan.items) {
+    if (!item.has_position()) continue;  // KML has no camera or speed commands
+    ++n;
+    pugi::xml_node pm = document.append_child("Placemark");
+    add_text(pm, "name", item.name.empty() ? "WP" + std::to_string(n) : item.name);
+    pugi::xml_node point = pm.append_child("Point");
+    add_text(point, "altitudeMode", std::string(kml_mode(item.frame)));
+    add_text(point, "coordinates", coordinate(item));
+    if (!path_coords.empty()) path_coords += ' ';
+    path_coords += coordinate(item);
+    if (path_frame && *path_frame != item.frame) one_frame = false;
+    path_frame = item.frame;
+  }
+  // The path is for display; readers take the Points. A path needs one altitudeMode.
+  if (one_frame && path_frame) {
+    pugi::xml_node pm = document.append_child("Placemark");
+    add_text(pm, "name", "path");
+    pugi::xml_node line = pm.append_child("LineString");
+    add_text(line, "altitudeMode", std::string(kml_mode(*path_frame)));
+    add_text(line, "coordinates", path_coords);
+  }
+  std::ostringstream out;
+  doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+  return out.str();
+}
+
+void write_kmz(const FlightPlan& plan, const std::string& tmp_path) { write_zip(tmp_path, {{"doc.kml", write_kml(plan)}}); }
+
+}  // namespace vantage::io::detail

@@ -1,0 +1,82 @@
+// ZIP containers (KMZ, DJI WPML) through libzip.
+#include <zip.h>
+
+#include <memory>
+
+#include "plan_formats.hpp"
+#include "vantage/core/error.hpp"
+
+namespace vantage::io::detail {
+namespace {
+
+struct ArchiveCloser {
+  void operator()(zip_t* z) const { zip_discard(z); }  // read-only use: nothing to write back
+};
+using Archive = std::unique_ptr<zip_t, ArchiveCloser>;
+
+Archive open_for_reading(const std::string& path) {
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_RDONLY, &err);
+  if (!z) {
+    if (err == ZIP_ER_OPEN || err == ZIP_ER_NOENT || err == ZIP_ER_READ) throw_io_error(path, "cannot open for reading");
+    zip_error_t error;
+    zip_error_init_with_code(&error, err);
+    const std::string what = zip_error_strerror(&error);
+    zip_error_fini(&error);
+    throw_input_error(path, 0, "not a readable ZIP (KMZ) archive: " + what);
+  }
+  return Archive(z);
+}
+
+}  // namespace
+
+bool looks_like_zip(const std::string& bytes) { return bytes.rfind("PK\x03\x04", 0) == 0; }
+
+std::vector<std::string> zip_entry_names(const std::string& path) {
+  Archive z = open_for_reading(path);
+  std::vector<std::string> names;
+  const zip_int64_t n = zip_get_num_entries(z.get(), 0);
+  for (zip_int64_t i = 0; i < n; ++i) {
+    if (const char* name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS)) names.emplace_back(name);
+  }
+  return names;
+}
+
+std::string read_zip_entry(const std::string& path, const std::string& entry) {
+  Archive z = open_for_reading(path);
+  zip_stat_t st;
+  zip_stat_init(&st);
+  if (zip_stat(z.get(), entry.c_str(), 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE)) {
+    throw_input_error(path, 0, "archive has no entry '" + entry + "'");
+  }
+  zip_file_t* f = zip_fopen(z.get(), entry.c_str(), 0);
+  if (!f) throw_input_error(path, 0, "cannot open archive entry '" + entry + "': " + zip_strerror(z.get()));
+  std::string data(static_cast<std::size_t>(st.size), '\0');
+  const zip_int64_t got = data.empty() ? 0 : zip_fread(f, data.data(), data.size());
+  zip_fclose(f);
+  if (got != static_cast<zip_int64_t>(data.size())) throw_input_error(path, 0, "cannot read archive entry '" + entry + "'");
+  return data;
+}
+
+void write_zip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& entries) {
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  if (!z) throw_io_error(path, "cannot create ZIP archive");
+  for (const auto& [name, data] : entries) {
+    // The buffers stay alive until zip_close, which is when libzip reads them.
+    zip_source_t* src = zip_source_buffer(z, data.data(), data.size(), 0);
+    if (!src || zip_file_add(z, name.c_str(), src, ZIP_FL_OVERWRITE | ZIP_FL_ENC_UTF_8) < 0) {
+      if (src) zip_source_free(src);
+      const std::string what = zip_strerror(z);
+      zip_discard(z);
+      throw_io_error(path, "cannot add '" + name + "' to ZIP: " + what);
+    }
+  }
+  if (zip_close(z) != 0) {
+    const std::string what = zip_strerror(z);
+    zip_discard(z);
+    throw_io_error(path, "cannot write ZIP: " + what);
+  }
+}
+
+}  // namespace vantage::io::detail

@@ -1,0 +1,91 @@
+#include "vantage/report/coverage_json.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "vantage/io/atomic_file.hpp"
+
+namespace vantage::report {
+
+using nlohmann::ordered_json;
+
+namespace {
+// JSON has no infinity: limits that are off are written as null.
+ordered_json limit(double v, double off) { return (std::isfinite(v) && v != off && v > 0) ? ordered_json(v) : ordered_json(); }
+}  // namespace
+
+void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                         const coverage::CoverageMetrics& m, const AuditContext& ctx) {
+  ordered_json j;
+  j["coverage"] = m.coverage;
+  j["covered_area_m2"] = m.covered_area_m2;
+  j["target_area_m2"] = m.target_area_m2;
+  j["uncovered_area_m2"] = m.uncovered_area_m2;
+  j["samples"] = m.samples;
+  j["covered_samples"] = m.covered_samples;
+  j["resolution_m"] = target.resolution_m;
+  j["grid"] = {{"x0", target.x0}, {"y0", target.y0}, {"nx", target.nx}, {"ny", target.ny}};
+  j["cameras"] = ctx.cameras;
+  j["mode"] = ctx.mode;
+  if (ctx.mode == "video") j["along_track_step_m"] = ctx.along_track_step_m;
+  j["rays_cast"] = result.rays_cast;
+  j["footprint_pairs"] = result.footprint_pairs;
+  j["cameras_below_surface"] = result.cameras_below_surface;
+  j["multiplicity_histogram"] = m.multiplicity_histogram_m2;
+  j["gsd_cm"] = {{"min", m.gsd_min_cm}, {"mean", m.gsd_mean_cm}, {"median", m.gsd_median_cm}, {"p95", m.gsd_p95_cm},
+                 {"max", m.gsd_max_cm}};
+  j["camera"] = {{"model", "cone"},
+                 {"fov_deg", ctx.fov_deg},
+                 {"pixel_pitch_um", ctx.pixel_pitch_um},
+                 {"focal_mm", ctx.focal_mm},
+                 {"max_range_m", limit(ctx.max_range_m, 0)},
+                 {"max_gsd_cm", limit(ctx.max_gsd_cm, 0)},
+                 {"max_incidence_deg", limit(ctx.max_incidence_deg, 90)}};
+  ordered_json wps = ordered_json::array();
+  const bool photo = ctx.mode == "photo";
+  for (std::size_t k = 0; k < ctx.waypoints.size(); ++k) {
+    const auto& w = ctx.waypoints[k];
+    ordered_json o;
+    o["index"] = k;
+    o["x"] = w.position.x();
+    o["y"] = w.position.y();
+    o["z"] = w.position.z();
+    // In video mode cameras sit between waypoints too, so per-waypoint areas are per photo only.
+    if (photo && k < result.camera_seen_area_m2.size()) {
+      o["seen_area_m2"] = result.camera_seen_area_m2[k];
+      o["unique_area_m2"] = result.camera_unique_area_m2[k];
+    }
+    wps.push_back(o);
+  }
+  j["waypoints"] = wps;
+  ordered_json holes = ordered_json::array();
+  for (const auto& h : m.holes)
+    holes.push_back({{"area_m2", h.area_m2}, {"centroid", {h.centroid.x(), h.centroid.y()}}, {"cells", h.cells}});
+  j["holes"] = holes;
+  j["hole_count"] = m.hole_count;
+  j["triangles"] = ctx.triangles;
+  j["inputs"] = ctx.inputs;
+  j["warnings"] = ctx.warnings;
+  j["threads"] = ctx.threads;
+  j["seconds"] = ctx.seconds;
+  j["trace_seconds"] = ctx.trace_seconds;
+  io::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+}
+
+void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out << "i,j,x,y,z,count\n";
+    char buf[192];
+    for (std::size_t s = 0; s < t.size(); ++s) {
+      const int c = t.cell[s];
+      const int i = c >= 0 ? c % t.nx : -1, jj = c >= 0 ? c / t.nx : -1;
+      const int n = std::snprintf(buf, sizeof buf, "%d,%d,%.3f,%.3f,%.3f,%u\n", i, jj, t.x[s], t.y[s], t.z[s], r.count[s]);
+      out.write(buf, n);
+    }
+  });
+}
+
+}  // namespace vantage::report

@@ -1,0 +1,549 @@
+// Draws the coverage heatmap: cell colours, overlays, legend, scale bar, title.
+#include "report/heatmap_render.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "vantage/core/error.hpp"
+
+namespace vantage::report::detail {
+
+namespace {
+
+// ---- Look. Sizes in canvas pixels; tuned by eye on 1000-2000 px wide images.
+constexpr int kMarginPx = 24;
+constexpr int kLegendGapPx = 36;    // map edge to legend
+constexpr int kSwatchWidthPx = 34;
+constexpr int kBarRowPx = 26;       // colour-bar steps touch, forming one bar
+constexpr int kRowPx = 28;          // other legend rows
+constexpr int kSwatchTextGapPx = 10;
+constexpr int kValueGapPx = 18;     // label column to share column
+constexpr int kHatchPeriodPx = 7;   // no-surface hatch: one dark diagonal line every 7 px …
+constexpr int kHatchWidthPx = 2;    // … 2 px wide
+constexpr double kHatchDarken = 0.7;
+// Hillshade multiplies the colours by floor + (1 - floor)·shade: the floor keeps the darkest slopes
+// from turning every colour black (and the legend recognisable).
+constexpr double kShadeFloor = 0.45;
+constexpr double kScaleBarShare = 0.25;  // longest scale bar, share of the map width
+constexpr int kScaleBarHeightPx = 8;
+constexpr int kCrossHalfPx = 7;
+
+constexpr TextStyle kTitleStyle{0.95, 2};
+constexpr TextStyle kHeadingStyle{0.6, 2};
+constexpr TextStyle kLegendStyle{0.5, 1};
+constexpr TextStyle kSmallStyle{0.45, 1};
+constexpr TextStyle kLabelStyle{0.42, 1};
+constexpr double kMinTitleScale = 0.5;
+
+const cv::Scalar kInk(35, 35, 35);
+const cv::Scalar kWhite(255, 255, 255);
+const cv::Scalar kFrame(90, 90, 90);
+const cv::Scalar kWarningRed(20, 20, 215);
+const cv::Scalar kWarningText(0, 0, 160);
+// Drawing with sub-pixel coordinates: cv uses fixed point with this many fraction bits.
+constexpr int kShift = 4;
+constexpr double kShiftScale = 1 << kShift;
+
+cv::Point fixed(const cv::Point2d& p) { return {cvRound(p.x * kShiftScale), cvRound(p.y * kShiftScale)}; }
+
+cv::Size text_size(const std::string& text, TextStyle style, int* baseline = nullptr) {
+  int b = 0;
+  const cv::Size s = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, style.scale, style.thickness, &b);
+  if (baseline) *baseline = b;
+  return s;
+}
+
+void draw_text(cv::Mat& img, const std::string& text, cv::Point origin, TextStyle style, const cv::Scalar& colour,
+               bool halo = false) {
+  if (halo)
+    cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, style.scale, kWhite, style.thickness + 2, cv::LINE_AA);
+  cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, style.scale, colour, style.thickness, cv::LINE_AA);
+}
+
+cv::Scalar scalar(const cv::Vec3b& c) { return {double(c[0]), double(c[1]), double(c[2])}; }
+
+cv::Vec3b viridis(double t) {
+  static const cv::Mat lut = [] {
+    cv::Mat1b ramp(1, 256);
+    for (int i = 0; i < 256; ++i) ramp(0, i) = static_cast<std::uint8_t>(i);
+    cv::Mat out;
+    cv::applyColorMap(ramp, out, cv::COLORMAP_VIRIDIS);
+    return out;
+  }();
+  const int k = std::clamp(static_cast<int>(std::lround(t * 255.0)), 0, 255);
+  return lut.at<cv::Vec3b>(0, k);
+}
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string format_length(double m) { return m >= 1000.0 ? format("%g km", m / 1000.0) : format("%g m", m); }
+
+std::string format_share(std::size_t part, std::size_t whole) {
+  if (whole == 0) return "-";
+  const double pct = 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+  if (part > 0 && pct < 0.05) return "<0.1 %";
+  return format("%.1f %%", pct);
+}
+
+/// Largest 1, 2 or 5 ·10^k not above `max_m`.
+double round_length(double max_m) {
+  const double p = std::pow(10.0, std::floor(std::log10(max_m)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * p <= max_m * (1.0 + 1e-9)) return m * p;
+  return p;
+}
+
+[[noreturn]] void internal(const std::string& message) {
+  throw Error(ErrorCategory::kInternal, "coverage heatmap: " + message);
+}
+
+void validate(const HeatmapInput& in) {
+  if (!in.target) throw_usage_error("coverage heatmap: no target given");
+  const coverage::Target& t = *in.target;
+  if (!t.is_raster())
+    throw_usage_error("coverage heatmap needs a raster target, this one has " + std::to_string(t.size()) +
+                      " free samples (facade or surface targets have no map to draw)");
+  if (!(t.resolution_m > 0.0) || !std::isfinite(t.resolution_m))
+    internal("raster cell size " + std::to_string(t.resolution_m) + " m is not positive");
+  const std::size_t cells = std::size_t(t.nx) * std::size_t(t.ny);
+  const std::string raster = std::to_string(t.nx) + " x " + std::to_string(t.ny) + " = " + std::to_string(cells);
+  if (t.cell_state.size() != cells || t.cell_sample.size() != cells)
+    internal("raster has " + raster + " cells but cell_state has " + std::to_string(t.cell_state.size()) +
+             " and cell_sample " + std::to_string(t.cell_sample.size()) + " entries");
+  if (in.count.size() != t.size())
+    internal("count has " + std::to_string(in.count.size()) + " values for " + std::to_string(t.size()) +
+             " target samples");
+  if (in.hillshade && in.hillshade->size() != cells)
+    internal("hillshade has " + std::to_string(in.hillshade->size()) + " values for " + raster + " cells");
+  if (in.long_side_px < 1000 || in.long_side_px > 16384)
+    throw_usage_error("coverage heatmap: long side " + std::to_string(in.long_side_px) +
+                      " px is outside 1000 … 16384");
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (t.cell_state[c] != coverage::CellState::kTarget) continue;
+    const std::int32_t s = t.cell_sample[c];
+    if (s < 0 || std::size_t(s) >= t.size())
+      internal("cell (" + std::to_string(c % std::size_t(t.nx)) + ", " + std::to_string(c / std::size_t(t.nx)) +
+               ") is a target cell but has sample index " + std::to_string(s));
+  }
+}
+
+/// Map pixel (continuous; pixel k spans [k, k+1)) of a point in the target's coordinates.
+struct MapTransform {
+  double x0, y0, px_per_m_x, px_per_m_y, height_px;
+  cv::Point2d operator()(double x, double y) const {
+    return {(x - x0) * px_per_m_x, height_px - (y - y0) * px_per_m_y};
+  }
+};
+
+/// Pixel-centre coordinates for cv drawing functions, which put integer coordinates at centres.
+cv::Point2d centre_coords(const cv::Point2d& p) { return {p.x - 0.5, p.y - 0.5}; }
+
+cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const CountBins& bins) {
+  const coverage::Target& t = *in.target;
+  const int nx = t.nx, ny = t.ny;
+  // One colour per cell first, north up, then blown up without interpolation so cells stay crisp.
+  cv::Mat3b cells(ny, nx);
+  cv::Mat1b hatched(ny, nx, std::uint8_t(0));
+  for (int j = 0; j < ny; ++j) {
+    const int row = ny - 1 - j;
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = std::size_t(j) * std::size_t(nx) + std::size_t(i);
+      cv::Vec3b colour;
+      switch (t.cell_state[c]) {
+        case coverage::CellState::kOutside: colour = outside_colour(); break;
+        case coverage::CellState::kNoSurface:
+          colour = no_surface_colour();
+          hatched(row, i) = 1;
+          break;
+        case coverage::CellState::kTarget: {
+          const int b = bins.bin_of(in.count[std::size_t(t.cell_sample[c])]);
+          colour = b == 0 ? never_seen_colour() : count_colour(b);
+          break;
+        }
+      }
+      if (in.hillshade) {
+        float h = (*in.hillshade)[c];
+        h = std::isfinite(h) ? std::clamp(h, 0.0f, 1.0f) : 1.0f;
+        const double f = kShadeFloor + (1.0 - kShadeFloor) * double(h);
+        for (int k = 0; k < 3; ++k) colour[k] = cv::saturate_cast<std::uint8_t>(colour[k] * f);
+      }
+      cells(row, i) = colour;
+    }
+  }
+  std::vector<int> src_col(std::size_t(map_size.width)), src_row(std::size_t(map_size.height));
+  for (int x = 0; x < map_size.width; ++x)
+    src_col[std::size_t(x)] = std::min(nx - 1, int((x + 0.5) * nx / map_size.width));
+  for (int y = 0; y < map_size.height; ++y)
+    src_row[std::size_t(y)] = std::min(ny - 1, int((y + 0.5) * ny / map_size.height));
+  cv::Mat3b map(map_size);
+  for (int y = 0; y < map_size.height; ++y) {
+    const int r = src_row[std::size_t(y)];
+    cv::Vec3b* out = map.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < map_size.width; ++x) {
+      const int c = src_col[std::size_t(x)];
+      cv::Vec3b v = cells(r, c);
+      // Hatching in canvas pixels, not per cell, so it reads as one texture across a gap.
+      if (hatched(r, c) && (x + y) % kHatchPeriodPx < kHatchWidthPx)
+        for (int k = 0; k < 3; ++k) v[k] = cv::saturate_cast<std::uint8_t>(v[k] * kHatchDarken);
+      out[x] = v;
+    }
+  }
+  return map;
+}
+
+void draw_cross(cv::Mat& img, const cv::Point2d& p, int half) {
+  const cv::Point2d c = centre_coords(p);
+  for (int pass = 0; pass < 2; ++pass) {
+    const cv::Scalar& colour = pass == 0 ? kWhite : kWarningRed;
+    const int thick = pass == 0 ? 6 : 3;
+    cv::line(img, fixed(c + cv::Point2d(-half, -half)), fixed(c + cv::Point2d(half, half)), colour, thick,
+             cv::LINE_AA, kShift);
+    cv::line(img, fixed(c + cv::Point2d(-half, half)), fixed(c + cv::Point2d(half, -half)), colour, thick,
+             cv::LINE_AA, kShift);
+  }
+}
+
+void draw_dot(cv::Mat& img, const cv::Point2d& p, int radius) {
+  const cv::Point c = fixed(centre_coords(p));
+  const int r = radius << kShift;
+  cv::circle(img, c, r, kWhite, cv::FILLED, cv::LINE_AA, kShift);
+  cv::circle(img, c, r, kInk, 1, cv::LINE_AA, kShift);
+}
+
+void draw_hatch(cv::Mat& img, const cv::Rect& r) {
+  img(r).setTo(scalar(no_surface_colour()));
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x)
+      if ((x + y) % kHatchPeriodPx < kHatchWidthPx) {
+        cv::Vec3b& v = img.at<cv::Vec3b>(y, x);
+        for (int k = 0; k < 3; ++k) v[k] = cv::saturate_cast<std::uint8_t>(v[k] * kHatchDarken);
+      }
+}
+
+std::string fit_title(const std::string& title, TextStyle& style, int width) {
+  const int w = text_size(title, style).width;
+  if (w <= width) return title;
+  style.scale = std::max(kMinTitleScale, style.scale * width / w);
+  if (text_size(title, style).width <= width) return title;
+  std::string s = title;
+  while (!s.empty() && text_size(s + "...", style).width > width) s.pop_back();
+  return s + "...";
+}
+
+}  // namespace
+
+int CountBins::bin_of(std::uint32_t count) const {
+  if (count == 0) return 0;
+  return static_cast<int>(std::min<std::uint32_t>(count, static_cast<std::uint32_t>(bins)));
+}
+
+std::string CountBins::label(int bin) const {
+  if (bin == bins && open_top) return "seen by " + std::to_string(bin) + "+ cameras";
+  return "seen by " + std::to_string(bin) + (bin == 1 ? " camera" : " cameras");
+}
+
+CountBins make_count_bins(std::uint32_t max_count) {
+  if (max_count <= std::uint32_t(kMaxCountBins)) return {static_cast<int>(max_count), false};
+  return {kMaxCountBins, true};
+}
+
+cv::Vec3b count_colour(int bin) {
+  // Viridis: perceptually uniform and readable with colour-blindness. Its darkest purple is left
+  // out so that count 1 stays apart from the never-seen magenta and the dark hatch.
+  constexpr double kLow = 0.12;
+  const int b = std::clamp(bin, 1, kMaxCountBins);
+  return viridis(kLow + (1.0 - kLow) * (b - 1) / (kMaxCountBins - 1));
+}
+
+cv::Vec3b never_seen_colour() { return {150, 0, 255}; }  // BGR: saturated magenta-red
+cv::Vec3b no_surface_colour() { return {128, 128, 128}; }
+cv::Vec3b outside_colour() { return {236, 236, 236}; }
+
+std::string hershey_text(const std::string& utf8) {
+  std::string out;
+  for (std::size_t i = 0; i < utf8.size();) {
+    const unsigned char c = static_cast<unsigned char>(utf8[i]);
+    if (c < 0x80) {
+      out += (c >= 0x20 && c < 0x7f) ? char(c) : ' ';
+      ++i;
+      continue;
+    }
+    const std::size_t len = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc0 ? 2 : 1;
+    std::uint32_t cp = len == 4 ? c & 0x07u : len == 3 ? c & 0x0fu : c & 0x1fu;
+    bool valid = len > 1 && i + len <= utf8.size();
+    for (std::size_t k = 1; valid && k < len; ++k) {
+      const unsigned char cc = static_cast<unsigned char>(utf8[i + k]);
+      valid = (cc & 0xc0) == 0x80;
+      cp = (cp << 6) | (cc & 0x3fu);
+    }
+    // A broken sequence costs one '?' and resynchronises on the next byte.
+    if (!valid) cp = 0xfffd;
+    i += valid ? len : 1;
+    switch (cp) {
+      case 0x2013: case 0x2014: case 0x2212: out += '-'; break;
+      case 0x00b7: case 0x22c5: out += '.'; break;
+      case 0x00d7: out += 'x'; break;
+      case 0x00b0: out += " deg"; break;
+      case 0x00b2: out += '2'; break;
+      case 0x00b3: out += '3'; break;
+      case 0x00b5: case 0x03bc: out += 'u'; break;
+      case 0x00a0: case 0x202f: case 0x2009: out += ' '; break;
+      case 0x2018: case 0x2019: out += '\''; break;
+      case 0x201c: case 0x201d: out += '"'; break;
+      case 0x2026: out += "..."; break;
+      case 0x2248: out += '~'; break;
+      case 0x2264: out += "<="; break;
+      case 0x2265: out += ">="; break;
+      case 0x00b1: out += "+/-"; break;
+      default: out += '?';
+    }
+  }
+  return out;
+}
+
+const LegendRow* HeatmapLayout::find(LegendSymbol symbol, int bin) const {
+  for (const LegendRow& r : legend)
+    if (r.symbol == symbol && (symbol != LegendSymbol::kCount || r.bin == bin)) return &r;
+  return nullptr;
+}
+
+RenderedHeatmap render_heatmap(const HeatmapInput& in) {
+  validate(in);
+  const coverage::Target& t = *in.target;
+  const int nx = t.nx, ny = t.ny;
+
+  // ---- Map size: the long side as asked, the other one by the raster's aspect.
+  cv::Size map_size;
+  if (nx >= ny)
+    map_size = {in.long_side_px, std::max(1, int(std::lround(double(in.long_side_px) * ny / nx)))};
+  else
+    map_size = {std::max(1, int(std::lround(double(in.long_side_px) * nx / ny))), in.long_side_px};
+  const MapTransform to_map{t.x0, t.y0, map_size.width / (nx * t.resolution_m),
+                            map_size.height / (ny * t.resolution_m), double(map_size.height)};
+
+  // ---- Statistics over target cells (equal area on a raster).
+  std::uint32_t max_count = 0;
+  for (std::size_t c = 0; c < t.cell_state.size(); ++c)
+    if (t.cell_state[c] == coverage::CellState::kTarget)
+      max_count = std::max(max_count, in.count[std::size_t(t.cell_sample[c])]);
+  const CountBins bins = make_count_bins(max_count);
+  std::vector<std::size_t> cells_in_bin(std::size_t(bins.bins) + 1, 0);
+  std::size_t target_cells = 0;
+  for (std::size_t c = 0; c < t.cell_state.size(); ++c) {
+    if (t.cell_state[c] != coverage::CellState::kTarget) continue;
+    ++target_cells;
+    ++cells_in_bin[std::size_t(bins.bin_of(in.count[std::size_t(t.cell_sample[c])]))];
+  }
+
+  cv::Mat3b map = draw_cells(in, map_size, bins);
+
+  // ---- Overlays, in map pixels.
+  RenderedHeatmap result;
+  HeatmapLayout& L = result.layout;
+  std::vector<cv::Point2d> wp_px, warn_px;
+  for (const Vec3& w : in.waypoints) wp_px.push_back(to_map(w.x(), w.y()));
+  for (const MapMarker& m : in.warnings) warn_px.push_back(to_map(m.xy.x(), m.xy.y()));
+  if (!wp_px.empty()) {
+    // Dots shrink as the map fills up: about a tenth of the typical spacing, 2 … 5 px.
+    const double spacing = std::sqrt(double(map_size.area()) / double(wp_px.size()));
+    L.dot_radius_px = std::clamp(int(std::lround(0.1 * spacing)), 2, 5);
+  }
+  LabelPlacer placer(map_size, kLabelStyle);
+  for (const cv::Point2d& p : wp_px) placer.block_disc(p, L.dot_radius_px + 1);
+  for (const cv::Point2d& p : warn_px) placer.block_disc(p, kCrossHalfPx + 2);
+  std::vector<PlacedLabel> warning_labels(warn_px.size());
+  std::vector<bool> warning_placed(warn_px.size(), false);
+  // Warnings are rarer and matter more than waypoint numbers: they get the space first.
+  for (std::size_t k = 0; k < warn_px.size(); ++k) {
+    if (in.warnings[k].label.empty()) continue;
+    if (auto l = placer.place(warn_px[k], kCrossHalfPx, hershey_text(in.warnings[k].label))) {
+      warning_labels[k] = *l;
+      warning_placed[k] = true;
+      L.label_boxes.push_back(l->box);
+    }
+  }
+  const WaypointLabels wp_labels = place_waypoint_labels(placer, wp_px, L.dot_radius_px);
+  L.label_stride = wp_labels.stride;
+  for (const PlacedLabel& l : wp_labels.labels) L.label_boxes.push_back(l.box);
+
+  if (in.draw_path && wp_px.size() >= 2) {
+    std::vector<cv::Point> line;
+    for (const cv::Point2d& p : wp_px) line.push_back(fixed(centre_coords(p)));
+    // A white casing keeps the dark line visible over the dark end of the palette; blending lets
+    // the cells show through where the path is dense.
+    cv::Mat3b overlay = map.clone();
+    cv::polylines(overlay, line, false, kWhite, 4, cv::LINE_AA, kShift);
+    cv::polylines(overlay, line, false, kInk, 2, cv::LINE_AA, kShift);
+    cv::addWeighted(overlay, 0.8, map, 0.2, 0.0, map);
+  }
+  for (const cv::Point2d& p : wp_px) draw_dot(map, p, L.dot_radius_px);
+  for (std::size_t k = 0; k < wp_labels.labels.size(); ++k)
+    draw_text(map, std::to_string(wp_labels.waypoint[k] + 1), wp_labels.labels[k].origin, kLabelStyle, kInk, true);
+  for (const cv::Point2d& p : warn_px) draw_cross(map, p, kCrossHalfPx);
+  for (std::size_t k = 0; k < warn_px.size(); ++k)
+    if (warning_placed[k])
+      draw_text(map, hershey_text(in.warnings[k].label), warning_labels[k].origin, kLabelStyle, kWarningText, true);
+
+  // ---- Legend rows; positions follow once the column widths are known.
+  // Colour-bar steps are shorter than other rows and touch; `gap` is extra space above a row.
+  std::vector<int> row_height, gap_before;
+  auto add = [&](LegendSymbol symbol, int bin, std::string text, std::string value, TextStyle style, int height,
+                 int gap) {
+    LegendRow r;
+    r.symbol = symbol;
+    r.bin = bin;
+    r.text = std::move(text);
+    r.value = std::move(value);
+    r.style = style;
+    L.legend.push_back(std::move(r));
+    row_height.push_back(height);
+    gap_before.push_back(gap);
+  };
+  add(LegendSymbol::kNone, 0, "Coverage", "% of target", kHeadingStyle, kRowPx + 4, 0);
+  for (int b = bins.bins; b >= 1; --b)
+    add(LegendSymbol::kCount, b, bins.label(b), format_share(cells_in_bin[std::size_t(b)], target_cells),
+        kLegendStyle, kBarRowPx, b == bins.bins ? 4 : 0);
+  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(cells_in_bin[0], target_cells), kLegendStyle, kRowPx,
+      10);
+  add(LegendSymbol::kNoSurface, 0, "no surface (not a target)", "", kLegendStyle, kRowPx, 14);
+  add(LegendSymbol::kOutside, 0, "outside the area", "", kLegendStyle, kRowPx, 0);
+  if (!wp_px.empty() || !warn_px.empty()) add(LegendSymbol::kNone, 0, "Flight plan", "", kHeadingStyle, kRowPx + 4, 22);
+  if (!wp_px.empty()) {
+    const std::string text = L.label_stride <= 1 ? "waypoint, numbered"
+                                                 : "waypoint, every " + std::to_string(L.label_stride) + "th numbered";
+    add(LegendSymbol::kWaypoint, 0, text, std::to_string(wp_px.size()), kLegendStyle, kRowPx, 4);
+    if (in.draw_path && wp_px.size() >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
+  }
+  if (!warn_px.empty())
+    add(LegendSymbol::kWarning, 0, "warning", std::to_string(warn_px.size()), kLegendStyle, kRowPx, 0);
+  if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx, 14);
+
+  int text_w = 0, value_w = 0;
+  for (const LegendRow& r : L.legend) {
+    const int indent = r.symbol == LegendSymbol::kNone ? 0 : kSwatchWidthPx + kSwatchTextGapPx;
+    if (r.symbol == LegendSymbol::kNone && r.style.scale < kLegendStyle.scale) continue;  // notes may span
+    text_w = std::max(text_w, indent + text_size(r.text, r.style).width);
+    if (!r.value.empty())
+      value_w = std::max(value_w, text_size(r.value, r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style).width);
+  }
+  const int legend_w = text_w + kValueGapPx + value_w;
+
+  // ---- Canvas geometry.
+  TextStyle title_style = kTitleStyle;
+  const int title_h = text_size("Ag", kTitleStyle).height;
+  const int title_band = in.title.empty() ? kMarginPx : kMarginPx + title_h + 20;
+  L.map = cv::Rect(kMarginPx, title_band, map_size.width, map_size.height);
+  const int legend_x = L.map.x + L.map.width + kLegendGapPx;
+  int y = L.map.y;
+  for (std::size_t k = 0; k < L.legend.size(); ++k) {
+    LegendRow& r = L.legend[k];
+    y += gap_before[k];
+    const int h = row_height[k];
+    const int th = text_size("0", r.style).height;
+    const bool bar = r.symbol == LegendSymbol::kCount;
+    if (r.symbol != LegendSymbol::kNone)
+      r.swatch = bar ? cv::Rect(legend_x, y, kSwatchWidthPx, h) : cv::Rect(legend_x, y + 4, kSwatchWidthPx, h - 8);
+    const int indent = r.symbol == LegendSymbol::kNone ? 0 : kSwatchWidthPx + kSwatchTextGapPx;
+    r.text_origin = {legend_x + indent, y + (h + th) / 2};
+    if (!r.value.empty()) {
+      const TextStyle vs = r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style;
+      r.value_origin = {legend_x + legend_w - text_size(r.value, vs).width, y + (h + th) / 2};
+    }
+    y += h;
+  }
+  const int legend_bottom = y;
+
+  // Scale bar under the map: a round length near a quarter of the map width.
+  const double m_per_px = nx * t.resolution_m / map_size.width;
+  L.scale_bar_m = round_length(kScaleBarShare * map_size.width * m_per_px);
+  L.scale_bar_px = std::max(1, int(std::lround(L.scale_bar_m / m_per_px)));
+  L.scale_bar_origin = {L.map.x, L.map.y + L.map.height + 16};
+  const int small_h = text_size("0", kSmallStyle).height;
+  const int bottom = L.scale_bar_origin.y + kScaleBarHeightPx + 8 + small_h;
+  L.footer = hershey_text(format("cell %g m", t.resolution_m) + ", " + std::to_string(nx) + " x " +
+                          std::to_string(ny) + " cells, north up");
+  const int footer_x = L.scale_bar_origin.x + L.scale_bar_px + 40 +
+                       text_size(format_length(L.scale_bar_m), kSmallStyle).width / 2;
+  L.footer_origin = {footer_x, L.scale_bar_origin.y + kScaleBarHeightPx};
+  L.north_arrow_tip = {L.map.x + L.map.width - 12, L.scale_bar_origin.y - 2};
+
+  L.canvas = {legend_x + legend_w + kMarginPx, std::max(bottom, legend_bottom) + kMarginPx};
+  L.title = fit_title(hershey_text(in.title), title_style, L.canvas.width - 2 * kMarginPx);
+  L.title_style = title_style;
+  L.title_origin = {kMarginPx, kMarginPx + title_h};
+
+  // ---- Draw.
+  cv::Mat3b canvas(L.canvas, cv::Vec3b(255, 255, 255));
+  map.copyTo(canvas(L.map));
+  cv::rectangle(canvas, L.map.tl() - cv::Point(1, 1), L.map.br(), kFrame, 1);
+  if (!L.title.empty()) draw_text(canvas, L.title, L.title_origin, L.title_style, kInk);
+
+  for (const LegendRow& r : L.legend) {
+    draw_text(canvas, r.text, r.text_origin, r.style, kInk);
+    if (!r.value.empty())
+      draw_text(canvas, r.value, r.value_origin, r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style, kInk);
+    const cv::Rect& s = r.swatch;
+    const cv::Point2d mid(s.x + s.width / 2.0, s.y + s.height / 2.0);
+    switch (r.symbol) {
+      case LegendSymbol::kNone: break;
+      case LegendSymbol::kCount: canvas(s).setTo(scalar(count_colour(r.bin))); break;
+      case LegendSymbol::kNeverSeen: canvas(s).setTo(scalar(never_seen_colour())); break;
+      case LegendSymbol::kNoSurface: draw_hatch(canvas, s); break;
+      case LegendSymbol::kOutside: canvas(s).setTo(scalar(outside_colour())); break;
+      case LegendSymbol::kWaypoint: {
+        draw_dot(canvas, mid, std::max(L.dot_radius_px, 4));
+        break;
+      }
+      case LegendSymbol::kPath: {
+        const cv::Point a = fixed(centre_coords({double(s.x), mid.y})), b = fixed(centre_coords({double(s.x + s.width), mid.y}));
+        cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
+        break;
+      }
+      case LegendSymbol::kWarning: draw_cross(canvas, mid, kCrossHalfPx); break;
+    }
+    if (r.symbol != LegendSymbol::kNone && r.symbol != LegendSymbol::kCount && r.symbol != LegendSymbol::kWaypoint &&
+        r.symbol != LegendSymbol::kPath && r.symbol != LegendSymbol::kWarning)
+      cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+  }
+  // One frame around the whole colour bar, so it reads as a bar rather than loose swatches.
+  if (const LegendRow* top = L.find(LegendSymbol::kCount, bins.bins)) {
+    const LegendRow* low = L.find(LegendSymbol::kCount, 1);
+    cv::rectangle(canvas, top->swatch.tl() - cv::Point(1, 1), low->swatch.br(), kFrame, 1);
+  }
+
+  // Scale bar: four alternating segments, "0" and the length under its ends.
+  const cv::Point o = L.scale_bar_origin;
+  for (int k = 0; k < 4; ++k) {
+    const int xa = o.x + L.scale_bar_px * k / 4, xb = o.x + L.scale_bar_px * (k + 1) / 4;
+    cv::rectangle(canvas, cv::Rect(xa, o.y, std::max(1, xb - xa), kScaleBarHeightPx),
+                  k % 2 == 0 ? kInk : kWhite, cv::FILLED);
+  }
+  cv::rectangle(canvas, cv::Rect(o.x, o.y, L.scale_bar_px, kScaleBarHeightPx), kInk, 1);
+  const int label_y = o.y + kScaleBarHeightPx + 6 + small_h;
+  draw_text(canvas, "0", {o.x - text_size("0", kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
+  const std::string len = format_length(L.scale_bar_m);
+  draw_text(canvas, len, {o.x + L.scale_bar_px - text_size(len, kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
+  draw_text(canvas, L.footer, L.footer_origin, kSmallStyle, kInk);
+
+  // North arrow: the map is always north up, the arrow says so without reading the footer.
+  const cv::Point tip = L.north_arrow_tip;
+  const std::vector<cv::Point> arrow = {tip + cv::Point(0, 0), tip + cv::Point(-7, 20), tip + cv::Point(0, 15),
+                                        tip + cv::Point(7, 20)};
+  cv::fillConvexPoly(canvas, arrow.data(), 3, kInk, cv::LINE_AA);
+  const std::vector<cv::Point> right = {arrow[0], arrow[2], arrow[3]};
+  cv::fillConvexPoly(canvas, right, kInk, cv::LINE_AA);
+  const cv::Size n_size = text_size("N", kHeadingStyle);
+  draw_text(canvas, "N", {tip.x - 14 - n_size.width, tip.y + 18}, kHeadingStyle, kInk);
+
+  result.image = canvas;
+  return result;
+}
+
+}  // namespace vantage::report::detail

@@ -1,0 +1,240 @@
+#include "vantage/coverage/visibility.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/scenes.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/sampling.hpp"
+
+using namespace vantage;
+using namespace vantage::coverage;
+using vantage::testing::add_box;
+using vantage::testing::plane_mesh;
+
+namespace {
+
+scene::Scene make_scene(geometry::TriangleMesh m) {
+  scene::Scene s;
+  s.add_mesh(std::move(m));
+  s.commit();
+  return s;
+}
+
+double covered_area(const Target& t, const CoverageResult& r) {
+  double a = 0;
+  for (std::size_t s = 0; s < t.size(); ++s)
+    if (r.count[s] > 0) a += t.area_m2[s];
+  return a;
+}
+
+// Slab test: does the segment p→q pass through the open box (lo, hi)?
+bool segment_hits_box(const Vec3& p, const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  double t0 = 0, t1 = 1;
+  const Vec3 d = q - p;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-15) {
+      if (p[a] <= lo[a] || p[a] >= hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - p[a]) / d[a], tb = (hi[a] - p[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 >= t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// The covered area of a cone over a plane is π(h·tan(α/2))². Cells count when their centre is
+// inside the disc, so the raster estimate lies between the areas of discs of radius R ∓ r/√2.
+TEST(Visibility, ConeOverPlaneMatchesAnalyticArea) {
+  const auto scene = make_scene(plane_mesh(0, 0, 200, 8));
+  SamplingOptions so;
+  so.resolution_m = 0.5;
+  const Target t = build_raster_target(scene, so);
+  for (double fov : {60.0, 90.0, 120.0}) {
+    for (double h : {20.0, 40.0}) {
+      VisibilityOptions vo;
+      vo.cone.fov_deg = fov;
+      VisibilityKernel k(scene, t, vo);
+      const auto r = k.accumulate({Vec3(100.3, 99.7, h)});
+      const double R = h * std::tan(fov * M_PI / 360.0);
+      if (R > 99) continue;  // disc must stay on the plane
+      const double exact = M_PI * R * R;
+      const double slack = so.resolution_m / std::sqrt(2.0);
+      const double got = covered_area(t, r);
+      EXPECT_LE(got, M_PI * (R + slack) * (R + slack)) << "fov " << fov << " h " << h;
+      EXPECT_GE(got, M_PI * (R - slack) * (R - slack)) << "fov " << fov << " h " << h;
+      // In practice the estimate is far tighter than the bound: within 0.5 %.
+      EXPECT_NEAR(got / exact, 1.0, 0.005) << "fov " << fov << " h " << h;
+      EXPECT_EQ(r.rays_cast, r.camera_seen[0]);  // nothing occludes a plane
+    }
+  }
+}
+
+// Every ground sample whose line of sight passes through a shrunk copy of the box must be
+// hidden; every one whose line misses a grown copy must be seen. The margin (5 cm) only
+// excuses samples on the shadow's edge.
+TEST(Visibility, BoxShadowMatchesAnalyticShadow) {
+  auto mesh = plane_mesh(-60, -60, 120, 6);
+  const Vec3 lo(8, -6, 0), hi(16, 6, 20);
+  add_box(mesh, lo, hi);
+  const auto scene = make_scene(mesh);
+  SamplingOptions so;
+  so.resolution_m = 0.5;
+  const Target t = build_raster_target(scene, so);
+  const Vec3 cam(0, 0, 50);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const auto r = k.accumulate({cam});
+  const Vec3 m(0.05, 0.05, 0.05);
+  int hidden_checked = 0, seen_checked = 0;
+  for (std::size_t s = 0; s < t.size(); ++s) {
+    const Vec3 p(t.x[s], t.y[s], t.z[s]);
+    if (p.z() > 1.0) continue;  // box top: checked below
+    if ((cam.head<2>() - p.head<2>()).norm() > 50.0 - 0.05) continue;  // cone edge
+    if (p.x() > lo.x() - 0.3 && p.x() < hi.x() + 0.3 && p.y() > lo.y() - 0.3 && p.y() < hi.y() + 0.3) continue;
+    if (segment_hits_box(p, cam, lo + m, hi - m)) {
+      EXPECT_EQ(r.count[s], 0u) << "sample " << p.transpose() << " should be in the shadow";
+      ++hidden_checked;
+    } else if (!segment_hits_box(p, cam, lo - m, hi + m)) {
+      EXPECT_EQ(r.count[s], 1u) << "sample " << p.transpose() << " should be seen";
+      ++seen_checked;
+    }
+  }
+  EXPECT_GT(hidden_checked, 800);  // the shadow is a real region (about 240 m² = 950 cells)
+  EXPECT_GT(seen_checked, 20000);
+  // The box top is in view.
+  const int ci = static_cast<int>((12 - t.x0) / t.resolution_m), cj = static_cast<int>((0 - t.y0) / t.resolution_m);
+  const auto top = t.cell_sample[static_cast<std::size_t>(cj) * t.nx + ci];
+  ASSERT_GE(top, 0);
+  EXPECT_NEAR(t.z[top], 20.0, 1e-4);
+  EXPECT_EQ(r.count[top], 1u);
+}
+
+TEST(Visibility, WallHidesSampleBehindIt) {
+  auto ground = plane_mesh(-50, -50, 100, 2, -1.0);
+  Target t;
+  t.add_sample(Vec3(10, 0, 0), Vec3(0, 0, 1), 1.0);
+  const Vec3 cam(-10, 0, 30);  // horizontal distance 20 < 30·tan 45°
+  {
+    const auto scene = make_scene(ground);
+    VisibilityKernel k(scene, t, VisibilityOptions{});
+    EXPECT_EQ(k.accumulate({cam}).count[0], 1u) << "without the wall the sample is seen";
+  }
+  auto walled = ground;
+  add_box(walled, Vec3(0, -20, -1), Vec3(1, 20, 25));  // the line of sight crosses x = 0..1 at z ≈ 15
+  const auto scene = make_scene(walled);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  EXPECT_EQ(k.accumulate({cam}).count[0], 0u) << "behind the wall the sample is hidden";
+}
+
+TEST(Visibility, BackFacingSampleIsUnseen) {
+  const auto scene = make_scene(plane_mesh(-50, -50, 100, 2, -5.0));
+  Target t;
+  t.add_sample(Vec3(5, 0, 0), Vec3(1, 0, 0.2), 1.0);   // faces away from a camera at -x
+  t.add_sample(Vec3(-5, 0, 0), Vec3(-1, 0, 0.2), 1.0);  // faces the camera
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const auto r = k.accumulate({Vec3(-2, 0, 20)});
+  EXPECT_EQ(r.count[0], 0u);
+  EXPECT_EQ(r.count[1], 1u);
+}
+
+TEST(Visibility, HistogramSumsToTargetAreaAndUniqueAreasToAtMostCovered) {
+  auto mesh = plane_mesh(0, 0, 100, 4);
+  add_box(mesh, Vec3(40, 40, 0), Vec3(55, 60, 30));
+  const auto scene = make_scene(mesh);
+  SamplingOptions so;
+  so.resolution_m = 1.0;
+  const Target t = build_raster_target(scene, so);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const std::vector<Vec3> cams = {{20, 20, 35}, {70, 30, 40}, {50, 80, 45}, {30, 70, 25}};
+  const auto r = k.accumulate(cams);
+  const auto m = compute_metrics(t, r);
+  double hist = 0, weighted = 0, seen = 0, unique = 0;
+  for (std::size_t c = 0; c < m.multiplicity_histogram_m2.size(); ++c) {
+    hist += m.multiplicity_histogram_m2[c];
+    weighted += c * m.multiplicity_histogram_m2[c];
+  }
+  for (std::size_t c = 0; c < cams.size(); ++c) {
+    seen += r.camera_seen_area_m2[c];
+    unique += r.camera_unique_area_m2[c];
+  }
+  EXPECT_NEAR(hist, m.target_area_m2, 1e-6);
+  EXPECT_NEAR(m.target_area_m2, 100.0 * 100.0, 1e-6);
+  EXPECT_NEAR(weighted, seen, 1e-6);  // Σ k·area_k = Σ per-camera seen areas
+  EXPECT_LE(unique, m.covered_area_m2 + 1e-9);
+  EXPECT_GT(m.coverage, 0.3);
+  EXPECT_LT(m.coverage, 1.0);
+  EXPECT_NEAR(m.covered_area_m2 + m.uncovered_area_m2, m.target_area_m2, 1e-9);
+}
+
+TEST(Visibility, VisibleSetsAgreeWithAccumulate) {
+  auto mesh = plane_mesh(0, 0, 100, 4);
+  add_box(mesh, Vec3(30, 30, 0), Vec3(45, 70, 20));
+  const auto scene = make_scene(mesh);
+  SamplingOptions so;
+  so.resolution_m = 1.0;
+  const Target t = build_raster_target(scene, so);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const std::vector<Vec3> cams = {{20, 50, 30}, {60, 50, 30}, {50, 10, 50}};
+  const auto r = k.accumulate(cams);
+  const auto vs = k.visible_sets(cams);
+  std::vector<std::uint32_t> count(t.size(), 0);
+  for (std::size_t c = 0; c < cams.size(); ++c) {
+    EXPECT_EQ(vs.offsets[c + 1] - vs.offsets[c], r.camera_seen[c]);
+    for (auto s = vs.offsets[c]; s < vs.offsets[c + 1]; ++s) ++count[vs.ids[s]];
+  }
+  EXPECT_EQ(count, r.count);
+  EXPECT_EQ(vs.rays_cast, r.rays_cast);
+}
+
+TEST(Visibility, CameraInsideBoxSeesNothing) {
+  auto mesh = plane_mesh(0, 0, 100, 2);
+  add_box(mesh, Vec3(40, 40, 0), Vec3(60, 60, 30));
+  const auto scene = make_scene(mesh);
+  SamplingOptions so;
+  so.resolution_m = 2.0;
+  const Target t = build_raster_target(scene, so);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  EXPECT_TRUE(k.below_surface(Vec3(50, 50, 10)));
+  const auto r = k.accumulate({Vec3(50, 50, 10)});
+  EXPECT_EQ(r.cameras_below_surface, 1u);
+  EXPECT_EQ(r.rays_cast, 0u);
+}
+
+TEST(Visibility, RangeAndGsdLimitsShrinkTheFootprint) {
+  const auto scene = make_scene(plane_mesh(0, 0, 200, 4));
+  SamplingOptions so;
+  so.resolution_m = 0.5;
+  const Target t = build_raster_target(scene, so);
+  VisibilityOptions vo;
+  vo.max_range_m = 50.0;  // camera at 40 m: slant range 50 m ⇒ horizontal radius 30 m
+  VisibilityKernel k(scene, t, vo);
+  const double got = covered_area(t, k.accumulate({Vec3(100, 100, 40)}));
+  EXPECT_NEAR(got / (M_PI * 30.0 * 30.0), 1.0, 0.01);
+  VisibilityOptions vg;
+  vg.max_gsd_cm = vg.optics.gsd_cm(50.0);  // the same limit expressed as GSD
+  VisibilityKernel kg(scene, t, vg);
+  EXPECT_NEAR(covered_area(t, kg.accumulate({Vec3(100, 100, 40)})), got, 1e-6);
+}
+
+TEST(Visibility, RecordedRaysAreTheKernelsRays) {
+  auto mesh = plane_mesh(0, 0, 100, 4);
+  add_box(mesh, Vec3(40, 40, 0), Vec3(55, 60, 30));
+  const auto scene = make_scene(mesh);
+  SamplingOptions so;
+  so.resolution_m = 1.0;
+  const Target t = build_raster_target(scene, so);
+  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const std::vector<Vec3> cams = {{20, 20, 35}, {70, 30, 40}};
+  const auto r = k.accumulate(cams);
+  auto rec = k.record_rays(cams);
+  EXPECT_EQ(rec.rays, r.rays_cast);
+  std::uint64_t seen = 0;
+  for (auto s : r.camera_seen) seen += s;
+  EXPECT_EQ(k.trace_recorded(rec), r.rays_cast - seen);  // occluded = cast - seen
+}

@@ -1,0 +1,46 @@
+#pragma once
+// Scenes built in code, with answers known in closed form.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "vantage/geometry/triangle_mesh.hpp"
+
+namespace vantage::testing {
+
+/// Square plane z = z0 over [x0, x0+size]², `n`×`n` quads, facing up.
+inline geometry::TriangleMesh plane_mesh(double x0, double y0, double size, int n = 4, double z0 = 0.0) {
+  geometry::TriangleMesh m;
+  const double s = size / n;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = x0 + i * s, y = y0 + j * s;
+      m.add_quad({x, y, z0}, {x + s, y, z0}, {x + s, y + s, z0}, {x, y + s, z0});
+    }
+  return m;
+}
+
+/// Closed axis-aligned box with outward faces.
+inline void add_box(geometry::TriangleMesh& m, const Vec3& lo, const Vec3& hi) {
+  const Vec3 p000(lo.x(), lo.y(), lo.z()), p100(hi.x(), lo.y(), lo.z()), p110(hi.x(), hi.y(), lo.z()),
+      p010(lo.x(), hi.y(), lo.z()), p001(lo.x(), lo.y(), hi.z()), p101(hi.x(), lo.y(), hi.z()),
+      p111(hi.x(), hi.y(), hi.z()), p011(lo.x(), hi.y(), hi.z());
+  m.add_quad(p001, p101, p111, p011);  // top
+  m.add_quad(p000, p010, p110, p100);  // bottom
+  m.add_quad(p000, p100, p101, p001);  // -y
+  m.add_quad(p100, p110, p111, p101);  // +x
+  m.add_quad(p110, p010, p011, p111);  // +y
+  m.add_quad(p010, p000, p001, p011);  // -x
+}
+
+/// A fresh empty directory under the system temp dir, unique per test.
+inline std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vantage_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace vantage::testing
