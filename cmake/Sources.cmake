@@ -11,6 +11,7 @@ set(VANTAGE_SOURCES
   src/io/atomic_file.cpp
   src/io/obj_writer.cpp
   src/io/mesh.cpp
+  src/io/obj_reader.cpp
   src/io/waypoints_csv.cpp
   src/io/area_geojson.cpp
   src/io/input_text.cpp
@@ -47,6 +48,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/main.cpp
   apps/vantage/common_options.cpp
   apps/vantage/cmd_audit.cpp
+  apps/vantage/cmd_bench.cpp
   apps/vantage/cmd_mesh.cpp
 )
 
@@ -54,8 +56,10 @@ set(VANTAGE_TEST_SOURCES
   tests/io/georeference_test.cpp
   tests/io/flight_plan_test.cpp
   tests/geometry/polygon_test.cpp
+  tests/io/mesh_test.cpp
   tests/scene/scene_test.cpp
   tests/coverage/visibility_test.cpp
+  tests/cli/audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
 )

@@ -1,6 +1,8 @@
 // vantage audit: ray-trace a flight plan's camera positions against the surface and report
 // the coverage it really has.
+#include <atomic>
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 
@@ -64,7 +66,18 @@ void run_audit(const AuditOptions& o) {
   if (below > 0) std::fprintf(stderr, "vantage: warning: %zu waypoint(s) below the surface see nothing\n", below);
 
   const auto tk = std::chrono::steady_clock::now();
-  const auto result = kernel.accumulate(cameras);
+  std::function<void(double)> progress;
+  std::atomic<int> shown{-1};
+  if (!o.quiet && stderr_is_terminal())
+    progress = [&shown](double f) {
+      const int pct = static_cast<int>(f * 100.0);
+      int prev = shown.load();
+      while (pct > prev && !shown.compare_exchange_weak(prev, pct)) {
+      }
+      if (pct > prev) std::fprintf(stderr, "\rtracing %3d %%", pct);
+    };
+  const auto result = kernel.accumulate(cameras, progress);
+  if (progress) std::fprintf(stderr, "\r              \r");
   const double trace_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tk).count();
   const auto metrics = coverage::compute_metrics(target, result);
 

@@ -1,7 +1,6 @@
 // `vantage mesh <generator>`: deterministic procedural meshes written as OBJ. Each generator is a
 // sub-subcommand with its own options struct; a future `mesh extrude` registers beside them.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -77,7 +76,7 @@ void add_common_options(CLI::App& sub, MeshOptions<Params>& o) {
             << defaults.size_y_m;
   sub.add_option("--seed", o.params.seed, "Random seed: the same seed and options give the same mesh, bit for bit")
       ->required();
-  sub.add_option("--size", o.output.size_m, size_help.str())->delimiter(',')->expected(1, 2);
+  sub.add_option("--size", o.output.size_m, size_help.str())->delimiter(',')->expected(1, 2)->type_name("X[,Y]");
   sub.add_option("--triangles", o.params.triangles,
                  "Target triangle count, " + std::to_string(geometry::kMinProceduralTriangles) + " … " +
                      std::to_string(geometry::kMaxProceduralTriangles) + " (the result is within ~1 %)")

@@ -5,6 +5,7 @@
 namespace vantage::cli {
 
 void setup_audit(CLI::App& app);
+void setup_bench(CLI::App& app);
 /// `vantage mesh city|mountains|plane`: procedural meshes (cmd_mesh.cpp).
 void setup_mesh(CLI::App& app);
 

@@ -11,13 +11,19 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage: what does the camera really see from these waypoints?\n"
                "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
   app.require_subcommand(1);
+  // Missions as files: a TOML/INI file whose [audit], [optimize] … sections hold the options.
+  app.set_config("--config", "", "TOML/INI mission file: a [subcommand] section of option = value lines");
   vantage::cli::setup_mesh(app);
   app.set_version_flag("--version", "vantage 0.1.0");
   vantage::cli::setup_audit(app);
+  vantage::cli::setup_bench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);  // usage errors exit 1 (CLI11's own codes map --help to 0)
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error; usage errors exit 1.
+    std::fprintf(stderr, "vantage: error: %s (see --help)\n", e.what());
+    return 1;
   } catch (const vantage::Error& e) {
     std::fprintf(stderr, "vantage: error: %s\n", e.what());
     return e.exit_code();

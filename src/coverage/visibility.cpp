@@ -1,6 +1,7 @@
 #include "vantage/coverage/visibility.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -279,9 +280,15 @@ struct VisibilityKernel::Impl {
   // Runs `make_sink(block)`'s sink over every (block, camera) pair, in parallel over blocks.
   template <class SinkFactory>
   void for_each_block(const std::vector<Vec3>& cams, const std::vector<std::vector<std::uint32_t>>& per_block,
-                      SinkFactory&& make_sink) const {
+                      SinkFactory&& make_sink, const std::function<void(double)>* progress = nullptr) const {
+    std::uint64_t total = 0;
+    for (const auto& b : per_block) total += b.size();
+    std::atomic<std::uint64_t> done{0};
     parallel_for(per_block.size(), 1, [&](std::size_t b0, std::size_t b1) {
       for (std::size_t blk = b0; blk < b1; ++blk) {
+        if (progress && *progress && !per_block[blk].empty())
+          (*progress)(static_cast<double>(done.fetch_add(per_block[blk].size()) + per_block[blk].size()) /
+                      static_cast<double>(total));
         if (per_block[blk].empty()) continue;
         auto sink = make_sink(blk);
         const BucketRange block = block_range(blk);
@@ -372,7 +379,8 @@ const Target& VisibilityKernel::target() const { return impl_->target; }
 const VisibilityOptions& VisibilityKernel::options() const { return impl_->opt; }
 bool VisibilityKernel::below_surface(const Vec3& camera) const { return impl_->below_surface(camera); }
 
-CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras) const {
+CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
+                                            const std::function<void(double)>& progress) const {
   const Impl& im = *impl_;
   const std::size_t n = im.id.size();
   std::vector<std::uint32_t> count(n, 0), first(n, kNoCamera);
@@ -385,7 +393,7 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras) co
   im.for_each_block(cameras, per_block, [&](std::size_t blk) {
     return AccumulateSink{count.data(), best_range.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
                           &block_rays[blk], &block_pairs[blk]};
-  });
+  }, &progress);
 
   CoverageResult r;
   const std::size_t nc = cameras.size();

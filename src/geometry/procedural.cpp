@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,8 +84,7 @@ GridSize grid_size_for(double size_x_m, double size_y_m, std::size_t triangles) 
   const double short_m = std::min(size_x_m, size_y_m);
   const double long_m = std::max(size_x_m, size_y_m);
   const auto n_short = static_cast<std::size_t>(std::max(1.0, std::round(std::sqrt(cells * short_m / long_m))));
-  const auto n_long =
-      static_cast<std::size_t>(std::max(1.0, std::round(cells / static_cast<double>(n_short))));
+  const auto n_long = static_cast<std::size_t>(std::max(1.0, std::round(cells / static_cast<double>(n_short))));
   return size_x_m <= size_y_m ? GridSize{n_short, n_long} : GridSize{n_long, n_short};
 }
 
@@ -131,8 +129,14 @@ void append_flat_grid(TriangleMesh& mesh, double size_x_m, double size_y_m, cons
 
 /// Eight unit gradients as literals: computing them with sin/cos would tie the scene to libm.
 constexpr double kDiag = 0.70710678118654752440;
-constexpr std::array<std::array<double, 2>, 8> kGradients{{
-    {1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}, {kDiag, kDiag}, {-kDiag, kDiag}, {kDiag, -kDiag}, {-kDiag, -kDiag}}};
+constexpr std::array<std::array<double, 2>, 8> kGradients{{{1.0, 0.0},
+                                                           {-1.0, 0.0},
+                                                           {0.0, 1.0},
+                                                           {0.0, -1.0},
+                                                           {kDiag, kDiag},
+                                                           {-kDiag, kDiag},
+                                                           {kDiag, -kDiag},
+                                                           {-kDiag, -kDiag}}};
 /// 2D gradient noise with unit gradients peaks at ±√2/2; this maps it to about [-1, 1].
 constexpr double kNoiseScale = 1.41421356237309504880;
 
@@ -250,8 +254,8 @@ constexpr double kOutskirtsHeightShare = 0.35;
 /// them; widths are drawn in [block_min, block_max] and stretched to fill `length` exactly.
 std::vector<std::pair<double, double>> block_intervals(double length, const CityParams& p, SplitMix64& rng) {
   const double mean = 0.5 * (p.block_min_m + p.block_max_m);
-  const auto n = static_cast<std::size_t>(
-      std::max(1.0, std::floor((length - p.street_width_m) / (p.street_width_m + mean))));
+  const auto n =
+      static_cast<std::size_t>(std::max(1.0, std::floor((length - p.street_width_m) / (p.street_width_m + mean))));
   std::vector<double> widths(n);
   double sum = 0.0;
   for (auto& w : widths) sum += (w = rng.uniform(p.block_min_m, p.block_max_m));
@@ -383,7 +387,8 @@ std::vector<Building> plan_buildings(const CityParams& p) {
     if (kind_u < p.gabled_share) {
       b.kind = BuildingKind::kGabled;
       b.wall_height_m = p.min_height_m + kGableEaveShare * range * height_u;
-      b.roof_rise_m = 0.5 * std::min(f.width(), f.height()) * (kGableRiseMin + (kGableRiseMax - kGableRiseMin) * rise_u);
+      b.roof_rise_m =
+          0.5 * std::min(f.width(), f.height()) * (kGableRiseMin + (kGableRiseMax - kGableRiseMin) * rise_u);
     } else {
       // Downtown: taller towards the centre; u^1.5 (via sqrt, exact in IEEE) skews towards low.
       const double dx = 0.5 * (f.x0 + f.x1) - cx, dy = 0.5 * (f.y0 + f.y1) - cy;
@@ -430,7 +435,8 @@ void CityParams::validate() const {
           "empty_lot_share must be in [0, 1) (got " + num(empty_lot_share) + ")");
   require(min_height_m > 0.0 && min_height_m <= max_height_m, g,
           "min_height_m must be > 0 and <= max_height_m (got " + num(min_height_m) + ", " + num(max_height_m) + ")");
-  require(gabled_share >= 0.0 && gabled_share <= 1.0, g, "gabled_share must be in [0, 1] (got " + num(gabled_share) + ")");
+  require(gabled_share >= 0.0 && gabled_share <= 1.0, g,
+          "gabled_share must be in [0, 1] (got " + num(gabled_share) + ")");
   require(tower_count >= 0, g, "tower_count must be >= 0 (got " + std::to_string(tower_count) + ")");
   require(tower_min_height_m > 0.0 && tower_min_height_m <= tower_max_height_m, g,
           "tower_min_height_m must be > 0 and <= tower_max_height_m (got " + num(tower_min_height_m) + ", " +
@@ -444,7 +450,8 @@ void MountainParams::validate() const {
   require(feature_size_m > 0.0, g, "feature_size_m must be > 0 (got " + num(feature_size_m) + ")");
   require(octaves >= 1 && octaves <= 16, g, "octaves must be in [1, 16] (got " + std::to_string(octaves) + ")");
   require(roughness > 0.0 && roughness < 1.0, g, "roughness must be in (0, 1) (got " + num(roughness) + ")");
-  require(warp_m >= 0.0 && warp_m <= kMaxProceduralSize_m, g, "warp_m must be >= 0 (got " + num(warp_m) + ")");
+  require(warp_m >= 0.0 && warp_m <= kMaxProceduralSize_m, g,
+          "warp_m must be in [0, " + num(kMaxProceduralSize_m) + "] m (got " + num(warp_m) + ")");
   require(valley_exponent >= 0.2 && valley_exponent <= 5.0, g,
           "valley_exponent must be in [0.2, 5] (got " + num(valley_exponent) + ")");
 }
@@ -483,7 +490,8 @@ TriangleMesh make_city(const CityParams& params) {
 TriangleMesh make_mountains(const MountainParams& params) {
   params.validate();
   const GridSize g = grid_size_for(params.size_x_m, params.size_y_m, params.triangles);
-  const double cell_m = std::max(params.size_x_m / static_cast<double>(g.nx), params.size_y_m / static_cast<double>(g.ny));
+  const double cell_m =
+      std::max(params.size_x_m / static_cast<double>(g.nx), params.size_y_m / static_cast<double>(g.ny));
 
   // Drop octaves whose wavelength is under two cells: the grid cannot represent them (Nyquist)
   // and they would only add aliasing noise.
@@ -498,7 +506,10 @@ TriangleMesh make_mountains(const MountainParams& params) {
   const auto warp_y_octaves = make_octaves(stream_seed(params.seed, 4), std::min(2, octave_count));
   // Share of the ridge height kept where the massif is lowest: foothills, not a flat plain.
   constexpr double kFoothillShare = 0.3;
-  const double kMassifHeight = std::getenv("MH") ? std::atof(std::getenv("MH")) : 0.6;
+  // The massif also lifts the ground by itself: ridged noise alone leaves thin vein-like crests
+  // over flat lowland. 0.8 (in units of the first ridge octave) gave broad mountains with crests
+  // on top and a median slope near 35° at the defaults (measured on seeds 1 and 2).
+  constexpr double kMassifHeight = 0.8;
 
   TriangleMesh mesh;
   const std::size_t row = g.nx + 1;
@@ -517,7 +528,8 @@ TriangleMesh make_mountains(const MountainParams& params) {
         const double wu = u + warp * fbm(u, v, warp_x_octaves, 0.5);
         const double wv = v + warp * fbm(u, v, warp_y_octaves, 0.5);
         const double ridge = ridged_multifractal(wu, wv, ridge_octaves, params.roughness);
-        mesh.vertices[j * row + i] = Vec3(x_m, y_m, kMassifHeight * massif + ridge * (kFoothillShare + (1.0 - kFoothillShare) * massif));
+        const double z = kMassifHeight * massif + ridge * (kFoothillShare + (1.0 - kFoothillShare) * massif);
+        mesh.vertices[j * row + i] = Vec3(x_m, y_m, z);
       }
     }
   });

@@ -4,11 +4,14 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 
+#include "obj_reader.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io {
@@ -72,6 +75,31 @@ struct Collector {
   }
 };
 
+// OBJ goes through our double-precision reader; the same up/scale/degenerate rules apply.
+MeshLoadResult load_obj(const std::string& path, const MeshLoadOptions& options) {
+  detail::ObjReadStats stats;
+  geometry::TriangleMesh raw = detail::read_obj(path, stats);
+  MeshLoadResult result;
+  result.meshes = std::max<std::size_t>(1, stats.objects);
+  result.non_triangles_dropped = stats.non_triangles_dropped;
+  auto& m = result.mesh;
+  m.vertices.reserve(raw.vertices.size());
+  for (const Vec3& v : raw.vertices) {
+    Vec3 q = options.up == UpAxis::kY ? Vec3(v.x(), -v.z(), v.y()) : v;
+    m.vertices.push_back(q * options.scale);
+  }
+  m.triangles.reserve(raw.triangles.size());
+  for (const auto& t : raw.triangles) {
+    if (!(geometry::twice_area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) > 1e-12)) {
+      ++result.degenerate_dropped;
+      continue;
+    }
+    m.triangles.push_back(t);
+  }
+  if (m.triangles.empty()) throw_input_error(path, 0, "mesh has no triangles");
+  return result;
+}
+
 }  // namespace
 
 MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options) {
@@ -84,6 +112,10 @@ MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options
     if (!probe) throw_io_error(path, "cannot open for reading");
   }
   if (fs::file_size(path, ec) == 0) throw_input_error(path, 0, "file is empty");
+
+  std::string ext = fs::path(path).extension().string();
+  for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".obj") return load_obj(path, options);
 
   Assimp::Importer importer;
   // Points and lines are split off and skipped (SortByPType); we drop degenerates ourselves to count them.

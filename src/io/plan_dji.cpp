@@ -64,7 +64,8 @@ struct Indexed {
 PlanItem placemark_item(const pugi::xml_node& pm, const Source& src) {
   const pugi::xml_node coords = child_named(child_named(pm, "Point"), "coordinates");
   if (!coords) throw_input_error(src.file, line_of(pm, src.text), "Placemark has no Point coordinates");
-  const auto parts = split(text_of(coords), ',');
+  const std::string text = text_of(coords);  // split() returns views into it
+  const auto parts = split(text, ',');
   double lon = 0, lat = 0;
   if (parts.size() < 2 || !parse_number(parts[0], lon) || !parse_number(parts[1], lat) || std::fabs(lat) > 90.0 ||
       std::fabs(lon) > 180.0) {
@@ -91,7 +92,8 @@ void read_template(const Source& src, FlightPlan& plan) {
   // takeOffRefPoint is "lat,lon,ellipsoidHeight": the position is home, the height is not AMSL.
   const pugi::xml_node ref = child_named(child_named(document, "missionConfig"), "takeOffRefPoint");
   if (ref) {
-    const auto parts = split(text_of(ref), ',');
+    const std::string text = text_of(ref);
+    const auto parts = split(text, ',');
     double lat = 0, lon = 0;
     if (parts.size() >= 2 && parse_number(parts[0], lat) && parse_number(parts[1], lon)) {
       plan.home = HomePosition{lat, lon, std::nullopt};

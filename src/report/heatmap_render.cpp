@@ -15,21 +15,28 @@ namespace {
 
 // ---- Look. Sizes in canvas pixels; tuned by eye on 1000-2000 px wide images.
 constexpr int kMarginPx = 24;
-constexpr int kLegendGapPx = 36;    // map edge to legend
+constexpr int kLegendGapPx = 36;  // map edge to legend
 constexpr int kSwatchWidthPx = 34;
-constexpr int kBarRowPx = 26;       // colour-bar steps touch, forming one bar
-constexpr int kRowPx = 28;          // other legend rows
+constexpr int kBarRowPx = 26;  // colour-bar steps touch, forming one bar
+constexpr int kRowPx = 28;     // other legend rows
 constexpr int kSwatchTextGapPx = 10;
-constexpr int kValueGapPx = 18;     // label column to share column
-constexpr int kHatchPeriodPx = 7;   // no-surface hatch: one dark diagonal line every 7 px …
-constexpr int kHatchWidthPx = 2;    // … 2 px wide
+constexpr int kValueGapPx = 18;    // label column to share column
+constexpr int kHatchPeriodPx = 7;  // no-surface hatch: one dark diagonal line every 7 px …
+constexpr int kHatchWidthPx = 2;   // … 2 px wide
 constexpr double kHatchDarken = 0.7;
 // Hillshade multiplies the colours by floor + (1 - floor)·shade: the floor keeps the darkest slopes
 // from turning every colour black (and the legend recognisable).
-constexpr double kShadeFloor = 0.45;
+constexpr double kShadeFloor = 0.55;
 constexpr double kScaleBarShare = 0.25;  // longest scale bar, share of the map width
 constexpr int kScaleBarHeightPx = 8;
+constexpr double kMinScaleBarPx = 80.0;  // room for "0" and "200 m" under its ends
 constexpr int kCrossHalfPx = 7;
+constexpr double kPlateOpacity = 0.8;
+// Typical waypoint spacing (map pixels) below which the path gets thinner, and below which dots
+// and path shrink to a light texture: at that density single dots carry no information and a full
+// symbol per waypoint would bury the colours.
+constexpr double kDenseSpacingPx = 40.0;
+constexpr double kCrowdedSpacingPx = 12.0;
 
 constexpr TextStyle kTitleStyle{0.95, 2};
 constexpr TextStyle kHeadingStyle{0.6, 2};
@@ -49,17 +56,11 @@ constexpr double kShiftScale = 1 << kShift;
 
 cv::Point fixed(const cv::Point2d& p) { return {cvRound(p.x * kShiftScale), cvRound(p.y * kShiftScale)}; }
 
-cv::Size text_size(const std::string& text, TextStyle style, int* baseline = nullptr) {
-  int b = 0;
-  const cv::Size s = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, style.scale, style.thickness, &b);
-  if (baseline) *baseline = b;
-  return s;
+cv::Size text_size(const std::string& text, TextStyle style) {
+  return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, style.scale, style.thickness, nullptr);
 }
 
-void draw_text(cv::Mat& img, const std::string& text, cv::Point origin, TextStyle style, const cv::Scalar& colour,
-               bool halo = false) {
-  if (halo)
-    cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, style.scale, kWhite, style.thickness + 2, cv::LINE_AA);
+void draw_text(cv::Mat& img, const std::string& text, cv::Point origin, TextStyle style, const cv::Scalar& colour) {
   cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, style.scale, colour, style.thickness, cv::LINE_AA);
 }
 
@@ -90,6 +91,16 @@ std::string format_share(std::size_t part, std::size_t whole) {
   const double pct = 100.0 * static_cast<double>(part) / static_cast<double>(whole);
   if (part > 0 && pct < 0.05) return "<0.1 %";
   return format("%.1f %%", pct);
+}
+
+std::string ordinal(int n) {
+  const int tens = n % 100, ones = n % 10;
+  const char* suffix = (tens >= 11 && tens <= 13) ? "th"
+                       : ones == 1                ? "st"
+                       : ones == 2                ? "nd"
+                       : ones == 3                ? "rd"
+                                                  : "th";
+  return std::to_string(n) + suffix;
 }
 
 /// Largest 1, 2 or 5 ·10^k not above `max_m`.
@@ -123,8 +134,7 @@ void validate(const HeatmapInput& in) {
   if (in.hillshade && in.hillshade->size() != cells)
     internal("hillshade has " + std::to_string(in.hillshade->size()) + " values for " + raster + " cells");
   if (in.long_side_px < 1000 || in.long_side_px > 16384)
-    throw_usage_error("coverage heatmap: long side " + std::to_string(in.long_side_px) +
-                      " px is outside 1000 … 16384");
+    throw_usage_error("coverage heatmap: long side " + std::to_string(in.long_side_px) + " px is outside 1000 … 16384");
   for (std::size_t c = 0; c < cells; ++c) {
     if (t.cell_state[c] != coverage::CellState::kTarget) continue;
     const std::int32_t s = t.cell_sample[c];
@@ -157,7 +167,9 @@ cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const Cou
       const std::size_t c = std::size_t(j) * std::size_t(nx) + std::size_t(i);
       cv::Vec3b colour;
       switch (t.cell_state[c]) {
-        case coverage::CellState::kOutside: colour = outside_colour(); break;
+        case coverage::CellState::kOutside:
+          colour = outside_colour();
+          break;
         case coverage::CellState::kNoSurface:
           colour = no_surface_colour();
           hatched(row, i) = 1;
@@ -198,23 +210,32 @@ cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const Cou
   return map;
 }
 
+/// Text on a translucent white plate: legible over any colour of the palette, and the plate hides
+/// less of the cells than a solid one would.
+void draw_label(cv::Mat& img, const PlacedLabel& label, const std::string& text, const cv::Scalar& colour) {
+  cv::Mat roi = img(label.box & cv::Rect(0, 0, img.cols, img.rows));
+  cv::addWeighted(roi, 1.0 - kPlateOpacity, cv::Mat(roi.size(), roi.type(), kWhite), kPlateOpacity, 0.0, roi);
+  draw_text(img, text, label.origin, kLabelStyle, colour);
+}
+
 void draw_cross(cv::Mat& img, const cv::Point2d& p, int half) {
   const cv::Point2d c = centre_coords(p);
   for (int pass = 0; pass < 2; ++pass) {
     const cv::Scalar& colour = pass == 0 ? kWhite : kWarningRed;
     const int thick = pass == 0 ? 6 : 3;
-    cv::line(img, fixed(c + cv::Point2d(-half, -half)), fixed(c + cv::Point2d(half, half)), colour, thick,
-             cv::LINE_AA, kShift);
-    cv::line(img, fixed(c + cv::Point2d(-half, half)), fixed(c + cv::Point2d(half, -half)), colour, thick,
-             cv::LINE_AA, kShift);
+    cv::line(img, fixed(c + cv::Point2d(-half, -half)), fixed(c + cv::Point2d(half, half)), colour, thick, cv::LINE_AA,
+             kShift);
+    cv::line(img, fixed(c + cv::Point2d(-half, half)), fixed(c + cv::Point2d(half, -half)), colour, thick, cv::LINE_AA,
+             kShift);
   }
 }
 
-void draw_dot(cv::Mat& img, const cv::Point2d& p, int radius) {
+/// A waypoint: white with a dark outline, or a plain dark speck when the plan is crowded.
+void draw_dot(cv::Mat& img, const cv::Point2d& p, int radius, bool crowded) {
   const cv::Point c = fixed(centre_coords(p));
   const int r = radius << kShift;
-  cv::circle(img, c, r, kWhite, cv::FILLED, cv::LINE_AA, kShift);
-  cv::circle(img, c, r, kInk, 1, cv::LINE_AA, kShift);
+  cv::circle(img, c, r, crowded ? kInk : kWhite, cv::FILLED, cv::LINE_AA, kShift);
+  if (!crowded) cv::circle(img, c, r, kInk, 1, cv::LINE_AA, kShift);
 }
 
 void draw_hatch(cv::Mat& img, const cv::Rect& r) {
@@ -266,6 +287,20 @@ cv::Vec3b never_seen_colour() { return {150, 0, 255}; }  // BGR: saturated magen
 cv::Vec3b no_surface_colour() { return {128, 128, 128}; }
 cv::Vec3b outside_colour() { return {236, 236, 236}; }
 
+namespace {
+struct AsciiFor {
+  std::uint32_t code_point;
+  const char* ascii;
+};
+// Typography that titles and labels are likely to carry (units, dashes, quotes, comparisons).
+constexpr AsciiFor kAsciiFor[] = {
+    {0x2013, "-"},    {0x2014, "-"}, {0x2212, "-"},  {0x00b7, "."},  {0x22c5, "."},   {0x00d7, "x"},
+    {0x00b0, " deg"}, {0x00b2, "2"}, {0x00b3, "3"},  {0x00b5, "u"},  {0x03bc, "u"},   {0x00a0, " "},
+    {0x202f, " "},    {0x2009, " "}, {0x2018, "'"},  {0x2019, "'"},  {0x201c, "\""},  {0x201d, "\""},
+    {0x2026, "..."},  {0x2248, "~"}, {0x2264, "<="}, {0x2265, ">="}, {0x00b1, "+/-"}, {0x2192, "->"},
+};
+}  // namespace
+
 std::string hershey_text(const std::string& utf8) {
   std::string out;
   for (std::size_t i = 0; i < utf8.size();) {
@@ -286,24 +321,9 @@ std::string hershey_text(const std::string& utf8) {
     // A broken sequence costs one '?' and resynchronises on the next byte.
     if (!valid) cp = 0xfffd;
     i += valid ? len : 1;
-    switch (cp) {
-      case 0x2013: case 0x2014: case 0x2212: out += '-'; break;
-      case 0x00b7: case 0x22c5: out += '.'; break;
-      case 0x00d7: out += 'x'; break;
-      case 0x00b0: out += " deg"; break;
-      case 0x00b2: out += '2'; break;
-      case 0x00b3: out += '3'; break;
-      case 0x00b5: case 0x03bc: out += 'u'; break;
-      case 0x00a0: case 0x202f: case 0x2009: out += ' '; break;
-      case 0x2018: case 0x2019: out += '\''; break;
-      case 0x201c: case 0x201d: out += '"'; break;
-      case 0x2026: out += "..."; break;
-      case 0x2248: out += '~'; break;
-      case 0x2264: out += "<="; break;
-      case 0x2265: out += ">="; break;
-      case 0x00b1: out += "+/-"; break;
-      default: out += '?';
-    }
+    const auto sub =
+        std::find_if(std::begin(kAsciiFor), std::end(kAsciiFor), [&](const AsciiFor& a) { return a.code_point == cp; });
+    out += sub != std::end(kAsciiFor) ? sub->ascii : "?";
   }
   return out;
 }
@@ -325,8 +345,8 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     map_size = {in.long_side_px, std::max(1, int(std::lround(double(in.long_side_px) * ny / nx)))};
   else
     map_size = {std::max(1, int(std::lround(double(in.long_side_px) * nx / ny))), in.long_side_px};
-  const MapTransform to_map{t.x0, t.y0, map_size.width / (nx * t.resolution_m),
-                            map_size.height / (ny * t.resolution_m), double(map_size.height)};
+  const MapTransform to_map{t.x0, t.y0, map_size.width / (nx * t.resolution_m), map_size.height / (ny * t.resolution_m),
+                            double(map_size.height)};
 
   // ---- Statistics over target cells (equal area on a raster).
   std::uint32_t max_count = 0;
@@ -350,25 +370,25 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
   std::vector<cv::Point2d> wp_px, warn_px;
   for (const Vec3& w : in.waypoints) wp_px.push_back(to_map(w.x(), w.y()));
   for (const MapMarker& m : in.warnings) warn_px.push_back(to_map(m.xy.x(), m.xy.y()));
-  if (!wp_px.empty()) {
-    // Dots shrink as the map fills up: about a tenth of the typical spacing, 2 … 5 px.
-    const double spacing = std::sqrt(double(map_size.area()) / double(wp_px.size()));
-    L.dot_radius_px = std::clamp(int(std::lround(0.1 * spacing)), 2, 5);
-  }
+  const double wp_spacing_px = wp_px.empty() ? INFINITY : std::sqrt(double(map_size.area()) / double(wp_px.size()));
+  const bool crowded = wp_spacing_px < kCrowdedSpacingPx;
+  // Dots shrink as the map fills up: about a tenth of the typical spacing, 2 … 5 px.
+  if (!wp_px.empty()) L.dot_radius_px = crowded ? 1 : std::clamp(int(std::lround(0.1 * wp_spacing_px)), 2, 5);
   LabelPlacer placer(map_size, kLabelStyle);
-  for (const cv::Point2d& p : wp_px) placer.block_disc(p, L.dot_radius_px + 1);
   for (const cv::Point2d& p : warn_px) placer.block_disc(p, kCrossHalfPx + 2);
   std::vector<PlacedLabel> warning_labels(warn_px.size());
   std::vector<bool> warning_placed(warn_px.size(), false);
-  // Warnings are rarer and matter more than waypoint numbers: they get the space first.
+  // Warnings matter more than waypoint numbers: their labels are placed first, may cover waypoint
+  // dots, and are forced onto the map when no free spot is left.
   for (std::size_t k = 0; k < warn_px.size(); ++k) {
     if (in.warnings[k].label.empty()) continue;
-    if (auto l = placer.place(warn_px[k], kCrossHalfPx, hershey_text(in.warnings[k].label))) {
+    if (auto l = placer.place(warn_px[k], kCrossHalfPx, hershey_text(in.warnings[k].label), true)) {
       warning_labels[k] = *l;
       warning_placed[k] = true;
       L.label_boxes.push_back(l->box);
     }
   }
+  for (const cv::Point2d& p : wp_px) placer.block_disc(p, L.dot_radius_px + 1);
   const WaypointLabels wp_labels = place_waypoint_labels(placer, wp_px, L.dot_radius_px);
   L.label_stride = wp_labels.stride;
   for (const PlacedLabel& l : wp_labels.labels) L.label_boxes.push_back(l.box);
@@ -377,19 +397,20 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     std::vector<cv::Point> line;
     for (const cv::Point2d& p : wp_px) line.push_back(fixed(centre_coords(p)));
     // A white casing keeps the dark line visible over the dark end of the palette; blending lets
-    // the cells show through where the path is dense.
+    // the cells show through. Denser plans get a thinner line so the path does not hide the map.
+    const bool dense = wp_spacing_px < kDenseSpacingPx;
     cv::Mat3b overlay = map.clone();
-    cv::polylines(overlay, line, false, kWhite, 4, cv::LINE_AA, kShift);
-    cv::polylines(overlay, line, false, kInk, 2, cv::LINE_AA, kShift);
-    cv::addWeighted(overlay, 0.8, map, 0.2, 0.0, map);
+    if (!crowded) cv::polylines(overlay, line, false, kWhite, dense ? 3 : 4, cv::LINE_AA, kShift);
+    cv::polylines(overlay, line, false, kInk, dense ? 1 : 2, cv::LINE_AA, kShift);
+    const double alpha = crowded ? 0.45 : dense ? 0.65 : 0.8;
+    cv::addWeighted(overlay, alpha, map, 1.0 - alpha, 0.0, map);
   }
-  for (const cv::Point2d& p : wp_px) draw_dot(map, p, L.dot_radius_px);
+  for (const cv::Point2d& p : wp_px) draw_dot(map, p, L.dot_radius_px, crowded);
   for (std::size_t k = 0; k < wp_labels.labels.size(); ++k)
-    draw_text(map, std::to_string(wp_labels.waypoint[k] + 1), wp_labels.labels[k].origin, kLabelStyle, kInk, true);
+    draw_label(map, wp_labels.labels[k], std::to_string(wp_labels.waypoint[k] + 1), kInk);
   for (const cv::Point2d& p : warn_px) draw_cross(map, p, kCrossHalfPx);
   for (std::size_t k = 0; k < warn_px.size(); ++k)
-    if (warning_placed[k])
-      draw_text(map, hershey_text(in.warnings[k].label), warning_labels[k].origin, kLabelStyle, kWarningText, true);
+    if (warning_placed[k]) draw_label(map, warning_labels[k], hershey_text(in.warnings[k].label), kWarningText);
 
   // ---- Legend rows; positions follow once the column widths are known.
   // Colour-bar steps are shorter than other rows and touch; `gap` is extra space above a row.
@@ -408,32 +429,43 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
   };
   add(LegendSymbol::kNone, 0, "Coverage", "% of target", kHeadingStyle, kRowPx + 4, 0);
   for (int b = bins.bins; b >= 1; --b)
-    add(LegendSymbol::kCount, b, bins.label(b), format_share(cells_in_bin[std::size_t(b)], target_cells),
-        kLegendStyle, kBarRowPx, b == bins.bins ? 4 : 0);
-  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(cells_in_bin[0], target_cells), kLegendStyle, kRowPx,
-      10);
+    add(LegendSymbol::kCount, b, bins.label(b), format_share(cells_in_bin[std::size_t(b)], target_cells), kLegendStyle,
+        kBarRowPx, b == bins.bins ? 4 : 0);
+  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(cells_in_bin[0], target_cells), kLegendStyle, kRowPx, 10);
   add(LegendSymbol::kNoSurface, 0, "no surface (not a target)", "", kLegendStyle, kRowPx, 14);
   add(LegendSymbol::kOutside, 0, "outside the area", "", kLegendStyle, kRowPx, 0);
   if (!wp_px.empty() || !warn_px.empty()) add(LegendSymbol::kNone, 0, "Flight plan", "", kHeadingStyle, kRowPx + 4, 22);
   if (!wp_px.empty()) {
-    const std::string text = L.label_stride <= 1 ? "waypoint, numbered"
-                                                 : "waypoint, every " + std::to_string(L.label_stride) + "th numbered";
+    const std::size_t n = wp_px.size();
+    std::string text = "waypoint, every " + ordinal(L.label_stride) + " numbered";
+    if (L.label_stride <= 1) text = "waypoint, numbered";
+    if (n > 2 && std::size_t(L.label_stride) >= n - 1) text = "waypoint, first and last numbered";
+    if (wp_labels.labels.empty()) text = "waypoint";
     add(LegendSymbol::kWaypoint, 0, text, std::to_string(wp_px.size()), kLegendStyle, kRowPx, 4);
     if (in.draw_path && wp_px.size() >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
   }
   if (!warn_px.empty())
     add(LegendSymbol::kWarning, 0, "warning", std::to_string(warn_px.size()), kLegendStyle, kRowPx, 0);
-  if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx, 14);
+  // The map is always north up; the arrow says so at a glance, the note gives the raster.
+  add(LegendSymbol::kNorth, 0, "north up", "", kLegendStyle, kRowPx + 6, 14);
+  add(LegendSymbol::kNone, 0,
+      format("cell %g m", t.resolution_m) + ", " + std::to_string(nx) + " x " + std::to_string(ny) + " cells", "",
+      kSmallStyle, kRowPx - 6, 4);
+  if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx - 6, 0);
 
-  int text_w = 0, value_w = 0;
+  int text_w = 0, value_w = 0, note_w = 0;
   for (const LegendRow& r : L.legend) {
     const int indent = r.symbol == LegendSymbol::kNone ? 0 : kSwatchWidthPx + kSwatchTextGapPx;
-    if (r.symbol == LegendSymbol::kNone && r.style.scale < kLegendStyle.scale) continue;  // notes may span
+    // Small notes may run on into the share column.
+    if (r.symbol == LegendSymbol::kNone && r.style.scale < kLegendStyle.scale) {
+      note_w = std::max(note_w, text_size(r.text, r.style).width);
+      continue;
+    }
     text_w = std::max(text_w, indent + text_size(r.text, r.style).width);
     if (!r.value.empty())
       value_w = std::max(value_w, text_size(r.value, r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style).width);
   }
-  const int legend_w = text_w + kValueGapPx + value_w;
+  const int legend_w = std::max(text_w + kValueGapPx + value_w, note_w);
 
   // ---- Canvas geometry.
   TextStyle title_style = kTitleStyle;
@@ -462,18 +494,15 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
 
   // Scale bar under the map: a round length near a quarter of the map width.
   const double m_per_px = nx * t.resolution_m / map_size.width;
-  L.scale_bar_m = round_length(kScaleBarShare * map_size.width * m_per_px);
+  // On a narrow map a quarter of the width is too short to label; the bar may then reach into the
+  // gap before the legend.
+  const double bar_max_px =
+      std::max(kScaleBarShare * map_size.width, std::min<double>(kMinScaleBarPx, map_size.width + kLegendGapPx - 8));
+  L.scale_bar_m = round_length(bar_max_px * m_per_px);
   L.scale_bar_px = std::max(1, int(std::lround(L.scale_bar_m / m_per_px)));
   L.scale_bar_origin = {L.map.x, L.map.y + L.map.height + 16};
   const int small_h = text_size("0", kSmallStyle).height;
   const int bottom = L.scale_bar_origin.y + kScaleBarHeightPx + 8 + small_h;
-  L.footer = hershey_text(format("cell %g m", t.resolution_m) + ", " + std::to_string(nx) + " x " +
-                          std::to_string(ny) + " cells, north up");
-  const int footer_x = L.scale_bar_origin.x + L.scale_bar_px + 40 +
-                       text_size(format_length(L.scale_bar_m), kSmallStyle).width / 2;
-  L.footer_origin = {footer_x, L.scale_bar_origin.y + kScaleBarHeightPx};
-  L.north_arrow_tip = {L.map.x + L.map.width - 12, L.scale_bar_origin.y - 2};
-
   L.canvas = {legend_x + legend_w + kMarginPx, std::max(bottom, legend_bottom) + kMarginPx};
   L.title = fit_title(hershey_text(in.title), title_style, L.canvas.width - 2 * kMarginPx);
   L.title_style = title_style;
@@ -492,25 +521,43 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     const cv::Rect& s = r.swatch;
     const cv::Point2d mid(s.x + s.width / 2.0, s.y + s.height / 2.0);
     switch (r.symbol) {
-      case LegendSymbol::kNone: break;
-      case LegendSymbol::kCount: canvas(s).setTo(scalar(count_colour(r.bin))); break;
-      case LegendSymbol::kNeverSeen: canvas(s).setTo(scalar(never_seen_colour())); break;
-      case LegendSymbol::kNoSurface: draw_hatch(canvas, s); break;
-      case LegendSymbol::kOutside: canvas(s).setTo(scalar(outside_colour())); break;
-      case LegendSymbol::kWaypoint: {
-        draw_dot(canvas, mid, std::max(L.dot_radius_px, 4));
+      case LegendSymbol::kNone:
         break;
-      }
+      case LegendSymbol::kCount:
+        canvas(s).setTo(scalar(count_colour(r.bin)));
+        break;
+      case LegendSymbol::kNeverSeen:
+        canvas(s).setTo(scalar(never_seen_colour()));
+        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+        break;
+      case LegendSymbol::kNoSurface:
+        draw_hatch(canvas, s);
+        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+        break;
+      case LegendSymbol::kOutside:  // framed: it is nearly the page colour
+        canvas(s).setTo(scalar(outside_colour()));
+        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+        break;
+      case LegendSymbol::kWaypoint:
+        draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded);
+        break;
       case LegendSymbol::kPath: {
-        const cv::Point a = fixed(centre_coords({double(s.x), mid.y})), b = fixed(centre_coords({double(s.x + s.width), mid.y}));
+        const cv::Point a = fixed(centre_coords({double(s.x), mid.y})),
+                        b = fixed(centre_coords({double(s.x + s.width), mid.y}));
         cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
         break;
       }
-      case LegendSymbol::kWarning: draw_cross(canvas, mid, kCrossHalfPx); break;
+      case LegendSymbol::kWarning:
+        draw_cross(canvas, mid, kCrossHalfPx);
+        break;
+      case LegendSymbol::kNorth: {
+        const cv::Point tip(cvRound(mid.x), s.y);
+        const std::vector<std::vector<cv::Point>> arrow = {
+            {tip, tip + cv::Point(-7, s.height), tip + cv::Point(0, s.height - 5), tip + cv::Point(7, s.height)}};
+        cv::fillPoly(canvas, arrow, kInk, cv::LINE_AA);
+        break;
+      }
     }
-    if (r.symbol != LegendSymbol::kNone && r.symbol != LegendSymbol::kCount && r.symbol != LegendSymbol::kWaypoint &&
-        r.symbol != LegendSymbol::kPath && r.symbol != LegendSymbol::kWarning)
-      cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
   }
   // One frame around the whole colour bar, so it reads as a bar rather than loose swatches.
   if (const LegendRow* top = L.find(LegendSymbol::kCount, bins.bins)) {
@@ -522,25 +569,14 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
   const cv::Point o = L.scale_bar_origin;
   for (int k = 0; k < 4; ++k) {
     const int xa = o.x + L.scale_bar_px * k / 4, xb = o.x + L.scale_bar_px * (k + 1) / 4;
-    cv::rectangle(canvas, cv::Rect(xa, o.y, std::max(1, xb - xa), kScaleBarHeightPx),
-                  k % 2 == 0 ? kInk : kWhite, cv::FILLED);
+    cv::rectangle(canvas, cv::Rect(xa, o.y, std::max(1, xb - xa), kScaleBarHeightPx), k % 2 == 0 ? kInk : kWhite,
+                  cv::FILLED);
   }
   cv::rectangle(canvas, cv::Rect(o.x, o.y, L.scale_bar_px, kScaleBarHeightPx), kInk, 1);
   const int label_y = o.y + kScaleBarHeightPx + 6 + small_h;
   draw_text(canvas, "0", {o.x - text_size("0", kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
   const std::string len = format_length(L.scale_bar_m);
   draw_text(canvas, len, {o.x + L.scale_bar_px - text_size(len, kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
-  draw_text(canvas, L.footer, L.footer_origin, kSmallStyle, kInk);
-
-  // North arrow: the map is always north up, the arrow says so without reading the footer.
-  const cv::Point tip = L.north_arrow_tip;
-  const std::vector<cv::Point> arrow = {tip + cv::Point(0, 0), tip + cv::Point(-7, 20), tip + cv::Point(0, 15),
-                                        tip + cv::Point(7, 20)};
-  cv::fillConvexPoly(canvas, arrow.data(), 3, kInk, cv::LINE_AA);
-  const std::vector<cv::Point> right = {arrow[0], arrow[2], arrow[3]};
-  cv::fillConvexPoly(canvas, right, kInk, cv::LINE_AA);
-  const cv::Size n_size = text_size("N", kHeadingStyle);
-  draw_text(canvas, "N", {tip.x - 14 - n_size.width, tip.y + 18}, kHeadingStyle, kInk);
 
   result.image = canvas;
   return result;

@@ -2,9 +2,8 @@
 /// Private to the coverage heatmap: palette, layout, label placement and drawing. Split from
 /// heatmap.cpp so that the tests can ask where things were drawn and which colour a count got.
 /// OpenCV types are fine here: this header lives in src/ and never reaches the public API.
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,7 +50,7 @@ struct TextStyle {
 std::string hershey_text(const std::string& utf8);
 
 /// What a legend row shows in its swatch.
-enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kPath, kWarning };
+enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kPath, kWarning, kNorth };
 
 /// One row of the legend, canvas pixels.
 struct LegendRow {
@@ -77,12 +76,9 @@ struct HeatmapLayout {
   cv::Point scale_bar_origin;  ///< left end, top of the bar
   int scale_bar_px = 0;
   double scale_bar_m = 0.0;
-  std::string footer;
-  cv::Point footer_origin;
-  cv::Point north_arrow_tip;
   int dot_radius_px = 0;
-  int label_stride = 0;                ///< every k-th waypoint numbered (0: no waypoints)
-  std::vector<cv::Rect> label_boxes;   ///< map pixels, one per placed waypoint or warning label
+  int label_stride = 0;               ///< every k-th waypoint numbered (0: no waypoints)
+  std::vector<cv::Rect> label_boxes;  ///< map pixels, one per placed waypoint or warning label
 
   /// The legend row with this symbol (and bin, for kCount), or nullptr.
   const LegendRow* find(LegendSymbol symbol, int bin = 0) const;
@@ -104,24 +100,33 @@ struct PlacedLabel {
 };
 
 /// Places text labels in an area without overlapping each other or blocked symbols (greedy: the
-/// first four corner positions around the anchor that are free win). Cheap to copy via clone().
+/// first free one of six positions around the anchor wins). Cheap to copy via clone().
 class LabelPlacer {
  public:
   LabelPlacer(cv::Size area, TextStyle style);
   /// Marks a disc (a symbol) that labels must not cover.
   void block_disc(const cv::Point2d& centre, double radius_px);
-  /// Places `text` beside a symbol of radius `clearance_px` at `anchor`; nullopt when no corner is
-  /// free or inside the area. A placed label blocks its box.
-  std::optional<PlacedLabel> place(const cv::Point2d& anchor, double clearance_px, const std::string& text);
+  /// Places `text` beside a symbol of radius `clearance_px` at `anchor`; nullopt when no position
+  /// is free and inside the area, unless `force`: then it goes to the upper right, moved inside the
+  /// area, covering whatever is there. A placed label blocks its box.
+  std::optional<PlacedLabel> place(const cv::Point2d& anchor, double clearance_px, const std::string& text,
+                                   bool force = false);
   LabelPlacer clone() const;
+  cv::Size area() const { return occupied_.size(); }
+  /// Size of the box a label with `text` takes, plate included.
+  cv::Size box_size(const std::string& text) const;
 
  private:
+  /// Room around the text for the plate drawn behind it.
+  int padding() const { return style_.thickness + 1; }
+
   cv::Mat1b occupied_;
   TextStyle style_;
 };
 
 /// Numbers for waypoints at `anchors` (map pixels): every k-th (and the first and last), with k the
-/// smallest of 1, 2, 5, 10, 20, … for which nearly all of them fit without collisions.
+/// smallest of 1, 2, 5, 10, 20, … for which nearly all of them fit without collisions and together
+/// they cover only a small share of the map.
 struct WaypointLabels {
   int stride = 0;
   std::vector<std::size_t> waypoint;  ///< 0-based index of each placed label

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "vantage/core/error.hpp"
+#include "vantage/core/parallel.hpp"
 
 using namespace vantage;
 using namespace vantage::geometry;
@@ -42,8 +43,7 @@ bool same_vertices(const TriangleMesh& a, const TriangleMesh& b) {
 }
 
 void expect_no_degenerate_triangles(const TriangleMesh& m) {
-  for (const auto& t : m.triangles)
-    ASSERT_GT(twice_area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]), 1e-6);
+  for (const auto& t : m.triangles) ASSERT_GT(twice_area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]), 1e-6);
 }
 
 void expect_usage_error(const std::function<void()>& f) {
@@ -76,6 +76,17 @@ TEST(Procedural, SameSeedGivesIdenticalMeshes) {
   expect_identical(make_plane(p), make_plane(p));
 }
 
+TEST(Procedural, MountainsDoNotDependOnThreadCount) {
+  MountainParams p;
+  p.triangles = 20'000;
+  TriangleMesh serial;
+  {
+    ThreadLimit one(1);
+    serial = make_mountains(p);
+  }
+  expect_identical(serial, make_mountains(p));
+}
+
 TEST(Procedural, DifferentSeedGivesDifferentMeshes) {
   EXPECT_FALSE(same_vertices(make_city(small_city(1)), make_city(small_city(2))));
   MountainParams a, b;
@@ -93,8 +104,8 @@ TEST(Procedural, TriangleCountWithinTenPercentOfTarget) {
     m.triangles = target;
     PlaneParams p;
     p.triangles = target;
-    for (const auto n : {make_city(c).triangle_count(), make_mountains(m).triangle_count(),
-                         make_plane(p).triangle_count()})
+    for (const auto n :
+         {make_city(c).triangle_count(), make_mountains(m).triangle_count(), make_plane(p).triangle_count()})
       EXPECT_NEAR(static_cast<double>(n), static_cast<double>(target), 0.1 * static_cast<double>(target));
   }
   // A long thin strip still gets near-square cells and the right count.

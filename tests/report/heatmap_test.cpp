@@ -1,10 +1,10 @@
 #include "vantage/report/heatmap.hpp"
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -103,55 +103,74 @@ struct TempDir {
 
 }  // namespace
 
+namespace {
+/// The scene written to a PNG once and read back, shared by the tests that look at the file
+/// (PNG encoding is most of a test's time).
+struct WrittenScene {
+  Scene scene;
+  TempDir dir{"file"};
+  std::string file = (dir.path / "coverage.png").string();
+  cv::Mat image;  ///< as read back
+  detail::RenderedHeatmap rendered = detail::render_heatmap(scene.input());
+
+  WrittenScene() {
+    write_coverage_heatmap(file, scene.input());
+    image = cv::imread(file, cv::IMREAD_COLOR);
+  }
+};
+
+const WrittenScene& written_scene() {
+  static const WrittenScene w;
+  return w;
+}
+}  // namespace
+
 TEST(Heatmap, WritesPngWithTheAskedLongSide) {
-  const Scene s;
-  const TempDir dir("size");
-  const std::string file = (dir.path / "coverage.png").string();
-  write_coverage_heatmap(file, s.input());
-  const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
-  ASSERT_FALSE(img.empty());
-  EXPECT_GE(std::max(img.cols, img.rows), 1000);
-  const detail::RenderedHeatmap r = detail::render_heatmap(s.input());
-  EXPECT_EQ(r.layout.map.width, 1400);
-  EXPECT_EQ(r.layout.map.height, 840);  // aspect of 50 x 30 cells kept
-  ASSERT_EQ(img.size(), r.image.size());
-  EXPECT_EQ(cv::norm(img, r.image, cv::NORM_INF), 0.0);  // the file is what was rendered
+  const WrittenScene& w = written_scene();
+  ASSERT_FALSE(w.image.empty());
+  EXPECT_GE(std::max(w.image.cols, w.image.rows), 1000);
+  EXPECT_EQ(w.rendered.layout.map.width, 1400);  // the default long side
+  EXPECT_EQ(w.rendered.layout.map.height, 840);  // aspect of 50 x 30 cells kept
+  ASSERT_EQ(w.image.size(), w.rendered.image.size());
+  EXPECT_EQ(cv::norm(w.image, w.rendered.image, cv::NORM_INF), 0.0);  // the file is what was rendered
+
+  HeatmapInput in = w.scene.input();
+  in.long_side_px = 1000;
+  EXPECT_EQ(detail::render_heatmap(in).layout.map.width, 1000);
+  in.long_side_px = 600;  // too small to read
+  EXPECT_THROW(detail::render_heatmap(in), Error);
 }
 
 TEST(Heatmap, NeverSeenCellHasTheNeverSeenColour) {
-  const Scene s;
-  const TempDir dir("never");
-  const std::string file = (dir.path / "coverage.png").string();
-  write_coverage_heatmap(file, s.input());
-  const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
-  const detail::HeatmapLayout l = detail::render_heatmap(s.input()).layout;
-  const cv::Vec3b at_cell = img.at<cv::Vec3b>(cell_pixel(l, 5, 15));
+  const WrittenScene& w = written_scene();
+  const detail::HeatmapLayout& l = w.rendered.layout;
+  const cv::Vec3b at_cell = w.image.at<cv::Vec3b>(cell_pixel(l, 5, 15));
   EXPECT_EQ(at_cell, detail::never_seen_colour());
-  EXPECT_EQ(at_cell, swatch_colour(img, l.find(detail::LegendSymbol::kNeverSeen)));
-  EXPECT_EQ(img.at<cv::Vec3b>(cell_pixel(l, 1, 15)), detail::outside_colour());
+  EXPECT_EQ(at_cell, swatch_colour(w.image, l.find(detail::LegendSymbol::kNeverSeen)));
+  EXPECT_EQ(w.image.at<cv::Vec3b>(cell_pixel(l, 1, 15)), detail::outside_colour());
+  EXPECT_NE(l.find(detail::LegendSymbol::kNoSurface), nullptr);
 }
 
 TEST(Heatmap, CountCellHasItsLegendColour) {
-  const Scene s;
-  const TempDir dir("count");
-  const std::string file = (dir.path / "coverage.png").string();
-  write_coverage_heatmap(file, s.input());
-  const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
-  const detail::HeatmapLayout l = detail::render_heatmap(s.input()).layout;
-  const cv::Vec3b three = img.at<cv::Vec3b>(cell_pixel(l, 28, 15));  // i / 8 = 3
-  EXPECT_EQ(three, swatch_colour(img, l.find(detail::LegendSymbol::kCount, 3)));
+  const WrittenScene& w = written_scene();
+  const detail::HeatmapLayout& l = w.rendered.layout;
+  const cv::Vec3b three = w.image.at<cv::Vec3b>(cell_pixel(l, 28, 15));  // i / 8 = 3
+  EXPECT_EQ(three, swatch_colour(w.image, l.find(detail::LegendSymbol::kCount, 3)));
   EXPECT_EQ(three, detail::count_colour(3));
-  EXPECT_NE(three, swatch_colour(img, l.find(detail::LegendSymbol::kCount, 2)));
-  EXPECT_NE(three, swatch_colour(img, l.find(detail::LegendSymbol::kCount, 4)));
+  EXPECT_NE(three, swatch_colour(w.image, l.find(detail::LegendSymbol::kCount, 2)));
+  EXPECT_NE(three, swatch_colour(w.image, l.find(detail::LegendSymbol::kCount, 4)));
   // Bins 1 … 5 and nothing above: the bar stops at the largest count.
   EXPECT_NE(l.find(detail::LegendSymbol::kCount, 5), nullptr);
   EXPECT_EQ(l.find(detail::LegendSymbol::kCount, 6), nullptr);
   EXPECT_EQ(l.find(detail::LegendSymbol::kCount, 3)->text, "seen by 3 cameras");
+  EXPECT_EQ(l.find(detail::LegendSymbol::kCount, 1)->text, "seen by 1 camera");
 }
 
 TEST(Heatmap, MapIsNorthUp) {
   const Scene s;
-  const detail::RenderedHeatmap r = detail::render_heatmap(s.input());
+  HeatmapInput in = s.input();
+  in.long_side_px = 1000;
+  const detail::RenderedHeatmap r = detail::render_heatmap(in);
   const cv::Point north = cell_pixel(r.layout, 44, kNy - 1);
   EXPECT_LT(north.y, r.layout.map.y + r.layout.map.height / kNy);  // top row of the map
   EXPECT_EQ(r.image.at<cv::Vec3b>(north), detail::never_seen_colour());
@@ -244,7 +263,7 @@ TEST(Heatmap, HillshadeDarkensButKeepsHue) {
   const cv::Vec3b plain = detail::count_colour(3);
   for (int k = 0; k < 3; ++k) {
     EXPECT_LT(shaded[k], plain[k] + 1);
-    EXPECT_NEAR(shaded[k], plain[k] * (0.45 + 0.55 * 0.3), 1.0);
+    EXPECT_NEAR(shaded[k], plain[k] * (0.55 + 0.45 * 0.3), 1.0);
   }
   EXPECT_NE(r.layout.find(detail::LegendSymbol::kCount, 3), nullptr);
 }
@@ -255,7 +274,7 @@ TEST(Heatmap, TitleTypographyBecomesAscii) {
   EXPECT_EQ(detail::hershey_text("bad \xff byte"), "bad ? byte");
 }
 
-// A full map with every overlay; VANTAGE_HEATMAP_DEMO=/path/demo.png keeps a copy to look at.
+// A map with every overlay. VANTAGE_HEATMAP_DEMO=/path/demo.png also writes it, to look at.
 TEST(Heatmap, DrawsAllOverlays) {
   Scene s;
   for (int j = 0; j < kNy; ++j)
@@ -273,17 +292,15 @@ TEST(Heatmap, DrawsAllOverlays) {
     }
   in.draw_path = true;
   in.warnings = {{Vec2(1030.0, 2030.0), "leg 17: clearance 3.2 m"}, {Vec2(1080.0, 2050.0), "hole 2"}};
-  const char* demo = std::getenv("VANTAGE_HEATMAP_DEMO");
-  const TempDir dir("demo");
-  const std::string file = demo ? std::string(demo) : (dir.path / "coverage.png").string();
-  write_coverage_heatmap(file, in);
-  const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
-  ASSERT_FALSE(img.empty());
-  const detail::HeatmapLayout l = detail::render_heatmap(in).layout;
+  if (const char* demo = std::getenv("VANTAGE_HEATMAP_DEMO")) write_coverage_heatmap(demo, in);
+  const detail::RenderedHeatmap r = detail::render_heatmap(in);
+  const detail::HeatmapLayout& l = r.layout;
   ASSERT_NE(l.find(detail::LegendSymbol::kPath), nullptr);
   ASSERT_NE(l.find(detail::LegendSymbol::kWarning), nullptr);
-  EXPECT_EQ(l.label_stride >= 1, true);
-  // The first waypoint's dot is white at its centre.
-  const cv::Point first(l.map.x + int((3.0 / 100.0) * l.map.width), l.map.y + l.map.height - int(3.0 / 60.0 * l.map.height));
-  EXPECT_EQ(img.at<cv::Vec3b>(first - cv::Point(0, 1)), cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(l.label_stride, 2);  // 240 waypoints on a 50 x 30 cell map: every other one numbered
+  // Two warning labels and about 120 numbers; the first waypoint's dot is white at its centre.
+  EXPECT_GE(l.label_boxes.size(), 2u + 110u);
+  const cv::Point first(l.map.x + int(3.0 / 100.0 * l.map.width),
+                        l.map.y + l.map.height - int(3.0 / 60.0 * l.map.height));
+  EXPECT_EQ(r.image.at<cv::Vec3b>(first - cv::Point(0, 1)), cv::Vec3b(255, 255, 255));
 }

@@ -4,6 +4,7 @@
 /// samples are indexed in 4×4-cell buckets and each camera visits only the buckets inside its
 /// footprint bound; surviving rays are traced 16 at a time with the COHERENT flag.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -53,7 +54,10 @@ class VisibilityKernel {
 
   /// Coverage of all camera positions: per-sample counts, best GSD/range, per-camera seen and
   /// unique areas. Parallel over sample blocks; identical results on 1 or N threads.
-  CoverageResult accumulate(const std::vector<Vec3>& cameras) const;
+  /// `progress`, when set, is called from worker threads with the fraction of work done (0..1)
+  /// after each block; it must be thread-safe and cheap.
+  CoverageResult accumulate(const std::vector<Vec3>& cameras,
+                            const std::function<void(double)>& progress = {}) const;
 
   /// Samples seen from one camera position, ascending, appended to `out`; returns rays traced.
   /// Sequential and thread-safe: callers parallelise over cameras.

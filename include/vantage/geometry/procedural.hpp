@@ -43,7 +43,8 @@ struct CityParams {
   double max_height_m = 45.0;
   /// Share of (non-tower) buildings that get a gabled roof, in [0, 1].
   double gabled_share = 0.35;
-  /// Number of towers (flat roof, height in the tower range); at most the number of built lots.
+  /// Number of towers (flat roof, height in the tower range); fewer when fewer footprints are
+  /// at least 12 m wide.
   int tower_count = 4;
   double tower_min_height_m = 90.0;
   double tower_max_height_m = 160.0;
@@ -65,17 +66,17 @@ struct MountainParams {
   /// Target triangle count; two triangles per grid cell (result within ~1 %).
   std::size_t triangles = 100'000;
   /// Height difference between the lowest and the highest vertex.
-  double relief_m = 600.0;
+  double relief_m = 500.0;
   /// Wavelength of the coarsest noise octave: roughly the spacing of the main ridges.
-  double feature_size_m = 700.0;
+  double feature_size_m = 1000.0;
   /// Upper limit on octaves; octaves finer than two grid cells are dropped (they would alias).
   int octaves = 8;
   /// Amplitude ratio between successive octaves, in (0, 1).
-  double roughness = 0.5;
+  double roughness = 0.4;
   /// Largest horizontal displacement of the domain warp that bends the ridges.
-  double warp_m = 150.0;
+  double warp_m = 250.0;
   /// Exponent applied to normalised heights: > 1 widens valleys and sharpens peaks.
-  double valley_exponent = 1.4;
+  double valley_exponent = 1.3;
 
   /// Throws vantage::Error (kUsage) naming the first bad field.
   void validate() const;
