@@ -6,11 +6,13 @@ set(VANTAGE_SOURCES
   # geometry
   src/geometry/triangle_mesh.cpp
   src/geometry/polygon.cpp
+  src/geometry/height_field.cpp
   src/geometry/procedural.cpp
   # io
   src/io/atomic_file.cpp
   src/io/obj_writer.cpp
   src/io/mesh.cpp
+  src/io/dem.cpp
   src/io/obj_reader.cpp
   src/io/waypoints_csv.cpp
   src/io/area_geojson.cpp
@@ -62,4 +64,5 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
+  tests/optimize/zz_experiment_test.cpp
 )

@@ -38,16 +38,19 @@ void run_audit(const AuditOptions& o) {
   if (o.threads < 0) throw_usage_error("--threads must be 0 (all cores) or positive");
   ThreadLimit limit(o.threads);
   const auto vis = visibility_options(o.camera);
-  const auto sampling = sampling_options(o.target);
   if (std::filesystem::exists(o.out) && !std::filesystem::is_directory(o.out))
     throw_usage_error("--out " + o.out + " exists and is not a directory");
   const auto waypoints = io::read_waypoints_csv(o.waypoints);
 
   SceneLoad loaded = load_scene(o.scene, !o.quiet);
+  const auto sampling = sampling_options(o.target, loaded);
   const auto target = coverage::build_raster_target(loaded.scene, sampling);
   if (!o.quiet)
     std::printf("target: %zu samples on a %d x %d raster at %.3g m%s\n", target.size(), target.nx, target.ny,
-                target.resolution_m, o.target.resolution_m ? "" : " (default resolution; set --resolution)");
+                target.resolution_m,
+                o.target.resolution_m ? ""
+                : sampling.frame      ? " (the DEM's cells; set --resolution to resample)"
+                                      : " (default resolution; set --resolution)");
 
   std::vector<Vec3> wp_pos;
   for (const auto& w : waypoints) wp_pos.push_back(w.position);
@@ -106,7 +109,7 @@ void run_audit(const AuditOptions& o) {
   hm.draw_path = video;
   char title[256];
   std::snprintf(title, sizeof title, "%s - coverage %.1f %% of %.0f m2, %zu waypoints%s",
-                std::filesystem::path(o.scene.meshes.front()).filename().c_str(), 100.0 * metrics.coverage,
+                inputs_title(o.scene).c_str(), 100.0 * metrics.coverage,
                 metrics.target_area_m2, waypoints.size(), video ? " (video)" : "");
   hm.title = title;
   report::write_coverage_heatmap((dir / "coverage.png").string(), hm);

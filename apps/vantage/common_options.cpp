@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 
 #include "vantage/core/error.hpp"
@@ -12,8 +13,8 @@
 namespace vantage::cli {
 
 void add_scene_options(CLI::App* app, SceneInputs& in) {
-  app->add_option("--mesh", in.meshes, "Mesh file(s) assimp reads (OBJ, PLY, STL, glTF/GLB, DAE, 3DS, FBX …); repeatable")
-      ->required();
+  app->add_option("--mesh", in.meshes, "Mesh file(s) assimp reads (OBJ, PLY, STL, glTF/GLB, DAE, 3DS, FBX …); repeatable");
+  app->add_option("--dem", in.dem, "DEM raster GDAL reads (GeoTIFF, ASCII grid, DTED, .hgt …); with --mesh: buildings on terrain");
   app->add_option("--up", in.up, "Up axis of the mesh files: z (default) or y (glTF)")
       ->check(CLI::IsMember({"z", "y"}));
   app->add_option("--scale", in.scale, "Scale factor applied to mesh coordinates (default 1)");
@@ -35,6 +36,7 @@ void add_target_options(CLI::App* app, TargetInputs& in) {
 }
 
 SceneLoad load_scene(const SceneInputs& in, bool verbose) {
+  if (in.meshes.empty() && in.dem.empty()) throw_usage_error("give the surface: --mesh FILE and/or --dem FILE");
   io::MeshLoadOptions mo;
   mo.up = in.up == "y" ? io::UpAxis::kY : io::UpAxis::kZ;
   mo.scale = in.scale;
@@ -48,13 +50,40 @@ SceneLoad load_scene(const SceneInputs& in, bool verbose) {
       std::printf(", bounds x %.2f..%.2f y %.2f..%.2f z %.2f..%.2f\n", b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(),
                   b.max.z());
     }
-    out.triangles += r.mesh.triangle_count();
     out.degenerate_dropped += r.degenerate_dropped;
     out.inputs.push_back(path);
     out.scene.add_mesh(std::move(r.mesh));
   }
+  if (!in.dem.empty()) {
+    io::Dem dem = io::load_dem(in.dem);
+    if (verbose) {
+      const auto& h = dem.heights;
+      std::printf("dem %s: %d x %d cells of %.3g x %.3g m, %zu nodata", in.dem.c_str(), h.nx, h.ny, h.dx, h.dy,
+                  dem.nodata_cells);
+      if (!dem.reprojected_from.empty())
+        std::printf(" (geographic %s warped to EPSG:%d)", dem.reprojected_from.c_str(), dem.reprojected_to_epsg);
+      std::printf("\n");
+    }
+    out.inputs.push_back(in.dem);
+    out.crs_wkt = dem.crs_wkt;
+    out.scene.add_height_field(std::move(dem.heights));
+    dem.heights = {};
+    out.dem = std::move(dem);
+  }
   out.scene.commit();
+  out.triangles = out.scene.triangle_count();
   return out;
+}
+
+std::string inputs_title(const SceneInputs& in) {
+  std::string t;
+  auto add = [&](const std::string& p) {
+    if (!t.empty()) t += " + ";
+    t += std::filesystem::path(p).filename().string();
+  };
+  if (!in.dem.empty()) add(in.dem);
+  for (const auto& m : in.meshes) add(m);
+  return t;
 }
 
 coverage::VisibilityOptions visibility_options(const CameraInputs& in) {
@@ -73,7 +102,7 @@ coverage::VisibilityOptions visibility_options(const CameraInputs& in) {
   return o;
 }
 
-coverage::SamplingOptions sampling_options(const TargetInputs& in) {
+coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene) {
   coverage::SamplingOptions s;
   if (in.resolution_m) {
     if (!(*in.resolution_m > 0 && std::isfinite(*in.resolution_m)))
@@ -81,6 +110,20 @@ coverage::SamplingOptions sampling_options(const TargetInputs& in) {
     s.resolution_m = *in.resolution_m;
   }
   if (!in.area.empty()) s.area = io::read_area_geojson(in.area);
+  if (scene.dem && !in.resolution_m) {
+    // The DEM's own cells: coverage.tif then overlays the DEM cell for cell.
+    const auto& gt = scene.dem->geotransform;
+    if (std::abs(gt[1] + gt[5]) <= 1e-9 * gt[1]) {
+      coverage::RasterFrame f;
+      f.resolution_m = gt[1];
+      f.x0 = gt[0];
+      f.y0 = gt[3] + scene.dem->height * gt[5];
+      f.nx = scene.dem->width;
+      f.ny = scene.dem->height;
+      s.frame = f;
+      if (!s.area) s.area = geometry::rectangle({f.x0, f.y0}, {f.x0 + f.nx * f.resolution_m, f.y0 + f.ny * f.resolution_m});
+    }
+  }
   return s;
 }
 

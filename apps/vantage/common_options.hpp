@@ -8,18 +8,22 @@
 
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
+#include "vantage/io/dem.hpp"
 #include "vantage/scene/scene.hpp"
 
 namespace vantage::cli {
 
 struct SceneInputs {
   std::vector<std::string> meshes;
+  std::string dem;
   std::string up = "z";
   double scale = 1.0;
 };
 
 struct SceneLoad {
   scene::Scene scene;
+  std::optional<io::Dem> dem;  ///< the DEM's metadata (its heights moved into the scene)
+  std::string crs_wkt;         ///< CRS of the inputs, when known
   std::size_t triangles = 0;
   std::size_t degenerate_dropped = 0;
   std::vector<std::string> inputs;
@@ -46,7 +50,10 @@ void add_target_options(CLI::App* app, TargetInputs& in);
 /// Loads and commits every --mesh; prints what was loaded when `verbose`.
 SceneLoad load_scene(const SceneInputs& in, bool verbose);
 coverage::VisibilityOptions visibility_options(const CameraInputs& in);
-coverage::SamplingOptions sampling_options(const TargetInputs& in);
+/// With a DEM and no --resolution, the samples are the DEM's own cell centres.
+coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene);
+/// A short name of the inputs for titles ("city.obj", "rainier.tif + city.obj").
+std::string inputs_title(const SceneInputs& in);
 
 /// True when stderr is a terminal (progress lines go there only then).
 bool stderr_is_terminal();

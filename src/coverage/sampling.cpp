@@ -54,14 +54,17 @@ Target build_raster_target(const scene::Scene& scene, const SamplingOptions& opt
   geometry::MultiPolygon area =
       options.area ? *options.area : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
   if (area.empty()) throw_usage_error("the area of interest is empty");
-  const double r = options.resolution_m > 0.0 ? options.resolution_m : default_resolution(area.area());
+  const double r = options.frame              ? options.frame->resolution_m
+                   : options.resolution_m > 0.0 ? options.resolution_m
+                                                : default_resolution(area.area());
   if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("--resolution must be a positive number of metres");
   const auto [lo, hi] = area.bounds();
   Target t;
-  t.x0 = lo.x();
-  t.y0 = lo.y();
+  t.x0 = options.frame ? options.frame->x0 : lo.x();
+  t.y0 = options.frame ? options.frame->y0 : lo.y();
   t.resolution_m = r;
-  const double nxd = std::ceil((hi.x() - lo.x()) / r - 1e-9), nyd = std::ceil((hi.y() - lo.y()) / r - 1e-9);
+  const double nxd = options.frame ? options.frame->nx : std::ceil((hi.x() - lo.x()) / r - 1e-9);
+  const double nyd = options.frame ? options.frame->ny : std::ceil((hi.y() - lo.y()) / r - 1e-9);
   if (nxd * nyd > static_cast<double>(options.max_samples))
     throw_usage_error("--resolution " + std::to_string(r) + " m gives " + std::to_string(static_cast<long long>(nxd * nyd)) +
                       " cells, more than the limit of " + std::to_string(options.max_samples) + "; use a coarser resolution");

@@ -40,9 +40,12 @@ PlanFormat csv_flavour(const std::string& line) {
 
 std::string_view position_kind_name(PositionKind kind) {
   switch (kind) {
-    case PositionKind::kNone: return "no position";
-    case PositionKind::kGeographic: return "lat/lon";
-    case PositionKind::kLocal: return "local x/y";
+    case PositionKind::kNone:
+      return "no position";
+    case PositionKind::kGeographic:
+      return "lat/lon";
+    case PositionKind::kLocal:
+      return "local x/y";
   }
   return "?";
 }
@@ -97,24 +100,36 @@ std::optional<PlanFormat> plan_format_from_name(std::string_view name) {
 
 std::string_view plan_format_name(PlanFormat format) {
   switch (format) {
-    case PlanFormat::kQgcPlan: return "qgc";
-    case PlanFormat::kWpl: return "wpl";
-    case PlanFormat::kKml: return "kml";
-    case PlanFormat::kKmz: return "kmz";
-    case PlanFormat::kLitchiCsv: return "litchi";
-    case PlanFormat::kDjiWpml: return "wpml";
-    case PlanFormat::kLocalCsv: return "csv";
+    case PlanFormat::kQgcPlan:
+      return "qgc";
+    case PlanFormat::kWpl:
+      return "wpl";
+    case PlanFormat::kKml:
+      return "kml";
+    case PlanFormat::kKmz:
+      return "kmz";
+    case PlanFormat::kLitchiCsv:
+      return "litchi";
+    case PlanFormat::kDjiWpml:
+      return "wpml";
+    case PlanFormat::kLocalCsv:
+      return "csv";
   }
   return "?";
 }
 
 std::string_view altitude_frame_name(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl: return "AMSL";
-    case AltitudeFrame::kRelativeToHome: return "relative to home";
-    case AltitudeFrame::kAboveTerrain: return "above terrain";
-    case AltitudeFrame::kClampToGround: return "clamp to ground";
-    case AltitudeFrame::kLocal: return "local z";
+    case AltitudeFrame::kAmsl:
+      return "AMSL";
+    case AltitudeFrame::kRelativeToHome:
+      return "relative to home";
+    case AltitudeFrame::kAboveTerrain:
+      return "above terrain";
+    case AltitudeFrame::kClampToGround:
+      return "clamp to ground";
+    case AltitudeFrame::kLocal:
+      return "local z";
   }
   return "?";
 }
@@ -126,14 +141,19 @@ bool plan_format_supports(PlanFormat format, PositionKind kind, AltitudeFrame fr
   if (kind != PositionKind::kGeographic) return false;
   switch (format) {
     case PlanFormat::kQgcPlan:
-    case PlanFormat::kWpl: return frame == F::kAmsl || frame == F::kRelativeToHome || frame == F::kAboveTerrain;
+    case PlanFormat::kWpl:
+      return frame == F::kAmsl || frame == F::kRelativeToHome || frame == F::kAboveTerrain;
     case PlanFormat::kKml:
-    case PlanFormat::kKmz: return frame == F::kAmsl || frame == F::kAboveTerrain || frame == F::kClampToGround;
-    case PlanFormat::kLitchiCsv: return frame == F::kRelativeToHome || frame == F::kAboveTerrain;
+    case PlanFormat::kKmz:
+      return frame == F::kAmsl || frame == F::kAboveTerrain || frame == F::kClampToGround;
+    case PlanFormat::kLitchiCsv:
+      return frame == F::kRelativeToHome || frame == F::kAboveTerrain;
     // waylines.wpml has no AMSL mode (only WGS84 ellipsoidal heights, which need a geoid model)
     // and no above-ground mode outside mapping missions, so only takeoff-relative is honest.
-    case PlanFormat::kDjiWpml: return frame == F::kRelativeToHome;
-    case PlanFormat::kLocalCsv: break;
+    case PlanFormat::kDjiWpml:
+      return frame == F::kRelativeToHome;
+    case PlanFormat::kLocalCsv:
+      break;
   }
   return false;
 }
@@ -141,9 +161,12 @@ bool plan_format_supports(PlanFormat format, PositionKind kind, AltitudeFrame fr
 AltitudeFrame default_altitude_frame(PlanFormat format) {
   switch (format) {
     case PlanFormat::kLitchiCsv:
-    case PlanFormat::kDjiWpml: return AltitudeFrame::kRelativeToHome;
-    case PlanFormat::kLocalCsv: return AltitudeFrame::kLocal;
-    default: return AltitudeFrame::kAmsl;
+    case PlanFormat::kDjiWpml:
+      return AltitudeFrame::kRelativeToHome;
+    case PlanFormat::kLocalCsv:
+      return AltitudeFrame::kLocal;
+    default:
+      return AltitudeFrame::kAmsl;
   }
 }
 
@@ -151,8 +174,12 @@ FlightPlan read_flight_plan(const std::string& path, const PlanReadOptions& opti
   const PlanFormat format = options.format ? *options.format : detect_plan_format(path);
   FlightPlan plan;
   switch (format) {
-    case PlanFormat::kKmz: plan = detail::read_kmz(path, options); break;
-    case PlanFormat::kDjiWpml: plan = detail::read_dji_wpml(path); break;
+    case PlanFormat::kKmz:
+      plan = detail::read_kmz(path, options);
+      break;
+    case PlanFormat::kDjiWpml:
+      plan = detail::read_dji_wpml(path);
+      break;
     default: {
       const std::string text = detail::read_file_bytes(path);
       if (format == PlanFormat::kQgcPlan) plan = detail::read_qgc_plan(path, text);
@@ -185,11 +212,21 @@ void write_flight_plan(const std::string& path, const FlightPlan& plan, PlanForm
     write_file_atomically(path, [&](std::ostream& out) { out << bytes; });
   };
   switch (format) {
-    case PlanFormat::kQgcPlan: write_text(detail::write_qgc_plan(plan)); break;
-    case PlanFormat::kWpl: write_text(detail::write_wpl(plan)); break;
-    case PlanFormat::kKml: write_text(detail::write_kml(plan)); break;
-    case PlanFormat::kLitchiCsv: write_text(detail::write_litchi_csv(plan)); break;
-    case PlanFormat::kLocalCsv: write_text(detail::write_local_csv(plan)); break;
+    case PlanFormat::kQgcPlan:
+      write_text(detail::write_qgc_plan(plan));
+      break;
+    case PlanFormat::kWpl:
+      write_text(detail::write_wpl(plan));
+      break;
+    case PlanFormat::kKml:
+      write_text(detail::write_kml(plan));
+      break;
+    case PlanFormat::kLitchiCsv:
+      write_text(detail::write_litchi_csv(plan));
+      break;
+    case PlanFormat::kLocalCsv:
+      write_text(detail::write_local_csv(plan));
+      break;
     case PlanFormat::kKmz:
       write_path_atomically(path, [&](const std::string& tmp) { detail::write_kmz(plan, tmp); });
       break;

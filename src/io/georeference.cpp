@@ -87,14 +87,13 @@ Georeference::Georeference(const std::string& crs, const Vec3& origin_crs)
     if (base) type = proj_get_type(base.get());
   }
   if (type == PJ_TYPE_GEOCENTRIC_CRS || type == PJ_TYPE_VERTICAL_CRS) {
-    throw Error(ErrorCategory::kInput,
-                "CRS '" + crs + "' is " + (type == PJ_TYPE_VERTICAL_CRS ? "vertical-only" : "geocentric") +
-                    "; give a projected CRS (e.g. a UTM zone) for the input");
+    throw Error(ErrorCategory::kInput, "CRS '" + crs + "' is " +
+                                           (type == PJ_TYPE_VERTICAL_CRS ? "vertical-only" : "geocentric") +
+                                           "; give a projected CRS (e.g. a UTM zone) for the input");
   }
 
   PjPtr wgs84(proj_create(ctx, "EPSG:4326"));
-  PjPtr raw(wgs84 ? proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), m.horizontal.get(), nullptr, nullptr)
-                  : nullptr);
+  PjPtr raw(wgs84 ? proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), m.horizontal.get(), nullptr, nullptr) : nullptr);
   if (raw) m.op.reset(proj_normalize_for_visualization(ctx, raw.get()));
   if (!m.op) {
     throw Error(ErrorCategory::kInput,

@@ -46,8 +46,7 @@ void write_georeference_sidecar(const std::string& mesh_path, const Georeference
   nlohmann::ordered_json doc;
   doc["crs"] = georef.definition();
   doc["origin"] = {georef.origin().x(), georef.origin().y(), georef.origin().z()};
-  write_file_atomically(georeference_sidecar_path(mesh_path),
-                        [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
+  write_file_atomically(georeference_sidecar_path(mesh_path), [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
 }
 
 }  // namespace vantage::io

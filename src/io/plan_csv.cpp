@@ -26,7 +26,8 @@ FlightPlan read_local_csv(const std::string& path, const std::string& text) {
       for (int k = 0; k < 4; ++k) {
         std::size_t c = 0;
         while (c < fields.size() && to_lower(trim(fields[c])) != names[k]) ++c;
-        if (c == fields.size() && k < 3) throw_input_error(path, line, std::string("header has no column '") + names[k] + "'");
+        if (c == fields.size() && k < 3)
+          throw_input_error(path, line, std::string("header has no column '") + names[k] + "'");
         index[k] = c;
       }
       has_yaw_column = index[3] < fields.size();
@@ -34,7 +35,8 @@ FlightPlan read_local_csv(const std::string& path, const std::string& text) {
       continue;
     }
     first = false;
-    if (fields.size() < 3) throw_input_error(path, line, "expected x,y,z[,yaw], found " + std::to_string(fields.size()) + " columns");
+    if (fields.size() < 3)
+      throw_input_error(path, line, "expected x,y,z[,yaw], found " + std::to_string(fields.size()) + " columns");
     PlanItem item;
     item.position = PositionKind::kLocal;
     item.frame = AltitudeFrame::kLocal;

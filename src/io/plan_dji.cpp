@@ -24,7 +24,8 @@ double number_of(const pugi::xml_node& node, const Source& src, std::string_view
   double v = 0;
   if (!node) throw_input_error(src.file, 0, "missing " + std::string(what));
   if (!parse_number(text_of(node), v)) {
-    throw_input_error(src.file, line_of(node, src.text), std::string(what) + " '" + text_of(node) + "' is not a number");
+    throw_input_error(src.file, line_of(node, src.text),
+                      std::string(what) + " '" + text_of(node) + "' is not a number");
   }
   return v;
 }
@@ -69,7 +70,8 @@ PlanItem placemark_item(const pugi::xml_node& pm, const Source& src) {
   double lon = 0, lat = 0;
   if (parts.size() < 2 || !parse_number(parts[0], lon) || !parse_number(parts[1], lat) || std::fabs(lat) > 90.0 ||
       std::fabs(lon) > 180.0) {
-    throw_input_error(src.file, line_of(coords, src.text), "bad coordinates '" + text_of(coords) + "' (expected lon,lat)");
+    throw_input_error(src.file, line_of(coords, src.text),
+                      "bad coordinates '" + text_of(coords) + "' (expected lon,lat)");
   }
   PlanItem item;
   item.position = PositionKind::kGeographic;
@@ -107,7 +109,8 @@ void read_template(const Source& src, FlightPlan& plan) {
     std::vector<pugi::xml_node> placemarks;
     descendants_named(folder, "Placemark", placemarks);
     if (placemarks.empty()) continue;  // mapping templates: the route is in waylines.wpml
-    if (!mode) throw_input_error(src.file, line_of(folder, src.text), "Folder has no waylineCoordinateSysParam/heightMode");
+    if (!mode)
+      throw_input_error(src.file, line_of(folder, src.text), "Folder has no waylineCoordinateSysParam/heightMode");
     const AltitudeFrame frame = frame_of_mode(text_of(mode), mode, src);
     const pugi::xml_node global_height = child_named(folder, "globalHeight");
     const std::optional<double> global_yaw = heading_of(child_named(folder, "globalWaypointHeadingParam"), src);
@@ -182,13 +185,15 @@ void add_point(pugi::xml_node pm, const PlanItem& item, int index) {
 }
 
 void add_heading(pugi::xml_node parent, const PlanItem& item) {
+  // The full parameter set, as DJI's own files and other generators write it; the POI fields are
+  // unused but expected.
   pugi::xml_node heading = parent.append_child("wpml:waypointHeadingParam");
-  if (item.yaw_deg) {
-    add_text(heading, "wpml:waypointHeadingMode", "smoothTransition");
-    add_text(heading, "wpml:waypointHeadingAngle", format_number(dji_from_yaw(*item.yaw_deg)));
-  } else {
-    add_text(heading, "wpml:waypointHeadingMode", "followWayline");
-  }
+  add_text(heading, "wpml:waypointHeadingMode", item.yaw_deg ? "smoothTransition" : "followWayline");
+  add_text(heading, "wpml:waypointHeadingAngle", format_number(item.yaw_deg ? dji_from_yaw(*item.yaw_deg) : 0.0));
+  add_text(heading, "wpml:waypointPoiPoint", "0.000000,0.000000,0.000000");
+  add_text(heading, "wpml:waypointHeadingAngleEnable", item.yaw_deg ? "1" : "0");
+  add_text(heading, "wpml:waypointHeadingPathMode", "followBadArc");
+  add_text(heading, "wpml:waypointHeadingPoiIndex", "0");
 }
 
 /// Each vantage waypoint is a photo position: take one photo on reaching it.
@@ -217,7 +222,8 @@ FlightPlan read_dji_wpml(const std::string& path) {
   const std::vector<std::string> names = zip_entry_names(path);
   const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   if (!has(kTemplateEntry) && !has(kWaylinesEntry)) {
-    throw_input_error(path, 0, std::string("not a DJI WPML package (no ") + kTemplateEntry + " or " + kWaylinesEntry + ")");
+    throw_input_error(path, 0,
+                      std::string("not a DJI WPML package (no ") + kTemplateEntry + " or " + kWaylinesEntry + ")");
   }
   FlightPlan plan;
   // Pilot 2 regenerates the route from the template when the two disagree, so the template
@@ -231,7 +237,8 @@ FlightPlan read_dji_wpml(const std::string& path) {
 
 void write_dji_wpml(const FlightPlan& plan, const std::string& tmp_path) {
   const std::string now_ms = std::to_string(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
   std::vector<const PlanItem*> items;
   for (const PlanItem& item : plan.items) {
     if (item.has_position()) items.push_back(&item);

@@ -42,7 +42,8 @@ std::vector<PlanItem> items_of(const pugi::xml_node& geometry, const std::string
     double v[3] = {0, 0, 0};
     bool ok = parts.size() == 2 || parts.size() == 3;
     for (std::size_t k = 0; ok && k < parts.size(); ++k) ok = parse_number(parts[k], v[k]);
-    if (!ok) throw_input_error(ctx.file, line, "bad coordinate tuple '" + std::string(tuple) + "' (expected lon,lat[,alt])");
+    if (!ok)
+      throw_input_error(ctx.file, line, "bad coordinate tuple '" + std::string(tuple) + "' (expected lon,lat[,alt])");
     if (std::fabs(v[0]) > 180.0 || std::fabs(v[1]) > 90.0) {
       throw_input_error(ctx.file, line, "coordinate '" + std::string(tuple) + "' out of range (KML is lon,lat)");
     }
@@ -78,9 +79,12 @@ bool is_dji_legacy(const pugi::xml_node& root) {
 
 std::string_view kml_mode(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl: return "absolute";
-    case AltitudeFrame::kAboveTerrain: return "relativeToGround";
-    default: return "clampToGround";
+    case AltitudeFrame::kAmsl:
+      return "absolute";
+    case AltitudeFrame::kAboveTerrain:
+      return "relativeToGround";
+    default:
+      return "clampToGround";
   }
 }
 
@@ -95,7 +99,8 @@ FlightPlan read_kml(const std::string& path, const std::string& text, const Plan
   load_xml(doc, path, text);
   const pugi::xml_node root = doc.document_element();
   if (local_name(root) != "kml") {
-    throw_input_error(path, line_of(root, text), "not a KML document (root element <" + std::string(root.name()) + ">)");
+    throw_input_error(path, line_of(root, text),
+                      "not a KML document (root element <" + std::string(root.name()) + ">)");
   }
   const bool dji = is_dji_legacy(root);
   KmlContext ctx{path, text,
@@ -135,8 +140,9 @@ FlightPlan read_kml(const std::string& path, const std::string& text, const Plan
     plan.items = std::move(lines);
   }
   if (ctx.used_takeoff_reading) {
-    plan.notes.push_back(dji ? "DJI KML 'relativeToGround' read as relative to takeoff (DJI's meaning), not above terrain"
-                             : "KML 'relativeToGround' read as relative to takeoff, as requested");
+    plan.notes.push_back(
+        dji ? "DJI KML 'relativeToGround' read as relative to takeoff (DJI's meaning), not above terrain"
+            : "KML 'relativeToGround' read as relative to takeoff, as requested");
   }
   return plan;
 }
@@ -198,6 +204,8 @@ std::string write_kml(const FlightPlan& plan) {
   return out.str();
 }
 
-void write_kmz(const FlightPlan& plan, const std::string& tmp_path) { write_zip(tmp_path, {{"doc.kml", write_kml(plan)}}); }
+void write_kmz(const FlightPlan& plan, const std::string& tmp_path) {
+  write_zip(tmp_path, {{"doc.kml", write_kml(plan)}});
+}
 
 }  // namespace vantage::io::detail

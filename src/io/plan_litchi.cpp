@@ -1,4 +1,5 @@
 // Litchi Mission Hub CSV: columns mapped by header name, units from the suffix; notes §3.5.
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -47,13 +48,14 @@ FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
     if (trim(lines[n]).empty()) continue;
     const auto fields = split(lines[n], ',');
     if (fields.size() != header.size()) {
-      throw_input_error(path, line, "expected " + std::to_string(header.size()) + " columns, found " +
-                                        std::to_string(fields.size()));
+      throw_input_error(
+          path, line, "expected " + std::to_string(header.size()) + " columns, found " + std::to_string(fields.size()));
     }
     const auto number = [&](std::size_t c) {
       double v = 0;
       if (!parse_number(fields[c], v)) {
-        throw_input_error(path, line, std::string(trim(header[c])) + " '" + std::string(fields[c]) + "' is not a number");
+        throw_input_error(path, line,
+                          std::string(trim(header[c])) + " '" + std::string(fields[c]) + "' is not a number");
       }
       return v;
     };

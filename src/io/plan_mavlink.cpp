@@ -57,9 +57,12 @@ std::optional<AltitudeFrame> altitude_frame_from_mav(int mav_frame) {
 int mav_frame_for(const PlanItem& item) {
   if (altitude_frame_from_mav(item.mav_frame) == item.frame) return item.mav_frame;
   switch (item.frame) {
-    case AltitudeFrame::kRelativeToHome: return 3;
-    case AltitudeFrame::kAboveTerrain: return 10;
-    default: return 0;
+    case AltitudeFrame::kRelativeToHome:
+      return 3;
+    case AltitudeFrame::kAboveTerrain:
+      return 10;
+    default:
+      return 0;
   }
 }
 

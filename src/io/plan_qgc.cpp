@@ -16,9 +16,12 @@ using Json = nlohmann::ordered_json;  // ordered: a written-back plan keeps QGC'
 /// QGC's AltitudeMode for a frame (QGC source: 1 Relative, 2 Absolute, 4 TerrainFrame).
 int qgc_altitude_mode(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kRelativeToHome: return 1;
-    case AltitudeFrame::kAboveTerrain: return 4;
-    default: return 2;
+    case AltitudeFrame::kRelativeToHome:
+      return 1;
+    case AltitudeFrame::kAboveTerrain:
+      return 4;
+    default:
+      return 2;
   }
 }
 
@@ -26,7 +29,8 @@ Json param_json(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 /// Visits every SimpleItem of mission.items, descending into complex items' generated Items.
 /// `fail(location, message)` reports a malformed item and must throw.
-void walk_items(const Json& items, const std::function<void(const Json&, const std::string&, const std::string&)>& visit,
+void walk_items(const Json& items,
+                const std::function<void(const Json&, const std::string&, const std::string&)>& visit,
                 const std::function<void(const std::string&, const std::string&)>& fail) {
   for (std::size_t k = 0; k < items.size(); ++k) {
     const Json& item = items[k];
@@ -44,9 +48,10 @@ void walk_items(const Json& items, const std::function<void(const Json&, const s
         generated = &item["TransectStyleComplexItem"]["Items"];
       }
       if (!generated || !generated->is_array() || generated->empty()) {
-        fail(loc, kind + " carries no generated waypoints (TransectStyleComplexItem.Items) and vantage does not "
-                         "regenerate QGroundControl's pattern; save the plan with QGroundControl 4.2 or later, "
-                         "or export the mission as QGC WPL");
+        fail(loc, kind +
+                      " carries no generated waypoints (TransectStyleComplexItem.Items) and vantage does not "
+                      "regenerate QGroundControl's pattern; save the plan with QGroundControl 4.2 or later, "
+                      "or export the mission as QGC WPL");
       }
       for (std::size_t j = 0; j < generated->size(); ++j) {
         const Json& inner = (*generated)[j];
@@ -91,8 +96,8 @@ std::string parse_simple(const Json& j, PlanItem& item) {
 bool same_position(const PlanItem& a, const PlanItem& b) {
   constexpr double kDegTol = 1e-10;  // ~10 µm: below what any writer prints
   constexpr double kAltTol_m = 1e-6;
-  const bool same_yaw = a.yaw_deg.has_value() == b.yaw_deg.has_value() &&
-                        (!a.yaw_deg || std::fabs(*a.yaw_deg - *b.yaw_deg) < 1e-9);
+  const bool same_yaw =
+      a.yaw_deg.has_value() == b.yaw_deg.has_value() && (!a.yaw_deg || std::fabs(*a.yaw_deg - *b.yaw_deg) < 1e-9);
   return a.position == b.position && a.frame == b.frame && std::fabs(a.lat_deg - b.lat_deg) < kDegTol &&
          std::fabs(a.lon_deg - b.lon_deg) < kDegTol && std::fabs(a.altitude_m - b.altitude_m) < kAltTol_m && same_yaw;
 }
@@ -225,7 +230,8 @@ std::string write_qgc_plan(const FlightPlan& plan) {
 
   std::vector<std::string> doc_pointers;
   walk_items(
-      doc["mission"]["items"], [&](const Json&, const std::string& p, const std::string&) { doc_pointers.push_back(p); },
+      doc["mission"]["items"],
+      [&](const Json&, const std::string& p, const std::string&) { doc_pointers.push_back(p); },
       [](const std::string& loc, const std::string& message) {
         throw Error(ErrorCategory::kInternal, "source plan no longer parses: " + loc + ": " + message);
       });

@@ -20,11 +20,15 @@ std::optional<double> surface_at(const SurfaceQuery& surface_z, double x, double
 
 AltitudeReference reference_of(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl: return AltitudeReference::kAmsl;
-    case AltitudeFrame::kRelativeToHome: return AltitudeReference::kRelativeToHome;
+    case AltitudeFrame::kAmsl:
+      return AltitudeReference::kAmsl;
+    case AltitudeFrame::kRelativeToHome:
+      return AltitudeReference::kRelativeToHome;
     case AltitudeFrame::kAboveTerrain:
-    case AltitudeFrame::kClampToGround: return AltitudeReference::kAboveTerrain;
-    case AltitudeFrame::kLocal: return AltitudeReference::kLocal;
+    case AltitudeFrame::kClampToGround:
+      return AltitudeReference::kAboveTerrain;
+    case AltitudeFrame::kLocal:
+      return AltitudeReference::kLocal;
   }
   return AltitudeReference::kLocal;
 }
@@ -66,8 +70,9 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
     rep.notes.push_back(vertical_note(*georef));
   }
   if (terrain) {
-    rep.notes.push_back("above-terrain altitudes are resolved against the input's surface, not the terrain model "
-                        "the planner or autopilot used");
+    rep.notes.push_back(
+        "above-terrain altitudes are resolved against the input's surface, not the terrain model "
+        "the planner or autopilot used");
   }
   const double origin_u = georef ? georef->origin().z() : 0.0;
 
@@ -234,8 +239,9 @@ FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const Fli
       const Vec3& p0 = waypoints.front().position;
       const auto s = surface_at(surface_z, p0.x(), p0.y());
       if (!s) {
-        throw Error(ErrorCategory::kInput,
-                    "relative plan with no home: no home in the template and no surface under waypoint 1 to take off from");
+        throw Error(
+            ErrorCategory::kInput,
+            "relative plan with no home: no home in the template and no surface under waypoint 1 to take off from");
       }
       home_z = *s;
       const Vec3 g = georef->wgs84_from_local(Vec3(p0.x(), p0.y(), *s));
@@ -264,8 +270,12 @@ FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const Fli
       amsl_m = g.z();
     }
     switch (f) {
-      case AltitudeFrame::kAmsl: item.altitude_m = amsl_m; break;
-      case AltitudeFrame::kRelativeToHome: item.altitude_m = w.position.z() - home_z; break;
+      case AltitudeFrame::kAmsl:
+        item.altitude_m = amsl_m;
+        break;
+      case AltitudeFrame::kRelativeToHome:
+        item.altitude_m = w.position.z() - home_z;
+        break;
       case AltitudeFrame::kAboveTerrain: {
         const auto s = surface_at(surface_z, w.position.x(), w.position.y());
         if (!s) no_surface(k, w.position, "for an above-terrain altitude");
@@ -273,7 +283,9 @@ FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const Fli
         break;
       }
       case AltitudeFrame::kLocal:
-      case AltitudeFrame::kClampToGround: item.altitude_m = w.position.z(); break;
+      case AltitudeFrame::kClampToGround:
+        item.altitude_m = w.position.z();
+        break;
     }
   }
   return out;

@@ -36,8 +36,8 @@ FlightPlan read_wpl(const std::string& path, const std::string& text) {
     double v[kColumns];
     for (std::size_t c = 0; c < kColumns; ++c) {
       if (!parse_number(fields[c], v[c])) {
-        throw_input_error(path, line, "column " + std::to_string(c + 1) + " ('" + std::string(fields[c]) +
-                                          "') is not a number");
+        throw_input_error(path, line,
+                          "column " + std::to_string(c + 1) + " ('" + std::string(fields[c]) + "') is not a number");
       }
     }
     PlanItem item;
@@ -64,7 +64,8 @@ FlightPlan read_wpl(const std::string& path, const std::string& text) {
     if (!err.empty()) throw_input_error(path, line, err);
     plan.items.push_back(std::move(item));
   }
-  if (swapped) plan.notes.push_back("latitude and longitude columns were swapped (longitude first) and read as lon, lat");
+  if (swapped)
+    plan.notes.push_back("latitude and longitude columns were swapped (longitude first) and read as lon, lat");
   return plan;
 }
 

@@ -3,7 +3,6 @@
 // "altitudeMode" and "gx:altitudeMode", or "wpml:height" under any wpml namespace version
 // (1.0.2, 1.0.6, uav.com), are all found.
 #include <pugixml.hpp>
-
 #include <string>
 #include <string_view>
 #include <vector>

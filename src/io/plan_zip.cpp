@@ -18,7 +18,8 @@ Archive open_for_reading(const std::string& path) {
   int err = 0;
   zip_t* z = zip_open(path.c_str(), ZIP_RDONLY, &err);
   if (!z) {
-    if (err == ZIP_ER_OPEN || err == ZIP_ER_NOENT || err == ZIP_ER_READ) throw_io_error(path, "cannot open for reading");
+    if (err == ZIP_ER_OPEN || err == ZIP_ER_NOENT || err == ZIP_ER_READ)
+      throw_io_error(path, "cannot open for reading");
     zip_error_t error;
     zip_error_init_with_code(&error, err);
     const std::string what = zip_error_strerror(&error);
@@ -37,7 +38,8 @@ std::vector<std::string> zip_entry_names(const std::string& path) {
   std::vector<std::string> names;
   const zip_int64_t n = zip_get_num_entries(z.get(), 0);
   for (zip_int64_t i = 0; i < n; ++i) {
-    if (const char* name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS)) names.emplace_back(name);
+    if (const char* name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS))
+      names.emplace_back(name);
   }
   return names;
 }
@@ -54,7 +56,8 @@ std::string read_zip_entry(const std::string& path, const std::string& entry) {
   std::string data(static_cast<std::size_t>(st.size), '\0');
   const zip_int64_t got = data.empty() ? 0 : zip_fread(f, data.data(), data.size());
   zip_fclose(f);
-  if (got != static_cast<zip_int64_t>(data.size())) throw_input_error(path, 0, "cannot read archive entry '" + entry + "'");
+  if (got != static_cast<zip_int64_t>(data.size()))
+    throw_input_error(path, 0, "cannot read archive entry '" + entry + "'");
   return data;
 }
 

@@ -28,10 +28,24 @@ void embree_error(void*, RTCError code, const char* message) {
 }
 }  // namespace
 
+// A DEM tile that became one RTCGrid primitive: (tile_i0, tile_j0) its first sample, w × h samples.
+struct GridTile {
+  int i0, j0, w, h;
+};
+
+// Per Embree geometry id: a mesh (index into meshes) or a DEM grid (index into fields/tiles).
+struct GeomInfo {
+  bool grid;
+  std::size_t index;
+};
+
 struct Scene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<geometry::TriangleMesh> meshes;  // double copies: normals, point queries
+  std::vector<geometry::HeightField> fields;
+  std::vector<GeomInfo> geoms;
+  std::vector<std::vector<GridTile>> tiles;  // per field
   Vec3 origin = Vec3::Zero();
   Aabb3 bounds;
   std::size_t triangles = 0;
@@ -44,9 +58,11 @@ struct Scene::Impl {
 
   Vec3 to_input(float x, float y, float z) const { return origin + Vec3(x, y, z); }
 
-  // Geometric normal in double from the stored triangle (Embree's Ng is float and unnormalised).
-  Vec3 triangle_normal(unsigned geom, unsigned prim) const {
-    const auto& m = meshes[geom];
+  // Geometric normal: for triangles in double from the stored mesh (Embree's Ng is float and
+  // unnormalised); for grids Embree's Ng, which is exact for the quad half it hit.
+  Vec3 hit_normal(unsigned geom, unsigned prim, float ngx, float ngy, float ngz) const {
+    if (geoms[geom].grid) return Vec3(ngx, ngy, ngz).normalized();
+    const auto& m = meshes[geoms[geom].index];
     const auto& t = m.triangles[prim];
     return (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).normalized();
   }
@@ -68,16 +84,64 @@ void Scene::add_mesh(geometry::TriangleMesh mesh) {
   impl_->meshes.push_back(std::move(mesh));
 }
 
+void Scene::add_height_field(geometry::HeightField field) {
+  if (impl_->committed) throw Error(ErrorCategory::kInternal, "Scene::add_height_field after commit");
+  if (field.nx < 2 || field.ny < 2) throw Error(ErrorCategory::kInput, "DEM needs at least 2 x 2 samples");
+  impl_->bounds.extend(field.bounds());
+  impl_->fields.push_back(std::move(field));
+}
+
+namespace {
+// Tiles of 64 × 64 cells (65 × 65 samples): large enough that the grid buffer is negligible,
+// small enough that a nodata speck turns only a few thousand cells into triangles.
+constexpr int kTileCells = 64;
+
+// Splits a DEM into complete tiles (grid primitives) and triangles for the complete cells of
+// tiles that contain nodata.
+void split_field(const geometry::HeightField& f, std::vector<GridTile>& full, geometry::TriangleMesh& partial) {
+  for (int tj = 0; tj < f.ny - 1; tj += kTileCells)
+    for (int ti = 0; ti < f.nx - 1; ti += kTileCells) {
+      const int w = std::min(kTileCells, f.nx - 1 - ti) + 1, h = std::min(kTileCells, f.ny - 1 - tj) + 1;
+      bool complete = true;
+      for (int j = tj; j < tj + h && complete; ++j)
+        for (int i = ti; i < ti + w; ++i)
+          if (!f.valid(i, j)) {
+            complete = false;
+            break;
+          }
+      if (complete) {
+        full.push_back({ti, tj, w, h});
+        continue;
+      }
+      for (int j = tj; j < tj + h - 1; ++j)
+        for (int i = ti; i < ti + w - 1; ++i)
+          if (f.valid(i, j) && f.valid(i + 1, j) && f.valid(i + 1, j + 1) && f.valid(i, j + 1))
+            partial.add_quad(f.point(i, j), f.point(i + 1, j), f.point(i + 1, j + 1), f.point(i, j + 1));
+    }
+}
+}  // namespace
+
 void Scene::commit() {
   auto& im = *impl_;
   if (im.committed) return;
-  if (im.triangles == 0) throw Error(ErrorCategory::kInput, "scene has no geometry");
+  if (im.triangles == 0 && im.fields.empty()) throw Error(ErrorCategory::kInput, "scene has no geometry");
   // Origin at the rounded centre of the bounds: floats then hold ±(extent/2) with ~1e-7 relative
   // error, i.e. < 1 mm over a 10 km scene, whatever the absolute coordinates are.
   const Vec3 c = 0.5 * (im.bounds.min + im.bounds.max);
   im.origin = Vec3(std::round(c.x()), std::round(c.y()), std::round(c.z()));
   im.scene = rtcNewScene(im.device);
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
+  // DEM tiles with nodata become ordinary meshes; complete tiles become grids below.
+  im.tiles.resize(im.fields.size());
+  for (std::size_t f = 0; f < im.fields.size(); ++f) {
+    geometry::TriangleMesh partial;
+    split_field(im.fields[f], im.tiles[f], partial);
+    for (const auto& t : im.tiles[f]) im.triangles += 2 * static_cast<std::size_t>(t.w - 1) * (t.h - 1);
+    if (!partial.triangles.empty()) {
+      im.triangles += partial.triangles.size();
+      im.meshes.push_back(std::move(partial));
+    }
+  }
   for (std::size_t g = 0; g < im.meshes.size(); ++g) {
     const auto& m = im.meshes[g];
     RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -95,7 +159,39 @@ void Scene::commit() {
     for (std::size_t i = 0; i < m.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) idx[3 * i + k] = m.triangles[i][k];
     rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(g));
+    rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(im.geoms.size()));
+    im.geoms.push_back({false, g});
+    rtcReleaseGeometry(geom);
+  }
+  for (std::size_t f = 0; f < im.fields.size(); ++f) {
+    const auto& hf = im.fields[f];
+    if (im.tiles[f].empty()) continue;
+    RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_GRID);
+    const std::size_t nv = static_cast<std::size_t>(hf.nx) * hf.ny;
+    auto* v = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+    auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
+                                                            sizeof(RTCGrid), im.tiles[f].size()));
+    if (!v || !g) throw Error(ErrorCategory::kInternal, "Embree: out of memory for DEM buffers");
+    for (int j = 0; j < hf.ny; ++j)
+      for (int i = 0; i < hf.nx; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * hf.nx + i;
+        const float z = hf.z[k];
+        v[3 * k] = static_cast<float>(hf.x0 + i * hf.dx - im.origin.x());
+        v[3 * k + 1] = static_cast<float>(hf.y0 + j * hf.dy - im.origin.y());
+        // Nodata samples are never referenced by a grid (their tiles became triangles).
+        v[3 * k + 2] = std::isnan(z) ? 0.0f : static_cast<float>(z - im.origin.z());
+      }
+    for (std::size_t t = 0; t < im.tiles[f].size(); ++t) {
+      const auto& tile = im.tiles[f][t];
+      g[t].startVertexID = static_cast<unsigned>(static_cast<std::size_t>(tile.j0) * hf.nx + tile.i0);
+      g[t].stride = static_cast<unsigned>(hf.nx);
+      g[t].width = static_cast<unsigned short>(tile.w);
+      g[t].height = static_cast<unsigned short>(tile.h);
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(im.geoms.size()));
+    im.geoms.push_back({true, f});
     rtcReleaseGeometry(geom);
   }
   rtcCommitScene(im.scene);
@@ -162,7 +258,7 @@ std::optional<Hit> Scene::closest_hit(const Vec3& ray_origin, const Vec3& dir, d
   hit.position = ray_origin + u * static_cast<double>(rh.ray.tfar);
   hit.geometry = rh.hit.geomID;
   hit.primitive = rh.hit.primID;
-  Vec3 n = impl_->triangle_normal(rh.hit.geomID, rh.hit.primID);
+  Vec3 n = impl_->hit_normal(rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
   if (n.dot(u) > 0.0) n = -n;
   hit.normal = n;
   return hit;
@@ -215,7 +311,7 @@ void Scene::top_surface_many(std::size_t n, const double* x, const double* y, do
           continue;
         }
         z[s] = im.origin.z() + static_cast<double>(top) - static_cast<double>(rh.ray.tfar[k]);
-        Vec3 nrm = im.triangle_normal(rh.hit.geomID[k], rh.hit.primID[k]);
+        Vec3 nrm = im.hit_normal(rh.hit.geomID[k], rh.hit.primID[k], rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
         if (nrm.z() < 0.0) nrm = -nrm;  // seen from the sky the top surface faces up, whatever its winding
         nx[s] = static_cast<float>(nrm.x());
         ny[s] = static_cast<float>(nrm.y());
@@ -228,30 +324,62 @@ void Scene::top_surface_many(std::size_t n, const double* x, const double* y, do
 namespace {
 struct PointQueryData {
   const std::vector<geometry::TriangleMesh>* meshes;
+  const std::vector<geometry::HeightField>* fields;
+  const std::vector<std::vector<GridTile>>* tiles;
+  const std::vector<GeomInfo>* geoms;
   Vec3 origin;
   Vec3 p;  // float frame, double precision
   double best;
 };
 
-bool point_query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* data = static_cast<PointQueryData*>(args->userPtr);
-  const auto& m = (*data->meshes)[args->geomID];
-  const auto& t = m.triangles[args->primID];
-  const Vec3& o = data->origin;
-  const Vec3 q = closest_point_on_triangle(data->p, m.vertices[t[0]] - o, m.vertices[t[1]] - o, m.vertices[t[2]] - o);
+void consider(PointQueryData* data, RTCPointQueryFunctionArguments* args, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 q = closest_point_on_triangle(data->p, a, b, c);
   const double d = (q - data->p).norm();
   if (d < data->best) {
     data->best = d;
     args->query->radius = static_cast<float>(d);
-    return true;  // shrinks the search radius
   }
-  return false;
+}
+
+// Closest point among the cells of one DEM tile that the query sphere can reach.
+void grid_point_query(PointQueryData* data, RTCPointQueryFunctionArguments* args, std::size_t field) {
+  const auto& f = (*data->fields)[field];
+  const auto& tile = (*data->tiles)[field][args->primID];
+  const Vec3& o = data->origin;
+  const double r = data->best;
+  const double px = data->p.x() + o.x(), py = data->p.y() + o.y();
+  const int i0 = std::max(tile.i0, static_cast<int>(std::floor((px - r - f.x0) / f.dx)));
+  const int i1 = std::min(tile.i0 + tile.w - 2, static_cast<int>(std::floor((px + r - f.x0) / f.dx)));
+  const int j0 = std::max(tile.j0, static_cast<int>(std::floor((py - r - f.y0) / f.dy)));
+  const int j1 = std::min(tile.j0 + tile.h - 2, static_cast<int>(std::floor((py + r - f.y0) / f.dy)));
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const Vec3 a = f.point(i, j) - o, b = f.point(i + 1, j) - o, c = f.point(i + 1, j + 1) - o, d = f.point(i, j + 1) - o;
+      consider(data, args, a, b, c);
+      consider(data, args, a, c, d);
+    }
+}
+
+bool point_query_callback(RTCPointQueryFunctionArguments* args) {
+  auto* data = static_cast<PointQueryData*>(args->userPtr);
+  const GeomInfo& info = (*data->geoms)[args->geomID];
+  const std::size_t index = info.index;
+  const double before = data->best;
+  if (info.grid) {
+    grid_point_query(data, args, index);
+  } else {
+    const auto& m = (*data->meshes)[index];
+    const auto& t = m.triangles[args->primID];
+    const Vec3& o = data->origin;
+    consider(data, args, m.vertices[t[0]] - o, m.vertices[t[1]] - o, m.vertices[t[2]] - o);
+  }
+  return data->best < before;  // true shrinks the search radius
 }
 }  // namespace
 
 double Scene::clearance(const Vec3& p, double max_radius) const {
   const auto& im = *impl_;
-  PointQueryData data{&im.meshes, im.origin, p - im.origin, max_radius};
+  PointQueryData data{&im.meshes, &im.fields, &im.tiles, &im.geoms, im.origin, p - im.origin, max_radius};
   RTCPointQuery q;
   q.x = static_cast<float>(data.p.x());
   q.y = static_cast<float>(data.p.y());

@@ -351,16 +351,16 @@ TEST(FlightPlan, ReadsTheFormatNotesExamples) {
   EXPECT_EQ(read_flight_plan(dir + "/dji.kml", as_terrain).items[0].frame, AltitudeFrame::kAboveTerrain);
 
   // Litchi, imperial variant, one action pair.
-  const FlightPlan litchi = read_flight_plan(write_text(
-      dir + "/l.csv",
-      "latitude,longitude,altitude(ft),heading(deg),actiontype1,actionparam1,altitudemode\n"
-      "46.501,7.9012,100,45,1,0,1\n"));
+  const FlightPlan litchi =
+      read_flight_plan(write_text(dir + "/l.csv",
+                                  "latitude,longitude,altitude(ft),heading(deg),actiontype1,actionparam1,altitudemode\n"
+                                  "46.501,7.9012,100,45,1,0,1\n"));
   EXPECT_NEAR(litchi.items[0].altitude_m, 30.48, 1e-9);
   EXPECT_EQ(litchi.items[0].frame, AltitudeFrame::kAboveTerrain);
 
   // Longitude-first WPL rows are swapped back, with a note.
-  const FlightPlan swapped = read_flight_plan(write_text(
-      dir + "/s.waypoints", "QGC WPL 110\n1\t0\t0\t16\t0\t0\t0\t0\t149.165\t-35.363\t600\t1\n"));
+  const FlightPlan swapped = read_flight_plan(
+      write_text(dir + "/s.waypoints", "QGC WPL 110\n1\t0\t0\t16\t0\t0\t0\t0\t149.165\t-35.363\t600\t1\n"));
   EXPECT_DOUBLE_EQ(swapped.items[0].lat_deg, -35.363);
   EXPECT_FALSE(swapped.notes.empty());
 
@@ -401,11 +401,13 @@ TEST(FlightPlan, BadInputNamesFileAndItemOrLine) {
   expect_error(read("header.waypoints", "QGC WPL 999\n"), {"header.waypoints:1", "unsupported WPL version"});
   expect_error(read("broken.kml", "<?xml version=\"1.0\"?>\n<kml>\n<Document>\n<Placemark></Document></kml>\n"),
                {"broken.kml:4", "malformed XML"});
-  expect_error(read("coords.kml", "<kml>\n<Document>\n<Placemark><Point>\n<coordinates>7.9;46.5</coordinates>"
-                                  "</Point></Placemark></Document></kml>\n"),
+  expect_error(read("coords.kml",
+                    "<kml>\n<Document>\n<Placemark><Point>\n<coordinates>7.9;46.5</coordinates>"
+                    "</Point></Placemark></Document></kml>\n"),
                {"coords.kml:4", "bad coordinate tuple '7.9;46.5'"});
-  expect_error(read("mode.kml", "<kml><Placemark><Point><altitudeMode>sideways</altitudeMode>"
-                                "<coordinates>7.9,46.5,1</coordinates></Point></Placemark></kml>"),
+  expect_error(read("mode.kml",
+                    "<kml><Placemark><Point><altitudeMode>sideways</altitudeMode>"
+                    "<coordinates>7.9,46.5,1</coordinates></Point></Placemark></kml>"),
                {"mode.kml:1", "unknown altitudeMode 'sideways'"});
   expect_error(read("litchi.csv", "latitude,longitude,altitude(m)\n46.5,7.9,60\n46.6,7.8\n"),
                {"litchi.csv:3", "expected 3 columns, found 2"});

@@ -9,10 +9,17 @@
 
 namespace vantage::coverage {
 
+/// A fixed raster frame (corner, cell size, size), e.g. a DEM's own cells.
+struct RasterFrame {
+  double x0 = 0.0, y0 = 0.0, resolution_m = 1.0;
+  int nx = 0, ny = 0;
+};
+
 struct SamplingOptions {
   double resolution_m = 0.0;                   ///< cell size; 0 = default_resolution()
   std::optional<geometry::MultiPolygon> area;  ///< area of interest; default: the scene's XY bounds
   std::size_t max_samples = 50'000'000;        ///< refuse finer rasters (memory guard)
+  std::optional<RasterFrame> frame;            ///< use this raster (resolution_m is then ignored)
 };
 
 /// A round cell size (1, 2 or 5 × 10^k m) giving at most about 250 000 cells over `area_m2`:

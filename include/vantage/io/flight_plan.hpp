@@ -48,13 +48,13 @@ struct HomePosition {
 /// other items carry only what is needed to write them back (MAVLink command and params).
 struct PlanItem {
   PositionKind position = PositionKind::kNone;
-  double lat_deg = 0;  ///< when position == kGeographic
-  double lon_deg = 0;  ///< when position == kGeographic
-  double x_m = 0;      ///< when position == kLocal
-  double y_m = 0;      ///< when position == kLocal
+  double lat_deg = 0;     ///< when position == kGeographic
+  double lon_deg = 0;     ///< when position == kGeographic
+  double x_m = 0;         ///< when position == kLocal
+  double y_m = 0;         ///< when position == kLocal
   double altitude_m = 0;  ///< in `frame` (metres)
   AltitudeFrame frame = AltitudeFrame::kAmsl;
-  std::optional<double> yaw_deg;  ///< heading, degrees clockwise from north
+  std::optional<double> yaw_deg;   ///< heading, degrees clockwise from north
   std::optional<int> mav_command;  ///< MAV_CMD where the format has one (QGC, WPL)
   int mav_frame = 0;               ///< MAV_FRAME as read (non-position items keep it on write)
   /// MAVLink params 1–7 as read (NaN = unset). For position items 4 (yaw) and 5–7 are rewritten
@@ -131,6 +131,9 @@ FlightPlan read_flight_plan(const std::string& path, const PlanReadOptions& opti
 /// (kUsage) when an item cannot be stored in that format (see plan_format_supports), kInput
 /// for an empty plan, kIo on write failure. A .plan read earlier is written back from its
 /// source_document, changing only the position and altitude of items whose values changed.
+/// Rows of a complex item (survey) are patched inside its TransectStyleComplexItem.Items;
+/// QGroundControl regenerates them if the survey is edited there. Formats without commands
+/// (KML, Litchi, WPML, CSV) drop non-position items; Litchi and WPML write one photo per waypoint.
 void write_flight_plan(const std::string& path, const FlightPlan& plan, PlanFormat format);
 
 }  // namespace vantage::io

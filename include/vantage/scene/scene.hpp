@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/geometry/height_field.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
 #include "vantage/scene/ray_packet.hpp"
 
@@ -31,6 +32,10 @@ class Scene {
 
   /// Adds a triangle mesh (taken by value: move it in). Before commit() only.
   void add_mesh(geometry::TriangleMesh mesh);
+  /// Adds a DEM as Embree grid geometry (RTC_GEOMETRY_TYPE_GRID): tiles without nodata become
+  /// grid primitives over one shared vertex buffer (12 bytes a sample, no index buffer); tiles
+  /// with nodata become triangles for their complete cells only, so nodata is a hole.
+  void add_height_field(geometry::HeightField field);
   /// Builds the BVH. Throws vantage::Error when the scene is empty.
   void commit();
 
@@ -38,6 +43,7 @@ class Scene {
   const Vec3& origin() const;
   /// Bounds of all geometry, input coordinates.
   const Aabb3& bounds() const;
+  /// Triangles of meshes plus two per complete DEM cell.
   std::size_t triangle_count() const;
 
   /// True when the open segment from `from` to `to` hits any geometry.

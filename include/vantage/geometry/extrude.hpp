@@ -1,0 +1,39 @@
+#pragma once
+/// Extrusion of building footprints into closed-top prisms, and a flat ground under them, so that
+/// OpenStreetMap-style footprint data becomes a scene. Pure geometry (no I/O); the footprint
+/// reader is plan/obstacles.hpp.
+#include <string>
+#include <vector>
+
+#include "vantage/geometry/polygon.hpp"
+#include "vantage/geometry/triangle_mesh.hpp"
+
+namespace vantage::geometry {
+
+/// A vertical prism: `footprint` (XY, metres, holes = courtyards) from base_z_m up to
+/// base_z_m + height_m.
+struct Prism {
+  Polygon footprint;
+  double base_z_m = 0.0;
+  double height_m = 0.0;  ///< > 0
+  std::string source;     ///< where it came from, for messages ("feature 3")
+
+  double top_z_m() const { return base_z_m + height_m; }
+};
+
+/// Walls (outward, vertical) and a roof (triangulated footprint, facing up) of one prism; no
+/// bottom, since the ground lies under it. Throws vantage::Error (kInput) naming `source` when
+/// the footprint cannot be triangulated or height_m ≤ 0. O(v log v).
+TriangleMesh extrude_prism(const Prism& prism);
+
+/// A flat up-facing rectangle [min, max] at height z_m (two triangles).
+TriangleMesh ground_rectangle(const Vec2& min, const Vec2& max, double z_m = 0.0);
+
+/// Bounds of all footprints as (min, max); both NaN when `prisms` is empty.
+std::pair<Vec2, Vec2> footprint_bounds(const std::vector<Prism>& prisms);
+
+/// Every prism plus ground_rectangle(ground_min, ground_max, ground_z_m).
+TriangleMesh extrude_scene(const std::vector<Prism>& prisms, const Vec2& ground_min, const Vec2& ground_max,
+                           double ground_z_m = 0.0);
+
+}  // namespace vantage::geometry

@@ -1,0 +1,74 @@
+#include "vantage/geometry/extrude.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "vantage/core/error.hpp"
+#include "vantage/geometry/triangulation.hpp"
+
+namespace vantage::geometry {
+
+namespace {
+
+// Walls face away from the solid: for a counter-clockwise outer ring the outside lies to the
+// right of each edge, and a hole (courtyard) is walked clockwise so that its walls face into it.
+void add_walls(TriangleMesh& mesh, const Ring& ring, bool clockwise, double z0, double z1) {
+  const bool ccw = signed_area(ring) > 0.0;
+  const bool reverse = ccw == clockwise;
+  const std::size_t n = ring.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = reverse ? n - 1 - k : k;
+    const std::size_t b = reverse ? (a + n - 1) % n : (a + 1) % n;
+    const Vec3 pa(ring[a].x(), ring[a].y(), z0), pb(ring[b].x(), ring[b].y(), z0);
+    mesh.add_quad(pa, pb, Vec3(pb.x(), pb.y(), z1), Vec3(pa.x(), pa.y(), z1));
+  }
+}
+
+}  // namespace
+
+TriangleMesh extrude_prism(const Prism& prism) {
+  if (!(prism.height_m > 0.0) || !std::isfinite(prism.height_m))
+    throw Error(ErrorCategory::kInput, prism.source + ": height must be positive (got " + std::to_string(prism.height_m) + ")");
+  const double z0 = prism.base_z_m, z1 = prism.top_z_m();
+  TriangleMesh mesh;
+  add_walls(mesh, prism.footprint.outer, false, z0, z1);
+  for (const auto& h : prism.footprint.holes) add_walls(mesh, h, true, z0, z1);
+  PolygonTriangulation roof;
+  try {
+    roof = triangulate_polygon(prism.footprint);
+  } catch (const Error& e) {
+    throw Error(ErrorCategory::kInput, prism.source + ": " + e.what());
+  }
+  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  for (const Vec2& v : roof.vertices) mesh.vertices.emplace_back(v.x(), v.y(), z1);
+  for (const auto& t : roof.triangles) mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  return mesh;
+}
+
+TriangleMesh ground_rectangle(const Vec2& min, const Vec2& max, double z_m) {
+  TriangleMesh m;
+  m.add_quad(Vec3(min.x(), min.y(), z_m), Vec3(max.x(), min.y(), z_m), Vec3(max.x(), max.y(), z_m),
+             Vec3(min.x(), max.y(), z_m));
+  return m;
+}
+
+std::pair<Vec2, Vec2> footprint_bounds(const std::vector<Prism>& prisms) {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  if (prisms.empty()) return {Vec2(kNan, kNan), Vec2(kNan, kNan)};
+  Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
+  for (const auto& p : prisms)
+    for (const Vec2& v : p.footprint.outer) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  return {lo, hi};
+}
+
+TriangleMesh extrude_scene(const std::vector<Prism>& prisms, const Vec2& ground_min, const Vec2& ground_max,
+                           double ground_z_m) {
+  TriangleMesh mesh = ground_rectangle(ground_min, ground_max, ground_z_m);
+  for (const auto& p : prisms) mesh.append(extrude_prism(p));
+  return mesh;
+}
+
+}  // namespace vantage::geometry

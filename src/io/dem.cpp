@@ -1,0 +1,126 @@
+#include "vantage/io/dem.hpp"
+
+#include <gdal_priv.h>
+#include <gdalwarper.h>
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "vantage/core/error.hpp"
+
+namespace vantage::io {
+
+namespace {
+
+// A geographic DEM (cells in degrees) is warped on the fly to the UTM zone of its centre with
+// bilinear resampling, so that everything downstream works in metres.
+GDALDataset* warp_to_utm(GDALDataset* src, const std::string& path, int& epsg) {
+  double gt[6];
+  src->GetGeoTransform(gt);
+  const double lon = gt[0] + 0.5 * src->GetRasterXSize() * gt[1];
+  const double lat = gt[3] + 0.5 * src->GetRasterYSize() * gt[5];
+  const int zone = std::clamp(static_cast<int>(std::floor((lon + 180.0) / 6.0)) + 1, 1, 60);
+  epsg = (lat >= 0 ? 32600 : 32700) + zone;
+  OGRSpatialReference utm;
+  utm.importFromEPSG(epsg);
+  char* dst_wkt = nullptr;
+  utm.exportToWkt(&dst_wkt);
+  char* src_wkt = nullptr;
+  src->GetSpatialRef()->exportToWkt(&src_wkt);
+  GDALWarpOptions* wo = GDALCreateWarpOptions();
+  wo->nBandCount = 1;
+  wo->panSrcBands = static_cast<int*>(CPLMalloc(sizeof(int)));
+  wo->panDstBands = static_cast<int*>(CPLMalloc(sizeof(int)));
+  wo->panSrcBands[0] = wo->panDstBands[0] = 1;
+  int has_nodata = 0;
+  const double nodata = src->GetRasterBand(1)->GetNoDataValue(&has_nodata);
+  // Cells outside the source, and source nodata, stay nodata after the warp.
+  const double dst_nodata = has_nodata ? nodata : -32768.0;
+  if (has_nodata) {
+    wo->padfSrcNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double)));
+    wo->padfSrcNoDataReal[0] = nodata;
+  }
+  wo->padfDstNoDataReal = static_cast<double*>(CPLMalloc(sizeof(double)));
+  wo->padfDstNoDataReal[0] = dst_nodata;
+  wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", "NO_DATA");
+  GDALDatasetH vrt = GDALAutoCreateWarpedVRT(GDALDataset::ToHandle(src), src_wkt, dst_wkt, GRA_Bilinear, 0.125, wo);
+  GDALDestroyWarpOptions(wo);
+  CPLFree(src_wkt);
+  CPLFree(dst_wkt);
+  if (!vrt) throw_input_error(path, 0, "cannot reproject the geographic DEM to UTM: " + std::string(CPLGetLastErrorMsg()));
+  GDALDataset* out = GDALDataset::FromHandle(vrt);
+  out->GetRasterBand(1)->SetNoDataValue(dst_nodata);
+  return out;
+}
+
+}  // namespace
+
+Dem load_dem(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw_io_error(path, "no such file");
+  GDALAllRegister();
+  CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's messages become our one-line errors
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  CPLPopErrorHandler();
+  if (!ds) throw_input_error(path, 0, "GDAL cannot read it as a raster: " + std::string(CPLGetLastErrorMsg()));
+  if (ds->GetRasterCount() < 1) throw_input_error(path, 0, "raster has no band");
+  Dem dem;
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs && srs->IsGeographic()) {
+    const char* name = srs->GetName();
+    dem.reprojected_from = name ? name : "geographic";
+    int epsg = 0;
+    std::unique_ptr<GDALDataset> warped(warp_to_utm(ds.get(), path, epsg));
+    // The VRT references the source dataset; keep both alive in the right order.
+    warped.swap(ds);
+    dem.keepalive_ = std::shared_ptr<void>(warped.release(), [](void* p) { GDALClose(static_cast<GDALDatasetH>(p)); });
+    dem.reprojected_to_epsg = epsg;
+  }
+  dem.path = path;
+  dem.width = ds->GetRasterXSize();
+  dem.height = ds->GetRasterYSize();
+  if (ds->GetGeoTransform(dem.geotransform.data()) != CE_None)
+    throw_input_error(path, 0, "raster has no geotransform (not georeferenced)");
+  const auto& gt = dem.geotransform;
+  if (gt[2] != 0.0 || gt[4] != 0.0) throw_input_error(path, 0, "rotated or sheared rasters are not supported; warp it north-up");
+  if (!(gt[1] > 0.0) || !(gt[5] < 0.0)) throw_input_error(path, 0, "raster is not north-up (pixel height must be negative)");
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef()) {
+    char* wkt = nullptr;
+    srs->exportToWkt(&wkt);
+    if (wkt) dem.crs_wkt = wkt;
+    CPLFree(wkt);
+  }
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  int has_nodata = 0;
+  const double nodata = band->GetNoDataValue(&has_nodata);
+  const int w = dem.width, h = dem.height;
+  std::vector<float> rows(static_cast<std::size_t>(w) * h);
+  if (band->RasterIO(GF_Read, 0, 0, w, h, rows.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+    throw_input_error(path, 0, "cannot read band 1: " + std::string(CPLGetLastErrorMsg()));
+  auto& hf = dem.heights;
+  hf.nx = w;
+  hf.ny = h;
+  hf.dx = gt[1];
+  hf.dy = -gt[5];
+  hf.x0 = gt[0] + 0.5 * gt[1];
+  hf.y0 = gt[3] + (h - 0.5) * gt[5];  // centre of the last (southern) row
+  hf.z.resize(rows.size());
+  const float nd = static_cast<float>(nodata);
+  for (int j = 0; j < h; ++j) {
+    const float* src = rows.data() + static_cast<std::size_t>(h - 1 - j) * w;  // flip to south-first
+    float* dst = hf.z.data() + static_cast<std::size_t>(j) * w;
+    for (int i = 0; i < w; ++i) {
+      float v = src[i];
+      if (!std::isfinite(v) || (has_nodata && (v == nd || (std::isnan(nd) && std::isnan(v))))) {
+        v = NAN;
+        ++dem.nodata_cells;
+      }
+      dst[i] = v;
+    }
+  }
+  if (dem.nodata_cells == rows.size()) throw_input_error(path, 0, "DEM is all nodata");
+  return dem;
+}
+
+}  // namespace vantage::io
