@@ -33,6 +33,7 @@ set(VANTAGE_SOURCES
   src/camera/cone.cpp
   # scene
   src/scene/scene.cpp
+  src/scene/leg_clearance.cpp
   # coverage
   src/coverage/target.cpp
   src/coverage/sampling.cpp
@@ -41,6 +42,7 @@ set(VANTAGE_SOURCES
   src/coverage/trajectory.cpp
   # report
   src/report/coverage_json.cpp
+  src/report/georaster.cpp
   src/report/heatmap.cpp
   src/report/heatmap_render.cpp
   src/report/heatmap_labels.cpp
@@ -49,6 +51,7 @@ set(VANTAGE_SOURCES
 set(VANTAGE_CLI_SOURCES
   apps/vantage/main.cpp
   apps/vantage/common_options.cpp
+  apps/vantage/plan_inputs.cpp
   apps/vantage/cmd_audit.cpp
   apps/vantage/cmd_bench.cpp
   apps/vantage/cmd_mesh.cpp

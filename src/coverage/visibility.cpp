@@ -213,6 +213,10 @@ struct VisibilityKernel::Impl {
           const float rh2 = dx * dx + dy * dy;
           if (rh2 > dz * dz * tan2) continue;  // 1. outside the cone (eq. 6)
           sink.footprint();
+          // Sinks that filter (visible_samples_unless) drop samples before any ray is traced.
+          if constexpr (requires { sink.skip(s); }) {
+            if (sink.skip(s)) continue;
+          }
           const float dot = qx[s] * dx + qy[s] * dy + qz[s] * dz;
           if (!(dot > 0)) continue;  // 2. back-facing
           const float d2 = rh2 + dz * dz;
@@ -347,6 +351,16 @@ struct AccumulateSink {
   }
 };
 
+struct FilteredListSink {
+  const std::uint32_t* id;
+  const std::uint32_t* skip_mask;
+  std::vector<std::uint32_t>* out;
+  void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
+  void footprint() {}
+  bool skip(std::uint32_t slot) const { return skip_mask[id[slot]] != 0; }
+  void seen(std::uint32_t, std::uint32_t slot, float) { out->push_back(id[slot]); }
+};
+
 struct ListSink {
   const std::uint32_t* id;
   std::vector<std::uint32_t>* out;
@@ -442,6 +456,18 @@ std::uint64_t VisibilityKernel::visible_samples(const Vec3& camera, std::vector<
   const std::uint64_t rays = im.trace_camera(0, cx, cy, cz, br, sink);
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
   return rays;
+}
+
+std::uint64_t VisibilityKernel::visible_samples_unless(const Vec3& camera, const std::uint32_t* skip,
+                                                       std::vector<std::uint32_t>& out) const {
+  const Impl& im = *impl_;
+  if (im.below_surface(camera)) return 0;
+  const Vec3 f = im.to_float_frame(camera);
+  const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
+  const auto br = im.footprint(cx, cy, cz);
+  if (br.empty()) return 0;
+  FilteredListSink sink{im.id.data(), skip, &out};
+  return im.trace_camera(0, cx, cy, cz, br, sink);
 }
 
 VisibleSets VisibilityKernel::visible_sets(const std::vector<Vec3>& cameras) const {

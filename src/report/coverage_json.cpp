@@ -54,6 +54,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     o["y"] = w.position.y();
     o["z"] = w.position.z();
     // In video mode cameras sit between waypoints too, so per-waypoint areas are per photo only.
+    if (k < ctx.altitude_references.size()) o["altitude_reference"] = ctx.altitude_references[k];
     if (photo && k < result.camera_seen_area_m2.size()) {
       o["seen_area_m2"] = result.camera_seen_area_m2[k];
       o["unique_area_m2"] = result.camera_unique_area_m2[k];
@@ -66,6 +67,30 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     holes.push_back({{"area_m2", h.area_m2}, {"centroid", {h.centroid.x(), h.centroid.y()}}, {"cells", h.cells}});
   j["holes"] = holes;
   j["hole_count"] = m.hole_count;
+  ordered_json legs = ordered_json::array();
+  std::size_t unsafe = 0;
+  for (const auto& l : ctx.legs) {
+    const bool bad = l.intersects || l.min_clearance_m < ctx.clearance_m;
+    unsafe += bad ? 1 : 0;
+    legs.push_back({{"from", l.from},
+                    {"to", l.to},
+                    {"length_m", l.length_m},
+                    {"min_clearance_m", l.min_clearance_m},
+                    {"clearance_is_lower_bound", l.capped},
+                    {"at", {l.at.x(), l.at.y(), l.at.z()}},
+                    {"intersects", l.intersects},
+                    {"unsafe", bad}});
+  }
+  j["legs"] = legs;
+  j["clearance_m"] = ctx.clearance_m;
+  j["unsafe_legs"] = unsafe;
+  j["crs"] = ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs);
+  if (ctx.geographic_bounds) {
+    const auto& g = *ctx.geographic_bounds;
+    j["geographic_bounds"] = {{"lat_min", g[0]}, {"lon_min", g[1]}, {"lat_max", g[2]}, {"lon_max", g[3]}};
+  } else {
+    j["geographic_bounds"] = nullptr;
+  }
   j["triangles"] = ctx.triangles;
   j["inputs"] = ctx.inputs;
   j["warnings"] = ctx.warnings;

@@ -63,6 +63,13 @@ class VisibilityKernel {
   /// Sequential and thread-safe: callers parallelise over cameras.
   std::uint64_t visible_samples(const Vec3& camera, std::vector<std::uint32_t>& out) const;
 
+  /// visible_samples restricted to the samples s with skip[s] == 0 (`skip` is indexed by target
+  /// sample, size target().size()); the others are dropped before any ray is traced. Seen ids
+  /// are appended to `out` unsorted; returns rays traced. For incremental coverage, where only
+  /// samples no other camera sees can change the covered area. Sequential and thread-safe.
+  std::uint64_t visible_samples_unless(const Vec3& camera, const std::uint32_t* skip,
+                                       std::vector<std::uint32_t>& out) const;
+
   /// visible_samples for many cameras, in parallel, as CSR.
   VisibleSets visible_sets(const std::vector<Vec3>& cameras) const;
 

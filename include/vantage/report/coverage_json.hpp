@@ -1,5 +1,7 @@
 #pragma once
 /// coverage.json and samples.csv: the machine-readable results of an audit.
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -7,6 +9,7 @@
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/target.hpp"
+#include "vantage/scene/leg_clearance.hpp"
 
 namespace vantage::report {
 
@@ -25,6 +28,11 @@ struct AuditContext {
   double seconds = 0.0;              ///< wall time of the whole audit
   double trace_seconds = 0.0;        ///< wall time of the visibility kernel
   std::vector<std::string> warnings;
+  std::vector<std::string> altitude_references;  ///< per waypoint: how its z was obtained
+  std::string crs;                               ///< CRS name of the input coordinates ("" = none)
+  std::optional<std::array<double, 4>> geographic_bounds;  ///< lat_min, lon_min, lat_max, lon_max of the target
+  std::vector<scene::LegClearance> legs;
+  double clearance_m = 0.0;  ///< legs closer than this are flagged unsafe
 };
 
 /// Writes coverage.json (keys documented in the README), atomically.

@@ -1,0 +1,47 @@
+#pragma once
+/// Parameters of the altitude optimizer: the bounds and safety margins of the paper's eq. 2 and 4,
+/// the objective's tolerance and the search budget. Units are metres unless a name says otherwise.
+#include <cstdint>
+#include <optional>
+
+namespace vantage::optimize {
+
+struct AltitudeParams {
+  /// Zmin ≤ z ≤ Zmax (eq. 2), metres above the top surface under each waypoint, or local z with
+  /// `absolute`. The default ceiling is the EU/FAA open-category limit (120 m ≈ 400 ft AGL).
+  double zmin_m = 10.0;
+  double zmax_m = 120.0;
+  bool absolute = false;  ///< --absolute: zmin_m / zmax_m are local z, not heights above the surface
+  /// c2 of eq. 4: minimum 3D distance from a waypoint to every surface (walls and overhangs too,
+  /// not only the ground below). 0 switches it off. Default: GNSS position error of a multirotor
+  /// (±1.5 m) plus gusts; the paper's Table 4 uses 0.5 m on a 20 m scene.
+  double clearance_m = 5.0;
+  /// c1 of eq. 4: minimum 3D distance between any two waypoints. 0 switches it off.
+  double separation_m = 5.0;
+  /// --target-coverage F (0 < F ≤ 1): minimise the mean height subject to coverage ≥ F. Unset:
+  /// maximise coverage, then minimise the mean height among plans within `coverage_tolerance`.
+  std::optional<double> target_coverage;
+  /// --max-gsd-ratio K (≥ 1): over the samples seen, the worst of their best GSDs divided by the
+  /// best of them stays ≤ K (photogrammetry fails beyond about 2). Unset = no limit.
+  std::optional<double> max_gsd_ratio;
+  /// τ, a fraction of the target area: plans whose coverage differs by at most τ count as equal
+  /// coverage, and the one with the lower mean height wins. The result's coverage is at least the
+  /// best coverage found minus τ (and never below the input's).
+  double coverage_tolerance = 1e-3;
+  /// Heights closer than this are not told apart by the local search (m).
+  double height_tolerance_m = 0.25;
+  /// Seeds the multi-start probes (same seed, same result, on any thread count).
+  std::uint64_t seed = 1;
+  /// Budgets, 0 = unlimited: coverage evaluations and wall-clock seconds. Checked between groups
+  /// of waypoints, so a run may exceed them by one group; the result is the best plan so far.
+  std::uint64_t max_evaluations = 0;
+  double max_seconds = 0.0;
+  /// Rounds of each phase over the waypoints; later rounds revisit only waypoints whose
+  /// neighbours moved.
+  int max_sweeps = 3;
+
+  /// Throws a usage error naming the option (--zmin, --zmax, --clearance, …) that is out of range.
+  void validate() const;
+};
+
+}  // namespace vantage::optimize

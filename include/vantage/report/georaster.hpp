@@ -1,0 +1,36 @@
+#pragma once
+/// Georeferenced outputs through GDAL: coverage.tif (seen count + best GSD per cell) and
+/// holes.geojson (the uncovered regions as polygons).
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/result.hpp"
+#include "vantage/coverage/target.hpp"
+
+namespace vantage::report {
+
+/// Where the target's coordinates sit in a CRS: crs = input + offset (zero for DEM inputs, the
+/// mesh origin for a georeferenced mesh). `crs_wkt` may be empty (no CRS written).
+struct GeoFrame {
+  std::string crs_wkt;
+  Vec3 offset = Vec3::Zero();
+};
+
+/// GeoTIFF of a raster target: band 1 = seen count, band 2 = best GSD in cm; nodata -1 (band 1:
+/// not a target; band 2: unseen or not a target). Both bands are Float32 because GeoTIFF has one
+/// sample type and one nodata value per file; counts are exact integers in Float32. North-up; geotransform
+/// (x0, r, 0, y0 + ny·r, 0, −r) shifted by the frame's offset. Written atomically.
+void write_coverage_geotiff(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                            const GeoFrame& frame);
+
+/// GeoJSON FeatureCollection of the uncovered 8-connected regions (GDAL polygonize), one
+/// feature per region with `rank` (1 = largest), `area_m2` and `cells`. Written atomically.
+void write_holes_geojson(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                         const GeoFrame& frame);
+
+/// Hillshade (0..1) per raster cell from the sample heights: sun from the north-west at 45°,
+/// flat = cos 45°. Cells without a sample get 1.
+std::vector<float> hillshade(const coverage::Target& target);
+
+}  // namespace vantage::report

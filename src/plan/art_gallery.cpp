@@ -1,0 +1,296 @@
+#include "vantage/plan/art_gallery.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <utility>
+
+#include "vantage/core/error.hpp"
+#include "vantage/geometry/triangulation.hpp"
+#include "vantage/plan/obstacles.hpp"
+
+namespace vantage::plan {
+
+namespace {
+
+using geometry::PolygonTriangulation;
+
+// A 3-colouring of a triangulated polygon by corners (triangle, corner): a vertex where the
+// hole-joining diagonals cut the polygon has several copies, one per fan of triangles between
+// cuts, and each copy may take its own colour.
+struct Colouring {
+  std::vector<std::array<int, 3>> colour;  // per triangle corner
+  std::vector<std::uint32_t> copy;         // per corner (3t + c): copy id
+  std::vector<std::uint32_t> copy_vertex;  // per copy: its vertex
+  std::vector<int> copy_colour;            // per copy
+  std::array<std::size_t, 3> classes{0, 0, 0};
+};
+
+std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+int corner_of(const std::array<std::uint32_t, 3>& tri, std::uint32_t v) {
+  for (int c = 0; c < 3; ++c)
+    if (tri[static_cast<std::size_t>(c)] == v) return c;
+  return -1;
+}
+
+// `cut[t][k]` marks edges the walk must not cross besides the boundary. The dual graph without
+// them is a tree (the cut polygon is simple), so a walk from triangle 0 colours every triangle
+// once: each child shares two coloured vertices with its parent and its third vertex takes the
+// remaining colour (Fisk's proof of the art gallery theorem).
+Colouring three_colour(const PolygonTriangulation& tri, const std::vector<std::array<bool, 3>>& cut) {
+  const std::size_t nt = tri.triangles.size();
+  Colouring col;
+  col.colour.assign(nt, {-1, -1, -1});
+  std::vector<std::uint32_t> parent(3 * nt);
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::vector<std::uint32_t> stack{0};
+  col.colour[0] = {0, 1, 2};
+  std::size_t visited = 1;
+  while (!stack.empty()) {
+    const std::uint32_t t = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t u = tri.neighbours[t][static_cast<std::size_t>(k)];
+      if (u < 0 || cut[t][static_cast<std::size_t>(k)]) continue;
+      const auto uu = static_cast<std::uint32_t>(u);
+      const int ca = (k + 1) % 3, cb = (k + 2) % 3;
+      const int ia = corner_of(tri.triangles[uu], tri.triangles[t][static_cast<std::size_t>(ca)]);
+      const int ib = corner_of(tri.triangles[uu], tri.triangles[t][static_cast<std::size_t>(cb)]);
+      parent[find(parent, 3 * uu + static_cast<std::uint32_t>(ia))] = find(parent, 3 * t + static_cast<std::uint32_t>(ca));
+      parent[find(parent, 3 * uu + static_cast<std::uint32_t>(ib))] = find(parent, 3 * t + static_cast<std::uint32_t>(cb));
+      if (col.colour[uu][0] >= 0) continue;  // the parent: already coloured
+      auto& cu = col.colour[uu];
+      cu[static_cast<std::size_t>(ia)] = col.colour[t][static_cast<std::size_t>(ca)];
+      cu[static_cast<std::size_t>(ib)] = col.colour[t][static_cast<std::size_t>(cb)];
+      cu[static_cast<std::size_t>(3 - ia - ib)] = 3 - cu[static_cast<std::size_t>(ia)] - cu[static_cast<std::size_t>(ib)];
+      stack.push_back(uu);
+      ++visited;
+    }
+  }
+  if (visited != nt) throw Error(ErrorCategory::kInternal, "art gallery: the cut triangulation is not connected");
+  col.copy.assign(3 * nt, 0);
+  std::map<std::uint32_t, std::uint32_t> copy_of_root;
+  for (std::uint32_t c = 0; c < 3 * nt; ++c) {
+    const std::uint32_t root = find(parent, c);
+    auto [it, fresh] = copy_of_root.emplace(root, static_cast<std::uint32_t>(col.copy_vertex.size()));
+    if (fresh) {
+      col.copy_vertex.push_back(tri.triangles[c / 3][c % 3]);
+      col.copy_colour.push_back(col.colour[c / 3][c % 3]);
+      ++col.classes[static_cast<std::size_t>(col.colour[c / 3][c % 3])];
+    }
+    // Corners of one copy were joined across shared edges, whose colours the walk copied.
+    assert(col.copy_colour[it->second] == col.colour[c / 3][c % 3]);
+    col.copy[c] = it->second;
+  }
+  return col;
+}
+
+int smallest_class(const Colouring& c) {
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (c.classes[static_cast<std::size_t>(k)] < c.classes[static_cast<std::size_t>(best)]) best = k;
+  return best;
+}
+
+// Per vertex guarded with `colour`: the longest side, among the triangles it guards, that ends at
+// it (the paper's d_l). A triangle lies in the disc of that radius around its vertex.
+std::map<std::uint32_t, double> guards(const PolygonTriangulation& tri, const Colouring& col, int colour) {
+  std::map<std::uint32_t, double> reach;
+  for (std::size_t t = 0; t < tri.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      if (col.colour[t][static_cast<std::size_t>(c)] != colour) continue;
+      const std::uint32_t v = tri.triangles[t][static_cast<std::size_t>(c)];
+      const Vec2& p = tri.vertices[v];
+      double d = std::max((tri.vertices[tri.triangles[t][static_cast<std::size_t>((c + 1) % 3)]] - p).norm(),
+                          (tri.vertices[tri.triangles[t][static_cast<std::size_t>((c + 2) % 3)]] - p).norm());
+      auto [it, fresh] = reach.emplace(v, d);
+      if (!fresh) it->second = std::max(it->second, d);
+    }
+  return reach;
+}
+
+// Shortest spanning tree over the rings (Prim) among the triangulation's edges that join two
+// different rings: these are diagonals of P, and edges of one triangulation never cross.
+std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, ArtGalleryPolygonStats& stats) {
+  const std::size_t rings = tri.ring_start.size() - 1;
+  std::vector<std::array<bool, 3>> cut(tri.triangles.size(), {false, false, false});
+  struct Candidate {
+    double length;
+    std::uint32_t t;
+    int k;
+  };
+  std::vector<Candidate> candidates;
+  for (std::uint32_t t = 0; t < tri.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t u = tri.neighbours[t][static_cast<std::size_t>(k)];
+      if (u < 0 || static_cast<std::uint32_t>(u) < t) continue;  // each interior edge once
+      const std::uint32_t a = tri.triangles[t][static_cast<std::size_t>((k + 1) % 3)];
+      const std::uint32_t b = tri.triangles[t][static_cast<std::size_t>((k + 2) % 3)];
+      if (tri.ring_of(a) != tri.ring_of(b))
+        candidates.push_back({(tri.vertices[a] - tri.vertices[b]).norm(), t, k});
+    }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.length < y.length; });
+  std::vector<bool> joined(rings, false);
+  joined[0] = true;
+  for (std::size_t added = 1; added < rings; ++added) {
+    bool found = false;
+    for (const Candidate& c : candidates) {
+      const std::uint32_t a = tri.triangles[c.t][static_cast<std::size_t>((c.k + 1) % 3)];
+      const std::uint32_t b = tri.triangles[c.t][static_cast<std::size_t>((c.k + 2) % 3)];
+      const std::uint32_t ra = tri.ring_of(a), rb = tri.ring_of(b);
+      if (joined[ra] == joined[rb]) continue;
+      joined[ra] = joined[rb] = true;
+      cut[c.t][static_cast<std::size_t>(c.k)] = true;
+      const auto u = static_cast<std::uint32_t>(tri.neighbours[c.t][static_cast<std::size_t>(c.k)]);
+      for (int m = 0; m < 3; ++m)
+        if (tri.neighbours[u][static_cast<std::size_t>(m)] == static_cast<std::int32_t>(c.t)) cut[u][static_cast<std::size_t>(m)] = true;
+      stats.diagonals.push_back({tri.vertices[a], tri.vertices[b]});
+      found = true;
+      break;
+    }
+    if (!found) throw Error(ErrorCategory::kInternal, "art gallery: a hole has no diagonal to the rest of the polygon");
+  }
+  return cut;
+}
+
+double max_distance(const Vec2& p, const geometry::Ring& ring) {
+  double d = 0.0;
+  for (const Vec2& v : ring) d = std::max(d, (v - p).norm());
+  return d;
+}
+
+struct Guard {
+  double z = 0.0;
+  AltitudeRule rule = AltitudeRule::kLine11;
+  double reach = 0.0;
+};
+
+}  // namespace
+
+void ArtGalleryParams::validate() const {
+  if (!(fov_deg > 0.0 && fov_deg < 180.0)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
+  if (!(zmin_m > 0.0) || !(zmax_m > zmin_m) || !std::isfinite(zmax_m))
+    throw_usage_error("--zmin and --zmax must satisfy 0 < zmin < zmax (the paper's constraint (2))");
+  if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
+  if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
+    throw_usage_error("the ground relief c must be 0 or positive metres");
+}
+
+ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles,
+                                  const ArtGalleryParams& params) {
+  params.validate();
+  if (area.empty()) throw_usage_error("the area of interest is empty");
+  const auto problems = check_obstacles_in_area(obstacles, area);
+  if (!problems.empty())
+    throw Error(ErrorCategory::kInput, "art-gallery needs every obstacle strictly inside the area: " + problems.front() +
+                                           (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : ""));
+  for (const auto& o : obstacles) {
+    if (!o.footprint.holes.empty())
+      throw Error(ErrorCategory::kInput, o.source + ": art-gallery takes footprints without courtyards (holes)");
+    if (!(o.height_m > 0.0)) throw Error(ErrorCategory::kInput, o.source + ": height must be positive");
+  }
+  const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
+  ArtGalleryResult result;
+  // Waypoints keyed by XY: a roof corner and the footprint corner under it are one position.
+  std::map<std::pair<double, double>, Guard> placed;
+  auto place = [&](const Vec2& xy, const Guard& g) {
+    auto [it, fresh] = placed.emplace(std::make_pair(xy.x(), xy.y()), g);
+    if (!fresh && g.z > it->second.z) it->second = g;
+  };
+
+  for (std::size_t p = 0; p < area.polygons.size(); ++p) {
+    const auto& poly = area.polygons[p];
+    geometry::Polygon free_space;
+    free_space.outer = poly.outer;
+    free_space.holes = poly.holes;
+    std::vector<const geometry::Prism*> hole_obstacle(poly.holes.size(), nullptr);
+    for (const auto& o : obstacles)
+      if (containing_polygon(o, area) == static_cast<int>(p)) {
+        free_space.holes.push_back(o.footprint.outer);
+        hole_obstacle.push_back(&o);
+      }
+    ArtGalleryPolygonStats stats;
+    stats.n = poly.outer.size();
+    stats.k = free_space.holes.size();
+    for (std::size_t h = 0; h < free_space.holes.size(); ++h)
+      (hole_obstacle[h] ? stats.obstacle_vertices : stats.area_hole_vertices) += free_space.holes[h].size();
+
+    // Step I, lines 2–3: triangulate P, join its holes by diagonals of that triangulation.
+    const PolygonTriangulation tri = geometry::triangulate_polygon(free_space);
+    stats.triangles = tri.triangles.size();
+    const auto cut = join_holes(tri, stats);
+    // Line 5: colour the cut polygon; line 6: its smallest class.
+    const Colouring col = three_colour(tri, cut);
+    stats.copies = col.copy_vertex.size();
+    stats.colour_classes = col.classes;
+    assert(stats.copies == tri.vertices.size() + 2 * stats.k);
+    const int colour = smallest_class(col);
+    for (const auto& [v, d_l] : guards(tri, col, colour)) {
+      const std::uint32_t ring = tri.ring_of(v);
+      const geometry::Prism* obstacle = ring == 0 ? nullptr : hole_obstacle[ring - 1];
+      Guard g;
+      if (!obstacle) {
+        // Line 11: a ground vertex sees its triangles once the cone reaches d_l over ground at
+        // most c high.
+        g.rule = AltitudeRule::kLine11;
+        g.reach = d_l;
+        g.z = std::max(params.zmin_m, params.ground_relief_m + d_l / tan_half);
+      } else {
+        // Line 13: over an obstacle's corner the camera clears its top b by c2 and reaches
+        // d̂ = max{d_e, d_l}, d_e to the farthest corner of the top face.
+        g.rule = AltitudeRule::kLine13;
+        g.reach = std::max(d_l, max_distance(tri.vertices[v], obstacle->footprint.outer));
+        g.z = std::max(params.zmin_m, obstacle->top_z_m() + params.c2_m + g.reach / tan_half);
+      }
+      place(tri.vertices[v], g);
+    }
+    // Line 4: the enlargement by the top faces E_i. A prism's top face is its footprint at the
+    // top height: triangulated on its own n_i vertices and coloured as one more component.
+    for (std::size_t h = 0; h < free_space.holes.size(); ++h) {
+      const geometry::Prism* o = hole_obstacle[h];
+      if (!o) continue;
+      const PolygonTriangulation roof = geometry::triangulate_polygon(geometry::Polygon{o->footprint.outer, {}});
+      const Colouring rc = three_colour(roof, std::vector<std::array<bool, 3>>(roof.triangles.size(), {false, false, false}));
+      const int rcol = smallest_class(rc);
+      stats.roof_guards += rc.classes[static_cast<std::size_t>(rcol)];
+      for (const auto& [v, d_l] : guards(roof, rc, rcol)) {
+        Guard g;
+        g.rule = AltitudeRule::kLine13;
+        g.reach = std::max(d_l, max_distance(roof.vertices[v], o->footprint.outer));
+        g.z = std::max(params.zmin_m, o->top_z_m() + params.c2_m + g.reach / tan_half);
+        place(roof.vertices[v], g);
+      }
+    }
+    stats.bound = (stats.n + 2 * stats.obstacle_vertices + stats.area_hole_vertices + 2 * stats.k) / 3;
+    assert(col.classes[static_cast<std::size_t>(colour)] + stats.roof_guards <= stats.bound);
+    result.bound += stats.bound;
+    result.polygons.push_back(std::move(stats));
+  }
+  // Step II's loop runs while z_i ≤ Zmax: an altitude beyond it is clamped and reported, since
+  // the cone then may not reach the whole fan of that vertex.
+  for (const auto& [xy, g] : placed) {
+    ArtGalleryWaypoint w;
+    w.position = Vec3(xy.first, xy.second, std::min(g.z, params.zmax_m));
+    w.rule = g.rule;
+    w.reach_m = g.reach;
+    w.clamped = g.z > params.zmax_m;
+    if (w.clamped) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "waypoint at (%.2f, %.2f) needs z %.2f m > zmax %.2f m; clamped, so it may not see its whole fan",
+                    xy.first, xy.second, g.z, params.zmax_m);
+      result.warnings.emplace_back(buf);
+    }
+    result.waypoints.push_back(w);
+  }
+  return result;
+}
+
+}  // namespace vantage::plan

@@ -1,0 +1,170 @@
+#include "vantage/report/georaster.hpp"
+
+#include <gdal_alg.h>
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "vantage/core/error.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/io/atomic_file.hpp"
+
+namespace vantage::report {
+
+namespace {
+
+// One nodata value for both bands: GeoTIFF stores a single TIFFTAG_GDAL_NODATA per file.
+constexpr float kNoData = -1.0f;
+
+void require_raster(const coverage::Target& t, const std::string& path) {
+  if (!t.is_raster()) throw Error(ErrorCategory::kUsage, path + ": a georeferenced raster needs a raster target");
+}
+
+std::array<double, 6> geotransform(const coverage::Target& t, const GeoFrame& f) {
+  return {t.x0 + f.offset.x(), t.resolution_m, 0.0, t.y0 + t.ny * t.resolution_m + f.offset.y(), 0.0, -t.resolution_m};
+}
+
+// Row r of the north-up output is target row ny-1-r.
+std::size_t cell_of(const coverage::Target& t, int col, int row) {
+  return static_cast<std::size_t>(t.ny - 1 - row) * t.nx + col;
+}
+
+}  // namespace
+
+void write_coverage_geotiff(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
+                            const GeoFrame& frame) {
+  require_raster(t, path);
+  GDALAllRegister();
+  std::vector<float> count(static_cast<std::size_t>(t.nx) * t.ny, kNoData);
+  std::vector<float> gsd(count.size(), kNoData);
+  for (int row = 0; row < t.ny; ++row)
+    for (int col = 0; col < t.nx; ++col) {
+      const std::int32_t s = t.cell_sample[cell_of(t, col, row)];
+      if (s < 0) continue;
+      const std::size_t o = static_cast<std::size_t>(row) * t.nx + col;
+      count[o] = static_cast<float>(r.count[s]);  // exact below 2^24
+      if (r.count[s] > 0 && std::isfinite(r.best_gsd_cm[s])) gsd[o] = r.best_gsd_cm[s];
+    }
+  io::write_path_atomically(path, [&](const std::string& tmp) {
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+    if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
+    char** opts = nullptr;
+    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+    opts = CSLSetNameValue(opts, "TILED", "YES");
+    // GDAL's GeoTIFF driver has one sample type for all bands, so band 1 (counts, exact
+    // integers) is Float32 like band 2 rather than UInt16.
+    std::unique_ptr<GDALDataset> ds(drv->Create(tmp.c_str(), t.nx, t.ny, 2, GDT_Float32, opts));
+    CSLDestroy(opts);
+    if (!ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+    auto gt = geotransform(t, frame);
+    ds->SetGeoTransform(gt.data());
+    if (!frame.crs_wkt.empty()) ds->SetProjection(frame.crs_wkt.c_str());
+    GDALRasterBand* b1 = ds->GetRasterBand(1);
+    GDALRasterBand* b2 = ds->GetRasterBand(2);
+    b1->SetDescription("seen count");
+    b2->SetDescription("best GSD (cm)");
+    b1->SetNoDataValue(kNoData);
+    b2->SetNoDataValue(kNoData);
+    if (b1->RasterIO(GF_Write, 0, 0, t.nx, t.ny, count.data(), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None ||
+        b2->RasterIO(GF_Write, 0, 0, t.nx, t.ny, gsd.data(), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None)
+      throw_io_error(path, "cannot write GeoTIFF bands");
+    ds.reset();  // flush and close before the rename
+  });
+}
+
+void write_holes_geojson(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
+                         const GeoFrame& frame) {
+  require_raster(t, path);
+  GDALAllRegister();
+  std::vector<std::int32_t> labels;
+  const auto holes = coverage::find_holes(t, r.count, &labels);
+  // Label raster (north-up) in memory: hole rank + 1, 0 elsewhere.
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  std::unique_ptr<GDALDataset> ras(mem->Create("", t.nx, t.ny, 1, GDT_Int32, nullptr));
+  std::vector<std::int32_t> north_up(labels.size(), 0);
+  for (int row = 0; row < t.ny; ++row)
+    for (int col = 0; col < t.nx; ++col) {
+      const std::int32_t l = labels[cell_of(t, col, row)];
+      north_up[static_cast<std::size_t>(row) * t.nx + col] = l >= 0 ? l + 1 : 0;
+    }
+  auto gt = geotransform(t, frame);
+  ras->SetGeoTransform(gt.data());
+  GDALRasterBand* band = ras->GetRasterBand(1);
+  if (band->RasterIO(GF_Write, 0, 0, t.nx, t.ny, north_up.data(), t.nx, t.ny, GDT_Int32, 0, 0) != CE_None)
+    throw Error(ErrorCategory::kInternal, "cannot fill the hole label raster");
+  // Polygonize into memory first (8-connected, like find_holes), then copy each polygon with
+  // its hole's area and cell count into the GeoJSON file.
+  GDALDriver* memv = GetGDALDriverManager()->GetDriverByName("Memory");
+  std::unique_ptr<GDALDataset> mv(memv->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+  OGRLayer* poly = mv->CreateLayer("holes", nullptr, wkbPolygon, nullptr);
+  OGRFieldDefn rank("rank", OFTInteger);
+  poly->CreateField(&rank);
+  char** popts = CSLSetNameValue(nullptr, "8CONNECTED", "8");
+  const CPLErr perr = GDALPolygonize(band, band, poly, 0, popts, nullptr, nullptr);
+  CSLDestroy(popts);
+  if (perr != CE_None) throw Error(ErrorCategory::kInternal, "GDAL polygonize failed: " + std::string(CPLGetLastErrorMsg()));
+  io::write_path_atomically(path, [&](const std::string& tmp) {
+    GDALDriver* gj = GetGDALDriverManager()->GetDriverByName("GeoJSON");
+    if (!gj) throw Error(ErrorCategory::kInternal, "GDAL has no GeoJSON driver");
+    std::unique_ptr<GDALDataset> vec(gj->Create(tmp.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    if (!vec) throw_io_error(path, "cannot create GeoJSON");
+    OGRSpatialReference srs;
+    const bool has_srs = !frame.crs_wkt.empty() && srs.importFromWkt(frame.crs_wkt.c_str()) == OGRERR_NONE;
+    // Coordinates stay in the input's CRS (like coverage.tif); GDAL names it in the "crs" member.
+    OGRLayer* layer = vec->CreateLayer("holes", has_srs ? &srs : nullptr, wkbPolygon, nullptr);
+    if (!layer) throw_io_error(path, "cannot create GeoJSON layer");
+    OGRFieldDefn f_rank("rank", OFTInteger), f_area("area_m2", OFTReal), f_cells("cells", OFTInteger64);
+    layer->CreateField(&f_rank);
+    layer->CreateField(&f_area);
+    layer->CreateField(&f_cells);
+    poly->ResetReading();
+    while (OGRFeature* src = poly->GetNextFeature()) {
+      const int k = src->GetFieldAsInteger(0);
+      OGRFeature* dst = OGRFeature::CreateFeature(layer->GetLayerDefn());
+      dst->SetField(0, k);
+      if (k >= 1 && static_cast<std::size_t>(k) <= holes.size()) {
+        dst->SetField(1, holes[static_cast<std::size_t>(k - 1)].area_m2);
+        dst->SetField(2, static_cast<GIntBig>(holes[static_cast<std::size_t>(k - 1)].cells));
+      }
+      dst->SetGeometry(src->GetGeometryRef());
+      const OGRErr e = layer->CreateFeature(dst);
+      OGRFeature::DestroyFeature(dst);
+      OGRFeature::DestroyFeature(src);
+      if (e != OGRERR_NONE) throw_io_error(path, "cannot write a hole polygon");
+    }
+    vec.reset();
+  });
+}
+
+std::vector<float> hillshade(const coverage::Target& t) {
+  std::vector<float> shade(static_cast<std::size_t>(t.nx) * t.ny, 1.0f);
+  if (!t.is_raster()) return shade;
+  auto z = [&](int i, int j, double fallback) {
+    i = std::clamp(i, 0, t.nx - 1);
+    j = std::clamp(j, 0, t.ny - 1);
+    const std::int32_t s = t.cell_sample[static_cast<std::size_t>(j) * t.nx + i];
+    return s >= 0 ? t.z[s] : fallback;
+  };
+  // Horn's method with the sun at azimuth 315°, altitude 45° (the cartographic convention).
+  const double az = 315.0 * M_PI / 180.0, alt = 45.0 * M_PI / 180.0;
+  const double lx = std::sin(az) * std::cos(alt), ly = std::cos(az) * std::cos(alt), lz = std::sin(alt);
+  const double r = t.resolution_m;
+  for (int j = 0; j < t.ny; ++j)
+    for (int i = 0; i < t.nx; ++i) {
+      const std::int32_t s = t.cell_sample[static_cast<std::size_t>(j) * t.nx + i];
+      if (s < 0) continue;
+      const double c = t.z[s];
+      const double dzdx = ((z(i + 1, j + 1, c) + 2 * z(i + 1, j, c) + z(i + 1, j - 1, c)) -
+                           (z(i - 1, j + 1, c) + 2 * z(i - 1, j, c) + z(i - 1, j - 1, c))) / (8 * r);
+      const double dzdy = ((z(i - 1, j + 1, c) + 2 * z(i, j + 1, c) + z(i + 1, j + 1, c)) -
+                           (z(i - 1, j - 1, c) + 2 * z(i, j - 1, c) + z(i + 1, j - 1, c))) / (8 * r);
+      const Vec3 n = Vec3(-dzdx, -dzdy, 1.0).normalized();
+      shade[static_cast<std::size_t>(j) * t.nx + i] = static_cast<float>(std::max(0.0, n.x() * lx + n.y() * ly + n.z() * lz));
+    }
+  return shade;
+}
+
+}  // namespace vantage::report
