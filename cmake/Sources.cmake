@@ -63,8 +63,10 @@ set(VANTAGE_TEST_SOURCES
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp
   tests/scene/scene_test.cpp
+  tests/scene/leg_clearance_test.cpp
   tests/coverage/visibility_test.cpp
   tests/cli/audit_cli_test.cpp
+  tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
   tests/optimize/zz_experiment_test.cpp
