@@ -40,12 +40,16 @@ struct VisibilityKernel::Impl {
   float bx0 = 0, by0 = 0, bsize = 1;
   int nbx = 0, nby = 0;
   int nblx = 0, nbly = 0;
-  std::vector<std::uint32_t> bucket_start;  // nbx·nby + 1
+  // Each bucket owns whole groups of 16 sample slots (a raster bucket exactly one); a group is
+  // one ray packet, so the hot loop has a fixed trip count of 16 that the compiler vectorises.
+  std::vector<std::uint32_t> bucket_group;  // nbx·nby + 1: groups of bucket b are [bucket_group[b], bucket_group[b+1])
   std::vector<float> bucket_zmin;
-  // Samples in bucket order, float frame.
+  // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding.
   std::vector<float> px, py, pz, qx, qy, qz;  // q = normal
   std::vector<float> area;
-  std::vector<std::uint32_t> id;  // target sample index
+  std::vector<std::int32_t> slot_valid;
+  std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
+  static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
   float zmin = 0;
   Vec3 origin;
   // Culling constants.
@@ -106,8 +110,7 @@ struct VisibilityKernel::Impl {
 
     // Counting sort of samples into buckets; within a bucket samples keep raster order.
     const std::size_t nb = static_cast<std::size_t>(nbx) * nby;
-    std::vector<std::uint32_t> bucket_of(n);
-    bucket_start.assign(nb + 1, 0);
+    std::vector<std::uint32_t> bucket_of(n), bucket_count(nb, 0);
     for (std::size_t s = 0; s < n; ++s) {
       int i, j;
       if (target.is_raster() && target.cell[s] >= 0) {
@@ -118,29 +121,31 @@ struct VisibilityKernel::Impl {
         j = std::clamp(static_cast<int>((target.y[s] - y0) / bs), 0, nby - 1);
       }
       bucket_of[s] = static_cast<std::uint32_t>(j) * nbx + i;
-      ++bucket_start[bucket_of[s] + 1];
+      ++bucket_count[bucket_of[s]];
     }
-    for (std::size_t b = 0; b < nb; ++b) bucket_start[b + 1] += bucket_start[b];
-    std::vector<std::uint32_t> fill(bucket_start.begin(), bucket_start.end() - 1);
-    id.resize(n);
-    for (std::size_t s = 0; s < n; ++s) id[fill[bucket_of[s]]++] = static_cast<std::uint32_t>(s);
-
-    px.resize(n), py.resize(n), pz.resize(n), qx.resize(n), qy.resize(n), qz.resize(n), area.resize(n);
+    bucket_group.assign(nb + 1, 0);
+    for (std::size_t b = 0; b < nb; ++b) bucket_group[b + 1] = bucket_group[b] + (bucket_count[b] + 15) / 16;
+    const std::size_t slots = static_cast<std::size_t>(bucket_group[nb]) * 16;
+    px.assign(slots, 0), py.assign(slots, 0), pz.assign(slots, 0), qx.assign(slots, 0), qy.assign(slots, 0);
+    qz.assign(slots, 1), area.assign(slots, 0), slot_valid.assign(slots, 0), id.assign(slots, kNoSample);
+    std::vector<std::uint32_t> fill(nb);
+    for (std::size_t b = 0; b < nb; ++b) fill[b] = bucket_group[b] * 16;
     bucket_zmin.assign(nb, kInf);
     zmin = kInf;
-    for (std::size_t b = 0; b < nb; ++b) {
-      for (std::uint32_t k = bucket_start[b]; k < bucket_start[b + 1]; ++k) {
-        const std::uint32_t s = id[k];
-        px[k] = static_cast<float>(target.x[s] - origin.x());
-        py[k] = static_cast<float>(target.y[s] - origin.y());
-        pz[k] = static_cast<float>(target.z[s] - origin.z());
-        qx[k] = target.nx_[s];
-        qy[k] = target.ny_[s];
-        qz[k] = target.nz_[s];
-        area[k] = target.area_m2[s];
-        bucket_zmin[b] = std::min(bucket_zmin[b], pz[k]);
-      }
-      zmin = std::min(zmin, bucket_zmin[b]);
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::uint32_t b = bucket_of[s];
+      const std::uint32_t k = fill[b]++;
+      id[k] = static_cast<std::uint32_t>(s);
+      slot_valid[k] = -1;
+      px[k] = static_cast<float>(target.x[s] - origin.x());
+      py[k] = static_cast<float>(target.y[s] - origin.y());
+      pz[k] = static_cast<float>(target.z[s] - origin.z());
+      qx[k] = target.nx_[s];
+      qy[k] = target.ny_[s];
+      qz[k] = target.nz_[s];
+      area[k] = target.area_m2[s];
+      bucket_zmin[b] = std::min(bucket_zmin[b], pz[k]);
+      zmin = std::min(zmin, pz[k]);
     }
   }
 
@@ -161,86 +166,77 @@ struct VisibilityKernel::Impl {
     return {i0, i1, j0, j1};
   }
 
-  struct Lanes {
-    scene::RayPacket16 packet;
-    scene::PacketMask16 mask;
-    std::uint32_t slot[16];
-    float d2[16];
-    int n = 0;
-    Lanes() {
-      for (int k = 0; k < 16; ++k) {
-        packet.tnear[k] = 0.0f;
-        packet.time[k] = 0.0f;
-        packet.mask[k] = 0xFFFFFFFFu;
-        packet.id[k] = static_cast<std::uint32_t>(k);
-        packet.flags[k] = 0;
-      }
-    }
-  };
-
-  // The hot loop. Sink provides on_packet(mask, packet), seen(camera, slot, range_m) and a
-  // footprint counter; it is a template parameter so nothing is dispatched per sample.
+  // The hot loop. Sink provides on_packet(mask, packet), seen(camera, slot, range_m),
+  // footprint(n) and optionally skip(slot); it is a template parameter so nothing is dispatched
+  // per sample.
   template <class Sink>
   std::uint64_t trace_camera(std::uint32_t cam, float cx, float cy, float cz, const BucketRange& br, Sink& sink) const {
-    Lanes L;
+    scene::RayPacket16 packet;
+    scene::PacketMask16 mask;
+    alignas(64) float d2[16];
+    for (int k = 0; k < 16; ++k) {
+      packet.tnear[k] = 0.0f;
+      packet.time[k] = 0.0f;
+      packet.mask[k] = 0xFFFFFFFFu;
+      packet.id[k] = static_cast<std::uint32_t>(k);
+      packet.flags[k] = 0;
+      packet.tfar[k] = 1.0f;
+    }
     std::uint64_t rays = 0;
-    auto flush = [&]() {
-      for (int k = 0; k < 16; ++k) L.mask.valid[k] = k < L.n ? -1 : 0;
-      for (int k = L.n; k < 16; ++k) L.packet.tfar[k] = -kInf;  // unused lanes never read as seen
-      sink.on_packet(L.mask, L.packet);
-      scene.occluded16(L.mask, L.packet, true);
-      rays += static_cast<std::uint64_t>(L.n);
-      for (int k = 0; k < L.n; ++k)
-        if (L.packet.tfar[k] != -kInf) sink.seen(cam, L.slot[k], std::sqrt(L.d2[k]));
-      L.n = 0;
-    };
     for (int jb = br.j0; jb <= br.j1; ++jb) {
       const float ylo = by0 + jb * bsize, yhi = ylo + bsize;
       const float ddy = cy < ylo ? ylo - cy : (cy > yhi ? cy - yhi : 0.0f);
       for (int ib = br.i0; ib <= br.i1; ++ib) {
         const std::size_t b = static_cast<std::size_t>(jb) * nbx + ib;
-        const std::uint32_t s0 = bucket_start[b], s1 = bucket_start[b + 1];
-        if (s0 == s1) continue;
+        const std::uint32_t g0 = bucket_group[b], g1 = bucket_group[b + 1];
+        if (g0 == g1) continue;
         const float hb = cz - bucket_zmin[b];
         if (!(hb > 0)) continue;
         const float xlo = bx0 + ib * bsize, xhi = xlo + bsize;
         const float ddx = cx < xlo ? xlo - cx : (cx > xhi ? cx - xhi : 0.0f);
         const float reach = std::min(hb * tan_half, max_reach);
         if (ddx * ddx + ddy * ddy > reach * reach) continue;
-        for (std::uint32_t s = s0; s < s1; ++s) {
-          const float dx = cx - px[s], dy = cy - py[s], dz = cz - pz[s];
-          if (!(dz > 0)) continue;
-          const float rh2 = dx * dx + dy * dy;
-          if (rh2 > dz * dz * tan2) continue;  // 1. outside the cone (eq. 6)
-          sink.footprint();
-          // Sinks that filter (visible_samples_unless) drop samples before any ray is traced.
-          if constexpr (requires { sink.skip(s); }) {
-            if (sink.skip(s)) continue;
+        for (std::uint32_t g = g0; g < g1; ++g) {
+          const std::size_t s0 = static_cast<std::size_t>(g) * 16;
+          int in_cone = 0, any = 0;
+          // Fixed 16 lanes, branch-free: the four criteria as masks (DESIGN.md's model).
+          for (int k = 0; k < 16; ++k) {
+            const std::size_t s = s0 + k;
+            const float dx = cx - px[s], dy = cy - py[s], dz = cz - pz[s];
+            const float rh2 = dx * dx + dy * dy;
+            const float dd = rh2 + dz * dz;
+            const float dot = qx[s] * dx + qy[s] * dy + qz[s] * dz;
+            bool cone = slot_valid[s] != 0 && dz > 0 && rh2 <= dz * dz * tan2;  // 1. eq. 6
+            // Sinks may drop samples before tracing (incremental coverage: samples others see).
+            if constexpr (requires { sink.skip(std::uint32_t{0}); }) cone = cone && !sink.skip(static_cast<std::uint32_t>(s));
+            const bool ok = cone && dot > 0 && dd <= max_range2 &&                 // 2., 4.
+                            (!limit_incidence || dot * dot >= cos2_inc * dd);      // 2. grazing
+            in_cone += cone;
+            any += ok;
+            mask.valid[k] = ok ? -1 : 0;
+            d2[k] = dd;
+            // 3. the occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
+            const float ox = px[s] + kSurfaceOffsetM * qx[s];
+            const float oy = py[s] + kSurfaceOffsetM * qy[s];
+            const float oz = pz[s] + kSurfaceOffsetM * qz[s];
+            packet.org_x[k] = ox;
+            packet.org_y[k] = oy;
+            packet.org_z[k] = oz;
+            packet.dir_x[k] = cx - ox;
+            packet.dir_y[k] = cy - oy;
+            packet.dir_z[k] = cz - oz;
           }
-          const float dot = qx[s] * dx + qy[s] * dy + qz[s] * dz;
-          if (!(dot > 0)) continue;  // 2. back-facing
-          const float d2 = rh2 + dz * dz;
-          if (d2 > max_range2) continue;  // 4. range / GSD
-          if (limit_incidence && dot * dot < cos2_inc * d2) continue;  // 2. grazing
-          // 3. occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
-          const float ox = px[s] + kSurfaceOffsetM * qx[s];
-          const float oy = py[s] + kSurfaceOffsetM * qy[s];
-          const float oz = pz[s] + kSurfaceOffsetM * qz[s];
-          const int k = L.n++;
-          L.packet.org_x[k] = ox;
-          L.packet.org_y[k] = oy;
-          L.packet.org_z[k] = oz;
-          L.packet.dir_x[k] = cx - ox;
-          L.packet.dir_y[k] = cy - oy;
-          L.packet.dir_z[k] = cz - oz;
-          L.packet.tfar[k] = 1.0f;
-          L.slot[k] = s;
-          L.d2[k] = d2;
-          if (L.n == 16) flush();
+          sink.footprint(in_cone);
+          if (any == 0) continue;
+          for (int k = 0; k < 16; ++k) packet.tfar[k] = 1.0f;
+          sink.on_packet(mask, packet);
+          scene.occluded16(mask, packet, true);
+          rays += static_cast<std::uint64_t>(any);
+          for (int k = 0; k < 16; ++k)
+            if (mask.valid[k] != 0 && packet.tfar[k] != -kInf) sink.seen(cam, static_cast<std::uint32_t>(s0 + k), std::sqrt(d2[k]));
         }
       }
     }
-    if (L.n > 0) flush();
     return rays;
   }
 
@@ -332,7 +328,7 @@ struct AccumulateSink {
   double cur_area = 0;
 
   void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
-  void footprint() { ++footprint_pairs; }
+  void footprint(int n) { footprint_pairs += static_cast<std::uint64_t>(n); }
   void seen(std::uint32_t cam, std::uint32_t slot, float range) {
     ++count[slot];
     if (range < best_range[slot]) best_range[slot] = range;
@@ -356,7 +352,7 @@ struct FilteredListSink {
   const std::uint32_t* skip_mask;
   std::vector<std::uint32_t>* out;
   void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
-  void footprint() {}
+  void footprint(int) {}
   bool skip(std::uint32_t slot) const { return skip_mask[id[slot]] != 0; }
   void seen(std::uint32_t, std::uint32_t slot, float) { out->push_back(id[slot]); }
 };
@@ -365,7 +361,7 @@ struct ListSink {
   const std::uint32_t* id;
   std::vector<std::uint32_t>* out;
   void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
-  void footprint() {}
+  void footprint(int) {}
   void seen(std::uint32_t, std::uint32_t slot, float) { out->push_back(id[slot]); }
 };
 
@@ -377,7 +373,7 @@ struct RecordSink {
     packets->push_back(p);
     masks->push_back(m);
   }
-  void footprint() {}
+  void footprint(int) {}
   void seen(std::uint32_t, std::uint32_t, float) {}
   void end_camera(std::uint32_t) {}
   void finish() {}
@@ -432,6 +428,7 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
   r.first_camera.assign(ns, kNoCamera);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t s = im.id[k];
+    if (s == Impl::kNoSample) continue;
     r.count[s] = count[k];
     r.best_range_m[s] = best_range[k];
     r.first_camera[s] = first[k];
