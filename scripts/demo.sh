@@ -11,4 +11,5 @@ for name in city_small mountains_small; do
   "$bin" audit --mesh "meshes/$name.obj" --waypoints "meshes/$name.waypoints.csv" --out "$out/$name/audit" --samples-csv
 done
 echo
-echo "demo results are in $out/: open $out/*/audit/coverage.png; numbers in coverage.json"
+"$bin" report "$out" --title "vantage demo: sample city and mountains"
+echo "open $out/index.html (images and numbers of every step)"
