@@ -29,6 +29,8 @@ find_package(PROJ REQUIRED CONFIG)
 find_package(pugixml REQUIRED)
 # libzip's CMake package insists on its command-line tools (zipcmp …), which Debian ships
 # separately; pkg-config needs only the library.
+# CGAL (header-only, constrained Delaunay) is used by src/geometry/triangulation.cpp alone.
+find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
@@ -55,13 +57,16 @@ target_link_libraries(vantage
   PUBLIC Eigen3::Eigen
   PRIVATE vantage_warnings embree assimp::assimp TBB::tbb OpenCVParts::OpenCVParts NLopt::nlopt
           nlohmann_json::nlohmann_json spdlog::spdlog GDAL::GDAL PROJ::proj pugixml::pugixml
-          PkgConfig::LIBZIP)
+          PkgConfig::LIBZIP CGAL::CGAL)
 
 add_executable(vantage_cli ${VANTAGE_CLI_SOURCES})
 set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage)
 target_link_libraries(vantage_cli PRIVATE vantage vantage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
                                           spdlog::spdlog TBB::tbb)
+# bench --dem (apps/vantage/bench_dem.cpp) resamples with GDAL and times GDAL's own viewshed.
+target_link_libraries(vantage_cli PRIVATE GDAL::GDAL)
+target_compile_definitions(vantage_cli PRIVATE VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()
@@ -71,7 +76,9 @@ if(VANTAGE_BUILD_TESTS)
   target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(vantage_tests PRIVATE vantage vantage_warnings GTest::gtest_main
                                               nlohmann_json::nlohmann_json
-                                              OpenCVParts::OpenCVParts)
+                                              OpenCVParts::OpenCVParts
+                                              # dem_cli_test writes GeoTIFFs and reads coverage.tif back
+                                              GDAL::GDAL)
   target_compile_definitions(vantage_tests PRIVATE
     VANTAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"

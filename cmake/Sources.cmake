@@ -8,6 +8,8 @@ set(VANTAGE_SOURCES
   src/geometry/polygon.cpp
   src/geometry/height_field.cpp
   src/geometry/procedural.cpp
+  src/geometry/triangulation.cpp
+  src/geometry/extrude.cpp
   # io
   src/io/atomic_file.cpp
   src/io/obj_writer.cpp
@@ -40,9 +42,27 @@ set(VANTAGE_SOURCES
   src/coverage/visibility.cpp
   src/coverage/metrics.cpp
   src/coverage/trajectory.cpp
+  # optimize
+  src/optimize/altitude_params.cpp
+  src/optimize/altitude_constraints.cpp
+  src/optimize/incremental_coverage.cpp
+  src/optimize/altitude_optimizer.cpp
+  src/optimize/plan_evaluation.cpp
+  src/optimize/delaunay.cpp
+  src/optimize/baselines.cpp
+  # plan
+  src/plan/obstacles.cpp
+  src/plan/lattice.cpp
+  src/plan/art_gallery.cpp
+  src/plan/set_cover.cpp
+  src/plan/candidates.cpp
+  src/plan/vantage_sets.cpp
+  src/plan/fill_gaps.cpp
+  src/plan/waypoint_generator.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
+  src/report/html_report.cpp
   src/report/heatmap.cpp
   src/report/heatmap_render.cpp
   src/report/heatmap_labels.cpp
@@ -53,21 +73,39 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/common_options.cpp
   apps/vantage/plan_inputs.cpp
   apps/vantage/cmd_audit.cpp
+  apps/vantage/cmd_optimize.cpp
+  apps/vantage/bench_optimize.cpp
   apps/vantage/cmd_bench.cpp
+  apps/vantage/bench_dem.cpp
+  apps/vantage/cmd_report.cpp
   apps/vantage/cmd_mesh.cpp
+  apps/vantage/cmd_mesh_extrude.cpp
+  apps/vantage/cmd_plan.cpp
+  apps/vantage/bench_setcover.cpp
 )
 
 set(VANTAGE_TEST_SOURCES
   tests/io/georeference_test.cpp
   tests/io/flight_plan_test.cpp
+  tests/core/layering_test.cpp
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp
   tests/scene/scene_test.cpp
+  tests/scene/height_field_scene_test.cpp
+  tests/io/dem_test.cpp
+  tests/cli/dem_cli_test.cpp
   tests/scene/leg_clearance_test.cpp
   tests/coverage/visibility_test.cpp
   tests/cli/audit_cli_test.cpp
   tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
-  tests/optimize/zz_experiment_test.cpp
+  tests/geometry/extrude_test.cpp
+  tests/plan/lattice_test.cpp
+  tests/plan/art_gallery_test.cpp
+  tests/plan/set_cover_test.cpp
+  tests/plan/vantage_sets_test.cpp
+  tests/cli/plan_cli_test.cpp
+  tests/optimize/altitude_constraints_test.cpp
+  tests/optimize/altitude_optimizer_test.cpp
 )

@@ -9,6 +9,7 @@ packages=(
   libnlopt-cxx-dev libtbb-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libgtest-dev libbenchmark-dev
   libgdal-dev libproj-dev libpugixml-dev libzip-dev
+  libcgal-dev libgmp-dev libmpfr-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -214,7 +214,20 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 5)");
   sub->add_flag("--json", opt->json, "One JSON object per scene on stdout");
   sub->add_flag("!--no-scaling", opt->scaling, "Skip the 1-thread run");
-  sub->callback([opt]() { run_bench(*opt); });
+  // --dem [FILE]: the DEM benchmark (bench_dem.cpp) instead of the scenes.
+  auto dem = std::make_shared<DemBenchOptions>();
+  auto* dem_flag = sub->add_option("--dem", dem->dem,
+                                   "Run the DEM benchmark instead: resample FILE (default: the shared Rainier UTM crop), "
+                                   "audit cameras against GDAL's viewshed")
+                       ->expected(0, 1);
+  sub->add_option("--dem-size", dem->size, "DEM benchmark: cells per side after resampling (default 4000)");
+  sub->add_option("--dem-cameras", dem->cameras, "DEM benchmark: cameras (default 200)");
+  sub->callback([opt, dem, dem_flag]() {
+    if (dem_flag->count() == 0) return run_bench(*opt);
+    dem->repeats = opt->repeats;
+    dem->json = opt->json;
+    run_dem_bench(*dem);
+  });
 }
 
 }  // namespace vantage::cli

@@ -135,6 +135,7 @@ void setup_mesh(CLI::App& app) {
   setup_city(*mesh);
   setup_mountains(*mesh);
   setup_plane(*mesh);
+  setup_mesh_extrude(*mesh);
 }
 
 }  // namespace vantage::cli

@@ -20,11 +20,13 @@
 #include "vantage/geometry/extrude.hpp"
 #include "vantage/io/area_geojson.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/io/dem.hpp"
 #include "vantage/io/flight_plan.hpp"
 #include "vantage/io/georeference.hpp"
 #include "vantage/io/mesh.hpp"
 #include "vantage/io/plan_resolve.hpp"
 #include "vantage/io/waypoints_csv.hpp"
+#include "vantage/optimize/altitude_optimizer.hpp"
 #include "vantage/plan/fill_gaps.hpp"
 #include "vantage/plan/obstacles.hpp"
 #include "vantage/plan/waypoint_generator.hpp"
@@ -40,6 +42,7 @@ using nlohmann::json;
 /// paper's Section 2).
 struct PlanSceneInputs {
   std::vector<std::string> meshes;
+  std::string dem;
   std::string up = "z";
   double scale = 1.0;
   std::string obstacles;
@@ -73,10 +76,11 @@ struct PlanScene {
 
 void add_plan_scene_options(CLI::App* app, PlanSceneInputs& in) {
   app->add_option("--mesh", in.meshes, "Mesh file(s) assimp reads; repeatable (default: the plane z = 0, or --obstacles)");
+  app->add_option("--dem", in.dem, "DEM raster GDAL reads (GeoTIFF, ASCII grid …); with --mesh: buildings on terrain");
   app->add_option("--up", in.up, "Up axis of the mesh files: z (default) or y (glTF)")->check(CLI::IsMember({"z", "y"}));
   app->add_option("--scale", in.scale, "Scale factor applied to mesh coordinates (default 1)");
   app->add_option("--obstacles", in.obstacles,
-                  "Prism obstacles: GeoJSON footprints with a `height` (m) or `levels` property; extruded on z = 0");
+                  "Prism obstacles: GeoJSON footprints with a `height` (m) or `levels` property; standing on z = 0, or on --dem");
   app->add_option("--level-height", in.level_height_m, "Metres per level for `levels` (default 3)");
   app->add_option("--ground-margin", in.ground_margin_m,
                   "Without --mesh: the ground plane extends this far beyond the area, metres (default 10)");
@@ -120,7 +124,8 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
     ps.obstacles = plan::read_footprints_geojson(in.obstacles, in.level_height_m);
     ps.inputs.push_back(in.obstacles);
   }
-  if (in.meshes.empty() && ps.area.empty()) {
+  const bool surface_given = !in.meshes.empty() || !in.dem.empty();
+  if (!surface_given && ps.area.empty()) {
     if (ps.obstacles.empty()) throw_usage_error("--area is required without --mesh or --obstacles");
     const auto [lo, hi] = geometry::footprint_bounds(ps.obstacles);
     const Vec2 m = Vec2::Constant(in.ground_margin_m);
@@ -136,9 +141,22 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
     ps.inputs.push_back(path);
     ps.scene.add_mesh(std::move(r.mesh));
   }
-  if (!in.meshes.empty()) ps.georef = io::read_georeference_sidecar(in.meshes.front());
+  if (!in.dem.empty()) {
+    io::Dem dem = io::load_dem(in.dem);
+    if (verbose) std::printf("dem %s: %d x %d cells\n", in.dem.c_str(), dem.heights.nx, dem.heights.ny);
+    ps.inputs.push_back(in.dem);
+    if (!dem.crs_wkt.empty()) ps.georef.emplace(dem.crs_wkt);
+    // Obstacles stand on the terrain: on the lowest DEM height under each footprint.
+    for (auto& p : ps.obstacles) {
+      const double base = geometry::lowest_ground_under(dem.heights, p.footprint);
+      if (std::isnan(base)) throw Error(ErrorCategory::kInput, "obstacle " + p.source + " lies outside the DEM " + in.dem);
+      p.base_z_m = base;
+    }
+    ps.scene.add_height_field(std::move(dem.heights));
+  }
+  if (!in.meshes.empty() && !ps.georef) ps.georef = io::read_georeference_sidecar(in.meshes.front());
   geometry::TriangleMesh built;
-  if (in.meshes.empty()) {
+  if (!surface_given) {
     // The paper's Section 2 setting: flat ground z = 0 over the area (and the obstacles).
     auto [lo, hi] = ps.area.bounds();
     if (!ps.obstacles.empty()) {
@@ -158,9 +176,20 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
   if (!ps.obstacles.empty())
     for (const auto& p : plan::check_obstacles_in_area(ps.obstacles, ps.area)) ps.warnings.push_back("obstacle " + p);
   ps.label = !in.meshes.empty() ? fs::path(in.meshes.front()).filename().string()
+             : !in.dem.empty()       ? fs::path(in.dem).filename().string()
              : !in.obstacles.empty() ? fs::path(in.obstacles).filename().string()
                                      : std::string("plane z = 0");
   return ps;
+}
+
+coverage::SamplingOptions plan_sampling(const std::optional<double>& resolution_m, const geometry::MultiPolygon& area) {
+  coverage::SamplingOptions s;
+  if (resolution_m) {
+    if (!(*resolution_m > 0 && std::isfinite(*resolution_m))) throw_usage_error("--resolution must be a positive number of metres");
+    s.resolution_m = *resolution_m;
+  }
+  s.area = area;
+  return s;
 }
 
 void check_out_dir(const std::string& out) {
@@ -244,6 +273,8 @@ struct WaypointsOptions {
   double z_step_m = 0.0;
   std::uint64_t seed = 1;
   int lattice_trials = 256;
+  bool optimize_altitudes = false;
+  double optimize_seconds = 30.0;
   int threads = 0;
   bool quiet = false;
 };
@@ -277,10 +308,10 @@ void run_waypoints(const WaypointsOptions& o) {
 
   PlanScene ps = build_plan_scene(o.scene, o.target, !o.quiet);
   const auto plan_format = out_plan_format(o.out_plan, o.plan_format, ps.georef.has_value());
-  for (const auto& w : ps.warnings) std::fprintf(stderr, "vantage: warning: %s\n", w.c_str());
-  coverage::SamplingOptions sampling = sampling_options(TargetInputs{"", o.target.resolution_m});
-  sampling.area = ps.area;
-  const auto target = coverage::build_raster_target(ps.scene, sampling);
+  // Art-gallery refuses such obstacles with an error of its own; the others only warn.
+  if (o.method != "art-gallery")
+    for (const auto& w : ps.warnings) std::fprintf(stderr, "vantage: warning: %s\n", w.c_str());
+  const auto target = coverage::build_raster_target(ps.scene, plan_sampling(o.target.resolution_m, ps.area));
   if (!o.quiet) std::printf("target: %zu samples at %.3g m over %.1f m2\n", target.size(), target.resolution_m, ps.area.area());
   coverage::VisibilityKernel kernel(ps.scene, target, vis);
 
@@ -289,23 +320,52 @@ void run_waypoints(const WaypointsOptions& o) {
   const plan::GeneratedWaypoints g = generator->generate(problem);
   const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tg).count();
   if (g.positions.empty()) throw Error(ErrorCategory::kInput, o.method + ": no waypoint was produced");
-  const Audit a = audit(kernel, g.positions);
+  std::vector<Vec3> positions = g.positions;
+  json optimized = nullptr;
+  if (o.optimize_altitudes) {
+    // Issue 4's optimizer on the generated XY: keep the coverage the method reached (or the
+    // target, if lower) and lower the mean height above the surface.
+    const Audit before = audit(kernel, positions);
+    optimize::AltitudeParams ap;
+    ap.zmin_m = o.candidates.zmin_m;
+    ap.zmax_m = o.candidates.zmax_m;
+    ap.clearance_m = o.candidates.clearance_m;
+    ap.separation_m = o.candidates.separation_m;
+    ap.target_coverage = std::min(o.candidates.target_coverage, before.metrics.coverage);
+    ap.seed = o.seed;
+    ap.max_seconds = o.optimize_seconds;
+    std::vector<Vec2> xy;
+    std::vector<double> z0;
+    for (const Vec3& p : positions) xy.push_back(p.head<2>()), z0.push_back(p.z());
+    const optimize::AltitudeConstraints constraints(ps.scene, xy, ap);
+    const auto r = optimize::optimize_altitudes(kernel, constraints, z0);
+    double mean_before = 0.0;
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      mean_before += constraints.height_above_surface(k, positions[k].z()) / static_cast<double>(positions.size());
+      positions[k].z() = r.z[k];
+    }
+    optimized = {{"status", std::string(optimize::status_name(r.status))}, {"coverage_before", before.metrics.coverage},
+                 {"target_coverage", *ap.target_coverage}, {"mean_height_before_m", mean_before},
+                 {"mean_height_after_m", r.mean_height_above_surface_m}, {"evaluations", r.evaluations},
+                 {"seconds", r.seconds}};
+  }
+  const Audit a = audit(kernel, positions);
 
   io::ensure_directory(o.out);
   const fs::path dir(o.out);
-  io::write_waypoints_csv((dir / "waypoints.csv").string(), to_waypoints(g.positions));
+  io::write_waypoints_csv((dir / "waypoints.csv").string(), to_waypoints(positions));
   char title[256];
   std::snprintf(title, sizeof title, "%s - %s: %zu waypoints, coverage %.2f %%", ps.label.c_str(), o.method.c_str(),
-                g.positions.size(), 100.0 * a.metrics.coverage);
-  write_heatmap((dir / "coverage.png").string(), target, a, g.positions, title, false);
+                positions.size(), 100.0 * a.metrics.coverage);
+  write_heatmap((dir / "coverage.png").string(), target, a, positions, title, false);
   if (plan_format) {
-    const auto fp = io::plan_from_waypoints(to_waypoints(g.positions), nullptr, ps.georef ? &*ps.georef : nullptr,
+    const auto fp = io::plan_from_waypoints(to_waypoints(positions), nullptr, ps.georef ? &*ps.georef : nullptr,
                                             surface_query(ps.scene), std::nullopt);
     io::write_flight_plan(o.out_plan, fp, *plan_format);
   }
 
   json j;
-  j["count"] = g.positions.size();
+  j["count"] = positions.size();
   j["method"] = o.method;
   j["bound"] = g.bound ? json(*g.bound) : json(nullptr);
   j["bound_kind"] = g.bound_kind.empty() ? json(nullptr) : json(g.bound_kind);
@@ -327,6 +387,7 @@ void run_waypoints(const WaypointsOptions& o) {
   j["inputs"] = ps.inputs;
   j["obstacles"] = ps.obstacles.size();
   j["waypoints_below_surface"] = a.below_surface;
+  j["altitude_optimizer"] = optimized;
   json details = json::object();
   for (const auto& [k, v] : g.numbers) details[k] = v;
   for (const auto& [k, v] : g.texts) details[k] = v;
@@ -335,13 +396,13 @@ void run_waypoints(const WaypointsOptions& o) {
   warnings.insert(warnings.end(), g.warnings.begin(), g.warnings.end());
   j["warnings"] = warnings;
   json wps = json::array();
-  for (std::size_t k = 0; k < g.positions.size(); ++k)
-    wps.push_back({{"x", g.positions[k].x()}, {"y", g.positions[k].y()}, {"z", g.positions[k].z()},
+  for (std::size_t k = 0; k < positions.size(); ++k)
+    wps.push_back({{"x", positions[k].x()}, {"y", positions[k].y()}, {"z", positions[k].z()},
                    {"seen_area_m2", a.result.camera_seen_area_m2[k]}, {"unique_area_m2", a.result.camera_unique_area_m2[k]}});
   j["waypoints"] = wps;
   write_json((dir / "waypoints.json").string(), j);
 
-  std::printf("%s: %zu waypoints", o.method.c_str(), g.positions.size());
+  std::printf("%s: %zu waypoints", o.method.c_str(), positions.size());
   if (g.bound) std::printf(" (%s bound %.0f)", g.bound_kind == "kershner_lower" ? "Kershner lower" : "Algorithm 1 upper", *g.bound);
   std::printf(", audited coverage %.2f %% of %.1f m2, %.2f s\n", 100.0 * a.metrics.coverage, a.metrics.target_area_m2,
               j["seconds"].get<double>());
@@ -391,9 +452,7 @@ void run_fill_gaps(const FillGapsOptions& o) {
   std::vector<Vec3> positions;
   for (const auto& w : original) positions.push_back(w.position);
 
-  coverage::SamplingOptions sampling = sampling_options(TargetInputs{"", o.target.resolution_m});
-  sampling.area = ps.area;
-  const auto target = coverage::build_raster_target(ps.scene, sampling);
+  const auto target = coverage::build_raster_target(ps.scene, plan_sampling(o.target.resolution_m, ps.area));
   coverage::VisibilityKernel kernel(ps.scene, target, vis);
   const plan::FillGapsResult r = plan::plan_fill_gaps(kernel, ps.scene, ps.area, positions, params, o.closed);
   const Audit a = audit(kernel, r.route);
@@ -468,7 +527,10 @@ void setup_waypoints(CLI::App& plan) {
   sub->add_option("--altitude", o->altitude_m, "Lattice: height above the highest surface, metres (default --zmax)");
   sub->add_option("--z-step", o->z_step_m, "Lattice: sweep the height down in these steps while the count holds (0 = off)");
   sub->add_option("--lattice-trials", o->lattice_trials, "Lattice: random (λ, x0, y0) trials per polygon (default 256)");
-  sub->add_option("--seed", o->seed, "Random seed of the lattice search (default 1)");
+  sub->add_option("--seed", o->seed, "Random seed of the lattice search and the altitude optimizer (default 1)");
+  sub->add_flag("--optimize-altitudes", o->optimize_altitudes,
+                "Then lower each waypoint's altitude with the altitude optimizer, keeping the coverage reached");
+  sub->add_option("--optimize-seconds", o->optimize_seconds, "Time budget of --optimize-altitudes, seconds (default 30)");
   sub->add_option("--threads", o->threads, "Worker threads (default 0 = all cores)");
   sub->add_flag("-q,--quiet", o->quiet, "Print only the result lines");
   sub->callback([o] { run_waypoints(*o); });

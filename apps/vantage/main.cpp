@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
   vantage::cli::setup_mesh(app);
   app.set_version_flag("--version", "vantage 0.1.0");
   vantage::cli::setup_audit(app);
+  vantage::cli::setup_optimize(app);
   vantage::cli::setup_bench(app);
+  vantage::cli::setup_report(app);
+  vantage::cli::setup_plan(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

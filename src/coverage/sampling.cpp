@@ -51,8 +51,14 @@ void mark_inside(const geometry::MultiPolygon& area, Target& t) {
 
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options) {
   const Aabb3& sb = scene.bounds();
+  // Default area: the frame's extent, else the scene's XY bounds. (The bounds of a DEM run
+  // from its first to its last cell centre, so as the area of a DEM's own frame they would put
+  // the centres of its north row and east column on the boundary, outside.)
+  const auto& fr = options.frame;
   geometry::MultiPolygon area =
-      options.area ? *options.area : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
+      options.area ? *options.area
+      : fr         ? geometry::rectangle({fr->x0, fr->y0}, {fr->x0 + fr->nx * fr->resolution_m, fr->y0 + fr->ny * fr->resolution_m})
+                   : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
   if (area.empty()) throw_usage_error("the area of interest is empty");
   const double r = options.frame              ? options.frame->resolution_m
                    : options.resolution_m > 0.0 ? options.resolution_m

@@ -1,5 +1,6 @@
 #include "vantage/geometry/extrude.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,6 +51,41 @@ TriangleMesh ground_rectangle(const Vec2& min, const Vec2& max, double z_m) {
   m.add_quad(Vec3(min.x(), min.y(), z_m), Vec3(max.x(), min.y(), z_m), Vec3(max.x(), max.y(), z_m),
              Vec3(min.x(), max.y(), z_m));
   return m;
+}
+
+TriangleMesh height_field_mesh(const HeightField& field) {
+  TriangleMesh m;
+  std::vector<std::int64_t> index(field.z.size(), -1);
+  auto vertex = [&](int i, int j) {
+    auto& id = index[static_cast<std::size_t>(j) * field.nx + i];
+    if (id < 0) {
+      id = static_cast<std::int64_t>(m.vertices.size());
+      m.vertices.push_back(field.point(i, j));
+    }
+    return static_cast<std::uint32_t>(id);
+  };
+  for (int j = 0; j + 1 < field.ny; ++j)
+    for (int i = 0; i + 1 < field.nx; ++i) {
+      if (!field.valid(i, j) || !field.valid(i + 1, j) || !field.valid(i + 1, j + 1) || !field.valid(i, j + 1)) continue;
+      const auto a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
+      m.triangles.push_back({a, b, c});
+      m.triangles.push_back({a, c, d});
+    }
+  return m;
+}
+
+double lowest_ground_under(const HeightField& field, const Polygon& footprint) {
+  Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
+  for (const Vec2& v : footprint.outer) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const int i0 = std::max(0, static_cast<int>(std::floor((lo.x() - field.x0) / field.dx)) - 1);
+  const int i1 = std::min(field.nx - 1, static_cast<int>(std::ceil((hi.x() - field.x0) / field.dx)) + 1);
+  const int j0 = std::max(0, static_cast<int>(std::floor((lo.y() - field.y0) / field.dy)) - 1);
+  const int j1 = std::min(field.ny - 1, static_cast<int>(std::ceil((hi.y() - field.y0) / field.dy)) + 1);
+  double z = INFINITY;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      if (field.valid(i, j)) z = std::min(z, static_cast<double>(field.at(i, j)));
+  return std::isfinite(z) ? z : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::pair<Vec2, Vec2> footprint_bounds(const std::vector<Prism>& prisms) {

@@ -94,7 +94,7 @@ PolygonTriangulation triangulate_polygon(const Polygon& polygon) {
       const std::uint32_t b = out.ring_start[r], e = out.ring_start[r + 1];
       for (std::uint32_t v = b; v < e; ++v) cdt.insert_constraint(handles[v], handles[v + 1 < e ? v + 1 : b]);
     }
-  } catch (const CGAL::Intersection_of_constraints_exception&) {
+  } catch (const Cdt::Intersection_of_constraints_exception&) {
     throw Error(ErrorCategory::kInput, "triangulation: polygon rings cross or touch each other");
   }
   // A vertex lying on another ring's edge splits that edge without a crossing; it still makes

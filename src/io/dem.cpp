@@ -59,7 +59,9 @@ GDALDataset* warp_to_utm(GDALDataset* src, const std::string& path, int& epsg) {
 }  // namespace
 
 Dem load_dem(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw_io_error(path, "no such file");
+  // GDAL's virtual file systems (/vsimem/, /vsizip/, /vsicurl/ …) are not on the disk.
+  const bool virtual_path = path.rfind("/vsi", 0) == 0;
+  if (!virtual_path && !std::filesystem::exists(path)) throw_io_error(path, "no such file");
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's messages become our one-line errors
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));

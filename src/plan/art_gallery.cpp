@@ -182,6 +182,7 @@ void ArtGalleryParams::validate() const {
   if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
   if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
     throw_usage_error("the ground relief c must be 0 or positive metres");
+  if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
 }
 
 ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles,
@@ -248,7 +249,7 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
         // d̂ = max{d_e, d_l}, d_e to the farthest corner of the top face.
         g.rule = AltitudeRule::kLine13;
         g.reach = std::max(d_l, max_distance(tri.vertices[v], obstacle->footprint.outer));
-        g.z = std::max(params.zmin_m, obstacle->top_z_m() + params.c2_m + g.reach / tan_half);
+        g.z = std::max(params.zmin_m, obstacle->top_z_m() - params.datum_z_m + params.c2_m + g.reach / tan_half);
       }
       place(tri.vertices[v], g);
     }
@@ -265,7 +266,7 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
         Guard g;
         g.rule = AltitudeRule::kLine13;
         g.reach = std::max(d_l, max_distance(roof.vertices[v], o->footprint.outer));
-        g.z = std::max(params.zmin_m, o->top_z_m() + params.c2_m + g.reach / tan_half);
+        g.z = std::max(params.zmin_m, o->top_z_m() - params.datum_z_m + params.c2_m + g.reach / tan_half);
         place(roof.vertices[v], g);
       }
     }
@@ -278,14 +279,14 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
   // the cone then may not reach the whole fan of that vertex.
   for (const auto& [xy, g] : placed) {
     ArtGalleryWaypoint w;
-    w.position = Vec3(xy.first, xy.second, std::min(g.z, params.zmax_m));
+    w.position = Vec3(xy.first, xy.second, params.datum_z_m + std::min(g.z, params.zmax_m));
     w.rule = g.rule;
     w.reach_m = g.reach;
     w.clamped = g.z > params.zmax_m;
     if (w.clamped) {
       char buf[200];
       std::snprintf(buf, sizeof buf, "waypoint at (%.2f, %.2f) needs z %.2f m > zmax %.2f m; clamped, so it may not see its whole fan",
-                    xy.first, xy.second, g.z, params.zmax_m);
+                    xy.first, xy.second, params.datum_z_m + g.z, params.datum_z_m + params.zmax_m);
       result.warnings.emplace_back(buf);
     }
     result.waypoints.push_back(w);

@@ -140,7 +140,7 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
 }
 
 LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radius, const LatticeParams& p,
-                                  std::uint64_t stream) {
+                                  std::uint64_t stream, const TriangularLattice* previous) {
   const auto edges = polygon_edges(polygon);
   Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
   for (const auto& e : edges) lo = lo.cwiseMin(e.a), hi = hi.cwiseMax(e.a);
@@ -163,6 +163,15 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
       const Vec2 o = anchor + u * a + v * b;
       lat.x0_m = o.x(), lat.y0_m = o.y();
     }
+    const std::size_t n = covering(edges, lo, hi, lat).size();
+    if (n < best.count) best.count = n, best.lattice = lat;
+  }
+  if (previous) {
+    // The sweep's previous best, shrunk about the area's centre to the new radius: a 1 m step
+    // keeps its arrangement, which a fresh random draw would rarely find again.
+    TriangularLattice lat = *previous;
+    const Vec2 c = 0.5 * (lo + hi), o = c + (radius / previous->radius_m) * (Vec2(lat.x0_m, lat.y0_m) - c);
+    lat.x0_m = o.x(), lat.y0_m = o.y(), lat.radius_m = radius;
     const std::size_t n = covering(edges, lo, hi, lat).size();
     if (n < best.count) best.count = n, best.lattice = lat;
   }
@@ -212,14 +221,15 @@ LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticePara
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
   const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
-  auto solve = [&](double height) {
+  auto solve = [&](double height, const LatticeResult* previous) {
     LatticeResult r;
     r.height_m = height;
     r.radius_m = height * tan_half;
     for (std::size_t k = 0; k < area.polygons.size(); ++k) {
       // The same random stream per polygon at every height: a sweep step then differs only by
       // scale, and the counts it compares are not noise.
-      r.polygons.push_back(best_lattice(area.polygons[k], r.radius_m, params, k));
+      r.polygons.push_back(
+          best_lattice(area.polygons[k], r.radius_m, params, k, previous ? &previous->polygons[k].lattice : nullptr));
       r.kershner += r.polygons.back().kershner;
       r.expected += r.polygons.back().expected;
     }
@@ -230,12 +240,12 @@ LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticePara
     for (const auto& p : r.polygons) n += p.count;
     return n;
   };
-  LatticeResult best = solve(params.height_m);
+  LatticeResult best = solve(params.height_m, nullptr);
   const std::size_t n0 = total(best);
   std::vector<LatticeSweepStep> sweep{{params.height_m, n0}};
   if (params.z_step_m > 0.0) {
     for (double h = params.height_m - params.z_step_m; h >= params.min_height_m - 1e-9; h -= params.z_step_m) {
-      LatticeResult r = solve(h);
+      LatticeResult r = solve(h, &best);
       const std::size_t n = total(r);
       sweep.push_back({h, n});
       if (n > n0) break;

@@ -69,7 +69,11 @@ class ArtGalleryGenerator final : public WaypointGenerator {
 
   GeneratedWaypoints generate(const PlanningProblem& problem) const override {
     ArtGalleryParams p = params_;
-    p.ground_relief_m = ground_relief(problem);
+    const auto [lowest, highest] = ground_range(problem);
+    // On flat ground at z = 0 this is the paper's setting exactly (datum 0, c = 0); elsewhere
+    // the scene is measured from its lowest ground, and c is the relief above it.
+    p.datum_z_m = lowest;
+    p.ground_relief_m = std::max(std::abs(lowest - p.datum_z_m), std::abs(highest - p.datum_z_m));
     const ArtGalleryResult r = plan_art_gallery(*problem.area, *problem.obstacles, p);
     GeneratedWaypoints g;
     std::size_t line11 = 0, line13 = 0, clamped = 0;
@@ -82,6 +86,7 @@ class ArtGalleryGenerator final : public WaypointGenerator {
     g.bound_kind = "algorithm1_upper";
     g.numbers = {{"upper_bound", static_cast<double>(r.bound)},
                  {"ground_relief_c_m", p.ground_relief_m},
+                 {"datum_z_m", p.datum_z_m},
                  {"c2_m", p.c2_m},
                  {"waypoints_line11", static_cast<double>(line11)},
                  {"waypoints_line13", static_cast<double>(line13)},
@@ -102,21 +107,39 @@ class ArtGalleryGenerator final : public WaypointGenerator {
   }
 
  private:
-  // c of Algorithm 1: the largest |z| of the target off the obstacles' footprints.
-  static double ground_relief(const PlanningProblem& problem) {
+  // Lowest and highest ground of the target, off the obstacles' footprints (for c). Samples
+  // within a cell's half-diagonal of a footprint are left out too: on a wall line the top-surface
+  // query may return the roof, which is no ground relief.
+  static std::pair<double, double> ground_range(const PlanningProblem& problem) {
     const auto& t = problem.kernel->target();
-    double c = 0.0;
+    const double margin = t.resolution_m * 0.7072;
+    struct Box {
+      Vec2 lo, hi;
+    };
+    std::vector<Box> boxes;
+    for (const auto& o : *problem.obstacles) {
+      Box b{Vec2::Constant(INFINITY), Vec2::Constant(-INFINITY)};
+      for (const Vec2& v : o.footprint.outer) b.lo = b.lo.cwiseMin(v), b.hi = b.hi.cwiseMax(v);
+      boxes.push_back({b.lo - Vec2::Constant(margin), b.hi + Vec2::Constant(margin)});
+    }
+    double lo = INFINITY, hi = -INFINITY;
     for (std::size_t s = 0; s < t.size(); ++s) {
       const Vec2 p(t.x[s], t.y[s]);
-      bool on_obstacle = false;
-      for (const auto& o : *problem.obstacles)
-        if (geometry::ring_contains(o.footprint.outer, p)) {
-          on_obstacle = true;
-          break;
+      bool near_obstacle = false;
+      for (std::size_t k = 0; k < boxes.size() && !near_obstacle; ++k) {
+        if (p.x() < boxes[k].lo.x() || p.y() < boxes[k].lo.y() || p.x() > boxes[k].hi.x() || p.y() > boxes[k].hi.y()) continue;
+        const auto& ring = (*problem.obstacles)[k].footprint.outer;
+        near_obstacle = geometry::ring_contains(ring, p);
+        for (std::size_t e = 0; e < ring.size() && !near_obstacle; ++e) {
+          const Vec2 a = ring[e], b = ring[(e + 1) % ring.size()], ab = b - a;
+          const double u = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+          near_obstacle = (a + u * ab - p).norm() <= margin;
         }
-      if (!on_obstacle) c = std::max(c, std::abs(t.z[s]));
+      }
+      if (!near_obstacle) lo = std::min(lo, t.z[s]), hi = std::max(hi, t.z[s]);
     }
-    return c;
+    if (!(lo <= hi)) return {0.0, 0.0};  // all samples on obstacles
+    return {lo, hi};
   }
 
   ArtGalleryParams params_;

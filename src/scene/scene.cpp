@@ -46,6 +46,7 @@ struct Scene::Impl {
   std::vector<geometry::HeightField> fields;
   std::vector<GeomInfo> geoms;
   std::vector<std::vector<GridTile>> tiles;  // per field
+  std::vector<unsigned> field_geom;           // per field: its grid's geometry id, else its triangles'
   Vec3 origin = Vec3::Zero();
   Aabb3 bounds;
   std::size_t triangles = 0;
@@ -57,6 +58,52 @@ struct Scene::Impl {
   }
 
   Vec3 to_input(float x, float y, float z) const { return origin + Vec3(x, y, z); }
+
+  // The highest DEM surface under (x, y), evaluated on the height fields themselves: (z, up
+  // normal, field index). A vertical ray through a DEM's boundary (its outer edge, the rim of a
+  // nodata hole) meets an edge or a vertex exactly, where Embree's edge tests go either way —
+  // and the DEM's own cell centres, the audit's default samples, are all vertices. Measured on a
+  // 9 × 6 DEM: every boundary vertex missed. This answer does not depend on rounding.
+  struct FieldTop {
+    double z;
+    Vec3 normal;
+    std::size_t field;
+  };
+  std::optional<FieldTop> field_top(double x, double y) const {
+    std::optional<FieldTop> best;
+    constexpr double kOnLine = 1e-9;  // in cells: a point this close to a cell edge lies on it
+    for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+      const auto& f = fields[fi];
+      const double u = (x - f.x0) / f.dx, v = (y - f.y0) / f.dy;
+      if (!(u >= -kOnLine && v >= -kOnLine && u <= f.nx - 1 + kOnLine && v <= f.ny - 1 + kOnLine)) continue;
+      const int iu = static_cast<int>(std::floor(u)), jv = static_cast<int>(std::floor(v));
+      // On a cell edge the point belongs to the cells on both sides; the first complete one
+      // answers (the surface is continuous across shared edges).
+      bool found = false;
+      for (int j = jv; j >= jv - 1 && !found; --j)
+        for (int i = iu; i >= iu - 1 && !found; --i) {
+          if (i < 0 || j < 0 || i > f.nx - 2 || j > f.ny - 2) continue;
+          const double s = u - i, t = v - j;
+          if (s < -kOnLine || t < -kOnLine || s > 1 + kOnLine || t > 1 + kOnLine) continue;
+          if (!(f.valid(i, j) && f.valid(i + 1, j) && f.valid(i + 1, j + 1) && f.valid(i, j + 1))) continue;
+          const double z00 = f.at(i, j), z10 = f.at(i + 1, j), z11 = f.at(i + 1, j + 1), z01 = f.at(i, j + 1);
+          double z;
+          Vec3 n;
+          if (s + t <= 1.0) {  // triangle v0 v1 v3 of Embree's split (add_cell)
+            z = z00 + s * (z10 - z00) + t * (z01 - z00);
+            n = Vec3(-(z10 - z00) / f.dx, -(z01 - z00) / f.dy, 1.0);
+          } else {  // triangle v2 v3 v1
+            z = z11 + (1.0 - s) * (z01 - z11) + (1.0 - t) * (z10 - z11);
+            n = Vec3(-(z11 - z01) / f.dx, -(z11 - z10) / f.dy, 1.0);
+          }
+          if (!best || z > best->z) best = FieldTop{z, n.normalized(), fi};
+          found = true;
+        }
+    }
+    return best;
+  }
+  // A ray hit this much below the DEM surface went through a DEM boundary it should have hit.
+  static constexpr double kBelowFieldM = 0.01;
 
   // Geometric normal: for triangles in double from the stored mesh (Embree's Ng is float and
   // unnormalised); for grids Embree's Ng, which is exact for the quad half it hit.
@@ -96,6 +143,17 @@ namespace {
 // small enough that a nodata speck turns only a few thousand cells into triangles.
 constexpr int kTileCells = 64;
 
+// Embree splits a grid cell (i,j) (i+1,j) (i+1,j+1) (i,j+1) = v0 v1 v2 v3 like a quad, into the
+// triangles (v0, v1, v3) and (v2, v3, v1): along the diagonal (i+1,j)–(i,j+1). The triangles of
+// nodata tiles and the point query use the same split, so that the surface is one and the same
+// whether a tile became a grid or triangles.
+void add_cell(geometry::TriangleMesh& m, const Vec3& v0, const Vec3& v1, const Vec3& v2, const Vec3& v3) {
+  const auto base = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), {v0, v1, v2, v3});
+  m.triangles.push_back({base, base + 1, base + 3});
+  m.triangles.push_back({base + 2, base + 3, base + 1});
+}
+
 // Splits a DEM into complete tiles (grid primitives) and triangles for the complete cells of
 // tiles that contain nodata.
 void split_field(const geometry::HeightField& f, std::vector<GridTile>& full, geometry::TriangleMesh& partial) {
@@ -116,7 +174,7 @@ void split_field(const geometry::HeightField& f, std::vector<GridTile>& full, ge
       for (int j = tj; j < tj + h - 1; ++j)
         for (int i = ti; i < ti + w - 1; ++i)
           if (f.valid(i, j) && f.valid(i + 1, j) && f.valid(i + 1, j + 1) && f.valid(i, j + 1))
-            partial.add_quad(f.point(i, j), f.point(i + 1, j), f.point(i + 1, j + 1), f.point(i, j + 1));
+            add_cell(partial, f.point(i, j), f.point(i + 1, j), f.point(i + 1, j + 1), f.point(i, j + 1));
     }
 }
 }  // namespace
@@ -137,8 +195,10 @@ void Scene::commit() {
     geometry::TriangleMesh partial;
     split_field(im.fields[f], im.tiles[f], partial);
     for (const auto& t : im.tiles[f]) im.triangles += 2 * static_cast<std::size_t>(t.w - 1) * (t.h - 1);
+    im.field_geom.push_back(0);
     if (!partial.triangles.empty()) {
       im.triangles += partial.triangles.size();
+      im.field_geom[f] = static_cast<unsigned>(im.meshes.size());  // meshes are attached first, by index
       im.meshes.push_back(std::move(partial));
     }
   }
@@ -191,6 +251,7 @@ void Scene::commit() {
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(im.geoms.size()));
+    im.field_geom[f] = static_cast<unsigned>(im.geoms.size());
     im.geoms.push_back({true, f});
     rtcReleaseGeometry(geom);
   }
@@ -265,8 +326,17 @@ std::optional<Hit> Scene::closest_hit(const Vec3& ray_origin, const Vec3& dir, d
 }
 
 std::optional<Hit> Scene::top_surface(double x, double y) const {
-  const double top = impl_->bounds.max.z() + 1.0;
+  const auto& im = *impl_;
+  const double top = im.bounds.max.z() + 1.0;
   auto hit = closest_hit(Vec3(x, y, top), Vec3(0, 0, -1));
+  if (const auto f = im.field_top(x, y); f && (!hit || hit->position.z() < f->z - Impl::kBelowFieldM)) {
+    Hit h;
+    h.position = Vec3(x, y, f->z);
+    h.normal = f->normal;
+    h.distance = top - f->z;
+    h.geometry = im.field_geom[f->field];
+    return h;
+  }
   return hit;
 }
 
@@ -304,6 +374,18 @@ void Scene::top_surface_many(std::size_t n, const double* x, const double* y, do
       rtcIntersect16(valid, im.scene, &ctx, &rh);
       for (std::size_t k = 0; k < m; ++k) {
         const std::size_t s = b + k;
+        if (!im.fields.empty()) {
+          const auto f = im.field_top(x[s], y[s]);
+          const bool missed = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID;
+          if (f && (missed || im.origin.z() + static_cast<double>(top) - static_cast<double>(rh.ray.tfar[k]) <
+                                  f->z - Impl::kBelowFieldM)) {
+            z[s] = f->z;
+            nx[s] = static_cast<float>(f->normal.x());
+            ny[s] = static_cast<float>(f->normal.y());
+            nz[s] = static_cast<float>(f->normal.z());
+            continue;
+          }
+        }
         if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
           z[s] = std::numeric_limits<double>::quiet_NaN();
           nx[s] = ny[s] = 0.0f;
@@ -355,8 +437,9 @@ void grid_point_query(PointQueryData* data, RTCPointQueryFunctionArguments* args
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const Vec3 a = f.point(i, j) - o, b = f.point(i + 1, j) - o, c = f.point(i + 1, j + 1) - o, d = f.point(i, j + 1) - o;
-      consider(data, args, a, b, c);
-      consider(data, args, a, c, d);
+      // Embree's split of a grid cell (see add_cell).
+      consider(data, args, a, b, d);
+      consider(data, args, c, d, b);
     }
 }
 

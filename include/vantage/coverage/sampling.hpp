@@ -17,7 +17,7 @@ struct RasterFrame {
 
 struct SamplingOptions {
   double resolution_m = 0.0;                   ///< cell size; 0 = default_resolution()
-  std::optional<geometry::MultiPolygon> area;  ///< area of interest; default: the scene's XY bounds
+  std::optional<geometry::MultiPolygon> area;  ///< area of interest; default: the frame's extent, else the scene's XY bounds
   std::size_t max_samples = 50'000'000;        ///< refuse finer rasters (memory guard)
   std::optional<RasterFrame> frame;            ///< use this raster (resolution_m is then ignored)
 };

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/geometry/height_field.hpp"
 #include "vantage/geometry/polygon.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
 
@@ -28,6 +29,14 @@ TriangleMesh extrude_prism(const Prism& prism);
 
 /// A flat up-facing rectangle [min, max] at height z_m (two triangles).
 TriangleMesh ground_rectangle(const Vec2& min, const Vec2& max, double z_m = 0.0);
+
+/// A height field as an up-facing grid mesh (two triangles per cell whose four samples are
+/// valid; nodata cells stay open). O(cells).
+TriangleMesh height_field_mesh(const HeightField& field);
+
+/// The lowest valid height-field sample within one cell of the footprint's bounding box, so that
+/// walls standing on it reach the ground everywhere under the footprint; NaN when none.
+double lowest_ground_under(const HeightField& field, const Polygon& footprint);
 
 /// Bounds of all footprints as (min, max); both NaN when `prisms` is empty.
 std::pair<Vec2, Vec2> footprint_bounds(const std::vector<Prism>& prisms);

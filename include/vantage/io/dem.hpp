@@ -24,6 +24,7 @@ struct Dem {
 /// (bilinear), so heights and cells are in metres; `reprojected_from` says so.
 /// Reads band 1; nodata (the band's nodata value, and non-finite values) becomes NaN.
 /// Throws vantage::Error naming the file: unreadable, rotated geotransform, all nodata.
+/// `path` may be a GDAL virtual path (/vsimem/…, /vsizip/…).
 Dem load_dem(const std::string& path);
 
 }  // namespace vantage::io

@@ -28,6 +28,10 @@ struct ArtGalleryParams {
   /// c: the ground's relief, |z_g| ≤ c off the obstacles (Table 4: c = 0.2 m). The CLI measures
   /// it on the target.
   double ground_relief_m = 0.2;
+  /// The paper's z = 0: every altitude of Step II (Zmin, Zmax, c, b) is measured from this local
+  /// z. The CLI takes the lowest ground sample, so that a scene on terrain far above the datum
+  /// of its coordinates is handled as the paper's flat-ground scene shifted up.
+  double datum_z_m = 0.0;
   /// Throws vantage::Error (kUsage) naming the CLI option that is out of range.
   void validate() const;
 };

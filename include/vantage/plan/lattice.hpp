@@ -46,7 +46,8 @@ struct LatticeParams {
   double z_step_m = 0.0;
   double min_height_m = 4.0;
   /// Random (λ, x0, y0) trials per polygon and height; the first trial is λ = 0 at the
-  /// polygon's first vertex, so that results are reproducible and never worse than that.
+  /// polygon's first vertex, so that results are reproducible and never worse than that. Each
+  /// sweep step also tries the previous step's best, scaled to the new radius.
   int trials = 256;
   std::uint64_t seed = 1;
   /// Throws vantage::Error (kUsage) naming the CLI option that is out of range.

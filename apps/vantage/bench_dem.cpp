@@ -1,0 +1,351 @@
+// vantage bench --dem: issue 3's benchmark. A real DEM resampled to 4000 × 4000 cells: load and
+// build time and peak memory, then the audit kernel against GDAL's own viewshed
+// (GDALViewshedGenerate, in-process, one call per observer) on the same DEM and cameras in the
+// same run, each viewshed masked by the camera cone: times, their ratio and the cell agreement.
+// GDAL is called here directly because GDAL itself is what is measured.
+#include <gdal_alg.h>
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+#include <malloc.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/core/parallel.hpp"
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/io/dem.hpp"
+#include "vantage/scene/scene.hpp"
+
+#ifndef VANTAGE_SHARED_DATA
+#define VANTAGE_SHARED_DATA "../shared/data"
+#endif
+
+namespace vantage::cli {
+namespace {
+
+// The resampled DEM lives in GDAL's in-memory file system: load_dem reads it like a file, and
+// GDAL's viewshed reads the very same raster.
+constexpr const char* kMemPath = "/vsimem/vantage_bench_dem.tif";
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Resident / peak resident set size of this process, MB (Linux /proc).
+double proc_status_mb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k(key);
+  while (std::getline(in, line))
+    if (line.compare(0, k.size(), k) == 0) return std::stod(line.substr(k.size() + 1)) / 1024.0;
+  return 0.0;
+}
+
+// Returns freed memory and restarts the VmHWM peak (Linux: 5 in clear_refs), so the peak after
+// the build is that of load + build on top of what was resident before.
+void reset_peak_rss() {
+  malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct GdalCloser {
+  void operator()(GDALDataset* d) const { GDALClose(GDALDataset::ToHandle(d)); }
+};
+using DatasetPtr = std::unique_ptr<GDALDataset, GdalCloser>;
+
+DatasetPtr open_raster(const std::string& path) {
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  DatasetPtr ds(GDALDataset::FromHandle(GDALOpen(path.c_str(), GA_ReadOnly)));
+  CPLPopErrorHandler();
+  if (!ds) throw_input_error(path, 0, "GDAL cannot read it as a raster: " + std::string(CPLGetLastErrorMsg()));
+  return ds;
+}
+
+// gdal_translate -outsize N N -r bilinear -ot Float32 into kMemPath (tiled, uncompressed).
+void resample_to_memory(const std::string& path, int size) {
+  DatasetPtr src = open_raster(path);
+  if (const OGRSpatialReference* srs = src->GetSpatialRef(); !srs || !srs->IsProjected())
+    throw_input_error(path, 0, "bench --dem needs a DEM in a projected (metric) CRS; warp it first (gdalwarp -t_srs EPSG:326xx)");
+  const std::string n = std::to_string(size);
+  const char* argv[] = {"-of", "GTiff", "-outsize", n.c_str(), n.c_str(), "-r", "bilinear", "-ot", "Float32",
+                        "-co", "TILED=YES", nullptr};
+  GDALTranslateOptions* opts = GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr);
+  int usage_error = 0;
+  DatasetPtr out(GDALDataset::FromHandle(GDALTranslate(kMemPath, GDALDataset::ToHandle(src.get()), opts, &usage_error)));
+  GDALTranslateOptionsFree(opts);
+  if (!out) throw_input_error(path, 0, "cannot resample: " + std::string(CPLGetLastErrorMsg()));
+}
+
+struct Camera {
+  Vec3 p;             // position (DEM CRS), over a cell centre
+  int col = 0, row = 0;  // that cell, GDAL order (row 0 north)
+  double bound_m = 0;  // radius that holds the whole cone footprint on this terrain
+};
+
+// Heights of the square window of cells within `radius` of (col, row), north-first, clipped to
+// the raster; returns the window's first column and row.
+std::vector<float> read_window(GDALRasterBand* band, int col, int row, int radius_cells, int& c0, int& r0, int& w, int& h) {
+  c0 = std::max(0, col - radius_cells);
+  r0 = std::max(0, row - radius_cells);
+  w = std::min(band->GetXSize(), col + radius_cells + 1) - c0;
+  h = std::min(band->GetYSize(), row + radius_cells + 1) - r0;
+  std::vector<float> z(static_cast<std::size_t>(w) * h);
+  if (band->RasterIO(GF_Read, c0, r0, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+    throw Error(ErrorCategory::kInternal, "cannot read the resampled DEM");
+  return z;
+}
+
+// The cone reaches farther over terrain that falls away from the camera (R = (z_cam − z)·tan α/2,
+// eq. 6): grow a window from twice the flat-ground radius until the cone over its lowest cell
+// fits in it. (A cliff just outside the window could still reach farther; such cells have no
+// sample and are left out on both sides.) `limit_m` keeps neighbouring windows apart.
+double cone_bound(GDALRasterBand* band, const Camera& cam, double agl_m, double cell, double tan_half, double limit_m) {
+  double radius = std::min(2.0 * agl_m * tan_half, limit_m);
+  for (;;) {
+    int c0, r0, w, h;
+    const auto z = read_window(band, cam.col, cam.row, static_cast<int>(std::ceil(radius / cell)), c0, r0, w, h);
+    const double reach = (cam.p.z() - *std::min_element(z.begin(), z.end())) * tan_half;
+    if (reach <= radius) return reach;
+    if (radius >= limit_m)
+      throw Error(ErrorCategory::kInternal,
+                  "a camera cone reaches beyond half the camera spacing; use fewer cameras or a narrower cone");
+    radius = std::min(1.5 * reach, limit_m);
+  }
+}
+
+struct Agreement {
+  std::uint64_t cells = 0, agree = 0, vantage_only = 0, gdal_only = 0, both_visible = 0;
+};
+
+}  // namespace
+
+void run_dem_bench(const DemBenchOptions& o) {
+  if (o.size < 2) throw_usage_error("--dem-size must be at least 2");
+  if (o.cameras < 1) throw_usage_error("--dem-cameras must be at least 1");
+  if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
+  if (!(o.fov_deg > 0 && o.fov_deg < 180)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
+  const std::string path =
+      o.dem.empty() ? std::string(VANTAGE_SHARED_DATA) + "/terrain/mt_rainier_utm10n_90m_crop36km_filled.tif" : o.dem;
+  if (!std::filesystem::exists(path)) throw_usage_error("bench --dem: no DEM at " + path + "; give --dem FILE");
+  GDALAllRegister();
+
+  // 1. Resample (not timed as loading: it stands for a 4000 × 4000 DEM on disk).
+  auto t0 = Clock::now();
+  resample_to_memory(path, o.size);
+  const double resample_s = seconds_since(t0);
+
+  // 2. Load + build, with the peak memory they add to what was resident.
+  reset_peak_rss();
+  const double rss_before_mb = proc_status_mb("VmRSS:");
+  t0 = Clock::now();
+  io::Dem dem = io::load_dem(kMemPath);
+  const double load_s = seconds_since(t0);
+  const std::array<double, 6> gt = dem.geotransform;
+  const int nx = dem.width, ny = dem.height;
+  const double cell = gt[1];
+  if (std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) throw_input_error(path, 0, "bench --dem needs square cells");
+  t0 = Clock::now();
+  scene::Scene scene;
+  scene.add_height_field(std::move(dem.heights));
+  scene.commit();
+  const double build_s = seconds_since(t0);
+  const double peak_build_mb = proc_status_mb("VmHWM:");
+
+  // 3. Cameras on a lattice over the DEM, each over a cell centre, at a fixed height above the
+  // terrain under it: the height that gives the requested footprint radius on flat ground.
+  camera::ConeCamera cone;
+  cone.fov_deg = o.fov_deg;
+  const double tan_half = cone.tan_half();
+  const double agl_m = o.footprint_radius_m / tan_half;
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(o.cameras))));
+  const int rows = (o.cameras + cols - 1) / cols;
+  const double spacing_x = nx * cell / cols, spacing_y = ny * cell / rows;
+  DatasetPtr gds = open_raster(kMemPath);
+  GDALRasterBand* band = gds->GetRasterBand(1);
+  std::vector<Camera> cams;
+  for (int k = 0; k < o.cameras; ++k) {
+    Camera c;
+    c.col = std::clamp(static_cast<int>(((k % cols) + 0.5) * spacing_x / cell), 0, nx - 1);
+    c.row = std::clamp(static_cast<int>(((k / cols) + 0.5) * spacing_y / cell), 0, ny - 1);
+    const double x = gt[0] + (c.col + 0.5) * cell, y = gt[3] - (c.row + 0.5) * cell;
+    const auto top = scene.top_surface(x, y);
+    if (!top) throw_input_error(path, 0, "no terrain under camera " + std::to_string(k) + " (nodata)");
+    c.p = Vec3(x, y, top->position.z() + agl_m);
+    c.bound_m = cone_bound(band, c, agl_m, cell, tan_half, 0.5 * std::min(spacing_x, spacing_y) - 2 * cell);
+    cams.push_back(c);
+  }
+  std::vector<Vec3> positions;
+  double max_bound = 0;
+  for (const auto& c : cams) positions.push_back(c.p), max_bound = std::max(max_bound, c.bound_m);
+
+  // 4. Target: the DEM's own cells inside a square around each camera that holds its cone. The
+  // squares do not overlap (cone_bound caps them at half the spacing), so a sample's count is
+  // whether its one camera sees it — directly comparable with that camera's viewshed.
+  const double y_south = gt[3] + ny * gt[5];
+  coverage::SamplingOptions so;
+  so.frame = coverage::RasterFrame{gt[0], y_south, cell, nx, ny};
+  geometry::MultiPolygon area;
+  for (const auto& c : cams) {
+    const double r = std::ceil(c.bound_m / cell + 1) * cell;
+    area.polygons.push_back(geometry::rectangle(c.p.head<2>() - Vec2(r, r), c.p.head<2>() + Vec2(r, r)).polygons.front());
+  }
+  so.area = area;
+  t0 = Clock::now();
+  const auto target = coverage::build_raster_target(scene, so);
+  const double target_s = seconds_since(t0);
+
+  // 5. The audit kernel, all threads and one thread, and the bare Embree loop over its rays.
+  coverage::VisibilityOptions vo;
+  vo.cone = cone;
+  const coverage::VisibilityKernel kernel(scene, target, vo);
+  coverage::CoverageResult result;
+  std::vector<double> tk, tk1, tb;
+  for (int r = 0; r < o.repeats; ++r) {
+    t0 = Clock::now();
+    result = kernel.accumulate(positions);
+    tk.push_back(seconds_since(t0));
+  }
+  {
+    ThreadLimit one(1);
+    for (int r = 0; r < o.repeats; ++r) {
+      t0 = Clock::now();
+      kernel.accumulate(positions);
+      tk1.push_back(seconds_since(t0));
+    }
+  }
+  auto rec = kernel.record_rays(positions);
+  for (int r = 0; r < o.repeats; ++r) {
+    t0 = Clock::now();
+    kernel.trace_recorded(rec);
+    tb.push_back(seconds_since(t0));
+  }
+
+  // 6. GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
+  // on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
+  // just past the cone's reach. GDAL runs one observer on one thread.
+  std::vector<double> tg;
+  Agreement ag;
+  for (int r = 0; r < o.repeats; ++r) {
+    const bool compare = r + 1 == o.repeats;
+    double total = 0;
+    for (const auto& c : cams) {
+      t0 = Clock::now();
+      DatasetPtr vs(GDALDataset::FromHandle(GDALViewshedGenerate(
+          GDALRasterBand::ToHandle(band), "MEM", "", nullptr, c.p.x(), c.p.y(), agl_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0,
+          GVM_Edge, c.bound_m + cell, nullptr, nullptr, GVOT_NORMAL, nullptr)));
+      total += seconds_since(t0);
+      if (!vs) throw Error(ErrorCategory::kInternal, "GDALViewshedGenerate failed: " + std::string(CPLGetLastErrorMsg()));
+      if (compare) {
+        double vgt[6];
+        vs->GetGeoTransform(vgt);
+        const int w = vs->GetRasterXSize(), h = vs->GetRasterYSize();
+        const int oc = static_cast<int>(std::lround((vgt[0] - gt[0]) / cell)), orow = static_cast<int>(std::lround((gt[3] - vgt[3]) / cell));
+        std::vector<std::uint8_t> vis(static_cast<std::size_t>(w) * h);
+        if (vs->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, vis.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+          throw Error(ErrorCategory::kInternal, "cannot read a viewshed");
+        std::vector<float> z(vis.size());
+        if (band->RasterIO(GF_Read, oc, orow, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+          throw Error(ErrorCategory::kInternal, "cannot read the DEM under a viewshed");
+        for (int row = 0; row < h; ++row)
+          for (int col = 0; col < w; ++col) {
+            const std::size_t k = static_cast<std::size_t>(row) * w + col;
+            const int i = oc + col, j = ny - 1 - (orow + row);  // target rows run south first
+            const Vec3 s(gt[0] + (i + 0.5) * cell, y_south + (j + 0.5) * cell, z[k]);
+            if (!cone.contains(c.p, s)) continue;  // the mask: only cells inside the camera cone
+            const std::int32_t sample = target.cell_sample[static_cast<std::size_t>(j) * nx + i];
+            if (sample < 0) continue;  // no surface there (cannot happen on a filled DEM)
+            const bool g = vis[k] == 255, v = result.count[static_cast<std::size_t>(sample)] > 0;
+            ++ag.cells;
+            ag.agree += g == v;
+            ag.vantage_only += v && !g;
+            ag.gdal_only += g && !v;
+            ag.both_visible += g && v;
+          }
+      }
+      t0 = Clock::now();
+      vs.reset();
+      total += seconds_since(t0);
+    }
+    tg.push_back(total);
+  }
+
+  const double kernel_s = median(tk), kernel1_s = median(tk1), bare_s = median(tb), gdal_s = median(tg);
+  const double n_cams = static_cast<double>(cams.size());
+  nlohmann::ordered_json j;
+  j["scene"] = "dem";
+  j["dem"] = path;
+  j["size"] = {nx, ny};
+  j["cell_m"] = cell;
+  j["resample_s"] = resample_s;
+  j["load_s"] = load_s;
+  j["build_s"] = build_s;
+  j["load_build_s"] = load_s + build_s;
+  j["rss_before_load_mb"] = rss_before_mb;
+  j["peak_rss_load_build_mb"] = peak_build_mb;
+  j["load_build_added_mb"] = peak_build_mb - rss_before_mb;
+  j["triangles_equivalent"] = scene.triangle_count();
+  j["cameras"] = cams.size();
+  j["camera_agl_m"] = agl_m;
+  j["fov_deg"] = o.fov_deg;
+  j["footprint_radius_flat_m"] = o.footprint_radius_m;
+  j["footprint_bound_max_m"] = max_bound;
+  j["samples"] = target.size();
+  j["target_s"] = target_s;
+  j["rays_cast"] = result.rays_cast;
+  j["threads"] = max_threads();
+  j["kernel_s"] = kernel_s;
+  j["kernel_1thread_s"] = kernel1_s;
+  j["bare_embree_s"] = bare_s;
+  j["gdal_viewshed_s"] = gdal_s;
+  j["vantage_ms_per_camera"] = 1e3 * kernel_s / n_cams;
+  j["vantage_1thread_ms_per_camera"] = 1e3 * kernel1_s / n_cams;
+  j["gdal_ms_per_observer"] = 1e3 * gdal_s / n_cams;
+  j["gdal_over_vantage_1thread"] = gdal_s / kernel1_s;
+  j["gdal_over_vantage"] = gdal_s / kernel_s;
+  j["cone_cells"] = ag.cells;
+  j["agreement"] = ag.cells ? static_cast<double>(ag.agree) / static_cast<double>(ag.cells) : 0.0;
+  j["vantage_only_fraction"] = ag.cells ? static_cast<double>(ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
+  j["gdal_only_fraction"] = ag.cells ? static_cast<double>(ag.gdal_only) / static_cast<double>(ag.cells) : 0.0;
+  j["visible_fraction"] = ag.cells ? static_cast<double>(ag.both_visible + ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
+  j["peak_rss_mb"] = proc_status_mb("VmHWM:");
+  j["repeats"] = o.repeats;
+  gds.reset();
+  VSIUnlink(kMemPath);
+
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("dem        %s resampled to %d x %d cells of %.2f m (%.2f s)\n", path.c_str(), nx, ny, cell, resample_s);
+  std::printf("           load %.2f s + build %.2f s = %.2f s; peak RSS %.0f MB (%.0f MB on top of %.0f MB before)\n", load_s,
+              build_s, load_s + build_s, peak_build_mb, peak_build_mb - rss_before_mb, rss_before_mb);
+  std::printf("           %zu cameras %.1f m above the terrain, %.0f deg cone (%.0f m radius on flat ground, %.0f m at most)\n",
+              cams.size(), agl_m, o.fov_deg, o.footprint_radius_m, max_bound);
+  std::printf("           vantage  %.3f ms/camera (%d threads), %.3f ms/camera on 1 thread; bare Embree %.3f ms/camera; "
+              "%zu samples, %llu rays\n",
+              1e3 * kernel_s / n_cams, max_threads(), 1e3 * kernel1_s / n_cams, 1e3 * bare_s / n_cams, target.size(),
+              static_cast<unsigned long long>(result.rays_cast));
+  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
+              1e3 * gdal_s / n_cams, gdal_s / kernel1_s, gdal_s / kernel_s, max_threads());
+  std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
+              100.0 * j["agreement"].get<double>(), static_cast<unsigned long long>(ag.cells),
+              100.0 * j["vantage_only_fraction"].get<double>(), 100.0 * j["gdal_only_fraction"].get<double>());
+  std::fflush(stdout);
+}
+
+}  // namespace vantage::cli

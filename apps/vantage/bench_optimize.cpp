@@ -1,0 +1,91 @@
+// The optimizer benchmark (issue 4): time of optimizing the altitudes of a lattice plan over the
+// time of one full audit of the same plan, for `vantage bench --optimize`.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/core/parallel.hpp"
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/io/mesh.hpp"
+#include "vantage/optimize/altitude_optimizer.hpp"
+#include "vantage/optimize/plan_evaluation.hpp"
+
+namespace vantage::cli {
+
+namespace {
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+int run_optimize_bench(const OptimizeBenchOptions& o) {
+  if (o.side < 1) throw_usage_error("--optimize-side must be at least 1");
+  if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
+  ThreadLimit limit(o.threads);
+  auto loaded = io::load_mesh(o.mesh);
+  scene::Scene scene;
+  const Aabb3 b = loaded.mesh.bounds();
+  scene.add_mesh(std::move(loaded.mesh));
+  scene.commit();
+  coverage::SamplingOptions so;
+  so.resolution_m = o.resolution_m;
+  const auto target = coverage::build_raster_target(scene, so);
+  coverage::VisibilityOptions vo;
+  vo.cone.fov_deg = o.fov_deg;
+  const coverage::VisibilityKernel kernel(scene, target, vo);
+
+  // side × side lattice over the mesh, `height_m` above the surface; points where no height
+  // keeps the clearance (hugging a tall wall) are left out, as a planner would.
+  optimize::AltitudeParams params;
+  params.seed = o.seed;
+  std::vector<Vec2> xy;
+  for (int j = 0; j < o.side; ++j)
+    for (int i = 0; i < o.side; ++i) {
+      const Vec2 q(b.min.x() + (i + 0.5) * b.size().x() / o.side, b.min.y() + (j + 0.5) * b.size().y() / o.side);
+      try {
+        optimize::AltitudeConstraints one(scene, {q}, params);
+        xy.push_back(q);
+      } catch (const Error&) {
+      }
+    }
+  const optimize::AltitudeConstraints constraints(scene, xy, params);
+  std::vector<double> z0(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) z0[i] = constraints.surface_z(i) + o.height_m;
+  const auto cameras = optimize::plan_positions(constraints, z0);
+
+  // Minimum of the repeats: the least disturbed run on a shared machine.
+  double t_trace = 1e300, t_audit = 1e300, t_opt = 1e300;
+  optimize::OptimizeResult res;
+  for (int r = 0; r < o.repeats; ++r) {
+    auto t = std::chrono::steady_clock::now();
+    const auto acc = kernel.accumulate(cameras);
+    t_trace = std::min(t_trace, since(t));
+    t = std::chrono::steady_clock::now();
+    const auto audit = optimize::evaluate_plan(kernel, constraints, z0);
+    t_audit = std::min(t_audit, since(t));
+    t = std::chrono::steady_clock::now();
+    res = optimize::optimize_altitudes(kernel, constraints, z0);
+    t_opt = std::min(t_opt, since(t));
+    (void)acc;
+    (void)audit;
+  }
+  const auto before = optimize::evaluate_plan(kernel, constraints, z0);
+  const auto after = optimize::evaluate_plan(kernel, constraints, res.z);
+  std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), best of %d\n",
+              o.mesh.c_str(), target.size(), target.resolution_m, xy.size(), o.height_m, max_threads(), o.repeats);
+  std::printf("  coverage %.2f %% -> %.2f %%, mean height %.1f -> %.1f m, status %s\n", 100.0 * before.coverage,
+              100.0 * after.coverage, before.mean_height_above_surface_m, after.mean_height_above_surface_m,
+              std::string(optimize::status_name(res.status)).c_str());
+  std::printf("  optimizer: %.3f s, %llu evaluations, %llu camera traces, %llu rays, %d rounds\n", t_opt,
+              static_cast<unsigned long long>(res.evaluations), static_cast<unsigned long long>(res.camera_traces),
+              static_cast<unsigned long long>(res.rays), res.sweeps);
+  std::printf("  one audit: %.4f s (kernel trace %.4f s + metrics)\n", t_audit, t_trace);
+  std::printf("  ratio optimize / audit: %.1f (target <= 20); optimize / kernel trace alone: %.1f\n", t_opt / t_audit,
+              t_opt / t_trace);
+  return 0;
+}
+
+}  // namespace vantage::cli

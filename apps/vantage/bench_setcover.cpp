@@ -1,0 +1,115 @@
+// Greedy set cover benchmark: 10k candidates × 1M samples with synthetic but realistic visible
+// sets — discs of a raster (the footprints of candidates at four heights, fewer of the higher
+// ones, as the candidate lattice makes them) with shadow sectors cut out behind random
+// occluders. Reports build and cover time, the compact sets' memory and the process's peak RSS.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "commands.hpp"
+#include "vantage/plan/set_cover.hpp"
+
+namespace vantage::cli {
+
+namespace {
+
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
+
+struct Shadow {
+  double angle0, width, from_r2;  // sector [angle0, angle0 + width) beyond radius² from_r2
+};
+
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+}  // namespace
+
+int run_setcover_bench(const SetCoverBenchOptions& o) {
+  const int side = o.raster_side;
+  const std::size_t samples = static_cast<std::size_t>(side) * side;
+  std::mt19937_64 rng(o.seed);
+  // Footprint radii (cells) of four candidate heights; drawn with probability ∝ 1/R², which is
+  // how a lattice of spacing ∝ R populates each height.
+  const double radii[4] = {25.0, 50.0, 75.0, 100.0};
+  double wsum = 0.0;
+  for (double r : radii) wsum += 1.0 / (r * r);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  plan::RunSets sets;
+  std::vector<plan::IdRun> runs;
+  std::vector<Shadow> shadows;
+  for (std::size_t c = 0; c < o.candidates; ++c) {
+    double u = unit(rng) * wsum, radius = radii[3];
+    for (double r : radii) {
+      u -= 1.0 / (r * r);
+      if (u <= 0.0) {
+        radius = r;
+        break;
+      }
+    }
+    const double cx = unit(rng) * side, cy = unit(rng) * side;
+    shadows.clear();
+    const int occluders = static_cast<int>(unit(rng) * 4.0);
+    for (int k = 0; k < occluders; ++k) {
+      const double d = (0.2 + 0.6 * unit(rng)) * radius;
+      shadows.push_back({unit(rng) * 2.0 * M_PI, 0.15 + 0.35 * unit(rng), d * d});
+    }
+    runs.clear();
+    const int y0 = std::max(0, static_cast<int>(std::ceil(cy - radius))), y1 = std::min(side - 1, static_cast<int>(cy + radius));
+    for (int y = y0; y <= y1; ++y) {
+      const double dy = y + 0.5 - cy, half = std::sqrt(std::max(0.0, radius * radius - dy * dy));
+      const int x0 = std::max(0, static_cast<int>(std::ceil(cx - half - 0.5))),
+                x1 = std::min(side - 1, static_cast<int>(std::floor(cx + half - 0.5)));
+      std::uint32_t run_begin = 0;
+      bool open = false;
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = x + 0.5 - cx, r2 = dx * dx + dy * dy;
+        bool seen = true;
+        for (const Shadow& s : shadows) {
+          if (r2 < s.from_r2) continue;
+          double a = std::atan2(dy, dx) - s.angle0;
+          a -= 2.0 * M_PI * std::floor(a / (2.0 * M_PI));
+          if (a < s.width) {
+            seen = false;
+            break;
+          }
+        }
+        const auto id = static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x);
+        if (seen && !open) run_begin = id, open = true;
+        if (!seen && open) runs.push_back({run_begin, id}), open = false;
+      }
+      if (open) runs.push_back({run_begin, static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x1 + 1)});
+    }
+    sets.add_runs(runs);
+  }
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::vector<float> weights(samples, 1.0f);
+  plan::SetCoverParams p;
+  p.target_fraction = o.target_fraction;
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto r = plan::greedy_set_cover(sets, weights, p);
+  const double cover_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+
+  std::printf("setcover: %zu candidates x %zu samples, %llu visible pairs in %zu runs\n", sets.sets(), samples,
+              static_cast<unsigned long long>(sets.elements()), sets.runs());
+  std::printf("setcover: compact sets %.1f MB (as uint32 ids they would be %.1f MB)\n", sets.bytes() / 1e6,
+              (sets.elements() * 4.0 + (sets.sets() + 1) * 8.0) / 1e6);
+  std::printf("setcover: build %.2f s, greedy %.2f s: %zu sets chosen, coverage %.4f (%s; reachable %.4f)\n", build_s,
+              cover_s, r.chosen.size(), r.coverage(), plan::set_cover_status_name(r.status).c_str(), r.reachable_fraction);
+  std::printf("setcover: %llu gain evaluations (%.2f per candidate), %llu element visits (%.2f x all pairs)\n",
+              static_cast<unsigned long long>(r.gain_evaluations),
+              static_cast<double>(r.gain_evaluations) / static_cast<double>(std::max<std::size_t>(1, sets.sets())),
+              static_cast<unsigned long long>(r.elements_scanned),
+              static_cast<double>(r.elements_scanned) / static_cast<double>(std::max<std::uint64_t>(1, sets.elements())));
+  std::printf("setcover: peak RSS %.1f MB\n", peak_rss_kb() / 1024.0);
+  return 0;
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,168 @@
+// End-to-end runs of `vantage plan waypoints|fill-gaps` and `vantage mesh extrude`.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "support/cli.hpp"
+#include "support/scenes.hpp"
+
+using vantage::testing::run_cli;
+using vantage::testing::slurp;
+using vantage::testing::temp_dir;
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+std::string write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string rectangle_geojson(double x0, double y0, double x1, double y1) {
+  return R"({"type":"Polygon","coordinates":[[[)" + std::to_string(x0) + "," + std::to_string(y0) + "],[" +
+         std::to_string(x1) + "," + std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "],[" +
+         std::to_string(x0) + "," + std::to_string(y1) + "],[" + std::to_string(x0) + "," + std::to_string(y0) + "]]]}";
+}
+
+// The paper's Section 3.3 scene: three obstacles of 3, 4 and 4 vertices in 20 m × 20 m.
+const char* kPaperObstacles = R"({"type":"FeatureCollection","features":[
+ {"type":"Feature","properties":{"height":4},"geometry":{"type":"Polygon","coordinates":[[[3,3],[8,4],[5,8],[3,3]]]}},
+ {"type":"Feature","properties":{"height":"6 m"},"geometry":{"type":"Polygon","coordinates":[[[12,3],[17,4],[16,9],[11,8],[12,3]]]}},
+ {"type":"Feature","properties":{"levels":1},"geometry":{"type":"Polygon","coordinates":[[[4,12],[9,11],[10,16],[5,17],[4,12]]]}}]})";
+
+}  // namespace
+
+TEST(PlanCli, LatticeOnThePlaneWritesTheDocumentedFiles) {
+  const auto dir = temp_dir("plan_lattice");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 700, 900));
+  const auto r = run_cli("plan waypoints --area " + area + " --method lattice --altitude 120 --resolution 5 --lattice-trials 64 --out " +
+                             dir + "/out",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Kershner lower bound 17"), std::string::npos) << r.out;
+  const auto j = read_json(dir + "/out/waypoints.json");
+  for (const char* key : {"count", "method", "bound", "coverage", "seconds", "status", "waypoints", "details"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "lattice");
+  EXPECT_EQ(j["bound"].get<double>(), 17.0);
+  EXPECT_DOUBLE_EQ(j["coverage"].get<double>(), 1.0);
+  EXPECT_GE(j["count"].get<int>(), 17);
+  EXPECT_TRUE(fs::exists(dir + "/out/coverage.png"));
+  EXPECT_NE(slurp(dir + "/out/waypoints.csv").find("x,y,z"), std::string::npos);
+}
+
+TEST(PlanCli, ArtGalleryOnThePapersObstacles) {
+  const auto dir = temp_dir("plan_art");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
+  const auto obs = write(dir + "/obstacles.geojson", kPaperObstacles);
+  const auto r = run_cli("plan waypoints --area " + area + " --obstacles " + obs +
+                             " --method art-gallery --resolution 0.25 --out " + dir + "/out --out-plan " + dir + "/out/plan.csv",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = read_json(dir + "/out/waypoints.json");
+  EXPECT_EQ(j["bound"].get<double>(), 10.0);
+  EXPECT_LE(j["count"].get<int>(), 10);
+  EXPECT_DOUBLE_EQ(j["coverage"].get<double>(), 1.0);
+  EXPECT_EQ(j["bound_kind"], "algorithm1_upper");
+  EXPECT_TRUE(fs::exists(dir + "/out/plan.csv"));
+}
+
+TEST(PlanCli, GreedyReachesTheTargetAndFillGapsExtendsAPlan) {
+  const auto dir = temp_dir("plan_greedy");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
+  const auto obs = write(dir + "/obstacles.geojson", kPaperObstacles);
+  auto r = run_cli("plan waypoints --area " + area + " --obstacles " + obs +
+                       " --method greedy --zmax 24 --resolution 0.5 --optimize-altitudes --out " + dir + "/out",
+                   dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = read_json(dir + "/out/waypoints.json");
+  EXPECT_GE(j["coverage"].get<double>(), 0.99);
+  EXPECT_TRUE(j["bound"].is_null());
+  EXPECT_EQ(j["status"], "complete");
+  // The optimizer keeps the coverage the greedy reached and never raises the mean height.
+  const auto& opt = j["altitude_optimizer"];
+  ASSERT_TRUE(opt.is_object());
+  EXPECT_LE(opt["mean_height_after_m"].get<double>(), opt["mean_height_before_m"].get<double>() + 1e-9);
+
+  // A one-waypoint plan in the local CSV plan format, extended in that format.
+  write(dir + "/partial.csv", "x,y,z\n10,10,12\n");
+  r = run_cli("plan fill-gaps --area " + area + " --obstacles " + obs + " --plan " + dir +
+                  "/partial.csv --zmax 24 --resolution 0.5 --target-coverage 0.98 --out " + dir + "/filled",
+              dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto f = read_json(dir + "/filled/fill_gaps.json");
+  EXPECT_LT(f["coverage_before"].get<double>(), 0.98);
+  EXPECT_GE(f["coverage"].get<double>(), 0.98);
+  EXPECT_GT(f["added"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(dir + "/filled/partial.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/filled/coverage.png"));
+}
+
+TEST(PlanCli, MeshExtrudeWritesPrismsOnAGround) {
+  const auto dir = temp_dir("plan_extrude");
+  const auto obs = write(dir + "/obstacles.geojson", kPaperObstacles);
+  auto r = run_cli("mesh extrude " + obs + " --out " + dir + "/city.obj", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 prisms"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/city.obj"));
+  // The extruded scene then serves as a mesh.
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
+  r = run_cli("plan waypoints --mesh " + dir + "/city.obj --area " + area +
+                  " --method lattice --altitude 10 --resolution 0.5 --lattice-trials 8 --out " + dir + "/out",
+              dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(PlanCli, BadInputGetsOneLineAndAnExitCode) {
+  const auto dir = temp_dir("plan_bad");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
+  const auto bowtie = write(dir + "/bowtie.geojson", R"({"type":"Polygon","coordinates":[[[0,0],[10,10],[10,0],[0,10],[0,0]]]})");
+  const auto empty = write(dir + "/empty.geojson", R"({"type":"FeatureCollection","features":[]})");
+  const auto outside = write(dir + "/outside.geojson",
+                             R"({"type":"Feature","properties":{"height":5},"geometry":{"type":"Polygon","coordinates":[[[30,3],[35,3],[33,6],[30,3]]]}})");
+  const auto flat = write(dir + "/flat.geojson",
+                          R"({"type":"Feature","properties":{"height":0},"geometry":{"type":"Polygon","coordinates":[[[3,3],[5,3],[4,6],[3,3]]]}})");
+  struct Case {
+    std::string args, message;
+    int code;
+  };
+  const std::vector<Case> cases{
+      {"plan waypoints --area " + bowtie + " --method lattice", "intersects itself", 2},
+      {"plan waypoints --area " + empty + " --method lattice", "no polygon", 2},
+      {"plan waypoints --area " + area + " --obstacles " + outside + " --method art-gallery", "outside the area", 2},
+      {"plan waypoints --area " + area + " --obstacles " + flat + " --method greedy", "height must be positive", 2},
+      {"plan waypoints --area " + area + " --method spiral", "method", 1},
+      {"plan waypoints --area " + area + " --method greedy --target-coverage 1.5", "target-coverage", 1},
+      {"plan waypoints --method lattice", "--area is required", 1},
+      {"plan fill-gaps --area " + area + " --waypoints a.csv --plan b.plan", "exactly one", 1},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_cli(c.args + " --resolution 1 --out " + dir + "/out", dir);
+    EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(PlanCli, UnreachableTargetIsReportedWithWhatWasReached) {
+  const auto dir = temp_dir("plan_unreachable");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 50, 50));
+  // A 30 m building around a 4 m courtyard whose floor no candidate sees within 35 m.
+  const auto obs = write(dir + "/court.geojson",
+                         R"({"type":"Feature","properties":{"height":30},"geometry":{"type":"Polygon","coordinates":[)"
+                         R"([[10,10],[40,10],[40,40],[10,40],[10,10]],[[23,23],[27,23],[27,27],[23,27],[23,23]]]}})");
+  const auto r = run_cli("plan waypoints --area " + area + " --obstacles " + obs +
+                             " --method greedy --camera-fov 40 --heights 10 --clearance 2.5 --max-range 35 --target-coverage 0.999"
+                             " --resolution 1 --out " + dir + "/out",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("not reached"), std::string::npos) << r.err;
+  const auto j = read_json(dir + "/out/waypoints.json");
+  EXPECT_EQ(j["status"], "target_unreachable");
+  EXPECT_LT(j["coverage"].get<double>(), 0.999);
+  EXPECT_GT(j["coverage"].get<double>(), 0.9);
+}
