@@ -49,6 +49,10 @@ endif()
 include(cmake/Sources.cmake)
 
 add_library(vantage ${VANTAGE_SOURCES})
+# The culling loop is compiled for several ISAs (target_clones); without contraction every clone
+# rounds the cone and range tests the same way, so a sample on a cone edge is seen or not
+# whatever the CPU.
+set_source_files_properties(src/coverage/visibility.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(vantage::vantage ALIAS vantage)
 target_include_directories(vantage
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

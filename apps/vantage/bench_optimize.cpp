@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <vector>
 
 #include "commands.hpp"
 #include "vantage/core/error.hpp"
@@ -18,6 +19,11 @@ namespace vantage::cli {
 namespace {
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 }  // namespace
 
@@ -56,25 +62,26 @@ int run_optimize_bench(const OptimizeBenchOptions& o) {
   for (std::size_t i = 0; i < xy.size(); ++i) z0[i] = constraints.surface_z(i) + o.height_m;
   const auto cameras = optimize::plan_positions(constraints, z0);
 
-  // Minimum of the repeats: the least disturbed run on a shared machine.
-  double t_trace = 1e300, t_audit = 1e300, t_opt = 1e300;
+  // Medians of the repeats, each timing taken in the same run of the program.
+  std::vector<double> t_traces, t_audits, t_opts;
   optimize::OptimizeResult res;
   for (int r = 0; r < o.repeats; ++r) {
     auto t = std::chrono::steady_clock::now();
     const auto acc = kernel.accumulate(cameras);
-    t_trace = std::min(t_trace, since(t));
+    t_traces.push_back(since(t));
     t = std::chrono::steady_clock::now();
     const auto audit = optimize::evaluate_plan(kernel, constraints, z0);
-    t_audit = std::min(t_audit, since(t));
+    t_audits.push_back(since(t));
     t = std::chrono::steady_clock::now();
     res = optimize::optimize_altitudes(kernel, constraints, z0);
-    t_opt = std::min(t_opt, since(t));
+    t_opts.push_back(since(t));
     (void)acc;
     (void)audit;
   }
+  const double t_trace = median(t_traces), t_audit = median(t_audits), t_opt = median(t_opts);
   const auto before = optimize::evaluate_plan(kernel, constraints, z0);
   const auto after = optimize::evaluate_plan(kernel, constraints, res.z);
-  std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), best of %d\n",
+  std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), median of %d\n",
               o.mesh.c_str(), target.size(), target.resolution_m, xy.size(), o.height_m, max_threads(), o.repeats);
   std::printf("  coverage %.2f %% -> %.2f %%, mean height %.1f -> %.1f m, status %s\n", 100.0 * before.coverage,
               100.0 * after.coverage, before.mean_height_above_surface_m, after.mean_height_above_surface_m,

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "common_options.hpp"
@@ -28,7 +29,7 @@ struct BenchOptions {
   std::size_t city_triangles = 120'000;
   int cameras_per_side = 10;
   double samples_millions = 1.0;
-  int repeats = 5;
+  int repeats = 11;
   bool json = false;
   bool scaling = true;
 };
@@ -66,6 +67,12 @@ double median_seconds(int repeats, F&& f) {
   return t[t.size() / 2];
 }
 
+double median_of(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  const std::size_t n = t.size();
+  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
 struct SceneSpec {
   std::string name;
   geometry::TriangleMesh mesh;
@@ -101,20 +108,26 @@ nlohmann::ordered_json bench_scene(SceneSpec spec, const BenchOptions& o) {
     }
 
   coverage::VisibilityKernel kernel(sc, target, coverage::VisibilityOptions{});
-  coverage::CoverageResult result;
-  const double kernel_s = median_seconds(o.repeats, [&] { result = kernel.accumulate(cams); });
+  coverage::CoverageResult result = kernel.accumulate(cams);  // warm-up, and the result checked below
   const double rss_after = proc_status_mb("VmRSS:");
   const double peak_mb = proc_status_mb("VmHWM:");
+
+  // Kernel and bare loop alternate, run by run, so that both see the same machine (a shared
+  // VM's speed drifts by tens of percent within seconds); the medians are compared.
+  auto rec = kernel.record_rays(cams);
+  std::uint64_t occluded = kernel.trace_recorded(rec);
+  std::vector<double> kernel_t, bare_t;
+  for (int r = 0; r < o.repeats; ++r) {
+    kernel_t.push_back(median_seconds(1, [&] { result = kernel.accumulate(cams); }));
+    bare_t.push_back(median_seconds(1, [&] { occluded = kernel.trace_recorded(rec); }));
+  }
+  const double kernel_s = median_of(kernel_t), bare_s = median_of(bare_t);
 
   double k1_s = 0;
   if (o.scaling) {
     ThreadLimit one(1);
     k1_s = median_seconds(o.repeats, [&] { kernel.accumulate(cams); });
   }
-
-  auto rec = kernel.record_rays(cams);
-  std::uint64_t occluded = 0;
-  const double bare_s = median_seconds(o.repeats, [&] { occluded = kernel.trace_recorded(rec); });
   std::uint64_t seen = 0;
   for (auto s : result.camera_seen) seen += s;
 
@@ -211,7 +224,7 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--city-triangles", opt->city_triangles, "Triangles of the city mesh (default 120000)");
   sub->add_option("--cameras-per-side", opt->cameras_per_side, "Camera lattice n x n (default 10)");
   sub->add_option("--samples", opt->samples_millions, "Target samples, millions (default 1)");
-  sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 5)");
+  sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
   sub->add_flag("--json", opt->json, "One JSON object per scene on stdout");
   sub->add_flag("!--no-scaling", opt->scaling, "Skip the 1-thread run");
   // --dem [FILE]: the DEM benchmark (bench_dem.cpp) instead of the scenes.
@@ -222,7 +235,29 @@ void setup_bench(CLI::App& app) {
                        ->expected(0, 1);
   sub->add_option("--dem-size", dem->size, "DEM benchmark: cells per side after resampling (default 4000)");
   sub->add_option("--dem-cameras", dem->cameras, "DEM benchmark: cameras (default 200)");
-  sub->callback([opt, dem, dem_flag]() {
+  // --optimize MESH: optimizer time over one audit (bench_optimize.cpp).
+  auto optb = std::make_shared<OptimizeBenchOptions>();
+  auto* opt_flag = sub->add_option("--optimize", optb->mesh,
+                                   "Run the optimizer benchmark instead: a lattice plan over MESH, optimize time / one audit");
+  sub->add_option("--optimize-side", optb->side, "Optimizer benchmark: waypoints per lattice side (default 10 = 100)");
+  sub->add_option("--optimize-height", optb->height_m, "Optimizer benchmark: input height above the surface, m (default 60)");
+  // --setcover: lazy greedy over synthetic visible sets (bench_setcover.cpp).
+  auto sc = std::make_shared<SetCoverBenchOptions>();
+  auto sc_on = std::make_shared<bool>(false);
+  auto* sc_flag = sub->add_flag("--setcover", *sc_on, "Run the greedy set cover benchmark instead (10k candidates x 1M samples)");
+  sub->add_option("--setcover-candidates", sc->candidates, "Set cover benchmark: candidates (default 10000)");
+  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag]() {
+    const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0);
+    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover");
+    if (sc_flag->count() > 0) {
+      run_setcover_bench(*sc);
+      return;
+    }
+    if (opt_flag->count() > 0) {
+      optb->repeats = opt->repeats;
+      run_optimize_bench(*optb);
+      return;
+    }
     if (dem_flag->count() == 0) return run_bench(*opt);
     dem->repeats = opt->repeats;
     dem->json = opt->json;

@@ -38,7 +38,7 @@ struct OptimizeBenchOptions {
   double height_m = 60.0;      ///< input height above the surface
   double resolution_m = 0.0;   ///< target resolution (0 = default)
   double fov_deg = 90.0;
-  int repeats = 3;             ///< best of this many runs of each timing
+  int repeats = 3;             ///< timed runs of each measurement; medians are reported
   int threads = 0;             ///< 0 = all cores
   std::uint64_t seed = 1;
 };

@@ -1,5 +1,6 @@
 // vantage — occlusion-aware UAV camera coverage: audit, optimize, plan.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 
 #include <cstdio>
 #include <exception>
@@ -8,6 +9,12 @@
 #include "vantage/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // Audits and optimizer probes allocate per-sample arrays of several MB per call. With glibc's
+  // defaults those come from fresh mmap pages and go back to the OS on free, and on a VM each
+  // first touch of a page costs microseconds: measured, 66 ms of page faults per 1M-sample
+  // call against 2 ms with the memory kept in the heap. Keep it.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"vantage: what does the camera really see from these waypoints?\n"
                "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
   app.require_subcommand(1);

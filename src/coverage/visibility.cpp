@@ -20,6 +20,48 @@ constexpr float kSurfaceOffsetM = 0.01f;
 constexpr int kBucketCells = 4;
 // Blocks of 16×16 buckets (64×64 cells) are the parallel work items of accumulate().
 constexpr int kBlockBuckets = 16;
+
+// What cull16 needs of a camera and the culling constants.
+struct CullParams {
+  float cx, cy, cz, tan2, range2, cos2_inc;
+  int no_incidence_limit;
+};
+
+// The four criteria for one 16-slot group, branch-free, and the packet of occlusion rays from the
+// lifted samples to the camera. Compiled for AVX-512, AVX2 and the baseline and chosen at load
+// time: this loop is the kernel's whole overhead over Embree, and 16 lanes fill one AVX-512
+// register. Returns the lanes in the cone in the low 16 bits and the lanes to trace above them.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16(
+    const CullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
+    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
+    const std::int32_t* __restrict gv, std::int32_t* __restrict valid, float* __restrict d2,
+    scene::RayPacket16* __restrict packet) {
+  int in_cone = 0, any = 0;
+  for (int k = 0; k < 16; ++k) {
+    const float dx = c.cx - gx[k], dy = c.cy - gy[k], dz = c.cz - gz[k];
+    const float rh2 = dx * dx + dy * dy;
+    const float dd = rh2 + dz * dz;
+    const float dot = nx[k] * dx + ny[k] * dy + nz[k] * dz;
+    const int cone = (gv[k] != 0) & (dz > 0.0f) & (rh2 <= dz * dz * c.tan2);            // 1. eq. 6
+    const int ok = cone & (dot > 0.0f) & (dd <= c.range2) &                              // 2., 4.
+                   (c.no_incidence_limit | (dot * dot >= c.cos2_inc * dd));              // 2. grazing
+    in_cone += cone;
+    any += ok;
+    valid[k] = -ok;
+    d2[k] = dd;
+    // 3. the occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
+    const float ox = gx[k] + kSurfaceOffsetM * nx[k];
+    const float oy = gy[k] + kSurfaceOffsetM * ny[k];
+    const float oz = gz[k] + kSurfaceOffsetM * nz[k];
+    packet->org_x[k] = ox;
+    packet->org_y[k] = oy;
+    packet->org_z[k] = oz;
+    packet->dir_x[k] = c.cx - ox;
+    packet->dir_y[k] = c.cy - oy;
+    packet->dir_z[k] = c.cz - oz;
+  }
+  return static_cast<std::uint32_t>(in_cone) | (static_cast<std::uint32_t>(any) << 16);
+}
 }  // namespace
 
 void VisibilityOptions::validate() const {
@@ -183,6 +225,16 @@ struct VisibilityKernel::Impl {
       packet.tfar[k] = 1.0f;
     }
     std::uint64_t rays = 0;
+    // Local restrict pointers: the packet is written in the same loop, and without them the
+    // compiler must assume those stores may alias the slot arrays and gives up vectorising.
+    const float* __restrict spx = px.data();
+    const float* __restrict spy = py.data();
+    const float* __restrict spz = pz.data();
+    const float* __restrict sqx = qx.data();
+    const float* __restrict sqy = qy.data();
+    const float* __restrict sqz = qz.data();
+    const std::int32_t* __restrict svalid = slot_valid.data();
+    const CullParams cp{cx, cy, cz, tan2, max_range2, cos2_inc, limit_incidence ? 0 : 1};
     for (int jb = br.j0; jb <= br.j1; ++jb) {
       const float ylo = by0 + jb * bsize, yhi = ylo + bsize;
       const float ddy = cy < ylo ? ylo - cy : (cy > yhi ? cy - yhi : 0.0f);
@@ -198,33 +250,23 @@ struct VisibilityKernel::Impl {
         if (ddx * ddx + ddy * ddy > reach * reach) continue;
         for (std::uint32_t g = g0; g < g1; ++g) {
           const std::size_t s0 = static_cast<std::size_t>(g) * 16;
-          int in_cone = 0, any = 0;
-          // Fixed 16 lanes, branch-free: the four criteria as masks (DESIGN.md's model).
-          for (int k = 0; k < 16; ++k) {
-            const std::size_t s = s0 + k;
-            const float dx = cx - px[s], dy = cy - py[s], dz = cz - pz[s];
-            const float rh2 = dx * dx + dy * dy;
-            const float dd = rh2 + dz * dz;
-            const float dot = qx[s] * dx + qy[s] * dy + qz[s] * dz;
-            bool cone = slot_valid[s] != 0 && dz > 0 && rh2 <= dz * dz * tan2;  // 1. eq. 6
+          const float* __restrict gx = spx + s0;
+          const float* __restrict gy = spy + s0;
+          const float* __restrict gz = spz + s0;
+          const float* __restrict nx = sqx + s0;
+          const float* __restrict ny = sqy + s0;
+          const float* __restrict nz = sqz + s0;
+          const std::int32_t* __restrict gv = svalid + s0;
+          int in_cone, any;
+          if constexpr (requires { sink.skip(std::uint32_t{0}); }) {
             // Sinks may drop samples before tracing (incremental coverage: samples others see).
-            if constexpr (requires { sink.skip(std::uint32_t{0}); }) cone = cone && !sink.skip(static_cast<std::uint32_t>(s));
-            const bool ok = cone && dot > 0 && dd <= max_range2 &&                 // 2., 4.
-                            (!limit_incidence || dot * dot >= cos2_inc * dd);      // 2. grazing
-            in_cone += cone;
-            any += ok;
-            mask.valid[k] = ok ? -1 : 0;
-            d2[k] = dd;
-            // 3. the occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
-            const float ox = px[s] + kSurfaceOffsetM * qx[s];
-            const float oy = py[s] + kSurfaceOffsetM * qy[s];
-            const float oz = pz[s] + kSurfaceOffsetM * qz[s];
-            packet.org_x[k] = ox;
-            packet.org_y[k] = oy;
-            packet.org_z[k] = oz;
-            packet.dir_x[k] = cx - ox;
-            packet.dir_y[k] = cy - oy;
-            packet.dir_z[k] = cz - oz;
+            alignas(64) std::int32_t gv2[16];
+            for (int k = 0; k < 16; ++k) gv2[k] = (gv[k] != 0 && !sink.skip(static_cast<std::uint32_t>(s0 + k))) ? -1 : 0;
+            const std::uint32_t r = cull16(cp, gx, gy, gz, nx, ny, nz, gv2, mask.valid, d2, &packet);
+            in_cone = static_cast<int>(r & 0xFFFFu), any = static_cast<int>(r >> 16);
+          } else {
+            const std::uint32_t r = cull16(cp, gx, gy, gz, nx, ny, nz, gv, mask.valid, d2, &packet);
+            in_cone = static_cast<int>(r & 0xFFFFu), any = static_cast<int>(r >> 16);
           }
           sink.footprint(in_cone);
           if (any == 0) continue;
@@ -232,8 +274,12 @@ struct VisibilityKernel::Impl {
           sink.on_packet(mask, packet);
           scene.occluded16(mask, packet, true);
           rays += static_cast<std::uint64_t>(any);
-          for (int k = 0; k < 16; ++k)
-            if (mask.valid[k] != 0 && packet.tfar[k] != -kInf) sink.seen(cam, static_cast<std::uint32_t>(s0 + k), std::sqrt(d2[k]));
+          if constexpr (requires { sink.seen16(cam, s0, mask, packet, d2); }) {
+            sink.seen16(cam, s0, mask, packet, d2);
+          } else {
+            for (int k = 0; k < 16; ++k)
+              if (mask.valid[k] != 0 && packet.tfar[k] != -kInf) sink.seen(cam, static_cast<std::uint32_t>(s0 + k), std::sqrt(d2[k]));
+          }
         }
       }
     }
@@ -335,6 +381,30 @@ struct AccumulateSink {
     if (first[slot] == kNoCamera) first[slot] = cam;
     ++cur_seen;
     cur_area += area[slot];
+  }
+  // The whole packet at once, branch-free over its 16 contiguous slots (vectorised); the area
+  // is summed per packet in a fixed pairwise order, so results do not depend on threads.
+  void seen16(std::uint32_t cam, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet,
+              const float* d2) {
+    std::uint32_t* __restrict c = count + s0;
+    float* __restrict br = best_range + s0;
+    std::uint32_t* __restrict fc = first + s0;
+    const float* __restrict ar = area + s0;
+    alignas(64) float seen_area[16];
+    int n = 0;
+    for (int k = 0; k < 16; ++k) {
+      const int hit = (mask.valid[k] != 0) & (packet.tfar[k] != -kInf);
+      const float r = std::sqrt(d2[k]);
+      c[k] += static_cast<std::uint32_t>(hit);
+      br[k] = (hit != 0 && r < br[k]) ? r : br[k];
+      fc[k] = (hit != 0 && fc[k] == kNoCamera) ? cam : fc[k];
+      seen_area[k] = hit != 0 ? ar[k] : 0.0f;
+      n += hit;
+    }
+    for (int w = 8; w > 0; w /= 2)
+      for (int k = 0; k < w; ++k) seen_area[k] += seen_area[k + w];
+    cur_seen += static_cast<std::uint64_t>(n);
+    cur_area += seen_area[0];
   }
   void end_camera(std::uint32_t cam) {
     if (cur_seen > 0) tallies->push_back({cam, cur_seen, cur_area});
