@@ -97,9 +97,6 @@ Dem load_dem(const std::string& path) {
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
   const int w = dem.width, h = dem.height;
-  std::vector<float> rows(static_cast<std::size_t>(w) * h);
-  if (band->RasterIO(GF_Read, 0, 0, w, h, rows.data(), w, h, GDT_Float32, 0, 0) != CE_None)
-    throw_input_error(path, 0, "cannot read band 1: " + std::string(CPLGetLastErrorMsg()));
   auto& hf = dem.heights;
   hf.nx = w;
   hf.ny = h;
@@ -107,21 +104,20 @@ Dem load_dem(const std::string& path) {
   hf.dy = -gt[5];
   hf.x0 = gt[0] + 0.5 * gt[1];
   hf.y0 = gt[3] + (h - 0.5) * gt[5];  // centre of the last (southern) row
-  hf.z.resize(rows.size());
+  hf.z.resize(static_cast<std::size_t>(w) * h);
+  // Straight into place, south row first, with a negative line spacing: no second copy of a
+  // 4000 × 4000 DEM at the peak.
+  const auto line = static_cast<GSpacing>(w) * static_cast<GSpacing>(sizeof(float));
+  if (band->RasterIO(GF_Read, 0, 0, w, h, hf.z.data() + static_cast<std::size_t>(h - 1) * w, w, h, GDT_Float32,
+                     sizeof(float), -line, nullptr) != CE_None)
+    throw_input_error(path, 0, "cannot read band 1: " + std::string(CPLGetLastErrorMsg()));
   const float nd = static_cast<float>(nodata);
-  for (int j = 0; j < h; ++j) {
-    const float* src = rows.data() + static_cast<std::size_t>(h - 1 - j) * w;  // flip to south-first
-    float* dst = hf.z.data() + static_cast<std::size_t>(j) * w;
-    for (int i = 0; i < w; ++i) {
-      float v = src[i];
-      if (!std::isfinite(v) || (has_nodata && (v == nd || (std::isnan(nd) && std::isnan(v))))) {
-        v = NAN;
-        ++dem.nodata_cells;
-      }
-      dst[i] = v;
+  for (float& v : hf.z)
+    if (!std::isfinite(v) || (has_nodata && (v == nd || (std::isnan(nd) && std::isnan(v))))) {
+      v = NAN;
+      ++dem.nodata_cells;
     }
-  }
-  if (dem.nodata_cells == rows.size()) throw_input_error(path, 0, "DEM is all nodata");
+  if (dem.nodata_cells == hf.z.size()) throw_input_error(path, 0, "DEM is all nodata");
   return dem;
 }
 
