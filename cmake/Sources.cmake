@@ -108,4 +108,5 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
+  tests/cli/optimize_cli_test.cpp
 )

@@ -236,11 +236,13 @@ Audit audit(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& p
 }
 
 void write_heatmap(const std::string& path, const coverage::Target& target, const Audit& a,
-                   const std::vector<Vec3>& positions, const std::string& title, bool path_lines) {
+                   const std::vector<Vec3>& positions, const std::string& title, bool path_lines,
+                   std::vector<char> added = {}) {
   report::HeatmapInput hm;
   hm.target = &target;
   hm.count = a.result.count;
   hm.waypoints = positions;
+  hm.waypoint_added = std::move(added);
   hm.draw_path = path_lines;
   hm.title = title;
   report::write_coverage_heatmap(path, hm);
@@ -476,7 +478,9 @@ void run_fill_gaps(const FillGapsOptions& o) {
   char title[256];
   std::snprintf(title, sizeof title, "%s - fill-gaps: %zu + %zu waypoints, coverage %.2f %% (was %.2f %%)", ps.label.c_str(),
                 positions.size(), r.added, 100.0 * a.metrics.coverage, 100.0 * r.coverage_before);
-  write_heatmap((dir / "coverage.png").string(), target, a, r.route, title, true);
+  std::vector<char> added(r.route.size(), 0);
+  for (std::size_t k = 0; k < r.route.size(); ++k) added[k] = r.origin[k] < 0 ? 1 : 0;
+  write_heatmap((dir / "coverage.png").string(), target, a, r.route, title, true, std::move(added));
 
   json j;
   j["count_before"] = positions.size();

@@ -50,6 +50,8 @@ const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kFrame(90, 90, 90);
 const cv::Scalar kWarningRed(20, 20, 215);
 const cv::Scalar kWarningText(0, 0, 160);
+// Waypoints a planner added to a plan (fill-gaps): orange, apart from every palette colour.
+const cv::Scalar kAddedOrange(0, 140, 255);
 // Drawing with sub-pixel coordinates: cv uses fixed point with this many fraction bits.
 constexpr int kShift = 4;
 constexpr double kShiftScale = 1 << kShift;
@@ -231,11 +233,11 @@ void draw_cross(cv::Mat& img, const cv::Point2d& p, int half) {
 }
 
 /// A waypoint: white with a dark outline, or a plain dark speck when the plan is crowded.
-void draw_dot(cv::Mat& img, const cv::Point2d& p, int radius, bool crowded) {
+void draw_dot(cv::Mat& img, const cv::Point2d& p, int radius, bool crowded, bool added = false) {
   const cv::Point c = fixed(centre_coords(p));
-  const int r = radius << kShift;
-  cv::circle(img, c, r, crowded ? kInk : kWhite, cv::FILLED, cv::LINE_AA, kShift);
-  if (!crowded) cv::circle(img, c, r, kInk, 1, cv::LINE_AA, kShift);
+  const int r = (added ? radius + 1 : radius) << kShift;
+  cv::circle(img, c, r, added ? kAddedOrange : crowded ? kInk : kWhite, cv::FILLED, cv::LINE_AA, kShift);
+  if (!crowded || added) cv::circle(img, c, r, kInk, 1, cv::LINE_AA, kShift);
 }
 
 void draw_hatch(cv::Mat& img, const cv::Rect& r) {
@@ -405,7 +407,12 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     const double alpha = crowded ? 0.45 : dense ? 0.65 : 0.8;
     cv::addWeighted(overlay, alpha, map, 1.0 - alpha, 0.0, map);
   }
-  for (const cv::Point2d& p : wp_px) draw_dot(map, p, L.dot_radius_px, crowded);
+  const auto is_added = [&](std::size_t k) { return k < in.waypoint_added.size() && in.waypoint_added[k] != 0; };
+  std::size_t added_count = 0;
+  for (std::size_t k = 0; k < wp_px.size(); ++k) {
+    draw_dot(map, wp_px[k], L.dot_radius_px, crowded, is_added(k));
+    added_count += is_added(k) ? 1 : 0;
+  }
   for (std::size_t k = 0; k < wp_labels.labels.size(); ++k)
     draw_label(map, wp_labels.labels[k], std::to_string(wp_labels.waypoint[k] + 1), kInk);
   for (const cv::Point2d& p : warn_px) draw_cross(map, p, kCrossHalfPx);
@@ -441,7 +448,9 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     if (L.label_stride <= 1) text = "waypoint, numbered";
     if (n > 2 && std::size_t(L.label_stride) >= n - 1) text = "waypoint, first and last numbered";
     if (wp_labels.labels.empty()) text = "waypoint";
-    add(LegendSymbol::kWaypoint, 0, text, std::to_string(wp_px.size()), kLegendStyle, kRowPx, 4);
+    add(LegendSymbol::kWaypoint, 0, text, std::to_string(wp_px.size() - added_count), kLegendStyle, kRowPx, 4);
+    if (added_count > 0)
+      add(LegendSymbol::kAddedWaypoint, 0, "waypoint added to the plan", std::to_string(added_count), kLegendStyle, kRowPx, 0);
     if (in.draw_path && wp_px.size() >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
   }
   if (!warn_px.empty())
@@ -540,6 +549,9 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
         break;
       case LegendSymbol::kWaypoint:
         draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded);
+        break;
+      case LegendSymbol::kAddedWaypoint:
+        draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded, true);
         break;
       case LegendSymbol::kPath: {
         const cv::Point a = fixed(centre_coords({double(s.x), mid.y})),

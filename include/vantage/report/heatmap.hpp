@@ -20,6 +20,7 @@ struct HeatmapInput {
   const coverage::Target* target = nullptr;   ///< must be a raster target
   std::vector<std::uint32_t> count;           ///< per sample multiplicity (size = target samples)
   std::vector<Vec3> waypoints;                ///< drawn as numbered dots (1-based numbers)
+  std::vector<char> waypoint_added;           ///< optional, per waypoint: 1 = added by the planner (drawn apart)
   bool draw_path = false;                     ///< connect the waypoints in order
   std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
