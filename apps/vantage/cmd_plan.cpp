@@ -30,6 +30,7 @@
 #include "vantage/plan/fill_gaps.hpp"
 #include "vantage/plan/obstacles.hpp"
 #include "vantage/plan/waypoint_generator.hpp"
+#include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 
 namespace vantage::cli {
@@ -71,6 +72,7 @@ struct PlanScene {
   std::optional<io::Georeference> georef;
   std::size_t triangles = 0;
   std::string label;  // for titles
+  bool terrain = false;  // a DEM is part of the scene: heatmaps over its hillshade
   std::vector<std::string> warnings;
 };
 
@@ -143,6 +145,7 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
   }
   if (!in.dem.empty()) {
     io::Dem dem = io::load_dem(in.dem);
+    ps.terrain = true;
     if (verbose) std::printf("dem %s: %d x %d cells\n", in.dem.c_str(), dem.heights.nx, dem.heights.ny);
     ps.inputs.push_back(in.dem);
     if (!dem.crs_wkt.empty()) ps.georef.emplace(dem.crs_wkt);
@@ -237,8 +240,9 @@ Audit audit(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& p
 
 void write_heatmap(const std::string& path, const coverage::Target& target, const Audit& a,
                    const std::vector<Vec3>& positions, const std::string& title, bool path_lines,
-                   std::vector<char> added = {}) {
+                   bool terrain, std::vector<char> added = {}) {
   report::HeatmapInput hm;
+  if (terrain) hm.hillshade = report::hillshade(target);
   hm.target = &target;
   hm.count = a.result.count;
   hm.waypoints = positions;
@@ -314,7 +318,9 @@ void run_waypoints(const WaypointsOptions& o) {
   if (o.method != "art-gallery")
     for (const auto& w : ps.warnings) std::fprintf(stderr, "vantage: warning: %s\n", w.c_str());
   const auto target = coverage::build_raster_target(ps.scene, plan_sampling(o.target.resolution_m, ps.area));
-  if (!o.quiet) std::printf("target: %zu samples at %.3g m over %.1f m2\n", target.size(), target.resolution_m, ps.area.area());
+  if (!o.quiet)
+    std::printf("target: %zu samples at %.3g m (%.1f m2 of surface in an area of %.1f m2)\n", target.size(),
+                target.resolution_m, target.total_area_m2(), ps.area.area());
   coverage::VisibilityKernel kernel(ps.scene, target, vis);
 
   plan::PlanningProblem problem{&ps.scene, &kernel, &ps.area, &ps.obstacles};
@@ -359,7 +365,7 @@ void run_waypoints(const WaypointsOptions& o) {
   char title[256];
   std::snprintf(title, sizeof title, "%s - %s: %zu waypoints, coverage %.2f %%", ps.label.c_str(), o.method.c_str(),
                 positions.size(), 100.0 * a.metrics.coverage);
-  write_heatmap((dir / "coverage.png").string(), target, a, positions, title, false);
+  write_heatmap((dir / "coverage.png").string(), target, a, positions, title, false, ps.terrain);
   if (plan_format) {
     const auto fp = io::plan_from_waypoints(to_waypoints(positions), nullptr, ps.georef ? &*ps.georef : nullptr,
                                             surface_query(ps.scene), std::nullopt);
@@ -480,7 +486,7 @@ void run_fill_gaps(const FillGapsOptions& o) {
                 positions.size(), r.added, 100.0 * a.metrics.coverage, 100.0 * r.coverage_before);
   std::vector<char> added(r.route.size(), 0);
   for (std::size_t k = 0; k < r.route.size(); ++k) added[k] = r.origin[k] < 0 ? 1 : 0;
-  write_heatmap((dir / "coverage.png").string(), target, a, r.route, title, true, std::move(added));
+  write_heatmap((dir / "coverage.png").string(), target, a, r.route, title, true, ps.terrain, std::move(added));
 
   json j;
   j["count_before"] = positions.size();

@@ -437,13 +437,26 @@ void grid_point_query(PointQueryData* data, RTCPointQueryFunctionArguments* args
   const int i1 = std::min(tile.i0 + tile.w - 2, static_cast<int>(std::floor((px + r - f.x0) / f.dx)));
   const int j0 = std::max(tile.j0, static_cast<int>(std::floor((py - r - f.y0) / f.dy)));
   const int j1 = std::min(tile.j0 + tile.h - 2, static_cast<int>(std::floor((py + r - f.y0) / f.dy)));
-  for (int j = j0; j <= j1; ++j)
+  // Cells are culled by their boxes against the best distance so far: a query high above the
+  // terrain reaches hundreds of cells, and most are farther than the nearest one found.
+  const double qz = data->p.z() + o.z();
+  for (int j = j0; j <= j1; ++j) {
+    const double ylo = f.y0 + j * f.dy, yhi = ylo + f.dy;
+    const double ey = py < ylo ? ylo - py : (py > yhi ? py - yhi : 0.0);
+    if (ey >= data->best) continue;
     for (int i = i0; i <= i1; ++i) {
+      const double xlo = f.x0 + i * f.dx, xhi = xlo + f.dx;
+      const double ex = px < xlo ? xlo - px : (px > xhi ? px - xhi : 0.0);
+      const float z00 = f.at(i, j), z10 = f.at(i + 1, j), z11 = f.at(i + 1, j + 1), z01 = f.at(i, j + 1);
+      const double zlo = std::min(std::min(z00, z10), std::min(z11, z01)), zhi = std::max(std::max(z00, z10), std::max(z11, z01));
+      const double ez = qz < zlo ? zlo - qz : (qz > zhi ? qz - zhi : 0.0);
+      if (ex * ex + ey * ey + ez * ez >= data->best * data->best) continue;
       const Vec3 a = f.point(i, j) - o, b = f.point(i + 1, j) - o, c = f.point(i + 1, j + 1) - o, d = f.point(i, j + 1) - o;
       // Embree's split of a grid cell (see add_cell).
       consider(data, args, a, b, d);
       consider(data, args, c, d, b);
     }
+  }
 }
 
 bool point_query_callback(RTCPointQueryFunctionArguments* args) {
