@@ -1,15 +1,34 @@
 #!/usr/bin/env bash
-# make demo: audit the bundled plans over the bundled sample meshes and write the results
-# under reports/demo/. Usage: scripts/demo.sh path/to/vantage
+# make demo: the three jobs on the bundled sample meshes, results under reports/demo/:
+#   audit     the bundled plan over each mesh (occlusion-aware coverage, heatmap, legs)
+#   optimize  the same plan's altitudes: lowest mean height that keeps a target coverage
+#   plan      new waypoints that cover each mesh (greedy vantage sets), and the gaps of the
+#             optimized plan filled back up to 99.5 %
+# then reports/demo/index.html. Usage: scripts/demo.sh path/to/vantage
 set -euo pipefail
 bin=${1:-build/vantage}
 cd "$(dirname "$0")/.."
 out=reports/demo
 mkdir -p "$out"
+# Heights above the surface allowed for each mesh: the city plan flies 150-170 m above the
+# ground and roofs, the mountain plan 400-680 m above the slopes.
+declare -A zmax=([city_small]=180 [mountains_small]=700)
+declare -A target=([city_small]=0.97 [mountains_small]=0.99)
+declare -A shade=([city_small]=off [mountains_small]=on)  # relief under the terrain's heatmaps
 for name in city_small mountains_small; do
-  echo "== $name: audit of meshes/$name.waypoints.csv"
-  "$bin" audit --mesh "meshes/$name.obj" --waypoints "meshes/$name.waypoints.csv" --out "$out/$name/audit" --samples-csv
+  mesh="meshes/$name.obj" plan="meshes/$name.waypoints.csv" d="$out/$name"
+  echo "== $name: audit of $plan"
+  "$bin" audit --mesh "$mesh" --waypoints "$plan" --out "$d/audit" --samples-csv --hillshade "${shade[$name]}"
+  echo "== $name: optimize the altitudes of $plan to ${target[$name]} coverage at the lowest mean height"
+  "$bin" optimize --mesh "$mesh" --waypoints "$plan" --out "$d/optimize" --zmax "${zmax[$name]}" \
+    --hillshade "${shade[$name]}" \
+    --target-coverage "${target[$name]}"
+  echo "== $name: plan waypoints that cover the mesh (greedy vantage sets)"
+  "$bin" plan waypoints --mesh "$mesh" --method greedy --zmax "${zmax[$name]}" --out "$d/plan"
+  echo "== $name: fill the gaps of the optimized plan up to 99.5 %"
+  "$bin" plan fill-gaps --mesh "$mesh" --waypoints "$d/optimize/optimized.csv" --zmax "${zmax[$name]}" --target-coverage 0.995 \
+    --out "$d/fill-gaps"
+  echo
 done
-echo
 "$bin" report "$out" --title "vantage demo: sample city and mountains"
 echo "open $out/index.html (images and numbers of every step)"

@@ -161,8 +161,8 @@ void run_audit(const AuditOptions& o) {
       hm.warnings.push_back({l.at.head<2>(), label});
     }
   char title[256];
-  std::snprintf(title, sizeof title, "%s - coverage %.1f %% of %s, %zu waypoints%s", inputs_title(o.scene).c_str(),
-                100.0 * metrics.coverage, area_text(metrics.target_area_m2).c_str(), waypoints.size(), video ? " (video)" : "");
+  std::snprintf(title, sizeof title, "%s - coverage %s of %s, %zu waypoints%s", inputs_title(o.scene).c_str(),
+                percent_text(metrics.coverage).c_str(), area_text(metrics.target_area_m2).c_str(), waypoints.size(), video ? " (video)" : "");
   hm.title = title;
   report::write_coverage_heatmap((dir / "coverage.png").string(), hm);
   report::write_coverage_geotiff((dir / "coverage.tif").string(), target, result, geo);

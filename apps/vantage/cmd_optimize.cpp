@@ -180,8 +180,8 @@ void run_optimize(const OptimizeOptions& o) {
     hm.waypoints = optimize::plan_positions(constraints, z);
     hm.hillshade = shading;
     char title[256];
-    std::snprintf(title, sizeof title, "%s - %s: coverage %.1f %%, mean height %.1f m above the surface",
-                  inputs_title(o.scene).c_str(), label, 100.0 * e.coverage, e.mean_height_above_surface_m);
+    std::snprintf(title, sizeof title, "%s - %s: coverage %s, mean height %.1f m above the surface",
+                  inputs_title(o.scene).c_str(), label, percent_text(e.coverage).c_str(), e.mean_height_above_surface_m);
     hm.title = title;
     report::write_coverage_heatmap(stage.path(name), hm);
   };

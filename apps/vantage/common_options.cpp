@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <cstdio>
 
 #include "vantage/core/error.hpp"
@@ -128,5 +129,15 @@ coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLo
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+std::string percent_text(double fraction) {
+  char buf[32];
+  const double p = 100.0 * fraction;
+  if (fraction < 1.0 && p >= 99.95)
+    std::snprintf(buf, sizeof buf, "%.2f %%", std::min(p, 99.99));
+  else
+    std::snprintf(buf, sizeof buf, "%.1f %%", p);
+  return buf;
+}
 
 }  // namespace vantage::cli

@@ -54,6 +54,8 @@ coverage::VisibilityOptions visibility_options(const CameraInputs& in);
 coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene);
 /// A short name of the inputs for titles ("city.obj", "rainier.tif + city.obj").
 std::string inputs_title(const SceneInputs& in);
+/// A coverage fraction as "97.6 %" for titles; never rounds a shortfall up to "100.0 %".
+std::string percent_text(double fraction);
 
 /// True when stderr is a terminal (progress lines go there only then).
 bool stderr_is_terminal();

@@ -91,6 +91,25 @@ void waypoints_section(std::ostream& o, const json& j, const fs::path& abs_dir, 
   if (fs::exists(abs_dir / "coverage.png")) o << img(rel_dir / "coverage.png");
 }
 
+void fill_gaps_section(std::ostream& o, const json& j, const fs::path& abs_dir, const fs::path& rel_dir) {
+  o << "<table><tr><th>waypoints</th><td>" << num(j, "count_before", "%.0f") << " + " << num(j, "added", "%.0f")
+    << " added</td></tr><tr><th>audited coverage</th><td>" << pct(j, "coverage_before") << " &rarr; " << pct(j, "coverage")
+    << "</td></tr><tr><th>route length</th><td>" << num(j, "route_length_before_m", "%.0f") << " &rarr; "
+    << num(j, "route_length_m", "%.0f") << " m</td></tr></table>\n";
+  if (fs::exists(abs_dir / "coverage.png")) o << img(rel_dir / "coverage.png");
+}
+
+bool is_result(const std::string& name) {
+  return name == "coverage.json" || name == "optimize.json" || name == "waypoints.json" || name == "fill_gaps.json";
+}
+
+const char* result_kind(const std::string& name) {
+  if (name == "coverage.json") return "audit";
+  if (name == "optimize.json") return "altitude optimisation";
+  if (name == "fill_gaps.json") return "gaps filled";
+  return "waypoint plan";
+}
+
 }  // namespace
 
 std::size_t write_html_report(const std::string& dir, const std::string& title) {
@@ -98,10 +117,9 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
   std::vector<fs::path> results;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const auto name = e.path().filename().string();
-    if (e.is_regular_file() && (name == "coverage.json" || name == "optimize.json" || name == "waypoints.json"))
-      results.push_back(e.path());
+    if (e.is_regular_file() && is_result(name)) results.push_back(e.path());
   }
-  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json or waypoints.json under it");
+  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json, waypoints.json or fill_gaps.json under it");
   std::sort(results.begin(), results.end());
   std::ostringstream o;
   o << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << escape(title) << "</title><style>"
@@ -118,12 +136,12 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     }
     const fs::path rel = fs::relative(p.parent_path(), dir);
     const std::string name = p.filename().string();
-    o << "<h2>" << escape(rel.generic_string()) << " — "
-      << (name == "coverage.json" ? "audit" : name == "optimize.json" ? "altitude optimisation" : "waypoint plan") << "</h2>\n";
+    o << "<h2>" << escape(rel.generic_string()) << " — " << result_kind(name) << "</h2>\n";
     // Image links are relative to index.html, so the folder can be moved or served as is.
     if (name == "coverage.json") audit_section(o, j, p.parent_path(), rel);
     if (name == "optimize.json") optimize_section(o, j, p.parent_path(), rel);
     if (name == "waypoints.json") waypoints_section(o, j, p.parent_path(), rel);
+    if (name == "fill_gaps.json") fill_gaps_section(o, j, p.parent_path(), rel);
   }
   o << "</body></html>\n";
   io::write_file_atomically((fs::path(dir) / "index.html").string(), [&](std::ostream& out) { out << o.str(); });
