@@ -101,6 +101,7 @@ set(VANTAGE_TEST_SOURCES
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
   tests/geometry/extrude_test.cpp
+  tests/geometry/delaunay_test.cpp
   tests/plan/lattice_test.cpp
   tests/plan/art_gallery_test.cpp
   tests/plan/set_cover_test.cpp

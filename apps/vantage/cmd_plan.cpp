@@ -72,7 +72,7 @@ struct PlanScene {
   std::optional<io::Georeference> georef;
   std::size_t triangles = 0;
   std::string label;  // for titles
-  bool terrain = false;  // a DEM is part of the scene: heatmaps over its hillshade
+  bool terrain = false;  // a DEM or prisms are part of the scene: heatmaps over their hillshade
   std::vector<std::string> warnings;
 };
 
@@ -124,6 +124,7 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
   if (!target.area.empty()) ps.area = io::read_area_geojson(target.area);
   if (!in.obstacles.empty()) {
     ps.obstacles = plan::read_footprints_geojson(in.obstacles, in.level_height_m);
+    ps.terrain = true;  // the hillshade outlines the prisms on the heatmap
     ps.inputs.push_back(in.obstacles);
   }
   const bool surface_given = !in.meshes.empty() || !in.dem.empty();

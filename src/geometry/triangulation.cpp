@@ -3,6 +3,7 @@
 // The only translation unit that includes CGAL: it compiles slowly, and the rest of the project
 // sees a plain struct.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -124,6 +125,27 @@ PolygonTriangulation triangulate_polygon(const Polygon& polygon) {
   }
   if (out.triangles.empty()) throw Error(ErrorCategory::kInput, "triangulation: polygon has no interior");
   return out;
+}
+
+DelaunayGraph delaunay_graph(const std::vector<Vec2>& points) {
+  using Dt = CGAL::Delaunay_triangulation_2<Kernel, CGAL::Triangulation_data_structure_2<VertexBase>>;
+  DelaunayGraph g;
+  g.representative.resize(points.size());
+  if (points.empty()) return g;
+  // Relative to the first point: national-grid coordinates keep their digits in the constructions.
+  const Vec2 o = points.front();
+  Dt dt;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::size_t before = dt.number_of_vertices();
+    const auto v = dt.insert(Kernel::Point_2(points[i].x() - o.x(), points[i].y() - o.y()));
+    if (dt.number_of_vertices() > before) v->info() = static_cast<std::uint32_t>(i);
+    g.representative[i] = v->info();
+  }
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    const auto a = e->first->vertex(Dt::cw(e->second)), b = e->first->vertex(Dt::ccw(e->second));
+    g.edges.push_back({a->info(), b->info()});
+  }
+  return g;
 }
 
 }  // namespace vantage::geometry

@@ -6,10 +6,9 @@
 
 namespace vantage::optimize::detail {
 
-/// Per point, the length of the longest Delaunay edge incident to it (0 for an isolated point).
-/// Bowyer–Watson, O(n²): plans have hundreds to a few thousand waypoints. Duplicate points take
-/// their twin's value. When all points are collinear (no triangle), the edges are those of the
-/// path through the points sorted along the line. A single point gets 0.
+/// Per point, the length of the longest Delaunay edge incident to it (0 for an isolated point),
+/// from geometry::delaunay_graph (CGAL). Duplicate points take their twin's value. When all
+/// points are collinear, the edges are those of the path through them along the line.
 std::vector<double> longest_incident_delaunay_edge(const std::vector<Vec2>& points);
 
 }  // namespace vantage::optimize::detail

@@ -30,4 +30,14 @@ struct PolygonTriangulation {
 /// points. O(v log v).
 PolygonTriangulation triangulate_polygon(const Polygon& polygon);
 
+/// Delaunay triangulation of a point set, as a graph. Coincident points are one vertex: the
+/// first of them represents the rest. Collinear points give the path through them in order.
+struct DelaunayGraph {
+  std::vector<std::array<std::uint32_t, 2>> edges;  ///< finite edges, by representative index
+  std::vector<std::uint32_t> representative;        ///< per input point, the index standing for it
+};
+
+/// CGAL's Delaunay_triangulation_2 (exact predicates). O(n log n).
+DelaunayGraph delaunay_graph(const std::vector<Vec2>& points);
+
 }  // namespace vantage::geometry
