@@ -172,8 +172,9 @@ std::vector<ZInterval> AltitudeConstraints::allowed(std::size_t i, const std::ve
 }
 
 std::vector<Violation> AltitudeConstraints::check(const std::vector<double>& z) const {
-  // Exact checks; 1 µm absorbs the rounding of decimal millimetres.
-  constexpr double kEps = 1e-6;
+  // To the millimetre: the files vantage writes (and most plans) hold millimetres, so a plan
+  // written at exactly --zmax reads back up to 0.5 mm above it; that is not a violation.
+  constexpr double kEps = 1e-3;
   std::vector<Violation> out;
   const std::size_t n = std::min(z.size(), xy_.size());
   for (std::size_t i = 0; i < n; ++i) {
