@@ -58,6 +58,7 @@ set(VANTAGE_SOURCES
   src/plan/candidates.cpp
   src/plan/vantage_sets.cpp
   src/plan/fill_gaps.cpp
+  src/plan/tour_order.cpp
   src/plan/waypoint_generator.cpp
   # report
   src/report/coverage_json.cpp
@@ -106,6 +107,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/art_gallery_test.cpp
   tests/plan/set_cover_test.cpp
   tests/plan/vantage_sets_test.cpp
+  tests/plan/tour_order_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp

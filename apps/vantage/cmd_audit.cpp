@@ -1,6 +1,7 @@
 // vantage audit: ray-trace a flight plan's camera positions against the surface and report
 // the coverage it really has, and whether its legs are safe.
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -75,7 +76,7 @@ void run_audit(const AuditOptions& o) {
   const auto georef = resolve_georeference(o.plan, o.scene, loaded);
   const auto plan = load_plan(o.plan, georef ? &*georef : nullptr, loaded.scene);
   const auto& waypoints = plan.waypoints;
-  const auto sampling = sampling_options(o.target, loaded);
+  const auto sampling = sampling_options(o.target, loaded, georef ? &*georef : nullptr, !o.quiet);
   const auto target = coverage::build_raster_target(loaded.scene, sampling);
   if (!o.quiet)
     std::printf("target: %zu samples on a %d x %d raster at %.3g m%s\n", target.size(), target.nx, target.ny,
@@ -151,15 +152,25 @@ void run_audit(const AuditOptions& o) {
   hm.draw_path = video || !ctx.legs.empty();
   const bool shade = o.hillshade == "on" || (o.hillshade == "auto" && loaded.dem.has_value());
   if (shade) hm.hillshade = report::hillshade(target);
-  std::size_t unsafe = 0;
+  // Every unsafe spot gets a cross; only the worst few get a label, or labels would bury the map
+  // (a long survey over a ridge can have a hundred).
+  constexpr std::size_t kLabelledLegs = 12;
+  std::vector<const scene::LegClearance*> unsafe_legs;
   for (const auto& l : ctx.legs)
-    if (l.intersects || l.min_clearance_m < o.clearance_m) {
-      ++unsafe;
-      char label[96];
-      std::snprintf(label, sizeof label, "leg %zu-%zu %s", l.from + 1, l.to + 1,
-                    l.intersects ? "hits geometry" : (std::to_string(static_cast<int>(l.min_clearance_m)) + " m").c_str());
-      hm.warnings.push_back({l.at.head<2>(), label});
-    }
+    if (l.intersects || l.min_clearance_m < o.clearance_m) unsafe_legs.push_back(&l);
+  const std::size_t unsafe = unsafe_legs.size();
+  std::vector<const scene::LegClearance*> worst = unsafe_legs;
+  std::stable_sort(worst.begin(), worst.end(), [](const scene::LegClearance* a, const scene::LegClearance* b) {
+    return a->intersects != b->intersects ? a->intersects : a->min_clearance_m < b->min_clearance_m;
+  });
+  if (worst.size() > kLabelledLegs) worst.resize(kLabelledLegs);
+  for (const auto* l : unsafe_legs) {
+    char label[96] = "";
+    if (std::find(worst.begin(), worst.end(), l) != worst.end())
+      std::snprintf(label, sizeof label, "leg %zu-%zu %s", l->from + 1, l->to + 1,
+                    l->intersects ? "hits geometry" : (std::to_string(static_cast<int>(l->min_clearance_m)) + " m").c_str());
+    hm.warnings.push_back({l->at.head<2>(), label});
+  }
   char title[256];
   std::snprintf(title, sizeof title, "%s - coverage %s of %s, %zu waypoints%s", inputs_title(o.scene).c_str(),
                 percent_text(metrics.coverage).c_str(), area_text(metrics.target_area_m2).c_str(), waypoints.size(), video ? " (video)" : "");

@@ -110,7 +110,7 @@ void run_optimize(const OptimizeOptions& o) {
   const auto plan = load_plan(o.plan, georef ? &*georef : nullptr, loaded.scene);
   const auto& waypoints = plan.waypoints;
   if (waypoints.empty()) throw Error(ErrorCategory::kInput, "the plan has no waypoints", plan.source);
-  const auto sampling = sampling_options(o.target, loaded);
+  const auto sampling = sampling_options(o.target, loaded, georef ? &*georef : nullptr, !o.quiet);
   const auto target = coverage::build_raster_target(loaded.scene, sampling);
   if (!o.quiet)
     std::printf("target: %zu samples on a %d x %d raster at %.3g m\n", target.size(), target.nx, target.ny,

@@ -29,6 +29,7 @@
 #include "vantage/optimize/altitude_optimizer.hpp"
 #include "vantage/plan/fill_gaps.hpp"
 #include "vantage/plan/obstacles.hpp"
+#include "vantage/plan/tour_order.hpp"
 #include "vantage/plan/waypoint_generator.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -121,13 +122,23 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
   PlanScene ps;
   if (!(in.ground_margin_m >= 0.0) || !std::isfinite(in.ground_margin_m))
     throw_usage_error("--ground-margin must be 0 or positive metres");
-  if (!target.area.empty()) ps.area = io::read_area_geojson(target.area);
+  // A surface with a georeference may take an area in lat/lon or another CRS: converted once the
+  // scene (and its CRS) is known. On the bare plane the area is the frame itself.
+  const bool surface_given = !in.meshes.empty() || !in.dem.empty();
+  std::optional<io::AreaFile> area_file;
+  if (!target.area.empty()) area_file = io::read_area_file(target.area);
+  if (!target.area_crs.empty() && target.area.empty()) throw_usage_error("--area-crs needs --area");
+  if (area_file && !surface_given) {
+    const std::string crs = !target.area_crs.empty() ? target.area_crs : area_file->crs;
+    if (!crs.empty() && crs != "local")
+      throw_input_error(target.area, 0, "area is in " + crs + ", but without --mesh or --dem there is no CRS to convert it to");
+    ps.area = area_file->area;
+  }
   if (!in.obstacles.empty()) {
     ps.obstacles = plan::read_footprints_geojson(in.obstacles, in.level_height_m);
     ps.terrain = true;  // the hillshade outlines the prisms on the heatmap
     ps.inputs.push_back(in.obstacles);
   }
-  const bool surface_given = !in.meshes.empty() || !in.dem.empty();
   if (!surface_given && ps.area.empty()) {
     if (ps.obstacles.empty()) throw_usage_error("--area is required without --mesh or --obstacles");
     const auto [lo, hi] = geometry::footprint_bounds(ps.obstacles);
@@ -176,6 +187,12 @@ PlanScene build_plan_scene(const PlanSceneInputs& in, const TargetInputs& target
     ps.scene.add_mesh(std::move(built));
   }
   ps.scene.commit();
+  if (area_file && surface_given) {
+    std::string note;
+    ps.area = io::area_in_local_frame(*area_file, target.area, target.area_crs, ps.georef ? &*ps.georef : nullptr,
+                                      ps.scene.bounds(), &note);
+    if (verbose && note != "in the input coordinates") std::printf("area %s: %s\n", target.area.c_str(), note.c_str());
+  }
   if (ps.area.empty()) ps.area = geometry::rectangle(ps.scene.bounds().min.head<2>(), ps.scene.bounds().max.head<2>());
   if (!ps.obstacles.empty())
     for (const auto& p : plan::check_obstacles_in_area(ps.obstacles, ps.area)) ps.warnings.push_back("obstacle " + p);
@@ -329,7 +346,9 @@ void run_waypoints(const WaypointsOptions& o) {
   const plan::GeneratedWaypoints g = generator->generate(problem);
   const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tg).count();
   if (g.positions.empty()) throw Error(ErrorCategory::kInput, o.method + ": no waypoint was produced");
-  std::vector<Vec3> positions = g.positions;
+  // Chosen order is no flight order: fly them as a short open tour instead.
+  std::vector<Vec3> positions;
+  for (const std::size_t k : plan::short_tour_order(g.positions)) positions.push_back(g.positions[k]);
   json optimized = nullptr;
   if (o.optimize_altitudes) {
     // Issue 4's optimizer on the generated XY: keep the coverage the method reached (or the
@@ -366,7 +385,7 @@ void run_waypoints(const WaypointsOptions& o) {
   char title[256];
   std::snprintf(title, sizeof title, "%s - %s: %zu waypoints, coverage %.2f %%", ps.label.c_str(), o.method.c_str(),
                 positions.size(), 100.0 * a.metrics.coverage);
-  write_heatmap((dir / "coverage.png").string(), target, a, positions, title, false, ps.terrain);
+  write_heatmap((dir / "coverage.png").string(), target, a, positions, title, true, ps.terrain);
   if (plan_format) {
     const auto fp = io::plan_from_waypoints(to_waypoints(positions), nullptr, ps.georef ? &*ps.georef : nullptr,
                                             surface_query(ps.scene), std::nullopt);
@@ -383,6 +402,7 @@ void run_waypoints(const WaypointsOptions& o) {
   j["target_area_m2"] = a.metrics.target_area_m2;
   j["uncovered_area_m2"] = a.metrics.uncovered_area_m2;
   j["hole_count"] = a.metrics.hole_count;
+  j["route_length_m"] = plan::route_length(positions, false);
   j["status"] = plan::generation_status_name(g.status);
   if (!g.status_message.empty()) j["status_message"] = g.status_message;
   j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

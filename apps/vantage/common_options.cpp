@@ -32,7 +32,10 @@ void add_camera_options(CLI::App* app, CameraInputs& in) {
 }
 
 void add_target_options(CLI::App* app, TargetInputs& in) {
-  app->add_option("--area", in.area, "Area of interest: GeoJSON Polygon/MultiPolygon in mesh coordinates (default: mesh XY bounds)");
+  app->add_option("--area", in.area,
+                  "Area of interest: GeoJSON Polygon/MultiPolygon with holes, in the input's coordinates, or WGS84 lon/lat "
+                  "(RFC 7946), or the CRS of its crs member (default: the surface's XY bounds)");
+  app->add_option("--area-crs", in.area_crs, "CRS of the --area coordinates (EPSG:xxxx, WKT, PROJ; \"local\" = the input's)");
   app->add_option("--resolution", in.resolution_m, "Target sample spacing, metres (default: about 250k cells over the area)");
 }
 
@@ -103,14 +106,21 @@ coverage::VisibilityOptions visibility_options(const CameraInputs& in) {
   return o;
 }
 
-coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene) {
+coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene, const io::Georeference* georef,
+                                           bool verbose) {
   coverage::SamplingOptions s;
   if (in.resolution_m) {
     if (!(*in.resolution_m > 0 && std::isfinite(*in.resolution_m)))
       throw_usage_error("--resolution must be a positive number of metres");
     s.resolution_m = *in.resolution_m;
   }
-  if (!in.area.empty()) s.area = io::read_area_geojson(in.area);
+  if (!in.area.empty()) {
+    std::string note;
+    s.area = io::area_in_local_frame(io::read_area_file(in.area), in.area, in.area_crs, georef, scene.scene.bounds(), &note);
+    if (verbose && note != "in the input coordinates") std::printf("area %s: %s\n", in.area.c_str(), note.c_str());
+  } else if (!in.area_crs.empty()) {
+    throw_usage_error("--area-crs needs --area");
+  }
   if (scene.dem && !in.resolution_m) {
     // The DEM's own cells: coverage.tif then overlays the DEM cell for cell.
     const auto& gt = scene.dem->geotransform;

@@ -9,6 +9,7 @@
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/dem.hpp"
+#include "vantage/io/georeference.hpp"
 #include "vantage/scene/scene.hpp"
 
 namespace vantage::cli {
@@ -40,6 +41,7 @@ struct CameraInputs {
 
 struct TargetInputs {
   std::string area;
+  std::string area_crs;  // --area-crs: the CRS of --area's coordinates ("local" = the input's)
   std::optional<double> resolution_m;  // unset = default_resolution()
 };
 
@@ -51,7 +53,10 @@ void add_target_options(CLI::App* app, TargetInputs& in);
 SceneLoad load_scene(const SceneInputs& in, bool verbose);
 coverage::VisibilityOptions visibility_options(const CameraInputs& in);
 /// With a DEM and no --resolution, the samples are the DEM's own cell centres.
-coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene);
+/// `georef` (may be null) converts an --area given in lat/lon or another CRS; `verbose` prints
+/// which frame the area was read in when it was converted.
+coverage::SamplingOptions sampling_options(const TargetInputs& in, const SceneLoad& scene, const io::Georeference* georef,
+                                           bool verbose);
 /// A short name of the inputs for titles ("city.obj", "rainier.tif + city.obj").
 std::string inputs_title(const SceneInputs& in);
 /// A coverage fraction as "97.6 %" for titles; never rounds a shortfall up to "100.0 %".

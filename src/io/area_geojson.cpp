@@ -62,7 +62,9 @@ void collect(const json& j, const std::string& path, geometry::MultiPolygon& out
 }
 }  // namespace
 
-geometry::MultiPolygon read_area_geojson(const std::string& path) {
+geometry::MultiPolygon read_area_geojson(const std::string& path) { return read_area_file(path).area; }
+
+AreaFile read_area_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw_io_error(path, "cannot open area file");
   json j;
@@ -71,10 +73,58 @@ geometry::MultiPolygon read_area_geojson(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw_input_error(path, 0, std::string("malformed JSON: ") + e.what());
   }
-  geometry::MultiPolygon area;
-  collect(j, path, area, "area");
-  if (area.empty()) throw_input_error(path, 0, "no polygon in area file");
-  return area;
+  AreaFile f;
+  collect(j, path, f.area, "area");
+  if (f.area.empty()) throw_input_error(path, 0, "no polygon in area file");
+  if (j.is_object() && j.contains("crs")) {
+    const json& c = j["crs"];
+    if (c.is_string()) {
+      f.crs = c.get<std::string>();
+    } else if (c.is_object() && c.contains("properties") && c["properties"].is_object() &&
+               c["properties"].contains("name") && c["properties"]["name"].is_string()) {
+      f.crs = c["properties"]["name"].get<std::string>();
+    } else {
+      throw_input_error(path, 0, "crs member must be {\"type\": \"name\", \"properties\": {\"name\": \"EPSG:…\"}}");
+    }
+  }
+  return f;
+}
+
+geometry::MultiPolygon area_in_local_frame(const AreaFile& file, const std::string& path, const std::string& crs_override,
+                                           const Georeference* georef, const Aabb3& scene_xy, std::string* note) {
+  std::string crs = !crs_override.empty() ? crs_override : file.crs;
+  const auto [lo, hi] = file.area.bounds();
+  if (crs.empty() && georef) {
+    const bool lonlat = lo.x() >= -180.0 && hi.x() <= 180.0 && lo.y() >= -90.0 && hi.y() <= 90.0;
+    const bool on_scene = lo.x() <= scene_xy.max.x() && hi.x() >= scene_xy.min.x() && lo.y() <= scene_xy.max.y() &&
+                          hi.y() >= scene_xy.min.y();
+    if (lonlat && !on_scene) crs = "OGC:CRS84";
+  }
+  if (crs.empty() || crs == "local") {
+    if (note) *note = "in the input coordinates";
+    return file.area;
+  }
+  if (!georef)
+    throw_input_error(path, 0, "area is in " + crs +
+                                   " but the inputs have no CRS; give --crs/--origin (or a georef sidecar), or --area-crs local");
+  auto map_ring = [&](const geometry::Ring& r) {
+    try {
+      return georef->local_from_other_crs(crs, r);
+    } catch (const Error& e) {
+      throw_input_error(path, 0, e.what());
+    }
+  };
+  geometry::MultiPolygon out;
+  for (const auto& poly : file.area.polygons) {
+    geometry::Polygon q;
+    q.outer = map_ring(poly.outer);
+    for (const auto& h : poly.holes) q.holes.push_back(map_ring(h));
+    out.polygons.push_back(std::move(q));
+  }
+  if (note) *note = (crs == "OGC:CRS84" && crs_override.empty() && file.crs.empty() ? "in WGS84 longitude/latitude (RFC 7946)"
+                                                                                    : "in " + crs) +
+                    std::string(", converted to ") + georef->crs_name();
+  return out;
 }
 
 }  // namespace vantage::io

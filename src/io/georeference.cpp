@@ -162,6 +162,31 @@ Vec3 Georeference::wgs84_from_local(const Vec3& p_local) const {
   return Vec3(out.xyz.y, out.xyz.x, p.z());
 }
 
+std::vector<Vec2> Georeference::local_from_other_crs(const std::string& other_crs, const std::vector<Vec2>& points) const {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mutex);
+  PJ_CONTEXT* ctx = m.ctx.get();
+  PjPtr src = create_crs(ctx, other_crs);
+  if (!src || !proj_is_crs(src.get()))
+    throw Error(ErrorCategory::kInput, "unknown CRS '" + other_crs + "' (PROJ: " + proj_error(ctx) + ")");
+  PjPtr raw(proj_create_crs_to_crs_from_pj(ctx, src.get(), m.horizontal.get(), nullptr, nullptr));
+  PjPtr op(raw ? proj_normalize_for_visualization(ctx, raw.get()) : nullptr);
+  if (!op)
+    throw Error(ErrorCategory::kInput, "no transformation from '" + other_crs + "' to " + crs_name() + " (PROJ: " +
+                                           proj_error(ctx) + ")");
+  std::vector<Vec2> out;
+  out.reserve(points.size());
+  for (const Vec2& q : points) {
+    proj_errno_reset(op.get());
+    const PJ_COORD c = proj_trans(op.get(), PJ_FWD, proj_coord(q.x(), q.y(), 0.0, HUGE_VAL));
+    if (!std::isfinite(c.xy.x) || !std::isfinite(c.xy.y))
+      throw Error(ErrorCategory::kInput, "cannot transform (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) +
+                                             ") from '" + other_crs + "' into " + crs_name());
+    out.emplace_back(c.xy.x - origin_.x(), c.xy.y - origin_.y());
+  }
+  return out;
+}
+
 std::string Georeference::crs_name() const {
   const char* name = proj_get_name(impl_->crs.get());
   return name ? name : definition_;

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vantage/core/types.hpp"
 
@@ -40,6 +41,11 @@ class Georeference {
 
   /// Inverse of local_from_wgs84: returns (lat_deg, lon_deg, h_m). Thread-safe; O(1).
   Vec3 wgs84_from_local(const Vec3& p_local) const;
+
+  /// Points (x, y) given in another CRS (EPSG code, WKT, PROJ string or OGC URN; geographic
+  /// CRSs in longitude, latitude order as GeoJSON has them) to the local frame. Throws kInput
+  /// for an unknown CRS, no transformation, or a point PROJ cannot transform. O(points).
+  std::vector<Vec2> local_from_other_crs(const std::string& other_crs, const std::vector<Vec2>& points) const;
 
   /// Pure origin shifts between CRS coordinates and the local frame (no PROJ call).
   Vec3 local_from_crs(const Vec3& p_crs) const { return p_crs - origin_; }
