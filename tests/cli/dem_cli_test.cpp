@@ -226,3 +226,54 @@ TEST(DemCli, AboveTerrainWaypointOutsideTheDemIsAClearError) {
   EXPECT_NE(r.err.find("no surface"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST(DemCli, AreaInLonLatOrAnotherCrsIsTheSameAreaAsInUtm) {
+  const auto dir = temp_dir("dem_cli_area_crs");
+  const std::string dem = dir + "/t.tif", wps = dir + "/w.csv";
+  write_dem(dem, false);
+  std::ofstream(wps) << std::fixed << "x,y,z\n" << kE0 + 60 << "," << kN0 + 100 << ",560\n";
+  // A 200 x 150 m rectangle of whole cells (1200 of them) clear of the nodata block.
+  const std::vector<Vec2> utm{{kE0 + 60, kN0 + 10}, {kE0 + 260, kN0 + 10}, {kE0 + 260, kN0 + 160}, {kE0 + 60, kN0 + 160}};
+  const io::Georeference g("EPSG:32610");
+  auto ring = [&](auto&& convert) {
+    nlohmann::json r = nlohmann::json::array();
+    for (int k = 0; k <= 4; ++k) r.push_back(convert(utm[k % 4]));
+    return r;
+  };
+  auto polygon = [](const nlohmann::json& r) { return nlohmann::json{{"type", "Polygon"}, {"coordinates", {r}}}; };
+  const auto lonlat = ring([&](const Vec2& p) {
+    const Vec3 q = g.wgs84_from_local(Vec3(p.x(), p.y(), 0.0));
+    return nlohmann::json{q.y(), q.x()};  // RFC 7946: longitude, latitude
+  });
+  // Web Mercator by hand (spherical, R = 6378137 m) from the same lon/lat, named in a crs member.
+  nlohmann::json merc = nlohmann::json::array();
+  for (const auto& q : lonlat) {
+    const double lon = q[0].get<double>() * M_PI / 180.0, lat = q[1].get<double>() * M_PI / 180.0;
+    merc.push_back({6378137.0 * lon, 6378137.0 * std::log(std::tan(M_PI / 4 + lat / 2))});
+  }
+  auto merc_file = polygon(merc);
+  merc_file["crs"] = {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::3857"}}}};
+  std::ofstream(dir + "/utm.geojson") << polygon(ring([](const Vec2& p) { return nlohmann::json{p.x(), p.y()}; })).dump();
+  std::ofstream(dir + "/lonlat.geojson") << polygon(lonlat).dump();
+  std::ofstream(dir + "/merc.geojson") << merc_file.dump();
+
+  const std::vector<std::string> runs{"--area " + dir + "/utm.geojson", "--area " + dir + "/lonlat.geojson",
+                                      "--area " + dir + "/merc.geojson",
+                                      "--area " + dir + "/lonlat.geojson --area-crs EPSG:4326"};
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::string out = dir + "/out" + std::to_string(k);
+    const auto r = run_cli("audit --dem " + dem + " --waypoints " + wps + " " + runs[k] + " --out " + out + " -q", dir);
+    ASSERT_EQ(r.exit_code, 0) << runs[k] << "\n" << r.err;
+    const auto j = read_json(out + "/coverage.json");
+    EXPECT_EQ(j["samples"].get<int>(), 1200) << runs[k];
+    EXPECT_NEAR(j["target_area_m2"].get<double>(), 30000.0, 1e-6) << runs[k];
+  }
+  // Degrees read as metres would miss the DEM; a CRS the file names but PROJ does not know fails.
+  const auto bad = run_cli("audit --dem " + dem + " --waypoints " + wps + " --area " + dir +
+                               "/lonlat.geojson --area-crs EPSG:999999 --out " + dir + "/bad -q",
+                           dir);
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("EPSG:999999"), std::string::npos) << bad.err;
+  EXPECT_EQ(line_count(bad.err), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad/coverage.json"));
+}
