@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/metrics.hpp"
@@ -15,6 +17,19 @@
 namespace vantage::report {
 
 namespace {
+
+// The CRS as GDAL wants it. frame.crs_wkt holds whatever named the CRS: a DEM's WKT, or the
+// user's --crs ("EPSG:32631", a PROJ string); SetFromUserInput reads all of them.
+std::optional<OGRSpatialReference> spatial_ref(const GeoFrame& frame, const std::string& path) {
+  if (frame.crs_wkt.empty()) return std::nullopt;
+  OGRSpatialReference srs;
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  const OGRErr err = srs.SetFromUserInput(frame.crs_wkt.c_str());
+  CPLPopErrorHandler();
+  if (err != OGRERR_NONE) throw_input_error(path, 0, "GDAL cannot read the CRS '" + frame.crs_wkt + "'");
+  srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return srs;
+}
 
 // One nodata value for both bands: GeoTIFF stores a single TIFFTAG_GDAL_NODATA per file.
 constexpr float kNoData = -1.0f;
@@ -61,7 +76,7 @@ void write_coverage_geotiff(const std::string& path, const coverage::Target& t, 
     if (!ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
     auto gt = geotransform(t, frame);
     ds->SetGeoTransform(gt.data());
-    if (!frame.crs_wkt.empty()) ds->SetProjection(frame.crs_wkt.c_str());
+    if (const auto srs = spatial_ref(frame, path)) ds->SetSpatialRef(&*srs);
     GDALRasterBand* b1 = ds->GetRasterBand(1);
     GDALRasterBand* b2 = ds->GetRasterBand(2);
     b1->SetDescription("seen count");
@@ -111,10 +126,9 @@ void write_holes_geojson(const std::string& path, const coverage::Target& t, con
     if (!gj) throw Error(ErrorCategory::kInternal, "GDAL has no GeoJSON driver");
     std::unique_ptr<GDALDataset> vec(gj->Create(tmp.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
     if (!vec) throw_io_error(path, "cannot create GeoJSON");
-    OGRSpatialReference srs;
-    const bool has_srs = !frame.crs_wkt.empty() && srs.importFromWkt(frame.crs_wkt.c_str()) == OGRERR_NONE;
+    auto srs = spatial_ref(frame, path);
     // Coordinates stay in the input's CRS (like coverage.tif); GDAL names it in the "crs" member.
-    OGRLayer* layer = vec->CreateLayer("holes", has_srs ? &srs : nullptr, wkbPolygon, nullptr);
+    OGRLayer* layer = vec->CreateLayer("holes", srs ? &*srs : nullptr, wkbPolygon, nullptr);
     if (!layer) throw_io_error(path, "cannot create GeoJSON layer");
     OGRFieldDefn f_rank("rank", OFTInteger), f_area("area_m2", OFTReal), f_cells("cells", OFTInteger64);
     layer->CreateField(&f_rank);

@@ -1,9 +1,12 @@
 // `vantage audit` with flight-plan files, georeferencing and leg checks.
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
+#include <ogr_spatialref.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
@@ -92,8 +95,19 @@ TEST(PlanAuditCli, QgcPlanResolvesHomeAndTerrainAltitudesAndFlagsTheLegThroughTh
   EXPECT_NEAR(p0.y(), 150.0, 0.01);
   EXPECT_NEAR(back.items[0].altitude_m, 80.0, 0.01);
   EXPECT_EQ(back.items[3].mav_frame, 10);
-  EXPECT_TRUE(fs::exists(s.dir + "/out/coverage.tif"));
-  EXPECT_TRUE(fs::exists(s.dir + "/out/holes.geojson"));
+  // The georeferenced outputs carry the --crs given as "EPSG:32632", with the origin added.
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen((s.dir + "/out/coverage.tif").c_str(), GA_ReadOnly)));
+  ASSERT_TRUE(tif);
+  const OGRSpatialReference* srs = tif->GetSpatialRef();
+  ASSERT_NE(srs, nullptr);
+  ASSERT_NE(srs->GetAuthorityCode(nullptr), nullptr);
+  EXPECT_STREQ(srs->GetAuthorityCode(nullptr), "32632");
+  double gt[6];
+  ASSERT_EQ(tif->GetGeoTransform(gt), CE_None);
+  EXPECT_NEAR(gt[0], kE + j["grid"]["x0"].get<double>(), 1e-6) << "raster corner in UTM";
+  const auto holes = nlohmann::json::parse(slurp(s.dir + "/out/holes.geojson"));
+  EXPECT_EQ(holes["crs"]["properties"]["name"].get<std::string>(), "urn:ogc:def:crs:EPSG::32632");
 }
 
 TEST(PlanAuditCli, LegThroughABuildingIsUnsafe) {
