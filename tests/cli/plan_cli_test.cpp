@@ -166,3 +166,31 @@ TEST(PlanCli, UnreachableTargetIsReportedWithWhatWasReached) {
   EXPECT_LT(j["coverage"].get<double>(), 0.999);
   EXPECT_GT(j["coverage"].get<double>(), 0.9);
 }
+
+TEST(PlanCli, SampleMeshesReachTheTargetAndFillGapsCompletesTheSamplePlan) {
+  const auto dir = temp_dir("plan_samples");
+  const std::string meshes = std::string(VANTAGE_SOURCE_DIR) + "/meshes/";
+  struct Case {
+    std::string name, options;
+  };
+  for (const Case& c : {Case{"city_small", "--resolution 2 --zmax 180"}, Case{"mountains_small", "--resolution 10 --zmax 700"}}) {
+    const std::string out = dir + "/" + c.name;
+    auto r = run_cli("plan waypoints --mesh " + meshes + c.name + ".obj --method greedy --target-coverage 0.99 " + c.options +
+                         " --out " + out + " -q",
+                     dir);
+    ASSERT_EQ(r.exit_code, 0) << c.name << "\n" << r.err;
+    const auto j = read_json(out + "/waypoints.json");
+    EXPECT_EQ(j["status"], "complete") << c.name;
+    EXPECT_GE(j["coverage"].get<double>(), 0.99) << c.name;  // audited, not the set cover's own count
+
+    r = run_cli("plan fill-gaps --mesh " + meshes + c.name + ".obj --waypoints " + meshes + c.name +
+                    ".waypoints.csv --target-coverage 0.9999 " + c.options + " --out " + out + "-filled -q",
+                dir);
+    ASSERT_EQ(r.exit_code, 0) << c.name << "\n" << r.err;
+    const auto f = read_json(out + "-filled/fill_gaps.json");
+    EXPECT_LT(f["coverage_before"].get<double>(), 0.9999) << c.name;
+    EXPECT_GE(f["coverage"].get<double>(), 0.9999 - 1e-12) << c.name;
+    EXPECT_GT(f["added"].get<int>(), 0) << c.name;
+    EXPECT_EQ(f["count"].get<int>(), f["count_before"].get<int>() + f["added"].get<int>());
+  }
+}
