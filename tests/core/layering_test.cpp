@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -19,12 +18,23 @@ bool is_std_or_eigen(const std::string& h) {
   // Standard headers have no extension and no directory (<vector>, <cstdint> …).
   return h.find('/') == std::string::npos && h.find('.') == std::string::npos;
 }
+/// The header named by an #include line ("" when the line is none). Plain parsing: GCC 12's
+/// <regex> trips -Wmaybe-uninitialized in the sanitizer build.
+std::string included_header(const std::string& line) {
+  std::size_t k = line.find_first_not_of(" \t");
+  if (k == std::string::npos || line[k] != '#') return "";
+  k = line.find_first_not_of(" \t", k + 1);
+  if (k == std::string::npos || line.compare(k, 7, "include") != 0) return "";
+  k = line.find_first_not_of(" \t", k + 7);
+  if (k == std::string::npos || (line[k] != '<' && line[k] != '"')) return "";
+  const std::size_t end = line.find(line[k] == '<' ? '>' : '"', k + 1);
+  return end == std::string::npos ? "" : line.substr(k + 1, end - k - 1);
+}
 }  // namespace
 
 TEST(Layering, IncludesPointDownAndPublicHeadersStayClean) {
   const fs::path root(VANTAGE_SOURCE_DIR);
-  const std::regex inc(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
-  int files = 0;
+  int files = 0, includes = 0;
   for (const char* top : {"include/vantage", "src"}) {
     for (const auto& e : fs::recursive_directory_iterator(root / top)) {
       if (!e.is_regular_file()) continue;
@@ -37,9 +47,9 @@ TEST(Layering, IncludesPointDownAndPublicHeadersStayClean) {
       int lineno = 0;
       while (std::getline(in, line)) {
         ++lineno;
-        std::smatch m;
-        if (!std::regex_search(line, m, inc)) continue;
-        const std::string header = m[2];
+        const std::string header = included_header(line);
+        if (header.empty()) continue;
+        ++includes;
         const std::string where = e.path().string() + ":" + std::to_string(lineno);
         if (header.rfind("vantage/", 0) == 0) {
           const std::string target = header.substr(8, header.find('/', 8) - 8);
@@ -56,4 +66,5 @@ TEST(Layering, IncludesPointDownAndPublicHeadersStayClean) {
     }
   }
   EXPECT_GT(files, 40);
+  EXPECT_GT(includes, 10 * files) << "the include parser finds too few includes";
 }
