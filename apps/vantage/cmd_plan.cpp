@@ -420,6 +420,7 @@ void run_waypoints(const WaypointsOptions& o) {
   json details = json::object();
   for (const auto& [k, v] : g.numbers) details[k] = v;
   for (const auto& [k, v] : g.texts) details[k] = v;
+  for (const auto& [k, v] : g.lists) details[k] = v;
   j["details"] = details;
   std::vector<std::string> warnings = ps.warnings;
   warnings.insert(warnings.end(), g.warnings.begin(), g.warnings.end());

@@ -171,9 +171,7 @@ class GreedyGenerator final : public WaypointGenerator {
       g.status = GenerationStatus::kBudget;
       g.status_message = "stopped at the waypoint budget";
     }
-    std::string heights;
-    for (double h : params_.candidates.resolved_heights()) heights += fmt("%.2f ", h);
-    g.texts.emplace_back("heights_m", heights);
+    g.lists.emplace_back("heights_m", params_.candidates.resolved_heights());
     g.numbers = {{"candidates", static_cast<double>(r.candidates.positions.size())},
                  {"rejected_clearance", static_cast<double>(r.candidates.rejected_clearance)},
                  {"rejected_no_surface", static_cast<double>(r.candidates.rejected_no_surface)},

@@ -43,6 +43,7 @@ struct GeneratedWaypoints {
   /// Method-specific numbers and strings for the report (waypoints.json "details").
   std::vector<std::pair<std::string, double>> numbers;
   std::vector<std::pair<std::string, std::string>> texts;
+  std::vector<std::pair<std::string, std::vector<double>>> lists;
   std::vector<std::string> warnings;
 };
 
