@@ -357,7 +357,7 @@ namespace {
 // Per-block accumulation sink: writes only the samples of its own block.
 struct AccumulateSink {
   std::uint32_t* count;
-  float* best_range;
+  float* best_range2;  // squared: no sqrt in the hot loop (it would not vectorise); rooted at the end
   std::uint32_t* first;
   const float* area;
   struct CameraTally {
@@ -377,7 +377,7 @@ struct AccumulateSink {
   void footprint(int n) { footprint_pairs += static_cast<std::uint64_t>(n); }
   void seen(std::uint32_t cam, std::uint32_t slot, float range) {
     ++count[slot];
-    if (range < best_range[slot]) best_range[slot] = range;
+    if (range * range < best_range2[slot]) best_range2[slot] = range * range;
     if (first[slot] == kNoCamera) first[slot] = cam;
     ++cur_seen;
     cur_area += area[slot];
@@ -387,18 +387,17 @@ struct AccumulateSink {
   void seen16(std::uint32_t cam, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet,
               const float* d2) {
     std::uint32_t* __restrict c = count + s0;
-    float* __restrict br = best_range + s0;
+    float* __restrict br = best_range2 + s0;
     std::uint32_t* __restrict fc = first + s0;
     const float* __restrict ar = area + s0;
     alignas(64) float seen_area[16];
     int n = 0;
     for (int k = 0; k < 16; ++k) {
       const int hit = (mask.valid[k] != 0) & (packet.tfar[k] != -kInf);
-      const float r = std::sqrt(d2[k]);
       c[k] += static_cast<std::uint32_t>(hit);
-      br[k] = (hit != 0 && r < br[k]) ? r : br[k];
-      fc[k] = (hit != 0 && fc[k] == kNoCamera) ? cam : fc[k];
-      seen_area[k] = hit != 0 ? ar[k] : 0.0f;
+      br[k] = (hit & (d2[k] < br[k])) ? d2[k] : br[k];
+      fc[k] = (hit & (fc[k] == kNoCamera)) ? cam : fc[k];
+      seen_area[k] = hit ? ar[k] : 0.0f;
       n += hit;
     }
     for (int w = 8; w > 0; w /= 2)
@@ -464,14 +463,14 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
   const Impl& im = *impl_;
   const std::size_t n = im.id.size();
   std::vector<std::uint32_t> count(n, 0), first(n, kNoCamera);
-  std::vector<float> best_range(n, kInf);
+  std::vector<float> best_range2(n, kInf);
   std::vector<char> below;
   const auto per_block = im.cameras_per_block(cameras, below);
   const std::size_t nblocks = per_block.size();
   std::vector<std::vector<AccumulateSink::CameraTally>> tallies(nblocks);
   std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
   im.for_each_block(cameras, per_block, [&](std::size_t blk) {
-    return AccumulateSink{count.data(), best_range.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
+    return AccumulateSink{count.data(), best_range2.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
                           &block_rays[blk], &block_pairs[blk]};
   }, &progress);
 
@@ -500,9 +499,9 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
     const std::uint32_t s = im.id[k];
     if (s == Impl::kNoSample) continue;
     r.count[s] = count[k];
-    r.best_range_m[s] = best_range[k];
+    r.best_range_m[s] = std::sqrt(best_range2[k]);
     r.first_camera[s] = first[k];
-    if (count[k] > 0) r.best_gsd_cm[s] = static_cast<float>(best_range[k] * im.gsd_cm_per_m);
+    if (count[k] > 0) r.best_gsd_cm[s] = static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
     if (count[k] == 1) {
       ++r.camera_unique[first[k]];
       r.camera_unique_area_m2[first[k]] += im.area[k];
