@@ -96,7 +96,7 @@ void run_audit(const AuditOptions& o) {
   for (std::size_t k = 0; k < waypoints.size(); ++k)
     if (kernel.below_surface(wp_pos[k])) {
       ++below;
-      if (ctx.warnings.size() < 20) ctx.warnings.push_back("waypoint " + std::to_string(k) + " is below the surface; it sees nothing");
+      if (ctx.warnings.size() < 20) ctx.warnings.push_back("waypoint " + std::to_string(k + 1) + " is below the surface; it sees nothing");
     }
   if (below > 0) std::fprintf(stderr, "vantage: warning: %zu waypoint(s) below the surface see nothing\n", below);
   for (const auto& note : plan.report.notes) ctx.warnings.push_back(note);

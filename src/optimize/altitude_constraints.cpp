@@ -72,7 +72,8 @@ std::vector<ZInterval> clearance_walk(const scene::Scene& scene, const Vec2& xy,
 }  // namespace
 
 std::string Violation::message() const {
-  const std::string w = "waypoint " + std::to_string(waypoint) + ": ";
+  // Messages count waypoints from 1, as the heatmaps and ground stations do (JSON keeps indices).
+  const std::string w = "waypoint " + std::to_string(waypoint + 1) + ": ";
   switch (kind) {
     case Kind::kBelowMin:
       return w + "altitude " + fmt("%.3f", value_m) + " m below --zmin " + fmt("%g", limit_m) + " m";
@@ -82,7 +83,7 @@ std::string Violation::message() const {
       return w + "clearance " + fmt("%.3f", value_m) + " m from the nearest surface < --clearance " +
              fmt("%g", limit_m) + " m";
     case Kind::kSeparation:
-      return w + "distance " + fmt("%.3f", value_m) + " m to waypoint " + std::to_string(other.value_or(0)) +
+      return w + "distance " + fmt("%.3f", value_m) + " m to waypoint " + std::to_string(other.value_or(0) + 1) +
              " < --separation " + fmt("%g", limit_m) + " m";
   }
   return w;
@@ -99,10 +100,10 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
   feasible_.resize(n);
   const double scene_floor = scene.bounds().min.z();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string name = "waypoint " + std::to_string(i) + " (x " + fmt("%.2f", xy_[i].x()) + ", y " +
+    const std::string name = "waypoint " + std::to_string(i + 1) + " (x " + fmt("%.2f", xy_[i].x()) + ", y " +
                              fmt("%.2f", xy_[i].y()) + ")";
     if (!std::isfinite(xy_[i].x()) || !std::isfinite(xy_[i].y()))
-      throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(i) + " has a non-finite position");
+      throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(i + 1) + " has a non-finite position");
     const auto top = scene.top_surface(xy_[i].x(), xy_[i].y());
     if (!top && !params_.absolute)
       throw Error(ErrorCategory::kInput,

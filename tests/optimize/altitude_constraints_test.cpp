@@ -114,7 +114,7 @@ TEST(AltitudeConstraints, WaypointThatCanKeepClearanceNowhereIsNamed) {
   } catch (const Error& e) {
     EXPECT_EQ(e.category(), ErrorCategory::kInput);
     const std::string m = e.what();
-    EXPECT_NE(m.find("waypoint 1 "), std::string::npos) << m;
+    EXPECT_NE(m.find("waypoint 2 "), std::string::npos) << m;  // the second, counted from 1
     EXPECT_NE(m.find("--clearance"), std::string::npos) << m;
   }
 }
