@@ -18,16 +18,16 @@ declare -A shade=([city_small]=off [mountains_small]=on)  # relief under the ter
 for name in city_small mountains_small; do
   mesh="meshes/$name.obj" plan="meshes/$name.waypoints.csv" d="$out/$name"
   echo "== $name: audit of $plan"
-  "$bin" audit --mesh "$mesh" --waypoints "$plan" --out "$d/audit" --samples-csv --hillshade "${shade[$name]}"
+  "$bin" audit --mesh "$mesh" --waypoints "$plan" --out "$d/1-audit" --samples-csv --hillshade "${shade[$name]}"
   echo "== $name: optimize the altitudes of $plan to ${target[$name]} coverage at the lowest mean height"
-  "$bin" optimize --mesh "$mesh" --waypoints "$plan" --out "$d/optimize" --zmax "${zmax[$name]}" \
+  "$bin" optimize --mesh "$mesh" --waypoints "$plan" --out "$d/2-optimize" --zmax "${zmax[$name]}" \
     --hillshade "${shade[$name]}" \
     --target-coverage "${target[$name]}"
   echo "== $name: plan waypoints that cover the mesh (greedy vantage sets)"
-  "$bin" plan waypoints --mesh "$mesh" --method greedy --zmax "${zmax[$name]}" --out "$d/plan"
+  "$bin" plan waypoints --mesh "$mesh" --method greedy --zmax "${zmax[$name]}" --out "$d/3-plan"
   echo "== $name: fill the gaps of the optimized plan up to 99.5 %"
-  "$bin" plan fill-gaps --mesh "$mesh" --waypoints "$d/optimize/optimized.csv" --zmax "${zmax[$name]}" --target-coverage 0.995 \
-    --out "$d/fill-gaps"
+  "$bin" plan fill-gaps --mesh "$mesh" --waypoints "$d/2-optimize/optimized.csv" --zmax "${zmax[$name]}" --target-coverage 0.995 \
+    --out "$d/4-fill-gaps"
   echo
 done
 "$bin" report "$out" --title "vantage demo: sample city and mountains"
