@@ -62,6 +62,27 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull1
   }
   return static_cast<std::uint32_t>(in_cone) | (static_cast<std::uint32_t>(any) << 16);
 }
+
+// Per-sample bookkeeping of one traced packet (AccumulateSink::seen16): counts, best squared
+// range, first camera, and the seen area per lane. Multiversioned like cull16; returns the
+// number of lanes seen.
+__attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
+    std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
+    const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2,
+    std::uint32_t* __restrict first, float* __restrict seen_area) {
+  int n = 0;
+  for (int k = 0; k < 16; ++k) {
+    const float b = best2[k], d = d2[k], a = area[k];
+    const std::uint32_t f = first[k];
+    const int hit = (valid[k] != 0) & (tfar[k] != -kInf);
+    count[k] += static_cast<std::uint32_t>(hit);
+    best2[k] = (hit & (d < b)) ? d : b;
+    first[k] = (hit & (f == kNoCamera)) ? cam : f;
+    seen_area[k] = hit ? a : 0.0f;
+    n += hit;
+  }
+  return n;
+}
 }  // namespace
 
 void VisibilityOptions::validate() const {
@@ -391,15 +412,7 @@ struct AccumulateSink {
     std::uint32_t* __restrict fc = first + s0;
     const float* __restrict ar = area + s0;
     alignas(64) float seen_area[16];
-    int n = 0;
-    for (int k = 0; k < 16; ++k) {
-      const int hit = (mask.valid[k] != 0) & (packet.tfar[k] != -kInf);
-      c[k] += static_cast<std::uint32_t>(hit);
-      br[k] = (hit & (d2[k] < br[k])) ? d2[k] : br[k];
-      fc[k] = (hit & (fc[k] == kNoCamera)) ? cam : fc[k];
-      seen_area[k] = hit ? ar[k] : 0.0f;
-      n += hit;
-    }
+    const int n = accumulate16(cam, mask.valid, packet.tfar, d2, ar, c, br, fc, seen_area);
     for (int w = 8; w > 0; w /= 2)
       for (int k = 0; k < w; ++k) seen_area[k] += seen_area[k + w];
     cur_seen += static_cast<std::uint64_t>(n);
