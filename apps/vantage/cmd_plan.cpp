@@ -59,7 +59,7 @@ struct CandidateInputs {
   std::vector<double> heights_m;
   int levels = 4;
   double spacing = 0.5;
-  std::size_t max_candidates = 4000;
+  std::size_t max_candidates = 20000;
   double clearance_m = 0.5;
   double separation_m = 1.0;
   double target_coverage = 0.99;
@@ -96,7 +96,7 @@ void add_candidate_options(CLI::App* app, CandidateInputs& in) {
       ->delimiter(',');
   app->add_option("--levels", in.levels, "Greedy: candidate heights zmax·k/levels, k = 1..levels (default 4)");
   app->add_option("--candidate-spacing", in.spacing, "Greedy: candidate XY spacing as a fraction of the footprint radius (default 0.5)");
-  app->add_option("--max-candidates", in.max_candidates, "Greedy: at most this many candidates; spacing grows (default 4000)");
+  app->add_option("--max-candidates", in.max_candidates, "Greedy: at most this many candidates; spacing grows (default 20000)");
   app->add_option("--clearance", in.clearance_m, "C2: least distance from a waypoint to any surface, metres (default 0.5)");
   app->add_option("--separation", in.separation_m, "C1: least distance between greedy waypoints, metres (default 1)");
   app->add_option("--target-coverage", in.target_coverage, "Greedy: stop at this fraction of the target area (default 0.99)");

@@ -38,18 +38,28 @@ std::vector<double> CandidateParams::resolved_heights() const {
 CandidateSet make_candidates(const scene::Scene& scene, const geometry::MultiPolygon& area, const CandidateParams& params) {
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
-  const auto heights = params.resolved_heights();
+  auto heights = params.resolved_heights();
   const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
   const double a = area.area();
   // Triangular lattice of spacing s: one point per (√3/2)·s².
-  double estimate = 0.0;
-  for (double h : heights) {
-    const double s = params.spacing_factor * h * tan_half;
-    estimate += a / (0.8660254037844386 * s * s) + area.polygons.size();
-  }
+  auto estimate = [&](const std::vector<double>& hs) {
+    double e = 0.0;
+    for (double h : hs) {
+      const double s = params.spacing_factor * h * tan_half;
+      e += a / (0.8660254037844386 * s * s) + area.polygons.size();
+    }
+    return e;
+  };
   CandidateSet out;
-  if (estimate > static_cast<double>(params.max_candidates))
-    out.spacing_scale = std::sqrt(estimate / static_cast<double>(params.max_candidates));
+  const double budget = static_cast<double>(params.max_candidates);
+  // Over budget: leave out the low levels first. Spreading every level instead opens gaps
+  // between the high footprints, and then no choice covers the area (measured on Mt St Helens at
+  // 120 m: 82 % reachable when spread, 95 % reached with the low levels left out).
+  while (heights.size() > 1 && estimate(heights) > budget) {
+    out.dropped_heights_m.push_back(heights.front());
+    heights.erase(heights.begin());
+  }
+  if (estimate(heights) > budget) out.spacing_scale = std::sqrt(estimate(heights) / budget);
   const auto [lo, hi] = area.bounds();
 
   std::vector<double> xs, ys, hs;

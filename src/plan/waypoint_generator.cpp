@@ -11,7 +11,7 @@ namespace vantage::plan {
 namespace {
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[160];
+  char buf[512];
   std::snprintf(buf, sizeof buf, f, a, b, c, d);
   return buf;
 }
@@ -164,14 +164,21 @@ class GreedyGenerator final : public WaypointGenerator {
                              "together cover only %.2f %%",
                              100.0 * params_.cover.target_fraction, 100.0 * r.cover.coverage(),
                              static_cast<double>(r.candidates.positions.size()), 100.0 * r.cover.reachable_fraction) +
-                         fmt(" (%.2f %% of the target is seen by no candidate: occluded, or out of every footprint; "
-                             "try more --heights, a finer --candidate-spacing or a smaller --clearance)",
-                             100.0 * (1.0 - r.cover.reachable_fraction));
+                         (r.candidates.spacing_scale > 1.01
+                              ? fmt(" (%.2f %% of the target is seen by no candidate: to stay within --max-candidates %.0f "
+                                    "the candidate lattice was spread %.1f times wider than --candidate-spacing, leaving gaps "
+                                    "between footprints; raise --max-candidates or --zmax)",
+                                    100.0 * (1.0 - r.cover.reachable_fraction),
+                                    static_cast<double>(params_.candidates.max_candidates), r.candidates.spacing_scale)
+                              : fmt(" (%.2f %% of the target is seen by no candidate: occluded, or out of every footprint; "
+                                    "try more --heights, a finer --candidate-spacing or a smaller --clearance)",
+                                    100.0 * (1.0 - r.cover.reachable_fraction)));
     } else if (r.cover.status == SetCoverStatus::kBudget) {
       g.status = GenerationStatus::kBudget;
       g.status_message = "stopped at the waypoint budget";
     }
     g.lists.emplace_back("heights_m", params_.candidates.resolved_heights());
+    g.lists.emplace_back("dropped_heights_m", r.candidates.dropped_heights_m);  // left out for --max-candidates
     g.numbers = {{"candidates", static_cast<double>(r.candidates.positions.size())},
                  {"rejected_clearance", static_cast<double>(r.candidates.rejected_clearance)},
                  {"rejected_no_surface", static_cast<double>(r.candidates.rejected_no_surface)},

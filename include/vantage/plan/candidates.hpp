@@ -23,8 +23,11 @@ struct CandidateParams {
   /// over each surface point, enough for the greedy to choose among.
   double spacing_factor = 0.5;
   double clearance_m = 0.5;  ///< C2 (Table 4: c2 = 0.5 m)
-  /// Spacing grows (all levels alike) so that no more candidates than this are made.
-  std::size_t max_candidates = 4000;
+  /// At most this many candidates: the lowest heights are left out first (a level at height h
+  /// needs ∝ 1/h² candidates and each covers ∝ h²), then the spacing grows. 20 000 keeps
+  /// tracing and set cover to about a second on this machine (bench --setcover: 10k candidates in
+  /// 0.3 s) while a 120 m survey of 130 km² (Mt St Helens, ~2 800 waypoints) is still reachable.
+  std::size_t max_candidates = 20000;
   /// Throws vantage::Error (kUsage) naming the CLI option that is out of range.
   void validate() const;
   /// The heights used (heights_m or the levels rule), ascending.
@@ -37,6 +40,8 @@ struct CandidateSet {
   std::size_t rejected_clearance = 0;  ///< too close to a surface (C2)
   std::size_t rejected_no_surface = 0; ///< no surface under the XY position
   double spacing_scale = 1.0;          ///< > 1 when max_candidates enlarged the spacing
+  /// Lowest heights left out to stay within max_candidates, before any spacing grows.
+  std::vector<double> dropped_heights_m;
 };
 
 /// Candidates over `area` in `scene`. Validates params. Deterministic. O(candidates · log
