@@ -6,7 +6,6 @@
 #include <gdal_alg.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
-#include <malloc.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "process_memory.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/sampling.hpp"
@@ -41,22 +41,6 @@ constexpr const char* kMemPath = "/vsimem/vantage_bench_dem.tif";
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Resident / peak resident set size of this process, MB (Linux /proc).
-double proc_status_mb(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string k(key);
-  while (std::getline(in, line))
-    if (line.compare(0, k.size(), k) == 0) return std::stod(line.substr(k.size() + 1)) / 1024.0;
-  return 0.0;
-}
-
-// Returns freed memory and restarts the VmHWM peak (Linux: 5 in clear_refs), so the peak after
-// the build is that of load + build on top of what was resident before.
-void reset_peak_rss() {
-  malloc_trim(0);
-  std::ofstream("/proc/self/clear_refs") << "5";
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

@@ -1,6 +1,5 @@
 // vantage bench: speed and memory of the visibility kernel against a bare Embree loop over the
 // same rays in the same run (issue 2's benchmark). Medians over --repeats runs.
-#include <malloc.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "process_memory.hpp"
 #include "common_options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
@@ -38,22 +38,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Resident and peak resident set size of this process, MB (Linux /proc).
-double proc_status_mb(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string k(key);
-  while (std::getline(in, line))
-    if (line.compare(0, k.size(), k) == 0) return std::stod(line.substr(k.size() + 1)) / 1024.0;
-  return 0.0;
-}
-
-// Gives freed memory of the previous scene back and restarts the peak counter, so that each
-// scene's figures are its own (Linux: writing 5 to clear_refs resets VmHWM).
-void reset_memory_counters() {
-  malloc_trim(0);
-  std::ofstream("/proc/self/clear_refs") << "5";
-}
 
 template <class F>
 double median_seconds(int repeats, F&& f) {
@@ -196,7 +180,7 @@ void run_bench(const BenchOptions& o) {
     if (s != "mountains" && s != "city" && s != "none") throw_usage_error("--scene must be mountains, city or none, got " + s);
   // One scene at a time, generated just before it runs, so that peak memory is per scene.
   for (const auto& s : o.scenes) {
-    reset_memory_counters();
+    reset_peak_rss();
     if (s == "mountains") {
       geometry::MountainParams p;
       p.triangles = o.mountain_triangles;
@@ -208,7 +192,7 @@ void run_bench(const BenchOptions& o) {
     }
   }
   for (const auto& m : o.meshes) {
-    reset_memory_counters();
+    reset_peak_rss();
     run({m, io::load_mesh(m).mesh, 60.0});
   }
 }
