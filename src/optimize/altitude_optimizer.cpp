@@ -130,6 +130,8 @@ class Optimizer {
   std::vector<double> repair(std::vector<double> z) const;
   std::vector<double> voronoi_cover_start() const;
   std::int64_t measure_units(const std::vector<double>& z);
+  // One full audit of plan z, counted as one evaluation.
+  coverage::CoverageResult accumulate_plan(const std::vector<double>& z);
   void load_state(const std::vector<double>& z);
   double mean_height(const std::vector<double>& z) const {
     double s = 0.0;
@@ -294,13 +296,18 @@ std::vector<double> Optimizer::voronoi_cover_start() const {
 }
 
 // Covered area units of a whole plan, by one accumulate (faster than per-camera sets).
-std::int64_t Optimizer::measure_units(const std::vector<double>& z) {
+coverage::CoverageResult Optimizer::accumulate_plan(const std::vector<double>& z) {
   std::vector<Vec3> cams(n_);
   for (std::size_t i = 0; i < n_; ++i) cams[i] = position(i, z[i]);
-  const auto r = kernel_.accumulate(cams);
+  auto r = kernel_.accumulate(cams);
   ++evaluations_;
   traces_ += n_;
   rays_ += r.rays_cast;
+  return r;
+}
+
+std::int64_t Optimizer::measure_units(const std::vector<double>& z) {
+  const auto r = accumulate_plan(z);
   std::int64_t u = 0;
   for (std::size_t s = 0; s < r.count.size(); ++s)
     if (r.count[s] > 0) u += cov_.units(static_cast<std::uint32_t>(s));
@@ -400,12 +407,7 @@ void Optimizer::gsd_update(std::size_t i, GsdContext& ctx) {
 
 // Exact ratio of a whole plan from one accumulate (the kernel's best ranges).
 double Optimizer::plan_gsd_ratio(const std::vector<double>& z) {
-  std::vector<Vec3> cams(n_);
-  for (std::size_t i = 0; i < n_; ++i) cams[i] = position(i, z[i]);
-  const auto r = kernel_.accumulate(cams);
-  ++evaluations_;
-  traces_ += n_;
-  rays_ += r.rays_cast;
+  const auto r = accumulate_plan(z);
   double lo = kInf, hi = 0.0;
   for (std::size_t s = 0; s < r.count.size(); ++s)
     if (r.count[s] > 0) lo = std::min<double>(lo, r.best_range_m[s]), hi = std::max<double>(hi, r.best_range_m[s]);
