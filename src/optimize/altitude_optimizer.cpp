@@ -607,10 +607,6 @@ Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::u
 }
 
 void Optimizer::run_phase(Phase phase, int max_sweeps) {
-  if (std::getenv("VANTAGE_OPT_DEBUG"))
-    std::fprintf(stderr, "start phase %d: evals %llu rays %llu t %.3f cov %.5f\n", (int)phase,
-                 (unsigned long long)evaluations_.load(), (unsigned long long)rays_.load(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), cov_.coverage());
   std::fill(dirty_.begin(), dirty_.end(), 1);
   for (int sweep = 0; sweep < max_sweeps && !budget_spent(); ++sweep) {
     ++sweeps_;
@@ -682,10 +678,6 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
     }
     if (!any_change) break;
   }
-  if (std::getenv("VANTAGE_OPT_DEBUG"))
-    std::fprintf(stderr, "phase %d: sweeps %d evals %llu traces %llu rays %llu t %.3f cov %.5f\n", (int)phase, sweeps_,
-                 (unsigned long long)evaluations_.load(), (unsigned long long)traces_.load(), (unsigned long long)rays_.load(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), cov_.coverage());
 }
 
 OptimizeResult Optimizer::run(const std::vector<double>& initial_z, const std::vector<std::vector<double>>& references) {
