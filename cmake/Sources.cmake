@@ -31,17 +31,23 @@ set(VANTAGE_SOURCES
   src/io/plan_litchi.cpp
   src/io/plan_csv.cpp
   src/io/plan_resolve.cpp
+  src/io/staged_directory.cpp
+  src/io/obstacles.cpp
   # camera
   src/camera/cone.cpp
   # scene
   src/scene/scene.cpp
   src/scene/leg_clearance.cpp
+  # site
+  src/site/site.cpp
+  src/site/plan_source.cpp
   # coverage
   src/coverage/target.cpp
   src/coverage/sampling.cpp
   src/coverage/visibility.cpp
   src/coverage/metrics.cpp
   src/coverage/trajectory.cpp
+  src/coverage/audit.cpp
   # optimize
   src/optimize/altitude_params.cpp
   src/optimize/altitude_constraints.cpp
@@ -50,8 +56,8 @@ set(VANTAGE_SOURCES
   src/optimize/plan_evaluation.cpp
   src/optimize/delaunay.cpp
   src/optimize/baselines.cpp
+  src/optimize/altitude_study.cpp
   # plan
-  src/plan/obstacles.cpp
   src/plan/lattice.cpp
   src/plan/art_gallery.cpp
   src/plan/set_cover.cpp
@@ -60,6 +66,7 @@ set(VANTAGE_SOURCES
   src/plan/fill_gaps.cpp
   src/plan/tour_order.cpp
   src/plan/waypoint_generator.cpp
+  src/plan/waypoint_planning.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -67,12 +74,21 @@ set(VANTAGE_SOURCES
   src/report/heatmap.cpp
   src/report/heatmap_render.cpp
   src/report/heatmap_labels.cpp
+  src/report/json_file.cpp
+  src/report/record_json.cpp
+  src/report/camera_record.cpp
+  src/report/text.cpp
+  src/report/waypoints_json.cpp
+  src/report/fill_gaps_json.cpp
+  src/report/optimize_json.cpp
+  src/report/audit_files.cpp
+  src/report/optimize_files.cpp
+  src/report/plan_files.cpp
 )
 
 set(VANTAGE_CLI_SOURCES
   apps/vantage/main.cpp
-  apps/vantage/common_options.cpp
-  apps/vantage/plan_inputs.cpp
+  apps/vantage/options.cpp
   apps/vantage/cmd_audit.cpp
   apps/vantage/cmd_optimize.cpp
   apps/vantage/bench_optimize.cpp

@@ -139,10 +139,10 @@ void run_dem_bench(const DemBenchOptions& o) {
   t0 = Clock::now();
   io::Dem dem = io::load_dem(kMemPath);
   const double load_s = seconds_since(t0);
-  const std::array<double, 6> gt = dem.geotransform;
-  const int nx = dem.width, ny = dem.height;
-  const double cell = gt[1];
-  if (std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) throw_input_error(path, 0, "bench --dem needs square cells");
+  const io::DemGrid grid = dem.grid;
+  const int nx = grid.width, ny = grid.height;
+  const double cell = grid.cell_x_m;
+  if (!grid.square_cells()) throw_input_error(path, 0, "bench --dem needs square cells");
   t0 = Clock::now();
   scene::Scene scene;
   scene.add_height_field(std::move(dem.heights));
@@ -166,7 +166,7 @@ void run_dem_bench(const DemBenchOptions& o) {
     Camera c;
     c.col = std::clamp(static_cast<int>(((k % cols) + 0.5) * spacing_x / cell), 0, nx - 1);
     c.row = std::clamp(static_cast<int>(((k / cols) + 0.5) * spacing_y / cell), 0, ny - 1);
-    const double x = gt[0] + (c.col + 0.5) * cell, y = gt[3] - (c.row + 0.5) * cell;
+    const double x = grid.west_m + (c.col + 0.5) * cell, y = grid.north_m() - (c.row + 0.5) * cell;
     const auto top = scene.top_surface(x, y);
     if (!top) throw_input_error(path, 0, "no terrain under camera " + std::to_string(k) + " (nodata)");
     c.p = Vec3(x, y, top->position.z() + agl_m);
@@ -180,9 +180,9 @@ void run_dem_bench(const DemBenchOptions& o) {
   // 4. Target: the DEM's own cells inside a square around each camera that holds its cone. The
   // squares do not overlap (cone_bound caps them at half the spacing), so a sample's count is
   // whether its one camera sees it — directly comparable with that camera's viewshed.
-  const double y_south = gt[3] + ny * gt[5];
+  const double y_south = grid.south_m;
   coverage::SamplingOptions so;
-  so.frame = coverage::RasterFrame{gt[0], y_south, cell, nx, ny};
+  so.frame = coverage::RasterFrame{grid.west_m, y_south, cell, nx, ny};
   geometry::MultiPolygon area;
   for (const auto& c : cams) {
     const double r = std::ceil(c.bound_m / cell + 1) * cell;
@@ -238,7 +238,7 @@ void run_dem_bench(const DemBenchOptions& o) {
         double vgt[6];
         vs->GetGeoTransform(vgt);
         const int w = vs->GetRasterXSize(), h = vs->GetRasterYSize();
-        const int oc = static_cast<int>(std::lround((vgt[0] - gt[0]) / cell)), orow = static_cast<int>(std::lround((gt[3] - vgt[3]) / cell));
+        const int oc = static_cast<int>(std::lround((vgt[0] - grid.west_m) / cell)), orow = static_cast<int>(std::lround((grid.north_m() - vgt[3]) / cell));
         std::vector<std::uint8_t> vis(static_cast<std::size_t>(w) * h);
         if (vs->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, vis.data(), w, h, GDT_Byte, 0, 0) != CE_None)
           throw Error(ErrorCategory::kInternal, "cannot read a viewshed");
@@ -249,7 +249,7 @@ void run_dem_bench(const DemBenchOptions& o) {
           for (int col = 0; col < w; ++col) {
             const std::size_t k = static_cast<std::size_t>(row) * w + col;
             const int i = oc + col, j = ny - 1 - (orow + row);  // target rows run south first
-            const Vec3 s(gt[0] + (i + 0.5) * cell, y_south + (j + 0.5) * cell, z[k]);
+            const Vec3 s(grid.west_m + (i + 0.5) * cell, y_south + (j + 0.5) * cell, z[k]);
             if (!cone.contains(c.p, s)) continue;  // the mask: only cells inside the camera cone
             const std::int32_t sample = target.cell_sample[static_cast<std::size_t>(j) * nx + i];
             if (sample < 0) continue;  // no surface there (cannot happen on a filled DEM)

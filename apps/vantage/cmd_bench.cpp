@@ -11,7 +11,6 @@
 
 #include "commands.hpp"
 #include "process_memory.hpp"
-#include "common_options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/sampling.hpp"

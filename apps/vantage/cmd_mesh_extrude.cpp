@@ -18,7 +18,7 @@
 #include "vantage/io/area_geojson.hpp"
 #include "vantage/io/dem.hpp"
 #include "vantage/io/obj_writer.hpp"
-#include "vantage/plan/obstacles.hpp"
+#include "vantage/io/obstacles.hpp"
 
 namespace vantage::cli {
 namespace {
@@ -29,7 +29,7 @@ struct ExtrudeOptions {
   std::string dem;
   std::string out;
   double margin_m = 10.0;
-  double level_height_m = plan::kDefaultLevelHeight_m;
+  double level_height_m = io::kDefaultLevelHeight_m;
   bool force = false;
 };
 
@@ -39,13 +39,13 @@ void run_extrude(const ExtrudeOptions& o) {
   if (!o.force && std::filesystem::exists(o.out, ec))
     throw_usage_error("--out '" + o.out + "' exists; pass --force to overwrite it");
   if (!(o.margin_m >= 0.0) || !std::isfinite(o.margin_m)) throw_usage_error("--margin must be 0 or positive metres");
-  auto prisms = plan::read_footprints_geojson(o.footprints, o.level_height_m);
+  auto prisms = io::read_footprints_geojson(o.footprints, o.level_height_m);
   auto [lo, hi] = geometry::footprint_bounds(prisms);
   std::size_t outside = 0;
   if (!o.area.empty()) {
     const auto area = io::read_area_geojson(o.area);
     std::tie(lo, hi) = area.bounds();
-    for (const auto& p : prisms) outside += plan::containing_polygon(p, area) < 0 ? 1 : 0;
+    for (const auto& p : prisms) outside += io::containing_polygon(p, area) < 0 ? 1 : 0;
   }
   const Vec2 m = Vec2::Constant(o.margin_m);
   geometry::TriangleMesh mesh;

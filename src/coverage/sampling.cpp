@@ -114,4 +114,14 @@ Target build_raster_target(const scene::Scene& scene, const SamplingOptions& opt
   return t;
 }
 
+SamplingOptions site_sampling(const site::Site& site) {
+  SamplingOptions s;
+  s.area = site.area;
+  if (site.resolution_m) s.resolution_m = *site.resolution_m;
+  if (site.grid) s.frame = RasterFrame{site.grid->x0, site.grid->y0, site.grid->cell_m, site.grid->nx, site.grid->ny};
+  return s;
+}
+
+Target build_site_target(const site::Site& site) { return build_raster_target(site.scene, site_sampling(site)); }
+
 }  // namespace vantage::coverage

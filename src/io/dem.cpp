@@ -5,6 +5,7 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -80,13 +81,13 @@ Dem load_dem(const std::string& path) {
     dem.reprojected_to_epsg = epsg;
   }
   dem.path = path;
-  dem.width = ds->GetRasterXSize();
-  dem.height = ds->GetRasterYSize();
-  if (ds->GetGeoTransform(dem.geotransform.data()) != CE_None)
-    throw_input_error(path, 0, "raster has no geotransform (not georeferenced)");
-  const auto& gt = dem.geotransform;
+  const int w = ds->GetRasterXSize(), h = ds->GetRasterYSize();
+  std::array<double, 6> gt{};
+  if (ds->GetGeoTransform(gt.data()) != CE_None) throw_input_error(path, 0, "raster has no geotransform (not georeferenced)");
   if (gt[2] != 0.0 || gt[4] != 0.0) throw_input_error(path, 0, "rotated or sheared rasters are not supported; warp it north-up");
   if (!(gt[1] > 0.0) || !(gt[5] < 0.0)) throw_input_error(path, 0, "raster is not north-up (pixel height must be negative)");
+  // GDAL: x = gt[0] + col·gt[1], y = gt[3] + row·gt[5] with row 0 in the north (gt[5] < 0).
+  dem.grid = {gt[0], gt[3] + h * gt[5], gt[1], -gt[5], w, h};
   if (const OGRSpatialReference* srs = ds->GetSpatialRef()) {
     char* wkt = nullptr;
     srs->exportToWkt(&wkt);
@@ -96,7 +97,6 @@ Dem load_dem(const std::string& path) {
   GDALRasterBand* band = ds->GetRasterBand(1);
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
-  const int w = dem.width, h = dem.height;
   auto& hf = dem.heights;
   hf.nx = w;
   hf.ny = h;

@@ -10,7 +10,7 @@
 
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/triangulation.hpp"
-#include "vantage/plan/obstacles.hpp"
+#include "vantage/io/obstacles.hpp"
 
 namespace vantage::plan {
 
@@ -189,7 +189,7 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
                                   const ArtGalleryParams& params) {
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
-  const auto problems = check_obstacles_in_area(obstacles, area);
+  const auto problems = io::check_obstacles_in_area(obstacles, area);
   if (!problems.empty())
     throw Error(ErrorCategory::kInput, "art-gallery needs every obstacle strictly inside the area: " + problems.front() +
                                            (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : ""));
@@ -214,7 +214,7 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
     free_space.holes = poly.holes;
     std::vector<const geometry::Prism*> hole_obstacle(poly.holes.size(), nullptr);
     for (const auto& o : obstacles)
-      if (containing_polygon(o, area) == static_cast<int>(p)) {
+      if (io::containing_polygon(o, area) == static_cast<int>(p)) {
         free_space.holes.push_back(o.footprint.outer);
         hole_obstacle.push_back(&o);
       }

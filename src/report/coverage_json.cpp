@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ostream>
 
+#include "json_file.hpp"
 #include "vantage/io/atomic_file.hpp"
 
 namespace vantage::report {
@@ -97,7 +98,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
   j["threads"] = ctx.threads;
   j["seconds"] = ctx.seconds;
   j["trace_seconds"] = ctx.trace_seconds;
-  io::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+  detail::write_json_file(path, j);
 }
 
 void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r) {
@@ -111,6 +112,29 @@ void write_samples_csv(const std::string& path, const coverage::Target& t, const
       out.write(buf, n);
     }
   });
+}
+
+AuditSummary read_coverage_json(const std::string& path) {
+  const nlohmann::json j = detail::read_json_file(path);
+  using detail::field;
+  AuditSummary a;
+  a.coverage = field(j, "coverage", a.coverage, path);
+  a.covered_area_m2 = field(j, "covered_area_m2", a.covered_area_m2, path);
+  a.target_area_m2 = field(j, "target_area_m2", a.target_area_m2, path);
+  a.cameras = field(j, "cameras", a.cameras, path);
+  a.mode = field(j, "mode", a.mode, path);
+  a.samples = field(j, "samples", a.samples, path);
+  a.resolution_m = field(j, "resolution_m", a.resolution_m, path);
+  if (j.contains("gsd_cm")) {
+    a.gsd_median_cm = field(j["gsd_cm"], "median", a.gsd_median_cm, path);
+    a.gsd_p95_cm = field(j["gsd_cm"], "p95", a.gsd_p95_cm, path);
+  }
+  a.hole_count = field(j, "hole_count", a.hole_count, path);
+  if (j.contains("legs") && j["legs"].is_array()) a.legs = j["legs"].size();
+  a.unsafe_legs = field(j, "unsafe_legs", a.unsafe_legs, path);
+  a.rays_cast = field(j, "rays_cast", a.rays_cast, path);
+  a.seconds = field(j, "seconds", a.seconds, path);
+  return a;
 }
 
 }  // namespace vantage::report

@@ -1,20 +1,23 @@
 #include "vantage/report/html_report.hpp"
 
-#include <nlohmann/json.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <cmath>
+#include <initializer_list>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/report/coverage_json.hpp"
+#include "vantage/report/fill_gaps_json.hpp"
+#include "vantage/report/optimize_json.hpp"
+#include "vantage/report/waypoints_json.hpp"
 
 namespace vantage::report {
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 namespace {
 
@@ -32,71 +35,57 @@ std::string escape(const std::string& s) {
   return o;
 }
 
-std::string num(const json& j, const char* key, const char* fmt = "%.4g") {
-  if (!j.contains(key) || !j[key].is_number()) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, j[key].get<double>());
-  return buf;
-}
-
-std::string pct(const json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f %%", 100.0 * j[key].get<double>());
-  return buf;
-}
+// "–" for a figure that is not there (0 samples, a key an older file lacks).
+std::string num(double v, const char* spec = "{:.4g}") { return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : "–"; }
+std::string pct(double fraction) { return fmt::format("{:.2f} %", 100.0 * fraction); }
 
 std::string img(const fs::path& rel) {
   return "<a href=\"" + escape(rel.generic_string()) + "\"><img src=\"" + escape(rel.generic_string()) +
          "\" loading=\"lazy\"></a>";
 }
 
-void audit_section(std::ostream& o, const json& j, const fs::path& abs_dir, const fs::path& rel_dir) {
-  o << "<table><tr><th>coverage</th><td>" << pct(j, "coverage") << "</td></tr>"
-    << "<tr><th>covered / target</th><td>" << num(j, "covered_area_m2", "%.0f") << " / " << num(j, "target_area_m2", "%.0f")
-    << " m²</td></tr>"
-    << "<tr><th>cameras</th><td>" << num(j, "cameras", "%.0f") << " (" << escape(j.value("mode", "photo")) << ")</td></tr>"
-    << "<tr><th>samples</th><td>" << num(j, "samples", "%.0f") << " at " << num(j, "resolution_m") << " m</td></tr>";
-  if (j.contains("gsd_cm"))
-    o << "<tr><th>best GSD median / p95</th><td>" << num(j["gsd_cm"], "median", "%.2f") << " / "
-      << num(j["gsd_cm"], "p95", "%.2f") << " cm</td></tr>";
-  o << "<tr><th>holes</th><td>" << num(j, "hole_count", "%.0f") << "</td></tr>";
-  if (j.contains("unsafe_legs"))
-    o << "<tr><th>unsafe legs</th><td>" << num(j, "unsafe_legs", "%.0f") << " of " << j.value("legs", json::array()).size()
-      << "</td></tr>";
-  o << "<tr><th>rays / time</th><td>" << num(j, "rays_cast", "%.0f") << " in " << num(j, "seconds", "%.2f") << " s</td></tr></table>\n";
-  if (fs::exists(abs_dir / "coverage.png")) o << img(rel_dir / "coverage.png");
-}
-
-void optimize_section(std::ostream& o, const json& j, const fs::path& abs_dir, const fs::path& rel_dir) {
-  o << "<table><tr><th></th><th>coverage</th><th>mean height above surface</th><th>mean GSD</th></tr>";
-  auto row = [&](const std::string& name, const json& r) {
-    o << "<tr><th>" << escape(name) << "</th><td>" << pct(r, "coverage") << "</td><td>"
-      << num(r, "mean_height_above_surface_m", "%.1f") << " m</td><td>" << num(r, "mean_gsd_cm", "%.2f") << " cm</td></tr>";
-  };
-  if (j.contains("before")) row("before", j["before"]);
-  if (j.contains("after")) row("after", j["after"]);
-  if (j.contains("baselines"))
-    for (const auto& [name, r] : j["baselines"].items()) row("baseline: " + name, r);
-  o << "</table><p>" << num(j, "evaluations", "%.0f") << " coverage evaluations in " << num(j, "seconds", "%.2f") << " s</p>\n";
-  for (const char* png : {"before.png", "after.png"})
+void images(std::ostream& o, const fs::path& abs_dir, const fs::path& rel_dir, std::initializer_list<const char*> names) {
+  for (const char* png : names)
     if (fs::exists(abs_dir / png)) o << img(rel_dir / png);
 }
 
-void waypoints_section(std::ostream& o, const json& j, const fs::path& abs_dir, const fs::path& rel_dir) {
-  o << "<table><tr><th>method</th><td>" << escape(j.value("method", "?")) << "</td></tr><tr><th>waypoints</th><td>"
-    << num(j, "count", "%.0f") << "</td></tr><tr><th>bound</th><td>" << num(j, "bound", "%.0f")
-    << "</td></tr><tr><th>audited coverage</th><td>" << pct(j, "coverage") << "</td></tr><tr><th>time</th><td>"
-    << num(j, "seconds", "%.2f") << " s</td></tr></table>\n";
-  if (fs::exists(abs_dir / "coverage.png")) o << img(rel_dir / "coverage.png");
+void audit_section(std::ostream& o, const AuditSummary& a) {
+  o << "<table><tr><th>coverage</th><td>" << pct(a.coverage) << "</td></tr>"
+    << "<tr><th>covered / target</th><td>" << num(a.covered_area_m2, "{:.0f}") << " / " << num(a.target_area_m2, "{:.0f}")
+    << " m²</td></tr>"
+    << "<tr><th>cameras</th><td>" << a.cameras << " (" << escape(a.mode) << ")</td></tr>"
+    << "<tr><th>samples</th><td>" << a.samples << " at " << num(a.resolution_m) << " m</td></tr>"
+    << "<tr><th>best GSD median / p95</th><td>" << num(a.gsd_median_cm, "{:.2f}") << " / " << num(a.gsd_p95_cm, "{:.2f}")
+    << " cm</td></tr>"
+    << "<tr><th>holes</th><td>" << a.hole_count << "</td></tr>";
+  if (a.legs > 0) o << "<tr><th>unsafe legs</th><td>" << a.unsafe_legs << " of " << a.legs << "</td></tr>";
+  o << "<tr><th>rays / time</th><td>" << a.rays_cast << " in " << num(a.seconds, "{:.2f}") << " s</td></tr></table>\n";
 }
 
-void fill_gaps_section(std::ostream& o, const json& j, const fs::path& abs_dir, const fs::path& rel_dir) {
-  o << "<table><tr><th>waypoints</th><td>" << num(j, "count_before", "%.0f") << " + " << num(j, "added", "%.0f")
-    << " added</td></tr><tr><th>audited coverage</th><td>" << pct(j, "coverage_before") << " &rarr; " << pct(j, "coverage")
-    << "</td></tr><tr><th>route length</th><td>" << num(j, "route_length_before_m", "%.0f") << " &rarr; "
-    << num(j, "route_length_m", "%.0f") << " m</td></tr></table>\n";
-  if (fs::exists(abs_dir / "coverage.png")) o << img(rel_dir / "coverage.png");
+void optimize_section(std::ostream& o, const OptimizeSummary& s) {
+  o << "<table><tr><th></th><th>coverage</th><th>mean height above surface</th><th>mean GSD</th></tr>";
+  auto row = [&](const std::string& name, const PlanFigures& r) {
+    o << "<tr><th>" << escape(name) << "</th><td>" << pct(r.coverage) << "</td><td>"
+      << num(r.mean_height_above_surface_m, "{:.1f}") << " m</td><td>" << num(r.mean_gsd_cm, "{:.2f}") << " cm</td></tr>";
+  };
+  row("before", s.before);
+  row("after", s.after);
+  for (const auto& [name, r] : s.baselines) row("baseline: " + name, r);
+  o << "</table><p>" << s.evaluations << " coverage evaluations in " << num(s.seconds, "{:.2f}") << " s</p>\n";
+}
+
+void waypoints_section(std::ostream& o, const WaypointsRecord& w) {
+  o << "<table><tr><th>method</th><td>" << escape(w.method.empty() ? "?" : w.method) << "</td></tr><tr><th>waypoints</th><td>"
+    << w.count << "</td></tr><tr><th>bound</th><td>" << (w.bound ? num(*w.bound, "{:.0f}") : "–")
+    << "</td></tr><tr><th>audited coverage</th><td>" << pct(w.coverage) << "</td></tr><tr><th>time</th><td>"
+    << num(w.seconds, "{:.2f}") << " s</td></tr></table>\n";
+}
+
+void fill_gaps_section(std::ostream& o, const FillGapsRecord& f) {
+  o << "<table><tr><th>waypoints</th><td>" << f.count_before << " + " << f.added
+    << " added</td></tr><tr><th>audited coverage</th><td>" << pct(f.coverage_before) << " &rarr; " << pct(f.coverage)
+    << "</td></tr><tr><th>route length</th><td>" << num(f.route_length_before_m, "{:.0f}") << " &rarr; "
+    << num(f.route_length_m, "{:.0f}") << " m</td></tr></table>\n";
 }
 
 bool is_result(const std::string& name) {
@@ -127,21 +116,25 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     << "table{border-collapse:collapse;margin:0.5em 0}th,td{padding:2px 10px;text-align:left}th{color:#555}"
     << "img{max-width:680px;margin:4px;border:1px solid #ddd}</style></head><body><h1>" << escape(title) << "</h1>\n";
   for (const auto& p : results) {
-    std::ifstream in(p);
-    json j;
-    try {
-      j = json::parse(in);
-    } catch (const json::parse_error&) {
-      throw_input_error(p.string(), 0, "malformed JSON");
-    }
     const fs::path rel = fs::relative(p.parent_path(), dir);
+    const fs::path abs = p.parent_path();
     const std::string name = p.filename().string();
+    const std::string file = p.string();
     o << "<h2>" << escape(rel.generic_string()) << " — " << result_kind(name) << "</h2>\n";
     // Image links are relative to index.html, so the folder can be moved or served as is.
-    if (name == "coverage.json") audit_section(o, j, p.parent_path(), rel);
-    if (name == "optimize.json") optimize_section(o, j, p.parent_path(), rel);
-    if (name == "waypoints.json") waypoints_section(o, j, p.parent_path(), rel);
-    if (name == "fill_gaps.json") fill_gaps_section(o, j, p.parent_path(), rel);
+    if (name == "coverage.json") {
+      audit_section(o, read_coverage_json(file));
+      images(o, abs, rel, {"coverage.png"});
+    } else if (name == "optimize.json") {
+      optimize_section(o, read_optimize_json(file));
+      images(o, abs, rel, {"before.png", "after.png"});
+    } else if (name == "waypoints.json") {
+      waypoints_section(o, read_waypoints_json(file));
+      images(o, abs, rel, {"coverage.png"});
+    } else if (name == "fill_gaps.json") {
+      fill_gaps_section(o, read_fill_gaps_json(file));
+      images(o, abs, rel, {"coverage.png"});
+    }
   }
   o << "</body></html>\n";
   io::write_file_atomically((fs::path(dir) / "index.html").string(), [&](std::ostream& out) { out << o.str(); });

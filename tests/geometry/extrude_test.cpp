@@ -7,7 +7,7 @@
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/extrude.hpp"
-#include "vantage/plan/obstacles.hpp"
+#include "vantage/io/obstacles.hpp"
 #include "vantage/scene/scene.hpp"
 
 using namespace vantage;
@@ -86,7 +86,7 @@ TEST(Extrude, ReaderTakesHeightLevelsAndOsmStrings) {
     {"type":"Feature","properties":{"height":"12.5 m"},"geometry":{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4],[0,0]]]}},
     {"type":"Feature","properties":{"levels":4},"geometry":{"type":"MultiPolygon","coordinates":[[[[10,0],[14,0],[14,4],[10,0]]],[[[20,0],[24,0],[24,4],[20,0]]]]}},
     {"type":"Feature","properties":{"building:levels":"2"},"geometry":{"type":"Polygon","coordinates":[[[30,0],[34,0],[34,4],[30,0]]]}}]})";
-  const auto prisms = plan::read_footprints_geojson(path);
+  const auto prisms = io::read_footprints_geojson(path);
   ASSERT_EQ(prisms.size(), 4u);
   EXPECT_DOUBLE_EQ(prisms[0].height_m, 12.5);
   EXPECT_DOUBLE_EQ(prisms[1].height_m, 12.0);
@@ -102,7 +102,7 @@ TEST(Extrude, ReaderRejectsMissingHeightsAndBadRings) {
     const std::string path = dir + "/bad.geojson";
     std::ofstream(path) << text;
     try {
-      plan::read_footprints_geojson(path);
+      io::read_footprints_geojson(path);
       ADD_FAILURE() << "no error for " << text;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
@@ -126,8 +126,8 @@ TEST(Extrude, ObstacleChecksAgainstTheArea) {
     return p;
   };
   const auto area = geometry::rectangle({0, 0}, {20, 20});
-  EXPECT_TRUE(plan::check_obstacles_in_area({box(2, 2, 5, 5, "a"), box(6, 2, 9, 5, "b")}, area).empty());
-  const auto problems = plan::check_obstacles_in_area(
+  EXPECT_TRUE(io::check_obstacles_in_area({box(2, 2, 5, 5, "a"), box(6, 2, 9, 5, "b")}, area).empty());
+  const auto problems = io::check_obstacles_in_area(
       {box(30, 2, 35, 5, "far"), box(18, 2, 25, 5, "across"), box(2, 10, 6, 14, "c"), box(5, 12, 8, 16, "d")}, area);
   ASSERT_EQ(problems.size(), 3u);
   EXPECT_EQ(problems[0], "far lies outside the area");

@@ -50,12 +50,15 @@ TEST(Dem, AsciiGridGivesSizeFrameNodataAndSouthFirstHeights) {
   auto hole = [](int i, int j) { return i >= 5 && i <= 6 && j >= 1 && j <= 3; };
   write_asc(path, 9, 6, 1000.0, 2000.0, 10.0, hole);
   const io::Dem dem = io::load_dem(path);
-  EXPECT_EQ(dem.width, 9);
-  EXPECT_EQ(dem.height, 6);
+  EXPECT_EQ(dem.grid.width, 9);
+  EXPECT_EQ(dem.grid.height, 6);
   EXPECT_EQ(dem.nodata_cells, 6u);
   EXPECT_TRUE(dem.reprojected_from.empty());
-  const std::array<double, 6> gt{1000.0, 10.0, 0.0, 2060.0, 0.0, -10.0};
-  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(dem.geotransform[k], gt[k]) << k;
+  EXPECT_DOUBLE_EQ(dem.grid.west_m, 1000.0);
+  EXPECT_DOUBLE_EQ(dem.grid.south_m, 2000.0);
+  EXPECT_DOUBLE_EQ(dem.grid.north_m(), 2060.0);
+  EXPECT_DOUBLE_EQ(dem.grid.cell_x_m, 10.0);
+  EXPECT_DOUBLE_EQ(dem.grid.cell_y_m, 10.0);
   const auto& h = dem.heights;
   EXPECT_EQ(h.nx, 9);
   EXPECT_EQ(h.ny, 6);
@@ -87,8 +90,7 @@ TEST(Dem, AsciiGridGivesSizeFrameNodataAndSouthFirstHeights) {
     EXPECT_NEAR(hit->normal.z(), 1.0 / std::sqrt(1.0 + 0.3 * 0.3 + 0.7 * 0.7), 1e-5);  // slopes 3 and 7 m per 10 m cell
   }
   coverage::SamplingOptions so;
-  so.frame = coverage::RasterFrame{dem.geotransform[0], dem.geotransform[3] + dem.height * dem.geotransform[5],
-                                   dem.geotransform[1], dem.width, dem.height};
+  so.frame = coverage::RasterFrame{dem.grid.west_m, dem.grid.south_m, dem.grid.cell_x_m, dem.grid.width, dem.grid.height};
   const auto t = coverage::build_raster_target(s, so);
   // The surface is two triangles per cell of four valid samples, so the valid samples (5, 0) and
   // (6, 0), whose every neighbouring cell has a nodata corner, carry no surface either. Every
@@ -127,16 +129,16 @@ TEST(Dem, StHelensGeoTiffAndAsciiGridAgree) {
   if (!fs::exists(tif) || !fs::exists(asc)) GTEST_SKIP() << "shared data absent";
   const io::Dem a = io::load_dem(tif), b = io::load_dem(asc);
   for (const io::Dem* d : {&a, &b}) {
-    EXPECT_EQ(d->width, 327) << d->path;
-    EXPECT_EQ(d->height, 468) << d->path;
+    EXPECT_EQ(d->grid.width, 327) << d->path;
+    EXPECT_EQ(d->grid.height, 468) << d->path;
     EXPECT_EQ(d->nodata_cells, 4151u) << d->path;
     EXPECT_TRUE(d->reprojected_from.empty()) << d->path;  // already metric (NAD27 / UTM 10N)
     EXPECT_FALSE(d->crs_wkt.empty()) << d->path;          // the .asc gets it from its .prj
     const Aabb3 box = d->heights.bounds();
     EXPECT_DOUBLE_EQ(box.min.z(), 682.0) << d->path;
     EXPECT_DOUBLE_EQ(box.max.z(), 2543.0) << d->path;
-    EXPECT_DOUBLE_EQ(d->geotransform[0], 557805.0) << d->path;
-    EXPECT_DOUBLE_EQ(d->geotransform[3], 5122005.0) << d->path;
+    EXPECT_DOUBLE_EQ(d->grid.west_m, 557805.0) << d->path;
+    EXPECT_DOUBLE_EQ(d->grid.north_m(), 5122005.0) << d->path;
     EXPECT_DOUBLE_EQ(d->heights.dx, 30.0) << d->path;
   }
   EXPECT_DOUBLE_EQ(a.heights.y0, 5107965.0 + 15.0);  // the .asc's yllcorner + half a cell

@@ -6,6 +6,7 @@
 #include "vantage/coverage/target.hpp"
 #include "vantage/geometry/polygon.hpp"
 #include "vantage/scene/scene.hpp"
+#include "vantage/site/site.hpp"
 
 namespace vantage::coverage {
 
@@ -30,5 +31,13 @@ double default_resolution(double area_m2);
 /// are kNoSurface. Throws vantage::Error when the resolution is not positive, the raster would be
 /// too large, or no cell of the area has a surface ("area misses the mesh").
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options);
+
+/// The sampling every command uses on a site: its area, its --resolution, else the DEM's own
+/// cells when it has a DEM with square cells, else default_resolution().
+SamplingOptions site_sampling(const site::Site& site);
+
+/// build_raster_target(site.scene, site_sampling(site)): the one raster of a site, the same for
+/// audit, optimize and plan.
+Target build_site_target(const site::Site& site);
 
 }  // namespace vantage::coverage

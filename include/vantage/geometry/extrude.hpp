@@ -1,7 +1,7 @@
 #pragma once
 /// Extrusion of building footprints into closed-top prisms, and a flat ground under them, so that
 /// OpenStreetMap-style footprint data becomes a scene. Pure geometry (no I/O); the footprint
-/// reader is plan/obstacles.hpp.
+/// reader is io/obstacles.hpp.
 #include <string>
 #include <vector>
 

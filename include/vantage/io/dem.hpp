@@ -1,6 +1,6 @@
 #pragma once
 /// DEM input through GDAL: GeoTIFF, ASCII grid, DTED, SRTM .hgt — whatever GDAL reads.
-#include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -8,10 +8,22 @@
 
 namespace vantage::io {
 
+/// The DEM's cells in its CRS, north-up: cell (i, j), column i from the west and row j from the
+/// south, covers [west_m + i·cell_x_m, west_m + (i+1)·cell_x_m] × [south_m + j·cell_y_m, …].
+/// (GDAL's geotransform order and its negative row step stay inside io/dem.cpp.)
+struct DemGrid {
+  double west_m = 0.0, south_m = 0.0;     ///< the raster's south-west corner (CRS units, metres)
+  double cell_x_m = 0.0, cell_y_m = 0.0;  ///< cell size, both positive
+  int width = 0, height = 0;              ///< cells west-east and south-north
+  double east_m() const { return west_m + width * cell_x_m; }
+  double north_m() const { return south_m + height * cell_y_m; }
+  /// True when cells are square to 1e-9 (a coverage raster can then use them as they are).
+  bool square_cells() const { return std::abs(cell_x_m - cell_y_m) <= 1e-9 * cell_x_m; }
+};
+
 struct Dem {
   geometry::HeightField heights;          ///< sample (i, j) at the DEM cell centre, row 0 south
-  std::array<double, 6> geotransform{};   ///< GDAL's, of the file (north-up)
-  int width = 0, height = 0;              ///< raster size of the file
+  DemGrid grid;                           ///< the file's cells (kept when `heights` moves into a scene)
   std::string crs_wkt;                    ///< the file's CRS (empty when it has none)
   std::string reprojected_from;           ///< set when a geographic (degree) DEM was warped to UTM
   int reprojected_to_epsg = 0;            ///< that UTM zone's EPSG code

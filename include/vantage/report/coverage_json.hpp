@@ -1,6 +1,7 @@
 #pragma once
 /// coverage.json and samples.csv: the machine-readable results of an audit.
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,24 @@ struct AuditContext {
 /// Writes coverage.json (keys documented in the README), atomically.
 void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
                          const coverage::CoverageMetrics& metrics, const AuditContext& context);
+
+/// The figures of a coverage.json that summaries show.
+struct AuditSummary {
+  double coverage = 0.0, covered_area_m2 = 0.0, target_area_m2 = 0.0;
+  std::size_t cameras = 0;
+  std::string mode = "photo";
+  std::size_t samples = 0;
+  double resolution_m = 0.0;
+  double gsd_median_cm = 0.0, gsd_p95_cm = 0.0;
+  std::size_t hole_count = 0;
+  std::size_t legs = 0, unsafe_legs = 0;
+  std::uint64_t rays_cast = 0;
+  double seconds = 0.0;
+};
+
+/// Reads the summary of a coverage.json; absent keys keep their defaults; a malformed file or
+/// a key of the wrong type is a kInput error naming the file.
+AuditSummary read_coverage_json(const std::string& path);
 
 /// Writes samples.csv: one row per target sample `i,j,x,y,z,count`, atomically.
 void write_samples_csv(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result);

@@ -9,7 +9,7 @@
 #include "vantage/geometry/extrude.hpp"
 #include "vantage/geometry/polygon.hpp"
 
-namespace vantage::plan {
+namespace vantage::io {
 
 /// Storey height used for `levels` (a common figure for residential buildings).
 inline constexpr double kDefaultLevelHeight_m = 3.0;
@@ -30,4 +30,4 @@ std::vector<std::string> check_obstacles_in_area(const std::vector<geometry::Pri
 /// Index of the area polygon that holds footprint `prism` (by its first vertex), or -1.
 int containing_polygon(const geometry::Prism& prism, const geometry::MultiPolygon& area);
 
-}  // namespace vantage::plan
+}  // namespace vantage::io

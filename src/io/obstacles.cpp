@@ -1,4 +1,4 @@
-#include "vantage/plan/obstacles.hpp"
+#include "vantage/io/obstacles.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,7 @@
 
 #include "vantage/core/error.hpp"
 
-namespace vantage::plan {
+namespace vantage::io {
 
 namespace {
 using nlohmann::json;
@@ -189,4 +189,4 @@ std::vector<std::string> check_obstacles_in_area(const std::vector<geometry::Pri
   return problems;
 }
 
-}  // namespace vantage::plan
+}  // namespace vantage::io

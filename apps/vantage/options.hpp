@@ -1,0 +1,50 @@
+#pragma once
+// The option groups every command declares the same way, bound straight to the library's input
+// structs, and the few things every command prints.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/site/plan_source.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::cli {
+
+/// --mesh --dem --up --scale --obstacles --level-height --ground-margin --crs --origin
+/// --area --area-crs --resolution.
+void add_site_options(CLI::App* app, site::SiteInputs& in);
+/// --waypoints, --plan (one of them, checked at run time) and --kml-relative.
+void add_plan_options(CLI::App* app, site::PlanInputs& in);
+/// --camera-fov --max-range --max-gsd --max-incidence --pixel-pitch --focal.
+void add_camera_options(CLI::App* app, coverage::VisibilityOptions& vis);
+
+/// --out (required), --threads, -q/--quiet.
+struct RunOptions {
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+  /// Throws a usage error for a negative --threads.
+  void validate() const;
+};
+void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help);
+/// --hillshade auto|on|off into `mode`.
+void add_hillshade_option(CLI::App* app, std::string& mode);
+/// The hillshade decision: "on", or "auto" on a DEM or prisms.
+bool hillshade_on(const std::string& mode, const site::Site& site);
+
+/// Prints what the site loaded (unless quiet) and its warnings (on stderr, when `warnings`).
+void print_site(const site::Site& site, bool quiet, bool warnings = true);
+/// Prints the target line: samples, raster and how its resolution was chosen.
+void print_target(const coverage::Target& target, const site::Site& site, bool quiet);
+/// "vantage: warning: …" on stderr.
+void warn(const std::string& message);
+
+/// A progress callback that prints "tracing NN %" on stderr when it is a terminal and not quiet;
+/// empty otherwise. `shown` must outlive it. Call end_progress after the work.
+std::function<void(double)> progress_printer(bool quiet, std::atomic<int>& shown);
+void end_progress(const std::function<void(double)>& progress);
+
+}  // namespace vantage::cli

@@ -1,0 +1,49 @@
+#pragma once
+/// An audit of a plan as one call: its camera positions (photos at the waypoints, or video
+/// along the legs), the kernel's coverage, the metrics, the legs' clearance and the waypoints
+/// below the surface — what `vantage audit` reports.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/result.hpp"
+#include "vantage/coverage/target.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/scene/leg_clearance.hpp"
+#include "vantage/scene/scene.hpp"
+
+namespace vantage::coverage {
+
+struct AuditSettings {
+  VisibilityOptions visibility;
+  std::optional<double> along_track_m;  ///< video mode: a camera at most this far apart along the legs
+  bool closed = false;                  ///< the route returns from the last waypoint to the first
+  double clearance_m = 5.0;             ///< legs closer than this to a surface are unsafe
+  /// Throws a usage error naming --along-track or --clearance when out of range.
+  void validate() const;
+};
+
+struct Audit {
+  std::vector<Vec3> waypoints;  ///< as given
+  std::vector<Vec3> cameras;    ///< traced positions (= waypoints in photo mode)
+  CoverageResult result;
+  CoverageMetrics metrics;
+  std::vector<scene::LegClearance> legs;
+  std::size_t below_surface = 0;       ///< waypoints inside a building or the ground
+  std::vector<std::string> warnings;   ///< one per waypoint below the surface (the first 20)
+  double trace_seconds = 0.0;          ///< wall time of the kernel
+  bool video = false;                  ///< cameras along the legs (AuditSettings::along_track_m)
+  /// Legs through geometry or closer than `clearance_m`, in leg order.
+  std::vector<const scene::LegClearance*> unsafe_legs(double clearance_m) const;
+};
+
+/// Audits `waypoints` over `target` (built on `scene`). `progress` as in
+/// VisibilityKernel::accumulate. Legs are checked at half the sampling resolution (0.5 to 10 m).
+/// Identical results on any thread count.
+Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
+                 const AuditSettings& settings, const std::function<void(double)>& progress = {});
+
+}  // namespace vantage::coverage

@@ -1,0 +1,37 @@
+#pragma once
+/// A command's output set, written as a whole or not at all: every file goes to a private
+/// staging folder beside the output directory and is renamed into place by commit(), so that a
+/// failed run leaves nothing under the final names (nor a new empty output directory).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vantage::io {
+
+class StagedDirectory {
+ public:
+  /// `out` must be a directory or not exist (usage error naming it otherwise). Creates the
+  /// staging folder `.<name>.staging-<pid>` next to it (kIo error when that fails).
+  explicit StagedDirectory(std::string out);
+  /// Removes the staging folder and whatever was not committed.
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+
+  /// Where to write result `name` (a file name) now; it ends up as out/name.
+  std::string path(const std::string& name);
+  /// Where to write a file whose final place is `final_path` (anywhere, e.g. --out-plan).
+  std::string path_for(const std::string& final_path);
+  /// Creates the output directory when missing and renames every staged file into place, in
+  /// the order they were asked for. Throws kIo naming the file that could not be moved.
+  void commit();
+  /// The output directory.
+  const std::string& out() const { return out_; }
+
+ private:
+  std::string out_;
+  std::string stage_;
+  std::vector<std::pair<std::string, std::string>> files_;  // staged path, final path
+};
+
+}  // namespace vantage::io

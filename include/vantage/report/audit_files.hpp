@@ -1,0 +1,32 @@
+#pragma once
+/// The files of an audit (coverage.json, coverage.png, coverage.tif, holes.geojson, and
+/// samples.csv on request), from the site, the plan and the audit.
+#include <chrono>
+
+#include "vantage/coverage/audit.hpp"
+#include "vantage/io/staged_directory.hpp"
+#include "vantage/report/georaster.hpp"
+#include "vantage/site/plan_source.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::report {
+
+struct AuditFiles {
+  const site::Site* site = nullptr;
+  const site::LoadedPlan* plan = nullptr;
+  const coverage::Target* target = nullptr;
+  const coverage::Audit* audit = nullptr;
+  coverage::AuditSettings settings;
+  bool hillshade = false;    ///< terrain shading under the heatmap
+  bool samples_csv = false;  ///< also samples.csv
+  int threads = 0;           ///< worker threads used (for the record)
+  std::chrono::steady_clock::time_point started;  ///< start of the run: coverage.json's `seconds`
+};
+
+/// Writes the audit's files into `out` (staged: nothing appears until out.commit()).
+void write_audit_files(io::StagedDirectory& out, const AuditFiles& files);
+
+/// The georeferencing of the result rasters (empty without a georeference).
+GeoFrame geo_frame(const site::Site& site);
+
+}  // namespace vantage::report

@@ -1,0 +1,29 @@
+#pragma once
+/// fill_gaps.json, the result of `vantage plan fill-gaps`: its record, one writer, one reader.
+#include <string>
+#include <vector>
+
+#include "vantage/report/camera_record.hpp"
+
+namespace vantage::report {
+
+struct FillGapsRecord {
+  std::size_t count_before = 0, added = 0, count = 0;
+  double coverage_before = 0.0, coverage = 0.0, target_coverage = 0.0;
+  std::string status;  ///< "already_met" or the set cover's status
+  double reachable_coverage = 0.0;
+  double route_length_before_m = 0.0, route_length_m = 0.0;
+  bool closed = false;
+  std::size_t candidates = 0;
+  std::vector<std::size_t> inserted_at;  ///< 0-based route positions of the added waypoints
+  CameraRecord camera;
+  std::vector<std::string> inputs;
+  double seconds = 0.0;
+};
+
+/// Writes `record` as JSON, atomically. Throws kIo naming the file.
+void write_fill_gaps_json(const std::string& path, const FillGapsRecord& record);
+/// Reads a fill_gaps.json; absent keys keep their defaults; a malformed file is a kInput error.
+FillGapsRecord read_fill_gaps_json(const std::string& path);
+
+}  // namespace vantage::report

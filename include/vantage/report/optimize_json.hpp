@@ -1,0 +1,49 @@
+#pragma once
+/// optimize.json, the result of `vantage optimize`: its one writer (from the library's study)
+/// and its one reader (the figures `vantage report` shows). Keys in the README.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vantage/optimize/altitude_params.hpp"
+#include "vantage/optimize/altitude_study.hpp"
+
+namespace vantage::report {
+
+/// What the command knew besides the study.
+struct OptimizeContext {
+  std::vector<std::string> inputs;  ///< surface files and the plan
+  optimize::AltitudeParams params;
+  double fov_deg = 90.0;
+  double resolution_m = 0.0;
+  std::size_t samples = 0;
+  int threads = 0;
+  double total_seconds = 0.0;
+};
+
+/// Writes optimize.json, atomically. Throws kIo naming the file.
+void write_optimize_json(const std::string& path, const optimize::AltitudeStudy& study,
+                         const optimize::AltitudeConstraints& constraints, const OptimizeContext& context);
+
+/// One plan's figures (before, after, a baseline).
+struct PlanFigures {
+  double coverage = 0.0, covered_area_m2 = 0.0;
+  double mean_height_above_surface_m = 0.0, max_height_above_surface_m = 0.0;
+  double mean_gsd_cm = 0.0, gsd_ratio = 0.0;
+  std::size_t constraint_violations = 0;
+};
+
+struct OptimizeSummary {
+  std::string status;
+  PlanFigures before, after;
+  std::vector<std::pair<std::string, PlanFigures>> baselines;  ///< "uniform", "paper_rule"
+  std::uint64_t evaluations = 0;
+  double seconds = 0.0;
+};
+
+/// Reads the summary of an optimize.json; absent keys keep their defaults; a malformed file or
+/// a key of the wrong type is a kInput error naming the file.
+OptimizeSummary read_optimize_json(const std::string& path);
+
+}  // namespace vantage::report

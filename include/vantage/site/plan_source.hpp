@@ -1,0 +1,56 @@
+#pragma once
+/// The plan side of a command: the waypoints it audits or refines, read from a local CSV or a
+/// flight plan in any format (altitudes resolved against the site), and written back.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/io/flight_plan.hpp"
+#include "vantage/io/plan_resolve.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::site {
+
+/// --waypoints or --plan (exactly one) and how KML's relativeToGround is read.
+struct PlanInputs {
+  std::string waypoints;              ///< local CSV x,y,z[,yaw]
+  std::string plan;                   ///< flight plan: .plan, WPL, KML/KMZ, Litchi CSV, DJI WPML
+  std::string kml_relative = "auto";  ///< "auto", "terrain" or "takeoff"
+  /// Throws a usage error unless exactly one of waypoints and plan is given.
+  void validate() const;
+};
+
+/// The plan as read: local waypoints plus, for a flight plan, the plan itself (the template its
+/// rewritten form keeps every other item of).
+struct LoadedPlan {
+  std::vector<Waypoint> waypoints;     ///< local frame, altitudes resolved
+  std::optional<io::FlightPlan> plan;  ///< when read from --plan
+  io::ResolveReport report;            ///< per waypoint: how its z was obtained
+  std::string source;                  ///< the file read
+
+  std::vector<Vec3> positions() const;
+  /// The format the plan was read in (kLocalCsv for --waypoints).
+  io::PlanFormat format() const;
+};
+
+/// Reads and resolves the plan against the site (surface, georeference). Throws vantage::Error
+/// naming the file and line/item, and for a plan without a waypoint.
+LoadedPlan load_plan(const PlanInputs& inputs, const Site& site);
+
+/// The format an output plan `path` is written in: `format_name` (qgc, wpl, kml, kmz, litchi,
+/// wpml, csv) when given, else from the extension; nullopt when `path` is empty (no output
+/// plan). Throws a usage error (call it before any work) when the format is unknown, or stores
+/// lat/lon but the site has no georeference.
+std::optional<io::PlanFormat> out_plan_format(const std::string& path, const std::string& format_name, const Site& site);
+
+/// Writes `waypoints` (local frame) as a plan in `format`, atomically. With `source` (a plan
+/// read by load_plan) its other items pass through unchanged; a local CSV without a source is
+/// the waypoint CSV x,y,z[,yaw].
+void write_plan(const std::string& path, io::PlanFormat format, const std::vector<Waypoint>& waypoints,
+                const LoadedPlan* source, const Site& site);
+
+/// Waypoints at `positions` with nothing else set.
+std::vector<Waypoint> waypoints_at(const std::vector<Vec3>& positions);
+
+}  // namespace vantage::site

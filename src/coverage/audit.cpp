@@ -1,0 +1,50 @@
+#include "vantage/coverage/audit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "vantage/core/error.hpp"
+#include "vantage/coverage/trajectory.hpp"
+
+namespace vantage::coverage {
+
+void AuditSettings::validate() const {
+  visibility.validate();
+  if (along_track_m && !(*along_track_m > 0.0 && std::isfinite(*along_track_m)))
+    throw_usage_error("--along-track must be a positive number of metres");
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or more metres");
+}
+
+std::vector<const scene::LegClearance*> Audit::unsafe_legs(double clearance_m) const {
+  std::vector<const scene::LegClearance*> out;
+  for (const auto& l : legs)
+    if (l.intersects || l.min_clearance_m < clearance_m) out.push_back(&l);
+  return out;
+}
+
+Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
+                 const AuditSettings& s, const std::function<void(double)>& progress) {
+  s.validate();
+  Audit a;
+  a.waypoints = waypoints;
+  a.video = s.along_track_m.has_value();
+  a.cameras = s.along_track_m ? along_track_positions(waypoints, *s.along_track_m, s.closed) : waypoints;
+  const VisibilityKernel kernel(scene, target, s.visibility);
+  for (std::size_t k = 0; k < waypoints.size(); ++k)
+    if (kernel.below_surface(waypoints[k])) {
+      ++a.below_surface;
+      if (a.warnings.size() < 20) a.warnings.push_back("waypoint " + std::to_string(k + 1) + " is below the surface; it sees nothing");
+    }
+  const auto t0 = std::chrono::steady_clock::now();
+  a.result = kernel.accumulate(a.cameras, progress);
+  a.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  a.metrics = compute_metrics(target, a.result);
+  // Legs at half the sampling resolution: a wall thinner than that between two samples is
+  // thinner than the coverage raster resolves anyway.
+  a.legs = scene::leg_clearances(scene, waypoints, s.closed, std::clamp(target.resolution_m / 2, 0.5, 10.0),
+                                 std::max(500.0, 10.0 * s.clearance_m));
+  return a;
+}
+
+}  // namespace vantage::coverage

@@ -1,0 +1,117 @@
+#include "vantage/report/audit_files.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "vantage/report/coverage_json.hpp"
+#include "vantage/report/heatmap.hpp"
+#include "vantage/report/text.hpp"
+
+namespace vantage::report {
+
+namespace {
+
+// lat_min, lon_min, lat_max, lon_max of the target's raster.
+std::array<double, 4> geographic_bounds(const io::Georeference& g, const coverage::Target& t) {
+  const Vec3 lo(t.x0, t.y0, 0), hi(t.x0 + t.nx * t.resolution_m, t.y0 + t.ny * t.resolution_m, 0);
+  std::array<double, 4> b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& c : {lo, hi, Vec3(lo.x(), hi.y(), 0), Vec3(hi.x(), lo.y(), 0)}) {
+    const Vec3 ll = g.wgs84_from_local(c);
+    b[0] = std::min(b[0], ll.x()), b[1] = std::min(b[1], ll.y()), b[2] = std::max(b[2], ll.x()), b[3] = std::max(b[3], ll.y());
+  }
+  return b;
+}
+
+AuditContext audit_context(const AuditFiles& f) {
+  const auto& a = *f.audit;
+  const auto& vis = f.settings.visibility;
+  AuditContext ctx;
+  ctx.warnings = a.warnings;
+  for (const auto& note : f.plan->report.notes) ctx.warnings.push_back(note);
+  ctx.legs = a.legs;
+  ctx.clearance_m = f.settings.clearance_m;
+  ctx.inputs = f.site->inputs;
+  ctx.inputs.push_back(f.plan->source);
+  ctx.waypoints = f.plan->waypoints;
+  for (const auto& r : f.plan->report.waypoints) ctx.altitude_references.push_back(r.description);
+  ctx.cameras = a.cameras.size();
+  ctx.mode = a.video ? "video" : "photo";
+  ctx.along_track_step_m = f.settings.along_track_m.value_or(0.0);
+  ctx.fov_deg = vis.cone.fov_deg;
+  ctx.pixel_pitch_um = vis.optics.pixel_pitch_um;
+  ctx.focal_mm = vis.optics.focal_mm;
+  ctx.max_range_m = std::isfinite(vis.max_range_m) ? vis.max_range_m : 0.0;
+  ctx.max_gsd_cm = std::isfinite(vis.max_gsd_cm) ? vis.max_gsd_cm : 0.0;
+  ctx.max_incidence_deg = vis.max_incidence_deg;
+  ctx.triangles = f.site->triangles;
+  ctx.threads = f.threads;
+  ctx.trace_seconds = a.trace_seconds;
+  if (f.site->georef) {
+    ctx.crs = f.site->georef->crs_name();
+    ctx.geographic_bounds = geographic_bounds(*f.site->georef, *f.target);
+  }
+  return ctx;
+}
+
+// Every unsafe spot gets a cross; only the worst few get a label, or labels would bury the map
+// (a long survey over a ridge can have a hundred).
+std::vector<MapMarker> unsafe_leg_markers(const coverage::Audit& a, double clearance_m) {
+  constexpr std::size_t kLabelledLegs = 12;
+  const auto unsafe = a.unsafe_legs(clearance_m);
+  auto worst = unsafe;
+  std::stable_sort(worst.begin(), worst.end(), [](const scene::LegClearance* x, const scene::LegClearance* y) {
+    return x->intersects != y->intersects ? x->intersects : x->min_clearance_m < y->min_clearance_m;
+  });
+  if (worst.size() > kLabelledLegs) worst.resize(kLabelledLegs);
+  std::vector<MapMarker> markers;
+  for (const auto* l : unsafe) {
+    std::string label;
+    if (std::find(worst.begin(), worst.end(), l) != worst.end())
+      label = fmt::format("leg {}-{} {}", l->from + 1, l->to + 1,
+                          l->intersects ? std::string("hits geometry") : fmt::format("{} m", static_cast<int>(l->min_clearance_m)));
+    markers.push_back({l->at.head<2>(), label});
+  }
+  return markers;
+}
+
+HeatmapInput audit_heatmap(const AuditFiles& f) {
+  const auto& a = *f.audit;
+  HeatmapInput hm;
+  hm.target = f.target;
+  hm.count = a.result.count;
+  hm.waypoints = a.waypoints;
+  hm.draw_path = a.video || !a.legs.empty();
+  if (f.hillshade) hm.hillshade = hillshade(*f.target);
+  hm.warnings = unsafe_leg_markers(a, f.settings.clearance_m);
+  hm.title = fmt::format("{} - coverage {} of {}, {} waypoints{}", f.site->label, percent_text(a.metrics.coverage),
+                         area_text(a.metrics.target_area_m2), a.waypoints.size(), a.video ? " (video)" : "");
+  return hm;
+}
+
+}  // namespace
+
+GeoFrame geo_frame(const site::Site& site) {
+  GeoFrame geo;
+  if (site.georef) {
+    geo.crs_wkt = site.georef->definition();
+    geo.offset = site.georef->origin();
+  }
+  return geo;
+}
+
+void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
+  const auto& a = *f.audit;
+  const GeoFrame geo = geo_frame(*f.site);
+  write_coverage_heatmap(out.path("coverage.png"), audit_heatmap(f));
+  write_coverage_geotiff(out.path("coverage.tif"), *f.target, a.result, geo);
+  write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
+  if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
+  AuditContext ctx = audit_context(f);
+  ctx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.started).count();
+  write_coverage_json(out.path("coverage.json"), *f.target, a.result, a.metrics, ctx);
+}
+
+}  // namespace vantage::report

@@ -1,0 +1,58 @@
+#include "vantage/report/optimize_files.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "vantage/io/waypoints_csv.hpp"
+#include "vantage/report/georaster.hpp"
+#include "vantage/report/heatmap.hpp"
+#include "vantage/report/text.hpp"
+
+namespace vantage::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The plan is written back in its own format, named after its extension; a Litchi .csv gets
+// another name than the local optimized.csv.
+std::string write_optimized_plan(io::StagedDirectory& out, const OptimizeFiles& f, const std::vector<Waypoint>& optimized) {
+  if (f.plan->format() == io::PlanFormat::kLocalCsv) return "";
+  const std::string ext = fs::path(f.plan->source).extension().string();
+  const std::string name = ext == ".csv" ? "optimized_plan.csv" : "optimized" + ext;
+  site::write_plan(out.path(name), f.plan->format(), optimized, f.plan, *f.site);
+  return name;
+}
+
+void write_heatmap(const std::string& path, const OptimizeFiles& f, const optimize::PlanEvaluation& e,
+                   const std::vector<double>& z, const char* label, const std::optional<std::vector<float>>& shading) {
+  HeatmapInput hm;
+  hm.target = f.target;
+  hm.count = e.result.count;
+  hm.waypoints = optimize::plan_positions(*f.constraints, z);
+  hm.hillshade = shading;
+  hm.title = fmt::format("{} - {}: coverage {}, mean height {:.1f} m above the surface", f.site->label, label,
+                         percent_text(e.coverage), e.mean_height_above_surface_m);
+  write_coverage_heatmap(path, hm);
+}
+
+}  // namespace
+
+std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& f) {
+  const auto& s = *f.study;
+  std::vector<Waypoint> optimized = f.plan->waypoints;
+  for (std::size_t i = 0; i < optimized.size(); ++i) optimized[i].position.z() = s.result.z[i];
+  io::write_waypoints_csv(out.path("optimized.csv"), optimized);
+  const std::string plan_name = write_optimized_plan(out, f, optimized);
+  std::optional<std::vector<float>> shading;
+  if (f.hillshade) shading = hillshade(*f.target);
+  write_heatmap(out.path("before.png"), f, s.before, s.z_before, "before", shading);
+  write_heatmap(out.path("after.png"), f, s.after, s.result.z, "after optimize", shading);
+  OptimizeContext ctx = f.context;
+  ctx.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.started).count();
+  write_optimize_json(out.path("optimize.json"), s, *f.constraints, ctx);
+  return plan_name;
+}
+
+}  // namespace vantage::report

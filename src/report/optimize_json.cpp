@@ -1,0 +1,158 @@
+#include "vantage/report/optimize_json.hpp"
+
+#include <map>
+
+#include "json_file.hpp"
+
+namespace vantage::report {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+ordered_json figures_json(const optimize::PlanEvaluation& e) {
+  return {{"coverage", e.coverage},
+          {"covered_area_m2", e.covered_area_m2},
+          {"mean_height_above_surface_m", e.mean_height_above_surface_m},
+          {"max_height_above_surface_m", e.max_height_above_surface_m},
+          {"mean_gsd_cm", e.mean_gsd_cm},
+          {"gsd_ratio", e.gsd_ratio},
+          {"constraint_violations", e.violations}};
+}
+
+const char* violation_kind_name(optimize::Violation::Kind k) {
+  switch (k) {
+    case optimize::Violation::Kind::kBelowMin: return "below_zmin";
+    case optimize::Violation::Kind::kAboveMax: return "above_zmax";
+    case optimize::Violation::Kind::kClearance: return "clearance";
+    case optimize::Violation::Kind::kSeparation: return "separation";
+  }
+  return "unknown";
+}
+
+ordered_json parameters_json(const OptimizeContext& c) {
+  const auto& p = c.params;
+  return {{"zmin_m", p.zmin_m},
+          {"zmax_m", p.zmax_m},
+          {"absolute", p.absolute},
+          {"clearance_m", p.clearance_m},
+          {"separation_m", p.separation_m},
+          {"target_coverage", p.target_coverage ? ordered_json(*p.target_coverage) : ordered_json(nullptr)},
+          {"max_gsd_ratio", p.max_gsd_ratio ? ordered_json(*p.max_gsd_ratio) : ordered_json(nullptr)},
+          {"coverage_tolerance", p.coverage_tolerance},
+          {"height_tolerance_m", p.height_tolerance_m},
+          {"seed", p.seed},
+          {"max_evaluations", p.max_evaluations},
+          {"max_seconds", p.max_seconds},
+          {"fov_deg", c.fov_deg},
+          {"resolution_m", c.resolution_m}};
+}
+
+ordered_json baselines_json(const optimize::AltitudeStudy& s) {
+  ordered_json uj = figures_json(s.uniform_eval);
+  uj["height_m"] = s.uniform.height_m;
+  uj["reached"] = s.uniform.reached;
+  uj["evaluations"] = s.uniform.evaluations;
+  ordered_json pj = figures_json(s.paper_eval);
+  std::map<std::string, int> lines;
+  int capped = 0;
+  for (const auto& w : s.paper.waypoints) {
+    ++lines[std::to_string(w.line)];
+    capped += w.capped ? 1 : 0;
+  }
+  pj["lines"] = lines;
+  pj["capped_at_zmax"] = capped;
+  return {{"uniform", uj}, {"paper_rule", pj}};
+}
+
+ordered_json waypoints_json(const optimize::AltitudeStudy& s, const optimize::AltitudeConstraints& c) {
+  ordered_json wps = ordered_json::array();
+  const auto& zb = s.z_before;
+  const auto& za = s.result.z;
+  for (std::size_t i = 0; i < zb.size(); ++i)
+    wps.push_back({{"index", i},
+                   {"x", c.xy(i).x()},
+                   {"y", c.xy(i).y()},
+                   {"surface_z", c.surface_z(i)},
+                   {"z_before", zb[i]},
+                   {"z_after", za[i]},
+                   {"height_before_m", c.height_above_surface(i, zb[i])},
+                   {"height_after_m", c.height_above_surface(i, za[i])},
+                   {"z_uniform", s.uniform.z[i]},
+                   {"z_paper_rule", s.paper.z[i]},
+                   {"paper_rule_line", s.paper.waypoints[i].line}});
+  return wps;
+}
+
+ordered_json violations_json(const std::vector<optimize::Violation>& vs) {
+  ordered_json a = ordered_json::array();
+  for (const auto& v : vs) {
+    ordered_json e = {{"waypoint", v.waypoint},      {"kind", violation_kind_name(v.kind)}, {"value_m", v.value_m},
+                      {"limit_m", v.limit_m},        {"message", v.message()}};
+    if (v.other) e["other"] = *v.other;
+    a.push_back(e);
+  }
+  return a;
+}
+
+PlanFigures figures_from_json(const json& j, const std::string& path) {
+  using detail::field;
+  PlanFigures f;
+  f.coverage = field(j, "coverage", f.coverage, path);
+  f.covered_area_m2 = field(j, "covered_area_m2", f.covered_area_m2, path);
+  f.mean_height_above_surface_m = field(j, "mean_height_above_surface_m", f.mean_height_above_surface_m, path);
+  f.max_height_above_surface_m = field(j, "max_height_above_surface_m", f.max_height_above_surface_m, path);
+  f.mean_gsd_cm = field(j, "mean_gsd_cm", f.mean_gsd_cm, path);
+  f.gsd_ratio = field(j, "gsd_ratio", f.gsd_ratio, path);
+  f.constraint_violations = field(j, "constraint_violations", f.constraint_violations, path);
+  return f;
+}
+
+}  // namespace
+
+void write_optimize_json(const std::string& path, const optimize::AltitudeStudy& s,
+                         const optimize::AltitudeConstraints& constraints, const OptimizeContext& c) {
+  const auto& r = s.result;
+  ordered_json j;
+  j["inputs"] = c.inputs;
+  j["status"] = std::string(optimize::status_name(r.status));
+  j["parameters"] = parameters_json(c);
+  j["target_area_m2"] = s.before.target_area_m2;
+  j["samples"] = c.samples;
+  j["before"] = figures_json(s.before);
+  j["after"] = figures_json(s.after);
+  j["baselines"] = baselines_json(s);
+  j["evaluations"] = r.evaluations;
+  j["camera_traces"] = r.camera_traces;
+  j["rays"] = r.rays;
+  j["sweeps"] = r.sweeps;
+  j["optimizer_runs"] = s.runs;
+  j["seconds"] = r.seconds;
+  j["max_coverage"] = r.max_coverage;
+  j["floor_coverage"] = r.floor_coverage;
+  j["start"] = r.start;
+  j["threads"] = c.threads;
+  j["waypoints"] = waypoints_json(s, constraints);
+  j["z_before"] = s.z_before;
+  j["z_after"] = r.z;
+  j["input_violations"] = violations_json(s.input_violations);
+  j["total_seconds"] = c.total_seconds;
+  detail::write_json_file(path, j);
+}
+
+OptimizeSummary read_optimize_json(const std::string& path) {
+  const json j = detail::read_json_file(path);
+  using detail::field;
+  OptimizeSummary s;
+  s.status = field(j, "status", s.status, path);
+  if (j.contains("before")) s.before = figures_from_json(j["before"], path);
+  if (j.contains("after")) s.after = figures_from_json(j["after"], path);
+  if (j.contains("baselines") && j["baselines"].is_object())
+    for (const auto& [name, b] : j["baselines"].items()) s.baselines.emplace_back(name, figures_from_json(b, path));
+  s.evaluations = field(j, "evaluations", s.evaluations, path);
+  s.seconds = field(j, "seconds", s.seconds, path);
+  return s;
+}
+
+}  // namespace vantage::report

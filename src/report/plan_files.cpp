@@ -1,0 +1,138 @@
+#include "vantage/report/plan_files.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "vantage/io/waypoints_csv.hpp"
+#include "vantage/report/georaster.hpp"
+#include "vantage/report/heatmap.hpp"
+
+namespace vantage::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void write_plan_heatmap(const std::string& path, const site::Site& site, const coverage::Target& target,
+                        const coverage::CoverageResult& result, const std::vector<Vec3>& positions, const std::string& title,
+                        std::vector<char> added = {}) {
+  HeatmapInput hm;
+  if (site.terrain) hm.hillshade = hillshade(target);
+  hm.target = &target;
+  hm.count = result.count;
+  hm.waypoints = positions;
+  hm.waypoint_added = std::move(added);
+  hm.draw_path = true;
+  hm.title = title;
+  write_coverage_heatmap(path, hm);
+}
+
+WaypointsRecord waypoints_record(const WaypointsFiles& f) {
+  const auto& g = f.planned->generated;
+  const auto& m = f.planned->metrics;
+  const auto& pos = f.planned->positions;
+  WaypointsRecord r;
+  r.count = pos.size();
+  r.method = f.params->method;
+  r.bound = g.bound;
+  r.bound_kind = g.bound_kind;
+  r.coverage = m.coverage;
+  r.covered_area_m2 = m.covered_area_m2;
+  r.target_area_m2 = m.target_area_m2;
+  r.uncovered_area_m2 = m.uncovered_area_m2;
+  r.hole_count = m.hole_count;
+  r.route_length_m = plan::route_length(pos, false);
+  r.status = plan::generation_status_name(g.status);
+  r.status_message = g.status_message;
+  r.planning_seconds = f.planned->planning_seconds;
+  r.samples = f.target->size();
+  r.resolution_m = f.target->resolution_m;
+  r.camera = camera_record(*f.visibility);
+  r.zmin_m = f.params->candidates.zmin_m;
+  r.zmax_m = f.params->candidates.zmax_m;
+  r.seed = f.params->seed;
+  r.inputs = f.site->inputs;
+  r.obstacles = f.site->obstacles.size();
+  r.waypoints_below_surface = f.planned->result.cameras_below_surface;
+  r.altitude_optimizer = f.planned->refinement;
+  r.detail_numbers = g.numbers;
+  r.detail_texts = g.texts;
+  r.detail_lists = g.lists;
+  r.warnings = f.site->warnings;
+  r.warnings.insert(r.warnings.end(), g.warnings.begin(), g.warnings.end());
+  for (std::size_t k = 0; k < pos.size(); ++k)
+    r.waypoints.push_back({pos[k], f.planned->result.camera_seen_area_m2[k], f.planned->result.camera_unique_area_m2[k]});
+  return r;
+}
+
+// New waypoints keep the yaw and altitude reference of nothing: they are local positions.
+std::vector<Waypoint> route_waypoints(const plan::FillGapsResult& r, const std::vector<Waypoint>& original) {
+  std::vector<Waypoint> route(r.route.size());
+  for (std::size_t k = 0; k < r.route.size(); ++k) {
+    if (r.origin[k] >= 0) route[k] = original[static_cast<std::size_t>(r.origin[k])];
+    route[k].position = r.route[k];
+  }
+  return route;
+}
+
+FillGapsRecord fill_gaps_record(const FillGapsFiles& f) {
+  const auto& r = *f.result;
+  FillGapsRecord j;
+  j.count_before = f.plan->waypoints.size();
+  j.added = r.added;
+  j.count = r.route.size();
+  j.coverage_before = r.coverage_before;
+  j.coverage = f.audited_coverage;
+  j.target_coverage = f.target_coverage;
+  j.status = r.added == 0 && r.coverage_before >= f.target_coverage ? "already_met"
+                                                                    : plan::set_cover_status_name(r.vantage.cover.status);
+  j.reachable_coverage = r.vantage.cover.reachable_fraction;
+  j.route_length_before_m = r.length_before_m;
+  j.route_length_m = r.length_after_m;
+  j.closed = f.closed;
+  j.candidates = r.vantage.candidates.positions.size();
+  for (std::size_t k = 0; k < r.origin.size(); ++k)
+    if (r.origin[k] < 0) j.inserted_at.push_back(k);
+  j.camera = camera_record(*f.visibility);
+  j.inputs = f.site->inputs;
+  return j;
+}
+
+}  // namespace
+
+WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsFiles& f) {
+  const auto& pos = f.planned->positions;
+  io::write_waypoints_csv(out.path("waypoints.csv"), site::waypoints_at(pos));
+  const std::string title = fmt::format("{} - {}: {} waypoints, coverage {:.2f} %", f.site->label, f.params->method,
+                                        pos.size(), 100.0 * f.planned->metrics.coverage);
+  write_plan_heatmap(out.path("coverage.png"), *f.site, *f.target, f.planned->result, pos, title);
+  if (f.plan_format) site::write_plan(out.path_for(f.out_plan), *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
+  WaypointsRecord r = waypoints_record(f);
+  r.seconds = seconds_since(f.started);
+  write_waypoints_json(out.path("waypoints.json"), r);
+  return r;
+}
+
+FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFiles& f) {
+  const auto& r = *f.result;
+  const std::vector<Waypoint> route = route_waypoints(r, f.plan->waypoints);
+  io::write_waypoints_csv(out.path("waypoints.csv"), route);
+  if (f.plan->plan)
+    site::write_plan(out.path(fs::path(f.plan->source).filename().string()), f.plan->format(), route, f.plan, *f.site);
+  const std::string title = fmt::format("{} - fill-gaps: {} + {} waypoints, coverage {:.2f} % (was {:.2f} %)", f.site->label,
+                                        f.plan->waypoints.size(), r.added, 100.0 * f.audited_coverage, 100.0 * r.coverage_before);
+  std::vector<char> added(r.route.size(), 0);
+  for (std::size_t k = 0; k < r.route.size(); ++k) added[k] = r.origin[k] < 0 ? 1 : 0;
+  write_plan_heatmap(out.path("coverage.png"), *f.site, *f.target, *f.audit, r.route, title, std::move(added));
+  FillGapsRecord j = fill_gaps_record(f);
+  j.seconds = seconds_since(f.started);
+  write_fill_gaps_json(out.path("fill_gaps.json"), j);
+  return j;
+}
+
+}  // namespace vantage::report

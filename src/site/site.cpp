@@ -1,0 +1,183 @@
+#include "vantage/site/site.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "vantage/core/error.hpp"
+#include "vantage/io/area_geojson.hpp"
+#include "vantage/io/mesh.hpp"
+
+namespace vantage::site {
+
+namespace fs = std::filesystem;
+
+void SiteInputs::validate() const {
+  const bool surface = !meshes.empty() || !dem.empty() || !obstacles.empty();
+  if (!surface && area.empty())
+    throw_usage_error("--area is required without --mesh, --dem or --obstacles (give the surface: --mesh FILE and/or --dem FILE)");
+  if (up != "z" && up != "y") throw_usage_error("--up must be z or y");
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("--scale must be a positive number");
+  if (!(ground_margin_m >= 0.0) || !std::isfinite(ground_margin_m))
+    throw_usage_error("--ground-margin must be 0 or positive metres");
+  if (!(level_height_m > 0.0) || !std::isfinite(level_height_m))
+    throw_usage_error("--level-height must be a positive number of metres");
+  if (resolution_m && !(*resolution_m > 0.0 && std::isfinite(*resolution_m)))
+    throw_usage_error("--resolution must be a positive number of metres");
+  if (!origin.empty() && crs.empty()) throw_usage_error("--origin needs --crs");
+  if (!origin.empty() && origin.size() != 2 && origin.size() != 3) throw_usage_error("--origin takes E,N or E,N,U");
+  for (double v : origin)
+    if (!std::isfinite(v)) throw_usage_error("--origin must be finite numbers");
+  if (!area_crs.empty() && area.empty()) throw_usage_error("--area-crs needs --area");
+}
+
+io::SurfaceQuery Site::surface_query() const {
+  const scene::Scene* s = &scene;
+  return [s](double x, double y) -> std::optional<double> {
+    const auto hit = s->top_surface(x, y);
+    if (!hit) return std::nullopt;
+    return hit->position.z();
+  };
+}
+
+namespace {
+
+void load_meshes(const SiteInputs& in, Site& site) {
+  io::MeshLoadOptions mo;
+  mo.up = in.up == "y" ? io::UpAxis::kY : io::UpAxis::kZ;
+  mo.scale = in.scale;
+  for (const auto& path : in.meshes) {
+    auto r = io::load_mesh(path, mo);
+    const Aabb3 b = r.mesh.bounds();
+    std::string line = fmt::format("mesh {}: {} triangles", path, r.mesh.triangle_count());
+    if (r.degenerate_dropped) line += fmt::format(" ({} degenerate dropped)", r.degenerate_dropped);
+    line += fmt::format(", bounds x {:.2f}..{:.2f} y {:.2f}..{:.2f} z {:.2f}..{:.2f}", b.min.x(), b.max.x(), b.min.y(),
+                        b.max.y(), b.min.z(), b.max.z());
+    site.log.push_back(line);
+    site.degenerate_dropped += r.degenerate_dropped;
+    site.inputs.push_back(path);
+    site.scene.add_mesh(std::move(r.mesh));
+  }
+}
+
+// Obstacles stand on the terrain: on the lowest DEM height under each footprint.
+void load_dem(const SiteInputs& in, Site& site) {
+  io::Dem dem = io::load_dem(in.dem);
+  const auto& g = dem.grid;
+  std::string line = fmt::format("dem {}: {} x {} cells of {:.3g} x {:.3g} m, {} nodata", in.dem, g.width, g.height, g.cell_x_m,
+                                 g.cell_y_m, dem.nodata_cells);
+  if (!dem.reprojected_from.empty())
+    line += fmt::format(" (geographic {} warped to EPSG:{})", dem.reprojected_from, dem.reprojected_to_epsg);
+  site.log.push_back(line);
+  site.inputs.push_back(in.dem);
+  for (auto& p : site.obstacles) {
+    const double base = geometry::lowest_ground_under(dem.heights, p.footprint);
+    if (std::isnan(base)) throw Error(ErrorCategory::kInput, "obstacle " + p.source + " lies outside the DEM " + in.dem);
+    p.base_z_m = base;
+  }
+  // The DEM's own cells: coverage.tif then overlays the DEM cell for cell.
+  if (!in.resolution_m && g.square_cells()) site.grid = SampleGrid{g.west_m, g.south_m, g.cell_x_m, g.width, g.height};
+  site.scene.add_height_field(std::move(dem.heights));
+  dem.heights = {};
+  site.dem = std::move(dem);
+  site.terrain = true;
+}
+
+std::optional<io::Georeference> resolve_georeference(const SiteInputs& in, const Site& site) {
+  if (!in.crs.empty()) {
+    Vec3 o = Vec3::Zero();
+    for (std::size_t k = 0; k < in.origin.size() && k < 3; ++k) o[static_cast<int>(k)] = in.origin[k];
+    return io::Georeference(in.crs, o);
+  }
+  if (!in.meshes.empty())
+    if (auto g = io::read_georeference_sidecar(in.meshes.front())) return g;
+  if (site.dem && !site.dem->crs_wkt.empty()) return io::Georeference(site.dem->crs_wkt);
+  return std::nullopt;
+}
+
+// The paper's Section 2 setting: flat ground z = 0 under the area and the obstacles.
+void add_flat_ground_and_prisms(const SiteInputs& in, Site& site) {
+  geometry::TriangleMesh built;
+  if (site.flat_ground) {
+    auto [lo, hi] = site.area.bounds();
+    if (!site.obstacles.empty()) {
+      const auto [olo, ohi] = geometry::footprint_bounds(site.obstacles);
+      lo = lo.cwiseMin(olo), hi = hi.cwiseMax(ohi);
+    }
+    const Vec2 m = Vec2::Constant(in.ground_margin_m);
+    built = geometry::ground_rectangle(lo - m, hi + m, 0.0);
+  }
+  for (const auto& o : site.obstacles) built.append(geometry::extrude_prism(o));
+  if (!built.triangles.empty()) site.scene.add_mesh(std::move(built));
+}
+
+std::string site_label(const SiteInputs& in) {
+  std::string t;
+  auto add = [&](const std::string& p) {
+    if (!t.empty()) t += " + ";
+    t += fs::path(p).filename().string();
+  };
+  if (!in.dem.empty()) add(in.dem);
+  for (const auto& m : in.meshes) add(m);
+  if (!in.obstacles.empty()) add(in.obstacles);
+  return t.empty() ? std::string("plane z = 0") : t;
+}
+
+}  // namespace
+
+Site load_site(const SiteInputs& in) {
+  in.validate();
+  Site site;
+  site.resolution_m = in.resolution_m;
+  site.flat_ground = in.meshes.empty() && in.dem.empty();
+  std::optional<io::AreaFile> area_file;
+  if (!in.area.empty()) area_file = io::read_area_file(in.area);
+  if (!in.obstacles.empty()) {
+    site.obstacles = io::read_footprints_geojson(in.obstacles, in.level_height_m);
+    site.terrain = true;  // the hillshade outlines the prisms on the heatmap
+  }
+  load_meshes(in, site);
+  if (!in.dem.empty()) load_dem(in, site);
+  if (!in.obstacles.empty()) site.inputs.push_back(in.obstacles);
+  site.georef = resolve_georeference(in, site);
+  if (site.flat_ground) {
+    // On the bare plane the area is the frame itself, unless the user named a CRS for it.
+    if (area_file) {
+      // The plane lies wherever the area is, so its coordinates are local unless a CRS is named.
+      const auto [lo, hi] = area_file->area.bounds();
+      Aabb3 plane;
+      plane.extend(Vec3(lo.x(), lo.y(), 0.0));
+      plane.extend(Vec3(hi.x(), hi.y(), 0.0));
+      std::string note;
+      site.area = io::area_in_local_frame(*area_file, in.area, in.area_crs, site.georeference(), plane, &note);
+      if (note != "in the input coordinates") site.log.push_back("area " + in.area + ": " + note);
+    } else {
+      const auto [lo, hi] = geometry::footprint_bounds(site.obstacles);
+      const Vec2 m = Vec2::Constant(in.ground_margin_m);
+      site.area = geometry::rectangle(lo - m, hi + m);
+    }
+  }
+  add_flat_ground_and_prisms(in, site);
+  site.scene.commit();
+  site.triangles = site.scene.triangle_count();
+  site.area_given = area_file.has_value();
+  if (area_file && !site.flat_ground) {
+    std::string note;
+    site.area = io::area_in_local_frame(*area_file, in.area, in.area_crs, site.georeference(), site.scene.bounds(), &note);
+    if (note != "in the input coordinates") site.log.push_back("area " + in.area + ": " + note);
+  }
+  if (site.area.empty()) {
+    if (site.grid) {
+      const SampleGrid& g = *site.grid;
+      site.area = geometry::rectangle({g.x0, g.y0}, {g.x0 + g.nx * g.cell_m, g.y0 + g.ny * g.cell_m});
+    } else {
+      site.area = geometry::rectangle(site.scene.bounds().min.head<2>(), site.scene.bounds().max.head<2>());
+    }
+  }
+  for (const auto& p : io::check_obstacles_in_area(site.obstacles, site.area)) site.warnings.push_back("obstacle " + p);
+  site.label = site_label(in);
+  return site;
+}
+
+}  // namespace vantage::site
