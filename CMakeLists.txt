@@ -65,10 +65,11 @@ target_link_libraries(vantage
 
 add_executable(vantage_cli ${VANTAGE_CLI_SOURCES})
 set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage)
+# apps/ too, so that the CLI includes the benchmarks as "bench/bench.hpp".
+target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(vantage_cli PRIVATE vantage vantage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
                                           spdlog::spdlog TBB::tbb)
-# bench --dem (apps/vantage/bench_dem.cpp) resamples with GDAL and times GDAL's own viewshed.
+# bench --dem (apps/bench/dem_bench.cpp) resamples with GDAL and times GDAL's own viewshed.
 target_link_libraries(vantage_cli PRIVATE GDAL::GDAL)
 target_compile_definitions(vantage_cli PRIVATE VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 

@@ -75,14 +75,17 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/plan_inputs.cpp
   apps/vantage/cmd_audit.cpp
   apps/vantage/cmd_optimize.cpp
-  apps/vantage/bench_optimize.cpp
-  apps/vantage/cmd_bench.cpp
-  apps/vantage/bench_dem.cpp
   apps/vantage/cmd_report.cpp
   apps/vantage/cmd_mesh.cpp
   apps/vantage/cmd_mesh_extrude.cpp
   apps/vantage/cmd_plan.cpp
-  apps/vantage/bench_setcover.cpp
+  # the benchmarks (`vantage bench`)
+  apps/bench/bench_command.cpp
+  apps/bench/bench_support.cpp
+  apps/bench/kernel_bench.cpp
+  apps/bench/dem_bench.cpp
+  apps/bench/optimize_bench.cpp
+  apps/bench/setcover_bench.cpp
 )
 
 set(VANTAGE_TEST_SOURCES

@@ -2,18 +2,17 @@
 // sets — discs of a raster (the footprints of candidates at four heights, fewer of the higher
 // ones, as the candidate lattice makes them) with shadow sectors cut out behind random
 // occluders. Reports build and cover time, the compact sets' memory and the process's peak RSS.
-#include <sys/resource.h>
-
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <vector>
 
-#include "commands.hpp"
+#include "bench.hpp"
+#include "bench_support.hpp"
 #include "vantage/plan/set_cover.hpp"
 
-namespace vantage::cli {
+namespace vantage::bench {
 
 namespace {
 
@@ -23,15 +22,9 @@ struct Shadow {
   double angle0, width, from_r2;  // sector [angle0, angle0 + width) beyond radius² from_r2
 };
 
-long peak_rss_kb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;
-}
-
 }  // namespace
 
-int run_setcover_bench(const SetCoverBenchOptions& o) {
+void run_setcover_bench(const SetCoverBenchOptions& o) {
   const int side = o.raster_side;
   const std::size_t samples = static_cast<std::size_t>(side) * side;
   std::mt19937_64 rng(o.seed);
@@ -41,7 +34,7 @@ int run_setcover_bench(const SetCoverBenchOptions& o) {
   double wsum = 0.0;
   for (double r : radii) wsum += 1.0 / (r * r);
 
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   plan::RunSets sets;
   std::vector<plan::IdRun> runs;
   std::vector<Shadow> shadows;
@@ -89,13 +82,12 @@ int run_setcover_bench(const SetCoverBenchOptions& o) {
     }
     sets.add_runs(runs);
   }
-  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double build_s = seconds_since(t0);
   const std::vector<float> weights(samples, 1.0f);
   plan::SetCoverParams p;
   p.target_fraction = o.target_fraction;
-  const auto t1 = std::chrono::steady_clock::now();
-  const auto r = plan::greedy_set_cover(sets, weights, p);
-  const double cover_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  plan::SetCoverResult r;
+  const double cover_s = seconds_of([&] { r = plan::greedy_set_cover(sets, weights, p); });
 
   std::printf("setcover: %zu candidates x %zu samples, %llu visible pairs in %zu runs\n", sets.sets(), samples,
               static_cast<unsigned long long>(sets.elements()), sets.runs());
@@ -108,8 +100,7 @@ int run_setcover_bench(const SetCoverBenchOptions& o) {
               static_cast<double>(r.gain_evaluations) / static_cast<double>(std::max<std::size_t>(1, sets.sets())),
               static_cast<unsigned long long>(r.elements_scanned),
               static_cast<double>(r.elements_scanned) / static_cast<double>(std::max<std::uint64_t>(1, sets.elements())));
-  std::printf("setcover: peak RSS %.1f MB\n", peak_rss_kb() / 1024.0);
-  return 0;
+  std::printf("setcover: peak RSS %.1f MB\n", peak_rss_mb());
 }
 
-}  // namespace vantage::cli
+}  // namespace vantage::bench

@@ -9,17 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
-#include "process_memory.hpp"
+#include "bench.hpp"
+#include "bench_support.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/sampling.hpp"
@@ -31,21 +29,12 @@
 #define VANTAGE_SHARED_DATA "../shared/data"
 #endif
 
-namespace vantage::cli {
+namespace vantage::bench {
 namespace {
 
 // The resampled DEM lives in GDAL's in-memory file system: load_dem reads it like a file, and
 // GDAL's viewshed reads the very same raster.
 constexpr const char* kMemPath = "/vsimem/vantage_bench_dem.tif";
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 struct GdalCloser {
   void operator()(GDALDataset* d) const { GDALClose(GDALDataset::ToHandle(d)); }
@@ -135,7 +124,7 @@ void run_dem_bench(const DemBenchOptions& o) {
 
   // 2. Load + build, with the peak memory they add to what was resident.
   reset_peak_rss();
-  const double rss_before_mb = proc_status_mb("VmRSS:");
+  const double rss_before_mb = rss_mb();
   t0 = Clock::now();
   io::Dem dem = io::load_dem(kMemPath);
   const double load_s = seconds_since(t0);
@@ -148,7 +137,7 @@ void run_dem_bench(const DemBenchOptions& o) {
   scene.add_height_field(std::move(dem.heights));
   scene.commit();
   const double build_s = seconds_since(t0);
-  const double peak_build_mb = proc_status_mb("VmHWM:");
+  const double peak_build_mb = peak_rss_mb();
 
   // 3. Cameras on a lattice over the DEM, each over a cell centre, at a fixed height above the
   // terrain under it: the height that gives the requested footprint radius on flat ground.
@@ -198,26 +187,14 @@ void run_dem_bench(const DemBenchOptions& o) {
   vo.cone = cone;
   const coverage::VisibilityKernel kernel(scene, target, vo);
   coverage::CoverageResult result;
-  std::vector<double> tk, tk1, tb;
-  for (int r = 0; r < o.repeats; ++r) {
-    t0 = Clock::now();
-    result = kernel.accumulate(positions);
-    tk.push_back(seconds_since(t0));
-  }
+  const double kernel_s = median_seconds(o.repeats, [&] { result = kernel.accumulate(positions); });
+  double kernel1_s = 0;
   {
     ThreadLimit one(1);
-    for (int r = 0; r < o.repeats; ++r) {
-      t0 = Clock::now();
-      kernel.accumulate(positions);
-      tk1.push_back(seconds_since(t0));
-    }
+    kernel1_s = median_seconds(o.repeats, [&] { kernel.accumulate(positions); });
   }
   auto rec = kernel.record_rays(positions);
-  for (int r = 0; r < o.repeats; ++r) {
-    t0 = Clock::now();
-    kernel.trace_recorded(rec);
-    tb.push_back(seconds_since(t0));
-  }
+  const double bare_s = median_seconds(o.repeats, [&] { kernel.trace_recorded(rec); });
 
   // 6. GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
   // on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
@@ -268,7 +245,7 @@ void run_dem_bench(const DemBenchOptions& o) {
     tg.push_back(total);
   }
 
-  const double kernel_s = median(tk), kernel1_s = median(tk1), bare_s = median(tb), gdal_s = median(tg);
+  const double gdal_s = median(tg);
   const double n_cams = static_cast<double>(cams.size());
   nlohmann::ordered_json j;
   j["scene"] = "dem";
@@ -306,13 +283,13 @@ void run_dem_bench(const DemBenchOptions& o) {
   j["vantage_only_fraction"] = ag.cells ? static_cast<double>(ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
   j["gdal_only_fraction"] = ag.cells ? static_cast<double>(ag.gdal_only) / static_cast<double>(ag.cells) : 0.0;
   j["visible_fraction"] = ag.cells ? static_cast<double>(ag.both_visible + ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
-  j["peak_rss_mb"] = proc_status_mb("VmHWM:");
+  j["peak_rss_mb"] = peak_rss_mb();
   j["repeats"] = o.repeats;
   gds.reset();
   VSIUnlink(kMemPath);
 
   if (o.json) {
-    std::printf("%s\n", j.dump().c_str());
+    print_json_line(j);
     return;
   }
   std::printf("dem        %s resampled to %d x %d cells of %.2f m (%.2f s)\n", path.c_str(), nx, ny, cell, resample_s);
@@ -332,4 +309,4 @@ void run_dem_bench(const DemBenchOptions& o) {
   std::fflush(stdout);
 }
 
-}  // namespace vantage::cli
+}  // namespace vantage::bench

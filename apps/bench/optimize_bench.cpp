@@ -1,44 +1,28 @@
 // The optimizer benchmark (issue 4): time of optimizing the altitudes of a lattice plan over the
 // time of one full audit of the same plan, for `vantage bench --optimize`.
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "bench.hpp"
+#include "bench_support.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
-#include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/mesh.hpp"
 #include "vantage/optimize/altitude_optimizer.hpp"
 #include "vantage/optimize/plan_evaluation.hpp"
 
-namespace vantage::cli {
+namespace vantage::bench {
 
-namespace {
-double since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
-
-int run_optimize_bench(const OptimizeBenchOptions& o) {
+void run_optimize_bench(const OptimizeBenchOptions& o) {
   if (o.side < 1) throw_usage_error("--optimize-side must be at least 1");
   if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
   ThreadLimit limit(o.threads);
   auto loaded = io::load_mesh(o.mesh);
-  scene::Scene scene;
   const Aabb3 b = loaded.mesh.bounds();
-  scene.add_mesh(std::move(loaded.mesh));
-  scene.commit();
-  coverage::SamplingOptions so;
-  so.resolution_m = o.resolution_m;
-  const auto target = coverage::build_raster_target(scene, so);
+  const scene::Scene scene = mesh_scene(std::move(loaded.mesh));
+  const auto target = raster_target(scene, o.resolution_m);
   coverage::VisibilityOptions vo;
   vo.cone.fov_deg = o.fov_deg;
   const coverage::VisibilityKernel kernel(scene, target, vo);
@@ -48,15 +32,13 @@ int run_optimize_bench(const OptimizeBenchOptions& o) {
   optimize::AltitudeParams params;
   params.seed = o.seed;
   std::vector<Vec2> xy;
-  for (int j = 0; j < o.side; ++j)
-    for (int i = 0; i < o.side; ++i) {
-      const Vec2 q(b.min.x() + (i + 0.5) * b.size().x() / o.side, b.min.y() + (j + 0.5) * b.size().y() / o.side);
-      try {
-        optimize::AltitudeConstraints one(scene, {q}, params);
-        xy.push_back(q);
-      } catch (const Error&) {
-      }
+  for (const Vec2& q : lattice_xy(b, o.side)) {
+    try {
+      optimize::AltitudeConstraints one(scene, {q}, params);
+      xy.push_back(q);
+    } catch (const Error&) {
     }
+  }
   const optimize::AltitudeConstraints constraints(scene, xy, params);
   std::vector<double> z0(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) z0[i] = constraints.surface_z(i) + o.height_m;
@@ -66,17 +48,9 @@ int run_optimize_bench(const OptimizeBenchOptions& o) {
   std::vector<double> t_traces, t_audits, t_opts;
   optimize::OptimizeResult res;
   for (int r = 0; r < o.repeats; ++r) {
-    auto t = std::chrono::steady_clock::now();
-    const auto acc = kernel.accumulate(cameras);
-    t_traces.push_back(since(t));
-    t = std::chrono::steady_clock::now();
-    const auto audit = optimize::evaluate_plan(kernel, constraints, z0);
-    t_audits.push_back(since(t));
-    t = std::chrono::steady_clock::now();
-    res = optimize::optimize_altitudes(kernel, constraints, z0);
-    t_opts.push_back(since(t));
-    (void)acc;
-    (void)audit;
+    t_traces.push_back(seconds_of([&] { kernel.accumulate(cameras); }));
+    t_audits.push_back(seconds_of([&] { optimize::evaluate_plan(kernel, constraints, z0); }));
+    t_opts.push_back(seconds_of([&] { res = optimize::optimize_altitudes(kernel, constraints, z0); }));
   }
   const double t_trace = median(t_traces), t_audit = median(t_audits), t_opt = median(t_opts);
   const auto before = optimize::evaluate_plan(kernel, constraints, z0);
@@ -92,7 +66,6 @@ int run_optimize_bench(const OptimizeBenchOptions& o) {
   std::printf("  one audit: %.4f s (kernel trace %.4f s + metrics)\n", t_audit, t_trace);
   std::printf("  ratio optimize / audit: %.1f (target <= 20); optimize / kernel trace alone: %.1f\n", t_opt / t_audit,
               t_opt / t_trace);
-  return 0;
 }
 
-}  // namespace vantage::cli
+}  // namespace vantage::bench

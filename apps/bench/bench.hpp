@@ -1,0 +1,72 @@
+#pragma once
+// `vantage bench`: the benchmarks of the visibility kernel, a DEM against GDAL's viewshed, the
+// altitude optimizer and the greedy set cover. One subcommand, one mode per run; each mode has an
+// Options struct and a run function in its own file, and bench_command.cpp wires them to CLI11.
+#include <CLI/CLI.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vantage::bench {
+
+/// Registers `vantage bench` and its options on `app` (bench_command.cpp).
+void setup_bench(CLI::App& app);
+
+/// The default mode (kernel_bench.cpp): the visibility kernel against a bare Embree loop over the
+/// same rays, on procedural scenes generated one at a time and on mesh files.
+struct KernelBenchOptions {
+  std::vector<std::string> scenes = {"mountains", "city"};  ///< procedural scenes; "none" runs none
+  std::vector<std::string> meshes;                          ///< mesh files, cameras 60 m above the surface
+  std::size_t mountain_triangles = 2'000'000;
+  std::size_t city_triangles = 120'000;
+  int cameras_per_side = 10;      ///< lattice of n × n cameras
+  double samples_millions = 1.0;  ///< target samples over the scene's XY bounds
+  int repeats = 11;               ///< timed runs; medians are reported
+  bool json = false;              ///< one JSON object per scene instead of human lines
+  bool scaling = true;            ///< also time the kernel on one thread
+};
+/// Runs the scenes one after the other and prints one result each to stdout. Throws vantage::Error.
+void run_kernel_bench(const KernelBenchOptions& options);
+
+/// `vantage bench --dem [FILE]` (dem_bench.cpp): a DEM resampled to size × size cells, its load
+/// and build time and memory, and the audit kernel against GDAL's viewshed on the same cameras.
+struct DemBenchOptions {
+  std::string dem;                    ///< projected DEM to resample; empty = the shared Rainier UTM crop
+  int size = 4000;                    ///< cells per side after resampling
+  int cameras = 200;                  ///< on a lattice, at a fixed height above the terrain
+  double footprint_radius_m = 100.0;  ///< cone radius on flat ground; sets the camera height
+  double fov_deg = 60.0;              ///< full cone angle
+  int repeats = 3;                    ///< timed runs; medians are reported
+  bool json = false;                  ///< one JSON object instead of human lines
+};
+/// Runs the DEM benchmark and prints its results to stdout. Throws vantage::Error.
+void run_dem_bench(const DemBenchOptions& options);
+
+/// `vantage bench --optimize MESH` (optimize_bench.cpp): a side × side lattice over the mesh,
+/// height_m above the surface; prints optimize time / one audit (target ≤ 20).
+struct OptimizeBenchOptions {
+  std::string mesh;            ///< e.g. meshes/city_small.obj
+  int side = 10;               ///< waypoints per lattice side (100 by default)
+  double height_m = 60.0;      ///< input height above the surface
+  double resolution_m = 0.0;   ///< target resolution (0 = default)
+  double fov_deg = 90.0;
+  int repeats = 3;             ///< timed runs of each measurement; medians are reported
+  int threads = 0;             ///< 0 = all cores
+  std::uint64_t seed = 1;
+};
+/// Runs the optimizer benchmark and prints its results to stdout. Throws vantage::Error.
+void run_optimize_bench(const OptimizeBenchOptions& options);
+
+/// `vantage bench --setcover` (setcover_bench.cpp): the greedy set cover on synthetic visible sets.
+struct SetCoverBenchOptions {
+  std::size_t candidates = 10'000;
+  int raster_side = 1000;  ///< samples = side²
+  std::uint64_t seed = 1;
+  double target_fraction = 0.99;
+};
+/// Builds the sets, runs the greedy, prints time, memory and counts to stdout.
+void run_setcover_bench(const SetCoverBenchOptions& options);
+
+}  // namespace vantage::bench

@@ -1,0 +1,59 @@
+// `vantage bench`: the options of every benchmark mode on one subcommand; the modes --dem,
+// --optimize and --setcover replace the default kernel scenes.
+#include <memory>
+
+#include "bench.hpp"
+#include "vantage/core/error.hpp"
+
+namespace vantage::bench {
+
+void setup_bench(CLI::App& app) {
+  auto opt = std::make_shared<KernelBenchOptions>();
+  auto* sub = app.add_subcommand("bench", "Benchmark the visibility kernel against a bare Embree loop over the same rays");
+  sub->add_option("--scene", opt->scenes, "Procedural scenes to run: mountains, city (default both), none");
+  sub->add_option("--mesh", opt->meshes, "Also benchmark these mesh files (cameras 60 m above the surface)");
+  sub->add_option("--mountain-triangles", opt->mountain_triangles, "Triangles of the mountain mesh (default 2000000)");
+  sub->add_option("--city-triangles", opt->city_triangles, "Triangles of the city mesh (default 120000)");
+  sub->add_option("--cameras-per-side", opt->cameras_per_side, "Camera lattice n x n (default 10)");
+  sub->add_option("--samples", opt->samples_millions, "Target samples, millions (default 1)");
+  sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
+  sub->add_flag("--json", opt->json, "One JSON object per scene on stdout");
+  sub->add_flag("!--no-scaling", opt->scaling, "Skip the 1-thread run");
+  // --dem [FILE]: the DEM benchmark (dem_bench.cpp) instead of the scenes.
+  auto dem = std::make_shared<DemBenchOptions>();
+  auto* dem_flag = sub->add_option("--dem", dem->dem,
+                                   "Run the DEM benchmark instead: resample FILE (default: the shared Rainier UTM crop), "
+                                   "audit cameras against GDAL's viewshed")
+                       ->expected(0, 1);
+  sub->add_option("--dem-size", dem->size, "DEM benchmark: cells per side after resampling (default 4000)");
+  sub->add_option("--dem-cameras", dem->cameras, "DEM benchmark: cameras (default 200)");
+  // --optimize MESH: optimizer time over one audit (optimize_bench.cpp).
+  auto optb = std::make_shared<OptimizeBenchOptions>();
+  auto* opt_flag = sub->add_option("--optimize", optb->mesh,
+                                   "Run the optimizer benchmark instead: a lattice plan over MESH, optimize time / one audit");
+  sub->add_option("--optimize-side", optb->side, "Optimizer benchmark: waypoints per lattice side (default 10 = 100)");
+  sub->add_option("--optimize-height", optb->height_m, "Optimizer benchmark: input height above the surface, m (default 60)");
+  // --setcover: lazy greedy over synthetic visible sets (setcover_bench.cpp).
+  auto sc = std::make_shared<SetCoverBenchOptions>();
+  auto sc_on = std::make_shared<bool>(false);  // CLI11 writes the flag here; the callback keeps it alive
+  auto* sc_flag = sub->add_flag("--setcover", *sc_on, "Run the greedy set cover benchmark instead (10k candidates x 1M samples)");
+  sub->add_option("--setcover-candidates", sc->candidates, "Set cover benchmark: candidates (default 10000)");
+  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag]() {
+    const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0);
+    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover");
+    if (sc_flag->count() > 0) {
+      run_setcover_bench(*sc);
+    } else if (opt_flag->count() > 0) {
+      optb->repeats = opt->repeats;
+      run_optimize_bench(*optb);
+    } else if (dem_flag->count() > 0) {
+      dem->repeats = opt->repeats;
+      dem->json = opt->json;
+      run_dem_bench(*dem);
+    } else {
+      run_kernel_bench(*opt);
+    }
+  });
+}
+
+}  // namespace vantage::bench

@@ -1,0 +1,63 @@
+#pragma once
+// What the benchmarks share: wall-clock timing and medians of repeats, this process's memory
+// (Linux /proc), the scene and camera lattice they measure on, and one JSON line per result.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/target.hpp"
+#include "vantage/geometry/triangle_mesh.hpp"
+#include "vantage/scene/scene.hpp"
+
+namespace vantage::bench {
+
+using Clock = std::chrono::steady_clock;
+
+/// Wall seconds since `t0`.
+double seconds_since(Clock::time_point t0);
+
+/// Wall seconds of one call of `f`.
+template <class F>
+double seconds_of(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return seconds_since(t0);
+}
+
+/// The median of `values` (the mean of the middle two for an even count); `values` not empty.
+double median(std::vector<double> values);
+
+/// The median wall seconds of `repeats` (≥ 1) calls of `f`.
+template <class F>
+double median_seconds(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) t.push_back(seconds_of(f));
+  return median(std::move(t));
+}
+
+/// A size line of /proc/self/status ("VmRSS:", "VmHWM:" …), MB; 0 when absent.
+double proc_status_mb(const char* key);
+/// Resident memory of this process now, MB.
+inline double rss_mb() { return proc_status_mb("VmRSS:"); }
+/// Peak resident memory since the start or the last reset_peak_rss(), MB.
+inline double peak_rss_mb() { return proc_status_mb("VmHWM:"); }
+/// Gives freed memory back and restarts the VmHWM peak (writing 5 to clear_refs), so that the
+/// next peak is that of what runs after it.
+void reset_peak_rss();
+
+/// A committed scene of one mesh.
+scene::Scene mesh_scene(geometry::TriangleMesh mesh);
+
+/// The raster target over the whole scene at `resolution_m` (0 = the library's default).
+coverage::Target raster_target(const scene::Scene& scene, double resolution_m);
+
+/// Centres of the side × side cells of `box`'s XY extent, row by row from its south-west corner:
+/// where the benchmarks put their lattice of cameras.
+std::vector<Vec2> lattice_xy(const Aabb3& box, int side);
+
+/// Prints `result` as one JSON line on stdout and flushes it (a long run shows each as it ends).
+void print_json_line(const nlohmann::ordered_json& result);
+
+}  // namespace vantage::bench
