@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -105,6 +106,229 @@ struct Agreement {
   std::uint64_t cells = 0, agree = 0, vantage_only = 0, gdal_only = 0, both_visible = 0;
 };
 
+// The resampled DEM's grid in GDAL's order: (gt[0], gt[3]) is the north-west corner, row 0 north.
+struct Grid {
+  std::array<double, 6> gt{};
+  int nx = 0, ny = 0;
+  double cell() const { return gt[1]; }
+  double y_south() const { return gt[3] + ny * gt[5]; }
+};
+
+// Every figure the benchmark reports, filled step by step.
+struct DemFigures {
+  std::string path;
+  Grid grid;
+  double resample_s = 0, load_s = 0, build_s = 0, rss_before_mb = 0, peak_build_mb = 0;
+  std::size_t triangles = 0, cameras = 0, samples = 0;
+  double fov_deg = 0, footprint_radius_m = 0, agl_m = 0, max_bound_m = 0, target_s = 0;
+  std::uint64_t rays_cast = 0;
+  double kernel_s = 0, kernel1_s = 0, bare_s = 0, gdal_s = 0;
+  Agreement ag;
+};
+
+// Step 2: load + build, with the peak memory they add to what was resident; fills f's grid.
+scene::Scene load_and_build(DemFigures& f) {
+  reset_peak_rss();
+  f.rss_before_mb = rss_mb();
+  auto t0 = Clock::now();
+  io::Dem dem = io::load_dem(kMemPath);
+  f.load_s = seconds_since(t0);
+  f.grid = {dem.geotransform, dem.width, dem.height};
+  const auto& gt = f.grid.gt;
+  if (std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) throw_input_error(f.path, 0, "bench --dem needs square cells");
+  t0 = Clock::now();
+  scene::Scene scene;
+  scene.add_height_field(std::move(dem.heights));
+  scene.commit();
+  f.build_s = seconds_since(t0);
+  f.peak_build_mb = peak_rss_mb();
+  f.triangles = scene.triangle_count();
+  return scene;
+}
+
+// Step 3: `count` cameras on a lattice over the DEM, each over a cell centre, `agl_m` above the
+// terrain under it, each with the radius that holds its cone footprint.
+std::vector<Camera> place_cameras(const scene::Scene& scene, GDALRasterBand* band, const DemFigures& f, int count,
+                                  double tan_half) {
+  const Grid& g = f.grid;
+  const double cell = g.cell();
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
+  const int rows = (count + cols - 1) / cols;
+  const double spacing_x = g.nx * cell / cols, spacing_y = g.ny * cell / rows;
+  std::vector<Camera> cams;
+  for (int k = 0; k < count; ++k) {
+    Camera c;
+    c.col = std::clamp(static_cast<int>(((k % cols) + 0.5) * spacing_x / cell), 0, g.nx - 1);
+    c.row = std::clamp(static_cast<int>(((k / cols) + 0.5) * spacing_y / cell), 0, g.ny - 1);
+    const double x = g.gt[0] + (c.col + 0.5) * cell, y = g.gt[3] - (c.row + 0.5) * cell;
+    const auto top = scene.top_surface(x, y);
+    if (!top) throw_input_error(f.path, 0, "no terrain under camera " + std::to_string(k) + " (nodata)");
+    c.p = Vec3(x, y, top->position.z() + f.agl_m);
+    c.bound_m = cone_bound(band, c, f.agl_m, cell, tan_half, 0.5 * std::min(spacing_x, spacing_y) - 2 * cell);
+    cams.push_back(c);
+  }
+  return cams;
+}
+
+// Step 4: the DEM's own cells inside a square around each camera that holds its cone. The
+// squares do not overlap (cone_bound caps them at half the spacing), so a sample's count is
+// whether its one camera sees it — directly comparable with that camera's viewshed.
+coverage::SamplingOptions cone_sampling(const Grid& g, const std::vector<Camera>& cams) {
+  const double cell = g.cell();
+  coverage::SamplingOptions so;
+  so.frame = coverage::RasterFrame{g.gt[0], g.y_south(), cell, g.nx, g.ny};
+  geometry::MultiPolygon area;
+  for (const auto& c : cams) {
+    const double r = std::ceil(c.bound_m / cell + 1) * cell;
+    area.polygons.push_back(geometry::rectangle(c.p.head<2>() - Vec2(r, r), c.p.head<2>() + Vec2(r, r)).polygons.front());
+  }
+  so.area = area;
+  return so;
+}
+
+// Step 5: the audit kernel, all threads and one thread, and the bare Embree loop over its rays;
+// leaves the kernel's result in `result`.
+void time_kernel(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& positions, int repeats,
+                 coverage::CoverageResult& result, DemFigures& f) {
+  f.kernel_s = median_seconds(repeats, [&] { result = kernel.accumulate(positions); });
+  {
+    ThreadLimit one(1);
+    f.kernel1_s = median_seconds(repeats, [&] { kernel.accumulate(positions); });
+  }
+  auto rec = kernel.record_rays(positions);
+  f.bare_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
+  f.rays_cast = result.rays_cast;
+}
+
+// Adds to `ag` the cells of camera c's viewshed `vs` inside its cone, compared with what the
+// kernel saw there.
+void compare_viewshed(GDALDataset& vs, GDALRasterBand* band, const Grid& g, const camera::ConeCamera& cone,
+                      const Camera& c, const coverage::Target& target, const coverage::CoverageResult& result,
+                      Agreement& ag) {
+  const double cell = g.cell(), y_south = g.y_south();
+  double vgt[6];
+  vs.GetGeoTransform(vgt);
+  const int w = vs.GetRasterXSize(), h = vs.GetRasterYSize();
+  const int oc = static_cast<int>(std::lround((vgt[0] - g.gt[0]) / cell)),
+            orow = static_cast<int>(std::lround((g.gt[3] - vgt[3]) / cell));
+  std::vector<std::uint8_t> vis(static_cast<std::size_t>(w) * h);
+  if (vs.GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, vis.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+    throw Error(ErrorCategory::kInternal, "cannot read a viewshed");
+  std::vector<float> z(vis.size());
+  if (band->RasterIO(GF_Read, oc, orow, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+    throw Error(ErrorCategory::kInternal, "cannot read the DEM under a viewshed");
+  for (int row = 0; row < h; ++row)
+    for (int col = 0; col < w; ++col) {
+      const std::size_t k = static_cast<std::size_t>(row) * w + col;
+      const int i = oc + col, j = g.ny - 1 - (orow + row);  // target rows run south first
+      const Vec3 s(g.gt[0] + (i + 0.5) * cell, y_south + (j + 0.5) * cell, z[k]);
+      if (!cone.contains(c.p, s)) continue;  // the mask: only cells inside the camera cone
+      const std::int32_t sample = target.cell_sample[static_cast<std::size_t>(j) * g.nx + i];
+      if (sample < 0) continue;  // no surface there (cannot happen on a filled DEM)
+      const bool gdal = vis[k] == 255, v = result.count[static_cast<std::size_t>(sample)] > 0;
+      ++ag.cells;
+      ag.agree += gdal == v;
+      ag.vantage_only += v && !gdal;
+      ag.gdal_only += gdal && !v;
+      ag.both_visible += gdal && v;
+    }
+}
+
+// Step 6: GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
+// on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
+// just past the cone's reach. GDAL runs one observer on one thread. The last repeat is compared.
+void time_gdal_viewshed(GDALRasterBand* band, const std::vector<Camera>& cams, const camera::ConeCamera& cone,
+                        const coverage::Target& target, const coverage::CoverageResult& result, int repeats,
+                        DemFigures& f) {
+  const double cell = f.grid.cell();
+  std::vector<double> tg;
+  for (int r = 0; r < repeats; ++r) {
+    const bool compare = r + 1 == repeats;
+    double total = 0;
+    for (const auto& c : cams) {
+      auto t0 = Clock::now();
+      DatasetPtr vs(GDALDataset::FromHandle(GDALViewshedGenerate(
+          GDALRasterBand::ToHandle(band), "MEM", "", nullptr, c.p.x(), c.p.y(), f.agl_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0,
+          GVM_Edge, c.bound_m + cell, nullptr, nullptr, GVOT_NORMAL, nullptr)));
+      total += seconds_since(t0);
+      if (!vs) throw Error(ErrorCategory::kInternal, "GDALViewshedGenerate failed: " + std::string(CPLGetLastErrorMsg()));
+      if (compare) compare_viewshed(*vs, band, f.grid, cone, c, target, result, f.ag);
+      t0 = Clock::now();
+      vs.reset();
+      total += seconds_since(t0);
+    }
+    tg.push_back(total);
+  }
+  f.gdal_s = median(tg);
+}
+
+double share(std::uint64_t part, std::uint64_t cells) {
+  return cells ? static_cast<double>(part) / static_cast<double>(cells) : 0.0;
+}
+
+nlohmann::ordered_json to_json(const DemFigures& f, int repeats) {
+  const double n_cams = static_cast<double>(f.cameras);
+  nlohmann::ordered_json j;
+  j["scene"] = "dem";
+  j["dem"] = f.path;
+  j["size"] = {f.grid.nx, f.grid.ny};
+  j["cell_m"] = f.grid.cell();
+  j["resample_s"] = f.resample_s;
+  j["load_s"] = f.load_s;
+  j["build_s"] = f.build_s;
+  j["load_build_s"] = f.load_s + f.build_s;
+  j["rss_before_load_mb"] = f.rss_before_mb;
+  j["peak_rss_load_build_mb"] = f.peak_build_mb;
+  j["load_build_added_mb"] = f.peak_build_mb - f.rss_before_mb;
+  j["triangles_equivalent"] = f.triangles;
+  j["cameras"] = f.cameras;
+  j["camera_agl_m"] = f.agl_m;
+  j["fov_deg"] = f.fov_deg;
+  j["footprint_radius_flat_m"] = f.footprint_radius_m;
+  j["footprint_bound_max_m"] = f.max_bound_m;
+  j["samples"] = f.samples;
+  j["target_s"] = f.target_s;
+  j["rays_cast"] = f.rays_cast;
+  j["threads"] = max_threads();
+  j["kernel_s"] = f.kernel_s;
+  j["kernel_1thread_s"] = f.kernel1_s;
+  j["bare_embree_s"] = f.bare_s;
+  j["gdal_viewshed_s"] = f.gdal_s;
+  j["vantage_ms_per_camera"] = 1e3 * f.kernel_s / n_cams;
+  j["vantage_1thread_ms_per_camera"] = 1e3 * f.kernel1_s / n_cams;
+  j["gdal_ms_per_observer"] = 1e3 * f.gdal_s / n_cams;
+  j["gdal_over_vantage_1thread"] = f.gdal_s / f.kernel1_s;
+  j["gdal_over_vantage"] = f.gdal_s / f.kernel_s;
+  j["cone_cells"] = f.ag.cells;
+  j["agreement"] = share(f.ag.agree, f.ag.cells);
+  j["vantage_only_fraction"] = share(f.ag.vantage_only, f.ag.cells);
+  j["gdal_only_fraction"] = share(f.ag.gdal_only, f.ag.cells);
+  j["visible_fraction"] = share(f.ag.both_visible + f.ag.vantage_only, f.ag.cells);
+  j["peak_rss_mb"] = peak_rss_mb();
+  j["repeats"] = repeats;
+  return j;
+}
+
+void print_human(const DemFigures& f) {
+  const double n_cams = static_cast<double>(f.cameras);
+  std::printf("dem        %s resampled to %d x %d cells of %.2f m (%.2f s)\n", f.path.c_str(), f.grid.nx, f.grid.ny,
+              f.grid.cell(), f.resample_s);
+  std::printf("           load %.2f s + build %.2f s = %.2f s; peak RSS %.0f MB (%.0f MB on top of %.0f MB before)\n", f.load_s,
+              f.build_s, f.load_s + f.build_s, f.peak_build_mb, f.peak_build_mb - f.rss_before_mb, f.rss_before_mb);
+  std::printf("           %zu cameras %.1f m above the terrain, %.0f deg cone (%.0f m radius on flat ground, %.0f m at most)\n",
+              f.cameras, f.agl_m, f.fov_deg, f.footprint_radius_m, f.max_bound_m);
+  std::printf("           vantage  %.3f ms/camera (%d threads), %.3f ms/camera on 1 thread; bare Embree %.3f ms/camera; "
+              "%zu samples, %llu rays\n",
+              1e3 * f.kernel_s / n_cams, max_threads(), 1e3 * f.kernel1_s / n_cams, 1e3 * f.bare_s / n_cams, f.samples,
+              static_cast<unsigned long long>(f.rays_cast));
+  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
+              1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_s / f.kernel_s, max_threads());
+  std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
+              100.0 * share(f.ag.agree, f.ag.cells), static_cast<unsigned long long>(f.ag.cells),
+              100.0 * share(f.ag.vantage_only, f.ag.cells), 100.0 * share(f.ag.gdal_only, f.ag.cells));
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 void run_dem_bench(const DemBenchOptions& o) {
@@ -112,201 +336,50 @@ void run_dem_bench(const DemBenchOptions& o) {
   if (o.cameras < 1) throw_usage_error("--dem-cameras must be at least 1");
   if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
   if (!(o.fov_deg > 0 && o.fov_deg < 180)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
-  const std::string path =
-      o.dem.empty() ? std::string(VANTAGE_SHARED_DATA) + "/terrain/mt_rainier_utm10n_90m_crop36km_filled.tif" : o.dem;
-  if (!std::filesystem::exists(path)) throw_usage_error("bench --dem: no DEM at " + path + "; give --dem FILE");
+  DemFigures f;
+  f.path = o.dem.empty() ? std::string(VANTAGE_SHARED_DATA) + "/terrain/mt_rainier_utm10n_90m_crop36km_filled.tif" : o.dem;
+  if (!std::filesystem::exists(f.path)) throw_usage_error("bench --dem: no DEM at " + f.path + "; give --dem FILE");
   GDALAllRegister();
 
-  // 1. Resample (not timed as loading: it stands for a 4000 × 4000 DEM on disk).
+  // Step 1: resample (not timed as loading: it stands for a 4000 × 4000 DEM on disk).
   auto t0 = Clock::now();
-  resample_to_memory(path, o.size);
-  const double resample_s = seconds_since(t0);
+  resample_to_memory(f.path, o.size);
+  f.resample_s = seconds_since(t0);
+  const scene::Scene scene = load_and_build(f);
 
-  // 2. Load + build, with the peak memory they add to what was resident.
-  reset_peak_rss();
-  const double rss_before_mb = rss_mb();
-  t0 = Clock::now();
-  io::Dem dem = io::load_dem(kMemPath);
-  const double load_s = seconds_since(t0);
-  const std::array<double, 6> gt = dem.geotransform;
-  const int nx = dem.width, ny = dem.height;
-  const double cell = gt[1];
-  if (std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) throw_input_error(path, 0, "bench --dem needs square cells");
-  t0 = Clock::now();
-  scene::Scene scene;
-  scene.add_height_field(std::move(dem.heights));
-  scene.commit();
-  const double build_s = seconds_since(t0);
-  const double peak_build_mb = peak_rss_mb();
-
-  // 3. Cameras on a lattice over the DEM, each over a cell centre, at a fixed height above the
-  // terrain under it: the height that gives the requested footprint radius on flat ground.
+  // The camera height gives the requested footprint radius on flat ground.
   camera::ConeCamera cone;
   cone.fov_deg = o.fov_deg;
-  const double tan_half = cone.tan_half();
-  const double agl_m = o.footprint_radius_m / tan_half;
-  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(o.cameras))));
-  const int rows = (o.cameras + cols - 1) / cols;
-  const double spacing_x = nx * cell / cols, spacing_y = ny * cell / rows;
+  f.fov_deg = o.fov_deg;
+  f.footprint_radius_m = o.footprint_radius_m;
+  f.agl_m = o.footprint_radius_m / cone.tan_half();
   DatasetPtr gds = open_raster(kMemPath);
   GDALRasterBand* band = gds->GetRasterBand(1);
-  std::vector<Camera> cams;
-  for (int k = 0; k < o.cameras; ++k) {
-    Camera c;
-    c.col = std::clamp(static_cast<int>(((k % cols) + 0.5) * spacing_x / cell), 0, nx - 1);
-    c.row = std::clamp(static_cast<int>(((k / cols) + 0.5) * spacing_y / cell), 0, ny - 1);
-    const double x = gt[0] + (c.col + 0.5) * cell, y = gt[3] - (c.row + 0.5) * cell;
-    const auto top = scene.top_surface(x, y);
-    if (!top) throw_input_error(path, 0, "no terrain under camera " + std::to_string(k) + " (nodata)");
-    c.p = Vec3(x, y, top->position.z() + agl_m);
-    c.bound_m = cone_bound(band, c, agl_m, cell, tan_half, 0.5 * std::min(spacing_x, spacing_y) - 2 * cell);
-    cams.push_back(c);
-  }
+  const std::vector<Camera> cams = place_cameras(scene, band, f, o.cameras, cone.tan_half());
   std::vector<Vec3> positions;
-  double max_bound = 0;
-  for (const auto& c : cams) positions.push_back(c.p), max_bound = std::max(max_bound, c.bound_m);
+  for (const auto& c : cams) positions.push_back(c.p), f.max_bound_m = std::max(f.max_bound_m, c.bound_m);
+  f.cameras = cams.size();
 
-  // 4. Target: the DEM's own cells inside a square around each camera that holds its cone. The
-  // squares do not overlap (cone_bound caps them at half the spacing), so a sample's count is
-  // whether its one camera sees it — directly comparable with that camera's viewshed.
-  const double y_south = gt[3] + ny * gt[5];
-  coverage::SamplingOptions so;
-  so.frame = coverage::RasterFrame{gt[0], y_south, cell, nx, ny};
-  geometry::MultiPolygon area;
-  for (const auto& c : cams) {
-    const double r = std::ceil(c.bound_m / cell + 1) * cell;
-    area.polygons.push_back(geometry::rectangle(c.p.head<2>() - Vec2(r, r), c.p.head<2>() + Vec2(r, r)).polygons.front());
-  }
-  so.area = area;
+  const coverage::SamplingOptions so = cone_sampling(f.grid, cams);
   t0 = Clock::now();
   const auto target = coverage::build_raster_target(scene, so);
-  const double target_s = seconds_since(t0);
+  f.target_s = seconds_since(t0);
+  f.samples = target.size();
 
-  // 5. The audit kernel, all threads and one thread, and the bare Embree loop over its rays.
   coverage::VisibilityOptions vo;
   vo.cone = cone;
   const coverage::VisibilityKernel kernel(scene, target, vo);
   coverage::CoverageResult result;
-  const double kernel_s = median_seconds(o.repeats, [&] { result = kernel.accumulate(positions); });
-  double kernel1_s = 0;
-  {
-    ThreadLimit one(1);
-    kernel1_s = median_seconds(o.repeats, [&] { kernel.accumulate(positions); });
-  }
-  auto rec = kernel.record_rays(positions);
-  const double bare_s = median_seconds(o.repeats, [&] { kernel.trace_recorded(rec); });
+  time_kernel(kernel, positions, o.repeats, result, f);
+  time_gdal_viewshed(band, cams, cone, target, result, o.repeats, f);
 
-  // 6. GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
-  // on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
-  // just past the cone's reach. GDAL runs one observer on one thread.
-  std::vector<double> tg;
-  Agreement ag;
-  for (int r = 0; r < o.repeats; ++r) {
-    const bool compare = r + 1 == o.repeats;
-    double total = 0;
-    for (const auto& c : cams) {
-      t0 = Clock::now();
-      DatasetPtr vs(GDALDataset::FromHandle(GDALViewshedGenerate(
-          GDALRasterBand::ToHandle(band), "MEM", "", nullptr, c.p.x(), c.p.y(), agl_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0,
-          GVM_Edge, c.bound_m + cell, nullptr, nullptr, GVOT_NORMAL, nullptr)));
-      total += seconds_since(t0);
-      if (!vs) throw Error(ErrorCategory::kInternal, "GDALViewshedGenerate failed: " + std::string(CPLGetLastErrorMsg()));
-      if (compare) {
-        double vgt[6];
-        vs->GetGeoTransform(vgt);
-        const int w = vs->GetRasterXSize(), h = vs->GetRasterYSize();
-        const int oc = static_cast<int>(std::lround((vgt[0] - gt[0]) / cell)), orow = static_cast<int>(std::lround((gt[3] - vgt[3]) / cell));
-        std::vector<std::uint8_t> vis(static_cast<std::size_t>(w) * h);
-        if (vs->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, vis.data(), w, h, GDT_Byte, 0, 0) != CE_None)
-          throw Error(ErrorCategory::kInternal, "cannot read a viewshed");
-        std::vector<float> z(vis.size());
-        if (band->RasterIO(GF_Read, oc, orow, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
-          throw Error(ErrorCategory::kInternal, "cannot read the DEM under a viewshed");
-        for (int row = 0; row < h; ++row)
-          for (int col = 0; col < w; ++col) {
-            const std::size_t k = static_cast<std::size_t>(row) * w + col;
-            const int i = oc + col, j = ny - 1 - (orow + row);  // target rows run south first
-            const Vec3 s(gt[0] + (i + 0.5) * cell, y_south + (j + 0.5) * cell, z[k]);
-            if (!cone.contains(c.p, s)) continue;  // the mask: only cells inside the camera cone
-            const std::int32_t sample = target.cell_sample[static_cast<std::size_t>(j) * nx + i];
-            if (sample < 0) continue;  // no surface there (cannot happen on a filled DEM)
-            const bool g = vis[k] == 255, v = result.count[static_cast<std::size_t>(sample)] > 0;
-            ++ag.cells;
-            ag.agree += g == v;
-            ag.vantage_only += v && !g;
-            ag.gdal_only += g && !v;
-            ag.both_visible += g && v;
-          }
-      }
-      t0 = Clock::now();
-      vs.reset();
-      total += seconds_since(t0);
-    }
-    tg.push_back(total);
-  }
-
-  const double gdal_s = median(tg);
-  const double n_cams = static_cast<double>(cams.size());
-  nlohmann::ordered_json j;
-  j["scene"] = "dem";
-  j["dem"] = path;
-  j["size"] = {nx, ny};
-  j["cell_m"] = cell;
-  j["resample_s"] = resample_s;
-  j["load_s"] = load_s;
-  j["build_s"] = build_s;
-  j["load_build_s"] = load_s + build_s;
-  j["rss_before_load_mb"] = rss_before_mb;
-  j["peak_rss_load_build_mb"] = peak_build_mb;
-  j["load_build_added_mb"] = peak_build_mb - rss_before_mb;
-  j["triangles_equivalent"] = scene.triangle_count();
-  j["cameras"] = cams.size();
-  j["camera_agl_m"] = agl_m;
-  j["fov_deg"] = o.fov_deg;
-  j["footprint_radius_flat_m"] = o.footprint_radius_m;
-  j["footprint_bound_max_m"] = max_bound;
-  j["samples"] = target.size();
-  j["target_s"] = target_s;
-  j["rays_cast"] = result.rays_cast;
-  j["threads"] = max_threads();
-  j["kernel_s"] = kernel_s;
-  j["kernel_1thread_s"] = kernel1_s;
-  j["bare_embree_s"] = bare_s;
-  j["gdal_viewshed_s"] = gdal_s;
-  j["vantage_ms_per_camera"] = 1e3 * kernel_s / n_cams;
-  j["vantage_1thread_ms_per_camera"] = 1e3 * kernel1_s / n_cams;
-  j["gdal_ms_per_observer"] = 1e3 * gdal_s / n_cams;
-  j["gdal_over_vantage_1thread"] = gdal_s / kernel1_s;
-  j["gdal_over_vantage"] = gdal_s / kernel_s;
-  j["cone_cells"] = ag.cells;
-  j["agreement"] = ag.cells ? static_cast<double>(ag.agree) / static_cast<double>(ag.cells) : 0.0;
-  j["vantage_only_fraction"] = ag.cells ? static_cast<double>(ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
-  j["gdal_only_fraction"] = ag.cells ? static_cast<double>(ag.gdal_only) / static_cast<double>(ag.cells) : 0.0;
-  j["visible_fraction"] = ag.cells ? static_cast<double>(ag.both_visible + ag.vantage_only) / static_cast<double>(ag.cells) : 0.0;
-  j["peak_rss_mb"] = peak_rss_mb();
-  j["repeats"] = o.repeats;
+  const auto j = to_json(f, o.repeats);
   gds.reset();
   VSIUnlink(kMemPath);
-
-  if (o.json) {
+  if (o.json)
     print_json_line(j);
-    return;
-  }
-  std::printf("dem        %s resampled to %d x %d cells of %.2f m (%.2f s)\n", path.c_str(), nx, ny, cell, resample_s);
-  std::printf("           load %.2f s + build %.2f s = %.2f s; peak RSS %.0f MB (%.0f MB on top of %.0f MB before)\n", load_s,
-              build_s, load_s + build_s, peak_build_mb, peak_build_mb - rss_before_mb, rss_before_mb);
-  std::printf("           %zu cameras %.1f m above the terrain, %.0f deg cone (%.0f m radius on flat ground, %.0f m at most)\n",
-              cams.size(), agl_m, o.fov_deg, o.footprint_radius_m, max_bound);
-  std::printf("           vantage  %.3f ms/camera (%d threads), %.3f ms/camera on 1 thread; bare Embree %.3f ms/camera; "
-              "%zu samples, %llu rays\n",
-              1e3 * kernel_s / n_cams, max_threads(), 1e3 * kernel1_s / n_cams, 1e3 * bare_s / n_cams, target.size(),
-              static_cast<unsigned long long>(result.rays_cast));
-  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
-              1e3 * gdal_s / n_cams, gdal_s / kernel1_s, gdal_s / kernel_s, max_threads());
-  std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
-              100.0 * j["agreement"].get<double>(), static_cast<unsigned long long>(ag.cells),
-              100.0 * j["vantage_only_fraction"].get<double>(), 100.0 * j["gdal_only_fraction"].get<double>());
-  std::fflush(stdout);
+  else
+    print_human(f);
 }
 
 }  // namespace vantage::bench

@@ -27,14 +27,16 @@ struct SceneSpec {
 nlohmann::ordered_json bench_scene(SceneSpec spec, const KernelBenchOptions& o) {
   const std::size_t triangles = spec.mesh.triangle_count();
   const Aabb3 box = spec.mesh.bounds();
-  scene::Scene sc;
-  const double build_s = seconds_of([&] { sc = mesh_scene(std::move(spec.mesh)); });
+  auto t0 = Clock::now();
+  const scene::Scene sc = mesh_scene(std::move(spec.mesh));
+  const double build_s = seconds_since(t0);
 
   const double rss_before = rss_mb();
   const double area = (box.max.x() - box.min.x()) * (box.max.y() - box.min.y());
-  coverage::Target target;
-  const double target_s =
-      seconds_of([&] { target = raster_target(sc, std::sqrt(area / (o.samples_millions * 1e6))); });
+  const double resolution_m = std::sqrt(area / (o.samples_millions * 1e6));
+  t0 = Clock::now();
+  const auto target = raster_target(sc, resolution_m);
+  const double target_s = seconds_since(t0);
 
   // A lattice of cameras at a fixed height above the surface below each (a survey at AGL).
   std::vector<Vec3> cams;

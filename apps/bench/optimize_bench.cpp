@@ -15,6 +15,23 @@
 
 namespace vantage::bench {
 
+namespace {
+// side × side lattice over `box`; points where no height keeps the clearance (hugging a tall
+// wall) are left out, as a planner would.
+std::vector<Vec2> feasible_lattice(const scene::Scene& scene, const Aabb3& box, int side,
+                                   const optimize::AltitudeParams& params) {
+  std::vector<Vec2> xy;
+  for (const Vec2& q : lattice_xy(box, side)) {
+    try {
+      optimize::AltitudeConstraints one(scene, {q}, params);
+      xy.push_back(q);
+    } catch (const Error&) {
+    }
+  }
+  return xy;
+}
+}  // namespace
+
 void run_optimize_bench(const OptimizeBenchOptions& o) {
   if (o.side < 1) throw_usage_error("--optimize-side must be at least 1");
   if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
@@ -27,18 +44,10 @@ void run_optimize_bench(const OptimizeBenchOptions& o) {
   vo.cone.fov_deg = o.fov_deg;
   const coverage::VisibilityKernel kernel(scene, target, vo);
 
-  // side × side lattice over the mesh, `height_m` above the surface; points where no height
-  // keeps the clearance (hugging a tall wall) are left out, as a planner would.
+  // The lattice plan, `height_m` above the surface.
   optimize::AltitudeParams params;
   params.seed = o.seed;
-  std::vector<Vec2> xy;
-  for (const Vec2& q : lattice_xy(b, o.side)) {
-    try {
-      optimize::AltitudeConstraints one(scene, {q}, params);
-      xy.push_back(q);
-    } catch (const Error&) {
-    }
-  }
+  const std::vector<Vec2> xy = feasible_lattice(scene, b, o.side, params);
   const optimize::AltitudeConstraints constraints(scene, xy, params);
   std::vector<double> z0(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) z0[i] = constraints.surface_z(i) + o.height_m;

@@ -22,66 +22,89 @@ struct Shadow {
   double angle0, width, from_r2;  // sector [angle0, angle0 + width) beyond radius² from_r2
 };
 
+// Footprint radii (cells) of four candidate heights; drawn with probability ∝ 1/R², which is
+// how a lattice of spacing ∝ R populates each height.
+constexpr double kRadiiCells[4] = {25.0, 50.0, 75.0, 100.0};
+
+// One candidate's footprint: a disc of the raster with shadow sectors behind its occluders.
+struct Footprint {
+  double cx = 0, cy = 0, radius = 0;
+  std::vector<Shadow> shadows;
+};
+
+void draw_footprint(std::mt19937_64& rng, int side, Footprint& fp) {
+  double wsum = 0.0;
+  for (double r : kRadiiCells) wsum += 1.0 / (r * r);
+  double u = unit(rng) * wsum;
+  fp.radius = kRadiiCells[3];
+  for (double r : kRadiiCells) {
+    u -= 1.0 / (r * r);
+    if (u <= 0.0) {
+      fp.radius = r;
+      break;
+    }
+  }
+  fp.cx = unit(rng) * side;
+  fp.cy = unit(rng) * side;
+  fp.shadows.clear();
+  const int occluders = static_cast<int>(unit(rng) * 4.0);
+  for (int k = 0; k < occluders; ++k) {
+    const double d = (0.2 + 0.6 * unit(rng)) * fp.radius;
+    fp.shadows.push_back({unit(rng) * 2.0 * M_PI, 0.15 + 0.35 * unit(rng), d * d});
+  }
+}
+
+bool shadowed(const std::vector<Shadow>& shadows, double dx, double dy) {
+  const double r2 = dx * dx + dy * dy;
+  for (const Shadow& s : shadows) {
+    if (r2 < s.from_r2) continue;
+    double a = std::atan2(dy, dx) - s.angle0;
+    a -= 2.0 * M_PI * std::floor(a / (2.0 * M_PI));
+    if (a < s.width) return true;
+  }
+  return false;
+}
+
+// The cells of the footprint outside its shadows, as runs of ids row by row.
+void visible_runs(const Footprint& fp, int side, std::vector<plan::IdRun>& runs) {
+  runs.clear();
+  const int y0 = std::max(0, static_cast<int>(std::ceil(fp.cy - fp.radius))),
+            y1 = std::min(side - 1, static_cast<int>(fp.cy + fp.radius));
+  for (int y = y0; y <= y1; ++y) {
+    const double dy = y + 0.5 - fp.cy, half = std::sqrt(std::max(0.0, fp.radius * fp.radius - dy * dy));
+    const int x0 = std::max(0, static_cast<int>(std::ceil(fp.cx - half - 0.5))),
+              x1 = std::min(side - 1, static_cast<int>(std::floor(fp.cx + half - 0.5)));
+    std::uint32_t run_begin = 0;
+    bool open = false;
+    for (int x = x0; x <= x1; ++x) {
+      const bool seen = !shadowed(fp.shadows, x + 0.5 - fp.cx, dy);
+      const auto id = static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x);
+      if (seen && !open) run_begin = id, open = true;
+      if (!seen && open) runs.push_back({run_begin, id}), open = false;
+    }
+    if (open) runs.push_back({run_begin, static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x1 + 1)});
+  }
+}
+
+plan::RunSets synthetic_sets(const SetCoverBenchOptions& o) {
+  std::mt19937_64 rng(o.seed);
+  plan::RunSets sets;
+  Footprint fp;
+  std::vector<plan::IdRun> runs;
+  for (std::size_t c = 0; c < o.candidates; ++c) {
+    draw_footprint(rng, o.raster_side, fp);
+    visible_runs(fp, o.raster_side, runs);
+    sets.add_runs(runs);
+  }
+  return sets;
+}
+
 }  // namespace
 
 void run_setcover_bench(const SetCoverBenchOptions& o) {
-  const int side = o.raster_side;
-  const std::size_t samples = static_cast<std::size_t>(side) * side;
-  std::mt19937_64 rng(o.seed);
-  // Footprint radii (cells) of four candidate heights; drawn with probability ∝ 1/R², which is
-  // how a lattice of spacing ∝ R populates each height.
-  const double radii[4] = {25.0, 50.0, 75.0, 100.0};
-  double wsum = 0.0;
-  for (double r : radii) wsum += 1.0 / (r * r);
-
+  const std::size_t samples = static_cast<std::size_t>(o.raster_side) * o.raster_side;
   const auto t0 = Clock::now();
-  plan::RunSets sets;
-  std::vector<plan::IdRun> runs;
-  std::vector<Shadow> shadows;
-  for (std::size_t c = 0; c < o.candidates; ++c) {
-    double u = unit(rng) * wsum, radius = radii[3];
-    for (double r : radii) {
-      u -= 1.0 / (r * r);
-      if (u <= 0.0) {
-        radius = r;
-        break;
-      }
-    }
-    const double cx = unit(rng) * side, cy = unit(rng) * side;
-    shadows.clear();
-    const int occluders = static_cast<int>(unit(rng) * 4.0);
-    for (int k = 0; k < occluders; ++k) {
-      const double d = (0.2 + 0.6 * unit(rng)) * radius;
-      shadows.push_back({unit(rng) * 2.0 * M_PI, 0.15 + 0.35 * unit(rng), d * d});
-    }
-    runs.clear();
-    const int y0 = std::max(0, static_cast<int>(std::ceil(cy - radius))), y1 = std::min(side - 1, static_cast<int>(cy + radius));
-    for (int y = y0; y <= y1; ++y) {
-      const double dy = y + 0.5 - cy, half = std::sqrt(std::max(0.0, radius * radius - dy * dy));
-      const int x0 = std::max(0, static_cast<int>(std::ceil(cx - half - 0.5))),
-                x1 = std::min(side - 1, static_cast<int>(std::floor(cx + half - 0.5)));
-      std::uint32_t run_begin = 0;
-      bool open = false;
-      for (int x = x0; x <= x1; ++x) {
-        const double dx = x + 0.5 - cx, r2 = dx * dx + dy * dy;
-        bool seen = true;
-        for (const Shadow& s : shadows) {
-          if (r2 < s.from_r2) continue;
-          double a = std::atan2(dy, dx) - s.angle0;
-          a -= 2.0 * M_PI * std::floor(a / (2.0 * M_PI));
-          if (a < s.width) {
-            seen = false;
-            break;
-          }
-        }
-        const auto id = static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x);
-        if (seen && !open) run_begin = id, open = true;
-        if (!seen && open) runs.push_back({run_begin, id}), open = false;
-      }
-      if (open) runs.push_back({run_begin, static_cast<std::uint32_t>(static_cast<std::size_t>(y) * side + x1 + 1)});
-    }
-    sets.add_runs(runs);
-  }
+  const plan::RunSets sets = synthetic_sets(o);
   const double build_s = seconds_since(t0);
   const std::vector<float> weights(samples, 1.0f);
   plan::SetCoverParams p;
