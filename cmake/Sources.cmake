@@ -89,6 +89,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/georeference_test.cpp
   tests/io/flight_plan_test.cpp
   tests/core/layering_test.cpp
+  tests/core/rng_test.cpp
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp
   tests/scene/scene_test.cpp

@@ -9,37 +9,13 @@
 
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
+#include "vantage/core/rng.hpp"
 
 namespace vantage::geometry {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Randomness. Hand-written so that a seed means the same scene with any standard library
-// (std::uniform_*_distribution is implementation-defined).
-
-/// SplitMix64's finaliser (Steele, Lea & Flood 2014): a cheap 64-bit bijection with full avalanche.
-std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    state_ += 0x9E3779B97F4A7C15ULL;  // golden-ratio increment of SplitMix64
-    return mix64(state_);
-  }
-  /// Uniform in [0, 1) from the top 53 bits: exact in double, no rounding up to 1.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  /// Uniform in [0, n); the modulo bias is below 2^-40 for the n used here.
-  std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
-
- private:
-  std::uint64_t state_;
-};
+// Randomness: vantage::Rng (core/rng.hpp), so that a seed means the same scene everywhere.
 
 /// Independent streams for the parts of a scene, so that adding a draw to one part does not
 /// reshuffle the others.
@@ -173,10 +149,10 @@ struct Octave {
 };
 
 std::vector<Octave> make_octaves(std::uint64_t seed, int count) {
-  SplitMix64 rng(seed);
+  Rng rng(seed);
   std::vector<Octave> octaves(static_cast<std::size_t>(count));
   for (auto& o : octaves) {
-    o.seed = rng.next();
+    o.seed = rng.next_u64();
     o.dx = rng.uniform(0.0, 256.0);
     o.dy = rng.uniform(0.0, 256.0);
   }
@@ -252,7 +228,7 @@ constexpr double kOutskirtsHeightShare = 0.35;
 
 /// Intervals [start, end) of blocks along one side, with a street before, between and after
 /// them; widths are drawn in [block_min, block_max] and stretched to fill `length` exactly.
-std::vector<std::pair<double, double>> block_intervals(double length, const CityParams& p, SplitMix64& rng) {
+std::vector<std::pair<double, double>> block_intervals(double length, const CityParams& p, Rng& rng) {
   const double mean = 0.5 * (p.block_min_m + p.block_max_m);
   const auto n =
       static_cast<std::size_t>(std::max(1.0, std::floor((length - p.street_width_m) / (p.street_width_m + mean))));
@@ -272,7 +248,7 @@ std::vector<std::pair<double, double>> block_intervals(double length, const City
 
 /// Splits `r` across its longer side until no side exceeds lot_max_m (depth-first, so the lot
 /// order, and with it every later draw, depends only on the seed).
-void split_lots(const Rect& r, double lot_max_m, SplitMix64& rng, std::vector<Rect>& out) {
+void split_lots(const Rect& r, double lot_max_m, Rng& rng, std::vector<Rect>& out) {
   const double w = r.width(), h = r.height();
   if (std::max(w, h) <= lot_max_m) {
     out.push_back(r);
@@ -359,9 +335,9 @@ void append_building(TriangleMesh& mesh, const Building& b, bool bottoms) {
 
 std::vector<Building> plan_buildings(const CityParams& p) {
   // Separate streams: layout, lot contents, tower choice.
-  SplitMix64 layout(stream_seed(p.seed, 1));
-  SplitMix64 lots_rng(stream_seed(p.seed, 2));
-  SplitMix64 tower_rng(stream_seed(p.seed, 3));
+  Rng layout(stream_seed(p.seed, 1));
+  Rng lots_rng(stream_seed(p.seed, 2));
+  Rng tower_rng(stream_seed(p.seed, 3));
 
   const auto xs = block_intervals(p.size_x_m, p, layout);
   const auto ys = block_intervals(p.size_y_m, p, layout);
@@ -374,10 +350,10 @@ std::vector<Building> plan_buildings(const CityParams& p) {
   std::vector<Building> buildings;
   for (const auto& lot : lots) {
     // Draw everything for a lot before deciding, so each lot consumes the same number of draws.
-    const bool empty = lots_rng.uniform() < p.empty_lot_share;
+    const bool empty = lots_rng.uniform01() < p.empty_lot_share;
     std::array<double, 4> setback{};
-    for (auto& s : setback) s = p.setback_m * (1.0 + lots_rng.uniform());
-    const double kind_u = lots_rng.uniform(), height_u = lots_rng.uniform(), rise_u = lots_rng.uniform();
+    for (auto& s : setback) s = p.setback_m * (1.0 + lots_rng.uniform01());
+    const double kind_u = lots_rng.uniform01(), height_u = lots_rng.uniform01(), rise_u = lots_rng.uniform01();
     const Rect f{lot.x0 + setback[0], lot.y0 + setback[1], lot.x1 - setback[2], lot.y1 - setback[3]};
     if (empty || f.width() < kMinFootprint_m || f.height() < kMinFootprint_m) continue;
 

@@ -15,6 +15,7 @@
 #include "incremental_coverage.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
+#include "vantage/core/rng.hpp"
 #include "vantage/optimize/plan_evaluation.hpp"
 
 namespace vantage::optimize {
@@ -44,14 +45,6 @@ constexpr std::size_t kBatchLookahead = 64;
 constexpr double kCoverMarginM = 0.05;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-double uniform01(std::uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
 
 double round_mm(double z) { return std::round(z * 1000.0) / 1000.0; }
 
@@ -503,7 +496,7 @@ Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::u
   const bool lowering = phase == Phase::kLower && cur && cur->gsd_ok;
   std::int64_t need = lowering ? cur->gain - slack_units : std::numeric_limits<std::int64_t>::max();
 
-  std::uint64_t rng = p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1);
+  Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));
   auto find = [&](double u) -> const Probe& {
     for (const auto& p : probes)
       if (std::abs(p.u - u) < 5e-4) return p;
@@ -511,13 +504,13 @@ Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::u
     return probes.back();
   };
   if (lowering && need <= cur->gain) {
-    for (int k = 0; k < kProbes; ++k) find(cur->u * (k + uniform01(rng)) / kProbes);
+    for (int k = 0; k < kProbes; ++k) find(cur->u * (k + rng.uniform01()) / kProbes);
   } else {
     find(map.length);
     // Where coverage can only grow with height, the top is where the most is; elsewhere a
     // second branch below it may hold more.
     if (!monotone_)
-      for (int k = 0; k < kProbes; ++k) find(map.length * (k + uniform01(rng)) / kProbes);
+      for (int k = 0; k < kProbes; ++k) find(map.length * (k + rng.uniform01()) / kProbes);
   }
 
   // A plan that breaks the GSD bound is only acceptable when nothing evaluated keeps it.

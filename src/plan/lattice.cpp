@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <random>
 
 #include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
 
 namespace vantage::plan {
 
@@ -19,10 +19,6 @@ constexpr double kThirdPi = M_PI / 3.0;
 constexpr double kRadiusShrink = 1e-6;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-// Uniform double in [0, 1) from the top 53 bits: std::uniform_real_distribution is not the same
-// on every standard library, and the seed must reproduce a plan.
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 struct Hexagon {
   Vec2 centre;
@@ -144,7 +140,9 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
   const auto edges = polygon_edges(polygon);
   Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
   for (const auto& e : edges) lo = lo.cwiseMin(e.a), hi = hi.cwiseMax(e.a);
-  std::mt19937_64 rng(p.seed * 0x9E3779B97F4A7C15ull + stream);
+  // The lattice trials keep the stream they were drawn from before core/rng (MtRng): a seed
+  // still gives the same plan.
+  MtRng rng(p.seed * 0x9E3779B97F4A7C15ull + stream);
   const double s = kSqrt3 * radius;
   LatticePolygonChoice best;
   best.count = SIZE_MAX;
@@ -156,8 +154,8 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
       lat.x0_m = anchor.x(), lat.y0_m = anchor.y();
     } else {
       // x0, y0 matter only modulo the lattice: draw them in one cell spanned by a and b.
-      lat.lambda_rad = unit(rng) * kThirdPi;
-      const double u = unit(rng), v = unit(rng);
+      lat.lambda_rad = rng.uniform01() * kThirdPi;
+      const double u = rng.uniform01(), v = rng.uniform01();
       const Vec2 a = s * Vec2(std::cos(lat.lambda_rad), std::sin(lat.lambda_rad));
       const Vec2 b = s * Vec2(std::cos(lat.lambda_rad + kThirdPi), std::sin(lat.lambda_rad + kThirdPi));
       const Vec2 o = anchor + u * a + v * b;

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <random>
 
 #include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
@@ -116,8 +116,8 @@ TEST(ArtGallery, PapersSceneStaysWithinTheBoundAndIsFullyCovered) {
 }
 
 TEST(ArtGallery, RandomScenesStayWithinTheBoundAndAreFullyCovered) {
-  std::mt19937_64 rng(11);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  Rng rng(11);
+  auto u = [&] { return rng.uniform01(); };
   for (int scene = 0; scene < 4; ++scene) {
     // An L-shaped area (non-convex) with k random convex obstacles on a jittered grid of cells.
     geometry::MultiPolygon area;

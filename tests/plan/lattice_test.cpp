@@ -3,10 +3,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
@@ -50,14 +50,14 @@ TEST(Lattice, VerticesAreTheRightDistanceApart) {
 
 TEST(Lattice, DiscsAtCoveringVerticesCoverEveryPointOfThePolygon) {
   const auto poly = l_shape_with_hole();
-  std::mt19937_64 rng(7);
+  Rng rng(7);
   for (int trial = 0; trial < 4; ++trial) {
     plan::TriangularLattice lat{0.25 * trial, 3.0 * trial, 11.0 * trial, 25.0};
     const auto v = plan::covering_vertices(poly, lat);
     ASSERT_FALSE(v.empty());
     int tested = 0;
     for (int k = 0; k < 20000; ++k) {
-      const Vec2 q(300.0 * ((rng() >> 11) * 0x1.0p-53), 260.0 * ((rng() >> 11) * 0x1.0p-53));
+      const Vec2 q(300.0 * rng.uniform01(), 260.0 * rng.uniform01());
       if (!in_polygon(poly, q)) continue;
       ++tested;
       double best = INFINITY;

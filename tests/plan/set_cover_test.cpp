@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
 
 #include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
 #include "vantage/plan/set_cover.hpp"
 
 using namespace vantage;
@@ -50,17 +50,17 @@ TEST(SetCover, RunsCompressConsecutiveIds) {
 }
 
 TEST(SetCover, LazyGreedyChoosesExactlyWhatPlainGreedyChooses) {
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   for (int round = 0; round < 5; ++round) {
     const std::size_t n = 2000;
     std::vector<float> w(n);
-    for (auto& x : w) x = round % 2 ? 1.0f : 0.5f + static_cast<float>(rng() % 100) / 100.0f;
+    for (auto& x : w) x = round % 2 ? 1.0f : 0.5f + static_cast<float>(rng.below(100)) / 100.0f;
     std::vector<std::vector<std::uint32_t>> raw(300);
     plan::RunSets sets;
     for (auto& s : raw) {
-      const std::uint32_t c = static_cast<std::uint32_t>(rng() % n), len = 20 + static_cast<std::uint32_t>(rng() % 120);
+      const std::uint32_t c = static_cast<std::uint32_t>(rng.below(n)), len = 20 + static_cast<std::uint32_t>(rng.below(120));
       for (std::uint32_t e = c; e < std::min<std::uint32_t>(n, c + len); ++e)
-        if (rng() % 5) s.push_back(e);
+        if (rng.below(5)) s.push_back(e);
       sets.add_set(s.data(), s.size());
     }
     plan::SetCoverParams p;

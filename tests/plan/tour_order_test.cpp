@@ -2,11 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
 
+#include "vantage/core/rng.hpp"
 #include "vantage/plan/fill_gaps.hpp"
 #include "vantage/plan/tour_order.hpp"
 
+using vantage::Rng;
 using vantage::Vec3;
 
 namespace {
@@ -29,8 +30,9 @@ TEST(TourOrder, ShuffledGridBecomesAnOpenTourOfMinimalLength) {
   std::vector<Vec3> p;
   for (int j = 0; j < 6; ++j)
     for (int i = 0; i < 6; ++i) p.emplace_back(10.0 * i, 10.0 * j, 50.0);
-  std::mt19937 rng(3);
-  std::shuffle(p.begin(), p.end(), rng);
+  // Fisher–Yates with the project's Rng (std::shuffle's draws are implementation-defined).
+  Rng rng(3);
+  for (std::size_t k = p.size() - 1; k > 0; --k) std::swap(p[k], p[rng.below(k + 1)]);
   const auto order = vantage::plan::short_tour_order(p);
   std::vector<std::size_t> sorted = order;
   std::sort(sorted.begin(), sorted.end());

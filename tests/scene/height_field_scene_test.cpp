@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <random>
 
+#include "vantage/core/rng.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/geometry/height_field.hpp"
@@ -57,9 +57,8 @@ geometry::HeightField ridged_field(int n, double dx, std::uint32_t seed) {
   geometry::HeightField f = flat_field(n, n, dx);
   f.x0 = 500000.0;  // UTM-like magnitudes, so the scene origin shift is exercised too
   f.y0 = 5100000.0;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
-  const double p1 = phase(rng), p2 = phase(rng), p3 = phase(rng);
+  Rng rng(seed);
+  const double p1 = rng.uniform(0.0, 2.0 * M_PI), p2 = rng.uniform(0.0, 2.0 * M_PI), p3 = rng.uniform(0.0, 2.0 * M_PI);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double x = i * dx, y = j * dx;
