@@ -93,6 +93,7 @@ set(VANTAGE_TEST_SOURCES
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp
   tests/scene/scene_test.cpp
+  tests/scene/device_errors_test.cpp
   tests/scene/height_field_scene_test.cpp
   tests/io/dem_test.cpp
   tests/cli/dem_cli_test.cpp

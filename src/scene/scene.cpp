@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
 
 #include "closest_point.hpp"
+#include "device_errors.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 
@@ -21,10 +23,23 @@ static_assert(alignof(RayPacket16) == 64, "rtcOccluded16 needs 64-byte aligned p
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-void embree_error(void*, RTCError code, const char* message) {
-  // Errors surface at commit/query time; keep the last message for the exception text.
-  (void)code;
-  (void)message;
+const char* error_name(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "unknown error";
+}
+
+// Embree's error function: "<code>: <Embree's message>" into the device's DeviceErrors.
+void embree_error(void* user, RTCError code, const char* message) {
+  static_cast<detail::DeviceErrors*>(user)->record(std::string(error_name(code)) +
+                                                   (message && *message ? std::string(": ") + message : std::string()));
 }
 }  // namespace
 
@@ -40,6 +55,8 @@ struct GeomInfo {
 };
 
 struct Scene::Impl {
+  // Declared before the device, so that it outlives every callback of the device.
+  detail::DeviceErrors errors;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<geometry::TriangleMesh> meshes;  // double copies: normals, point queries
@@ -117,8 +134,12 @@ struct Scene::Impl {
 
 Scene::Scene() : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw Error(ErrorCategory::kInternal, "Embree: cannot create device");
-  rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
+  // Without a device there is no error function yet: the error is the thread's last one.
+  if (!impl_->device)
+    throw Error(ErrorCategory::kInternal,
+                std::string("Embree: cannot create device (") + error_name(rtcGetDeviceError(nullptr)) + ")");
+  // The Impl never moves (Scene holds it by pointer), so its address is a stable user pointer.
+  rtcSetDeviceErrorFunction(impl_->device, embree_error, &impl_->errors);
 }
 Scene::~Scene() = default;
 Scene::Scene(Scene&&) noexcept = default;
@@ -212,7 +233,10 @@ void Scene::commit() {
                                                           3 * sizeof(float), m.vertices.size()));
     auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                3 * sizeof(unsigned), m.triangles.size()));
-    if (!v || !idx) throw Error(ErrorCategory::kInternal, "Embree: out of memory for geometry buffers");
+    if (!v || !idx) {
+      rtcReleaseGeometry(geom);
+      throw Error(ErrorCategory::kInternal, im.errors.describe("cannot allocate geometry buffers"));
+    }
     for (std::size_t i = 0; i < m.vertices.size(); ++i) {
       const Vec3 p = m.vertices[i] - im.origin;
       v[3 * i] = static_cast<float>(p.x());
@@ -235,7 +259,10 @@ void Scene::commit() {
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
     auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
                                                             sizeof(RTCGrid), im.tiles[f].size()));
-    if (!v || !g) throw Error(ErrorCategory::kInternal, "Embree: out of memory for DEM buffers");
+    if (!v || !g) {
+      rtcReleaseGeometry(geom);
+      throw Error(ErrorCategory::kInternal, im.errors.describe("cannot allocate DEM buffers"));
+    }
     for (int j = 0; j < hf.ny; ++j)
       for (int i = 0; i < hf.nx; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * hf.nx + i;
@@ -260,7 +287,7 @@ void Scene::commit() {
   }
   rtcCommitScene(im.scene);
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
-    throw Error(ErrorCategory::kInternal, "Embree: scene build failed (out of memory?)");
+    throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
   im.committed = true;
 }
 
