@@ -309,6 +309,17 @@ struct VisibilityKernel::Impl {
 
   Vec3 to_float_frame(const Vec3& p) const { return p - origin; }
 
+  // One camera's whole footprint traced into `sink`; a camera under the surface sees nothing.
+  template <class Sink>
+  std::uint64_t trace_whole_camera(const Vec3& camera, Sink& sink) const {
+    if (below_surface(camera)) return 0;
+    const Vec3 f = to_float_frame(camera);
+    const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
+    const BucketRange br = footprint(cx, cy, cz);
+    if (br.empty()) return 0;
+    return trace_camera(0, cx, cy, cz, br, sink);
+  }
+
   bool below_surface(const Vec3& p) const {
     const auto top = scene.top_surface(p.x(), p.y());
     return top && top->position.z() > p.z();
@@ -524,29 +535,17 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
 }
 
 std::uint64_t VisibilityKernel::visible_samples(const Vec3& camera, std::vector<std::uint32_t>& out) const {
-  const Impl& im = *impl_;
-  if (im.below_surface(camera)) return 0;
-  const Vec3 f = im.to_float_frame(camera);
-  const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
-  const auto br = im.footprint(cx, cy, cz);
-  if (br.empty()) return 0;
   const std::size_t start = out.size();
-  ListSink sink{im.id.data(), &out};
-  const std::uint64_t rays = im.trace_camera(0, cx, cy, cz, br, sink);
+  ListSink sink{impl_->id.data(), &out};
+  const std::uint64_t rays = impl_->trace_whole_camera(camera, sink);
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
   return rays;
 }
 
 std::uint64_t VisibilityKernel::visible_samples_unless(const Vec3& camera, const std::uint32_t* skip,
                                                        std::vector<std::uint32_t>& out) const {
-  const Impl& im = *impl_;
-  if (im.below_surface(camera)) return 0;
-  const Vec3 f = im.to_float_frame(camera);
-  const float cx = static_cast<float>(f.x()), cy = static_cast<float>(f.y()), cz = static_cast<float>(f.z());
-  const auto br = im.footprint(cx, cy, cz);
-  if (br.empty()) return 0;
-  FilteredListSink sink{im.id.data(), skip, &out};
-  return im.trace_camera(0, cx, cy, cz, br, sink);
+  FilteredListSink sink{impl_->id.data(), skip, &out};
+  return impl_->trace_whole_camera(camera, sink);
 }
 
 VisibleSets VisibilityKernel::visible_sets(const std::vector<Vec3>& cameras) const {
