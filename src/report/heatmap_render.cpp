@@ -336,12 +336,20 @@ const LegendRow* HeatmapLayout::find(LegendSymbol symbol, int bin) const {
   return nullptr;
 }
 
-RenderedHeatmap render_heatmap(const HeatmapInput& in) {
-  validate(in);
+namespace {
+
+// ---- The steps of render_heatmap, in order.
+
+/// The map's pixel size (the long side as asked, the other one by the raster's aspect) and the
+/// transform into it.
+struct MapFrame {
+  cv::Size size;
+  MapTransform to_map;
+};
+
+MapFrame map_frame(const HeatmapInput& in) {
   const coverage::Target& t = *in.target;
   const int nx = t.nx, ny = t.ny;
-
-  // ---- Map size: the long side as asked, the other one by the raster's aspect.
   cv::Size map_size;
   if (nx >= ny)
     map_size = {in.long_side_px, std::max(1, int(std::lround(double(in.long_side_px) * ny / nx)))};
@@ -349,79 +357,106 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     map_size = {std::max(1, int(std::lround(double(in.long_side_px) * nx / ny))), in.long_side_px};
   const MapTransform to_map{t.x0, t.y0, map_size.width / (nx * t.resolution_m), map_size.height / (ny * t.resolution_m),
                             double(map_size.height)};
+  return {map_size, to_map};
+}
 
-  // ---- Statistics over target cells (equal area on a raster).
+/// Statistics over target cells (equal area on a raster): the colour bins and their shares.
+struct CellStats {
+  CountBins bins;
+  std::vector<std::size_t> cells_in_bin;  // index 0: never seen
+  std::size_t target_cells = 0;
+};
+
+CellStats cell_stats(const HeatmapInput& in) {
+  const coverage::Target& t = *in.target;
   std::uint32_t max_count = 0;
   for (std::size_t c = 0; c < t.cell_state.size(); ++c)
     if (t.cell_state[c] == coverage::CellState::kTarget)
       max_count = std::max(max_count, in.count[std::size_t(t.cell_sample[c])]);
-  const CountBins bins = make_count_bins(max_count);
-  std::vector<std::size_t> cells_in_bin(std::size_t(bins.bins) + 1, 0);
-  std::size_t target_cells = 0;
+  CellStats st;
+  st.bins = make_count_bins(max_count);
+  st.cells_in_bin.assign(std::size_t(st.bins.bins) + 1, 0);
   for (std::size_t c = 0; c < t.cell_state.size(); ++c) {
     if (t.cell_state[c] != coverage::CellState::kTarget) continue;
-    ++target_cells;
-    ++cells_in_bin[std::size_t(bins.bin_of(in.count[std::size_t(t.cell_sample[c])]))];
+    ++st.target_cells;
+    ++st.cells_in_bin[std::size_t(st.bins.bin_of(in.count[std::size_t(t.cell_sample[c])]))];
   }
+  return st;
+}
 
-  cv::Mat3b map = draw_cells(in, map_size, bins);
+/// What the overlays leave for the legend.
+struct OverlaySummary {
+  std::size_t waypoints = 0, added = 0, warnings = 0;
+  bool crowded = false;
+  bool numbered = false;  // any waypoint label placed
+};
 
-  // ---- Overlays, in map pixels.
-  RenderedHeatmap result;
-  HeatmapLayout& L = result.layout;
+/// The path under the waypoints. A white casing keeps the dark line visible over the dark end of
+/// the palette; blending lets the cells show through. Denser plans get a thinner line so the path
+/// does not hide the map.
+void draw_path(cv::Mat3b& map, const std::vector<cv::Point2d>& wp_px, double wp_spacing_px, bool crowded) {
+  std::vector<cv::Point> line;
+  for (const cv::Point2d& p : wp_px) line.push_back(fixed(centre_coords(p)));
+  const bool dense = wp_spacing_px < kDenseSpacingPx;
+  cv::Mat3b overlay = map.clone();
+  if (!crowded) cv::polylines(overlay, line, false, kWhite, dense ? 3 : 4, cv::LINE_AA, kShift);
+  cv::polylines(overlay, line, false, kInk, dense ? 1 : 2, cv::LINE_AA, kShift);
+  const double alpha = crowded ? 0.45 : dense ? 0.65 : 0.8;
+  cv::addWeighted(overlay, alpha, map, 1.0 - alpha, 0.0, map);
+}
+
+/// Waypoints, their numbers, the path and the warnings, in map pixels. Fills the dot radius, the
+/// label stride and the label boxes of `L`.
+OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::Mat3b& map, HeatmapLayout& L) {
   std::vector<cv::Point2d> wp_px, warn_px;
-  for (const Vec3& w : in.waypoints) wp_px.push_back(to_map(w.x(), w.y()));
-  for (const MapMarker& m : in.warnings) warn_px.push_back(to_map(m.xy.x(), m.xy.y()));
-  const double wp_spacing_px = wp_px.empty() ? INFINITY : std::sqrt(double(map_size.area()) / double(wp_px.size()));
-  const bool crowded = wp_spacing_px < kCrowdedSpacingPx;
+  for (const Vec3& w : in.waypoints) wp_px.push_back(frame.to_map(w.x(), w.y()));
+  for (const MapMarker& m : in.warnings) warn_px.push_back(frame.to_map(m.xy.x(), m.xy.y()));
+  const double wp_spacing_px =
+      wp_px.empty() ? INFINITY : std::sqrt(double(frame.size.area()) / double(wp_px.size()));
+  OverlaySummary sum;
+  sum.waypoints = wp_px.size();
+  sum.warnings = warn_px.size();
+  sum.crowded = wp_spacing_px < kCrowdedSpacingPx;
   // Dots shrink as the map fills up: about a tenth of the typical spacing, 2 … 5 px.
-  if (!wp_px.empty()) L.dot_radius_px = crowded ? 1 : std::clamp(int(std::lround(0.1 * wp_spacing_px)), 2, 5);
-  LabelPlacer placer(map_size, kLabelStyle);
+  if (!wp_px.empty()) L.dot_radius_px = sum.crowded ? 1 : std::clamp(int(std::lround(0.1 * wp_spacing_px)), 2, 5);
+  LabelPlacer placer(frame.size, kLabelStyle);
   for (const cv::Point2d& p : warn_px) placer.block_disc(p, kCrossHalfPx + 2);
-  std::vector<PlacedLabel> warning_labels(warn_px.size());
-  std::vector<bool> warning_placed(warn_px.size(), false);
+  std::vector<std::optional<PlacedLabel>> warning_labels(warn_px.size());
   // Warnings matter more than waypoint numbers: their labels are placed first, may cover waypoint
   // dots, and are forced onto the map when no free spot is left.
   for (std::size_t k = 0; k < warn_px.size(); ++k) {
     if (in.warnings[k].label.empty()) continue;
-    if (auto l = placer.place(warn_px[k], kCrossHalfPx, hershey_text(in.warnings[k].label), true)) {
-      warning_labels[k] = *l;
-      warning_placed[k] = true;
-      L.label_boxes.push_back(l->box);
-    }
+    warning_labels[k] = placer.place(warn_px[k], kCrossHalfPx, hershey_text(in.warnings[k].label), true);
+    if (warning_labels[k]) L.label_boxes.push_back(warning_labels[k]->box);
   }
   for (const cv::Point2d& p : wp_px) placer.block_disc(p, L.dot_radius_px + 1);
   const WaypointLabels wp_labels = place_waypoint_labels(placer, wp_px, L.dot_radius_px);
   L.label_stride = wp_labels.stride;
   for (const PlacedLabel& l : wp_labels.labels) L.label_boxes.push_back(l.box);
+  sum.numbered = !wp_labels.labels.empty();
 
-  if (in.draw_path && wp_px.size() >= 2) {
-    std::vector<cv::Point> line;
-    for (const cv::Point2d& p : wp_px) line.push_back(fixed(centre_coords(p)));
-    // A white casing keeps the dark line visible over the dark end of the palette; blending lets
-    // the cells show through. Denser plans get a thinner line so the path does not hide the map.
-    const bool dense = wp_spacing_px < kDenseSpacingPx;
-    cv::Mat3b overlay = map.clone();
-    if (!crowded) cv::polylines(overlay, line, false, kWhite, dense ? 3 : 4, cv::LINE_AA, kShift);
-    cv::polylines(overlay, line, false, kInk, dense ? 1 : 2, cv::LINE_AA, kShift);
-    const double alpha = crowded ? 0.45 : dense ? 0.65 : 0.8;
-    cv::addWeighted(overlay, alpha, map, 1.0 - alpha, 0.0, map);
-  }
-  const auto is_added = [&](std::size_t k) { return k < in.waypoint_added.size() && in.waypoint_added[k] != 0; };
-  std::size_t added_count = 0;
+  if (in.draw_path && wp_px.size() >= 2) draw_path(map, wp_px, wp_spacing_px, sum.crowded);
   for (std::size_t k = 0; k < wp_px.size(); ++k) {
-    draw_dot(map, wp_px[k], L.dot_radius_px, crowded, is_added(k));
-    added_count += is_added(k) ? 1 : 0;
+    const bool added = k < in.waypoint_added.size() && in.waypoint_added[k] != 0;
+    draw_dot(map, wp_px[k], L.dot_radius_px, sum.crowded, added);
+    sum.added += added ? 1 : 0;
   }
   for (std::size_t k = 0; k < wp_labels.labels.size(); ++k)
     draw_label(map, wp_labels.labels[k], std::to_string(wp_labels.waypoint[k] + 1), kInk);
   for (const cv::Point2d& p : warn_px) draw_cross(map, p, kCrossHalfPx);
   for (std::size_t k = 0; k < warn_px.size(); ++k)
-    if (warning_placed[k]) draw_label(map, warning_labels[k], hershey_text(in.warnings[k].label), kWarningText);
+    if (warning_labels[k]) draw_label(map, *warning_labels[k], hershey_text(in.warnings[k].label), kWarningText);
+  return sum;
+}
 
-  // ---- Legend rows; positions follow once the column widths are known.
-  // Colour-bar steps are shorter than other rows and touch; `gap` is extra space above a row.
+/// Legend rows in order, with the height of each and the extra space above it (colour-bar steps
+/// are shorter than other rows and touch). Positions follow once the column widths are known.
+struct LegendPlan {
   std::vector<int> row_height, gap_before;
+};
+
+LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const OverlaySummary& ov, HeatmapLayout& L) {
+  LegendPlan plan;
   auto add = [&](LegendSymbol symbol, int bin, std::string text, std::string value, TextStyle style, int height,
                  int gap) {
     LegendRow r;
@@ -431,41 +466,47 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     r.value = std::move(value);
     r.style = style;
     L.legend.push_back(std::move(r));
-    row_height.push_back(height);
-    gap_before.push_back(gap);
+    plan.row_height.push_back(height);
+    plan.gap_before.push_back(gap);
   };
+  const CountBins& bins = st.bins;
   add(LegendSymbol::kNone, 0, "Coverage", "% of target", kHeadingStyle, kRowPx + 4, 0);
   for (int b = bins.bins; b >= 1; --b)
-    add(LegendSymbol::kCount, b, bins.label(b), format_share(cells_in_bin[std::size_t(b)], target_cells), kLegendStyle,
-        kBarRowPx, b == bins.bins ? 4 : 0);
-  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(cells_in_bin[0], target_cells), kLegendStyle, kRowPx, 10);
+    add(LegendSymbol::kCount, b, bins.label(b), format_share(st.cells_in_bin[std::size_t(b)], st.target_cells),
+        kLegendStyle, kBarRowPx, b == bins.bins ? 4 : 0);
+  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(st.cells_in_bin[0], st.target_cells), kLegendStyle, kRowPx,
+      10);
   add(LegendSymbol::kNoSurface, 0, "no surface (not a target)", "", kLegendStyle, kRowPx, 14);
   add(LegendSymbol::kOutside, 0, "outside the area", "", kLegendStyle, kRowPx, 0);
-  if (!wp_px.empty() || !warn_px.empty()) add(LegendSymbol::kNone, 0, "Flight plan", "", kHeadingStyle, kRowPx + 4, 22);
-  if (!wp_px.empty()) {
-    const std::size_t n = wp_px.size();
+  if (ov.waypoints > 0 || ov.warnings > 0) add(LegendSymbol::kNone, 0, "Flight plan", "", kHeadingStyle, kRowPx + 4, 22);
+  if (ov.waypoints > 0) {
+    const std::size_t n = ov.waypoints;
     std::string text = "waypoint, every " + ordinal(L.label_stride) + " numbered";
     if (L.label_stride <= 1) text = "waypoint, numbered";
     if (n > 2 && std::size_t(L.label_stride) >= n - 1) text = "waypoint, first and last numbered";
-    if (wp_labels.labels.empty()) text = "waypoint";
-    add(LegendSymbol::kWaypoint, 0, text, std::to_string(wp_px.size() - added_count), kLegendStyle, kRowPx, 4);
-    if (added_count > 0)
-      add(LegendSymbol::kAddedWaypoint, 0, "waypoint added to the plan", std::to_string(added_count), kLegendStyle, kRowPx, 0);
-    if (in.draw_path && wp_px.size() >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
+    if (!ov.numbered) text = "waypoint";
+    add(LegendSymbol::kWaypoint, 0, text, std::to_string(n - ov.added), kLegendStyle, kRowPx, 4);
+    if (ov.added > 0)
+      add(LegendSymbol::kAddedWaypoint, 0, "waypoint added to the plan", std::to_string(ov.added), kLegendStyle, kRowPx, 0);
+    if (in.draw_path && n >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
   }
-  if (!warn_px.empty())
-    add(LegendSymbol::kWarning, 0, "warning", std::to_string(warn_px.size()), kLegendStyle, kRowPx, 0);
+  if (ov.warnings > 0) add(LegendSymbol::kWarning, 0, "warning", std::to_string(ov.warnings), kLegendStyle, kRowPx, 0);
   // The map is always north up; the arrow says so at a glance, the note gives the raster.
   add(LegendSymbol::kNorth, 0, "north up", "", kLegendStyle, kRowPx + 6, 14);
+  const coverage::Target& t = *in.target;
   add(LegendSymbol::kNone, 0,
-      format("cell %g m", t.resolution_m) + ", " + std::to_string(nx) + " x " + std::to_string(ny) + " cells", "",
+      format("cell %g m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells", "",
       kSmallStyle, kRowPx - 6, 4);
   if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx - 6, 0);
+  return plan;
+}
 
+/// Width of the legend: text column, gap, share column; small notes may run on into the share
+/// column.
+int legend_width(const HeatmapLayout& L) {
   int text_w = 0, value_w = 0, note_w = 0;
   for (const LegendRow& r : L.legend) {
     const int indent = r.symbol == LegendSymbol::kNone ? 0 : kSwatchWidthPx + kSwatchTextGapPx;
-    // Small notes may run on into the share column.
     if (r.symbol == LegendSymbol::kNone && r.style.scale < kLegendStyle.scale) {
       note_w = std::max(note_w, text_size(r.text, r.style).width);
       continue;
@@ -474,19 +515,16 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     if (!r.value.empty())
       value_w = std::max(value_w, text_size(r.value, r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style).width);
   }
-  const int legend_w = std::max(text_w + kValueGapPx + value_w, note_w);
+  return std::max(text_w + kValueGapPx + value_w, note_w);
+}
 
-  // ---- Canvas geometry.
-  TextStyle title_style = kTitleStyle;
-  const int title_h = text_size("Ag", kTitleStyle).height;
-  const int title_band = in.title.empty() ? kMarginPx : kMarginPx + title_h + 20;
-  L.map = cv::Rect(kMarginPx, title_band, map_size.width, map_size.height);
-  const int legend_x = L.map.x + L.map.width + kLegendGapPx;
-  int y = L.map.y;
+/// Places the legend rows from (legend_x, top) down; returns the bottom.
+int place_legend(const LegendPlan& plan, int legend_x, int legend_w, int top, HeatmapLayout& L) {
+  int y = top;
   for (std::size_t k = 0; k < L.legend.size(); ++k) {
     LegendRow& r = L.legend[k];
-    y += gap_before[k];
-    const int h = row_height[k];
+    y += plan.gap_before[k];
+    const int h = plan.row_height[k];
     const int th = text_size("0", r.style).height;
     const bool bar = r.symbol == LegendSymbol::kCount;
     if (r.symbol != LegendSymbol::kNone)
@@ -499,12 +537,23 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
     }
     y += h;
   }
-  const int legend_bottom = y;
+  return y;
+}
 
-  // Scale bar under the map: a round length near a quarter of the map width.
-  const double m_per_px = nx * t.resolution_m / map_size.width;
-  // On a narrow map a quarter of the width is too short to label; the bar may then reach into the
-  // gap before the legend.
+/// Canvas geometry: map, legend, scale bar under the map, canvas size and title.
+void layout_canvas(const HeatmapInput& in, const cv::Size& map_size, const LegendPlan& plan, HeatmapLayout& L) {
+  const coverage::Target& t = *in.target;
+  const int legend_w = legend_width(L);
+  TextStyle title_style = kTitleStyle;
+  const int title_h = text_size("Ag", kTitleStyle).height;
+  const int title_band = in.title.empty() ? kMarginPx : kMarginPx + title_h + 20;
+  L.map = cv::Rect(kMarginPx, title_band, map_size.width, map_size.height);
+  const int legend_x = L.map.x + L.map.width + kLegendGapPx;
+  const int legend_bottom = place_legend(plan, legend_x, legend_w, L.map.y, L);
+
+  // Scale bar: a round length near a quarter of the map width. On a narrow map a quarter of the
+  // width is too short to label; the bar may then reach into the gap before the legend.
+  const double m_per_px = t.nx * t.resolution_m / map_size.width;
   const double bar_max_px =
       std::max(kScaleBarShare * map_size.width, std::min<double>(kMinScaleBarPx, map_size.width + kLegendGapPx - 8));
   L.scale_bar_m = round_length(bar_max_px * m_per_px);
@@ -516,68 +565,71 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
   L.title = fit_title(hershey_text(in.title), title_style, L.canvas.width - 2 * kMarginPx);
   L.title_style = title_style;
   L.title_origin = {kMarginPx, kMarginPx + title_h};
+}
 
-  // ---- Draw.
-  cv::Mat3b canvas(L.canvas, cv::Vec3b(255, 255, 255));
-  map.copyTo(canvas(L.map));
-  cv::rectangle(canvas, L.map.tl() - cv::Point(1, 1), L.map.br(), kFrame, 1);
-  if (!L.title.empty()) draw_text(canvas, L.title, L.title_origin, L.title_style, kInk);
+/// One legend row's swatch.
+void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bool crowded) {
+  const cv::Rect& s = r.swatch;
+  const cv::Point2d mid(s.x + s.width / 2.0, s.y + s.height / 2.0);
+  switch (r.symbol) {
+    case LegendSymbol::kNone:
+      break;
+    case LegendSymbol::kCount:
+      canvas(s).setTo(scalar(count_colour(r.bin)));
+      break;
+    case LegendSymbol::kNeverSeen:
+      canvas(s).setTo(scalar(never_seen_colour()));
+      cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+      break;
+    case LegendSymbol::kNoSurface:
+      draw_hatch(canvas, s);
+      cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+      break;
+    case LegendSymbol::kOutside:  // framed: it is nearly the page colour
+      canvas(s).setTo(scalar(outside_colour()));
+      cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
+      break;
+    case LegendSymbol::kWaypoint:
+    case LegendSymbol::kAddedWaypoint:
+      draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded,
+               r.symbol == LegendSymbol::kAddedWaypoint);
+      break;
+    case LegendSymbol::kPath: {
+      const cv::Point a = fixed(centre_coords({double(s.x), mid.y})),
+                      b = fixed(centre_coords({double(s.x + s.width), mid.y}));
+      cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
+      break;
+    }
+    case LegendSymbol::kWarning:
+      draw_cross(canvas, mid, kCrossHalfPx);
+      break;
+    case LegendSymbol::kNorth: {
+      const cv::Point tip(cvRound(mid.x), s.y);
+      const std::vector<std::vector<cv::Point>> arrow = {
+          {tip, tip + cv::Point(-7, s.height), tip + cv::Point(0, s.height - 5), tip + cv::Point(7, s.height)}};
+      cv::fillPoly(canvas, arrow, kInk, cv::LINE_AA);
+      break;
+    }
+  }
+}
 
+/// The legend's texts and swatches, and one frame around the whole colour bar, so it reads as a
+/// bar rather than loose swatches.
+void draw_legend(cv::Mat& canvas, const HeatmapLayout& L, const CountBins& bins, bool crowded) {
   for (const LegendRow& r : L.legend) {
     draw_text(canvas, r.text, r.text_origin, r.style, kInk);
     if (!r.value.empty())
       draw_text(canvas, r.value, r.value_origin, r.symbol == LegendSymbol::kNone ? kSmallStyle : r.style, kInk);
-    const cv::Rect& s = r.swatch;
-    const cv::Point2d mid(s.x + s.width / 2.0, s.y + s.height / 2.0);
-    switch (r.symbol) {
-      case LegendSymbol::kNone:
-        break;
-      case LegendSymbol::kCount:
-        canvas(s).setTo(scalar(count_colour(r.bin)));
-        break;
-      case LegendSymbol::kNeverSeen:
-        canvas(s).setTo(scalar(never_seen_colour()));
-        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
-        break;
-      case LegendSymbol::kNoSurface:
-        draw_hatch(canvas, s);
-        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
-        break;
-      case LegendSymbol::kOutside:  // framed: it is nearly the page colour
-        canvas(s).setTo(scalar(outside_colour()));
-        cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
-        break;
-      case LegendSymbol::kWaypoint:
-        draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded);
-        break;
-      case LegendSymbol::kAddedWaypoint:
-        draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded, true);
-        break;
-      case LegendSymbol::kPath: {
-        const cv::Point a = fixed(centre_coords({double(s.x), mid.y})),
-                        b = fixed(centre_coords({double(s.x + s.width), mid.y}));
-        cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
-        break;
-      }
-      case LegendSymbol::kWarning:
-        draw_cross(canvas, mid, kCrossHalfPx);
-        break;
-      case LegendSymbol::kNorth: {
-        const cv::Point tip(cvRound(mid.x), s.y);
-        const std::vector<std::vector<cv::Point>> arrow = {
-            {tip, tip + cv::Point(-7, s.height), tip + cv::Point(0, s.height - 5), tip + cv::Point(7, s.height)}};
-        cv::fillPoly(canvas, arrow, kInk, cv::LINE_AA);
-        break;
-      }
-    }
+    draw_swatch(canvas, r, L, crowded);
   }
-  // One frame around the whole colour bar, so it reads as a bar rather than loose swatches.
   if (const LegendRow* top = L.find(LegendSymbol::kCount, bins.bins)) {
     const LegendRow* low = L.find(LegendSymbol::kCount, 1);
     cv::rectangle(canvas, top->swatch.tl() - cv::Point(1, 1), low->swatch.br(), kFrame, 1);
   }
+}
 
-  // Scale bar: four alternating segments, "0" and the length under its ends.
+/// Scale bar: four alternating segments, "0" and the length under its ends.
+void draw_scale_bar(cv::Mat& canvas, const HeatmapLayout& L) {
   const cv::Point o = L.scale_bar_origin;
   for (int k = 0; k < 4; ++k) {
     const int xa = o.x + L.scale_bar_px * k / 4, xb = o.x + L.scale_bar_px * (k + 1) / 4;
@@ -585,11 +637,32 @@ RenderedHeatmap render_heatmap(const HeatmapInput& in) {
                   cv::FILLED);
   }
   cv::rectangle(canvas, cv::Rect(o.x, o.y, L.scale_bar_px, kScaleBarHeightPx), kInk, 1);
+  const int small_h = text_size("0", kSmallStyle).height;
   const int label_y = o.y + kScaleBarHeightPx + 6 + small_h;
   draw_text(canvas, "0", {o.x - text_size("0", kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
   const std::string len = format_length(L.scale_bar_m);
   draw_text(canvas, len, {o.x + L.scale_bar_px - text_size(len, kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
+}
 
+}  // namespace
+
+RenderedHeatmap render_heatmap(const HeatmapInput& in) {
+  validate(in);
+  const MapFrame frame = map_frame(in);
+  const CellStats stats = cell_stats(in);
+  cv::Mat3b map = draw_cells(in, frame.size, stats.bins);
+  RenderedHeatmap result;
+  HeatmapLayout& L = result.layout;
+  const OverlaySummary overlays = draw_overlays(in, frame, map, L);
+  const LegendPlan legend = legend_rows(in, stats, overlays, L);
+  layout_canvas(in, frame.size, legend, L);
+
+  cv::Mat3b canvas(L.canvas, cv::Vec3b(255, 255, 255));
+  map.copyTo(canvas(L.map));
+  cv::rectangle(canvas, L.map.tl() - cv::Point(1, 1), L.map.br(), kFrame, 1);
+  if (!L.title.empty()) draw_text(canvas, L.title, L.title_origin, L.title_style, kInk);
+  draw_legend(canvas, L, stats.bins, overlays.crowded);
+  draw_scale_bar(canvas, L);
   result.image = canvas;
   return result;
 }
