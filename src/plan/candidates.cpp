@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vantage/camera/cone.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 
@@ -14,7 +15,7 @@ void CandidateParams::validate() const {
   if (!(min_height_m > 0.0) || !(max_height_m >= min_height_m) || !std::isfinite(max_height_m))
     throw_usage_error("--zmin and --zmax must satisfy 0 < zmin <= zmax");
   if (levels < 1) throw_usage_error("--levels must be at least 1");
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
+  camera::ConeCamera{fov_deg}.validate();
   if (!(spacing_factor > 0.0) || !std::isfinite(spacing_factor))
     throw_usage_error("--candidate-spacing must be a positive factor of the footprint radius");
   if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or positive metres");
@@ -39,13 +40,13 @@ CandidateSet make_candidates(const scene::Scene& scene, const geometry::MultiPol
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
   auto heights = params.resolved_heights();
-  const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
+  const camera::ConeCamera cone{params.fov_deg};
   const double a = area.area();
   // Triangular lattice of spacing s: one point per (√3/2)·s².
   auto estimate = [&](const std::vector<double>& hs) {
     double e = 0.0;
     for (double h : hs) {
-      const double s = params.spacing_factor * h * tan_half;
+      const double s = params.spacing_factor * cone.footprint_radius(h);
       e += a / (0.8660254037844386 * s * s) + area.polygons.size();
     }
     return e;
@@ -64,7 +65,7 @@ CandidateSet make_candidates(const scene::Scene& scene, const geometry::MultiPol
 
   std::vector<double> xs, ys, hs;
   for (double h : heights) {
-    const double s = params.spacing_factor * h * tan_half * out.spacing_scale;
+    const double s = params.spacing_factor * cone.footprint_radius(h) * out.spacing_scale;
     const double row = 0.8660254037844386 * s;
     // Rows start half a spacing in, so that a small area still gets a point in its middle.
     const double oy = lo.y() + 0.5 * std::fmod(hi.y() - lo.y(), row);

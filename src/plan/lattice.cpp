@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "vantage/camera/cone.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/rng.hpp"
 
@@ -208,7 +209,7 @@ std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const Tria
 
 void LatticeParams::validate() const {
   if (!(height_m > 0.0) || !std::isfinite(height_m)) throw_usage_error("--altitude must be a positive height in metres");
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
+  camera::ConeCamera{fov_deg}.validate();
   if (!(z_step_m >= 0.0) || !std::isfinite(z_step_m)) throw_usage_error("--z-step must be 0 (no sweep) or positive metres");
   if (z_step_m > 0.0 && !(min_height_m > 0.0 && min_height_m <= height_m))
     throw_usage_error("--zmin must be positive and not above --altitude for the altitude sweep");
@@ -218,11 +219,11 @@ void LatticeParams::validate() const {
 LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticeParams& params) {
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
-  const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
+  const camera::ConeCamera cone{params.fov_deg};
   auto solve = [&](double height, const LatticeResult* previous) {
     LatticeResult r;
     r.height_m = height;
-    r.radius_m = height * tan_half;
+    r.radius_m = cone.footprint_radius(height);
     for (std::size_t k = 0; k < area.polygons.size(); ++k) {
       // The same random stream per polygon at every height: a sweep step then differs only by
       // scale, and the counts it compares are not noise.

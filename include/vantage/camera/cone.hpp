@@ -12,9 +12,13 @@ struct ConeCamera {
 
   /// Throws a usage error naming --camera-fov when α is out of (0, 180).
   void validate() const;
+  /// tan(α/2): the footprint radius per metre of height. The one place the FOV becomes a slope.
   double tan_half() const { return std::tan(0.5 * fov_deg * M_PI / 180.0); }
   /// Footprint radius R on a surface `height_m` below the camera (eq. 6); 0 when height ≤ 0.
   double footprint_radius(double height_m) const { return height_m > 0.0 ? height_m * tan_half() : 0.0; }
+  /// Eq. 6 inverted: the height above a surface at which the footprint reaches `radius_m`
+  /// horizontally (radius_m / tan(α/2)).
+  double height_for_radius(double radius_m) const { return radius_m / tan_half(); }
   /// True when s lies inside the cone of a camera at p.
   bool contains(const Vec3& p, const Vec3& s) const {
     const double dz = p.z() - s.z();
