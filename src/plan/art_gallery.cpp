@@ -8,6 +8,7 @@
 #include <numeric>
 #include <utility>
 
+#include "vantage/camera/cone.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/triangulation.hpp"
 #include "vantage/plan/obstacles.hpp"
@@ -173,22 +174,44 @@ struct Guard {
   double reach = 0.0;
 };
 
-}  // namespace
-
-void ArtGalleryParams::validate() const {
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
-  if (!(zmin_m > 0.0) || !(zmax_m > zmin_m) || !std::isfinite(zmax_m))
-    throw_usage_error("--zmin and --zmax must satisfy 0 < zmin < zmax (the paper's constraint (2))");
-  if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
-  if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
-    throw_usage_error("the ground relief c must be 0 or positive metres");
-  if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
+// Line 11: a ground vertex sees its triangles once the cone reaches d_l over ground at most c
+// high.
+Guard ground_guard(double d_l, const ArtGalleryParams& params, const camera::ConeCamera& cone) {
+  Guard g;
+  g.rule = AltitudeRule::kLine11;
+  g.reach = d_l;
+  g.z = std::max(params.zmin_m, params.ground_relief_m + cone.height_for_radius(d_l));
+  return g;
 }
 
-ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles,
-                                  const ArtGalleryParams& params) {
-  params.validate();
-  if (area.empty()) throw_usage_error("the area of interest is empty");
+// Line 13: over an obstacle's corner (of its footprint or its roof) the camera clears its top b
+// by c2 and reaches d̂ = max{d_e, d_l}, d_e to the farthest corner of the top face.
+Guard obstacle_guard(const Vec2& corner, double d_l, const geometry::Prism& obstacle, const ArtGalleryParams& params,
+                     const camera::ConeCamera& cone) {
+  Guard g;
+  g.rule = AltitudeRule::kLine13;
+  g.reach = std::max(d_l, max_distance(corner, obstacle.footprint.outer));
+  g.z = std::max(params.zmin_m,
+                 obstacle.top_z_m() - params.datum_z_m + params.c2_m + cone.height_for_radius(g.reach));
+  return g;
+}
+
+// Waypoints keyed by XY: a roof corner and the footprint corner under it are one position, which
+// keeps the higher of their altitudes.
+class GuardSet {
+ public:
+  void place(const Vec2& xy, const Guard& g) {
+    auto [it, fresh] = placed_.emplace(std::make_pair(xy.x(), xy.y()), g);
+    if (!fresh && g.z > it->second.z) it->second = g;
+  }
+  const std::map<std::pair<double, double>, Guard>& placed() const { return placed_; }
+
+ private:
+  std::map<std::pair<double, double>, Guard> placed_;
+};
+
+// Algorithm 1 wants every obstacle strictly inside the area, without courtyards, with a height.
+void check_obstacles(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles) {
   const auto problems = check_obstacles_in_area(obstacles, area);
   if (!problems.empty())
     throw Error(ErrorCategory::kInput, "art-gallery needs every obstacle strictly inside the area: " + problems.front() +
@@ -198,86 +221,84 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
       throw Error(ErrorCategory::kInput, o.source + ": art-gallery takes footprints without courtyards (holes)");
     if (!(o.height_m > 0.0)) throw Error(ErrorCategory::kInput, o.source + ": height must be positive");
   }
-  const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
-  ArtGalleryResult result;
-  // Waypoints keyed by XY: a roof corner and the footprint corner under it are one position.
-  std::map<std::pair<double, double>, Guard> placed;
-  auto place = [&](const Vec2& xy, const Guard& g) {
-    auto [it, fresh] = placed.emplace(std::make_pair(xy.x(), xy.y()), g);
-    if (!fresh && g.z > it->second.z) it->second = g;
-  };
+}
 
-  for (std::size_t p = 0; p < area.polygons.size(); ++p) {
-    const auto& poly = area.polygons[p];
-    geometry::Polygon free_space;
-    free_space.outer = poly.outer;
-    free_space.holes = poly.holes;
-    std::vector<const geometry::Prism*> hole_obstacle(poly.holes.size(), nullptr);
-    for (const auto& o : obstacles)
-      if (containing_polygon(o, area) == static_cast<int>(p)) {
-        free_space.holes.push_back(o.footprint.outer);
-        hole_obstacle.push_back(&o);
-      }
-    ArtGalleryPolygonStats stats;
-    stats.n = poly.outer.size();
-    stats.k = free_space.holes.size();
-    for (std::size_t h = 0; h < free_space.holes.size(); ++h)
-      (hole_obstacle[h] ? stats.obstacle_vertices : stats.area_hole_vertices) += free_space.holes[h].size();
+// P = G minus the footprints of the obstacles inside G: the area's own holes first, then one
+// hole per obstacle; `hole_obstacle[h]` is the obstacle of hole h (nullptr for the area's own).
+struct FreeSpace {
+  geometry::Polygon polygon;
+  std::vector<const geometry::Prism*> hole_obstacle;
+};
 
-    // Step I, lines 2–3: triangulate P, join its holes by diagonals of that triangulation.
-    const PolygonTriangulation tri = geometry::triangulate_polygon(free_space);
-    stats.triangles = tri.triangles.size();
-    const auto cut = join_holes(tri, stats);
-    // Line 5: colour the cut polygon; line 6: its smallest class.
-    const Colouring col = three_colour(tri, cut);
-    stats.copies = col.copy_vertex.size();
-    stats.colour_classes = col.classes;
-    assert(stats.copies == tri.vertices.size() + 2 * stats.k);
-    const int colour = smallest_class(col);
-    for (const auto& [v, d_l] : guards(tri, col, colour)) {
-      const std::uint32_t ring = tri.ring_of(v);
-      const geometry::Prism* obstacle = ring == 0 ? nullptr : hole_obstacle[ring - 1];
-      Guard g;
-      if (!obstacle) {
-        // Line 11: a ground vertex sees its triangles once the cone reaches d_l over ground at
-        // most c high.
-        g.rule = AltitudeRule::kLine11;
-        g.reach = d_l;
-        g.z = std::max(params.zmin_m, params.ground_relief_m + d_l / tan_half);
-      } else {
-        // Line 13: over an obstacle's corner the camera clears its top b by c2 and reaches
-        // d̂ = max{d_e, d_l}, d_e to the farthest corner of the top face.
-        g.rule = AltitudeRule::kLine13;
-        g.reach = std::max(d_l, max_distance(tri.vertices[v], obstacle->footprint.outer));
-        g.z = std::max(params.zmin_m, obstacle->top_z_m() - params.datum_z_m + params.c2_m + g.reach / tan_half);
-      }
-      place(tri.vertices[v], g);
+FreeSpace free_space(const geometry::MultiPolygon& area, std::size_t p, const std::vector<geometry::Prism>& obstacles) {
+  FreeSpace fs;
+  fs.polygon.outer = area.polygons[p].outer;
+  fs.polygon.holes = area.polygons[p].holes;
+  fs.hole_obstacle.assign(fs.polygon.holes.size(), nullptr);
+  for (const auto& o : obstacles)
+    if (containing_polygon(o, area) == static_cast<int>(p)) {
+      fs.polygon.holes.push_back(o.footprint.outer);
+      fs.hole_obstacle.push_back(&o);
     }
-    // Line 4: the enlargement by the top faces E_i. A prism's top face is its footprint at the
-    // top height: triangulated on its own n_i vertices and coloured as one more component.
-    for (std::size_t h = 0; h < free_space.holes.size(); ++h) {
-      const geometry::Prism* o = hole_obstacle[h];
-      if (!o) continue;
-      const PolygonTriangulation roof = geometry::triangulate_polygon(geometry::Polygon{o->footprint.outer, {}});
-      const Colouring rc = three_colour(roof, std::vector<std::array<bool, 3>>(roof.triangles.size(), {false, false, false}));
-      const int rcol = smallest_class(rc);
-      stats.roof_guards += rc.classes[static_cast<std::size_t>(rcol)];
-      for (const auto& [v, d_l] : guards(roof, rc, rcol)) {
-        Guard g;
-        g.rule = AltitudeRule::kLine13;
-        g.reach = std::max(d_l, max_distance(roof.vertices[v], o->footprint.outer));
-        g.z = std::max(params.zmin_m, o->top_z_m() - params.datum_z_m + params.c2_m + g.reach / tan_half);
-        place(roof.vertices[v], g);
-      }
-    }
-    stats.bound = (stats.n + 2 * stats.obstacle_vertices + stats.area_hole_vertices + 2 * stats.k) / 3;
-    assert(col.classes[static_cast<std::size_t>(colour)] + stats.roof_guards <= stats.bound);
-    result.bound += stats.bound;
-    result.polygons.push_back(std::move(stats));
+  return fs;
+}
+
+// Step I, lines 2–3 and 5–6, and Step II for the ground component: triangulate P, join its holes
+// by diagonals of that triangulation, colour the cut polygon and guard its smallest class.
+// Returns the size of that class.
+std::size_t guard_ground(const FreeSpace& fs, const ArtGalleryParams& params, const camera::ConeCamera& cone,
+                         ArtGalleryPolygonStats& stats, GuardSet& guards_out) {
+  const PolygonTriangulation tri = geometry::triangulate_polygon(fs.polygon);
+  stats.triangles = tri.triangles.size();
+  const auto cut = join_holes(tri, stats);
+  const Colouring col = three_colour(tri, cut);
+  stats.copies = col.copy_vertex.size();
+  stats.colour_classes = col.classes;
+  assert(stats.copies == tri.vertices.size() + 2 * stats.k);
+  const int colour = smallest_class(col);
+  for (const auto& [v, d_l] : guards(tri, col, colour)) {
+    const std::uint32_t ring = tri.ring_of(v);
+    const geometry::Prism* obstacle = ring == 0 ? nullptr : fs.hole_obstacle[ring - 1];
+    guards_out.place(tri.vertices[v], obstacle ? obstacle_guard(tri.vertices[v], d_l, *obstacle, params, cone)
+                                               : ground_guard(d_l, params, cone));
   }
-  // Step II's loop runs while z_i ≤ Zmax: an altitude beyond it is clamped and reported, since
-  // the cone then may not reach the whole fan of that vertex.
-  for (const auto& [xy, g] : placed) {
+  return col.classes[static_cast<std::size_t>(colour)];
+}
+
+// Line 4: the enlargement by the top faces E_i. A prism's top face is its footprint at the top
+// height: triangulated on its own n_i vertices and coloured as one more component.
+void guard_roof(const geometry::Prism& o, const ArtGalleryParams& params, const camera::ConeCamera& cone,
+                ArtGalleryPolygonStats& stats, GuardSet& guards_out) {
+  const PolygonTriangulation roof = geometry::triangulate_polygon(geometry::Polygon{o.footprint.outer, {}});
+  const Colouring rc = three_colour(roof, std::vector<std::array<bool, 3>>(roof.triangles.size(), {false, false, false}));
+  const int rcol = smallest_class(rc);
+  stats.roof_guards += rc.classes[static_cast<std::size_t>(rcol)];
+  for (const auto& [v, d_l] : guards(roof, rc, rcol))
+    guards_out.place(roof.vertices[v], obstacle_guard(roof.vertices[v], d_l, o, params, cone));
+}
+
+// Algorithm 1 for one polygon of the area with the obstacles inside it.
+ArtGalleryPolygonStats guard_polygon(const geometry::MultiPolygon& area, std::size_t p,
+                                     const std::vector<geometry::Prism>& obstacles, const ArtGalleryParams& params,
+                                     const camera::ConeCamera& cone, GuardSet& guards_out) {
+  const FreeSpace fs = free_space(area, p, obstacles);
+  ArtGalleryPolygonStats stats;
+  stats.n = area.polygons[p].outer.size();
+  stats.k = fs.polygon.holes.size();
+  for (std::size_t h = 0; h < fs.polygon.holes.size(); ++h)
+    (fs.hole_obstacle[h] ? stats.obstacle_vertices : stats.area_hole_vertices) += fs.polygon.holes[h].size();
+  [[maybe_unused]] const std::size_t ground_guards = guard_ground(fs, params, cone, stats, guards_out);
+  for (const geometry::Prism* o : fs.hole_obstacle)
+    if (o) guard_roof(*o, params, cone, stats, guards_out);
+  stats.bound = (stats.n + 2 * stats.obstacle_vertices + stats.area_hole_vertices + 2 * stats.k) / 3;
+  assert(ground_guards + stats.roof_guards <= stats.bound);
+  return stats;
+}
+
+// Step II's loop runs while z_i ≤ Zmax: an altitude beyond it is clamped and reported, since the
+// cone then may not reach the whole fan of that vertex.
+void emit_waypoints(const GuardSet& guards_in, const ArtGalleryParams& params, ArtGalleryResult& result) {
+  for (const auto& [xy, g] : guards_in.placed()) {
     ArtGalleryWaypoint w;
     w.position = Vec3(xy.first, xy.second, params.datum_z_m + std::min(g.z, params.zmax_m));
     w.rule = g.rule;
@@ -291,6 +312,33 @@ ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std:
     }
     result.waypoints.push_back(w);
   }
+}
+
+}  // namespace
+
+void ArtGalleryParams::validate() const {
+  camera::ConeCamera{fov_deg}.validate();
+  if (!(zmin_m > 0.0) || !(zmax_m > zmin_m) || !std::isfinite(zmax_m))
+    throw_usage_error("--zmin and --zmax must satisfy 0 < zmin < zmax (the paper's constraint (2))");
+  if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
+  if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
+    throw_usage_error("the ground relief c must be 0 or positive metres");
+  if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
+}
+
+ArtGalleryResult plan_art_gallery(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles,
+                                  const ArtGalleryParams& params) {
+  params.validate();
+  if (area.empty()) throw_usage_error("the area of interest is empty");
+  check_obstacles(area, obstacles);
+  const camera::ConeCamera cone{params.fov_deg};
+  ArtGalleryResult result;
+  GuardSet guard_set;
+  for (std::size_t p = 0; p < area.polygons.size(); ++p) {
+    result.polygons.push_back(guard_polygon(area, p, obstacles, params, cone, guard_set));
+    result.bound += result.polygons.back().bound;
+  }
+  emit_waypoints(guard_set, params, result);
   return result;
 }
 
