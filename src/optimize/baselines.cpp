@@ -51,6 +51,151 @@ struct DisjointSets {
   }
 };
 
+// The raster as regions bounded by walls (the paper's obstacles G_i are not given: they are
+// found). Cells joined across every step that is no wall form regions; the largest is the ground;
+// any other region on the upper side of a wall is an obstacle with its top b and its cells.
+struct WallRegions {
+  std::vector<double> h;  // per cell: surface z, NaN without a sample
+  DisjointSets ds{0};
+  std::vector<char> obstacle;     // per region root
+  std::vector<int> region_index;  // per region root: index into top / members, -1 when no obstacle
+  std::vector<double> top;        // per obstacle: b
+  std::vector<std::vector<int>> members;  // per obstacle: its cells
+
+  // Obstacle index of cell c, -1 when c is ground or has no sample.
+  int obstacle_of(int c) {
+    if (std::isnan(h[c])) return -1;
+    const int root = ds.find(c);
+    return obstacle[root] ? region_index[root] : -1;
+  }
+};
+
+// Joins neighbouring cells across steps that are no wall; returns the upper side of each wall.
+std::vector<char> join_across_non_walls(const coverage::Target& t, WallRegions& g) {
+  const int nx = t.nx, ny = t.ny;
+  const double wall = std::max(kWallStepM, t.resolution_m * std::tan(kWallSlopeDeg * M_PI / 180.0));
+  std::vector<char> rim(g.h.size(), 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int c = j * nx + i;
+      if (std::isnan(g.h[c])) continue;
+      const int nb[2] = {i + 1 < nx ? c + 1 : -1, j + 1 < ny ? c + nx : -1};
+      for (int d : nb) {
+        if (d < 0 || std::isnan(g.h[d])) continue;
+        const double dz = g.h[c] - g.h[d];
+        if (std::abs(dz) <= wall) {
+          g.ds.unite(c, d);
+        } else {
+          rim[dz > 0 ? c : d] = 1;
+        }
+      }
+    }
+  return rim;
+}
+
+WallRegions wall_regions(const coverage::Target& t) {
+  const int cells = t.nx * t.ny;
+  WallRegions g;
+  g.h.assign(cells, kNaN);
+  for (int c = 0; c < cells; ++c)
+    if (t.cell_sample[c] >= 0) g.h[c] = t.z[t.cell_sample[c]];
+  g.ds = DisjointSets(cells);
+  const std::vector<char> rim = join_across_non_walls(t, g);
+  std::vector<int> size(cells, 0);
+  for (int c = 0; c < cells; ++c)
+    if (!std::isnan(g.h[c])) ++size[g.ds.find(c)];
+  int ground = -1;
+  for (int c = 0; c < cells; ++c)
+    if (size[c] > 0 && (ground < 0 || size[c] > size[ground])) ground = c;
+  g.obstacle.assign(cells, 0);
+  for (int c = 0; c < cells; ++c)
+    if (rim[c]) g.obstacle[g.ds.find(c)] = 1;
+  if (ground >= 0) g.obstacle[ground] = 0;
+  g.region_index.assign(cells, -1);
+  for (int c = 0; c < cells; ++c) {
+    if (std::isnan(g.h[c])) continue;
+    const int root = g.ds.find(c);
+    if (!g.obstacle[root]) continue;
+    if (g.region_index[root] < 0) {
+      g.region_index[root] = static_cast<int>(g.top.size());
+      g.top.push_back(-INFINITY);
+      g.members.emplace_back();
+    }
+    const int k = g.region_index[root];
+    g.top[k] = std::max(g.top[k], g.h[c]);
+    g.members[k].push_back(c);
+  }
+  return g;
+}
+
+// What lies within `rad` of q (cells by their centre, at least the cell under q): the highest
+// even (non-obstacle) surface (-inf when there is none) and the obstacles, ascending.
+struct Neighbourhood {
+  double c_even = -INFINITY;
+  std::vector<int> obstacles;
+};
+
+Neighbourhood neighbourhood(const coverage::Target& t, WallRegions& g, const Vec2& q, double rad) {
+  const double r = t.resolution_m;
+  const int i0 = std::max(0, static_cast<int>(std::floor((q.x() - rad - t.x0) / r)));
+  const int i1 = std::min(t.nx - 1, static_cast<int>(std::floor((q.x() + rad - t.x0) / r)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((q.y() - rad - t.y0) / r)));
+  const int j1 = std::min(t.ny - 1, static_cast<int>(std::floor((q.y() + rad - t.y0) / r)));
+  Neighbourhood nb;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const int c = j * t.nx + i;
+      if (std::isnan(g.h[c])) continue;
+      if ((t.cell_centre(i, j) - q).norm() > rad) continue;
+      const int k = g.obstacle_of(c);
+      if (k >= 0) {
+        nb.obstacles.push_back(k);
+      } else {
+        nb.c_even = std::max(nb.c_even, g.h[c]);
+      }
+    }
+  std::sort(nb.obstacles.begin(), nb.obstacles.end());
+  nb.obstacles.erase(std::unique(nb.obstacles.begin(), nb.obstacles.end()), nb.obstacles.end());
+  return nb;
+}
+
+// The obstacle under q, -1 when q is over the ground or outside the raster.
+int obstacle_under(const coverage::Target& t, WallRegions& g, const Vec2& q) {
+  const int i = static_cast<int>(std::floor((q.x() - t.x0) / t.resolution_m));
+  const int j = static_cast<int>(std::floor((q.y() - t.y0) / t.resolution_m));
+  if (i < 0 || j < 0 || i >= t.nx || j >= t.ny) return -1;
+  return g.obstacle_of(j * t.nx + i);
+}
+
+// Lines 11–15 for waypoint w at q with its d_l: returns z (not yet capped) and fills `info`.
+double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeConstraints& con,
+                    const camera::ConeCamera& cone, std::size_t w, const Vec2& q, double d_l, PaperRuleWaypoint& info) {
+  // Cell corners are the polygon vertices of a raster region: half a diagonal past the centre.
+  const double corner = t.resolution_m * M_SQRT1_2;
+  info.d_l_m = d_l;
+  info.b_m = kNaN;
+  Neighbourhood nb = neighbourhood(t, g, q, std::max(d_l, 0.5 * t.resolution_m));
+  if (!std::isfinite(nb.c_even)) nb.c_even = con.surface_z(w);
+  info.c_m = nb.c_even;
+  const int under = obstacle_under(t, g, q);
+  // Line 11 over the even area, lines 13/15 for each obstacle within d_l.
+  double z = std::max(con.lo_z(w), nb.c_even + cone.height_for_radius(d_l));
+  info.line = 11;
+  for (int k : nb.obstacles) {
+    double d_e = 0.0;
+    for (int c : g.members[k]) d_e = std::max(d_e, (t.cell_centre(c % t.nx, c / t.nx) - q).norm() + corner);
+    const double d_hat = std::max(d_e, d_l);
+    const double zk = g.top[k] + con.params().clearance_m + cone.height_for_radius(d_hat);
+    if (std::isnan(info.b_m) || g.top[k] > info.b_m) info.b_m = g.top[k];
+    if (zk > z) {
+      z = zk;
+      info.line = k == under ? 15 : 13;
+      info.d_hat_m = d_hat;
+    }
+  }
+  return z;
+}
+
 }  // namespace
 
 UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& con,
@@ -118,124 +263,18 @@ UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const
 PaperRuleBaseline paper_rule_baseline(const coverage::Target& t, const AltitudeConstraints& con,
                                       const camera::ConeCamera& cone) {
   if (!t.is_raster()) throw_usage_error("the paper_rule baseline needs a raster target");
-  const auto& p = con.params();
   const std::size_t n = con.size();
-  const double tan_half = cone.tan_half();
-  const int nx = t.nx, ny = t.ny;
-  const double r = t.resolution_m;
-  const int cells = nx * ny;
-
-  // Raster heights and wall-bounded regions.
-  std::vector<double> h(cells, kNaN);
-  for (int c = 0; c < cells; ++c)
-    if (t.cell_sample[c] >= 0) h[c] = t.z[t.cell_sample[c]];
-  const double wall = std::max(kWallStepM, r * std::tan(kWallSlopeDeg * M_PI / 180.0));
-  DisjointSets ds(cells);
-  std::vector<char> rim(cells, 0);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int c = j * nx + i;
-      if (std::isnan(h[c])) continue;
-      const int nb[2] = {i + 1 < nx ? c + 1 : -1, j + 1 < ny ? c + nx : -1};
-      for (int d : nb) {
-        if (d < 0 || std::isnan(h[d])) continue;
-        const double dz = h[c] - h[d];
-        if (std::abs(dz) <= wall) {
-          ds.unite(c, d);
-        } else {
-          rim[dz > 0 ? c : d] = 1;  // the upper side of a wall
-        }
-      }
-    }
-  std::vector<int> size(cells, 0);
-  for (int c = 0; c < cells; ++c)
-    if (!std::isnan(h[c])) ++size[ds.find(c)];
-  int ground = -1;
-  for (int c = 0; c < cells; ++c)
-    if (size[c] > 0 && (ground < 0 || size[c] > size[ground])) ground = c;
-  std::vector<char> obstacle(cells, 0);  // by region root
-  for (int c = 0; c < cells; ++c)
-    if (rim[c]) obstacle[ds.find(c)] = 1;
-  if (ground >= 0) obstacle[ground] = 0;
-  // Per obstacle region: its top and its cells (for d_e).
-  std::vector<int> region_index(cells, -1);
-  std::vector<double> top;
-  std::vector<std::vector<int>> members;
-  for (int c = 0; c < cells; ++c) {
-    if (std::isnan(h[c])) continue;
-    const int root = ds.find(c);
-    if (!obstacle[root]) continue;
-    if (region_index[root] < 0) {
-      region_index[root] = static_cast<int>(top.size());
-      top.push_back(-INFINITY);
-      members.emplace_back();
-    }
-    const int k = region_index[root];
-    top[k] = std::max(top[k], h[c]);
-    members[k].push_back(c);
-  }
-
+  WallRegions regions = wall_regions(t);
   std::vector<Vec2> xy(n);
   for (std::size_t i = 0; i < n; ++i) xy[i] = con.xy(i);
   const auto d_l = detail::longest_incident_delaunay_edge(xy);
-  // Cell corners are the polygon vertices of a raster region: half a diagonal past the centre.
-  const double corner = r * M_SQRT1_2;
 
   PaperRuleBaseline out;
   out.z.resize(n);
   out.waypoints.resize(n);
   for (std::size_t w = 0; w < n; ++w) {
     PaperRuleWaypoint& info = out.waypoints[w];
-    const Vec2 q = xy[w];
-    info.d_l_m = d_l[w];
-    info.b_m = kNaN;
-    // Cells whose centre lies within d_l (at least the cell under the waypoint).
-    const double rad = std::max(d_l[w], 0.5 * r);
-    const int i0 = std::max(0, static_cast<int>(std::floor((q.x() - rad - t.x0) / r)));
-    const int i1 = std::min(nx - 1, static_cast<int>(std::floor((q.x() + rad - t.x0) / r)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((q.y() - rad - t.y0) / r)));
-    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((q.y() + rad - t.y0) / r)));
-    double c_even = -INFINITY;
-    std::vector<int> near;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const int c = j * nx + i;
-        if (std::isnan(h[c])) continue;
-        if ((t.cell_centre(i, j) - q).norm() > rad) continue;
-        const int root = ds.find(c);
-        if (obstacle[root]) {
-          near.push_back(region_index[root]);
-        } else {
-          c_even = std::max(c_even, h[c]);
-        }
-      }
-    std::sort(near.begin(), near.end());
-    near.erase(std::unique(near.begin(), near.end()), near.end());
-    if (!std::isfinite(c_even)) c_even = con.surface_z(w);
-    info.c_m = c_even;
-    int under = -1;
-    {
-      const int i = static_cast<int>(std::floor((q.x() - t.x0) / r)), j = static_cast<int>(std::floor((q.y() - t.y0) / r));
-      if (i >= 0 && j >= 0 && i < nx && j < ny) {
-        const int c = j * nx + i;
-        if (!std::isnan(h[c]) && obstacle[ds.find(c)]) under = region_index[ds.find(c)];
-      }
-    }
-    // Line 11 over the even area, lines 13/15 for each obstacle within d_l.
-    double z = std::max(con.lo_z(w), c_even + d_l[w] / tan_half);
-    info.line = 11;
-    for (int k : near) {
-      double d_e = 0.0;
-      for (int c : members[k]) d_e = std::max(d_e, (t.cell_centre(c % nx, c / nx) - q).norm() + corner);
-      const double d_hat = std::max(d_e, d_l[w]);
-      const double zk = top[k] + p.clearance_m + d_hat / tan_half;
-      if (std::isnan(info.b_m) || top[k] > info.b_m) info.b_m = top[k];
-      if (zk > z) {
-        z = zk;
-        info.line = k == under ? 15 : 13;
-        info.d_hat_m = d_hat;
-      }
-    }
+    double z = paper_rule_z(t, regions, con, cone, w, xy[w], d_l[w], info);
     if (z > con.hi_z(w)) {
       z = con.hi_z(w);
       info.capped = true;
