@@ -6,11 +6,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <cstdio>
-#include <cstdlib>
 
 #include "incremental_coverage.hpp"
 #include "vantage/core/error.hpp"
@@ -139,8 +138,14 @@ class Optimizer {
     double z = 0.0;
   };
   struct GsdContext;
+  struct Visit;
   VisitOutcome visit(std::size_t i, const std::vector<std::uint32_t>& current_set, Phase phase,
                      std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) const;
+  std::optional<Probe> current_probe(std::size_t i, const AllowedMap& map, const std::vector<std::uint32_t>& current_set,
+                                     const GsdContext* gsd) const;
+  void probe_heights(Visit& v, const std::optional<Probe>& cur, bool lowering, std::uint64_t salt) const;
+  static std::int64_t settle_need(Visit& v);
+  void narrow(Visit& v, Phase phase) const;
   Probe evaluate(std::size_t i, const AllowedMap& map, double u, const GsdContext* gsd) const;
   void run_phase(Phase phase, int max_sweeps);
   bool budget_spent();
@@ -150,6 +155,19 @@ class Optimizer {
     std::vector<float> others_range;  // per sample: best slant range among the other waypoints (inf: none)
     std::vector<std::uint32_t> top, bottom;  // samples the others see, by others_range desc / asc
     double limit = kInf;
+  };
+  // 1e-6 keeps the ratio on the safe side of the kernel's float ranges.
+  static bool keeps_gsd(double ratio_bound, const GsdContext& c) { return ratio_bound <= c.limit * (1.0 - 1e-6); }
+  // One visit's state: the heights evaluated so far and the gain a height must reach.
+  struct Visit {
+    std::size_t i;
+    const AllowedMap* map;
+    const GsdContext* gsd;
+    std::vector<Probe> probes;
+    std::int64_t need;
+    bool meets(const Probe& p) const { return p.gsd_ok && p.gain >= need; }
+    // The probe within 0.5 mm of u in the coordinate (the first or the last such), or nullptr.
+    const Probe* probe_at(double u, bool last) const;
   };
   GsdContext gsd_context(std::size_t i, const std::vector<std::uint32_t>& old_set) const;
   double gsd_ratio_with(std::size_t i, double z, const std::vector<std::uint32_t>& sorted_ids,
@@ -196,7 +214,7 @@ void Optimizer::build_conflicts() {
   const double margin = 2.0 * std::max(t.resolution_m, 0.01) + 0.1;
   std::vector<double> reach(n_);
   for (std::size_t i = 0; i < n_; ++i)
-    reach[i] = std::min(std::max(0.0, con_.hi_z(i) - zmin) * vo.cone.tan_half(), cap) + margin;
+    reach[i] = std::min(vo.cone.footprint_radius(con_.hi_z(i) - zmin), cap) + margin;
   const double max_reach = n_ ? *std::max_element(reach.begin(), reach.end()) : 0.0;
   std::vector<std::uint32_t> order(n_);
   std::iota(order.begin(), order.end(), 0u);
@@ -241,7 +259,7 @@ std::vector<double> Optimizer::repair(std::vector<double> z) const {
 // the search. The XY nearest-neighbour search runs on a uniform grid of waypoints.
 std::vector<double> Optimizer::voronoi_cover_start() const {
   const auto& t = kernel_.target();
-  const double tan_half = kernel_.options().cone.tan_half();
+  const camera::ConeCamera& cone = kernel_.options().cone;
   double xl = kInf, yl = kInf, xh = -kInf, yh = -kInf;
   for (std::size_t i = 0; i < n_; ++i) {
     xl = std::min(xl, con_.xy(i).x()), xh = std::max(xh, con_.xy(i).x());
@@ -281,7 +299,7 @@ std::vector<double> Optimizer::voronoi_cover_start() const {
           }
         }
     }
-    need[arg] = std::max(need[arg], t.z[s] + (best + kCoverMarginM) / tan_half);
+    need[arg] = std::max(need[arg], t.z[s] + cone.height_for_radius(best + kCoverMarginM));
   }
   std::vector<double> z(n_);
   for (std::size_t i = 0; i < n_; ++i) z[i] = std::clamp(std::isfinite(need[i]) ? need[i] : con_.lo_z(i), con_.lo_z(i), con_.hi_z(i));
@@ -460,138 +478,148 @@ Probe Optimizer::evaluate(std::size_t i, const AllowedMap& map, double u, const 
     rays_ += kernel_.visible_samples(cam, ids);
     p.gain = cov_.fresh_units(ids);
     p.gsd_ratio_bound = gsd_ratio_with(i, p.z, ids, *gsd);
-    // 1e-6 keeps the ratio on the safe side of the kernel's float ranges.
-    p.gsd_ok = p.gsd_ratio_bound <= gsd->limit * (1.0 - 1e-6);
+    p.gsd_ok = keeps_gsd(p.gsd_ratio_bound, *gsd);
   }
   ++evaluations_;
   ++traces_;
   return p;
 }
 
+// The current height as a probe (its gain: what the waypoint adds now), when it is allowed.
+std::optional<Probe> Optimizer::current_probe(std::size_t i, const AllowedMap& map,
+                                              const std::vector<std::uint32_t>& current_set,
+                                              const GsdContext* gsd) const {
+  const auto cur_u = map.to_u(z_[i]);
+  if (!cur_u) return std::nullopt;
+  Probe c;
+  c.u = *cur_u;
+  c.z = z_[i];
+  c.gain = cov_.fresh_units(current_set);
+  if (gsd) {
+    c.gsd_ratio_bound = gsd_ratio_with(i, c.z, current_set, *gsd);
+    c.gsd_ok = keeps_gsd(c.gsd_ratio_bound, *gsd);
+  }
+  return c;
+}
+
+const Probe* Optimizer::Visit::probe_at(double u, bool last) const {
+  const Probe* hit = nullptr;
+  for (const auto& p : probes)
+    if (std::abs(p.u - u) < 5e-4) {
+      hit = &p;
+      if (!last) break;
+    }
+  return hit;
+}
+
+// Seeded stratified probes: below the current height when lowering (the answer lies there),
+// else the top and, where coverage need not grow with height, one per stratum of the range.
+void Optimizer::probe_heights(Visit& v, const std::optional<Probe>& cur, bool lowering, std::uint64_t salt) const {
+  Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (v.i + 1)) ^ (salt << 1));
+  auto find = [&](double u) {
+    if (!v.probe_at(u, false)) v.probes.push_back(evaluate(v.i, *v.map, u, v.gsd));
+  };
+  if (lowering && v.need <= cur->gain) {
+    for (int k = 0; k < kProbes; ++k) find(cur->u * (k + rng.uniform01()) / kProbes);
+  } else {
+    find(v.map->length);
+    // Where coverage can only grow with height, the top is where the most is; elsewhere a
+    // second branch below it may hold more.
+    if (!monotone_)
+      for (int k = 0; k < kProbes; ++k) find(v.map->length * (k + rng.uniform01()) / kProbes);
+  }
+}
+
+// A plan that breaks the GSD bound is only acceptable when nothing evaluated keeps it: then the
+// probes with the least violation count as keeping it ("as good a bound as the best probe").
+// The need is capped by the best gain among the probes that keep the bound; returns that gain.
+std::int64_t Optimizer::settle_need(Visit& v) {
+  bool any_ok = false;
+  for (const auto& p : v.probes) any_ok = any_ok || p.gsd_ok;
+  if (!any_ok) {
+    double best_bound = kInf;
+    for (const auto& p : v.probes) best_bound = std::min(best_bound, p.gsd_ratio_bound);
+    for (auto& p : v.probes) p.gsd_ok = p.gsd_ratio_bound <= best_bound;
+  }
+  std::int64_t best_gain = std::numeric_limits<std::int64_t>::min();
+  for (const auto& p : v.probes)
+    if (p.gsd_ok) best_gain = std::max(best_gain, p.gain);
+  v.need = std::min(v.need, best_gain);
+  return best_gain;
+}
+
+// Brackets the lowest height that meets the need between the lowest probe meeting it (ub) and
+// the highest probe below that does not (ua), and narrows the bracket with COBYLA (min z s.t.
+// need − g(z) ≤ 0); every height it evaluates joins the probes.
+void Optimizer::narrow(Visit& v, Phase phase) const {
+  double ub = kInf;
+  for (const auto& p : v.probes)
+    if (v.meets(p)) ub = std::min(ub, p.u);
+  double ua = 0.0;
+  for (const auto& p : v.probes)
+    if (p.u < ub && !v.meets(p) && p.u >= ua) ua = p.u;
+  const double tol = p_.height_tolerance_m * (phase == Phase::kRaise ? kRaiseToleranceFactor : 1.0);
+  if (!std::isfinite(ub) || ub - ua <= tol) return;
+  struct Ctx {
+    const Optimizer* self;
+    Visit* visit;
+    double scale;
+  } ctx{this, &v, static_cast<double>(std::max<std::int64_t>(std::abs(v.need), 1))};
+  nlopt::opt opt(nlopt::LN_COBYLA, 1);
+  opt.set_lower_bounds(std::vector<double>{ua});
+  opt.set_upper_bounds(std::vector<double>{ub});
+  opt.set_min_objective([](unsigned, const double* x, double*, void*) { return x[0]; }, nullptr);
+  opt.add_inequality_constraint(
+      [](unsigned, const double* x, double*, void* data) {
+        auto& c = *static_cast<Ctx*>(data);
+        Visit& vv = *c.visit;
+        const Probe* hit = vv.probe_at(x[0], true);
+        if (!hit) {
+          vv.probes.push_back(c.self->evaluate(vv.i, *vv.map, x[0], vv.gsd));
+          hit = &vv.probes.back();
+        }
+        // need − g ≤ 0, in units of the need so that COBYLA's linear model is O(1); a GSD
+        // violation counts as a shortfall of the whole need.
+        const double shortfall = static_cast<double>(vv.need - hit->gain) / c.scale;
+        return hit->gsd_ok ? shortfall : std::max(shortfall, 0.0) + 1.0;
+      },
+      &ctx, 0.0);
+  opt.set_xtol_abs(tol);
+  opt.set_maxeval(phase == Phase::kRaise ? kRaiseLocalMaxEvals : kLocalMaxEvals);
+  opt.set_initial_step(std::vector<double>{0.5 * (ub - ua)});
+  std::vector<double> x{ub};
+  double f = 0.0;
+  try {
+    opt.optimize(x, f);
+  } catch (const std::exception&) {
+    // Roundoff or a failed step: the evaluated heights still hold the answer.
+  }
+}
+
 // One waypoint's 1-D problem with the others fixed. Let g(z) be the area it adds to what the
 // others cover. Phase A: need = the largest g found; phase B: need = g(current) − slack. Find
 // the lowest allowed z with g(z) ≥ need (and the GSD bound kept): stratified probes bracket it,
-// COBYLA narrows the bracket (min z s.t. need − g(z) ≤ 0), and the lowest evaluated height that
-// meets the need wins. Reads shared state only.
+// COBYLA narrows the bracket, and the lowest evaluated height that meets the need wins. Reads
+// shared state only.
 Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::uint32_t>& current_set, Phase phase,
                                          std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) const {
   VisitOutcome out{false, z_[i]};
   const AllowedMap map(con_.allowed(i, z_));
   if (map.empty()) return out;
-  std::vector<Probe> probes;
-  const auto cur_u = map.to_u(z_[i]);
-  std::optional<Probe> cur;
-  if (cur_u) {
-    Probe c;
-    c.u = *cur_u;
-    c.z = z_[i];
-    c.gain = cov_.fresh_units(current_set);
-    if (gsd) {
-      c.gsd_ratio_bound = gsd_ratio_with(i, c.z, current_set, *gsd);
-      c.gsd_ok = c.gsd_ratio_bound <= gsd->limit * (1.0 - 1e-6);
-    }
-    cur = c;
-    probes.push_back(c);
-  }
+  Visit v{i, &map, gsd, {}, std::numeric_limits<std::int64_t>::max()};
+  // A copy: settle_need may re-mark the probes' GSD flags, the current height keeps its own.
+  const std::optional<Probe> cur = current_probe(i, map, current_set, gsd);
+  if (cur) v.probes.push_back(*cur);
   const bool lowering = phase == Phase::kLower && cur && cur->gsd_ok;
-  std::int64_t need = lowering ? cur->gain - slack_units : std::numeric_limits<std::int64_t>::max();
-
-  Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));
-  auto find = [&](double u) -> const Probe& {
-    for (const auto& p : probes)
-      if (std::abs(p.u - u) < 5e-4) return p;
-    probes.push_back(evaluate(i, map, u, gsd));
-    return probes.back();
-  };
-  if (lowering && need <= cur->gain) {
-    for (int k = 0; k < kProbes; ++k) find(cur->u * (k + rng.uniform01()) / kProbes);
-  } else {
-    find(map.length);
-    // Where coverage can only grow with height, the top is where the most is; elsewhere a
-    // second branch below it may hold more.
-    if (!monotone_)
-      for (int k = 0; k < kProbes; ++k) find(map.length * (k + rng.uniform01()) / kProbes);
-  }
-
-  // A plan that breaks the GSD bound is only acceptable when nothing evaluated keeps it.
-  bool any_ok = false;
-  for (const auto& p : probes) any_ok = any_ok || p.gsd_ok;
-  auto meets = [&](const Probe& p, std::int64_t nd) { return (p.gsd_ok || !any_ok) && p.gain >= nd; };
-  std::int64_t best_gain = std::numeric_limits<std::int64_t>::min();
-  for (const auto& p : probes)
-    if (p.gsd_ok || !any_ok) best_gain = std::max(best_gain, p.gain);
-  if (!any_ok) {
-    // Least GSD violation first: the need becomes "as good a bound as the best probe".
-    double best_bound = kInf;
-    for (const auto& p : probes) best_bound = std::min(best_bound, p.gsd_ratio_bound);
-    for (auto& p : probes) p.gsd_ok = p.gsd_ratio_bound <= best_bound;
-    any_ok = true;
-    best_gain = std::numeric_limits<std::int64_t>::min();
-    for (const auto& p : probes)
-      if (p.gsd_ok) best_gain = std::max(best_gain, p.gain);
-  }
-  need = std::min(need, best_gain);
+  if (lowering) v.need = cur->gain - slack_units;
+  probe_heights(v, cur, lowering, salt);
+  const std::int64_t best_gain = settle_need(v);
   if (phase == Phase::kRaise && cur && cur->gsd_ok && cur->gain >= best_gain) return out;  // nothing to gain
-
-  auto bracket = [&](double& ua, double& ub) {
-    ub = kInf;
-    for (const auto& p : probes)
-      if (meets(p, need)) ub = std::min(ub, p.u);
-    ua = 0.0;
-    bool below = false;
-    for (const auto& p : probes)
-      if (p.u < ub && !meets(p, need) && p.u >= ua) ua = p.u, below = true;
-    return below;
-  };
-  double ua, ub;
-  bracket(ua, ub);
-  const double tol = p_.height_tolerance_m * (phase == Phase::kRaise ? kRaiseToleranceFactor : 1.0);
-  if (std::isfinite(ub) && ub - ua > tol) {
-    struct Ctx {
-      const Optimizer* self;
-      std::size_t i;
-      const AllowedMap* map;
-      const GsdContext* gsd;
-      std::vector<Probe>* probes;
-      std::int64_t need;
-      double scale;
-      bool any_ok;
-    } ctx{this, i, &map, gsd, &probes, need, static_cast<double>(std::max<std::int64_t>(std::abs(need), 1)), any_ok};
-    nlopt::opt opt(nlopt::LN_COBYLA, 1);
-    opt.set_lower_bounds(std::vector<double>{ua});
-    opt.set_upper_bounds(std::vector<double>{ub});
-    opt.set_min_objective([](unsigned, const double* x, double*, void*) { return x[0]; }, nullptr);
-    opt.add_inequality_constraint(
-        [](unsigned, const double* x, double*, void* data) {
-          auto& c = *static_cast<Ctx*>(data);
-          const Probe* hit = nullptr;
-          for (const auto& p : *c.probes)
-            if (std::abs(p.u - x[0]) < 5e-4) hit = &p;
-          if (!hit) {
-            c.probes->push_back(c.self->evaluate(c.i, *c.map, x[0], c.gsd));
-            hit = &c.probes->back();
-          }
-          // need − g ≤ 0, in units of the need so that COBYLA's linear model is O(1); a GSD
-          // violation counts as a shortfall of the whole need.
-          const double shortfall = static_cast<double>(c.need - hit->gain) / c.scale;
-          return hit->gsd_ok || !c.any_ok ? shortfall : std::max(shortfall, 0.0) + 1.0;
-        },
-        &ctx, 0.0);
-    opt.set_xtol_abs(tol);
-    opt.set_maxeval(phase == Phase::kRaise ? kRaiseLocalMaxEvals : kLocalMaxEvals);
-    opt.set_initial_step(std::vector<double>{0.5 * (ub - ua)});
-    std::vector<double> x{ub};
-    double f = 0.0;
-    try {
-      opt.optimize(x, f);
-    } catch (const std::exception&) {
-      // Roundoff or a failed step: the evaluated heights below still hold the answer.
-    }
-  }
+  narrow(v, phase);
 
   const Probe* best = nullptr;
-  for (const auto& p : probes)
-    if (meets(p, need) && (!best || p.z < best->z)) best = &p;
+  for (const auto& p : v.probes)
+    if (v.meets(p) && (!best || p.z < best->z)) best = &p;
   if (!best) return out;
   if (cur && std::abs(best->z - cur->z) < 5e-4 && cur->gsd_ok == best->gsd_ok) return out;
   out.changed = true;
