@@ -76,6 +76,10 @@ struct Scene::Impl {
 
   Vec3 to_input(float x, float y, float z) const { return origin + Vec3(x, y, z); }
 
+  void split_fields();
+  void attach_mesh(std::size_t g);
+  void attach_grid(std::size_t f);
+
   // The highest DEM surface under (x, y), evaluated on the height fields themselves: (z, up
   // normal, field index). A vertical ray through a DEM's boundary (its outer edge, the rim of a
   // nodata hole) meets an edge or a vertex exactly, where Embree's edge tests go either way —
@@ -200,6 +204,89 @@ void split_field(const geometry::HeightField& f, std::vector<GridTile>& full, ge
 }
 }  // namespace
 
+
+// The steps of Scene::commit.
+
+// DEM tiles with nodata become ordinary meshes (appended to `meshes`); complete tiles become
+// grids in attach_grid.
+void Scene::Impl::split_fields() {
+  tiles.resize(fields.size());
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    geometry::TriangleMesh partial;
+    split_field(fields[f], tiles[f], partial);
+    for (const auto& t : tiles[f]) triangles += 2 * static_cast<std::size_t>(t.w - 1) * (t.h - 1);
+    field_geom.push_back(0);
+    if (!partial.triangles.empty()) {
+      triangles += partial.triangles.size();
+      field_geom[f] = static_cast<unsigned>(meshes.size());  // meshes are attached first, by index
+      meshes.push_back(std::move(partial));
+    }
+  }
+}
+
+// Mesh g as an Embree triangle geometry, in the float frame, with geometry id = its index.
+void Scene::Impl::attach_mesh(std::size_t g) {
+  const auto& m = meshes[g];
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), m.vertices.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(unsigned), m.triangles.size()));
+  if (!v || !idx) {
+    rtcReleaseGeometry(geom);
+    throw Error(ErrorCategory::kInternal, errors.describe("cannot allocate geometry buffers"));
+  }
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    const Vec3 p = m.vertices[i] - origin;
+    v[3 * i] = static_cast<float>(p.x());
+    v[3 * i + 1] = static_cast<float>(p.y());
+    v[3 * i + 2] = static_cast<float>(p.z());
+  }
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) idx[3 * i + k] = m.triangles[i][k];
+  rtcCommitGeometry(geom);
+  rtcAttachGeometryByID(scene, geom, static_cast<unsigned>(geoms.size()));
+  geoms.push_back({false, g});
+  rtcReleaseGeometry(geom);
+}
+
+// The complete tiles of field f as one Embree grid geometry over the field's vertex buffer.
+void Scene::Impl::attach_grid(std::size_t f) {
+  const auto& hf = fields[f];
+  if (tiles[f].empty()) return;
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_GRID);
+  const std::size_t nv = static_cast<std::size_t>(hf.nx) * hf.ny;
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
+                                                          sizeof(RTCGrid), tiles[f].size()));
+  if (!v || !g) {
+    rtcReleaseGeometry(geom);
+    throw Error(ErrorCategory::kInternal, errors.describe("cannot allocate DEM buffers"));
+  }
+  for (int j = 0; j < hf.ny; ++j)
+    for (int i = 0; i < hf.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * hf.nx + i;
+      const float z = hf.z[k];
+      v[3 * k] = static_cast<float>(hf.x0 + i * hf.dx - origin.x());
+      v[3 * k + 1] = static_cast<float>(hf.y0 + j * hf.dy - origin.y());
+      // Nodata samples are never referenced by a grid (their tiles became triangles).
+      v[3 * k + 2] = std::isnan(z) ? 0.0f : static_cast<float>(z - origin.z());
+    }
+  for (std::size_t t = 0; t < tiles[f].size(); ++t) {
+    const auto& tile = tiles[f][t];
+    g[t].startVertexID = static_cast<unsigned>(static_cast<std::size_t>(tile.j0) * hf.nx + tile.i0);
+    g[t].stride = static_cast<unsigned>(hf.nx);
+    g[t].width = static_cast<unsigned short>(tile.w);
+    g[t].height = static_cast<unsigned short>(tile.h);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometryByID(scene, geom, static_cast<unsigned>(geoms.size()));
+  field_geom[f] = static_cast<unsigned>(geoms.size());
+  geoms.push_back({true, f});
+  rtcReleaseGeometry(geom);
+}
+
 void Scene::commit() {
   auto& im = *impl_;
   if (im.committed) return;
@@ -213,78 +300,9 @@ void Scene::commit() {
   // DEMs are large and regular: the compact layout saves a fifth of the peak memory of a
   // 4000 × 4000 grid (633 → 505 MB added, measured by bench --dem) at the same tracing speed.
   if (!im.fields.empty()) rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_COMPACT);
-  // DEM tiles with nodata become ordinary meshes; complete tiles become grids below.
-  im.tiles.resize(im.fields.size());
-  for (std::size_t f = 0; f < im.fields.size(); ++f) {
-    geometry::TriangleMesh partial;
-    split_field(im.fields[f], im.tiles[f], partial);
-    for (const auto& t : im.tiles[f]) im.triangles += 2 * static_cast<std::size_t>(t.w - 1) * (t.h - 1);
-    im.field_geom.push_back(0);
-    if (!partial.triangles.empty()) {
-      im.triangles += partial.triangles.size();
-      im.field_geom[f] = static_cast<unsigned>(im.meshes.size());  // meshes are attached first, by index
-      im.meshes.push_back(std::move(partial));
-    }
-  }
-  for (std::size_t g = 0; g < im.meshes.size(); ++g) {
-    const auto& m = im.meshes[g];
-    RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), m.vertices.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                               3 * sizeof(unsigned), m.triangles.size()));
-    if (!v || !idx) {
-      rtcReleaseGeometry(geom);
-      throw Error(ErrorCategory::kInternal, im.errors.describe("cannot allocate geometry buffers"));
-    }
-    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
-      const Vec3 p = m.vertices[i] - im.origin;
-      v[3 * i] = static_cast<float>(p.x());
-      v[3 * i + 1] = static_cast<float>(p.y());
-      v[3 * i + 2] = static_cast<float>(p.z());
-    }
-    for (std::size_t i = 0; i < m.triangles.size(); ++i)
-      for (int k = 0; k < 3; ++k) idx[3 * i + k] = m.triangles[i][k];
-    rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(im.geoms.size()));
-    im.geoms.push_back({false, g});
-    rtcReleaseGeometry(geom);
-  }
-  for (std::size_t f = 0; f < im.fields.size(); ++f) {
-    const auto& hf = im.fields[f];
-    if (im.tiles[f].empty()) continue;
-    RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_GRID);
-    const std::size_t nv = static_cast<std::size_t>(hf.nx) * hf.ny;
-    auto* v = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-    auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
-                                                            sizeof(RTCGrid), im.tiles[f].size()));
-    if (!v || !g) {
-      rtcReleaseGeometry(geom);
-      throw Error(ErrorCategory::kInternal, im.errors.describe("cannot allocate DEM buffers"));
-    }
-    for (int j = 0; j < hf.ny; ++j)
-      for (int i = 0; i < hf.nx; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * hf.nx + i;
-        const float z = hf.z[k];
-        v[3 * k] = static_cast<float>(hf.x0 + i * hf.dx - im.origin.x());
-        v[3 * k + 1] = static_cast<float>(hf.y0 + j * hf.dy - im.origin.y());
-        // Nodata samples are never referenced by a grid (their tiles became triangles).
-        v[3 * k + 2] = std::isnan(z) ? 0.0f : static_cast<float>(z - im.origin.z());
-      }
-    for (std::size_t t = 0; t < im.tiles[f].size(); ++t) {
-      const auto& tile = im.tiles[f][t];
-      g[t].startVertexID = static_cast<unsigned>(static_cast<std::size_t>(tile.j0) * hf.nx + tile.i0);
-      g[t].stride = static_cast<unsigned>(hf.nx);
-      g[t].width = static_cast<unsigned short>(tile.w);
-      g[t].height = static_cast<unsigned short>(tile.h);
-    }
-    rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(im.geoms.size()));
-    im.field_geom[f] = static_cast<unsigned>(im.geoms.size());
-    im.geoms.push_back({true, f});
-    rtcReleaseGeometry(geom);
-  }
+  im.split_fields();
+  for (std::size_t g = 0; g < im.meshes.size(); ++g) im.attach_mesh(g);
+  for (std::size_t f = 0; f < im.fields.size(); ++f) im.attach_grid(f);
   rtcCommitScene(im.scene);
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
     throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
