@@ -1,6 +1,7 @@
 #include "vantage/plan/set_cover.hpp"
 
 #include <cmath>
+#include <optional>
 #include <queue>
 
 #include "vantage/core/error.hpp"
@@ -57,6 +58,81 @@ struct Lower {
 
 }  // namespace
 
+namespace {
+
+// Weight covered by the initial cover and all sets together: the most any choice reaches.
+double reachable_weight(const RunSets& sets, const std::vector<float>& weights, std::vector<std::uint8_t> reach,
+                        double initial_weight) {
+  double w = initial_weight;
+  for (std::size_t s = 0; s < sets.sets(); ++s)
+    for (const IdRun* run = sets.begin(s); run != sets.end(s); ++run)
+      for (std::uint32_t e = run->begin; e < run->end; ++e)
+        if (!reach[e]) reach[e] = 1, w += weights[e];
+  return w;
+}
+
+// Lazy greedy over a priority queue of gains that are upper bounds (they only shrink as
+// elements get covered, by submodularity).
+class LazyGreedy {
+ public:
+  LazyGreedy(const RunSets& sets, const std::vector<float>& weights, std::vector<std::uint8_t> covered,
+             SetCoverResult& r)
+      : sets_(sets), weights_(weights), covered_(std::move(covered)), r_(r) {
+    std::vector<Entry> initial;
+    initial.reserve(sets.sets());
+    for (std::uint32_t s = 0; s < sets.sets(); ++s) {
+      const double g = gain_of(s);
+      if (g > 0.0) initial.push_back({g, s, 0});
+    }
+    queue_ = std::priority_queue<Entry, std::vector<Entry>, Lower>(Lower{}, std::move(initial));
+  }
+
+  // The set with the largest true gain among those not `excluded` (empty: none excluded), or
+  // nullopt when no set adds weight. A stale entry is re-evaluated; a fresh value that still tops
+  // the queue is the true maximum.
+  std::optional<Entry> pop_best(const std::vector<std::uint8_t>& excluded) {
+    while (!queue_.empty()) {
+      Entry top = queue_.top();
+      queue_.pop();
+      if (!excluded.empty() && excluded[top.set]) continue;
+      const auto stamp = static_cast<std::uint32_t>(r_.chosen.size());
+      if (top.stamp == stamp) return top;
+      top.gain = gain_of(top.set);
+      top.stamp = stamp;
+      if (top.gain > 0.0) queue_.push(top);
+    }
+    return std::nullopt;
+  }
+
+  void take(const Entry& e) {
+    for (const IdRun* run = sets_.begin(e.set); run != sets_.end(e.set); ++run)
+      for (std::uint32_t x = run->begin; x < run->end; ++x) covered_[x] = 1;
+    r_.covered_weight += e.gain;
+    r_.chosen.push_back(e.set);
+    r_.gains.push_back(e.gain);
+  }
+
+ private:
+  double gain_of(std::uint32_t s) {
+    double g = 0.0;
+    for (const IdRun* run = sets_.begin(s); run != sets_.end(s); ++run) {
+      r_.elements_scanned += run->end - run->begin;
+      for (std::uint32_t e = run->begin; e < run->end; ++e)
+        if (!covered_[e]) g += weights_[e];
+    }
+    ++r_.gain_evaluations;
+    return g;
+  }
+
+  const RunSets& sets_;
+  const std::vector<float>& weights_;
+  std::vector<std::uint8_t> covered_;
+  SetCoverResult& r_;
+  std::priority_queue<Entry, std::vector<Entry>, Lower> queue_;
+};
+
+}  // namespace
+
 SetCoverResult greedy_set_cover(const RunSets& sets, const std::vector<float>& weights, const SetCoverParams& params,
                                 const std::vector<std::uint8_t>& initially_covered, const std::vector<Vec3>& positions) {
   params.validate();
@@ -72,33 +148,11 @@ SetCoverResult greedy_set_cover(const RunSets& sets, const std::vector<float>& w
     if (covered[e]) r.covered_weight += weights[e];
   }
   r.initial_fraction = r.coverage();
-  {
-    std::vector<std::uint8_t> reach = covered;
-    double w = r.covered_weight;
-    for (std::size_t s = 0; s < m; ++s)
-      for (const IdRun* run = sets.begin(s); run != sets.end(s); ++run)
-        for (std::uint32_t e = run->begin; e < run->end; ++e)
-          if (!reach[e]) reach[e] = 1, w += weights[e];
-    r.reachable_fraction = r.total_weight > 0.0 ? w / r.total_weight : 0.0;
-  }
+  const double reach = reachable_weight(sets, weights, covered, r.covered_weight);
+  r.reachable_fraction = r.total_weight > 0.0 ? reach / r.total_weight : 0.0;
   const double goal = params.target_fraction * r.total_weight;
-  auto gain_of = [&](std::uint32_t s) {
-    double g = 0.0;
-    for (const IdRun* run = sets.begin(s); run != sets.end(s); ++run) {
-      r.elements_scanned += run->end - run->begin;
-      for (std::uint32_t e = run->begin; e < run->end; ++e)
-        if (!covered[e]) g += weights[e];
-    }
-    ++r.gain_evaluations;
-    return g;
-  };
-  std::vector<Entry> initial;
-  initial.reserve(m);
-  for (std::uint32_t s = 0; s < m; ++s) {
-    const double g = gain_of(s);
-    if (g > 0.0) initial.push_back({g, s, 0});
-  }
-  std::priority_queue<Entry, std::vector<Entry>, Lower> queue(Lower{}, std::move(initial));
+  LazyGreedy greedy(sets, weights, std::move(covered), r);
+  // C1: sets within the separation of a chosen one are left out.
   std::vector<std::uint8_t> excluded(params.min_separation_m > 0.0 ? m : 0, 0);
   const double sep2 = params.min_separation_m * params.min_separation_m;
 
@@ -109,36 +163,16 @@ SetCoverResult greedy_set_cover(const RunSets& sets, const std::vector<float>& w
       r.status = SetCoverStatus::kBudget;
       return r;
     }
-    bool picked = false;
-    while (!queue.empty()) {
-      Entry top = queue.top();
-      queue.pop();
-      if (!excluded.empty() && excluded[top.set]) continue;
-      const auto stamp = static_cast<std::uint32_t>(r.chosen.size());
-      if (top.stamp != stamp) {
-        // Gains only shrink as elements get covered (submodularity): the stale value is an upper
-        // bound, so a fresh value that still tops the queue is the true maximum.
-        top.gain = gain_of(top.set);
-        top.stamp = stamp;
-        if (top.gain > 0.0) queue.push(top);
-        continue;
-      }
-      for (const IdRun* run = sets.begin(top.set); run != sets.end(top.set); ++run)
-        for (std::uint32_t e = run->begin; e < run->end; ++e) covered[e] = 1;
-      r.covered_weight += top.gain;
-      r.chosen.push_back(top.set);
-      r.gains.push_back(top.gain);
-      if (!excluded.empty()) {
-        const Vec3& p = positions[top.set];
-        for (std::size_t s = 0; s < m; ++s)
-          if ((positions[s] - p).squaredNorm() < sep2) excluded[s] = 1;
-      }
-      picked = true;
-      break;
-    }
-    if (!picked) {
+    const std::optional<Entry> best = greedy.pop_best(excluded);
+    if (!best) {
       r.status = SetCoverStatus::kUnreachable;
       return r;
+    }
+    greedy.take(*best);
+    if (!excluded.empty()) {
+      const Vec3& p = positions[best->set];
+      for (std::size_t s = 0; s < m; ++s)
+        if ((positions[s] - p).squaredNorm() < sep2) excluded[s] = 1;
     }
   }
   r.status = SetCoverStatus::kReached;
