@@ -14,12 +14,6 @@ namespace vantage::optimize {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Coarse levels of the uniform search before bisection.
-constexpr int kUniformLevels = 8;
-// A wall between neighbouring raster cells: a step of at least a low storey (2 m) and steeper
-// than 70° over one cell, so that terrain slopes and pitched roofs are not walls.
-constexpr double kWallStepM = 2.0;
-constexpr double kWallSlopeDeg = 70.0;
 
 // Whole millimetres inside [lo, hi], so that a plan written at millimetre precision keeps the range.
 double mm_within(double z, double lo, double hi) {
@@ -69,6 +63,11 @@ struct WallRegions {
     return obstacle[root] ? region_index[root] : -1;
   }
 };
+
+// A wall between neighbouring raster cells: a step of at least a low storey (2 m) and steeper
+// than 70° over one cell, so that terrain slopes and pitched roofs are not walls.
+constexpr double kWallStepM = 2.0;
+constexpr double kWallSlopeDeg = 70.0;
 
 // Joins neighbouring cells across steps that are no wall; returns the upper side of each wall.
 std::vector<char> join_across_non_walls(const coverage::Target& t, WallRegions& g) {
@@ -195,6 +194,9 @@ double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeCon
   }
   return z;
 }
+
+// Coarse levels of the uniform search before bisection.
+constexpr int kUniformLevels = 8;
 
 }  // namespace
 

@@ -22,6 +22,23 @@ scene::Scene make_scene(geometry::TriangleMesh m) {
   return s;
 }
 
+// A box standing on a square plane (`size` m from the origin, `cells` per side), sampled as a
+// raster target. Kept in one object because a VisibilityKernel refers to both.
+struct BoxOnPlane {
+  scene::Scene scene;
+  Target target;
+};
+
+BoxOnPlane box_on_plane(double size, int cells, const Vec3& lo, const Vec3& hi, double resolution_m) {
+  auto mesh = plane_mesh(0, 0, size, cells);
+  add_box(mesh, lo, hi);
+  BoxOnPlane w{make_scene(std::move(mesh)), {}};
+  SamplingOptions so;
+  so.resolution_m = resolution_m;
+  w.target = build_raster_target(w.scene, so);
+  return w;
+}
+
 double covered_area(const Target& t, const CoverageResult& r) {
   double a = 0;
   for (std::size_t s = 0; s < t.size(); ++s)
@@ -144,13 +161,9 @@ TEST(Visibility, BackFacingSampleIsUnseen) {
 }
 
 TEST(Visibility, HistogramSumsToTargetAreaAndUniqueAreasToAtMostCovered) {
-  auto mesh = plane_mesh(0, 0, 100, 4);
-  add_box(mesh, Vec3(40, 40, 0), Vec3(55, 60, 30));
-  const auto scene = make_scene(mesh);
-  SamplingOptions so;
-  so.resolution_m = 1.0;
-  const Target t = build_raster_target(scene, so);
-  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const BoxOnPlane w = box_on_plane(100, 4, Vec3(40, 40, 0), Vec3(55, 60, 30), 1.0);
+  const Target& t = w.target;
+  VisibilityKernel k(w.scene, t, VisibilityOptions{});
   const std::vector<Vec3> cams = {{20, 20, 35}, {70, 30, 40}, {50, 80, 45}, {30, 70, 25}};
   const auto r = k.accumulate(cams);
   const auto m = compute_metrics(t, r);
@@ -173,13 +186,9 @@ TEST(Visibility, HistogramSumsToTargetAreaAndUniqueAreasToAtMostCovered) {
 }
 
 TEST(Visibility, VisibleSetsAgreeWithAccumulate) {
-  auto mesh = plane_mesh(0, 0, 100, 4);
-  add_box(mesh, Vec3(30, 30, 0), Vec3(45, 70, 20));
-  const auto scene = make_scene(mesh);
-  SamplingOptions so;
-  so.resolution_m = 1.0;
-  const Target t = build_raster_target(scene, so);
-  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const BoxOnPlane w = box_on_plane(100, 4, Vec3(30, 30, 0), Vec3(45, 70, 20), 1.0);
+  const Target& t = w.target;
+  VisibilityKernel k(w.scene, t, VisibilityOptions{});
   const std::vector<Vec3> cams = {{20, 50, 30}, {60, 50, 30}, {50, 10, 50}};
   const auto r = k.accumulate(cams);
   const auto vs = k.visible_sets(cams);
@@ -193,13 +202,9 @@ TEST(Visibility, VisibleSetsAgreeWithAccumulate) {
 }
 
 TEST(Visibility, CameraInsideBoxSeesNothing) {
-  auto mesh = plane_mesh(0, 0, 100, 2);
-  add_box(mesh, Vec3(40, 40, 0), Vec3(60, 60, 30));
-  const auto scene = make_scene(mesh);
-  SamplingOptions so;
-  so.resolution_m = 2.0;
-  const Target t = build_raster_target(scene, so);
-  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const BoxOnPlane w = box_on_plane(100, 2, Vec3(40, 40, 0), Vec3(60, 60, 30), 2.0);
+  const Target& t = w.target;
+  VisibilityKernel k(w.scene, t, VisibilityOptions{});
   EXPECT_TRUE(k.below_surface(Vec3(50, 50, 10)));
   const auto r = k.accumulate({Vec3(50, 50, 10)});
   EXPECT_EQ(r.cameras_below_surface, 1u);
@@ -223,13 +228,9 @@ TEST(Visibility, RangeAndGsdLimitsShrinkTheFootprint) {
 }
 
 TEST(Visibility, RecordedRaysAreTheKernelsRays) {
-  auto mesh = plane_mesh(0, 0, 100, 4);
-  add_box(mesh, Vec3(40, 40, 0), Vec3(55, 60, 30));
-  const auto scene = make_scene(mesh);
-  SamplingOptions so;
-  so.resolution_m = 1.0;
-  const Target t = build_raster_target(scene, so);
-  VisibilityKernel k(scene, t, VisibilityOptions{});
+  const BoxOnPlane w = box_on_plane(100, 4, Vec3(40, 40, 0), Vec3(55, 60, 30), 1.0);
+  const Target& t = w.target;
+  VisibilityKernel k(w.scene, t, VisibilityOptions{});
   const std::vector<Vec3> cams = {{20, 20, 35}, {70, 30, 40}};
   const auto r = k.accumulate(cams);
   auto rec = k.record_rays(cams);
