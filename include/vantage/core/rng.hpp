@@ -47,7 +47,9 @@ class BasicRng {
 /// SplitMix64's state and step (see the file comment). Use it through Rng.
 class SplitMix64 {
  public:
+  /// The seed is the initial state; every value is a valid seed (0 too).
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  /// Advances the state and returns mix64 of it. O(1).
   std::uint64_t operator()() {
     state_ += 0x9E3779B97F4A7C15ULL;  // the golden-ratio increment
     return mix64(state_);
