@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <random>
 
+#include "vantage/camera/cone.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
 
 namespace vantage::plan {
 
@@ -19,10 +20,6 @@ constexpr double kThirdPi = M_PI / 3.0;
 constexpr double kRadiusShrink = 1e-6;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-// Uniform double in [0, 1) from the top 53 bits: std::uniform_real_distribution is not the same
-// on every standard library, and the seed must reproduce a plan.
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 struct Hexagon {
   Vec2 centre;
@@ -144,7 +141,9 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
   const auto edges = polygon_edges(polygon);
   Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
   for (const auto& e : edges) lo = lo.cwiseMin(e.a), hi = hi.cwiseMax(e.a);
-  std::mt19937_64 rng(p.seed * 0x9E3779B97F4A7C15ull + stream);
+  // The lattice trials keep the stream they were drawn from before core/rng (MtRng): a seed
+  // still gives the same plan.
+  MtRng rng(p.seed * 0x9E3779B97F4A7C15ull + stream);
   const double s = kSqrt3 * radius;
   LatticePolygonChoice best;
   best.count = SIZE_MAX;
@@ -156,8 +155,8 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
       lat.x0_m = anchor.x(), lat.y0_m = anchor.y();
     } else {
       // x0, y0 matter only modulo the lattice: draw them in one cell spanned by a and b.
-      lat.lambda_rad = unit(rng) * kThirdPi;
-      const double u = unit(rng), v = unit(rng);
+      lat.lambda_rad = rng.uniform01() * kThirdPi;
+      const double u = rng.uniform01(), v = rng.uniform01();
       const Vec2 a = s * Vec2(std::cos(lat.lambda_rad), std::sin(lat.lambda_rad));
       const Vec2 b = s * Vec2(std::cos(lat.lambda_rad + kThirdPi), std::sin(lat.lambda_rad + kThirdPi));
       const Vec2 o = anchor + u * a + v * b;
@@ -210,7 +209,7 @@ std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const Tria
 
 void LatticeParams::validate() const {
   if (!(height_m > 0.0) || !std::isfinite(height_m)) throw_usage_error("--altitude must be a positive height in metres");
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) throw_usage_error("--camera-fov must be in (0, 180) degrees");
+  camera::ConeCamera{fov_deg}.validate();
   if (!(z_step_m >= 0.0) || !std::isfinite(z_step_m)) throw_usage_error("--z-step must be 0 (no sweep) or positive metres");
   if (z_step_m > 0.0 && !(min_height_m > 0.0 && min_height_m <= height_m))
     throw_usage_error("--zmin must be positive and not above --altitude for the altitude sweep");
@@ -220,11 +219,11 @@ void LatticeParams::validate() const {
 LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticeParams& params) {
   params.validate();
   if (area.empty()) throw_usage_error("the area of interest is empty");
-  const double tan_half = std::tan(0.5 * params.fov_deg * M_PI / 180.0);
+  const camera::ConeCamera cone{params.fov_deg};
   auto solve = [&](double height, const LatticeResult* previous) {
     LatticeResult r;
     r.height_m = height;
-    r.radius_m = height * tan_half;
+    r.radius_m = cone.footprint_radius(height);
     for (std::size_t k = 0; k < area.polygons.size(); ++k) {
       // The same random stream per polygon at every height: a sweep step then differs only by
       // scale, and the counts it compares are not noise.
