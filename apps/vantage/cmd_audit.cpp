@@ -44,12 +44,9 @@ void print_audit(const coverage::Audit& a, double clearance_m, const std::string
 }
 
 void run_audit(const AuditOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  o.run.validate();
+  Run run(o.run);
   o.plan.validate();
   o.audit.validate();
-  ThreadLimit limit(o.run.threads);
-  io::StagedDirectory out(o.run.out);
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site);
   print_site(site, o.run.quiet);
@@ -61,10 +58,10 @@ void run_audit(const AuditOptions& o) {
   const coverage::Audit audit = coverage::audit_plan(site.scene, target, plan.positions(), o.audit, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
-  report::write_audit_files(out, {&site, &plan, &target, &audit, o.audit, hillshade_on(o.hillshade, site), o.samples_csv,
-                                  max_threads(), t0});
-  if (format) site::write_plan(out.path_for(o.out_plan), *format, plan.waypoints, &plan, site);
-  out.commit();
+  report::write_audit_files(run.out, {&site, &plan, &target, &audit, o.audit, hillshade_on(o.hillshade, site), o.samples_csv,
+                                  max_threads(), run.started});
+  if (format) site::write_plan(run.out.path_for(o.out_plan), *format, plan.waypoints, &plan, site);
+  run.out.commit();
   print_audit(audit, o.audit.clearance_m,
               fmt::format("{}/coverage.json, coverage.png, coverage.tif, holes.geojson{}{}{}", o.run.out,
                           o.samples_csv ? ", samples.csv" : "", o.out_plan.empty() ? "" : ", ", o.out_plan));

@@ -36,13 +36,10 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
 }
 
 void run_optimize(const OptimizeOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  o.run.validate();
+  Run run(o.run);
   o.plan.validate();
   o.params.validate();
   o.visibility.validate();
-  ThreadLimit limit(o.run.threads);
-  io::StagedDirectory out(o.run.out);
   const site::Site site = site::load_site(o.site);
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
@@ -61,8 +58,8 @@ void run_optimize(const OptimizeOptions& o) {
   inputs.push_back(plan.source);
   const report::OptimizeContext ctx{inputs, o.params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), max_threads()};
   const std::string plan_name = report::write_optimize_files(
-      out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), t0});
-  out.commit();
+      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
+  run.out.commit();
   print_study(study, o.run.out, plan_name);
 }
 

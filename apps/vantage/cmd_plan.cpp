@@ -52,12 +52,9 @@ void print_planned(const report::WaypointsRecord& r, const plan::PlannedWaypoint
 }
 
 void run_waypoints(const WaypointsOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  o.run.validate();
+  Run run(o.run);
   o.visibility.validate();
   o.params.generator_params(o.visibility.cone.fov_deg);  // option errors before any loading
-  ThreadLimit limit(o.run.threads);
-  io::StagedDirectory out(o.run.out);
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site);
   // Art-gallery refuses obstacles outside the area with an error of its own; the others warn.
@@ -68,8 +65,8 @@ void run_waypoints(const WaypointsOptions& o) {
                target.resolution_m, target.total_area_m2(), site.area.area());
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const plan::PlannedWaypoints planned = plan::plan_waypoints(site, kernel, o.params);
-  const auto record = report::write_waypoints_files(out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, t0});
-  out.commit();
+  const auto record = report::write_waypoints_files(run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started});
+  run.out.commit();
   print_planned(record, planned, o);
 }
 
@@ -92,13 +89,10 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
 }
 
 void run_fill_gaps(const FillGapsOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  o.run.validate();
+  Run run(o.run);
   o.plan.validate();
   o.visibility.validate();
   const auto params = o.candidates.vantage_set_params(o.visibility.cone.fov_deg);
-  ThreadLimit limit(o.run.threads);
-  io::StagedDirectory out(o.run.out);
   const site::Site site = site::load_site(o.site);
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
@@ -108,8 +102,8 @@ void run_fill_gaps(const FillGapsOptions& o) {
   const coverage::CoverageResult audit = kernel.accumulate(r.route);
   const double coverage = coverage::compute_metrics(target, audit).coverage;
   const auto record = report::write_fill_gaps_files(
-      out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, t0});
-  out.commit();
+      run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started});
+  run.out.commit();
   print_filled(record, r, o.run.out, plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
 }
 

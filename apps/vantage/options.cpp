@@ -54,6 +54,16 @@ void RunOptions::validate() const {
   if (threads < 0) throw_usage_error("--threads must be 0 (all cores) or positive");
 }
 
+namespace {
+const RunOptions& validated(const RunOptions& o) {
+  o.validate();
+  return o;
+}
+}  // namespace
+
+Run::Run(const RunOptions& o)
+    : started(std::chrono::steady_clock::now()), limit(validated(o).threads), out(o.out) {}
+
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help) {
   app->add_option("--out", run.out, out_help)->required();
   app->add_option("--threads", run.threads, "Worker threads (default 0 = all cores)");

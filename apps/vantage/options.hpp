@@ -4,10 +4,13 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <string>
 
+#include "vantage/core/parallel.hpp"
 #include "vantage/coverage/visibility.hpp"
+#include "vantage/io/staged_directory.hpp"
 #include "vantage/site/plan_source.hpp"
 #include "vantage/site/site.hpp"
 
@@ -30,6 +33,15 @@ struct RunOptions {
   void validate() const;
 };
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help);
+
+/// One run of a command: its start time, its thread limit and its staged output directory,
+/// set up in that order after RunOptions::validate. Nothing reaches --out before out.commit().
+struct Run {
+  explicit Run(const RunOptions& options);
+  std::chrono::steady_clock::time_point started;
+  ThreadLimit limit;
+  io::StagedDirectory out;
+};
 /// --hillshade auto|on|off into `mode`.
 void add_hillshade_option(CLI::App* app, std::string& mode);
 /// The hillshade decision: "on", or "auto" on a DEM or prisms.
