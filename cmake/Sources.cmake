@@ -41,6 +41,7 @@ set(VANTAGE_SOURCES
   # site
   src/site/site.cpp
   src/site/plan_source.cpp
+  src/site/footprint_scene.cpp
   # coverage
   src/coverage/target.cpp
   src/coverage/sampling.cpp

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/procedural.hpp"
 #include "vantage/io/obj_writer.hpp"
@@ -20,8 +21,7 @@ namespace {
 /// What every generator shares besides its parameter struct.
 struct MeshOutputOptions {
   std::vector<double> size_m;  ///< X or X,Y; empty keeps the generator's default
-  std::string out;
-  bool force = false;
+  MeshOutput file;
 };
 
 template <class Params>
@@ -29,15 +29,6 @@ struct MeshOptions {
   Params params;
   MeshOutputOptions output;
 };
-
-/// Fails before any work is done, so a refused run costs nothing.
-void check_output(const MeshOutputOptions& o) {
-  if (std::filesystem::path(o.out).extension() != ".obj")
-    throw_usage_error("--out: only Wavefront .obj is written (got '" + o.out + "')");
-  std::error_code ec;
-  if (!o.force && std::filesystem::exists(o.out, ec))
-    throw_usage_error("--out '" + o.out + "' exists; pass --force to overwrite it");
-}
 
 template <class Params>
 void apply_size(const MeshOutputOptions& o, Params& p) {
@@ -59,13 +50,13 @@ std::string reproducing_command(const char* generator, const Params& p, const st
 void write_and_report(const char* generator, const std::string& command, const geometry::TriangleMesh& mesh,
                       const MeshOutputOptions& o) {
   const Aabb3 box = mesh.bounds();
-  io::write_obj(o.out, mesh,
+  io::write_obj(o.file.out, mesh,
                 command + "\n" + std::to_string(mesh.triangle_count()) + " triangles, " +
                     std::to_string(mesh.vertices.size()) + " vertices; local ENU metres, z up");
   std::printf("%s: %zu triangles, %zu vertices\n", generator, mesh.triangle_count(), mesh.vertices.size());
   std::printf("bounds: x [%.3f, %.3f]  y [%.3f, %.3f]  z [%.3f, %.3f] m\n", box.min.x(), box.max.x(), box.min.y(),
               box.max.y(), box.min.z(), box.max.z());
-  std::printf("wrote %s\n", o.out.c_str());
+  std::printf("wrote %s\n", o.file.out.c_str());
 }
 
 template <class Params>
@@ -81,8 +72,7 @@ void add_common_options(CLI::App& sub, MeshOptions<Params>& o) {
                  "Target triangle count, " + std::to_string(geometry::kMinProceduralTriangles) + " … " +
                      std::to_string(geometry::kMaxProceduralTriangles) + " (the result is within ~1 %)")
       ->capture_default_str();
-  sub.add_option("--out", o.output.out, "Output .obj file (written atomically)")->required();
-  sub.add_flag("--force", o.output.force, "Overwrite --out when it exists");
+  add_mesh_output_options(&sub, o.output.file);
 }
 
 void setup_city(CLI::App& mesh) {
@@ -91,7 +81,7 @@ void setup_city(CLI::App& mesh) {
       "city", "Blocks of flat- and gable-roofed buildings with a few towers, separated by streets, on a ground plane");
   add_common_options(*sub, *o);
   sub->callback([o] {
-    check_output(o->output);
+    o->output.file.check();
     apply_size(o->output, o->params);
     const auto m = geometry::make_city(o->params);
     write_and_report("city", reproducing_command("city", o->params, ""), m, o->output);
@@ -105,7 +95,7 @@ void setup_mountains(CLI::App& mesh) {
   sub->add_option("--relief", o->params.relief_m, "Height difference lowest to highest point (m)")
       ->capture_default_str();
   sub->callback([o] {
-    check_output(o->output);
+    o->output.file.check();
     apply_size(o->output, o->params);
     const auto m = geometry::make_mountains(o->params);
     std::ostringstream extra;
@@ -120,7 +110,7 @@ void setup_plane(CLI::App& mesh) {
   auto* sub = mesh.add_subcommand("plane", "Flat plane z = 0, tessellated into near-square cells");
   add_common_options(*sub, *o);
   sub->callback([o] {
-    check_output(o->output);
+    o->output.file.check();
     apply_size(o->output, o->params);
     const auto m = geometry::make_plane(o->params);
     write_and_report("plane", reproducing_command("plane", o->params, ""), m, o->output);

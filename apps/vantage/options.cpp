@@ -3,6 +3,9 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <system_error>
+
 #include "vantage/core/error.hpp"
 
 namespace vantage::cli {
@@ -68,6 +71,18 @@ void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help
   app->add_option("--out", run.out, out_help)->required();
   app->add_option("--threads", run.threads, "Worker threads (default 0 = all cores)");
   app->add_flag("-q,--quiet", run.quiet, "Print only the result lines");
+}
+
+void MeshOutput::check() const {
+  if (std::filesystem::path(out).extension() != ".obj")
+    throw_usage_error("--out: only Wavefront .obj is written (got '" + out + "')");
+  std::error_code ec;
+  if (!force && std::filesystem::exists(out, ec)) throw_usage_error("--out '" + out + "' exists; pass --force to overwrite it");
+}
+
+void add_mesh_output_options(CLI::App* app, MeshOutput& output) {
+  app->add_option("--out", output.out, "Output .obj file (written atomically)")->required();
+  app->add_flag("--force", output.force, "Overwrite --out when it exists");
 }
 
 void add_hillshade_option(CLI::App* app, std::string& mode) {

@@ -42,6 +42,17 @@ struct Run {
   ThreadLimit limit;
   io::StagedDirectory out;
 };
+/// The .obj a `vantage mesh` command writes.
+struct MeshOutput {
+  std::string out;
+  bool force = false;
+  /// Fails before any work is done, so a refused run costs nothing: the file must end in .obj
+  /// and, without --force, must not exist (nothing a user has is overwritten without asking).
+  void check() const;
+};
+/// --out (required) and --force.
+void add_mesh_output_options(CLI::App* app, MeshOutput& output);
+
 /// --hillshade auto|on|off into `mode`.
 void add_hillshade_option(CLI::App* app, std::string& mode);
 /// The hillshade decision: "on", or "auto" on a DEM or prisms.

@@ -8,6 +8,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/io/area_geojson.hpp"
 #include "vantage/io/mesh.hpp"
+#include "vantage/site/footprint_scene.hpp"
 
 namespace vantage::site {
 
@@ -71,11 +72,7 @@ void load_dem(const SiteInputs& in, Site& site) {
     line += fmt::format(" (geographic {} warped to EPSG:{})", dem.reprojected_from, dem.reprojected_to_epsg);
   site.log.push_back(line);
   site.inputs.push_back(in.dem);
-  for (auto& p : site.obstacles) {
-    const double base = geometry::lowest_ground_under(dem.heights, p.footprint);
-    if (std::isnan(base)) throw Error(ErrorCategory::kInput, "obstacle " + p.source + " lies outside the DEM " + in.dem);
-    p.base_z_m = base;
-  }
+  stand_on_dem(site.obstacles, dem.heights, in.dem);
   // The DEM's own cells: coverage.tif then overlays the DEM cell for cell.
   if (!in.resolution_m && g.square_cells()) site.grid = SampleGrid{g.west_m, g.south_m, g.cell_x_m, g.width, g.height};
   site.scene.add_height_field(std::move(dem.heights));
