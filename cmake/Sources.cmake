@@ -21,16 +21,17 @@ set(VANTAGE_SOURCES
   src/io/input_text.cpp
   src/io/georeference.cpp
   src/io/georeference_sidecar.cpp
-  src/io/flight_plan.cpp
-  src/io/plan_mavlink.cpp
-  src/io/plan_zip.cpp
-  src/io/plan_qgc.cpp
-  src/io/plan_wpl.cpp
-  src/io/plan_kml.cpp
-  src/io/plan_dji.cpp
-  src/io/plan_litchi.cpp
-  src/io/plan_csv.cpp
-  src/io/plan_resolve.cpp
+  # io/flight_plan: one file per mission format, the dispatcher and the altitude resolution
+  src/io/flight_plan/flight_plan.cpp
+  src/io/flight_plan/mavlink.cpp
+  src/io/flight_plan/zip.cpp
+  src/io/flight_plan/qgc.cpp
+  src/io/flight_plan/wpl.cpp
+  src/io/flight_plan/kml.cpp
+  src/io/flight_plan/dji_wpml.cpp
+  src/io/flight_plan/litchi.cpp
+  src/io/flight_plan/local_csv.cpp
+  src/io/flight_plan/resolve.cpp
   # camera
   src/camera/cone.cpp
   # scene

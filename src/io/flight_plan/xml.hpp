@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "input_text.hpp"
+#include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io::detail {

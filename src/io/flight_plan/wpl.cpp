@@ -2,8 +2,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "input_text.hpp"
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
+#include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io::detail {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <ostream>
 
-#include "input_text.hpp"
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
+#include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
 

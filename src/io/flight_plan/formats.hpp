@@ -1,6 +1,6 @@
 #pragma once
-// Private: one reader and one writer per flight-plan format (plan_<format>.cpp), plus the
-// MAVLink, XML and ZIP helpers they share. flight_plan.cpp dispatches to them.
+// Private: one reader and one writer per flight-plan format (one file each in this folder),
+// plus the MAVLink, XML and ZIP helpers they share. flight_plan.cpp dispatches to them.
 #include <optional>
 #include <string>
 #include <utility>

@@ -1,7 +1,7 @@
 // MAVLink mission-item conventions shared by the QGC .plan and WPL readers and writers.
 #include <cmath>
 
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
 
 namespace vantage::io::detail {
 

@@ -4,8 +4,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "input_text.hpp"
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
+#include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io::detail {

@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io::detail {

@@ -3,8 +3,8 @@
 #include <map>
 #include <sstream>
 
-#include "input_text.hpp"
-#include "plan_formats.hpp"
+#include "io/flight_plan/formats.hpp"
+#include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io::detail {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "plan_formats.hpp"
-#include "plan_xml.hpp"
+#include "io/flight_plan/formats.hpp"
+#include "io/flight_plan/xml.hpp"
 
 namespace vantage::io::detail {
 namespace {
