@@ -23,7 +23,8 @@ find_package(OpenCVParts REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(spdlog REQUIRED)
+# fmt formats numbers in files and messages (GCC 12 has no std::format).
+find_package(fmt REQUIRED)
 find_package(GDAL REQUIRED)
 find_package(PROJ REQUIRED CONFIG)
 find_package(pugixml REQUIRED)
@@ -60,14 +61,14 @@ target_include_directories(vantage
 target_link_libraries(vantage
   PUBLIC Eigen3::Eigen
   PRIVATE vantage_warnings embree assimp::assimp TBB::tbb OpenCVParts::OpenCVParts NLopt::nlopt
-          nlohmann_json::nlohmann_json spdlog::spdlog GDAL::GDAL PROJ::proj pugixml::pugixml
+          nlohmann_json::nlohmann_json fmt::fmt GDAL::GDAL PROJ::proj pugixml::pugixml
           PkgConfig::LIBZIP CGAL::CGAL)
 
 add_executable(vantage_cli ${VANTAGE_CLI_SOURCES})
 set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage)
 target_link_libraries(vantage_cli PRIVATE vantage vantage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
-                                          spdlog::spdlog TBB::tbb)
+                                          fmt::fmt TBB::tbb)
 # bench --dem (apps/vantage/bench_dem.cpp) resamples with GDAL and times GDAL's own viewshed.
 target_link_libraries(vantage_cli PRIVATE GDAL::GDAL)
 target_compile_definitions(vantage_cli PRIVATE VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")

@@ -6,7 +6,7 @@ packages=(
   cmake make g++ pkg-config
   libembree-dev libassimp-dev libeigen3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libnlopt-cxx-dev libtbb-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
+  libnlopt-cxx-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   libgdal-dev libproj-dev libpugixml-dev libzip-dev
   libcgal-dev libgmp-dev libmpfr-dev

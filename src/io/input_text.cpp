@@ -1,5 +1,7 @@
 #include "input_text.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -11,9 +13,9 @@
 
 namespace vantage::io::detail {
 
-std::string read_file_bytes(const std::string& path) {
+std::string read_file_bytes(const std::string& path, std::string_view what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_io_error(path, "cannot open for reading");
+  if (!in) throw_io_error(path, "cannot open " + std::string(what));
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw_io_error(path, "read failed");
@@ -76,10 +78,9 @@ bool parse_number(std::string_view field, double& value) {
 }
 
 std::string format_number(double value) {
+  // fmt would write a negative NaN as "-nan", which not every reader takes.
   if (std::isnan(value)) return "nan";
-  char buf[64];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), value);
-  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+  return fmt::format("{}", value);
 }
 
 std::vector<std::string_view> lines_of(std::string_view text) {

@@ -6,8 +6,8 @@
 
 namespace vantage::io::detail {
 
-/// Whole file as bytes; throws kIo naming `path` when it cannot be read.
-std::string read_file_bytes(const std::string& path);
+/// Whole file as bytes; throws kIo "<path>: cannot open <what>" when it cannot be read.
+std::string read_file_bytes(const std::string& path, std::string_view what = "for reading");
 
 /// 1-based line number of byte `offset` in `text` (for parser errors that report offsets).
 long line_of_offset(std::string_view text, std::size_t offset);
@@ -26,7 +26,8 @@ std::vector<std::string_view> split_blanks(std::string_view s);
 /// Locale-independent number parsing of a whole field ("nan" accepted); false on junk.
 bool parse_number(std::string_view field, double& value);
 
-/// Shortest text that reads back to the same double; "nan" for NaN.
+/// Shortest text that reads back to the same double (fmt's `{}`: fixed notation from 1e-4 up
+/// to 1e16, else exponent); "nan" for NaN, "inf" / "-inf" for infinities.
 std::string format_number(double value);
 
 /// Lines of `text` without their terminators ('\n', "\r\n").

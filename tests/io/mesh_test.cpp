@@ -4,9 +4,12 @@
 
 #include <cstring>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/io/obj_writer.hpp"
 
 using namespace vantage;
 using vantage::testing::temp_dir;
@@ -48,6 +51,30 @@ TEST(MeshIo, ObjKeepsNationalGridPrecisionAndDropsDegenerates) {
   EXPECT_EQ(r.degenerate_dropped, 1u);  // f 1 2 4 has two identical corners
   EXPECT_DOUBLE_EQ(r.mesh.vertices[0].x(), 84616.471);
   EXPECT_DOUBLE_EQ(r.mesh.vertices[2].y(), 447424.005);
+}
+
+TEST(MeshIo, ObjWriterKeepsMillimetresAndHugeCoordinates) {
+  const auto dir = temp_dir("mesh_obj_write");
+  geometry::TriangleMesh mesh;
+  // 1e300 takes 305 characters at {:.3f}: the old 128-byte snprintf buffer was written past.
+  mesh.vertices = {Vec3(1e300, 0.0, 0.0), Vec3(1e300, 1.0, 0.0), Vec3(1e300, 0.0, -1.2345)};
+  mesh.triangles = {{0, 1, 2}};
+  const std::string path = dir + "/huge.obj";
+  io::write_obj(path, mesh, "two\nlines");
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[0], "# two");
+  EXPECT_EQ(lines[1], "# lines");
+  EXPECT_EQ(lines[2].size(), std::string("v ").size() + 305 + std::string(" 0.000 0.000").size());
+  EXPECT_EQ(lines[4].substr(lines[4].size() - 13), " 0.000 -1.234");  // 1.2345 is just below the tie
+  EXPECT_EQ(lines[5], "f 1 2 3");
+  const auto r = io::load_mesh(path);
+  ASSERT_EQ(r.mesh.vertices.size(), 3u);
+  EXPECT_EQ(r.mesh.vertices[0], Vec3(1e300, 0.0, 0.0));
+  EXPECT_EQ(r.mesh.vertices[2], Vec3(1e300, 0.0, -1.234));
 }
 
 TEST(MeshIo, ObjQuadsAreTriangulatedAndUpYIsRotated) {
