@@ -1,18 +1,15 @@
 #include "vantage/io/plan_resolve.hpp"
 
-#include <cmath>
-#include <cstdio>
+#include <fmt/format.h>
 
+#include "io/flight_plan/formats.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::io {
 namespace {
 
-std::string fixed(double v, int decimals = 2) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+// Centimetres: what a report line about heights needs.
+std::string fixed(double v) { return fmt::format("{:.2f}", v); }
 
 std::optional<double> surface_at(const SurfaceQuery& surface_z, double x, double y) {
   return surface_z ? surface_z(x, y) : std::nullopt;
@@ -48,23 +45,16 @@ std::string vertical_note(const Georeference& georef) {
          ", taken as AMSL; no geoid model applied";
 }
 
-}  // namespace
+// --- resolve_plan ---
 
-std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* georef, const SurfaceQuery& surface_z,
-                                   ResolveReport* report) {
-  ResolveReport local_report;
-  ResolveReport& rep = report ? *report : local_report;
-  rep = ResolveReport{};
-  rep.notes = plan.notes;
-  const std::string& file = plan.source_path;
-  const auto fail = [&](const std::string& message) { throw_input_error(file, 0, message); };
-
+// The plan-wide checks and notes, before any waypoint is placed.
+void check_plan_inputs(const FlightPlan& plan, const Georeference* georef, ResolveReport& rep) {
   bool geographic = false, terrain = false;
   for (const PlanItem& item : plan.items) {
     geographic = geographic || item.position == PositionKind::kGeographic;
     terrain = terrain || (item.has_position() && item.frame == AltitudeFrame::kAboveTerrain);
   }
-  if (geographic && !georef) fail(kNoCrs);
+  if (geographic && !georef) throw_input_error(plan.source_path, 0, kNoCrs);
   if (georef) {
     if (geographic) require_metric(*georef);
     rep.notes.push_back(vertical_note(*georef));
@@ -74,82 +64,251 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
         "above-terrain altitudes are resolved against the input's surface, not the terrain model "
         "the planner or autopilot used");
   }
-  const double origin_u = georef ? georef->origin().z() : 0.0;
+}
 
-  std::optional<double> home_z;
-  std::string home_text;
-  const auto home_height = [&](const std::string& label) {
-    if (home_z) return *home_z;
-    if (!plan.home) {
+// The home of a plan being audited, found on first use: only relative items need one, and a
+// plan without any must not fail for want of a home.
+class PlanHome {
+ public:
+  PlanHome(const FlightPlan& plan, const Georeference* georef, const SurfaceQuery& surface_z, ResolveReport& rep)
+      : plan_(plan), georef_(georef), surface_z_(surface_z), rep_(rep) {}
+
+  /// Local z of home; `label` names the waypoint that needs it in the error when there is none.
+  double z(const std::string& label) {
+    if (!z_) z_ = find(label);
+    return *z_;
+  }
+  /// Where z() came from, for the waypoint descriptions.
+  const std::string& text() const { return text_; }
+
+ private:
+  void fail(const std::string& message) const { throw_input_error(plan_.source_path, 0, message); }
+
+  double find(const std::string& label) {
+    if (!plan_.home) {
       fail("relative plan with no home: " + label +
            " is relative to home but the plan gives no home position; give the home/takeoff position");
     }
-    if (!georef) fail(kNoCrs);
-    const HomePosition& h = *plan.home;
-    Vec3 p = georef->local_from_wgs84(h.lat_deg, h.lon_deg, h.alt_amsl_m.value_or(0.0));
+    if (!georef_) fail(kNoCrs);
+    const HomePosition& h = *plan_.home;
+    Vec3 p = georef_->local_from_wgs84(h.lat_deg, h.lon_deg, h.alt_amsl_m.value_or(0.0));
     if (h.alt_amsl_m) {
-      rep.home_source = HomeSource::kPlan;
-      home_text = "z " + fixed(p.z()) + " from the plan's home, " + fixed(*h.alt_amsl_m) + " m AMSL";
+      rep_.home_source = HomeSource::kPlan;
+      text_ = "z " + fixed(p.z()) + " from the plan's home, " + fixed(*h.alt_amsl_m) + " m AMSL";
     } else {
-      const auto s = surface_at(surface_z, p.x(), p.y());
+      const auto s = surface_at(surface_z_, p.x(), p.y());
       if (!s) {
         fail("relative plan: the plan gives no home altitude and there is no surface under home (" + fixed(p.x()) +
              ", " + fixed(p.y()) + ")");
       }
       p.z() = *s;
-      rep.home_source = HomeSource::kSurface;
-      home_text = "z " + fixed(p.z()) + " of the surface under the plan's home";
+      rep_.home_source = HomeSource::kSurface;
+      text_ = "z " + fixed(p.z()) + " of the surface under the plan's home";
     }
-    rep.home_local = p;
-    home_z = p.z();
-    return *home_z;
-  };
+    rep_.home_local = p;
+    return p.z();
+  }
 
+  const FlightPlan& plan_;
+  const Georeference* georef_;
+  const SurfaceQuery& surface_z_;
+  ResolveReport& rep_;
+  std::optional<double> z_;
+  std::string text_;
+};
+
+// What one position item's altitude is added to, and the report line saying so. `xy` is the
+// item's local position (z unused).
+ResolvedAltitude resolve_altitude(const PlanItem& item, const Vec3& xy, const std::string& label, double origin_u,
+                                  PlanHome& home, const SurfaceQuery& surface_z, const std::string& file) {
+  ResolvedAltitude r;
+  r.frame = item.frame;
+  r.reference = reference_of(item.frame);
+  r.plan_altitude_m = item.altitude_m;
+  const std::string alt = fixed(item.altitude_m) + " m";
+  switch (item.frame) {
+    case AltitudeFrame::kAmsl:
+      r.base_z_m = -origin_u;
+      r.description = alt + " AMSL";
+      break;
+    case AltitudeFrame::kRelativeToHome:
+      r.base_z_m = home.z(label);
+      r.description = alt + " above home (" + home.text() + ")";
+      break;
+    case AltitudeFrame::kAboveTerrain:
+    case AltitudeFrame::kClampToGround: {
+      const bool clamp = item.frame == AltitudeFrame::kClampToGround;
+      const auto s = surface_at(surface_z, xy.x(), xy.y());
+      if (!s) {
+        throw_input_error(file, 0,
+                          label + ": no surface under (" + fixed(xy.x()) + ", " + fixed(xy.y()) + ") for an " +
+                              (clamp ? "clamp-to-ground" : "above-terrain") + " altitude");
+      }
+      r.base_z_m = *s;
+      r.description = clamp ? "on the surface (z " + fixed(*s) + "; the plan's altitude is ignored)"
+                            : alt + " above the surface (z " + fixed(*s) + ")";
+      break;
+    }
+    case AltitudeFrame::kLocal:
+      r.base_z_m = 0.0;
+      r.description = "local z " + fixed(item.altitude_m);
+      break;
+  }
+  return r;
+}
+
+// --- plan_from_waypoints ---
+
+AltitudeFrame usable_frame(AltitudeFrame f) { return f == AltitudeFrame::kClampToGround ? AltitudeFrame::kAmsl : f; }
+
+// Starts the exported plan from the template's home, notes and source; returns the indices of
+// the template's position items.
+std::vector<std::size_t> start_from_template(FlightPlan& out, const FlightPlan* template_plan) {
+  std::vector<std::size_t> positions;
+  if (!template_plan) return positions;
+  out.home = template_plan->home;
+  out.notes = template_plan->notes;
+  out.source_format = template_plan->source_format;
+  out.source_path = template_plan->source_path;
+  out.source_document = template_plan->source_document;
+  for (std::size_t i = 0; i < template_plan->items.size(); ++i) {
+    if (template_plan->items[i].has_position()) positions.push_back(i);
+  }
+  return positions;
+}
+
+// Fills out.items and returns the indices ("slots") that receive the waypoints, in order: the
+// template's items one for one when the counts match, else its prefix and suffix around new
+// NAV_WAYPOINT items.
+std::vector<std::size_t> lay_out_items(FlightPlan& out, const FlightPlan* template_plan,
+                                       const std::vector<std::size_t>& template_positions, std::size_t count,
+                                       const Georeference* georef) {
+  std::vector<std::size_t> slots;
+  if (template_plan && template_positions.size() == count) {
+    out.items = template_plan->items;
+    return template_positions;
+  }
+  AltitudeFrame new_item_frame = georef ? AltitudeFrame::kAmsl : AltitudeFrame::kLocal;
+  if (!template_positions.empty()) new_item_frame = usable_frame(template_plan->items[template_positions.front()].frame);
+  const auto& tpl_items = template_plan ? template_plan->items : std::vector<PlanItem>{};
+  const std::size_t first = template_positions.empty() ? tpl_items.size() : template_positions.front();
+  const std::size_t last = template_positions.empty() ? tpl_items.size() : template_positions.back() + 1;
+  out.items.assign(tpl_items.begin(), tpl_items.begin() + static_cast<std::ptrdiff_t>(first));
+  for (std::size_t k = 0; k < count; ++k) {
+    PlanItem item;
+    item.mav_command = detail::kMavCmdNavWaypoint;
+    item.frame = new_item_frame;
+    slots.push_back(out.items.size());
+    out.items.push_back(item);
+  }
+  out.items.insert(out.items.end(), tpl_items.begin() + static_cast<std::ptrdiff_t>(last), tpl_items.end());
+  return slots;
+}
+
+// The frame of each slot; lat/lon frames need a projected georeference.
+std::vector<AltitudeFrame> export_frames(const FlightPlan& out, const std::vector<std::size_t>& slots,
+                                         std::optional<AltitudeFrame> frame, const Georeference* georef) {
+  std::vector<AltitudeFrame> frames;
+  for (const std::size_t s : slots) {
+    const AltitudeFrame f = frame ? *frame : usable_frame(out.items[s].frame);
+    if (f != AltitudeFrame::kLocal) {
+      if (!georef) throw_usage_error("writing a lat/lon plan needs the input's CRS; give --crs/--origin");
+      require_metric(*georef);
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+// Local z of home for relative items: the plan's home (its altitude, else the surface under
+// it, which then becomes its altitude), else the surface under waypoint 1, set as home.
+double export_home_z(FlightPlan& out, const Vec3& first_waypoint, const Georeference& georef,
+                     const SurfaceQuery& surface_z) {
+  if (out.home) {
+    const HomePosition& h = *out.home;
+    const Vec3 p = georef.local_from_wgs84(h.lat_deg, h.lon_deg, h.alt_amsl_m.value_or(0.0));
+    if (h.alt_amsl_m) return p.z();
+    const auto s = surface_at(surface_z, p.x(), p.y());
+    if (!s) throw Error(ErrorCategory::kInput, "relative plan: no home altitude and no surface under home");
+    out.home->alt_amsl_m = georef.wgs84_from_local(Vec3(p.x(), p.y(), *s)).z();
+    return *s;
+  }
+  const Vec3& p0 = first_waypoint;
+  const auto s = surface_at(surface_z, p0.x(), p0.y());
+  if (!s) {
+    throw Error(ErrorCategory::kInput,
+                "relative plan with no home: no home in the template and no surface under waypoint 1 to take off from");
+  }
+  const Vec3 g = georef.wgs84_from_local(Vec3(p0.x(), p0.y(), *s));
+  out.home = HomePosition{g.x(), g.y(), g.z()};
+  out.notes.push_back("home set to the surface under waypoint 1 (z " + fixed(*s) + ")");
+  return *s;
+}
+
+// Writes waypoint `k` (0-based) into `item` in frame `f`.
+void place_waypoint(PlanItem& item, const Waypoint& w, std::size_t k, AltitudeFrame f, const Georeference* georef,
+                    double home_z, const SurfaceQuery& surface_z) {
+  item.frame = f;
+  item.yaw_deg = w.yaw_deg;
+  if (item.source_location.empty()) item.source_location = "waypoint " + std::to_string(k + 1);
+  double amsl_m = w.position.z();
+  if (f == AltitudeFrame::kLocal) {
+    item.position = PositionKind::kLocal;
+    item.x_m = w.position.x();
+    item.y_m = w.position.y();
+  } else {
+    const Vec3 g = georef->wgs84_from_local(w.position);
+    item.position = PositionKind::kGeographic;
+    item.lat_deg = g.x();
+    item.lon_deg = g.y();
+    amsl_m = g.z();
+  }
+  switch (f) {
+    case AltitudeFrame::kAmsl:
+      item.altitude_m = amsl_m;
+      break;
+    case AltitudeFrame::kRelativeToHome:
+      item.altitude_m = w.position.z() - home_z;
+      break;
+    case AltitudeFrame::kAboveTerrain: {
+      const auto s = surface_at(surface_z, w.position.x(), w.position.y());
+      if (!s) {
+        throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + ": no surface under (" +
+                                               fixed(w.position.x()) + ", " + fixed(w.position.y()) +
+                                               ") for an above-terrain altitude");
+      }
+      item.altitude_m = w.position.z() - *s;
+      break;
+    }
+    case AltitudeFrame::kLocal:
+    case AltitudeFrame::kClampToGround:
+      item.altitude_m = w.position.z();
+      break;
+  }
+}
+
+}  // namespace
+
+std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* georef, const SurfaceQuery& surface_z,
+                                   ResolveReport* report) {
+  ResolveReport local_report;
+  ResolveReport& rep = report ? *report : local_report;
+  rep = ResolveReport{};
+  rep.notes = plan.notes;
+  check_plan_inputs(plan, georef, rep);
+  const double origin_u = georef ? georef->origin().z() : 0.0;
+  PlanHome home(plan, georef, surface_z, rep);
   std::vector<Waypoint> out;
   for (std::size_t i = 0; i < plan.items.size(); ++i) {
     const PlanItem& item = plan.items[i];
     if (!item.has_position()) continue;
     const std::string label = "waypoint " + std::to_string(out.size() + 1) +
                               (item.source_location.empty() ? "" : " (" + item.source_location + ")");
-    Vec3 p;
-    if (item.position == PositionKind::kGeographic) {
-      p = georef->local_from_wgs84(item.lat_deg, item.lon_deg, item.altitude_m);
-    } else {
-      p = Vec3(item.x_m, item.y_m, 0.0);
-    }
-    ResolvedAltitude r;
+    Vec3 p = item.position == PositionKind::kGeographic
+                 ? georef->local_from_wgs84(item.lat_deg, item.lon_deg, item.altitude_m)
+                 : Vec3(item.x_m, item.y_m, 0.0);
+    ResolvedAltitude r = resolve_altitude(item, p, label, origin_u, home, surface_z, plan.source_path);
     r.item_index = i;
-    r.frame = item.frame;
-    r.reference = reference_of(item.frame);
-    r.plan_altitude_m = item.altitude_m;
-    const std::string alt = fixed(item.altitude_m) + " m";
-    switch (item.frame) {
-      case AltitudeFrame::kAmsl:
-        r.base_z_m = -origin_u;
-        r.description = alt + " AMSL";
-        break;
-      case AltitudeFrame::kRelativeToHome:
-        r.base_z_m = home_height(label);
-        r.description = alt + " above home (" + home_text + ")";
-        break;
-      case AltitudeFrame::kAboveTerrain:
-      case AltitudeFrame::kClampToGround: {
-        const auto s = surface_at(surface_z, p.x(), p.y());
-        if (!s) {
-          fail(label + ": no surface under (" + fixed(p.x()) + ", " + fixed(p.y()) + ") for an " +
-               (item.frame == AltitudeFrame::kClampToGround ? "clamp-to-ground" : "above-terrain") + " altitude");
-        }
-        r.base_z_m = *s;
-        r.description = item.frame == AltitudeFrame::kClampToGround
-                            ? "on the surface (z " + fixed(*s) + "; the plan's altitude is ignored)"
-                            : alt + " above the surface (z " + fixed(*s) + ")";
-        break;
-      }
-      case AltitudeFrame::kLocal:
-        r.base_z_m = 0.0;
-        r.description = "local z " + fixed(item.altitude_m);
-        break;
-    }
     p.z() = r.base_z_m + (item.frame == AltitudeFrame::kClampToGround ? 0.0 : item.altitude_m);
     Waypoint w;
     w.position = p;
@@ -158,7 +317,7 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
     out.push_back(w);
     rep.waypoints.push_back(std::move(r));
   }
-  if (out.empty()) fail("empty plan: no item with a position");
+  if (out.empty()) throw_input_error(plan.source_path, 0, "empty plan: no item with a position");
   return out;
 }
 
@@ -170,123 +329,19 @@ FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const Fli
     throw_usage_error("clamp-to-ground cannot hold a waypoint's height; choose AMSL, relative or above-terrain");
   }
   FlightPlan out;
-  std::vector<std::size_t> template_positions;
-  if (template_plan) {
-    out.home = template_plan->home;
-    out.notes = template_plan->notes;
-    out.source_format = template_plan->source_format;
-    out.source_path = template_plan->source_path;
-    out.source_document = template_plan->source_document;
-    for (std::size_t i = 0; i < template_plan->items.size(); ++i) {
-      if (template_plan->items[i].has_position()) template_positions.push_back(i);
-    }
-  }
-  const auto usable = [](AltitudeFrame f) { return f == AltitudeFrame::kClampToGround ? AltitudeFrame::kAmsl : f; };
-
-  // Items in output order; `slots` are those that receive the waypoints, in order.
-  std::vector<std::size_t> slots;
-  const bool one_for_one = template_plan && template_positions.size() == waypoints.size();
-  AltitudeFrame new_item_frame = georef ? AltitudeFrame::kAmsl : AltitudeFrame::kLocal;
-  if (!template_positions.empty()) new_item_frame = usable(template_plan->items[template_positions.front()].frame);
-  if (one_for_one) {
-    out.items = template_plan->items;
-    slots = template_positions;
-  } else {
-    const auto& tpl_items = template_plan ? template_plan->items : std::vector<PlanItem>{};
-    const std::size_t first = template_positions.empty() ? tpl_items.size() : template_positions.front();
-    const std::size_t last = template_positions.empty() ? tpl_items.size() : template_positions.back() + 1;
-    out.items.assign(tpl_items.begin(), tpl_items.begin() + static_cast<std::ptrdiff_t>(first));
-    for (std::size_t k = 0; k < waypoints.size(); ++k) {
-      PlanItem item;
-      item.mav_command = 16;  // MAV_CMD_NAV_WAYPOINT
-      item.frame = new_item_frame;
-      slots.push_back(out.items.size());
-      out.items.push_back(item);
-    }
-    out.items.insert(out.items.end(), tpl_items.begin() + static_cast<std::ptrdiff_t>(last), tpl_items.end());
-  }
-
-  std::vector<AltitudeFrame> frames;
-  bool any_relative = false;
-  for (const std::size_t s : slots) {
-    const AltitudeFrame f = frame ? *frame : usable(out.items[s].frame);
-    if (f != AltitudeFrame::kLocal) {
-      if (!georef) throw_usage_error("writing a lat/lon plan needs the input's CRS; give --crs/--origin");
-      require_metric(*georef);
-    }
-    any_relative = any_relative || f == AltitudeFrame::kRelativeToHome;
-    frames.push_back(f);
-  }
-
-  const auto no_surface = [&](std::size_t k, const Vec3& p, const std::string& why) {
-    throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + ": no surface under (" + fixed(p.x()) +
-                                           ", " + fixed(p.y()) + ") " + why);
-  };
+  const std::vector<std::size_t> template_positions = start_from_template(out, template_plan);
+  const std::vector<std::size_t> slots = lay_out_items(out, template_plan, template_positions, waypoints.size(), georef);
+  const std::vector<AltitudeFrame> frames = export_frames(out, slots, frame, georef);
   double home_z = 0.0;
-  if (any_relative) {
-    if (out.home) {
-      const HomePosition& h = *out.home;
-      const Vec3 p = georef->local_from_wgs84(h.lat_deg, h.lon_deg, h.alt_amsl_m.value_or(0.0));
-      if (h.alt_amsl_m) {
-        home_z = p.z();
-      } else {
-        const auto s = surface_at(surface_z, p.x(), p.y());
-        if (!s) throw Error(ErrorCategory::kInput, "relative plan: no home altitude and no surface under home");
-        home_z = *s;
-        out.home->alt_amsl_m = georef->wgs84_from_local(Vec3(p.x(), p.y(), *s)).z();
-      }
-    } else {
-      const Vec3& p0 = waypoints.front().position;
-      const auto s = surface_at(surface_z, p0.x(), p0.y());
-      if (!s) {
-        throw Error(
-            ErrorCategory::kInput,
-            "relative plan with no home: no home in the template and no surface under waypoint 1 to take off from");
-      }
-      home_z = *s;
-      const Vec3 g = georef->wgs84_from_local(Vec3(p0.x(), p0.y(), *s));
-      out.home = HomePosition{g.x(), g.y(), g.z()};
-      out.notes.push_back("home set to the surface under waypoint 1 (z " + fixed(*s) + ")");
+  for (const AltitudeFrame f : frames) {
+    // export_frames has checked that a lat/lon frame has its georeference.
+    if (f == AltitudeFrame::kRelativeToHome) {
+      home_z = export_home_z(out, waypoints.front().position, *georef, surface_z);
+      break;
     }
   }
-
   for (std::size_t k = 0; k < slots.size(); ++k) {
-    const Waypoint& w = waypoints[k];
-    PlanItem& item = out.items[slots[k]];
-    const AltitudeFrame f = frames[k];
-    item.frame = f;
-    item.yaw_deg = w.yaw_deg;
-    if (item.source_location.empty()) item.source_location = "waypoint " + std::to_string(k + 1);
-    double amsl_m = w.position.z();
-    if (f == AltitudeFrame::kLocal) {
-      item.position = PositionKind::kLocal;
-      item.x_m = w.position.x();
-      item.y_m = w.position.y();
-    } else {
-      const Vec3 g = georef->wgs84_from_local(w.position);
-      item.position = PositionKind::kGeographic;
-      item.lat_deg = g.x();
-      item.lon_deg = g.y();
-      amsl_m = g.z();
-    }
-    switch (f) {
-      case AltitudeFrame::kAmsl:
-        item.altitude_m = amsl_m;
-        break;
-      case AltitudeFrame::kRelativeToHome:
-        item.altitude_m = w.position.z() - home_z;
-        break;
-      case AltitudeFrame::kAboveTerrain: {
-        const auto s = surface_at(surface_z, w.position.x(), w.position.y());
-        if (!s) no_surface(k, w.position, "for an above-terrain altitude");
-        item.altitude_m = w.position.z() - *s;
-        break;
-      }
-      case AltitudeFrame::kLocal:
-      case AltitudeFrame::kClampToGround:
-        item.altitude_m = w.position.z();
-        break;
-    }
+    place_waypoint(out.items[slots[k]], waypoints[k], k, frames[k], georef, home_z, surface_z);
   }
   return out;
 }
