@@ -413,7 +413,7 @@ TEST(FlightPlan, BadInputNamesFileAndItemOrLine) {
                {"litchi.csv:3", "expected 3 columns, found 2"});
   expect_error(read("nolat.csv", "latitude,longitude,height\n46.5,7.9,60\n"),
                {"nolat.csv:1", "missing column 'altitude(m)' or 'altitude(ft)'"});
-  expect_error(read("local.csv", "x,y,z\n1,2,3\n4,5,high\n"), {"local.csv:3", "z is missing or not a number"});
+  expect_error(read("local.csv", "x,y,z\n1,2,3\n4,5,high\n"), {"local.csv:3", "z 'high' is not a number"});
   expect_error(read("junk.kmz", "not a zip at all"), {"junk.kmz"});
   expect_error(read("mystery.dat", "hello\nworld\n"), {"mystery.dat", "unknown flight-plan format"});
   expect_error([&] { read_flight_plan(dir + "/absent.plan"); }, {"absent.plan", "cannot open"});

@@ -1,63 +1,180 @@
 // Local CSV: x,y,z[,yaw] in the input's local frame (metres; yaw in degrees clockwise from
-// north). A header row is optional; '#' lines are comments.
+// north). The one reader of the format: `--plan f.csv` (read_flight_plan) and `--waypoints f.csv`
+// (read_waypoints_csv) both come here, so that one file gives one set of cameras.
+//
+// Accepted: a UTF-8 BOM, CRLF line ends, '#' comment lines and blank lines anywhere; one
+// separator per file (',', ';' or tab, told by the first row); an optional header on the first
+// row naming the columns (x, y, z, yaw in any order and case; other columns are ignored).
+// Without a header the columns are x, y, z and an optional yaw. Numbers are read
+// locale-independently (a decimal point, never a comma).
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <ostream>
 #include <sstream>
 
 #include "io/flight_plan/formats.hpp"
 #include "io/input_text.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/io/atomic_file.hpp"
+#include "vantage/io/plan_resolve.hpp"
+#include "vantage/io/waypoints_csv.hpp"
 
-namespace vantage::io::detail {
+namespace vantage::io {
+namespace detail {
+namespace {
+
+constexpr std::size_t kNoColumn = static_cast<std::size_t>(-1);
+constexpr std::array<std::string_view, 4> kColumnNames = {"x", "y", "z", "yaw"};
+constexpr std::size_t kYaw = 3;
+
+std::string separator_name(char sep) { return sep == '\t' ? "tab" : fmt::format("'{}'", sep); }
+
+/// How the rows of one file are laid out: fixed by its first row.
+struct CsvLayout {
+  char separator = ',';
+  std::array<std::size_t, 4> column = {0, 1, 2, 3};  ///< field index of x, y, z, yaw (kNoColumn: none)
+  long header_line = 0;                              ///< 0 without a header
+  std::size_t header_fields = 0;
+};
+
+// ';' or ',' where either splits the row; tab only when neither does, so that a tab next to a
+// comma is white space.
+char detect_separator(std::string_view row, const std::string& path, long line) {
+  const bool comma = row.find(',') != std::string_view::npos;
+  const bool semicolon = row.find(';') != std::string_view::npos;
+  if (comma && semicolon) throw_input_error(path, line, "mixes ',' and ';' separators; use one per file");
+  if (semicolon) return ';';
+  if (comma) return ',';
+  return row.find('\t') != std::string_view::npos ? '\t' : ',';
+}
+
+// A row split by another separator than the file's is refused rather than read as one field.
+void check_separator(std::string_view row, const CsvLayout& layout, const std::string& path, long line) {
+  for (const char other : {',', ';', '\t'}) {
+    if (other == layout.separator || (other == '\t' && layout.separator != '\t')) continue;
+    if (row.find(other) != std::string_view::npos) {
+      throw_input_error(path, line,
+                        "found " + separator_name(other) + " but the file's separator is " +
+                            separator_name(layout.separator) + " (numbers take a decimal point)");
+    }
+  }
+}
+
+std::vector<std::string_view> fields_of(std::string_view row, char separator) {
+  std::vector<std::string_view> fields = split(row, separator);
+  for (auto& f : fields) f = trim(f);
+  return fields;
+}
+
+bool is_header(const std::vector<std::string_view>& fields) {
+  double v = 0;
+  for (const auto f : fields) {
+    if (parse_number(f, v)) return false;
+  }
+  return true;
+}
+
+void map_header(const std::vector<std::string_view>& fields, CsvLayout& layout, const std::string& path, long line) {
+  layout.column.fill(kNoColumn);
+  for (std::size_t c = 0; c < fields.size(); ++c) {
+    const std::string name = to_lower(fields[c]);
+    for (std::size_t k = 0; k < kColumnNames.size(); ++k) {
+      if (name != kColumnNames[k]) continue;
+      if (layout.column[k] != kNoColumn) {
+        throw_input_error(path, line, "header names column '" + name + "' twice");
+      }
+      layout.column[k] = c;
+    }
+  }
+  for (std::size_t k = 0; k < kYaw; ++k) {
+    if (layout.column[k] == kNoColumn) {
+      throw_input_error(path, line, "header has no column '" + std::string(kColumnNames[k]) + "'");
+    }
+  }
+  layout.header_line = line;
+  layout.header_fields = fields.size();
+}
+
+// Positional columns without a header: x, y, z and an optional yaw.
+void check_width(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path,
+                 long line) {
+  const std::size_t n = fields.size();
+  if (layout.header_line > 0) {
+    if (n > layout.header_fields) {
+      throw_input_error(path, line,
+                        fmt::format("{} columns, but the header (line {}) names {}", n, layout.header_line,
+                                    layout.header_fields));
+    }
+    return;
+  }
+  if (n < 3) throw_input_error(path, line, fmt::format("expected x,y,z[,yaw], found {} columns", n));
+  if (n > 4) {
+    throw_input_error(path, line,
+                      fmt::format("too many columns: expected x,y,z[,yaw], found {} (a header row names extra ones)", n));
+  }
+}
+
+// The value of column `k`; nullopt when the row leaves it empty.
+std::optional<double> field_value(const std::vector<std::string_view>& fields, const CsvLayout& layout, std::size_t k,
+                                  const std::string& path, long line) {
+  const std::size_t c = layout.column[k];
+  if (c == kNoColumn || c >= fields.size() || fields[c].empty()) return std::nullopt;
+  const std::string name(kColumnNames[k]);
+  double v = 0;
+  if (!parse_number(fields[c], v)) {
+    throw_input_error(path, line, name + " '" + std::string(fields[c]) + "' is not a number");
+  }
+  if (!std::isfinite(v)) throw_input_error(path, line, name + " is not finite");
+  return v;
+}
+
+PlanItem read_row(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path,
+                  long line) {
+  check_width(fields, layout, path, line);
+  double xyz[3];
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto v = field_value(fields, layout, k, path, line);
+    if (!v) throw_input_error(path, line, std::string(kColumnNames[k]) + " is missing");
+    xyz[k] = *v;
+  }
+  PlanItem item;
+  item.position = PositionKind::kLocal;
+  item.frame = AltitudeFrame::kLocal;
+  item.x_m = xyz[0];
+  item.y_m = xyz[1];
+  item.altitude_m = xyz[2];
+  item.yaw_deg = field_value(fields, layout, kYaw, path, line);
+  item.source_location = "line " + std::to_string(line);
+  return item;
+}
+
+}  // namespace
 
 FlightPlan read_local_csv(const std::string& path, const std::string& text) {
   const auto lines = lines_of(strip_bom(text));
   FlightPlan plan;
-  std::size_t index[4] = {0, 1, 2, 3};  // x, y, z, yaw columns
-  bool has_yaw_column = true;
-  bool first = true;
+  std::optional<CsvLayout> layout;
   for (std::size_t n = 0; n < lines.size(); ++n) {
     const long line = static_cast<long>(n + 1);
     const auto row = trim(lines[n]);
     if (row.empty() || row.front() == '#') continue;
-    const auto fields = split(row, ',');
-    double probe = 0;
-    if (first && !parse_number(fields[0], probe)) {
-      // Header: map x, y, z, yaw by name.
-      const char* names[4] = {"x", "y", "z", "yaw"};
-      for (int k = 0; k < 4; ++k) {
-        std::size_t c = 0;
-        while (c < fields.size() && to_lower(trim(fields[c])) != names[k]) ++c;
-        if (c == fields.size() && k < 3)
-          throw_input_error(path, line, std::string("header has no column '") + names[k] + "'");
-        index[k] = c;
-      }
-      has_yaw_column = index[3] < fields.size();
-      first = false;
-      continue;
-    }
-    first = false;
-    if (fields.size() < 3)
-      throw_input_error(path, line, "expected x,y,z[,yaw], found " + std::to_string(fields.size()) + " columns");
-    PlanItem item;
-    item.position = PositionKind::kLocal;
-    item.frame = AltitudeFrame::kLocal;
-    double v[3];
-    const char* names[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      if (index[k] >= fields.size() || !parse_number(fields[index[k]], v[k])) {
-        throw_input_error(path, line, std::string(names[k]) + " is missing or not a number");
+    if (!layout) {
+      layout = CsvLayout{};
+      layout->separator = detect_separator(row, path, line);
+      const auto fields = fields_of(row, layout->separator);
+      if (is_header(fields)) {
+        map_header(fields, *layout, path, line);
+        continue;
       }
     }
-    item.x_m = v[0];
-    item.y_m = v[1];
-    item.altitude_m = v[2];
-    if (has_yaw_column && index[3] < fields.size() && !trim(fields[index[3]]).empty()) {
-      double yaw = 0;
-      if (!parse_number(fields[index[3]], yaw)) throw_input_error(path, line, "yaw is not a number");
-      item.yaw_deg = yaw;
-    }
-    item.source_location = "line " + std::to_string(line);
-    plan.items.push_back(std::move(item));
+    check_separator(row, *layout, path, line);
+    plan.items.push_back(read_row(fields_of(row, layout->separator), *layout, path, line));
   }
+  if (plan.items.empty()) throw_input_error(path, 0, "no waypoints in file");
   return plan;
 }
 
@@ -73,4 +190,27 @@ std::string write_local_csv(const FlightPlan& plan) {
   return out.str();
 }
 
-}  // namespace vantage::io::detail
+}  // namespace detail
+
+std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
+  FlightPlan plan = detail::read_local_csv(path, detail::read_file_bytes(path, "waypoint file"));
+  plan.source_path = path;
+  plan.source_format = PlanFormat::kLocalCsv;
+  // The same resolution as `--plan f.csv`: local z passes through, no georeference or surface.
+  return resolve_plan(plan, nullptr, {});
+}
+
+void write_waypoints_csv(const std::string& path, const std::vector<Waypoint>& wps) {
+  bool any_yaw = false;
+  for (const auto& w : wps) any_yaw = any_yaw || w.yaw_deg.has_value();
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << (any_yaw ? "x,y,z,yaw\n" : "x,y,z\n");
+    for (const auto& w : wps) {
+      fmt::print(out, "{:.3f},{:.3f},{:.3f}", w.position.x(), w.position.y(), w.position.z());
+      if (any_yaw) fmt::print(out, ",{:.2f}", w.yaw_deg.value_or(0.0));
+      out << '\n';
+    }
+  });
+}
+
+}  // namespace vantage::io
