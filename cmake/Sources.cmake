@@ -16,6 +16,7 @@ set(VANTAGE_SOURCES
   src/io/mesh.cpp
   src/io/dem.cpp
   src/io/obj_reader.cpp
+  src/io/geojson_polygon.cpp
   src/io/area_geojson.cpp
   src/io/input_text.cpp
   src/io/georeference.cpp
@@ -89,6 +90,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/georeference_test.cpp
   tests/io/flight_plan_test.cpp
   tests/io/waypoints_csv_test.cpp
+  tests/io/geojson_polygon_test.cpp
   tests/core/layering_test.cpp
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp

@@ -1,93 +1,44 @@
 #include "vantage/plan/obstacles.hpp"
 
-#include <nlohmann/json.hpp>
-
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <optional>
+#include <variant>
 
 #include "vantage/core/error.hpp"
+#include "vantage/io/geojson_polygon.hpp"
 
 namespace vantage::plan {
 
 namespace {
-using nlohmann::json;
-
-geometry::Ring parse_ring(const json& j, const std::string& path, const std::string& where) {
-  if (!j.is_array()) throw_input_error(path, 0, where + ": a ring must be an array of positions");
-  geometry::Ring ring;
-  for (const auto& p : j) {
-    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-      throw_input_error(path, 0, where + ": a position must be [x, y]");
-    const Vec2 v(p[0].get<double>(), p[1].get<double>());
-    if (!v.allFinite()) throw_input_error(path, 0, where + ": coordinate is not finite");
-    if (ring.empty() || ring.back() != v) ring.push_back(v);
-  }
-  if (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
-  if (ring.size() < 3) throw_input_error(path, 0, where + ": a ring needs at least three distinct points");
-  if (geometry::ring_self_intersects(ring)) throw_input_error(path, 0, where + ": ring intersects itself");
-  if (!(std::abs(geometry::signed_area(ring)) > 0.0)) throw_input_error(path, 0, where + ": ring has zero area");
-  return ring;
-}
-
-geometry::Polygon parse_polygon(const json& rings, const std::string& path, const std::string& where) {
-  if (!rings.is_array() || rings.empty()) throw_input_error(path, 0, where + ": polygon has no rings");
-  geometry::Polygon poly;
-  poly.outer = parse_ring(rings[0], path, where + " outer ring");
-  for (std::size_t k = 1; k < rings.size(); ++k)
-    poly.holes.push_back(parse_ring(rings[k], path, where + " hole " + std::to_string(k)));
-  return poly;
-}
 
 // A number, or a string that starts with one ("12", "12.5 m"), as OpenStreetMap tags are.
-std::optional<double> number_property(const json& props, const char* key, const std::string& path,
+std::optional<double> number_property(const io::GeoJsonProperties& props, const char* key, const std::string& path,
                                       const std::string& where) {
-  if (!props.contains(key) || props[key].is_null()) return std::nullopt;
-  const json& v = props[key];
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string()) {
-    const std::string s = v.get<std::string>();
+  const auto it = props.find(key);
+  if (it == props.end()) return std::nullopt;
+  if (const double* d = std::get_if<double>(&it->second)) return *d;
+  if (const std::string* s = std::get_if<std::string>(&it->second)) {
     char* end = nullptr;
-    const double d = std::strtod(s.c_str(), &end);
-    if (end != s.c_str()) return d;
+    const double d = std::strtod(s->c_str(), &end);
+    if (end != s->c_str()) return d;
   }
   throw_input_error(path, 0, where + ": property \"" + key + "\" is not a number");
 }
 
-double feature_height(const json& feature, const std::string& path, const std::string& where, double level_height_m) {
-  const json props = feature.contains("properties") && feature["properties"].is_object() ? feature["properties"] : json::object();
-  std::optional<double> h = number_property(props, "height", path, where);
+double feature_height(const io::GeoJsonFeature& feature, const std::string& path, double level_height_m) {
+  const std::string& where = feature.where;
+  std::optional<double> h = number_property(feature.properties, "height", path, where);
   if (!h) {
-    std::optional<double> levels = number_property(props, "levels", path, where);
-    if (!levels) levels = number_property(props, "building:levels", path, where);
+    std::optional<double> levels = number_property(feature.properties, "levels", path, where);
+    if (!levels) levels = number_property(feature.properties, "building:levels", path, where);
     if (levels) h = *levels * level_height_m;
   }
   if (!h) throw_input_error(path, 0, where + ": no \"height\" or \"levels\" property");
   if (!(*h > 0.0) || !std::isfinite(*h))
     throw_input_error(path, 0, where + ": height must be positive (got " + std::to_string(*h) + " m)");
   return *h;
-}
-
-void add_geometry(const json& g, double height, const std::string& path, const std::string& where,
-                  std::vector<geometry::Prism>& out) {
-  const std::string type = g.value("type", "");
-  auto add = [&](const json& rings, const std::string& w) {
-    geometry::Prism p;
-    p.footprint = parse_polygon(rings, path, w);
-    p.height_m = height;
-    p.source = w;
-    out.push_back(std::move(p));
-  };
-  if (type == "Polygon") {
-    add(g.value("coordinates", json()), where);
-  } else if (type == "MultiPolygon") {
-    const json& c = g.value("coordinates", json());
-    if (!c.is_array()) throw_input_error(path, 0, where + ": MultiPolygon without coordinates");
-    for (std::size_t k = 0; k < c.size(); ++k) add(c[k], where + " polygon " + std::to_string(k));
-  } else {
-    throw_input_error(path, 0, where + ": geometry type \"" + type + "\" is not a Polygon or MultiPolygon");
-  }
 }
 
 bool boxes_overlap(const geometry::Ring& a, const geometry::Ring& b) {
@@ -122,28 +73,21 @@ bool rings_meet(const geometry::Ring& a, const geometry::Ring& b) {
 
 std::vector<geometry::Prism> read_footprints_geojson(const std::string& path, double level_height_m) {
   if (!(level_height_m > 0.0)) throw_usage_error("--level-height must be positive");
-  std::ifstream in(path);
-  if (!in) throw_io_error(path, "cannot open footprints file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw_input_error(path, 0, std::string("malformed JSON: ") + e.what());
-  }
+  io::GeoJsonReadOptions options;
+  options.file_kind = "footprints file";
+  options.top_level_name = "feature 0";
+  options.require_features = "footprints must be a GeoJSON Feature or FeatureCollection (heights are properties)";
+  const io::GeoJsonDocument doc = io::read_geojson_polygons(path, options);
   std::vector<geometry::Prism> out;
-  auto feature = [&](const json& f, const std::string& where) {
-    if (!f.is_object() || f.value("type", "") != "Feature") throw_input_error(path, 0, where + ": expected a GeoJSON Feature");
-    if (!f.contains("geometry") || f["geometry"].is_null()) throw_input_error(path, 0, where + ": feature has no geometry");
-    add_geometry(f["geometry"], feature_height(f, path, where, level_height_m), path, where, out);
-  };
-  const std::string type = j.is_object() ? j.value("type", "") : "";
-  if (type == "FeatureCollection") {
-    if (!j.contains("features") || !j["features"].is_array()) throw_input_error(path, 0, "FeatureCollection without features");
-    for (std::size_t k = 0; k < j["features"].size(); ++k) feature(j["features"][k], "feature " + std::to_string(k));
-  } else if (type == "Feature") {
-    feature(j, "feature 0");
-  } else {
-    throw_input_error(path, 0, "footprints must be a GeoJSON Feature or FeatureCollection (heights are properties)");
+  for (const io::GeoJsonFeature& f : doc.features) {
+    const double height = feature_height(f, path, level_height_m);
+    for (const io::GeoJsonPolygon& p : f.polygons) {
+      geometry::Prism prism;
+      prism.footprint = p.polygon;
+      prism.height_m = height;
+      prism.source = p.where;
+      out.push_back(std::move(prism));
+    }
   }
   if (out.empty()) throw_input_error(path, 0, "no footprint polygon in the file");
   return out;

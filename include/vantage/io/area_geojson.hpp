@@ -10,7 +10,8 @@
 namespace vantage::io {
 
 /// Throws vantage::Error naming the file: malformed JSON, no polygon, rings with fewer than
-/// three distinct points, self-intersecting rings, non-finite coordinates.
+/// three distinct points, self-intersecting rings, non-finite coordinates (the checks of
+/// geojson_polygon.hpp, which parses the file).
 geometry::MultiPolygon read_area_geojson(const std::string& path);
 
 /// The same, with the CRS the file names in a (2008-style) `crs` member, e.g.

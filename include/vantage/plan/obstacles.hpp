@@ -14,9 +14,10 @@ namespace vantage::plan {
 /// Storey height used for `levels` (a common figure for residential buildings).
 inline constexpr double kDefaultLevelHeight_m = 3.0;
 
-/// Reads footprints. Throws vantage::Error (kInput) naming the file and feature: malformed JSON,
-/// no polygon, a ring with fewer than three points or that intersects itself, a feature without
-/// height or levels, a height ≤ 0; kIo when the file cannot be read.
+/// Reads footprints (parsed by io/geojson_polygon.hpp). Throws vantage::Error (kInput) naming
+/// the file and feature: malformed JSON, no polygon, a ring with fewer than three points or that
+/// intersects itself, a feature without height or levels, a height ≤ 0; kIo when the file
+/// cannot be read. Each prism's `source` names its feature ("feature 2", "feature 2 polygon 1").
 std::vector<geometry::Prism> read_footprints_geojson(const std::string& path,
                                                      double level_height_m = kDefaultLevelHeight_m);
 
