@@ -216,6 +216,74 @@ std::string saved(const pugi::xml_document& doc) {
   return out.str();
 }
 
+/// A Placemark for waypoint `index` with its position and its height under `height_tag`.
+pugi::xml_node add_placemark(pugi::xml_node folder, const PlanItem& item, int index, const char* height_tag) {
+  pugi::xml_node pm = folder.append_child("Placemark");
+  add_point(pm, item, index);
+  add_text(pm, height_tag, format_number(item.altitude_m));
+  return pm;
+}
+
+/// wpmz/template.kml: the route as DJI Pilot 2 edits it.
+std::string template_kml(const std::vector<const PlanItem*>& items) {
+  const std::string now_ms = std::to_string(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  pugi::xml_document tpl;
+  pugi::xml_node tdoc = new_document(tpl);
+  add_text(tdoc, "wpml:author", "vantage");
+  add_text(tdoc, "wpml:createTime", now_ms);
+  add_text(tdoc, "wpml:updateTime", now_ms);
+  add_mission_config(tdoc);
+  pugi::xml_node tfolder = tdoc.append_child("Folder");
+  add_text(tfolder, "wpml:templateType", "waypoint");
+  add_text(tfolder, "wpml:templateId", "0");
+  pugi::xml_node sys = tfolder.append_child("wpml:waylineCoordinateSysParam");
+  add_text(sys, "wpml:coordinateMode", "WGS84");
+  add_text(sys, "wpml:heightMode", "relativeToStartPoint");  // the only mode written (flight_plan.cpp)
+  add_text(tfolder, "wpml:autoFlightSpeed", "5");
+  add_text(tfolder, "wpml:globalHeight", format_number(items.front()->altitude_m));
+  add_text(tfolder, "wpml:gimbalPitchMode", "usePointSetting");
+  add_text(tfolder, "wpml:globalWaypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
+  add_text(tfolder, "wpml:globalUseStraightLine", "1");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const int index = static_cast<int>(i);
+    pugi::xml_node pm = add_placemark(tfolder, *items[i], index, "wpml:height");
+    add_text(pm, "wpml:useGlobalHeight", "0");
+    add_text(pm, "wpml:useGlobalSpeed", "1");
+    add_text(pm, "wpml:useGlobalHeadingParam", "0");
+    add_heading(pm, *items[i]);
+    add_text(pm, "wpml:useGlobalTurnParam", "1");
+    add_text(pm, "wpml:gimbalPitchAngle", "-90");
+    add_photo_action(pm, index);
+  }
+  return saved(tpl);
+}
+
+/// wpmz/waylines.wpml: the route as the aircraft executes it.
+std::string waylines_wpml(const std::vector<const PlanItem*>& items) {
+  pugi::xml_document way;
+  pugi::xml_node wdoc = new_document(way);
+  add_mission_config(wdoc);
+  pugi::xml_node wfolder = wdoc.append_child("Folder");
+  add_text(wfolder, "wpml:templateId", "0");
+  add_text(wfolder, "wpml:executeHeightMode", "relativeToStartPoint");
+  add_text(wfolder, "wpml:waylineId", "0");
+  add_text(wfolder, "wpml:autoFlightSpeed", "5");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const int index = static_cast<int>(i);
+    pugi::xml_node pm = add_placemark(wfolder, *items[i], index, "wpml:executeHeight");
+    add_text(pm, "wpml:waypointSpeed", "5");
+    add_heading(pm, *items[i]);
+    pugi::xml_node turn = pm.append_child("wpml:waypointTurnParam");
+    add_text(turn, "wpml:waypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
+    add_text(turn, "wpml:waypointTurnDampingDist", "0");
+    add_text(pm, "wpml:useStraightLine", "1");
+    add_photo_action(pm, index);
+  }
+  return saved(way);
+}
+
 }  // namespace
 
 FlightPlan read_dji_wpml(const std::string& path) {
@@ -236,69 +304,11 @@ FlightPlan read_dji_wpml(const std::string& path) {
 }
 
 void write_dji_wpml(const FlightPlan& plan, const std::string& tmp_path) {
-  const std::string now_ms = std::to_string(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count());
   std::vector<const PlanItem*> items;
   for (const PlanItem& item : plan.items) {
     if (item.has_position()) items.push_back(&item);
   }
-
-  pugi::xml_document tpl;
-  pugi::xml_node tdoc = new_document(tpl);
-  add_text(tdoc, "wpml:author", "vantage");
-  add_text(tdoc, "wpml:createTime", now_ms);
-  add_text(tdoc, "wpml:updateTime", now_ms);
-  add_mission_config(tdoc);
-  pugi::xml_node tfolder = tdoc.append_child("Folder");
-  add_text(tfolder, "wpml:templateType", "waypoint");
-  add_text(tfolder, "wpml:templateId", "0");
-  pugi::xml_node sys = tfolder.append_child("wpml:waylineCoordinateSysParam");
-  add_text(sys, "wpml:coordinateMode", "WGS84");
-  add_text(sys, "wpml:heightMode", "relativeToStartPoint");  // the only mode written (flight_plan.cpp)
-  add_text(tfolder, "wpml:autoFlightSpeed", "5");
-  add_text(tfolder, "wpml:globalHeight", format_number(items.front()->altitude_m));
-  add_text(tfolder, "wpml:gimbalPitchMode", "usePointSetting");
-  add_text(tfolder, "wpml:globalWaypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
-  add_text(tfolder, "wpml:globalUseStraightLine", "1");
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const PlanItem& item = *items[i];
-    const int index = static_cast<int>(i);
-    pugi::xml_node pm = tfolder.append_child("Placemark");
-    add_point(pm, item, index);
-    add_text(pm, "wpml:height", format_number(item.altitude_m));
-    add_text(pm, "wpml:useGlobalHeight", "0");
-    add_text(pm, "wpml:useGlobalSpeed", "1");
-    add_text(pm, "wpml:useGlobalHeadingParam", "0");
-    add_heading(pm, item);
-    add_text(pm, "wpml:useGlobalTurnParam", "1");
-    add_text(pm, "wpml:gimbalPitchAngle", "-90");
-    add_photo_action(pm, index);
-  }
-
-  pugi::xml_document way;
-  pugi::xml_node wdoc = new_document(way);
-  add_mission_config(wdoc);
-  pugi::xml_node wfolder = wdoc.append_child("Folder");
-  add_text(wfolder, "wpml:templateId", "0");
-  add_text(wfolder, "wpml:executeHeightMode", "relativeToStartPoint");
-  add_text(wfolder, "wpml:waylineId", "0");
-  add_text(wfolder, "wpml:autoFlightSpeed", "5");
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const PlanItem& item = *items[i];
-    const int index = static_cast<int>(i);
-    pugi::xml_node pm = wfolder.append_child("Placemark");
-    add_point(pm, item, index);
-    add_text(pm, "wpml:executeHeight", format_number(item.altitude_m));
-    add_text(pm, "wpml:waypointSpeed", "5");
-    add_heading(pm, item);
-    pugi::xml_node turn = pm.append_child("wpml:waypointTurnParam");
-    add_text(turn, "wpml:waypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");
-    add_text(turn, "wpml:waypointTurnDampingDist", "0");
-    add_text(pm, "wpml:useStraightLine", "1");
-    add_photo_action(pm, index);
-  }
-  write_zip(tmp_path, {{kTemplateEntry, saved(tpl)}, {kWaylinesEntry, saved(way)}});
+  write_zip(tmp_path, {{kTemplateEntry, template_kml(items)}, {kWaylinesEntry, waylines_wpml(items)}});
 }
 
 }  // namespace vantage::io::detail

@@ -12,6 +12,19 @@
 namespace vantage::io {
 namespace {
 
+// The CLI's names of the formats, and the one other name each may go by.
+struct FormatName {
+  PlanFormat format;
+  std::string_view name;
+  std::string_view alias;
+};
+constexpr FormatName kFormatNames[] = {
+    {PlanFormat::kQgcPlan, "qgc", "plan"},  {PlanFormat::kWpl, "wpl", "waypoints"},
+    {PlanFormat::kKml, "kml", ""},          {PlanFormat::kKmz, "kmz", ""},
+    {PlanFormat::kLitchiCsv, "litchi", ""}, {PlanFormat::kDjiWpml, "wpml", "dji"},
+    {PlanFormat::kLocalCsv, "csv", "local"},
+};
+
 std::string extension_of(const std::string& path) {
   return detail::to_lower(std::filesystem::path(path).extension().string());
 }
@@ -88,32 +101,15 @@ PlanFormat detect_plan_format(const std::string& path) {
 
 std::optional<PlanFormat> plan_format_from_name(std::string_view name) {
   const std::string n = detail::to_lower(name);
-  if (n == "qgc" || n == "plan") return PlanFormat::kQgcPlan;
-  if (n == "wpl" || n == "waypoints") return PlanFormat::kWpl;
-  if (n == "kml") return PlanFormat::kKml;
-  if (n == "kmz") return PlanFormat::kKmz;
-  if (n == "litchi") return PlanFormat::kLitchiCsv;
-  if (n == "wpml" || n == "dji") return PlanFormat::kDjiWpml;
-  if (n == "csv" || n == "local") return PlanFormat::kLocalCsv;
+  for (const FormatName& f : kFormatNames) {
+    if (n == f.name || (!f.alias.empty() && n == f.alias)) return f.format;
+  }
   return std::nullopt;
 }
 
 std::string_view plan_format_name(PlanFormat format) {
-  switch (format) {
-    case PlanFormat::kQgcPlan:
-      return "qgc";
-    case PlanFormat::kWpl:
-      return "wpl";
-    case PlanFormat::kKml:
-      return "kml";
-    case PlanFormat::kKmz:
-      return "kmz";
-    case PlanFormat::kLitchiCsv:
-      return "litchi";
-    case PlanFormat::kDjiWpml:
-      return "wpml";
-    case PlanFormat::kLocalCsv:
-      return "csv";
+  for (const FormatName& f : kFormatNames) {
+    if (f.format == format) return f.name;
   }
   return "?";
 }
