@@ -1,6 +1,7 @@
 // Litchi Mission Hub CSV: columns mapped by header name, units from the suffix; notes §3.5.
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "io/flight_plan/formats.hpp"
@@ -11,6 +12,41 @@ namespace vantage::io::detail {
 namespace {
 constexpr double kMetresPerFoot = 0.3048;
 constexpr int kActionSlots = 15;  // actiontype1 … actiontype15
+
+// Columns of a Litchi header row, found by name.
+struct LitchiColumns {
+  std::size_t lat = 0, lon = 0, alt = 0;
+  double alt_scale = 1.0;  // feet to metres for altitude(ft)
+  std::optional<std::size_t> heading, mode;
+};
+
+LitchiColumns litchi_columns(const std::vector<std::string_view>& header, const std::string& path, long header_line) {
+  std::map<std::string, std::size_t> column;
+  for (std::size_t c = 0; c < header.size(); ++c) column[to_lower(trim(header[c]))] = c;
+  const auto require = [&](const std::string& name) {
+    const auto it = column.find(name);
+    if (it == column.end()) throw_input_error(path, header_line, "missing column '" + name + "'");
+    return it->second;
+  };
+  const auto find_column = [&](const std::string& name) -> std::optional<std::size_t> {
+    const auto it = column.find(name);
+    return it == column.end() ? std::nullopt : std::optional<std::size_t>(it->second);
+  };
+  LitchiColumns cols;
+  cols.lat = require("latitude");
+  cols.lon = require("longitude");
+  if (const auto m = find_column("altitude(m)")) {
+    cols.alt = *m;
+  } else if (const auto ft = find_column("altitude(ft)")) {
+    cols.alt = *ft;
+    cols.alt_scale = kMetresPerFoot;
+  } else {
+    throw_input_error(path, header_line, "missing column 'altitude(m)' or 'altitude(ft)'");
+  }
+  cols.heading = find_column("heading(deg)");
+  cols.mode = find_column("altitudemode");
+  return cols;
+}
 }  // namespace
 
 FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
@@ -18,29 +54,8 @@ FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
   std::size_t n = 0;
   while (n < lines.size() && trim(lines[n]).empty()) ++n;
   if (n == lines.size()) throw_input_error(path, 0, "empty file");
-  const long header_line = static_cast<long>(n + 1);
-  std::map<std::string, std::size_t> column;
   const auto header = split(lines[n], ',');
-  for (std::size_t c = 0; c < header.size(); ++c) column[to_lower(trim(header[c]))] = c;
-  const auto require = [&](const std::string& name) {
-    const auto it = column.find(name);
-    if (it == column.end()) throw_input_error(path, header_line, "missing column '" + name + "'");
-    return it->second;
-  };
-  const std::size_t lat_col = require("latitude");
-  const std::size_t lon_col = require("longitude");
-  double alt_scale = 1.0;
-  std::size_t alt_col = 0;
-  if (column.count("altitude(m)")) {
-    alt_col = column["altitude(m)"];
-  } else if (column.count("altitude(ft)")) {
-    alt_col = column["altitude(ft)"];
-    alt_scale = kMetresPerFoot;
-  } else {
-    throw_input_error(path, header_line, "missing column 'altitude(m)' or 'altitude(ft)'");
-  }
-  const auto heading_it = column.find("heading(deg)");
-  const auto mode_it = column.find("altitudemode");
+  const LitchiColumns cols = litchi_columns(header, path, static_cast<long>(n + 1));
 
   FlightPlan plan;
   for (++n; n < lines.size(); ++n) {
@@ -61,20 +76,20 @@ FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
     };
     PlanItem item;
     item.position = PositionKind::kGeographic;
-    item.lat_deg = number(lat_col);
-    item.lon_deg = number(lon_col);
+    item.lat_deg = number(cols.lat);
+    item.lon_deg = number(cols.lon);
     if (std::abs(item.lat_deg) > 90.0 || std::abs(item.lon_deg) > 180.0) {
       throw_input_error(path, line, "latitude/longitude out of range");
     }
-    item.altitude_m = number(alt_col) * alt_scale;
+    item.altitude_m = number(cols.alt) * cols.alt_scale;
     // altitudemode 0: relative to the takeoff point; 1: above ground.
-    const double mode = mode_it == column.end() ? 0.0 : number(mode_it->second);
+    const double mode = cols.mode ? number(*cols.mode) : 0.0;
     item.frame = mode == 1.0 ? AltitudeFrame::kAboveTerrain : AltitudeFrame::kRelativeToHome;
-    if (heading_it != column.end()) item.yaw_deg = number(heading_it->second);
+    if (cols.heading) item.yaw_deg = number(*cols.heading);
     item.source_location = "line " + std::to_string(line);
     plan.items.push_back(std::move(item));
   }
-  if (heading_it != column.end()) {
+  if (cols.heading) {
     plan.notes.push_back("Litchi headings apply only in custom heading mode, which the CSV does not record");
   }
   return plan;
