@@ -23,6 +23,7 @@ find_package(OpenCVParts REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# fmt formats numbers in files and messages (GCC 12 has no std::format).
 find_package(fmt REQUIRED)
 find_package(GDAL REQUIRED)
 find_package(PROJ REQUIRED CONFIG)
