@@ -114,26 +114,27 @@ void write_samples_csv(const std::string& path, const coverage::Target& t, const
   });
 }
 
+namespace {
+using A = AuditSummary;
+const std::vector<detail::Key<A>> kSummaryKeys = {
+    {"coverage", &A::coverage},       {"covered_area_m2", &A::covered_area_m2},
+    {"target_area_m2", &A::target_area_m2}, {"cameras", &A::cameras},
+    {"mode", &A::mode},               {"samples", &A::samples},
+    {"resolution_m", &A::resolution_m}, {"hole_count", &A::hole_count},
+    {"unsafe_legs", &A::unsafe_legs}, {"rays_cast", &A::rays_cast},
+    {"seconds", &A::seconds},
+};
+}  // namespace
+
 AuditSummary read_coverage_json(const std::string& path) {
   const nlohmann::json j = detail::read_json_file(path);
-  using detail::field;
   AuditSummary a;
-  a.coverage = field(j, "coverage", a.coverage, path);
-  a.covered_area_m2 = field(j, "covered_area_m2", a.covered_area_m2, path);
-  a.target_area_m2 = field(j, "target_area_m2", a.target_area_m2, path);
-  a.cameras = field(j, "cameras", a.cameras, path);
-  a.mode = field(j, "mode", a.mode, path);
-  a.samples = field(j, "samples", a.samples, path);
-  a.resolution_m = field(j, "resolution_m", a.resolution_m, path);
+  detail::get_keys(j, a, kSummaryKeys, path);
   if (j.contains("gsd_cm")) {
-    a.gsd_median_cm = field(j["gsd_cm"], "median", a.gsd_median_cm, path);
-    a.gsd_p95_cm = field(j["gsd_cm"], "p95", a.gsd_p95_cm, path);
+    a.gsd_median_cm = detail::field(j["gsd_cm"], "median", a.gsd_median_cm, path);
+    a.gsd_p95_cm = detail::field(j["gsd_cm"], "p95", a.gsd_p95_cm, path);
   }
-  a.hole_count = field(j, "hole_count", a.hole_count, path);
   if (j.contains("legs") && j["legs"].is_array()) a.legs = j["legs"].size();
-  a.unsafe_legs = field(j, "unsafe_legs", a.unsafe_legs, path);
-  a.rays_cast = field(j, "rays_cast", a.rays_cast, path);
-  a.seconds = field(j, "seconds", a.seconds, path);
   return a;
 }
 

@@ -96,16 +96,20 @@ ordered_json violations_json(const std::vector<optimize::Violation>& vs) {
   return a;
 }
 
+using F = PlanFigures;
+const std::vector<detail::Key<F>> kFigureKeys = {
+    {"coverage", &F::coverage},
+    {"covered_area_m2", &F::covered_area_m2},
+    {"mean_height_above_surface_m", &F::mean_height_above_surface_m},
+    {"max_height_above_surface_m", &F::max_height_above_surface_m},
+    {"mean_gsd_cm", &F::mean_gsd_cm},
+    {"gsd_ratio", &F::gsd_ratio},
+    {"constraint_violations", &F::constraint_violations},
+};
+
 PlanFigures figures_from_json(const json& j, const std::string& path) {
-  using detail::field;
   PlanFigures f;
-  f.coverage = field(j, "coverage", f.coverage, path);
-  f.covered_area_m2 = field(j, "covered_area_m2", f.covered_area_m2, path);
-  f.mean_height_above_surface_m = field(j, "mean_height_above_surface_m", f.mean_height_above_surface_m, path);
-  f.max_height_above_surface_m = field(j, "max_height_above_surface_m", f.max_height_above_surface_m, path);
-  f.mean_gsd_cm = field(j, "mean_gsd_cm", f.mean_gsd_cm, path);
-  f.gsd_ratio = field(j, "gsd_ratio", f.gsd_ratio, path);
-  f.constraint_violations = field(j, "constraint_violations", f.constraint_violations, path);
+  detail::get_keys(j, f, kFigureKeys, path);
   return f;
 }
 
