@@ -5,18 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "bench.hpp"
 #include "bench_support.hpp"
+#include "vantage/core/rng.hpp"
 #include "vantage/plan/set_cover.hpp"
 
 namespace vantage::bench {
 
 namespace {
-
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 struct Shadow {
   double angle0, width, from_r2;  // sector [angle0, angle0 + width) beyond radius² from_r2
@@ -32,10 +30,10 @@ struct Footprint {
   std::vector<Shadow> shadows;
 };
 
-void draw_footprint(std::mt19937_64& rng, int side, Footprint& fp) {
+void draw_footprint(MtRng& rng, int side, Footprint& fp) {
   double wsum = 0.0;
   for (double r : kRadiiCells) wsum += 1.0 / (r * r);
-  double u = unit(rng) * wsum;
+  double u = rng.uniform01() * wsum;
   fp.radius = kRadiiCells[3];
   for (double r : kRadiiCells) {
     u -= 1.0 / (r * r);
@@ -44,13 +42,13 @@ void draw_footprint(std::mt19937_64& rng, int side, Footprint& fp) {
       break;
     }
   }
-  fp.cx = unit(rng) * side;
-  fp.cy = unit(rng) * side;
+  fp.cx = rng.uniform01() * side;
+  fp.cy = rng.uniform01() * side;
   fp.shadows.clear();
-  const int occluders = static_cast<int>(unit(rng) * 4.0);
+  const int occluders = static_cast<int>(rng.uniform01() * 4.0);
   for (int k = 0; k < occluders; ++k) {
-    const double d = (0.2 + 0.6 * unit(rng)) * fp.radius;
-    fp.shadows.push_back({unit(rng) * 2.0 * M_PI, 0.15 + 0.35 * unit(rng), d * d});
+    const double d = (0.2 + 0.6 * rng.uniform01()) * fp.radius;
+    fp.shadows.push_back({rng.uniform01() * 2.0 * M_PI, 0.15 + 0.35 * rng.uniform01(), d * d});
   }
 }
 
@@ -87,7 +85,7 @@ void visible_runs(const Footprint& fp, int side, std::vector<plan::IdRun>& runs)
 }
 
 plan::RunSets synthetic_sets(const SetCoverBenchOptions& o) {
-  std::mt19937_64 rng(o.seed);
+  MtRng rng(o.seed);
   plan::RunSets sets;
   Footprint fp;
   std::vector<plan::IdRun> runs;

@@ -9,6 +9,8 @@
 #include <system_error>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "commands.hpp"
 #include "options.hpp"
 #include "vantage/core/error.hpp"
@@ -53,10 +55,10 @@ void write_and_report(const char* generator, const std::string& command, const g
   io::write_obj(o.file.out, mesh,
                 command + "\n" + std::to_string(mesh.triangle_count()) + " triangles, " +
                     std::to_string(mesh.vertices.size()) + " vertices; local ENU metres, z up");
-  std::printf("%s: %zu triangles, %zu vertices\n", generator, mesh.triangle_count(), mesh.vertices.size());
-  std::printf("bounds: x [%.3f, %.3f]  y [%.3f, %.3f]  z [%.3f, %.3f] m\n", box.min.x(), box.max.x(), box.min.y(),
+  fmt::print("{}: {} triangles, {} vertices\n", generator, mesh.triangle_count(), mesh.vertices.size());
+  fmt::print("bounds: x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]  z [{:.3f}, {:.3f}] m\n", box.min.x(), box.max.x(), box.min.y(),
               box.max.y(), box.min.z(), box.max.z());
-  std::printf("wrote %s\n", o.file.out.c_str());
+  fmt::print("wrote {}\n", o.file.out);
 }
 
 template <class Params>

@@ -1,6 +1,8 @@
 // vantage report: an HTML page over a directory of results (audits, optimisations, plans).
 #include <cstdio>
 
+#include <fmt/core.h>
+
 #include "commands.hpp"
 #include "vantage/report/html_report.hpp"
 
@@ -17,7 +19,7 @@ void setup_report(CLI::App& app) {
   sub->add_option("--title", opt->title, "Page title");
   sub->callback([opt]() {
     const std::size_t n = report::write_html_report(opt->dir, opt->title);
-    std::printf("wrote %s/index.html (%zu results)\n", opt->dir.c_str(), n);
+    fmt::print("wrote {}/index.html ({} results)\n", opt->dir, n);
   });
 }
 

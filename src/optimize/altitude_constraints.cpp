@@ -1,5 +1,7 @@
 #include "vantage/optimize/altitude_constraints.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,12 +25,6 @@ constexpr double kMinClearanceStepM = 0.05;
 // Point queries search this far beyond c2: farther surfaces only let the walk take longer steps,
 // while the query cost grows with the radius.
 constexpr double kClearanceProbeM = 20.0;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double ceil_mm(double z) { return std::ceil(z * 1000.0 - 1e-6) / 1000.0; }
 double floor_mm(double z) { return std::floor(z * 1000.0 + 1e-6) / 1000.0; }
@@ -76,15 +72,15 @@ std::string Violation::message() const {
   const std::string w = "waypoint " + std::to_string(waypoint + 1) + ": ";
   switch (kind) {
     case Kind::kBelowMin:
-      return w + "altitude " + fmt("%.3f", value_m) + " m below --zmin " + fmt("%g", limit_m) + " m";
+      return w + "altitude " + fmt::format("{:.3f}", value_m) + " m below --zmin " + fmt::format("{:g}", limit_m) + " m";
     case Kind::kAboveMax:
-      return w + "altitude " + fmt("%.3f", value_m) + " m above --zmax " + fmt("%g", limit_m) + " m";
+      return w + "altitude " + fmt::format("{:.3f}", value_m) + " m above --zmax " + fmt::format("{:g}", limit_m) + " m";
     case Kind::kClearance:
-      return w + "clearance " + fmt("%.3f", value_m) + " m from the nearest surface < --clearance " +
-             fmt("%g", limit_m) + " m";
+      return w + "clearance " + fmt::format("{:.3f}", value_m) + " m from the nearest surface < --clearance " +
+             fmt::format("{:g}", limit_m) + " m";
     case Kind::kSeparation:
-      return w + "distance " + fmt("%.3f", value_m) + " m to waypoint " + std::to_string(other.value_or(0) + 1) +
-             " < --separation " + fmt("%g", limit_m) + " m";
+      return w + "distance " + fmt::format("{:.3f}", value_m) + " m to waypoint " + std::to_string(other.value_or(0) + 1) +
+             " < --separation " + fmt::format("{:g}", limit_m) + " m";
   }
   return w;
 }
@@ -100,8 +96,8 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
   feasible_.resize(n);
   const double scene_floor = scene.bounds().min.z();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string name = "waypoint " + std::to_string(i + 1) + " (x " + fmt("%.2f", xy_[i].x()) + ", y " +
-                             fmt("%.2f", xy_[i].y()) + ")";
+    const std::string name = "waypoint " + std::to_string(i + 1) + " (x " + fmt::format("{:.2f}", xy_[i].x()) + ", y " +
+                             fmt::format("{:.2f}", xy_[i].y()) + ")";
     if (!std::isfinite(xy_[i].x()) || !std::isfinite(xy_[i].y()))
       throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(i + 1) + " has a non-finite position");
     const auto top = scene.top_surface(xy_[i].x(), xy_[i].y());
@@ -117,11 +113,11 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
       push_interval(mm, ceil_mm(iv.lo), floor_mm(iv.hi));
     if (mm.empty()) {
       if (params_.clearance_m > 0.0)
-        throw Error(ErrorCategory::kInput, name + ": no altitude in z " + fmt("%.2f", lo_z_[i]) + ".." +
-                                               fmt("%.2f", hi_z_[i]) + " keeps --clearance " +
-                                               fmt("%g", params_.clearance_m) + " m from every surface");
-      throw Error(ErrorCategory::kInput, name + ": its altitude range z " + fmt("%.4f", lo_z_[i]) + ".." +
-                                             fmt("%.4f", hi_z_[i]) + " holds no whole millimetre");
+        throw Error(ErrorCategory::kInput, name + ": no altitude in z " + fmt::format("{:.2f}", lo_z_[i]) + ".." +
+                                               fmt::format("{:.2f}", hi_z_[i]) + " keeps --clearance " +
+                                               fmt::format("{:g}", params_.clearance_m) + " m from every surface");
+      throw Error(ErrorCategory::kInput, name + ": its altitude range z " + fmt::format("{:.4f}", lo_z_[i]) + ".." +
+                                             fmt::format("{:.4f}", hi_z_[i]) + " holds no whole millimetre");
     }
     feasible_[i] = std::move(mm);
   }

@@ -1,5 +1,7 @@
 #include "vantage/optimize/altitude_params.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -9,11 +11,7 @@
 namespace vantage::optimize {
 
 namespace {
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return fmt::format("{:g}", v); }
 }  // namespace
 
 void AltitudeParams::validate() const {

@@ -1,5 +1,7 @@
 #include "vantage/plan/art_gallery.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -305,10 +307,9 @@ void emit_waypoints(const GuardSet& guards_in, const ArtGalleryParams& params, A
     w.reach_m = g.reach;
     w.clamped = g.z > params.zmax_m;
     if (w.clamped) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "waypoint at (%.2f, %.2f) needs z %.2f m > zmax %.2f m; clamped, so it may not see its whole fan",
-                    xy.first, xy.second, params.datum_z_m + g.z, params.datum_z_m + params.zmax_m);
-      result.warnings.emplace_back(buf);
+      result.warnings.push_back(fmt::format("waypoint at ({:.2f}, {:.2f}) needs z {:.2f} m > zmax {:.2f} m; clamped, so it may not "
+                                            "see its whole fan",
+                                            xy.first, xy.second, params.datum_z_m + g.z, params.datum_z_m + params.zmax_m));
     }
     result.waypoints.push_back(w);
   }

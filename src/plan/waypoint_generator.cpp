@@ -1,5 +1,7 @@
 #include "vantage/plan/waypoint_generator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,12 +11,6 @@
 namespace vantage::plan {
 
 namespace {
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
 
 double highest_sample(const coverage::Target& t) {
   double z = -INFINITY;
@@ -47,14 +43,14 @@ class LatticeGenerator final : public WaypointGenerator {
     for (std::size_t k = 0; k < r.polygons.size(); ++k) {
       const auto& p = r.polygons[k];
       g.texts.emplace_back("polygon_" + std::to_string(k),
-                           fmt("lambda %.4f rad, x0 %.3f, y0 %.3f, ", p.lattice.lambda_rad, p.lattice.x0_m, p.lattice.y0_m) +
-                               fmt("count %.0f, kershner %.0f, expected %.2f", static_cast<double>(p.count),
+                           fmt::format("lambda {:.4f} rad, x0 {:.3f}, y0 {:.3f}, ", p.lattice.lambda_rad, p.lattice.x0_m, p.lattice.y0_m) +
+                               fmt::format("count {:.0f}, kershner {:.0f}, expected {:.2f}", static_cast<double>(p.count),
                                    static_cast<double>(p.kershner), p.expected));
     }
     std::string sweep;
-    for (const auto& s : r.sweep) sweep += fmt("%.2f:%.0f ", s.height_m, static_cast<double>(s.count));
+    for (const auto& s : r.sweep) sweep += fmt::format("{:.2f}:{:.0f} ", s.height_m, static_cast<double>(s.count));
     if (r.sweep.size() > 1) g.texts.emplace_back("sweep_height_count", sweep);
-    if (top != 0.0) g.texts.emplace_back("note", fmt("lattice heights are above the highest surface, z %.2f m", top));
+    if (top != 0.0) g.texts.emplace_back("note", fmt::format("lattice heights are above the highest surface, z {:.2f} m", top));
     return g;
   }
 
@@ -160,17 +156,17 @@ class GreedyGenerator final : public WaypointGenerator {
                                              std::to_string(r.candidates.rejected_no_surface) + " without surface under them)");
     if (r.cover.status == SetCoverStatus::kUnreachable) {
       g.status = GenerationStatus::kTargetUnreachable;
-      g.status_message = fmt("target coverage %.2f %% not reached: the chosen set covers %.2f %%, and all %.0f candidates "
-                             "together cover only %.2f %%",
+      g.status_message = fmt::format("target coverage {:.2f} % not reached: the chosen set covers {:.2f} %, and all {:.0f} candidates "
+                             "together cover only {:.2f} %",
                              100.0 * params_.cover.target_fraction, 100.0 * r.cover.coverage(),
                              static_cast<double>(r.candidates.positions.size()), 100.0 * r.cover.reachable_fraction) +
                          (r.candidates.spacing_scale > 1.01
-                              ? fmt(" (%.2f %% of the target is seen by no candidate: to stay within --max-candidates %.0f "
-                                    "the candidate lattice was spread %.1f times wider than --candidate-spacing, leaving gaps "
+                              ? fmt::format(" ({:.2f} % of the target is seen by no candidate: to stay within --max-candidates {:.0f} "
+                                    "the candidate lattice was spread {:.1f} times wider than --candidate-spacing, leaving gaps "
                                     "between footprints; raise --max-candidates or --zmax)",
                                     100.0 * (1.0 - r.cover.reachable_fraction),
                                     static_cast<double>(params_.candidates.max_candidates), r.candidates.spacing_scale)
-                              : fmt(" (%.2f %% of the target is seen by no candidate: occluded, or out of every footprint; "
+                              : fmt::format(" ({:.2f} % of the target is seen by no candidate: occluded, or out of every footprint; "
                                     "try more --heights, a finer --candidate-spacing or a smaller --clearance)",
                                     100.0 * (1.0 - r.cover.reachable_fraction)));
     } else if (r.cover.status == SetCoverStatus::kBudget) {

@@ -1,6 +1,9 @@
 #include "vantage/report/coverage_json.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <iterator>
 
 #include <cmath>
 #include <cstdio>
@@ -104,12 +107,13 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
 void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r) {
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "i,j,x,y,z,count\n";
-    char buf[192];
+    fmt::memory_buffer buf;
     for (std::size_t s = 0; s < t.size(); ++s) {
       const int c = t.cell[s];
       const int i = c >= 0 ? c % t.nx : -1, jj = c >= 0 ? c / t.nx : -1;
-      const int n = std::snprintf(buf, sizeof buf, "%d,%d,%.3f,%.3f,%.3f,%u\n", i, jj, t.x[s], t.y[s], t.z[s], r.count[s]);
-      out.write(buf, n);
+      buf.clear();
+      fmt::format_to(std::back_inserter(buf), "{},{},{:.3f},{:.3f},{:.3f},{}\n", i, jj, t.x[s], t.y[s], t.z[s], r.count[s]);
+      out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     }
   });
 }

@@ -1,6 +1,8 @@
 // Draws the coverage heatmap: cell colours, overlays, legend, scale bar, title.
 #include "report/heatmap_render.hpp"
 
+#include <fmt/format.h>
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -80,19 +82,13 @@ cv::Vec3b viridis(double t) {
   return lut.at<cv::Vec3b>(0, k);
 }
 
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
-std::string format_length(double m) { return m >= 1000.0 ? format("%g km", m / 1000.0) : format("%g m", m); }
+std::string format_length(double m) { return m >= 1000.0 ? fmt::format("{:g} km", m / 1000.0) : fmt::format("{:g} m", m); }
 
 std::string format_share(std::size_t part, std::size_t whole) {
   if (whole == 0) return "-";
   const double pct = 100.0 * static_cast<double>(part) / static_cast<double>(whole);
   if (part > 0 && pct < 0.05) return "<0.1 %";
-  return format("%.1f %%", pct);
+  return fmt::format("{:.1f} %", pct);
 }
 
 std::string ordinal(int n) {
@@ -495,7 +491,7 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
   add(LegendSymbol::kNorth, 0, "north up", "", kLegendStyle, kRowPx + 6, 14);
   const coverage::Target& t = *in.target;
   add(LegendSymbol::kNone, 0,
-      format("cell %g m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells", "",
+      fmt::format("cell {:g} m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells", "",
       kSmallStyle, kRowPx - 6, 4);
   if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx - 6, 0);
   return plan;
