@@ -90,6 +90,20 @@ if(VANTAGE_BUILD_TESTS)
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"
     VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
   add_dependencies(vantage_tests vantage_cli)
+  # OMPL (optional, Debian libompl-dev): tests/plan/dubins_test.cpp compares our Dubins lengths
+  # with its DubinsStateSpace. The library itself does not use it.
+  # Only libompl itself is linked: Debian's omplConfig.cmake also lists the Boost .so links of
+  # libboost-*-dev, which libompl-dev does not install; libompl.so names its own Boost libraries.
+  find_package(ompl QUIET)
+  if(ompl_FOUND)
+    find_library(VANTAGE_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS})
+  endif()
+  if(ompl_FOUND AND VANTAGE_OMPL_LIBRARY)
+    message(STATUS "OMPL found: the Dubins test compares with its DubinsStateSpace")
+    target_include_directories(vantage_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+    target_link_libraries(vantage_tests PRIVATE ${VANTAGE_OMPL_LIBRARY})
+    target_compile_definitions(vantage_tests PRIVATE VANTAGE_HAVE_OMPL)
+  endif()
   gtest_discover_tests(vantage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 

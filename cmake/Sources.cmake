@@ -69,6 +69,9 @@ set(VANTAGE_SOURCES
   src/plan/tour_order.cpp
   src/plan/waypoint_generator.cpp
   src/plan/waypoint_planning.cpp
+  # plan/tour: the fixed-wing tour (paper Sec. 2.2.2)
+  src/plan/tour/dubins.cpp
+  src/plan/tour/etsp.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -133,6 +136,8 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/set_cover_test.cpp
   tests/plan/vantage_sets_test.cpp
   tests/plan/tour_order_test.cpp
+  tests/plan/dubins_test.cpp
+  tests/plan/etsp_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp

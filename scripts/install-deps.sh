@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   libgdal-dev libproj-dev libpugixml-dev libzip-dev
   libcgal-dev libgmp-dev libmpfr-dev
+  # OMPL: only the reference of the Dubins test (tests/plan/dubins_test.cpp); optional in CMake
+  libompl-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -44,6 +44,8 @@ const std::vector<LibraryRule> kLibraries = {
     {"fmt", {"fmt/"}, {"src/", "apps/"}},
     {"CLI11", {"CLI/"}, {"apps/"}},
     {"Google Benchmark", {"benchmark/"}, {"apps/bench/"}},
+    // Optional, the reference for the Dubins lengths in tests/plan/dubins_test.cpp only.
+    {"OMPL", {"ompl/"}, {"tests/"}},
     // FTZ/DAZ on the worker threads (core/parallel.cpp).
     {"x86 intrinsics", {"xmmintrin.h", "pmmintrin.h", "immintrin.h"}, {"src/core/"}},
     // The operating system: atomic writes and staging (io/), the process's malloc policy and the
