@@ -19,8 +19,9 @@ namespace {
 using Index = int;  // city numbers; the search is array-based, n < 2^31
 
 // Automatic kick budget: kKicksPerCity · n, but at most kKickWork / n kicks so that the O(n)
-// tour copy per kick stays bounded for large n. Measured on TSPLIB (the report of issue 11):
-// 1000 cities take about 0.5 s on one core of the development machine.
+// tour copy per kick stays bounded for large n. Measured on TSPLIB (issue 11's report, one core
+// of the development machine): pr1002 in 0.18 s at 0.7 % over the optimum, every instance up to
+// 1000 cities within 1.2 %; without kicks the gap is up to 11.5 % (pr439).
 constexpr long kKicksPerCity = 25;
 constexpr double kKickWork = 3.0e7;
 // The kick swaps two adjacent tour segments of 1..kKickSegment cities each, a local
