@@ -72,6 +72,7 @@ set(VANTAGE_SOURCES
   # plan/tour: the fixed-wing tour (paper Sec. 2.2.2)
   src/plan/tour/dubins.cpp
   src/plan/tour/etsp.cpp
+  src/plan/tour/headings.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -138,6 +139,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/tour_order_test.cpp
   tests/plan/dubins_test.cpp
   tests/plan/etsp_test.cpp
+  tests/plan/headings_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
