@@ -70,8 +70,6 @@ set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage RUNTIME_OUTPUT_
 target_include_directories(vantage_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/vantage ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_link_libraries(vantage_cli PRIVATE vantage vantage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
                                           fmt::fmt TBB::tbb)
-# bench --dem (apps/bench/dem_bench.cpp) resamples with GDAL and times GDAL's own viewshed.
-target_link_libraries(vantage_cli PRIVATE GDAL::GDAL)
 target_compile_definitions(vantage_cli PRIVATE VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
 
 if(VANTAGE_BUILD_TESTS)

@@ -33,6 +33,7 @@ set(VANTAGE_SOURCES
   src/io/flight_plan/local_csv.cpp
   src/io/flight_plan/resolve.cpp
   src/io/staged_directory.cpp
+  src/io/gdal_raster.cpp
   src/io/obstacles.cpp
   # camera
   src/camera/cone.cpp

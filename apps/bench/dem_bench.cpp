@@ -2,10 +2,7 @@
 // build time and peak memory, then the audit kernel against GDAL's own viewshed
 // (GDALViewshedGenerate, in-process, one call per observer) on the same DEM and cameras in the
 // same run, each viewshed masked by the camera cone: times, their ratio and the cell agreement.
-// GDAL is called here directly because GDAL itself is what is measured.
-#include <gdal_alg.h>
-#include <gdal_priv.h>
-#include <gdal_utils.h>
+// GDAL itself is what is measured: its calls are in io/gdal_raster (the raster and its viewshed).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -24,6 +21,7 @@
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/dem.hpp"
+#include "vantage/io/gdal_raster.hpp"
 #include "vantage/scene/scene.hpp"
 
 #ifndef VANTAGE_SHARED_DATA
@@ -37,34 +35,6 @@ namespace {
 // GDAL's viewshed reads the very same raster.
 constexpr const char* kMemPath = "/vsimem/vantage_bench_dem.tif";
 
-struct GdalCloser {
-  void operator()(GDALDataset* d) const { GDALClose(GDALDataset::ToHandle(d)); }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, GdalCloser>;
-
-DatasetPtr open_raster(const std::string& path) {
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  DatasetPtr ds(GDALDataset::FromHandle(GDALOpen(path.c_str(), GA_ReadOnly)));
-  CPLPopErrorHandler();
-  if (!ds) throw_input_error(path, 0, "GDAL cannot read it as a raster: " + std::string(CPLGetLastErrorMsg()));
-  return ds;
-}
-
-// gdal_translate -outsize N N -r bilinear -ot Float32 into kMemPath (tiled, uncompressed).
-void resample_to_memory(const std::string& path, int size) {
-  DatasetPtr src = open_raster(path);
-  if (const OGRSpatialReference* srs = src->GetSpatialRef(); !srs || !srs->IsProjected())
-    throw_input_error(path, 0, "bench --dem needs a DEM in a projected (metric) CRS; warp it first (gdalwarp -t_srs EPSG:326xx)");
-  const std::string n = std::to_string(size);
-  const char* argv[] = {"-of", "GTiff", "-outsize", n.c_str(), n.c_str(), "-r", "bilinear", "-ot", "Float32",
-                        "-co", "TILED=YES", nullptr};
-  GDALTranslateOptions* opts = GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr);
-  int usage_error = 0;
-  DatasetPtr out(GDALDataset::FromHandle(GDALTranslate(kMemPath, GDALDataset::ToHandle(src.get()), opts, &usage_error)));
-  GDALTranslateOptionsFree(opts);
-  if (!out) throw_input_error(path, 0, "cannot resample: " + std::string(CPLGetLastErrorMsg()));
-}
-
 struct Camera {
   Vec3 p;             // position (DEM CRS), over a cell centre
   int col = 0, row = 0;  // that cell, GDAL order (row 0 north)
@@ -73,26 +43,24 @@ struct Camera {
 
 // Heights of the square window of cells within `radius` of (col, row), north-first, clipped to
 // the raster; returns the window's first column and row.
-std::vector<float> read_window(GDALRasterBand* band, int col, int row, int radius_cells, int& c0, int& r0, int& w, int& h) {
+std::vector<float> read_window(const io::GdalRaster& dem, int col, int row, int radius_cells, int& c0, int& r0, int& w,
+                               int& h) {
   c0 = std::max(0, col - radius_cells);
   r0 = std::max(0, row - radius_cells);
-  w = std::min(band->GetXSize(), col + radius_cells + 1) - c0;
-  h = std::min(band->GetYSize(), row + radius_cells + 1) - r0;
-  std::vector<float> z(static_cast<std::size_t>(w) * h);
-  if (band->RasterIO(GF_Read, c0, r0, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
-    throw Error(ErrorCategory::kInternal, "cannot read the resampled DEM");
-  return z;
+  w = std::min(dem.width(), col + radius_cells + 1) - c0;
+  h = std::min(dem.height(), row + radius_cells + 1) - r0;
+  return dem.read(c0, r0, w, h);
 }
 
 // The cone reaches farther over terrain that falls away from the camera (R = (z_cam − z)·tan α/2,
 // eq. 6): grow a window from twice the flat-ground radius until the cone over its lowest cell
 // fits in it. (A cliff just outside the window could still reach farther; such cells have no
 // sample and are left out on both sides.) `limit_m` keeps neighbouring windows apart.
-double cone_bound(GDALRasterBand* band, const Camera& cam, double agl_m, double cell, double tan_half, double limit_m) {
+double cone_bound(const io::GdalRaster& dem, const Camera& cam, double agl_m, double cell, double tan_half, double limit_m) {
   double radius = std::min(2.0 * agl_m * tan_half, limit_m);
   for (;;) {
     int c0, r0, w, h;
-    const auto z = read_window(band, cam.col, cam.row, static_cast<int>(std::ceil(radius / cell)), c0, r0, w, h);
+    const auto z = read_window(dem, cam.col, cam.row, static_cast<int>(std::ceil(radius / cell)), c0, r0, w, h);
     const double reach = (cam.p.z() - *std::min_element(z.begin(), z.end())) * tan_half;
     if (reach <= radius) return reach;
     if (radius >= limit_m)
@@ -149,7 +117,7 @@ scene::Scene load_and_build(DemFigures& f) {
 
 // Step 3: `count` cameras on a lattice over the DEM, each over a cell centre, `agl_m` above the
 // terrain under it, each with the radius that holds its cone footprint.
-std::vector<Camera> place_cameras(const scene::Scene& scene, GDALRasterBand* band, const DemFigures& f, int count,
+std::vector<Camera> place_cameras(const scene::Scene& scene, const io::GdalRaster& dem, const DemFigures& f, int count,
                                   double tan_half) {
   const Grid& g = f.grid;
   const double cell = g.cell();
@@ -165,7 +133,7 @@ std::vector<Camera> place_cameras(const scene::Scene& scene, GDALRasterBand* ban
     const auto top = scene.top_surface(x, y);
     if (!top) throw_input_error(f.path, 0, "no terrain under camera " + std::to_string(k) + " (nodata)");
     c.p = Vec3(x, y, top->position.z() + f.agl_m);
-    c.bound_m = cone_bound(band, c, f.agl_m, cell, tan_half, 0.5 * std::min(spacing_x, spacing_y) - 2 * cell);
+    c.bound_m = cone_bound(dem, c, f.agl_m, cell, tan_half, 0.5 * std::min(spacing_x, spacing_y) - 2 * cell);
     cams.push_back(c);
   }
   return cams;
@@ -203,21 +171,13 @@ void time_kernel(const coverage::VisibilityKernel& kernel, const std::vector<Vec
 
 // Adds to `ag` the cells of camera c's viewshed `vs` inside its cone, compared with what the
 // kernel saw there.
-void compare_viewshed(GDALDataset& vs, GDALRasterBand* band, const Grid& g, const camera::ConeCamera& cone,
+void compare_viewshed(const io::Viewshed& vs, const io::GdalRaster& dem, const Grid& g, const camera::ConeCamera& cone,
                       const Camera& c, const coverage::Target& target, const coverage::CoverageResult& result,
                       Agreement& ag) {
   const double cell = g.cell(), y_south = g.y_south();
-  double vgt[6];
-  vs.GetGeoTransform(vgt);
-  const int w = vs.GetRasterXSize(), h = vs.GetRasterYSize();
-  const int oc = static_cast<int>(std::lround((vgt[0] - g.west) / cell)),
-            orow = static_cast<int>(std::lround((g.north - vgt[3]) / cell));
-  std::vector<std::uint8_t> vis(static_cast<std::size_t>(w) * h);
-  if (vs.GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, vis.data(), w, h, GDT_Byte, 0, 0) != CE_None)
-    throw Error(ErrorCategory::kInternal, "cannot read a viewshed");
-  std::vector<float> z(vis.size());
-  if (band->RasterIO(GF_Read, oc, orow, w, h, z.data(), w, h, GDT_Float32, 0, 0) != CE_None)
-    throw Error(ErrorCategory::kInternal, "cannot read the DEM under a viewshed");
+  const int w = vs.width, h = vs.height, oc = vs.col0, orow = vs.row0;
+  const std::vector<std::uint8_t> vis = vs.visible();
+  const std::vector<float> z = dem.read(oc, orow, w, h);
   for (int row = 0; row < h; ++row)
     for (int col = 0; col < w; ++col) {
       const std::size_t k = static_cast<std::size_t>(row) * w + col;
@@ -226,7 +186,7 @@ void compare_viewshed(GDALDataset& vs, GDALRasterBand* band, const Grid& g, cons
       if (!cone.contains(c.p, s)) continue;  // the mask: only cells inside the camera cone
       const std::int32_t sample = target.cell_sample[static_cast<std::size_t>(j) * g.nx + i];
       if (sample < 0) continue;  // no surface there (cannot happen on a filled DEM)
-      const bool gdal = vis[k] == 255, v = result.count[static_cast<std::size_t>(sample)] > 0;
+      const bool gdal = vis[k] != 0, v = result.count[static_cast<std::size_t>(sample)] > 0;
       ++ag.cells;
       ag.agree += gdal == v;
       ag.vantage_only += v && !gdal;
@@ -238,7 +198,7 @@ void compare_viewshed(GDALDataset& vs, GDALRasterBand* band, const Grid& g, cons
 // Step 6: GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
 // on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
 // just past the cone's reach. GDAL runs one observer on one thread. The last repeat is compared.
-void time_gdal_viewshed(GDALRasterBand* band, const std::vector<Camera>& cams, const camera::ConeCamera& cone,
+void time_gdal_viewshed(const io::GdalRaster& dem, const std::vector<Camera>& cams, const camera::ConeCamera& cone,
                         const coverage::Target& target, const coverage::CoverageResult& result, int repeats,
                         DemFigures& f) {
   const double cell = f.grid.cell();
@@ -248,14 +208,11 @@ void time_gdal_viewshed(GDALRasterBand* band, const std::vector<Camera>& cams, c
     double total = 0;
     for (const auto& c : cams) {
       auto t0 = Clock::now();
-      DatasetPtr vs(GDALDataset::FromHandle(GDALViewshedGenerate(
-          GDALRasterBand::ToHandle(band), "MEM", "", nullptr, c.p.x(), c.p.y(), f.agl_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0,
-          GVM_Edge, c.bound_m + cell, nullptr, nullptr, GVOT_NORMAL, nullptr)));
+      io::Viewshed vs = dem.viewshed(c.p.x(), c.p.y(), f.agl_m, c.bound_m + cell);
       total += seconds_since(t0);
-      if (!vs) throw Error(ErrorCategory::kInternal, "GDALViewshedGenerate failed: " + std::string(CPLGetLastErrorMsg()));
-      if (compare) compare_viewshed(*vs, band, f.grid, cone, c, target, result, f.ag);
+      if (compare) compare_viewshed(vs, dem, f.grid, cone, c, target, result, f.ag);
       t0 = Clock::now();
-      vs.reset();
+      vs.close();
       total += seconds_since(t0);
     }
     tg.push_back(total);
@@ -340,11 +297,9 @@ void run_dem_bench(const DemBenchOptions& o) {
   DemFigures f;
   f.path = o.dem.empty() ? std::string(VANTAGE_SHARED_DATA) + "/terrain/mt_rainier_utm10n_90m_crop36km_filled.tif" : o.dem;
   if (!std::filesystem::exists(f.path)) throw_usage_error("bench --dem: no DEM at " + f.path + "; give --dem FILE");
-  GDALAllRegister();
-
   // Step 1: resample (not timed as loading: it stands for a 4000 × 4000 DEM on disk).
   auto t0 = Clock::now();
-  resample_to_memory(f.path, o.size);
+  const io::GdalRaster dem = io::GdalRaster::resample(f.path, o.size, kMemPath);
   f.resample_s = seconds_since(t0);
   const scene::Scene scene = load_and_build(f);
 
@@ -354,9 +309,7 @@ void run_dem_bench(const DemBenchOptions& o) {
   f.fov_deg = o.fov_deg;
   f.footprint_radius_m = o.footprint_radius_m;
   f.agl_m = o.footprint_radius_m / cone.tan_half();
-  DatasetPtr gds = open_raster(kMemPath);
-  GDALRasterBand* band = gds->GetRasterBand(1);
-  const std::vector<Camera> cams = place_cameras(scene, band, f, o.cameras, cone.tan_half());
+  const std::vector<Camera> cams = place_cameras(scene, dem, f, o.cameras, cone.tan_half());
   std::vector<Vec3> positions;
   for (const auto& c : cams) positions.push_back(c.p), f.max_bound_m = std::max(f.max_bound_m, c.bound_m);
   f.cameras = cams.size();
@@ -372,11 +325,9 @@ void run_dem_bench(const DemBenchOptions& o) {
   const coverage::VisibilityKernel kernel(scene, target, vo);
   coverage::CoverageResult result;
   time_kernel(kernel, positions, o.repeats, result, f);
-  time_gdal_viewshed(band, cams, cone, target, result, o.repeats, f);
+  time_gdal_viewshed(dem, cams, cone, target, result, o.repeats, f);
 
   const auto j = to_json(f, o.repeats);
-  gds.reset();
-  VSIUnlink(kMemPath);
   if (o.json)
     print_json_line(j);
   else

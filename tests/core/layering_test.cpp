@@ -32,7 +32,7 @@ const std::vector<LibraryRule> kLibraries = {
     {"Eigen", {"Eigen/"}, {"include/vantage/", "src/"}},
     {"Embree", {"embree3/", "embree4/"}, {"src/scene/"}},
     {"assimp", {"assimp/"}, {"src/io/mesh"}},
-    {"GDAL", {"gdal", "cpl_", "ogr"}, {"src/io/", "src/report/georaster.cpp", "apps/bench/"}},
+    {"GDAL", {"gdal", "cpl_", "ogr"}, {"src/io/", "src/report/georaster.cpp"}},
     {"PROJ", {"proj.h", "proj/"}, {"src/io/"}},
     {"OpenCV", {"opencv2/"}, {"src/report/"}},
     {"NLopt", {"nlopt"}, {"src/optimize/"}},
@@ -204,7 +204,7 @@ TEST(Layering, RulesKnowTheLibrariesTheyNameAndNoHeaderTwice) {
 
 TEST(Layering, AppsIncludeOnlyPublicHeadersAndCli) {
   // apps/vantage/: std, vantage/ public headers, CLI11, fmt and its own headers; apps/bench/ may
-  // also use GDAL (it times GDAL's viewshed), Google Benchmark, nlohmann_json and the OS (both by
+  // also use Google Benchmark, nlohmann_json and the OS (both by
   // the table above). Every offender is listed in one message.
   std::vector<std::string> offenders;
   int includes = 0;
