@@ -46,11 +46,10 @@ void run_optimize(const OptimizeOptions& o) {
   const coverage::Target target = coverage::build_site_target(site);
   print_target(target, site, o.run.quiet);
   std::vector<Vec2> xy;
-  for (const Vec3& p : plan.positions()) xy.push_back(p.head<2>());
+  std::vector<double> z_before;
+  for (const auto& w : plan.waypoints) xy.push_back(w.position.head<2>()), z_before.push_back(w.position.z());
   const optimize::AltitudeConstraints constraints(site.scene, xy, o.params);
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
-  std::vector<double> z_before;
-  for (const Vec3& p : plan.positions()) z_before.push_back(p.z());
   const optimize::AltitudeStudy study = optimize::study_altitudes(kernel, constraints, z_before);
   if (!o.run.quiet)
     for (const auto& v : study.input_violations) warn("input " + v.message());

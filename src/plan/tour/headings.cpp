@@ -33,32 +33,51 @@ std::vector<double> candidates(const std::vector<Vec2>& pts, const std::vector<s
   return c;
 }
 
-// Forward DP from a fixed set of start costs at position 0; returns the best cost of each
-// candidate at position n−1 and the back pointers.
+// Dubins length of every (heading at k−1, heading at k) pair of every leg, k = 1..n−1. The
+// closed DP runs once per start heading over the same legs, so they are computed once here.
+using LegCosts = std::vector<std::vector<double>>;  // [k][i · |cand[k]| + j]
+
+LegCosts leg_costs(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
+                   const std::vector<std::vector<double>>& cand, double rho) {
+  const std::size_t n = order.size();
+  LegCosts costs(n);
+  for (std::size_t k = 1; k < n; ++k) {
+    const Vec2& a = pts[order[k - 1]];
+    const Vec2& b = pts[order[k]];
+    const std::size_t cj = cand[k].size();
+    costs[k].resize(cand[k - 1].size() * cj);
+    for (std::size_t i = 0; i < cand[k - 1].size(); ++i)
+      for (std::size_t j = 0; j < cj; ++j)
+        costs[k][i * cj + j] = dubins_length(pose(a, cand[k - 1][i]), pose(b, cand[k][j]), rho);
+  }
+  return costs;
+}
+
+// Forward DP from a fixed set of start costs at position 0: the best cost of each candidate at
+// every position and the back pointers.
 struct Forward {
   std::vector<std::vector<double>> cost;
   std::vector<std::vector<int>> from;
 };
 
-Forward forward(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
-                const std::vector<std::vector<double>>& cand, double rho, const std::vector<double>& start_cost) {
-  const std::size_t n = order.size();
+Forward forward(const std::vector<std::vector<double>>& cand, const LegCosts& legs, const std::vector<double>& start_cost) {
+  const std::size_t n = cand.size();
   Forward f;
   f.cost.resize(n);
   f.from.resize(n);
   f.cost[0] = start_cost;
   f.from[0].assign(start_cost.size(), -1);
   for (std::size_t k = 1; k < n; ++k) {
-    const Vec2& a = pts[order[k - 1]];
-    const Vec2& b = pts[order[k]];
-    f.cost[k].assign(cand[k].size(), std::numeric_limits<double>::infinity());
-    f.from[k].assign(cand[k].size(), -1);
-    for (std::size_t j = 0; j < cand[k].size(); ++j)
-      for (std::size_t i = 0; i < cand[k - 1].size(); ++i) {
-        if (!std::isfinite(f.cost[k - 1][i])) continue;
-        const double c = f.cost[k - 1][i] + dubins_length(pose(a, cand[k - 1][i]), pose(b, cand[k][j]), rho);
+    const std::size_t cj = cand[k].size();
+    f.cost[k].assign(cj, std::numeric_limits<double>::infinity());
+    f.from[k].assign(cj, -1);
+    for (std::size_t i = 0; i < cand[k - 1].size(); ++i) {
+      if (!std::isfinite(f.cost[k - 1][i])) continue;
+      for (std::size_t j = 0; j < cj; ++j) {
+        const double c = f.cost[k - 1][i] + legs[k][i * cj + j];
         if (c < f.cost[k][j]) f.cost[k][j] = c, f.from[k][j] = static_cast<int>(i);
       }
+    }
   }
   return f;
 }
@@ -117,12 +136,13 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
   HeadedTour best;
   best.order = order;
   best.length_m = std::numeric_limits<double>::infinity();
+  const LegCosts legs = leg_costs(pts, order, cand, rho);
   const std::size_t starts = closed ? cand[0].size() : 1;
   for (std::size_t s = 0; s < starts; ++s) {
     // Closed: the start heading is fixed to candidate s and the closing leg returns to it.
     std::vector<double> start(cand[0].size(), closed ? std::numeric_limits<double>::infinity() : 0.0);
     if (closed) start[s] = 0.0;
-    const Forward f = forward(pts, order, cand, rho, start);
+    const Forward f = forward(cand, legs, start);
     for (std::size_t j = 0; j < cand[n - 1].size(); ++j) {
       double c = f.cost[n - 1][j];
       if (closed)
