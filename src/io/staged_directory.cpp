@@ -23,6 +23,9 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
   hidden += ".staging-";
   hidden += std::to_string(::getpid());
   stage_ = (parent / hidden).string();
+  // Folders above --out that do not exist yet are made for the staging folder; a run that
+  // fails removes them again (when empty), so it leaves nothing at all.
+  for (fs::path p = parent; !p.empty() && !fs::exists(p); p = p.parent_path()) created_.push_back(p.string());
   std::error_code ec;
   fs::remove_all(stage_, ec);
   ensure_directory(stage_);
@@ -31,6 +34,8 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
 StagedDirectory::~StagedDirectory() {
   std::error_code ec;
   fs::remove_all(stage_, ec);
+  if (!committed_)
+    for (const auto& dir : created_) fs::remove(dir, ec);  // deepest first; only when empty
 }
 
 std::string StagedDirectory::path(const std::string& name) { return path_for((fs::path(out_) / name).string()); }
@@ -59,6 +64,7 @@ void StagedDirectory::commit() {
     }
   }
   files_.clear();
+  committed_ = true;
 }
 
 }  // namespace vantage::io

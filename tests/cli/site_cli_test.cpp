@@ -133,11 +133,11 @@ TEST(SiteCli, AFailedRunLeavesNoOutputDirectoryAndNoStaging) {
       "plan waypoints --mesh " + dir + "/missing.obj",
   };
   for (const auto& c : commands) {
-    const auto r = run_cli(c + " --out " + dir + "/new", dir);
+    const auto r = run_cli(c + " --out " + dir + "/new/deeper/out", dir);
     EXPECT_EQ(r.exit_code, 2) << c << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c << "\n" << r.err;
     EXPECT_FALSE(fs::exists(dir + "/new")) << c;
     for (const auto& e : fs::directory_iterator(dir))
-      EXPECT_EQ(e.path().filename().string().find(".new.staging"), std::string::npos) << c << ": " << e.path();
+      EXPECT_EQ(e.path().filename().string().find(".staging"), std::string::npos) << c << ": " << e.path();
   }
 }

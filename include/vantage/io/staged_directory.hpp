@@ -13,7 +13,8 @@ class StagedDirectory {
   /// `out` must be a directory or not exist (usage error naming it otherwise). Creates the
   /// staging folder `.<name>.staging-<pid>` next to it (kIo error when that fails).
   explicit StagedDirectory(std::string out);
-  /// Removes the staging folder and whatever was not committed.
+  /// Removes the staging folder and whatever was not committed (and, without a commit, the
+  /// folders above the output directory that the constructor had to create).
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
@@ -32,6 +33,8 @@ class StagedDirectory {
   std::string out_;
   std::string stage_;
   std::vector<std::pair<std::string, std::string>> files_;  // staged path, final path
+  std::vector<std::string> created_;                         // missing parents, deepest first
+  bool committed_ = false;
 };
 
 }  // namespace vantage::io
