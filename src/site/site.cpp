@@ -121,6 +121,29 @@ std::string site_label(const SiteInputs& in) {
   return t.empty() ? std::string("plane z = 0") : t;
 }
 
+// The area in the local frame; `surface_xy` is where the surface lies (the test of whether the
+// positions are lon/lat or local coordinates).
+geometry::MultiPolygon area_in_local(const SiteInputs& in, const io::AreaFile& file, Site& site, const Aabb3& surface_xy) {
+  std::string note;
+  auto area = io::area_in_local_frame(file, in.area, in.area_crs, site.georeference(), surface_xy, &note);
+  if (note != "in the input coordinates") site.log.push_back("area " + in.area + ": " + note);
+  return area;
+}
+
+// Without --area: the flat ground around the obstacles, the DEM's cells, or the surface's bounds.
+geometry::MultiPolygon default_area(const SiteInputs& in, const Site& site) {
+  if (site.flat_ground) {
+    const auto [lo, hi] = geometry::footprint_bounds(site.obstacles);
+    const Vec2 m = Vec2::Constant(in.ground_margin_m);
+    return geometry::rectangle(lo - m, hi + m);
+  }
+  if (site.grid) {
+    const SampleGrid& g = *site.grid;
+    return geometry::rectangle({g.x0, g.y0}, {g.x0 + g.nx * g.cell_m, g.y0 + g.ny * g.cell_m});
+  }
+  return geometry::rectangle(site.scene.bounds().min.head<2>(), site.scene.bounds().max.head<2>());
+}
+
 }  // namespace
 
 Site load_site(const SiteInputs& in) {
@@ -130,6 +153,7 @@ Site load_site(const SiteInputs& in) {
   site.flat_ground = in.meshes.empty() && in.dem.empty();
   std::optional<io::AreaFile> area_file;
   if (!in.area.empty()) area_file = io::read_area_file(in.area);
+  site.area_given = area_file.has_value();
   if (!in.obstacles.empty()) {
     site.obstacles = io::read_footprints_geojson(in.obstacles, in.level_height_m);
     site.terrain = true;  // the hillshade outlines the prisms on the heatmap
@@ -139,39 +163,22 @@ Site load_site(const SiteInputs& in) {
   if (!in.obstacles.empty()) site.inputs.push_back(in.obstacles);
   site.georef = resolve_georeference(in, site);
   if (site.flat_ground) {
-    // On the bare plane the area is the frame itself, unless the user named a CRS for it.
+    // The plane is built under the area, so the area comes first; the plane lies wherever the
+    // area is, so its coordinates are local unless a CRS is named.
     if (area_file) {
-      // The plane lies wherever the area is, so its coordinates are local unless a CRS is named.
       const auto [lo, hi] = area_file->area.bounds();
       Aabb3 plane;
       plane.extend(Vec3(lo.x(), lo.y(), 0.0));
       plane.extend(Vec3(hi.x(), hi.y(), 0.0));
-      std::string note;
-      site.area = io::area_in_local_frame(*area_file, in.area, in.area_crs, site.georeference(), plane, &note);
-      if (note != "in the input coordinates") site.log.push_back("area " + in.area + ": " + note);
+      site.area = area_in_local(in, *area_file, site, plane);
     } else {
-      const auto [lo, hi] = geometry::footprint_bounds(site.obstacles);
-      const Vec2 m = Vec2::Constant(in.ground_margin_m);
-      site.area = geometry::rectangle(lo - m, hi + m);
+      site.area = default_area(in, site);
     }
   }
   add_flat_ground_and_prisms(in, site);
   site.scene.commit();
   site.triangles = site.scene.triangle_count();
-  site.area_given = area_file.has_value();
-  if (area_file && !site.flat_ground) {
-    std::string note;
-    site.area = io::area_in_local_frame(*area_file, in.area, in.area_crs, site.georeference(), site.scene.bounds(), &note);
-    if (note != "in the input coordinates") site.log.push_back("area " + in.area + ": " + note);
-  }
-  if (site.area.empty()) {
-    if (site.grid) {
-      const SampleGrid& g = *site.grid;
-      site.area = geometry::rectangle({g.x0, g.y0}, {g.x0 + g.nx * g.cell_m, g.y0 + g.ny * g.cell_m});
-    } else {
-      site.area = geometry::rectangle(site.scene.bounds().min.head<2>(), site.scene.bounds().max.head<2>());
-    }
-  }
+  if (!site.flat_ground) site.area = area_file ? area_in_local(in, *area_file, site, site.scene.bounds()) : default_area(in, site);
   for (const auto& p : io::check_obstacles_in_area(site.obstacles, site.area)) site.warnings.push_back("obstacle " + p);
   site.label = site_label(in);
   return site;
