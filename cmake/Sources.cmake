@@ -74,6 +74,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/dubins.cpp
   src/plan/tour/etsp.cpp
   src/plan/tour/headings.cpp
+  src/plan/tour/tour.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -91,6 +92,8 @@ set(VANTAGE_SOURCES
   src/report/audit_files.cpp
   src/report/optimize_files.cpp
   src/report/plan_files.cpp
+  src/report/tour_json.cpp
+  src/report/tour_files.cpp
 )
 
 set(VANTAGE_CLI_SOURCES
@@ -141,6 +144,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/dubins_test.cpp
   tests/plan/etsp_test.cpp
   tests/plan/headings_test.cpp
+  tests/plan/tour_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp

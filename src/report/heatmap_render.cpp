@@ -401,6 +401,62 @@ void draw_path(cv::Mat3b& map, const std::vector<cv::Point2d>& wp_px, double wp_
   cv::addWeighted(overlay, alpha, map, 1.0 - alpha, 0.0, map);
 }
 
+/// Colours of the flown path: straight flight light, turns at the minimum radius orange (the
+/// paper's figures use yellow and red; red is taken here by the warnings and never-seen cells).
+const cv::Scalar kTrackStraight(250, 250, 250);
+const cv::Scalar kTrackArc(0, 140, 255);
+
+/// One piece of the track, casing first so it stays visible over every colour of the palette.
+void draw_track_piece(cv::Mat& map, const std::vector<cv::Point>& line, const cv::Scalar& colour, int width) {
+  cv::polylines(map, line, false, kInk, width + 2, cv::LINE_AA, kShift);
+  cv::polylines(map, line, false, colour, width, cv::LINE_AA, kShift);
+}
+
+/// A filled arrowhead at `tip` pointing along `dir` (unit, map pixels).
+void draw_arrowhead(cv::Mat3b& map, const cv::Point2d& tip, const cv::Point2d& dir, double size) {
+  const cv::Point2d side(-dir.y, dir.x);
+  const std::vector<cv::Point> head = {fixed(centre_coords(tip)), fixed(centre_coords(tip - dir * size + side * size * 0.55)),
+                                       fixed(centre_coords(tip - dir * size - side * size * 0.55))};
+  cv::fillConvexPoly(map, head, kInk, cv::LINE_AA, kShift);
+}
+
+/// The start: a ring with a dot, drawn over everything else of the track.
+void draw_start(cv::Mat& img, const cv::Point2d& p, int radius) {
+  const cv::Point c = fixed(centre_coords(p));
+  cv::circle(img, c, (radius + 2) << kShift, kWhite, cv::FILLED, cv::LINE_AA, kShift);
+  cv::circle(img, c, (radius + 2) << kShift, kInk, 2, cv::LINE_AA, kShift);
+  cv::circle(img, c, (radius / 2) << kShift, kInk, cv::FILLED, cv::LINE_AA, kShift);
+}
+
+constexpr int kStartRadiusPx = 6;
+// An arrow every this many map pixels of straight flight, at least one per long straight piece.
+constexpr double kArrowSpacingPx = 160.0;
+constexpr double kArrowMinPiecePx = 40.0;
+
+/// The flown path: pieces, arrows along the straight ones, the start.
+void draw_track(cv::Mat3b& map, const HeatmapInput& in, const MapFrame& frame) {
+  for (const MapTrackPiece& piece : in.track) {
+    std::vector<cv::Point> line;
+    for (const Vec2& q : piece.points) line.push_back(fixed(centre_coords(frame.to_map(q.x(), q.y()))));
+    draw_track_piece(map, line, piece.arc ? kTrackArc : kTrackStraight, 2);
+  }
+  for (const MapTrackPiece& piece : in.track) {
+    if (piece.arc || piece.points.size() < 2) continue;
+    const cv::Point2d a = frame.to_map(piece.points.front().x(), piece.points.front().y());
+    const cv::Point2d b = frame.to_map(piece.points.back().x(), piece.points.back().y());
+    const double len = cv::norm(b - a);
+    if (len < kArrowMinPiecePx) continue;
+    const cv::Point2d dir = (b - a) / len;
+    const int arrows = std::max(1, int(len / kArrowSpacingPx));
+    for (int k = 0; k < arrows; ++k) draw_arrowhead(map, a + (b - a) * ((k + 0.5) / arrows) + dir * 5.0, dir, 9.0);
+  }
+  for (const MapTrackPiece& piece : in.track)
+    if (!piece.points.empty()) {
+      draw_start(map, frame.to_map(piece.points.front().x(), piece.points.front().y()), kStartRadiusPx);
+      break;
+    }
+}
+
 /// Waypoints, their numbers, the path and the warnings, in map pixels. Fills the dot radius, the
 /// label stride and the label boxes of `L`.
 OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::Mat3b& map, HeatmapLayout& L) {
@@ -431,7 +487,10 @@ OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::
   for (const PlacedLabel& l : wp_labels.labels) L.label_boxes.push_back(l.box);
   sum.numbered = !wp_labels.labels.empty();
 
-  if (in.draw_path && wp_px.size() >= 2) draw_path(map, wp_px, wp_spacing_px, sum.crowded);
+  if (!in.track.empty())
+    draw_track(map, in, frame);
+  else if (in.draw_path && wp_px.size() >= 2)
+    draw_path(map, wp_px, wp_spacing_px, sum.crowded);
   for (std::size_t k = 0; k < wp_px.size(); ++k) {
     const bool added = k < in.waypoint_added.size() && in.waypoint_added[k] != 0;
     draw_dot(map, wp_px[k], L.dot_radius_px, sum.crowded, added);
@@ -484,7 +543,13 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
     add(LegendSymbol::kWaypoint, 0, text, std::to_string(n - ov.added), kLegendStyle, kRowPx, 4);
     if (ov.added > 0)
       add(LegendSymbol::kAddedWaypoint, 0, "waypoint added to the plan", std::to_string(ov.added), kLegendStyle, kRowPx, 0);
-    if (in.draw_path && n >= 2) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
+    if (in.draw_path && n >= 2 && in.track.empty()) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
+  }
+  if (!in.track.empty()) {
+    if (ov.waypoints == 0) add(LegendSymbol::kNone, 0, "Flight path", "", kHeadingStyle, kRowPx + 4, 22);
+    add(LegendSymbol::kTrackStraight, 0, "straight flight", "", kLegendStyle, kRowPx, 4);
+    add(LegendSymbol::kTrackArc, 0, "turn at the minimum radius", "", kLegendStyle, kRowPx, 0);
+    add(LegendSymbol::kTrackStart, 0, "start; arrows: direction", "", kLegendStyle, kRowPx + 4, 0);
   }
   if (ov.warnings > 0) add(LegendSymbol::kWarning, 0, "warning", std::to_string(ov.warnings), kLegendStyle, kRowPx, 0);
   // The map is always north up; the arrow says so at a glance, the note gives the raster.
@@ -596,6 +661,16 @@ void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bo
       cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
       break;
     }
+    case LegendSymbol::kTrackStraight:
+    case LegendSymbol::kTrackArc: {
+      const std::vector<cv::Point> line = {fixed(centre_coords({double(s.x), mid.y})),
+                                           fixed(centre_coords({double(s.x + s.width), mid.y}))};
+      draw_track_piece(canvas, line, r.symbol == LegendSymbol::kTrackArc ? kTrackArc : kTrackStraight, 3);
+      break;
+    }
+    case LegendSymbol::kTrackStart:
+      draw_start(canvas, mid, kStartRadiusPx);
+      break;
     case LegendSymbol::kWarning:
       draw_cross(canvas, mid, kCrossHalfPx);
       break;

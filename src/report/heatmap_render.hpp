@@ -50,7 +50,8 @@ struct TextStyle {
 std::string hershey_text(const std::string& utf8);
 
 /// What a legend row shows in its swatch.
-enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kAddedWaypoint, kPath, kWarning, kNorth };
+enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kAddedWaypoint, kPath,
+                          kTrackStraight, kTrackArc, kTrackStart, kWarning, kNorth };
 
 /// One row of the legend, canvas pixels.
 struct LegendRow {

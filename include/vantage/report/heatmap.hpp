@@ -16,12 +16,21 @@ struct MapMarker {
   std::string label;
 };
 
+/// A piece of a flown path, input coordinates: a straight segment or an arc at the turning radius.
+struct MapTrackPiece {
+  std::vector<Vec2> points;  ///< a polyline, ≥ 2 points
+  bool arc = false;
+};
+
 struct HeatmapInput {
   const coverage::Target* target = nullptr;   ///< must be a raster target
   std::vector<std::uint32_t> count;           ///< per sample multiplicity (size = target samples)
   std::vector<Vec3> waypoints;                ///< drawn as numbered dots (1-based numbers)
   std::vector<char> waypoint_added;           ///< optional, per waypoint: 1 = added by the planner (drawn apart)
   bool draw_path = false;                     ///< connect the waypoints in order
+  /// The flown path (a tour), drawn instead of the straight waypoint path when not empty:
+  /// straight pieces and arcs in two colours, the start marked, arrows in the flight direction.
+  std::vector<MapTrackPiece> track;
   std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
   std::vector<MapMarker> warnings;            ///< drawn as red crosses with labels

@@ -1,0 +1,59 @@
+#pragma once
+/// tour.json, the result of `vantage plan tour`: one record type, its writer and its reader (used
+/// by the command and by `vantage report`). Keys in the README.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+
+namespace vantage::report {
+
+/// One Dubins leg of the tour.
+struct TourLegRow {
+  std::string word;  ///< LSL, RSR, …
+  double length_m = 0.0;
+};
+
+/// One method's tour in a --compare run (the paper's Table 1 columns and more).
+struct TourComparisonRow {
+  std::string method;
+  double length_m = 0.0, straight_m = 0.0, arc_m = 0.0, flight_time_s = 0.0, seconds = 0.0;
+  std::size_t turns = 0, sharp_turns = 0;
+};
+
+struct TourRecord {
+  std::string vehicle = "fixed-wing";
+  std::string method;
+  bool closed = true;
+  std::size_t count = 0;  ///< waypoints
+  double turn_radius_m = 0.0, speed_mps = 0.0, delta_m = 0.0;
+  std::size_t headings = 0;
+  std::size_t seed = 0;
+  double length_m = 0.0, straight_m = 0.0, arc_m = 0.0;
+  std::size_t turns = 0, sharp_turns = 0;
+  double flight_time_s = 0.0;
+  double seconds = 0.0;        ///< compute time of the method
+  double total_seconds = 0.0;  ///< the whole command
+  double etsp_length_m = 0.0;
+  std::optional<double> lower_bound_m;
+  /// The audit of the flown path (video along the densified path), when a surface was given.
+  std::optional<double> coverage, covered_area_m2, target_area_m2, along_track_m;
+  std::size_t cameras = 0, unsafe_legs = 0;
+  double step_m = 0.0;
+  std::size_t path_points = 0;
+  std::vector<std::size_t> order;     ///< 0-based input indices in flight order
+  std::vector<double> headings_deg;   ///< at order[k], degrees clockwise from north
+  std::vector<Vec2> passes;           ///< where order[k] is passed (≠ the waypoint within δ)
+  std::vector<TourLegRow> legs;
+  std::vector<TourComparisonRow> comparison;  ///< --compare: every method, same waypoints
+  std::vector<std::string> inputs, warnings;
+};
+
+/// Writes `record` as JSON, atomically. Throws kIo naming the file.
+void write_tour_json(const std::string& path, const TourRecord& record);
+/// Reads a tour.json; absent keys keep their defaults, a wrong type is a kInput error naming the
+/// file and key.
+TourRecord read_tour_json(const std::string& path);
+
+}  // namespace vantage::report
