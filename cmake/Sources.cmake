@@ -74,6 +74,10 @@ set(VANTAGE_SOURCES
   src/plan/tour/dubins.cpp
   src/plan/tour/etsp.cpp
   src/plan/tour/headings.cpp
+  src/plan/tour/spiral.cpp
+  src/plan/tour/clusters.cpp
+  src/plan/tour/csa.cpp
+  src/plan/tour/ga.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -141,6 +145,11 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/dubins_test.cpp
   tests/plan/etsp_test.cpp
   tests/plan/headings_test.cpp
+  tests/plan/spiral_test.cpp
+  tests/plan/clusters_test.cpp
+  tests/plan/csa_test.cpp
+  tests/plan/ga_test.cpp
+  tests/plan/tour_methods_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
