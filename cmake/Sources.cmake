@@ -35,6 +35,7 @@ set(VANTAGE_SOURCES
   src/io/staged_directory.cpp
   src/io/gdal_raster.cpp
   src/io/obstacles.cpp
+  src/io/tsplib.cpp
   # camera
   src/camera/cone.cpp
   # scene
@@ -116,6 +117,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/flight_plan_test.cpp
   tests/io/waypoints_csv_test.cpp
   tests/io/geojson_polygon_test.cpp
+  tests/io/tsplib_test.cpp
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
   tests/geometry/polygon_test.cpp
@@ -141,6 +143,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/dubins_test.cpp
   tests/plan/etsp_test.cpp
   tests/plan/headings_test.cpp
+  tests/plan/neighbourhoods_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp

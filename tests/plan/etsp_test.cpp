@@ -6,9 +6,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "support/tsplib.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/rng.hpp"
+#include "vantage/io/tsplib.hpp"
 #include "vantage/plan/tour/etsp.hpp"
 
 using vantage::Rng;
@@ -102,14 +102,15 @@ TEST(Etsp, BadInputIsAnError) {
 
 TEST(Etsp, TsplibInstancesWithinFivePercentOfTheOptimum) {
   if (!std::filesystem::exists(kTsplib + "/optima.txt")) GTEST_SKIP() << "shared data absent";
-  const auto optima = vantage::testing::read_tsplib_optima(kTsplib + "/optima.txt");
+  const auto optima = vantage::io::read_tsplib_optima(kTsplib + "/optima.txt");
   for (const char* name : {"eil51", "berlin52"}) {
-    const auto pts = vantage::testing::read_tsplib_euc2d(kTsplib + "/" + name + ".tsp");
-    ASSERT_FALSE(pts.empty()) << name;
+    const vantage::io::TsplibInstance inst = vantage::io::read_tsplib(kTsplib + "/" + name + ".tsp");
+    EXPECT_EQ(inst.name, name);
+    const std::vector<Vec2>& pts = inst.points;
     ASSERT_TRUE(optima.count(name)) << name;
     const EtspTour t = etsp_tour(pts);
     ASSERT_TRUE(is_permutation(t.order, pts.size()));
-    const long len = vantage::testing::tsplib_length(pts, t.order);
+    const long len = vantage::io::tsplib_length(pts, t.order);
     EXPECT_GE(len, optima.at(name)) << name;  // a proven optimum: never beaten
     EXPECT_LE(len, 1.05 * optima.at(name)) << name;
   }

@@ -1,13 +1,25 @@
 #include "vantage/plan/tour/headings.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numeric>
 
 #include "vantage/core/error.hpp"
 
 namespace vantage::plan::tour {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Closed neighbourhood tours: start candidates tried per sweep, and the most sweeps. A sweep's
+// Dubins lengths are shared by its starts, so 16 starts cost little more than one (the additions,
+// 16 · n · C², stay below the n · C² Dubins evaluations at ~100 ns each); 4 sweeps bound the
+// closed search at about five open passes whatever C is.
+constexpr std::size_t kStartsPerSweep = 16;
+constexpr int kMaxStartSweeps = 4;
 
 void check(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double rho) {
   if (!(rho > 0.0) || !std::isfinite(rho)) throw_usage_error("--turn-radius must be a positive number of metres");
@@ -20,77 +32,158 @@ double direction(const Vec2& a, const Vec2& b) { return std::atan2(b.y() - a.y()
 
 Pose2 pose(const Vec2& p, double theta) { return {p.x(), p.y(), theta}; }
 
-// Candidate headings of position k of the order: the uniform grid, then the directions of its
-// outgoing and incoming legs (which is where the alternating algorithm puts them).
-std::vector<double> candidates(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, std::size_t k,
-                               int headings, bool closed) {
+// Candidate poses per order position.
+using Candidates = std::vector<std::vector<Pose2>>;
+
+// Candidate headings at position p for order position k: the uniform grid, then the directions
+// from p towards the next waypoint and from the previous waypoint towards p (at the waypoint
+// itself, that is where the alternating algorithm puts them).
+void add_headings(std::vector<Pose2>& out, const Vec2& p, const std::vector<Vec2>& pts,
+                  const std::vector<std::size_t>& order, std::size_t k, int headings, bool closed) {
   const std::size_t n = order.size();
-  std::vector<double> c;
-  for (int h = 0; h < headings; ++h) c.push_back(2.0 * M_PI * h / headings);
-  const Vec2& p = pts[order[k]];
-  if (k + 1 < n || closed) c.push_back(direction(p, pts[order[(k + 1) % n]]));
-  if (k > 0 || closed) c.push_back(direction(pts[order[(k + n - 1) % n]], p));
-  return c;
+  for (int h = 0; h < headings; ++h) out.push_back(pose(p, 2.0 * M_PI * h / headings));
+  if (k + 1 < n || closed) out.push_back(pose(p, direction(p, pts[order[(k + 1) % n]])));
+  if (k > 0 || closed) out.push_back(pose(p, direction(pts[order[(k + n - 1) % n]], p)));
 }
 
-// Dubins length of every (heading at k−1, heading at k) pair of every leg, k = 1..n−1. The
-// closed DP runs once per start heading over the same legs, so they are computed once here.
-using LegCosts = std::vector<std::vector<double>>;  // [k][i · |cand[k]| + j]
-
-LegCosts leg_costs(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
-                   const std::vector<std::vector<double>>& cand, double rho) {
+// dp_headings' candidates: every heading at the waypoint. Then, for δ > 0, the same headings at
+// each boundary sample; the waypoint's come first so that dp_headings' choice is among them.
+Candidates candidates(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, int headings, double delta,
+                      int boundary_samples, bool closed) {
   const std::size_t n = order.size();
-  LegCosts costs(n);
-  for (std::size_t k = 1; k < n; ++k) {
-    const Vec2& a = pts[order[k - 1]];
-    const Vec2& b = pts[order[k]];
-    const std::size_t cj = cand[k].size();
-    costs[k].resize(cand[k - 1].size() * cj);
-    for (std::size_t i = 0; i < cand[k - 1].size(); ++i)
-      for (std::size_t j = 0; j < cj; ++j)
-        costs[k][i * cj + j] = dubins_length(pose(a, cand[k - 1][i]), pose(b, cand[k][j]), rho);
+  Candidates cand(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& c = pts[order[k]];
+    add_headings(cand[k], c, pts, order, k, headings, closed);
+    if (delta > 0.0)
+      for (int b = 0; b < boundary_samples; ++b) {
+        const double phi = 2.0 * M_PI * b / boundary_samples;
+        add_headings(cand[k], c + delta * Vec2(std::cos(phi), std::sin(phi)), pts, order, k, headings, closed);
+      }
   }
-  return costs;
+  return cand;
 }
 
-// Forward DP from a fixed set of start costs at position 0: the best cost of each candidate at
-// every position and the back pointers.
-struct Forward {
-  std::vector<std::vector<double>> cost;
-  std::vector<std::vector<int>> from;
+// One dynamic programme along the order for a batch of start states: start_cost[s][i] is the
+// cost of batch member s at candidate i of position 0 (∞: not allowed). The legs' Dubins lengths
+// are computed once per leg for the whole batch.
+struct Sweep {
+  std::size_t starts = 0;
+  std::vector<double> last;                     // [s · C_{n−1} + j]: best cost at the last position
+  std::vector<std::vector<std::int32_t>> from;  // [k][s · C_k + j], k ≥ 1: candidate at k − 1
 };
 
-Forward forward(const std::vector<std::vector<double>>& cand, const LegCosts& legs, const std::vector<double>& start_cost) {
-  const std::size_t n = cand.size();
-  Forward f;
-  f.cost.resize(n);
-  f.from.resize(n);
-  f.cost[0] = start_cost;
-  f.from[0].assign(start_cost.size(), -1);
+Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& start_cost, double rho) {
+  const std::size_t n = cand.size(), starts = start_cost.size();
+  Sweep w;
+  w.starts = starts;
+  w.from.resize(n);
+  std::vector<double> cur, next, leg;
+  for (const auto& sc : start_cost) cur.insert(cur.end(), sc.begin(), sc.end());
   for (std::size_t k = 1; k < n; ++k) {
-    const std::size_t cj = cand[k].size();
-    f.cost[k].assign(cj, std::numeric_limits<double>::infinity());
-    f.from[k].assign(cj, -1);
-    for (std::size_t i = 0; i < cand[k - 1].size(); ++i) {
-      if (!std::isfinite(f.cost[k - 1][i])) continue;
-      for (std::size_t j = 0; j < cj; ++j) {
-        const double c = f.cost[k - 1][i] + legs[k][i * cj + j];
-        if (c < f.cost[k][j]) f.cost[k][j] = c, f.from[k][j] = static_cast<int>(i);
+    const std::size_t ci = cand[k - 1].size(), cj = cand[k].size();
+    leg.resize(ci * cj);
+    for (std::size_t i = 0; i < ci; ++i)
+      for (std::size_t j = 0; j < cj; ++j) leg[i * cj + j] = dubins_length(cand[k - 1][i], cand[k][j], rho);
+    next.assign(starts * cj, kInf);
+    w.from[k].assign(starts * cj, -1);
+    for (std::size_t s = 0; s < starts; ++s) {
+      double* out = next.data() + s * cj;
+      std::int32_t* came = w.from[k].data() + s * cj;
+      for (std::size_t i = 0; i < ci; ++i) {
+        const double f = cur[s * ci + i];
+        if (!std::isfinite(f)) continue;
+        const double* row = leg.data() + i * cj;
+        for (std::size_t j = 0; j < cj; ++j) {
+          const double c = f + row[j];
+          if (c < out[j]) out[j] = c, came[j] = static_cast<std::int32_t>(i);
+        }
       }
     }
+    cur.swap(next);
   }
-  return f;
+  w.last = std::move(cur);
+  return w;
 }
 
-std::vector<double> back_track(const Forward& f, const std::vector<std::vector<double>>& cand, int last) {
+// The candidate index at every position of batch member s ending at candidate `last`.
+std::vector<std::size_t> back_track(const Sweep& w, const Candidates& cand, std::size_t s, std::size_t last) {
   const std::size_t n = cand.size();
-  std::vector<double> theta(n);
-  int j = last;
-  for (std::size_t k = n; k-- > 0;) {
-    theta[k] = cand[k][static_cast<std::size_t>(j)];
-    j = f.from[k][static_cast<std::size_t>(j)];
+  std::vector<std::size_t> idx(n);
+  idx[n - 1] = last;
+  for (std::size_t k = n - 1; k > 0; --k)
+    idx[k - 1] = static_cast<std::size_t>(w.from[k][s * cand[k].size() + idx[k]]);
+  return idx;
+}
+
+// A tour as a candidate index per position, and its length.
+struct Choice {
+  double length_m = kInf;
+  std::vector<std::size_t> index;
+};
+
+// The best open path: free start, free end. Ties go to the earlier candidate.
+Choice best_open(const Candidates& cand, double rho) {
+  const Sweep w = sweep(cand, {std::vector<double>(cand[0].size(), 0.0)}, rho);
+  Choice best;
+  std::size_t arg = 0;
+  for (std::size_t j = 0; j < w.last.size(); ++j)
+    if (w.last[j] < best.length_m) best.length_m = w.last[j], arg = j;
+  best.index = back_track(w, cand, 0, arg);
+  return best;
+}
+
+// The best loop whose start (and end) is one of `starts` (indices into cand[0]), in one sweep.
+// Ties go to the earlier start, then the earlier last candidate.
+Choice best_loop(const Candidates& cand, const std::vector<std::size_t>& starts, double rho) {
+  const std::size_t n = cand.size(), c0 = cand[0].size(), cn = cand[n - 1].size();
+  std::vector<std::vector<double>> start_cost(starts.size(), std::vector<double>(c0, kInf));
+  for (std::size_t s = 0; s < starts.size(); ++s) start_cost[s][starts[s]] = 0.0;
+  const Sweep w = sweep(cand, start_cost, rho);
+  Choice best;
+  std::size_t arg_s = 0, arg_j = 0;
+  for (std::size_t s = 0; s < starts.size(); ++s)
+    for (std::size_t j = 0; j < cn; ++j) {
+      const double c = w.last[s * cn + j] + dubins_length(cand[n - 1][j], cand[0][starts[s]], rho);
+      if (c < best.length_m) best.length_m = c, arg_s = s, arg_j = j;
+    }
+  if (std::isfinite(best.length_m)) best.index = back_track(w, cand, arg_s, arg_j);
+  return best;
+}
+
+// The closed search of dp_neighbourhoods (its doc comment): starts in batches, best bound first,
+// until the bounds prove the optimum or the sweeps run out. `incumbent` is dp_headings' tour,
+// whose start `first` goes into the first batch.
+Choice search_loop(const Candidates& cand, double rho, Choice incumbent, std::size_t first, bool& exact) {
+  const std::size_t n = cand.size(), c0 = cand[0].size(), cn = cand[n - 1].size();
+  // The best open path from a free start to each last candidate is no longer than the best one
+  // from a fixed start, so with the closing leg it bounds the best loop through each start.
+  const Sweep free = sweep(cand, {std::vector<double>(c0, 0.0)}, rho);
+  std::vector<double> bound(c0, kInf);
+  for (std::size_t s = 0; s < c0; ++s)
+    for (std::size_t j = 0; j < cn; ++j)
+      bound[s] = std::min(bound[s], free.last[j] + dubins_length(cand[n - 1][j], cand[0][s], rho));
+  std::vector<std::size_t> pending;
+  for (std::size_t s = 0; s < c0; ++s)
+    if (s != first) pending.push_back(s);
+  std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
+  pending.insert(pending.begin(), first);
+  std::size_t next = 0;
+  for (int sweeps = 0;; ++sweeps) {
+    std::vector<std::size_t> batch;
+    for (; next < pending.size() && batch.size() < kStartsPerSweep; ++next)
+      if (bound[pending[next]] < incumbent.length_m || (sweeps == 0 && next == 0)) batch.push_back(pending[next]);
+    if (batch.empty()) {
+      exact = true;
+      return incumbent;
+    }
+    if (sweeps == kMaxStartSweeps) {
+      exact = false;
+      return incumbent;
+    }
+    Choice c = best_loop(cand, batch, rho);
+    if (c.length_m < incumbent.length_m) incumbent = std::move(c);
   }
-  return theta;
 }
 
 }  // namespace
@@ -102,6 +195,13 @@ double dubins_tour_length(const std::vector<Vec2>& pts, const HeadedTour& t, dou
     const std::size_t m = (k + 1) % n;
     len += dubins_length(pose(pts[t.order[k]], t.theta[k]), pose(pts[t.order[m]], t.theta[m]), rho);
   }
+  return len;
+}
+
+double dubins_tour_length(const NeighbourhoodTour& t, double rho, bool closed) {
+  const std::size_t n = t.poses.size();
+  double len = 0.0;
+  for (std::size_t k = 0; k + 1 < n || (closed && k < n); ++k) len += dubins_length(t.poses[k], t.poses[(k + 1) % n], rho);
   return len;
 }
 
@@ -130,30 +230,54 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
                        bool closed) {
   check(pts, order, rho);
   if (headings < 1) throw_usage_error("--headings must be at least 1");
-  const std::size_t n = order.size();
-  std::vector<std::vector<double>> cand(n);
-  for (std::size_t k = 0; k < n; ++k) cand[k] = candidates(pts, order, k, headings, closed);
-  HeadedTour best;
-  best.order = order;
-  best.length_m = std::numeric_limits<double>::infinity();
-  const LegCosts legs = leg_costs(pts, order, cand, rho);
-  const std::size_t starts = closed ? cand[0].size() : 1;
-  for (std::size_t s = 0; s < starts; ++s) {
-    // Closed: the start heading is fixed to candidate s and the closing leg returns to it.
-    std::vector<double> start(cand[0].size(), closed ? std::numeric_limits<double>::infinity() : 0.0);
-    if (closed) start[s] = 0.0;
-    const Forward f = forward(cand, legs, start);
-    for (std::size_t j = 0; j < cand[n - 1].size(); ++j) {
-      double c = f.cost[n - 1][j];
-      if (closed)
-        c += dubins_length(pose(pts[order[n - 1]], cand[n - 1][j]), pose(pts[order[0]], cand[0][s]), rho);
-      if (c < best.length_m) {
-        best.length_m = c;
-        best.theta = back_track(f, cand, static_cast<int>(j));
-      }
-    }
+  const Candidates cand = candidates(pts, order, headings, 0.0, 0, closed);
+  Choice best;
+  if (closed) {
+    // Exact: every start heading in one sweep, the closing leg returning to it.
+    std::vector<std::size_t> all(cand[0].size());
+    std::iota(all.begin(), all.end(), 0);
+    best = best_loop(cand, all, rho);
+  } else {
+    best = best_open(cand, rho);
   }
-  return best;
+  HeadedTour t;
+  t.order = order;
+  t.length_m = best.length_m;
+  for (std::size_t k = 0; k < order.size(); ++k) t.theta.push_back(cand[k][best.index[k]].theta);
+  return t;
+}
+
+NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho,
+                                    int headings, double delta, int boundary_samples, bool closed) {
+  if (!(delta >= 0.0) || !std::isfinite(delta)) throw_usage_error("--delta must be ≥ 0 metres");
+  if (delta > 0.0 && boundary_samples < 1) throw_usage_error("--boundary-samples must be at least 1");
+  const HeadedTour base = dp_headings(pts, order, rho, headings, closed);
+  NeighbourhoodTour t;
+  t.order = order;
+  t.length_m = base.length_m;
+  for (std::size_t k = 0; k < order.size(); ++k) t.poses.push_back(pose(pts[order[k]], base.theta[k]));
+  if (delta == 0.0) return t;
+
+  const Candidates cand = candidates(pts, order, headings, delta, boundary_samples, closed);
+  // dp_headings' tour as candidate indices: the waypoint's own headings come first in cand[k],
+  // in dp_headings' order, so the first equal heading is the one it chose.
+  Choice incumbent{base.length_m, {}};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    std::size_t i = 0;
+    while (cand[k][i].theta != base.theta[k]) ++i;
+    incumbent.index.push_back(i);
+  }
+  Choice best;
+  if (closed) {
+    const std::size_t first = incumbent.index[0];
+    best = search_loop(cand, rho, std::move(incumbent), first, t.exact);
+  } else {
+    best = best_open(cand, rho);  // over a superset of dp_headings' candidates: never longer
+  }
+  if (!(best.length_m < t.length_m)) return t;
+  t.length_m = best.length_m;
+  for (std::size_t k = 0; k < order.size(); ++k) t.poses[k] = cand[k][best.index[k]];
+  return t;
 }
 
 }  // namespace vantage::plan::tour

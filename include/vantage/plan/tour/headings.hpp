@@ -1,7 +1,8 @@
 #pragma once
 /// Headings for a fixed visiting order of a Dubins tour (paper Sec. 2.2.2): the alternating
-/// algorithm of Savla et al. (every other leg straight) and the dynamic programme over
-/// discretised headings that is the strong baseline the other methods are compared to.
+/// algorithm of Savla et al. (every other leg straight), the dynamic programme over discretised
+/// headings that is the strong baseline the other methods are compared to, and the same
+/// programme over candidate poses in each waypoint's δ-neighbourhood (the DTSPN of Sec. 2.2.2).
 #include <cstddef>
 #include <vector>
 
@@ -37,5 +38,45 @@ HeadedTour alternating_headings(const std::vector<Vec2>& points, const std::vect
 /// than two points.
 HeadedTour dp_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m,
                        int headings, bool closed);
+
+/// A tour through δ-neighbourhoods: each waypoint order[k] is passed at poses[k], which lies
+/// within δ of it, with that pose's heading.
+struct NeighbourhoodTour {
+  std::vector<std::size_t> order;  ///< indices into the points, in flight order
+  std::vector<Pose2> poses;        ///< where order[k] is passed (metres) and the heading there (radians CCW from +x)
+  double length_m = 0.0;           ///< sum of the Dubins legs (closing leg included when closed)
+  /// Whether the tour is the DP optimum over all candidate poses. Open tours always are; a closed
+  /// tour is when the start search proved it (see dp_neighbourhoods), otherwise it is the best
+  /// over the start candidates tried — still never longer than dp_headings.
+  bool exact = true;
+};
+
+/// Sum of the shortest Dubins legs between consecutive poses of `tour` at radius ρ, closing leg
+/// included when `closed`. O(n).
+double dubins_tour_length(const NeighbourhoodTour& tour, double turn_radius_m, bool closed);
+
+/// The shortest tour over candidate poses in each waypoint's disc of radius δ = `delta_m`
+/// (metres), by dynamic programming along the fixed order. Candidate positions: the waypoint and
+/// `boundary_samples` points equally spaced on its circle of radius δ (the first at angle 0);
+/// candidate headings at each: the `headings` uniform values of dp_headings plus the directions
+/// from that position to the next waypoint and from the previous waypoint to it. So
+/// C = (boundary_samples + 1)·(headings + 2) candidates per waypoint, those of dp_headings among
+/// them. δ = 0 returns exactly dp_headings' tour (its headings at the waypoints, its length).
+/// The result is never longer than dp_headings on the same order, and every pose lies within
+/// δ of its waypoint.
+///
+/// Cost, open: O(n · C²) Dubins lengths. Closed: the start pose is one of C candidates and the
+/// exact programme tries them all (O(n · C³)). Instead, an open pass with a free start gives, for
+/// each start candidate s, a lower bound on the best loop through s (the best open path ending
+/// anywhere, plus the closing leg to s). Starts are tried in batches of 16 — the first holds
+/// dp_headings' start, then the rest in increasing bound — until every start left has a bound
+/// no smaller than the best loop found (then `exact` is true) or 4 batches (64 starts) have run.
+/// Each batch costs O(n · C²) Dubins lengths + O(16 · n · C²) additions, so closed costs at most
+/// about 5 open passes plus dp_headings. Memory O(16 · n · C). Single-threaded, deterministic.
+/// Throws vantage::Error (usage) for ρ ≤ 0, headings < 1, δ < 0 or not finite, boundary_samples
+/// < 1 when δ > 0, or fewer than two points.
+NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
+                                    double turn_radius_m, int headings, double delta_m, int boundary_samples,
+                                    bool closed);
 
 }  // namespace vantage::plan::tour
