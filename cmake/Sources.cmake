@@ -35,6 +35,7 @@ set(VANTAGE_SOURCES
   src/io/staged_directory.cpp
   src/io/gdal_raster.cpp
   src/io/obstacles.cpp
+  src/io/tsplib.cpp
   # camera
   src/camera/cone.cpp
   # scene
@@ -123,6 +124,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/flight_plan_test.cpp
   tests/io/waypoints_csv_test.cpp
   tests/io/geojson_polygon_test.cpp
+  tests/io/tsplib_test.cpp
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
   tests/geometry/polygon_test.cpp
@@ -154,6 +156,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/csa_test.cpp
   tests/plan/ga_test.cpp
   tests/plan/tour_methods_test.cpp
+  tests/plan/neighbourhoods_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
