@@ -80,6 +80,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/clusters.cpp
   src/plan/tour/csa.cpp
   src/plan/tour/ga.cpp
+  src/plan/tour/plan_tour.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -110,6 +111,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_mesh.cpp
   apps/vantage/cmd_mesh_extrude.cpp
   apps/vantage/cmd_plan.cpp
+  apps/vantage/cmd_tour.cpp
   # the benchmarks (`vantage bench`)
   apps/bench/bench_command.cpp
   apps/bench/bench_support.cpp
@@ -158,6 +160,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/tour_methods_test.cpp
   tests/plan/neighbourhoods_test.cpp
   tests/cli/plan_cli_test.cpp
+  tests/cli/tour_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
   tests/cli/optimize_cli_test.cpp

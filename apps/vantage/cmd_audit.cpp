@@ -75,8 +75,7 @@ void setup_audit(CLI::App& app) {
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
   add_run_options(sub, o->run, "Output directory (coverage.json, coverage.png, coverage.tif, holes.geojson)");
-  sub->add_option("--out-plan", o->out_plan, "Also write the plan's waypoints as this plan file (format from the extension)");
-  sub->add_option("--plan-format", o->plan_format, "Format of --out-plan when its extension is ambiguous");
+  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the plan's waypoints as this plan file (format from the extension)");
   add_camera_options(sub, o->audit.visibility);
   sub->add_option("--along-track", o->audit.along_track_m, "Video mode: a camera position every STEP metres along the legs");
   sub->add_flag("--closed", o->audit.closed, "The route returns from the last waypoint to the first");

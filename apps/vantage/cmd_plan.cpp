@@ -117,8 +117,7 @@ void setup_waypoints(CLI::App& parent) {
   sub->add_option("--method", p.method, "lattice (Section 2), art-gallery (Algorithm 1) or greedy (vantage sets; default)")
       ->check(CLI::IsMember(plan::waypoint_generator_names()));
   add_run_options(sub, o->run, "Output directory (waypoints.csv, waypoints.json, coverage.png)");
-  sub->add_option("--out-plan", o->out_plan, "Also write a flight plan (.plan .waypoints .kml .kmz .csv)");
-  sub->add_option("--plan-format", o->plan_format, "Format of --out-plan when its extension is ambiguous");
+  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write a flight plan (.plan .waypoints .kml .kmz .csv)");
   sub->add_option("--altitude", p.altitude_m, "Lattice: height above the highest surface, metres (default --zmax)");
   sub->add_option("--z-step", p.z_step_m, "Lattice: sweep the height down in these steps while the count holds (0 = off)");
   sub->add_option("--lattice-trials", p.lattice_trials, "Lattice: random (λ, x0, y0) trials per polygon (default 256)");
@@ -144,10 +143,11 @@ void setup_fill_gaps(CLI::App& parent) {
 }  // namespace
 
 void setup_plan(CLI::App& app) {
-  auto* plan = app.add_subcommand("plan", "Plan waypoints: cover an area, or fill the gaps of a plan");
+  auto* plan = app.add_subcommand("plan", "Plan waypoints that cover an area, fill the gaps of a plan, or fly a tour");
   plan->require_subcommand(1);
   setup_waypoints(*plan);
   setup_fill_gaps(*plan);
+  setup_tour(*plan);
 }
 
 }  // namespace vantage::cli

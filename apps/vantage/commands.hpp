@@ -16,6 +16,8 @@ void setup_mesh(CLI::App& app);
 void setup_mesh_extrude(CLI::App& mesh);
 /// `vantage plan waypoints|fill-gaps` (cmd_plan.cpp).
 void setup_plan(CLI::App& app);
+/// `vantage plan tour` (cmd_tour.cpp), added by setup_plan.
+void setup_tour(CLI::App& plan);
 
 /// `vantage optimize`: altitude refinement against measured coverage (cmd_optimize.cpp).
 void setup_optimize(CLI::App& app);

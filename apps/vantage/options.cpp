@@ -73,6 +73,11 @@ void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help
   app->add_flag("-q,--quiet", run.quiet, "Print only the result lines");
 }
 
+void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& plan_format, const std::string& out_help) {
+  app->add_option("--out-plan", out_plan, out_help);
+  app->add_option("--plan-format", plan_format, "Format of --out-plan when its extension is ambiguous");
+}
+
 void MeshOutput::check() const {
   if (std::filesystem::path(out).extension() != ".obj")
     throw_usage_error("--out: only Wavefront .obj is written (got '" + out + "')");

@@ -34,6 +34,9 @@ struct RunOptions {
 };
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help);
 
+/// --out-plan FILE (`out_help` says what goes in it) and --plan-format.
+void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& plan_format, const std::string& out_help);
+
 /// One run of a command: its start time, its thread limit and its staged output directory,
 /// set up in that order after RunOptions::validate. Nothing reaches --out before out.commit().
 struct Run {

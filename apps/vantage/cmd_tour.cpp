@@ -1,0 +1,159 @@
+// vantage plan tour: the tour a fixed-wing aircraft flies through a plan's waypoints (Dubins
+// legs at its turning radius, paper Sec. 2.2.2), by one method or all of them (--compare), and
+// the coverage of the path it really flies.
+#include <fmt/core.h>
+
+#include <memory>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/tour/plan_tour.hpp"
+#include "vantage/report/text.hpp"
+#include "vantage/report/tour_files.hpp"
+
+namespace vantage::cli {
+namespace {
+
+namespace tour = plan::tour;
+
+struct TourOptions {
+  site::SiteInputs site;
+  site::PlanInputs plan;
+  coverage::VisibilityOptions visibility;
+  tour::TourParams params;
+  RunOptions run;
+  std::string vehicle = "fixed-wing";
+  double speed_mps = 20.0;
+  double step_m = 5.0;
+  double along_track_m = 10.0;
+  double clearance_m = 5.0;
+  bool open = false;
+  bool compare = false;
+  std::string out_plan;
+  std::string plan_format;
+
+  void validate() const {
+    params.validate();
+    if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw_usage_error("--speed must be a positive number of m/s");
+    if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--step must be a positive number of metres");
+    coverage::AuditSettings a;
+    a.along_track_m = along_track_m;
+    a.clearance_m = clearance_m;
+    a.validate();
+  }
+};
+
+std::vector<std::string> delta_warnings(const TourOptions& o) {
+  if (o.params.delta_m <= 0.0) return {};
+  std::vector<std::string> w;
+  auto note = [&](const std::string& m) {
+    if (m != "dp" && m != "csa" && (o.compare || m == o.params.method))
+      w.push_back("--delta applies to the dp and csa methods; " + m + " passes each waypoint exactly");
+  };
+  for (const auto& m : tour::tour_method_names()) note(m);
+  return w;
+}
+
+void print_tour(const report::TourRecord& r, const TourOptions& o) {
+  fmt::print("{} tour through {} waypoints ({}): {:.1f} m, {:.1f} s at {:g} m/s; {:.1f} m straight, {:.1f} m of turns, "
+             "{} sharp turns; ETSP {:.1f} m; {:.3f} s to plan\n",
+             r.method, r.count, r.closed ? "closed" : "open", r.length_m, r.flight_time_s, r.speed_mps, r.straight_m,
+             r.arc_m, r.sharp_turns, r.etsp_length_m, r.seconds);
+  if (r.coverage)
+    fmt::print("coverage of the flown path: {:.2f} % ({} of {}), {} cameras every {:g} m\n", 100.0 * *r.coverage,
+               report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);
+  if (r.unsafe_legs > 0)
+    warn(fmt::format("{} piece(s) of the flown path closer than {:g} m to a surface or through it; see tour.png",
+                     r.unsafe_legs, o.clearance_m));
+  if (!r.comparison.empty()) fmt::print("\n{}\n", report::comparison_markdown(r.comparison));
+  fmt::print("wrote {}/tour.json, tour.csv, tour.png{}{}{}\n", o.run.out, r.comparison.empty() ? "" : ", compare.csv, compare.md",
+             o.out_plan.empty() ? "" : ", ", o.out_plan);
+}
+
+void run_tour(const TourOptions& in) {
+  TourOptions o = in;
+  o.params.closed = !o.open;
+  o.validate();
+  o.plan.validate();
+  o.visibility.validate();
+  Run run(o.run);
+  const site::Site site = site::load_site(o.site);
+  const auto format = site::out_plan_format(o.out_plan, o.plan_format, site);
+  print_site(site, o.run.quiet);
+  const site::LoadedPlan plan = site::load_plan(o.plan, site);
+  const std::vector<Vec3> waypoints = plan.positions();
+  std::vector<Vec2> xy;
+  std::vector<double> z;
+  for (const Vec3& w : waypoints) xy.emplace_back(w.x(), w.y()), z.push_back(w.z());
+
+  tour::PlannedTour planned;
+  std::vector<report::TourComparisonRow> comparison;
+  if (o.compare) {
+    for (const std::string& m : tour::tour_method_names()) {
+      tour::TourParams p = o.params;
+      p.method = m;
+      const tour::PlannedTour t = tour::plan_tour(xy, p);
+      comparison.push_back(report::comparison_row(t, o.speed_mps));
+      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", m, t.tour.length_m(), t.seconds);
+      if (m == o.params.method) planned = t;
+    }
+  } else {
+    planned = tour::plan_tour(xy, o.params);
+  }
+  const std::vector<tour::PathPoint> path = tour::densify(planned.tour, z, o.step_m);
+  std::vector<Vec3> flown;
+  for (const auto& p : path) flown.push_back(p.position);
+  const coverage::Target target = coverage::build_site_target(site);
+  print_target(target, site, o.run.quiet);
+  coverage::AuditSettings settings;
+  settings.visibility = o.visibility;
+  settings.along_track_m = o.along_track_m;
+  settings.clearance_m = o.clearance_m;
+  std::atomic<int> shown{-1};
+  const auto progress = progress_printer(o.run.quiet, shown);
+  const coverage::Audit audit = coverage::audit_plan(site.scene, target, flown, settings, progress);
+  end_progress(progress);
+  const auto record = report::write_tour_files(
+      run.out, {&site, &target, &o.params, o.speed_mps, o.step_m, &waypoints, &planned, &path, &audit, o.along_track_m,
+                o.clearance_m, comparison, o.out_plan, format, delta_warnings(o), run.started});
+  run.out.commit();
+  for (const auto& w : delta_warnings(o)) warn(w);
+  print_tour(record, o);
+}
+
+}  // namespace
+
+void setup_tour(CLI::App& plan) {
+  auto o = std::make_shared<TourOptions>();
+  auto* sub = plan.add_subcommand("tour", "Plan the tour a fixed-wing aircraft flies through a plan's waypoints (Dubins legs)");
+  add_site_options(sub, o->site);
+  add_plan_options(sub, o->plan);
+  add_camera_options(sub, o->visibility);
+  auto& p = o->params;
+  sub->add_option("--vehicle", o->vehicle, "fixed-wing (Dubins: constant speed, minimum turning radius)")
+      ->check(CLI::IsMember({"fixed-wing"}));
+  sub->add_option("--turn-radius", p.turn_radius_m, "Minimum turning radius rho, metres (default 50)");
+  sub->add_option("--speed", o->speed_mps, "Airspeed, m/s (default 20): the flight time");
+  sub->add_option("--method", p.method,
+                  "csa (clustered spiral-alternating, default), dp (best headings on the ETSP order), alternating, spiral, ga");
+  sub->add_option("--headings", p.headings, "dp, csa, ga: headings tried per waypoint (default 16)");
+  sub->add_option("--delta", p.delta_m, "dp, csa: pass each waypoint anywhere within this many metres (default 0)");
+  sub->add_option("--delta-samples", p.delta_samples, "Candidate points on each --delta circle (default 8, plus the centre)");
+  sub->add_option("--clusters", p.clusters, "csa: clusters of waypoints (default 0: chosen automatically)");
+  sub->add_option("--ga-population", p.ga_population, "ga: population (default 60)");
+  sub->add_option("--ga-generations", p.ga_generations, "ga: generations (default 300)");
+  sub->add_option("--seed", p.seed, "Seed of the ETSP search, k-means and the GA (default 1)");
+  sub->add_flag("--open", o->open, "An open path from the first waypoint of the order (default: a closed loop)");
+  sub->add_flag("--compare", o->compare, "Run every method on the same waypoints and write compare.csv / compare.md");
+  sub->add_option("--step", o->step_m, "tour.csv: a point every STEP metres along the path (default 5)");
+  sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 10)");
+  sub->add_option("--clearance", o->clearance_m, "Flag path pieces closer than this to any surface, metres (default 5)");
+  add_run_options(sub, o->run, "Output directory (tour.json, tour.csv, tour.png)");
+  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the flown path as a plan (.plan .waypoints .kml .kmz .csv): turns as waypoints");
+  sub->callback([o] { run_tour(*o); });
+}
+
+}  // namespace vantage::cli
