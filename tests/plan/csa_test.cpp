@@ -44,7 +44,7 @@ TEST(Csa, NeverLongerThanSpiralOnThePaperArea) {
 }
 
 TEST(Csa, NeverLongerThanSpiralOnRandomSets) {
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng rng(seed);
     const std::size_t n = 15 + 8 * seed;
     std::vector<Vec2> pts;

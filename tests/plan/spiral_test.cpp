@@ -115,8 +115,10 @@ TEST(Spiral, NestedSquaresFlyTheOuterLayerThenTheInnerOneEachCounterClockwise) {
   }
 }
 
-TEST(Spiral, SpiralOrderOfASubsetEntersNearTheGivenPoint) {
-  const std::vector<std::size_t> inner{4, 5, 6, 7};
-  const auto order = spiral_order(kNested, inner, Vec2(1000, 0));
-  EXPECT_EQ(order, (std::vector<std::size_t>{6, 5, 4, 7}));  // from (700,300), CCW
+TEST(Spiral, ChainedLayersStartWhereAskedAndEnterEachNextLayerNearest) {
+  const auto layers = convex_layers(kNested);
+  // From the outer layer's third point, (1000, 1000): CCW round to (1000, 0), then into the
+  // inner layer at (700, 300).
+  EXPECT_EQ(chain_layers(kNested, layers, 2), (std::vector<std::size_t>{2, 3, 0, 1, 6, 5, 4, 7}));
+  EXPECT_EQ(convex_layers(kNested, {4, 5, 6, 7}), (std::vector<std::vector<std::size_t>>{{7, 6, 5, 4}}));
 }

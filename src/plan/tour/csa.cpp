@@ -18,7 +18,7 @@ namespace vantage::plan::tour {
 namespace {
 
 // Points per cluster tried by the automatic choice of K (the header says why these).
-constexpr std::array<int, 3> kPointsPerCluster = {6, 9, 12};
+constexpr std::array<int, 6> kPointsPerCluster = {2, 3, 4, 6, 9, 12};
 
 // Member lists of the clusters, numbered by first appearance of their label; members ascending.
 std::vector<std::vector<std::size_t>> groups_of(const std::vector<int>& label) {
@@ -32,8 +32,35 @@ std::vector<std::vector<std::size_t>> groups_of(const std::vector<int>& label) {
   return groups;
 }
 
-// The clusters in the ETSP order of their centroids, each flown as a spiral entered near where
-// the previous one was left.
+// One cluster's spiral, chosen among the variants that start on its outer layer at any point,
+// flown forward (counter-clockwise, inward) or backward (outward): the one whose Euclidean
+// length from `from` through the cluster to `to` is least (an absent end counts zero). Cost
+// O(h · m) for m points, h on the outer layer.
+std::vector<std::size_t> cluster_path(const std::vector<Vec2>& pts, const std::vector<std::size_t>& members,
+                                      const Vec2* from, const Vec2* to) {
+  const auto layers = convex_layers(pts, members);
+  std::vector<std::size_t> best;
+  double best_cost = 0.0;
+  for (std::size_t e = 0; e < layers[0].size(); ++e) {
+    std::vector<std::size_t> path = chain_layers(pts, layers, e);
+    double inner = 0.0;
+    for (std::size_t k = 1; k < path.size(); ++k) inner += (pts[path[k]] - pts[path[k - 1]]).norm();
+    for (bool backward : {false, true}) {
+      const Vec2& first = pts[backward ? path.back() : path.front()];
+      const Vec2& last = pts[backward ? path.front() : path.back()];
+      const double cost = inner + (from ? (first - *from).norm() : 0.0) + (to ? (*to - last).norm() : 0.0);
+      if (best.empty() || cost < best_cost) {
+        best = path;
+        if (backward) std::reverse(best.begin(), best.end());
+        best_cost = cost;
+      }
+    }
+  }
+  return best;
+}
+
+// The clusters in the ETSP order of their centroids, each flown as the spiral that best joins
+// the previous cluster's exit to the next cluster's centroid.
 std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts, const std::vector<std::vector<std::size_t>>& groups,
                                          bool closed, std::uint64_t seed) {
   if (groups.size() == 1) return spiral_order(pts, groups[0]);
@@ -47,15 +74,17 @@ std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts, const std
   eo.closed = closed;
   eo.seed = seed;
   const std::vector<std::size_t> visit = etsp_tour(centroid, eo).order;
-  // The first cluster is entered from the last one (closed), or on its side away from the next
-  // one (open: the reflection of the next centroid through its own).
-  Vec2 near = closed ? centroid[visit.back()] : Vec2(2.0 * centroid[visit[0]] - centroid[visit[1]]);
   std::vector<std::size_t> order;
   order.reserve(pts.size());
-  for (std::size_t g : visit) {
-    const std::vector<std::size_t> part = spiral_order(pts, groups[g], near);
+  for (std::size_t v = 0; v < visit.size(); ++v) {
+    // The first cluster of a closed tour is entered from the last one, taken at its centroid;
+    // the last one leads back to the tour's first point.
+    Vec2 from = v > 0 ? pts[order.back()] : centroid[visit.back()];
+    Vec2 to = v + 1 < visit.size() ? centroid[visit[v + 1]] : (closed ? pts[order.front()] : Vec2::Zero());
+    const bool has_from = v > 0 || closed, has_to = v + 1 < visit.size() || closed;
+    const std::vector<std::size_t> part =
+        cluster_path(pts, groups[visit[v]], has_from ? &from : nullptr, has_to ? &to : nullptr);
     order.insert(order.end(), part.begin(), part.end());
-    near = pts[order.back()];
   }
   return order;
 }

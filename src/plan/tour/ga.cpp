@@ -14,7 +14,7 @@ namespace vantage::plan::tour {
 namespace {
 
 // The time bound of the header: Dubins legs evaluated over the whole run.
-constexpr double kMaxLegEvaluations = 2e7;
+constexpr double kMaxLegEvaluations = 1e7;
 constexpr std::size_t kElite = 2;          // best individuals copied unchanged
 constexpr std::size_t kTournament = 2;     // binary tournament: mild selection pressure
 constexpr double kCrossoverRate = 0.9;     // else the child is a copy of its first parent

@@ -107,6 +107,11 @@ std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& poi
   return layers_of(points, std::move(all));
 }
 
+std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points,
+                                                    const std::vector<std::size_t>& subset) {
+  return layers_of(points, subset);
+}
+
 std::vector<double> traversal_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
                                        bool closed) {
   const std::size_t n = order.size();
@@ -133,40 +138,27 @@ std::vector<double> traversal_headings(const std::vector<Vec2>& pts, const std::
   return theta;
 }
 
-namespace {
-
-// The layers of `subset` chained inward; the first one entered at its point nearest to
-// `entry_near` when `has_entry`, else at its first vertex. (A bool and a point rather than an
-// optional: GCC 12 warns about an optional Eigen vector being read uninitialised.)
-std::vector<std::size_t> chain_layers(const std::vector<Vec2>& pts, const std::vector<std::size_t>& subset,
-                                      bool has_entry, Vec2 entry_near) {
+std::vector<std::size_t> chain_layers(const std::vector<Vec2>& pts, const std::vector<std::vector<std::size_t>>& layers,
+                                      std::size_t first) {
   std::vector<std::size_t> order;
-  order.reserve(subset.size());
-  for (const std::vector<std::size_t>& layer : layers_of(pts, subset)) {
-    std::size_t start = 0;
-    if (has_entry) {
-      double best = (pts[layer[0]] - entry_near).squaredNorm();
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    const std::vector<std::size_t>& layer = layers[l];
+    std::size_t start = l == 0 ? first % layer.size() : 0;
+    if (l > 0) {
+      const Vec2 exit = pts[order.back()];
+      double best = (pts[layer[0]] - exit).squaredNorm();
       for (std::size_t j = 1; j < layer.size(); ++j) {
-        const double d = (pts[layer[j]] - entry_near).squaredNorm();
+        const double d = (pts[layer[j]] - exit).squaredNorm();
         if (d < best) best = d, start = j;
       }
     }
     for (std::size_t j = 0; j < layer.size(); ++j) order.push_back(layer[(start + j) % layer.size()]);
-    has_entry = true;
-    entry_near = pts[order.back()];
   }
   return order;
 }
 
-}  // namespace
-
 std::vector<std::size_t> spiral_order(const std::vector<Vec2>& pts, const std::vector<std::size_t>& subset) {
-  return chain_layers(pts, subset, false, Vec2::Zero());
-}
-
-std::vector<std::size_t> spiral_order(const std::vector<Vec2>& pts, const std::vector<std::size_t>& subset,
-                                      const Vec2& entry_near) {
-  return chain_layers(pts, subset, true, entry_near);
+  return chain_layers(pts, layers_of(pts, subset), 0);
 }
 
 HeadedTour spiral_tour(const std::vector<Vec2>& points, double turn_radius_m, bool closed) {

@@ -31,23 +31,27 @@ struct CsaOptions {
 
 /// The clustered spiral-alternating tour at turning radius ρ (metres).
 ///
-/// Within a cluster the points are flown as an open spiral (spiral_order) whose outer layer is
-/// entered at the point nearest to where the previous cluster was left (the first cluster: nearest
-/// to the last cluster's centroid when closed, to the side away from the next cluster when open).
-/// The headings of the whole order are those of dp_headings with `headings` values, unless the
-/// traversal headings of the spirals (traversal_headings) are shorter on that order — so the
-/// refinement never lengthens the tour.
+/// The clusters are visited in the ETSP order of their centroids (etsp_tour, closed or open as
+/// the tour). Each cluster is flown as an open spiral over its onion layers (chain_layers): of
+/// the variants that start at any point of its outer layer, flown inward (counter-clockwise) or
+/// backward (outward), the one with the shortest Euclidean path from the previous cluster's exit
+/// through the cluster to the next cluster's centroid is kept. The headings of the whole order
+/// are those of dp_headings with `headings` values, unless the traversal headings
+/// (traversal_headings) are shorter on that order — so the refinement never lengthens a tour.
 ///
-/// Automatic clusters (clusters = 0, no labels): K = 1 and K = round(n / m) for m = 6, 9 and 12
-/// points per cluster (kept when 2 ≤ K ≤ n; a dozen points is about what one spiral flies
-/// without its layers shrinking below the turning radius at lattice spacings near ρ) are each
-/// built and the shortest tour is kept. K = 1 is exactly spiral_tour's order, so with automatic
-/// clusters csa_tour is never longer than spiral_tour on the same points.
+/// Automatic clusters (clusters = 0, no labels): K = 1 and K = round(n / m) for m = 2, 3, 4, 6,
+/// 9 and 12 points per cluster (those with 2 ≤ K ≤ n) are each built and the shortest tour is
+/// kept. Small m wins where the waypoints are sparse against ρ (the alternating regime of the
+/// paper, Sec. 2.2.2), larger m where they are dense (the spiral regime); on the paper's
+/// 700 × 900 m lattice at ρ = 50 m and on 1000 random points in a 10 km square the best m was 2
+/// (measured). K = 1 is exactly spiral_tour's order and headings, so with automatic clusters
+/// csa_tour is never longer than spiral_tour on the same points.
 ///
 /// Deterministic for given points and options. Throws vantage::Error for ρ ≤ 0 or not finite,
 /// fewer than two points, a non-finite coordinate (naming the waypoint, 1-based), K > n, labels
 /// whose count is not n, and what options.validate() throws. Cost: one dp_headings per K tried
-/// (O(n · C³) closed, C = headings + 2) plus k-means, O(n · K) per Lloyd iteration.
+/// (O(n · C³) closed, C = headings + 2) plus k-means, O(n · K) per Lloyd iteration; about 1 s
+/// for 1000 points with 16 headings (7 values of K, closed, one core).
 HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool closed, const CsaOptions& options = {});
 
 }  // namespace vantage::plan::tour

@@ -29,9 +29,9 @@ struct GaOptions {
 /// a uniform value or to the direction of one of its legs. With elitism the result is never longer
 /// than the ETSP + alternating individual. Closed tours are rotated to start at point 0.
 ///
-/// Bounded time: the generations are capped so that population · generations · n ≤ 2·10⁷ Dubins
-/// leg evaluations (about 2 s on one core; 1000 points with the defaults run 300 generations
-/// → capped to 333, i.e. not capped). Single-threaded, deterministic for given points and
+/// Bounded time: the generations are capped so that population · generations · n ≤ 10⁷ Dubins
+/// leg evaluations (about 3 s on one core): 1000 points with the defaults run 166 of the 300
+/// generations, 100 points all of them. Single-threaded, deterministic for given points and
 /// options. Throws vantage::Error for ρ ≤ 0 or not finite, fewer than two points, a non-finite
 /// coordinate (naming the waypoint, 1-based), and what options.validate() throws.
 HeadedTour ga_tour(const std::vector<Vec2>& points, double turn_radius_m, bool closed, const GaOptions& options = {});

@@ -27,16 +27,20 @@ std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& poi
 std::vector<double> traversal_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
                                        bool closed);
 
-/// The spiral order of the points `subset` (indices into `points`): their onion layers, each
-/// flown counter-clockwise and entered at its point nearest to where the previous one was left;
-/// the outer layer is entered at its first vertex (lowest x). An open path: a closed tour adds
-/// the leg back itself. O(L · m log m) for m points in L layers.
-std::vector<std::size_t> spiral_order(const std::vector<Vec2>& points, const std::vector<std::size_t>& subset);
+/// The onion layers of the points `subset` (indices into `points`), as above.
+std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points,
+                                                    const std::vector<std::size_t>& subset);
 
-/// As above, the outer layer entered at its point nearest to `entry_near` (ties: the first in
-/// layer order).
-std::vector<std::size_t> spiral_order(const std::vector<Vec2>& points, const std::vector<std::size_t>& subset,
-                                      const Vec2& entry_near);
+/// The layers chained into one open spiral path: layer 0 from its position `first` (modulo its
+/// size), each layer flown in its (counter-clockwise) order, each next one entered at its point
+/// nearest to where the previous one was left (ties: the first in layer order). O(n).
+std::vector<std::size_t> chain_layers(const std::vector<Vec2>& points,
+                                      const std::vector<std::vector<std::size_t>>& layers, std::size_t first);
+
+/// The spiral order of the points `subset`: chain_layers of their convex_layers from the outer
+/// layer's first vertex (lowest x). An open path: a closed tour adds the leg back itself.
+/// O(L · m log m) for m points in L layers.
+std::vector<std::size_t> spiral_order(const std::vector<Vec2>& points, const std::vector<std::size_t>& subset);
 
 /// The spiral tour: spiral_order of all points from the outer hull's first vertex, the headings
 /// of traversal_headings, the legs shortest Dubins paths between them at radius ρ (length by
