@@ -47,8 +47,8 @@ TEST(Spiral, NestedSquaresPeelIntoTwoCounterClockwiseLayers) {
 
 TEST(Spiral, PointsOnAHullEdgeAndDuplicatesStayInThatLayer) {
   // Corners (0..3), edge midpoints (4..7), a duplicate corner (8), the centre (9).
-  const std::vector<Vec2> pts{{0, 0},   {100, 0}, {100, 100}, {0, 100}, {50, 0},
-                              {100, 50}, {50, 100}, {0, 50},   {100, 0}, {50, 50}};
+  const std::vector<Vec2> pts{{0, 0},    {100, 0},  {100, 100}, {0, 100}, {50, 0},
+                              {100, 50}, {50, 100}, {0, 50},    {100, 0}, {50, 50}};
   const auto layers = convex_layers(pts);
   ASSERT_EQ(layers.size(), 2u);
   // Along the boundary from (0,0): the bottom edge's midpoint, the corner and its duplicate, …
@@ -106,7 +106,8 @@ TEST(Spiral, NestedSquaresFlyTheOuterLayerThenTheInnerOneEachCounterClockwise) {
   for (bool closed : {true, false}) {
     const HeadedTour t = spiral_tour(kNested, 20.0, closed);
     ASSERT_EQ(t.order.size(), 8u);
-    const std::vector<std::size_t> outer(t.order.begin(), t.order.begin() + 4), inner(t.order.begin() + 4, t.order.end());
+    const std::vector<std::size_t> outer(t.order.begin(), t.order.begin() + 4),
+        inner(t.order.begin() + 4, t.order.end());
     EXPECT_EQ(outer, (std::vector<std::size_t>{0, 1, 2, 3}));
     EXPECT_TRUE(is_rotation(inner, {7, 6, 5, 4}));
     // The inner layer is entered at its point nearest to (0, 1000), where the outer one was left.

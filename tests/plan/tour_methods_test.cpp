@@ -35,7 +35,7 @@ TEST(TourMethods, OrderIsAPermutationAndLengthIsItsDubinsLength) {
   Rng rng(21);
   std::vector<Vec2> pts;
   for (int i = 0; i < 30; ++i) pts.emplace_back(rng.uniform(0, 500), rng.uniform(0, 500));
-  pts.push_back(pts[3]);                                 // a duplicate
+  pts.push_back(pts[3]);                                       // a duplicate
   for (int i = 0; i < 4; ++i) pts.emplace_back(100 * i, 250);  // collinear points
   const std::size_t n = pts.size();
   for (const auto& [name, method] : methods())

@@ -4,9 +4,9 @@
 #include <limits>
 #include <string>
 
+#include "tour_input.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/rng.hpp"
-#include "tour_input.hpp"
 
 namespace vantage::plan::tour {
 

@@ -61,8 +61,9 @@ std::vector<std::size_t> cluster_path(const std::vector<Vec2>& pts, const std::v
 
 // The clusters in the ETSP order of their centroids, each flown as the spiral that best joins
 // the previous cluster's exit to the next cluster's centroid.
-std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts, const std::vector<std::vector<std::size_t>>& groups,
-                                         bool closed, std::uint64_t seed) {
+std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts,
+                                         const std::vector<std::vector<std::size_t>>& groups, bool closed,
+                                         std::uint64_t seed) {
   if (groups.size() == 1) return spiral_order(pts, groups[0]);
   std::vector<Vec2> centroid;
   for (const auto& g : groups) {
@@ -131,10 +132,9 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
   }
   HeadedTour best;
   for (int k : ks) {
-    const std::vector<int> label =
-        k == 1 ? std::vector<int>(n, 0) : kmeans_clusters(points, k, options.seed);
-    HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m, closed,
-                          options.headings);
+    const std::vector<int> label = k == 1 ? std::vector<int>(n, 0) : kmeans_clusters(points, k, options.seed);
+    HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m,
+                          closed, options.headings);
     if (best.order.empty() || t.length_m < best.length_m) best = std::move(t);
   }
   return best;

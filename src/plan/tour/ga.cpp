@@ -15,10 +15,10 @@ namespace {
 
 // The time bound of the header: Dubins legs evaluated over the whole run.
 constexpr double kMaxLegEvaluations = 1e7;
-constexpr std::size_t kElite = 2;          // best individuals copied unchanged
-constexpr std::size_t kTournament = 2;     // binary tournament: mild selection pressure
-constexpr double kCrossoverRate = 0.9;     // else the child is a copy of its first parent
-constexpr double kReversalRate = 0.3;      // mutation probabilities per child
+constexpr std::size_t kElite = 2;       // best individuals copied unchanged
+constexpr std::size_t kTournament = 2;  // binary tournament: mild selection pressure
+constexpr double kCrossoverRate = 0.9;  // else the child is a copy of its first parent
+constexpr double kReversalRate = 0.3;   // mutation probabilities per child
 constexpr double kSwapRate = 0.2;
 constexpr double kHeadingRate = 0.5;
 
@@ -80,7 +80,9 @@ class Ga {
     return ind;
   }
 
-  double random_heading() { return 2.0 * M_PI * static_cast<double>(rng_.below(static_cast<std::size_t>(o_.headings))) / o_.headings; }
+  double random_heading() {
+    return 2.0 * M_PI * static_cast<double>(rng_.below(static_cast<std::size_t>(o_.headings))) / o_.headings;
+  }
 
   Individual random_individual() {
     Individual ind;
@@ -147,9 +149,15 @@ class Ga {
       // A uniform value, or along the leg to the successor or from the predecessor (where the
       // alternating algorithm puts headings).
       switch (rng_.below(3)) {
-        case 0: ind.theta[p] = random_heading(); break;
-        case 1: ind.theta[p] = direction(p, ind.perm[(k + 1) % n]); break;
-        default: ind.theta[p] = direction(ind.perm[(k + n - 1) % n], p); break;
+        case 0:
+          ind.theta[p] = random_heading();
+          break;
+        case 1:
+          ind.theta[p] = direction(p, ind.perm[(k + 1) % n]);
+          break;
+        default:
+          ind.theta[p] = direction(ind.perm[(k + n - 1) % n], p);
+          break;
       }
     }
   }

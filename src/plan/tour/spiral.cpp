@@ -42,8 +42,7 @@ std::vector<std::size_t> strict_hull(const std::vector<Vec2>& pts, const std::ve
 
 // One onion layer of `remaining` (sorted as for strict_hull): the hull vertices with the points
 // on each edge inserted in their place along it.
-std::vector<std::size_t> layer_of(const std::vector<Vec2>& pts, const std::vector<std::size_t>& remaining,
-                                  double eps) {
+std::vector<std::size_t> layer_of(const std::vector<Vec2>& pts, const std::vector<std::size_t>& remaining, double eps) {
   const std::vector<std::size_t> hull = strict_hull(pts, remaining);
   if (hull.size() == 1) return remaining;  // all points coincide
   std::vector<char> is_vertex(pts.size(), 0);

@@ -11,10 +11,10 @@ namespace vantage::plan::tour {
 
 /// Parameters of ga_tour.
 struct GaOptions {
-  int population = 60;    ///< individuals per generation (≥ 2)
-  int generations = 300;  ///< generations at most (≥ 0); fewer for large n, see ga_tour
-  int headings = 16;      ///< discretised headings a mutation draws from (≥ 1), as dp_headings
-  std::uint64_t seed = 1; ///< vantage::Rng seed: the same seed gives the same tour
+  int population = 60;     ///< individuals per generation (≥ 2)
+  int generations = 300;   ///< generations at most (≥ 0); fewer for large n, see ga_tour
+  int headings = 16;       ///< discretised headings a mutation draws from (≥ 1), as dp_headings
+  std::uint64_t seed = 1;  ///< vantage::Rng seed: the same seed gives the same tour
   /// Throws vantage::Error (usage) naming the option that is out of range.
   void validate() const;
 };
