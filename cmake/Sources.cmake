@@ -81,6 +81,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/csa.cpp
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
+  src/plan/tour/cluster_fleet.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -153,6 +154,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/etsp_test.cpp
   tests/plan/headings_test.cpp
   tests/plan/tour_test.cpp
+  tests/plan/cluster_fleet_test.cpp
   tests/plan/spiral_test.cpp
   tests/plan/clusters_test.cpp
   tests/plan/csa_test.cpp

@@ -10,6 +10,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/tour/cluster_fleet.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
 #include "vantage/report/text.hpp"
 #include "vantage/report/tour_files.hpp"
@@ -30,6 +31,7 @@ struct TourOptions {
   double step_m = 5.0;
   double along_track_m = 10.0;
   double clearance_m = 5.0;
+  int uavs = 1;
   bool open = false;
   bool compare = false;
   std::string out_plan;
@@ -37,6 +39,8 @@ struct TourOptions {
 
   void validate() const {
     params.validate();
+    if (uavs < 1) throw_usage_error("--uavs must be at least 1");
+    if (uavs > 1 && open) throw_usage_error("--uavs with --open: several aircraft fly closed loops");
     if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw_usage_error("--speed must be a positive number of m/s");
     if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--step must be a positive number of metres");
     coverage::AuditSettings a;
@@ -58,19 +62,43 @@ std::vector<std::string> delta_warnings(const TourOptions& o) {
 }
 
 void print_tour(const report::TourRecord& r, const TourOptions& o) {
-  fmt::print("{} tour through {} waypoints ({}): {:.1f} m, {:.1f} s at {:g} m/s; {:.1f} m straight, {:.1f} m of turns, "
+  const std::string fleet = r.uavs > 1 ? fmt::format(" by {} UAVs", r.uavs) : "";
+  fmt::print("{} tour{} through {} waypoints ({}): {:.1f} m, {:.1f} s at {:g} m/s; {:.1f} m straight, {:.1f} m of turns, "
              "{} sharp turns; ETSP {:.1f} m; {:.3f} s to plan\n",
-             r.method, r.count, r.closed ? "closed" : "open", r.length_m, r.flight_time_s, r.speed_mps, r.straight_m,
+             r.method, fleet, r.count, r.closed ? "closed" : "open", r.length_m, r.flight_time_s, r.speed_mps, r.straight_m,
              r.arc_m, r.sharp_turns, r.etsp_length_m, r.seconds);
+  if (r.uavs > 1)
+    for (const auto& a : r.aircraft)
+      fmt::print("  UAV {}: {} waypoints, {:.1f} m, {:.1f} s, {} sharp turns\n", a.uav, a.count, a.length_m, a.flight_time_s,
+                 a.sharp_turns);
   if (r.coverage)
     fmt::print("coverage of the flown path: {:.2f} % ({} of {}), {} cameras every {:g} m\n", 100.0 * *r.coverage,
                report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);
   if (r.unsafe_legs > 0)
-    warn(fmt::format("{} piece(s) of the flown path closer than {:g} m to a surface or through it; see tour.png",
-                     r.unsafe_legs, o.clearance_m));
+    warn(fmt::format("{} piece(s) of the flown path closer than {:g} m to a surface or through it", r.unsafe_legs,
+                     o.clearance_m));
   if (!r.comparison.empty()) fmt::print("\n{}\n", report::comparison_markdown(r.comparison));
+  std::string plans = o.out_plan;
+  if (r.uavs > 1 && !o.out_plan.empty())
+    plans = report::aircraft_plan_path(o.out_plan, 1, r.uavs) + " … " + report::aircraft_plan_path(o.out_plan, r.uavs, r.uavs);
   fmt::print("wrote {}/tour.json, tour.csv, tour.png{}{}{}\n", o.run.out, r.comparison.empty() ? "" : ", compare.csv, compare.md",
-             o.out_plan.empty() ? "" : ", ", o.out_plan);
+             plans.empty() ? "" : ", ", plans);
+}
+
+// The clusters of csa and of a fleet: the area's disjoint polygons, when it has several.
+std::vector<int> polygon_clusters(const site::Site& site, const std::vector<Vec2>& xy) {
+  std::vector<int> labels;
+  if (site.area.polygons.size() < 2) return labels;
+  for (const Vec2& p : xy) labels.push_back(site.area.polygon_of(p));
+  return labels;
+}
+
+// One method's tours: one aircraft, or a fleet sharing the clusters.
+std::vector<tour::PlannedTour> plan_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs) {
+  if (uavs == 1) return {tour::plan_tour(xy, p)};
+  std::vector<tour::PlannedTour> out;
+  for (auto& a : tour::plan_cluster_fleet(xy, uavs, p).aircraft) out.push_back(std::move(a.planned));
+  return out;
 }
 
 void run_tour(const TourOptions& in) {
@@ -88,24 +116,27 @@ void run_tour(const TourOptions& in) {
   std::vector<Vec2> xy;
   std::vector<double> z;
   for (const Vec3& w : waypoints) xy.emplace_back(w.x(), w.y()), z.push_back(w.z());
+  if (o.params.clusters == 0) o.params.cluster_of = polygon_clusters(site, xy);
 
-  tour::PlannedTour planned;
+  std::vector<tour::PlannedTour> aircraft;
   std::vector<report::TourComparisonRow> comparison;
-  if (o.compare) {
-    for (const std::string& m : tour::tour_method_names()) {
-      tour::TourParams p = o.params;
-      p.method = m;
-      const tour::PlannedTour t = tour::plan_tour(xy, p);
-      comparison.push_back(report::comparison_row(t, o.speed_mps));
-      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", m, t.tour.length_m(), t.seconds);
-      if (m == o.params.method) planned = t;
+  for (const std::string& m : o.compare ? tour::tour_method_names() : std::vector<std::string>{o.params.method}) {
+    tour::TourParams p = o.params;
+    p.method = m;
+    std::vector<tour::PlannedTour> tours = plan_tours(xy, p, o.uavs);
+    if (o.compare) {
+      comparison.push_back(report::comparison_row(tours, o.speed_mps));
+      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", m, comparison.back().length_m, comparison.back().seconds);
     }
-  } else {
-    planned = tour::plan_tour(xy, o.params);
+    if (m == o.params.method) aircraft = std::move(tours);
   }
-  const std::vector<tour::PathPoint> path = tour::densify(planned.tour, z, o.step_m);
-  std::vector<Vec3> flown;
-  for (const auto& p : path) flown.push_back(p.position);
+  std::vector<std::vector<tour::PathPoint>> paths;
+  std::vector<std::vector<Vec3>> flown;
+  for (const auto& a : aircraft) {
+    paths.push_back(tour::densify(a.tour, z, o.step_m));
+    flown.emplace_back();
+    for (const auto& p : paths.back()) flown.back().push_back(p.position);
+  }
   const coverage::Target target = coverage::build_site_target(site);
   print_target(target, site, o.run.quiet);
   coverage::AuditSettings settings;
@@ -114,13 +145,14 @@ void run_tour(const TourOptions& in) {
   settings.clearance_m = o.clearance_m;
   std::atomic<int> shown{-1};
   const auto progress = progress_printer(o.run.quiet, shown);
-  const coverage::Audit audit = coverage::audit_plan(site.scene, target, flown, settings, progress);
+  const coverage::Audit audit = coverage::audit_routes(site.scene, target, flown, settings, progress);
   end_progress(progress);
+  const auto warnings = delta_warnings(o);
   const auto record = report::write_tour_files(
-      run.out, {&site, &target, &o.params, o.speed_mps, o.step_m, &waypoints, &planned, &path, &audit, o.along_track_m,
-                o.clearance_m, comparison, o.out_plan, format, delta_warnings(o), run.started});
+      run.out, {&site, &target, &o.params, o.speed_mps, o.step_m, &waypoints, &aircraft, &paths, &audit, o.along_track_m,
+                o.clearance_m, comparison, o.out_plan, format, warnings, run.started});
   run.out.commit();
-  for (const auto& w : delta_warnings(o)) warn(w);
+  for (const auto& w : warnings) warn(w);
   print_tour(record, o);
 }
 
@@ -146,6 +178,9 @@ void setup_tour(CLI::App& plan) {
   sub->add_option("--ga-population", p.ga_population, "ga: population (default 60)");
   sub->add_option("--ga-generations", p.ga_generations, "ga: generations (default 300)");
   sub->add_option("--seed", p.seed, "Seed of the ETSP search, k-means and the GA (default 1)");
+  sub->add_option("--uavs", o->uavs,
+                  "Aircraft sharing the waypoints, each on its own loop: the area's polygons or k-means clusters, "
+                  "longest loop as short as possible (default 1)");
   sub->add_flag("--open", o->open, "An open path from the first waypoint of the order (default: a closed loop)");
   sub->add_flag("--compare", o->compare, "Run every method on the same waypoints and write compare.csv / compare.md");
   sub->add_option("--step", o->step_m, "tour.csv: a point every STEP metres along the path (default 5)");

@@ -25,14 +25,22 @@ std::vector<const scene::LegClearance*> Audit::unsafe_legs(double clearance_m) c
 
 Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
                  const AuditSettings& s, const std::function<void(double)>& progress) {
+  return audit_routes(scene, target, {waypoints}, s, progress);
+}
+
+Audit audit_routes(const scene::Scene& scene, const Target& target, const std::vector<std::vector<Vec3>>& routes,
+                   const AuditSettings& s, const std::function<void(double)>& progress) {
   s.validate();
   Audit a;
-  a.waypoints = waypoints;
   a.video = s.along_track_m.has_value();
-  a.cameras = s.along_track_m ? along_track_positions(waypoints, *s.along_track_m, s.closed) : waypoints;
+  for (const auto& route : routes) {
+    a.waypoints.insert(a.waypoints.end(), route.begin(), route.end());
+    const std::vector<Vec3> cams = s.along_track_m ? along_track_positions(route, *s.along_track_m, s.closed) : route;
+    a.cameras.insert(a.cameras.end(), cams.begin(), cams.end());
+  }
   const VisibilityKernel kernel(scene, target, s.visibility);
-  for (std::size_t k = 0; k < waypoints.size(); ++k)
-    if (kernel.below_surface(waypoints[k])) {
+  for (std::size_t k = 0; k < a.waypoints.size(); ++k)
+    if (kernel.below_surface(a.waypoints[k])) {
       ++a.below_surface;
       if (a.warnings.size() < 20) a.warnings.push_back("waypoint " + std::to_string(k + 1) + " is below the surface; it sees nothing");
     }
@@ -42,8 +50,15 @@ Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vec
   a.metrics = compute_metrics(target, a.result);
   // Legs at half the sampling resolution: a wall thinner than that between two samples is
   // thinner than the coverage raster resolves anyway.
-  a.legs = scene::leg_clearances(scene, waypoints, s.closed, std::clamp(target.resolution_m / 2, 0.5, 10.0),
-                                 std::max(500.0, 10.0 * s.clearance_m));
+  std::size_t offset = 0;  // leg ends index the concatenated waypoints
+  for (const auto& route : routes) {
+    for (auto leg : scene::leg_clearances(scene, route, s.closed, std::clamp(target.resolution_m / 2, 0.5, 10.0),
+                                          std::max(500.0, 10.0 * s.clearance_m))) {
+      leg.from += offset, leg.to += offset;
+      a.legs.push_back(leg);
+    }
+    offset += route.size();
+  }
   return a;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vantage::geometry {
 
@@ -50,6 +51,32 @@ bool ring_self_intersects(const Ring& ring) {
     }
   }
   return false;
+}
+
+namespace {
+double distance_to_ring(const Ring& ring, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Vec2& a = ring[k];
+    const Vec2& b = ring[(k + 1) % ring.size()];
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+}  // namespace
+
+int MultiPolygon::polygon_of(const Vec2& p) const {
+  int nearest = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < polygons.size(); ++k) {
+    if (ring_contains(polygons[k].outer, p)) return int(k);
+    const double d = distance_to_ring(polygons[k].outer, p);
+    if (d < best) best = d, nearest = int(k);
+  }
+  return nearest;
 }
 
 bool MultiPolygon::contains(const Vec2& p) const {

@@ -451,10 +451,8 @@ void draw_track(cv::Mat3b& map, const HeatmapInput& in, const MapFrame& frame) {
     for (int k = 0; k < arrows; ++k) draw_arrowhead(map, a + (b - a) * ((k + 0.5) / arrows) + dir * 5.0, dir, 9.0);
   }
   for (const MapTrackPiece& piece : in.track)
-    if (!piece.points.empty()) {
+    if (piece.start && !piece.points.empty())
       draw_start(map, frame.to_map(piece.points.front().x(), piece.points.front().y()), kStartRadiusPx);
-      break;
-    }
 }
 
 /// Waypoints, their numbers, the path and the warnings, in map pixels. Fills the dot radius, the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <ostream>
 
 #include "vantage/io/atomic_file.hpp"
@@ -23,13 +24,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // The raster grown by whole cells (outside the area) so that the map shows the whole flown path:
 // turns at the edge of the area swing out by up to 2ρ.
-coverage::Target padded(const coverage::Target& t, const std::vector<tour::PathPoint>& path, int& pad_x0, int& pad_y0,
-                        int& old_nx) {
+coverage::Target padded(const coverage::Target& t, const std::vector<std::vector<tour::PathPoint>>& paths, int& pad_x0,
+                        int& pad_y0, int& old_nx) {
   double xmin = t.x0, ymin = t.y0, xmax = t.x0 + t.nx * t.resolution_m, ymax = t.y0 + t.ny * t.resolution_m;
-  for (const auto& p : path) {
-    xmin = std::min(xmin, p.position.x()), xmax = std::max(xmax, p.position.x());
-    ymin = std::min(ymin, p.position.y()), ymax = std::max(ymax, p.position.y());
-  }
+  for (const auto& path : paths)
+    for (const auto& p : path) {
+      xmin = std::min(xmin, p.position.x()), xmax = std::max(xmax, p.position.x());
+      ymin = std::min(ymin, p.position.y()), ymax = std::max(ymax, p.position.y());
+    }
   const double r = t.resolution_m;
   const double margin = 0.02 * std::max(xmax - xmin, ymax - ymin);
   const int left = int(std::ceil((t.x0 - xmin + margin) / r)), bottom = int(std::ceil((t.y0 - ymin + margin) / r));
@@ -55,7 +57,8 @@ coverage::Target padded(const coverage::Target& t, const std::vector<tour::PathP
   return g;
 }
 
-std::vector<MapTrackPiece> track_pieces(const std::vector<tour::PathPoint>& path) {
+// The pieces of one aircraft's path; the first one marks its start.
+void add_track_pieces(const std::vector<tour::PathPoint>& path, std::vector<MapTrackPiece>& out) {
   std::vector<MapTrackPiece> pieces;
   for (std::size_t k = 0; k < path.size(); ++k) {
     const auto& p = path[k];
@@ -70,12 +73,13 @@ std::vector<MapTrackPiece> track_pieces(const std::vector<tour::PathPoint>& path
   }
   pieces.erase(std::remove_if(pieces.begin(), pieces.end(), [](const MapTrackPiece& m) { return m.points.size() < 2; }),
                pieces.end());
-  return pieces;
+  if (!pieces.empty()) pieces.front().start = true;
+  out.insert(out.end(), pieces.begin(), pieces.end());
 }
 
 void write_tour_png(const std::string& path, const TourFiles& f, const TourRecord& r) {
   int left = 0, bottom = 0, nx = 0;
-  const coverage::Target g = padded(*f.target, *f.path, left, bottom, nx);
+  const coverage::Target g = padded(*f.target, *f.paths, left, bottom, nx);
   HeatmapInput hm;
   if (f.site->terrain) {
     const std::vector<float> shade = hillshade(*f.target);
@@ -86,21 +90,24 @@ void write_tour_png(const std::string& path, const TourFiles& f, const TourRecor
   }
   hm.target = &g;
   hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(g.size(), 0);
-  for (std::size_t k : f.planned->tour.order) hm.waypoints.push_back((*f.waypoints)[k]);
-  hm.track = track_pieces(*f.path);
+  for (const auto& a : *f.aircraft)
+    for (std::size_t k : a.tour.order) hm.waypoints.push_back((*f.waypoints)[k]);
+  for (const auto& flown : *f.paths) add_track_pieces(flown, hm.track);
   std::string cov = r.coverage ? fmt::format(", coverage of the flown path {:.2f} %", 100.0 * *r.coverage) : "";
-  hm.title = fmt::format("{} - {} tour: {} waypoints, {:.0f} m, {:.0f} s at {:g} m/s, rho {:g} m, {} sharp turns{}",
-                         f.site->label, r.method, r.count, r.length_m, r.flight_time_s, r.speed_mps, r.turn_radius_m,
+  const std::string fleet = r.uavs > 1 ? fmt::format(" by {} UAVs", r.uavs) : "";
+  hm.title = fmt::format("{} - {} tour{}: {} waypoints, {:.0f} m, {:.0f} s at {:g} m/s, rho {:g} m, {} sharp turns{}",
+                         f.site->label, r.method, fleet, r.count, r.length_m, r.flight_time_s, r.speed_mps, r.turn_radius_m,
                          r.sharp_turns, cov);
   write_coverage_heatmap(path, hm);
 }
 
-void write_tour_csv(const std::string& path, const std::vector<tour::PathPoint>& pts) {
+void write_tour_csv(const std::string& path, const std::vector<std::vector<tour::PathPoint>>& paths) {
   io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "s,x,y,z,heading_deg,segment,leg\n";
-    for (const auto& p : pts)
-      out << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{}\n", p.s, p.position.x(), p.position.y(),
-                         p.position.z(), tour::compass_deg(p.theta), p.on_arc ? "arc" : "straight", p.leg);
+    out << "uav,s,x,y,z,heading_deg,segment,leg\n";
+    for (std::size_t u = 0; u < paths.size(); ++u)
+      for (const auto& p : paths[u])
+        out << fmt::format("{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{}\n", u + 1, p.s, p.position.x(), p.position.y(),
+                           p.position.z(), tour::compass_deg(p.theta), p.on_arc ? "arc" : "straight", p.leg);
   });
 }
 
@@ -114,27 +121,57 @@ void write_comparison(io::StagedDirectory& out, const std::vector<TourComparison
   io::write_file_atomically(out.path("compare.md"), [&](std::ostream& o) { o << comparison_markdown(rows); });
 }
 
+TourAircraftRow aircraft_row(const tour::PlannedTour& p, std::size_t uav, double speed) {
+  const tour::Tour& t = p.tour;
+  const tour::TourMetrics m = tour::tour_metrics(t, speed);
+  TourAircraftRow a;
+  a.uav = uav;
+  a.count = t.order.size();
+  a.length_m = m.length_m;
+  a.straight_m = m.straight_m;
+  a.arc_m = m.arc_m;
+  a.turns = std::size_t(m.turns);
+  a.sharp_turns = std::size_t(m.sharp_turns);
+  a.flight_time_s = m.flight_time_s;
+  a.order = t.order;
+  for (const auto& q : t.poses) {
+    a.headings_deg.push_back(tour::compass_deg(q.theta));
+    a.passes.emplace_back(q.x, q.y);
+  }
+  for (const auto& leg : t.legs) a.legs.push_back({tour::to_string(leg.word), leg.length()});
+  return a;
+}
+
 TourRecord tour_record(const TourFiles& f) {
-  const tour::Tour& t = f.planned->tour;
-  const tour::TourMetrics m = tour::tour_metrics(t, f.speed_mps);
+  const auto& aircraft = *f.aircraft;
   TourRecord r;
-  r.method = t.method;
-  r.closed = t.closed;
-  r.count = t.order.size();
-  r.turn_radius_m = t.turn_radius_m;
+  r.method = aircraft.front().tour.method;
+  r.closed = aircraft.front().tour.closed;
+  r.uavs = aircraft.size();
+  r.turn_radius_m = f.params->turn_radius_m;
   r.speed_mps = f.speed_mps;
   r.delta_m = f.params->delta_m;
   r.headings = std::size_t(f.params->headings);
   r.seed = std::size_t(f.params->seed);
-  r.length_m = m.length_m;
-  r.straight_m = m.straight_m;
-  r.arc_m = m.arc_m;
-  r.turns = std::size_t(m.turns);
-  r.sharp_turns = std::size_t(m.sharp_turns);
-  r.flight_time_s = m.flight_time_s;
-  r.seconds = f.planned->seconds;
-  r.etsp_length_m = f.planned->etsp_length_m;
-  if (f.planned->lower_bound_m >= 0.0) r.lower_bound_m = f.planned->lower_bound_m;
+  double bound = 0.0;
+  bool bounded = true;
+  for (std::size_t u = 0; u < aircraft.size(); ++u) {
+    const TourAircraftRow a = aircraft_row(aircraft[u], u + 1, f.speed_mps);
+    r.count += a.count;
+    r.length_m += a.length_m;
+    r.straight_m += a.straight_m;
+    r.arc_m += a.arc_m;
+    r.turns += a.turns;
+    r.sharp_turns += a.sharp_turns;
+    r.flight_time_s = std::max(r.flight_time_s, a.flight_time_s);
+    r.seconds += aircraft[u].seconds;
+    r.etsp_length_m += aircraft[u].etsp_length_m;
+    bound += aircraft[u].lower_bound_m;
+    bounded = bounded && aircraft[u].lower_bound_m >= 0.0;
+    r.path_points += (*f.paths)[u].size();
+    r.aircraft.push_back(a);
+  }
+  if (bounded) r.lower_bound_m = bound;
   if (f.audit) {
     r.coverage = f.audit->metrics.coverage;
     r.covered_area_m2 = f.audit->metrics.covered_area_m2;
@@ -144,13 +181,6 @@ TourRecord tour_record(const TourFiles& f) {
     r.unsafe_legs = f.audit->unsafe_legs(f.clearance_m).size();
   }
   r.step_m = f.step_m;
-  r.path_points = f.path->size();
-  r.order = t.order;
-  for (const auto& p : t.poses) {
-    r.headings_deg.push_back(tour::compass_deg(p.theta));
-    r.passes.emplace_back(p.x, p.y);
-  }
-  for (const auto& leg : t.legs) r.legs.push_back({tour::to_string(leg.word), leg.length()});
   r.comparison = f.comparison;
   r.inputs = f.site->inputs;
   r.warnings = f.site->warnings;
@@ -160,18 +190,26 @@ TourRecord tour_record(const TourFiles& f) {
 
 }  // namespace
 
-TourComparisonRow comparison_row(const tour::PlannedTour& p, double speed) {
-  const tour::TourMetrics m = tour::tour_metrics(p.tour, speed);
+TourComparisonRow comparison_row(const std::vector<tour::PlannedTour>& aircraft, double speed) {
   TourComparisonRow c;
-  c.method = p.tour.method;
-  c.length_m = m.length_m;
-  c.straight_m = m.straight_m;
-  c.arc_m = m.arc_m;
-  c.flight_time_s = m.flight_time_s;
-  c.seconds = p.seconds;
-  c.turns = std::size_t(m.turns);
-  c.sharp_turns = std::size_t(m.sharp_turns);
+  c.method = aircraft.front().tour.method;
+  for (const auto& p : aircraft) {
+    const tour::TourMetrics m = tour::tour_metrics(p.tour, speed);
+    c.length_m += m.length_m;
+    c.straight_m += m.straight_m;
+    c.arc_m += m.arc_m;
+    c.flight_time_s = std::max(c.flight_time_s, m.flight_time_s);
+    c.seconds += p.seconds;
+    c.turns += std::size_t(m.turns);
+    c.sharp_turns += std::size_t(m.sharp_turns);
+  }
   return c;
+}
+
+std::string aircraft_plan_path(const std::string& out_plan, std::size_t uav, std::size_t uavs) {
+  if (uavs <= 1) return out_plan;
+  const std::filesystem::path p(out_plan);
+  return (p.parent_path() / (p.stem().string() + "-uav" + std::to_string(uav) + p.extension().string())).string();
 }
 
 std::string comparison_markdown(const std::vector<TourComparisonRow>& rows) {
@@ -185,15 +223,18 @@ std::string comparison_markdown(const std::vector<TourComparisonRow>& rows) {
 
 TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
   TourRecord r = tour_record(f);
-  write_tour_csv(out.path("tour.csv"), *f.path);
+  write_tour_csv(out.path("tour.csv"), *f.paths);
   write_tour_png(out.path("tour.png"), f, r);
   if (!f.comparison.empty()) write_comparison(out, f.comparison);
   if (f.plan_format) {
     std::vector<double> z;
     for (const Vec3& w : *f.waypoints) z.push_back(w.z());
-    std::vector<Vec3> pos;
-    for (const auto& p : tour::flyable_points(f.planned->tour, z)) pos.push_back(p.position);
-    site::write_plan(out.path_for(f.out_plan), *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
+    for (std::size_t u = 0; u < f.aircraft->size(); ++u) {
+      std::vector<Vec3> pos;
+      for (const auto& p : tour::flyable_points((*f.aircraft)[u].tour, z)) pos.push_back(p.position);
+      site::write_plan(out.path_for(aircraft_plan_path(f.out_plan, u + 1, f.aircraft->size())), *f.plan_format,
+                       site::waypoints_at(pos), nullptr, *f.site);
+    }
   }
   r.total_seconds = seconds_since(f.started);
   write_tour_json(out.path("tour.json"), r);

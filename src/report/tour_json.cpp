@@ -38,7 +38,7 @@ const std::vector<detail::Key<R>> kKeys = {
     {"unsafe_legs", &R::unsafe_legs},
     {"step_m", &R::step_m},
     {"path_points", &R::path_points},
-    {"order", &R::order},
+    {"uavs", &R::uavs},
     {"inputs", &R::inputs},
     {"warnings", &R::warnings},
 };
@@ -50,18 +50,54 @@ const std::vector<detail::Key<C>> kComparisonKeys = {
     {"flight_time_s", &C::flight_time_s}, {"seconds", &C::seconds},
 };
 
+using A = TourAircraftRow;
+const std::vector<detail::Key<A>> kAircraftKeys = {
+    {"uav", &A::uav},         {"count", &A::count},     {"length_m", &A::length_m},
+    {"straight_m", &A::straight_m}, {"arc_m", &A::arc_m}, {"turns", &A::turns},
+    {"sharp_turns", &A::sharp_turns}, {"flight_time_s", &A::flight_time_s},
+};
+
+// The lists of one aircraft's tour, into `j` (its own object, or the top level for one UAV).
+void put_lists(ordered_json& j, const TourAircraftRow& a) {
+  j["order"] = a.order;
+  j["headings_deg"] = a.headings_deg;
+  ordered_json passes = ordered_json::array();
+  for (const Vec2& p : a.passes) passes.push_back({p.x(), p.y()});
+  j["passes"] = passes;
+  ordered_json legs = ordered_json::array();
+  for (const TourLegRow& l : a.legs) legs.push_back({{"word", l.word}, {"length_m", l.length_m}});
+  j["legs"] = legs;
+}
+
+TourAircraftRow read_aircraft(const json& j, const std::string& path) {
+  TourAircraftRow a;
+  detail::get_keys(j, a, kAircraftKeys, path);
+  a.order = detail::field(j, "order", a.order, path);
+  a.headings_deg = detail::field(j, "headings_deg", a.headings_deg, path);
+  for (const auto& p : detail::field(j, "passes", std::vector<std::vector<double>>{}, path)) {
+    if (p.size() != 2) throw_input_error(path, 0, "key \"passes\" holds a point that is not [x, y]");
+    a.passes.emplace_back(p[0], p[1]);
+  }
+  if (j.contains("legs") && j["legs"].is_array())
+    for (const auto& l : j["legs"])
+      a.legs.push_back({detail::field(l, "word", std::string(), path), detail::field(l, "length_m", 0.0, path)});
+  return a;
+}
+
 }  // namespace
 
 void write_tour_json(const std::string& path, const TourRecord& r) {
   ordered_json j;
   detail::put_keys(j, r, kKeys);
-  j["headings_deg"] = r.headings_deg;
-  ordered_json passes = ordered_json::array();
-  for (const Vec2& p : r.passes) passes.push_back({p.x(), p.y()});
-  j["passes"] = passes;
-  ordered_json legs = ordered_json::array();
-  for (const TourLegRow& l : r.legs) legs.push_back({{"word", l.word}, {"length_m", l.length_m}});
-  j["legs"] = legs;
+  if (r.aircraft.size() == 1) put_lists(j, r.aircraft[0]);
+  ordered_json aircraft = ordered_json::array();
+  for (const TourAircraftRow& a : r.aircraft) {
+    ordered_json row;
+    detail::put_keys(row, a, kAircraftKeys);
+    put_lists(row, a);
+    aircraft.push_back(row);
+  }
+  j["aircraft"] = aircraft;
   ordered_json cmp = ordered_json::array();
   for (const TourComparisonRow& c : r.comparison) {
     ordered_json row;
@@ -76,15 +112,8 @@ TourRecord read_tour_json(const std::string& path) {
   const json j = detail::read_json_file(path);
   TourRecord r;
   detail::get_keys(j, r, kKeys, path);
-  r.headings_deg = detail::field(j, "headings_deg", r.headings_deg, path);
-  const auto passes = detail::field(j, "passes", std::vector<std::vector<double>>{}, path);
-  for (const auto& p : passes) {
-    if (p.size() != 2) throw_input_error(path, 0, "key \"passes\" holds a point that is not [x, y]");
-    r.passes.emplace_back(p[0], p[1]);
-  }
-  if (j.contains("legs") && j["legs"].is_array())
-    for (const auto& l : j["legs"])
-      r.legs.push_back({detail::field(l, "word", std::string(), path), detail::field(l, "length_m", 0.0, path)});
+  if (j.contains("aircraft") && j["aircraft"].is_array())
+    for (const auto& a : j["aircraft"]) r.aircraft.push_back(read_aircraft(a, path));
   if (j.contains("comparison") && j["comparison"].is_array())
     for (const auto& c : j["comparison"]) {
       TourComparisonRow row;

@@ -29,13 +29,14 @@ std::vector<CsvPoint> read_tour_csv(const std::string& path) {
   std::istringstream in(slurp(path));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "s,x,y,z,heading_deg,segment,leg");
+  EXPECT_EQ(line, "uav,s,x,y,z,heading_deg,segment,leg");
   std::vector<CsvPoint> pts;
   while (std::getline(in, line)) {
     CsvPoint p{};
     char c;
     std::istringstream row(line);
-    row >> p.s >> c >> p.x >> c >> p.y >> c >> p.z;
+    int uav = 0;
+    row >> uav >> c >> p.s >> c >> p.x >> c >> p.y >> c >> p.z;
     pts.push_back(p);
   }
   return pts;

@@ -46,4 +46,10 @@ struct Audit {
 Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
                  const AuditSettings& settings, const std::function<void(double)>& progress = {});
 
+/// Audits several routes flown together (a fleet): their cameras traced in one pass, their legs
+/// checked route by route (no leg joins the end of one route to the start of the next).
+/// Audit::waypoints and ::legs are the routes' concatenated in order.
+Audit audit_routes(const scene::Scene& scene, const Target& target, const std::vector<std::vector<Vec3>>& routes,
+                   const AuditSettings& settings, const std::function<void(double)>& progress = {});
+
 }  // namespace vantage::coverage

@@ -20,6 +20,9 @@ struct MultiPolygon {
   bool empty() const { return polygons.empty(); }
   /// True when p is inside some outer ring and inside none of its holes. O(vertices).
   bool contains(const Vec2& p) const;
+  /// Index of the polygon whose outer ring contains p, else of the one whose outer ring is
+  /// nearest (a waypoint just outside its area still belongs to it); -1 when empty. O(vertices).
+  int polygon_of(const Vec2& p) const;
   /// Area of the outer rings minus the holes (m²).
   double area() const;
   /// XY bounds of all outer rings as (min, max).

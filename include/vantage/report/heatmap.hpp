@@ -20,6 +20,7 @@ struct MapMarker {
 struct MapTrackPiece {
   std::vector<Vec2> points;  ///< a polyline, ≥ 2 points
   bool arc = false;
+  bool start = false;  ///< an aircraft starts at its first point (marked)
 };
 
 struct HeatmapInput {

@@ -23,20 +23,26 @@ struct TourFiles {
   double speed_mps = 0.0;
   double step_m = 0.0;
   const std::vector<Vec3>* waypoints = nullptr;  ///< as given, input order
-  const plan::tour::PlannedTour* planned = nullptr;
-  const std::vector<plan::tour::PathPoint>* path = nullptr;  ///< densify(tour, z, step)
-  const coverage::Audit* audit = nullptr;                      ///< of the flown path, or null
+  /// One planned tour per UAV, and its path (densify(tour, z, step)).
+  const std::vector<plan::tour::PlannedTour>* aircraft = nullptr;
+  const std::vector<std::vector<plan::tour::PathPoint>>* paths = nullptr;
+  const coverage::Audit* audit = nullptr;                      ///< of the flown paths, or null
   double along_track_m = 0.0;                                  ///< its camera spacing
   double clearance_m = 0.0;                                    ///< its unsafe-leg distance
   std::vector<TourComparisonRow> comparison;                   ///< --compare
-  std::string out_plan;                                        ///< empty: none
+  /// Empty: none. With several UAVs one file per aircraft: NAME-uav1.EXT, NAME-uav2.EXT, …
+  std::string out_plan;
   std::optional<io::PlanFormat> plan_format;
   std::vector<std::string> warnings;
   std::chrono::steady_clock::time_point started;
 };
 
-/// The comparison row of a planned tour at speed v.
-TourComparisonRow comparison_row(const plan::tour::PlannedTour& planned, double speed_mps);
+/// The comparison row of the planned tours of one method (one per UAV) at speed v: lengths and
+/// turns summed, flight time the longest, compute time summed.
+TourComparisonRow comparison_row(const std::vector<plan::tour::PlannedTour>& aircraft, double speed_mps);
+
+/// Where --out-plan goes for UAV `uav` (1-based) of `uavs`: the path itself for one UAV.
+std::string aircraft_plan_path(const std::string& out_plan, std::size_t uav, std::size_t uavs);
 
 /// Writes the files into `out` (staged) and returns the record written as tour.json.
 TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& files);

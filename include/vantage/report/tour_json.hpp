@@ -22,11 +22,27 @@ struct TourComparisonRow {
   std::size_t turns = 0, sharp_turns = 0;
 };
 
+/// One aircraft's tour.
+struct TourAircraftRow {
+  std::size_t uav = 1;    ///< 1-based
+  std::size_t count = 0;  ///< its waypoints
+  double length_m = 0.0, straight_m = 0.0, arc_m = 0.0, flight_time_s = 0.0;
+  std::size_t turns = 0, sharp_turns = 0;
+  std::vector<std::size_t> order;    ///< 0-based input indices in flight order
+  std::vector<double> headings_deg;  ///< at order[k], degrees clockwise from north
+  std::vector<Vec2> passes;          ///< where order[k] is passed (≠ the waypoint within δ)
+  std::vector<TourLegRow> legs;
+};
+
+/// The whole result. With several aircraft the totals add up their tours (length, straight,
+/// arcs, turns) except flight_time_s, the longest tour's: the time until every waypoint has been
+/// passed once.
 struct TourRecord {
   std::string vehicle = "fixed-wing";
   std::string method;
   bool closed = true;
   std::size_t count = 0;  ///< waypoints
+  std::size_t uavs = 1;
   double turn_radius_m = 0.0, speed_mps = 0.0, delta_m = 0.0;
   std::size_t headings = 0;
   std::size_t seed = 0;
@@ -42,10 +58,9 @@ struct TourRecord {
   std::size_t cameras = 0, unsafe_legs = 0;
   double step_m = 0.0;
   std::size_t path_points = 0;
-  std::vector<std::size_t> order;     ///< 0-based input indices in flight order
-  std::vector<double> headings_deg;   ///< at order[k], degrees clockwise from north
-  std::vector<Vec2> passes;           ///< where order[k] is passed (≠ the waypoint within δ)
-  std::vector<TourLegRow> legs;
+  /// One per UAV; with one UAV its order, headings_deg, passes and legs are also written at
+  /// the top level of tour.json.
+  std::vector<TourAircraftRow> aircraft;
   std::vector<TourComparisonRow> comparison;  ///< --compare: every method, same waypoints
   std::vector<std::string> inputs, warnings;
 };
