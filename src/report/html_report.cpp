@@ -14,6 +14,7 @@
 #include "vantage/report/coverage_json.hpp"
 #include "vantage/report/fill_gaps_json.hpp"
 #include "vantage/report/optimize_json.hpp"
+#include "vantage/report/tour_json.hpp"
 #include "vantage/report/waypoints_json.hpp"
 
 namespace vantage::report {
@@ -88,14 +89,35 @@ void fill_gaps_section(std::ostream& o, const FillGapsRecord& f) {
     << num(f.route_length_m, "{:.0f}") << " m</td></tr></table>\n";
 }
 
+void tour_section(std::ostream& o, const TourRecord& t) {
+  o << "<table><tr><th>method</th><td>" << escape(t.method) << (t.uavs > 1 ? fmt::format(", {} UAVs", t.uavs) : "")
+    << "</td></tr><tr><th>waypoints</th><td>" << t.count << (t.closed ? " (closed loop)" : " (open path)")
+    << "</td></tr><tr><th>length</th><td>" << num(t.length_m, "{:.0f}") << " m (" << num(t.straight_m, "{:.0f}")
+    << " m straight, " << num(t.arc_m, "{:.0f}") << " m of turns at ρ = " << num(t.turn_radius_m, "{:g}")
+    << " m)</td></tr><tr><th>flight time</th><td>" << num(t.flight_time_s, "{:.0f}") << " s at " << num(t.speed_mps, "{:g}")
+    << " m/s</td></tr><tr><th>sharp turns</th><td>" << t.sharp_turns << " of " << t.turns << "</td></tr>";
+  if (t.coverage) o << "<tr><th>coverage of the flown path</th><td>" << pct(*t.coverage) << "</td></tr>";
+  o << "</table>\n";
+  if (t.comparison.empty()) return;
+  o << "<table><tr><th>method</th><th>flight time (s)</th><th>length (m)</th><th>straight (m)</th><th>arcs (m)</th>"
+    << "<th>sharp turns</th><th>compute (s)</th></tr>";
+  for (const auto& c : t.comparison)
+    o << "<tr><td>" << escape(c.method) << "</td><td>" << num(c.flight_time_s, "{:.1f}") << "</td><td>"
+      << num(c.length_m, "{:.0f}") << "</td><td>" << num(c.straight_m, "{:.0f}") << "</td><td>" << num(c.arc_m, "{:.0f}")
+      << "</td><td>" << c.sharp_turns << "</td><td>" << num(c.seconds, "{:.3f}") << "</td></tr>";
+  o << "</table>\n";
+}
+
 bool is_result(const std::string& name) {
-  return name == "coverage.json" || name == "optimize.json" || name == "waypoints.json" || name == "fill_gaps.json";
+  return name == "coverage.json" || name == "optimize.json" || name == "waypoints.json" || name == "fill_gaps.json" ||
+         name == "tour.json";
 }
 
 const char* result_kind(const std::string& name) {
   if (name == "coverage.json") return "audit";
   if (name == "optimize.json") return "altitude optimisation";
   if (name == "fill_gaps.json") return "gaps filled";
+  if (name == "tour.json") return "fixed-wing tour";
   return "waypoint plan";
 }
 
@@ -108,7 +130,7 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     const auto name = e.path().filename().string();
     if (e.is_regular_file() && is_result(name)) results.push_back(e.path());
   }
-  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json, waypoints.json or fill_gaps.json under it");
+  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json, waypoints.json, fill_gaps.json or tour.json under it");
   std::sort(results.begin(), results.end());
   std::ostringstream o;
   o << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << escape(title) << "</title><style>"
@@ -134,6 +156,9 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     } else if (name == "fill_gaps.json") {
       fill_gaps_section(o, read_fill_gaps_json(file));
       images(o, abs, rel, {"coverage.png"});
+    } else if (name == "tour.json") {
+      tour_section(o, read_tour_json(file));
+      images(o, abs, rel, {"tour.png"});
     }
   }
   o << "</body></html>\n";
