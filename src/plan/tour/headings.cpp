@@ -32,18 +32,32 @@ double direction(const Vec2& a, const Vec2& b) { return std::atan2(b.y() - a.y()
 
 Pose2 pose(const Vec2& p, double theta) { return {p.x(), p.y(), theta}; }
 
-// Candidate poses per order position.
-using Candidates = std::vector<std::vector<Pose2>>;
+// The candidate poses of one order position, grouped by where they are: the waypoint first,
+// then each boundary sample, every one with the same list of headings.
+struct Level {
+  std::vector<Pose2> pose;
+  std::vector<Vec2> unit;              // (cos θ, sin θ) of each pose
+  std::vector<std::uint32_t> group;    // each pose's index into `position`
+  std::vector<Vec2> position;
+};
+using Candidates = std::vector<Level>;
 
 // Candidate headings at position p for order position k: the uniform grid, then the directions
 // from p towards the next waypoint and from the previous waypoint towards p (at the waypoint
 // itself, that is where the alternating algorithm puts them).
-void add_headings(std::vector<Pose2>& out, const Vec2& p, const std::vector<Vec2>& pts,
-                  const std::vector<std::size_t>& order, std::size_t k, int headings, bool closed) {
+void add_position(Level& level, const Vec2& p, const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
+                  std::size_t k, int headings, bool closed) {
   const std::size_t n = order.size();
-  for (int h = 0; h < headings; ++h) out.push_back(pose(p, 2.0 * M_PI * h / headings));
-  if (k + 1 < n || closed) out.push_back(pose(p, direction(p, pts[order[(k + 1) % n]])));
-  if (k > 0 || closed) out.push_back(pose(p, direction(pts[order[(k + n - 1) % n]], p)));
+  const auto g = static_cast<std::uint32_t>(level.position.size());
+  level.position.push_back(p);
+  auto add = [&](double theta) {
+    level.pose.push_back(pose(p, theta));
+    level.unit.emplace_back(std::cos(theta), std::sin(theta));
+    level.group.push_back(g);
+  };
+  for (int h = 0; h < headings; ++h) add(2.0 * M_PI * h / headings);
+  if (k + 1 < n || closed) add(direction(p, pts[order[(k + 1) % n]]));
+  if (k > 0 || closed) add(direction(pts[order[(k + n - 1) % n]], p));
 }
 
 // dp_headings' candidates: every heading at the waypoint. Then, for δ > 0, the same headings at
@@ -54,49 +68,139 @@ Candidates candidates(const std::vector<Vec2>& pts, const std::vector<std::size_
   Candidates cand(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2& c = pts[order[k]];
-    add_headings(cand[k], c, pts, order, k, headings, closed);
+    add_position(cand[k], c, pts, order, k, headings, closed);
     if (delta > 0.0)
       for (int b = 0; b < boundary_samples; ++b) {
         const double phi = 2.0 * M_PI * b / boundary_samples;
-        add_headings(cand[k], c + delta * Vec2(std::cos(phi), std::sin(phi)), pts, order, k, headings, closed);
+        add_position(cand[k], c + delta * Vec2(std::cos(phi), std::sin(phi)), pts, order, k, headings, closed);
       }
   }
   return cand;
 }
 
+// How far a heading deviates from a chord's direction: x ∈ [0, π], kept as sin x and x − sin x.
+struct Turn {
+  double sin_x = 0.0, excess = 0.0;
+};
+
+Turn turn(const Vec2& heading, const Vec2& chord_unit) {
+  const double s = std::abs(heading.x() * chord_unit.y() - heading.y() * chord_unit.x());
+  const double c = heading.dot(chord_unit);
+  return {s, std::atan2(s, c) - s};
+}
+
+// A lower bound on the Dubins length over a chord of length d, from the deviations of the two
+// headings from it (two atan2 per pair, computed once per position pair and heading, instead of
+// the six words). Project the path on the chord's direction: its progress is ∫cos ψ ds, ψ the
+// heading's deviation. The heading turns at most 1/ρ per metre, so ψ stays at least x − s/ρ from
+// 0 (mod 2π) after s metres, and at least y − (L − s)/ρ before the end. Integrating cos of that
+// envelope, a path of length L progresses at most ρ(sin x + sin y) + max(0, L − ρ(x + y)); with
+// one end's ramp alone, ρ sin x + max(0, L − ρx). Where d exceeds the turns' progress, the
+// length makes up the difference: L ≥ d + ρ(x − sin x) + ρ(y − sin y), or the one-ended
+// d + ρ(x − sin x). Otherwise only the chord: L ≥ d.
+double dubins_lower_bound(double d, const Turn& a, const Turn& b, double rho) {
+  if (d > rho * (a.sin_x + b.sin_x)) return d + rho * (a.excess + b.excess);
+  double bound = d;
+  if (d > rho * a.sin_x) bound = std::max(bound, d + rho * a.excess);
+  if (d > rho * b.sin_x) bound = std::max(bound, d + rho * b.excess);
+  return bound;
+}
+
 // One dynamic programme along the order for a batch of start states: start_cost[s][i] is the
-// cost of batch member s at candidate i of position 0 (∞: not allowed). The legs' Dubins lengths
-// are computed once per leg for the whole batch.
+// cost of batch member s at candidate i of position 0 (∞: not allowed). Each pair's Dubins
+// length is computed once for the whole batch, and only when it could improve some member: per
+// target, sources are visited best first and a pair is skipped when its chord, or failing that
+// dubins_lower_bound, exceeds what any member could gain (its best so far at the target minus
+// its cost at the source); the scan stops when even the nearest position could not gain. Ties
+// go to the lower source index, as a plain scan in index order gives them, so skipping never
+// changes the result — only the number of Dubins lengths computed (on 1 000 random waypoints
+// with 162 candidates each, about a quarter of the pairs).
 struct Sweep {
   std::size_t starts = 0;
   std::vector<double> last;                     // [s · C_{n−1} + j]: best cost at the last position
   std::vector<std::vector<std::int32_t>> from;  // [k][s · C_k + j], k ≥ 1: candidate at k − 1
 };
 
+// Margin added to the skipping tests: far above the rounding of the costs (~1e-16 relative), so
+// a skipped pair is strictly worse than the member's best and could not even tie it.
+double slack(double cost) { return 1e-9 * (1.0 + std::abs(cost)); }
+
 Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& start_cost, double rho) {
   const std::size_t n = cand.size(), starts = start_cost.size();
   Sweep w;
   w.starts = starts;
   w.from.resize(n);
-  std::vector<double> cur, next, leg;
+  std::vector<double> cur, next, key, chord, nearest;
+  std::vector<Vec2> chord_unit;
+  std::vector<Turn> leave, arrive;
+  std::vector<std::size_t> sources;
   for (const auto& sc : start_cost) cur.insert(cur.end(), sc.begin(), sc.end());
   for (std::size_t k = 1; k < n; ++k) {
-    const std::size_t ci = cand[k - 1].size(), cj = cand[k].size();
-    leg.resize(ci * cj);
+    const Level &from_level = cand[k - 1], &to_level = cand[k];
+    const std::size_t ci = from_level.pose.size(), cj = to_level.pose.size();
+    const std::size_t gi = from_level.position.size(), gj = to_level.position.size();
+    // Chords between the two levels' positions, the nearest source position of each target one,
+    // and every heading's deviation from the chords it can fly.
+    chord.assign(gi * gj, 0.0);
+    chord_unit.assign(gi * gj, Vec2::Zero());
+    nearest.assign(gj, kInf);
+    for (std::size_t a = 0; a < gi; ++a)
+      for (std::size_t b = 0; b < gj; ++b) {
+        const Vec2 v = to_level.position[b] - from_level.position[a];
+        chord[a * gj + b] = v.norm();
+        if (chord[a * gj + b] > 0.0) chord_unit[a * gj + b] = v / chord[a * gj + b];
+        nearest[b] = std::min(nearest[b], chord[a * gj + b]);
+      }
+    leave.resize(ci * gj);
     for (std::size_t i = 0; i < ci; ++i)
-      for (std::size_t j = 0; j < cj; ++j) leg[i * cj + j] = dubins_length(cand[k - 1][i], cand[k][j], rho);
+      for (std::size_t b = 0; b < gj; ++b)
+        leave[i * gj + b] = turn(from_level.unit[i], chord_unit[from_level.group[i] * gj + b]);
+    arrive.resize(gi * cj);
+    for (std::size_t a = 0; a < gi; ++a)
+      for (std::size_t j = 0; j < cj; ++j) arrive[a * cj + j] = turn(to_level.unit[j], chord_unit[a * gj + to_level.group[j]]);
+
+    key.assign(ci, kInf);
+    sources.clear();
+    for (std::size_t i = 0; i < ci; ++i) {
+      for (std::size_t s = 0; s < starts; ++s) key[i] = std::min(key[i], cur[s * ci + i]);
+      if (std::isfinite(key[i])) sources.push_back(i);
+    }
+    std::sort(sources.begin(), sources.end(), [&](std::size_t a, std::size_t b) {
+      return key[a] < key[b] || (key[a] == key[b] && a < b);
+    });
     next.assign(starts * cj, kInf);
     w.from[k].assign(starts * cj, -1);
-    for (std::size_t s = 0; s < starts; ++s) {
-      double* out = next.data() + s * cj;
-      std::int32_t* came = w.from[k].data() + s * cj;
-      for (std::size_t i = 0; i < ci; ++i) {
-        const double f = cur[s * ci + i];
-        if (!std::isfinite(f)) continue;
-        const double* row = leg.data() + i * cj;
-        for (std::size_t j = 0; j < cj; ++j) {
-          const double c = f + row[j];
-          if (c < out[j]) out[j] = c, came[j] = static_cast<std::int32_t>(i);
+    for (std::size_t j = 0; j < cj; ++j) {
+      const std::size_t b = to_level.group[j];
+      double worst = kInf;  // the largest best-so-far over the members at j
+      for (std::size_t i : sources) {
+        const double room = worst - key[i] + slack(worst);  // the most any member could gain
+        if (nearest[b] > room) break;                        // nor can any later source
+        const std::size_t a = from_level.group[i];
+        const double d = chord[a * gj + b];
+        if (d > room) continue;
+        const double bound = dubins_lower_bound(d, leave[i * gj + b], arrive[a * cj + j], rho);
+        if (bound > room) continue;
+        if (starts > 1) {  // the same test member by member: their costs differ by their starts
+          bool any = false;
+          for (std::size_t s = 0; s < starts && !any; ++s) {
+            const double best = next[s * cj + j];
+            any = cur[s * ci + i] + bound <= best + slack(best);
+          }
+          if (!any) continue;
+        }
+        const double leg = dubins_length(from_level.pose[i], to_level.pose[j], rho);
+        bool improved = false;
+        for (std::size_t s = 0; s < starts; ++s) {
+          const double c = cur[s * ci + i] + leg;
+          double& out = next[s * cj + j];
+          std::int32_t& came = w.from[k][s * cj + j];
+          if (c < out || (c == out && static_cast<std::int32_t>(i) < came))
+            out = c, came = static_cast<std::int32_t>(i), improved = true;
+        }
+        if (improved) {
+          worst = -kInf;
+          for (std::size_t s = 0; s < starts; ++s) worst = std::max(worst, next[s * cj + j]);
         }
       }
     }
@@ -112,7 +216,7 @@ std::vector<std::size_t> back_track(const Sweep& w, const Candidates& cand, std:
   std::vector<std::size_t> idx(n);
   idx[n - 1] = last;
   for (std::size_t k = n - 1; k > 0; --k)
-    idx[k - 1] = static_cast<std::size_t>(w.from[k][s * cand[k].size() + idx[k]]);
+    idx[k - 1] = static_cast<std::size_t>(w.from[k][s * cand[k].pose.size() + idx[k]]);
   return idx;
 }
 
@@ -124,7 +228,7 @@ struct Choice {
 
 // The best open path: free start, free end. Ties go to the earlier candidate.
 Choice best_open(const Candidates& cand, double rho) {
-  const Sweep w = sweep(cand, {std::vector<double>(cand[0].size(), 0.0)}, rho);
+  const Sweep w = sweep(cand, {std::vector<double>(cand[0].pose.size(), 0.0)}, rho);
   Choice best;
   std::size_t arg = 0;
   for (std::size_t j = 0; j < w.last.size(); ++j)
@@ -136,7 +240,7 @@ Choice best_open(const Candidates& cand, double rho) {
 // The best loop whose start (and end) is one of `starts` (indices into cand[0]), in one sweep.
 // Ties go to the earlier start, then the earlier last candidate.
 Choice best_loop(const Candidates& cand, const std::vector<std::size_t>& starts, double rho) {
-  const std::size_t n = cand.size(), c0 = cand[0].size(), cn = cand[n - 1].size();
+  const std::size_t n = cand.size(), c0 = cand[0].pose.size(), cn = cand[n - 1].pose.size();
   std::vector<std::vector<double>> start_cost(starts.size(), std::vector<double>(c0, kInf));
   for (std::size_t s = 0; s < starts.size(); ++s) start_cost[s][starts[s]] = 0.0;
   const Sweep w = sweep(cand, start_cost, rho);
@@ -144,7 +248,7 @@ Choice best_loop(const Candidates& cand, const std::vector<std::size_t>& starts,
   std::size_t arg_s = 0, arg_j = 0;
   for (std::size_t s = 0; s < starts.size(); ++s)
     for (std::size_t j = 0; j < cn; ++j) {
-      const double c = w.last[s * cn + j] + dubins_length(cand[n - 1][j], cand[0][starts[s]], rho);
+      const double c = w.last[s * cn + j] + dubins_length(cand[n - 1].pose[j], cand[0].pose[starts[s]], rho);
       if (c < best.length_m) best.length_m = c, arg_s = s, arg_j = j;
     }
   if (std::isfinite(best.length_m)) best.index = back_track(w, cand, arg_s, arg_j);
@@ -155,14 +259,14 @@ Choice best_loop(const Candidates& cand, const std::vector<std::size_t>& starts,
 // until the bounds prove the optimum or the sweeps run out. `incumbent` is dp_headings' tour,
 // whose start `first` goes into the first batch.
 Choice search_loop(const Candidates& cand, double rho, Choice incumbent, std::size_t first, bool& exact) {
-  const std::size_t n = cand.size(), c0 = cand[0].size(), cn = cand[n - 1].size();
+  const std::size_t n = cand.size(), c0 = cand[0].pose.size(), cn = cand[n - 1].pose.size();
   // The best open path from a free start to each last candidate is no longer than the best one
   // from a fixed start, so with the closing leg it bounds the best loop through each start.
   const Sweep free = sweep(cand, {std::vector<double>(c0, 0.0)}, rho);
   std::vector<double> bound(c0, kInf);
   for (std::size_t s = 0; s < c0; ++s)
     for (std::size_t j = 0; j < cn; ++j)
-      bound[s] = std::min(bound[s], free.last[j] + dubins_length(cand[n - 1][j], cand[0][s], rho));
+      bound[s] = std::min(bound[s], free.last[j] + dubins_length(cand[n - 1].pose[j], cand[0].pose[s], rho));
   std::vector<std::size_t> pending;
   for (std::size_t s = 0; s < c0; ++s)
     if (s != first) pending.push_back(s);
@@ -234,7 +338,7 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
   Choice best;
   if (closed) {
     // Exact: every start heading in one sweep, the closing leg returning to it.
-    std::vector<std::size_t> all(cand[0].size());
+    std::vector<std::size_t> all(cand[0].pose.size());
     std::iota(all.begin(), all.end(), 0);
     best = best_loop(cand, all, rho);
   } else {
@@ -243,7 +347,7 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
   HeadedTour t;
   t.order = order;
   t.length_m = best.length_m;
-  for (std::size_t k = 0; k < order.size(); ++k) t.theta.push_back(cand[k][best.index[k]].theta);
+  for (std::size_t k = 0; k < order.size(); ++k) t.theta.push_back(cand[k].pose[best.index[k]].theta);
   return t;
 }
 
@@ -264,7 +368,7 @@ NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vec
   Choice incumbent{base.length_m, {}};
   for (std::size_t k = 0; k < order.size(); ++k) {
     std::size_t i = 0;
-    while (cand[k][i].theta != base.theta[k]) ++i;
+    while (cand[k].pose[i].theta != base.theta[k]) ++i;
     incumbent.index.push_back(i);
   }
   Choice best;
@@ -276,7 +380,7 @@ NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vec
   }
   if (!(best.length_m < t.length_m)) return t;
   t.length_m = best.length_m;
-  for (std::size_t k = 0; k < order.size(); ++k) t.poses[k] = cand[k][best.index[k]];
+  for (std::size_t k = 0; k < order.size(); ++k) t.poses[k] = cand[k].pose[best.index[k]];
   return t;
 }
 
