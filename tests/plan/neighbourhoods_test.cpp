@@ -109,13 +109,15 @@ TEST(Neighbourhoods, SquareCornersAreCutByTheDiscsDiagonalPoints) {
   EXPECT_TRUE(nb.exact);
 }
 
-TEST(Neighbourhoods, ClosedSearchMatchesBruteForceOverTheSameCandidates) {
+TEST(Neighbourhoods, BothSearchesMatchBruteForceOverTheSameCandidates) {
   // Every combination of the candidates (rebuilt here from the documented rule) for 4 waypoints:
-  // the closed search's bound must find the same optimum and say it is exact.
+  // the DP, which skips the pairs its lower bounds rule out, and the closed search's bounds must
+  // find the same optimum, and the closed one must say it is exact.
   const double rho = 30.0, delta = 15.0;
   const int headings = 2, samples = 3;
   Rng rng(3);
-  for (int trial = 0; trial < 3; ++trial) {
+  for (int trial = 0; trial < 4; ++trial) {
+    const bool closed = trial % 2 == 1;
     const auto pts = random_points(rng, 4, 200.0);
     const std::size_t n = pts.size();
     std::vector<std::vector<Pose2>> cand(n);
@@ -125,8 +127,8 @@ TEST(Neighbourhoods, ClosedSearchMatchesBruteForceOverTheSameCandidates) {
         const double phi = 2 * M_PI * b / samples;
         const Vec2 p = b < 0 ? c : Vec2(c + delta * Vec2(std::cos(phi), std::sin(phi)));
         for (int h = 0; h < headings; ++h) cand[k].push_back({p.x(), p.y(), 2 * M_PI * h / headings});
-        cand[k].push_back({p.x(), p.y(), std::atan2(next.y() - p.y(), next.x() - p.x())});
-        cand[k].push_back({p.x(), p.y(), std::atan2(p.y() - prev.y(), p.x() - prev.x())});
+        if (closed || k + 1 < n) cand[k].push_back({p.x(), p.y(), std::atan2(next.y() - p.y(), next.x() - p.x())});
+        if (closed || k > 0) cand[k].push_back({p.x(), p.y(), std::atan2(p.y() - prev.y(), p.x() - prev.x())});
       }
     }
     double brute = std::numeric_limits<double>::infinity();
@@ -135,8 +137,8 @@ TEST(Neighbourhoods, ClosedSearchMatchesBruteForceOverTheSameCandidates) {
         for (const Pose2& c : cand[2])
           for (const Pose2& d : cand[3])
             brute = std::min(brute, dubins_length(a, b, rho) + dubins_length(b, c, rho) + dubins_length(c, d, rho) +
-                                        dubins_length(d, a, rho));
-    const NeighbourhoodTour nb = dp_neighbourhoods(pts, identity(n), rho, headings, delta, samples, true);
+                                        (closed ? dubins_length(d, a, rho) : 0.0));
+    const NeighbourhoodTour nb = dp_neighbourhoods(pts, identity(n), rho, headings, delta, samples, closed);
     EXPECT_TRUE(nb.exact);
     EXPECT_NEAR(nb.length_m, brute, 1e-9 * brute);
   }

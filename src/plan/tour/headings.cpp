@@ -15,9 +15,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Closed neighbourhood tours: start candidates tried per sweep, and the most sweeps. A sweep's
-// Dubins lengths are shared by its starts, so 16 starts cost little more than one (the additions,
-// 16 · n · C², stay below the n · C² Dubins evaluations at ~100 ns each); 4 sweeps bound the
-// closed search at about five open passes whatever C is.
+// Dubins lengths are shared by its starts, so 16 starts cost little more than one (16 additions
+// per computed pair against one Dubins length of ~300 ns here); 4 sweeps bound the closed search
+// at about six open passes whatever C is.
 constexpr std::size_t kStartsPerSweep = 16;
 constexpr int kMaxStartSweeps = 4;
 
@@ -255,28 +255,56 @@ Choice best_loop(const Candidates& cand, const std::vector<std::size_t>& starts,
   return best;
 }
 
-// The closed search of dp_neighbourhoods (its doc comment): starts in batches, best bound first,
-// until the bounds prove the optimum or the sweeps run out. `incumbent` is dp_headings' tour,
-// whose start `first` goes into the first batch.
-Choice search_loop(const Candidates& cand, double rho, Choice incumbent, std::size_t first, bool& exact) {
+// The closed search of dp_neighbourhoods (its doc comment): from the incumbent `incumbent`
+// (dp_headings' tour), starts in batches, lowest bound first, until no start left has a bound
+// below the best loop found (`exact`) or the sweeps run out.
+Choice search_loop(const Candidates& cand, double rho, Choice incumbent, bool& exact) {
   const std::size_t n = cand.size(), c0 = cand[0].pose.size(), cn = cand[n - 1].pose.size();
-  // The best open path from a free start to each last candidate is no longer than the best one
-  // from a fixed start, so with the closing leg it bounds the best loop through each start.
+  // Two lower bounds on the best loop through each start s, from open passes that free one end:
+  // arriving — the best path from any start to each last candidate, plus the closing leg to s;
+  // leaving — the best path from s round to any candidate of position 0, computed as the same
+  // pass flown backwards (a Dubins path reversed is one between the headings turned by π, of the
+  // same length). Each misses the cost the fixed start adds at its own end, so their maximum is
+  // close for the starts that compete.
   const Sweep free = sweep(cand, {std::vector<double>(c0, 0.0)}, rho);
   std::vector<double> bound(c0, kInf);
   for (std::size_t s = 0; s < c0; ++s)
     for (std::size_t j = 0; j < cn; ++j)
       bound[s] = std::min(bound[s], free.last[j] + dubins_length(cand[n - 1].pose[j], cand[0].pose[s], rho));
-  std::vector<std::size_t> pending;
-  for (std::size_t s = 0; s < c0; ++s)
-    if (s != first) pending.push_back(s);
+  // The free pass's paths, each closed back to its own start, are loops too: a first incumbent
+  // usually within metres of the optimum, so that few starts have a bound below it.
+  for (std::size_t j = 0; j < cn; ++j) {
+    std::vector<std::size_t> idx = back_track(free, cand, 0, j);
+    const double loop = free.last[j] + dubins_length(cand[n - 1].pose[j], cand[0].pose[idx[0]], rho);
+    if (loop < incumbent.length_m) incumbent = {loop, std::move(idx)};
+  }
+  Candidates back;
+  back.reserve(n);
+  auto flipped = [](Level l) {
+    for (Pose2& p : l.pose) p.theta += M_PI;
+    for (Vec2& u : l.unit) u = -u;
+    return l;
+  };
+  back.push_back(flipped(cand[0]));
+  for (std::size_t k = n - 1; k > 0; --k) back.push_back(flipped(cand[k]));
+  const Level start_back = flipped(cand[0]);
+  const Sweep leave = sweep(back, {std::vector<double>(c0, 0.0)}, rho);
+  const std::size_t c1 = back[n - 1].pose.size();
+  for (std::size_t s = 0; s < c0; ++s) {
+    double b = kInf;
+    for (std::size_t j = 0; j < c1; ++j)
+      b = std::min(b, leave.last[j] + dubins_length(back[n - 1].pose[j], start_back.pose[s], rho));
+    // Rounding may put the reversed length a few ulps above the forward one: keep it a bound.
+    bound[s] = std::max(bound[s], b - slack(b));
+  }
+  std::vector<std::size_t> pending(c0);
+  std::iota(pending.begin(), pending.end(), 0);
   std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
-  pending.insert(pending.begin(), first);
   std::size_t next = 0;
   for (int sweeps = 0;; ++sweeps) {
     std::vector<std::size_t> batch;
-    for (; next < pending.size() && batch.size() < kStartsPerSweep; ++next)
-      if (bound[pending[next]] < incumbent.length_m || (sweeps == 0 && next == 0)) batch.push_back(pending[next]);
+    for (; next < pending.size() && batch.size() < kStartsPerSweep && bound[pending[next]] < incumbent.length_m; ++next)
+      batch.push_back(pending[next]);
     if (batch.empty()) {
       exact = true;
       return incumbent;
@@ -373,8 +401,7 @@ NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vec
   }
   Choice best;
   if (closed) {
-    const std::size_t first = incumbent.index[0];
-    best = search_loop(cand, rho, std::move(incumbent), first, t.exact);
+    best = search_loop(cand, rho, std::move(incumbent), t.exact);
   } else {
     best = best_open(cand, rho);  // over a superset of dp_headings' candidates: never longer
   }

@@ -47,7 +47,7 @@ struct NeighbourhoodTour {
   double length_m = 0.0;           ///< sum of the Dubins legs (closing leg included when closed)
   /// Whether the tour is the DP optimum over all candidate poses. Open tours always are; a closed
   /// tour is when the start search proved it (see dp_neighbourhoods), otherwise it is the best
-  /// over the start candidates tried — still never longer than dp_headings.
+  /// loop found by the passes run — still never longer than dp_headings.
   bool exact = true;
 };
 
@@ -65,14 +65,17 @@ double dubins_tour_length(const NeighbourhoodTour& tour, double turn_radius_m, b
 /// The result is never longer than dp_headings on the same order, and every pose lies within
 /// δ of its waypoint.
 ///
-/// Cost, open: O(n · C²) Dubins lengths. Closed: the start pose is one of C candidates and the
-/// exact programme tries them all (O(n · C³)). Instead, an open pass with a free start gives, for
-/// each start candidate s, a lower bound on the best loop through s (the best open path ending
-/// anywhere, plus the closing leg to s). Starts are tried in batches of 16 — the first holds
-/// dp_headings' start, then the rest in increasing bound — until every start left has a bound
-/// no smaller than the best loop found (then `exact` is true) or 4 batches (64 starts) have run.
-/// Each batch costs O(n · C²) Dubins lengths + O(16 · n · C²) additions, so closed costs at most
-/// about 5 open passes plus dp_headings. Memory O(16 · n · C). Single-threaded, deterministic.
+/// Cost, open: one pass of O(n · C²) pairs; a pair's Dubins length is computed only when a cheap
+/// lower bound (the chord, and the headings' deviations from it) says it could improve the
+/// best so far — about a quarter of them on random waypoints. Closed: the start pose is one of
+/// C candidates and the exact programme would run one pass per start (O(n · C³)). Instead, two
+/// open passes — one with a free start, one flown backwards with a free end — bound from below
+/// the best loop through each start, and the free pass's paths closed on themselves give a
+/// first loop (dp_headings' tour if that is shorter). Starts whose bound is below the best loop
+/// so far are then run exactly, lowest bound first, 16 per pass (a pass costs one open pass
+/// plus O(16) per computed pair), until none is left (`exact` true) or 4 passes have run. On
+/// 1 000 random waypoints (C = 162) one pass sufficed: about three open passes in all. Memory
+/// O(16 · n · C). Single-threaded, deterministic.
 /// Throws vantage::Error (usage) for ρ ≤ 0, headings < 1, δ < 0 or not finite, boundary_samples
 /// < 1 when δ > 0, or fewer than two points.
 NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
