@@ -110,6 +110,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/dem_bench.cpp
   apps/bench/optimize_bench.cpp
   apps/bench/setcover_bench.cpp
+  apps/bench/tour_bench.cpp
 )
 
 set(VANTAGE_TEST_SOURCES

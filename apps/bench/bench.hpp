@@ -1,6 +1,6 @@
 #pragma once
 // `vantage bench`: the benchmarks of the visibility kernel, a DEM against GDAL's viewshed, the
-// altitude optimizer and the greedy set cover. One subcommand, one mode per run; each mode has an
+// altitude optimizer, the greedy set cover and the fixed-wing tours. One subcommand, one mode per run; each mode has an
 // Options struct and a run function in its own file, and bench_command.cpp wires them to CLI11.
 #include <CLI/CLI.hpp>
 
@@ -68,5 +68,23 @@ struct SetCoverBenchOptions {
 };
 /// Builds the sets, runs the greedy, prints time, memory and counts to stdout.
 void run_setcover_bench(const SetCoverBenchOptions& options);
+
+/// `vantage bench --tour` (tour_bench.cpp): the ETSP order on TSPLIB against the proven optima,
+/// then the tour methods on seeded random waypoints; one thread.
+struct TourBenchOptions {
+  std::string tsplib_dir;          ///< instances + optima.txt; empty = the shared data's tsplib/
+  std::size_t max_cities = 1000;   ///< larger instances are left out
+  int waypoints = 1000;            ///< random waypoints of the method table
+  double side_m = 10'000.0;        ///< in a square of this side
+  double turn_radius_m = 50.0;     ///< ρ
+  int headings = 16;               ///< of the DP
+  double delta_m = 20.0;           ///< neighbourhood radius of the δ-DP
+  int boundary_samples = 8;        ///< of the δ-DP
+  int repeats = 3;                 ///< timed runs; medians are reported
+  bool json = false;               ///< one JSON object per row instead of tables
+  std::uint64_t seed = 1;
+};
+/// Runs both tables and prints them to stdout. Throws vantage::Error.
+void run_tour_bench(const TourBenchOptions& options);
 
 }  // namespace vantage::bench

@@ -1,5 +1,5 @@
 // `vantage bench`: the options of every benchmark mode on one subcommand; the modes --dem,
-// --optimize and --setcover replace the default kernel scenes.
+// --optimize, --setcover and --tour replace the default kernel scenes.
 #include <memory>
 
 #include "bench.hpp"
@@ -16,7 +16,7 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--city-triangles", opt->city_triangles, "Triangles of the city mesh (default 120000)");
   sub->add_option("--cameras-per-side", opt->cameras_per_side, "Camera lattice n x n (default 10)");
   sub->add_option("--samples", opt->samples_millions, "Target samples, millions (default 1)");
-  sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
+  auto* repeats_flag = sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
   sub->add_flag("--json", opt->json, "One JSON object per scene on stdout");
   sub->add_flag("!--no-scaling", opt->scaling, "Skip the 1-thread run");
   // --dem [FILE]: the DEM benchmark (dem_bench.cpp) instead of the scenes.
@@ -38,10 +38,23 @@ void setup_bench(CLI::App& app) {
   auto sc_on = std::make_shared<bool>(false);  // CLI11 writes the flag here; the callback keeps it alive
   auto* sc_flag = sub->add_flag("--setcover", *sc_on, "Run the greedy set cover benchmark instead (10k candidates x 1M samples)");
   sub->add_option("--setcover-candidates", sc->candidates, "Set cover benchmark: candidates (default 10000)");
-  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag]() {
-    const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0);
-    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover");
-    if (sc_flag->count() > 0) {
+  // --tour: the ETSP order on TSPLIB and the tour methods on random waypoints (tour_bench.cpp).
+  auto tour = std::make_shared<TourBenchOptions>();
+  auto tour_on = std::make_shared<bool>(false);
+  auto* tour_flag = sub->add_flag("--tour", *tour_on,
+                                  "Run the tour benchmark instead: ETSP on TSPLIB vs the optima, tour methods on 1000 "
+                                  "random waypoints");
+  sub->add_option("--tsplib", tour->tsplib_dir, "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
+  sub->add_option("--tour-waypoints", tour->waypoints, "Tour benchmark: random waypoints (default 1000)");
+  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, repeats_flag]() {
+    const int modes =
+        (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0);
+    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover, --tour");
+    if (tour_flag->count() > 0) {
+      if (repeats_flag->count() > 0) tour->repeats = opt->repeats;  // else its own default, 3
+      tour->json = opt->json;
+      run_tour_bench(*tour);
+    } else if (sc_flag->count() > 0) {
       run_setcover_bench(*sc);
     } else if (opt_flag->count() > 0) {
       optb->repeats = opt->repeats;
