@@ -109,12 +109,11 @@ double dubins_lower_bound(double d, const Turn& a, const Turn& b, double rho) {
 // One dynamic programme along the order for a batch of start states: start_cost[s][i] is the
 // cost of batch member s at candidate i of position 0 (∞: not allowed). Each pair's Dubins
 // length is computed once for the whole batch, and only when it could improve some member: per
-// target, sources are visited best first and a pair is skipped when its chord, or failing that
-// dubins_lower_bound, exceeds what any member could gain (its best so far at the target minus
-// its cost at the source); the scan stops when even the nearest position could not gain. Ties
-// go to the lower source index, as a plain scan in index order gives them, so skipping never
-// changes the result — only the number of Dubins lengths computed (on 1 000 random waypoints
-// with 162 candidates each, about a quarter of the pairs).
+// target, sources are taken in increasing order of their cost plus dubins_lower_bound, and the
+// scan stops when that exceeds every member's best so far. Ties go to the lower source index,
+// as a plain scan in index order gives them, so the order and the stop never change the result
+// — only the number of Dubins lengths computed (15 % of the pairs on 1 000 random waypoints
+// with 162 candidates each, a quarter with dp_headings' 18).
 struct Sweep {
   std::size_t starts = 0;
   std::vector<double> last;                     // [s · C_{n−1} + j]: best cost at the last position
@@ -130,26 +129,25 @@ Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& star
   Sweep w;
   w.starts = starts;
   w.from.resize(n);
-  std::vector<double> cur, next, key, chord, nearest;
+  std::vector<double> cur, next, key, chord;
   std::vector<Vec2> chord_unit;
   std::vector<Turn> leave, arrive;
   std::vector<std::size_t> sources;
+  std::vector<std::pair<double, std::uint32_t>> queue;
   for (const auto& sc : start_cost) cur.insert(cur.end(), sc.begin(), sc.end());
   for (std::size_t k = 1; k < n; ++k) {
     const Level &from_level = cand[k - 1], &to_level = cand[k];
     const std::size_t ci = from_level.pose.size(), cj = to_level.pose.size();
     const std::size_t gi = from_level.position.size(), gj = to_level.position.size();
-    // Chords between the two levels' positions, the nearest source position of each target one,
-    // and every heading's deviation from the chords it can fly.
+    // Chords between the two levels' positions and every heading's deviation from the chords it
+    // can fly.
     chord.assign(gi * gj, 0.0);
     chord_unit.assign(gi * gj, Vec2::Zero());
-    nearest.assign(gj, kInf);
     for (std::size_t a = 0; a < gi; ++a)
       for (std::size_t b = 0; b < gj; ++b) {
         const Vec2 v = to_level.position[b] - from_level.position[a];
         chord[a * gj + b] = v.norm();
         if (chord[a * gj + b] > 0.0) chord_unit[a * gj + b] = v / chord[a * gj + b];
-        nearest[b] = std::min(nearest[b], chord[a * gj + b]);
       }
     leave.resize(ci * gj);
     for (std::size_t i = 0; i < ci; ++i)
@@ -165,22 +163,26 @@ Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& star
       for (std::size_t s = 0; s < starts; ++s) key[i] = std::min(key[i], cur[s * ci + i]);
       if (std::isfinite(key[i])) sources.push_back(i);
     }
-    std::sort(sources.begin(), sources.end(), [&](std::size_t a, std::size_t b) {
-      return key[a] < key[b] || (key[a] == key[b] && a < b);
-    });
     next.assign(starts * cj, kInf);
     w.from[k].assign(starts * cj, -1);
     for (std::size_t j = 0; j < cj; ++j) {
       const std::size_t b = to_level.group[j];
-      double worst = kInf;  // the largest best-so-far over the members at j
+      // Sources by lower bound on what they reach j at, the lowest first (a heap: usually only a
+      // few are taken before the bound passes the best so far).
+      queue.clear();
       for (std::size_t i : sources) {
-        const double room = worst - key[i] + slack(worst);  // the most any member could gain
-        if (nearest[b] > room) break;                        // nor can any later source
         const std::size_t a = from_level.group[i];
-        const double d = chord[a * gj + b];
-        if (d > room) continue;
-        const double bound = dubins_lower_bound(d, leave[i * gj + b], arrive[a * cj + j], rho);
-        if (bound > room) continue;
+        queue.emplace_back(key[i] + dubins_lower_bound(chord[a * gj + b], leave[i * gj + b], arrive[a * cj + j], rho),
+                           static_cast<std::uint32_t>(i));
+      }
+      std::make_heap(queue.begin(), queue.end(), std::greater<>());
+      double worst = kInf;  // the largest best-so-far over the members at j
+      while (!queue.empty()) {
+        std::pop_heap(queue.begin(), queue.end(), std::greater<>());
+        const auto [reach, i] = queue.back();
+        queue.pop_back();
+        if (reach > worst + slack(worst)) break;  // no member gains from this source or any later one
+        const double bound = reach - key[i];
         if (starts > 1) {  // the same test member by member: their costs differ by their starts
           bool any = false;
           for (std::size_t s = 0; s < starts && !any; ++s) {
