@@ -122,7 +122,7 @@ void method_table(const TourBenchOptions& o) {
       print_json_line({{"bench", "tour-methods"}, {"method", m.name}, {"waypoints", o.waypoints}, {"seconds", s},
                        {"length_m", len}});
     else
-      std::printf("  %-22s %9.3f %12.1f\n", m.name.c_str(), s, len);
+      std::printf("  %-22s %9.4f %12.1f\n", m.name.c_str(), s, len);
   }
 }
 

@@ -65,17 +65,18 @@ double dubins_tour_length(const NeighbourhoodTour& tour, double turn_radius_m, b
 /// The result is never longer than dp_headings on the same order, and every pose lies within
 /// δ of its waypoint.
 ///
-/// Cost, open: one pass of O(n · C²) pairs; a pair's Dubins length is computed only when a cheap
-/// lower bound (the chord and the headings' deviations from it) says it could improve the best
-/// so far — 15 % of them on 1 000 random waypoints in ETSP order, about 1.7 s here. Closed: the start pose is one of
-/// C candidates and the exact programme would run one pass per start (O(n · C³)). Instead, two
-/// open passes — one with a free start, one flown backwards with a free end — bound from below
-/// the best loop through each start, and the free pass's paths closed on themselves give a
-/// first loop (dp_headings' tour if that is shorter). Starts whose bound is below the best loop
-/// so far are then run exactly, lowest bound first, 16 per pass (a pass costs one open pass
-/// plus O(16) per computed pair), until none is left (`exact` true) or 4 passes have run. On
-/// 1 000 random waypoints (C = 162) one pass sufficed: about three open passes in all (5–7 s). Memory
-/// O(16 · n · C). Single-threaded, deterministic.
+/// Cost, open: one pass over the n · C² pairs; a pair's Dubins length is computed only when a
+/// cheap lower bound (the chord and the headings' deviations from it) says it could improve the
+/// best so far — 15 % of them on 1 000 random waypoints in ETSP order (C = 162: 1.7 s here).
+/// Closed: the start pose is one of C candidates, and the exact programme would run one pass per
+/// start (O(n · C³)). Instead, two open passes — one with a free start, one flown backwards with
+/// a free end — bound from below the best loop through each start, and the free pass's paths
+/// closed on themselves give a first loop (dp_headings' tour if that is shorter). The starts
+/// whose bound is below the best loop so far are then run exactly, lowest bound first, 32 per
+/// pass (a pass costs about one open pass plus O(32) per computed pair), until none is left
+/// (`exact` true) or 4 passes have run. On those 1 000 waypoints 19 starts had a bound below the
+/// first loop and one pass proved the optimum: 5.6 s in all. Memory O(32 · n · C).
+/// Single-threaded, deterministic.
 /// Throws vantage::Error (usage) for ρ ≤ 0, headings < 1, δ < 0 or not finite, boundary_samples
 /// < 1 when δ > 0, or fewer than two points.
 NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
