@@ -15,7 +15,9 @@
 #include "vantage/core/rng.hpp"
 #include "vantage/io/tsplib.hpp"
 #include "vantage/plan/tour/etsp.hpp"
+#include "vantage/plan/tour/csa.hpp"
 #include "vantage/plan/tour/headings.hpp"
+#include "vantage/plan/tour/spiral.hpp"
 
 #ifndef VANTAGE_SHARED_DATA
 #define VANTAGE_SHARED_DATA "../shared/data"
@@ -99,6 +101,14 @@ std::vector<TourMethod> tour_methods(const TourBenchOptions& o) {
       {nb_name,
        [h, delta, b](const TourProblem& p) {
          return dp_neighbourhoods(p.points, p.etsp_order, p.turn_radius_m, h, delta, b, p.closed).length_m;
+       }},
+      // These two make their own order (the csa row includes its clustering and its DP).
+      {"spiral", [](const TourProblem& p) { return spiral_tour(p.points, p.turn_radius_m, p.closed).length_m; }},
+      {"csa " + std::to_string(h),
+       [h](const TourProblem& p) {
+         CsaOptions c;
+         c.headings = h;
+         return csa_tour(p.points, p.turn_radius_m, p.closed, c).length_m;
        }},
   };
 }

@@ -134,8 +134,11 @@ void run_tour(const TourOptions& in) {
   std::vector<std::vector<Vec3>> flown;
   for (const auto& a : aircraft) {
     paths.push_back(tour::densify(a.tour, z, o.step_m));
+    // The audit follows the arcs by 15° chords (at most 0.9 % of ρ off the path): cameras every
+    // --along-track metres along them, and a few long legs for the clearance check instead of
+    // one per --step.
     flown.emplace_back();
-    for (const auto& p : paths.back()) flown.back().push_back(p.position);
+    for (const auto& p : tour::flyable_points(a.tour, z)) flown.back().push_back(p.position);
   }
   const coverage::Target target = coverage::build_site_target(site);
   print_target(target, site, o.run.quiet);
