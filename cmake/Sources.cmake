@@ -41,6 +41,7 @@ set(VANTAGE_SOURCES
   # scene
   src/scene/scene.cpp
   src/scene/leg_clearance.cpp
+  src/scene/path_clearance.cpp
   # site
   src/site/site.cpp
   src/site/plan_source.cpp
@@ -139,6 +140,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/dem_test.cpp
   tests/cli/dem_cli_test.cpp
   tests/scene/leg_clearance_test.cpp
+  tests/scene/path_clearance_test.cpp
   tests/coverage/visibility_test.cpp
   tests/cli/audit_cli_test.cpp
   tests/cli/plan_audit_cli_test.cpp
