@@ -102,6 +102,7 @@ set(VANTAGE_SOURCES
   src/report/plan_files.cpp
   src/report/tour_json.cpp
   src/report/tour_files.cpp
+  src/report/profile_plot.cpp
 )
 
 set(VANTAGE_CLI_SOURCES

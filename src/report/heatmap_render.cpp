@@ -428,6 +428,22 @@ void draw_start(cv::Mat& img, const cv::Point2d& p, int radius) {
   cv::circle(img, c, (radius / 2) << kShift, kInk, cv::FILLED, cv::LINE_AA, kShift);
 }
 
+/// Colours of the value bins of a track (a speed, an altitude): light yellow-orange to dark red,
+/// apart from the viridis of the coverage and the magenta of the never-seen cells.
+cv::Scalar track_value_colour(int bin, int bins) {
+  static const cv::Scalar ramp[] = {{150, 230, 255}, {80, 190, 253}, {60, 141, 252}, {44, 78, 240}, {38, 24, 200},
+                                    {38, 0, 128}};
+  const int k = bins <= 1 ? 5 : std::clamp(int(std::lround(5.0 * bin / (bins - 1))), 0, 5);
+  return ramp[k];
+}
+
+/// The bin of `v` among upper edges `bins` (the last bin takes everything above).
+int value_bin(double v, const std::vector<double>& bins) {
+  for (std::size_t k = 0; k < bins.size(); ++k)
+    if (v <= bins[k]) return int(k);
+  return int(bins.size()) - 1;
+}
+
 constexpr int kStartRadiusPx = 6;
 // An arrow every this many map pixels of straight flight, at least one per long straight piece.
 constexpr double kArrowSpacingPx = 160.0;
@@ -438,7 +454,10 @@ void draw_track(cv::Mat3b& map, const HeatmapInput& in, const MapFrame& frame) {
   for (const MapTrackPiece& piece : in.track) {
     std::vector<cv::Point> line;
     for (const Vec2& q : piece.points) line.push_back(fixed(centre_coords(frame.to_map(q.x(), q.y()))));
-    draw_track_piece(map, line, piece.arc ? kTrackArc : kTrackStraight, 2);
+    const cv::Scalar colour = std::isfinite(piece.value) && !in.track_bins.empty()
+                                  ? track_value_colour(value_bin(piece.value, in.track_bins), int(in.track_bins.size()))
+                                  : piece.arc ? kTrackArc : kTrackStraight;
+    draw_track_piece(map, line, colour, std::isfinite(piece.value) ? 3 : 2);
   }
   for (const MapTrackPiece& piece : in.track) {
     if (piece.arc || piece.points.size() < 2) continue;
@@ -545,8 +564,21 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
   }
   if (!in.track.empty()) {
     if (ov.waypoints == 0) add(LegendSymbol::kNone, 0, "Flight path", "", kHeadingStyle, kRowPx + 4, 22);
-    add(LegendSymbol::kTrackStraight, 0, "straight flight", "", kLegendStyle, kRowPx, 4);
-    add(LegendSymbol::kTrackArc, 0, "turn at the minimum radius", "", kLegendStyle, kRowPx, 0);
+    const bool valued = std::any_of(in.track.begin(), in.track.end(), [](const MapTrackPiece& p) {
+      return std::isfinite(p.value);
+    }) && !in.track_bins.empty();
+    if (valued) {
+      L.track_bins = int(in.track_bins.size());
+      for (std::size_t b = 0; b < in.track_bins.size(); ++b) {
+        const double lo = b == 0 ? 0.0 : in.track_bins[b - 1];
+        add(LegendSymbol::kTrackValue, int(b),
+            fmt::format("{} {:.3g}-{:.3g} {}", in.track_value_name, lo, in.track_bins[b], in.track_value_unit), "",
+            kLegendStyle, kRowPx, b == 0 ? 4 : 0);
+      }
+    } else {
+      add(LegendSymbol::kTrackStraight, 0, "straight flight", "", kLegendStyle, kRowPx, 4);
+      add(LegendSymbol::kTrackArc, 0, "turn at the minimum radius", "", kLegendStyle, kRowPx, 0);
+    }
     add(LegendSymbol::kTrackStart, 0, "start; arrows: direction", "", kLegendStyle, kRowPx + 4, 0);
   }
   if (ov.warnings > 0) add(LegendSymbol::kWarning, 0, "warning", std::to_string(ov.warnings), kLegendStyle, kRowPx, 0);
@@ -660,10 +692,14 @@ void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bo
       break;
     }
     case LegendSymbol::kTrackStraight:
-    case LegendSymbol::kTrackArc: {
+    case LegendSymbol::kTrackArc:
+    case LegendSymbol::kTrackValue: {
       const std::vector<cv::Point> line = {fixed(centre_coords({double(s.x), mid.y})),
                                            fixed(centre_coords({double(s.x + s.width), mid.y}))};
-      draw_track_piece(canvas, line, r.symbol == LegendSymbol::kTrackArc ? kTrackArc : kTrackStraight, 3);
+      const cv::Scalar colour = r.symbol == LegendSymbol::kTrackValue ? track_value_colour(r.bin, L.track_bins)
+                                : r.symbol == LegendSymbol::kTrackArc ? kTrackArc
+                                                                       : kTrackStraight;
+      draw_track_piece(canvas, line, colour, 3);
       break;
     }
     case LegendSymbol::kTrackStart:

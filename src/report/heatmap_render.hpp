@@ -51,7 +51,7 @@ std::string hershey_text(const std::string& utf8);
 
 /// What a legend row shows in its swatch.
 enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kAddedWaypoint, kPath,
-                          kTrackStraight, kTrackArc, kTrackStart, kWarning, kNorth };
+                          kTrackStraight, kTrackArc, kTrackValue, kTrackStart, kWarning, kNorth };
 
 /// One row of the legend, canvas pixels.
 struct LegendRow {
@@ -79,6 +79,7 @@ struct HeatmapLayout {
   double scale_bar_m = 0.0;
   int dot_radius_px = 0;
   int label_stride = 0;               ///< every k-th waypoint numbered (0: no waypoints)
+  int track_bins = 0;                 ///< value bins of a valued track (0: straight/arc colours)
   std::vector<cv::Rect> label_boxes;  ///< map pixels, one per placed waypoint or warning label
 
   /// The legend row with this symbol (and bin, for kCount), or nullptr.

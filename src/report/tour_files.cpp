@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <ostream>
 
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
+#include "vantage/report/profile_plot.hpp"
 #include "vantage/site/plan_source.hpp"
 
 namespace vantage::report {
@@ -77,6 +79,37 @@ void add_track_pieces(const std::vector<tour::PathPoint>& path, std::vector<MapT
   out.insert(out.end(), pieces.begin(), pieces.end());
 }
 
+// The side view: every aircraft's path one after the other, at most ~2000 points, the surface
+// under each point from the scene.
+ProfileInput side_view(const site::Site& site, const std::vector<std::vector<tour::PathPoint>>& paths,
+                       const std::vector<tour::PlannedTour>& aircraft) {
+  ProfileInput p;
+  std::size_t total = 0;
+  for (const auto& path : paths) total += path.size();
+  const std::size_t stride = std::max<std::size_t>(1, total / 2000);
+  double s0 = 0.0;
+  for (std::size_t u = 0; u < paths.size(); ++u) {
+    const auto& path = paths[u];
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (k % stride != 0 && k + 1 != path.size()) continue;
+      const auto& q = path[k];
+      p.distance_m.push_back(s0 + q.s);
+      p.altitude_m.push_back(q.position.z());
+      const auto top = site.scene.top_surface(q.position.x(), q.position.y());
+      p.ground_m.push_back(top ? top->position.z() : std::numeric_limits<double>::quiet_NaN());
+    }
+    double s = s0;
+    for (const auto& leg : aircraft[u].tour.legs) {
+      p.waypoint_m.push_back(s);
+      s += leg.length();
+    }
+    s0 += path.empty() ? 0.0 : path.back().s;
+  }
+  p.title = paths.size() > 1 ? "side view: altitude over distance, the aircraft one after the other"
+                             : "side view: altitude over distance";
+  return p;
+}
+
 void write_tour_png(const std::string& path, const TourFiles& f, const TourRecord& r) {
   int left = 0, bottom = 0, nx = 0;
   const coverage::Target g = padded(*f.target, *f.paths, left, bottom, nx);
@@ -98,7 +131,7 @@ void write_tour_png(const std::string& path, const TourFiles& f, const TourRecor
   hm.title = fmt::format("{} - {} tour{}: {} waypoints, {:.0f} m, {:.0f} s at {:g} m/s, rho {:g} m, {} sharp turns{}",
                          f.site->label, r.method, fleet, r.count, r.length_m, r.flight_time_s, r.speed_mps, r.turn_radius_m,
                          r.sharp_turns, cov);
-  write_coverage_heatmap(path, hm);
+  write_map_with_profile(path, hm, side_view(*f.site, *f.paths, *f.aircraft));
 }
 
 void write_tour_csv(const std::string& path, const std::vector<std::vector<tour::PathPoint>>& paths) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Coverage heatmaps as PNG (OpenCV). Pure rendering: takes a raster target, per-sample values
 /// and overlays, writes one image atomically.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct MapTrackPiece {
   std::vector<Vec2> points;  ///< a polyline, ≥ 2 points
   bool arc = false;
   bool start = false;  ///< an aircraft starts at its first point (marked)
+  /// When finite: the piece is coloured by this value's bin (HeatmapInput::track_bins) instead of
+  /// the straight/arc colours — a speed or an altitude.
+  double value = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct HeatmapInput {
@@ -32,6 +36,10 @@ struct HeatmapInput {
   /// The flown path (a tour), drawn instead of the straight waypoint path when not empty:
   /// straight pieces and arcs in two colours, the start marked, arrows in the flight direction.
   std::vector<MapTrackPiece> track;
+  /// Upper edges of the colour bins of the pieces' values, ascending (at most 6); with
+  /// `track_value_name` ("speed", "m/s") for the legend. Unused when no piece has a value.
+  std::vector<double> track_bins;
+  std::string track_value_name, track_value_unit;
   std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
   std::vector<MapMarker> warnings;            ///< drawn as red crosses with labels
