@@ -83,6 +83,10 @@ set(VANTAGE_SOURCES
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
   src/plan/tour/cluster_fleet.cpp
+  # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2)
+  src/plan/trajectory/plan_trajectory.cpp
+  src/plan/trajectory/routes.cpp
+  src/plan/trajectory/clearance_repair.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp

@@ -1,0 +1,81 @@
+#pragma once
+/// One call for a multirotor trajectory (paper Sec. 3.2.2): the method by name — Algorithm 2
+/// (SOM order + Bézier chain + LIO) or a baseline of the paper's comparison (TOS, 3D alternating,
+/// an evolutionary algorithm) — under the same vehicle limits, then checked for clearance along
+/// the whole curve against the site's surfaces, repaired where it is too close, and timed.
+/// What `vantage plan trajectory` runs.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/plan/trajectory/bezier.hpp"
+#include "vantage/plan/trajectory/lio.hpp"
+#include "vantage/plan/trajectory/speed_profile.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::plan::trajectory {
+
+struct TrajectoryParams {
+  std::string method = "som";  ///< som, tos, 3daa or ea (trajectory_method_names())
+  VehicleLimits limits;
+  bool periodic = false;        ///< --loop: persistent surveillance, no stop at p₁
+  double delta_m = 0.0;         ///< som: pass each waypoint (but the first) within δ
+  std::uint64_t seed = 1;       ///< SOM permutations, the EA
+  double clearance_m = 5.0;     ///< C2: least distance to any surface along the curve
+  double ds_m = 0.25;           ///< arc-length step of the speed profile
+  LioParams lio;
+  /// tos: its one altitude (absolute z, metres); NaN = the mean height of the given waypoints.
+  double tos_altitude_m = std::numeric_limits<double>::quiet_NaN();
+  double fov_deg = 90.0;        ///< tos: the camera cone its lattice is laid out for
+  int ea_population = 40;
+  int ea_generations = 80;
+  /// Throws a usage error naming the option.
+  void validate() const;
+};
+
+/// The method names, in the order `--compare` lists them.
+const std::vector<std::string>& trajectory_method_names();
+
+/// The clearance of one curve of the chain, certified along its whole length.
+struct CurveClearance {
+  std::size_t curve = 0;
+  double min_clearance_m = 0.0;  ///< least distance found (capped at the search radius)
+  double certified_m = 0.0;      ///< lower bound over the curve
+  Vec3 at = Vec3::Zero();        ///< where the least distance is
+  bool violated = false;         ///< closer than the required clearance
+};
+
+struct Trajectory {
+  std::string method;
+  /// The waypoints the trajectory visits, in order: for som, 3daa and ea the given waypoints
+  /// (0-based input indices); for tos its own lattice waypoints (`waypoints` below), indexed
+  /// into those.
+  std::vector<std::size_t> order;
+  std::vector<Vec3> waypoints;        ///< what `order` indexes (the input, or tos's lattice)
+  BezierChain chain;                  ///< closed; joints are the visits plus any via points
+  std::vector<int> joint_visit;       ///< per joint: its position in `order`, or −1 for a via point
+  SpeedProfile profile;
+  std::vector<CurveClearance> clearance;  ///< one per curve of `chain`
+  std::size_t vias = 0;                   ///< via points inserted by the clearance repair
+  double seconds = 0.0;                   ///< wall time of planning (clearance included)
+  double clearance_seconds = 0.0;         ///< of which the clearance checks and repair
+  /// Curves still closer than the required clearance after the repair.
+  std::size_t violations() const;
+  /// Least clearance over all curves.
+  double min_clearance_m() const;
+};
+
+/// Plans the trajectory through `waypoints` (local frame; waypoints[0] is p₁, the start) over
+/// `site`. Validates the parameters and the waypoints (≥ 2, finite). Deterministic for a seed.
+Trajectory plan_trajectory(const site::Site& site, const std::vector<Vec3>& waypoints, const TrajectoryParams& params);
+
+/// Turns: maximal runs of the ground track turning one way (stretches straighter than a 1 km
+/// radius end them); sharp when the heading sweeps more than 120° — the fixed-wing definition.
+struct TurnCount {
+  int turns = 0;
+  int sharp = 0;
+};
+TurnCount count_turns(const SpeedProfile& profile);
+
+}  // namespace vantage::plan::trajectory

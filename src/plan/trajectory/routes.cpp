@@ -1,0 +1,199 @@
+#include "routes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "vantage/core/error.hpp"
+#include "vantage/core/rng.hpp"
+#include "vantage/plan/lattice.hpp"
+#include "vantage/plan/tour/etsp.hpp"
+#include "vantage/plan/trajectory/som.hpp"
+
+namespace vantage::plan::trajectory::detail {
+
+namespace {
+
+// The ETSP order of the waypoints' ground positions, starting at waypoint 0 (p₁).
+std::vector<std::size_t> etsp_order(const std::vector<Vec3>& wps, std::uint64_t seed) {
+  std::vector<Vec2> xy;
+  for (const Vec3& w : wps) xy.emplace_back(w.x(), w.y());
+  tour::EtspOptions o;
+  o.closed = true;
+  o.seed = seed;
+  return tour::etsp_tour(xy, o).order;
+}
+
+std::vector<Vec3> in_order(const std::vector<Vec3>& wps, const std::vector<std::size_t>& order) {
+  std::vector<Vec3> v;
+  for (std::size_t k : order) v.push_back(wps[k]);
+  return v;
+}
+
+}  // namespace
+
+Route som_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
+  SomParams s;
+  s.delta_m = p.delta_m;
+  s.seed = p.seed;
+  const SomTour t = som_tour(wps, s);
+  Route r{t.order, wps, initial_chain(t.visit, true)};
+  r.chain = optimise_chain(r.chain, p.limits, p.periodic, p.lio);
+  return r;
+}
+
+Route tos_route(const site::Site& site, const std::vector<Vec3>& wps, const TrajectoryParams& p) {
+  double altitude = p.tos_altitude_m;
+  if (!std::isfinite(altitude)) {
+    altitude = 0.0;
+    for (const Vec3& w : wps) altitude += w.z() / double(wps.size());
+  }
+  // Occlusion-unaware: the footprint of a flat ground at the lowest surface of the site.
+  const double ground = site.scene.bounds().min.z();
+  if (!(altitude > ground)) throw_usage_error("--tos-altitude must be above the lowest surface of the site");
+  LatticeParams lp;
+  lp.height_m = altitude - ground;
+  lp.fov_deg = p.fov_deg;
+  lp.seed = p.seed;
+  lp.trials = 64;
+  const LatticeResult lattice = plan_lattice(site.area, lp);
+  Route r;
+  // p₁ stays the start: the operator takes off where the other methods do.
+  r.waypoints.push_back(wps.front());
+  for (const Vec2& q : lattice.xy) r.waypoints.emplace_back(q.x(), q.y(), altitude);
+  if (r.waypoints.size() < 2) r.waypoints.push_back(Vec3(wps.front().x(), wps.front().y(), altitude));
+  r.order = etsp_order(r.waypoints, p.seed);
+  r.chain = optimise_chain(initial_chain(in_order(r.waypoints, r.order), true), p.limits, p.periodic, p.lio);
+  return r;
+}
+
+Route alternating_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
+  Route r;
+  r.waypoints = wps;
+  r.order = etsp_order(wps, p.seed);
+  const std::vector<Vec3> v = in_order(wps, r.order);
+  BezierChain chain = initial_chain(v, true);
+  const std::size_t n = v.size();
+  // Legs 0→1, 2→3, … straight: both ends along the chord, control points on it. An odd loop's
+  // last joint heads to the first.
+  for (std::size_t k = 0; k < n; k += 2) {
+    const std::size_t m = (k + 1) % n;
+    const Vec3 chord = v[m] - v[k];
+    set_direction(chain.joints[k], chord);
+    if (m != 0) set_direction(chain.joints[m], chord);
+    chain.joints[k].l_out = chord.norm() / 3.0;
+    if (m != 0) chain.joints[m].l_in = chord.norm() / 3.0;
+  }
+  r.chain = chain;
+  return r;
+}
+
+namespace {
+
+// One individual of the EA: an order (p₁ first) and, per position, a heading offset from the
+// bisector, a climb and a tangent-length factor.
+struct Genome {
+  std::vector<std::size_t> order;
+  std::vector<double> dtheta, psi, factor;
+  double time = INFINITY;
+};
+
+BezierChain chain_of(const std::vector<Vec3>& wps, const Genome& g) {
+  BezierChain c = initial_chain(in_order(wps, g.order), true);
+  const std::size_t n = c.joints.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    Joint& j = c.joints[k];
+    j.theta += g.dtheta[k];
+    j.psi = g.psi[k];
+    const double in = (j.p - c.joints[(k + n - 1) % n].p).norm(), out = (c.joints[(k + 1) % n].p - j.p).norm();
+    j.l_in = g.factor[k] * in;
+    j.l_out = g.factor[k] * out;
+  }
+  return c;
+}
+
+void evaluate(const std::vector<Vec3>& wps, Genome& g, const TrajectoryParams& p) {
+  g.time = travel_time(chain_of(wps, g), p.limits, p.periodic, 0.5);
+}
+
+// Order crossover on positions 1..n-1 (p₁ stays first).
+std::vector<std::size_t> order_crossover(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b, Rng& rng) {
+  const std::size_t n = a.size();
+  std::vector<std::size_t> child(n, n);
+  child[0] = 0;
+  std::size_t i = 1 + rng.below(n - 1), j = 1 + rng.below(n - 1);
+  if (i > j) std::swap(i, j);
+  std::vector<char> used(n, 0);
+  used[0] = 1;
+  for (std::size_t k = i; k <= j; ++k) child[k] = a[k], used[a[k]] = 1;
+  std::size_t pos = 1;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (used[b[k]]) continue;
+    while (pos >= i && pos <= j) ++pos;
+    child[pos++] = b[k];
+  }
+  return child;
+}
+
+}  // namespace
+
+Route ea_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
+  const std::size_t n = wps.size();
+  Rng rng(p.seed);
+  auto fresh = [&](std::vector<std::size_t> order) {
+    Genome g;
+    g.order = std::move(order);
+    g.dtheta.assign(n, 0.0);
+    g.psi.assign(n, 0.0);
+    g.factor.assign(n, 1.0 / 3.0);
+    return g;
+  };
+  std::vector<Genome> pop;
+  pop.push_back(fresh(etsp_order(wps, p.seed)));  // the seed individual: ETSP order, bisectors
+  while (pop.size() < std::size_t(p.ea_population)) {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    for (std::size_t k = n - 1; k > 1; --k) std::swap(order[k], order[1 + rng.below(k)]);
+    Genome g = fresh(order);
+    for (std::size_t k = 0; k < n; ++k) g.dtheta[k] = rng.uniform(-0.5, 0.5), g.factor[k] = rng.uniform(0.2, 0.5);
+    pop.push_back(std::move(g));
+  }
+  for (Genome& g : pop) evaluate(wps, g, p);
+  auto better = [](const Genome& a, const Genome& b) { return a.time < b.time; };
+  auto tournament = [&]() -> const Genome& {
+    const Genome* best = &pop[rng.below(pop.size())];
+    for (int t = 0; t < 2; ++t) {
+      const Genome& c = pop[rng.below(pop.size())];
+      if (c.time < best->time) best = &c;
+    }
+    return *best;
+  };
+  for (int gen = 0; gen < p.ea_generations; ++gen) {
+    std::stable_sort(pop.begin(), pop.end(), better);
+    std::vector<Genome> next(pop.begin(), pop.begin() + 2);  // elitism
+    while (next.size() < pop.size()) {
+      const Genome& a = tournament();
+      const Genome& b = tournament();
+      Genome c = a;
+      if (n > 3) c.order = order_crossover(a.order, b.order, rng);
+      for (std::size_t k = 0; k < n; ++k)
+        if (rng.uniform(0, 1) < 0.5) c.dtheta[k] = b.dtheta[k], c.psi[k] = b.psi[k], c.factor[k] = b.factor[k];
+      if (n > 3 && rng.uniform(0, 1) < 0.3) {  // 2-opt segment reversal
+        std::size_t i = 1 + rng.below(n - 1), j = 1 + rng.below(n - 1);
+        if (i > j) std::swap(i, j);
+        std::reverse(c.order.begin() + std::ptrdiff_t(i), c.order.begin() + std::ptrdiff_t(j) + 1);
+      }
+      const std::size_t k = rng.below(n);
+      c.dtheta[k] = std::clamp(c.dtheta[k] + rng.uniform(-0.3, 0.3), -M_PI / 3, M_PI / 3);
+      c.psi[k] = std::clamp(c.psi[k] + rng.uniform(-0.1, 0.1), -M_PI / 3, M_PI / 3);
+      c.factor[k] = std::clamp(c.factor[k] + rng.uniform(-0.1, 0.1), 0.05, 0.9);
+      evaluate(wps, c, p);
+      next.push_back(std::move(c));
+    }
+    pop = std::move(next);
+  }
+  const Genome& best = *std::min_element(pop.begin(), pop.end(), better);
+  return {best.order, wps, chain_of(wps, best)};
+}
+
+}  // namespace vantage::plan::trajectory::detail
