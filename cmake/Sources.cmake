@@ -82,6 +82,8 @@ set(VANTAGE_SOURCES
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
   src/plan/tour/cluster_fleet.cpp
+  # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2: Bézier chain, speed profile, SOM, LIO)
+  src/plan/trajectory/bezier.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
