@@ -83,10 +83,12 @@ set(VANTAGE_SOURCES
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
   src/plan/tour/cluster_fleet.cpp
-  # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2)
+  # plan/trajectory: the planner by method name, the baselines' routes, the clearance repair
   src/plan/trajectory/plan_trajectory.cpp
   src/plan/trajectory/routes.cpp
   src/plan/trajectory/clearance_repair.cpp
+  # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2: Bézier chain, speed profile, SOM, LIO)
+  src/plan/trajectory/bezier.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
