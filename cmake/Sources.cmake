@@ -109,6 +109,8 @@ set(VANTAGE_SOURCES
   src/report/tour_json.cpp
   src/report/tour_files.cpp
   src/report/profile_plot.cpp
+  src/report/trajectory_json.cpp
+  src/report/trajectory_files.cpp
 )
 
 set(VANTAGE_CLI_SOURCES
@@ -121,6 +123,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_mesh_extrude.cpp
   apps/vantage/cmd_plan.cpp
   apps/vantage/cmd_tour.cpp
+  apps/vantage/cmd_trajectory.cpp
   # the benchmarks (`vantage bench`)
   apps/bench/bench_command.cpp
   apps/bench/bench_support.cpp

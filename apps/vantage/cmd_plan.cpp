@@ -143,11 +143,12 @@ void setup_fill_gaps(CLI::App& parent) {
 }  // namespace
 
 void setup_plan(CLI::App& app) {
-  auto* plan = app.add_subcommand("plan", "Plan waypoints that cover an area, fill the gaps of a plan, or fly a tour");
+  auto* plan = app.add_subcommand("plan", "Plan waypoints that cover an area, fill the gaps of a plan, or fly them: tour (fixed-wing), trajectory (multirotor)");
   plan->require_subcommand(1);
   setup_waypoints(*plan);
   setup_fill_gaps(*plan);
   setup_tour(*plan);
+  setup_trajectory(*plan);
 }
 
 }  // namespace vantage::cli

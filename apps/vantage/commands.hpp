@@ -18,6 +18,8 @@ void setup_mesh_extrude(CLI::App& mesh);
 void setup_plan(CLI::App& app);
 /// `vantage plan tour` (cmd_tour.cpp), added by setup_plan.
 void setup_tour(CLI::App& plan);
+/// `vantage plan trajectory` (cmd_trajectory.cpp), added by setup_plan.
+void setup_trajectory(CLI::App& plan);
 
 /// `vantage optimize`: altitude refinement against measured coverage (cmd_optimize.cpp).
 void setup_optimize(CLI::App& app);

@@ -1,0 +1,133 @@
+// vantage plan trajectory: the smooth, timed 3D trajectory a multirotor flies through a plan's
+// waypoints (paper Sec. 3.2.2: SOM order, Bézier curves, LIO), or a baseline of the paper's
+// comparison, checked for clearance along the whole curve and audited as video.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <memory>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/trajectory/plan_trajectory.hpp"
+#include "vantage/report/text.hpp"
+#include "vantage/report/trajectory_files.hpp"
+
+namespace vantage::cli {
+namespace {
+
+namespace tj = plan::trajectory;
+
+struct TrajectoryOptions {
+  site::SiteInputs site;
+  site::PlanInputs plan;
+  coverage::VisibilityOptions visibility;
+  tj::TrajectoryParams params;
+  RunOptions run;
+  bool paper_limits = false;
+  bool compare = false;
+  double along_track_m = 5.0;
+  double plan_step_m = 5.0;
+  std::string out_plan;
+  std::string plan_format;
+};
+
+void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions& o) {
+  fmt::print("{} trajectory through {} waypoints{}: {:.1f} m in {:.1f} s (mean {:.2f} m/s, max {:.2f} m/s), {} sharp turns; "
+             "{:.2f} s to plan\n",
+             r.method, r.count, r.periodic ? " (periodic loop)" : " (closed, from rest to rest)", r.length_m, r.time_s,
+             r.mean_speed_mps, r.max_speed_mps, r.sharp_turns, r.seconds);
+  fmt::print("clearance: least {:.2f} m along the whole curve (required {:g} m){}\n", r.min_clearance_m, r.clearance_m,
+             r.vias > 0 ? fmt::format(", {} via point(s) inserted", r.vias) : "");
+  for (const auto& v : r.clearance_violations)
+    warn(fmt::format("curve {} passes {:.2f} m from a surface at ({:.1f}, {:.1f}, {:.1f}), closer than --clearance {:g}",
+                     v.curve + 1, v.min_clearance_m, v.at.x(), v.at.y(), v.at.z(), r.clearance_m));
+  if (r.coverage)
+    fmt::print("coverage of the flown path: {:.2f} % ({} of {}), {} cameras every {:g} m\n", 100.0 * *r.coverage,
+               report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);
+  if (!r.comparison.empty()) fmt::print("\n{}\n", report::trajectory_comparison_markdown(r.comparison));
+  fmt::print("wrote {}/trajectory.json, trajectory.csv, trajectory.png{}{}{}\n", o.run.out,
+             r.comparison.empty() ? "" : ", compare.csv, compare.md", o.out_plan.empty() ? "" : ", ", o.out_plan);
+}
+
+void run_trajectory(const TrajectoryOptions& in) {
+  TrajectoryOptions o = in;
+  if (o.paper_limits) o.params.limits = tj::VehicleLimits::paper();
+  o.params.fov_deg = o.visibility.cone.fov_deg;
+  o.params.validate();
+  o.plan.validate();
+  o.visibility.validate();
+  if (!(o.along_track_m > 0.0) || !std::isfinite(o.along_track_m)) throw_usage_error("--along-track must be a positive number of metres");
+  if (!(o.plan_step_m > 0.0) || !std::isfinite(o.plan_step_m)) throw_usage_error("--plan-step must be a positive number of metres");
+  Run run(o.run);
+  const site::Site site = site::load_site(o.site);
+  const auto format = site::out_plan_format(o.out_plan, o.plan_format, site);
+  print_site(site, o.run.quiet);
+  const site::LoadedPlan plan = site::load_plan(o.plan, site);
+  const std::vector<Vec3> waypoints = plan.positions();
+  const coverage::Target target = coverage::build_site_target(site);
+  print_target(target, site, o.run.quiet);
+  coverage::AuditSettings settings;
+  settings.visibility = o.visibility;
+  settings.clearance_m = o.params.clearance_m;
+  // The audit of a trajectory: a camera every --along-track metres of the flown curve.
+  auto audit = [&](const tj::Trajectory& t) {
+    return coverage::audit_plan(site.scene, target, report::sampled_positions(t.profile, o.along_track_m), settings);
+  };
+  tj::Trajectory chosen;
+  coverage::Audit chosen_audit;
+  std::vector<report::TrajectoryComparisonRow> comparison;
+  for (const std::string& m : o.compare ? tj::trajectory_method_names() : std::vector<std::string>{o.params.method}) {
+    tj::TrajectoryParams p = o.params;
+    p.method = m;
+    tj::Trajectory t = tj::plan_trajectory(site, waypoints, p);
+    coverage::Audit a = audit(t);
+    if (o.compare) {
+      comparison.push_back(report::trajectory_comparison_row(t, &a));
+      if (!o.run.quiet) fmt::print("{}: {:.1f} s in {:.2f} s\n", m, t.profile.time_s, t.seconds);
+    }
+    if (m == o.params.method) chosen = std::move(t), chosen_audit = std::move(a);
+  }
+  const auto record = report::write_trajectory_files(run.out, {&site, &target, &o.params, &chosen, &chosen_audit, o.along_track_m,
+                                                              comparison, o.out_plan, format, o.plan_step_m, run.started});
+  run.out.commit();
+  print_trajectory(record, o);
+}
+
+}  // namespace
+
+void setup_trajectory(CLI::App& plan) {
+  auto o = std::make_shared<TrajectoryOptions>();
+  auto* sub = plan.add_subcommand("trajectory", "Plan the smooth timed 3D trajectory a multirotor flies through a plan's waypoints");
+  add_site_options(sub, o->site);
+  add_plan_options(sub, o->plan);
+  add_camera_options(sub, o->visibility);
+  auto& p = o->params;
+  sub->add_option("--method", p.method,
+                  "som (Algorithm 2: SOM order, Bezier curves, LIO; default), tos (one altitude, occlusion-unaware), "
+                  "3daa (3D alternating), ea (evolutionary)");
+  sub->add_flag("--compare", o->compare, "Run every method on the same waypoints and write compare.csv / compare.md");
+  sub->add_option("--delta", p.delta_m, "som: pass each waypoint (but the first) within this many metres (default 0)");
+  sub->add_option("--seed", p.seed, "Seed of the SOM and the EA (default 1)");
+  sub->add_option("--v-hor", p.limits.v_hor, "Largest horizontal speed, m/s (default 10)");
+  sub->add_option("--v-ver", p.limits.v_ver, "Largest vertical speed, m/s (default 3)");
+  sub->add_option("--a-hor", p.limits.a_hor, "Largest horizontal acceleration, m/s2 (default 3)");
+  sub->add_option("--a-ver", p.limits.a_ver, "Largest vertical acceleration, m/s2 (default 2)");
+  sub->add_flag("--paper-limits", o->paper_limits, "The paper's Table 4 limits (1.2 m/s, 0.5 m/s, 1.2 m/s2, 0.5 m/s2)");
+  sub->add_flag("--loop", p.periodic, "Persistent surveillance: fly the loop without stopping at the first waypoint");
+  sub->add_option("--clearance", p.clearance_m, "Least distance to any surface along the whole curve, metres (default 5)");
+  sub->add_option("--ds", p.ds_m, "Arc-length step of the speed profile, metres (default 0.25)");
+  sub->add_option("--lio-sweeps", p.lio.sweeps, "som, tos: LIO passes over the joints (default 3)");
+  sub->add_option("--tos-altitude", p.tos_altitude_m, "tos: its one altitude, metres (default: the waypoints' mean z)");
+  sub->add_option("--ea-population", p.ea_population, "ea: population (default 40)");
+  sub->add_option("--ea-generations", p.ea_generations, "ea: generations (default 80)");
+  sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 5)");
+  add_run_options(sub, o->run, "Output directory (trajectory.json, trajectory.csv, trajectory.png)");
+  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the curve as a plan: a waypoint every --plan-step metres");
+  sub->add_option("--plan-step", o->plan_step_m, "--out-plan: a waypoint every this many metres of the curve (default 5)");
+  sub->callback([o] { run_trajectory(*o); });
+}
+
+}  // namespace vantage::cli

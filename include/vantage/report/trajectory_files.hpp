@@ -1,0 +1,45 @@
+#pragma once
+/// The files of `vantage plan trajectory`: trajectory.json, trajectory.csv (the timed path),
+/// trajectory.png (the path coloured by speed over the coverage of what is flown, with the side
+/// view), compare.csv/compare.md with --compare, and the flight plan of --out-plan.
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/target.hpp"
+#include "vantage/io/staged_directory.hpp"
+#include "vantage/plan/trajectory/plan_trajectory.hpp"
+#include "vantage/report/trajectory_json.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::report {
+
+struct TrajectoryFiles {
+  const site::Site* site = nullptr;
+  const coverage::Target* target = nullptr;
+  const plan::trajectory::TrajectoryParams* params = nullptr;
+  const plan::trajectory::Trajectory* trajectory = nullptr;
+  const coverage::Audit* audit = nullptr;  ///< of the flown path
+  double along_track_m = 0.0;
+  std::vector<TrajectoryComparisonRow> comparison;
+  std::string out_plan;  ///< empty: none
+  std::optional<io::PlanFormat> plan_format;
+  double plan_step_m = 5.0;  ///< --out-plan: a waypoint every this many metres along the curve
+  std::chrono::steady_clock::time_point started;
+};
+
+/// The record of a trajectory (and its audit, when given) as trajectory.json holds it.
+TrajectoryRecord trajectory_record(const TrajectoryFiles& files);
+/// One comparison row.
+TrajectoryComparisonRow trajectory_comparison_row(const plan::trajectory::Trajectory& t, const coverage::Audit* audit);
+/// Writes the files into `out` (staged) and returns the record written as trajectory.json.
+TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const TrajectoryFiles& files);
+/// The comparison as a Markdown table.
+std::string trajectory_comparison_markdown(const std::vector<TrajectoryComparisonRow>& rows);
+/// Positions every `step_m` metres along the profile (and its last sample): the flown curve as
+/// waypoints for the audit and the plan.
+std::vector<Vec3> sampled_positions(const plan::trajectory::SpeedProfile& profile, double step_m);
+
+}  // namespace vantage::report

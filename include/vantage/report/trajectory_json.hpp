@@ -1,0 +1,57 @@
+#pragma once
+/// trajectory.json, the result of `vantage plan trajectory`: one record type, its writer and its
+/// reader (used by the command and by `vantage report`). Keys in the README.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+
+namespace vantage::report {
+
+/// A curve of the trajectory closer to a surface than required (after the repair).
+struct ClearanceViolationRow {
+  std::size_t curve = 0;
+  double min_clearance_m = 0.0;
+  Vec3 at = Vec3::Zero();
+};
+
+/// One method's trajectory in a --compare run (the paper's Tables 2 and 3 columns and more).
+struct TrajectoryComparisonRow {
+  std::string method;
+  double time_s = 0.0, length_m = 0.0, mean_speed_mps = 0.0, max_speed_mps = 0.0, seconds = 0.0;
+  std::size_t waypoints = 0, sharp_turns = 0, clearance_violations = 0;
+  std::optional<double> coverage;
+};
+
+struct TrajectoryRecord {
+  std::string vehicle = "multirotor";
+  std::string method;
+  bool periodic = false;
+  std::size_t count = 0;  ///< waypoints visited
+  double v_hor = 0, v_ver = 0, a_hor = 0, a_ver = 0;  ///< the limits used ("limits" in JSON)
+  double delta_m = 0.0;
+  std::size_t seed = 0;
+  double length_m = 0.0, time_s = 0.0, mean_speed_mps = 0.0, max_speed_mps = 0.0;
+  std::size_t turns = 0, sharp_turns = 0;
+  double clearance_m = 0.0;      ///< required
+  double min_clearance_m = 0.0;  ///< least along the whole curve
+  std::size_t vias = 0;          ///< via points the repair inserted
+  std::vector<ClearanceViolationRow> clearance_violations;
+  std::optional<double> coverage, covered_area_m2, target_area_m2, along_track_m;
+  std::size_t cameras = 0;
+  double seconds = 0.0, clearance_seconds = 0.0, total_seconds = 0.0;
+  std::vector<double> curve_time_s;   ///< per curve (leg), seconds
+  std::vector<std::size_t> order;     ///< input indices (tos: indices into `visits`' own lattice)
+  std::vector<Vec3> visits;           ///< the waypoints in visiting order, where they are passed
+  std::vector<TrajectoryComparisonRow> comparison;
+  std::vector<std::string> inputs, warnings;
+};
+
+/// Writes `record` as JSON, atomically. Throws kIo naming the file.
+void write_trajectory_json(const std::string& path, const TrajectoryRecord& record);
+/// Reads a trajectory.json; absent keys keep their defaults, a wrong type is a kInput error
+/// naming the file and key.
+TrajectoryRecord read_trajectory_json(const std::string& path);
+
+}  // namespace vantage::report

@@ -1,0 +1,210 @@
+#include "vantage/report/trajectory_files.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <ostream>
+
+#include "vantage/io/atomic_file.hpp"
+#include "vantage/plan/tour/tour.hpp"
+#include "vantage/report/georaster.hpp"
+#include "vantage/report/heatmap.hpp"
+#include "vantage/report/profile_plot.hpp"
+#include "vantage/site/plan_source.hpp"
+
+namespace vantage::report {
+
+namespace {
+
+namespace tj = plan::trajectory;
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Yaw of the horizontal velocity, degrees clockwise from north; the previous one at rest.
+double yaw_deg(const Vec3& v, double previous) {
+  if (std::hypot(v.x(), v.y()) < 1e-6) return previous;
+  return plan::tour::compass_deg(std::atan2(v.y(), v.x()));
+}
+
+void write_csv(const std::string& path, const tj::SpeedProfile& profile) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out << "t,x,y,z,vx,vy,vz,speed,yaw\n";
+    double yaw = 0.0;
+    for (const auto& s : profile.samples) {
+      yaw = yaw_deg(s.v, yaw);
+      out << fmt::format("{:.4f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n", s.t, s.p.x(), s.p.y(), s.p.z(),
+                         s.v.x(), s.v.y(), s.v.z(), s.speed, yaw);
+    }
+  });
+}
+
+// Pieces of about 2 % of the path each, coloured by their mean speed in six bins up to v_hor.
+std::vector<MapTrackPiece> speed_pieces(const tj::SpeedProfile& p) {
+  std::vector<MapTrackPiece> out;
+  const double piece_m = std::max(1.0, p.length_m / 300.0);
+  MapTrackPiece cur;
+  double sum = 0.0, len = 0.0, start_s = 0.0;
+  for (std::size_t k = 0; k < p.samples.size(); ++k) {
+    const auto& s = p.samples[k];
+    cur.points.emplace_back(s.p.x(), s.p.y());
+    if (k > 0) sum += 0.5 * (s.speed + p.samples[k - 1].speed) * (s.s - p.samples[k - 1].s), len += s.s - p.samples[k - 1].s;
+    if (s.s - start_s >= piece_m || k + 1 == p.samples.size()) {
+      cur.value = len > 0 ? sum / len : s.speed;
+      cur.start = out.empty();
+      out.push_back(cur);
+      cur = MapTrackPiece();
+      cur.points.emplace_back(s.p.x(), s.p.y());
+      sum = len = 0.0;
+      start_s = s.s;
+    }
+  }
+  return out;
+}
+
+ProfileInput side_view(const site::Site& site, const tj::Trajectory& t) {
+  ProfileInput in;
+  const auto& s = t.profile.samples;
+  const std::size_t stride = std::max<std::size_t>(1, s.size() / 2000);
+  for (std::size_t k = 0; k < s.size(); k += stride) {
+    in.distance_m.push_back(s[k].s);
+    in.altitude_m.push_back(s[k].p.z());
+    in.speed_mps.push_back(s[k].speed);
+    const auto top = site.scene.top_surface(s[k].p.x(), s[k].p.y());
+    in.ground_m.push_back(top ? top->position.z() : std::numeric_limits<double>::quiet_NaN());
+  }
+  // Where each visit is passed: the start of the curve leaving its joint.
+  double at = 0.0;
+  std::vector<double> curve_start(t.chain.curves() + 1, 0.0);
+  for (std::size_t k = 0; k < t.chain.curves(); ++k) curve_start[k + 1] = (at += t.chain.length(k));
+  for (std::size_t j = 0; j < t.joint_visit.size(); ++j)
+    if (t.joint_visit[j] >= 0) in.waypoint_m.push_back(curve_start[j]);
+  in.title = "side view: altitude (blue) and speed (orange) over distance";
+  return in;
+}
+
+void write_png(const std::string& path, const TrajectoryFiles& f, const TrajectoryRecord& r) {
+  const tj::Trajectory& t = *f.trajectory;
+  HeatmapInput hm;
+  if (f.site->terrain) hm.hillshade = hillshade(*f.target);
+  hm.target = f.target;
+  hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(f.target->size(), 0);
+  for (std::size_t k : t.order) hm.waypoints.push_back(t.waypoints[k]);
+  hm.track = speed_pieces(t.profile);
+  const double v = f.params->limits.v_hor;
+  for (int b = 1; b <= 6; ++b) hm.track_bins.push_back(v * b / 6.0);
+  hm.track_value_name = "speed";
+  hm.track_value_unit = "m/s";
+  for (const auto& c : t.clearance)
+    if (c.violated) hm.warnings.push_back({{c.at.x(), c.at.y()}, fmt::format("{:.1f} m", c.min_clearance_m)});
+  const std::string cov = r.coverage ? fmt::format(", coverage {:.2f} %", 100.0 * *r.coverage) : "";
+  hm.title = fmt::format("{} - {} trajectory: {} waypoints, {:.0f} m in {:.1f} s (mean {:.1f} m/s){}", f.site->label, r.method,
+                         r.count, r.length_m, r.time_s, r.mean_speed_mps, cov);
+  write_map_with_profile(path, hm, side_view(*f.site, t));
+}
+
+}  // namespace
+
+std::vector<Vec3> sampled_positions(const tj::SpeedProfile& profile, double step) {
+  std::vector<Vec3> out;
+  double next = 0.0;
+  for (const auto& s : profile.samples)
+    if (s.s >= next) out.push_back(s.p), next = s.s + step;
+  if (!profile.samples.empty() && (out.empty() || out.back() != profile.samples.back().p)) out.push_back(profile.samples.back().p);
+  return out;
+}
+
+TrajectoryComparisonRow trajectory_comparison_row(const tj::Trajectory& t, const coverage::Audit* audit) {
+  TrajectoryComparisonRow c;
+  c.method = t.method;
+  c.time_s = t.profile.time_s;
+  c.length_m = t.profile.length_m;
+  c.mean_speed_mps = c.time_s > 0 ? c.length_m / c.time_s : 0.0;
+  c.max_speed_mps = t.profile.max_speed();
+  c.seconds = t.seconds;
+  c.waypoints = t.order.size();
+  c.sharp_turns = std::size_t(tj::count_turns(t.profile).sharp);
+  c.clearance_violations = t.violations();
+  if (audit) c.coverage = audit->metrics.coverage;
+  return c;
+}
+
+std::string trajectory_comparison_markdown(const std::vector<TrajectoryComparisonRow>& rows) {
+  std::string s =
+      "| method | time (s) | length (m) | mean speed (m/s) | max speed (m/s) | waypoints | sharp turns | coverage | clearance violations | compute (s) |\n";
+  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : rows)
+    s += fmt::format("| {} | {:.1f} | {:.1f} | {:.2f} | {:.2f} | {} | {} | {} | {} | {:.2f} |\n", c.method, c.time_s, c.length_m,
+                     c.mean_speed_mps, c.max_speed_mps, c.waypoints, c.sharp_turns,
+                     c.coverage ? fmt::format("{:.2f} %", 100.0 * *c.coverage) : "-", c.clearance_violations, c.seconds);
+  return s;
+}
+
+TrajectoryRecord trajectory_record(const TrajectoryFiles& f) {
+  const tj::Trajectory& t = *f.trajectory;
+  const tj::TrajectoryParams& p = *f.params;
+  TrajectoryRecord r;
+  r.method = t.method;
+  r.periodic = p.periodic;
+  r.count = t.order.size();
+  r.v_hor = p.limits.v_hor, r.v_ver = p.limits.v_ver, r.a_hor = p.limits.a_hor, r.a_ver = p.limits.a_ver;
+  r.delta_m = p.delta_m;
+  r.seed = std::size_t(p.seed);
+  r.length_m = t.profile.length_m;
+  r.time_s = t.profile.time_s;
+  r.mean_speed_mps = r.time_s > 0 ? r.length_m / r.time_s : 0.0;
+  r.max_speed_mps = t.profile.max_speed();
+  const tj::TurnCount turns = tj::count_turns(t.profile);
+  r.turns = std::size_t(turns.turns);
+  r.sharp_turns = std::size_t(turns.sharp);
+  r.clearance_m = p.clearance_m;
+  r.min_clearance_m = t.min_clearance_m();
+  r.vias = t.vias;
+  for (const auto& c : t.clearance)
+    if (c.violated) r.clearance_violations.push_back({c.curve, c.min_clearance_m, c.at});
+  if (f.audit) {
+    r.coverage = f.audit->metrics.coverage;
+    r.covered_area_m2 = f.audit->metrics.covered_area_m2;
+    r.target_area_m2 = f.audit->metrics.target_area_m2;
+    r.along_track_m = f.along_track_m;
+    r.cameras = f.audit->cameras.size();
+  }
+  r.seconds = t.seconds;
+  r.clearance_seconds = t.clearance_seconds;
+  r.curve_time_s = t.profile.curve_time_s;
+  r.order = t.order;
+  for (std::size_t j = 0; j < t.chain.joints.size(); ++j)
+    if (t.joint_visit[j] >= 0) r.visits.push_back(t.chain.joints[j].p);
+  r.comparison = f.comparison;
+  r.inputs = f.site->inputs;
+  r.warnings = f.site->warnings;
+  return r;
+}
+
+TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const TrajectoryFiles& f) {
+  TrajectoryRecord r = trajectory_record(f);
+  write_csv(out.path("trajectory.csv"), f.trajectory->profile);
+  write_png(out.path("trajectory.png"), f, r);
+  if (!f.comparison.empty()) {
+    io::write_file_atomically(out.path("compare.md"),
+                              [&](std::ostream& o) { o << trajectory_comparison_markdown(f.comparison); });
+    io::write_file_atomically(out.path("compare.csv"), [&](std::ostream& o) {
+      o << "method,time_s,length_m,mean_speed_mps,max_speed_mps,waypoints,sharp_turns,coverage,clearance_violations,seconds\n";
+      for (const auto& c : f.comparison)
+        o << fmt::format("{},{:.2f},{:.2f},{:.3f},{:.3f},{},{},{},{},{:.3f}\n", c.method, c.time_s, c.length_m, c.mean_speed_mps,
+                         c.max_speed_mps, c.waypoints, c.sharp_turns, c.coverage ? fmt::format("{:.5f}", *c.coverage) : "",
+                         c.clearance_violations, c.seconds);
+    });
+  }
+  if (f.plan_format)
+    site::write_plan(out.path_for(f.out_plan), *f.plan_format,
+                     site::waypoints_at(sampled_positions(f.trajectory->profile, f.plan_step_m)), nullptr, *f.site);
+  r.total_seconds = since(f.started);
+  write_trajectory_json(out.path("trajectory.json"), r);
+  return r;
+}
+
+}  // namespace vantage::report

@@ -1,0 +1,115 @@
+#include "vantage/report/trajectory_json.hpp"
+
+#include "json_file.hpp"
+
+namespace vantage::report {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+using R = TrajectoryRecord;
+const std::vector<detail::Key<R>> kKeys = {
+    {"vehicle", &R::vehicle},
+    {"method", &R::method},
+    {"periodic", &R::periodic},
+    {"count", &R::count},
+    {"delta_m", &R::delta_m},
+    {"seed", &R::seed},
+    {"length_m", &R::length_m},
+    {"time_s", &R::time_s},
+    {"mean_speed_mps", &R::mean_speed_mps},
+    {"max_speed_mps", &R::max_speed_mps},
+    {"turns", &R::turns},
+    {"sharp_turns", &R::sharp_turns},
+    {"clearance_m", &R::clearance_m},
+    {"min_clearance_m", &R::min_clearance_m},
+    {"vias", &R::vias},
+    {"coverage", &R::coverage},
+    {"covered_area_m2", &R::covered_area_m2},
+    {"target_area_m2", &R::target_area_m2},
+    {"along_track_m", &R::along_track_m},
+    {"cameras", &R::cameras},
+    {"seconds", &R::seconds},
+    {"clearance_seconds", &R::clearance_seconds},
+    {"total_seconds", &R::total_seconds},
+    {"order", &R::order},
+    {"inputs", &R::inputs},
+    {"warnings", &R::warnings},
+};
+
+const std::vector<detail::Key<R>> kLimitKeys = {
+    {"v_hor", &R::v_hor}, {"v_ver", &R::v_ver}, {"a_hor", &R::a_hor}, {"a_ver", &R::a_ver}};
+
+using C = TrajectoryComparisonRow;
+const std::vector<detail::Key<C>> kComparisonKeys = {
+    {"method", &C::method},
+    {"time_s", &C::time_s},
+    {"length_m", &C::length_m},
+    {"mean_speed_mps", &C::mean_speed_mps},
+    {"max_speed_mps", &C::max_speed_mps},
+    {"waypoints", &C::waypoints},
+    {"sharp_turns", &C::sharp_turns},
+    {"clearance_violations", &C::clearance_violations},
+    {"coverage", &C::coverage},
+    {"seconds", &C::seconds},
+};
+
+ordered_json point(const Vec3& p) { return ordered_json::array({p.x(), p.y(), p.z()}); }
+
+Vec3 read_point(const json& j, const std::string& path, const char* key) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw_input_error(path, 0, std::string("key \"") + key + "\" holds a point that is not [x, y, z]");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+}  // namespace
+
+void write_trajectory_json(const std::string& path, const TrajectoryRecord& r) {
+  ordered_json j;
+  detail::put_keys(j, r, kKeys);
+  ordered_json limits;
+  detail::put_keys(limits, r, kLimitKeys);
+  j["limits"] = limits;
+  j["curve_time_s"] = r.curve_time_s;
+  ordered_json visits = ordered_json::array();
+  for (const Vec3& v : r.visits) visits.push_back(point(v));
+  j["visits"] = visits;
+  ordered_json bad = ordered_json::array();
+  for (const auto& v : r.clearance_violations)
+    bad.push_back({{"curve", v.curve}, {"min_clearance_m", v.min_clearance_m}, {"at", point(v.at)}});
+  j["clearance_violations"] = bad;
+  ordered_json cmp = ordered_json::array();
+  for (const auto& c : r.comparison) {
+    ordered_json row;
+    detail::put_keys(row, c, kComparisonKeys);
+    cmp.push_back(row);
+  }
+  j["comparison"] = cmp;
+  detail::write_json_file(path, j);
+}
+
+TrajectoryRecord read_trajectory_json(const std::string& path) {
+  const json j = detail::read_json_file(path);
+  TrajectoryRecord r;
+  detail::get_keys(j, r, kKeys, path);
+  if (j.contains("limits")) detail::get_keys(j["limits"], r, kLimitKeys, path);
+  r.curve_time_s = detail::field(j, "curve_time_s", r.curve_time_s, path);
+  if (j.contains("visits") && j["visits"].is_array())
+    for (const auto& v : j["visits"]) r.visits.push_back(read_point(v, path, "visits"));
+  if (j.contains("clearance_violations") && j["clearance_violations"].is_array())
+    for (const auto& v : j["clearance_violations"])
+      r.clearance_violations.push_back({detail::field(v, "curve", std::size_t(0), path),
+                                        detail::field(v, "min_clearance_m", 0.0, path),
+                                        v.contains("at") ? read_point(v["at"], path, "at") : Vec3::Zero()});
+  if (j.contains("comparison") && j["comparison"].is_array())
+    for (const auto& c : j["comparison"]) {
+      TrajectoryComparisonRow row;
+      detail::get_keys(c, row, kComparisonKeys, path);
+      r.comparison.push_back(row);
+    }
+  return r;
+}
+
+}  // namespace vantage::report
