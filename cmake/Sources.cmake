@@ -176,6 +176,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/neighbourhoods_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/cli/tour_cli_test.cpp
+  tests/cli/trajectory_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
   tests/cli/optimize_cli_test.cpp

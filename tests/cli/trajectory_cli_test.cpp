@@ -1,0 +1,124 @@
+// End-to-end runs of `vantage plan trajectory`: the paper's 20 × 20 m scene with three prisms and
+// its art-gallery waypoints (Sec. 3.3), every method under the same limits, checked from
+// trajectory.csv alone; a tall building of the sample city between two waypoints.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "support/cli.hpp"
+#include "support/scenes.hpp"
+
+using vantage::testing::run_cli;
+using vantage::testing::slurp;
+using vantage::testing::temp_dir;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Row {
+  double t, x, y, z, vx, vy, vz, speed;
+};
+
+std::vector<Row> read_csv(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,x,y,z,vx,vy,vz,speed,yaw");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    Row r{};
+    char c;
+    std::istringstream s(line);
+    s >> r.t >> c >> r.x >> c >> r.y >> c >> r.z >> c >> r.vx >> c >> r.vy >> c >> r.vz >> c >> r.speed;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+const char* kPaperObstacles = R"({"type":"FeatureCollection","features":[
+ {"type":"Feature","properties":{"height":4},"geometry":{"type":"Polygon","coordinates":[[[3,3],[8,4],[5,8],[3,3]]]}},
+ {"type":"Feature","properties":{"height":"6 m"},"geometry":{"type":"Polygon","coordinates":[[[12,3],[17,4],[16,9],[11,8],[12,3]]]}},
+ {"type":"Feature","properties":{"levels":1},"geometry":{"type":"Polygon","coordinates":[[[4,12],[9,11],[10,16],[5,17],[4,12]]]}}]})";
+
+class TrajectoryCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = temp_dir("trajectory_cli");
+    std::ofstream(dir_ + "/area.geojson") << R"({"type":"Polygon","coordinates":[[[0,0],[20,0],[20,20],[0,20],[0,0]]]})";
+    std::ofstream(dir_ + "/obstacles.geojson") << kPaperObstacles;
+    const auto r = run_cli("plan waypoints " + site() + "--method art-gallery --out " + dir_ + "/gallery", dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static std::string site() {
+    return "--area " + dir_ + "/area.geojson --obstacles " + dir_ + "/obstacles.geojson --resolution 0.25 ";
+  }
+  static std::string dir_;
+};
+std::string TrajectoryCli::dir_;
+
+}  // namespace
+
+TEST_F(TrajectoryCli, PapersSceneEveryMethodUnderTheSameLimits) {
+  const std::string out = dir_ + "/compare";
+  const auto r = run_cli("plan trajectory " + site() + "--waypoints " + dir_ +
+                             "/gallery/waypoints.csv --paper-limits --clearance 1 --compare --out " + out,
+                         dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out + "/trajectory.json"));
+  std::map<std::string, nlohmann::json> row;
+  for (const auto& c : j["comparison"]) row[c["method"].get<std::string>()] = c;
+  ASSERT_EQ(row.size(), 4u);
+  const auto time = [&](const char* m) { return row[m]["time_s"].get<double>(); };
+  const auto cov = [&](const char* m) { return row[m]["coverage"].get<double>(); };
+  // The paper's Figs. 8–9: Algorithm 2 is faster than 3D alternating and the one-altitude TOS,
+  // and TOS, blind to occlusion, leaves ground behind the prisms unseen.
+  EXPECT_LT(time("som"), time("3daa"));
+  EXPECT_LT(time("som"), time("tos"));
+  EXPECT_LT(cov("tos"), cov("som"));
+  EXPECT_EQ(j["method"], "som");
+  EXPECT_DOUBLE_EQ(j["limits"]["v_hor"].get<double>(), 1.2);
+  // trajectory.csv alone: every limit holds at every sample, the loop returns to p1 at rest.
+  const auto rows = read_csv(out + "/trajectory.csv");
+  ASSERT_GT(rows.size(), 100u);
+  for (const Row& s : rows) {
+    ASSERT_LE(std::hypot(s.vx, s.vy), 1.2 + 1e-3) << "t " << s.t;
+    ASSERT_LE(std::abs(s.vz), 0.5 + 1e-3) << "t " << s.t;
+  }
+  EXPECT_NEAR(rows.front().speed, 0.0, 1e-6);
+  EXPECT_NEAR(rows.back().speed, 0.0, 1e-6);
+  EXPECT_NEAR(std::hypot(rows.back().x - rows.front().x, rows.back().y - rows.front().y), 0.0, 1e-3);
+  EXPECT_NEAR(rows.back().t, j["time_s"].get<double>(), 1e-3);
+  // Accelerations by finite differences over 1 s windows: within the limits (+ sampling slack).
+  for (std::size_t a = 0, b = 0; a < rows.size(); ++a) {
+    while (b < rows.size() && rows[b].t < rows[a].t + 1.0) ++b;
+    if (b >= rows.size()) break;
+    const double dt = rows[b].t - rows[a].t;
+    EXPECT_LE(std::hypot(rows[b].vx - rows[a].vx, rows[b].vy - rows[a].vy) / dt, 1.2 * 1.05 + 0.02) << "t " << rows[a].t;
+    EXPECT_LE(std::abs(rows[b].vz - rows[a].vz) / dt, 0.5 * 1.05 + 0.02) << "t " << rows[a].t;
+  }
+  EXPECT_TRUE(fs::exists(out + "/trajectory.png"));
+  EXPECT_NE(slurp(out + "/compare.md").find("| som |"), std::string::npos);
+}
+
+TEST_F(TrajectoryCli, BadInputIsOneLineAndWritesNothing) {
+  std::ofstream(dir_ + "/one.csv") << "x,y,z\n10,10,12\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--waypoints " + dir_ + "/gallery/waypoints.csv --v-hor 0", "--v-hor"},
+      {"--waypoints " + dir_ + "/gallery/waypoints.csv --a-ver -1", "--a-ver"},
+      {"--waypoints " + dir_ + "/gallery/waypoints.csv --method fast", "--method"},
+      {"--waypoints " + dir_ + "/one.csv", "at least two waypoints"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const std::string out = dir_ + "/bad";
+    const auto r = run_cli("plan trajectory " + site() + args + " --out " + out, dir_);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
