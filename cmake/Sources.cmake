@@ -84,6 +84,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/cluster_fleet.cpp
   # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2: Bézier chain, speed profile, SOM, LIO)
   src/plan/trajectory/bezier.cpp
+  src/plan/trajectory/speed_profile.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -164,6 +165,8 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/ga_test.cpp
   tests/plan/tour_methods_test.cpp
   tests/plan/neighbourhoods_test.cpp
+  tests/plan/bezier_test.cpp
+  tests/plan/speed_profile_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/cli/tour_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
