@@ -85,6 +85,8 @@ set(VANTAGE_SOURCES
   # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2: Bézier chain, speed profile, SOM, LIO)
   src/plan/trajectory/bezier.cpp
   src/plan/trajectory/speed_profile.cpp
+  src/plan/trajectory/som.cpp
+  src/plan/trajectory/lio.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -167,6 +169,8 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/neighbourhoods_test.cpp
   tests/plan/bezier_test.cpp
   tests/plan/speed_profile_test.cpp
+  tests/plan/som_test.cpp
+  tests/plan/lio_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/cli/tour_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp

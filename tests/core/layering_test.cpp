@@ -35,7 +35,9 @@ const std::vector<LibraryRule> kLibraries = {
     {"GDAL", {"gdal", "cpl_", "ogr"}, {"src/io/", "src/report/georaster.cpp"}},
     {"PROJ", {"proj.h", "proj/"}, {"src/io/"}},
     {"OpenCV", {"opencv2/"}, {"src/report/"}},
-    {"NLopt", {"nlopt"}, {"src/optimize/"}},
+    // NLopt: the altitude optimizer, and LIO's local search over a trajectory joint's tangent
+    // (derivative-free BOBYQA over θ, ψ and two lengths; plan/trajectory/lio.cpp only).
+    {"NLopt", {"nlopt"}, {"src/optimize/", "src/plan/trajectory/lio.cpp"}},
     {"CGAL", {"CGAL/"}, {"src/geometry/"}},
     {"nlohmann_json", {"nlohmann/"}, {"src/io/", "src/report/", "apps/bench/"}},
     {"pugixml", {"pugixml"}, {"src/io/"}},

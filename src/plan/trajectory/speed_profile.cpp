@@ -329,16 +329,19 @@ double window_time(const BezierChain& chain, const VehicleLimits& limits, std::s
   return total_time(s, limits);
 }
 
-std::vector<double> joint_speeds(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m) {
+std::vector<double> joint_speeds(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m,
+                                 double* time_s) {
   check(chain, limits, ds_m);
   if (periodic && !chain.closed) throw_usage_error("--loop needs a closed trajectory");
   std::vector<double> out(chain.joints.size(), 0.0);
   const std::size_t nc = chain.curves();
+  if (time_s) *time_s = 0.0;
   if (nc == 0) return out;
   Scratch& s = scratch();
   sample_window(chain, limits, 0, nc, ds_m, s);
   solve(s, limits, periodic, 0.0, 0.0);
   for (std::size_t j = 0; j < chain.joints.size(); ++j) out[j] = s.v[s.joint[j]];
+  if (time_s) *time_s = total_time(s, limits);
   return out;
 }
 

@@ -81,8 +81,9 @@ double window_time(const BezierChain& chain, const VehicleLimits& limits, std::s
                    double v_start_max, double v_end_max, double ds_m = 0.5);
 
 /// The speed at every joint of the time-optimal profile (joint j at index j; for an open chain
-/// the ends are 0, for a closed rest-to-rest profile joint 0 is 0). Same cost as travel_time.
+/// the ends are 0, for a closed rest-to-rest profile joint 0 is 0), and E(Γ) in *time_s when
+/// given. Same cost as travel_time.
 std::vector<double> joint_speeds(const BezierChain& chain, const VehicleLimits& limits, bool periodic,
-                                 double ds_m = 0.5);
+                                 double ds_m = 0.5, double* time_s = nullptr);
 
 }  // namespace vantage::plan::trajectory
