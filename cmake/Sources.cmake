@@ -89,6 +89,9 @@ set(VANTAGE_SOURCES
   src/plan/trajectory/clearance_repair.cpp
   # plan/trajectory: the multirotor trajectory (paper Sec. 3.2.2: Bézier chain, speed profile, SOM, LIO)
   src/plan/trajectory/bezier.cpp
+  src/plan/trajectory/speed_profile.cpp
+  src/plan/trajectory/som.cpp
+  src/plan/trajectory/lio.cpp
   # report
   src/report/coverage_json.cpp
   src/report/georaster.cpp
@@ -174,6 +177,10 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/ga_test.cpp
   tests/plan/tour_methods_test.cpp
   tests/plan/neighbourhoods_test.cpp
+  tests/plan/bezier_test.cpp
+  tests/plan/speed_profile_test.cpp
+  tests/plan/som_test.cpp
+  tests/plan/lio_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/cli/tour_cli_test.cpp
   tests/cli/trajectory_cli_test.cpp
