@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "vantage/core/error.hpp"
+#include "trajectory_support.hpp"
 #include "vantage/core/rng.hpp"
 #include "vantage/plan/trajectory/som.hpp"
 
@@ -14,13 +15,6 @@ using namespace vantage;
 using namespace vantage::plan::trajectory;
 
 namespace {
-
-std::vector<Vec3> random_points(std::uint64_t seed, int n, double xy, double z) {
-  Rng rng(seed);
-  std::vector<Vec3> p;
-  for (int i = 0; i < n; ++i) p.emplace_back(rng.uniform(0, xy), rng.uniform(0, xy), rng.uniform(10, 10 + z));
-  return p;
-}
 
 }  // namespace
 
@@ -47,7 +41,7 @@ TEST(Lio, InitialChainFollowsTheChordBisectors) {
 TEST(Lio, NeverSlowerAndFasterOnARandomLoop) {
   const VehicleLimits lim;
   for (std::uint64_t seed : {1u, 2u}) {
-    const std::vector<Vec3> pts = random_points(seed, 10, 200, 40);
+    const std::vector<Vec3> pts = test::random_points(seed, 10, 200, 40);
     SomParams sp;
     sp.seed = seed;
     const SomTour tour = som_tour(pts, sp);

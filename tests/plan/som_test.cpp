@@ -8,19 +8,13 @@
 #include <cmath>
 
 #include "vantage/core/error.hpp"
+#include "trajectory_support.hpp"
 #include "vantage/core/rng.hpp"
 
 using namespace vantage;
 using namespace vantage::plan::trajectory;
 
 namespace {
-
-std::vector<Vec3> random_points(std::uint64_t seed, int n, double xy, double z) {
-  Rng rng(seed);
-  std::vector<Vec3> p;
-  for (int i = 0; i < n; ++i) p.emplace_back(rng.uniform(0, xy), rng.uniform(0, xy), rng.uniform(10, 10 + z));
-  return p;
-}
 
 void expect_valid(const std::vector<Vec3>& pts, const SomTour& t, double delta) {
   ASSERT_EQ(t.order.size(), pts.size());
@@ -43,7 +37,7 @@ double loop_length(const std::vector<Vec3>& v) {
 }  // namespace
 
 TEST(Som, VisitsEveryWaypointWithinDeltaAndP1Exactly) {
-  const std::vector<Vec3> pts = random_points(11, 40, 400, 60);
+  const std::vector<Vec3> pts = test::random_points(11, 40, 400, 60);
   for (double delta : {0.0, 5.0, 25.0}) {
     SomParams prm;
     prm.delta_m = delta;
@@ -59,7 +53,7 @@ TEST(Som, VisitsEveryWaypointWithinDeltaAndP1Exactly) {
 }
 
 TEST(Som, DeterministicForASeed) {
-  const std::vector<Vec3> pts = random_points(4, 30, 300, 40);
+  const std::vector<Vec3> pts = test::random_points(4, 30, 300, 40);
   SomParams a;
   a.delta_m = 3.0;
   a.seed = 17;

@@ -32,6 +32,14 @@ inline plan::trajectory::BezierChain random_curvy_chain(std::uint64_t seed, int 
   return chain;
 }
 
+/// n random points in [0, xy]² × [10, 10 + z].
+inline std::vector<Vec3> random_points(std::uint64_t seed, int n, double xy, double z) {
+  Rng rng(seed);
+  std::vector<Vec3> p;
+  for (int i = 0; i < n; ++i) p.emplace_back(rng.uniform(0, xy), rng.uniform(0, xy), rng.uniform(10, 10 + z));
+  return p;
+}
+
 /// An open two-joint straight leg from a along unit direction dir, length len.
 inline plan::trajectory::BezierChain straight_leg(const Vec3& a, const Vec3& dir, double len, double l_out_share,
                                                   double l_in_share) {

@@ -45,6 +45,7 @@ void SomParams::validate() const {
   if (max_epochs < 1) throw_usage_error("the SOM needs at least 1 epoch (i_max)");
   if (!(mu > 0.0 && mu <= 1.0)) throw_usage_error("the SOM learning rate mu must be in (0, 1]");
   if (!(eta >= 0.0 && eta < 1.0)) throw_usage_error("the SOM gain decreasing rate eta must be in [0, 1)");
+  if (!(gain0 >= 0.0) || !std::isfinite(gain0)) throw_usage_error("the SOM initial gain must be >= 0 (0: the paper's)");
 }
 
 SomTour som_tour(const std::vector<Vec3>& points, const SomParams& params) {
@@ -73,7 +74,7 @@ SomTour som_tour(const std::vector<Vec3>& points, const SomParams& params) {
     const double a = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n);
     ring[i].pos = points[0] + Vec3(r0 * std::cos(a), r0 * std::sin(a), 0.0);
   }
-  double gain = kGainPerPoint * static_cast<double>(n) + kGainOffset;
+  double gain = params.gain0 > 0.0 ? params.gain0 : kGainPerPoint * static_cast<double>(n) + kGainOffset;
   std::vector<std::size_t> perm(n);
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   Rng rng(params.seed);

@@ -21,9 +21,10 @@ struct SomParams {
   std::uint64_t seed = 1;     ///< seed of the permutations Π(P) (vantage::Rng)
   int max_epochs = 100;       ///< i_max
   double mu = 0.5;            ///< learning rate μ (eq. 14)
-  double eta = 0.1;           ///< gain decreasing rate η: γ ← (1 − η)·γ per epoch; γ₀ = 12.41 n + 0.6
+  double eta = 0.1;           ///< gain decreasing rate η: γ ← (1 − η)·γ per epoch
+  double gain0 = 0.0;         ///< initial gain γ₀ (ring-distance scale of eq. 15); 0: the paper's 12.41 n + 0.6
   /// Throws vantage::Error (usage): "--delta" negative or not finite, max_epochs < 1, μ outside
-  /// (0, 1], η outside [0, 1).
+  /// (0, 1], η outside [0, 1), gain0 negative or not finite.
   void validate() const;
 };
 
