@@ -84,3 +84,18 @@ TEST(Lio, AStraightLineStaysAsFastAsItWas) {
   EXPECT_LE(travel_time(opt, lim, false), before);
   EXPECT_THROW(optimise_chain(start, lim, false, LioParams{-1, 60, 0.5}), Error);
 }
+
+TEST(Lio, DuplicateVisitsGiveAFiniteTimeAndAStop) {
+  // Two waypoints at one place (or δ-spheres that touch): a zero-length curve, flown through at rest.
+  const VehicleLimits lim;
+  const std::vector<Vec3> v = {Vec3(0, 0, 10), Vec3(40, 0, 10), Vec3(40, 0, 10), Vec3(40, 40, 10)};
+  const BezierChain c = initial_chain(v, true);
+  const double t = travel_time(c, lim, true);
+  EXPECT_TRUE(std::isfinite(t));
+  EXPECT_GT(t, 0.0);
+  EXPECT_EQ(joint_speeds(c, lim, true)[1], 0.0);
+  const BezierChain o = optimise_chain(c, lim, true, {});
+  EXPECT_LE(travel_time(o, lim, true), t);
+  const SomTour tour = som_tour(v, {});
+  EXPECT_EQ(tour.order.size(), 4u);
+}

@@ -39,10 +39,10 @@ Geo make_geo(const Vec3& d1, const Vec3& d2, const VehicleLimits& lim) {
   }
   const Vec3 t = d1 / sp;
   const Vec3 k = (d2 - d2.dot(t) * t) / (sp * sp);
-  g.h = std::hypot(t.x(), t.y());
+  g.h = std::sqrt(t.x() * t.x() + t.y() * t.y());  // not std::hypot: 5x slower, no overflow risk here
   g.tz = t.z();
   g.kz = k.z();
-  const double kh = std::hypot(k.x(), k.y());
+  const double kh = std::sqrt(k.x() * k.x() + k.y() * k.y());
   if (g.h > kTinyShare) {
     g.along = (t.x() * k.x() + t.y() * k.y()) / g.h;
     g.lat = std::abs(t.x() * k.y() - t.y() * k.x()) / g.h;

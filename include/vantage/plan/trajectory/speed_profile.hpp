@@ -66,7 +66,9 @@ struct SpeedProfile {
 /// until it converges). Each piece is flown with constant-acceleration phases, so its time is
 /// exact (a straight rest-to-rest leg gives the analytic trapezoid/triangle time); limits are
 /// met exactly at the samples and to O(ds) between them. Throws vantage::Error (usage) on bad
-/// limits, ds_m ≤ 0, or `periodic` on an open chain. Cost: O(length / ds), ~0.1 µs per sample.
+/// limits, ds_m ≤ 0, or `periodic` on an open chain. A curve of zero length (two joints at one
+/// place) takes no time; the vehicle stops there (its direction is undefined). Cost:
+/// O(length / ds), ~0.2 µs per sample (measured: 2.2 ms for 100 curves, 4.8 km, ds 0.5 m).
 SpeedProfile speed_profile(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m = 0.25);
 
 /// E(Γ): speed_profile(…).time_s without storing the samples. Allocation-free after the first
