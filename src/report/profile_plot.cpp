@@ -67,7 +67,7 @@ cv::Mat3b render_profile(const ProfileInput& in, int width) {
   for (double z = std::ceil(zlo / sz) * sz; z <= zhi + 1e-9; z += sz) {
     const int y = int(std::lround(Y(z)));
     cv::line(img, {plot.x, y}, {plot.x + plot.width, y}, kGrid, 1);
-    const std::string t = fmt::format("{:g}", z);
+    const std::string t = fmt::format("{:g}", std::abs(z) < 1e-9 * sz ? 0.0 : z);  // no "-0"
     text(img, t, {plot.x - 8 - text_width(t), y + 5}, kAltitude);
   }
   // The surface under the path, filled down to the axis.
@@ -95,7 +95,7 @@ cv::Mat3b render_profile(const ProfileInput& in, int width) {
     for (std::size_t k = 0; k < n; ++k)
       sp.emplace_back(int(std::lround(X(in.distance_m[k]))), int(std::lround(V(in.speed_mps[k]))));
     cv::polylines(img, sp, false, kSpeed, 2, cv::LINE_AA);
-    text(img, "speed (m/s)", {plot.x + plot.width + 8, plot.y - 10}, kSpeed);
+    text(img, "speed (m/s)", {width - 8 - text_width("speed (m/s)"), plot.y - 10}, kSpeed);
   }
   for (double w : in.waypoint_m) {
     const int x = int(std::lround(X(w)));

@@ -111,8 +111,9 @@ void write_png(const std::string& path, const TrajectoryFiles& f, const Trajecto
 std::vector<Vec3> sampled_positions(const tj::SpeedProfile& profile, double step) {
   std::vector<Vec3> out;
   double next = 0.0;
+  // Every joint too (a sample at the start of a curve): the waypoints were chosen to be seen from.
   for (const auto& s : profile.samples)
-    if (s.s >= next) out.push_back(s.p), next = s.s + step;
+    if (s.s >= next || s.param == 0.0) out.push_back(s.p), next = s.s + step;
   if (!profile.samples.empty() && (out.empty() || out.back() != profile.samples.back().p)) out.push_back(profile.samples.back().p);
   return out;
 }

@@ -59,6 +59,19 @@ PathClearance path_clearance(const Scene& scene, const std::function<Vec3(double
   }
   out.at = point(out.at_u);
   out.violated = out.min_clearance_m < required;
+  // A distance query cannot tell inside from outside: a path through a building is only "close"
+  // to its walls. Where the samples are too close, the chords between them are traced.
+  if (out.violated)
+    for (std::size_t k = 0; k < n && !out.intersects; ++k) {
+      if (samples[k].d >= required && samples[k + 1].d >= required) continue;
+      const Vec3 a = point(samples[k].u), b = point(samples[k + 1].u);
+      if (const auto hit = scene.closest_hit(a, b - a, 1.0)) {
+        out.intersects = true;
+        out.min_clearance_m = out.certified_m = 0.0;
+        out.at = hit->position;
+        out.at_u = samples[k].u + (samples[k + 1].u - samples[k].u) * hit->distance / std::max((b - a).norm(), 1e-12);
+      }
+    }
   return out;
 }
 

@@ -12,6 +12,8 @@
 
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
+#include "vantage/io/mesh.hpp"
+#include "vantage/scene/scene.hpp"
 
 using vantage::testing::run_cli;
 using vantage::testing::slurp;
@@ -103,6 +105,34 @@ TEST_F(TrajectoryCli, PapersSceneEveryMethodUnderTheSameLimits) {
   }
   EXPECT_TRUE(fs::exists(out + "/trajectory.png"));
   EXPECT_NE(slurp(out + "/compare.md").find("| som |"), std::string::npos);
+}
+
+TEST_F(TrajectoryCli, TallBuildingBetweenTwoWaypointsIsClearedAndAnImpossibleClearanceReported) {
+  // The sample city's tallest tower (x 271–296, y 128–157, 125 m) between two waypoints at 60 m.
+  const std::string city = std::string(VANTAGE_SOURCE_DIR) + "/meshes/city_small.obj";
+  std::ofstream(dir_ + "/tower.csv") << "x,y,z\n250,142,60\n320,142,60\n";
+  const std::string args = "plan trajectory --mesh " + city + " --resolution 4 --waypoints " + dir_ + "/tower.csv ";
+  const auto r = run_cli(args + "--clearance 5 --out " + dir_ + "/tower", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir_ + "/tower/trajectory.json"));
+  EXPECT_GE(j["min_clearance_m"].get<double>(), 5.0);
+  EXPECT_TRUE(j["clearance_violations"].empty());
+  EXPECT_GT(j["vias"].get<int>(), 0);  // it had to go over the tower
+  // Independent check: Embree's closest point from every sample of trajectory.csv.
+  vantage::scene::Scene scene;
+  scene.add_mesh(vantage::io::load_mesh(city).mesh);
+  scene.commit();
+  double least = INFINITY, top = 0.0;
+  for (const Row& s : read_csv(dir_ + "/tower/trajectory.csv"))
+    least = std::min(least, scene.clearance({s.x, s.y, s.z}, 50.0)), top = std::max(top, s.z);
+  EXPECT_GE(least, 5.0 - 2e-3);  // millimetre rounding of the CSV
+  EXPECT_GT(top, 125.0 + 5.0);   // over the tower's roof
+  // A clearance no path between these waypoints can keep is reported per curve, through the tower.
+  const auto bad = run_cli(args + "--clearance 80 --out " + dir_ + "/tower80", dir_);
+  ASSERT_EQ(bad.exit_code, 0) << bad.err;
+  const auto k = nlohmann::json::parse(slurp(dir_ + "/tower80/trajectory.json"));
+  ASSERT_FALSE(k["clearance_violations"].empty());
+  EXPECT_NE(bad.err.find("closer than --clearance 80"), std::string::npos) << bad.err;
 }
 
 TEST_F(TrajectoryCli, BadInputIsOneLineAndWritesNothing) {

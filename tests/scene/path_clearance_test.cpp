@@ -64,8 +64,9 @@ TEST(PathClearance, ZeroThicknessWallAcrossThePathIsFound) {
   const auto line = [](double u) { return Vec3(20.0 + 160.0 * u, 100.0, 30.0); };
   const auto c = scene::path_clearance(s, line, 160.0, 5.0);
   EXPECT_TRUE(c.violated);
-  EXPECT_LE(c.min_clearance_m, 1.25 + 1e-9);
-  EXPECT_NEAR(c.at.x(), 101.2, 1.25);
+  EXPECT_TRUE(c.intersects);  // traced between the samples: it goes through
+  EXPECT_DOUBLE_EQ(c.min_clearance_m, 0.0);
+  EXPECT_NEAR(c.at.x(), 101.2, 1e-3);
   EXPECT_LE(c.certified_m, c.min_clearance_m);
 }
 

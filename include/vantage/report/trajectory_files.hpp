@@ -38,8 +38,8 @@ TrajectoryComparisonRow trajectory_comparison_row(const plan::trajectory::Trajec
 TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const TrajectoryFiles& files);
 /// The comparison as a Markdown table.
 std::string trajectory_comparison_markdown(const std::vector<TrajectoryComparisonRow>& rows);
-/// Positions every `step_m` metres along the profile (and its last sample): the flown curve as
-/// waypoints for the audit and the plan.
+/// Positions every `step_m` metres along the profile, at every joint (the visited waypoints) and
+/// at its last sample: the flown curve as camera positions for the audit and as plan waypoints.
 std::vector<Vec3> sampled_positions(const plan::trajectory::SpeedProfile& profile, double step_m);
 
 }  // namespace vantage::report

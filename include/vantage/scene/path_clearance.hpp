@@ -19,6 +19,9 @@ struct PathClearance {
   double at_u = 0.0;             ///< parameter of the least sample
   Vec3 at = Vec3::Zero();        ///< its position
   bool violated = false;         ///< a sample is closer than required (certified_m < required too)
+  /// The path passes through geometry: a chord between two consecutive samples hits a surface
+  /// (then min_clearance_m = certified_m = 0 and `at` is where it enters).
+  bool intersects = false;
   std::size_t queries = 0;       ///< distance queries made
 };
 

@@ -36,7 +36,13 @@ Route som_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
   SomParams s;
   s.delta_m = p.delta_m;
   s.seed = p.seed;
-  const SomTour t = som_tour(wps, s);
+  // The map learns in time-scaled space: a metre of climb counts v_hor / v_ver metres, so that
+  // the order it finds is short in flight time, not in distance (a multirotor climbs slowly).
+  const double zscale = p.limits.v_hor / p.limits.v_ver;
+  std::vector<Vec3> scaled;
+  for (const Vec3& w : wps) scaled.emplace_back(w.x(), w.y(), w.z() * zscale);
+  SomTour t = som_tour(scaled, s);
+  for (Vec3& v : t.visit) v.z() /= zscale;
   Route r{t.order, wps, initial_chain(t.visit, true)};
   r.chain = optimise_chain(r.chain, p.limits, p.periodic, p.lio);
   return r;
