@@ -87,4 +87,16 @@ struct TourBenchOptions {
 /// Runs both tables and prints them to stdout. Throws vantage::Error.
 void run_tour_bench(const TourBenchOptions& options);
 
+/// `vantage bench --trajectory MESH` (trajectory_bench.cpp): Algorithm 2 (SOM + LIO) on seeded
+/// random waypoints over MESH, on one thread, with the time split into its parts.
+struct TrajectoryBenchOptions {
+  std::string mesh;           ///< the scene (default meshes/city_small.obj)
+  int waypoints = 100;
+  double min_height_m = 30.0, max_height_m = 80.0;  ///< above the surface under each waypoint
+  int repeats = 3;
+  std::uint64_t seed = 1;
+};
+/// Prints the table to stdout. Throws vantage::Error.
+void run_trajectory_bench(const TrajectoryBenchOptions& options);
+
 }  // namespace vantage::bench

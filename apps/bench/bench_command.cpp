@@ -1,5 +1,5 @@
 // `vantage bench`: the options of every benchmark mode on one subcommand; the modes --dem,
-// --optimize, --setcover and --tour replace the default kernel scenes.
+// --optimize, --setcover, --tour and --trajectory replace the default kernel scenes.
 #include <memory>
 
 #include "bench.hpp"
@@ -46,11 +46,22 @@ void setup_bench(CLI::App& app) {
                                   "random waypoints");
   sub->add_option("--tsplib", tour->tsplib_dir, "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
   sub->add_option("--tour-waypoints", tour->waypoints, "Tour benchmark: random waypoints (default 1000)");
-  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, repeats_flag]() {
-    const int modes =
-        (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0);
-    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover, --tour");
-    if (tour_flag->count() > 0) {
+  // --trajectory [MESH]: Algorithm 2 on random waypoints over a mesh (trajectory_bench.cpp).
+  auto traj = std::make_shared<TrajectoryBenchOptions>();
+  auto* traj_flag = sub->add_option("--trajectory", traj->mesh,
+                                    "Run the trajectory benchmark instead: SOM + LIO through 100 random waypoints over MESH "
+                                    "(default meshes/city_small.obj)")
+                        ->expected(0, 1);
+  sub->add_option("--trajectory-waypoints", traj->waypoints, "Trajectory benchmark: random waypoints (default 100)");
+  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag,
+                 repeats_flag]() {
+    const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) +
+                      (tour_flag->count() > 0) + (traj_flag->count() > 0);
+    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory");
+    if (traj_flag->count() > 0) {
+      if (repeats_flag->count() > 0) traj->repeats = opt->repeats;  // else its own default, 3
+      run_trajectory_bench(*traj);
+    } else if (tour_flag->count() > 0) {
       if (repeats_flag->count() > 0) tour->repeats = opt->repeats;  // else its own default, 3
       tour->json = opt->json;
       run_tour_bench(*tour);

@@ -42,8 +42,10 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
   fmt::print("clearance: least {:.2f} m along the whole curve (required {:g} m){}\n", r.min_clearance_m, r.clearance_m,
              r.vias > 0 ? fmt::format(", {} via point(s) inserted", r.vias) : "");
   for (const auto& v : r.clearance_violations)
-    warn(fmt::format("curve {} passes {:.2f} m from a surface at ({:.1f}, {:.1f}, {:.1f}), closer than --clearance {:g}",
-                     v.curve + 1, v.min_clearance_m, v.at.x(), v.at.y(), v.at.z(), r.clearance_m));
+    warn(fmt::format("curve {} {} at ({:.1f}, {:.1f}, {:.1f}), closer than --clearance {:g}{}", v.curve + 1,
+                     v.intersects ? "passes through a surface" : fmt::format("passes {:.2f} m from a surface", v.min_clearance_m),
+                     v.at.x(), v.at.y(), v.at.z(), r.clearance_m,
+                     v.waypoint_too_close ? " (a waypoint at its end is itself that close: move it)" : ""));
   if (r.coverage)
     fmt::print("coverage of the flown path: {:.2f} % ({} of {}), {} cameras every {:g} m\n", 100.0 * *r.coverage,
                report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);

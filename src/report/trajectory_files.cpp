@@ -165,7 +165,7 @@ TrajectoryRecord trajectory_record(const TrajectoryFiles& f) {
   r.min_clearance_m = t.min_clearance_m();
   r.vias = t.vias;
   for (const auto& c : t.clearance)
-    if (c.violated) r.clearance_violations.push_back({c.curve, c.min_clearance_m, c.at});
+    if (c.violated) r.clearance_violations.push_back({c.curve, c.min_clearance_m, c.at, c.intersects, c.waypoint_too_close});
   if (f.audit) {
     r.coverage = f.audit->metrics.coverage;
     r.covered_area_m2 = f.audit->metrics.covered_area_m2;

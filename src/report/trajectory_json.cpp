@@ -78,7 +78,11 @@ void write_trajectory_json(const std::string& path, const TrajectoryRecord& r) {
   j["visits"] = visits;
   ordered_json bad = ordered_json::array();
   for (const auto& v : r.clearance_violations)
-    bad.push_back({{"curve", v.curve}, {"min_clearance_m", v.min_clearance_m}, {"at", point(v.at)}});
+    bad.push_back({{"curve", v.curve},
+                   {"min_clearance_m", v.min_clearance_m},
+                   {"at", point(v.at)},
+                   {"intersects", v.intersects},
+                   {"waypoint_too_close", v.waypoint_too_close}});
   j["clearance_violations"] = bad;
   ordered_json cmp = ordered_json::array();
   for (const auto& c : r.comparison) {
@@ -102,7 +106,9 @@ TrajectoryRecord read_trajectory_json(const std::string& path) {
     for (const auto& v : j["clearance_violations"])
       r.clearance_violations.push_back({detail::field(v, "curve", std::size_t(0), path),
                                         detail::field(v, "min_clearance_m", 0.0, path),
-                                        v.contains("at") ? read_point(v["at"], path, "at") : Vec3::Zero()});
+                                        v.contains("at") ? read_point(v["at"], path, "at") : Vec3::Zero(),
+                                        detail::field(v, "intersects", false, path),
+                                        detail::field(v, "waypoint_too_close", false, path)});
   if (j.contains("comparison") && j["comparison"].is_array())
     for (const auto& c : j["comparison"]) {
       TrajectoryComparisonRow row;

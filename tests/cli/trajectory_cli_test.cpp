@@ -135,6 +135,15 @@ TEST_F(TrajectoryCli, TallBuildingBetweenTwoWaypointsIsClearedAndAnImpossibleCle
   EXPECT_NE(bad.err.find("closer than --clearance 80"), std::string::npos) << bad.err;
 }
 
+TEST_F(TrajectoryCli, SameSeedSameTrajectoryOnOneAndTwoThreads) {
+  const std::string args = "plan trajectory " + site() + "--waypoints " + dir_ + "/gallery/waypoints.csv --delta 1 --seed 7 ";
+  const auto one = run_cli(args + "--threads 1 --out " + dir_ + "/t1", dir_);
+  const auto two = run_cli(args + "--threads 2 --out " + dir_ + "/t2", dir_);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(slurp(dir_ + "/t1/trajectory.csv"), slurp(dir_ + "/t2/trajectory.csv"));
+}
+
 TEST_F(TrajectoryCli, BadInputIsOneLineAndWritesNothing) {
   std::ofstream(dir_ + "/one.csv") << "x,y,z\n10,10,12\n";
   const std::vector<std::pair<std::string, std::string>> cases = {

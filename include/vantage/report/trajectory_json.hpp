@@ -14,6 +14,8 @@ struct ClearanceViolationRow {
   std::size_t curve = 0;
   double min_clearance_m = 0.0;
   Vec3 at = Vec3::Zero();
+  bool intersects = false;          ///< through geometry
+  bool waypoint_too_close = false;  ///< an end waypoint is itself too close: not repairable
 };
 
 /// One method's trajectory in a --compare run (the paper's Tables 2 and 3 columns and more).

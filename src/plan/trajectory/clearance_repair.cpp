@@ -21,7 +21,11 @@ CurveClearance check_curve(const scene::Scene& scene, const BezierChain& chain, 
   for (int i = 0; i < 3; ++i) bound = std::max(bound, 3.0 * (c[i + 1] - c[i]).norm());
   const auto r = scene::path_clearance(
       scene, [&](double u) { return chain.point(k, u); }, bound, required, std::max(kSearchRadiusM, 2.0 * required));
-  return {k, r.min_clearance_m, r.certified_m, r.at, r.violated};
+  CurveClearance out{k, r.min_clearance_m, r.certified_m, r.at, r.violated, r.intersects, false};
+  if (r.violated)
+    out.waypoint_too_close = scene.clearance(chain.joints[k].p, required) < required ||
+                             scene.clearance(chain.joints[chain.end_joint(k)].p, required) < required;
+  return out;
 }
 
 // The highest surface within `radius` of (x, y), on a small grid: what a via point must clear.
@@ -57,7 +61,7 @@ std::vector<CurveClearance> check_and_repair(const scene::Scene& scene, BezierCh
       if (!c.violated) continue;
       const Vec3 a = chain.joints[k].p, b = chain.joints[chain.end_joint(k)].p;
       // A waypoint that is itself too close cannot be repaired by the path: left as reported.
-      if (scene.clearance(a, required) < required || scene.clearance(b, required) < required) continue;
+      if (c.waypoint_too_close) continue;
       const double top = highest_surface_near(scene, c.at, required + kViaMarginM);
       const double z = std::max(c.at.z(), (std::isfinite(top) ? top : c.at.z()) + required + kViaMarginM);
       Joint via;

@@ -44,6 +44,10 @@ struct CurveClearance {
   double certified_m = 0.0;      ///< lower bound over the curve
   Vec3 at = Vec3::Zero();        ///< where the least distance is
   bool violated = false;         ///< closer than the required clearance
+  bool intersects = false;       ///< through geometry
+  /// A waypoint at an end of the curve is itself closer than the required clearance: no path
+  /// through it can keep the clearance, so the repair leaves the curve as it is.
+  bool waypoint_too_close = false;
 };
 
 struct Trajectory {

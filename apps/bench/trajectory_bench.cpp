@@ -1,0 +1,63 @@
+// vantage bench --trajectory: Algorithm 2 on random waypoints over a mesh, one thread: the whole
+// plan_trajectory call, then its parts timed alone on the same input — SOM, LIO (E(Γ)
+// evaluations of the touched curves and of the whole chain), one E(Γ), the clearance check.
+#include <cstdio>
+
+#include "bench.hpp"
+#include "bench_support.hpp"
+#include "vantage/core/parallel.hpp"
+#include "vantage/core/rng.hpp"
+#include "vantage/plan/trajectory/lio.hpp"
+#include "vantage/plan/trajectory/plan_trajectory.hpp"
+#include "vantage/plan/trajectory/som.hpp"
+#include "vantage/site/site.hpp"
+
+namespace vantage::bench {
+
+namespace tj = plan::trajectory;
+
+void run_trajectory_bench(const TrajectoryBenchOptions& o) {
+  const ThreadLimit one(1);
+  site::SiteInputs in;
+  in.meshes = {o.mesh.empty() ? "meshes/city_small.obj" : o.mesh};
+  const site::Site site = site::load_site(in);
+  const Aabb3 box = site.scene.bounds();
+  Rng rng(o.seed);
+  std::vector<Vec3> wps;
+  while (wps.size() < std::size_t(o.waypoints)) {
+    const double x = rng.uniform(box.min.x(), box.max.x()), y = rng.uniform(box.min.y(), box.max.y());
+    const auto top = site.scene.top_surface(x, y);
+    if (top) wps.emplace_back(x, y, top->position.z() + rng.uniform(o.min_height_m, o.max_height_m));
+  }
+  tj::TrajectoryParams p;
+  tj::Trajectory t;
+  const double total = median_seconds(o.repeats, [&] { t = tj::plan_trajectory(site, wps, p); });
+  // The parts alone, as plan_trajectory runs them (the SOM in time-scaled space).
+  std::vector<Vec3> scaled;
+  const double zscale = p.limits.v_hor / p.limits.v_ver;
+  for (const Vec3& w : wps) scaled.emplace_back(w.x(), w.y(), w.z() * zscale);
+  tj::SomTour som;
+  tj::SomParams sp;
+  const double som_s = median_seconds(o.repeats, [&] { som = tj::som_tour(scaled, sp); });
+  for (Vec3& v : som.visit) v.z() /= zscale;
+  const tj::BezierChain start = tj::initial_chain(som.visit, true);
+  const double lio_s = median_seconds(o.repeats, [&] { (void)tj::optimise_chain(start, p.limits, false, p.lio); });
+  const double eval_s = median_seconds(std::max(o.repeats, 5), [&] { (void)tj::travel_time(t.chain, p.limits, false, 0.5); });
+  std::printf("Trajectory (Algorithm 2: SOM + LIO) through %d random waypoints over %s, %.0f-%.0f m above the surface, "
+              "1 thread, median of %d\n",
+              o.waypoints, in.meshes[0].c_str(), o.min_height_m, o.max_height_m, o.repeats);
+  std::printf("  plan_trajectory           %8.3f s   (target < 10 s)\n", total);
+  std::printf("    SOM order               %8.3f s   %5.1f %%\n", som_s, 100.0 * som_s / total);
+  std::printf("    LIO (E(Gamma) windows)  %8.3f s   %5.1f %%\n", lio_s, 100.0 * lio_s / total);
+  std::printf("    clearance + repair      %8.3f s   %5.1f %%   (%zu via points)\n", t.clearance_seconds,
+              100.0 * t.clearance_seconds / total, t.vias);
+  std::printf("  one E(Gamma), whole chain %8.2f ms  (%zu curves, %.0f m, ds 0.5 m)\n", 1000.0 * eval_s, t.chain.curves(),
+              t.profile.length_m);
+  std::size_t own = 0;
+  for (const auto& c : t.clearance) own += c.violated && c.waypoint_too_close ? 1 : 0;
+  std::printf("  trajectory: %.1f s, %.0f m, least clearance %.2f m, %zu curve(s) closer than %.0f m (%zu of them at a "
+              "waypoint that is itself that close)\n",
+              t.profile.time_s, t.profile.length_m, t.min_clearance_m(), t.violations(), p.clearance_m, own);
+}
+
+}  // namespace vantage::bench
