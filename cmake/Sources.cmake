@@ -112,6 +112,7 @@ set(VANTAGE_SOURCES
   src/report/tour_json.cpp
   src/report/tour_files.cpp
   src/report/profile_plot.cpp
+  src/report/padded_map.cpp
   src/report/trajectory_json.cpp
   src/report/trajectory_files.cpp
 )

@@ -39,8 +39,9 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
              "{:.2f} s to plan\n",
              r.method, r.count, r.periodic ? " (periodic loop)" : " (closed, from rest to rest)", r.length_m, r.time_s,
              r.mean_speed_mps, r.max_speed_mps, r.sharp_turns, r.seconds);
-  fmt::print("clearance: least {:.2f} m along the whole curve (required {:g} m){}\n", r.min_clearance_m, r.clearance_m,
-             r.vias > 0 ? fmt::format(", {} via point(s) inserted", r.vias) : "");
+  const bool capped = r.min_clearance_m >= std::max(tj::kClearanceSearchRadiusM, 2.0 * r.clearance_m) - 1e-9;
+  fmt::print("clearance: {} {:.2f} m along the whole curve (required {:g} m){}\n", capped ? "at least" : "least",
+             r.min_clearance_m, r.clearance_m, r.vias > 0 ? fmt::format(", {} via point(s) inserted", r.vias) : "");
   for (const auto& v : r.clearance_violations)
     warn(fmt::format("curve {} {} at ({:.1f}, {:.1f}, {:.1f}), closer than --clearance {:g}{}", v.curve + 1,
                      v.intersects ? "passes through a surface" : fmt::format("passes {:.2f} m from a surface", v.min_clearance_m),

@@ -15,6 +15,7 @@
 #include "vantage/report/fill_gaps_json.hpp"
 #include "vantage/report/optimize_json.hpp"
 #include "vantage/report/tour_json.hpp"
+#include "vantage/report/trajectory_json.hpp"
 #include "vantage/report/waypoints_json.hpp"
 
 namespace vantage::report {
@@ -108,9 +109,28 @@ void tour_section(std::ostream& o, const TourRecord& t) {
   o << "</table>\n";
 }
 
+void trajectory_section(std::ostream& o, const TrajectoryRecord& t) {
+  o << "<table><tr><th>method</th><td>" << escape(t.method) << "</td></tr><tr><th>waypoints</th><td>" << t.count
+    << (t.periodic ? " (periodic loop)" : " (closed, from rest to rest)") << "</td></tr><tr><th>time</th><td>"
+    << num(t.time_s, "{:.1f}") << " s for " << num(t.length_m, "{:.0f}") << " m (mean " << num(t.mean_speed_mps, "{:.2f}")
+    << " m/s, limits " << num(t.v_hor, "{:g}") << " / " << num(t.v_ver, "{:g}") << " m/s)</td></tr><tr><th>clearance</th><td>"
+    << num(t.min_clearance_m, "{:.2f}") << " m least (required " << num(t.clearance_m, "{:g}") << " m), "
+    << t.clearance_violations.size() << " curve(s) closer</td></tr>";
+  if (t.coverage) o << "<tr><th>coverage of the flown path</th><td>" << pct(*t.coverage) << "</td></tr>";
+  o << "</table>\n";
+  if (t.comparison.empty()) return;
+  o << "<table><tr><th>method</th><th>time (s)</th><th>length (m)</th><th>mean speed (m/s)</th><th>sharp turns</th>"
+    << "<th>coverage</th><th>clearance violations</th></tr>";
+  for (const auto& c : t.comparison)
+    o << "<tr><td>" << escape(c.method) << "</td><td>" << num(c.time_s, "{:.1f}") << "</td><td>" << num(c.length_m, "{:.0f}")
+      << "</td><td>" << num(c.mean_speed_mps, "{:.2f}") << "</td><td>" << c.sharp_turns << "</td><td>"
+      << (c.coverage ? pct(*c.coverage) : "–") << "</td><td>" << c.clearance_violations << "</td></tr>";
+  o << "</table>\n";
+}
+
 bool is_result(const std::string& name) {
   return name == "coverage.json" || name == "optimize.json" || name == "waypoints.json" || name == "fill_gaps.json" ||
-         name == "tour.json";
+         name == "tour.json" || name == "trajectory.json";
 }
 
 const char* result_kind(const std::string& name) {
@@ -118,6 +138,7 @@ const char* result_kind(const std::string& name) {
   if (name == "optimize.json") return "altitude optimisation";
   if (name == "fill_gaps.json") return "gaps filled";
   if (name == "tour.json") return "fixed-wing tour";
+  if (name == "trajectory.json") return "multirotor trajectory";
   return "waypoint plan";
 }
 
@@ -130,7 +151,7 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     const auto name = e.path().filename().string();
     if (e.is_regular_file() && is_result(name)) results.push_back(e.path());
   }
-  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json, waypoints.json, fill_gaps.json or tour.json under it");
+  if (results.empty()) throw_input_error(dir, 0, "no coverage.json, optimize.json, waypoints.json, fill_gaps.json, tour.json or trajectory.json under it");
   std::sort(results.begin(), results.end());
   std::ostringstream o;
   o << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << escape(title) << "</title><style>"
@@ -159,6 +180,9 @@ std::size_t write_html_report(const std::string& dir, const std::string& title) 
     } else if (name == "tour.json") {
       tour_section(o, read_tour_json(file));
       images(o, abs, rel, {"tour.png"});
+    } else if (name == "trajectory.json") {
+      trajectory_section(o, read_trajectory_json(file));
+      images(o, abs, rel, {"trajectory.png"});
     }
   }
   o << "</body></html>\n";

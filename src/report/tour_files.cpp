@@ -8,6 +8,7 @@
 #include <limits>
 #include <ostream>
 
+#include "padded_map.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -22,41 +23,6 @@ namespace tour = plan::tour;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// The raster grown by whole cells (outside the area) so that the map shows the whole flown path:
-// turns at the edge of the area swing out by up to 2ρ.
-coverage::Target padded(const coverage::Target& t, const std::vector<std::vector<tour::PathPoint>>& paths, int& pad_x0,
-                        int& pad_y0, int& old_nx) {
-  double xmin = t.x0, ymin = t.y0, xmax = t.x0 + t.nx * t.resolution_m, ymax = t.y0 + t.ny * t.resolution_m;
-  for (const auto& path : paths)
-    for (const auto& p : path) {
-      xmin = std::min(xmin, p.position.x()), xmax = std::max(xmax, p.position.x());
-      ymin = std::min(ymin, p.position.y()), ymax = std::max(ymax, p.position.y());
-    }
-  const double r = t.resolution_m;
-  const double margin = 0.02 * std::max(xmax - xmin, ymax - ymin);
-  const int left = int(std::ceil((t.x0 - xmin + margin) / r)), bottom = int(std::ceil((t.y0 - ymin + margin) / r));
-  const int right = int(std::ceil((xmax + margin - (t.x0 + t.nx * r)) / r));
-  const int top = int(std::ceil((ymax + margin - (t.y0 + t.ny * r)) / r));
-  coverage::Target g = t;
-  g.nx = t.nx + left + right;
-  g.ny = t.ny + bottom + top;
-  g.x0 = t.x0 - left * r;
-  g.y0 = t.y0 - bottom * r;
-  g.cell_state.assign(std::size_t(g.nx) * std::size_t(g.ny), coverage::CellState::kOutside);
-  g.cell_sample.assign(g.cell_state.size(), -1);
-  for (int j = 0; j < t.ny; ++j)
-    for (int i = 0; i < t.nx; ++i) {
-      const std::size_t from = std::size_t(j) * std::size_t(t.nx) + std::size_t(i);
-      const std::size_t to = std::size_t(j + bottom) * std::size_t(g.nx) + std::size_t(i + left);
-      g.cell_state[to] = t.cell_state[from];
-      g.cell_sample[to] = t.cell_sample[from];
-    }
-  for (auto& c : g.cell)
-    if (c >= 0) c = (c / t.nx + bottom) * g.nx + (c % t.nx + left);
-  pad_x0 = left, pad_y0 = bottom, old_nx = t.nx;
-  return g;
 }
 
 // The pieces of one aircraft's path; the first one marks its start.
@@ -111,16 +77,14 @@ ProfileInput side_view(const site::Site& site, const std::vector<std::vector<tou
 }
 
 void write_tour_png(const std::string& path, const TourFiles& f, const TourRecord& r) {
-  int left = 0, bottom = 0, nx = 0;
-  const coverage::Target g = padded(*f.target, *f.paths, left, bottom, nx);
+  std::vector<Vec2> xy;
+  for (const auto& flown : *f.paths)
+    for (const auto& p : flown) xy.emplace_back(p.position.x(), p.position.y());
+  const std::vector<float> shade = f.site->terrain ? hillshade(*f.target) : std::vector<float>{};
+  const detail::PaddedMap padded = detail::pad_to_path(*f.target, xy, &shade);
+  const coverage::Target& g = padded.target;
   HeatmapInput hm;
-  if (f.site->terrain) {
-    const std::vector<float> shade = hillshade(*f.target);
-    hm.hillshade = std::vector<float>(g.cell_state.size(), 1.0f);
-    for (std::size_t c = 0; c < shade.size(); ++c)
-      (*hm.hillshade)[(c / std::size_t(nx) + std::size_t(bottom)) * std::size_t(g.nx) + c % std::size_t(nx) +
-                      std::size_t(left)] = shade[c];
-  }
+  hm.hillshade = padded.shade;
   hm.target = &g;
   hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(g.size(), 0);
   for (const auto& a : *f.aircraft)

@@ -7,6 +7,7 @@
 #include <limits>
 #include <ostream>
 
+#include "padded_map.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/plan/tour/tour.hpp"
 #include "vantage/report/georaster.hpp"
@@ -88,9 +89,13 @@ ProfileInput side_view(const site::Site& site, const tj::Trajectory& t) {
 
 void write_png(const std::string& path, const TrajectoryFiles& f, const TrajectoryRecord& r) {
   const tj::Trajectory& t = *f.trajectory;
+  std::vector<Vec2> xy;
+  for (const auto& s : t.profile.samples) xy.emplace_back(s.p.x(), s.p.y());
+  const std::vector<float> shade = f.site->terrain ? hillshade(*f.target) : std::vector<float>{};
+  const detail::PaddedMap padded = detail::pad_to_path(*f.target, xy, &shade);
   HeatmapInput hm;
-  if (f.site->terrain) hm.hillshade = hillshade(*f.target);
-  hm.target = f.target;
+  hm.hillshade = padded.shade;
+  hm.target = &padded.target;
   hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(f.target->size(), 0);
   for (std::size_t k : t.order) hm.waypoints.push_back(t.waypoints[k]);
   hm.track = speed_pieces(t.profile);

@@ -11,8 +11,6 @@ namespace {
 
 constexpr int kRepairPasses = 6;
 constexpr double kViaMarginM = 1.0;  // above the obstacle's top plus the clearance
-// Distance queries are capped here: beyond it a curve is clear whatever the requirement.
-constexpr double kSearchRadiusM = 200.0;
 
 CurveClearance check_curve(const scene::Scene& scene, const BezierChain& chain, std::size_t k, double required) {
   const auto c = chain.control(k);
@@ -20,7 +18,7 @@ CurveClearance check_curve(const scene::Scene& scene, const BezierChain& chain, 
   double bound = 0.0;
   for (int i = 0; i < 3; ++i) bound = std::max(bound, 3.0 * (c[i + 1] - c[i]).norm());
   const auto r = scene::path_clearance(
-      scene, [&](double u) { return chain.point(k, u); }, bound, required, std::max(kSearchRadiusM, 2.0 * required));
+      scene, [&](double u) { return chain.point(k, u); }, bound, required, std::max(kClearanceSearchRadiusM, 2.0 * required));
   CurveClearance out{k, r.min_clearance_m, r.certified_m, r.at, r.violated, r.intersects, false};
   if (r.violated)
     out.waypoint_too_close = scene.clearance(chain.joints[k].p, required) < required ||

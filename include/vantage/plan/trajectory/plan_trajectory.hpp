@@ -37,6 +37,10 @@ struct TrajectoryParams {
 /// The method names, in the order `--compare` lists them.
 const std::vector<std::string>& trajectory_method_names();
 
+/// Distance queries of the clearance check stop here (or at twice the required clearance, when
+/// larger): a curve farther than this from everything has "at least" this clearance.
+inline constexpr double kClearanceSearchRadiusM = 200.0;
+
 /// The clearance of one curve of the chain, certified along its whole length.
 struct CurveClearance {
   std::size_t curve = 0;
