@@ -111,6 +111,24 @@ void write_png(const std::string& path, const TrajectoryFiles& f, const Trajecto
   write_map_with_profile(path, hm, side_view(*f.site, t));
 }
 
+// The curve as waypoints every plan_step_m, each with the speed to fly to it: the profile's
+// mean speed over the stretch before it (at least 0.5 m/s: ground stations refuse a speed of 0).
+std::vector<Waypoint> plan_waypoints(const TrajectoryFiles& f) {
+  const auto& s = f.trajectory->profile.samples;
+  std::vector<Waypoint> out;
+  double next = 0.0, last_s = 0.0, last_t = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (s[k].s < next && s[k].param != 0.0 && k + 1 != s.size()) continue;
+    Waypoint w;
+    w.position = s[k].p;
+    const double dt = s[k].t - last_t;
+    w.speed_mps = std::max(0.5, dt > 0.0 ? (s[k].s - last_s) / dt : s[k].speed);
+    out.push_back(w);
+    next = s[k].s + f.plan_step_m, last_s = s[k].s, last_t = s[k].t;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Vec3> sampled_positions(const tj::SpeedProfile& profile, double step) {
@@ -205,9 +223,7 @@ TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const Trajecto
                          c.clearance_violations, c.seconds);
     });
   }
-  if (f.plan_format)
-    site::write_plan(out.path_for(f.out_plan), *f.plan_format,
-                     site::waypoints_at(sampled_positions(f.trajectory->profile, f.plan_step_m)), nullptr, *f.site);
+  if (f.plan_format) site::write_plan(out.path_for(f.out_plan), *f.plan_format, plan_waypoints(f), nullptr, *f.site);
   r.total_seconds = since(f.started);
   write_trajectory_json(out.path("trajectory.json"), r);
   return r;

@@ -115,9 +115,9 @@ TEST(FlightPlan, RoundTripsEveryFormatAndFrame) {
   const std::string dir = temp_dir("roundtrip");
   const Georeference georef = site_georef();
   const std::vector<Waypoint> mission = {
-      {Vec3(120.0, 240.0, 180.0), 45.0, AltitudeReference::kLocal},
-      {Vec3(260.5, 310.25, 191.0), 90.0, AltitudeReference::kLocal},
-      {Vec3(410.0, 150.0, 185.5), 270.0, AltitudeReference::kLocal},
+      {Vec3(120.0, 240.0, 180.0), 45.0, AltitudeReference::kLocal, std::nullopt},
+      {Vec3(260.5, 310.25, 191.0), 90.0, AltitudeReference::kLocal, std::nullopt},
+      {Vec3(410.0, 150.0, 185.5), 270.0, AltitudeReference::kLocal, std::nullopt},
   };
   const AltitudeFrame frames[] = {AltitudeFrame::kAmsl, AltitudeFrame::kRelativeToHome, AltitudeFrame::kAboveTerrain,
                                   AltitudeFrame::kLocal};
@@ -308,7 +308,7 @@ TEST(FlightPlan, ExportWithMoreWaypointsKeepsTemplatePrefixAndSuffix) {
   const Georeference georef = site_georef();
   const FlightPlan tpl = read_flight_plan(write_text(dir + "/m.waypoints", kMissionWpl));
   std::vector<Waypoint> w = resolve_plan(tpl, &georef, {}, nullptr);
-  w.push_back({w.back().position + Vec3(50, 0, 0), std::nullopt, AltitudeReference::kLocal});
+  w.push_back({w.back().position + Vec3(50, 0, 0), std::nullopt, AltitudeReference::kLocal, std::nullopt});
   const FlightPlan out = plan_from_waypoints(w, &tpl, &georef, {}, AltitudeFrame::kRelativeToHome);
   const std::string path = dir + "/out.waypoints";
   write_flight_plan(path, out, PlanFormat::kWpl);
@@ -431,5 +431,66 @@ TEST(FlightPlan, BadInputNamesFileAndItemOrLine) {
   expect_error([&] { write_flight_plan(dir + "/none.plan", FlightPlan{}, PlanFormat::kQgcPlan); },
                {"none.plan", "empty plan"});
   EXPECT_FALSE(std::filesystem::exists(dir + "/rel.kml"));
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(FlightPlan, WaypointSpeedsAreWrittenAsEachFormatCarriesThem) {
+  const std::string dir = temp_dir("speeds");
+  const Georeference georef = site_georef();
+  const std::vector<Waypoint> mission = {
+      {Vec3(120.0, 240.0, 180.0), std::nullopt, AltitudeReference::kLocal, 3.0},
+      {Vec3(260.5, 310.25, 191.0), std::nullopt, AltitudeReference::kLocal, 3.02},  // no change worth a command
+      {Vec3(410.0, 150.0, 185.5), std::nullopt, AltitudeReference::kLocal, 7.5},
+  };
+  const FlightPlan plan = plan_from_waypoints(mission, nullptr, &georef, tilted_plane, AltitudeFrame::kAmsl);
+  // QGC: a DO_CHANGE_SPEED (178, ground speed) before waypoints 1 and 3, not 2.
+  write_flight_plan(dir + "/m.plan", plan, PlanFormat::kQgcPlan);
+  const auto j = nlohmann::json::parse(slurp(dir + "/m.plan"));
+  std::vector<int> commands;
+  std::vector<double> speeds;
+  for (const auto& item : j["mission"]["items"]) {
+    commands.push_back(item["command"].get<int>());
+    if (item["command"] == 178) speeds.push_back(item["params"][1].get<double>());
+  }
+  EXPECT_EQ(commands, (std::vector<int>{178, 16, 16, 178, 16}));
+  EXPECT_EQ(speeds, (std::vector<double>{3.0, 7.5}));
+  // The positions still read back as the three waypoints.
+  expect_same_positions(resolve_plan(read_flight_plan(dir + "/m.plan"), &georef, tilted_plane, nullptr), mission, "qgc");
+  // WPL: the same rows between HOME and the waypoints.
+  write_flight_plan(dir + "/m.waypoints", plan, PlanFormat::kWpl);
+  const std::string wpl = slurp(dir + "/m.waypoints");
+  EXPECT_NE(wpl.find("\n1\t0\t2\t178\t1\t3\t-1\t"), std::string::npos) << wpl;
+  EXPECT_NE(wpl.find("\n4\t0\t2\t178\t1\t7.5\t-1\t"), std::string::npos) << wpl;
+  // Litchi: the speed(m/s) column of each waypoint.
+  const FlightPlan relative = plan_from_waypoints(mission, nullptr, &georef, tilted_plane, AltitudeFrame::kRelativeToHome);
+  write_flight_plan(dir + "/m.csv", relative, PlanFormat::kLitchiCsv);
+  std::istringstream litchi(slurp(dir + "/m.csv"));
+  std::string header, row;
+  std::getline(litchi, header);
+  std::size_t speed_col = 0;
+  {
+    std::istringstream h(header);
+    std::string f;
+    for (std::size_t k = 0; std::getline(h, f, ','); ++k)
+      if (f == "speed(m/s)") speed_col = k;
+  }
+  ASSERT_GT(speed_col, 0u);
+  std::vector<double> litchi_speeds;
+  while (std::getline(litchi, row)) {
+    std::istringstream r(row);
+    std::string f;
+    for (std::size_t k = 0; std::getline(r, f, ','); ++k)
+      if (k == speed_col) litchi_speeds.push_back(std::stod(f));
+  }
+  EXPECT_EQ(litchi_speeds, (std::vector<double>{3.0, 3.02, 7.5}));
   std::filesystem::remove_all(dir);
 }

@@ -140,14 +140,14 @@ TEST(WaypointsCsv, BadRowsNameFileLineAndField) {
 TEST(WaypointsCsv, WriterKeepsItsFormatAndHugeCoordinates) {
   const std::string dir = temp_dir("waypoints_csv_write");
   const std::string path = dir + "/w.csv";
-  io::write_waypoints_csv(path, {{Vec3(1.0, 2.0005, -3.25), std::nullopt, AltitudeReference::kLocal},
-                                 {Vec3(1e6, 0.0004, 170.0), std::nullopt, AltitudeReference::kLocal}});
+  io::write_waypoints_csv(path, {{Vec3(1.0, 2.0005, -3.25), std::nullopt, AltitudeReference::kLocal, std::nullopt},
+                                 {Vec3(1e6, 0.0004, 170.0), std::nullopt, AltitudeReference::kLocal, std::nullopt}});
   std::ifstream in(path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "x,y,z\n1.000,2.001,-3.250\n1000000.000,0.000,170.000\n");
 
-  io::write_waypoints_csv(path, {{Vec3(1.5, 2.0, 3.0), 45.125, AltitudeReference::kLocal},
-                                 {Vec3(4.0, 5.0, 6.0), std::nullopt, AltitudeReference::kLocal}});
+  io::write_waypoints_csv(path, {{Vec3(1.5, 2.0, 3.0), 45.125, AltitudeReference::kLocal, std::nullopt},
+                                 {Vec3(4.0, 5.0, 6.0), std::nullopt, AltitudeReference::kLocal, std::nullopt}});
   std::ifstream in2(path);
   const std::string text2((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text2, "x,y,z,yaw\n1.500,2.000,3.000,45.12\n4.000,5.000,6.000,0.00\n");
@@ -155,7 +155,7 @@ TEST(WaypointsCsv, WriterKeepsItsFormatAndHugeCoordinates) {
   // {:.3f} writes 1e300 in 305 characters (the old 160-byte snprintf buffer overflowed): every
   // digit must reach the file.
   const Vec3 huge(1e300, -1e300, 1.7976931348623157e308);
-  io::write_waypoints_csv(path, {{huge, -1e300, AltitudeReference::kLocal}});
+  io::write_waypoints_csv(path, {{huge, -1e300, AltitudeReference::kLocal, std::nullopt}});
   const auto back = io::read_waypoints_csv(path);
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].position, huge);

@@ -21,6 +21,8 @@ struct Waypoint {
   Vec3 position = Vec3::Zero();
   std::optional<double> yaw_deg;  ///< heading, clockwise from north, when the plan gives one
   AltitudeReference altitude_reference = AltitudeReference::kLocal;
+  /// Speed to fly to this waypoint at, m/s (a trajectory's speed profile), when there is one.
+  std::optional<double> speed_mps;
 };
 
 /// Axis-aligned box in the local frame.

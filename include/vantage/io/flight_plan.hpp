@@ -55,6 +55,10 @@ struct PlanItem {
   double altitude_m = 0;  ///< in `frame` (metres)
   AltitudeFrame frame = AltitudeFrame::kAmsl;
   std::optional<double> yaw_deg;   ///< heading, degrees clockwise from north
+  /// Speed to fly to this item at, m/s, when the exported plan sets one: written as a
+  /// DO_CHANGE_SPEED before it (QGC, WPL; only where it changes), Litchi's speed column, WPML's
+  /// waypointSpeed. Not read back from files (yet).
+  std::optional<double> speed_mps;
   std::optional<int> mav_command;  ///< MAV_CMD where the format has one (QGC, WPL)
   int mav_frame = 0;               ///< MAV_FRAME as read (non-position items keep it on write)
   /// MAVLink params 1–7 as read (NaN = unset). For position items 4 (yaw) and 5–7 are rewritten

@@ -250,7 +250,8 @@ std::string template_kml(const std::vector<const PlanItem*>& items) {
     const int index = static_cast<int>(i);
     pugi::xml_node pm = add_placemark(tfolder, *items[i], index, "wpml:height");
     add_text(pm, "wpml:useGlobalHeight", "0");
-    add_text(pm, "wpml:useGlobalSpeed", "1");
+    add_text(pm, "wpml:useGlobalSpeed", items[i]->speed_mps ? "0" : "1");
+    if (items[i]->speed_mps) add_text(pm, "wpml:waypointSpeed", format_number(*items[i]->speed_mps));
     add_text(pm, "wpml:useGlobalHeadingParam", "0");
     add_heading(pm, *items[i]);
     add_text(pm, "wpml:useGlobalTurnParam", "1");
@@ -273,7 +274,7 @@ std::string waylines_wpml(const std::vector<const PlanItem*>& items) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const int index = static_cast<int>(i);
     pugi::xml_node pm = add_placemark(wfolder, *items[i], index, "wpml:executeHeight");
-    add_text(pm, "wpml:waypointSpeed", "5");
+    add_text(pm, "wpml:waypointSpeed", format_number(items[i]->speed_mps.value_or(5.0)));
     add_heading(pm, *items[i]);
     pugi::xml_node turn = pm.append_child("wpml:waypointTurnParam");
     add_text(turn, "wpml:waypointTurnMode", "toPointAndStopWithDiscontinuityCurvature");

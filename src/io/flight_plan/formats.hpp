@@ -32,6 +32,11 @@ std::string write_local_csv(const FlightPlan& plan);
 
 // --- MAVLink (QGC .plan and WPL) ---
 constexpr int kMavCmdNavWaypoint = 16;
+constexpr int kMavCmdDoChangeSpeed = 178;
+/// The items with a DO_CHANGE_SPEED (param 1 = 1: ground speed, param 2 = the speed, param 3 = −1:
+/// throttle unchanged) before every position item whose speed_mps differs by more than 0.05 m/s
+/// from the last one set: how a MAVLink mission carries a speed profile.
+std::vector<PlanItem> with_speed_commands(const std::vector<PlanItem>& items);
 /// NAV commands whose params 5–7 are the vehicle's lat/lon/alt.
 bool mav_command_has_position(int command);
 /// Commands whose param 4 is the yaw angle.

@@ -108,7 +108,9 @@ std::string write_litchi_csv(const FlightPlan& plan) {
     out << format_number(item.lat_deg) << ',' << format_number(item.lon_deg) << ',' << format_number(item.altitude_m)
         << ',' << format_number(item.yaw_deg.value_or(0.0)) << ",0,0,2,-90,1,0";
     for (int k = 2; k <= kActionSlots; ++k) out << ",-1,0";
-    out << ',' << (item.frame == AltitudeFrame::kAboveTerrain ? 1 : 0) << ",0,0,0,0,0,-1,-1\n";
+    // Speed 0 is Litchi's "cruise speed of the mission".
+    out << ',' << (item.frame == AltitudeFrame::kAboveTerrain ? 1 : 0) << ',' << format_number(item.speed_mps.value_or(0.0))
+        << ",0,0,0,0,-1,-1\n";
   }
   return out.str();
 }

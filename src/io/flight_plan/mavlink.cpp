@@ -91,4 +91,22 @@ std::string position_from_mav_params(PlanItem& item) {
   return {};
 }
 
+std::vector<PlanItem> with_speed_commands(const std::vector<PlanItem>& items) {
+  std::vector<PlanItem> out;
+  std::optional<double> current;
+  for (const PlanItem& item : items) {
+    if (item.has_position() && item.speed_mps && (!current || std::fabs(*item.speed_mps - *current) > 0.05)) {
+      PlanItem speed;
+      speed.mav_command = kMavCmdDoChangeSpeed;
+      speed.mav_frame = 2;  // MAV_FRAME_MISSION: a command without a position
+      speed.mav_params = {1.0, *item.speed_mps, -1.0, 0.0, 0.0, 0.0, 0.0};
+      speed.source_location = item.source_location;
+      out.push_back(speed);
+      current = item.speed_mps;
+    }
+    out.push_back(item);
+  }
+  return out;
+}
+
 }  // namespace vantage::io::detail

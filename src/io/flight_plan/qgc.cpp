@@ -246,7 +246,7 @@ std::string write_qgc_plan(const FlightPlan& plan) {
     // survive is flattened into them), renumbering doJumpId.
     Json items = Json::array();
     int jump_id = 1;
-    for (const PlanItem& item : plan.items) {
+    for (const PlanItem& item : with_speed_commands(plan.items)) {
       if (!item.has_position() && !item.mav_command && item.source_json.empty()) continue;
       Json j = patched_item(item);
       j["doJumpId"] = jump_id++;

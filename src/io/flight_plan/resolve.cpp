@@ -250,6 +250,7 @@ void place_waypoint(PlanItem& item, const Waypoint& w, std::size_t k, AltitudeFr
                     double home_z, const SurfaceQuery& surface_z) {
   item.frame = f;
   item.yaw_deg = w.yaw_deg;
+  item.speed_mps = w.speed_mps;
   if (item.source_location.empty()) item.source_location = "waypoint " + std::to_string(k + 1);
   double amsl_m = w.position.z();
   if (f == AltitudeFrame::kLocal) {

@@ -89,7 +89,7 @@ std::string write_wpl(const FlightPlan& plan) {
   out << "0\t1\t0\t16\t0\t0\t0\t0\t" << format_number(home[0]) << '\t' << format_number(home[1]) << '\t'
       << format_number(home[2]) << "\t1\n";
   int index = 1;
-  for (const PlanItem& item : plan.items) {
+  for (const PlanItem& item : with_speed_commands(plan.items)) {
     if (!item.has_position() && !item.mav_command) continue;
     std::array<double, 7> p = item.mav_params;
     const int command = item.mav_command.value_or(kMavCmdNavWaypoint);
