@@ -56,6 +56,7 @@ set(VANTAGE_SOURCES
   src/optimize/altitude_params.cpp
   src/optimize/altitude_constraints.cpp
   src/optimize/incremental_coverage.cpp
+  src/optimize/incremental_gsd.cpp
   src/optimize/altitude_optimizer.cpp
   src/optimize/plan_evaluation.cpp
   src/optimize/delaunay.cpp
@@ -87,6 +88,7 @@ set(VANTAGE_SOURCES
   src/report/georaster.cpp
   src/report/html_report.cpp
   src/report/heatmap.cpp
+  src/report/gsd_map.cpp
   src/report/heatmap_render.cpp
   src/report/heatmap_labels.cpp
   src/report/json_file.cpp

@@ -22,23 +22,32 @@ struct OptimizeOptions {
   optimize::AltitudeParams params;
   RunOptions run;
   std::string hillshade = "auto";
+  std::string objective = "gsd-mean";
 };
 
 void print_study(const optimize::AltitudeStudy& s, const std::string& out, const std::string& plan_name) {
   fmt::print("coverage: before {:.2f} % -> after {:.2f} %; mean height above the surface {:.1f} -> {:.1f} m ({})\n",
              100.0 * s.before.coverage, 100.0 * s.after.coverage, s.before.mean_height_above_surface_m,
              s.after.mean_height_above_surface_m, optimize::status_name(s.result.status));
-  fmt::print("baselines: uniform {:.1f} m -> {:.2f} %, paper_rule mean {:.1f} m -> {:.2f} %\n", s.uniform.height_m,
-             100.0 * s.uniform_eval.coverage, s.paper_eval.mean_height_above_surface_m, 100.0 * s.paper_eval.coverage);
+  fmt::print("GSD mean / p95 / worst-over-best: before {:.2f} / {:.2f} cm / {:.1f}, after {:.2f} / {:.2f} cm / {:.1f}\n",
+             s.before.mean_gsd_cm, s.before.gsd_p95_cm, s.before.gsd_ratio, s.after.mean_gsd_cm, s.after.gsd_p95_cm,
+             s.after.gsd_ratio);
+  fmt::print("baselines: uniform {:.1f} m -> {:.2f} %, GSD {:.2f} / {:.2f} cm / {:.1f}; paper_rule mean {:.1f} m -> {:.2f} %, "
+             "GSD {:.2f} / {:.2f} cm / {:.1f}\n",
+             s.uniform.height_m, 100.0 * s.uniform_eval.coverage, s.uniform_eval.mean_gsd_cm, s.uniform_eval.gsd_p95_cm,
+             s.uniform_eval.gsd_ratio, s.paper_eval.mean_height_above_surface_m, 100.0 * s.paper_eval.coverage,
+             s.paper_eval.mean_gsd_cm, s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
   fmt::print("{} evaluations, {} rays in {:.2f} s; input violations: {}\n", s.result.evaluations, s.result.rays,
              s.result.seconds, s.input_violations.size());
-  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png{}{}\n", out, plan_name.empty() ? "" : ", ", plan_name);
+  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out, plan_name.empty() ? "" : ", ", plan_name);
 }
 
 void run_optimize(const OptimizeOptions& o) {
   Run run(o.run);
   o.plan.validate();
-  o.params.validate();
+  optimize::AltitudeParams params = o.params;
+  params.objective = optimize::parse_objective(o.objective);
+  params.validate();
   o.visibility.validate();
   const site::Site site = site::load_site(o.site);
   print_site(site, o.run.quiet);
@@ -48,14 +57,15 @@ void run_optimize(const OptimizeOptions& o) {
   std::vector<Vec2> xy;
   std::vector<double> z_before;
   for (const auto& w : plan.waypoints) xy.push_back(w.position.head<2>()), z_before.push_back(w.position.z());
-  const optimize::AltitudeConstraints constraints(site.scene, xy, o.params);
+  const optimize::AltitudeConstraints constraints(site.scene, xy, params);
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const optimize::AltitudeStudy study = optimize::study_altitudes(kernel, constraints, z_before);
   if (!o.run.quiet)
     for (const auto& v : study.input_violations) warn("input " + v.message());
   std::vector<std::string> inputs = site.inputs;
   inputs.push_back(plan.source);
-  const report::OptimizeContext ctx{inputs, o.params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), max_threads()};
+  const report::OptimizeContext ctx{inputs,       params, o.visibility.cone.fov_deg, target.resolution_m, target.size(),
+                                    o.visibility.max_gsd_cm, max_threads()};
   const std::string plan_name = report::write_optimize_files(
       run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
   run.out.commit();
@@ -69,7 +79,7 @@ void setup_optimize(CLI::App& app) {
   auto* sub = app.add_subcommand("optimize", "Refine waypoint altitudes (x, y fixed) against measured coverage");
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
-  add_run_options(sub, o->run, "Output directory (optimized.csv, optimize.json, before.png, after.png)");
+  add_run_options(sub, o->run, "Output directory (optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png)");
   add_camera_options(sub, o->visibility);
   auto& p = o->params;
   sub->add_option("--zmin", p.zmin_m, "Lowest altitude, metres above the surface under each waypoint (default 10)");
@@ -77,11 +87,16 @@ void setup_optimize(CLI::App& app) {
   sub->add_flag("--absolute", p.absolute, "--zmin/--zmax are local z, not heights above the surface");
   sub->add_option("--clearance", p.clearance_m, "C2: minimum distance from every surface, metres (default 5; 0 = off)");
   sub->add_option("--separation", p.separation_m, "C1: minimum distance between waypoints, metres (default 5; 0 = off)");
+  sub->add_option("--objective", o->objective,
+                  "What to minimise at the coverage kept: gsd-mean (default: mean best GSD of the seen samples), "
+                  "gsd-p95 (its 95th percentile) or height-mean (mean height above the surface)");
   sub->add_option("--target-coverage", p.target_coverage,
-                  "Minimise the mean height subject to coverage >= F (0 < F <= 1); default: maximise coverage");
+                  "Minimise the objective subject to coverage >= F (0 < F <= 1); default: maximise coverage");
   sub->add_option("--coverage-tolerance", p.coverage_tolerance,
                   "Coverage difference counted as equal when lowering heights (fraction, default 0.001)");
   sub->add_option("--max-gsd-ratio", p.max_gsd_ratio, "Keep the worst over the best GSD of seen samples <= K");
+  sub->add_option("--relief-c", p.relief_c_m,
+                  "c of the paper's Algorithm 1: relief allowed over the even ground, metres (default 0.2, Table 4)");
   sub->add_option("--seed", p.seed, "Seed of the multi-start probes (default 1)");
   sub->add_option("--max-evaluations", p.max_evaluations, "Stop after this many coverage evaluations (0 = no limit)");
   sub->add_option("--max-seconds", p.max_seconds, "Stop after this many seconds (0 = no limit)");

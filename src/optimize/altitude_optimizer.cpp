@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "incremental_coverage.hpp"
+#include "incremental_gsd.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/rng.hpp"
@@ -34,6 +35,14 @@ constexpr int kLocalMaxEvals = 8;
 // tolerance, so phase A stops at 4× the tolerance and half the evaluations.
 constexpr int kRaiseLocalMaxEvals = 4;
 constexpr double kRaiseToleranceFactor = 4.0;
+// GSD objectives, phase B: stratified probes over the whole allowed range (the best height need
+// not lie below the current one: a higher waypoint can take over a neighbour's blurry samples),
+// then COBYLA around the best of them. Each evaluation traces the waypoint's whole footprint.
+constexpr int kGsdProbes = 4;
+constexpr int kGsdLocalMaxEvals = 6;
+// A move must lower the objective by this relative amount (fixed-point sums are exact, so this
+// only stops moves that trade nothing).
+constexpr double kGsdImprovement = 1e-9;
 // Waypoints optimised concurrently (a batch holds waypoints whose footprints cannot overlap).
 constexpr std::size_t kMaxBatch = 16;
 // How far down the visiting order a batch looks for compatible waypoints (bounds the O(n²) scan
@@ -112,6 +121,11 @@ class Optimizer {
     const auto& vo = kernel.options();
     monotone_ = !std::isfinite(vo.max_range_m) && !std::isfinite(vo.max_gsd_cm) && vo.max_incidence_deg >= 90.0;
     if (p_.max_gsd_ratio) best_range_.assign(kernel.target().size(), static_cast<float>(kInf));
+    if (p_.objective != Objective::kHeightMean) {
+      std::vector<Vec2> xy(n_);
+      for (std::size_t i = 0; i < n_; ++i) xy[i] = con_.xy(i);
+      gsd_.emplace(kernel, cov_, std::move(xy), p_.objective == Objective::kGsdP95);
+    }
   }
 
   OptimizeResult run(const std::vector<double>& initial_z, const std::vector<std::vector<double>>& references);
@@ -147,6 +161,12 @@ class Optimizer {
   static std::int64_t settle_need(Visit& v);
   void narrow(Visit& v, Phase phase) const;
   Probe evaluate(std::size_t i, const AllowedMap& map, double u, const GsdContext* gsd) const;
+  VisitOutcome visit_objective(std::size_t i, const std::vector<std::uint32_t>& current_set, std::int64_t slack_units,
+                               std::uint64_t salt, const GsdContext* gsd);
+  bool gsd_objective() const { return gsd_.has_value(); }
+  double objective_now() const { return p_.objective == Objective::kGsdP95 ? gsd_->p95_cm() : gsd_->mean_cm(); }
+  void choose_lowering_start(const std::vector<std::vector<double>>& candidates);
+  void verify_incremental();
   void run_phase(Phase phase, int max_sweeps);
   bool budget_spent();
 
@@ -191,6 +211,10 @@ class Optimizer {
   std::vector<double> z_;
   std::vector<char> dirty_;
   std::vector<float> best_range_;  // GSD mode: per-sample best slant range of the plan
+  std::optional<detail::IncrementalGsd> gsd_;  // GSD objectives: per-sample best two GSDs
+  bool gsd_live_ = false;  // gsd_ matches the counts (phase B of a GSD objective)
+  double incremental_error_ = 0.0;
+  std::uint64_t incremental_checks_ = 0;
   std::int64_t floor_units_ = 0;
   mutable std::atomic<std::uint64_t> evaluations_{0}, traces_{0}, rays_{0};
   OptimizeStatus status_ = OptimizeStatus::kConverged;
@@ -332,6 +356,7 @@ void Optimizer::load_state(const std::vector<double>& z) {
   rays_ += cov_.assign(cams);
   ++evaluations_;
   traces_ += n_;
+  if (gsd_live_) gsd_->rebuild(z_);
   if (p_.max_gsd_ratio) {
     std::fill(best_range_.begin(), best_range_.end(), static_cast<float>(kInf));
     for (std::size_t i = 0; i < n_; ++i)
@@ -627,6 +652,133 @@ Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::u
   return out;
 }
 
+// Phase B of a GSD objective: waypoint i's height minimising the plan's objective (exact, from
+// the best-two state) subject to keeping the coverage floor: stratified probes over the whole
+// allowed range, then COBYLA around the best probe. Moves only for a strictly lower objective.
+Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vector<std::uint32_t>& current_set,
+                                                   std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) {
+  VisitOutcome out{false, z_[i]};
+  const AllowedMap map(con_.allowed(i, z_));
+  if (map.empty()) return out;
+  const auto cur_u = map.to_u(z_[i]);
+  if (!cur_u) return out;
+  const std::int64_t need = cov_.fresh_units(current_set) - slack_units;
+  struct Eval {
+    double u, z, objective;
+    bool ok;
+  };
+  auto objective_with = [&](double z, const std::vector<std::uint32_t>& ids) {
+    return p_.objective == Objective::kGsdP95 ? gsd_->p95_with(i, z, current_set, ids)
+                                              : gsd_->mean_with(i, z, current_set, ids);
+  };
+  std::vector<Eval> evals;
+  auto evaluate_at = [&](double u) -> const Eval& {
+    u = std::clamp(u, 0.0, map.length);
+    for (const auto& e : evals)
+      if (std::abs(e.u - u) < 5e-4) return e;
+    const double z = map.to_z(u);
+    std::vector<std::uint32_t> ids;
+    rays_ += kernel_.visible_samples(position(i, z), ids);
+    ++evaluations_;
+    ++traces_;
+    bool ok = cov_.fresh_units(ids) >= need;
+    if (ok && gsd) ok = keeps_gsd(gsd_ratio_with(i, z, ids, *gsd), *gsd);
+    evals.push_back({map.to_u(z).value_or(u), z, objective_with(z, ids), ok});
+    return evals.back();
+  };
+  const double current = objective_with(z_[i], current_set);
+  evals.push_back({*cur_u, z_[i], current, true});
+  Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));
+  for (int k = 0; k < kGsdProbes; ++k) evaluate_at(map.length * (k + rng.uniform01()) / kGsdProbes);
+  auto best_eval = [&]() {
+    const Eval* b = &evals.front();
+    for (const auto& e : evals)
+      if (e.ok && (e.objective < b->objective || (e.objective == b->objective && e.z < b->z))) b = &e;
+    return *b;
+  };
+  const Eval start = best_eval();
+  // COBYLA around the best probe: min objective(u) s.t. need − gain(u) ≤ 0 (a broken GSD ratio
+  // counts as a shortfall).
+  const double step = map.length / kGsdProbes;
+  if (step > p_.height_tolerance_m) {
+    struct Ctx {
+      decltype(evaluate_at)* eval;
+      double scale;
+    } ctx{&evaluate_at, std::max(std::abs(current), 1e-9)};
+    nlopt::opt opt(nlopt::LN_COBYLA, 1);
+    opt.set_lower_bounds(std::vector<double>{std::max(0.0, start.u - step)});
+    opt.set_upper_bounds(std::vector<double>{std::min(map.length, start.u + step)});
+    opt.set_min_objective(
+        [](unsigned, const double* x, double*, void* data) {
+          auto& c = *static_cast<Ctx*>(data);
+          return (*c.eval)(x[0]).objective / c.scale;
+        },
+        &ctx);
+    opt.add_inequality_constraint(
+        [](unsigned, const double* x, double*, void* data) {
+          auto& c = *static_cast<Ctx*>(data);
+          return (*c.eval)(x[0]).ok ? -1.0 : 1.0;
+        },
+        &ctx, 0.0);
+    opt.set_xtol_abs(p_.height_tolerance_m);
+    opt.set_maxeval(kGsdLocalMaxEvals);
+    opt.set_initial_step(std::vector<double>{0.5 * step});
+    std::vector<double> x{start.u};
+    double f = 0.0;
+    try {
+      opt.optimize(x, f);
+    } catch (const std::exception&) {
+      // Roundoff or a failed step: the evaluated heights still hold the answer.
+    }
+  }
+  const Eval best = best_eval();
+  if (!(best.objective < current * (1.0 - kGsdImprovement)) || std::abs(best.z - z_[i]) < 5e-4) return out;
+  out.changed = true;
+  out.z = best.z;
+  return out;
+}
+
+// The full re-evaluation the incremental objective must equal: every waypoint traced afresh and
+// the best GSD of each sample summed from scratch, in the same fixed point.
+void Optimizer::verify_incremental() {
+  const auto& t = kernel_.target();
+  std::vector<std::int64_t> best(t.size(), detail::IncrementalGsd::kNone);
+  for (std::size_t i = 0; i < n_; ++i) {
+    std::vector<std::uint32_t> ids;
+    kernel_.visible_samples(position(i, z_[i]), ids);
+    for (std::uint32_t s : ids) best[s] = std::min(best[s], gsd_->gsd_q(i, z_[i], s));
+  }
+  __int128 sum = 0;
+  std::int64_t units = 0;
+  for (std::size_t s = 0; s < t.size(); ++s)
+    if (best[s] != detail::IncrementalGsd::kNone) {
+      sum += static_cast<__int128>(cov_.units(static_cast<std::uint32_t>(s))) * best[s];
+      units += cov_.units(static_cast<std::uint32_t>(s));
+    }
+  const double full = units > 0 ? static_cast<double>(sum) / static_cast<double>(units) / detail::IncrementalGsd::kQuantaPerCm : 0.0;
+  const double inc = gsd_->mean_cm();
+  incremental_error_ = std::max(incremental_error_, std::abs(inc - full) / std::max(std::abs(full), 1e-300));
+  ++incremental_checks_;
+}
+
+// Phase B of a GSD objective starts from the plan with the lowest objective among the phase A
+// result and the given plans that keep the floor (the input, the references): descent from it
+// then can only end at or below every one of them.
+void Optimizer::choose_lowering_start(const std::vector<std::vector<double>>& candidates) {
+  gsd_live_ = true;
+  gsd_->rebuild(z_);
+  std::vector<double> best_z = z_;
+  double best = objective_now();
+  for (const auto& c : candidates) {
+    if (c.size() != n_ || !con_.check(c).empty()) continue;
+    load_state(c);
+    if (cov_.covered_units() < floor_units_) continue;
+    const double v = objective_now();
+    if (v < best) best = v, best_z = c;
+  }
+  if (best_z != z_) load_state(best_z);
+}
+
 void Optimizer::run_phase(Phase phase, int max_sweeps) {
   std::fill(dirty_.begin(), dirty_.end(), 1);
   for (int sweep = 0; sweep < max_sweeps && !budget_spent(); ++sweep) {
@@ -644,8 +796,12 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
     std::fill(dirty_.begin(), dirty_.end(), 0);
     std::vector<char> done(n_, 0), in_batch(n_, 0);
     bool any_change = false;
-    // GSD mode couples every waypoint through the global ratio: one at a time.
-    const std::size_t batch_cap = p_.max_gsd_ratio ? 1 : kMaxBatch;
+    // GSD-ratio mode couples every waypoint through the global ratio, and the percentile probe
+    // edits the shared histogram: one at a time. The mean is a ratio of sums over disjoint
+    // footprints, so moves that each lower it lower it together (the mediant inequality).
+    const bool by_objective = phase == Phase::kLower && gsd_objective();
+    const std::size_t batch_cap =
+        p_.max_gsd_ratio || (by_objective && p_.objective == Objective::kGsdP95) ? 1 : kMaxBatch;
     std::size_t next = 0;
     while (next < order.size() && !budget_spent()) {
       std::vector<std::uint32_t> batch;
@@ -674,7 +830,8 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
       const std::uint64_t salt = (static_cast<std::uint64_t>(sweeps_) << 1) | (phase == Phase::kLower ? 1u : 0u);
       parallel_for(batch.size(), 1, [&](std::size_t b0, std::size_t b1) {
         for (std::size_t b = b0; b < b1; ++b)
-          outcomes[b] = visit(batch[b], old_sets[b], phase, slack, salt, gctx ? &*gctx : nullptr);
+          outcomes[b] = by_objective ? visit_objective(batch[b], old_sets[b], slack, salt, gctx ? &*gctx : nullptr)
+                                     : visit(batch[b], old_sets[b], phase, slack, salt, gctx ? &*gctx : nullptr);
       });
       std::vector<std::vector<std::uint32_t>> new_sets(batch.size());
       parallel_for(batch.size(), 1, [&](std::size_t b0, std::size_t b1) {
@@ -696,6 +853,15 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
         }
       }
       if (gctx && outcomes[0].changed) gsd_update(batch[0], *gctx);
+      if (gsd_live_) {
+        bool moved = false;
+        for (std::size_t b = 0; b < batch.size(); ++b)
+          if (outcomes[b].changed) {
+            gsd_->move(batch[b], z_[batch[b]], old_sets[b], cov_.visible(batch[b]), z_, conflicts_[batch[b]]);
+            moved = true;
+          }
+        if (moved && p_.verify_incremental) verify_incremental();
+      }
     }
     if (!any_change) break;
   }
@@ -753,12 +919,18 @@ OptimizeResult Optimizer::run(const std::vector<double>& initial_z, const std::v
     floor_units_ = std::min(max_units, std::max(max_units - tau, hard_floor));
   }
   res.floor_coverage = static_cast<double>(floor_units_) / static_cast<double>(total);
+  if (gsd_objective()) {
+    std::vector<std::vector<double>> starts{input};
+    for (const auto& ref : references) starts.push_back(ref);
+    choose_lowering_start(starts);
+  }
   run_phase(Phase::kLower, p_.max_sweeps);
   std::int64_t final_units = cov_.covered_units();
   if (stopped_ && final_units < best_reference_units) {
     // A budget ran out before the search caught up with the input or a reference: the best plan
     // so far is that one.
     z_ = best_reference;
+    gsd_live_ = false;  // the state no longer matches z_
     final_units = best_reference_units;
     res.start = best_reference == input ? "input" : "reference";
   }
@@ -773,6 +945,17 @@ OptimizeResult Optimizer::run(const std::vector<double>& initial_z, const std::v
   res.z = z_;
   res.coverage = static_cast<double>(final_units) / static_cast<double>(total);
   res.mean_height_above_surface_m = mean_height(z_);
+  if (gsd_objective()) {
+    if (!gsd_live_) {
+      gsd_live_ = true;
+      load_state(z_);
+    }
+    res.objective_value = objective_now();
+  } else {
+    res.objective_value = res.mean_height_above_surface_m;
+  }
+  res.incremental_max_rel_error = incremental_error_;
+  res.incremental_checks = incremental_checks_;
   res.evaluations = evaluations_.load();
   res.camera_traces = traces_.load();
   res.rays = rays_.load();

@@ -14,6 +14,21 @@ namespace {
 std::string num(double v) { return fmt::format("{:g}", v); }
 }  // namespace
 
+std::string_view objective_name(Objective o) {
+  switch (o) {
+    case Objective::kGsdMean: return "gsd-mean";
+    case Objective::kGsdP95: return "gsd-p95";
+    case Objective::kHeightMean: return "height-mean";
+  }
+  return "unknown";
+}
+
+Objective parse_objective(std::string_view name) {
+  for (Objective o : {Objective::kGsdMean, Objective::kGsdP95, Objective::kHeightMean})
+    if (name == objective_name(o)) return o;
+  throw_usage_error("--objective must be gsd-mean, gsd-p95 or height-mean (got \"" + std::string(name) + "\")");
+}
+
 void AltitudeParams::validate() const {
   if (!std::isfinite(zmin_m)) throw_usage_error("--zmin must be a finite number of metres");
   if (!std::isfinite(zmax_m)) throw_usage_error("--zmax must be a finite number of metres");
@@ -34,6 +49,8 @@ void AltitudeParams::validate() const {
   if (!(height_tolerance_m > 0.0 && std::isfinite(height_tolerance_m)))
     throw_usage_error("--height-tolerance must be a positive number of metres");
   if (!(max_seconds >= 0.0)) throw_usage_error("--max-seconds must be 0 (no limit) or positive");
+  if (!(relief_c_m >= 0.0 && std::isfinite(relief_c_m)))
+    throw_usage_error("--relief-c must be a non-negative number of metres (got " + num(relief_c_m) + ")");
   if (max_sweeps < 1) throw_usage_error("--max-sweeps must be at least 1");
 }
 

@@ -1,23 +1,39 @@
 #include "vantage/optimize/altitude_study.hpp"
 
+#include <algorithm>
+
 namespace vantage::optimize {
 
 namespace {
 
+// The uniform baseline is held to the coverage the optimizer had to keep: the target when one is
+// given and reached, else the optimum's coverage.
+double uniform_goal(const AltitudeConstraints& constraints, const AltitudeStudy& s) {
+  const auto& t = constraints.params().target_coverage;
+  return t ? std::min(*t, s.after.coverage) : s.after.coverage;
+}
+
 void evaluate_baselines(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints, AltitudeStudy& s) {
-  s.uniform = uniform_baseline(kernel, constraints, s.after.coverage);
+  s.uniform = uniform_baseline(kernel, constraints, uniform_goal(constraints, s), constraints.params().objective);
   s.uniform_eval = evaluate_plan(kernel, constraints, s.uniform.z);
 }
 
-// The uniform height may overshoot the optimum's coverage by one step of its coverage curve:
-// then the optimizer runs again with that plan as one to reach, and its run is kept when it
-// covers at least as much.
+// The uniform height may overshoot the optimum's coverage by one step of its coverage curve, or
+// (GSD objectives) reach a lower objective at the coverage kept: then the optimizer runs again
+// with that plan as one to reach (and, for a GSD objective, as a start of phase B), and its run
+// is kept when it covers at least as much and is no worse on the objective.
 void retry_against_uniform(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints, AltitudeStudy& s) {
-  if (!(s.uniform_eval.coverage > s.after.coverage) || s.uniform_eval.violations != 0) return;
+  if (s.uniform_eval.violations != 0) return;
+  const Objective obj = constraints.params().objective;
+  const bool more_coverage = s.uniform_eval.coverage > s.after.coverage;
+  const bool better_objective = obj != Objective::kHeightMean && s.uniform_eval.coverage >= uniform_goal(constraints, s) &&
+                                objective_value(s.uniform_eval, obj) < objective_value(s.after, obj);
+  if (!more_coverage && !better_objective) return;
   OptimizeResult again = optimize_altitudes(kernel, constraints, s.z_before, {s.paper.z, s.uniform.z});
   ++s.runs;
   PlanEvaluation again_eval = evaluate_plan(kernel, constraints, again.z);
-  if (again_eval.coverage < s.after.coverage) return;
+  if (again_eval.coverage < s.after.coverage && !better_objective) return;
+  if (better_objective && objective_value(again_eval, obj) > objective_value(s.after, obj)) return;
   again.evaluations += s.result.evaluations;
   again.seconds += s.result.seconds;
   s.result = std::move(again);

@@ -195,13 +195,52 @@ double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeCon
   return z;
 }
 
-// Coarse levels of the uniform search before bisection.
+// Coarse levels of the uniform search before bisection, and of the objective search above it.
 constexpr int kUniformLevels = 8;
+// Golden-section steps of the uniform objective search: the bracket shrinks to 0.618^8 ≈ 2 %
+// of a level's spacing.
+constexpr int kUniformGoldenSteps = 8;
+
+// From the lowest height that keeps the target up to h_hi: the common height with the least
+// objective among those keeping the target (levels, then golden section around the best).
+template <class Plan>
+void search_uniform_objective(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& con, const Plan& plan,
+                              double goal, double h_hi, Objective objective, UniformBaseline& out) {
+  auto value_at = [&](double h) {
+    ++out.evaluations;
+    const PlanEvaluation e = evaluate_plan(kernel, con, plan(h));
+    return e.coverage >= goal ? objective_value(e, objective) : INFINITY;
+  };
+  const double h0 = out.height_m;
+  std::vector<double> hs, vs;
+  for (int k = 0; k < kUniformLevels; ++k) {
+    hs.push_back(h0 + (h_hi - h0) * k / (kUniformLevels - 1));
+    vs.push_back(value_at(hs.back()));
+  }
+  const auto kb = static_cast<std::size_t>(std::min_element(vs.begin(), vs.end()) - vs.begin());
+  double best_h = hs[kb], best_v = vs[kb];
+  double a = hs[kb == 0 ? 0 : kb - 1], b = hs[std::min(kb + 1, hs.size() - 1)];
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = value_at(x1), f2 = value_at(x2);
+  for (int k = 0; k < kUniformGoldenSteps && b - a > 1e-3; ++k) {
+    if (f1 <= f2) {
+      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = value_at(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = value_at(x2);
+    }
+    if (f1 < best_v) best_v = f1, best_h = x1;
+    if (f2 < best_v) best_v = f2, best_h = x2;
+  }
+  if (!std::isfinite(best_v)) return;
+  out.height_m = best_h;
+  ++out.evaluations;
+  out.coverage = evaluate_plan(kernel, con, plan(best_h)).coverage;
+}
 
 }  // namespace
 
 UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& con,
-                                 double target_coverage, double tolerance_m) {
+                                 double target_coverage, Objective objective, double tolerance_m) {
   const auto& p = con.params();
   const std::size_t n = con.size();
   double h_lo = p.zmin_m, h_hi = p.zmax_m;
@@ -258,7 +297,10 @@ UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const
     out.coverage = found_cov;
     out.reached = true;
   }
+  out.lowest_height_m = out.height_m;
+  if (out.reached && objective != Objective::kHeightMean) search_uniform_objective(kernel, con, plan, goal, h_hi, objective, out);
   out.z = plan(out.height_m);
+  out.objective = objective_value(evaluate_plan(kernel, con, out.z), objective);
   return out;
 }
 

@@ -12,6 +12,15 @@ std::vector<Vec3> plan_positions(const AltitudeConstraints& constraints, const s
   return p;
 }
 
+double objective_value(const PlanEvaluation& e, Objective objective) {
+  switch (objective) {
+    case Objective::kGsdMean: return e.mean_gsd_cm;
+    case Objective::kGsdP95: return e.gsd_p95_cm;
+    case Objective::kHeightMean: return e.mean_height_above_surface_m;
+  }
+  return e.mean_gsd_cm;
+}
+
 PlanEvaluation evaluate_plan(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints,
                              const std::vector<double>& z) {
   PlanEvaluation e;
@@ -21,6 +30,9 @@ PlanEvaluation evaluate_plan(const coverage::VisibilityKernel& kernel, const Alt
   e.covered_area_m2 = m.covered_area_m2;
   e.target_area_m2 = m.target_area_m2;
   e.mean_gsd_cm = m.gsd_mean_cm;
+  e.gsd_p50_cm = m.gsd_median_cm;
+  e.gsd_p95_cm = m.gsd_p95_cm;
+  e.gsd_max_cm = m.gsd_max_cm;
   e.gsd_ratio = m.gsd_min_cm > 0.0 ? m.gsd_max_cm / m.gsd_min_cm : 0.0;
   double sum = 0.0, mx = -INFINITY;
   for (std::size_t i = 0; i < constraints.size(); ++i) {

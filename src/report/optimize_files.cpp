@@ -6,6 +6,7 @@
 
 #include "vantage/io/waypoints_csv.hpp"
 #include "vantage/report/georaster.hpp"
+#include "vantage/report/gsd_map.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/text.hpp"
 
@@ -37,6 +38,25 @@ void write_heatmap(const std::string& path, const OptimizeFiles& f, const optimi
   write_coverage_heatmap(path, hm);
 }
 
+// Both GSD maps on one colour scale, so that a cell's colour compares the plans.
+void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f) {
+  const auto& s = *f.study;
+  const auto [lo, hi] = gsd_scale({&s.before.result.best_gsd_cm, &s.after.result.best_gsd_cm});
+  auto one = [&](const char* name, const optimize::PlanEvaluation& e, const std::vector<double>& z, const char* label) {
+    GsdMapInput in;
+    in.target = f.target;
+    in.best_gsd_cm = e.result.best_gsd_cm;
+    in.waypoints = optimize::plan_positions(*f.constraints, z);
+    in.title = fmt::format("{} - {}: best GSD mean {:.2f} cm, p95 {:.2f} cm, worst/best {:.1f}, coverage {}", f.site->label,
+                           label, e.mean_gsd_cm, e.gsd_p95_cm, e.gsd_ratio, percent_text(e.coverage));
+    in.scale_lo_cm = lo;
+    in.scale_hi_cm = hi;
+    write_gsd_map(out.path(name), in);
+  };
+  one("gsd_before.png", s.before, s.z_before, "before");
+  one("gsd_after.png", s.after, s.result.z, "after optimize");
+}
+
 }  // namespace
 
 std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& f) {
@@ -49,6 +69,7 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   if (f.hillshade) shading = hillshade(*f.target);
   write_heatmap(out.path("before.png"), f, s.before, s.z_before, "before", shading);
   write_heatmap(out.path("after.png"), f, s.after, s.result.z, "after optimize", shading);
+  write_gsd_maps(out, f);
   OptimizeContext ctx = f.context;
   ctx.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.started).count();
   write_optimize_json(out.path("optimize.json"), s, *f.constraints, ctx);

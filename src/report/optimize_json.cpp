@@ -1,5 +1,6 @@
 #include "vantage/report/optimize_json.hpp"
 
+#include <cmath>
 #include <map>
 
 #include "json_file.hpp"
@@ -11,14 +12,37 @@ using nlohmann::ordered_json;
 
 namespace {
 
+using F = PlanFigures;
+const std::vector<detail::Key<F>> kFigureKeys = {
+    {"coverage", &F::coverage},
+    {"covered_area_m2", &F::covered_area_m2},
+    {"mean_height_above_surface_m", &F::mean_height_above_surface_m},
+    {"max_height_above_surface_m", &F::max_height_above_surface_m},
+    {"mean_gsd_cm", &F::mean_gsd_cm},
+    {"gsd_ratio", &F::gsd_ratio},
+    {"constraint_violations", &F::constraint_violations},
+};
+// The gsd_cm object: numbers only (the generic Key table's string members trip GCC 12's
+// maybe-uninitialized analysis on this all-double record).
+using G = GsdFigures;
+const std::vector<std::pair<const char*, double G::*>> kGsdKeys = {
+    {"mean", &G::mean}, {"p50", &G::p50}, {"p95", &G::p95}, {"max", &G::max}};
+
 ordered_json figures_json(const optimize::PlanEvaluation& e) {
-  return {{"coverage", e.coverage},
-          {"covered_area_m2", e.covered_area_m2},
-          {"mean_height_above_surface_m", e.mean_height_above_surface_m},
-          {"max_height_above_surface_m", e.max_height_above_surface_m},
-          {"mean_gsd_cm", e.mean_gsd_cm},
-          {"gsd_ratio", e.gsd_ratio},
-          {"constraint_violations", e.violations}};
+  const PlanFigures f = plan_figures(e);
+  ordered_json j = ordered_json::object(), g = ordered_json::object();
+  detail::put_keys(j, f, kFigureKeys);
+  for (const auto& [name, m] : kGsdKeys) g[name] = f.gsd_cm.*m;
+  j["gsd_cm"] = g;
+  return j;
+}
+
+PlanFigures figures_from_json(const json& j, const std::string& path) {
+  PlanFigures f;
+  detail::get_keys(j, f, kFigureKeys, path);
+  if (j.contains("gsd_cm"))
+    for (const auto& [name, m] : kGsdKeys) f.gsd_cm.*m = detail::field(j["gsd_cm"], name, f.gsd_cm.*m, path);
+  return f;
 }
 
 const char* violation_kind_name(optimize::Violation::Kind k) {
@@ -40,6 +64,8 @@ ordered_json parameters_json(const OptimizeContext& c) {
           {"separation_m", p.separation_m},
           {"target_coverage", p.target_coverage ? ordered_json(*p.target_coverage) : ordered_json(nullptr)},
           {"max_gsd_ratio", p.max_gsd_ratio ? ordered_json(*p.max_gsd_ratio) : ordered_json(nullptr)},
+          {"max_gsd_cm", std::isfinite(c.max_gsd_cm) ? ordered_json(c.max_gsd_cm) : ordered_json(nullptr)},
+          {"relief_c_m", p.relief_c_m},
           {"coverage_tolerance", p.coverage_tolerance},
           {"height_tolerance_m", p.height_tolerance_m},
           {"seed", p.seed},
@@ -52,6 +78,7 @@ ordered_json parameters_json(const OptimizeContext& c) {
 ordered_json baselines_json(const optimize::AltitudeStudy& s) {
   ordered_json uj = figures_json(s.uniform_eval);
   uj["height_m"] = s.uniform.height_m;
+  uj["lowest_height_m"] = s.uniform.lowest_height_m;
   uj["reached"] = s.uniform.reached;
   uj["evaluations"] = s.uniform.evaluations;
   ordered_json pj = figures_json(s.paper_eval);
@@ -96,24 +123,20 @@ ordered_json violations_json(const std::vector<optimize::Violation>& vs) {
   return a;
 }
 
-using F = PlanFigures;
-const std::vector<detail::Key<F>> kFigureKeys = {
-    {"coverage", &F::coverage},
-    {"covered_area_m2", &F::covered_area_m2},
-    {"mean_height_above_surface_m", &F::mean_height_above_surface_m},
-    {"max_height_above_surface_m", &F::max_height_above_surface_m},
-    {"mean_gsd_cm", &F::mean_gsd_cm},
-    {"gsd_ratio", &F::gsd_ratio},
-    {"constraint_violations", &F::constraint_violations},
-};
+}  // namespace
 
-PlanFigures figures_from_json(const json& j, const std::string& path) {
-  PlanFigures f;
-  detail::get_keys(j, f, kFigureKeys, path);
+PlanFigures plan_figures(const optimize::PlanEvaluation& e) {
+  PlanFigures f{};
+  f.coverage = e.coverage;
+  f.covered_area_m2 = e.covered_area_m2;
+  f.mean_height_above_surface_m = e.mean_height_above_surface_m;
+  f.max_height_above_surface_m = e.max_height_above_surface_m;
+  f.mean_gsd_cm = e.mean_gsd_cm;
+  f.gsd_ratio = e.gsd_ratio;
+  f.constraint_violations = e.violations;
+  f.gsd_cm = {e.mean_gsd_cm, e.gsd_p50_cm, e.gsd_p95_cm, e.gsd_max_cm};
   return f;
 }
-
-}  // namespace
 
 void write_optimize_json(const std::string& path, const optimize::AltitudeStudy& s,
                          const optimize::AltitudeConstraints& constraints, const OptimizeContext& c) {
@@ -121,6 +144,8 @@ void write_optimize_json(const std::string& path, const optimize::AltitudeStudy&
   ordered_json j;
   j["inputs"] = c.inputs;
   j["status"] = std::string(optimize::status_name(r.status));
+  j["objective"] = std::string(optimize::objective_name(c.params.objective));
+  j["objective_value"] = r.objective_value;
   j["parameters"] = parameters_json(c);
   j["target_area_m2"] = s.before.target_area_m2;
   j["samples"] = c.samples;
@@ -150,6 +175,7 @@ OptimizeSummary read_optimize_json(const std::string& path) {
   using detail::field;
   OptimizeSummary s;
   s.status = field(j, "status", s.status, path);
+  s.objective = field(j, "objective", s.objective, path);
   if (j.contains("before")) s.before = figures_from_json(j["before"], path);
   if (j.contains("after")) s.after = figures_from_json(j["after"], path);
   if (j.contains("baselines") && j["baselines"].is_object())

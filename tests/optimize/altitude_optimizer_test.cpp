@@ -93,7 +93,7 @@ optimize::OptimizeResult expect_must_shows(const World& w, const AltitudeConstra
   const auto pe = optimize::evaluate_plan(*w.kernel, c, paper.z);
   const auto res = optimize::optimize_altitudes(*w.kernel, c, z0, {paper.z});
   const auto after = optimize::evaluate_plan(*w.kernel, c, res.z);
-  const auto uni = optimize::uniform_baseline(*w.kernel, c, after.coverage);
+  const auto uni = optimize::uniform_baseline(*w.kernel, c, after.coverage, optimize::Objective::kHeightMean);
   const auto ue = optimize::evaluate_plan(*w.kernel, c, uni.z);
   std::printf("%s: before %.4f (%.1f m), after %.4f (%.1f m), paper %.4f (%.1f m), uniform %.4f (%.1f m); %llu evals\n",
               name, before.coverage, before.mean_height_above_surface_m, after.coverage, after.mean_height_above_surface_m,
@@ -134,7 +134,7 @@ TEST(OptimizePlane, SquareLatticeReachesFullCoverageAtTheEq3Height) {
     EXPECT_LE(z, h_star + p.height_tolerance_m);
   }
   // The uniform baseline finds the same height by bisection.
-  const auto uni = optimize::uniform_baseline(*w->kernel, c, 1.0);
+  const auto uni = optimize::uniform_baseline(*w->kernel, c, 1.0, optimize::Objective::kHeightMean);
   EXPECT_TRUE(uni.reached);
   EXPECT_NEAR(uni.height_m, h_star, 0.1 + 1e-3);
   // Default objective: coverage within τ = 0.1 % of the best, then lower; never lower than

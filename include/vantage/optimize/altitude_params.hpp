@@ -1,10 +1,25 @@
 #pragma once
 /// Parameters of the altitude optimizer: the bounds and safety margins of the paper's eq. 2 and 4,
-/// the objective's tolerance and the search budget. Units are metres unless a name says otherwise.
+/// the objective, its tolerance and the search budget. Units are metres unless a name says otherwise.
 #include <cstdint>
 #include <optional>
+#include <string_view>
 
 namespace vantage::optimize {
+
+/// What phase B minimises among plans that keep the coverage floor (issue 10). GSD is each
+/// sample's best ground sample distance over the waypoints that see it (the resolution the
+/// survey delivers there); the height is a proxy for it with a degenerate optimum (a few
+/// waypoints very low, the rest at the ceiling).
+enum class Objective {
+  kGsdMean,     ///< area-weighted mean of the seen samples' best GSD (default)
+  kGsdP95,      ///< area-weighted 95th percentile of the seen samples' best GSD
+  kHeightMean,  ///< mean height above the surface over the waypoints (the paper's comparison)
+};
+/// "gsd-mean", "gsd-p95", "height-mean".
+std::string_view objective_name(Objective o);
+/// The Objective of a name objective_name gives; throws a usage error naming --objective otherwise.
+Objective parse_objective(std::string_view name);
 
 struct AltitudeParams {
   /// Zmin ≤ z ≤ Zmax (eq. 2), metres above the top surface under each waypoint, or local z with
@@ -36,6 +51,15 @@ struct AltitudeParams {
   /// of waypoints, so a run may exceed them by one group; the result is the best plan so far.
   std::uint64_t max_evaluations = 0;
   double max_seconds = 0.0;
+  /// --objective: what phase B minimises (see Objective).
+  Objective objective = Objective::kGsdMean;
+  /// --relief-c: c of the paper's Algorithm 1, lines 11–15, the relief allowed over the even
+  /// ground (Table 4: 0.2 m), for the paper_rule baseline.
+  double relief_c_m = 0.2;
+  /// Tests: after every accepted move of phase B, re-trace the whole plan and compare the
+  /// incremental objective with it (OptimizeResult::incremental_max_rel_error). Costs one full
+  /// trace per move.
+  bool verify_incremental = false;
   /// Rounds of each phase over the waypoints; later rounds revisit only waypoints whose
   /// neighbours moved.
   int max_sweeps = 3;

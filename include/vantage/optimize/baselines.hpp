@@ -10,6 +10,7 @@
 #include "vantage/coverage/target.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/optimize/altitude_constraints.hpp"
+#include "vantage/optimize/altitude_params.hpp"
 
 namespace vantage::optimize {
 
@@ -17,18 +18,24 @@ struct UniformBaseline {
   double height_m = 0.0;   ///< the common height above the surface under each waypoint (m)
   std::vector<double> z;   ///< local z per waypoint (m), whole millimetres
   double coverage = 0.0;   ///< measured coverage of z, 0..1
+  double objective = 0.0;  ///< the objective of z, as evaluate_plan measures it
+  double lowest_height_m = 0.0;  ///< the lowest common height that reaches the target
   bool reached = false;    ///< false: no height in range reaches the target; z is the best found
   std::uint64_t evaluations = 0;  ///< whole-plan traces done by the search
 };
 
-/// The lowest common height h above the surface (z_i = surface_i + h, h in [Zmin, Zmax]; with
+/// One common height h above the surface (z_i = surface_i + h, h in [Zmin, Zmax]; with
 /// --absolute, z_i = clamp(surface_i + h, Zmin, Zmax)) whose measured coverage is at least
-/// `target_coverage`: 8 levels over the range, then bisection to `tolerance_m` between the last
-/// level below the target and the first one above (coverage is taken as non-decreasing in h
-/// there). Each evaluation is one kernel.accumulate. Clearance and separation are not imposed
+/// `target_coverage` and whose `objective` is lowest. First the lowest such height: 8 levels
+/// over the range, then bisection to `tolerance_m` between the last level below the target and
+/// the first one above (coverage is taken as non-decreasing in h there). For the height
+/// objective that is the answer; for a GSD objective (which need not grow with h: a higher
+/// camera sees steep and hidden samples closer than its neighbours did) 8 more levels from it to
+/// the top, then golden-section search around the best of them, among heights that keep the
+/// target. Each evaluation is one kernel.accumulate. Clearance and separation are not imposed
 /// (one common height cannot dodge a wall); AltitudeConstraints::check reports what it breaks.
 UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints,
-                                 double target_coverage, double tolerance_m = 0.1);
+                                 double target_coverage, Objective objective, double tolerance_m = 0.1);
 
 /// How the paper's rule set one waypoint's altitude.
 struct PaperRuleWaypoint {

@@ -16,6 +16,9 @@ struct PlanEvaluation {
   double mean_height_above_surface_m = 0.0;  ///< over waypoints, z − top surface under each
   double max_height_above_surface_m = 0.0;
   double mean_gsd_cm = 0.0;      ///< mean over seen samples of their best GSD (0 when none)
+  double gsd_p50_cm = 0.0;       ///< median, 95th percentile and maximum of the same (cm), as the audit
+  double gsd_p95_cm = 0.0;
+  double gsd_max_cm = 0.0;
   double gsd_ratio = 0.0;        ///< worst / best of the per-sample best GSD (0 when none seen)
   std::size_t violations = 0;    ///< constraints broken (AltitudeConstraints::check)
   coverage::CoverageResult result;  ///< per-sample counts, for heatmaps
@@ -25,6 +28,10 @@ struct PlanEvaluation {
 /// kernel's sample blocks; identical on any thread count.
 PlanEvaluation evaluate_plan(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints,
                              const std::vector<double>& z);
+
+/// The value of `objective` for an evaluated plan: mean_gsd_cm, gsd_p95_cm or
+/// mean_height_above_surface_m (as the audit measures them).
+double objective_value(const PlanEvaluation& e, Objective objective);
 
 /// Waypoint positions (x, y from the constraints, z given), local frame.
 std::vector<Vec3> plan_positions(const AltitudeConstraints& constraints, const std::vector<double>& z);

@@ -1,6 +1,7 @@
 #pragma once
 /// The files of `vantage optimize`: optimized.csv, the optimized plan in the input's format,
-/// before.png / after.png and optimize.json.
+/// before.png / after.png (coverage), gsd_before.png / gsd_after.png (best GSD, one colour scale)
+/// and optimize.json.
 #include <chrono>
 #include <string>
 

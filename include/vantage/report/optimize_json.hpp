@@ -1,6 +1,7 @@
 #pragma once
 /// optimize.json, the result of `vantage optimize`: its one writer (from the library's study)
 /// and its one reader (the figures `vantage report` shows). Keys in the README.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -18,6 +19,7 @@ struct OptimizeContext {
   double fov_deg = 90.0;
   double resolution_m = 0.0;
   std::size_t samples = 0;
+  double max_gsd_cm = INFINITY;  ///< --max-gsd: coverage counted at this GSD or finer (inf: off)
   int threads = 0;
   double total_seconds = 0.0;
 };
@@ -26,16 +28,26 @@ struct OptimizeContext {
 void write_optimize_json(const std::string& path, const optimize::AltitudeStudy& study,
                          const optimize::AltitudeConstraints& constraints, const OptimizeContext& context);
 
+/// The seen samples' best GSD (cm) of one plan: optimize.json's `gsd_cm` object.
+struct GsdFigures {
+  double mean = 0.0, p50 = 0.0, p95 = 0.0, max = 0.0;
+};
+
 /// One plan's figures (before, after, a baseline).
 struct PlanFigures {
   double coverage = 0.0, covered_area_m2 = 0.0;
   double mean_height_above_surface_m = 0.0, max_height_above_surface_m = 0.0;
-  double mean_gsd_cm = 0.0, gsd_ratio = 0.0;
+  double mean_gsd_cm = 0.0, gsd_ratio = 0.0;  ///< gsd_ratio: worst over best of the seen samples' best GSD
   std::size_t constraint_violations = 0;
+  GsdFigures gsd_cm;
 };
+
+/// The figures optimize.json holds for an evaluated plan.
+PlanFigures plan_figures(const optimize::PlanEvaluation& e);
 
 struct OptimizeSummary {
   std::string status;
+  std::string objective;  ///< "gsd-mean", "gsd-p95", "height-mean" (empty in files before issue 10)
   PlanFigures before, after;
   std::vector<std::pair<std::string, PlanFigures>> baselines;  ///< "uniform", "paper_rule"
   std::uint64_t evaluations = 0;

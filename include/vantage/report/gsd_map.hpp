@@ -1,0 +1,31 @@
+#pragma once
+/// GSD maps as PNG (OpenCV): each raster cell coloured by the best GSD it is seen at, on a colour
+/// scale the caller fixes so that two maps (before / after) can be compared cell by cell.
+#include <string>
+#include <vector>
+
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/target.hpp"
+
+namespace vantage::report {
+
+struct GsdMapInput {
+  const coverage::Target* target = nullptr;  ///< must be a raster target
+  std::vector<float> best_gsd_cm;            ///< per sample; inf = never seen (size = target samples)
+  std::vector<Vec3> waypoints;               ///< drawn as dots
+  std::string title;
+  double scale_lo_cm = 0.0, scale_hi_cm = 1.0;  ///< the colour bar's range; values outside are clamped
+  int long_side_px = 1000;                   ///< map size (long side), ≥ 200
+};
+
+/// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile
+/// value over all of them (a few very oblique samples would otherwise flatten the scale).
+/// O(samples log samples). Returns {0, 1} when nothing is seen.
+std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>& best_gsd_cm);
+
+/// Renders the map with a colour bar in cm, never-seen cells magenta, cells without a target
+/// grey, and writes PNG atomically. Throws vantage::Error (kUsage for a non-raster target or a
+/// size mismatch, kIo when the file cannot be written). O(pixels + samples).
+void write_gsd_map(const std::string& path, const GsdMapInput& input);
+
+}  // namespace vantage::report

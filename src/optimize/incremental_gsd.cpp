@@ -1,0 +1,190 @@
+#include "incremental_gsd.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vantage::optimize::detail {
+
+namespace {
+// Histogram bins for the percentile: relative width 1e-4 from 1e-3 cm up, 2^18 of them (to
+// about 10^8 cm): the percentile is then known to 0.01 %.
+constexpr double kBinWidth = 1e-4;
+constexpr double kBinFloorCm = 1e-3;
+constexpr int kBins = 1 << 18;
+}  // namespace
+
+IncrementalGsd::IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov,
+                               std::vector<Vec2> xy, bool percentile)
+    : kernel_(kernel), cov_(cov), xy_(std::move(xy)), percentile_(percentile) {
+  const std::size_t n = kernel.target().size();
+  q1_.assign(n, kNone), q2_.assign(n, kNone);
+  o1_.assign(n, kNoCamera), o2_.assign(n, kNoCamera);
+  flag_.assign(n, 0);
+  if (percentile_) tree_.assign(kBins + 1, 0);
+}
+
+std::int64_t IncrementalGsd::gsd_q(std::size_t camera, double z, std::uint32_t s) const {
+  const auto& t = kernel_.target();
+  const double dx = xy_[camera].x() - t.x[s], dy = xy_[camera].y() - t.y[s], dz = z - t.z[s];
+  return std::llround(kernel_.options().optics.gsd_cm(std::sqrt(dx * dx + dy * dy + dz * dz)) * kQuantaPerCm);
+}
+
+int IncrementalGsd::bin(std::int64_t q) const {
+  const double cm = static_cast<double>(q) / kQuantaPerCm;
+  const double b = std::floor(std::log(std::max(cm, kBinFloorCm) / kBinFloorCm) / std::log1p(kBinWidth));
+  return static_cast<int>(std::clamp(b, 0.0, static_cast<double>(kBins - 1)));
+}
+
+void IncrementalGsd::fenwick_add(int b, std::int64_t w) {
+  for (int k = b + 1; k <= kBins; k += k & -k) tree_[static_cast<std::size_t>(k)] += w;
+}
+
+// The first bin whose cumulative weight reaches ⌈fraction · total⌉ (the sorted-list rule of the
+// audit's p95 for equal areas), returned as its upper edge.
+double IncrementalGsd::fenwick_quantile(std::int64_t total_units, double fraction) const {
+  if (total_units <= 0) return 0.0;
+  const auto goal = static_cast<std::int64_t>(std::ceil(fraction * static_cast<double>(total_units) - 1e-9));
+  int pos = 0;
+  std::int64_t acc = 0;
+  for (int step = kBins; step > 0; step >>= 1) {
+    const int nxt = pos + step;
+    if (nxt <= kBins && acc + tree_[static_cast<std::size_t>(nxt)] < goal) {
+      pos = nxt;
+      acc += tree_[static_cast<std::size_t>(nxt)];
+    }
+  }
+  // pos is the count of bins whose cumulative weight stays below the goal: bin `pos` reaches it.
+  return kBinFloorCm * std::exp(std::log1p(kBinWidth) * (pos + 1));
+}
+
+double IncrementalGsd::p95_cm() const { return percentile_ ? fenwick_quantile(units_, 0.95) : 0.0; }
+
+void IncrementalGsd::push(std::uint32_t s, std::uint32_t camera, std::int64_t q) {
+  // Ties go to the lower camera index, so the state does not depend on the order of pushes.
+  auto before = [](std::int64_t qa, std::uint32_t ca, std::int64_t qb, std::uint32_t cb) {
+    return qa < qb || (qa == qb && ca < cb);
+  };
+  if (before(q, camera, q1_[s], o1_[s])) {
+    q2_[s] = q1_[s], o2_[s] = o1_[s];
+    q1_[s] = q, o1_[s] = camera;
+  } else if (before(q, camera, q2_[s], o2_[s])) {
+    q2_[s] = q, o2_[s] = camera;
+  }
+}
+
+template <class F>
+void IncrementalGsd::for_union(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b, F&& f) {
+  std::size_t x = 0, y = 0;
+  while (x < a.size() || y < b.size()) {
+    if (y == b.size() || (x < a.size() && a[x] < b[y])) {
+      f(a[x++], false);
+    } else if (x == a.size() || b[y] < a[x]) {
+      f(b[y++], true);
+    } else {
+      f(a[x], true);
+      ++x, ++y;
+    }
+  }
+}
+
+void IncrementalGsd::rebuild(const std::vector<double>& z) {
+  std::fill(q1_.begin(), q1_.end(), kNone), std::fill(q2_.begin(), q2_.end(), kNone);
+  std::fill(o1_.begin(), o1_.end(), kNoCamera), std::fill(o2_.begin(), o2_.end(), kNoCamera);
+  for (std::size_t c = 0; c < xy_.size(); ++c)
+    for (std::uint32_t s : cov_.visible(c)) push(s, static_cast<std::uint32_t>(c), gsd_q(c, z[c], s));
+  sum_ = 0, units_ = 0;
+  if (percentile_) std::fill(tree_.begin(), tree_.end(), 0);
+  for (std::size_t s = 0; s < q1_.size(); ++s) {
+    if (q1_[s] == kNone) continue;
+    const std::int64_t u = cov_.units(static_cast<std::uint32_t>(s));
+    sum_ += static_cast<__int128>(u) * q1_[s];
+    units_ += u;
+    if (percentile_) fenwick_add(bin(q1_[s]), u);
+  }
+}
+
+double IncrementalGsd::mean_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                                 const std::vector<std::uint32_t>& ids) const {
+  __int128 sum = sum_;
+  std::int64_t units = units_;
+  for_union(old_ids, ids, [&](std::uint32_t s, bool in_new) {
+    const std::int64_t others = o1_[s] == i ? q2_[s] : q1_[s];
+    const std::int64_t now = in_new ? std::min(others, gsd_q(i, z, s)) : others;
+    if (now == q1_[s]) return;
+    const std::int64_t u = cov_.units(s);
+    if (q1_[s] != kNone) sum -= static_cast<__int128>(u) * q1_[s], units -= u;
+    if (now != kNone) sum += static_cast<__int128>(u) * now, units += u;
+  });
+  return mean_of(sum, units);
+}
+
+double IncrementalGsd::p95_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                                const std::vector<std::uint32_t>& ids) {
+  std::int64_t units = units_;
+  struct Change {
+    int from, to;
+    std::int64_t u;
+  };
+  std::vector<Change> changes;
+  for_union(old_ids, ids, [&](std::uint32_t s, bool in_new) {
+    const std::int64_t others = o1_[s] == i ? q2_[s] : q1_[s];
+    const std::int64_t now = in_new ? std::min(others, gsd_q(i, z, s)) : others;
+    if (now == q1_[s]) return;
+    const std::int64_t u = cov_.units(s);
+    const int from = q1_[s] == kNone ? -1 : bin(q1_[s]), to = now == kNone ? -1 : bin(now);
+    if (from >= 0) units -= u;
+    if (to >= 0) units += u;
+    if (from != to) changes.push_back({from, to, u});
+  });
+  for (const auto& c : changes) {
+    if (c.from >= 0) fenwick_add(c.from, -c.u);
+    if (c.to >= 0) fenwick_add(c.to, c.u);
+  }
+  const double p = fenwick_quantile(units, 0.95);
+  for (const auto& c : changes) {
+    if (c.from >= 0) fenwick_add(c.from, c.u);
+    if (c.to >= 0) fenwick_add(c.to, -c.u);
+  }
+  return p;
+}
+
+void IncrementalGsd::move(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                          const std::vector<std::uint32_t>& ids, const std::vector<double>& z_all,
+                          const std::vector<std::uint32_t>& neighbours) {
+  const auto cam = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> touched;
+  for_union(old_ids, ids, [&](std::uint32_t s, bool) { touched.push_back(s); });
+  std::vector<std::int64_t> before(touched.size());
+  for (std::size_t k = 0; k < touched.size(); ++k) before[k] = q1_[touched[k]];
+  // Samples whose best two held i lose their second best: they are rebuilt from the neighbours.
+  bool any = false;
+  for (std::uint32_t s : touched)
+    if (o1_[s] == cam || o2_[s] == cam) {
+      flag_[s] = 1, any = true;
+      q1_[s] = q2_[s] = kNone, o1_[s] = o2_[s] = kNoCamera;
+    }
+  if (any)
+    for (std::uint32_t j : neighbours) {
+      if (j == cam) continue;
+      for (std::uint32_t s : cov_.visible(j))
+        if (flag_[s]) push(s, j, gsd_q(j, z_all[j], s));
+    }
+  for (std::uint32_t s : ids) push(s, cam, gsd_q(i, z, s));
+  for (std::size_t k = 0; k < touched.size(); ++k) {
+    const std::uint32_t s = touched[k];
+    flag_[s] = 0;
+    const std::int64_t a = before[k], b = q1_[s];
+    if (a == b) continue;
+    const std::int64_t u = cov_.units(s);
+    if (a != kNone) {
+      sum_ -= static_cast<__int128>(u) * a, units_ -= u;
+      if (percentile_) fenwick_add(bin(a), -u);
+    }
+    if (b != kNone) {
+      sum_ += static_cast<__int128>(u) * b, units_ += u;
+      if (percentile_) fenwick_add(bin(b), u);
+    }
+  }
+}
+
+}  // namespace vantage::optimize::detail

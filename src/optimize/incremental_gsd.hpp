@@ -1,0 +1,78 @@
+#pragma once
+// Per-sample best and second-best GSD of a plan, with the cameras they come from, so that a
+// probe of one camera at another height gives the plan's mean (and 95th percentile) GSD exactly
+// without touching the state, and an accepted move updates it in O(its footprints). Private to
+// optimize.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "incremental_coverage.hpp"
+#include "vantage/core/types.hpp"
+#include "vantage/coverage/visibility.hpp"
+
+namespace vantage::optimize::detail {
+
+class IncrementalGsd {
+ public:
+  /// Fixed-point GSD: 10^6 quanta per cm (0.1 µm), so that Σ area units × GSD is an exact
+  /// integer sum that no order of updates changes (the kernel's float ranges are coarser).
+  static constexpr double kQuantaPerCm = 1e6;
+  static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
+  static constexpr std::uint32_t kNoCamera = std::numeric_limits<std::uint32_t>::max();
+
+  /// `xy` are the cameras' fixed horizontal positions; `percentile` keeps the histogram the
+  /// 95th percentile needs (log bins of 1e-4 relative width). `cov` must outlive the object.
+  IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov, std::vector<Vec2> xy,
+                 bool percentile);
+
+  /// Quantised GSD of sample s from camera c at local z. Deterministic (double arithmetic).
+  std::int64_t gsd_q(std::size_t camera, double z, std::uint32_t s) const;
+
+  /// Rebuilds every sample's best two from the coverage's visible sets at heights `z`.
+  void rebuild(const std::vector<double>& z);
+  /// Mean GSD (cm) of the covered samples, area-weighted; 0 when none.
+  double mean_cm() const { return mean_of(sum_, units_); }
+  /// Area-weighted 95th percentile (cm): the upper edge of the bin where the cumulative area
+  /// reaches 95 %; 0 when none. Needs `percentile`.
+  double p95_cm() const;
+
+  /// The plan's objective with camera i at height z seeing `ids` instead of `old_ids` (both
+  /// ascending); the state is unchanged. O(|old_ids| + |ids|) (+ log bins each for p95, which
+  /// updates the histogram and restores it: not thread-safe then).
+  double mean_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                   const std::vector<std::uint32_t>& ids) const;
+  double p95_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                  const std::vector<std::uint32_t>& ids);
+
+  /// Camera i moved to z and sees `ids` (already in the coverage) instead of `old_ids`. Samples
+  /// whose best two held i are recomputed from the cameras in `neighbours` (every camera that
+  /// can share a sample with i). O(Σ footprints of the neighbours).
+  void move(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids, const std::vector<std::uint32_t>& ids,
+            const std::vector<double>& z_all, const std::vector<std::uint32_t>& neighbours);
+
+ private:
+  double mean_of(__int128 sum, std::int64_t units) const {
+    return units > 0 ? static_cast<double>(sum) / static_cast<double>(units) / kQuantaPerCm : 0.0;
+  }
+  int bin(std::int64_t q) const;
+  void fenwick_add(int b, std::int64_t w);
+  double fenwick_quantile(std::int64_t total_units, double fraction) const;
+  void push(std::uint32_t s, std::uint32_t camera, std::int64_t q);
+  // Applies f(s) to every id of the union of two ascending lists, once each.
+  template <class F>
+  static void for_union(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b, F&& f);
+
+  const coverage::VisibilityKernel& kernel_;
+  const IncrementalCoverage& cov_;
+  std::vector<Vec2> xy_;
+  std::vector<std::int64_t> q1_, q2_;
+  std::vector<std::uint32_t> o1_, o2_;
+  __int128 sum_ = 0;         // Σ units × q1 over covered samples
+  std::int64_t units_ = 0;   // Σ units over covered samples
+  bool percentile_ = false;
+  std::vector<std::int64_t> tree_;  // Fenwick tree of area units per log bin
+  std::vector<char> flag_;
+};
+
+}  // namespace vantage::optimize::detail
