@@ -169,6 +169,7 @@ set(VANTAGE_TEST_SOURCES
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
   tests/cli/optimize_cli_test.cpp
+  tests/cli/optimize_gsd_cli_test.cpp
   tests/cli/site_cli_test.cpp
   tests/report/result_json_test.cpp
   tests/site/site_test.cpp

@@ -12,6 +12,7 @@
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/io/mesh.hpp"
 #include "vantage/optimize/altitude_optimizer.hpp"
+#include "vantage/optimize/altitude_study.hpp"
 #include "vantage/optimize/baselines.hpp"
 #include "vantage/optimize/plan_evaluation.hpp"
 
@@ -56,6 +57,9 @@ std::vector<Vec2> lattice(double x0, double step, int side) {
     for (int i = 0; i < side; ++i) xy.emplace_back(x0 + i * step, x0 + j * step);
   return xy;
 }
+
+// The centres of the quadrants of the 100 m plane.
+std::vector<Vec2> quadrant_centres() { return {Vec2(25, 25), Vec2(75, 25), Vec2(25, 75), Vec2(75, 75)}; }
 
 // Input heights: `h` above the ground level of the scene, at least 15 m above the surface below.
 std::vector<double> input_heights(const AltitudeConstraints& c, double h) {
@@ -119,28 +123,33 @@ optimize::OptimizeResult expect_must_shows(const World& w, const AltitudeConstra
 TEST(OptimizePlane, SquareLatticeReachesFullCoverageAtTheEq3Height) {
   // 4 waypoints at the centres of the quadrants of a 100 m plane, fov 90°: each must reach the
   // far corner cell of its quadrant, whose centre is 24.5·√2 m away, so by eq. 3 (R = z·tan 45°)
-  // the lowest common altitude that covers the plane is 34.648 m.
+  // the lowest common altitude that covers the plane is 34.648 m. Every sample's GSD grows with
+  // the height of the waypoint that sees it, so the mean GSD at full coverage is least there too.
   const auto w = make_world(vantage::testing::plane_mesh(0, 0, 100, 4), 1.0);
-  AltitudeParams p;
-  p.target_coverage = 1.0;
-  const AltitudeConstraints c(w->scene, {Vec2(25, 25), Vec2(75, 25), Vec2(25, 75), Vec2(75, 75)}, p);
   const double h_star = 24.5 * std::sqrt(2.0);
-  const auto res = optimize::optimize_altitudes(*w->kernel, c, {60.0, 60.0, 60.0, 60.0});
-  EXPECT_EQ(res.status, optimize::OptimizeStatus::kConverged);
-  const auto e = optimize::evaluate_plan(*w->kernel, c, res.z);
-  EXPECT_DOUBLE_EQ(e.coverage, 1.0);
-  for (double z : res.z) {
-    EXPECT_GE(z, h_star - 1e-3);
-    EXPECT_LE(z, h_star + p.height_tolerance_m);
+  for (auto objective : {optimize::Objective::kHeightMean, optimize::Objective::kGsdMean}) {
+    AltitudeParams p;
+    p.target_coverage = 1.0;
+    p.objective = objective;
+    const AltitudeConstraints c(w->scene, quadrant_centres(), p);
+    const auto res = optimize::optimize_altitudes(*w->kernel, c, {60.0, 60.0, 60.0, 60.0});
+    EXPECT_EQ(res.status, optimize::OptimizeStatus::kConverged);
+    const auto e = optimize::evaluate_plan(*w->kernel, c, res.z);
+    EXPECT_DOUBLE_EQ(e.coverage, 1.0);
+    for (double z : res.z) {
+      EXPECT_GE(z, h_star - 1e-3);
+      EXPECT_LE(z, h_star + p.height_tolerance_m);
+    }
+    // The uniform baseline finds the same height: by bisection, and for the GSD as the least
+    // mean GSD of the heights that keep full coverage.
+    const auto uni = optimize::uniform_baseline(*w->kernel, c, 1.0, objective);
+    EXPECT_TRUE(uni.reached);
+    EXPECT_NEAR(uni.height_m, h_star, 0.1 + 1e-3);
   }
-  // The uniform baseline finds the same height by bisection.
-  const auto uni = optimize::uniform_baseline(*w->kernel, c, 1.0, optimize::Objective::kHeightMean);
-  EXPECT_TRUE(uni.reached);
-  EXPECT_NEAR(uni.height_m, h_star, 0.1 + 1e-3);
   // Default objective: coverage within τ = 0.1 % of the best, then lower; never lower than
   // what loses more than τ.
   AltitudeParams q;
-  const AltitudeConstraints c2(w->scene, {Vec2(25, 25), Vec2(75, 25), Vec2(25, 75), Vec2(75, 75)}, q);
+  const AltitudeConstraints c2(w->scene, quadrant_centres(), q);
   const auto res2 = optimize::optimize_altitudes(*w->kernel, c2, {60.0, 60.0, 60.0, 60.0});
   const auto e2 = optimize::evaluate_plan(*w->kernel, c2, res2.z);
   EXPECT_GE(e2.coverage, 1.0 - q.coverage_tolerance);
@@ -273,7 +282,7 @@ TEST(OptimizePlane, GsdRatioLimitKeepsWorstOverBestBelowK) {
   const auto w = make_world(vantage::testing::plane_mesh(0, 0, 100, 4), 2.0);
   AltitudeParams p;
   p.max_gsd_ratio = 1.2;
-  const AltitudeConstraints c(w->scene, {Vec2(25, 25), Vec2(75, 25), Vec2(25, 75), Vec2(75, 75)}, p);
+  const AltitudeConstraints c(w->scene, quadrant_centres(), p);
   const auto res = optimize::optimize_altitudes(*w->kernel, c, {60.0, 60.0, 60.0, 60.0});
   const auto e = optimize::evaluate_plan(*w->kernel, c, res.z);
   EXPECT_EQ(res.status, optimize::OptimizeStatus::kConverged);
@@ -312,4 +321,56 @@ TEST(OptimizeSampleMeshes, CityAndMountainsMeetTheMustShows) {
     expect_must_shows(*w, c, z0, file);
   }
   if (ran == 0) GTEST_SKIP() << "sample meshes absent";
+}
+
+// ---- issue 10: the GSD objectives
+
+TEST(OptimizeGsd, IncrementalMeanEqualsAFullRetraceAfterEveryMove) {
+  const auto w = make_world(box_city(), 1.0);
+  for (auto objective : {optimize::Objective::kGsdMean, optimize::Objective::kGsdP95}) {
+    AltitudeParams p;
+    p.zmin_m = 15.0;
+    p.zmax_m = 80.0;
+    p.target_coverage = 0.95;
+    p.objective = objective;
+    p.verify_incremental = true;
+    const AltitudeConstraints c(w->scene, lattice(15.0, 30.0, 4), p);
+    const auto res = optimize::optimize_altitudes(*w->kernel, c, input_heights(c, 60.0));
+    EXPECT_GT(res.incremental_checks, 0u);
+    EXPECT_LE(res.incremental_max_rel_error, 1e-9);
+    // The optimizer's fixed-point mean from double ranges against the kernel's float ranges.
+    const auto e = optimize::evaluate_plan(*w->kernel, c, res.z);
+    EXPECT_GE(e.coverage, 0.95 - 1e-12);
+    if (objective == optimize::Objective::kGsdMean) {
+      EXPECT_NEAR(res.objective_value, e.mean_gsd_cm, 1e-5 * e.mean_gsd_cm);
+    }
+    // The p95 bins are 1e-4 wide: the optimizer's percentile is the upper edge of the audit's bin.
+    if (objective == optimize::Objective::kGsdP95) {
+      EXPECT_NEAR(res.objective_value, e.gsd_p95_cm, 2e-4 * e.gsd_p95_cm);
+    }
+    // The study (what the CLI runs) also holds the result to the uniform baseline's objective.
+    const auto s = optimize::study_altitudes(*w->kernel, c, input_heights(c, 60.0));
+    std::printf("box city %s: %llu moves checked, max rel error %.2e; study after %.4f cm, uniform %.4f cm (h %.1f m, %zu "
+                "violations)\n",
+                std::string(optimize::objective_name(objective)).c_str(),
+                static_cast<unsigned long long>(res.incremental_checks), res.incremental_max_rel_error,
+                optimize::objective_value(s.after, objective), s.uniform.objective, s.uniform.height_m,
+                s.uniform_eval.violations);
+    // (One common height may break the clearance beside the towers: then it is no plan to reach.)
+    if (s.uniform_eval.violations == 0) {
+      EXPECT_LE(optimize::objective_value(s.after, objective), optimize::objective_value(s.uniform_eval, objective) + 1e-9);
+    }
+    EXPECT_LE(optimize::objective_value(s.after, objective), optimize::objective_value(s.before, objective) + 1e-9);
+    EXPECT_LE(s.result.incremental_max_rel_error, 1e-9);
+    expect_constraints_hold(w->scene, c, res.z);
+  }
+}
+
+TEST(OptimizeGsd, ObjectiveNamesRoundTripAndUnknownNamesAreUsageErrors) {
+  for (auto o : {optimize::Objective::kGsdMean, optimize::Objective::kGsdP95, optimize::Objective::kHeightMean})
+    EXPECT_EQ(optimize::parse_objective(optimize::objective_name(o)), o);
+  EXPECT_THROW(optimize::parse_objective("gsd"), Error);
+  AltitudeParams p;
+  p.relief_c_m = -0.1;
+  EXPECT_THROW(p.validate(), Error);
 }
