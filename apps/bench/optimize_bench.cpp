@@ -1,5 +1,6 @@
-// The optimizer benchmark (issue 4): time of optimizing the altitudes of a lattice plan over the
-// time of one full audit of the same plan, for `vantage bench --optimize`.
+// The optimizer benchmark (issues 4 and 10): time of optimizing the altitudes of a lattice plan,
+// with the GSD and the height objective, over the time of one full audit of the same plan, for
+// `vantage bench --optimize`.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -53,28 +54,37 @@ void run_optimize_bench(const OptimizeBenchOptions& o) {
   for (std::size_t i = 0; i < xy.size(); ++i) z0[i] = constraints.surface_z(i) + o.height_m;
   const auto cameras = optimize::plan_positions(constraints, z0);
 
-  // Medians of the repeats, each timing taken in the same run of the program.
-  std::vector<double> t_traces, t_audits, t_opts;
-  optimize::OptimizeResult res;
+  // Medians of the repeats, each timing taken in the same run of the program; one audit against
+  // the optimizer with each objective (the GSD objective traces whole footprints per probe).
+  std::vector<double> t_traces, t_audits;
   for (int r = 0; r < o.repeats; ++r) {
     t_traces.push_back(seconds_of([&] { kernel.accumulate(cameras); }));
     t_audits.push_back(seconds_of([&] { optimize::evaluate_plan(kernel, constraints, z0); }));
-    t_opts.push_back(seconds_of([&] { res = optimize::optimize_altitudes(kernel, constraints, z0); }));
   }
-  const double t_trace = median(t_traces), t_audit = median(t_audits), t_opt = median(t_opts);
+  const double t_trace = median(t_traces), t_audit = median(t_audits);
   const auto before = optimize::evaluate_plan(kernel, constraints, z0);
-  const auto after = optimize::evaluate_plan(kernel, constraints, res.z);
   std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), median of %d\n",
               o.mesh.c_str(), target.size(), target.resolution_m, xy.size(), o.height_m, max_threads(), o.repeats);
-  std::printf("  coverage %.2f %% -> %.2f %%, mean height %.1f -> %.1f m, status %s\n", 100.0 * before.coverage,
-              100.0 * after.coverage, before.mean_height_above_surface_m, after.mean_height_above_surface_m,
-              std::string(optimize::status_name(res.status)).c_str());
-  std::printf("  optimizer: %.3f s, %llu evaluations, %llu camera traces, %llu rays, %d rounds\n", t_opt,
-              static_cast<unsigned long long>(res.evaluations), static_cast<unsigned long long>(res.camera_traces),
-              static_cast<unsigned long long>(res.rays), res.sweeps);
-  std::printf("  one audit: %.4f s (kernel trace %.4f s + metrics)\n", t_audit, t_trace);
-  std::printf("  ratio optimize / audit: %.1f (target <= 20); optimize / kernel trace alone: %.1f\n", t_opt / t_audit,
-              t_opt / t_trace);
+  std::printf("  one audit: %.4f s (kernel trace %.4f s + metrics); before: coverage %.2f %%, mean GSD %.2f cm\n", t_audit,
+              t_trace, 100.0 * before.coverage, before.mean_gsd_cm);
+  for (auto objective : {optimize::Objective::kGsdMean, optimize::Objective::kHeightMean}) {
+    optimize::AltitudeParams op = params;
+    op.objective = objective;
+    const optimize::AltitudeConstraints oc(scene, xy, op);
+    std::vector<double> t_opts;
+    optimize::OptimizeResult res;
+    for (int r = 0; r < o.repeats; ++r) t_opts.push_back(seconds_of([&] { res = optimize::optimize_altitudes(kernel, oc, z0); }));
+    const double t_opt = median(t_opts);
+    const auto after = optimize::evaluate_plan(kernel, oc, res.z);
+    std::printf("  %s: %.3f s = %.1f x one audit (target <= 20; %.1f x the kernel trace alone), %llu evaluations, "
+                "%llu camera traces, %llu rays, %d rounds, %s\n",
+                std::string(optimize::objective_name(objective)).c_str(), t_opt, t_opt / t_audit, t_opt / t_trace,
+                static_cast<unsigned long long>(res.evaluations), static_cast<unsigned long long>(res.camera_traces),
+                static_cast<unsigned long long>(res.rays), res.sweeps, std::string(optimize::status_name(res.status)).c_str());
+    std::printf("    coverage %.2f %% -> %.2f %%, mean height %.1f -> %.1f m, mean GSD %.2f -> %.2f cm, worst/best %.1f -> %.1f\n",
+                100.0 * before.coverage, 100.0 * after.coverage, before.mean_height_above_surface_m,
+                after.mean_height_above_surface_m, before.mean_gsd_cm, after.mean_gsd_cm, before.gsd_ratio, after.gsd_ratio);
+  }
 }
 
 }  // namespace vantage::bench

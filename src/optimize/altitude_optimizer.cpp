@@ -38,8 +38,8 @@ constexpr double kRaiseToleranceFactor = 4.0;
 // GSD objectives, phase B: stratified probes over the whole allowed range (the best height need
 // not lie below the current one: a higher waypoint can take over a neighbour's blurry samples),
 // then COBYLA around the best of them. Each evaluation traces the waypoint's whole footprint.
-constexpr int kGsdProbes = 4;
-constexpr int kGsdLocalMaxEvals = 6;
+constexpr int kGsdProbes = 3;
+constexpr int kGsdLocalMaxEvals = 4;
 // A move must lower the objective by this relative amount (fixed-point sums are exact, so this
 // only stops moves that trade nothing).
 constexpr double kGsdImprovement = 1e-9;
@@ -125,6 +125,7 @@ class Optimizer {
       std::vector<Vec2> xy(n_);
       for (std::size_t i = 0; i < n_; ++i) xy[i] = con_.xy(i);
       gsd_.emplace(kernel, cov_, std::move(xy), p_.objective == Objective::kGsdP95);
+      no_skip_.assign(kernel.target().size(), 0u);
     }
   }
 
@@ -212,6 +213,7 @@ class Optimizer {
   std::vector<char> dirty_;
   std::vector<float> best_range_;  // GSD mode: per-sample best slant range of the plan
   std::optional<detail::IncrementalGsd> gsd_;  // GSD objectives: per-sample best two GSDs
+  std::vector<std::uint32_t> no_skip_;  // GSD objectives: an all-zero skip mask (unsorted full footprints)
   bool gsd_live_ = false;  // gsd_ matches the counts (phase B of a GSD objective)
   double incremental_error_ = 0.0;
   std::uint64_t incremental_checks_ = 0;
@@ -678,7 +680,8 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
       if (std::abs(e.u - u) < 5e-4) return e;
     const double z = map.to_z(u);
     std::vector<std::uint32_t> ids;
-    rays_ += kernel_.visible_samples(position(i, z), ids);
+    // Unsorted (the objective reads the old set through its mark): no sort of the footprint.
+    rays_ += kernel_.visible_samples_unless(position(i, z), no_skip_.data(), ids);
     ++evaluations_;
     ++traces_;
     bool ok = cov_.fresh_units(ids) >= need;
@@ -686,6 +689,12 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
     evals.push_back({map.to_u(z).value_or(u), z, objective_with(z, ids), ok});
     return evals.back();
   };
+  gsd_->mark(current_set);
+  struct Unmark {
+    const detail::IncrementalGsd& g;
+    const std::vector<std::uint32_t>& ids;
+    ~Unmark() { g.unmark(ids); }
+  } unmark{*gsd_, current_set};
   const double current = objective_with(z_[i], current_set);
   evals.push_back({*cur_u, z_[i], current, true});
   Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));

@@ -20,13 +20,16 @@ IncrementalGsd::IncrementalGsd(const coverage::VisibilityKernel& kernel, const I
   q1_.assign(n, kNone), q2_.assign(n, kNone);
   o1_.assign(n, kNoCamera), o2_.assign(n, kNoCamera);
   flag_.assign(n, 0);
+  mark_.assign(n, 0);
+  quanta_per_m_ = kernel.options().optics.gsd_cm(1.0) * kQuantaPerCm;
   if (percentile_) tree_.assign(kBins + 1, 0);
 }
 
 std::int64_t IncrementalGsd::gsd_q(std::size_t camera, double z, std::uint32_t s) const {
   const auto& t = kernel_.target();
   const double dx = xy_[camera].x() - t.x[s], dy = xy_[camera].y() - t.y[s], dz = z - t.z[s];
-  return std::llround(kernel_.options().optics.gsd_cm(std::sqrt(dx * dx + dy * dy + dz * dz)) * kQuantaPerCm);
+  // Positive: rounding by truncation of x + 0.5 (llround is a libm call in the hot loop).
+  return static_cast<std::int64_t>(std::sqrt(dx * dx + dy * dy + dz * dz) * quanta_per_m_ + 0.5);
 }
 
 int IncrementalGsd::bin(std::int64_t q) const {
@@ -103,14 +106,42 @@ void IncrementalGsd::rebuild(const std::vector<double>& z) {
   }
 }
 
+void IncrementalGsd::mark(const std::vector<std::uint32_t>& old_ids) const {
+  for (std::uint32_t s : old_ids) mark_[s] = 1;
+}
+
+void IncrementalGsd::unmark(const std::vector<std::uint32_t>& old_ids) const {
+  for (std::uint32_t s : old_ids) mark_[s] = 0;
+}
+
+template <class F>
+void IncrementalGsd::for_changes(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                                 const std::vector<std::uint32_t>& ids, F&& f) const {
+  const auto& t = kernel_.target();
+  const double cx = xy_[i].x(), cy = xy_[i].y();
+  for (std::uint32_t s : ids) {
+    mark_[s] |= 2;
+    const std::int64_t others = o1_[s] == i ? q2_[s] : q1_[s];
+    std::int64_t now = others;
+    // Only a range that can round below the others' best needs its square root.
+    const double dx = cx - t.x[s], dy = cy - t.y[s], dz = z - t.z[s], d2 = dx * dx + dy * dy + dz * dz;
+    const double reach = (static_cast<double>(others) + 0.5) / quanta_per_m_;
+    if (others == kNone || d2 < reach * reach) now = std::min(others, gsd_q(i, z, s));
+    if (now != q1_[s]) f(s, now);
+  }
+  for (std::uint32_t s : old_ids) {
+    if (mark_[s] & 2) continue;
+    const std::int64_t now = o1_[s] == i ? q2_[s] : q1_[s];
+    if (now != q1_[s]) f(s, now);
+  }
+  for (std::uint32_t s : ids) mark_[s] &= 1;
+}
+
 double IncrementalGsd::mean_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
                                  const std::vector<std::uint32_t>& ids) const {
   __int128 sum = sum_;
   std::int64_t units = units_;
-  for_union(old_ids, ids, [&](std::uint32_t s, bool in_new) {
-    const std::int64_t others = o1_[s] == i ? q2_[s] : q1_[s];
-    const std::int64_t now = in_new ? std::min(others, gsd_q(i, z, s)) : others;
-    if (now == q1_[s]) return;
+  for_changes(i, z, old_ids, ids, [&](std::uint32_t s, std::int64_t now) {
     const std::int64_t u = cov_.units(s);
     if (q1_[s] != kNone) sum -= static_cast<__int128>(u) * q1_[s], units -= u;
     if (now != kNone) sum += static_cast<__int128>(u) * now, units += u;
@@ -126,10 +157,7 @@ double IncrementalGsd::p95_with(std::size_t i, double z, const std::vector<std::
     std::int64_t u;
   };
   std::vector<Change> changes;
-  for_union(old_ids, ids, [&](std::uint32_t s, bool in_new) {
-    const std::int64_t others = o1_[s] == i ? q2_[s] : q1_[s];
-    const std::int64_t now = in_new ? std::min(others, gsd_q(i, z, s)) : others;
-    if (now == q1_[s]) return;
+  for_changes(i, z, old_ids, ids, [&](std::uint32_t s, std::int64_t now) {
     const std::int64_t u = cov_.units(s);
     const int from = q1_[s] == kNone ? -1 : bin(q1_[s]), to = now == kNone ? -1 : bin(now);
     if (from >= 0) units -= u;

@@ -37,9 +37,15 @@ class IncrementalGsd {
   /// reaches 95 %; 0 when none. Needs `percentile`.
   double p95_cm() const;
 
-  /// The plan's objective with camera i at height z seeing `ids` instead of `old_ids` (both
-  /// ascending); the state is unchanged. O(|old_ids| + |ids|) (+ log bins each for p95, which
-  /// updates the histogram and restores it: not thread-safe then).
+  /// Marks camera i's current set for the probes of one visit (and clears the mark after it).
+  /// Visits of cameras whose footprints are disjoint may run concurrently: they touch disjoint
+  /// bytes of the mark.
+  void mark(const std::vector<std::uint32_t>& old_ids) const;
+  void unmark(const std::vector<std::uint32_t>& old_ids) const;
+
+  /// The plan's objective with camera i at height z seeing `ids` (any order) instead of
+  /// `old_ids` (marked); the state is unchanged. O(|old_ids| + |ids|) (+ log bins each for p95,
+  /// which edits the histogram and restores it: not concurrent then).
   double mean_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
                    const std::vector<std::uint32_t>& ids) const;
   double p95_with(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
@@ -62,6 +68,10 @@ class IncrementalGsd {
   // Applies f(s) to every id of the union of two ascending lists, once each.
   template <class F>
   static void for_union(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b, F&& f);
+  // f(s, best GSD of s with the probe) for every s of old_ids ∪ ids whose best GSD changes.
+  template <class F>
+  void for_changes(std::size_t i, double z, const std::vector<std::uint32_t>& old_ids,
+                   const std::vector<std::uint32_t>& ids, F&& f) const;
 
   const coverage::VisibilityKernel& kernel_;
   const IncrementalCoverage& cov_;
@@ -73,6 +83,8 @@ class IncrementalGsd {
   bool percentile_ = false;
   std::vector<std::int64_t> tree_;  // Fenwick tree of area units per log bin
   std::vector<char> flag_;
+  mutable std::vector<std::uint8_t> mark_;  // 1: in the visited camera's old set; 2: seen by the probe
+  double quanta_per_m_ = 0.0;               // GSD quanta per metre of slant range
 };
 
 }  // namespace vantage::optimize::detail
