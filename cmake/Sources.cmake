@@ -60,6 +60,7 @@ set(VANTAGE_SOURCES
   src/optimize/altitude_optimizer.cpp
   src/optimize/plan_evaluation.cpp
   src/optimize/delaunay.cpp
+  src/optimize/paper_rule.cpp
   src/optimize/baselines.cpp
   src/optimize/altitude_study.cpp
   # plan

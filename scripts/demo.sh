@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # make demo: the three jobs on the bundled sample meshes, results under reports/demo/:
 #   audit     the bundled plan over each mesh (occlusion-aware coverage, heatmap, legs)
-#   optimize  the same plan's altitudes: lowest mean height that keeps a target coverage
+#   optimize  the same plan's altitudes: the finest mean GSD (best ground resolution of each
+#             sample) that keeps a target coverage
 #   plan      new waypoints that cover each mesh (greedy vantage sets), and the gaps of the
 #             optimized plan filled back up to 99.5 %
 #   tour      the fixed-wing tour through those waypoints (Dubins legs, rho = 40 m), and the
@@ -22,7 +23,7 @@ for name in city_small mountains_small; do
   mesh="meshes/$name.obj" plan="meshes/$name.waypoints.csv" d="$out/$name"
   echo "== $name: audit of $plan"
   "$bin" audit --mesh "$mesh" --waypoints "$plan" --out "$d/1-audit" --samples-csv --hillshade "${shade[$name]}"
-  echo "== $name: optimize the altitudes of $plan to ${target[$name]} coverage at the lowest mean height"
+  echo "== $name: optimize the altitudes of $plan to ${target[$name]} coverage at the finest mean GSD"
   "$bin" optimize --mesh "$mesh" --waypoints "$plan" --out "$d/2-optimize" --zmax "${zmax[$name]}" \
     --hillshade "${shade[$name]}" \
     --target-coverage "${target[$name]}"

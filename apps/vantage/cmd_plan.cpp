@@ -120,6 +120,8 @@ void setup_waypoints(CLI::App& parent) {
   add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write a flight plan (.plan .waypoints .kml .kmz .csv)");
   sub->add_option("--altitude", p.altitude_m, "Lattice: height above the highest surface, metres (default --zmax)");
   sub->add_option("--z-step", p.z_step_m, "Lattice: sweep the height down in these steps while the count holds (0 = off)");
+  sub->add_option("--relief-c", p.relief_c_m,
+                  "Art-gallery: c of Algorithm 1, relief allowed over the even ground, metres (default 0.2, Table 4)");
   sub->add_option("--lattice-trials", p.lattice_trials, "Lattice: random (λ, x0, y0) trials per polygon (default 256)");
   sub->add_option("--seed", p.seed, "Random seed of the lattice search and the altitude optimizer (default 1)");
   sub->add_flag("--optimize-altitudes", p.optimize_altitudes,

@@ -7,6 +7,7 @@
 
 #include "delaunay.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/optimize/paper_rule.hpp"
 #include "vantage/optimize/plan_evaluation.hpp"
 
 namespace vantage::optimize {
@@ -176,23 +177,23 @@ double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeCon
   Neighbourhood nb = neighbourhood(t, g, q, std::max(d_l, 0.5 * t.resolution_m));
   if (!std::isfinite(nb.c_even)) nb.c_even = con.surface_z(w);
   info.c_m = nb.c_even;
+  PaperRuleInputs in;
+  in.d_l_m = d_l;
+  in.ground_z_m = nb.c_even;
+  in.relief_c_m = con.params().relief_c_m;
+  in.zmin_z_m = con.lo_z(w);
+  in.c2_m = con.params().clearance_m;
   const int under = obstacle_under(t, g, q);
-  // Line 11 over the even area, lines 13/15 for each obstacle within d_l.
-  double z = std::max(con.lo_z(w), nb.c_even + cone.height_for_radius(d_l));
-  info.line = 11;
   for (int k : nb.obstacles) {
     double d_e = 0.0;
     for (int c : g.members[k]) d_e = std::max(d_e, (t.cell_centre(c % t.nx, c / t.nx) - q).norm() + corner);
-    const double d_hat = std::max(d_e, d_l);
-    const double zk = g.top[k] + con.params().clearance_m + cone.height_for_radius(d_hat);
+    in.obstacles.push_back({g.top[k], d_e, k == under});
     if (std::isnan(info.b_m) || g.top[k] > info.b_m) info.b_m = g.top[k];
-    if (zk > z) {
-      z = zk;
-      info.line = k == under ? 15 : 13;
-      info.d_hat_m = d_hat;
-    }
   }
-  return z;
+  const PaperRuleAltitude a = paper_rule_altitude(in, cone);
+  info.line = a.line;
+  info.d_hat_m = a.d_hat_m;
+  return a.z_m;
 }
 
 // Coarse levels of the uniform search before bisection, and of the objective search above it.

@@ -14,6 +14,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/triangulation.hpp"
 #include "vantage/io/obstacles.hpp"
+#include "vantage/optimize/paper_rule.hpp"
 
 namespace vantage::plan {
 
@@ -177,12 +178,17 @@ struct Guard {
 };
 
 // Line 11: a ground vertex sees its triangles once the cone reaches d_l over ground at most c
-// high.
+// high. The rule itself is optimize::paper_rule_altitude, shared with optimize's baseline.
 Guard ground_guard(double d_l, const ArtGalleryParams& params, const camera::ConeCamera& cone) {
+  optimize::PaperRuleInputs in;
+  in.d_l_m = d_l;
+  in.relief_c_m = params.ground_relief_m;
+  in.zmin_z_m = params.zmin_m;
+  in.c2_m = params.c2_m;
   Guard g;
   g.rule = AltitudeRule::kLine11;
   g.reach = d_l;
-  g.z = std::max(params.zmin_m, params.ground_relief_m + cone.height_for_radius(d_l));
+  g.z = optimize::paper_rule_altitude(in, cone).z_m;
   return g;
 }
 
@@ -190,11 +196,17 @@ Guard ground_guard(double d_l, const ArtGalleryParams& params, const camera::Con
 // by c2 and reaches d̂ = max{d_e, d_l}, d_e to the farthest corner of the top face.
 Guard obstacle_guard(const Vec2& corner, double d_l, const geometry::Prism& obstacle, const ArtGalleryParams& params,
                      const camera::ConeCamera& cone) {
+  optimize::PaperRuleInputs in;
+  in.d_l_m = d_l;
+  in.relief_c_m = params.ground_relief_m;
+  in.zmin_z_m = params.zmin_m;
+  in.c2_m = params.c2_m;
+  in.obstacles.push_back({obstacle.top_z_m() - params.datum_z_m, max_distance(corner, obstacle.footprint.outer), false});
+  const optimize::PaperRuleAltitude a = optimize::paper_rule_altitude(in, cone);
   Guard g;
-  g.rule = AltitudeRule::kLine13;
-  g.reach = std::max(d_l, max_distance(corner, obstacle.footprint.outer));
-  g.z = std::max(params.zmin_m,
-                 obstacle.top_z_m() - params.datum_z_m + params.c2_m + cone.height_for_radius(g.reach));
+  g.rule = a.line == 11 ? AltitudeRule::kLine11 : AltitudeRule::kLine13;
+  g.reach = a.line == 11 ? d_l : a.d_hat_m;
+  g.z = a.z_m;
   return g;
 }
 
@@ -323,7 +335,7 @@ void ArtGalleryParams::validate() const {
     throw_usage_error("--zmin and --zmax must satisfy 0 < zmin < zmax (the paper's constraint (2))");
   if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
   if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
-    throw_usage_error("the ground relief c must be 0 or positive metres");
+    throw_usage_error("--relief-c must be 0 or positive metres");
   if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
 }
 

@@ -66,10 +66,11 @@ class ArtGalleryGenerator final : public WaypointGenerator {
   GeneratedWaypoints generate(const PlanningProblem& problem) const override {
     ArtGalleryParams p = params_;
     const auto [lowest, highest] = ground_range(problem);
-    // On flat ground at z = 0 this is the paper's setting exactly (datum 0, c = 0); elsewhere
-    // the scene is measured from its lowest ground, and c is the relief above it.
+    // The scene is measured from its lowest ground; c is --relief-c (Table 4: 0.2 m) or the
+    // relief measured above that ground when it is more (on flat ground at z = 0: the paper's
+    // setting exactly).
     p.datum_z_m = lowest;
-    p.ground_relief_m = std::max(std::abs(lowest - p.datum_z_m), std::abs(highest - p.datum_z_m));
+    p.ground_relief_m = std::max(p.ground_relief_m, highest - lowest);
     const ArtGalleryResult r = plan_art_gallery(*problem.area, *problem.obstacles, p);
     GeneratedWaypoints g;
     std::size_t line11 = 0, line13 = 0, clamped = 0;

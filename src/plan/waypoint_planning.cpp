@@ -37,6 +37,7 @@ GeneratorParams WaypointPlanningParams::generator_params(double fov_deg) const {
   gp.art_gallery.zmin_m = candidates.zmin_m;
   gp.art_gallery.zmax_m = candidates.zmax_m;
   gp.art_gallery.c2_m = candidates.clearance_m;
+  gp.art_gallery.ground_relief_m = relief_c_m;
   gp.greedy = candidates.vantage_set_params(fov_deg);
   if (method == "lattice") gp.lattice.validate();
   if (method == "art-gallery") gp.art_gallery.validate();

@@ -158,8 +158,8 @@ TEST(OptimizePlane, SquareLatticeReachesFullCoverageAtTheEq3Height) {
 }
 
 TEST(OptimizePlane, PaperRuleOnAnEvenPlaneIsCPlusDlOverTan) {
-  // Triangular lattice of side 20 m on z = 0: every Delaunay edge is 20 m, c = 0, so line 11
-  // gives z = max(Zmin, 20 / tan 45°) = 20 m everywhere.
+  // Triangular lattice of side 20 m on z = 0: every Delaunay edge is 20 m, the even ground is at
+  // 0 and c = --relief-c = 0.2 m, so line 11 gives z = max(Zmin, 0.2 + 20 / tan 45°) = 20.2 m.
   const auto w = make_world(vantage::testing::plane_mesh(0, 0, 100, 4), 2.0);
   std::vector<Vec2> xy;
   for (int j = 0; j < 4; ++j)
@@ -170,12 +170,12 @@ TEST(OptimizePlane, PaperRuleOnAnEvenPlaneIsCPlusDlOverTan) {
   for (std::size_t i = 0; i < xy.size(); ++i) {
     EXPECT_EQ(rule.waypoints[i].line, 11);
     EXPECT_NEAR(rule.waypoints[i].c_m, 0.0, 1e-9);
-    EXPECT_NEAR(rule.z[i], std::max(10.0, rule.waypoints[i].d_l_m), 1e-3);
+    EXPECT_NEAR(rule.z[i], std::max(10.0, 0.2 + rule.waypoints[i].d_l_m), 1e-3);
   }
   // Interior points have only lattice sides; the hull's zigzag adds 20·√3 m edges.
   for (std::size_t i : {5u, 6u, 9u, 10u}) {
     EXPECT_NEAR(rule.waypoints[i].d_l_m, 20.0, 1e-9);
-    EXPECT_NEAR(rule.z[i], 20.0, 1e-3);
+    EXPECT_NEAR(rule.z[i], 20.2, 1e-3);
   }
 }
 
@@ -235,6 +235,7 @@ TEST(OptimizeBoxCity, SameSeedSameResultOnOneOrTwoThreads) {
 TEST(OptimizeBoxCity, TargetCoverageLowersTheMeanHeight) {
   const auto w = make_world(box_city(), 1.0);
   AltitudeParams p;
+  p.objective = optimize::Objective::kHeightMean;
   const AltitudeConstraints c_max(w->scene, lattice(12, 30, 4), p);
   const auto z0 = input_heights(c_max, 55.0);
   const auto best = optimize::evaluate_plan(*w->kernel, c_max, optimize::optimize_altitudes(*w->kernel, c_max, z0).z);

@@ -11,6 +11,7 @@
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/geometry/extrude.hpp"
 #include "vantage/geometry/triangulation.hpp"
+#include "vantage/optimize/paper_rule.hpp"
 #include "vantage/plan/art_gallery.hpp"
 
 using namespace vantage;
@@ -185,4 +186,33 @@ TEST(ArtGallery, AltitudeBeyondZmaxIsClampedAndReported) {
   const auto r = plan::plan_art_gallery(geometry::rectangle({0, 0}, {20, 20}), paper_obstacles(), p);
   EXPECT_FALSE(r.warnings.empty());
   for (const auto& w : r.waypoints) EXPECT_LE(w.position.z(), 6.0);
+}
+
+TEST(ArtGallery, AltitudesComeFromTheOnePaperRule) {
+  // Line 11 on even ground: c + d_l / tan 45° with the paper's c = 0.2 m; line 13 beside a 6 m
+  // obstacle whose farthest top vertex is 8 m away: b + c2 + d̂ = 6 + 0.5 + 8.
+  const camera::ConeCamera cone{90.0};
+  optimize::PaperRuleInputs in;
+  in.d_l_m = 5.0;
+  in.zmin_z_m = 4.0;
+  in.c2_m = 0.5;
+  EXPECT_DOUBLE_EQ(optimize::paper_rule_altitude(in, cone).z_m, 5.2);
+  in.obstacles.push_back({6.0, 8.0, false});
+  const auto a = optimize::paper_rule_altitude(in, cone);
+  EXPECT_DOUBLE_EQ(a.z_m, 14.5);
+  EXPECT_EQ(a.line, 13);
+  EXPECT_DOUBLE_EQ(a.d_hat_m, 8.0);
+  // Every waypoint of the planner on the paper's scene has the altitude of that function for its
+  // reach (line 11: d_l; line 13: d̂ of its obstacle).
+  plan::ArtGalleryParams p;
+  p.zmax_m = 60.0;
+  const auto r = plan::plan_art_gallery(geometry::rectangle({0, 0}, {20, 20}), paper_obstacles(), p);
+  for (const auto& w : r.waypoints) {
+    if (w.rule != plan::AltitudeRule::kLine11) continue;
+    optimize::PaperRuleInputs g;
+    g.d_l_m = w.reach_m;
+    g.relief_c_m = p.ground_relief_m;
+    g.zmin_z_m = p.zmin_m;
+    EXPECT_DOUBLE_EQ(w.position.z(), optimize::paper_rule_altitude(g, cone).z_m);
+  }
 }

@@ -25,8 +25,8 @@ struct ArtGalleryParams {
   double zmin_m = 4.0;    ///< Zmin (Table 4: H_min = 4 m)
   double zmax_m = 120.0;  ///< Zmax
   double c2_m = 0.5;      ///< clearance above an obstacle (Table 4: c2 = 0.5 m)
-  /// c: the ground's relief, |z_g| ≤ c off the obstacles (Table 4: c = 0.2 m). The CLI measures
-  /// it on the target.
+  /// c: the ground's relief, |z_g| ≤ c off the obstacles (Table 4: c = 0.2 m; --relief-c). The
+  /// CLI raises it to the relief measured on the target when that is more.
   double ground_relief_m = 0.2;
   /// The paper's z = 0: every altitude of Step II (Zmin, Zmax, c, b) is measured from this local
   /// z. The CLI takes the lowest ground sample, so that a scene on terrain far above the datum

@@ -35,6 +35,7 @@ struct WaypointPlanningParams {
   CandidateOptions candidates;
   std::optional<double> altitude_m;  ///< lattice height above the highest surface (default zmax)
   double z_step_m = 0.0;             ///< lattice: sweep the height down in these steps (0 = off)
+  double relief_c_m = 0.2;           ///< art-gallery: c of Algorithm 1 (--relief-c; Table 4: 0.2 m)
   int lattice_trials = 256;
   std::uint64_t seed = 1;
   bool optimize_altitudes = false;  ///< then lower each waypoint with the altitude optimizer
