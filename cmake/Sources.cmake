@@ -147,6 +147,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
+  tests/report/gsd_map_test.cpp
   tests/geometry/extrude_test.cpp
   tests/geometry/delaunay_test.cpp
   tests/plan/lattice_test.cpp

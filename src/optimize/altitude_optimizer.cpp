@@ -151,6 +151,8 @@ class Optimizer {
   struct VisitOutcome {
     bool changed = false;
     double z = 0.0;
+    bool traced = false;               // `seen` holds what the waypoint sees at z (unsorted)
+    std::vector<std::uint32_t> seen;
   };
   struct GsdContext;
   struct Visit;
@@ -630,7 +632,8 @@ void Optimizer::narrow(Visit& v, Phase phase) const {
 // shared state only.
 Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::uint32_t>& current_set, Phase phase,
                                          std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) const {
-  VisitOutcome out{false, z_[i]};
+  VisitOutcome out;
+  out.z = z_[i];
   const AllowedMap map(con_.allowed(i, z_));
   if (map.empty()) return out;
   Visit v{i, &map, gsd, {}, std::numeric_limits<std::int64_t>::max()};
@@ -659,7 +662,8 @@ Optimizer::VisitOutcome Optimizer::visit(std::size_t i, const std::vector<std::u
 // allowed range, then COBYLA around the best probe. Moves only for a strictly lower objective.
 Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vector<std::uint32_t>& current_set,
                                                    std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) {
-  VisitOutcome out{false, z_[i]};
+  VisitOutcome out;
+  out.z = z_[i];
   const AllowedMap map(con_.allowed(i, z_));
   if (map.empty()) return out;
   const auto cur_u = map.to_u(z_[i]);
@@ -668,6 +672,7 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
   struct Eval {
     double u, z, objective;
     bool ok;
+    std::vector<std::uint32_t> ids;  // kept, so that the move needs no second trace
   };
   auto objective_with = [&](double z, const std::vector<std::uint32_t>& ids) {
     return p_.objective == Objective::kGsdP95 ? gsd_->p95_with(i, z, current_set, ids)
@@ -686,7 +691,8 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
     ++traces_;
     bool ok = cov_.fresh_units(ids) >= need;
     if (ok && gsd) ok = keeps_gsd(gsd_ratio_with(i, z, ids, *gsd), *gsd);
-    evals.push_back({map.to_u(z).value_or(u), z, objective_with(z, ids), ok});
+    const double value = objective_with(z, ids);
+    evals.push_back({map.to_u(z).value_or(u), z, value, ok, std::move(ids)});
     return evals.back();
   };
   gsd_->mark(current_set);
@@ -696,16 +702,18 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
     ~Unmark() { g.unmark(ids); }
   } unmark{*gsd_, current_set};
   const double current = objective_with(z_[i], current_set);
-  evals.push_back({*cur_u, z_[i], current, true});
+  evals.push_back({*cur_u, z_[i], current, true, {}});
   Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));
   for (int k = 0; k < kGsdProbes; ++k) evaluate_at(map.length * (k + rng.uniform01()) / kGsdProbes);
   auto best_eval = [&]() {
-    const Eval* b = &evals.front();
-    for (const auto& e : evals)
-      if (e.ok && (e.objective < b->objective || (e.objective == b->objective && e.z < b->z))) b = &e;
-    return *b;
+    std::size_t b = 0;
+    for (std::size_t k = 1; k < evals.size(); ++k) {
+      const Eval& e = evals[k];
+      if (e.ok && (e.objective < evals[b].objective || (e.objective == evals[b].objective && e.z < evals[b].z))) b = k;
+    }
+    return b;
   };
-  const Eval start = best_eval();
+  const double start_u = evals[best_eval()].u;
   // COBYLA around the best probe: min objective(u) s.t. need − gain(u) ≤ 0 (a broken GSD ratio
   // counts as a shortfall).
   const double step = map.length / kGsdProbes;
@@ -715,8 +723,8 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
       double scale;
     } ctx{&evaluate_at, std::max(std::abs(current), 1e-9)};
     nlopt::opt opt(nlopt::LN_COBYLA, 1);
-    opt.set_lower_bounds(std::vector<double>{std::max(0.0, start.u - step)});
-    opt.set_upper_bounds(std::vector<double>{std::min(map.length, start.u + step)});
+    opt.set_lower_bounds(std::vector<double>{std::max(0.0, start_u - step)});
+    opt.set_upper_bounds(std::vector<double>{std::min(map.length, start_u + step)});
     opt.set_min_objective(
         [](unsigned, const double* x, double*, void* data) {
           auto& c = *static_cast<Ctx*>(data);
@@ -732,7 +740,7 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
     opt.set_xtol_abs(p_.height_tolerance_m);
     opt.set_maxeval(kGsdLocalMaxEvals);
     opt.set_initial_step(std::vector<double>{0.5 * step});
-    std::vector<double> x{start.u};
+    std::vector<double> x{start_u};
     double f = 0.0;
     try {
       opt.optimize(x, f);
@@ -740,10 +748,12 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
       // Roundoff or a failed step: the evaluated heights still hold the answer.
     }
   }
-  const Eval best = best_eval();
+  Eval& best = evals[best_eval()];
   if (!(best.objective < current * (1.0 - kGsdImprovement)) || std::abs(best.z - z_[i]) < 5e-4) return out;
   out.changed = true;
   out.z = best.z;
+  out.traced = true;
+  out.seen = std::move(best.ids);
   return out;
 }
 
@@ -845,7 +855,10 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
       std::vector<std::vector<std::uint32_t>> new_sets(batch.size());
       parallel_for(batch.size(), 1, [&](std::size_t b0, std::size_t b1) {
         for (std::size_t b = b0; b < b1; ++b)
-          if (outcomes[b].changed) {
+          if (outcomes[b].traced) {
+            new_sets[b] = std::move(outcomes[b].seen);
+            std::sort(new_sets[b].begin(), new_sets[b].end());
+          } else if (outcomes[b].changed) {
             rays_ += kernel_.visible_samples(position(batch[b], outcomes[b].z), new_sets[b]);
             ++traces_;
           }

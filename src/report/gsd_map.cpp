@@ -67,7 +67,7 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in) {
     cv::circle(image, q, 6, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
     cv::circle(image, q, 4, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
   }
-  cv::putText(image, detail::hershey_text(in.title), cv::Point(kMarginPx, kMarginPx + 20), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+  cv::putText(image, detail::hershey_text(in.title), cv::Point(kMarginPx, kMarginPx + 12), cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   // Colour bar: finest at the bottom, five labelled ticks; the top is "≥" the upper value.
   const cv::Rect bar(map.x + w + 20, map.y, 24, h);

@@ -9,6 +9,7 @@
 
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
+#include "vantage/report/optimize_json.hpp"
 
 using vantage::testing::run_cli;
 using vantage::testing::slurp;
@@ -64,6 +65,14 @@ nlohmann::json check_site(const Site& s, const std::string& plan, const std::str
     EXPECT_GE(j[side]["gsd_ratio"].get<double>(), 1.0);
   }
   for (const char* b : {"uniform", "paper_rule"}) EXPECT_GE(j["baselines"][b]["gsd_ratio"].get<double>(), 1.0) << b;
+  // The one reader of optimize.json reads what the writer wrote.
+  const auto summary = vantage::report::read_optimize_json(dir + "/out/optimize.json");
+  EXPECT_EQ(summary.objective, objective);
+  EXPECT_DOUBLE_EQ(summary.after.gsd_cm.p95, j["after"]["gsd_cm"]["p95"].template get<double>());
+  EXPECT_DOUBLE_EQ(summary.after.gsd_ratio, j["after"]["gsd_ratio"].template get<double>());
+  EXPECT_EQ(summary.baselines.size(), 2u);
+  for (const auto& [name, figures] : summary.baselines)
+    EXPECT_DOUBLE_EQ(figures.gsd_cm.mean, j["baselines"][name]["gsd_cm"]["mean"].template get<double>()) << name;
   EXPECT_TRUE(fs::exists(dir + "/out/gsd_before.png"));
   EXPECT_TRUE(fs::exists(dir + "/out/gsd_after.png"));
   std::printf("%s %s: %s GSD before %.3f, uniform %.3f, after %.3f cm (audit); ratio after %.2f, uniform %.2f\n",
