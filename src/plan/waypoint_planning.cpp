@@ -47,7 +47,8 @@ GeneratorParams WaypointPlanningParams::generator_params(double fov_deg) const {
 namespace {
 
 // The optimizer on the generated XY: keep the coverage the method reached (or the target, if
-// lower) and lower the mean height above the surface.
+// lower) and lower the mean height above the surface (the height objective, as documented for
+// --optimize-altitudes; `vantage optimize` defaults to the mean GSD).
 AltitudeRefinement refine_altitudes(const site::Site& site, const coverage::VisibilityKernel& kernel,
                                     const WaypointPlanningParams& p, std::vector<Vec3>& positions) {
   const auto before = coverage::compute_metrics(kernel.target(), kernel.accumulate(positions));
@@ -59,6 +60,7 @@ AltitudeRefinement refine_altitudes(const site::Site& site, const coverage::Visi
   ap.target_coverage = std::min(p.candidates.target_coverage, before.coverage);
   ap.seed = p.seed;
   ap.max_seconds = p.optimize_seconds;
+  ap.objective = optimize::Objective::kHeightMean;
   std::vector<Vec2> xy;
   std::vector<double> z0;
   for (const Vec3& q : positions) xy.push_back(q.head<2>()), z0.push_back(q.z());
