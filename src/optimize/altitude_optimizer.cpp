@@ -217,6 +217,7 @@ class Optimizer {
   std::optional<detail::IncrementalGsd> gsd_;  // GSD objectives: per-sample best two GSDs
   std::vector<std::uint32_t> no_skip_;  // GSD objectives: an all-zero skip mask (unsorted full footprints)
   bool gsd_live_ = false;  // gsd_ matches the counts (phase B of a GSD objective)
+  int lower_round_ = 0;    // rounds of phase B so far
   double incremental_error_ = 0.0;
   std::uint64_t incremental_checks_ = 0;
   std::int64_t floor_units_ = 0;
@@ -704,7 +705,10 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
   const double current = objective_with(z_[i], current_set);
   evals.push_back({*cur_u, z_[i], current, true, {}});
   Rng rng(p_.seed ^ (0x9e3779b97f4a7c15ull * (i + 1)) ^ (salt << 1));
-  for (int k = 0; k < kGsdProbes; ++k) evaluate_at(map.length * (k + rng.uniform01()) / kGsdProbes);
+  // The first round searches the whole range; later rounds (a neighbour moved) refine around
+  // the current height, where the answer moved by at most a neighbour's influence.
+  if (lower_round_ <= 1)
+    for (int k = 0; k < kGsdProbes; ++k) evaluate_at(map.length * (k + rng.uniform01()) / kGsdProbes);
   auto best_eval = [&]() {
     std::size_t b = 0;
     for (std::size_t k = 1; k < evals.size(); ++k) {
@@ -716,7 +720,7 @@ Optimizer::VisitOutcome Optimizer::visit_objective(std::size_t i, const std::vec
   const double start_u = evals[best_eval()].u;
   // COBYLA around the best probe: min objective(u) s.t. need − gain(u) ≤ 0 (a broken GSD ratio
   // counts as a shortfall).
-  const double step = map.length / kGsdProbes;
+  const double step = map.length / kGsdProbes / (lower_round_ <= 1 ? 1.0 : 2.0);
   if (step > p_.height_tolerance_m) {
     struct Ctx {
       decltype(evaluate_at)* eval;
@@ -802,6 +806,7 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
   std::fill(dirty_.begin(), dirty_.end(), 1);
   for (int sweep = 0; sweep < max_sweeps && !budget_spent(); ++sweep) {
     ++sweeps_;
+    if (phase == Phase::kLower) ++lower_round_;
     // Phase B lowers the highest waypoints first: a high waypoint's large footprint would
     // otherwise let its neighbours drop and pin it up there.
     std::vector<std::uint32_t> order;
