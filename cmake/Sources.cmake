@@ -57,9 +57,11 @@ set(VANTAGE_SOURCES
   src/optimize/altitude_params.cpp
   src/optimize/altitude_constraints.cpp
   src/optimize/incremental_coverage.cpp
+  src/optimize/incremental_gsd.cpp
   src/optimize/altitude_optimizer.cpp
   src/optimize/plan_evaluation.cpp
   src/optimize/delaunay.cpp
+  src/optimize/paper_rule.cpp
   src/optimize/baselines.cpp
   src/optimize/altitude_study.cpp
   # plan
@@ -97,6 +99,7 @@ set(VANTAGE_SOURCES
   src/report/georaster.cpp
   src/report/html_report.cpp
   src/report/heatmap.cpp
+  src/report/gsd_map.cpp
   src/report/heatmap_render.cpp
   src/report/heatmap_labels.cpp
   src/report/json_file.cpp
@@ -161,6 +164,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
+  tests/report/gsd_map_test.cpp
   tests/geometry/extrude_test.cpp
   tests/geometry/delaunay_test.cpp
   tests/plan/lattice_test.cpp
@@ -189,6 +193,7 @@ set(VANTAGE_TEST_SOURCES
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
   tests/cli/optimize_cli_test.cpp
+  tests/cli/optimize_gsd_cli_test.cpp
   tests/cli/site_cli_test.cpp
   tests/report/result_json_test.cpp
   tests/site/site_test.cpp
