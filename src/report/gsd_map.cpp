@@ -38,7 +38,9 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in) {
   const int longest = std::max(200, in.long_side_px);
   const double px = static_cast<double>(longest) / std::max(t->nx, t->ny);
   const int w = std::max(1, static_cast<int>(std::lround(t->nx * px))), h = std::max(1, static_cast<int>(std::lround(t->ny * px)));
-  cv::Mat image(h + kTitlePx + 2 * kMarginPx, w + kBarPx + 2 * kMarginPx, CV_8UC3, cv::Scalar(255, 255, 255));
+  // A band under the map says what the two colours outside the ramp mean.
+  constexpr int kKeyPx = 28;
+  cv::Mat image(h + kTitlePx + 2 * kMarginPx + kKeyPx, w + kBarPx + 2 * kMarginPx, CV_8UC3, cv::Scalar(255, 255, 255));
   // Viridis ramp of 256 steps, the same perceptual scale as the coverage heatmaps' colour bar.
   cv::Mat ramp(1, 256, CV_8UC1), colours;
   for (int k = 0; k < 256; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(k);
@@ -83,6 +85,17 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in) {
   }
   cv::putText(image, "GSD", cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
+  const int ky = map.y + h + 10;
+  const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), "never seen"},
+                                                     {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
+  int kx = map.x;
+  for (const auto& [colour, text] : keys) {
+    cv::rectangle(image, cv::Rect(kx, ky, 22, 12), colour, cv::FILLED);
+    cv::rectangle(image, cv::Rect(kx, ky, 22, 12), cv::Scalar(90, 90, 90), 1);
+    cv::putText(image, text, cv::Point(kx + 30, ky + 11), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    int base = 0;
+    kx += 30 + cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &base).width + 30;
+  }
   io::write_path_atomically(path, [&](const std::string& tmp) {
     bool ok = false;
     try {
