@@ -53,6 +53,7 @@ set(VANTAGE_SOURCES
   src/coverage/metrics.cpp
   src/coverage/trajectory.cpp
   src/coverage/audit.cpp
+  src/coverage/revisit.cpp
   # optimize
   src/optimize/altitude_params.cpp
   src/optimize/altitude_constraints.cpp
@@ -83,6 +84,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
   src/plan/tour/cluster_fleet.cpp
+  src/plan/fleet/fleet.cpp
   # plan/trajectory: the planner by method name, the baselines' routes, the clearance repair
   src/plan/trajectory/plan_trajectory.cpp
   src/plan/trajectory/routes.cpp
@@ -111,6 +113,7 @@ set(VANTAGE_SOURCES
   src/report/plan_files.cpp
   src/report/tour_json.cpp
   src/report/tour_files.cpp
+  src/report/fleet_files.cpp
   src/report/profile_plot.cpp
   src/report/padded_map.cpp
   src/report/trajectory_json.cpp
@@ -157,6 +160,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/leg_clearance_test.cpp
   tests/scene/path_clearance_test.cpp
   tests/coverage/visibility_test.cpp
+  tests/coverage/revisit_test.cpp
   tests/cli/audit_cli_test.cpp
   tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
@@ -173,6 +177,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/headings_test.cpp
   tests/plan/tour_test.cpp
   tests/plan/cluster_fleet_test.cpp
+  tests/plan/fleet_test.cpp
   tests/plan/spiral_test.cpp
   tests/plan/clusters_test.cpp
   tests/plan/csa_test.cpp

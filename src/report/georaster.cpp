@@ -33,6 +33,8 @@ std::optional<OGRSpatialReference> spatial_ref(const GeoFrame& frame, const std:
 
 // One nodata value for both bands: GeoTIFF stores a single TIFFTAG_GDAL_NODATA per file.
 constexpr float kNoData = -1.0f;
+// A target cell no camera saw, in the revisit raster (a time is never negative).
+constexpr float kNeverSeen = -2.0f;
 
 void require_raster(const coverage::Target& t, const std::string& path) {
   if (!t.is_raster()) throw Error(ErrorCategory::kUsage, path + ": a georeferenced raster needs a raster target");
@@ -45,6 +47,39 @@ std::array<double, 6> geotransform(const coverage::Target& t, const GeoFrame& f)
 // Row r of the north-up output is target row ny-1-r.
 std::size_t cell_of(const coverage::Target& t, int col, int row) {
   return static_cast<std::size_t>(t.ny - 1 - row) * t.nx + col;
+}
+
+}  // namespace
+
+namespace {
+
+// One Float32 GeoTIFF of the raster with these bands (each nx·ny, north-up rows), nodata kNoData.
+void write_float_bands(const std::string& path, const coverage::Target& t, const GeoFrame& frame,
+                       const std::vector<std::vector<float>>& bands, const std::vector<std::string>& names) {
+  io::write_path_atomically(path, [&](const std::string& tmp) {
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+    if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
+    char** opts = nullptr;
+    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+    opts = CSLSetNameValue(opts, "TILED", "YES");
+    // GDAL's GeoTIFF driver has one sample type for all bands, so counts (exact integers) are
+    // Float32 like the other bands rather than UInt16.
+    std::unique_ptr<GDALDataset> ds(drv->Create(tmp.c_str(), t.nx, t.ny, int(bands.size()), GDT_Float32, opts));
+    CSLDestroy(opts);
+    if (!ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+    auto gt = geotransform(t, frame);
+    ds->SetGeoTransform(gt.data());
+    if (const auto srs = spatial_ref(frame, path)) ds->SetSpatialRef(&*srs);
+    for (std::size_t k = 0; k < bands.size(); ++k) {
+      GDALRasterBand* b = ds->GetRasterBand(int(k) + 1);
+      b->SetDescription(names[k].c_str());
+      b->SetNoDataValue(kNoData);
+      if (b->RasterIO(GF_Write, 0, 0, t.nx, t.ny, const_cast<float*>(bands[k].data()), t.nx, t.ny, GDT_Float32, 0, 0) !=
+          CE_None)
+        throw_io_error(path, "cannot write GeoTIFF bands");
+    }
+    ds.reset();  // flush and close before the rename
+  });
 }
 
 }  // namespace
@@ -63,31 +98,25 @@ void write_coverage_geotiff(const std::string& path, const coverage::Target& t, 
       count[o] = static_cast<float>(r.count[s]);  // exact below 2^24
       if (r.count[s] > 0 && std::isfinite(r.best_gsd_cm[s])) gsd[o] = r.best_gsd_cm[s];
     }
-  io::write_path_atomically(path, [&](const std::string& tmp) {
-    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
-    if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
-    char** opts = nullptr;
-    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-    opts = CSLSetNameValue(opts, "TILED", "YES");
-    // GDAL's GeoTIFF driver has one sample type for all bands, so band 1 (counts, exact
-    // integers) is Float32 like band 2 rather than UInt16.
-    std::unique_ptr<GDALDataset> ds(drv->Create(tmp.c_str(), t.nx, t.ny, 2, GDT_Float32, opts));
-    CSLDestroy(opts);
-    if (!ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
-    auto gt = geotransform(t, frame);
-    ds->SetGeoTransform(gt.data());
-    if (const auto srs = spatial_ref(frame, path)) ds->SetSpatialRef(&*srs);
-    GDALRasterBand* b1 = ds->GetRasterBand(1);
-    GDALRasterBand* b2 = ds->GetRasterBand(2);
-    b1->SetDescription("seen count");
-    b2->SetDescription("best GSD (cm)");
-    b1->SetNoDataValue(kNoData);
-    b2->SetNoDataValue(kNoData);
-    if (b1->RasterIO(GF_Write, 0, 0, t.nx, t.ny, count.data(), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None ||
-        b2->RasterIO(GF_Write, 0, 0, t.nx, t.ny, gsd.data(), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None)
-      throw_io_error(path, "cannot write GeoTIFF bands");
-    ds.reset();  // flush and close before the rename
-  });
+  write_float_bands(path, t, frame, {count, gsd}, {"seen count", "best GSD (cm)"});
+}
+
+void write_revisit_geotiff(const std::string& path, const coverage::Target& t, const std::vector<float>& revisit_s,
+                           const std::vector<float>& mean_gap_s, const GeoFrame& frame) {
+  require_raster(t, path);
+  if (revisit_s.size() != t.size() || mean_gap_s.size() != t.size())
+    throw Error(ErrorCategory::kInternal, "revisit GeoTIFF: one value per target sample expected", path);
+  GDALAllRegister();
+  std::vector<float> revisit(static_cast<std::size_t>(t.nx) * t.ny, kNoData), gap(revisit.size(), kNoData);
+  for (int row = 0; row < t.ny; ++row)
+    for (int col = 0; col < t.nx; ++col) {
+      const std::int32_t s = t.cell_sample[cell_of(t, col, row)];
+      if (s < 0) continue;
+      const std::size_t o = static_cast<std::size_t>(row) * t.nx + col;
+      revisit[o] = std::isfinite(revisit_s[s]) ? revisit_s[s] : kNeverSeen;
+      gap[o] = std::isfinite(mean_gap_s[s]) ? mean_gap_s[s] : kNeverSeen;
+    }
+  write_float_bands(path, t, frame, {revisit, gap}, {"revisit interval (s)", "mean gap between visits (s)"});
 }
 
 void write_holes_geojson(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,

@@ -542,9 +542,14 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
     plan.gap_before.push_back(gap);
   };
   const CountBins& bins = st.bins;
-  add(LegendSymbol::kNone, 0, "Coverage", "% of target", kHeadingStyle, kRowPx + 4, 0);
+  add(LegendSymbol::kNone, 0, in.legend_heading.empty() ? "Coverage" : hershey_text(in.legend_heading), "% of target",
+      kHeadingStyle, kRowPx + 4, 0);
+  // Binned values other than counts (revisit seconds) bring their own labels.
+  auto bin_label = [&](int b) {
+    return std::size_t(b) <= in.bin_labels.size() ? hershey_text(in.bin_labels[std::size_t(b) - 1]) : bins.label(b);
+  };
   for (int b = bins.bins; b >= 1; --b)
-    add(LegendSymbol::kCount, b, bins.label(b), format_share(st.cells_in_bin[std::size_t(b)], st.target_cells),
+    add(LegendSymbol::kCount, b, bin_label(b), format_share(st.cells_in_bin[std::size_t(b)], st.target_cells),
         kLegendStyle, kBarRowPx, b == bins.bins ? 4 : 0);
   add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(st.cells_in_bin[0], st.target_cells), kLegendStyle, kRowPx,
       10);

@@ -24,6 +24,13 @@ struct GeoFrame {
 void write_coverage_geotiff(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
                             const GeoFrame& frame);
 
+/// GeoTIFF of the revisit of a raster target, in the frame of coverage.tif: band 1 = revisit
+/// interval (longest gap between observations), band 2 = mean gap between visits, seconds;
+/// −1 = not a target (nodata), −2 = never seen. Float32, written atomically. Throws
+/// vantage::Error for a target that is not a raster or values not one per sample.
+void write_revisit_geotiff(const std::string& path, const coverage::Target& target, const std::vector<float>& revisit_s,
+                           const std::vector<float>& mean_gap_s, const GeoFrame& frame);
+
 /// GeoJSON FeatureCollection of the uncovered 8-connected regions (GDAL polygonize), one
 /// feature per region with `rank` (1 = largest), `area_m2` and `cells`. Written atomically.
 void write_holes_geojson(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,

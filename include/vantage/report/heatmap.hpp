@@ -40,6 +40,10 @@ struct HeatmapInput {
   /// `track_value_name` ("speed", "m/s") for the legend. Unused when no piece has a value.
   std::vector<double> track_bins;
   std::string track_value_name, track_value_unit;
+  /// When not empty: `count` holds a bin (1 … at most 7, 0 = never seen) of another value, and
+  /// bin_labels[b − 1] names bin b in the legend (e.g. "<= 60 s"), under `legend_heading`.
+  std::vector<std::string> bin_labels;
+  std::string legend_heading;
   std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
   std::vector<MapMarker> warnings;            ///< drawn as red crosses with labels
