@@ -10,8 +10,10 @@
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/fleet/fleet.hpp"
 #include "vantage/plan/tour/cluster_fleet.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
+#include "vantage/report/fleet_files.hpp"
 #include "vantage/report/text.hpp"
 #include "vantage/report/tour_files.hpp"
 
@@ -19,6 +21,7 @@ namespace vantage::cli {
 namespace {
 
 namespace tour = plan::tour;
+namespace fleet = plan::fleet;
 
 struct TourOptions {
   site::SiteInputs site;
@@ -32,6 +35,7 @@ struct TourOptions {
   double along_track_m = 10.0;
   double clearance_m = 5.0;
   int uavs = 1;
+  FleetOptions fleet;
   bool open = false;
   bool compare = false;
   std::string out_plan;
@@ -41,6 +45,8 @@ struct TourOptions {
     params.validate();
     if (uavs < 1) throw_usage_error("--uavs must be at least 1");
     if (uavs > 1 && open) throw_usage_error("--uavs with --open: several aircraft fly closed loops");
+    fleet.validate(uavs);
+    if (open && fleet.any()) throw_usage_error("--horizon, --revisit and --max-uavs need a closed loop (not --open)");
     if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw_usage_error("--speed must be a positive number of m/s");
     if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--step must be a positive number of metres");
     coverage::AuditSettings a;
@@ -93,9 +99,11 @@ std::vector<int> polygon_clusters(const site::Site& site, const std::vector<Vec2
   return labels;
 }
 
-// One method's tours: one aircraft, or a fleet sharing the clusters.
-std::vector<tour::PlannedTour> plan_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs) {
+// One method's tours: one aircraft, K copies of its loop (spaced), or a fleet sharing the clusters.
+std::vector<tour::PlannedTour> plan_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs,
+                                          fleet::FleetMode mode) {
   if (uavs == 1) return {tour::plan_tour(xy, p)};
+  if (mode == fleet::FleetMode::kSpaced) return std::vector<tour::PlannedTour>(std::size_t(uavs), tour::plan_tour(xy, p));
   std::vector<tour::PlannedTour> out;
   for (auto& a : tour::plan_cluster_fleet(xy, uavs, p).aircraft) out.push_back(std::move(a.planned));
   return out;
@@ -123,7 +131,7 @@ void run_tour(const TourOptions& in) {
   for (const std::string& m : o.compare ? tour::tour_method_names() : std::vector<std::string>{o.params.method}) {
     tour::TourParams p = o.params;
     p.method = m;
-    std::vector<tour::PlannedTour> tours = plan_tours(xy, p, o.uavs);
+    std::vector<tour::PlannedTour> tours = plan_tours(xy, p, o.uavs, o.fleet.mode());
     if (o.compare) {
       comparison.push_back(report::comparison_row(tours, o.speed_mps));
       if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", m, comparison.back().length_m, comparison.back().seconds);
@@ -150,6 +158,35 @@ void run_tour(const TourOptions& in) {
   const auto progress = progress_printer(o.run.quiet, shown);
   const coverage::Audit audit = coverage::audit_routes(site.scene, target, flown, settings, progress);
   end_progress(progress);
+  // Persistent surveillance: the loops flown again and again, cameras every --along-track metres.
+  auto routes_of = [&](const std::vector<tour::PlannedTour>& tours, fleet::FleetMode mode) {
+    std::vector<coverage::TimedRoute> routes;
+    for (const auto& a : tours) {
+      routes.push_back(fleet::tour_route(tour::densify(a.tour, z, o.along_track_m), a.tour.length_m(), o.speed_mps));
+      if (mode == fleet::FleetMode::kSpaced) return fleet::spaced_routes(routes[0], int(tours.size()));
+    }
+    return routes;
+  };
+  std::optional<report::FleetFiles> fleet_files;
+  std::optional<fleet::FleetEvaluation> evaluation;
+  if (!o.open) {
+    const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
+    const auto routes = routes_of(aircraft, o.fleet.mode());
+    evaluation = fleet::evaluate_fleet(kernel, routes, o.fleet.horizon_s.value_or(0.0), o.fleet.revisit_s);
+    std::vector<std::vector<std::size_t>> orders;
+    std::vector<double> lengths;
+    for (const auto& a : aircraft) orders.push_back(a.tour.order), lengths.push_back(a.tour.length_m());
+    std::optional<fleet::FleetSizing> sizing;
+    if (o.fleet.max_uavs)
+      sizing = fleet::size_fleet(kernel, *o.fleet.max_uavs, *o.fleet.revisit_s, o.fleet.horizon_s.value_or(0.0),
+                                 [&](int k, fleet::FleetMode mode) -> std::optional<std::vector<coverage::TimedRoute>> {
+                                   if (mode == fleet::FleetMode::kPartition && std::size_t(k) > xy.size()) return std::nullopt;
+                                   return routes_of(plan_tours(xy, o.params, k, mode), mode);
+                                 });
+    fleet_files = report::FleetFiles{&site, &target, &evaluation->revisit,
+                                     fleet_record(o.fleet, routes, orders, lengths, *evaluation, sizing)};
+    report::write_fleet_files(run.out, *fleet_files);
+  }
   const auto warnings = delta_warnings(o);
   const auto record = report::write_tour_files(
       run.out, {&site, &target, &o.params, o.speed_mps, o.step_m, &waypoints, &aircraft, &paths, &audit, o.along_track_m,
@@ -157,6 +194,7 @@ void run_tour(const TourOptions& in) {
   run.out.commit();
   for (const auto& w : warnings) warn(w);
   print_tour(record, o);
+  if (fleet_files) print_fleet(fleet_files->record, o.run.out);
 }
 
 }  // namespace
@@ -182,8 +220,9 @@ void setup_tour(CLI::App& plan) {
   sub->add_option("--ga-generations", p.ga_generations, "ga: generations (default 300)");
   sub->add_option("--seed", p.seed, "Seed of the ETSP search, k-means and the GA (default 1)");
   sub->add_option("--uavs", o->uavs,
-                  "Aircraft sharing the waypoints, each on its own loop: the area's polygons or k-means clusters, "
-                  "longest loop as short as possible (default 1)");
+                  "Aircraft (default 1): --fleet partition (default) gives each its own loop through the area's polygons "
+                  "or k-means clusters, longest loop as short as possible; --fleet spaced puts them on one loop, period/K apart");
+  add_fleet_options(sub, o->fleet);
   sub->add_flag("--open", o->open, "An open path from the first waypoint of the order (default: a closed loop)");
   sub->add_flag("--compare", o->compare, "Run every method on the same waypoints and write compare.csv / compare.md");
   sub->add_option("--step", o->step_m, "tour.csv: a point every STEP metres along the path (default 5)");

@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <system_error>
 
@@ -126,6 +128,80 @@ std::function<void(double)> progress_printer(bool quiet, std::atomic<int>& shown
 
 void end_progress(const std::function<void(double)>& progress) {
   if (progress) fmt::print(stderr, "\r              \r");
+}
+
+void FleetOptions::validate(int uavs) const {
+  if (uavs < 1) throw_usage_error("--uavs must be at least 1");
+  (void)mode();
+  if (horizon_s && (!(*horizon_s > 0.0) || !std::isfinite(*horizon_s)))
+    throw_usage_error("--horizon must be a positive number of seconds");
+  if (revisit_s && (!(*revisit_s > 0.0) || !std::isfinite(*revisit_s)))
+    throw_usage_error("--revisit must be a positive number of seconds");
+  if (max_uavs && *max_uavs < 1) throw_usage_error("--max-uavs must be at least 1");
+  if (max_uavs && !revisit_s) throw_usage_error("--max-uavs needs --revisit S: the p95 revisit interval to reach");
+}
+
+void add_fleet_options(CLI::App* app, FleetOptions& o) {
+  app->add_option("--fleet", o.fleet,
+                  "With --uavs K: partition (each aircraft its own loop through a share of the waypoints, default) or "
+                  "spaced (all on one loop, period/K apart)")
+      ->check(CLI::IsMember({"spaced", "partition"}));
+  app->add_option("--horizon", o.horizon_s, "Revisit: seconds of flight the loops repeat over (default 3 periods of the longest)");
+  app->add_option("--revisit", o.revisit_s, "Revisit: report the area share revisited within this many seconds");
+  app->add_option("--max-uavs", o.max_uavs, "With --revisit S: the smallest K <= N (and mode) whose p95 revisit is <= S");
+}
+
+report::FleetRecord fleet_record(const FleetOptions& o, const std::vector<coverage::TimedRoute>& routes,
+                                 const std::vector<std::vector<std::size_t>>& orders, const std::vector<double>& lengths_m,
+                                 const plan::fleet::FleetEvaluation& e, const std::optional<plan::fleet::FleetSizing>& sizing) {
+  report::FleetRecord r;
+  r.uavs = routes.size();
+  r.mode = routes.size() > 1 ? o.fleet : "single";
+  for (std::size_t k = 0; k < routes.size(); ++k) {
+    report::FleetAircraftRecord a;
+    a.uav = k + 1;
+    a.waypoints = orders[std::min(k, orders.size() - 1)];
+    a.period_s = routes[k].period_s;
+    a.start_offset_s = routes[k].offset_s;
+    a.length_m = lengths_m[std::min(k, lengths_m.size() - 1)];
+    a.time_s = routes[k].period_s;
+    r.aircraft.push_back(std::move(a));
+  }
+  if (routes.size() > 1) r.min_separation_m = e.min_separation_m;
+  r.horizon_s = e.horizon_s;
+  r.revisit = e.summary;
+  r.revisit_within_s = e.within_s;
+  r.revisited_within_share = e.within_share;
+  if (sizing) {
+    for (const auto& p : sizing->curve) r.curve.push_back({std::size_t(p.uavs), plan::fleet::fleet_mode_name(p.mode), p.p95_s});
+    if (sizing->smallest) r.smallest_uavs = std::size_t(sizing->smallest->uavs);
+  }
+  return r;
+}
+
+void print_fleet(const report::FleetRecord& r, const std::string& out) {
+  if (r.uavs > 1)
+    fmt::print("fleet: {} UAVs, {}; least separation {:.1f} m\n", r.uavs, r.mode, r.min_separation_m.value_or(0.0));
+  fmt::print("revisit over {:.0f} s: mean {:.1f} s, p50 {:.1f} s, p95 {:.1f} s, max {:.1f} s (seen {:.1f} % of the area)\n",
+             r.horizon_s, r.revisit.mean_s, r.revisit.p50_s, r.revisit.p95_s, r.revisit.max_s, 100.0 * r.revisit.seen_share);
+  if (r.revisited_within_share)
+    fmt::print("revisited within {:g} s: {:.1f} % of the area\n", *r.revisit_within_s, 100.0 * *r.revisited_within_share);
+  if (!r.curve.empty()) {
+    fmt::print("UAVs -> p95 revisit:\n");
+    for (const auto& c : r.curve) fmt::print("  {} {}: {:.1f} s\n", c.uavs, c.mode, c.p95_s);
+    if (r.smallest_uavs) {
+      const auto best = std::find_if(r.curve.begin(), r.curve.end(), [&](const auto& c) { return c.uavs == *r.smallest_uavs; });
+      std::string mode = best->mode;
+      double p95 = best->p95_s;
+      for (const auto& c : r.curve)
+        if (c.uavs == *r.smallest_uavs && c.p95_s < p95) mode = c.mode, p95 = c.p95_s;
+      fmt::print("smallest fleet with p95 revisit <= {:g} s: {} UAV{} ({})\n", *r.revisit_within_s, *r.smallest_uavs,
+                 *r.smallest_uavs > 1 ? "s" : "", mode);
+    } else {
+      fmt::print("no fleet of up to {} UAVs reaches p95 revisit <= {:g} s\n", r.curve.back().uavs, *r.revisit_within_s);
+    }
+  }
+  fmt::print("wrote {}/fleet.json, revisit.png\n", out);
 }
 
 }  // namespace vantage::cli

@@ -11,6 +11,8 @@
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/staged_directory.hpp"
+#include "vantage/plan/fleet/fleet.hpp"
+#include "vantage/report/fleet_files.hpp"
 #include "vantage/site/plan_source.hpp"
 #include "vantage/site/site.hpp"
 
@@ -67,6 +69,27 @@ void print_site(const site::Site& site, bool quiet, bool warnings = true);
 void print_target(const coverage::Target& target, const site::Site& site, bool quiet);
 /// "vantage: warning: …" on stderr.
 void warn(const std::string& message);
+
+/// --fleet --horizon --revisit --max-uavs of plan tour and plan trajectory.
+struct FleetOptions {
+  std::string fleet = "partition";
+  std::optional<double> horizon_s, revisit_s;
+  std::optional<int> max_uavs;
+  plan::fleet::FleetMode mode() const { return plan::fleet::parse_fleet_mode(fleet); }
+  /// Any of --horizon, --revisit, --max-uavs given.
+  bool any() const { return horizon_s || revisit_s || max_uavs; }
+  /// Throws a usage error naming the option (--uavs below 1, --horizon or --revisit not
+  /// positive, --max-uavs below 1 or without --revisit, an unknown --fleet).
+  void validate(int uavs) const;
+};
+void add_fleet_options(CLI::App* app, FleetOptions& o);
+/// fleet.json's record: per aircraft its input waypoints in flight order (`orders`), loop length
+/// and route (period, offset), the evaluation and the --max-uavs curve.
+report::FleetRecord fleet_record(const FleetOptions& o, const std::vector<coverage::TimedRoute>& routes,
+                                 const std::vector<std::vector<std::size_t>>& orders, const std::vector<double>& lengths_m,
+                                 const plan::fleet::FleetEvaluation& e, const std::optional<plan::fleet::FleetSizing>& sizing);
+/// The fleet's lines on stdout.
+void print_fleet(const report::FleetRecord& r, const std::string& out);
 
 /// A progress callback that prints "tracing NN %" on stderr when it is a terminal and not quiet;
 /// empty otherwise. `shown` must outlive it. Call end_progress after the work.

@@ -219,3 +219,25 @@ FleetEvaluation evaluate_fleet(const coverage::VisibilityKernel& kernel, const s
 }
 
 }  // namespace vantage::plan::fleet
+
+namespace vantage::plan::fleet {
+
+FleetSizing size_fleet(const coverage::VisibilityKernel& kernel, int max_uavs, double within_s, double horizon_s,
+                       const RoutesFor& routes_for) {
+  if (max_uavs < 1) throw_usage_error("--max-uavs must be at least 1");
+  if (!(within_s > 0.0) || !std::isfinite(within_s)) throw_usage_error("--max-uavs needs --revisit S, a positive number of seconds");
+  FleetSizing out;
+  for (int k = 1; k <= max_uavs && !out.smallest; ++k) {
+    for (FleetMode mode : {FleetMode::kSpaced, FleetMode::kPartition}) {
+      if (k == 1 && mode == FleetMode::kPartition) continue;  // one aircraft: both modes are the one loop
+      const auto routes = routes_for(k, mode);
+      if (!routes) continue;
+      const FleetEvaluation e = evaluate_fleet(kernel, *routes, horizon_s);
+      out.curve.push_back({k, mode, e.summary.p95_s});
+      if (e.summary.p95_s <= within_s && (!out.smallest || e.summary.p95_s < out.smallest->p95_s)) out.smallest = out.curve.back();
+    }
+  }
+  return out;
+}
+
+}  // namespace vantage::plan::fleet

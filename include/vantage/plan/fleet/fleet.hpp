@@ -4,6 +4,7 @@
 /// (`partition`). The loops as timed camera positions for the revisit kernel, the least
 /// separation between aircraft, and the multirotor partition balanced by tour time.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,5 +85,31 @@ struct FleetEvaluation {
 /// horizon (at most 10⁶ instants). Cost: coverage::revisit plus the separation sampling.
 FleetEvaluation evaluate_fleet(const coverage::VisibilityKernel& kernel, const std::vector<coverage::TimedRoute>& routes,
                                double horizon_s, std::optional<double> within_s = std::nullopt);
+
+}  // namespace vantage::plan::fleet
+
+namespace vantage::plan::fleet {
+
+/// One point of the fleet-size curve.
+struct SizingPoint {
+  int uavs = 1;
+  FleetMode mode = FleetMode::kSpaced;
+  double p95_s = 0.0;  ///< p95 revisit interval over the seen area, seconds
+};
+
+struct FleetSizing {
+  std::vector<SizingPoint> curve;  ///< K = 1, 2, … in order; both modes per K (one at K = 1)
+  std::optional<SizingPoint> smallest;  ///< the first K (lower p95 between the modes) with p95 ≤ within_s
+};
+
+/// The routes of K aircraft flying in `mode`, or nullopt when the mode cannot fly K (too few
+/// waypoints to partition).
+using RoutesFor = std::function<std::optional<std::vector<coverage::TimedRoute>>(int uavs, FleetMode mode)>;
+
+/// --max-uavs: K = 1 … max_uavs until some mode's p95 revisit interval is ≤ within_s (evaluate_fleet
+/// with `horizon_s` at each K). Throws a usage error naming --max-uavs (< 1) or --revisit (not
+/// positive). Cost: one evaluate_fleet and one routes_for per point of the curve.
+FleetSizing size_fleet(const coverage::VisibilityKernel& kernel, int max_uavs, double within_s, double horizon_s,
+                       const RoutesFor& routes_for);
 
 }  // namespace vantage::plan::fleet
