@@ -12,13 +12,16 @@
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
+#include "vantage/report/fleet_files.hpp"
 #include "vantage/report/text.hpp"
+#include "vantage/report/tour_files.hpp"
 #include "vantage/report/trajectory_files.hpp"
 
 namespace vantage::cli {
 namespace {
 
 namespace tj = plan::trajectory;
+namespace fleet = plan::fleet;
 
 struct TrajectoryOptions {
   site::SiteInputs site;
@@ -30,6 +33,8 @@ struct TrajectoryOptions {
   bool compare = false;
   double along_track_m = 5.0;
   double plan_step_m = 5.0;
+  int uavs = 1;
+  FleetOptions fleet;
   std::string out_plan;
   std::string plan_format;
 };
@@ -55,8 +60,46 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
              r.comparison.empty() ? "" : ", compare.csv, compare.md", o.out_plan.empty() ? "" : ", ", o.out_plan);
 }
 
+// The trajectories of K aircraft: one loop (spaced: the fleet flies copies of it) or one per
+// share of the waypoints (partition), each with the input indices it visits in flight order.
+struct FleetTrajectories {
+  std::vector<tj::Trajectory> aircraft;
+  std::vector<std::vector<std::size_t>> orders;
+};
+
+FleetTrajectories plan_fleet(const site::Site& site, const std::vector<Vec3>& waypoints, const tj::TrajectoryParams& p, int uavs,
+                             fleet::FleetMode mode, const tj::Trajectory* single) {
+  FleetTrajectories f;
+  auto input_order = [&](const tj::Trajectory& t, const std::vector<std::size_t>& subset) {
+    std::vector<std::size_t> order;
+    if (p.method == "tos") return order;  // tos flies its own lattice, not the input waypoints
+    for (std::size_t i : t.order) order.push_back(subset.empty() ? i : subset[i]);
+    return order;
+  };
+  if (uavs == 1 || mode == fleet::FleetMode::kSpaced) {
+    const tj::Trajectory t = single ? *single : tj::plan_trajectory(site, waypoints, p);
+    f.aircraft.assign(std::size_t(uavs), t);
+    f.orders.assign(std::size_t(uavs), input_order(t, {}));
+    return f;
+  }
+  // A multirotor loop needs two waypoints: plan_trajectory's own minimum.
+  for (const auto& subset : fleet::partition_waypoints(waypoints, uavs, p.limits, p.seed, 2)) {
+    std::vector<Vec3> pts;
+    for (std::size_t i : subset) pts.push_back(waypoints[i]);
+    f.aircraft.push_back(tj::plan_trajectory(site, pts, p));
+    f.orders.push_back(input_order(f.aircraft.back(), subset));
+  }
+  return f;
+}
+
 void run_trajectory(const TrajectoryOptions& in) {
   TrajectoryOptions o = in;
+  o.fleet.validate(o.uavs);
+  const fleet::FleetMode mode = o.fleet.mode();
+  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition && o.params.method == "tos")
+    throw_usage_error("--fleet partition needs a method through the given waypoints (som, 3daa, ea), not tos");
+  // Aircraft spaced on one loop never stop: the periodic profile of --loop.
+  if (o.uavs > 1 && mode == fleet::FleetMode::kSpaced) o.params.periodic = true;
   if (o.paper_limits) o.params.limits = tj::VehicleLimits::paper();
   o.params.fov_deg = o.visibility.cone.fov_deg;
   o.params.validate();
@@ -70,6 +113,9 @@ void run_trajectory(const TrajectoryOptions& in) {
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const std::vector<Vec3> waypoints = plan.positions();
+  if (mode == fleet::FleetMode::kPartition && std::size_t(o.uavs) * 2 > waypoints.size())
+    throw_usage_error(fmt::format("--uavs {} with --fleet partition needs at least {} waypoints (the plan has {})", o.uavs,
+                                  2 * o.uavs, waypoints.size()));
   const coverage::Target target = coverage::build_site_target(site);
   print_target(target, site, o.run.quiet);
   coverage::AuditSettings settings;
@@ -93,10 +139,49 @@ void run_trajectory(const TrajectoryOptions& in) {
     }
     if (m == o.params.method) chosen = std::move(t), chosen_audit = std::move(a);
   }
+  const FleetTrajectories planned = plan_fleet(site, waypoints, o.params, o.uavs, mode, &chosen);
+  chosen = planned.aircraft[0];
+  std::vector<coverage::TimedRoute> routes;
+  std::vector<std::vector<Vec3>> flown;
+  std::vector<double> lengths;
+  for (const auto& t : planned.aircraft) {
+    routes.push_back(fleet::profile_route(t.profile, o.along_track_m));
+    flown.push_back(report::sampled_positions(t.profile, o.along_track_m));
+    lengths.push_back(t.profile.length_m);
+  }
+  if (mode == fleet::FleetMode::kSpaced) routes = fleet::spaced_routes(routes[0], o.uavs);
+  // Several loops: the coverage of what the whole fleet flies.
+  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition) chosen_audit = coverage::audit_routes(site.scene, target, flown, settings);
+  const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
+  const fleet::FleetEvaluation evaluation =
+      fleet::evaluate_fleet(kernel, routes, o.fleet.horizon_s.value_or(0.0), o.fleet.revisit_s);
+  std::optional<fleet::FleetSizing> sizing;
+  if (o.fleet.max_uavs)
+    sizing = fleet::size_fleet(kernel, *o.fleet.max_uavs, *o.fleet.revisit_s, o.fleet.horizon_s.value_or(0.0),
+                               [&](int k, fleet::FleetMode m) -> std::optional<std::vector<coverage::TimedRoute>> {
+                                 if (m == fleet::FleetMode::kPartition && (o.params.method == "tos" || std::size_t(2 * k) > waypoints.size()))
+                                   return std::nullopt;
+                                 tj::TrajectoryParams p = o.params;
+                                 if (m == fleet::FleetMode::kSpaced && k > 1) p.periodic = true;
+                                 const FleetTrajectories f = plan_fleet(site, waypoints, p, k, m, nullptr);
+                                 std::vector<coverage::TimedRoute> r;
+                                 for (const auto& t : f.aircraft) r.push_back(fleet::profile_route(t.profile, o.along_track_m));
+                                 if (m == fleet::FleetMode::kSpaced) r = fleet::spaced_routes(r[0], k);
+                                 return r;
+                               });
+  const report::FleetRecord fleet_rec = fleet_record(o.fleet, routes, planned.orders, lengths, evaluation, sizing);
+  report::write_fleet_files(run.out, {&site, &target, &evaluation.revisit, fleet_rec});
+  const std::string first_plan = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs));
   const auto record = report::write_trajectory_files(run.out, {&site, &target, &o.params, &chosen, &chosen_audit, o.along_track_m,
-                                                              comparison, o.out_plan, format, o.plan_step_m, run.started});
+                                                              comparison, first_plan, format, o.plan_step_m, run.started});
+  // The other aircraft's plans: NAME-uav2.EXT …, as plan tour names them.
+  if (format)
+    for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
+      site::write_plan(run.out.path_for(report::aircraft_plan_path(o.out_plan, k + 1, planned.aircraft.size())), *format,
+                       site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr, site);
   run.out.commit();
   print_trajectory(record, o);
+  print_fleet(fleet_rec, o.run.out);
 }
 
 }  // namespace
@@ -126,6 +211,10 @@ void setup_trajectory(CLI::App& plan) {
   sub->add_option("--tos-altitude", p.tos_altitude_m, "tos: its one altitude, metres (default: the waypoints' mean z)");
   sub->add_option("--ea-population", p.ea_population, "ea: population (default 40)");
   sub->add_option("--ea-generations", p.ea_generations, "ea: generations (default 80)");
+  sub->add_option("--uavs", o->uavs,
+                  "Aircraft (default 1): --fleet partition (default) splits the waypoints into K loops balanced by time; "
+                  "--fleet spaced flies K on one periodic loop, period/K apart");
+  add_fleet_options(sub, o->fleet);
   sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 5)");
   add_run_options(sub, o->run, "Output directory (trajectory.json, trajectory.csv, trajectory.png)");
   add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the curve as a plan: a waypoint every --plan-step metres");

@@ -175,3 +175,49 @@ TEST_F(TourCli, BadInputIsOneLineAndWritesNothing) {
     EXPECT_FALSE(fs::exists(out)) << args;
   }
 }
+
+TEST_F(TourCli, SpacedFleetOneLoopPlanPerAircraftAndRevisit) {
+  const std::string out = dir_ + "/spaced3";
+  const auto r = run_cli("plan tour " + site() + waypoints() + "--uavs 3 --fleet spaced --revisit 200 --out " + out +
+                             " --out-plan " + dir_ + "/spaced.csv -q",
+                         dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int k = 1; k <= 3; ++k) EXPECT_TRUE(fs::exists(dir_ + "/spaced-uav" + std::to_string(k) + ".csv")) << k;
+  const auto j = nlohmann::json::parse(slurp(out + "/fleet.json"));
+  EXPECT_EQ(j["uavs"], 3);
+  EXPECT_EQ(j["mode"], "spaced");
+  ASSERT_EQ(j["aircraft"].size(), 3u);
+  const double period = j["aircraft"][0]["period_s"];
+  const double length = j["aircraft"][0]["length_m"];
+  EXPECT_NEAR(period, length / 20.0, 1e-6);  // --speed 20 (default)
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(j["aircraft"][k]["start_offset_s"].get<double>(), k * period / 3.0, 1e-9);
+    EXPECT_EQ(j["aircraft"][k]["waypoints"], j["aircraft"][0]["waypoints"]);
+  }
+  // Three aircraft a third of the loop apart are never closer than the shortest way a third of
+  // the loop can fold back; a lattice loop over 700 × 900 m keeps them hundreds of metres apart.
+  EXPECT_GT(j["min_separation_m"].get<double>(), 50.0);
+  // The longest gap never exceeds the horizon, and the share revisited within 200 s is a share.
+  EXPECT_LE(j["revisit_s"]["max"].get<double>(), j["horizon_s"].get<double>());
+  EXPECT_GE(j["revisited_within_share"].get<double>(), 0.0);
+  EXPECT_LE(j["revisited_within_share"].get<double>(), 1.0);
+  EXPECT_TRUE(fs::exists(out + "/revisit.png"));
+}
+
+TEST_F(TourCli, BadFleetInputIsOneLineAndNothingWritten) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {waypoints() + "--uavs 0 --fleet spaced", "--uavs"},
+      {waypoints() + "--uavs 100000 --fleet partition", "--uavs"},
+      {waypoints() + "--horizon 0", "--horizon"},
+      {waypoints() + "--revisit -1", "--revisit"},
+      {waypoints() + "--max-uavs 0 --revisit 10", "--max-uavs"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const std::string out = dir_ + "/badfleet";
+    const auto r = run_cli("plan tour " + site() + args + " --out " + out, dir_);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}

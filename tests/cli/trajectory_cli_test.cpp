@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -59,6 +61,8 @@ class TrajectoryCli : public ::testing::Test {
   static std::string site() {
     return "--area " + dir_ + "/area.geojson --obstacles " + dir_ + "/obstacles.geojson --resolution 0.25 ";
   }
+  // The art-gallery waypoints under the paper's Table 4 limits.
+  static std::string gallery() { return "--waypoints " + dir_ + "/gallery/waypoints.csv --paper-limits --clearance 1 "; }
   static std::string dir_;
 };
 std::string TrajectoryCli::dir_;
@@ -155,6 +159,90 @@ TEST_F(TrajectoryCli, BadInputIsOneLineAndWritesNothing) {
   for (const auto& [args, expect] : cases) {
     const std::string out = dir_ + "/bad";
     const auto r = run_cli("plan trajectory " + site() + args + " --out " + out, dir_);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+namespace {
+
+nlohmann::json fleet_run(const std::string& dir, const std::string& args, const std::string& name) {
+  const std::string out = dir + "/" + name;
+  const auto r = run_cli("plan trajectory " + args + " --out " + out + " -q", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/revisit.png"));
+  return nlohmann::json::parse(slurp(out + "/fleet.json"));
+}
+
+}  // namespace
+
+// The paper's Sec. 3.3.2: a second UAV on the surveillance loop cuts the mean time between two
+// observations of a point by about 47 %.
+TEST_F(TrajectoryCli, TwoUavsCutTheMeanRevisitOnThePapersScene) {
+  const std::string base = site() + gallery() + "--loop ";
+  const auto one = fleet_run(dir_, base, "fleet1");
+  EXPECT_EQ(one["uavs"], 1);
+  ASSERT_EQ(one["aircraft"].size(), 1u);
+  EXPECT_TRUE(one["min_separation_m"].is_null());
+  const double p1 = one["aircraft"][0]["period_s"];
+  EXPECT_NEAR(one["horizon_s"].get<double>(), 3.0 * p1, 1e-6);
+  for (const char* k : {"mean", "p50", "p95", "max"}) EXPECT_GT(one["revisit_s"][k].get<double>(), 0.0) << k;
+  EXPECT_LE(one["revisit_s"]["max"].get<double>(), 3.0 * p1 + 1e-6);
+  for (const char* mode : {"spaced", "partition"}) {
+    const auto two = fleet_run(dir_, base + "--uavs 2 --fleet " + mode + " --revisit 30", std::string("fleet2") + mode);
+    EXPECT_EQ(two["mode"], mode);
+    ASSERT_EQ(two["aircraft"].size(), 2u);
+    const double cut = 1.0 - two["revisit_s"]["mean"].get<double>() / one["revisit_s"]["mean"].get<double>();
+    std::printf("paper's 20 x 20 m scene, 2 UAVs %s: mean revisit %.1f s -> %.1f s, %.0f %% lower (paper: about 47 %%)\n", mode,
+                one["revisit_s"]["mean"].get<double>(), two["revisit_s"]["mean"].get<double>(), 100.0 * cut);
+    EXPECT_GE(cut, 0.40) << mode;
+    EXPECT_GT(two["min_separation_m"].get<double>(), 0.0);
+    EXPECT_GE(two["revisited_within_share"].get<double>(), 0.0);
+    // Every waypoint is flown: by both aircraft on the one loop, by exactly one in a partition.
+    std::vector<int> flown(6, 0);
+    for (const auto& a : two["aircraft"])
+      for (const auto& w : a["waypoints"]) ++flown.at(w.get<std::size_t>());
+    for (int f : flown) EXPECT_EQ(f, std::string(mode) == "spaced" ? 2 : 1) << mode;
+    if (std::string(mode) == "spaced") {
+      EXPECT_NEAR(two["aircraft"][1]["start_offset_s"].get<double>(), 0.5 * two["aircraft"][0]["period_s"].get<double>(), 1e-9);
+    }
+  }
+}
+
+TEST_F(TrajectoryCli, FleetSizeForARevisitTarget) {
+  const std::string out = dir_ + "/sizing";
+  const auto r = run_cli("plan trajectory " + site() + gallery() + "--loop --revisit 40 --max-uavs 3 --out " + out, dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("UAVs -> p95 revisit"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(out + "/fleet.json"));
+  ASSERT_FALSE(j["uavs_curve"].empty());
+  ASSERT_FALSE(j["smallest_uavs"].is_null());
+  // The smallest K: some mode at K meets 40 s, none at K − 1.
+  const std::size_t k = j["smallest_uavs"];
+  for (const auto& c : j["uavs_curve"]) {
+    if (c["uavs"].get<std::size_t>() < k) {
+      EXPECT_GT(c["p95_s"].get<double>(), 40.0);
+    }
+  }
+  EXPECT_EQ(j["uavs_curve"].back()["uavs"].get<std::size_t>(), k);
+}
+
+TEST_F(TrajectoryCli, BadFleetInputIsOneLineAndNothingWritten) {
+  const std::string base = site() + gallery();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--uavs 0", "--uavs"},
+      {"--uavs -2 --fleet spaced", "--uavs"},
+      {"--uavs 4 --fleet partition", "--uavs"},
+      {"--horizon 0", "--horizon"},
+      {"--horizon -5", "--horizon"},
+      {"--revisit 0", "--revisit"},
+      {"--max-uavs 3", "--max-uavs"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const std::string out = dir_ + "/badfleet";
+    const auto r = run_cli("plan trajectory " + base + args + " --out " + out, dir_);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
