@@ -113,7 +113,7 @@ void run_trajectory(const TrajectoryOptions& in) {
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const std::vector<Vec3> waypoints = plan.positions();
-  if (mode == fleet::FleetMode::kPartition && std::size_t(o.uavs) * 2 > waypoints.size())
+  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition && std::size_t(o.uavs) * 2 > waypoints.size())
     throw_usage_error(fmt::format("--uavs {} with --fleet partition needs at least {} waypoints (the plan has {})", o.uavs,
                                   2 * o.uavs, waypoints.size()));
   const coverage::Target target = coverage::build_site_target(site);

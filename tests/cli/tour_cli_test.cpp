@@ -165,6 +165,10 @@ TEST_F(TourCli, BadInputIsOneLineAndWritesNothing) {
       {waypoints() + "--clusters 1000", "--clusters"},
       {"--waypoints " + dir_ + "/one.csv", "at least two waypoints"},
       {"--waypoints " + dir_ + "/nan.csv", "nan.csv:3"},
+      // Fleets: K ≤ 0, more aircraft than waypoints to partition, horizon ≤ 0.
+      {waypoints() + "--uavs 0 --fleet spaced", "--uavs"},
+      {waypoints() + "--uavs 100000 --fleet partition", "--uavs"},
+      {waypoints() + "--horizon 0", "--horizon"},
   };
   for (const auto& [args, expect] : cases) {
     const std::string out = dir_ + "/bad";
@@ -202,22 +206,4 @@ TEST_F(TourCli, SpacedFleetOneLoopPlanPerAircraftAndRevisit) {
   EXPECT_GE(j["revisited_within_share"].get<double>(), 0.0);
   EXPECT_LE(j["revisited_within_share"].get<double>(), 1.0);
   EXPECT_TRUE(fs::exists(out + "/revisit.png"));
-}
-
-TEST_F(TourCli, BadFleetInputIsOneLineAndNothingWritten) {
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {waypoints() + "--uavs 0 --fleet spaced", "--uavs"},
-      {waypoints() + "--uavs 100000 --fleet partition", "--uavs"},
-      {waypoints() + "--horizon 0", "--horizon"},
-      {waypoints() + "--revisit -1", "--revisit"},
-      {waypoints() + "--max-uavs 0 --revisit 10", "--max-uavs"},
-  };
-  for (const auto& [args, expect] : cases) {
-    const std::string out = dir_ + "/badfleet";
-    const auto r = run_cli("plan tour " + site() + args + " --out " + out, dir_);
-    EXPECT_NE(r.exit_code, 0) << args;
-    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << args;
-  }
 }

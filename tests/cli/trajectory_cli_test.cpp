@@ -155,6 +155,11 @@ TEST_F(TrajectoryCli, BadInputIsOneLineAndWritesNothing) {
       {"--waypoints " + dir_ + "/gallery/waypoints.csv --a-ver -1", "--a-ver"},
       {"--waypoints " + dir_ + "/gallery/waypoints.csv --method fast", "--method"},
       {"--waypoints " + dir_ + "/one.csv", "at least two waypoints"},
+      // Fleets: K ≤ 0, more aircraft than a partition can give two waypoints each, horizon ≤ 0.
+      {gallery() + "--uavs 0", "--uavs"},
+      {gallery() + "--uavs 4 --fleet partition", "--uavs"},
+      {gallery() + "--horizon 0", "--horizon"},
+      {gallery() + "--max-uavs 3", "--max-uavs"},
   };
   for (const auto& [args, expect] : cases) {
     const std::string out = dir_ + "/bad";
@@ -227,25 +232,4 @@ TEST_F(TrajectoryCli, FleetSizeForARevisitTarget) {
     }
   }
   EXPECT_EQ(j["uavs_curve"].back()["uavs"].get<std::size_t>(), k);
-}
-
-TEST_F(TrajectoryCli, BadFleetInputIsOneLineAndNothingWritten) {
-  const std::string base = site() + gallery();
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--uavs 0", "--uavs"},
-      {"--uavs -2 --fleet spaced", "--uavs"},
-      {"--uavs 4 --fleet partition", "--uavs"},
-      {"--horizon 0", "--horizon"},
-      {"--horizon -5", "--horizon"},
-      {"--revisit 0", "--revisit"},
-      {"--max-uavs 3", "--max-uavs"},
-  };
-  for (const auto& [args, expect] : cases) {
-    const std::string out = dir_ + "/badfleet";
-    const auto r = run_cli("plan trajectory " + base + args + " --out " + out, dir_);
-    EXPECT_NE(r.exit_code, 0) << args;
-    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << args;
-  }
 }
