@@ -139,6 +139,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/optimize_bench.cpp
   apps/bench/setcover_bench.cpp
   apps/bench/tour_bench.cpp
+  apps/bench/revisit_bench.cpp
   apps/bench/trajectory_bench.cpp
 )
 

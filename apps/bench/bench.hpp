@@ -99,4 +99,14 @@ struct TrajectoryBenchOptions {
 /// Prints the table to stdout. Throws vantage::Error.
 void run_trajectory_bench(const TrajectoryBenchOptions& options);
 
+/// `vantage bench --revisit` (revisit_bench.cpp): the revisit kernel over 1M samples and 3
+/// aircraft × `positions` over 3 periods, against a plain video audit of the same positions.
+struct RevisitBenchOptions {
+  double samples_millions = 1.0;
+  int positions = 500;  ///< per aircraft loop
+  int repeats = 3;      ///< timed runs; medians are reported
+};
+/// Runs the revisit benchmark and prints its results to stdout. Throws vantage::Error.
+void run_revisit_bench(const RevisitBenchOptions& options);
+
 }  // namespace vantage::bench

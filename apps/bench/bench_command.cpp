@@ -53,12 +53,21 @@ void setup_bench(CLI::App& app) {
                                     "(default meshes/city_small.obj)")
                         ->expected(0, 1);
   sub->add_option("--trajectory-waypoints", traj->waypoints, "Trajectory benchmark: random waypoints (default 100)");
+  // --revisit: the revisit kernel against a plain video audit (revisit_bench.cpp).
+  auto rv = std::make_shared<RevisitBenchOptions>();
+  auto rv_on = std::make_shared<bool>(false);
+  auto* rv_flag = sub->add_flag("--revisit", *rv_on,
+                                "Run the revisit benchmark instead: 1M samples, 3 aircraft x 500 positions x 3 periods, "
+                                "against a plain video audit");
   sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag,
-                 repeats_flag]() {
+                 repeats_flag, rv, rv_on, rv_flag]() {
     const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) +
-                      (tour_flag->count() > 0) + (traj_flag->count() > 0);
-    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory");
-    if (traj_flag->count() > 0) {
+                      (tour_flag->count() > 0) + (traj_flag->count() > 0) + (rv_flag->count() > 0);
+    if (modes > 1) throw_usage_error("bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory, --revisit");
+    if (rv_flag->count() > 0) {
+      if (repeats_flag->count() > 0) rv->repeats = opt->repeats;
+      run_revisit_bench(*rv);
+    } else if (traj_flag->count() > 0) {
       if (repeats_flag->count() > 0) traj->repeats = opt->repeats;  // else its own default, 3
       run_trajectory_bench(*traj);
     } else if (tour_flag->count() > 0) {

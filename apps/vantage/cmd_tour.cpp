@@ -142,6 +142,8 @@ void run_tour(const TourOptions& in) {
   std::vector<std::vector<Vec3>> flown;
   for (const auto& a : aircraft) {
     paths.push_back(tour::densify(a.tour, z, o.step_m));
+    // Aircraft spaced on one loop fly the same path: its coverage is audited once.
+    if (o.fleet.mode() == fleet::FleetMode::kSpaced && !flown.empty()) continue;
     // The audit follows the arcs by 15° chords (at most 0.9 % of ρ off the path): cameras every
     // --along-track metres along them, and a few long legs for the clearance check instead of
     // one per --step.

@@ -21,11 +21,30 @@ struct Event {
 // visible set is amortised, small enough that a block's accumulators stay in L2.
 constexpr std::size_t kBlockSamples = 4096;
 
-std::vector<Event> horizon_events(const std::vector<TimedRoute>& routes, double horizon_s) {
+// The first index into the concatenated positions of each route: a route with the same
+// positions as an earlier one (aircraft spaced on one loop) shares its cameras, traced once.
+std::vector<std::uint32_t> camera_base(const std::vector<TimedRoute>& routes, std::vector<Vec3>& cameras) {
+  std::vector<std::uint32_t> base(routes.size());
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    std::size_t same = r;
+    for (std::size_t q = 0; q < r && same == r; ++q)
+      if (routes[q].positions == routes[r].positions) same = q;
+    if (same < r) {
+      base[r] = base[same];
+      continue;
+    }
+    base[r] = static_cast<std::uint32_t>(cameras.size());
+    cameras.insert(cameras.end(), routes[r].positions.begin(), routes[r].positions.end());
+  }
+  return base;
+}
+
+std::vector<Event> horizon_events(const std::vector<TimedRoute>& routes, const std::vector<std::uint32_t>& base,
+                                  double horizon_s) {
   std::vector<Event> events;
-  std::uint32_t camera = 0;
   for (std::size_t r = 0; r < routes.size(); ++r) {
     const TimedRoute& route = routes[r];
+    std::uint32_t camera = base[r];
     if (route.positions.size() != route.times_s.size() || route.positions.empty())
       throw Error(ErrorCategory::kInternal, "revisit: a route needs one time per position and at least one position");
     if (!(route.period_s > 0.0) || !std::isfinite(route.period_s) || !std::isfinite(route.offset_s))
@@ -59,9 +78,9 @@ void RevisitSettings::validate() const {
 RevisitResult revisit(const VisibilityKernel& kernel, const std::vector<TimedRoute>& routes, const RevisitSettings& settings) {
   settings.validate();
   const double horizon = settings.horizon_s;
-  const std::vector<Event> events = horizon_events(routes, horizon);
   std::vector<Vec3> cameras;
-  for (const TimedRoute& r : routes) cameras.insert(cameras.end(), r.positions.begin(), r.positions.end());
+  const std::vector<std::uint32_t> base = camera_base(routes, cameras);
+  const std::vector<Event> events = horizon_events(routes, base, horizon);
   // Each distinct position is traced once: a loop flown again sees the same samples.
   const VisibleSets sets = kernel.visible_sets(cameras);
   const std::size_t n = kernel.target().size();
