@@ -5,6 +5,7 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -276,4 +277,48 @@ TEST(DemCli, AreaInLonLatOrAnotherCrsIsTheSameAreaAsInUtm) {
   EXPECT_NE(bad.err.find("EPSG:999999"), std::string::npos) << bad.err;
   EXPECT_EQ(line_count(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(dir + "/bad/coverage.json"));
+}
+
+TEST(DemCli, RevisitTifOverlaysTheDemAndAgreesWithFleetJson) {
+  const auto dir = temp_dir("dem_cli_revisit");
+  const std::string dem = dir + "/t.tif", wps = dir + "/w.csv", out = dir + "/out";
+  write_dem(dem, false);
+  std::ofstream(wps) << std::fixed << "x,y,z\n"
+                     << kE0 + 60 << "," << kN0 + 100 << ",560\n"
+                     << kE0 + 250 << "," << kN0 + 100 << ",560\n"
+                     << kE0 + 150 << "," << kN0 + 170 << ",620\n";
+  const auto r = run_cli("plan tour --dem " + dem + " --waypoints " + wps + " --turn-radius 20 --uavs 2 --fleet spaced --out " +
+                             out + " -q",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = read_json(out + "/fleet.json");
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen((out + "/revisit.tif").c_str(), GA_ReadOnly)));
+  ASSERT_TRUE(tif);
+  ASSERT_EQ(tif->GetRasterXSize(), kNx);
+  ASSERT_EQ(tif->GetRasterYSize(), kNy);
+  std::array<double, 6> gt{};
+  ASSERT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
+  const auto want = dem_geotransform();
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
+  std::vector<float> revisit(static_cast<std::size_t>(kNx) * kNy);
+  ASSERT_EQ(tif->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, kNx, kNy, revisit.data(), kNx, kNy, GDT_Float32, 0, 0), CE_None);
+  // -1 exactly on the DEM's nodata block; seen cells within the horizon; their largest value
+  // is fleet.json's max, their share its seen_share.
+  int seen = 0, targets = 0;
+  float largest = 0.0f;
+  for (int row = 0; row < kNy; ++row)
+    for (int i = 0; i < kNx; ++i) {
+      const float v = revisit[static_cast<std::size_t>(row) * kNx + i];
+      EXPECT_EQ(v == -1.0f, in_hole(i, kNy - 1 - row)) << i << "," << row;
+      if (v == -1.0f) continue;
+      ++targets;
+      if (v == -2.0f) continue;  // never seen
+      ++seen;
+      EXPECT_GT(v, 0.0f);
+      EXPECT_LE(v, j["horizon_s"].get<double>() + 1e-3);
+      largest = std::max(largest, v);
+    }
+  EXPECT_NEAR(largest, j["revisit_s"]["max"].get<double>(), 1e-3);
+  EXPECT_NEAR(double(seen) / targets, j["seen_share"].get<double>(), 1e-9);
 }
