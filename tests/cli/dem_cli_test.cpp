@@ -102,6 +102,22 @@ double polygon_area(const nlohmann::json& rings) {
 
 int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
+// Opens a result GeoTIFF and checks it has the DEM's size and geotransform, so it overlays the
+// DEM cell for cell; null (and a failure) when it cannot be opened or has another size.
+std::unique_ptr<GDALDataset> open_on_dem_grid(const std::string& path) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  if (!tif || tif->GetRasterXSize() != kNx || tif->GetRasterYSize() != kNy) {
+    ADD_FAILURE() << path << ": missing or not " << kNx << " x " << kNy;
+    return nullptr;
+  }
+  std::array<double, 6> gt{};
+  EXPECT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
+  const auto want = dem_geotransform();
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
+  return tif;
+}
+
 }  // namespace
 
 TEST(DemCli, CoverageTifOverlaysTheDemAndHolesAddUpToTheUncoveredArea) {
@@ -124,15 +140,8 @@ TEST(DemCli, CoverageTifOverlaysTheDemAndHolesAddUpToTheUncoveredArea) {
   EXPECT_DOUBLE_EQ(j["resolution_m"].get<double>(), kCell);
 
   // coverage.tif: the DEM's size, geotransform and CRS, so it overlays the DEM cell for cell.
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen((out + "/coverage.tif").c_str(), GA_ReadOnly)));
+  const auto tif = open_on_dem_grid(out + "/coverage.tif");
   ASSERT_TRUE(tif);
-  EXPECT_EQ(tif->GetRasterXSize(), kNx);
-  EXPECT_EQ(tif->GetRasterYSize(), kNy);
-  std::array<double, 6> gt{};
-  ASSERT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
-  const auto want = dem_geotransform();
-  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
   OGRSpatialReference utm;
   utm.importFromEPSG(32610);
   ASSERT_TRUE(tif->GetSpatialRef());
@@ -292,15 +301,8 @@ TEST(DemCli, RevisitTifOverlaysTheDemAndAgreesWithFleetJson) {
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = read_json(out + "/fleet.json");
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen((out + "/revisit.tif").c_str(), GA_ReadOnly)));
+  const auto tif = open_on_dem_grid(out + "/revisit.tif");
   ASSERT_TRUE(tif);
-  ASSERT_EQ(tif->GetRasterXSize(), kNx);
-  ASSERT_EQ(tif->GetRasterYSize(), kNy);
-  std::array<double, 6> gt{};
-  ASSERT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
-  const auto want = dem_geotransform();
-  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
   std::vector<float> revisit(static_cast<std::size_t>(kNx) * kNy);
   ASSERT_EQ(tif->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, kNx, kNy, revisit.data(), kNx, kNy, GDT_Float32, 0, 0), CE_None);
   // -1 exactly on the DEM's nodata block; seen cells within the horizon; their largest value
