@@ -56,8 +56,12 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
     fmt::print("coverage of the flown path: {:.2f} % ({} of {}), {} cameras every {:g} m\n", 100.0 * *r.coverage,
                report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);
   if (!r.comparison.empty()) fmt::print("\n{}\n", report::trajectory_comparison_markdown(r.comparison));
+  std::string plans = o.out_plan;
+  if (o.uavs > 1 && !o.out_plan.empty())
+    plans = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs)) + " … " +
+            report::aircraft_plan_path(o.out_plan, std::size_t(o.uavs), std::size_t(o.uavs));
   fmt::print("wrote {}/trajectory.json, trajectory.csv, trajectory.png{}{}{}\n", o.run.out,
-             r.comparison.empty() ? "" : ", compare.csv, compare.md", o.out_plan.empty() ? "" : ", ", o.out_plan);
+             r.comparison.empty() ? "" : ", compare.csv, compare.md", plans.empty() ? "" : ", ", plans);
 }
 
 // The trajectories of K aircraft: one loop (spaced: the fleet flies copies of it) or one per
