@@ -53,6 +53,7 @@ set(VANTAGE_SOURCES
   src/coverage/metrics.cpp
   src/coverage/trajectory.cpp
   src/coverage/audit.cpp
+  src/coverage/revisit.cpp
   # optimize
   src/optimize/altitude_params.cpp
   src/optimize/altitude_constraints.cpp
@@ -85,6 +86,7 @@ set(VANTAGE_SOURCES
   src/plan/tour/ga.cpp
   src/plan/tour/plan_tour.cpp
   src/plan/tour/cluster_fleet.cpp
+  src/plan/fleet/fleet.cpp
   # plan/trajectory: the planner by method name, the baselines' routes, the clearance repair
   src/plan/trajectory/plan_trajectory.cpp
   src/plan/trajectory/routes.cpp
@@ -114,6 +116,7 @@ set(VANTAGE_SOURCES
   src/report/plan_files.cpp
   src/report/tour_json.cpp
   src/report/tour_files.cpp
+  src/report/fleet_files.cpp
   src/report/profile_plot.cpp
   src/report/padded_map.cpp
   src/report/trajectory_json.cpp
@@ -139,6 +142,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/optimize_bench.cpp
   apps/bench/setcover_bench.cpp
   apps/bench/tour_bench.cpp
+  apps/bench/revisit_bench.cpp
   apps/bench/trajectory_bench.cpp
 )
 
@@ -160,6 +164,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/leg_clearance_test.cpp
   tests/scene/path_clearance_test.cpp
   tests/coverage/visibility_test.cpp
+  tests/coverage/revisit_test.cpp
   tests/cli/audit_cli_test.cpp
   tests/cli/plan_audit_cli_test.cpp
   tests/geometry/procedural_test.cpp
@@ -177,6 +182,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/headings_test.cpp
   tests/plan/tour_test.cpp
   tests/plan/cluster_fleet_test.cpp
+  tests/plan/fleet_test.cpp
   tests/plan/spiral_test.cpp
   tests/plan/clusters_test.cpp
   tests/plan/csa_test.cpp

@@ -5,6 +5,7 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -101,6 +102,22 @@ double polygon_area(const nlohmann::json& rings) {
 
 int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
+// Opens a result GeoTIFF and checks it has the DEM's size and geotransform, so it overlays the
+// DEM cell for cell; null (and a failure) when it cannot be opened or has another size.
+std::unique_ptr<GDALDataset> open_on_dem_grid(const std::string& path) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  if (!tif || tif->GetRasterXSize() != kNx || tif->GetRasterYSize() != kNy) {
+    ADD_FAILURE() << path << ": missing or not " << kNx << " x " << kNy;
+    return nullptr;
+  }
+  std::array<double, 6> gt{};
+  EXPECT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
+  const auto want = dem_geotransform();
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
+  return tif;
+}
+
 }  // namespace
 
 TEST(DemCli, CoverageTifOverlaysTheDemAndHolesAddUpToTheUncoveredArea) {
@@ -123,15 +140,8 @@ TEST(DemCli, CoverageTifOverlaysTheDemAndHolesAddUpToTheUncoveredArea) {
   EXPECT_DOUBLE_EQ(j["resolution_m"].get<double>(), kCell);
 
   // coverage.tif: the DEM's size, geotransform and CRS, so it overlays the DEM cell for cell.
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> tif(static_cast<GDALDataset*>(GDALOpen((out + "/coverage.tif").c_str(), GA_ReadOnly)));
+  const auto tif = open_on_dem_grid(out + "/coverage.tif");
   ASSERT_TRUE(tif);
-  EXPECT_EQ(tif->GetRasterXSize(), kNx);
-  EXPECT_EQ(tif->GetRasterYSize(), kNy);
-  std::array<double, 6> gt{};
-  ASSERT_EQ(tif->GetGeoTransform(gt.data()), CE_None);
-  const auto want = dem_geotransform();
-  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(gt[k], want[k]) << k;
   OGRSpatialReference utm;
   utm.importFromEPSG(32610);
   ASSERT_TRUE(tif->GetSpatialRef());
@@ -276,4 +286,41 @@ TEST(DemCli, AreaInLonLatOrAnotherCrsIsTheSameAreaAsInUtm) {
   EXPECT_NE(bad.err.find("EPSG:999999"), std::string::npos) << bad.err;
   EXPECT_EQ(line_count(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(dir + "/bad/coverage.json"));
+}
+
+TEST(DemCli, RevisitTifOverlaysTheDemAndAgreesWithFleetJson) {
+  const auto dir = temp_dir("dem_cli_revisit");
+  const std::string dem = dir + "/t.tif", wps = dir + "/w.csv", out = dir + "/out";
+  write_dem(dem, false);
+  std::ofstream(wps) << std::fixed << "x,y,z\n"
+                     << kE0 + 60 << "," << kN0 + 100 << ",560\n"
+                     << kE0 + 250 << "," << kN0 + 100 << ",560\n"
+                     << kE0 + 150 << "," << kN0 + 170 << ",620\n";
+  const auto r = run_cli("plan tour --dem " + dem + " --waypoints " + wps + " --turn-radius 20 --uavs 2 --fleet spaced --out " +
+                             out + " -q",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = read_json(out + "/fleet.json");
+  const auto tif = open_on_dem_grid(out + "/revisit.tif");
+  ASSERT_TRUE(tif);
+  std::vector<float> revisit(static_cast<std::size_t>(kNx) * kNy);
+  ASSERT_EQ(tif->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, kNx, kNy, revisit.data(), kNx, kNy, GDT_Float32, 0, 0), CE_None);
+  // -1 exactly on the DEM's nodata block; seen cells within the horizon; their largest value
+  // is fleet.json's max, their share its seen_share.
+  int seen = 0, targets = 0;
+  float largest = 0.0f;
+  for (int row = 0; row < kNy; ++row)
+    for (int i = 0; i < kNx; ++i) {
+      const float v = revisit[static_cast<std::size_t>(row) * kNx + i];
+      EXPECT_EQ(v == -1.0f, in_hole(i, kNy - 1 - row)) << i << "," << row;
+      if (v == -1.0f) continue;
+      ++targets;
+      if (v == -2.0f) continue;  // never seen
+      ++seen;
+      EXPECT_GT(v, 0.0f);
+      EXPECT_LE(v, j["horizon_s"].get<double>() + 1e-3);
+      largest = std::max(largest, v);
+    }
+  EXPECT_NEAR(largest, j["revisit_s"]["max"].get<double>(), 1e-3);
+  EXPECT_NEAR(double(seen) / targets, j["seen_share"].get<double>(), 1e-9);
 }
