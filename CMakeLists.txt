@@ -77,6 +77,19 @@ add_library(vantage ${VANTAGE_SOURCES})
 # whatever the CPU.
 set_source_files_properties(src/coverage/visibility.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(vantage::vantage ALIAS vantage)
+# MPI (optional, Debian libopenmpi-dev): `mpirun -n K vantage audit` shares a tiled audit's tiles
+# among K ranks (coverage/mpi_world). Without it the same binary runs in one process only.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  message(STATUS "MPI found (${MPI_CXX_VERSION}): vantage audit runs on MPI ranks")
+  # Its headers and flags for the one file that uses it, so that the other sources compile as without MPI.
+  set_source_files_properties(src/coverage/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS VANTAGE_HAVE_MPI
+                              INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}" COMPILE_OPTIONS "${MPI_CXX_COMPILE_OPTIONS}")
+  target_link_libraries(vantage PRIVATE ${MPI_CXX_LIBRARIES})
+  find_program(VANTAGE_MPIEXEC NAMES mpirun mpiexec)
+else()
+  message(STATUS "MPI not found: vantage runs in one process (install libopenmpi-dev for MPI ranks)")
+endif()
 target_include_directories(vantage
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -109,6 +122,7 @@ if(VANTAGE_BUILD_TESTS)
                                               PkgConfig::LIBZIP)
   target_compile_definitions(vantage_tests PRIVATE
     VANTAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    VANTAGE_MPIEXEC="$<$<BOOL:${VANTAGE_MPIEXEC}>:${VANTAGE_MPIEXEC}>"
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"
     VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
   add_dependencies(vantage_tests vantage_cli)

@@ -60,6 +60,8 @@ set(VANTAGE_SOURCES
   src/coverage/visibility.cpp
   src/coverage/metrics.cpp
   src/coverage/tiled_audit.cpp
+  src/coverage/band_exchange.cpp
+  src/coverage/mpi_world.cpp
   src/coverage/trajectory.cpp
   src/coverage/audit.cpp
   src/coverage/revisit.cpp
@@ -195,11 +197,13 @@ set(VANTAGE_TEST_SOURCES
   tests/io/dem_test.cpp
   tests/cli/dem_cli_test.cpp
   tests/cli/tiled_cli_test.cpp
+  tests/cli/mpi_cli_test.cpp
   tests/scene/leg_clearance_test.cpp
   tests/scene/path_clearance_test.cpp
   tests/camera/frustum_test.cpp
   tests/coverage/visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp
+  tests/coverage/band_exchange_test.cpp
   tests/coverage/surface_target_test.cpp
   tests/coverage/revisit_test.cpp
   tests/cli/audit_cli_test.cpp

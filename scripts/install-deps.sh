@@ -12,6 +12,8 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   # OMPL: only the reference of the Dubins test (tests/plan/dubins_test.cpp); optional in CMake
   libompl-dev
+  # MPI: `mpirun -n K vantage audit` (coverage/mpi_world); the MPI CLI test runs mpirun -n 2
+  libopenmpi-dev openmpi-bin
   # ccache: CI compiles the same sources for the Release and the sanitizer build
   ccache
   # headless browser: the report test renders the HTML report (tests/report/html_report_test.cpp); skipped when absent

@@ -17,6 +17,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/mpi_world.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/trajectory.hpp"
 #include "vantage/io/camera_events.hpp"
@@ -239,29 +240,50 @@ std::vector<Waypoint> posed_cameras(const Cameras& cams) {
   return w;
 }
 
-// --tiled / --tile-rows: the raster traced in bands of rows, each band's cells written to
-// coverage.tif and reduced into the heatmap as soon as it is traced; coverage.json at the end.
-coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan, const Cameras& cams,
-                            const coverage::AuditSettings& settings, report::AuditFiles& files,
-                            const std::function<void(double)>& progress) {
+void check_tiled_options(const AuditOptions& o) {
   if (o.tile_rows < 0) throw_usage_error("--tile-rows must be a positive number of rows");
   if (o.camera.target == "surface") throw_usage_error("--tiled traces a raster target; --target surface is not tiled");
   if (o.samples_csv) throw_usage_error("--samples-csv is not written by a tiled audit (--tiled, --tile-rows)");
+}
+
+// The whole raster's sampling of a tiled audit: tiles are checked against --max-memory instead of the sample cap.
+coverage::SamplingOptions tiled_sampling(const site::Site& site) {
   coverage::SamplingOptions sampling = coverage::site_sampling(site);
-  sampling.max_samples = std::numeric_limits<std::size_t>::max();  // the tiles are checked against --max-memory instead
-  const coverage::RasterPlan raster = coverage::plan_raster(site.scene, sampling);
+  sampling.max_samples = std::numeric_limits<std::size_t>::max();
+  return sampling;
+}
+
+// The cameras traced in tiles, the bands shared among the MPI ranks when there are several.
+coverage::Audit trace_tiled(const AuditOptions& o, const site::Site& site, const site::LoadedPlan& plan, const Cameras& cams,
+                            const coverage::AuditSettings& settings, const coverage::TileSink& sink,
+                            const std::function<void(double)>& progress) {
+  const coverage::SamplingOptions sampling = tiled_sampling(site);
+  coverage::MpiWorld* world = mpi_world();
+  return cams.model == "waypoints"
+             ? coverage::audit_plan_tiled(site.scene, sampling, plan.waypoints, settings, o.tile_rows, sink, progress, world)
+             : coverage::audit_cameras_tiled(site.scene, sampling, plan.positions(), posed_cameras(cams), settings, o.tile_rows,
+                                             sink, progress, world);
+}
+
+// --tiled / --tile-rows (or MPI ranks): the raster traced in bands of rows, each band's cells
+// written to coverage.tif and reduced into the heatmap as soon as it is traced; coverage.json at the end.
+coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan, const Cameras& cams,
+                            const coverage::AuditSettings& settings, report::AuditFiles& files,
+                            const std::function<void(double)>& progress) {
+  check_tiled_options(o);
+  const coverage::RasterPlan raster = coverage::plan_raster(site.scene, tiled_sampling(site));
   report::TiledAuditFiles out(run.out, site, raster.frame);
   const auto sink = [&](const coverage::Target& band, const coverage::CoverageResult& r) { out.add(band, r); };
-  coverage::Audit audit =
-      cams.model == "waypoints"
-          ? coverage::audit_plan_tiled(site.scene, sampling, plan.waypoints, settings, o.tile_rows, sink, progress)
-          : coverage::audit_cameras_tiled(site.scene, sampling, plan.positions(), posed_cameras(cams), settings, o.tile_rows,
-                                          sink, progress);
+  coverage::Audit audit = trace_tiled(o, site, plan, cams, settings, sink, progress);
+  // Every rank's outcome before anything is written: a rank that failed fails the run.
+  if (coverage::MpiWorld* world = mpi_world()) world->gather_outcomes();
   audit.video = cams.model == "along-track";
   const auto& t = *audit.tiling;
+  const int ranks = mpi_world() ? mpi_world()->size() : 1;
   if (!o.run.quiet)
-    fmt::print("target: {} x {} cells at {:.3g} m, {} samples, traced in {} tiles of {} rows (largest {} samples)\n", t.frame.nx,
-               t.frame.ny, t.frame.resolution_m, audit.metrics.samples, t.tiles, t.rows_per_tile, t.largest_tile_samples);
+    fmt::print("target: {} x {} cells at {:.3g} m, {} samples, traced in {} tiles of {} rows (largest {} samples){}\n", t.frame.nx,
+               t.frame.ny, t.frame.resolution_m, audit.metrics.samples, t.tiles, t.rows_per_tile, t.largest_tile_samples,
+               ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   files.audit = &audit;
   out.finish(files);
   warn("a tiled audit writes no holes.geojson: the largest holes are listed in coverage.json");
@@ -277,7 +299,27 @@ void apply_plan_orientation(AuditOptions& o, const site::LoadedPlan& plan) {
                plan.plan->camera_portrait_source);
 }
 
+// A worker rank of `mpirun -n K vantage audit`: the inputs and cameras rank 0 has, its share of
+// the tiles traced and sent to rank 0; it writes nothing (rank 0 writes every file).
+void run_audit_rank(const AuditOptions& in) {
+  AuditOptions o = in;
+  o.camera.apply(o.audit.visibility, o.audit.attitude);
+  const WorkerRun run(o.run);
+  o.plan.validate();
+  o.audit.validate();
+  check_tiled_options(o);
+  const CameraChoice choice = camera_choice(o);
+  const site::Site site = site::load_site(o.site);
+  const site::LoadedPlan plan = site::load_plan(o.plan, site);
+  apply_plan_orientation(o, plan);
+  const Cameras cams = place_cameras(choice, plan, o);
+  coverage::AuditSettings settings = o.audit;
+  settings.along_track_m.reset();
+  trace_tiled(o, site, plan, cams, settings, {}, {});
+}
+
 void run_audit(const AuditOptions& in) {
+  if (mpi_world() && mpi_world()->rank() != 0) return run_audit_rank(in);
   AuditOptions o = in;
   o.camera.apply(o.audit.visibility, o.audit.attitude);
   Run run(o.run);
@@ -289,8 +331,9 @@ void run_audit(const AuditOptions& in) {
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   apply_plan_orientation(o, plan);
-  // A tiled audit builds its target tile by tile, during the trace.
-  const std::optional<coverage::Target> target = o.tiled || o.tile_rows > 0 ? std::nullopt : std::optional(audit_target(o, site));
+  // A tiled audit builds its target tile by tile, during the trace; MPI ranks share the tiles.
+  const bool tiled = o.tiled || o.tile_rows > 0 || mpi_world();
+  const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
   std::atomic<int> shown{-1};
   const auto progress = progress_printer(o.run.quiet, shown);
   const std::vector<std::string> plan_losses = stage_out_plan(o, run, format, plan, site);

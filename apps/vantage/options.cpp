@@ -170,6 +170,14 @@ const RunOptions& validated(const RunOptions& o) {
 Run::Run(const RunOptions& o)
     : started(std::chrono::steady_clock::now()), limit(validated(o).threads), out(o.out) {}
 
+WorkerRun::WorkerRun(const RunOptions& o) : limit(validated(o).threads) {}
+
+namespace {
+coverage::MpiWorld* the_mpi_world = nullptr;
+}  // namespace
+coverage::MpiWorld* mpi_world() { return the_mpi_world; }
+void set_mpi_world(coverage::MpiWorld* world) { the_mpi_world = world; }
+
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help, bool time_option) {
   app->add_option("--out", run.out, out_help)->required();
   app->add_option("--threads", run.threads, "Worker threads (default 0 = all cores)");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vantage/core/parallel.hpp"
+#include "vantage/coverage/mpi_world.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/plan/fleet/fleet.hpp"
@@ -73,6 +74,17 @@ struct Run {
   ThreadLimit limit;
   io::StagedDirectory out;
 };
+/// A worker MPI rank's part of a Run: the budgets and the thread limit; no output directory
+/// (rank 0 writes every file).
+struct WorkerRun {
+  explicit WorkerRun(const RunOptions& options);
+  ThreadLimit limit;
+};
+
+/// The MPI world this process runs in (main sets it when started by mpirun or with --mpi), or null.
+coverage::MpiWorld* mpi_world();
+void set_mpi_world(coverage::MpiWorld* world);
+
 /// The .obj a `vantage mesh` command writes.
 struct MeshOutput {
   std::string out;

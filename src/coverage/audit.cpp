@@ -1,10 +1,13 @@
 #include "vantage/coverage/audit.hpp"
 
+#include "vantage/coverage/band_exchange.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "vantage/core/error.hpp"
+#include "vantage/coverage/band_exchange.hpp"
 #include "vantage/coverage/trajectory.hpp"
 
 namespace vantage::coverage {
@@ -91,14 +94,16 @@ Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, con
 
 // finish_audit traced in tiles over the raster of `sampling`.
 Audit finish_tiled(Audit a, const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<std::vector<Vec3>>& routes,
-                   const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress) {
+                   const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress,
+                   BandExchange* exchange) {
   count_below_surface(a, scene);
   const auto t0 = std::chrono::steady_clock::now();
-  TiledCoverage tc = audit_raster_tiled(scene, sampling, posed_cameras(a), s.visibility, rows_per_tile, sink, progress);
+  TiledCoverage tc = audit_raster_tiled(scene, sampling, posed_cameras(a), s.visibility, rows_per_tile, sink, progress, exchange);
   a.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   a.result = std::move(tc.totals);
   a.metrics = std::move(tc.metrics);
   a.tiling = AuditTiling{tc.frame, tc.tiles, tc.rows_per_tile, tc.largest_tile_samples, std::move(tc.seen_gsd_cm)};
+  if (exchange && exchange->rank() != 0) return a;  // rank 0 reports the legs
   check_legs(a, scene, tc.frame.resolution_m, routes, s);
   return a;
 }
@@ -150,15 +155,17 @@ Audit audit_cameras(const scene::Scene& scene, const Target& target, const std::
 
 Audit audit_cameras_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Vec3>& waypoints,
                           const std::vector<Waypoint>& cameras, const AuditSettings& s, int rows_per_tile, const TileSink& sink,
-                          const std::function<void(double)>& progress) {
-  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints}, s, rows_per_tile, sink, progress);
+                          const std::function<void(double)>& progress, BandExchange* exchange) {
+  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints}, s, rows_per_tile, sink, progress,
+                      exchange);
 }
 
 Audit audit_plan_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Waypoint>& waypoints,
-                       const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress) {
+                       const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress,
+                       BandExchange* exchange) {
   std::vector<std::vector<Vec3>> routes;
   Audit a = prepare_routes({waypoints}, s, routes);
-  return finish_tiled(std::move(a), scene, sampling, routes, s, rows_per_tile, sink, progress);
+  return finish_tiled(std::move(a), scene, sampling, routes, s, rows_per_tile, sink, progress, exchange);
 }
 
 Audit audit_routes(const scene::Scene& scene, const Target& target, const std::vector<std::vector<Vec3>>& routes,

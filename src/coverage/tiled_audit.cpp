@@ -8,6 +8,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/coverage/band_exchange.hpp"
 
 namespace vantage::coverage {
 
@@ -133,7 +134,7 @@ CoverageMetrics BandMetrics::finish(std::size_t max_holes) {
 
 TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOptions& sampling,
                                  const std::vector<camera::Pose>& cameras, const VisibilityOptions& options, int rows_per_tile,
-                                 const TileSink& sink, const std::function<void(double)>& progress) {
+                                 const TileSink& sink, const std::function<void(double)>& progress, BandExchange* exchange) {
   SamplingOptions s = sampling;
   s.max_samples = std::max(s.max_samples, kTiledMaxCells);
   const RasterPlan plan = plan_raster(scene, s);
@@ -154,18 +155,38 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   tot.camera_unique_area_sum.assign(nc, ExactSum{});
   BandMetrics metrics(f.nx);
   const int tiles = (f.ny + rows - 1) / rows;
-  for (int t = 0; t < tiles; ++t) {
+  const int rank = exchange ? exchange->rank() : 0;
+  // One band traced here: its target built, the kernel run and dropped.
+  const auto trace = [&](int t, Target& band, CoverageResult& r) {
     // The allocator keeps the last tile's freed memory mapped: give it back, so that the budget
     // check below sees what is really in use.
     if (t > 0) release_free_memory();
     // Checked before the band is built: the estimate covers its target, index and results.
     check_memory(static_cast<double>(f.nx) * std::min(rows, f.ny - t * rows) * kTileBytesPerCell,
                  fmt::format("a tile of {} x {} cells", f.nx, std::min(rows, f.ny - t * rows)));
-    const Target band = build_raster_band(scene, plan, t * rows, rows);
+    band = build_raster_band(scene, plan, t * rows, rows);
+    if (band.size() > 0) r = VisibilityKernel(scene, band, options).accumulate(cameras);
+  };
+  for (int t = 0; t < tiles; ++t) {
+    const int owner = exchange ? exchange->owner(t) : 0;
+    Target band;
     CoverageResult r;
+    if (rank != 0) {
+      // A worker rank: trace its own bands, hand them to rank 0, keep nothing.
+      if (owner != rank) continue;
+      if (exchange->stop_requested()) throw Error(ErrorCategory::kInternal, "stopped: rank 0 failed");
+      trace(t, band, r);
+      exchange->send(t, encode_band(band, r));
+      ++out.tiles;
+      continue;
+    }
+    if (owner == 0) {
+      trace(t, band, r);
+    } else {
+      release_free_memory();
+      decode_band(exchange->receive(t, owner), band, r);
+    }
     if (band.size() > 0) {
-      const VisibilityKernel kernel(scene, band, options);
-      r = kernel.accumulate(cameras);
       tot.rays_cast += r.rays_cast;
       tot.footprint_pairs += r.footprint_pairs;
       tot.cameras_below_surface = r.cameras_below_surface;  // the same for every band
@@ -182,6 +203,7 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
     ++out.tiles;
     if (progress) progress(static_cast<double>(t + 1) / tiles);
   }
+  if (rank != 0) return out;  // rank 0 holds the totals
   tot.camera_seen_area_m2.resize(nc);
   tot.camera_unique_area_m2.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {

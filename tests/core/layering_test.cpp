@@ -43,6 +43,8 @@ const std::vector<LibraryRule> kLibraries = {
     {"pugixml", {"pugixml"}, {"src/io/"}},
     {"libzip", {"zip.h", "zipconf.h"}, {"src/io/"}},
     {"TBB", {"tbb/", "oneapi/tbb"}, {"src/core/"}},
+    // MPI: the ranks of a tiled audit, behind coverage/mpi_world.hpp.
+    {"MPI", {"mpi.h"}, {"src/coverage/mpi_world.cpp"}},
     {"fmt", {"fmt/"}, {"src/", "apps/"}},
     {"CLI11", {"CLI/"}, {"apps/"}},
     {"Google Benchmark", {"benchmark/"}, {"apps/bench/"}},

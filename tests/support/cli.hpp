@@ -23,16 +23,21 @@ inline std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-/// `args` is appended to the binary path as-is (quote paths with spaces yourself).
-inline CliRun run_cli(const std::string& args, const std::string& scratch_dir) {
+/// Runs a shell command line (e.g. mpirun … vantage …) with stdout and stderr captured.
+inline CliRun run_shell(const std::string& command_line, const std::string& scratch_dir) {
   const std::string out = scratch_dir + "/.stdout", err = scratch_dir + "/.stderr";
-  const std::string cmd = std::string(VANTAGE_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd = command_line + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+/// `args` is appended to the binary path as-is (quote paths with spaces yourself).
+inline CliRun run_cli(const std::string& args, const std::string& scratch_dir) {
+  return run_shell(std::string(VANTAGE_CLI_PATH) + " " + args, scratch_dir);
 }
 
 struct MeasuredRun {

@@ -38,9 +38,12 @@ class ExactSum {
   double value() const { return non_finite_ ? NAN : std::ldexp(static_cast<double>(v_), -kFractionBits); }
   /// The fixed-point value (units of 2⁻⁴⁰), for sending between processes.
   Int raw() const { return v_; }
-  static ExactSum from_raw(Int raw) {
+  /// Non-finite terms added (value() is NaN when there is any).
+  std::uint64_t non_finite() const { return non_finite_; }
+  static ExactSum from_raw(Int raw, std::uint64_t non_finite = 0) {
     ExactSum s;
     s.v_ = raw;
+    s.non_finite_ = non_finite;
     return s;
   }
   bool operator==(const ExactSum& o) const { return v_ == o.v_ && non_finite_ == o.non_finite_; }

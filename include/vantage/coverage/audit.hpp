@@ -95,12 +95,15 @@ Audit audit_routes(const scene::Scene& scene, const Target& target, const std::v
 /// totals (no per-sample arrays), Audit::tiling how it ran; `sink` gets every band and its result
 /// in raster order (to write per-cell files by blocks). The totals and metrics are the untiled
 /// audit's, bit for bit. Raster targets only. Cost: the untiled audit + one cull per camera and tile.
+/// With an `exchange`, the bands are shared among its ranks (audit_raster_tiled): on rank 0 the
+/// audit is the one-process audit; on another rank only Audit::tiling is set (no legs, no metrics).
 Audit audit_plan_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Waypoint>& waypoints,
                        const AuditSettings& settings, int rows_per_tile, const TileSink& sink,
-                       const std::function<void(double)>& progress = {});
+                       const std::function<void(double)>& progress = {}, BandExchange* exchange = nullptr);
 /// audit_cameras traced in tiles, as audit_plan_tiled.
 Audit audit_cameras_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Vec3>& waypoints,
                           const std::vector<Waypoint>& cameras, const AuditSettings& settings, int rows_per_tile,
-                          const TileSink& sink, const std::function<void(double)>& progress = {});
+                          const TileSink& sink, const std::function<void(double)>& progress = {},
+                          BandExchange* exchange = nullptr);
 
 }  // namespace vantage::coverage

@@ -73,6 +73,8 @@ struct TiledCoverage {
   std::vector<float> seen_gsd_cm;  ///< best GSD of every seen sample, ascending
 };
 
+class BandExchange;
+
 /// Called with each band and its result, in raster order (to write per-cell outputs by blocks).
 using TileSink = std::function<void(const Target& band, const CoverageResult& result)>;
 
@@ -82,9 +84,14 @@ using TileSink = std::function<void(const Target& band, const CoverageResult& re
 /// VisibilityKernel::accumulate + compute_metrics on build_raster_target, on any tiling and thread
 /// count. Throws vantage::Error when no cell has a surface under it, or as plan_raster.
 /// Cost: the untiled trace plus one footprint cull per camera and band.
+///
+/// With an `exchange` (coverage/band_exchange.hpp) the bands are shared among its ranks: rank 0
+/// traces its own, receives the others' in raster order and returns what a one-process run
+/// returns (the sink sees every band); another rank traces its bands, sends them and returns
+/// only `tiles` (its bands) and the frame. Throws vantage::Error when another rank failed.
 TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOptions& sampling,
                                  const std::vector<camera::Pose>& cameras, const VisibilityOptions& options,
                                  int rows_per_tile = 0, const TileSink& sink = {},
-                                 const std::function<void(double)>& progress = {});
+                                 const std::function<void(double)>& progress = {}, BandExchange* exchange = nullptr);
 
 }  // namespace vantage::coverage
