@@ -185,6 +185,12 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
     } else {
       release_free_memory();
       decode_band(exchange->receive(t, owner), band, r);
+      // A rank given other files traces another raster or other cameras: refuse to mix them.
+      if (band.nx != f.nx || band.row0 != t * rows || band.x0 != f.x0 || band.y0 != f.y0 || band.resolution_m != f.resolution_m ||
+          (band.size() > 0 && r.camera_seen.size() != nc))
+        throw Error(ErrorCategory::kInput, fmt::format("rank {} traced another target or other cameras for tile {}: every rank must "
+                                                       "run the same command on the same files",
+                                                       owner, t + 1));
     }
     if (band.size() > 0) {
       tot.rays_cast += r.rays_cast;

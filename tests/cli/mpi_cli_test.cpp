@@ -91,6 +91,12 @@ TEST(MpiCli, AFailingRankFailsEveryRankWithOneLineAndNothingWritten) {
   EXPECT_FALSE(std::filesystem::exists(d + "/o"));
   for (const auto& e : std::filesystem::directory_iterator(d))
     EXPECT_EQ(e.path().filename().string().find(".o."), std::string::npos) << "left behind: " << e.path();
+  // Valid files, but not the same target: rank 0 refuses to mix the rasters.
+  const auto m = run_shell(launch + audit + " --mesh " + kCity + " : -n 1 " + audit + " --mesh " + kCity + " --resolution 2", d);
+  EXPECT_EQ(m.exit_code, 2);
+  EXPECT_EQ(m.err, "vantage: error: rank 1 traced another target or other cameras for tile 2: every rank must run the same "
+                   "command on the same files\n");
+  EXPECT_FALSE(std::filesystem::exists(d + "/o"));
 }
 
 TEST(MpiCli, OtherCommandsRefuseSeveralRanks) {
