@@ -163,6 +163,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/kernel_bench.cpp
   apps/bench/frustum_bench.cpp
   apps/bench/tiles_bench.cpp
+  apps/bench/scale_bench.cpp
   apps/bench/dem_bench.cpp
   apps/bench/optimize_bench.cpp
   apps/bench/setcover_bench.cpp

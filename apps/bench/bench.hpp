@@ -57,6 +57,19 @@ struct TilesBenchOptions {
 /// Runs the tiling benchmark and prints its result to stdout. Throws vantage::Error.
 void run_tiles_bench(const TilesBenchOptions& options);
 
+/// `vantage bench --scale` (scale_bench.cpp): a city-scale audit through the CLI on 1 and 2 MPI
+/// ranks and 1 and 2 threads (time, peak memory per process), the per-tile overhead, a model of N
+/// nodes (issue 16). Writes its city and runs under the temporary directory, removed after.
+struct ScaleBenchOptions {
+  double size_m = 2000.0;             ///< city side (4 km²)
+  std::size_t triangles = 10'000'000;
+  double resolution_m = 0.25;         ///< target cell (64 M samples over 4 km²)
+  int cameras = 2000;                 ///< on a square lattice, 120 m up
+  bool mpi = true;                    ///< also the 2-rank runs (mpirun)
+};
+/// Runs the scale benchmark and prints its result to stdout. Throws std::runtime_error when a run fails.
+void run_scale_bench(const ScaleBenchOptions& options);
+
 /// `vantage bench --dem [FILE]` (dem_bench.cpp): a DEM resampled to size × size cells, its load
 /// and build time and memory, and the audit kernel against GDAL's viewshed on the same cameras.
 struct DemBenchOptions {

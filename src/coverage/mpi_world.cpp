@@ -58,7 +58,7 @@ namespace {
 // Message tags. A worker sends its bands (a header, then the bytes in chunks) and at the end its
 // outcome; rank 0 sends control messages (stop, then the verdict). Messages from one sender
 // arrive in order, so rank 0 reads a worker's bands and outcome in the order they were sent.
-constexpr int kTagBand = 11, kTagChunk = 12, kTagOutcome = 13, kTagControl = 14;
+constexpr int kTagBand = 11, kTagChunk = 12, kTagOutcome = 13, kTagControl = 14, kTagShare = 15;
 constexpr std::size_t kChunkBytes = std::size_t{1} << 30;  // MPI counts are ints
 struct BandHeader {
   std::int64_t band = 0;
@@ -104,6 +104,23 @@ std::unique_ptr<MpiWorld> MpiWorld::start(int& argc, char**& argv) {
 }
 
 MpiWorld::~MpiWorld() { MPI_Finalize(); }
+
+int MpiWorld::share(int value) {
+  std::int32_t v = value;
+  if (rank_ == 0) {
+    for (int r = 1; r < size_; ++r) MPI_Send(&v, 1, MPI_INT32_T, r, kTagShare, MPI_COMM_WORLD);
+    return value;
+  }
+  // Rank 0 sends the value or, when it failed first, asks to stop.
+  MPI_Status st;
+  MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+  if (st.MPI_TAG != kTagShare) {
+    stop_ = true;
+    throw Error(ErrorCategory::kInternal, "stopped: rank 0 failed");
+  }
+  MPI_Recv(&v, 1, MPI_INT32_T, 0, kTagShare, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return v;
+}
 
 bool MpiWorld::stop_requested() {
   if (stop_) return true;
@@ -168,9 +185,16 @@ int MpiWorld::finish(int code, const std::string& message, std::string* failed_m
     std::memcpy(out.data(), &c, sizeof c);
     std::memcpy(out.data() + sizeof c, message.data(), message.size());
     MPI_Send(out.data(), static_cast<int>(out.size()), MPI_BYTE, 0, kTagOutcome, MPI_COMM_WORLD);
+    // Rank 0's messages until the verdict: stop requests, and a shared value this rank failed before reading.
     Control ctl;
-    do MPI_Recv(&ctl, sizeof ctl, MPI_BYTE, 0, kTagControl, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    while (ctl.kind != 2);
+    while (ctl.kind != 2) {
+      if (probe_tag(0) == kTagShare) {
+        std::int32_t v = 0;
+        MPI_Recv(&v, 1, MPI_INT32_T, 0, kTagShare, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        continue;
+      }
+      MPI_Recv(&ctl, sizeof ctl, MPI_BYTE, 0, kTagControl, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    }
     return ctl.code;
   }
   // Rank 0: a failure here stops the workers early; then every outcome is read (their bands
@@ -209,6 +233,24 @@ std::unique_ptr<MpiWorld> MpiWorld::start(int&, char**&) {
               "or run it without mpirun");
 }
 MpiWorld::~MpiWorld() = default;
+int MpiWorld::share(int value) {
+  std::int32_t v = value;
+  if (rank_ == 0) {
+    for (int r = 1; r < size_; ++r) MPI_Send(&v, 1, MPI_INT32_T, r, kTagShare, MPI_COMM_WORLD);
+    return value;
+  }
+  // Rank 0 sends the value or, when it failed first, asks to stop.
+  MPI_Status st;
+  MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+  if (st.MPI_TAG != kTagShare) {
+    stop_ = true;
+    throw Error(ErrorCategory::kInternal, "stopped: rank 0 failed");
+  }
+  MPI_Recv(&v, 1, MPI_INT32_T, 0, kTagShare, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return v;
+}
+
+int MpiWorld::share(int value) { return value; }
 bool MpiWorld::stop_requested() { return false; }
 void MpiWorld::send(int, const std::vector<std::byte>&) {}
 std::vector<std::byte> MpiWorld::receive(int, int from) { throw_outcome(from); }

@@ -142,8 +142,15 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   check_memory(plan.nx * plan.ny * kRunBytesPerCell,
                fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at --resolution {:g} m", plan.nx, plan.ny,
                            f.resolution_m));
-  const int rows = rows_per_tile > 0 ? (rows_per_tile + kBucketRows - 1) / kBucketRows * kBucketRows
-                                     : tile_rows_for_budget(f, memory_budget_bytes(), resident_memory_bytes());
+  int rows = rows_per_tile > 0 ? (rows_per_tile + kBucketRows - 1) / kBucketRows * kBucketRows
+                               : tile_rows_for_budget(f, memory_budget_bytes(), resident_memory_bytes());
+  // Several ranks: at least 4 tiles per rank, so that every rank has work and a dense stretch of
+  // cameras is shared (every rank computes the same rows from the same raster).
+  if (rows_per_tile <= 0 && exchange && exchange->size() > 1) {
+    const int share = f.ny / (4 * exchange->size());
+    rows = std::max(kBucketRows, std::min(rows, share / kBucketRows * kBucketRows));
+  }
+  if (exchange) rows = exchange->share(rows);  // the budget is per process: rank 0's tiles hold
   TiledCoverage out;
   out.frame = f;
   out.rows_per_tile = rows;

@@ -26,6 +26,7 @@ struct Group {
   std::map<int, std::vector<std::byte>> bands;  // band → bytes, sent and not yet received
   std::map<int, std::string> errors;            // rank → its error
   bool stop = false;
+  std::optional<int> shared;
 };
 
 class ThreadExchange : public BandExchange {
@@ -33,6 +34,17 @@ class ThreadExchange : public BandExchange {
   ThreadExchange(Group& g, int rank, int size) : g_(g), rank_(rank), size_(size) {}
   int rank() const override { return rank_; }
   int size() const override { return size_; }
+  int share(int value) override {
+    std::unique_lock lock(g_.m);
+    if (rank_ == 0) {
+      g_.shared = value;
+      g_.cv.notify_all();
+      return value;
+    }
+    g_.cv.wait(lock, [&] { return g_.shared || g_.stop; });
+    if (!g_.shared) throw Error(ErrorCategory::kInternal, "stopped: rank 0 failed");
+    return *g_.shared;
+  }
   bool stop_requested() override {
     std::lock_guard lock(g_.m);
     return g_.stop;
@@ -199,4 +211,15 @@ TEST(BandExchange, AFailedRankFailsRankZeroWithItsMessage) {
   }
   // Rank 0 reduced no band past the first one it needed from rank 2.
   EXPECT_LE(counts.size(), 2u);
+}
+
+TEST(BandExchange, RanksCutTheRasterIntoAtLeastFourTilesEachByRankZerosChoice) {
+  const Case c = make_case();
+  std::vector<std::vector<std::uint32_t>> counts, one_counts;
+  const TiledCoverage many = run_group(c, 3, 0, &counts);  // tile rows from the budget: all of 180 rows would fit
+  EXPECT_GE(many.tiles, 12);
+  EXPECT_EQ(many.rows_per_tile % 4, 0);
+  const TiledCoverage one = run_group(c, 1, many.rows_per_tile, &one_counts);
+  EXPECT_EQ(counts, one_counts);
+  EXPECT_EQ(many.metrics.covered_area_m2, one.metrics.covered_area_m2);
 }

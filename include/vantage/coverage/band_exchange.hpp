@@ -20,6 +20,10 @@ class BandExchange {
   /// The rank that traces band `band`: round robin, so that every rank gets bands from the
   /// whole area (a dense corner of cameras is shared) and rank 0 receives them in order.
   int owner(int band) const { return band % size(); }
+  /// Rank 0's `value` on every rank (rank 0 sends it, the others wait for it): the tile height,
+  /// which rank 0 chooses from its memory, so that all ranks cut the raster the same way.
+  /// Throws vantage::Error on a worker when rank 0 failed instead.
+  virtual int share(int value) = 0;
   /// On a rank other than 0: whether rank 0 asked every rank to stop (it failed). Cheap.
   virtual bool stop_requested() = 0;
   /// On a rank other than 0: sends band `band`'s encode_band() bytes to rank 0. Blocks until

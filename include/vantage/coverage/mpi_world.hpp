@@ -31,6 +31,7 @@ class MpiWorld final : public BandExchange {
 
   int rank() const override { return rank_; }
   int size() const override { return size_; }
+  int share(int value) override;
   bool stop_requested() override;
   void send(int band, const std::vector<std::byte>& payload) override;
   std::vector<std::byte> receive(int band, int from) override;
