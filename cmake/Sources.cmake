@@ -248,5 +248,6 @@ set(VANTAGE_TEST_SOURCES
   tests/report/result_json_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp
+  tests/cli/report_cli_test.cpp
   tests/site/site_test.cpp
 )

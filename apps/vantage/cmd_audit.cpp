@@ -320,7 +320,7 @@ void run_audit(const AuditOptions& in) {
     files.audit = &audit;
     report::write_audit_files(run.out, files);
   }
-  run.out.commit();
+  run.commit();
   const bool surface = o.camera.target == "surface";
   print_audit(audit, o.audit.clearance_m,
               fmt::format("{}/coverage.json, {}{}{}{}", o.run.out,

@@ -70,7 +70,7 @@ void run_optimize(const OptimizeOptions& o) {
                                     o.visibility.max_gsd_cm, max_threads()};
   const std::string plan_name = report::write_optimize_files(
       run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
-  run.out.commit();
+  run.commit();
   print_study(study, o.run.out, plan_name);
 }
 

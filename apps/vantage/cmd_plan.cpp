@@ -66,7 +66,7 @@ void run_waypoints(const WaypointsOptions& o) {
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const plan::PlannedWaypoints planned = plan::plan_waypoints(site, kernel, o.params);
   const auto record = report::write_waypoints_files(run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started});
-  run.out.commit();
+  run.commit();
   print_planned(record, planned, o);
 }
 
@@ -103,7 +103,7 @@ void run_fill_gaps(const FillGapsOptions& o) {
   const double coverage = coverage::compute_metrics(target, audit).coverage;
   const auto record = report::write_fill_gaps_files(
       run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started});
-  run.out.commit();
+  run.commit();
   print_filled(record, r, o.run.out, plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
 }
 

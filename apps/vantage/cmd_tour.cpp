@@ -187,7 +187,7 @@ void run_tour(const TourOptions& in) {
   const auto record = report::write_tour_files(
       run.out, {&site, &target, &o.params, o.speed_mps, o.step_m, &waypoints, &planned.aircraft, &paths, &audit,
                 o.along_track_m, o.clearance_m, planned.comparison, o.out_plan, format, warnings, run.started});
-  run.out.commit();
+  run.commit();
   for (const auto& w : warnings) warn(w);
   print_tour(record, o);
   if (fleet_rec) print_fleet(*fleet_rec, o.run.out);

@@ -168,7 +168,7 @@ void run_trajectory(const TrajectoryOptions& in) {
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
       site::write_plan_staged(run.out, report::aircraft_plan_path(o.out_plan, k + 1, planned.aircraft.size()), *format,
                        site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr, site);
-  run.out.commit();
+  run.commit();
   print_trajectory(record, o);
   print_fleet(fleet_rec, o.run.out);
 }

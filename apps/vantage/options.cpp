@@ -10,6 +10,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/report/html_report.hpp"
 
 namespace vantage::cli {
 
@@ -169,6 +170,13 @@ const RunOptions& validated(const RunOptions& o) {
 
 Run::Run(const RunOptions& o)
     : started(std::chrono::steady_clock::now()), limit(validated(o).threads), out(o.out) {}
+
+void Run::commit() {
+  report::HtmlReportOptions page;
+  page.out = out.path("report.html");
+  report::write_html_report(out.staged_out(), page);
+  out.commit();
+}
 
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help, bool time_option) {
   app->add_option("--out", run.out, out_help)->required();

@@ -72,6 +72,11 @@ struct Run {
   std::chrono::steady_clock::time_point started;
   ThreadLimit limit;
   io::StagedDirectory out;
+  /// Writes report.html into the staged set (the page `vantage report` writes over the folder:
+  /// report/html_report.hpp), then commits the set, so that a run whose page fails writes
+  /// nothing either. Cost: reading the result files back and checksumming the inputs once.
+  /// Throws what write_html_report and StagedDirectory::commit throw.
+  void commit();
 };
 /// The .obj a `vantage mesh` command writes.
 struct MeshOutput {

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,11 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
     }
   fs::remove_all(stage_, ec);
   ensure_directory(stage_);
+  // Named as the output directory, so that a page written over it names the folder as the
+  // committed one would be named.
+  mirror_ = (fs::path(stage_) / name).string();
+  out_abs_ = (parent / name).string();
+  ensure_directory(mirror_);
 }
 
 StagedDirectory::~StagedDirectory() {
@@ -126,6 +132,15 @@ std::string StagedDirectory::path_for(const std::string& final_path) {
   // A numbered name keeps two outputs with one file name (out/x.plan and --out-plan x.plan) apart
   // and keeps the extension that format-by-extension writers look at.
   const fs::path f(final_path);
+  const fs::path abs = fs::absolute(f).lexically_normal();
+  if (abs.parent_path() == fs::path(out_abs_) && !abs.filename().empty()) {
+    const std::string mirrored = (fs::path(mirror_) / abs.filename()).string();
+    const bool taken = std::any_of(files_.begin(), files_.end(), [&](const auto& e) { return e.first == mirrored; });
+    if (!taken) {
+      files_.emplace_back(mirrored, final_path);
+      return mirrored;
+    }
+  }
   const std::string staged =
       (fs::path(stage_) / (std::to_string(files_.size()) + "_" + f.filename().string())).string();
   files_.emplace_back(staged, final_path);

@@ -6,9 +6,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
+#include "json_file.hpp"
 #include "report/heatmap_render.hpp"
+#include "report/map_sidecar.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
 
@@ -16,6 +19,9 @@ namespace vantage::report {
 
 namespace {
 constexpr int kMarginPx = 40, kTitlePx = 40, kBarPx = 110;
+// Bins of the colour bar the sidecar's legend lists (the bar's five ticks bound them).
+constexpr int kLegendBins = 4;
+
 }  // namespace
 
 std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>& maps) {
@@ -31,7 +37,7 @@ std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>
   return {lo, hi};
 }
 
-void write_gsd_map(const std::string& path, const GsdMapInput& in) {
+void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::string& map_json_path) {
   const auto* t = in.target;
   if (!t || !t->is_raster()) throw_usage_error("GSD map: needs a raster target");
   if (in.best_gsd_cm.size() != t->size()) throw_usage_error("GSD map: one GSD per target sample expected");
@@ -89,7 +95,9 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in) {
   const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), "never seen"},
                                                      {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
   int kx = map.x;
+  std::vector<cv::Rect> key_swatch;
   for (const auto& [colour, text] : keys) {
+    key_swatch.emplace_back(kx, ky, 22, 12);
     cv::rectangle(image, cv::Rect(kx, ky, 22, 12), colour, cv::FILLED);
     cv::rectangle(image, cv::Rect(kx, ky, 22, 12), cv::Scalar(90, 90, 90), 1);
     cv::putText(image, text, cv::Point(kx + 30, ky + 11), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -105,6 +113,53 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in) {
     }
     if (!ok) throw_io_error(path, "cannot write PNG");
   });
+  if (map_json_path.empty()) return;
+  // The sidecar: what the report's viewer needs to show the map zoomable, with its legend as
+  // text (each swatch cut out of this PNG) and its waypoints and holes as markers.
+  nlohmann::ordered_json j;
+  j["title"] = in.title;
+  j["canvas_px"] = {image.cols, image.rows};
+  j["map_px"] = {map.x, map.y, map.width, map.height};
+  j["extent"] = {t->x0, t->y0, t->x0 + t->nx * t->resolution_m, t->y0 + t->ny * t->resolution_m};
+  // Shares of the target area per bin of the colour bar (the top bin holds the clamped values).
+  std::array<double, kLegendBins> bin_area{};
+  double unseen = 0.0, total = 0.0;
+  for (std::size_t k = 0; k < in.best_gsd_cm.size(); ++k) {
+    const double a = t->area_m2[k], g = in.best_gsd_cm[k];
+    total += a;
+    if (!std::isfinite(g)) {
+      unseen += a;
+      continue;
+    }
+    const int b = std::clamp(static_cast<int>(std::floor((g - lo) / (hi - lo) * kLegendBins)), 0, kLegendBins - 1);
+    bin_area[static_cast<std::size_t>(b)] += a;
+  }
+  auto share = [&](double a) { return total > 0 ? fmt::format("{:.1f} %", 100.0 * a / total) : std::string("–"); };
+  auto& legend = j["legend"] = nlohmann::ordered_json::array();
+  legend.push_back({{"text", "best GSD (finest first)"}, {"value", "share of area"}, {"heading", true}});
+  for (int b = 0; b < kLegendBins; ++b) {
+    const double v0 = lo + (hi - lo) * b / kLegendBins, v1 = lo + (hi - lo) * (b + 1) / kLegendBins;
+    // A slice of the colour bar from the middle of the bin (the bar runs finest at the bottom).
+    const int y_mid = bar.y + static_cast<int>(std::lround((h - 1) * (1.0 - (b + 0.5) / kLegendBins)));
+    const int sh = std::min(12, h);
+    const int sy = std::clamp(y_mid - sh / 2, bar.y, bar.y + h - sh);
+    legend.push_back({{"text", b + 1 == kLegendBins ? fmt::format("≥ {:.2f} cm", v0) : fmt::format("{:.2f} – {:.2f} cm", v0, v1)},
+                      {"value", share(bin_area[static_cast<std::size_t>(b)])},
+                      {"heading", false},
+                      {"swatch_px", {bar.x + 1, sy, bar.width - 2, sh}}});
+  }
+  legend.push_back({{"text", "never seen"}, {"value", share(unseen)}, {"heading", false},
+                    {"swatch_px", {key_swatch[0].x, key_swatch[0].y, key_swatch[0].width, key_swatch[0].height}}});
+  legend.push_back({{"text", "no target (outside the area or no surface)"}, {"value", ""}, {"heading", false},
+                    {"swatch_px", {key_swatch[1].x, key_swatch[1].y, key_swatch[1].width, key_swatch[1].height}}});
+  auto& wps = j["waypoints"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < in.waypoints.size(); ++i)
+    wps.push_back({{"number", i + 1}, {"x", in.waypoints[i].x()}, {"y", in.waypoints[i].y()}, {"z", in.waypoints[i].z()}, {"added", false}});
+  // Never-seen regions, as the audit finds them (8-connected cells, largest first).
+  std::vector<std::uint32_t> seen(in.best_gsd_cm.size());
+  for (std::size_t k = 0; k < seen.size(); ++k) seen[k] = std::isfinite(in.best_gsd_cm[k]) ? 1u : 0u;
+  detail::put_sidecar_holes(j, *t, seen);
+  detail::write_json_file(map_json_path, j);
 }
 
 }  // namespace vantage::report

@@ -442,6 +442,27 @@ std::string Report::map(const Result& r, const std::string& png, const std::vect
                      (added ? "added waypoint " : "waypoint ") + n,
                      {fmt::format("x {}, y {}, z {} m", fixed(jnum(w, "x"), 1), fixed(jnum(w, "y"), 1), fixed(jnum(w, "z"), 1))}});
     }
+  // Holes too, unless the result marked its own (the audit's, from coverage.json): numbered
+  // H1 … by area, with the nearest of the map's waypoints.
+  const bool own_holes = std::any_of(marks.begin(), marks.end(), [](const MapMark& m) { return m.kind == "hole"; });
+  if (!own_holes && sidecar.is_object() && sidecar.contains("holes") && sidecar["holes"].is_array()) {
+    const json wps = sidecar.value("waypoints", json::array());
+    const auto& holes = sidecar["holes"];
+    for (std::size_t k = 0; k < holes.size(); ++k) {
+      const json c = holes[k].value("centroid", json::array());
+      if (c.size() < 2 || !c[0].is_number() || !c[1].is_number()) continue;
+      const double x = c[0].get<double>(), y = c[1].get<double>();
+      std::vector<std::string> info = {fmt::format("area {} m²", fixed(jnum(holes[k], "area_m2"), 0)),
+                                       fmt::format("centroid {:.1f}, {:.1f}", x, y)};
+      double best = INFINITY;
+      std::string nearest;
+      for (const auto& w : wps)
+        if (const double d = std::hypot(jnum(w, "x") - x, jnum(w, "y") - y); d < best)
+          best = d, nearest = fmt::format("nearest waypoint {} at {:.0f} m", fixed(jnum(w, "number"), 0), d);
+      if (!nearest.empty()) info.push_back(nearest);
+      all.push_back({x, y, "H" + std::to_string(k + 1), "hole", fmt::format("hole {} (rank by area)", k + 1), info});
+    }
+  }
   return detail::map_viewer_html(assets_, file, sidecar, all, r.anchor + "-" + fs::path(png).stem().string(), caption);
 }
 
@@ -997,7 +1018,8 @@ std::size_t write_html_report(const std::string& dir, const HtmlReportOptions& o
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const auto name = e.path().filename().string();
     // Staging folders of a command still running are not results yet.
-    if (e.path().generic_string().find(".staging-") != std::string::npos) continue;
+    // (Below `dir` only: a command writes its own report over its staging folder.)
+    if (fs::relative(e.path(), dir, ec).generic_string().find(".staging-") != std::string::npos) continue;
     if (!e.is_regular_file() || !*kind_of(name)) continue;
     Result r;
     r.file = e.path();

@@ -3,8 +3,18 @@
 #include <filesystem>
 
 #include "json_file.hpp"
+#include "vantage/coverage/metrics.hpp"
 
 namespace vantage::report::detail {
+
+void put_sidecar_holes(nlohmann::ordered_json& j, const coverage::Target& target, const std::vector<std::uint32_t>& count) {
+  const auto found = coverage::find_holes(target, count);
+  auto& holes = j["holes"] = nlohmann::ordered_json::array();
+  // The ten largest, as coverage.json lists them.
+  for (std::size_t k = 0; k < found.size() && k < 10; ++k)
+    holes.push_back({{"area_m2", found[k].area_m2}, {"centroid", {found[k].centroid.x(), found[k].centroid.y()}}});
+  j["hole_count"] = found.size();
+}
 
 void write_map_sidecar(const std::string& path, const std::string& /*png_path*/, const HeatmapInput& in,
                        const HeatmapLayout& L) {
@@ -35,6 +45,9 @@ void write_map_sidecar(const std::string& path, const std::string& /*png_path*/,
                    {"added", i < in.waypoint_added.size() && in.waypoint_added[i] != 0}});
   auto& markers = j["markers"] = nlohmann::ordered_json::array();
   for (const MapMarker& m : in.warnings) markers.push_back({{"x", m.xy.x()}, {"y", m.xy.y()}, {"label", m.label}});
+  // The largest never-seen regions, as coverage.json lists them, so that every map the report
+  // shows (plans, tours, optimize) marks its holes, not only the audit's.
+  put_sidecar_holes(j, t, in.count);
   write_json_file(path, j);
 }
 

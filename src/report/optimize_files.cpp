@@ -51,10 +51,10 @@ void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f) {
                            label, e.mean_gsd_cm, e.gsd_p95_cm, e.gsd_ratio, percent_text(e.coverage));
     in.scale_lo_cm = lo;
     in.scale_hi_cm = hi;
-    write_gsd_map(out.path(name), in);
+    write_gsd_map(out.path(std::string(name) + ".png"), in, out.path(std::string(name) + ".map.json"));
   };
-  one("gsd_before.png", s.before, s.z_before, "before");
-  one("gsd_after.png", s.after, s.result.z, "after optimize");
+  one("gsd_before", s.before, s.z_before, "before");
+  one("gsd_after", s.after, s.result.z, "after optimize");
 }
 
 }  // namespace

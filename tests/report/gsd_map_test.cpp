@@ -1,8 +1,10 @@
 // GSD maps: the shared colour scale and the checks of write_gsd_map.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "support/scenes.hpp"
@@ -40,8 +42,29 @@ TEST(GsdMap, WritesAPngAndRefusesAMismatchedGsdList) {
   in.waypoints = {Vec3(20, 20, 30)};
   in.scale_lo_cm = 1.0, in.scale_hi_cm = 2.0;
   const auto dir = vantage::testing::temp_dir("gsd_map");
-  report::write_gsd_map(dir + "/gsd.png", in);
+  report::write_gsd_map(dir + "/gsd.png", in, dir + "/gsd.map.json");
   EXPECT_GT(std::filesystem::file_size(dir + "/gsd.png"), 1000u);
+  // The sidecar: 1.5 cm falls in the third of four bins of 1 … 2 cm; the one unseen sample is
+  // 1 of 400 equal cells (0.25 %) and the one hole, 4 m² at its centre; the waypoint numbered 1.
+  const auto j = nlohmann::json::parse(std::ifstream(dir + "/gsd.map.json"));
+  ASSERT_EQ(target.size(), 400u);
+  ASSERT_EQ(j["legend"].size(), 7u);
+  EXPECT_EQ(j["legend"][3]["text"], "1.50 – 1.75 cm");
+  EXPECT_EQ(j["legend"][3]["value"], "99.8 %");
+  EXPECT_EQ(j["legend"][1]["value"], "0.0 %");
+  EXPECT_EQ(j["legend"][4]["text"], "≥ 1.75 cm");
+  EXPECT_EQ(j["legend"][5]["text"], "never seen");
+  EXPECT_EQ(j["legend"][5]["value"], "0.2 %");  // 0.25 % to one decimal, rounded to even
+  ASSERT_EQ(j["holes"].size(), 1u);
+  EXPECT_EQ(j["hole_count"], 1);
+  EXPECT_DOUBLE_EQ(j["holes"][0]["area_m2"].get<double>(), 4.0);
+  const Vec2 c = target.cell_centre(target.cell[0] % target.nx, target.cell[0] / target.nx);
+  EXPECT_DOUBLE_EQ(j["holes"][0]["centroid"][0].get<double>(), c.x());
+  EXPECT_DOUBLE_EQ(j["holes"][0]["centroid"][1].get<double>(), c.y());
+  ASSERT_EQ(j["waypoints"].size(), 1u);
+  EXPECT_EQ(j["waypoints"][0]["number"], 1);
+  EXPECT_EQ(j["map_px"].size(), 4u);
+  EXPECT_EQ(j["extent"][2].get<double>(), target.x0 + target.nx * target.resolution_m);
   in.best_gsd_cm.pop_back();
   EXPECT_THROW(report::write_gsd_map(dir + "/bad.png", in), Error);
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad.png"));

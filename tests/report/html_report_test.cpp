@@ -17,8 +17,14 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/html.hpp"
 #include "support/scenes.hpp"
 
+using vantage::testing::all_matches;
+using vantage::testing::count_of;
+using vantage::testing::html_plot;
+using vantage::testing::html_section;
+using vantage::testing::html_tile;
 using vantage::testing::run_cli;
 using vantage::testing::slurp;
 using vantage::testing::temp_dir;
@@ -26,8 +32,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kCity = std::string(VANTAGE_SOURCE_DIR) + "/meshes/city_small.obj";
-const std::string kPlan = std::string(VANTAGE_SOURCE_DIR) + "/meshes/city_small.waypoints.csv";
+const std::string& kCity = vantage::testing::kSampleCity;
+const std::string& kPlan = vantage::testing::kSampleCityPlan;
 
 struct Built {
   std::string dir, runs, page;
@@ -36,28 +42,19 @@ struct Built {
 };
 
 // One audit (the clearance set so that some legs are unsafe) and one fill-gaps beside it, then
-// the report. ctest runs each test in its own process: the runs are made once per build of the
-// CLI into a folder named after it, built under a private name and renamed into place, so
-// concurrent tests either win the rename or use the winner's folder.
+// the report; made once per build of the CLI (support/cli.hpp).
 std::string build_runs() {
-  const auto stamp = fs::last_write_time(VANTAGE_CLI_PATH).time_since_epoch().count();
-  const fs::path shared = fs::temp_directory_path() / ("vantage_test_html_report_" + std::to_string(static_cast<unsigned long long>(stamp)));
-  if (fs::exists(shared / "done")) return shared.string();
-  const std::string mine = temp_dir("html_report_build");
-  const std::string runs = mine + "/runs";
-  auto ok = [&](const std::string& args) {
-    const auto run = run_cli(args, mine);
-    EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
-  };
-  ok("audit --mesh " + kCity + " --waypoints " + kPlan + " --clearance 150 --out " + runs + "/1-audit");
-  ok("plan fill-gaps --mesh " + kCity + " --waypoints " + kPlan + " --zmax 180 --target-coverage 0.99 --out " + runs +
-     "/2-fill-gaps");
-  ok("report " + runs + " --title 'city <test>'");
-  std::ofstream(mine + "/done") << "ok\n";
-  std::error_code ec;
-  fs::rename(mine, shared, ec);
-  if (ec) fs::remove_all(mine, ec);  // another test got there first
-  return shared.string();
+  return vantage::testing::shared_runs("html_report", [](const std::string& mine) {
+    const std::string runs = mine + "/runs";
+    auto ok = [&](const std::string& args) {
+      const auto run = run_cli(args, mine);
+      EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
+    };
+    ok("audit --mesh " + kCity + " --waypoints " + kPlan + " --clearance 150 --out " + runs + "/1-audit");
+    ok("plan fill-gaps --mesh " + kCity + " --waypoints " + kPlan + " --zmax 180 --target-coverage 0.99 --out " + runs +
+       "/2-fill-gaps");
+    ok("report " + runs + " --title 'city <test>'");
+  });
 }
 
 const Built& built() {
@@ -74,39 +71,6 @@ const Built& built() {
   return b;
 }
 
-// The HTML of the section showing `file` (relative to the report folder).
-std::string section(const std::string& html, const std::string& file) {
-  const auto start = html.find("data-file=\"" + file + "\"");
-  if (start == std::string::npos) return "";
-  return html.substr(start, html.find("</section>", start) - start);
-}
-
-std::string plot(const std::string& html, const std::string& id) {
-  const auto start = html.find("data-plot=\"" + id + "\"");
-  if (start == std::string::npos) return "";
-  return html.substr(start, html.find("</svg>", start) - start);
-}
-
-double tile(const std::string& html, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(html, m, std::regex("data-key=\"" + key + "\" data-value=\"([^\"]+)\""))) return NAN;
-  return std::stod(m[1]);
-}
-
-std::vector<std::string> all(const std::string& text, const std::string& pattern) {
-  std::vector<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
-    out.push_back((*it)[1]);
-  return out;
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = 0; (p = text.find(what, p)) != std::string::npos; p += what.size()) ++n;
-  return n;
-}
-
 std::string shell(const std::string& cmd) {
   std::string out;
   if (FILE* p = popen(cmd.c_str(), "r")) {
@@ -121,22 +85,22 @@ std::string shell(const std::string& cmd) {
 
 TEST(HtmlReport, NumbersEqualTheJsonFiles) {
   const Built& b = built();
-  const std::string audit = section(b.html, "1-audit/coverage.json");
+  const std::string audit = html_section(b.html, "1-audit/coverage.json");
   ASSERT_FALSE(audit.empty());
   const auto& c = b.coverage;
-  EXPECT_EQ(tile(audit, "coverage"), c["coverage"].get<double>());
-  EXPECT_EQ(tile(audit, "covered_area_m2"), c["covered_area_m2"].get<double>());
-  EXPECT_EQ(tile(audit, "gsd_cm\\.p95"), c["gsd_cm"]["p95"].get<double>());
-  EXPECT_EQ(tile(audit, "hole_count"), c["hole_count"].get<double>());
-  EXPECT_EQ(tile(audit, "unsafe_legs"), c["unsafe_legs"].get<double>());
+  EXPECT_EQ(html_tile(audit, "coverage"), c["coverage"].get<double>());
+  EXPECT_EQ(html_tile(audit, "covered_area_m2"), c["covered_area_m2"].get<double>());
+  EXPECT_EQ(html_tile(audit, "gsd_cm\\.p95"), c["gsd_cm"]["p95"].get<double>());
+  EXPECT_EQ(html_tile(audit, "hole_count"), c["hole_count"].get<double>());
+  EXPECT_EQ(html_tile(audit, "unsafe_legs"), c["unsafe_legs"].get<double>());
   EXPECT_GT(c["unsafe_legs"].get<int>(), 0);  // the clearance was chosen so
-  const std::string fill = section(b.html, "2-fill-gaps/fill_gaps.json");
-  EXPECT_EQ(tile(fill, "coverage"), b.fill["coverage"].get<double>());
-  EXPECT_EQ(tile(fill, "added"), b.fill["added"].get<double>());
+  const std::string fill = html_section(b.html, "2-fill-gaps/fill_gaps.json");
+  EXPECT_EQ(html_tile(fill, "coverage"), b.fill["coverage"].get<double>());
+  EXPECT_EQ(html_tile(fill, "added"), b.fill["added"].get<double>());
   // The summary's worst figures are the worst over both results.
-  EXPECT_EQ(tile(b.html, "summary\\.lowest_coverage"),
+  EXPECT_EQ(html_tile(b.html, "summary\\.lowest_coverage"),
             std::min(c["coverage"].get<double>(), b.fill["coverage"].get<double>()));
-  EXPECT_EQ(tile(b.html, "summary\\.unsafe_legs"), c["unsafe_legs"].get<double>());
+  EXPECT_EQ(html_tile(b.html, "summary\\.unsafe_legs"), c["unsafe_legs"].get<double>());
   EXPECT_NE(b.html.find("<title>city &lt;test&gt;</title>"), std::string::npos);
   // The audit has unsafe legs: its verdict asks for a check.
   EXPECT_NE(audit.find("<p class=\"verdict bad\"><b>CHECK</b>"), std::string::npos);
@@ -144,14 +108,14 @@ TEST(HtmlReport, NumbersEqualTheJsonFiles) {
 
 TEST(HtmlReport, PlotsHaveOneBarPerWaypointAndPerBin) {
   const Built& b = built();
-  const std::string audit = section(b.html, "1-audit/coverage.json");
+  const std::string audit = html_section(b.html, "1-audit/coverage.json");
   const auto& wps = b.coverage["waypoints"];
-  const std::string unique = plot(audit, "waypoints-unique");
-  EXPECT_EQ(count(unique, "class=\"bar"), wps.size());
-  EXPECT_EQ(count(unique, "class=\"bar marked\""), 2u);  // 1/8 of 16 waypoints
+  const std::string unique = html_plot(audit, "waypoints-unique");
+  EXPECT_EQ(count_of(unique, "class=\"bar"), wps.size());
+  EXPECT_EQ(count_of(unique, "class=\"bar marked\""), 2u);  // 1/8 of 16 waypoints
   // Sorted by unique area, largest first; the values are the JSON's.
-  const auto labels = all(unique, "data-label=\"([0-9]+)\"");
-  const auto values = all(unique, "data-label=\"[0-9]+\" data-value=\"([^\"]+)\"");
+  const auto labels = all_matches(unique, "data-label=\"([0-9]+)\"");
+  const auto values = all_matches(unique, "data-label=\"[0-9]+\" data-value=\"([^\"]+)\"");
   ASSERT_EQ(values.size(), wps.size());
   for (std::size_t k = 0; k < values.size(); ++k) {
     EXPECT_EQ(std::stod(values[k]), wps[std::stoul(labels[k]) - 1]["unique_area_m2"].get<double>());
@@ -159,24 +123,24 @@ TEST(HtmlReport, PlotsHaveOneBarPerWaypointAndPerBin) {
       EXPECT_LE(std::stod(values[k]), std::stod(values[k - 1]));
     }
   }
-  EXPECT_EQ(count(plot(audit, "waypoints-seen"), "class=\"bar"), wps.size());
+  EXPECT_EQ(count_of(html_plot(audit, "waypoints-seen"), "class=\"bar"), wps.size());
   // Multiplicity: one bar per count 0 … k, the JSON's areas.
-  const auto mult = all(plot(audit, "multiplicity"), "data-value=\"([^\"]+)\"");
+  const auto mult = all_matches(html_plot(audit, "multiplicity"), "data-value=\"([^\"]+)\"");
   ASSERT_EQ(mult.size(), b.coverage["multiplicity_histogram"].size());
   for (std::size_t k = 0; k < mult.size(); ++k) EXPECT_EQ(std::stod(mult[k]), b.coverage["multiplicity_histogram"][k].get<double>());
   // Best GSD: every seen cell is in one bin, so the bins add up to the covered area.
   double gsd_area = 0.0;
-  for (const auto& v : all(plot(audit, "gsd"), "data-value=\"([^\"]+)\"")) gsd_area += std::stod(v);
+  for (const auto& v : all_matches(html_plot(audit, "gsd"), "data-value=\"([^\"]+)\"")) gsd_area += std::stod(v);
   EXPECT_NEAR(gsd_area, b.coverage["covered_area_m2"].get<double>(), 1e-6);
 }
 
 TEST(HtmlReport, TablesListHolesLargestFirstWithFillGapsSuggestionsAndUnsafeLegs) {
   const Built& b = built();
-  const std::string audit = section(b.html, "1-audit/coverage.json");
+  const std::string audit = html_section(b.html, "1-audit/coverage.json");
   const auto tstart = audit.find("<table class=\"sortable holes\"");
   ASSERT_NE(tstart, std::string::npos);
   const std::string holes = audit.substr(tstart, audit.find("</table>", tstart) - tstart);
-  const auto areas = all(holes, "<tr><td class=\"num\" data-v=\"[0-9]+\">[0-9]+</td><td class=\"num\" data-v=\"([^\"]+)\"");
+  const auto areas = all_matches(holes, "<tr><td class=\"num\" data-v=\"[0-9]+\">[0-9]+</td><td class=\"num\" data-v=\"([^\"]+)\"");
   ASSERT_EQ(areas.size(), b.coverage["holes"].size());
   for (std::size_t k = 0; k < areas.size(); ++k) EXPECT_EQ(std::stod(areas[k]), b.coverage["holes"][k]["area_m2"].get<double>());
   // "add a waypoint at": waypoints fill-gaps added (rows of its waypoints.csv at inserted_at),
@@ -189,9 +153,9 @@ TEST(HtmlReport, TablesListHolesLargestFirstWithFillGapsSuggestionsAndUnsafeLegs
     const std::string& row = rows.at(k.get<std::size_t>());
     added.push_back({std::stod(row), std::stod(row.substr(row.find(',') + 1))});
   }
-  const auto suggested = all(holes, "<td>\\(([^)]+)\\), [0-9]+ m away</td>");
+  const auto suggested = all_matches(holes, "<td>\\(([^)]+)\\), [0-9]+ m away</td>");
   EXPECT_GE(suggested.size(), 1u);
-  EXPECT_EQ(suggested.size() + count(holes, "none nearer than waypoint"), areas.size());
+  EXPECT_EQ(suggested.size() + count_of(holes, "none nearer than waypoint"), areas.size());
   for (const auto& sgt : suggested) {
     const double x = std::stod(sgt), y = std::stod(sgt.substr(sgt.find(',') + 1));
     EXPECT_TRUE(std::any_of(added.begin(), added.end(),
@@ -201,19 +165,19 @@ TEST(HtmlReport, TablesListHolesLargestFirstWithFillGapsSuggestionsAndUnsafeLegs
   const std::size_t unsafe = b.coverage["unsafe_legs"].get<std::size_t>();
   const auto lstart = audit.find("<table class=\"sortable legs\"");
   ASSERT_NE(lstart, std::string::npos);
-  EXPECT_EQ(count(audit.substr(lstart, audit.find("</table>", lstart) - lstart), "<tr><td"), unsafe);
+  EXPECT_EQ(count_of(audit.substr(lstart, audit.find("</table>", lstart) - lstart), "<tr><td"), unsafe);
   // One clickable marker per waypoint, hole and unsafe leg on the map.
-  const std::size_t marks = count(audit, "\"kind\":\"waypoint\""), hole_marks = count(audit, "\"kind\":\"hole\"");
+  const std::size_t marks = count_of(audit, "\"kind\":\"waypoint\""), hole_marks = count_of(audit, "\"kind\":\"hole\"");
   EXPECT_EQ(marks, b.coverage["waypoints"].size());
   EXPECT_EQ(hole_marks, b.coverage["holes"].size());
-  EXPECT_EQ(count(audit, "\"kind\":\"unsafe\""), unsafe);
+  EXPECT_EQ(count_of(audit, "\"kind\":\"unsafe\""), unsafe);
 }
 
 TEST(HtmlReport, InputsCarryTheirSha256) {
   const Built& b = built();
   const std::string expected = shell("sha256sum " + kCity).substr(0, 64);
   ASSERT_EQ(expected.size(), 64u) << "sha256sum missing";
-  EXPECT_NE(section(b.html, "1-audit/coverage.json").find("<code>" + expected + "</code>"), std::string::npos);
+  EXPECT_NE(html_section(b.html, "1-audit/coverage.json").find("<code>" + expected + "</code>"), std::string::npos);
 }
 
 TEST(HtmlReport, LinksAreRelativeAndSingleFileEmbedsEverything) {
@@ -226,10 +190,10 @@ TEST(HtmlReport, LinksAreRelativeAndSingleFileEmbedsEverything) {
   const auto run = run_cli("report " + b.runs + " --single-file --out " + alone + "/mail.html", scratch);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string one = slurp(alone + "/mail.html");
-  const auto srcs = all(one, "src=\"([^\"]{0,30})");
+  const auto srcs = all_matches(one, "src=\"([^\"]{0,30})");
   ASSERT_FALSE(srcs.empty());
   for (const auto& s : srcs) EXPECT_EQ(s.rfind("data:image/png;base64,", 0), 0u) << s;
-  EXPECT_EQ(all(one, "href=\"([^#][^\"]*)\"").size(), 0u);  // no links to files left behind
+  EXPECT_EQ(all_matches(one, "href=\"([^#][^\"]*)\"").size(), 0u);  // no links to files left behind
   EXPECT_EQ(std::distance(fs::directory_iterator(alone), fs::directory_iterator()), 1);
 }
 
@@ -257,36 +221,56 @@ std::string chromium() {
 }
 
 struct Rendered {
-  std::string dom, log;
+  std::string log;
+  std::vector<std::string> doms;  ///< per page, its DOM after load (scripts run)
 };
 
-// Headless Chromium on a file:// page: the DOM after load (scripts run), Chromium's log and,
-// when asked, a 1400 px wide screenshot, all from one start of the browser (a start costs seconds).
-Rendered render(const std::string& browser, const std::string& page, const std::string& scratch,
-                const std::string& screenshot = "") {
+// Headless Chromium on file:// pages, all in one start of the browser (a start costs seconds):
+// a wrapper page holds each page in a 1400 × 1800 px iframe, the first one filling the window
+// (the screenshot shows it), and on load copies each page's DOM into a text block of its own,
+// which --dump-dom prints. --allow-file-access-from-files lets the wrapper read the frames.
+Rendered render(const std::string& browser, const std::vector<std::string>& pages, const std::string& scratch,
+                const std::string& screenshot) {
+  std::ofstream wrapper(scratch + "/pages.html");
+  wrapper << "<!doctype html><html><body style=\"margin:0\">";
+  for (std::size_t k = 0; k < pages.size(); ++k)
+    wrapper << "<iframe id=\"p" << k << "\" src=\"file://" << pages[k]
+            << "\" style=\"border:0;display:block;width:1400px;height:1800px\"></iframe>";
+  wrapper << "<script type=\"text/plain\" id=\"dump\"></script><script>window.addEventListener('load', function () {"
+             "var t = ''; for (var k = 0; k < " << pages.size() << "; ++k) {"
+             "var d = document.getElementById('p' + k).contentDocument;"
+             "t += '<<<page ' + k + '>>>' + (d ? d.documentElement.outerHTML : 'no access'); }"
+             "document.getElementById('dump').textContent = t + '<<<end>>>'; });</script></body></html>\n";
+  wrapper.close();
   const std::string cmd = browser + " --headless --no-sandbox --disable-gpu --no-first-run --hide-scrollbars" +
-                          " --user-data-dir=" + scratch + "/chromium-profile --window-size=1400,1800" +
-                          " --virtual-time-budget=4000 --enable-logging=stderr --v=0" +
-                          (screenshot.empty() ? "" : " --screenshot=" + screenshot) + " --dump-dom file://" + page + " >" +
-                          scratch + "/dom.html 2>" + scratch + "/chromium.log";
+                          " --allow-file-access-from-files --user-data-dir=" + scratch + "/chromium-profile" +
+                          " --window-size=1400,1800 --virtual-time-budget=4000 --enable-logging=stderr --v=0" +
+                          " --screenshot=" + screenshot + " --dump-dom file://" + scratch + "/pages.html >" + scratch +
+                          "/dom.html 2>" + scratch + "/chromium.log";
   // Into files, not a pipe: Chromium's crash handler outlives the browser and would hold a pipe open.
   Rendered r;
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  r.dom = slurp(scratch + "/dom.html");
+  const std::string dom = slurp(scratch + "/dom.html");
   r.log = slurp(scratch + "/chromium.log");
+  for (std::size_t k = 0; k < pages.size(); ++k) {
+    const std::string mark = "<<<page " + std::to_string(k) + ">>>";
+    const std::string next = k + 1 < pages.size() ? "<<<page " + std::to_string(k + 1) + ">>>" : "<<<end>>>";
+    const auto a = dom.find(mark), b = dom.find(next);
+    EXPECT_TRUE(a != std::string::npos && b != std::string::npos && b > a) << "page " << k << " not dumped";
+    r.doms.push_back(a != std::string::npos && b != std::string::npos && b > a ? dom.substr(a + mark.size(), b - a - mark.size())
+                                                                                : std::string());
+  }
   return r;
 }
 
-void expect_clean(const Rendered& r, const std::string& what) {
-  EXPECT_NE(r.dom.find("data-viewer-ready=\"1\""), std::string::npos) << what << ": the viewer script did not run";
-  EXPECT_NE(r.dom.find("data-broken-images=\"0\""), std::string::npos) << what;
-  EXPECT_NE(r.dom.find("data-js-errors=\"0\""), std::string::npos) << what;
-  EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << what << "\n" << r.log;
-  EXPECT_EQ(r.log.find("Failed to load resource"), std::string::npos) << what << "\n" << r.log;
-  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << what << "\n" << r.log;
+// What the page itself reports (the viewer script's data attributes) and that both map viewers set up.
+void expect_clean(const std::string& dom, const std::string& what) {
+  EXPECT_NE(dom.find("data-viewer-ready=\"1\""), std::string::npos) << what << ": the viewer script did not run";
+  EXPECT_NE(dom.find("data-broken-images=\"0\""), std::string::npos) << what;
+  EXPECT_NE(dom.find("data-js-errors=\"0\""), std::string::npos) << what;
   // Every map viewer set itself up.
-  EXPECT_EQ(count(r.dom, "<div class=\"map-viewer\" id="), 2u) << what;  // the audit's and the fill-gaps' heatmaps
-  EXPECT_EQ(count(r.dom, "data-ready=\"1\""), 2u) << what;
+  EXPECT_EQ(count_of(dom, "<div class=\"map-viewer\" id="), 2u) << what;  // the audit's and the fill-gaps' heatmaps
+  EXPECT_EQ(count_of(dom, "data-ready=\"1\""), 2u) << what;
 }
 
 }  // namespace
@@ -297,22 +281,37 @@ TEST(HtmlReportBrowser, RendersWithoutErrorsAndTheSingleFileStandsAlone) {
   const Built& b = built();
   const std::string scratch = temp_dir("html_report_browser");
   const std::string shot = scratch + "/shot.png";
-  const Rendered folder = render(browser, fs::absolute(b.page).string(), scratch, shot);
+  // The single file, alone in its folder, is rendered in the same start of the browser.
+  const std::string alone = scratch + "/alone";
+  fs::create_directories(alone);
+  const auto run = run_cli("report " + b.runs + " --single-file --out " + alone + "/one.html", scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Rendered r = render(browser, {fs::absolute(b.page).string(), alone + "/one.html"}, scratch, shot);
+  ASSERT_EQ(r.doms.size(), 2u);
+  const std::string& folder = r.doms[0];
   expect_clean(folder, "folder report");
-  const auto images = all(folder.dom, "data-images=\"([0-9]+)\"");
+  expect_clean(r.doms[1], "single file");
+  EXPECT_EQ(std::distance(fs::directory_iterator(alone), fs::directory_iterator()), 1);
+  // Chromium's log of both pages: no script error, no file that did not load, no console message.
+  EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find("Failed to load resource"), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << r.log;
+  const auto images = all_matches(folder, "data-images=\"([0-9]+)\"");
   ASSERT_EQ(images.size(), 1u);
   EXPECT_EQ(std::stoul(images[0]), 2u);  // the two heatmaps
-  // The script made the overlays: a clickable marker per waypoint and hole of the audit (and per
-  // waypoint of the fill-gaps plan), and the legend swatches cut out of the heatmaps.
-  EXPECT_EQ(count(folder.dom, "class=\"mv-marker mv-hole\""), b.coverage["holes"].size());
-  EXPECT_EQ(count(folder.dom, "class=\"mv-marker mv-unsafe\""), b.coverage["unsafe_legs"].get<std::size_t>());
-  EXPECT_EQ(count(folder.dom, "class=\"mv-marker mv-added\""), b.fill["added"].get<std::size_t>());
-  EXPECT_EQ(count(folder.dom, "<canvas"), count(folder.dom, "class=\"swatch\""));
-  EXPECT_GT(count(folder.dom, "<canvas"), 10u);
+  // The script made the overlays: a clickable marker per waypoint and hole of the audit, per
+  // waypoint of the fill-gaps plan and per hole its map's sidecar lists, and the legend
+  // swatches cut out of the heatmaps.
+  const auto fill_map = nlohmann::json::parse(slurp(b.runs + "/2-fill-gaps/coverage.map.json"));
+  EXPECT_EQ(count_of(folder, "class=\"mv-marker mv-hole\""), b.coverage["holes"].size() + fill_map["holes"].size());
+  EXPECT_EQ(count_of(folder, "class=\"mv-marker mv-unsafe\""), b.coverage["unsafe_legs"].get<std::size_t>());
+  EXPECT_EQ(count_of(folder, "class=\"mv-marker mv-added\""), b.fill["added"].get<std::size_t>());
+  EXPECT_EQ(count_of(folder, "<canvas"), count_of(folder, "class=\"swatch\""));
+  EXPECT_GT(count_of(folder, "<canvas"), 10u);
   // The rendered DOM keeps the plots: one bar per waypoint.
-  EXPECT_EQ(count(plot(folder.dom, "waypoints-unique"), "class=\"bar"), b.coverage["waypoints"].size());
-  // The 1400 px screenshot is not blank: a good share of it differs from the white page, and
-  // part of that is the heatmap's colours (saturated pixels), not only text.
+  EXPECT_EQ(count_of(html_plot(folder, "waypoints-unique"), "class=\"bar"), b.coverage["waypoints"].size());
+  // The 1400 px screenshot (the folder report) is not blank: a good share of it differs from the
+  // white page, and part of that is the heatmap's colours (saturated pixels), not only text.
   const cv::Mat img = cv::imread(shot);
   ASSERT_FALSE(img.empty()) << "no screenshot";
   EXPECT_EQ(img.cols, 1400);
@@ -327,10 +326,4 @@ TEST(HtmlReportBrowser, RendersWithoutErrorsAndTheSingleFileStandsAlone) {
   const double pixels = double(img.total());
   EXPECT_GT(double(ink) / pixels, 0.15) << ink;
   EXPECT_GT(double(colour) / pixels, 0.05) << colour;
-  // The single file, alone in its folder, loads everything too.
-  const std::string alone = scratch + "/alone";
-  fs::create_directories(alone);
-  const auto run = run_cli("report " + b.runs + " --single-file --out " + alone + "/one.html", scratch);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  expect_clean(render(browser, alone + "/one.html", scratch), "single file");
 }

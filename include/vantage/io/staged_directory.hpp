@@ -21,10 +21,16 @@ class StagedDirectory {
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
 
-  /// Where to write result `name` (a file name) now; it ends up as out/name.
+  /// Where to write result `name` (a file name) now; it ends up as out/name. The staged file
+  /// has that name too, in staged_out().
   std::string path(const std::string& name);
-  /// Where to write a file whose final place is `final_path` (anywhere, e.g. --out-plan).
+  /// Where to write a file whose final place is `final_path` (anywhere, e.g. --out-plan). A file
+  /// of the output directory itself is staged under its own name in staged_out() (the first
+  /// one of a name; a second one of the same final path gets a numbered name beside it).
   std::string path_for(const std::string& final_path);
+  /// The staging copy of the output directory: the run's files of out/ under their final names,
+  /// so that what reads the folder (the command's report.html) can read the set before commit().
+  const std::string& staged_out() const { return mirror_; }
   /// Creates the output directory when missing and renames every staged file into place, in
   /// the order they were asked for; then removes the files the previous run in this directory
   /// wrote (its manifest `.vantage-files`) that this run did not, so the directory holds one
@@ -36,6 +42,8 @@ class StagedDirectory {
  private:
   std::string out_;
   std::string stage_;
+  std::string mirror_;   // stage_/<name of out>: the output directory as it will be
+  std::string out_abs_;  // out_, absolute and normalised, to tell its files from others
   std::vector<std::pair<std::string, std::string>> files_;  // staged path, final path
   std::vector<std::string> created_;                         // missing parents, deepest first
   bool committed_ = false;

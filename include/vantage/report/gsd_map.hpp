@@ -24,8 +24,13 @@ struct GsdMapInput {
 std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>& best_gsd_cm);
 
 /// Renders the map with a colour bar in cm, never-seen cells magenta, cells without a target
-/// grey, and writes PNG atomically. Throws vantage::Error (kUsage for a non-raster target or a
-/// size mismatch, kIo when the file cannot be written). O(pixels + samples).
-void write_gsd_map(const std::string& path, const GsdMapInput& input);
+/// grey, and writes PNG atomically; when `map_json_path` is not empty, also the map's sidecar
+/// there, as the coverage heatmap's (heatmap.hpp): map rectangle, extent, legend rows (four GSD
+/// bins of the colour bar with their share of the target area, never seen, no target, each with
+/// its swatch rectangle in the PNG), the numbered waypoints and the ten largest never-seen
+/// regions (`holes`: area m², centroid in the input frame), which the HTML report's viewer
+/// shows as clickable markers. Throws vantage::Error (kUsage for a non-raster target or a size
+/// mismatch, kIo when a file cannot be written). O(pixels + samples).
+void write_gsd_map(const std::string& path, const GsdMapInput& input, const std::string& map_json_path = "");
 
 }  // namespace vantage::report
