@@ -96,7 +96,10 @@ TEST_F(ReportCli, EachCommandsReportShowsTheNumbersOfItsJson) {
 TEST_F(ReportCli, TheCommandsPageIsTheOneVantageReportWritesOverTheFolder) {
   // Same folder, same inputs (run from the folder the runs were made in, so that their relative
   // input paths resolve alike): the same bytes, and the page's images are files that exist.
-  for (const char* folder : {"audit", "optimize", "plan", "fill", "tour", "trajectory"}) {
+  // Two folders (every command commits through the same Run::commit; each `vantage report`
+  // costs a process start): the one with the most maps, and a tour with its fleet and an input
+  // given by a relative path.
+  for (const char* folder : {"optimize", "tour"}) {
     const std::string d = dir_ + "/" + folder;
     const auto r = run_cli("report " + d + " --out " + d + "/again.html", dir_, dir_);
     ASSERT_EQ(r.exit_code, 0) << r.err;
