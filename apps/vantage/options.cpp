@@ -10,6 +10,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/report/html_report.hpp"
 
 namespace vantage::cli {
 
@@ -177,6 +178,13 @@ coverage::MpiWorld* the_mpi_world = nullptr;
 }  // namespace
 coverage::MpiWorld* mpi_world() { return the_mpi_world; }
 void set_mpi_world(coverage::MpiWorld* world) { the_mpi_world = world; }
+
+void Run::commit() {
+  report::HtmlReportOptions page;
+  page.out = out.path("report.html");
+  report::write_html_report(out.staged_out(), page);
+  out.commit();
+}
 
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help, bool time_option) {
   app->add_option("--out", run.out, out_help)->required();
