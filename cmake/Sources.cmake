@@ -46,6 +46,7 @@ set(VANTAGE_SOURCES
   src/camera/frustum.cpp
   # scene
   src/scene/scene.cpp
+  src/scene/height_field_occluder.cpp
   src/scene/leg_clearance.cpp
   src/scene/path_clearance.cpp
   # site
@@ -192,6 +193,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/scene_test.cpp
   tests/scene/device_errors_test.cpp
   tests/scene/height_field_scene_test.cpp
+  tests/scene/height_field_occluder_test.cpp
   tests/io/dem_test.cpp
   tests/cli/dem_cli_test.cpp
   tests/cli/tiled_cli_test.cpp
@@ -199,6 +201,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/path_clearance_test.cpp
   tests/camera/frustum_test.cpp
   tests/coverage/visibility_test.cpp
+  tests/coverage/height_field_visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp
   tests/coverage/surface_target_test.cpp
   tests/coverage/revisit_test.cpp

@@ -74,6 +74,15 @@ struct Agreement {
   std::uint64_t cells = 0, agree = 0, vantage_only = 0, gdal_only = 0, both_visible = 0;
 };
 
+// The height-field walk against Embree on every ray of the kernel: rays whose seen / hidden
+// differ, rays that graze the surface (|vertical clearance| < 1 mm, where float rounding decides
+// either way), the disagreements that are not grazing (must be 0), and samples whose audit
+// result differs between the two kernels.
+struct RayAgreement {
+  std::uint64_t rays = 0, differ = 0, grazing = 0, differ_grazing = 0, differ_not_grazing = 0, samples_differ = 0;
+};
+constexpr double kGrazingM = 1e-3;
+
 // The resampled DEM's grid as GDAL's viewshed sees it: (west, north) is the north-west corner,
 // row 0 in the north.
 struct Grid {
@@ -91,8 +100,12 @@ struct DemFigures {
   std::size_t triangles = 0, cameras = 0, samples = 0;
   double fov_deg = 0, footprint_radius_m = 0, agl_m = 0, max_bound_m = 0, target_s = 0;
   std::uint64_t rays_cast = 0;
-  double kernel_s = 0, kernel1_s = 0, bare_s = 0, gdal_s = 0;
+  // The kernel on its default path (the height-field walk on this pure DEM) on all threads and
+  // on one; the kernel forced onto Embree on one; bare loops over the kernel's recorded rays.
+  double kernel_s = 0, kernel1_s = 0, kernel_embree1_s = 0, bare_s = 0, bare1_s = 0, bare_hf1_s = 0, gdal_s = 0;
+  bool height_field = false;
   Agreement ag;
+  RayAgreement rays;
 };
 
 // Step 2: load + build, with the peak memory they add to what was resident; fills f's grid.
@@ -155,17 +168,56 @@ coverage::SamplingOptions cone_sampling(const Grid& g, const std::vector<Camera>
   return so;
 }
 
-// Step 5: the audit kernel, all threads and one thread, and the bare Embree loop over its rays;
-// leaves the kernel's result in `result`.
-void time_kernel(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& positions, int repeats,
+// Every recorded ray through Embree and through the height field (figures in f.rays).
+void compare_rays(const scene::Scene& scene, const coverage::RecordedRays& rec, DemFigures& f) {
+  const scene::HeightFieldOccluder* hf = scene.height_field_occluder();
+  if (!hf) return;
+  constexpr float kHit = -INFINITY;
+  for (std::size_t p = 0; p < rec.packets.size(); ++p) {
+    const scene::RayPacket16& r = rec.packets[p];
+    scene::RayPacket16 e = r, h = r;
+    scene.occluded16(rec.masks[p], e, true);
+    hf->occluded16(rec.masks[p], h);
+    for (int k = 0; k < 16; ++k) {
+      if (rec.masks[p].valid[k] == 0) continue;
+      ++f.rays.rays;
+      const double c = hf->min_clearance(Vec3(r.org_x[k], r.org_y[k], r.org_z[k]), Vec3(r.dir_x[k], r.dir_y[k], r.dir_z[k]),
+                                         r.tnear[k], r.tfar[k]);
+      const bool grazing = std::abs(c) < kGrazingM;
+      f.rays.grazing += grazing;
+      if ((e.tfar[k] == kHit) == (h.tfar[k] == kHit)) continue;
+      ++f.rays.differ;
+      (grazing ? f.rays.differ_grazing : f.rays.differ_not_grazing) += 1;
+    }
+  }
+}
+
+// Step 5: the audit kernel on its default path, all threads and one thread; the same kernel
+// forced onto Embree on one thread (its result compared sample by sample); bare Embree and bare
+// height-field loops over the recorded rays. Leaves the default kernel's result in `result`.
+void time_kernel(const scene::Scene& scene, const coverage::VisibilityKernel& kernel,
+                 const coverage::VisibilityKernel& embree_kernel, const std::vector<Vec3>& positions, int repeats,
                  coverage::CoverageResult& result, DemFigures& f) {
+  f.height_field = kernel.uses_height_field();
   f.kernel_s = median_seconds(repeats, [&] { result = kernel.accumulate(positions); });
+  coverage::CoverageResult embree_result;
   {
     ThreadLimit one(1);
     f.kernel1_s = median_seconds(repeats, [&] { kernel.accumulate(positions); });
+    f.kernel_embree1_s = median_seconds(repeats, [&] { embree_result = embree_kernel.accumulate(positions); });
   }
+  for (std::size_t s = 0; s < result.count.size(); ++s)
+    f.rays.samples_differ += (result.count[s] != embree_result.count[s] || result.best_range_m[s] != embree_result.best_range_m[s])
+                                 ? 1
+                                 : 0;
   auto rec = kernel.record_rays(positions);
   f.bare_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
+  {
+    ThreadLimit one(1);
+    f.bare1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
+    if (f.height_field) f.bare_hf1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec, true); });
+  }
+  compare_rays(scene, rec, f);
   f.rays_cast = result.rays_cast;
 }
 
@@ -248,17 +300,37 @@ nlohmann::ordered_json to_json(const DemFigures& f, int repeats) {
   j["target_s"] = f.target_s;
   j["rays_cast"] = f.rays_cast;
   j["threads"] = max_threads();
+  j["tracer"] = f.height_field ? "height_field" : "embree";
   j["kernel_s"] = f.kernel_s;
   j["kernel_1thread_s"] = f.kernel1_s;
+  j["kernel_embree_1thread_s"] = f.kernel_embree1_s;
   j["bare_embree_s"] = f.bare_s;
+  j["bare_embree_1thread_s"] = f.bare1_s;
+  j["bare_height_field_1thread_s"] = f.bare_hf1_s;
   j["gdal_viewshed_s"] = f.gdal_s;
   j["vantage_ms_per_camera"] = 1e3 * f.kernel_s / n_cams;
+  j["vantage_ms_per_camera_1t"] = 1e3 * f.kernel1_s / n_cams;
   j["vantage_1thread_ms_per_camera"] = 1e3 * f.kernel1_s / n_cams;
+  j["vantage_embree_ms_per_camera_1t"] = 1e3 * f.kernel_embree1_s / n_cams;
+  j["bare_embree_ms_per_camera"] = 1e3 * f.bare1_s / n_cams;
+  j["bare_embree_ms_per_camera_all_threads"] = 1e3 * f.bare_s / n_cams;
+  j["bare_height_field_ms_per_camera"] = 1e3 * f.bare_hf1_s / n_cams;
   j["gdal_ms_per_observer"] = 1e3 * f.gdal_s / n_cams;
   j["gdal_over_vantage_1thread"] = f.gdal_s / f.kernel1_s;
   j["gdal_over_vantage"] = f.gdal_s / f.kernel_s;
+  j["thread_scaling"] = f.kernel1_s / f.kernel_s;
   j["cone_cells"] = f.ag.cells;
-  j["agreement"] = share(f.ag.agree, f.ag.cells);
+  // Two agreements: the height-field walk against Embree ray by ray (exact against exact), and
+  // vantage against GDAL's approximate viewshed cell by cell.
+  j["agreement"] = {{"rays", f.rays.rays},
+                    {"rays_differ", f.rays.differ},
+                    {"grazing_rays", f.rays.grazing},
+                    {"rays_differ_grazing", f.rays.differ_grazing},
+                    {"rays_differ_not_grazing", f.rays.differ_not_grazing},
+                    {"samples_differ", f.rays.samples_differ},
+                    {"gdal_cells", f.ag.cells},
+                    {"gdal_cells_agree", share(f.ag.agree, f.ag.cells)}};
+  j["gdal_agreement"] = share(f.ag.agree, f.ag.cells);
   j["vantage_only_fraction"] = share(f.ag.vantage_only, f.ag.cells);
   j["gdal_only_fraction"] = share(f.ag.gdal_only, f.ag.cells);
   j["visible_fraction"] = share(f.ag.both_visible + f.ag.vantage_only, f.ag.cells);
@@ -275,10 +347,18 @@ void print_human(const DemFigures& f) {
               f.build_s, f.load_s + f.build_s, f.peak_build_mb, f.peak_build_mb - f.rss_before_mb, f.rss_before_mb);
   std::printf("           %zu cameras %.1f m above the terrain, %.0f deg cone (%.0f m radius on flat ground, %.0f m at most)\n",
               f.cameras, f.agl_m, f.fov_deg, f.footprint_radius_m, f.max_bound_m);
-  std::printf("           vantage  %.3f ms/camera (%d threads), %.3f ms/camera on 1 thread; bare Embree %.3f ms/camera; "
-              "%zu samples, %llu rays\n",
-              1e3 * f.kernel_s / n_cams, max_threads(), 1e3 * f.kernel1_s / n_cams, 1e3 * f.bare_s / n_cams, f.samples,
-              static_cast<unsigned long long>(f.rays_cast));
+  std::printf("           vantage  %.3f ms/camera on 1 thread (%s), %.3f ms/camera on %d threads (%.2fx); %zu samples, %llu rays\n",
+              1e3 * f.kernel1_s / n_cams, f.height_field ? "height-field walk" : "Embree", 1e3 * f.kernel_s / n_cams,
+              max_threads(), f.kernel1_s / f.kernel_s, f.samples, static_cast<unsigned long long>(f.rays_cast));
+  std::printf("           1 thread: vantage on Embree %.3f ms/camera; bare Embree %.3f ms/camera (%.3f on %d threads); "
+              "bare height field %.3f ms/camera\n",
+              1e3 * f.kernel_embree1_s / n_cams, 1e3 * f.bare1_s / n_cams, 1e3 * f.bare_s / n_cams, max_threads(),
+              1e3 * f.bare_hf1_s / n_cams);
+  std::printf("           height field vs Embree: %llu of %llu rays differ (%llu grazing, %llu not); %llu rays graze the "
+              "surface (|clearance| < 1 mm); %llu samples differ\n",
+              static_cast<unsigned long long>(f.rays.differ), static_cast<unsigned long long>(f.rays.rays),
+              static_cast<unsigned long long>(f.rays.differ_grazing), static_cast<unsigned long long>(f.rays.differ_not_grazing),
+              static_cast<unsigned long long>(f.rays.grazing), static_cast<unsigned long long>(f.rays.samples_differ));
   std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
               1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_s / f.kernel_s, max_threads());
   std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
@@ -323,8 +403,10 @@ void run_dem_bench(const DemBenchOptions& o) {
   coverage::VisibilityOptions vo;
   vo.cone = cone;
   const coverage::VisibilityKernel kernel(scene, target, vo);
+  vo.force_embree = true;
+  const coverage::VisibilityKernel embree_kernel(scene, target, vo);
   coverage::CoverageResult result;
-  time_kernel(kernel, positions, o.repeats, result, f);
+  time_kernel(scene, kernel, embree_kernel, positions, o.repeats, result, f);
   time_gdal_viewshed(dem, cams, cone, target, result, o.repeats, f);
 
   const auto j = to_json(f, o.repeats);

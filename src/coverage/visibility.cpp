@@ -153,6 +153,10 @@ struct VisibilityKernel::Impl {
   const scene::Scene& scene;
   const Target& target;
   VisibilityOptions opt;
+  // The exact height-field walk when the scene is one DEM (and Embree is not forced): the same
+  // surface, but a ray leaves a terrain's height range after a few cells, which a max pyramid
+  // sees at once and a general BVH does not.
+  const scene::HeightFieldOccluder* hf = nullptr;
 
   // Bucket grid in the scene's float frame.
   float bx0 = 0, by0 = 0, bsize = 1;
@@ -183,6 +187,7 @@ struct VisibilityKernel::Impl {
   Impl(const scene::Scene& s, const Target& t, const VisibilityOptions& o) : scene(s), target(t), opt(o) {
     opt.validate();
     origin = scene.origin();
+    if (!opt.force_embree) hf = scene.height_field_occluder();
     tan_half = static_cast<float>(opt.cone.tan_half());
     tan2 = tan_half * tan_half;
     limit_incidence = opt.max_incidence_deg < 90.0;
@@ -474,7 +479,10 @@ struct VisibilityKernel::Impl {
           if (any == 0) continue;
           for (int k = 0; k < 16; ++k) packet.tfar[k] = 1.0f;
           sink.on_packet(mask, packet);
-          scene.occluded16(mask, packet, true);
+          if (hf)
+            hf->occluded16(mask, packet);
+          else
+            scene.occluded16(mask, packet, true);
           rays += static_cast<std::uint64_t>(any);
           if constexpr (requires { sink.seen16(cam, s0, mask, packet, d2, q); }) {
             sink.seen16(cam, s0, mask, packet, d2, kFrustum ? q : nullptr);
@@ -883,8 +891,12 @@ RecordedRays VisibilityKernel::record_rays(const std::vector<camera::Pose>& came
   return rec;
 }
 
-std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec) const {
+bool VisibilityKernel::uses_height_field() const { return impl_->hf != nullptr; }
+
+std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec, bool height_field) const {
   const Impl& im = *impl_;
+  const scene::HeightFieldOccluder* hf = height_field ? im.scene.height_field_occluder() : nullptr;
+  if (height_field && !hf) throw Error(ErrorCategory::kInternal, "trace_recorded: the scene is not a pure DEM");
   const std::size_t chunks = rec.chunk_begin.empty() ? 0 : rec.chunk_begin.size() - 1;
   std::vector<std::uint64_t> hits(chunks, 0);
   parallel_for(chunks, 1, [&](std::size_t b, std::size_t e) {
@@ -892,7 +904,10 @@ std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec) const {
       std::uint64_t h = 0;
       for (std::size_t p = rec.chunk_begin[c]; p < rec.chunk_begin[c + 1]; ++p) {
         scene::RayPacket16 packet = rec.packets[p];  // fresh tfar each run
-        im.scene.occluded16(rec.masks[p], packet, true);
+        if (hf)
+          hf->occluded16(rec.masks[p], packet);
+        else
+          im.scene.occluded16(rec.masks[p], packet, true);
         for (int k = 0; k < 16; ++k) h += (rec.masks[p].valid[k] != 0 && packet.tfar[k] == -kInf) ? 1u : 0u;
       }
       hits[c] = h;

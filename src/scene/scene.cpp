@@ -68,6 +68,7 @@ struct Scene::Impl {
   Aabb3 bounds;
   std::size_t triangles = 0;
   bool committed = false;
+  std::unique_ptr<HeightFieldOccluder> occluder;  // pure-DEM scenes only
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -295,6 +296,7 @@ void Scene::commit() {
   // error, i.e. < 1 mm over a 10 km scene, whatever the absolute coordinates are.
   const Vec3 c = 0.5 * (im.bounds.min + im.bounds.max);
   im.origin = Vec3(std::round(c.x()), std::round(c.y()), std::round(c.z()));
+  const bool pure_dem = im.meshes.empty() && im.fields.size() == 1;
   im.scene = rtcNewScene(im.device);
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
   // DEMs are large and regular: the compact layout saves a fifth of the peak memory of a
@@ -306,8 +308,11 @@ void Scene::commit() {
   rtcCommitScene(im.scene);
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
     throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
+  if (pure_dem) im.occluder = std::make_unique<HeightFieldOccluder>(im.fields.front(), im.origin);
   im.committed = true;
 }
+
+const HeightFieldOccluder* Scene::height_field_occluder() const { return impl_->occluder.get(); }
 
 const Vec3& Scene::origin() const { return impl_->origin; }
 const Aabb3& Scene::bounds() const { return impl_->bounds; }

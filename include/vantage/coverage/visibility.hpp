@@ -29,6 +29,10 @@ struct VisibilityOptions {
   double max_range_m = INFINITY;          ///< 4. slant range limit (m)
   double max_gsd_cm = INFINITY;           ///< 4. GSD limit (cm), with `optics`
   camera::Optics optics;                  ///< for GSD = range · pitch / focal
+  /// 3. trace occlusion with Embree even when the scene is a pure DEM (which otherwise uses the
+  /// exact height-field walk, scene::HeightFieldOccluder: same surface, faster). For
+  /// comparisons and benchmarks; results differ only on rays grazing the surface (< 1 mm).
+  bool force_embree = false;
   /// Throws a usage error naming the option that is out of range.
   void validate() const;
 };
@@ -133,7 +137,11 @@ class VisibilityKernel {
   RecordedRays record_rays(const std::vector<camera::Pose>& cameras) const;
   /// Benchmark support: traces recorded packets with bare occluded16 calls (no culling, no
   /// bookkeeping), parallel over the same work items; returns the number of occluded rays.
-  std::uint64_t trace_recorded(RecordedRays& rays) const;
+  /// `height_field` traces them with the scene's HeightFieldOccluder instead of Embree (throws
+  /// vantage::Error when the scene has none).
+  std::uint64_t trace_recorded(RecordedRays& rays, bool height_field = false) const;
+  /// True when occlusion goes through the height-field walk (a pure-DEM scene, force_embree off).
+  bool uses_height_field() const;
 
   const Target& target() const;
   const VisibilityOptions& options() const;

@@ -11,6 +11,7 @@
 #include "vantage/core/types.hpp"
 #include "vantage/geometry/height_field.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
+#include "vantage/scene/height_field_occluder.hpp"
 #include "vantage/scene/ray_packet.hpp"
 
 namespace vantage::scene {
@@ -63,6 +64,11 @@ class Scene {
   /// Traces a packet of occlusion rays in the float frame; lanes with valid = -1 whose ray hits
   /// something get tfar = -inf. `coherent` sets Embree's COHERENT flag (rays from one camera).
   void occluded16(const PacketMask16& mask, RayPacket16& packet, bool coherent) const;
+
+  /// When the scene is one DEM and nothing else (no meshes), the exact height-field occlusion
+  /// test over that DEM (same surface as Embree's, see HeightFieldOccluder), built by commit();
+  /// otherwise nullptr. Valid as long as the scene.
+  const HeightFieldOccluder* height_field_occluder() const;
 
  private:
   struct Impl;

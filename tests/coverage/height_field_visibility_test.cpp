@@ -1,0 +1,175 @@
+// The visibility kernel on pure DEMs: the height-field walk (the default there) and Embree
+// (VisibilityOptions::force_embree) must give the same audit, ray by ray and metric by metric.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "vantage/core/rng.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/sampling.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/geometry/polygon.hpp"
+#include "vantage/geometry/procedural.hpp"
+#include "vantage/io/dem.hpp"
+#include "vantage/scene/scene.hpp"
+
+using namespace vantage;
+
+namespace {
+
+constexpr float kHit = -std::numeric_limits<float>::infinity();
+
+// The sample mountains as their height grid (make_mountains writes rows of shared vertices).
+geometry::HeightField mountains_field() {
+  geometry::MountainParams mp;
+  mp.triangles = 60'000;
+  mp.size_x_m = mp.size_y_m = 1200.0;
+  mp.relief_m = 300.0;
+  mp.feature_size_m = 500.0;
+  const auto m = geometry::make_mountains(mp);
+  int nx = 1;
+  while (nx < static_cast<int>(m.vertices.size()) && m.vertices[nx].y() == m.vertices[0].y()) ++nx;
+  geometry::HeightField f;
+  f.nx = nx;
+  f.ny = static_cast<int>(m.vertices.size()) / nx;
+  f.dx = f.dy = m.vertices[1].x() - m.vertices[0].x();
+  f.x0 = m.vertices[0].x(), f.y0 = m.vertices[0].y();
+  for (const auto& v : m.vertices) f.z.push_back(static_cast<float>(v.z()));
+  return f;
+}
+
+// `n` × `n` cameras on a lattice over the field, `agl_m` over the terrain under each.
+std::vector<Vec3> lattice_cameras(const scene::Scene& s, int n, double agl_m) {
+  const Aabb3 b = s.bounds();
+  std::vector<Vec3> cams;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = b.min.x() + (i + 0.5) * (b.max.x() - b.min.x()) / n;
+      const double y = b.min.y() + (j + 0.5) * (b.max.y() - b.min.y()) / n;
+      const auto top = s.top_surface(x, y);
+      if (top) cams.emplace_back(x, y, top->position.z() + agl_m);
+    }
+  return cams;
+}
+
+struct RayAgreement {
+  std::uint64_t rays = 0, hidden = 0, differ = 0, differ_not_grazing = 0;
+};
+
+// Every ray the kernel traces, through Embree and through the height field.
+RayAgreement compare_rays(const scene::Scene& s, const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& cams) {
+  const auto rec = kernel.record_rays(cams);
+  const auto* hf = s.height_field_occluder();
+  RayAgreement a;
+  for (std::size_t p = 0; p < rec.packets.size(); ++p) {
+    scene::RayPacket16 e = rec.packets[p], h = rec.packets[p];
+    s.occluded16(rec.masks[p], e, true);
+    hf->occluded16(rec.masks[p], h);
+    for (int k = 0; k < 16; ++k) {
+      if (rec.masks[p].valid[k] == 0) continue;
+      ++a.rays;
+      a.hidden += e.tfar[k] == kHit;
+      if ((e.tfar[k] == kHit) == (h.tfar[k] == kHit)) continue;
+      ++a.differ;
+      const auto& r = rec.packets[p];
+      const double c = hf->min_clearance(Vec3(r.org_x[k], r.org_y[k], r.org_z[k]), Vec3(r.dir_x[k], r.dir_y[k], r.dir_z[k]),
+                                         r.tnear[k], r.tfar[k]);
+      a.differ_not_grazing += std::abs(c) < 1e-3 ? 0 : 1;
+    }
+  }
+  return a;
+}
+
+// The audit's kernel pass and metrics both ways (what coverage.json and coverage.tif are written
+// from): identical per-sample results and metrics.
+void expect_same_audit(const scene::Scene& s, const coverage::Target& target, const std::vector<Vec3>& cams,
+                       const coverage::VisibilityOptions& vo) {
+  coverage::VisibilityOptions eo = vo;
+  eo.force_embree = true;
+  const auto hr = coverage::VisibilityKernel(s, target, vo).accumulate(cams);
+  const auto er = coverage::VisibilityKernel(s, target, eo).accumulate(cams);
+  EXPECT_EQ(hr.count, er.count);
+  EXPECT_EQ(hr.first_camera, er.first_camera);
+  EXPECT_EQ(hr.best_range_m, er.best_range_m);
+  EXPECT_EQ(hr.best_gsd_cm, er.best_gsd_cm);
+  EXPECT_EQ(hr.camera_seen, er.camera_seen);
+  EXPECT_EQ(hr.camera_unique_area_m2, er.camera_unique_area_m2);
+  EXPECT_EQ(hr.rays_cast, er.rays_cast);
+  const auto hm = coverage::compute_metrics(target, hr), em = coverage::compute_metrics(target, er);
+  EXPECT_EQ(hm.coverage, em.coverage);
+  EXPECT_EQ(hm.covered_area_m2, em.covered_area_m2);
+  EXPECT_EQ(hm.multiplicity_histogram_m2, em.multiplicity_histogram_m2);
+  EXPECT_EQ(hm.gsd_mean_cm, em.gsd_mean_cm);
+  EXPECT_EQ(hm.hole_count, em.hole_count);
+  // The audit really has occlusion to agree on: some samples in a cone stay hidden.
+  EXPECT_LT(hm.coverage, 1.0);
+  EXPECT_GT(hm.coverage, 0.0);
+}
+
+}  // namespace
+
+TEST(HeightFieldVisibility, KernelPicksTheHeightFieldOnPureDems) {
+  scene::Scene s;
+  s.add_height_field(mountains_field());
+  s.commit();
+  const auto target = coverage::build_raster_target(s, coverage::SamplingOptions{});
+  coverage::VisibilityOptions vo;
+  EXPECT_TRUE(coverage::VisibilityKernel(s, target, vo).uses_height_field());
+  vo.force_embree = true;
+  EXPECT_FALSE(coverage::VisibilityKernel(s, target, vo).uses_height_field());
+}
+
+TEST(HeightFieldVisibility, SampleMountainsAgreeRayByRayAndAuditIsIdentical) {
+  scene::Scene s;
+  s.add_height_field(mountains_field());
+  s.commit();
+  coverage::SamplingOptions so;
+  so.resolution_m = 4.0;
+  const auto target = coverage::build_raster_target(s, so);
+  const auto cams = lattice_cameras(s, 10, 60.0);
+  ASSERT_EQ(cams.size(), 100u);
+  coverage::VisibilityOptions vo;
+  vo.cone.fov_deg = 100.0;  // wide: long grazing rays over ridges
+  const coverage::VisibilityKernel kernel(s, target, vo);
+  const RayAgreement a = compare_rays(s, kernel, cams);
+  EXPECT_GT(a.rays, 20'000u);
+  EXPECT_GT(a.hidden, a.rays / 100);  // ridges hide a real share
+  EXPECT_EQ(a.differ_not_grazing, 0u);
+  EXPECT_EQ(a.differ, 0u) << "grazing disagreements (|clearance| < 1 mm)";
+  expect_same_audit(s, target, cams, vo);
+}
+
+TEST(HeightFieldVisibility, SharedTerrainDemsAgreeRayByRay) {
+  const std::filesystem::path dir = std::string(VANTAGE_SHARED_DATA) + "/terrain";
+  if (!std::filesystem::exists(dir / "mt_st_helens_usgs_30m.tif")) GTEST_SKIP() << "shared data absent: " << dir;
+  io::Dem dem = io::load_dem((dir / "mt_st_helens_usgs_30m.tif").string());
+  scene::Scene s;
+  s.add_height_field(std::move(dem.heights));
+  s.commit();
+  // A window of 120 × 120 cells around the crater: steep walls, real occlusion.
+  const Aabb3 b = s.bounds();
+  const Vec3 c = 0.5 * (b.min + b.max);
+  coverage::SamplingOptions so;
+  so.resolution_m = 10.0;
+  so.area = geometry::rectangle(c.head<2>() - Vec2(1800, 1800), c.head<2>() + Vec2(1800, 1800));
+  const auto target = coverage::build_raster_target(s, so);
+  std::vector<Vec3> cams;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) {
+      const double x = c.x() - 1500 + 600 * i, y = c.y() - 1500 + 600 * j;
+      const auto top = s.top_surface(x, y);
+      if (top) cams.emplace_back(x, y, top->position.z() + 150.0);
+    }
+  coverage::VisibilityOptions vo;
+  vo.cone.fov_deg = 90.0;
+  const coverage::VisibilityKernel kernel(s, target, vo);
+  ASSERT_TRUE(kernel.uses_height_field());
+  const RayAgreement a = compare_rays(s, kernel, cams);
+  EXPECT_GT(a.rays, 1000u);
+  EXPECT_EQ(a.differ_not_grazing, 0u);
+  expect_same_audit(s, target, cams, vo);
+}

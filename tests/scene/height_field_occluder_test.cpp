@@ -1,0 +1,191 @@
+// The height-field occlusion test against Embree's grid geometry, ray by ray, on the same
+// float-frame rays: they must agree except where the ray grazes the surface (|clearance| < 1 mm).
+#include "vantage/scene/height_field_occluder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "vantage/core/rng.hpp"
+#include "vantage/geometry/procedural.hpp"
+#include "vantage/scene/scene.hpp"
+
+using namespace vantage;
+
+namespace {
+
+constexpr double kGrazingM = 1e-3;
+
+geometry::HeightField field_of(int nx, int ny, double dx, double x0, double y0) {
+  geometry::HeightField f;
+  f.nx = nx, f.ny = ny, f.dx = f.dy = dx, f.x0 = x0, f.y0 = y0;
+  f.z.assign(static_cast<std::size_t>(nx) * ny, 0.0f);
+  return f;
+}
+
+// White-noise heights (±40 m from one cell to the next) with spikes and a nodata hole: the
+// sharpest relief a DEM can have.
+geometry::HeightField sharp_field(std::uint64_t seed) {
+  auto f = field_of(97, 81, 2.0, 431000.0, 5200000.0);
+  Rng rng(seed);
+  for (auto& z : f.z) z = static_cast<float>(1200.0 + rng.uniform(-40.0, 40.0));
+  for (int k = 0; k < 20; ++k) f.z[static_cast<std::size_t>(rng.uniform(0, 1) * f.z.size())] = 1400.0f;
+  for (int j = 30; j < 34; ++j)
+    for (int i = 60; i < 66; ++i) f.z[static_cast<std::size_t>(j) * f.nx + i] = NAN;
+  return f;
+}
+
+// The sample mountains (geometry::make_mountains, as `vantage mesh` writes meshes/) read back
+// as the height grid they are.
+geometry::HeightField mountains_field() {
+  geometry::MountainParams mp;
+  mp.triangles = 40'000;
+  const auto m = geometry::make_mountains(mp);
+  int nx = 1;
+  while (nx < static_cast<int>(m.vertices.size()) && m.vertices[nx].y() == m.vertices[0].y()) ++nx;
+  const int ny = static_cast<int>(m.vertices.size()) / nx;
+  auto f = field_of(nx, ny, m.vertices[1].x() - m.vertices[0].x(), m.vertices[0].x(), m.vertices[0].y());
+  for (std::size_t k = 0; k < m.vertices.size(); ++k) f.z[k] = static_cast<float>(m.vertices[k].z());
+  return f;
+}
+
+struct Tally {
+  int rays = 0, occluded = 0, differ = 0, differ_not_grazing = 0;
+};
+
+// Traces one packet both ways and tallies the lanes.
+void compare_packet(const scene::Scene& s, const scene::RayPacket16& p, Tally& t) {
+  const scene::HeightFieldOccluder* hf = s.height_field_occluder();
+  scene::PacketMask16 mask;
+  for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
+  scene::RayPacket16 a = p, b = p;
+  s.occluded16(mask, a, false);
+  hf->occluded16(mask, b);
+  for (int k = 0; k < 16; ++k) {
+    const bool ea = a.tfar[k] == -std::numeric_limits<float>::infinity();
+    const bool eb = b.tfar[k] == -std::numeric_limits<float>::infinity();
+    ++t.rays;
+    t.occluded += ea;
+    if (ea == eb) continue;
+    ++t.differ;
+    const double c = hf->min_clearance(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]),
+                                       p.tnear[k], p.tfar[k]);
+    if (!(std::abs(c) < kGrazingM)) {
+      ++t.differ_not_grazing;
+      ADD_FAILURE() << "lane " << k << " embree " << ea << " height field " << eb << " clearance " << c;
+    }
+  }
+}
+
+void set_lane(scene::RayPacket16& p, int k, const Vec3& from, const Vec3& to) {
+  p.org_x[k] = static_cast<float>(from.x()), p.org_y[k] = static_cast<float>(from.y()), p.org_z[k] = static_cast<float>(from.z());
+  p.dir_x[k] = static_cast<float>(to.x()) - p.org_x[k];
+  p.dir_y[k] = static_cast<float>(to.y()) - p.org_y[k];
+  p.dir_z[k] = static_cast<float>(to.z()) - p.org_z[k];
+  p.tnear[k] = 0.0f, p.tfar[k] = 1.0f, p.time[k] = 0.0f, p.mask[k] = 0xFFFFFFFFu, p.id[k] = static_cast<std::uint32_t>(k);
+  p.flags[k] = 0;
+}
+
+// Random segments in the float frame: from just above the surface at a random point up to a
+// random point in the air (the audit's rays), and between two random points of the scene's box
+// (some under the surface, some axis-parallel or vertical).
+Tally random_segments(const geometry::HeightField& f, std::uint64_t seed, int packets) {
+  scene::Scene s;
+  s.add_height_field(f);
+  s.commit();
+  EXPECT_NE(s.height_field_occluder(), nullptr);
+  if (!s.height_field_occluder()) return {};
+  const Vec3 o = s.origin();
+  const Aabb3 b = s.bounds();
+  Rng rng(seed);
+  Tally t;
+  for (int n = 0; n < packets; ++n) {
+    scene::RayPacket16 p;
+    for (int k = 0; k < 16; ++k) {
+      const double x = rng.uniform(b.min.x() - 5, b.max.x() + 5), y = rng.uniform(b.min.y() - 5, b.max.y() + 5);
+      Vec3 from(x, y, rng.uniform(b.min.z() - 10, b.max.z() + 10));
+      if (n % 2 == 0) {
+        const auto top = s.top_surface(x, y);
+        if (top) from.z() = top->position.z() + 0.01;
+      }
+      Vec3 to(rng.uniform(b.min.x(), b.max.x()), rng.uniform(b.min.y(), b.max.y()), rng.uniform(b.min.z(), b.max.z() + 60));
+      if (k == 13) to.x() = from.x();  // axis-parallel in y
+      if (k == 14) to.y() = from.y();  // axis-parallel in x
+      if (k == 15) to.x() = from.x(), to.y() = from.y();  // vertical
+      set_lane(p, k, from - o, to - o);
+    }
+    compare_packet(s, p, t);
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(HeightFieldOccluder, AgreesWithEmbreeOnSharpRelief) {
+  const Tally t = random_segments(sharp_field(3), 17, 400);
+  EXPECT_EQ(t.rays, 6400);
+  EXPECT_EQ(t.differ_not_grazing, 0);
+  // Both outcomes are well represented: the comparison is not all-hidden or all-seen.
+  EXPECT_GT(t.occluded, 1000);
+  EXPECT_LT(t.occluded, 5400);
+  EXPECT_LE(t.differ, 2);
+}
+
+TEST(HeightFieldOccluder, AgreesWithEmbreeOnTheSampleMountains) {
+  const Tally t = random_segments(mountains_field(), 29, 400);
+  EXPECT_EQ(t.differ_not_grazing, 0);
+  EXPECT_GT(t.occluded, 1000);
+  EXPECT_LT(t.occluded, 5400);
+  EXPECT_LE(t.differ, 2);
+}
+
+TEST(HeightFieldOccluder, ExactOnOneCellWithAKnownSurface) {
+  // One cell, north-east corner at 4 m: over (s, u) with s + u > 1 the surface is
+  // z = 4 (s + u − 1) (the (i+1, j)–(i, j+1) diagonal, as Embree splits grid cells).
+  auto f = field_of(2, 2, 1.0, 0.0, 0.0);
+  f.z[3] = 4.0f;
+  scene::Scene s;
+  s.add_height_field(f);
+  s.commit();
+  const auto* hf = s.height_field_occluder();
+  ASSERT_NE(hf, nullptr);
+  const Vec3 o = s.origin();
+  // A horizontal segment at z = 1 along s = u crosses z = 4(2s − 1) = 1 at s = 5/8.
+  const Vec3 a = Vec3(0.1, 0.1, 1.0) - o, d = Vec3(0.8, 0.8, 0.0);
+  EXPECT_TRUE(hf->occluded(a, d, 0.0, 1.0));
+  EXPECT_FALSE(hf->occluded(a, d, 0.0, (0.625 - 0.1) / 0.8 - 1e-6));
+  EXPECT_TRUE(hf->occluded(a, d, 0.0, (0.625 - 0.1) / 0.8 + 1e-6));
+  // Its least clearance is at the far end (s = 0.9): 1 − 4·0.8 = −2.2 m; on the other diagonal
+  // split the surface there would be 4·0.9·0.9 = 3.24, not 3.2.
+  EXPECT_NEAR(hf->min_clearance(a, d, 0.0, 1.0), -2.2, 1e-6);
+  // Margins: a segment descending from 1 m to 0.5 m over the flat south-west half crosses the
+  // surface raised by 0.6 m, not the one raised by 0.4 m; its least clearance is 0.5 m.
+  const Vec3 lo = Vec3(0.05, 0.1, 1.0) - o, dl = Vec3(0.0, 0.3, -0.5);
+  EXPECT_TRUE(hf->occluded(lo, dl, 0.0, 1.0, 0.6));
+  EXPECT_FALSE(hf->occluded(lo, dl, 0.0, 1.0, 0.4));
+  EXPECT_NEAR(hf->min_clearance(lo, dl, 0.0, 1.0), 0.5, 1e-6);
+  // Wholly under the surface: nothing is crossed (Embree's answer too).
+  EXPECT_FALSE(hf->occluded(Vec3(0.1, 0.1, -1.0) - o, Vec3(0.8, 0.8, 0.0), 0.0, 1.0));
+  // Off the DEM there is no surface.
+  EXPECT_FALSE(hf->occluded(Vec3(2.0, 2.0, -10.0) - o, Vec3(1.0, 0.0, 0.0), 0.0, 1.0));
+  EXPECT_EQ(hf->min_clearance(Vec3(2.0, 2.0, -10.0) - o, Vec3(1.0, 0.0, 0.0), 0.0, 1.0),
+            std::numeric_limits<double>::infinity());
+}
+
+TEST(HeightFieldOccluder, OnlyPureDemScenesHaveOne) {
+  scene::Scene with_mesh;
+  with_mesh.add_height_field(field_of(4, 4, 1.0, 0.0, 0.0));
+  geometry::TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1)};
+  m.triangles = {{0, 1, 2}};
+  with_mesh.add_mesh(m);
+  with_mesh.commit();
+  EXPECT_EQ(with_mesh.height_field_occluder(), nullptr);
+  scene::Scene two;
+  two.add_height_field(field_of(4, 4, 1.0, 0.0, 0.0));
+  two.add_height_field(field_of(4, 4, 1.0, 10.0, 0.0));
+  two.commit();
+  EXPECT_EQ(two.height_field_occluder(), nullptr);
+}
