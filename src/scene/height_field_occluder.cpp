@@ -58,20 +58,20 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
 }
 
 // Embree's vertex z: the float of (z − origin.z); NaN for nodata.
-double HeightFieldOccluder::vz(int i, int j) const {
+[[gnu::always_inline]] inline double HeightFieldOccluder::vz(int i, int j) const {
   const float z = field_->z[static_cast<std::size_t>(j) * field_->nx + i];
   return std::isnan(z) ? static_cast<double>(z) : static_cast<double>(static_cast<float>(static_cast<double>(z) - oz_));
 }
 
 // The cell column holding x: the spacing guesses, the float vertex table decides.
-int HeightFieldOccluder::locate_x(double x) const {
+[[gnu::always_inline]] inline int HeightFieldOccluder::locate_x(double x) const {
   int i = std::clamp(static_cast<int>(std::floor((x - xs_[0]) * inv_dx_)), 0, ncx_ - 1);
   while (i > 0 && x < xs_[i]) --i;
   while (i < ncx_ - 1 && x >= xs_[i + 1]) ++i;
   return i;
 }
 
-int HeightFieldOccluder::locate_y(double y) const {
+[[gnu::always_inline]] inline int HeightFieldOccluder::locate_y(double y) const {
   int j = std::clamp(static_cast<int>(std::floor((y - ys_[0]) * inv_dy_)), 0, ncy_ - 1);
   while (j > 0 && y < ys_[j]) --j;
   while (j < ncy_ - 1 && y >= ys_[j + 1]) ++j;
@@ -88,25 +88,25 @@ template <bool kMin>
 double HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
   // Clip to the grid's rectangle (slabs); outside it there is no surface.
   const double xlo = xs_.front(), xhi = xs_.back(), ylo = ys_.front(), yhi = ys_.back();
-  auto slab = [&](double oc, double dc, double lo, double hi) {
-    if (dc == 0.0) {
+  const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0), sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
+  const double inv_x = sx != 0 ? 1.0 / d.x() : 0.0, inv_y = sy != 0 ? 1.0 / d.y() : 0.0;
+  auto slab = [&](double oc, int sc, double inv, double lo, double hi) {
+    if (sc == 0) {
       if (oc < lo || oc > hi) t1 = -1.0, t0 = 1.0;  // parallel and outside: empty
       return;
     }
-    double ta = (lo - oc) / dc, tb = (hi - oc) / dc;
+    double ta = (lo - oc) * inv, tb = (hi - oc) * inv;
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta), t1 = std::min(t1, tb);
   };
-  slab(o.x(), d.x(), xlo, xhi);
-  slab(o.y(), d.y(), ylo, yhi);
+  slab(o.x(), sx, inv_x, xlo, xhi);
+  slab(o.y(), sy, inv_y, ylo, yhi);
   const double none = kMin ? kInfD : 0.0;
   if (!(t0 <= t1)) return none;
   const double oz = o.z() - margin_m, dz = d.z();
   auto seg_z = [&](double t) { return oz + t * dz; };
   if (!kMin && std::min(seg_z(t0), seg_z(t1)) > zmax_) return 0.0;
 
-  const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0), sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
-  const double inv_x = sx != 0 ? 1.0 / d.x() : 0.0, inv_y = sy != 0 ? 1.0 / d.y() : 0.0;
   int i = locate_x(o.x() + t0 * d.x()), j = locate_y(o.y() + t0 * d.y());
   const int lmax = kMin ? 0 : static_cast<int>(level_.size());
   int level = 0;
@@ -127,7 +127,12 @@ double HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double
       }
     } else {
       const double z00 = vz(i, j), z10 = vz(i + 1, j), z11 = vz(i + 1, j + 1), z01 = vz(i, j + 1);
-      if (!(std::isnan(z00) || std::isnan(z10) || std::isnan(z11) || std::isnan(z01))) {
+      // Wholly above or wholly under the cell's four corners: no crossing here (and no division).
+      const double zs_t = seg_z(t), zs_e = seg_z(te);
+      const double seg_lo = std::min(zs_t, zs_e), seg_hi = std::max(zs_t, zs_e);
+      const bool apart = !kMin && (seg_lo > std::max(std::max(z00, z10), std::max(z11, z01)) ||
+                                   seg_hi < std::min(std::min(z00, z10), std::min(z11, z01)));
+      if (!apart && !(std::isnan(z00) || std::isnan(z10) || std::isnan(z11) || std::isnan(z01))) {
         const double x0 = xs_[i], y0 = ys_[j];
         const double isx = 1.0 / (xs_[i + 1] - x0), isy = 1.0 / (ys_[j + 1] - y0);
         // Height of the segment over the surface at parameter t (Scene's add_cell split).
@@ -181,11 +186,71 @@ double HeightFieldOccluder::min_clearance(const Vec3& org, const Vec3& dir, doub
   return walk<true>(org, dir, t0, t1, 0.0);
 }
 
+namespace {
+// Packet pieces: the bundle's parameter range is halved from the top, [1/2, 1], [1/4, 1/2], …,
+// down to [0, 2^-kPieceLevels]; the rest of each ray is walked one by one.
+constexpr int kPieceLevels = 5;
+}  // namespace
+
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
+  // The 16 rays of a packet leave neighbouring samples for one camera: their upper parts run
+  // side by side high over the terrain. One test per piece of the bundle (its XY box against the
+  // pyramid's block maxima under that box, its lowest end against them) clears that piece for all
+  // 16 rays at once; each ray then walks only the part below the lowest cleared piece.
+  // An upper bound of the surface over the XY box: the maxima of the (at most 2 × 2) blocks of
+  // the finest level whose blocks cover the box's cells, with one cell of slack on each side
+  // (cells are found from the spacing, not the float vertex table).
+  auto box_max = [&](double xl, double xh, double yl, double yh) -> double {
+    const int i0 = std::clamp(static_cast<int>(std::floor((xl - xs_[0]) * inv_dx_)) - 1, 0, ncx_ - 1);
+    const int i1 = std::clamp(static_cast<int>(std::floor((xh - xs_[0]) * inv_dx_)) + 1, 0, ncx_ - 1);
+    const int j0 = std::clamp(static_cast<int>(std::floor((yl - ys_[0]) * inv_dy_)) - 1, 0, ncy_ - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((yh - ys_[0]) * inv_dy_)) + 1, 0, ncy_ - 1);
+    const int top = static_cast<int>(level_.size());
+    int l = 1;
+    while (l < top && ((i1 >> l) - (i0 >> l) > 1 || (j1 >> l) - (j0 >> l) > 1)) ++l;
+    const std::vector<float>& lv = level_[l - 1];
+    const std::size_t w = static_cast<std::size_t>(level_w_[l - 1]);
+    const std::size_t a = static_cast<std::size_t>(i0 >> l), b = static_cast<std::size_t>(i1 >> l);
+    const std::size_t c = static_cast<std::size_t>(j0 >> l) * w, d = static_cast<std::size_t>(j1 >> l) * w;
+    return std::max(std::max(lv[c + a], lv[c + b]), std::max(lv[d + a], lv[d + b]));
+  };
+  // Lane k at s ∈ [0, 1] is a + s·b (t = tnear + s·(tfar − tnear)); invalid lanes repeat a
+  // valid one so that the box loops below have no branch and vectorise.
+  int first = -1;
+  for (int k = 0; k < 16 && first < 0; ++k)
+    if (mask.valid[k] != 0) first = k;
+  if (first < 0) return;
+  alignas(64) float ax[16], ay[16], az[16], bx[16], by[16], bz[16];
+  for (int k = 0; k < 16; ++k) {
+    const int m = mask.valid[k] != 0 ? k : first;
+    const float span = p.tfar[m] - p.tnear[m];
+    ax[k] = p.org_x[m] + p.tnear[m] * p.dir_x[m], bx[k] = span * p.dir_x[m];
+    ay[k] = p.org_y[m] + p.tnear[m] * p.dir_y[m], by[k] = span * p.dir_y[m];
+    az[k] = p.org_z[m] + p.tnear[m] * p.dir_z[m], bz[k] = span * p.dir_z[m];
+  }
+  // Float rounding of these boxes (≈ 1e-7 of a few km) is covered by box_max's cell of slack in
+  // XY and by 1 cm in z; the slack only makes the test more cautious.
+  constexpr float kZSlackM = 0.01f;
+  double s_end = 1.0;  // every lane is clear over s ∈ [s_end, 1]
+  for (int piece = 0; piece < kPieceLevels; ++piece) {
+    const float sa = static_cast<float>(s_end * 0.5), sb = static_cast<float>(s_end);
+    float xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY, zl = INFINITY;
+    for (int k = 0; k < 16; ++k) {
+      const float x0 = ax[k] + sa * bx[k], x1 = ax[k] + sb * bx[k];
+      const float y0 = ay[k] + sa * by[k], y1 = ay[k] + sb * by[k];
+      const float z0 = az[k] + sa * bz[k], z1 = az[k] + sb * bz[k];
+      xl = std::min(xl, std::min(x0, x1)), xh = std::max(xh, std::max(x0, x1));
+      yl = std::min(yl, std::min(y0, y1)), yh = std::max(yh, std::max(y0, y1));
+      zl = std::min(zl, std::min(z0, z1));
+    }
+    if (!(static_cast<double>(zl) - kZSlackM > box_max(xl, xh, yl, yh))) break;
+    s_end = sa;
+  }
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
-    if (walk<false>(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k],
-                    p.tfar[k], 0.0) != 0.0)
+    const double t1 = p.tnear[k] + s_end * (static_cast<double>(p.tfar[k]) - p.tnear[k]);
+    if (walk<false>(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], t1,
+                    0.0) != 0.0)
       p.tfar[k] = -std::numeric_limits<float>::infinity();
   }
 }
