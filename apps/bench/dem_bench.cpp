@@ -2,6 +2,9 @@
 // build time and peak memory, then the audit kernel against GDAL's own viewshed
 // (GDALViewshedGenerate, in-process, one call per observer) on the same DEM and cameras in the
 // same run, each viewshed masked by the camera cone: times, their ratio and the cell agreement.
+// The kernel runs both ways: with the exact height-field walk (VisibilityOptions::
+// height_field_walk, the "vantage" figures) and on Embree (the default), and the walk is checked
+// against Embree ray by ray on every ray of the audit (agreement, grazing rays).
 // GDAL itself is what is measured: its calls are in io/gdal_raster (the raster and its viewshed).
 #include <nlohmann/json.hpp>
 
@@ -402,9 +405,9 @@ void run_dem_bench(const DemBenchOptions& o) {
 
   coverage::VisibilityOptions vo;
   vo.cone = cone;
-  const coverage::VisibilityKernel kernel(scene, target, vo);
-  vo.force_embree = true;
   const coverage::VisibilityKernel embree_kernel(scene, target, vo);
+  vo.height_field_walk = true;
+  const coverage::VisibilityKernel kernel(scene, target, vo);
   coverage::CoverageResult result;
   time_kernel(scene, kernel, embree_kernel, positions, o.repeats, result, f);
   time_gdal_viewshed(dem, cams, cone, target, result, o.repeats, f);

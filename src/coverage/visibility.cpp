@@ -153,9 +153,8 @@ struct VisibilityKernel::Impl {
   const scene::Scene& scene;
   const Target& target;
   VisibilityOptions opt;
-  // The exact height-field walk when the scene is one DEM (and Embree is not forced): the same
-  // surface, but a ray leaves a terrain's height range after a few cells, which a max pyramid
-  // sees at once and a general BVH does not.
+  // The exact height-field walk when the scene is one DEM and the caller asks for it: the same
+  // surface as Embree's grid, traced by a DDA over a max pyramid instead of a BVH.
   const scene::HeightFieldOccluder* hf = nullptr;
 
   // Bucket grid in the scene's float frame.
@@ -187,7 +186,7 @@ struct VisibilityKernel::Impl {
   Impl(const scene::Scene& s, const Target& t, const VisibilityOptions& o) : scene(s), target(t), opt(o) {
     opt.validate();
     origin = scene.origin();
-    if (!opt.force_embree) hf = scene.height_field_occluder();
+    if (opt.height_field_walk) hf = scene.height_field_occluder();
     tan_half = static_cast<float>(opt.cone.tan_half());
     tan2 = tan_half * tan_half;
     limit_incidence = opt.max_incidence_deg < 90.0;

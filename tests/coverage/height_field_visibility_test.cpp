@@ -1,5 +1,5 @@
-// The visibility kernel on pure DEMs: the height-field walk (the default there) and Embree
-// (VisibilityOptions::force_embree) must give the same audit, ray by ray and metric by metric.
+// The visibility kernel on pure DEMs: the height-field walk (VisibilityOptions::height_field_walk)
+// and Embree must give the same audit, ray by ray and metric by metric.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,9 +88,10 @@ RayAgreement compare_rays(const scene::Scene& s, const coverage::VisibilityKerne
 // from): identical per-sample results and metrics.
 void expect_same_audit(const scene::Scene& s, const coverage::Target& target, const std::vector<Vec3>& cams,
                        const coverage::VisibilityOptions& vo) {
-  coverage::VisibilityOptions eo = vo;
-  eo.force_embree = true;
-  const auto hr = coverage::VisibilityKernel(s, target, vo).accumulate(cams);
+  coverage::VisibilityOptions ho = vo, eo = vo;
+  ho.height_field_walk = true;
+  eo.height_field_walk = false;
+  const auto hr = coverage::VisibilityKernel(s, target, ho).accumulate(cams);
   const auto er = coverage::VisibilityKernel(s, target, eo).accumulate(cams);
   EXPECT_EQ(hr.count, er.count);
   EXPECT_EQ(hr.first_camera, er.first_camera);
@@ -112,15 +113,15 @@ void expect_same_audit(const scene::Scene& s, const coverage::Target& target, co
 
 }  // namespace
 
-TEST(HeightFieldVisibility, KernelPicksTheHeightFieldOnPureDems) {
+TEST(HeightFieldVisibility, KernelUsesTheHeightFieldOnlyWhenAskedOnPureDems) {
   scene::Scene s;
   s.add_height_field(mountains_field());
   s.commit();
   const auto target = coverage::build_raster_target(s, coverage::SamplingOptions{});
   coverage::VisibilityOptions vo;
-  EXPECT_TRUE(coverage::VisibilityKernel(s, target, vo).uses_height_field());
-  vo.force_embree = true;
   EXPECT_FALSE(coverage::VisibilityKernel(s, target, vo).uses_height_field());
+  vo.height_field_walk = true;
+  EXPECT_TRUE(coverage::VisibilityKernel(s, target, vo).uses_height_field());
 }
 
 TEST(HeightFieldVisibility, SampleMountainsAgreeRayByRayAndAuditIsIdentical) {
@@ -167,7 +168,7 @@ TEST(HeightFieldVisibility, SharedTerrainDemsAgreeRayByRay) {
   coverage::VisibilityOptions vo;
   vo.cone.fov_deg = 90.0;
   const coverage::VisibilityKernel kernel(s, target, vo);
-  ASSERT_TRUE(kernel.uses_height_field());
+  ASSERT_NE(s.height_field_occluder(), nullptr);
   const RayAgreement a = compare_rays(s, kernel, cams);
   EXPECT_GT(a.rays, 1000u);
   EXPECT_EQ(a.differ_not_grazing, 0u);

@@ -29,10 +29,11 @@ struct VisibilityOptions {
   double max_range_m = INFINITY;          ///< 4. slant range limit (m)
   double max_gsd_cm = INFINITY;           ///< 4. GSD limit (cm), with `optics`
   camera::Optics optics;                  ///< for GSD = range · pitch / focal
-  /// 3. trace occlusion with Embree even when the scene is a pure DEM (which otherwise uses the
-  /// exact height-field walk, scene::HeightFieldOccluder: same surface, faster). For
-  /// comparisons and benchmarks; results differ only on rays grazing the surface (< 1 mm).
-  bool force_embree = false;
+  /// 3. on a pure-DEM scene, trace occlusion with the exact height-field walk
+  /// (scene::HeightFieldOccluder: the same triangles as Embree's grid) instead of Embree.
+  /// Results differ only on rays grazing the surface (< 1 mm; none in the tests and benchmarks).
+  /// Off by default: measured slower than Embree on this machine (README, bench --dem).
+  bool height_field_walk = false;
   /// Throws a usage error naming the option that is out of range.
   void validate() const;
 };
@@ -140,7 +141,7 @@ class VisibilityKernel {
   /// `height_field` traces them with the scene's HeightFieldOccluder instead of Embree (throws
   /// vantage::Error when the scene has none).
   std::uint64_t trace_recorded(RecordedRays& rays, bool height_field = false) const;
-  /// True when occlusion goes through the height-field walk (a pure-DEM scene, force_embree off).
+  /// True when occlusion goes through the height-field walk (a pure-DEM scene, height_field_walk on).
   bool uses_height_field() const;
 
   const Target& target() const;
