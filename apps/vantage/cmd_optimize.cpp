@@ -45,6 +45,9 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
 void run_optimize(const OptimizeOptions& o) {
   RunOptions run_options = o.run;
   run_options.max_seconds = o.params.max_seconds;  // optimize's own --max-seconds bounds the whole run too
+  // A probe may straddle the budget and the best plan's audits come after it: the README's
+  // promise is the whole run within 2x --max-seconds.
+  run_options.finish_seconds = o.params.max_seconds;
   Run run(run_options);
   o.plan.validate();
   optimize::AltitudeParams params = o.params;

@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
     if (const std::string mission = vantage::cli::mission_file_argument(argc, argv); !mission.empty())
       vantage::cli::check_mission_file(app, mission);
     app.parse(argc, argv);
+    // One line for every command whose best-so-far loop (set cover, 2-opt, SOM, the optimizer …) ran out.
+    if (vantage::time_budget_stopped())
+      std::fprintf(stderr, "vantage: warning: stopped at --max-seconds %g: the results are the best found so far\n",
+                   vantage::time_budget_seconds());
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line, like every other error; usage errors exit 1.

@@ -162,7 +162,7 @@ namespace {
 const RunOptions& validated(const RunOptions& o) {
   o.validate();
   set_memory_budget_bytes(o.max_memory.empty() ? 0 : parse_size(o.max_memory, "--max-memory"));
-  set_time_budget_seconds(o.max_seconds);
+  set_time_budget_seconds(o.max_seconds, o.finish_seconds);
   return o;
 }
 }  // namespace

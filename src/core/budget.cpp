@@ -20,6 +20,11 @@ namespace {
 std::atomic<std::size_t> g_memory_budget{0};
 // Deadline as steady-clock nanoseconds since its epoch; 0 = none.
 std::atomic<long long> g_deadline_ns{0};
+// Where work without a best-so-far result gives up (check_time_budget); >= g_deadline_ns.
+std::atomic<long long> g_hard_deadline_ns{0};
+std::atomic<long long> g_budget_ns{0};
+// A best-so-far loop stopped at the budget (time_budget_spent() returned true).
+std::atomic<bool> g_stopped{false};
 
 long long now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -104,13 +109,23 @@ std::string size_text(double bytes) {
   return buf;
 }
 
-void set_time_budget_seconds(double seconds) {
+void set_time_budget_seconds(double seconds, double finish_seconds) {
+  g_stopped.store(false);
   if (!(seconds > 0.0) || !std::isfinite(seconds)) {
     g_deadline_ns.store(0);
+    g_hard_deadline_ns.store(0);
+    g_budget_ns.store(0);
     return;
   }
-  g_deadline_ns.store(now_ns() + static_cast<long long>(seconds * 1e9));
+  const long long budget = static_cast<long long>(seconds * 1e9);
+  const long long finish = std::isfinite(finish_seconds) && finish_seconds > 0.0 ? static_cast<long long>(finish_seconds * 1e9) : 0;
+  const long long now = now_ns();
+  g_budget_ns.store(budget);
+  g_deadline_ns.store(now + budget);
+  g_hard_deadline_ns.store(now + budget + finish);
 }
+
+double time_budget_seconds() { return static_cast<double>(g_budget_ns.load()) * 1e-9; }
 
 double seconds_left() {
   const long long d = g_deadline_ns.load(std::memory_order_relaxed);
@@ -118,6 +133,29 @@ double seconds_left() {
   return static_cast<double>(d - now_ns()) * 1e-9;
 }
 
-bool time_budget_spent() { return seconds_left() <= 0.0; }
+bool time_budget_spent() {
+  const long long d = g_deadline_ns.load(std::memory_order_relaxed);
+  if (d == 0 || now_ns() < d) return false;
+  if (!g_stopped.exchange(true)) {
+    // The best result so far still has to be audited and written: one more budget for that.
+    const long long finish = d + g_budget_ns.load();
+    long long hard = g_hard_deadline_ns.load();
+    while (hard < finish && !g_hard_deadline_ns.compare_exchange_weak(hard, finish)) {
+    }
+  }
+  return true;
+}
+
+bool time_budget_stopped() { return g_stopped.load(); }
+
+void check_time_budget(const char* what) {
+  const long long d = g_hard_deadline_ns.load(std::memory_order_relaxed);
+  if (d == 0 || now_ns() < d) return;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%g", time_budget_seconds());
+  // kInput, as check_memory's refusals: the input needs more than the budget (exit 2).
+  throw Error(ErrorCategory::kInput, std::string("stopped at --max-seconds ") + seconds + ": " + what +
+                                          " did not finish; nothing was written (raise --max-seconds)");
+}
 
 }  // namespace vantage

@@ -155,6 +155,7 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   BandMetrics metrics(f.nx);
   const int tiles = (f.ny + rows - 1) / rows;
   for (int t = 0; t < tiles; ++t) {
+    check_time_budget("the tiled audit");
     // The allocator keeps the last tile's freed memory mapped: give it back, so that the budget
     // check below sees what is really in use.
     if (t > 0) release_free_memory();

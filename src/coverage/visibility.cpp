@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/exact_sum.hpp"
@@ -499,6 +500,7 @@ struct VisibilityKernel::Impl {
   // One camera's whole footprint traced into `sink`; a camera under the surface sees nothing.
   template <class Sink>
   std::uint64_t trace_whole_camera(const camera::Pose& camera, Sink& sink) const {
+    check_time_budget("the visibility kernel");  // per camera: the optimizer's probes, visible sets
     if (below_surface(camera.position)) return 0;
     const Shot shot = make_shot(camera);
     if (shot.br.empty()) return 0;
@@ -557,6 +559,8 @@ struct VisibilityKernel::Impl {
         auto sink = make_sink(blk);
         const BucketRange block = block_range(blk);
         for (std::uint32_t c : per_block[blk]) {
+          // --max-seconds: one clock read per (block, camera), against hundreds of rays each.
+          check_time_budget("the visibility kernel");
           const BucketRange br = intersect(shots[c].br, block);
           if (br.empty()) continue;
           sink.rays += trace(c, shots[c], br, sink);

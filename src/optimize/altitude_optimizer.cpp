@@ -13,6 +13,7 @@
 
 #include "incremental_coverage.hpp"
 #include "incremental_gsd.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/sort_ids.hpp"
@@ -420,8 +421,9 @@ bool Optimizer::budget_spent() {
   if (p_.max_evaluations > 0 && evaluations_.load() >= p_.max_evaluations) {
     status_ = OptimizeStatus::kEvaluationBudget;
     stopped_ = true;
-  } else if (p_.max_seconds > 0.0 &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >= p_.max_seconds) {
+  } else if ((p_.max_seconds > 0.0 &&
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >= p_.max_seconds) ||
+             time_budget_spent()) {  // the run's --max-seconds (plan waypoints --optimize-altitudes)
     status_ = OptimizeStatus::kTimeBudget;
     stopped_ = true;
   }

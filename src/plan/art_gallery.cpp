@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "vantage/camera/cone.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/geometry/triangulation.hpp"
 #include "vantage/io/obstacles.hpp"
@@ -145,6 +146,7 @@ std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, Art
   std::vector<bool> joined(rings, false);
   joined[0] = true;
   for (std::size_t added = 1; added < rings; ++added) {
+    check_time_budget("the art-gallery hole bridging");  // O(rings x diagonals): many obstacles
     bool found = false;
     for (const Candidate& c : candidates) {
       const std::uint32_t a = tri.triangles[c.t][static_cast<std::size_t>((c.k + 1) % 3)];

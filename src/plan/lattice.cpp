@@ -134,12 +134,14 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   check_memory(nodes * sizeof(Vec2), fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
   if (!(nodes < 1e9)) throw_input_error("", 0, fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise --altitude", lat.radius_m, nodes));
   std::vector<Vec2> out;
-  for (long j = static_cast<long>(std::floor(jmin)); j <= static_cast<long>(std::ceil(jmax)); ++j)
+  for (long j = static_cast<long>(std::floor(jmin)); j <= static_cast<long>(std::ceil(jmax)); ++j) {
+    check_time_budget("the lattice");  // one clock read per row of nodes
     for (long i = static_cast<long>(std::floor(imin)); i <= static_cast<long>(std::ceil(imax)); ++i) {
       const Vec2 v = origin + static_cast<double>(i) * a + static_cast<double>(j) * b;
       if (v.x() < lo.x() - r || v.x() > hi.x() + r || v.y() < lo.y() - r || v.y() > hi.y() + r) continue;
       if (hexagon_meets(edges, hexagon(v, r, lat.lambda_rad), r)) out.push_back(v);
     }
+  }
   return out;
 }
 
@@ -154,7 +156,8 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
   const double s = kSqrt3 * radius;
   LatticePolygonChoice best;
   best.count = SIZE_MAX;
-  for (int t = 0; t < p.trials; ++t) {
+  // --max-seconds: the best of the trials so far (trial 0, the anchored lattice, always runs).
+  for (int t = 0; t < p.trials && (t == 0 || !time_budget_spent()); ++t) {
     TriangularLattice lat;
     lat.radius_m = radius;
     const Vec2 anchor = polygon.outer.front();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "vantage/core/budget.hpp"
+
 namespace vantage::plan {
 
 namespace {
@@ -35,7 +37,8 @@ std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int m
   // (i, j) and (i+1, j+1); with j = n-1 there is no edge after j.
   for (int pass = 0; pass < max_passes; ++pass) {
     bool improved = false;
-    for (std::size_t i = 0; i + 2 < n; ++i)
+    // --max-seconds: the order so far (one clock read per O(n) row of moves).
+    for (std::size_t i = 0; i + 2 < n && !time_budget_spent(); ++i)
       for (std::size_t j = i + 2; j < n; ++j) {
         const Vec3 &a = points[order[i]], &b = points[order[i + 1]], &c = points[order[j]];
         double before = dist(a, b), after = dist(a, c);

@@ -131,3 +131,36 @@ TEST(Budget, TimeBudget) {
   set_time_budget_seconds(0);
   EXPECT_FALSE(time_budget_spent());
 }
+
+// Work without a best-so-far result gives up at the budget; once a best-so-far loop has stopped
+// at it, the rest of the run has one more budget to finish that result, then gives up too.
+TEST(Budget, CheckTimeBudgetThrowsPastTheDeadline) {
+  set_time_budget_seconds(0.05);
+  EXPECT_NO_THROW(check_time_budget("the test"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  try {
+    check_time_budget("the test kernel");
+    ADD_FAILURE() << "no throw past the deadline";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kInput);
+    EXPECT_EQ(e.exit_code(), 2);
+    EXPECT_NE(std::string(e.what()).find("stopped at --max-seconds 0.05: the test kernel did not finish"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(time_budget_stopped());
+  // A best-so-far loop notices the budget: the deadline for finishing moves to 2x the budget.
+  set_time_budget_seconds(0.05);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_TRUE(time_budget_spent());
+  EXPECT_TRUE(time_budget_stopped());
+  EXPECT_NO_THROW(check_time_budget("finishing"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_THROW(check_time_budget("finishing"), Error);
+  // Finishing time granted up front (optimize): a probe straddling the budget still completes.
+  set_time_budget_seconds(0.05, 0.1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_NO_THROW(check_time_budget("a probe"));
+  set_time_budget_seconds(0);
+  EXPECT_NO_THROW(check_time_budget("no budget"));
+  EXPECT_FALSE(time_budget_stopped());
+}

@@ -37,11 +37,25 @@ std::size_t parse_size(const std::string& text, const std::string& option);
 /// "4.2 GB", "512 MB", "12 KB", "100 B" (powers of 1024).
 std::string size_text(double bytes);
 
-/// Sets the wall-clock budget of the run, seconds from now; 0 = none.
-void set_time_budget_seconds(double seconds);
+/// Sets the wall-clock budget of the run, seconds from now; 0 = none. `finish_seconds` is extra
+/// time granted from the start to the work that finishes a best-so-far result (optimize: its
+/// probes may straddle the budget and its final audits come after it).
+void set_time_budget_seconds(double seconds, double finish_seconds = 0.0);
+/// The budget as set, seconds (0 = none).
+double time_budget_seconds();
 /// Seconds left of the run's budget (+infinity without one). One clock read.
 double seconds_left();
-/// True once the run's time budget is spent. One clock read: cheap enough per outer iteration.
+/// True once the run's time budget is spent. For loops that can stop with their best result so
+/// far (set cover, 2-opt, SOM, …): the first true also grants the rest of the run one more budget
+/// to finish that result (its audit and files), so the whole run stops within 2× --max-seconds,
+/// and records the stop for time_budget_stopped(). One clock read: cheap per outer iteration.
 bool time_budget_spent();
+/// True when a loop stopped early because of the budget (time_budget_spent() returned true).
+bool time_budget_stopped();
+/// For work that has no result before it ends (the visibility kernel, a lattice, a trace):
+/// throws vantage::Error (kInput, exit 2) "stopped at --max-seconds S: <what> did not finish; …" once
+/// the run is past its deadline (the budget, or the finishing time granted above). One clock
+/// read: call it between cameras, tiles or rows, not per ray.
+void check_time_budget(const char* what);
 
 }  // namespace vantage

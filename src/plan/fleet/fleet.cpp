@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/plan/tour/clusters.hpp"
 #include "vantage/plan/tour/etsp.hpp"
@@ -149,7 +150,7 @@ std::vector<std::vector<std::size_t>> partition_waypoints(const std::vector<Vec3
   std::size_t evaluations = 0;
   // Local moves (min–max): take a waypoint off the slowest loop onto another when the slower of
   // the two new loops is faster than the slowest was; the best such move each pass.
-  while (evaluations < kMaxPartitionEvaluations) {
+  while (evaluations < kMaxPartitionEvaluations && !time_budget_spent()) {  // --max-seconds: the partition so far
     const std::size_t worst = static_cast<std::size_t>(std::max_element(time.begin(), time.end()) - time.begin());
     if (sets[worst].size() <= min_size) break;
     double best = time[worst];

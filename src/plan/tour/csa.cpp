@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tour_input.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/plan/tour/clusters.hpp"
 #include "vantage/plan/tour/etsp.hpp"
@@ -132,6 +133,7 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
   }
   HeadedTour best;
   for (int k : ks) {
+    if (!best.order.empty() && time_budget_spent()) break;  // --max-seconds: the best K so far
     const std::vector<int> label = k == 1 ? std::vector<int>(n, 0) : kmeans_clusters(points, k, options.seed);
     HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m,
                           closed, options.headings);

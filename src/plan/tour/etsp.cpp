@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/rng.hpp"
 
@@ -192,7 +193,8 @@ class Search {
 
   /// 2-opt and Or-opt from every city in the queue until none improves.
   void local_search() {
-    while (!queue_.empty()) {
+    // --max-seconds: the tour as improved so far (every step keeps a valid tour).
+    while (!queue_.empty() && !time_budget_spent()) {
       const Index a = queue_.front();
       queue_.pop_front();
       in_queue_[a] = 0;
@@ -215,7 +217,7 @@ class Search {
     double cur = length();
     std::vector<Index> saved_tour, saved_pos, buf;
     const int max_seg = std::max(1, std::min(kKickSegment, (size_ - 2) / 3));
-    for (long k = 0; k < kicks; ++k) {
+    for (long k = 0; k < kicks && !time_budget_spent(); ++k) {
       saved_tour = tour_;
       saved_pos = pos_;
       const Index i = static_cast<Index>(rng.below(size_));

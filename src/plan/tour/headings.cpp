@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 
 namespace vantage::plan::tour {
@@ -163,6 +164,8 @@ Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& star
       for (std::size_t s = 0; s < starts; ++s) key[i] = std::min(key[i], cur[s * ci + i]);
       if (std::isfinite(key[i])) sources.push_back(i);
     }
+    // An exact sweep has no tour before its last level: past --max-seconds it gives up.
+    check_time_budget("the Dubins heading search");
     next.assign(starts * cj, kInf);
     w.from[k].assign(starts * cj, -1);
     for (std::size_t j = 0; j < cj; ++j) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/plan/tour/csa.hpp"
 #include "vantage/plan/tour/etsp.hpp"
@@ -111,6 +112,7 @@ double spanning_tree_length(const std::vector<Vec2>& pts) {
   best[0] = 0.0;
   double total = 0.0;
   for (std::size_t it = 0; it < n; ++it) {
+    if ((it & 255) == 0) check_time_budget("the spanning-tree bound");  // O(n^2): 20 000 points take seconds
     std::size_t u = n;
     for (std::size_t v = 0; v < n; ++v)
       if (!in[v] && (u == n || best[v] < best[u])) u = v;
