@@ -7,10 +7,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <system_error>
+#include <thread>
 
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
@@ -20,6 +24,117 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kManifest = ".vantage-files";
+
+// Test-only hook (tests/io/staged_directory_test.cpp, tests/cli): VANTAGE_TEST_COMMIT_HOOK=kill:N
+// makes the commit SIGKILL itself after N renames (a crash between two renames); pause:MS makes
+// it wait MS milliseconds, holding the lock, before the first.
+void commit_hook(std::size_t renamed) {
+  const char* hook = std::getenv("VANTAGE_TEST_COMMIT_HOOK");
+  if (!hook) return;
+  const std::string h = hook;
+  if (h.rfind("kill:", 0) == 0 && std::strtoul(h.c_str() + 5, nullptr, 10) == renamed) ::raise(SIGKILL);
+  if (h.rfind("pause:", 0) == 0 && renamed == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::strtoul(h.c_str() + 6, nullptr, 10)));
+}
+
+// What a commit does, written down before it starts. On disk: a header line, then NUL-terminated
+// fields (paths hold any byte but NUL): 'O' out, 'M' staged final, 'R' name, 'K' name, 'E'.
+struct Journal {
+  std::string out;
+  std::vector<std::pair<std::string, std::string>> moves;  // staged → final, absolute
+  std::vector<std::string> remove;                         // the previous run's names this run did not write
+  std::vector<std::string> manifest;                       // this run's names
+};
+constexpr const char* kJournalHeader = "vantage commit journal 1\n";
+
+std::string to_bytes(const Journal& j) {
+  std::string b = kJournalHeader;
+  const auto field = [&](char tag, const std::string& v) { b += tag, b += v, b += '\0'; };
+  field('O', j.out);
+  for (const auto& [from, to] : j.moves) field('M', from), b += to, b += '\0';
+  for (const auto& n : j.remove) field('R', n);
+  for (const auto& n : j.manifest) field('K', n);
+  b += "E";
+  b += '\0';
+  return b;
+}
+
+// False for anything but a complete journal.
+bool parse(const std::string& b, Journal& j) {
+  const std::string header = kJournalHeader;
+  if (b.compare(0, header.size(), header) != 0) return false;
+  std::size_t at = header.size();
+  const auto next = [&](std::string& v) {
+    const std::size_t end = b.find('\0', at);
+    if (end == std::string::npos) return false;
+    v = b.substr(at, end - at);
+    at = end + 1;
+    return true;
+  };
+  std::string f, to;
+  while (next(f)) {
+    if (f.empty()) return false;
+    const char tag = f[0];
+    f.erase(0, 1);
+    if (tag == 'E') return !j.out.empty() && at == b.size();
+    if (tag == 'O') j.out = f;
+    else if (tag == 'M' && next(to)) j.moves.emplace_back(f, to);
+    else if (tag == 'R') j.remove.push_back(f);
+    else if (tag == 'K') j.manifest.push_back(f);
+    else return false;
+  }
+  return false;
+}
+
+// Carries out a journal: every staged file still there renamed into place, the previous run's
+// leftovers removed, the manifest written, the journal removed. Each step can be repeated, so a
+// run killed half-way is finished by the next one.
+void apply_journal(const std::string& journal_path, const Journal& j) {
+  const fs::path out = j.out;
+  ensure_directory(out.string());
+  std::size_t renamed = 0;
+  for (const auto& [staged, final_path] : j.moves) {
+    commit_hook(renamed);
+    std::error_code ec;
+    if (!fs::exists(staged, ec)) continue;  // moved before the crash
+    const fs::path parent = fs::path(final_path).parent_path();
+    if (!parent.empty()) ensure_directory(parent.string());
+    fs::rename(staged, final_path, ec);
+    if (ec) {
+      // Across file systems (--out-plan elsewhere) a rename fails: copy, then rename in place.
+      // (A named copy: clang 14 cannot capture a structured binding.)
+      const std::string& from = staged;
+      write_path_atomically(final_path, [&](const std::string& tmp) { fs::copy_file(from, tmp); });
+      fs::remove(staged, ec);
+    }
+    ++renamed;
+  }
+  commit_hook(renamed);
+  std::error_code ec;
+  for (const auto& n : j.remove) fs::remove(out / n, ec);
+  write_file_atomically((out / kManifest).string(), [&](std::ostream& o) {
+    for (const auto& n : j.manifest) o << n << '\n';
+  });
+  fs::remove(journal_path, ec);
+}
+
+// A commit that a killed run left half done: finished now, before this run changes anything.
+void recover(const std::string& journal_path, const std::string& out) {
+  std::error_code ec;
+  if (!fs::exists(journal_path, ec)) return;
+  std::ifstream in(journal_path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Journal j;
+  // Written atomically, so never truncated: anything else is not ours. Leave it for the user.
+  if (!parse(bytes, j))
+    throw Error(ErrorCategory::kIo, "--out " + out + ": " + journal_path + " is not a vantage commit journal; remove it and run again",
+                out);
+  try {
+    apply_journal(journal_path, j);
+  } catch (const Error& e) {
+    throw Error(ErrorCategory::kIo, "--out " + out + ": cannot finish the interrupted commit of an earlier run: " + e.what(), out);
+  }
+}
 
 // The pid a staging folder or temporary name ends with (".x.staging-123", ".x.tmp123_4.png"), or 0.
 long pid_in(const std::string& name, const std::string& marker) {
@@ -89,13 +204,32 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
     for (const auto& dir : created_) fs::remove(dir, ec);
     throw;
   }
+  std::string journal_name = ".";  // appended, not chained: see the staging name above
+  journal_name += name.string();
+  journal_name += ".commit";
+  journal_ = (parent / journal_name).string();
+  try {
+    recover(journal_, out_);
+  } catch (...) {
+    ::unlink(lock_.c_str());
+    ::close(lock_fd_);
+    std::error_code ec;
+    for (const auto& dir : created_) fs::remove(dir, ec);
+    throw;
+  }
   // Holding the lock, no other run writes here: staging folders and temporaries whose pid is not
   // alive are what a killed run left (they can be hundreds of MB).
   std::error_code ec;
   const std::string prefix = hidden.substr(0, hidden.size() - std::to_string(::getpid()).size());
+  // write_file_atomically's temporary of `.<name>.commit` is `..<name>.tmp<pid>_<n>.commit`.
+  std::string journal_tmp = ".";  // appended, not chained: see the staging name above
+  journal_tmp += journal_name.substr(0, journal_name.size() - 7);
+  journal_tmp += ".tmp";
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
     if (n.rfind(prefix, 0) == 0 && !alive(pid_in(n, prefix))) fs::remove_all(it->path(), ec);
+    // The journal's own temporary (write_file_atomically of `.<name>.commit`).
+    if (n.rfind(journal_tmp, 0) == 0 && !alive(pid_in(n, ".tmp"))) fs::remove(it->path(), ec);
   }
   ec.clear();
   if (fs::is_directory(out_, ec))
@@ -109,7 +243,8 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
 
 StagedDirectory::~StagedDirectory() {
   std::error_code ec;
-  fs::remove_all(stage_, ec);
+  // A commit that failed half-way keeps its staged files: the next run finishes it from the journal.
+  if (!fs::exists(journal_, ec)) fs::remove_all(stage_, ec);
   // Unlinked while still held, so that a run waiting on it re-checks and takes a fresh file.
   ::unlink(lock_.c_str());
   ::close(lock_fd_);
@@ -134,34 +269,31 @@ std::string StagedDirectory::path_for(const std::string& final_path) {
 
 void StagedDirectory::commit() {
   ensure_directory(out_);
-  for (const auto& [staged, final_path] : files_) {
-    if (!fs::exists(staged)) continue;  // an optional output the command did not write
-    const fs::path parent = fs::path(final_path).parent_path();
-    if (!parent.empty()) ensure_directory(parent.string());
-    std::error_code ec;
-    fs::rename(staged, final_path, ec);
-    if (ec) {
-      // Across file systems (--out-plan elsewhere) a rename fails: copy, then rename in place.
-      // (A named copy: clang 14 cannot capture a structured binding.)
-      const std::string& from = staged;
-      write_path_atomically(final_path, [&](const std::string& tmp) { fs::copy_file(from, tmp); });
+  // The whole commit is written down first (a journal beside the lock), then carried out: a run
+  // killed between two renames leaves the journal, and the next run on this --out finishes the
+  // renames before it starts, so the folder never stays a mix of two runs' files.
+  Journal j;
+  j.out = fs::absolute(out_).lexically_normal().string();
+  std::error_code ec;
+  std::set<std::string> staged_finals, written;
+  for (const auto& [staged, final_path] : files_)
+    if (fs::exists(staged, ec)) {  // optional outputs the command did not write are skipped
+      j.moves.emplace_back(fs::absolute(staged).string(), fs::absolute(final_path).lexically_normal().string());
+      staged_finals.insert(final_path);
     }
-  }
   // One run's set: what the previous run here wrote and this one did not goes (a stale
   // samples.csv beside a new coverage.json would describe another run).
-  const fs::path manifest = fs::path(out_) / kManifest;
-  std::set<std::string> written;
   for (const auto& n : names_)
-    if (fs::exists(fs::path(out_) / n)) written.insert(n);
+    if (staged_finals.count((fs::path(out_) / n).string())) written.insert(n);
   {
-    std::ifstream previous(manifest);
-    std::error_code ec;
+    std::ifstream previous(fs::path(out_) / kManifest);
     for (std::string n; std::getline(previous, n);)
-      if (!n.empty() && n.find('/') == std::string::npos && n[0] != '.' && written.count(n) == 0) fs::remove(fs::path(out_) / n, ec);
+      if (!n.empty() && n.find('/') == std::string::npos && n[0] != '.' && written.count(n) == 0) j.remove.push_back(n);
   }
-  write_file_atomically(manifest.string(), [&](std::ostream& o) {
-    for (const auto& n : written) o << n << '\n';
-  });
+  j.manifest.assign(written.begin(), written.end());
+  const std::string bytes = to_bytes(j);
+  write_file_atomically(journal_, [&](std::ostream& o) { o.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  apply_journal(journal_, j);
   files_.clear();
   committed_ = true;
 }

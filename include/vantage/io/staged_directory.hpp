@@ -12,8 +12,10 @@ class StagedDirectory {
  public:
   /// `out` must be a directory or not exist (usage error naming it otherwise). Takes the lock
   /// `.<name>.lock` next to it (flock: a second run on the same --out fails at once with a line
-  /// naming the first run's pid), removes the staging folders and hidden temporaries that dead
-  /// runs left, and creates the staging folder `.<name>.staging-<pid>` (kIo error when that fails).
+  /// naming the first run's pid), finishes a commit a killed run left half done (its journal,
+  /// see commit(); kIo error when that fails), removes the staging folders and hidden
+  /// temporaries that dead runs left, and creates the staging folder `.<name>.staging-<pid>`
+  /// (kIo error when that fails).
   explicit StagedDirectory(std::string out);
   /// Removes the staging folder and whatever was not committed (and, without a commit, the
   /// folders above the output directory that the constructor had to create).
@@ -28,7 +30,10 @@ class StagedDirectory {
   /// Creates the output directory when missing and renames every staged file into place, in
   /// the order they were asked for; then removes the files the previous run in this directory
   /// wrote (its manifest `.vantage-files`) that this run did not, so the directory holds one
-  /// run's set. Throws kIo naming the file that could not be moved.
+  /// run's set. All of it is first written to a journal `.<name>.commit` beside the lock, so a
+  /// run killed half-way through is finished by the next run on this directory (the
+  /// constructor), which then sees one run's complete set. Throws kIo naming the file that
+  /// could not be moved (the journal and staged files then stay for the next run to finish).
   void commit();
   /// The output directory.
   const std::string& out() const { return out_; }
@@ -41,6 +46,7 @@ class StagedDirectory {
   bool committed_ = false;
   std::vector<std::string> names_;  // result names asked for through path()
   std::string lock_;                // the lock file
+  std::string journal_;             // the commit journal, beside the lock
   int lock_fd_ = -1;
 };
 
