@@ -186,6 +186,8 @@ set(VANTAGE_TEST_SOURCES
   tests/core/isolated_test.cpp
   tests/io/mesh_hostile_test.cpp
   tests/io/zip_budget_test.cpp
+  tests/io/staged_directory_test.cpp
+  tests/io/dem_hostile_test.cpp
   tests/io/plan_fuzz_regression_test.cpp
   tests/geometry/polygon_test.cpp
   tests/io/mesh_test.cpp
@@ -245,6 +247,8 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/site_cli_test.cpp
   tests/cli/hostile_catalogue_test.cpp
   tests/cli/budget_cli_test.cpp
+  tests/cli/commit_cli_test.cpp
+  tests/cli/deadline_cli_test.cpp
   tests/report/result_json_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp

@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/isolated.hpp"
 
 namespace vantage::io {
 
@@ -75,10 +78,113 @@ GDALDataset* warp_to_utm(GDALDataset* src, const std::string& path, int& epsg) {
 
 }  // namespace
 
+void probe_raster(const std::string& path) {
+  // In the child: open, read the metadata, decode band 1 block row by block row into one reused
+  // buffer (GDAL's drivers crash on truncated strips and bad offsets while decoding, not only
+  // while opening). Its errors are not reported from here: the parent's own open and read meet
+  // them again and say so in their usual words.
+  (void)run_isolated(
+      [&]() -> std::string {
+        GDALAllRegister();
+        CPLSetErrorHandler(CPLQuietErrorHandler);
+        std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+        if (!ds || ds->GetRasterCount() < 1) return {};
+        double gt[6];
+        (void)ds->GetGeoTransform(gt);
+        (void)ds->GetSpatialRef();
+        GDALRasterBand* band = ds->GetRasterBand(1);
+        int has_nodata = 0;
+        (void)band->GetNoDataValue(&has_nodata);
+        const int w = ds->GetRasterXSize(), h = ds->GetRasterYSize();
+        // Sizes the parent refuses (--max-memory) are not decoded here either.
+        if (w <= 0 || h <= 0 || static_cast<double>(w) * h * 16.0 > static_cast<double>(memory_budget_bytes())) return {};
+        int bx = 0, by = 0;
+        band->GetBlockSize(&bx, &by);
+        const int rows = std::clamp(by, 1, std::max(1, static_cast<int>((std::size_t(64) << 20) / (sizeof(float) * std::size_t(w)))));
+        std::vector<float> buf(static_cast<std::size_t>(w) * rows);
+        for (int r = 0; r < h; r += rows) {
+          const int n = std::min(rows, h - r);
+          if (band->RasterIO(GF_Read, 0, r, w, n, buf.data(), w, n, GDT_Float32, 0, 0, nullptr) != CE_None) return {};
+        }
+        return "ok";
+      },
+      path, "GDAL");
+}
+
+namespace {
+
+// The Dem as bytes for the pipe from the isolated reader (all but the in-process keepalive).
+template <class T>
+void put(std::string& b, const T& v) {
+  b.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void put_text(std::string& b, const std::string& t) {
+  put(b, t.size());
+  b += t;
+}
+std::string serialize(const Dem& d) {
+  std::string b;
+  const auto& h = d.heights;
+  put(b, h.x0), put(b, h.y0), put(b, h.dx), put(b, h.dy), put(b, h.nx), put(b, h.ny);
+  put(b, d.grid);
+  put(b, d.reprojected_to_epsg), put(b, d.nodata_cells);
+  put_text(b, d.crs_wkt), put_text(b, d.reprojected_from);
+  put(b, h.z.size());
+  b.append(reinterpret_cast<const char*>(h.z.data()), h.z.size() * sizeof(float));
+  return b;
+}
+struct Reader {
+  const std::string& b;
+  std::size_t at = 0;
+  template <class T>
+  void get(T& v) {
+    if (b.size() - at < sizeof v) throw Error(ErrorCategory::kInternal, "DEM reader: truncated result from the child process");
+    std::memcpy(&v, b.data() + at, sizeof v);
+    at += sizeof v;
+  }
+  void get_text(std::string& t) {
+    std::size_t n = 0;
+    get(n);
+    if (b.size() - at < n) throw Error(ErrorCategory::kInternal, "DEM reader: truncated result from the child process");
+    t.assign(b, at, n);
+    at += n;
+  }
+};
+Dem deserialize(const std::string& bytes, const std::string& path) {
+  Dem d;
+  d.path = path;
+  Reader r{bytes};
+  auto& h = d.heights;
+  r.get(h.x0), r.get(h.y0), r.get(h.dx), r.get(h.dy), r.get(h.nx), r.get(h.ny);
+  r.get(d.grid);
+  r.get(d.reprojected_to_epsg), r.get(d.nodata_cells);
+  r.get_text(d.crs_wkt), r.get_text(d.reprojected_from);
+  std::size_t n = 0;
+  r.get(n);
+  if (n != static_cast<std::size_t>(h.nx) * static_cast<std::size_t>(h.ny) || (bytes.size() - r.at) / sizeof(float) != n)
+    throw Error(ErrorCategory::kInternal, "DEM reader: malformed result from the child process");
+  h.z.resize(n);
+  std::memcpy(h.z.data(), bytes.data() + r.at, n * sizeof(float));
+  return d;
+}
+
+Dem read_dem(const std::string& path);
+
+}  // namespace
+
 Dem load_dem(const std::string& path) {
   // GDAL's virtual file systems (/vsimem/, /vsizip/, /vsicurl/ …) are not on the disk.
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) throw_io_error(path, "no such file");
+  // /vsimem/ files are our own (tests, benchmarks), in this process's memory. A user's file is
+  // read (and warped) by GDAL in a child process: a crash or hang in a driver becomes one line,
+  // and the heights come back through a pipe (one copy; measured in the README).
+  if (path.rfind("/vsimem/", 0) == 0) return read_dem(path);
+  return deserialize(run_isolated([&] { return serialize(read_dem(path)); }, path, "GDAL"), path);
+}
+
+namespace {
+Dem read_dem(const std::string& path) {
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's messages become our one-line errors
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
@@ -148,6 +254,7 @@ Dem load_dem(const std::string& path) {
   if (dem.nodata_cells == hf.z.size()) throw_input_error(path, 0, "DEM is all nodata");
   return dem;
 }
+}  // namespace
 
 void quiet_gdal() { CPLSetErrorHandler(CPLQuietErrorHandler); }
 

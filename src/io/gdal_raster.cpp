@@ -18,6 +18,7 @@ struct GdalCloser {
 using DatasetPtr = std::unique_ptr<GDALDataset, GdalCloser>;
 
 DatasetPtr open_dataset(const std::string& path) {
+  if (path.rfind("/vsimem/", 0) != 0) probe_raster(path);  // a user's file: a crash inside GDAL stays in a child
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);
   DatasetPtr ds(GDALDataset::FromHandle(GDALOpen(path.c_str(), GA_ReadOnly)));

@@ -32,7 +32,17 @@ struct Dem {
   std::shared_ptr<void> keepalive_;       ///< internal: a source dataset the reading needed
 };
 
-/// Reads band 1. A DEM in geographic coordinates (degrees) is warped to the UTM zone of its centre
+/// Opens `path` with GDAL in a forked child process (core/isolated.hpp, under --max-memory and
+/// the run's time budget), reads its metadata and decodes band 1, so that a file on which GDAL's
+/// drivers crash or hang (truncated strips, absurd sizes, bad offsets) becomes a one-line
+/// vantage::Error ("<file>: GDAL crashed on it (SIGSEGV)…", "… did not finish within N s")
+/// before this process opens it (GdalRaster, which keeps the dataset open here). Errors GDAL
+/// reports itself are left to the caller's own open. Cost: a fork plus one decode of the raster.
+void probe_raster(const std::string& path);
+
+/// Reads band 1 — in a forked child process (core/isolated.hpp, under --max-memory and the
+/// run's time budget) except for /vsimem/ paths, so that a crash or hang inside GDAL becomes a
+/// one-line error; the heights come back through a pipe. A DEM in geographic coordinates (degrees) is warped to the UTM zone of its centre
 /// (bilinear), so heights and cells are in metres; `reprojected_from` says so.
 /// Reads band 1; nodata (the band's nodata value, and non-finite values) becomes NaN.
 /// Throws vantage::Error naming the file: unreadable, rotated geotransform, all nodata.
