@@ -138,11 +138,13 @@ void run_scale_bench(const ScaleBenchOptions& o) {
     fmt::print("  2 ranks / 1 rank (1 thread each): {:.2f}x faster (target >= 1.7x); 2 threads / 1 thread: {:.2f}x\n", one / two,
                rows[0].run.seconds / rows[1].run.seconds);
     // N nodes: the serial part (inputs, the per-sample reduction and the files on rank 0) stays,
-    // the trace divides by N.
+    // the trace divides by N, and N ranks cut at least 4 N tiles, each with its overhead.
     const double trace = rows[0].run.coverage["trace_seconds"].get<double>();
     const double serial = std::max(0.0, one - trace);
-    fmt::print("  model (1 thread per node): T(N) = {:.1f} s + {:.1f} s / N + tiles x {:.3f} s / N; N = 8: {:.1f} s, N = 64: {:.1f} s\n",
-               serial, trace, per_tile, serial + (trace + tiles * per_tile) / 8, serial + (trace + tiles * per_tile) / 64);
+    const auto model = [&](int n) { return serial + trace / n + std::max(0.0, per_tile) * std::max(tiles, 4 * n) / n; };
+    fmt::print("  model (1 thread per node): T(N) = {:.1f} s + {:.1f} s / N + max(tiles, 4 N) x {:.3f} s / N; N = 2: {:.1f} s, "
+               "N = 8: {:.1f} s, N = 64: {:.1f} s\n",
+               serial, trace, std::max(0.0, per_tile), model(2), model(8), model(64));
   }
   std::filesystem::remove_all(dir);
 }
