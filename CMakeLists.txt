@@ -159,8 +159,9 @@ configure_package_config_file(cmake/vantageConfig.cmake.in ${CMAKE_BINARY_DIR}/v
 install(FILES ${CMAKE_BINARY_DIR}/vantageConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
 
 # GCC 12 reports a false -Wmaybe-uninitialized inside <regex> (std::function in _State) at -O2
-# with the sanitizers; the three test files that use std::regex.
+# with the sanitizers; the test files that use std::regex.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND VANTAGE_BUILD_TESTS)
   set_source_files_properties(tests/cli/hostile_catalogue_test.cpp tests/report/html_report_test.cpp tests/report/svg_plot_test.cpp
+                              tests/cli/report_cli_test.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
