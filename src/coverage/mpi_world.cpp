@@ -233,23 +233,6 @@ std::unique_ptr<MpiWorld> MpiWorld::start(int&, char**&) {
               "or run it without mpirun");
 }
 MpiWorld::~MpiWorld() = default;
-int MpiWorld::share(int value) {
-  std::int32_t v = value;
-  if (rank_ == 0) {
-    for (int r = 1; r < size_; ++r) MPI_Send(&v, 1, MPI_INT32_T, r, kTagShare, MPI_COMM_WORLD);
-    return value;
-  }
-  // Rank 0 sends the value or, when it failed first, asks to stop.
-  MPI_Status st;
-  MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-  if (st.MPI_TAG != kTagShare) {
-    stop_ = true;
-    throw Error(ErrorCategory::kInternal, "stopped: rank 0 failed");
-  }
-  MPI_Recv(&v, 1, MPI_INT32_T, 0, kTagShare, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return v;
-}
-
 int MpiWorld::share(int value) { return value; }
 bool MpiWorld::stop_requested() { return false; }
 void MpiWorld::send(int, const std::vector<std::byte>&) {}
