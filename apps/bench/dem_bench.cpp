@@ -3,7 +3,7 @@
 // (GDALViewshedGenerate, in-process, one call per observer) on the same DEM and cameras in the
 // same run, each viewshed masked by the camera cone: times, their ratio and the cell agreement.
 // The kernel runs both ways: with the exact height-field walk (VisibilityOptions::
-// height_field_walk, the "vantage" figures) and on Embree (the default), and the walk is checked
+// height_field_walk, the default on a pure DEM, the "vantage" figures) and on Embree, and the walk is checked
 // against Embree ray by ray on every ray of the audit (agreement, grazing rays).
 // GDAL itself is what is measured: its calls are in io/gdal_raster (the raster and its viewshed).
 #include <nlohmann/json.hpp>
@@ -25,6 +25,7 @@
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/dem.hpp"
 #include "vantage/io/gdal_raster.hpp"
+#include "vantage/scene/height_field_occluder.hpp"
 #include "vantage/scene/scene.hpp"
 
 #ifndef VANTAGE_SHARED_DATA
@@ -405,6 +406,7 @@ void run_dem_bench(const DemBenchOptions& o) {
 
   coverage::VisibilityOptions vo;
   vo.cone = cone;
+  vo.height_field_walk = false;
   const coverage::VisibilityKernel embree_kernel(scene, target, vo);
   vo.height_field_walk = true;
   const coverage::VisibilityKernel kernel(scene, target, vo);

@@ -60,9 +60,9 @@ void add_camera_options(CLI::App* app, coverage::VisibilityOptions& vis) {
                   "Ignore samples seen at more than this angle from their normal, degrees (default 90 = off)");
   app->add_option("--pixel-pitch", vis.optics.pixel_pitch_um, "Sensor pixel pitch, µm, for GSD (default 2.41)");
   app->add_option("--focal", vis.optics.focal_mm, "Lens focal length, mm, for GSD (default 8.8)");
-  // VANTAGE_HEIGHT_FIELD=1 traces pure DEMs with the exact height-field walk instead of Embree:
+  // VANTAGE_HEIGHT_FIELD=0 traces pure DEMs with Embree instead of the exact height-field walk:
   // for checking that both give the same files (README, bench --dem).
-  if (const char* e = std::getenv("VANTAGE_HEIGHT_FIELD")) vis.height_field_walk = std::string(e) == "1";
+  if (const char* e = std::getenv("VANTAGE_HEIGHT_FIELD")) vis.height_field_walk = std::string(e) != "0";
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/exact_sum.hpp"
 #include "vantage/core/sort_ids.hpp"
+#include "vantage/scene/height_field_occluder.hpp"
 
 namespace vantage::coverage {
 
@@ -167,6 +168,10 @@ struct VisibilityKernel::Impl {
   std::vector<std::uint32_t> bucket_group;  // nbx·nby + 1: groups of bucket b are [bucket_group[b], bucket_group[b+1])
   std::vector<float> bucket_zmin;
   std::vector<float> bucket_zmax;  // the frustum's bucket test needs the bucket's height span
+  // Lowest sample of each block (kBlockBuckets² buckets): the cone's reach over a block, so that
+  // a camera visits only the blocks and bucket rows its cone can reach on this terrain, not the
+  // square its reach over the target's lowest point would give (on a mountain, 40× more).
+  std::vector<float> block_zmin;
   // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding.
   std::vector<float> px, py, pz, qx, qy, qz;  // q = normal
   std::vector<float> area;
@@ -292,6 +297,48 @@ struct VisibilityKernel::Impl {
       zmin = std::min(zmin, pz[k]);
       zmax = std::max(zmax, pz[k]);
     }
+    block_zmin.assign(static_cast<std::size_t>(nblx) * nbly, kInf);
+    for (int j = 0; j < nby; ++j)
+      for (int i = 0; i < nbx; ++i) {
+        float& m = block_zmin[static_cast<std::size_t>(j / kBlockBuckets) * nblx + i / kBlockBuckets];
+        m = std::min(m, bucket_zmin[static_cast<std::size_t>(j) * nbx + i]);
+      }
+  }
+
+  // The cone's reach over ground at float-frame height z: (cz − z)·tan(α/2) capped by the
+  // range; negative when the camera is not above z.
+  float cone_reach(float cz, float z) const {
+    const float h = cz - z;
+    return h > 0 ? std::min(h * tan_half, max_reach) : -1.0f;
+  }
+
+  // Can the cone of a camera at (cx, cy, cz) reach block `block` at all (its lowest sample)?
+  bool cone_reaches_block(float cx, float cy, float cz, std::size_t block) const {
+    const float reach = cone_reach(cz, block_zmin[block]);
+    if (!(reach >= 0)) return false;
+    const int bi = static_cast<int>(block % nblx), bj = static_cast<int>(block / nblx);
+    const float xlo = bx0 + static_cast<float>(bi * kBlockBuckets) * bsize, xhi = xlo + kBlockBuckets * bsize;
+    const float ylo = by0 + static_cast<float>(bj * kBlockBuckets) * bsize, yhi = ylo + kBlockBuckets * bsize;
+    const float dx = cx < xlo ? xlo - cx : (cx > xhi ? cx - xhi : 0.0f);
+    const float dy = cy < ylo ? ylo - cy : (cy > yhi ? cy - yhi : 0.0f);
+    // One bucket of slack: the bucket tests below decide, this only must not drop a block early.
+    const float r = reach + bsize;
+    return dx * dx + dy * dy <= r * r;
+  }
+
+  // The buckets of row jb within [i0, i1] the cone can reach: the disc of the reach over the
+  // lowest sample of the row's blocks there, one bucket of slack each side (the bucket test
+  // still decides each bucket, so this changes no result, only what is looked at).
+  bool cone_row(float cx, float cz, int jb, float ddy, int& i0, int& i1) const {
+    float zlo = kInf;
+    const std::size_t row = static_cast<std::size_t>(jb / kBlockBuckets) * nblx;
+    for (int bi = i0 / kBlockBuckets; bi <= i1 / kBlockBuckets; ++bi) zlo = std::min(zlo, block_zmin[row + bi]);
+    const float reach = cone_reach(cz, zlo);
+    if (!(reach >= 0) || ddy > reach) return false;
+    const float half = std::sqrt(std::max(0.0f, reach * reach - ddy * ddy));
+    i0 = std::max(i0, static_cast<int>(std::floor((cx - half - bx0) / bsize)) - 1);
+    i1 = std::min(i1, static_cast<int>(std::floor((cx + half - bx0) / bsize)) + 1);
+    return i0 <= i1;
   }
 
   struct BucketRange {
@@ -431,7 +478,11 @@ struct VisibilityKernel::Impl {
     for (int jb = br.j0; jb <= br.j1; ++jb) {
       const float ylo = by0 + jb * bsize, yhi = ylo + bsize;
       const float ddy = cy < ylo ? ylo - cy : (cy > yhi ? cy - yhi : 0.0f);
-      for (int ib = br.i0; ib <= br.i1; ++ib) {
+      int row_i0 = br.i0, row_i1 = br.i1;
+      if constexpr (!kFrustum) {
+        if (!cone_row(cx, cz, jb, ddy, row_i0, row_i1)) continue;
+      }
+      for (int ib = row_i0; ib <= row_i1; ++ib) {
         const std::size_t b = static_cast<std::size_t>(jb) * nbx + ib;
         const std::uint32_t g0 = bucket_group[b], g1 = bucket_group[b + 1];
         if (g0 == g1) continue;
@@ -534,8 +585,11 @@ struct VisibilityKernel::Impl {
       const BucketRange br = shots[c].br;
       if (br.empty()) continue;
       for (int bj = br.j0 / kBlockBuckets; bj <= br.j1 / kBlockBuckets; ++bj)
-        for (int bi = br.i0 / kBlockBuckets; bi <= br.i1 / kBlockBuckets; ++bi)
-          per_block[static_cast<std::size_t>(bj) * nblx + bi].push_back(static_cast<std::uint32_t>(c));
+        for (int bi = br.i0 / kBlockBuckets; bi <= br.i1 / kBlockBuckets; ++bi) {
+          const std::size_t blk = static_cast<std::size_t>(bj) * nblx + bi;
+          if (!opt.frustum && !cone_reaches_block(shots[c].cx, shots[c].cy, shots[c].cz, blk)) continue;
+          per_block[blk].push_back(static_cast<std::uint32_t>(c));
+        }
     }
     return per_block;
   }

@@ -41,7 +41,9 @@ void write_heatmap(const std::string& path, const std::string& map_json, const O
 // Both GSD maps on one colour scale, so that a cell's colour compares the plans.
 void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f) {
   const auto& s = *f.study;
-  const auto [lo, hi] = gsd_scale({&s.before.result.best_gsd_cm, &s.after.result.best_gsd_cm});
+  // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
+  const auto scale = gsd_scale({&s.before.result.best_gsd_cm, &s.after.result.best_gsd_cm});
+  const double lo = scale.first, hi = scale.second;
   auto one = [&](const char* name, const optimize::PlanEvaluation& e, const std::vector<double>& z, const char* label) {
     GsdMapInput in;
     in.target = f.target;

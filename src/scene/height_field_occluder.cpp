@@ -14,7 +14,7 @@ constexpr float kNoSurface = -std::numeric_limits<float>::infinity();
 }  // namespace
 
 HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin)
-    : field_(&field), oz_(origin.z()) {
+    : oz_(origin.z()) {
   if (field.nx < 2 || field.ny < 2) throw Error(ErrorCategory::kInput, "DEM needs at least 2 x 2 samples");
   ncx_ = field.nx - 1;
   ncy_ = field.ny - 1;
@@ -25,6 +25,17 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
   ys_.resize(static_cast<std::size_t>(field.ny));
   for (int i = 0; i < field.nx; ++i) xs_[i] = static_cast<float>(field.x0 + i * field.dx - origin.x());
   for (int j = 0; j < field.ny; ++j) ys_[j] = static_cast<float>(field.y0 + j * field.dy - origin.y());
+  // Inverse cell sizes on the float vertices (the exact cell test divides by them), and the
+  // float-frame heights: the float of (z − origin.z), NaN for nodata, as Embree's vertices.
+  inv_w_.resize(static_cast<std::size_t>(ncx_));
+  inv_h_.resize(static_cast<std::size_t>(ncy_));
+  for (int i = 0; i < ncx_; ++i) inv_w_[i] = 1.0 / (xs_[i + 1] - xs_[i]);
+  for (int j = 0; j < ncy_; ++j) inv_h_[j] = 1.0 / (ys_[j + 1] - ys_[j]);
+  zf_.resize(field.z.size());
+  for (std::size_t k = 0; k < field.z.size(); ++k) {
+    const float z = field.z[k];
+    zf_[k] = std::isnan(z) ? z : static_cast<float>(static_cast<double>(z) - oz_);
+  }
 
   // Level 1 straight from the vertices: block (bi, bj) holds cells 2bi..2bi+1 × 2bj..2bj+1. A
   // cell counts only when its four corners are valid (nodata cells are holes, as in the scene).
@@ -40,27 +51,49 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
       slot = std::max(slot, m);
       zmax_ = std::max(zmax_, static_cast<double>(m));
     }
-  level_.push_back(std::move(l1));
+  std::vector<std::vector<float>> level;  // level[L − 1]: max over blocks of 2^L × 2^L cells
+  level.push_back(std::move(l1));
   level_w_.push_back(w);
   while (w > 1 || h > 1) {
     const int w2 = (w + 1) / 2, h2 = (h + 1) / 2;
-    const std::vector<float>& lo = level_.back();
+    const std::vector<float>& lo = level.back();
     std::vector<float> up(static_cast<std::size_t>(w2) * h2, kNoSurface);
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
         float& slot = up[static_cast<std::size_t>(j / 2) * w2 + i / 2];
         slot = std::max(slot, lo[static_cast<std::size_t>(j) * w + i]);
       }
-    level_.push_back(std::move(up));
+    level.push_back(std::move(up));
     level_w_.push_back(w2);
     w = w2, h = h2;
+  }
+  // Each level dilated by its 3 × 3 block neighbourhood: from any point of block b the segment
+  // may run on for at least one block's width in any direction under that one bound.
+  for (std::size_t l = 0; l < level.size(); ++l) {
+    const int lw = level_w_[l], lh = static_cast<int>(level[l].size()) / lw;
+    const std::vector<float>& lo = level[l];
+    std::vector<float> rows(lo.size(), kNoSurface), dil(lo.size(), kNoSurface);
+    for (int j = 0; j < lh; ++j)
+      for (int i = 0; i < lw; ++i) {
+        float m = lo[static_cast<std::size_t>(j) * lw + i];
+        if (i > 0) m = std::max(m, lo[static_cast<std::size_t>(j) * lw + i - 1]);
+        if (i + 1 < lw) m = std::max(m, lo[static_cast<std::size_t>(j) * lw + i + 1]);
+        rows[static_cast<std::size_t>(j) * lw + i] = m;
+      }
+    for (int j = 0; j < lh; ++j)
+      for (int i = 0; i < lw; ++i) {
+        float m = rows[static_cast<std::size_t>(j) * lw + i];
+        if (j > 0) m = std::max(m, rows[static_cast<std::size_t>(j - 1) * lw + i]);
+        if (j + 1 < lh) m = std::max(m, rows[static_cast<std::size_t>(j + 1) * lw + i]);
+        dil[static_cast<std::size_t>(j) * lw + i] = m;
+      }
+    dilated_.push_back(std::move(dil));
   }
 }
 
 // Embree's vertex z: the float of (z − origin.z); NaN for nodata.
 [[gnu::always_inline]] inline double HeightFieldOccluder::vz(int i, int j) const {
-  const float z = field_->z[static_cast<std::size_t>(j) * field_->nx + i];
-  return std::isnan(z) ? static_cast<double>(z) : static_cast<double>(static_cast<float>(static_cast<double>(z) - oz_));
+  return static_cast<double>(zf_[static_cast<std::size_t>(j) * static_cast<std::size_t>(ncx_ + 1) + static_cast<std::size_t>(i)]);
 }
 
 // The cell column holding x: the spacing guesses, the float vertex table decides.
@@ -78,18 +111,41 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
   return j;
 }
 
-// The DDA. Over one cell the surface under the segment is linear on each side of the cell's
-// diagonal, and so is the segment: their height difference is piecewise linear in t with a
-// break only where the segment crosses the diagonal, so its least value over the cell is at
-// the entry, the exit or that crossing. That is exact for the two triangles, with no epsilon.
-// kMin = false: does the difference reach `margin_m` (pyramid skips, early exit)?
-// kMin = true: the least difference over the whole segment (every cell, no pyramid).
-template <bool kMin>
-double HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
-  // Clip to the grid's rectangle (slabs); outside it there is no surface.
-  const double xlo = xs_.front(), xhi = xs_.back(), ylo = ys_.front(), yhi = ys_.back();
-  const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0), sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
-  const double inv_x = sx != 0 ? 1.0 / d.x() : 0.0, inv_y = sy != 0 ? 1.0 / d.y() : 0.0;
+// The least and greatest height of the segment over the surface of cell (i, j) for t ∈ [t, te]
+// (the segment's z is oz + t·dz): over one cell the surface under the segment is linear on each
+// side of the cell's diagonal, and so is the segment, so the difference is piecewise linear
+// with a break only where the segment crosses the diagonal: its extremes are at the entry, the
+// exit or that crossing. Exact for the two triangles, with no epsilon. False for a nodata cell.
+[[gnu::always_inline]] inline bool HeightFieldOccluder::cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d,
+                                                                  double oz, double dz, double t, double te, double& lo,
+                                                                  double& hi) const {
+  const double z00 = z[0], z10 = z[1], z11 = z[2], z01 = z[3];
+  if (std::isnan(z00) || std::isnan(z10) || std::isnan(z11) || std::isnan(z01)) return false;
+  const double x0 = xs_[i], y0 = ys_[j];
+  const double isx = inv_w_[i], isy = inv_h_[j];
+  // Height of the segment over the surface at parameter t (Scene's add_cell split).
+  auto gap = [&](double tt) {
+    const double s = (o.x() + tt * d.x() - x0) * isx, u = (o.y() + tt * d.y() - y0) * isy;
+    const double zs = s + u <= 1.0 ? z00 + s * (z10 - z00) + u * (z01 - z00)
+                                   : z11 + (1.0 - s) * (z01 - z11) + (1.0 - u) * (z10 - z11);
+    return oz + tt * dz - zs;
+  };
+  const double ga = gap(t), gb = gap(te);
+  lo = std::min(ga, gb), hi = std::max(ga, gb);
+  const double da = (o.x() + t * d.x() - x0) * isx + (o.y() + t * d.y() - y0) * isy - 1.0;
+  const double db = (o.x() + te * d.x() - x0) * isx + (o.y() + te * d.y() - y0) * isy - 1.0;
+  if ((da < 0.0) != (db < 0.0)) {
+    const double gc = gap(t + (te - t) * (da / (da - db)));
+    lo = std::min(lo, gc), hi = std::max(hi, gc);
+  }
+  return true;
+}
+
+// Clips t ∈ [t0, t1] of the segment to the grid's rectangle (slabs; outside it there is no
+// surface); false when nothing is left. Also gives the direction's signs and inverses.
+bool HeightFieldOccluder::clip(const Vec3& o, const Vec3& d, double& t0, double& t1, Steps& st) const {
+  st.sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0), st.sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
+  st.inv_x = st.sx != 0 ? 1.0 / d.x() : 0.0, st.inv_y = st.sy != 0 ? 1.0 / d.y() : 0.0;
   auto slab = [&](double oc, int sc, double inv, double lo, double hi) {
     if (sc == 0) {
       if (oc < lo || oc > hi) t1 = -1.0, t0 = 1.0;  // parallel and outside: empty
@@ -99,165 +155,139 @@ double HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta), t1 = std::min(t1, tb);
   };
-  slab(o.x(), sx, inv_x, xlo, xhi);
-  slab(o.y(), sy, inv_y, ylo, yhi);
-  const double none = kMin ? kInfD : 0.0;
-  if (!(t0 <= t1)) return none;
-  const double oz = o.z() - margin_m, dz = d.z();
-  auto seg_z = [&](double t) { return oz + t * dz; };
-  if (!kMin && std::min(seg_z(t0), seg_z(t1)) > zmax_) return 0.0;
+  slab(o.x(), st.sx, st.inv_x, xs_.front(), xs_.back());
+  slab(o.y(), st.sy, st.inv_y, ys_.front(), ys_.back());
+  return t0 <= t1;
+}
 
+// Every cell the segment crosses, in order (a 2D DDA), with its least height over each.
+double HeightFieldOccluder::min_clearance(const Vec3& o, const Vec3& d, double t0, double t1) const {
+  Steps st;
+  if (!clip(o, d, t0, t1, st)) return kInfD;
+  const int sx = st.sx, sy = st.sy;
   int i = locate_x(o.x() + t0 * d.x()), j = locate_y(o.y() + t0 * d.y());
-  const int lmax = kMin ? 0 : static_cast<int>(level_.size());
-  int level = 0;
   double t = t0, least = kInfD;
   for (;;) {
-    // The level-L block holding cell (i, j): its cells and where the segment leaves it.
-    const int bi = i >> level, bj = j >> level;
-    const int ci0 = bi << level, ci1 = std::min((bi + 1) << level, ncx_) - 1;
-    const int cj0 = bj << level, cj1 = std::min((bj + 1) << level, ncy_) - 1;
-    const double tx = sx > 0 ? (xs_[ci1 + 1] - o.x()) * inv_x : (sx < 0 ? (xs_[ci0] - o.x()) * inv_x : kInfD);
-    const double ty = sy > 0 ? (ys_[cj1 + 1] - o.y()) * inv_y : (sy < 0 ? (ys_[cj0] - o.y()) * inv_y : kInfD);
+    const double tx = sx > 0 ? (xs_[i + 1] - o.x()) * st.inv_x : (sx < 0 ? (xs_[i] - o.x()) * st.inv_x : kInfD);
+    const double ty = sy > 0 ? (ys_[j + 1] - o.y()) * st.inv_y : (sy < 0 ? (ys_[j] - o.y()) * st.inv_y : kInfD);
     const double te = std::max(t, std::min(std::min(tx, ty), t1));
-    if (level > 0) {
-      const float m = level_[level - 1][static_cast<std::size_t>(bj) * level_w_[level - 1] + bi];
-      if (!(std::min(seg_z(t), seg_z(te)) > m)) {  // may touch something in the block: look closer
+    double lo, hi;
+    if (cell_gaps(i, j, {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)}, o, d, o.z(), d.z(), t, te, lo, hi))
+      least = std::min(least, lo);
+    if (te >= t1) break;
+    if (tx <= ty) {
+      i += sx;
+      if (i < 0 || i >= ncx_) break;
+    } else {
+      j += sy;
+      if (j < 0 || j >= ncy_) break;
+    }
+    t = te;
+  }
+  return least;
+}
+
+// Occlusion: does the segment meet the surface raised by `margin_m`? The walk skips by the
+// dilated levels: if the segment stays above the bound of the 3 × 3 neighbourhood of the level-L
+// block holding its current point until it leaves that neighbourhood, nothing there can touch
+// it, and it has moved on by at least one cell (one block of level L, less the part of its own
+// cell behind it). The next try is one level coarser (a rising ray clears ever more), a failed
+// try one finer; where even level 1 fails, the current cell is tested exactly and the walk steps
+// into the next cell. Cells are located on the float vertex table, so that a point within float
+// rounding of a cell line may be placed in the cell behind: the neighbourhood still holds the
+// whole step, and the step still ends at least one cell ahead.
+bool HeightFieldOccluder::hits(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
+  Steps st;
+  if (!clip(o, d, t0, t1, st)) return false;
+  const int sx = st.sx, sy = st.sy;
+  const double inv_x = st.inv_x, inv_y = st.inv_y;
+  const double oz = o.z() - margin_m, dz = d.z();
+  auto seg_z = [&](double t) { return oz + t * dz; };
+  const double z_end = seg_z(t1);
+  if (std::min(seg_z(t0), z_end) > zmax_) return false;
+
+  const int top = static_cast<int>(dilated_.size());
+  int i = locate_x(o.x() + t0 * d.x()), j = locate_y(o.y() + t0 * d.y());
+  int level = 1;
+  double t = t0;
+  for (;;) {
+    // Skips from the current point, coarsest first that holds.
+    bool skipped = false;
+    while (level >= 1) {
+      const int bi = i >> level, bj = j >> level;
+      const float m = dilated_[level - 1][static_cast<std::size_t>(bj) * level_w_[level - 1] + bi];
+      const double zt = seg_z(t);
+      if (!(zt > m)) {
         --level;
         continue;
       }
-    } else {
-      const double z00 = vz(i, j), z10 = vz(i + 1, j), z11 = vz(i + 1, j + 1), z01 = vz(i, j + 1);
-      // Wholly above or wholly under the cell's four corners: no crossing here (and no division).
-      const double zs_t = seg_z(t), zs_e = seg_z(te);
-      const double seg_lo = std::min(zs_t, zs_e), seg_hi = std::max(zs_t, zs_e);
-      const bool apart = !kMin && (seg_lo > std::max(std::max(z00, z10), std::max(z11, z01)) ||
-                                   seg_hi < std::min(std::min(z00, z10), std::min(z11, z01)));
-      if (!apart && !(std::isnan(z00) || std::isnan(z10) || std::isnan(z11) || std::isnan(z01))) {
-        const double x0 = xs_[i], y0 = ys_[j];
-        const double isx = 1.0 / (xs_[i + 1] - x0), isy = 1.0 / (ys_[j + 1] - y0);
-        // Height of the segment over the surface at parameter t (Scene's add_cell split).
-        auto gap = [&](double tt) {
-          const double s = (o.x() + tt * d.x() - x0) * isx, u = (o.y() + tt * d.y() - y0) * isy;
-          const double zs = s + u <= 1.0 ? z00 + s * (z10 - z00) + u * (z01 - z00)
-                                         : z11 + (1.0 - s) * (z01 - z11) + (1.0 - u) * (z10 - z11);
-          return seg_z(tt) - zs;
-        };
-        const double ga = gap(t), gb = gap(te);
-        double lo = std::min(ga, gb), hi = std::max(ga, gb);
-        const double da = (o.x() + t * d.x() - x0) * isx + (o.y() + t * d.y() - y0) * isy - 1.0;
-        const double db = (o.x() + te * d.x() - x0) * isx + (o.y() + te * d.y() - y0) * isy - 1.0;
-        if ((da < 0.0) != (db < 0.0)) {
-          const double gc = gap(t + (te - t) * (da / (da - db)));
-          lo = std::min(lo, gc), hi = std::max(hi, gc);
-        }
-        if constexpr (kMin) {
-          least = std::min(least, lo);
-        } else {
-          // The continuous piecewise-linear gap has a zero in the cell exactly when its
-          // breakpoint values straddle 0: the segment crosses (or touches) a triangle. A segment
-          // wholly under the surface crosses nothing, as for Embree.
-          if (lo <= 0.0 && hi >= 0.0) return 1.0;
-        }
+      const int vx = sx > 0 ? std::min((bi + 2) << level, ncx_) : std::max((bi - 1) << level, 0);
+      const int vy = sy > 0 ? std::min((bj + 2) << level, ncy_) : std::max((bj - 1) << level, 0);
+      const double tx = sx != 0 ? (xs_[vx] - o.x()) * inv_x : kInfD;
+      const double ty = sy != 0 ? (ys_[vy] - o.y()) * inv_y : kInfD;
+      const double te = std::min(std::min(tx, ty), t1);
+      if (!(seg_z(te) > m)) {
+        --level;
+        continue;
       }
+      if (te >= t1) return false;
+      t = te;
+      i = locate_x(o.x() + t * d.x()), j = locate_y(o.y() + t * d.y());
+      if (std::min(seg_z(t), z_end) > zmax_) return false;  // above everything from here on
+      if (level < top) ++level;
+      skipped = true;
+      break;
     }
-    // Past the block: into the neighbour across the side the segment leaves by.
-    if (te >= t1) break;
+    if (skipped) continue;
+    // Level 0: cell (i, j) exactly, from t to where the segment leaves it.
+    const double tx = sx > 0 ? (xs_[i + 1] - o.x()) * inv_x : (sx < 0 ? (xs_[i] - o.x()) * inv_x : kInfD);
+    const double ty = sy > 0 ? (ys_[j + 1] - o.y()) * inv_y : (sy < 0 ? (ys_[j] - o.y()) * inv_y : kInfD);
+    const double te = std::max(t, std::min(std::min(tx, ty), t1));
+    const double z00 = vz(i, j), z10 = vz(i + 1, j), z11 = vz(i + 1, j + 1), z01 = vz(i, j + 1);
+    // Wholly above or wholly under the cell's four corners: no crossing here (and no division).
+    const double zs_t = seg_z(t), zs_e = seg_z(te);
+    const double seg_lo = std::min(zs_t, zs_e), seg_hi = std::max(zs_t, zs_e);
+    const bool apart = seg_lo > std::max(std::max(z00, z10), std::max(z11, z01)) ||
+                       seg_hi < std::min(std::min(z00, z10), std::min(z11, z01));
+    double lo, hi;
+    // A zero of the continuous piecewise-linear gap: the segment crosses or touches a triangle.
+    // A segment wholly under the surface crosses nothing, as for Embree.
+    if (!apart && cell_gaps(i, j, {z00, z10, z11, z01}, o, d, oz, dz, t, te, lo, hi) && lo <= 0.0 && hi >= 0.0) return true;
+    if (te >= t1) return false;
+    // Into the neighbour across the side the segment leaves by; the other index stays (a
+    // relocation there could undo the step at a corner).
     if (tx <= ty) {
-      i = sx > 0 ? ci1 + 1 : ci0 - 1;
-      if (i < 0 || i >= ncx_) break;
-      j = std::clamp(locate_y(o.y() + te * d.y()), cj0, cj1);
+      i += sx;
+      if (i < 0 || i >= ncx_) return false;
     } else {
-      j = sy > 0 ? cj1 + 1 : cj0 - 1;
-      if (j < 0 || j >= ncy_) break;
-      i = std::clamp(locate_x(o.x() + te * d.x()), ci0, ci1);
+      j += sy;
+      if (j < 0 || j >= ncy_) return false;
     }
     t = te;
-    if (!kMin && seg_z(std::min(t, t1)) > zmax_ && seg_z(t1) > zmax_) break;  // above everything from here on
-    if (level < lmax) ++level;  // optimistic: try the coarser block next
+    if (std::min(seg_z(t), z_end) > zmax_) return false;
+    level = 1;
   }
-  return kMin ? least + margin_m : 0.0;
 }
 
 bool HeightFieldOccluder::occluded(const Vec3& org, const Vec3& dir, double t0, double t1, double margin_m) const {
-  return walk<false>(org, dir, t0, t1, margin_m) != 0.0;
+  return hits(org, dir, t0, t1, margin_m);
 }
 
-double HeightFieldOccluder::min_clearance(const Vec3& org, const Vec3& dir, double t0, double t1) const {
-  return walk<true>(org, dir, t0, t1, 0.0);
-}
-
-namespace {
-// Packet pieces: the bundle's parameter range is halved from the top, [1/2, 1], [1/4, 1/2], …,
-// down to [0, 2^-kPieceLevels]; the rest of each ray is walked one by one.
-constexpr int kPieceLevels = 5;
-}  // namespace
 
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
-  // The 16 rays of a packet leave neighbouring samples for one camera: their upper parts run
-  // side by side high over the terrain. One test per piece of the bundle (its XY box against the
-  // pyramid's block maxima under that box, its lowest end against them) clears that piece for all
-  // 16 rays at once; each ray then walks only the part below the lowest cleared piece.
-  // An upper bound of the surface over the XY box: the maxima of the (at most 2 × 2) blocks of
-  // the finest level whose blocks cover the box's cells, with one cell of slack on each side
-  // (cells are found from the spacing, not the float vertex table).
-  auto box_max = [&](double xl, double xh, double yl, double yh) -> double {
-    const int i0 = std::clamp(static_cast<int>(std::floor((xl - xs_[0]) * inv_dx_)) - 1, 0, ncx_ - 1);
-    const int i1 = std::clamp(static_cast<int>(std::floor((xh - xs_[0]) * inv_dx_)) + 1, 0, ncx_ - 1);
-    const int j0 = std::clamp(static_cast<int>(std::floor((yl - ys_[0]) * inv_dy_)) - 1, 0, ncy_ - 1);
-    const int j1 = std::clamp(static_cast<int>(std::floor((yh - ys_[0]) * inv_dy_)) + 1, 0, ncy_ - 1);
-    const int top = static_cast<int>(level_.size());
-    int l = 1;
-    while (l < top && ((i1 >> l) - (i0 >> l) > 1 || (j1 >> l) - (j0 >> l) > 1)) ++l;
-    const std::vector<float>& lv = level_[l - 1];
-    const std::size_t w = static_cast<std::size_t>(level_w_[l - 1]);
-    const std::size_t a = static_cast<std::size_t>(i0 >> l), b = static_cast<std::size_t>(i1 >> l);
-    const std::size_t c = static_cast<std::size_t>(j0 >> l) * w, d = static_cast<std::size_t>(j1 >> l) * w;
-    return std::max(std::max(lv[c + a], lv[c + b]), std::max(lv[d + a], lv[d + b]));
-  };
-  // Lane k at s ∈ [0, 1] is a + s·b (t = tnear + s·(tfar − tnear)); invalid lanes repeat a
-  // valid one so that the box loops below have no branch and vectorise.
-  int first = -1;
-  for (int k = 0; k < 16 && first < 0; ++k)
-    if (mask.valid[k] != 0) first = k;
-  if (first < 0) return;
-  alignas(64) float ax[16], ay[16], az[16], bx[16], by[16], bz[16];
-  for (int k = 0; k < 16; ++k) {
-    const int m = mask.valid[k] != 0 ? k : first;
-    const float span = p.tfar[m] - p.tnear[m];
-    ax[k] = p.org_x[m] + p.tnear[m] * p.dir_x[m], bx[k] = span * p.dir_x[m];
-    ay[k] = p.org_y[m] + p.tnear[m] * p.dir_y[m], by[k] = span * p.dir_y[m];
-    az[k] = p.org_z[m] + p.tnear[m] * p.dir_z[m], bz[k] = span * p.dir_z[m];
-  }
-  // Float rounding of these boxes (≈ 1e-7 of a few km) is covered by box_max's cell of slack in
-  // XY and by 1 cm in z; the slack only makes the test more cautious.
-  constexpr float kZSlackM = 0.01f;
-  double s_end = 1.0;  // every lane is clear over s ∈ [s_end, 1]
-  for (int piece = 0; piece < kPieceLevels; ++piece) {
-    const float sa = static_cast<float>(s_end * 0.5), sb = static_cast<float>(s_end);
-    float xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY, zl = INFINITY;
-    for (int k = 0; k < 16; ++k) {
-      const float x0 = ax[k] + sa * bx[k], x1 = ax[k] + sb * bx[k];
-      const float y0 = ay[k] + sa * by[k], y1 = ay[k] + sb * by[k];
-      const float z0 = az[k] + sa * bz[k], z1 = az[k] + sb * bz[k];
-      xl = std::min(xl, std::min(x0, x1)), xh = std::max(xh, std::max(x0, x1));
-      yl = std::min(yl, std::min(y0, y1)), yh = std::max(yh, std::max(y0, y1));
-      zl = std::min(zl, std::min(z0, z1));
-    }
-    if (!(static_cast<double>(zl) - kZSlackM > box_max(xl, xh, yl, yh))) break;
-    s_end = sa;
-  }
+  // Ray by ray: a test of the whole bundle's upper part against the pyramid (one box per piece
+  // of the 16 rays) cost more than it saved once each walk skips by the dilated levels
+  // (measured with bench --dem: 0.058 vs 0.061 ms per camera).
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
-    const double t1 = p.tnear[k] + s_end * (static_cast<double>(p.tfar[k]) - p.tnear[k]);
-    if (walk<false>(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], t1,
-                    0.0) != 0.0)
+    if (hits(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], p.tfar[k], 0.0))
       p.tfar[k] = -std::numeric_limits<float>::infinity();
   }
 }
 
 std::size_t HeightFieldOccluder::memory_bytes() const {
-  std::size_t n = (xs_.size() + ys_.size()) * sizeof(double);
-  for (const auto& l : level_) n += l.size() * sizeof(float);
+  std::size_t n = (xs_.size() + ys_.size() + inv_w_.size() + inv_h_.size()) * sizeof(double) + zf_.size() * sizeof(float);
+  for (const auto& l : dilated_) n += l.size() * sizeof(float);
   return n;
 }
 

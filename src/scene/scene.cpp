@@ -1,4 +1,5 @@
 // The only file that includes Embree (STYLE.md: dependencies behind walls).
+#include "vantage/scene/height_field_occluder.hpp"
 #include "vantage/scene/scene.hpp"
 
 #include <embree3/rtcore.h>

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 
 #include "vantage/core/rng.hpp"
@@ -121,6 +122,63 @@ Tally random_segments(const geometry::HeightField& f, std::uint64_t seed, int pa
   return t;
 }
 
+// Segments that start exactly over a vertex or a cell edge, 1 cm above the surface, and run
+// along a grid line, through cell corners on a diagonal, or off at a random angle, up into the
+// air or down into the ground: where the walk must step from cell to cell without losing or
+// repeating one (a relocation at a corner once sent it back and forth between two cells for
+// ever). Embree is no reference here: without its robust mode it may miss a crossing that lies
+// exactly on an edge of its grid. The reference is the exhaustive walk over every cell crossed
+// (min_clearance, no pyramid): a segment that starts above the surface meets it exactly when
+// its least clearance is <= 0. Embree's misses are counted.
+struct GridLineTally {
+  int rays = 0, occluded = 0, differ_not_grazing = 0, embree_differs = 0;
+};
+
+GridLineTally grid_line_segments(const geometry::HeightField& f, std::uint64_t seed, int packets) {
+  scene::Scene s;
+  s.add_height_field(f);
+  s.commit();
+  const scene::HeightFieldOccluder* hf = s.height_field_occluder();
+  if (!hf) return {};
+  const Vec3 o = s.origin();
+  Rng rng(seed);
+  GridLineTally t;
+  const int dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+  for (int n = 0; n < packets; ++n) {
+    scene::RayPacket16 p;
+    for (int k = 0; k < 16; ++k) {
+      const int i = 1 + static_cast<int>(rng.uniform(0, 1) * (f.nx - 2)), j = 1 + static_cast<int>(rng.uniform(0, 1) * (f.ny - 2));
+      const double half = (k % 3 == 1) ? 0.5 : 0.0;  // a third of them start mid-edge
+      const double x = f.x0 + (i + half) * f.dx, y = f.y0 + j * f.dy;
+      const auto top = s.top_surface(x, y);
+      const double z0 = (top ? top->position.z() : 1200.0) + 0.01;
+      const int* dv = dirs[(n + k) % 8];
+      const double run = (1 + static_cast<int>(rng.uniform(0, 1) * 12)) * f.dx;
+      Vec3 to(x + dv[0] * run, y + dv[1] * run, z0 + rng.uniform(-30.0, 120.0));
+      if (k == 15) to = Vec3(x + rng.uniform(-20, 20), y + rng.uniform(-20, 20), z0 + 80.0);
+      set_lane(p, k, Vec3(x, y, z0) - o, to - o);
+    }
+    scene::PacketMask16 mask;
+    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
+    scene::RayPacket16 e = p, h = p;
+    s.occluded16(mask, e, false);
+    hf->occluded16(mask, h);
+    for (int k = 0; k < 16; ++k) {
+      const double c = hf->min_clearance(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]),
+                                         p.tnear[k], p.tfar[k]);
+      const bool walk = h.tfar[k] == -std::numeric_limits<float>::infinity();
+      const bool embree = e.tfar[k] == -std::numeric_limits<float>::infinity();
+      ++t.rays;
+      t.occluded += walk;
+      t.embree_differs += walk != embree;
+      if (std::abs(c) < kGrazingM || walk == (c <= 0.0)) continue;
+      ++t.differ_not_grazing;
+      ADD_FAILURE() << "lane " << k << " walk " << walk << " least clearance " << c;
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST(HeightFieldOccluder, AgreesWithEmbreeOnSharpRelief) {
@@ -188,4 +246,14 @@ TEST(HeightFieldOccluder, OnlyPureDemScenesHaveOne) {
   two.add_height_field(field_of(4, 4, 1.0, 10.0, 0.0));
   two.commit();
   EXPECT_EQ(two.height_field_occluder(), nullptr);
+}
+
+TEST(HeightFieldOccluder, ExactFromVerticesAlongGridLinesAndDiagonals) {
+  const GridLineTally t = grid_line_segments(sharp_field(5), 29, 300);
+  EXPECT_EQ(t.rays, 4800);
+  EXPECT_EQ(t.differ_not_grazing, 0);
+  EXPECT_GT(t.occluded, 500);
+  EXPECT_LT(t.occluded, 4300);
+  std::printf("%d of %d segments meet the surface; Embree (not robust) differs on %d of them\n", t.occluded, t.rays,
+              t.embree_differs);
 }

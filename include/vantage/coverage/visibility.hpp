@@ -32,8 +32,8 @@ struct VisibilityOptions {
   /// 3. on a pure-DEM scene, trace occlusion with the exact height-field walk
   /// (scene::HeightFieldOccluder: the same triangles as Embree's grid) instead of Embree.
   /// Results differ only on rays grazing the surface (< 1 mm; none in the tests and benchmarks).
-  /// Off by default: measured slower than Embree on this machine (README, bench --dem).
-  bool height_field_walk = false;
+  /// On by default: faster than Embree on terrain (README, bench --dem); off forces Embree.
+  bool height_field_walk = true;
   /// Throws a usage error naming the option that is out of range.
   void validate() const;
 };

@@ -2,10 +2,11 @@
 /// Exact line of sight over one DEM without a BVH: a segment is walked cell by cell over the
 /// grid (a 2D DDA) and tested against the very triangles Embree's grid geometry intersects
 /// (the same float-frame vertices, each cell split along its (i+1, j)–(i, j+1) diagonal, see
-/// Scene::add_height_field). A pyramid of block maxima (blocks of 2^L × 2^L cells) skips runs of
-/// cells the segment passes above, and the walk stops once the rest of the segment is above the
-/// DEM's highest vertex. Rays from a terrain sample up to a camera leave the terrain's height
-/// range after a few cells, which is why this beats a general BVH on height fields.
+/// Scene::add_height_field). A pyramid of block maxima (blocks of 2^L × 2^L cells, each dilated
+/// by its 3 × 3 neighbourhood) skips runs of cells the segment passes above, at least one cell
+/// per skip, and the walk stops once the rest of the segment is above the DEM's highest vertex.
+/// Rays from a terrain sample up to a camera leave the terrain's height range after a few
+/// cells, which is why this beats a general BVH on height fields.
 #include <cstddef>
 #include <vector>
 
@@ -20,8 +21,8 @@ class HeightFieldOccluder {
   /// Builds the max pyramid of `field` in the float frame of `origin` (Scene::origin()): vertex
   /// (i, j) is at float(x0 + i·dx − origin.x), float(y0 + j·dy − origin.y),
   /// float(z(i, j) − origin.z), as Embree stores it. Nodata cells (any NaN corner) have no
-  /// surface. `field` is referenced, not copied: it must outlive the occluder. O(cells) time,
-  /// about 1/3 of a float per cell of memory. Throws vantage::Error when the field has fewer
+  /// surface. The float-frame heights are copied (the walk reads them, not `field`). O(cells)
+  /// time; memory about 1 1/3 floats per cell (the heights and the dilated pyramid). Throws vantage::Error when the field has fewer
   /// than 2 × 2 samples.
   HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin);
 
@@ -42,24 +43,31 @@ class HeightFieldOccluder {
   /// for diagnostics (grazing rays), not for the hot path.
   double min_clearance(const Vec3& org, const Vec3& dir, double t0, double t1) const;
 
-  /// Bytes of the pyramid and the vertex coordinate tables.
+  /// Bytes of the heights, the pyramid and the vertex coordinate tables.
   std::size_t memory_bytes() const;
 
  private:
-  template <bool kMin>
-  double walk(const Vec3& org, const Vec3& dir, double t0, double t1, double margin_m) const;
+  bool hits(const Vec3& org, const Vec3& dir, double t0, double t1, double margin_m) const;
+  bool cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d, double oz, double dz, double t, double te,
+                 double& lo, double& hi) const;
+  struct Steps {
+    int sx = 0, sy = 0;             // signs of dir.x, dir.y
+    double inv_x = 0, inv_y = 0;    // their inverses (0 when the sign is 0)
+  };
+  bool clip(const Vec3& o, const Vec3& d, double& t0, double& t1, Steps& st) const;
   int locate_x(double x) const;
   int locate_y(double y) const;
   double vz(int i, int j) const;
 
-  const geometry::HeightField* field_;
   double oz_ = 0.0;                        // origin.z: float-frame z = float(z − oz_)
   int ncx_ = 0, ncy_ = 0;                  // cells
   double inv_dx_ = 1.0, inv_dy_ = 1.0;
   std::vector<double> xs_, ys_;            // float-frame vertex coordinates (float values)
+  std::vector<double> inv_w_, inv_h_;      // 1 / cell width, height on those vertices
+  std::vector<float> zf_;                  // float-frame vertex heights, NaN for nodata
   double zmax_ = 0.0;                      // highest valid vertex, float frame
-  std::vector<std::vector<float>> level_;  // level_[L − 1]: max over blocks of 2^L × 2^L cells
-  std::vector<int> level_w_;               // blocks per row of level L (index L − 1)
+  std::vector<int> level_w_;               // blocks per row of level L (index L − 1); L = 1: 2 × 2 cells
+  std::vector<std::vector<float>> dilated_;  // dilated_[L − 1]: max over the 3 × 3 blocks of level L around each
 };
 
 }  // namespace vantage::scene

@@ -11,10 +11,11 @@
 #include "vantage/core/types.hpp"
 #include "vantage/geometry/height_field.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
-#include "vantage/scene/height_field_occluder.hpp"
 #include "vantage/scene/ray_packet.hpp"
 
 namespace vantage::scene {
+
+class HeightFieldOccluder;  // scene/height_field_occluder.hpp: only its users pay for the header
 
 struct Hit {
   Vec3 position;   ///< input coordinates
