@@ -148,6 +148,11 @@ bool time_budget_spent() {
 
 bool time_budget_stopped() { return g_stopped.load(); }
 
+bool time_budget_exceeded() {
+  const long long d = g_hard_deadline_ns.load(std::memory_order_relaxed);
+  return d != 0 && now_ns() >= d;
+}
+
 void check_time_budget(const char* what) {
   const long long d = g_hard_deadline_ns.load(std::memory_order_relaxed);
   if (d == 0 || now_ns() < d) return;

@@ -103,9 +103,20 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
   // Each row's queries start a new packet of 16 (the row padded with copies of its last cell):
   // the scene traces 16 rays at a time, and a band must ask exactly the packets the whole
   // raster asks, or a tie between two triangles could resolve differently.
+  // Sized first: growing these by push_back copied them over and over (a 36M-cell raster spent
+  // more time in those copies and their page faults than in the surface queries).
+  std::size_t queries = 0;
+  for (int j = 0; j < t.ny; ++j) {
+    std::size_t row = 0;
+    for (int i = 0; i < t.nx; ++i) row += t.cell_state[static_cast<std::size_t>(j) * t.nx + i] != CellState::kOutside;
+    queries += (row + 15) / 16 * 16;
+  }
+  check_time_budget("building the sample raster");
   std::vector<double> cx, cy;
   std::vector<std::int32_t> cell_of;  // -1: padding
+  cx.reserve(queries), cy.reserve(queries), cell_of.reserve(queries);
   for (int j = 0; j < t.ny; ++j) {
+    if ((j & 63) == 0) check_time_budget("building the sample raster");
     for (int i = 0; i < t.nx; ++i) {
       const std::size_t c = static_cast<std::size_t>(j) * t.nx + i;
       if (t.cell_state[c] == CellState::kOutside) continue;
@@ -124,7 +135,13 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
   std::vector<double> z(n);
   std::vector<float> nx(n), ny(n), nz(n);
   scene.top_surface_many(n, cx.data(), cy.data(), z.data(), nx.data(), ny.data(), nz.data());
+  check_time_budget("building the sample raster");
   const float cell_area = static_cast<float>(t.resolution_m * t.resolution_m);
+  std::size_t found = 0;
+  for (std::size_t k = 0; k < n; ++k) found += cell_of[k] >= 0 && !std::isnan(z[k]);
+  for (auto* v : {&t.x, &t.y, &t.z}) v->reserve(found);
+  for (auto* v : {&t.nx_, &t.ny_, &t.nz_, &t.area_m2}) v->reserve(found);
+  t.cell.reserve(found);
   for (std::size_t k = 0; k < n; ++k) {
     if (cell_of[k] < 0 || std::isnan(z[k])) continue;
     const auto c = static_cast<std::size_t>(cell_of[k]);

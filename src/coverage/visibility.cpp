@@ -255,6 +255,8 @@ struct VisibilityKernel::Impl {
     nbly = (nby + kBlockBuckets - 1) / kBlockBuckets;
 
     // Counting sort of samples into buckets; within a bucket samples keep raster order.
+    // --max-seconds: a clock read before each pass over the samples (seconds on 36M samples).
+    check_time_budget("indexing the samples");
     const std::size_t nb = static_cast<std::size_t>(nbx) * nby;
     std::vector<std::uint32_t> bucket_of(n), bucket_count(nb, 0);
     for (std::size_t s = 0; s < n; ++s) {
@@ -276,6 +278,7 @@ struct VisibilityKernel::Impl {
     qz.assign(slots, 1), area.assign(slots, 0), slot_valid.assign(slots, 0), id.assign(slots, kNoSample);
     std::vector<std::uint32_t> fill(nb);
     for (std::size_t b = 0; b < nb; ++b) fill[b] = bucket_group[b] * 16;
+    check_time_budget("indexing the samples");
     bucket_zmin.assign(nb, kInf);
     bucket_zmax.assign(nb, -kInf);
     zmin = kInf;

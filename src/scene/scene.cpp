@@ -11,6 +11,7 @@
 
 #include "closest_point.hpp"
 #include "device_errors.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 
@@ -306,9 +307,14 @@ void Scene::commit() {
   im.split_fields();
   for (std::size_t g = 0; g < im.meshes.size(); ++g) im.attach_mesh(g);
   for (std::size_t f = 0; f < im.fields.size(); ++f) im.attach_grid(f);
+  // --max-seconds: Embree asks this between steps of the BVH build; false cancels the build.
+  rtcSetSceneProgressMonitorFunction(im.scene, [](void*, double) { return !time_budget_exceeded(); }, nullptr);
+  check_time_budget("building the scene");
   rtcCommitScene(im.scene);
-  if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE)
+  if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE) {
+    check_time_budget("building the scene");  // cancelled by the monitor: the usual message
     throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
+  }
   if (pure_dem) im.occluder = std::make_unique<HeightFieldOccluder>(im.fields.front(), im.origin);
   im.committed = true;
 }
@@ -400,6 +406,7 @@ void Scene::top_surface_many(std::size_t n, const double* x, const double* y, do
   const float top = static_cast<float>(im.bounds.max.z() + 1.0 - im.origin.z());
   constexpr std::size_t kChunk = 4096;
   parallel_for(n, kChunk, [&](std::size_t begin, std::size_t end) {
+    check_time_budget("finding the surface under the samples");  // a clock read per 4096 queries
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // parallel vertical rays in raster order

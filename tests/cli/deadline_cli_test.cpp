@@ -82,6 +82,18 @@ TEST(DeadlineCli, AuditKernelStopsBetweenCameras) {
   expect_stopped(t, "the visibility kernel did not finish", b.dir + "/out");
 }
 
+// Before any camera: building a 16M-cell sample raster (its rows, the surface queries, the
+// kernel's index) took 36 s on a 0.3 s budget before these stages read the clock too.
+TEST(DeadlineCli, AuditStopsWhileBuildingItsSampleRaster) {
+  const auto b = big_audit("deadline_raster");
+  std::ofstream(b.dir + "/one.csv") << "x,y,z\n500,500,40\n";
+  const auto t = timed("audit -q --mesh " + b.mesh + " --waypoints " + b.dir + "/one.csv --resolution 0.25 --max-seconds 0.3 --out " +
+                           b.dir + "/out",
+                       b.dir);
+  expect_stopped(t, "did not finish", b.dir + "/out");
+  EXPECT_EQ(t.run.err.find("the visibility kernel"), std::string::npos) << t.run.err;  // stopped before it
+}
+
 TEST(DeadlineCli, TiledAuditStopsBetweenTiles) {
   const auto b = big_audit("deadline_tiled");
   const auto t = timed("audit -q --mesh " + b.mesh + " --waypoints " + b.waypoints +

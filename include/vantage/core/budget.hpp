@@ -57,5 +57,8 @@ bool time_budget_stopped();
 /// the run is past its deadline (the budget, or the finishing time granted above). One clock
 /// read: call it between cameras, tiles or rows, not per ray.
 void check_time_budget(const char* what);
+/// True once the run is past that deadline (what check_time_budget would throw on), for work
+/// that can only be cancelled by a callback (Embree's BVH build) and must not throw there.
+bool time_budget_exceeded();
 
 }  // namespace vantage
