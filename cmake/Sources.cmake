@@ -187,6 +187,7 @@ set(VANTAGE_TEST_SOURCES
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
   tests/core/sort_ids_test.cpp
+  tests/core/exact_sum_test.cpp
   tests/core/isolated_test.cpp
   tests/io/mesh_hostile_test.cpp
   tests/io/zip_budget_test.cpp

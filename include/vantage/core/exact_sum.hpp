@@ -23,7 +23,16 @@ class ExactSum {
       ++non_finite_;
       return;
     }
-    v_ += static_cast<Int>(std::nearbyint(std::ldexp(x, kFractionBits)));
+    // x·2⁴⁰ is exact (a power of two; |x| < 2⁹⁸³ here, as the range allows). Rounded to the
+    // nearest integer, ties to even, as std::nearbyint in the default rounding mode: below 2⁵²
+    // by adding and taking away ±2⁵² (the sum's last bit is then the unit: no library call),
+    // from 2⁵² on y is an integer already. Then through int64 when it fits (one instruction,
+    // not a 128-bit conversion call). Bit-identical to nearbyint(ldexp(x, 40)) (tested), several
+    // times faster: the kernel adds one term per 16-ray packet.
+    const double y = x * 0x1p40;
+    const double m = std::copysign(0x1p52, y);
+    const double r = std::fabs(y) < 0x1p52 ? (y + m) - m : y;
+    v_ += std::fabs(r) < 0x1p62 ? static_cast<Int>(static_cast<std::int64_t>(r)) : static_cast<Int>(r);
   }
   ExactSum& operator+=(double x) {
     add(x);
