@@ -339,8 +339,10 @@ struct VisibilityKernel::Impl {
     const float reach = cone_reach(cz, zlo);
     if (!(reach >= 0) || ddy > reach) return false;
     const float half = std::sqrt(std::max(0.0f, reach * reach - ddy * ddy));
-    i0 = std::max(i0, static_cast<int>(std::floor((cx - half - bx0) / bsize)) - 1);
-    i1 = std::min(i1, static_cast<int>(std::floor((cx + half - bx0) / bsize)) + 1);
+    // Clamped as floats first: a very wide cone's span must not overflow the int conversion.
+    const float lo = std::floor((cx - half - bx0) / bsize) - 1.0f, hi = std::floor((cx + half - bx0) / bsize) + 1.0f;
+    i0 = std::max(i0, static_cast<int>(std::clamp(lo, static_cast<float>(i0), static_cast<float>(i1) + 1.0f)));
+    i1 = std::min(i1, static_cast<int>(std::clamp(hi, static_cast<float>(i0) - 1.0f, static_cast<float>(i1))));
     return i0 <= i1;
   }
 
