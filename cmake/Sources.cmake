@@ -208,6 +208,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/path_clearance_test.cpp
   tests/camera/frustum_test.cpp
   tests/coverage/cone_culling_test.cpp
+  tests/coverage/gsd_statistics_test.cpp
   tests/coverage/visibility_test.cpp
   tests/coverage/height_field_visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp

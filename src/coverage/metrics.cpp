@@ -71,11 +71,18 @@ std::vector<Hole> find_holes(const Target& t, const std::vector<std::uint32_t>& 
 
 void set_gsd_statistics(std::vector<float>& gsd, CoverageMetrics& m) {
   if (gsd.empty()) return;
-  std::sort(gsd.begin(), gsd.end());
-  m.gsd_min_cm = gsd.front();
-  m.gsd_max_cm = gsd.back();
-  m.gsd_median_cm = gsd[gsd.size() / 2];
-  m.gsd_p95_cm = gsd[std::min(gsd.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * gsd.size())) - 1)];
+  // Order statistics by selection, not a full sort: the same elements as gsd[k] of the sorted
+  // vector (a 36M-sample audit spent 3 s sorting). The p95 selection runs on the part above
+  // the median, which the first one leaves there.
+  const auto [lo, hi] = std::minmax_element(gsd.begin(), gsd.end());
+  m.gsd_min_cm = *lo;
+  m.gsd_max_cm = *hi;
+  const std::size_t med = gsd.size() / 2;
+  const std::size_t p95 = std::min(gsd.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * gsd.size())) - 1);
+  std::nth_element(gsd.begin(), gsd.begin() + static_cast<std::ptrdiff_t>(med), gsd.end());
+  m.gsd_median_cm = gsd[med];
+  if (p95 > med) std::nth_element(gsd.begin() + static_cast<std::ptrdiff_t>(med) + 1, gsd.begin() + static_cast<std::ptrdiff_t>(p95), gsd.end());
+  m.gsd_p95_cm = gsd[p95];
   ExactSum sum;
   for (float g : gsd) sum += g;
   m.gsd_mean_cm = sum.value() / static_cast<double>(gsd.size());

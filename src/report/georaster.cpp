@@ -53,15 +53,24 @@ std::size_t cell_of(const coverage::Target& t, int col, int row) {
 
 namespace {
 
+// Creation options of every GeoTIFF written here: tiled, deflate at its fastest level (at the
+// default level 6 compressing took 13 s of a 72 s audit of 36 M samples; the count and GSD
+// bands, mostly runs of equal values, compress well at any level). The caller frees the list.
+char** compressed_tiled() {
+  char** opts = nullptr;
+  opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+  opts = CSLSetNameValue(opts, "ZLEVEL", "1");
+  opts = CSLSetNameValue(opts, "TILED", "YES");
+  return opts;
+}
+
 // One Float32 GeoTIFF of the raster with these bands (each nx·ny, north-up rows), nodata kNoData.
 void write_float_bands(const std::string& path, const coverage::Target& t, const GeoFrame& frame,
                        const std::vector<std::vector<float>>& bands, const std::vector<std::string>& names) {
   io::write_path_atomically(path, [&](const std::string& tmp) {
     GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
     if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
-    char** opts = nullptr;
-    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-    opts = CSLSetNameValue(opts, "TILED", "YES");
+    char** opts = compressed_tiled();
     // GDAL's GeoTIFF driver has one sample type for all bands, so counts (exact integers) are
     // Float32 like the other bands rather than UInt16.
     std::unique_ptr<GDALDataset> ds(drv->Create(tmp.c_str(), t.nx, t.ny, int(bands.size()), GDT_Float32, opts));
@@ -115,9 +124,7 @@ CoverageGeoTiffWriter::CoverageGeoTiffWriter(const std::string& path, const cove
   t.x0 = f.x0, t.y0 = f.y0, t.resolution_m = f.resolution_m, t.nx = f.nx, t.ny = f.ny;
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
   if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
-  char** opts = nullptr;
-  opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-  opts = CSLSetNameValue(opts, "TILED", "YES");
+  char** opts = compressed_tiled();
   // Beyond 4 GB a classic TIFF cannot address its blocks.
   opts = CSLSetNameValue(opts, "BIGTIFF", "IF_SAFER");
   // GDAL keeps written blocks in its cache (by default 5 % of RAM): a raster written by bands

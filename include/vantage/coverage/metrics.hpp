@@ -32,8 +32,8 @@ struct CoverageMetrics {
 /// O(samples). Holes only for raster targets.
 CoverageMetrics compute_metrics(const Target& target, const CoverageResult& result, std::size_t max_holes = 10);
 
-/// Sets the gsd_* fields of `m` from the best GSD of every seen sample (sorts `gsd`).
-/// O(n log n); nothing when `gsd` is empty.
+/// Sets the gsd_* fields of `m` from the best GSD of every seen sample (reorders `gsd`).
+/// O(n); nothing when `gsd` is empty.
 void set_gsd_statistics(std::vector<float>& gsd, CoverageMetrics& m);
 
 /// All uncovered connected regions of a raster target, largest first, with per-cell labels
