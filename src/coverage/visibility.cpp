@@ -170,7 +170,7 @@ struct VisibilityKernel::Impl {
   std::vector<float> bucket_zmax;  // the frustum's bucket test needs the bucket's height span
   // Lowest sample of each block (kBlockBuckets² buckets): the cone's reach over a block, so that
   // a camera visits only the blocks and bucket rows its cone can reach on this terrain, not the
-  // square its reach over the target's lowest point would give (on a mountain, 40× more).
+  // square its reach over the target's lowest point would give (on Rainier, 20× more buckets).
   std::vector<float> block_zmin;
   // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding.
   std::vector<float> px, py, pz, qx, qy, qz;  // q = normal
@@ -495,10 +495,9 @@ struct VisibilityKernel::Impl {
         if constexpr (kFrustum) {
           if (bucket_outside_frustum(shot, b, xlo, xhi, ylo, yhi)) continue;
         } else {
-          const float hb = cz - bucket_zmin[b];
-          if (!(hb > 0)) continue;
+          const float reach = cone_reach(cz, bucket_zmin[b]);
+          if (!(reach >= 0)) continue;
           const float ddx = cx < xlo ? xlo - cx : (cx > xhi ? cx - xhi : 0.0f);
-          const float reach = std::min(hb * tan_half, max_reach);
           if (ddx * ddx + ddy * ddy > reach * reach) continue;
         }
         if constexpr (requires { sink.keep_bucket(std::uint32_t{0}, 0.0f); }) {

@@ -196,7 +196,7 @@ double HeightFieldOccluder::min_clearance(const Vec3& o, const Vec3& d, double t
 // into the next cell. Cells are located on the float vertex table, so that a point within float
 // rounding of a cell line may be placed in the cell behind: the neighbourhood still holds the
 // whole step, and the step still ends at least one cell ahead.
-bool HeightFieldOccluder::hits(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
+bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
   Steps st;
   if (!clip(o, d, t0, t1, st)) return false;
   const int sx = st.sx, sy = st.sy;
@@ -269,18 +269,13 @@ bool HeightFieldOccluder::hits(const Vec3& o, const Vec3& d, double t0, double t
   }
 }
 
-bool HeightFieldOccluder::occluded(const Vec3& org, const Vec3& dir, double t0, double t1, double margin_m) const {
-  return hits(org, dir, t0, t1, margin_m);
-}
-
-
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
   // Ray by ray: a test of the whole bundle's upper part against the pyramid (one box per piece
   // of the 16 rays) cost more than it saved once each walk skips by the dilated levels
   // (measured with bench --dem: 0.058 vs 0.061 ms per camera).
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
-    if (hits(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], p.tfar[k], 0.0))
+    if (occluded(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], p.tfar[k], 0.0))
       p.tfar[k] = -std::numeric_limits<float>::infinity();
   }
 }

@@ -1,5 +1,4 @@
 // The only file that includes Embree (STYLE.md: dependencies behind walls).
-#include "vantage/scene/height_field_occluder.hpp"
 #include "vantage/scene/scene.hpp"
 
 #include <embree3/rtcore.h>
@@ -14,6 +13,7 @@
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
+#include "vantage/scene/height_field_occluder.hpp"
 
 namespace vantage::scene {
 

@@ -27,8 +27,8 @@ class ExactSum {
     // nearest integer, ties to even, as std::nearbyint in the default rounding mode: below 2⁵²
     // by adding and taking away ±2⁵² (the sum's last bit is then the unit: no library call),
     // from 2⁵² on y is an integer already. Then through int64 when it fits (one instruction,
-    // not a 128-bit conversion call). Bit-identical to nearbyint(ldexp(x, 40)) (tested), several
-    // times faster: the kernel adds one term per 16-ray packet.
+    // not a 128-bit conversion call). Bit-identical to nearbyint(ldexp(x, 40)) (tested); the
+    // kernel adds one term per 16-ray packet, where those calls showed in its profile.
     const double y = x * 0x1p40;
     const double m = std::copysign(0x1p52, y);
     const double r = std::fabs(y) < 0x1p52 ? (y + m) - m : y;

@@ -47,7 +47,6 @@ class HeightFieldOccluder {
   std::size_t memory_bytes() const;
 
  private:
-  bool hits(const Vec3& org, const Vec3& dir, double t0, double t1, double margin_m) const;
   bool cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d, double oz, double dz, double t, double te,
                  double& lo, double& hi) const;
   struct Steps {
