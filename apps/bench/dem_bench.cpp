@@ -84,6 +84,7 @@ struct Agreement {
 // result differs between the two kernels.
 struct RayAgreement {
   std::uint64_t rays = 0, differ = 0, grazing = 0, differ_grazing = 0, differ_not_grazing = 0, samples_differ = 0;
+  std::uint64_t skips = 0, cells = 0, exact_tests = 0;  // the walk's steps, summed over the rays
 };
 constexpr double kGrazingM = 1e-3;
 
@@ -187,6 +188,11 @@ void compare_rays(const scene::Scene& scene, const coverage::RecordedRays& rec, 
       ++f.rays.rays;
       const double c = hf->min_clearance(Vec3(r.org_x[k], r.org_y[k], r.org_z[k]), Vec3(r.dir_x[k], r.dir_y[k], r.dir_z[k]),
                                          r.tnear[k], r.tfar[k]);
+      const auto steps = hf->walk_steps(Vec3(r.org_x[k], r.org_y[k], r.org_z[k]), Vec3(r.dir_x[k], r.dir_y[k], r.dir_z[k]),
+                                        r.tnear[k], r.tfar[k]);
+      f.rays.skips += static_cast<std::uint64_t>(steps.skips);
+      f.rays.cells += static_cast<std::uint64_t>(steps.cells);
+      f.rays.exact_tests += static_cast<std::uint64_t>(steps.exact_tests);
       const bool grazing = std::abs(c) < kGrazingM;
       f.rays.grazing += grazing;
       if ((e.tfar[k] == kHit) == (h.tfar[k] == kHit)) continue;
@@ -332,6 +338,9 @@ nlohmann::ordered_json to_json(const DemFigures& f, int repeats) {
                     {"rays_differ_grazing", f.rays.differ_grazing},
                     {"rays_differ_not_grazing", f.rays.differ_not_grazing},
                     {"samples_differ", f.rays.samples_differ},
+                    {"walk_skips_per_ray", share(f.rays.skips, f.rays.rays)},
+                    {"walk_cells_per_ray", share(f.rays.cells, f.rays.rays)},
+                    {"walk_exact_tests_per_ray", share(f.rays.exact_tests, f.rays.rays)},
                     {"gdal_cells", f.ag.cells},
                     {"gdal_cells_agree", share(f.ag.agree, f.ag.cells)}};
   j["gdal_agreement"] = share(f.ag.agree, f.ag.cells);
@@ -363,6 +372,8 @@ void print_human(const DemFigures& f) {
               static_cast<unsigned long long>(f.rays.differ), static_cast<unsigned long long>(f.rays.rays),
               static_cast<unsigned long long>(f.rays.differ_grazing), static_cast<unsigned long long>(f.rays.differ_not_grazing),
               static_cast<unsigned long long>(f.rays.grazing), static_cast<unsigned long long>(f.rays.samples_differ));
+  std::printf("           the walk per ray: %.2f pyramid skips, %.2f cells one by one, %.2f exact triangle tests\n",
+              share(f.rays.skips, f.rays.rays), share(f.rays.cells, f.rays.rays), share(f.rays.exact_tests, f.rays.rays));
   std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
               1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_s / f.kernel_s, max_threads());
   std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",

@@ -831,6 +831,9 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   r.best_gsd_cm.assign(ns, kInf);
   r.first_camera.assign(ns, kNoCamera);
   for (std::size_t k = 0; k < n; ++k) {
+    // A slot no camera saw keeps the defaults just assigned: most of a large target, and the
+    // sample writes below are scattered (slots run bucket by bucket, samples row by row).
+    if (count[k] == 0) continue;
     const std::uint32_t s = im.id[k];
     if (s == Impl::kNoSample) continue;
     r.count[s] = count[k];

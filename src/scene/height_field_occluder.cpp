@@ -38,41 +38,68 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
   }
 
   // Level 1 straight from the vertices: block (bi, bj) holds cells 2bi..2bi+1 × 2bj..2bj+1. A
-  // cell counts only when its four corners are valid (nodata cells are holes, as in the scene).
+  // cell counts only when its four corners are valid (nodata cells are holes, as in the scene):
+  // for the heights a hole is no surface (−inf), for the slopes it is unbounded (+inf), since
+  // a segment may pass under the surface through a hole and the slope bound says nothing there.
   zmax_ = -kInfD;
-  int w = (ncx_ + 1) / 2, h = (ncy_ + 1) / 2;
-  std::vector<float> l1(static_cast<std::size_t>(w) * h, kNoSurface);
+  const int w = (ncx_ + 1) / 2, h = (ncy_ + 1) / 2;
+  std::vector<float> hl1(static_cast<std::size_t>(w) * h, kNoSurface), gl1(hl1.size(), 0.0f);
   for (int j = 0; j < ncy_; ++j)
     for (int i = 0; i < ncx_; ++i) {
       const double a = vz(i, j), b = vz(i + 1, j), c = vz(i + 1, j + 1), d = vz(i, j + 1);
-      if (std::isnan(a) || std::isnan(b) || std::isnan(c) || std::isnan(d)) continue;
+      const std::size_t slot = static_cast<std::size_t>(j / 2) * w + i / 2;
+      if (std::isnan(a) || std::isnan(b) || std::isnan(c) || std::isnan(d)) {
+        gl1[slot] = std::numeric_limits<float>::infinity();
+        continue;
+      }
       const float m = static_cast<float>(std::max(std::max(a, b), std::max(c, d)));
-      float& slot = l1[static_cast<std::size_t>(j / 2) * w + i / 2];
-      slot = std::max(slot, m);
+      hl1[slot] = std::max(hl1[slot], m);
+      gl1[slot] = std::max(gl1[slot], cell_slope(i, j, a, b, c, d));
       zmax_ = std::max(zmax_, static_cast<double>(m));
     }
+  dilated_ = dilated_pyramid(std::move(hl1), w, h, level_w_);
+  std::vector<int> same_widths;
+  slope_ = dilated_pyramid(std::move(gl1), w, h, same_widths);
+}
+
+// An upper bound of the steepest gradient |∇z| of cell (i, j)'s two triangles (corners a = (i, j),
+// b = (i+1, j), c = (i+1, j+1), d = (i, j+1), float frame), rounded up to a float with a relative
+// margin far above the rounding of the double arithmetic that uses it.
+float HeightFieldOccluder::cell_slope(int i, int j, double a, double b, double c, double d) const {
+  const double iw = inv_w_[i], ih = inv_h_[j];
+  auto norm = [](double gx, double gy) { return std::sqrt(gx * gx + gy * gy); };
+  const double lower = norm((b - a) * iw, (d - a) * ih);  // s + u <= 1: z = a + s(b − a) + u(d − a)
+  const double upper = norm((c - d) * iw, (c - b) * ih);  // s + u > 1: z = c + (1 − s)(d − c) + (1 − u)(b − c)
+  const float g = static_cast<float>(std::max(lower, upper) * (1.0 + 1e-6));
+  return std::nextafter(g, std::numeric_limits<float>::infinity());
+}
+
+// The max pyramid over level 1 (w × h blocks of 2 × 2 cells) up to one block, each level then
+// dilated by its 3 × 3 block neighbourhood: from any point of block b the segment may run on
+// for at least one block's width in any direction under that one bound. `widths` gets the
+// blocks per row of each level.
+std::vector<std::vector<float>> HeightFieldOccluder::dilated_pyramid(std::vector<float> l1, int w, int h, std::vector<int>& widths) {
   std::vector<std::vector<float>> level;  // level[L − 1]: max over blocks of 2^L × 2^L cells
   level.push_back(std::move(l1));
-  level_w_.push_back(w);
+  widths.assign(1, w);
   while (w > 1 || h > 1) {
     const int w2 = (w + 1) / 2, h2 = (h + 1) / 2;
     const std::vector<float>& lo = level.back();
-    std::vector<float> up(static_cast<std::size_t>(w2) * h2, kNoSurface);
+    std::vector<float> up(static_cast<std::size_t>(w2) * h2, -std::numeric_limits<float>::infinity());
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
         float& slot = up[static_cast<std::size_t>(j / 2) * w2 + i / 2];
         slot = std::max(slot, lo[static_cast<std::size_t>(j) * w + i]);
       }
     level.push_back(std::move(up));
-    level_w_.push_back(w2);
+    widths.push_back(w2);
     w = w2, h = h2;
   }
-  // Each level dilated by its 3 × 3 block neighbourhood: from any point of block b the segment
-  // may run on for at least one block's width in any direction under that one bound.
+  std::vector<std::vector<float>> out;
   for (std::size_t l = 0; l < level.size(); ++l) {
-    const int lw = level_w_[l], lh = static_cast<int>(level[l].size()) / lw;
+    const int lw = widths[l], lh = static_cast<int>(level[l].size()) / lw;
     const std::vector<float>& lo = level[l];
-    std::vector<float> rows(lo.size(), kNoSurface), dil(lo.size(), kNoSurface);
+    std::vector<float> rows(lo.size()), dil(lo.size());
     for (int j = 0; j < lh; ++j)
       for (int i = 0; i < lw; ++i) {
         float m = lo[static_cast<std::size_t>(j) * lw + i];
@@ -87,8 +114,9 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
         if (j + 1 < lh) m = std::max(m, rows[static_cast<std::size_t>(j + 1) * lw + i]);
         dil[static_cast<std::size_t>(j) * lw + i] = m;
       }
-    dilated_.push_back(std::move(dil));
+    out.push_back(std::move(dil));
   }
+  return out;
 }
 
 // Embree's vertex z: the float of (z − origin.z); NaN for nodata.
@@ -111,31 +139,34 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
   return j;
 }
 
-// The least and greatest height of the segment over the surface of cell (i, j) for t ∈ [t, te]
-// (the segment's z is oz + t·dz): over one cell the surface under the segment is linear on each
+// Height of the segment (z = oz + t·dz) over the surface of cell (i, j) at parameter t, on the
+// triangle of Scene's add_cell split that holds the point.
+[[gnu::always_inline]] inline double HeightFieldOccluder::gap_at(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d,
+                                                                 double oz, double dz, double t) const {
+  const double s = (o.x() + t * d.x() - xs_[i]) * inv_w_[i], u = (o.y() + t * d.y() - ys_[j]) * inv_h_[j];
+  const double zs = s + u <= 1.0 ? z[0] + s * (z[1] - z[0]) + u * (z[3] - z[0])
+                                 : z[2] + (1.0 - s) * (z[3] - z[2]) + (1.0 - u) * (z[1] - z[2]);
+  return oz + t * dz - zs;
+}
+
+// The least and greatest height of the segment over the surface of cell (i, j) for t ∈ [t, te],
+// and the height at te (`ge`): over one cell the surface under the segment is linear on each
 // side of the cell's diagonal, and so is the segment, so the difference is piecewise linear
 // with a break only where the segment crosses the diagonal: its extremes are at the entry, the
 // exit or that crossing. Exact for the two triangles, with no epsilon. False for a nodata cell.
+// z holds the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1).
 [[gnu::always_inline]] inline bool HeightFieldOccluder::cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d,
                                                                   double oz, double dz, double t, double te, double& lo,
-                                                                  double& hi) const {
-  const double z00 = z[0], z10 = z[1], z11 = z[2], z01 = z[3];
-  if (std::isnan(z00) || std::isnan(z10) || std::isnan(z11) || std::isnan(z01)) return false;
+                                                                  double& hi, double& ge) const {
+  if (std::isnan(z[0]) || std::isnan(z[1]) || std::isnan(z[2]) || std::isnan(z[3])) return false;
   const double x0 = xs_[i], y0 = ys_[j];
   const double isx = inv_w_[i], isy = inv_h_[j];
-  // Height of the segment over the surface at parameter t (Scene's add_cell split).
-  auto gap = [&](double tt) {
-    const double s = (o.x() + tt * d.x() - x0) * isx, u = (o.y() + tt * d.y() - y0) * isy;
-    const double zs = s + u <= 1.0 ? z00 + s * (z10 - z00) + u * (z01 - z00)
-                                   : z11 + (1.0 - s) * (z01 - z11) + (1.0 - u) * (z10 - z11);
-    return oz + tt * dz - zs;
-  };
-  const double ga = gap(t), gb = gap(te);
-  lo = std::min(ga, gb), hi = std::max(ga, gb);
+  const double ga = gap_at(i, j, z, o, d, oz, dz, t), gb = gap_at(i, j, z, o, d, oz, dz, te);
+  lo = std::min(ga, gb), hi = std::max(ga, gb), ge = gb;
   const double da = (o.x() + t * d.x() - x0) * isx + (o.y() + t * d.y() - y0) * isy - 1.0;
   const double db = (o.x() + te * d.x() - x0) * isx + (o.y() + te * d.y() - y0) * isy - 1.0;
   if ((da < 0.0) != (db < 0.0)) {
-    const double gc = gap(t + (te - t) * (da / (da - db)));
+    const double gc = gap_at(i, j, z, o, d, oz, dz, t + (te - t) * (da / (da - db)));
     lo = std::min(lo, gc), hi = std::max(hi, gc);
   }
   return true;
@@ -171,8 +202,8 @@ double HeightFieldOccluder::min_clearance(const Vec3& o, const Vec3& d, double t
     const double tx = sx > 0 ? (xs_[i + 1] - o.x()) * st.inv_x : (sx < 0 ? (xs_[i] - o.x()) * st.inv_x : kInfD);
     const double ty = sy > 0 ? (ys_[j + 1] - o.y()) * st.inv_y : (sy < 0 ? (ys_[j] - o.y()) * st.inv_y : kInfD);
     const double te = std::max(t, std::min(std::min(tx, ty), t1));
-    double lo, hi;
-    if (cell_gaps(i, j, {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)}, o, d, o.z(), d.z(), t, te, lo, hi))
+    double lo, hi, ge;
+    if (cell_gaps(i, j, {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)}, o, d, o.z(), d.z(), t, te, lo, hi, ge))
       least = std::min(least, lo);
     if (te >= t1) break;
     if (tx <= ty) {
@@ -188,15 +219,26 @@ double HeightFieldOccluder::min_clearance(const Vec3& o, const Vec3& d, double t
 }
 
 // Occlusion: does the segment meet the surface raised by `margin_m`? The walk skips by the
-// dilated levels: if the segment stays above the bound of the 3 × 3 neighbourhood of the level-L
-// block holding its current point until it leaves that neighbourhood, nothing there can touch
-// it, and it has moved on by at least one cell (one block of level L, less the part of its own
-// cell behind it). The next try is one level coarser (a rising ray clears ever more), a failed
-// try one finer; where even level 1 fails, the current cell is tested exactly and the walk steps
-// into the next cell. Cells are located on the float vertex table, so that a point within float
-// rounding of a cell line may be placed in the cell behind: the neighbourhood still holds the
-// whole step, and the step still ends at least one cell ahead.
-bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
+// dilated levels. A skip from the current point to where the segment leaves the 3 × 3
+// neighbourhood of its level-L block is safe when either
+// - the segment stays above that neighbourhood's highest vertex at both ends of the step, or
+// - the segment is known to be above the surface at the current point (`above`) and rises
+//   faster than the steepest triangle of the neighbourhood falls or climbs: along the step the
+//   surface under it changes by at most that slope per metre, the segment by more, so the gap
+//   between them only grows (a Lipschitz bound; rays from the ground up to a camera inside a
+//   cone round the vertical rise faster than almost any terrain, and skip at once).
+// Either way nothing there can touch it, and it has moved on by at least one cell (one block of
+// level L, less the part of its own cell behind it). The next try is one level coarser (a
+// rising ray clears ever more), a failed try one finer; where even level 1 fails, the current
+// cell is tested exactly and the walk steps into the next cell. Cells are located on the float
+// vertex table, so that a point within float rounding of a cell line may be placed in the cell
+// behind: the neighbourhood still holds the whole step, and the step still ends at least one
+// cell ahead. `above` needs a gap of more than 1 µm (far above the rounding of the gap, far
+// below anything the audit resolves); it is set by an exact evaluation at the start, by every
+// skip (each ends above the surface) and by each exact cell whose exit gap is clear.
+template <class Count>
+bool HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m, Count& count) const {
+  constexpr double kAboveM = 1e-6;
   Steps st;
   if (!clip(o, d, t0, t1, st)) return false;
   const int sx = st.sx, sy = st.sy;
@@ -205,19 +247,29 @@ bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, doub
   auto seg_z = [&](double t) { return oz + t * dz; };
   const double z_end = seg_z(t1);
   if (std::min(seg_z(t0), z_end) > zmax_) return false;
+  // Horizontal metres per unit of t (not std::hypot: a library call that cost more than the
+  // rest of a typical walk; no overflow at a DEM's scale, and the slope bounds carry a relative
+  // margin far above this rounding).
+  const double run = std::sqrt(d.x() * d.x() + d.y() * d.y());
 
   const int top = static_cast<int>(dilated_.size());
   int i = locate_x(o.x() + t0 * d.x()), j = locate_y(o.y() + t0 * d.y());
-  int level = 1;
+  bool above;
+  {
+    const double z[4] = {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)};
+    above = !std::isnan(z[0] + z[1] + z[2] + z[3]) && gap_at(i, j, z, o, d, oz, dz, t0) > kAboveM;
+  }
+  int level = top;
   double t = t0;
   for (;;) {
     // Skips from the current point, coarsest first that holds.
     bool skipped = false;
     while (level >= 1) {
       const int bi = i >> level, bj = j >> level;
-      const float m = dilated_[level - 1][static_cast<std::size_t>(bj) * level_w_[level - 1] + bi];
-      const double zt = seg_z(t);
-      if (!(zt > m)) {
+      const std::size_t b = static_cast<std::size_t>(bj) * level_w_[level - 1] + bi;
+      const float m = dilated_[level - 1][b];
+      const bool rises_clear = above && dz > static_cast<double>(slope_[level - 1][b]) * run;
+      if (!rises_clear && !(seg_z(t) > m)) {
         --level;
         continue;
       }
@@ -226,33 +278,44 @@ bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, doub
       const double tx = sx != 0 ? (xs_[vx] - o.x()) * inv_x : kInfD;
       const double ty = sy != 0 ? (ys_[vy] - o.y()) * inv_y : kInfD;
       const double te = std::min(std::min(tx, ty), t1);
-      if (!(seg_z(te) > m)) {
+      if (!rises_clear && !(seg_z(te) > m)) {
         --level;
         continue;
       }
+      count.skip(level);
       if (te >= t1) return false;
       t = te;
       i = locate_x(o.x() + t * d.x()), j = locate_y(o.y() + t * d.y());
       if (std::min(seg_z(t), z_end) > zmax_) return false;  // above everything from here on
+      above = rises_clear || seg_z(t) - m > kAboveM;
       if (level < top) ++level;
       skipped = true;
       break;
     }
     if (skipped) continue;
     // Level 0: cell (i, j) exactly, from t to where the segment leaves it.
+    count.cell();
     const double tx = sx > 0 ? (xs_[i + 1] - o.x()) * inv_x : (sx < 0 ? (xs_[i] - o.x()) * inv_x : kInfD);
     const double ty = sy > 0 ? (ys_[j + 1] - o.y()) * inv_y : (sy < 0 ? (ys_[j] - o.y()) * inv_y : kInfD);
     const double te = std::max(t, std::min(std::min(tx, ty), t1));
-    const double z00 = vz(i, j), z10 = vz(i + 1, j), z11 = vz(i + 1, j + 1), z01 = vz(i, j + 1);
+    const double z[4] = {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)};
     // Wholly above or wholly under the cell's four corners: no crossing here (and no division).
     const double zs_t = seg_z(t), zs_e = seg_z(te);
     const double seg_lo = std::min(zs_t, zs_e), seg_hi = std::max(zs_t, zs_e);
-    const bool apart = seg_lo > std::max(std::max(z00, z10), std::max(z11, z01)) ||
-                       seg_hi < std::min(std::min(z00, z10), std::min(z11, z01));
-    double lo, hi;
-    // A zero of the continuous piecewise-linear gap: the segment crosses or touches a triangle.
-    // A segment wholly under the surface crosses nothing, as for Embree.
-    if (!apart && cell_gaps(i, j, {z00, z10, z11, z01}, o, d, oz, dz, t, te, lo, hi) && lo <= 0.0 && hi >= 0.0) return true;
+    const double zc_hi = std::max(std::max(z[0], z[1]), std::max(z[2], z[3]));
+    if (seg_lo > zc_hi) {
+      above = zs_e - zc_hi > kAboveM;
+    } else if (seg_hi < std::min(std::min(z[0], z[1]), std::min(z[2], z[3]))) {
+      above = false;
+    } else {
+      // A zero of the continuous piecewise-linear gap: the segment crosses or touches a
+      // triangle. A segment wholly under the surface crosses nothing, as for Embree.
+      double lo, hi, ge;
+      const bool surface = cell_gaps(i, j, z, o, d, oz, dz, t, te, lo, hi, ge);
+      count.exact();
+      if (surface && lo <= 0.0 && hi >= 0.0) return true;
+      above = surface && ge > kAboveM;
+    }
     if (te >= t1) return false;
     // Into the neighbour across the side the segment leaves by; the other index stays (a
     // relocation there could undo the step at a corner).
@@ -269,12 +332,97 @@ bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, doub
   }
 }
 
+namespace {
+struct NoCount {
+  void skip(int) {}
+  void cell() {}
+  void exact() {}
+};
+}  // namespace
+
+bool HeightFieldOccluder::occluded(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m) const {
+  NoCount none;
+  return walk(o, d, t0, t1, margin_m, none);
+}
+
+HeightFieldOccluder::WalkSteps HeightFieldOccluder::walk_steps(const Vec3& o, const Vec3& d, double t0, double t1) const {
+  struct Counter {
+    WalkSteps s;
+    void skip(int) { ++s.skips; }
+    void cell() { ++s.cells; }
+    void exact() { ++s.exact_tests; }
+  } c;
+  c.s.occluded = walk(o, d, t0, t1, 0.0, c);
+  return c.s;
+}
+
+// The steepest triangle within the 3 × 3 neighbourhood of the smallest pyramid block whose
+// neighbourhood holds cells [i0, i1] × [j0, j1]: a bound of the slope under any segment that
+// stays inside that box.
+float HeightFieldOccluder::slope_bound(int i0, int i1, int j0, int j1) const {
+  const int top = static_cast<int>(slope_.size());
+  for (int level = 1; level <= top; ++level) {
+    const int a = i0 >> level, b = i1 >> level, c = j0 >> level, e = j1 >> level;
+    if (b - a > 2 || e - c > 2) continue;
+    const int w = level_w_[level - 1];
+    const int h = static_cast<int>(slope_[level - 1].size()) / w;
+    // The middle block: its neighbourhood spans one block either side of it.
+    const int bi = std::min(b - a == 2 ? a + 1 : a, w - 1), bj = std::min(e - c == 2 ? c + 1 : c, h - 1);
+    return slope_[level - 1][static_cast<std::size_t>(bj) * w + bi];
+  }
+  return slope_.back().front();
+}
+
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
-  // Ray by ray: a test of the whole bundle's upper part against the pyramid (one box per piece
-  // of the 16 rays) cost more than it saved once each walk skips by the dilated levels
-  // (measured with bench --dem: 0.058 vs 0.061 ms per camera).
+  // First the whole packet at once: a lane whose segment lies over the grid, starts above the
+  // surface and rises faster than the steepest triangle anywhere near the packet (one slope
+  // bound for the box of all 16 segments) cannot meet the surface, by the same Lipschitz
+  // argument as the walk's slope skips. Rays from a bucket of ground samples up to a camera in a
+  // cone round the vertical nearly all pass that test, which costs a fraction of a walk. The
+  // other lanes are walked one by one. (A test of the bundle's upper part against the height
+  // pyramid cost more than it saved; measured with bench --dem: 0.058 vs 0.061 ms per camera.)
+  constexpr double kAboveM = 1e-6;  // as the walk's
+  const double xlo = xs_.front(), xhi = xs_.back(), ylo = ys_.front(), yhi = ys_.back();
+  // Each lane reads the heights of its first cell, a cache miss on a large DEM: those lines
+  // are fetched for all lanes first, so that the misses overlap instead of following one another.
+  const std::size_t row = static_cast<std::size_t>(ncx_ + 1);
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
+    const double x = p.org_x[k] + static_cast<double>(p.tnear[k]) * p.dir_x[k];
+    const double y = p.org_y[k] + static_cast<double>(p.tnear[k]) * p.dir_y[k];
+    const int i = std::clamp(static_cast<int>((x - xlo) * inv_dx_), 0, ncx_ - 1);
+    const int j = std::clamp(static_cast<int>((y - ylo) * inv_dy_), 0, ncy_ - 1);
+    const float* z = zf_.data() + static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i);
+    __builtin_prefetch(z);
+    __builtin_prefetch(z + row);
+  }
+  int quick = 0;
+  int i0 = ncx_, i1 = -1, j0 = ncy_, j1 = -1;
+  double run[16];
+  for (int k = 0; k < 16; ++k) {
+    run[k] = -1.0;
+    if (mask.valid[k] == 0) continue;
+    const double t0 = p.tnear[k], t1 = p.tfar[k];
+    const double xa = p.org_x[k] + t0 * p.dir_x[k], ya = p.org_y[k] + t0 * p.dir_y[k];
+    const double xb = p.org_x[k] + t1 * p.dir_x[k], yb = p.org_y[k] + t1 * p.dir_y[k];
+    if (!(t0 <= t1 && xa >= xlo && xa <= xhi && xb >= xlo && xb <= xhi && ya >= ylo && ya <= yhi && yb >= ylo && yb <= yhi))
+      continue;
+    const int ia = locate_x(xa), ib = locate_x(xb), ja = locate_y(ya), jb = locate_y(yb);
+    const double z[4] = {vz(ia, ja), vz(ia + 1, ja), vz(ia + 1, ja + 1), vz(ia, ja + 1)};
+    if (std::isnan(z[0] + z[1] + z[2] + z[3])) continue;
+    const Vec3 o(p.org_x[k], p.org_y[k], p.org_z[k]), d(p.dir_x[k], p.dir_y[k], p.dir_z[k]);
+    if (!(gap_at(ia, ja, z, o, d, o.z(), d.z(), t0) > kAboveM)) continue;
+    run[k] = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    ++quick;
+    // The box of cells the segment may touch, one cell wider for points on a cell line.
+    i0 = std::min(i0, std::min(ia, ib) - 1), i1 = std::max(i1, std::max(ia, ib) + 1);
+    j0 = std::min(j0, std::min(ja, jb) - 1), j1 = std::max(j1, std::max(ja, jb) + 1);
+  }
+  const double slope = quick > 0 ? slope_bound(std::max(i0, 0), std::min(i1, ncx_ - 1), std::max(j0, 0), std::min(j1, ncy_ - 1))
+                                 : 0.0;
+  for (int k = 0; k < 16; ++k) {
+    if (mask.valid[k] == 0) continue;
+    if (run[k] >= 0.0 && static_cast<double>(p.dir_z[k]) > slope * run[k]) continue;
     if (occluded(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], p.tfar[k], 0.0))
       p.tfar[k] = -std::numeric_limits<float>::infinity();
   }
@@ -283,6 +431,7 @@ void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) c
 std::size_t HeightFieldOccluder::memory_bytes() const {
   std::size_t n = (xs_.size() + ys_.size() + inv_w_.size() + inv_h_.size()) * sizeof(double) + zf_.size() * sizeof(float);
   for (const auto& l : dilated_) n += l.size() * sizeof(float);
+  for (const auto& l : slope_) n += l.size() * sizeof(float);
   return n;
 }
 

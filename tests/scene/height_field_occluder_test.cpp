@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -256,4 +257,158 @@ TEST(HeightFieldOccluder, ExactFromVerticesAlongGridLinesAndDiagonals) {
   EXPECT_LT(t.occluded, 4300);
   std::printf("%d of %d segments meet the surface; Embree (not robust) differs on %d of them\n", t.occluded, t.rays,
               t.embree_differs);
+}
+
+namespace {
+
+// Smooth relief whose steepest triangle is known to be gentler than 1 (a 0.3 ramp and two
+// 5 m swells: |∇z| <= sqrt(0.614² + 0.393²) = 0.73 analytically, a little more on the facets),
+// optionally with a 40 m plateau whose sides are one cell wide (slope 20).
+geometry::HeightField smooth_field(bool plateau) {
+  auto f = field_of(121, 101, 2.0, 512000.0, 4100000.0);
+  const double kPi = 3.14159265358979;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      const double x = i * f.dx, y = j * f.dy;
+      double z = 800.0 + 0.3 * x + 5.0 * std::sin(2 * kPi * x / 100.0) + 5.0 * std::sin(2 * kPi * y / 80.0);
+      if (plateau && i >= 70 && i <= 80 && j >= 40 && j <= 55) z += 40.0;
+      f.z[static_cast<std::size_t>(j) * f.nx + i] = static_cast<float>(z);
+    }
+  return f;
+}
+
+// Segments from 1 cm above the surface at a random point, in a random direction, rising with a
+// slope (vertical over horizontal) drawn from [m_lo, m_hi].
+scene::RayPacket16 rising_packet(const scene::Scene& s, Rng& rng, double m_lo, double m_hi) {
+  const Aabb3 b = s.bounds();
+  const Vec3 o = s.origin();
+  scene::RayPacket16 p;
+  for (int k = 0; k < 16; ++k) {
+    const double x = rng.uniform(b.min.x() + 1, b.max.x() - 1), y = rng.uniform(b.min.y() + 1, b.max.y() - 1);
+    const auto top = s.top_surface(x, y);
+    const Vec3 from(x, y, (top ? top->position.z() : 0.0) + 0.01);
+    const double az = rng.uniform(0.0, 6.283185307), run = rng.uniform(2.0, 90.0), m = rng.uniform(m_lo, m_hi);
+    Vec3 to(x + run * std::cos(az), y + run * std::sin(az), from.z() + m * run);
+    to.x() = std::clamp(to.x(), b.min.x(), b.max.x()), to.y() = std::clamp(to.y(), b.min.y(), b.max.y());
+    set_lane(p, k, from - o, to - o);
+  }
+  return p;
+}
+
+}  // namespace
+
+// Rays steeper than every triangle, starting above the surface, cannot meet it: the walk must
+// see that from the slope pyramid in one skip, without stepping a single cell, and say so for
+// every one of them (so must Embree).
+TEST(HeightFieldOccluder, RaysSteeperThanTheTerrainSkipAtOnce) {
+  scene::Scene s;
+  s.add_height_field(smooth_field(false));
+  s.commit();
+  const auto* hf = s.height_field_occluder();
+  ASSERT_NE(hf, nullptr);
+  Rng rng(41);
+  int rays = 0;
+  for (int n = 0; n < 50; ++n) {
+    scene::RayPacket16 p = rising_packet(s, rng, 1.0, 4.0);
+    scene::PacketMask16 mask;
+    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
+    scene::RayPacket16 e = p, h = p;
+    s.occluded16(mask, e, false);
+    hf->occluded16(mask, h);
+    for (int k = 0; k < 16; ++k) {
+      const auto st = hf->walk_steps(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]),
+                                     p.tnear[k], p.tfar[k]);
+      ++rays;
+      EXPECT_FALSE(st.occluded);
+      EXPECT_EQ(st.skips, 1);
+      EXPECT_EQ(st.cells, 0);
+      EXPECT_NE(h.tfar[k], -std::numeric_limits<float>::infinity());
+      EXPECT_NE(e.tfar[k], -std::numeric_limits<float>::infinity());
+    }
+  }
+  EXPECT_EQ(rays, 800);
+}
+
+// Where the slope bound does not hold (rays gentler than the terrain, or a plateau's one-cell
+// cliffs nearby), the walk must fall back to stepping and still be exact: against the
+// exhaustive walk over every cell (no holes here, so a segment that starts above the surface
+// meets it exactly when its least clearance is <= 0) and against Embree, for the packet path
+// (the quick whole-packet test, then walks) and the walk on its own.
+TEST(HeightFieldOccluder, SlopeBoundsStayExactNearCliffsAndForGentleRays) {
+  scene::Scene s;
+  s.add_height_field(smooth_field(true));
+  s.commit();
+  const auto* hf = s.height_field_occluder();
+  ASSERT_NE(hf, nullptr);
+  Rng rng(43);
+  int rays = 0, occluded = 0, stepped = 0, at_once = 0, embree_differs = 0;
+  for (int n = 0; n < 300; ++n) {
+    scene::RayPacket16 p = rising_packet(s, rng, n % 3 == 0 ? -0.5 : 0.05, 3.0);
+    scene::PacketMask16 mask;
+    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
+    scene::RayPacket16 e = p, h = p;
+    s.occluded16(mask, e, false);
+    hf->occluded16(mask, h);
+    for (int k = 0; k < 16; ++k) {
+      const Vec3 org(p.org_x[k], p.org_y[k], p.org_z[k]), dir(p.dir_x[k], p.dir_y[k], p.dir_z[k]);
+      const double c = hf->min_clearance(org, dir, p.tnear[k], p.tfar[k]);
+      const auto st = hf->walk_steps(org, dir, p.tnear[k], p.tfar[k]);
+      const bool packet = h.tfar[k] == -std::numeric_limits<float>::infinity();
+      const bool embree = e.tfar[k] == -std::numeric_limits<float>::infinity();
+      ++rays;
+      occluded += packet;
+      (st.cells == 0 ? at_once : stepped) += 1;
+      EXPECT_EQ(packet, st.occluded) << "lane " << k;
+      if (std::abs(c) < kGrazingM) continue;
+      EXPECT_EQ(packet, c <= 0.0) << "lane " << k << " least clearance " << c;
+      embree_differs += packet != embree;
+    }
+  }
+  EXPECT_EQ(rays, 4800);
+  EXPECT_EQ(embree_differs, 0);
+  EXPECT_GT(occluded, 500);
+  EXPECT_LT(occluded, 4300);
+  EXPECT_GT(at_once, 500);  // both ways of the walk are exercised
+  EXPECT_GT(stepped, 500);
+}
+
+// A segment lifted off a valley floor along one flank's normal can start under the other,
+// steeper flank (by 1 cm · (k² − 1)/√(1 + k²) for flanks of slope k): the slope bound then
+// proves nothing, and the walk must find the crossing just ahead of the start. On gentle
+// flanks (k < 1) the same lift starts above both, and a ray steeper than k is clear.
+TEST(HeightFieldOccluder, AStartUnderTheSurfaceIsNotTakenForAbove) {
+  for (const double k : {2.0, 0.5}) {
+    auto f = field_of(41, 21, 1.0, 300000.0, 6000000.0);
+    const int ic = 20;  // the valley floor: vertex column 20
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) f.z[static_cast<std::size_t>(j) * f.nx + i] = static_cast<float>(100.0 + k * std::abs(i - ic));
+    scene::Scene s;
+    s.add_height_field(f);
+    s.commit();
+    const auto* hf = s.height_field_occluder();
+    ASSERT_NE(hf, nullptr);
+    const Vec3 o = s.origin();
+    const double n = std::sqrt(1.0 + k * k);
+    const Vec3 floor(f.x0 + ic, f.y0 + 10.3, 100.0);
+    const Vec3 start = floor + 0.01 * Vec3(k / n, 0.0, 1.0 / n);  // the west flank's normal
+    scene::RayPacket16 p;
+    for (int lane = 0; lane < 16; ++lane) {
+      const double sign = lane % 2 == 0 ? 1.0 : -1.0, run = 3.0 + lane;
+      set_lane(p, lane, start - o, start + Vec3(sign * run, 0.2 * lane, 1.25 * k * run) - o);
+    }
+    scene::PacketMask16 mask;
+    for (int lane = 0; lane < 16; ++lane) mask.valid[lane] = -1;
+    scene::RayPacket16 e = p, h = p;
+    s.occluded16(mask, e, false);
+    hf->occluded16(mask, h);
+    for (int lane = 0; lane < 16; ++lane) {
+      const bool expect = k > 1.0;
+      EXPECT_EQ(h.tfar[lane] == -std::numeric_limits<float>::infinity(), expect) << "k " << k << " lane " << lane;
+      EXPECT_EQ(e.tfar[lane] == -std::numeric_limits<float>::infinity(), expect) << "Embree, k " << k << " lane " << lane;
+      EXPECT_EQ(hf->walk_steps(Vec3(p.org_x[lane], p.org_y[lane], p.org_z[lane]), Vec3(p.dir_x[lane], p.dir_y[lane], p.dir_z[lane]),
+                               0.0, 1.0)
+                    .occluded,
+                expect);
+    }
+  }
 }

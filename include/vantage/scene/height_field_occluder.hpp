@@ -5,6 +5,8 @@
 /// Scene::add_height_field). A pyramid of block maxima (blocks of 2^L × 2^L cells, each dilated
 /// by its 3 × 3 neighbourhood) skips runs of cells the segment passes above, at least one cell
 /// per skip, and the walk stops once the rest of the segment is above the DEM's highest vertex.
+/// A second pyramid of the steepest triangle gradient lets a segment that is above the surface
+/// and rises faster than the terrain around it skip on that bound alone (the gap can only grow).
 /// Rays from a terrain sample up to a camera leave the terrain's height range after a few
 /// cells, which is why this beats a general BVH on height fields.
 #include <cstddef>
@@ -22,7 +24,7 @@ class HeightFieldOccluder {
   /// (i, j) is at float(x0 + i·dx − origin.x), float(y0 + j·dy − origin.y),
   /// float(z(i, j) − origin.z), as Embree stores it. Nodata cells (any NaN corner) have no
   /// surface. The float-frame heights are copied (the walk reads them, not `field`). O(cells)
-  /// time; memory about 1 1/3 floats per cell (the heights and the dilated pyramid). Throws vantage::Error when the field has fewer
+  /// time; memory about 1 2/3 floats per cell (the heights and the two dilated pyramids). Throws vantage::Error when the field has fewer
   /// than 2 × 2 samples.
   HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin);
 
@@ -43,12 +45,27 @@ class HeightFieldOccluder {
   /// for diagnostics (grazing rays), not for the hot path.
   double min_clearance(const Vec3& org, const Vec3& dir, double t0, double t1) const;
 
-  /// Bytes of the heights, the pyramid and the vertex coordinate tables.
+  /// What the walk of occluded() did for one segment (margin 0): its answer, the pyramid skips,
+  /// the cells it stepped into one by one, and how many of those needed the exact triangle test
+  /// (the others were cleared by their corners). For benchmarks and tests.
+  struct WalkSteps {
+    bool occluded = false;
+    int skips = 0, cells = 0, exact_tests = 0;
+  };
+  WalkSteps walk_steps(const Vec3& org, const Vec3& dir, double t0, double t1) const;
+
+  /// Bytes of the heights, the pyramids and the vertex coordinate tables.
   std::size_t memory_bytes() const;
 
  private:
+  template <class Count>
+  bool walk(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m, Count& count) const;
+  double gap_at(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d, double oz, double dz, double t) const;
   bool cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d, double oz, double dz, double t, double te,
-                 double& lo, double& hi) const;
+                 double& lo, double& hi, double& ge) const;
+  float cell_slope(int i, int j, double a, double b, double c, double d) const;
+  float slope_bound(int i0, int i1, int j0, int j1) const;
+  static std::vector<std::vector<float>> dilated_pyramid(std::vector<float> l1, int w, int h, std::vector<int>& widths);
   struct Steps {
     int sx = 0, sy = 0;             // signs of dir.x, dir.y
     double inv_x = 0, inv_y = 0;    // their inverses (0 when the sign is 0)
@@ -67,6 +84,7 @@ class HeightFieldOccluder {
   double zmax_ = 0.0;                      // highest valid vertex, float frame
   std::vector<int> level_w_;               // blocks per row of level L (index L − 1); L = 1: 2 × 2 cells
   std::vector<std::vector<float>> dilated_;  // dilated_[L − 1]: max over the 3 × 3 blocks of level L around each
+  std::vector<std::vector<float>> slope_;    // the same for the steepest triangle gradient |∇z| (+inf over holes)
 };
 
 }  // namespace vantage::scene
