@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 
+#include "vantage/core/aligned_vector.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
@@ -173,9 +176,9 @@ struct VisibilityKernel::Impl {
   // square its reach over the target's lowest point would give (on Rainier, 20× more buckets).
   std::vector<float> block_zmin;
   // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding.
-  std::vector<float> px, py, pz, qx, qy, qz;  // q = normal
-  std::vector<float> area;
-  std::vector<std::int32_t> slot_valid;
+  AlignedVector<float> px, py, pz, qx, qy, qz;  // q = normal
+  AlignedVector<float> area;
+  AlignedVector<std::int32_t> slot_valid;
   std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
   static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
   float zmin = 0, zmax = 0;
@@ -492,6 +495,15 @@ struct VisibilityKernel::Impl {
         const std::uint32_t g0 = bucket_group[b], g1 = bucket_group[b + 1];
         if (g0 == g1) continue;
         const float xlo = bx0 + ib * bsize, xhi = xlo + bsize;
+        // The next bucket's slots (the next in this row, else the row above's first as far as
+        // this row's span tells) are fetched while this one is culled and traced: a camera's
+        // buckets are scattered over the target's arrays, and the cull waited for memory.
+        if (ib < row_i1 || jb < br.j1) {
+          const std::size_t bn = ib < row_i1 ? b + 1 : static_cast<std::size_t>(jb + 1) * nbx + row_i0;
+          const std::size_t s1 = static_cast<std::size_t>(bucket_group[bn]) * 16;
+          for (const float* a : {spx, spy, spz, sqx, sqy, sqz}) __builtin_prefetch(a + s1);  // one line each (aligned)
+          __builtin_prefetch(svalid + s1);
+        }
         if constexpr (kFrustum) {
           if (bucket_outside_frustum(shot, b, xlo, xhi, ylo, yhi)) continue;
         } else {
@@ -570,6 +582,14 @@ struct VisibilityKernel::Impl {
   }
 
   bool below_surface(const Vec3& p) const {
+    if (hf) {
+      // On a pure DEM the grid's own triangle answers at once (a scene query per camera was a
+      // tenth of the kernel's time on bench --dem); the scene decides within 1 cm of it,
+      // where Embree's rounding could.
+      const Vec3 f = to_float_frame(p);
+      const double z = hf->height_at(f.x(), f.y());
+      if (!std::isnan(z) && std::abs(f.z() - z) > 0.01) return f.z() < z;
+    }
     const auto top = scene.top_surface(p.x(), p.y());
     return top && top->position.z() > p.z();
   }
@@ -790,13 +810,18 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
 CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cameras,
                                             const std::function<void(double)>& progress) const {
   const Impl& im = *impl_;
+  static double T[6]; static int calls = 0;
+  auto c0 = std::chrono::steady_clock::now();
+  auto lap = [&](int k) { auto c1 = std::chrono::steady_clock::now(); T[k] += std::chrono::duration<double>(c1 - c0).count(); c0 = c1; };
   const std::size_t n = im.id.size();
-  std::vector<std::uint32_t> count(n, 0), first(n, kNoCamera);
-  std::vector<float> best_range2(n, kInf);
-  std::vector<float> best_q(im.opt.frustum ? n : 0, kInf);
+  AlignedVector<std::uint32_t> count(n, 0), first(n, kNoCamera);
+  AlignedVector<float> best_range2(n, kInf);
+  AlignedVector<float> best_q(im.opt.frustum ? n : 0, kInf);
   std::vector<char> below;
   std::vector<Impl::Shot> shots;
+  lap(0);
   const auto per_block = im.cameras_per_block(cameras, shots, below);
+  lap(1);
   const std::size_t nblocks = per_block.size();
   std::vector<std::vector<AccumulateSink::CameraTally>> tallies(nblocks);
   std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
@@ -806,6 +831,7 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     sink.best_q = best_q.empty() ? nullptr : best_q.data();
     return sink;
   }, &progress);
+  lap(2);
 
   CoverageResult r;
   const std::size_t nc = cameras.size();
@@ -839,9 +865,8 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     r.count[s] = count[k];
     r.best_range_m[s] = std::sqrt(best_range2[k]);
     r.first_camera[s] = first[k];
-    if (count[k] > 0)
-      r.best_gsd_cm[s] = im.opt.frustum ? static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm)
-                                        : static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
+    r.best_gsd_cm[s] = im.opt.frustum ? static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm)
+                                      : static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
     if (count[k] == 1) {
       ++r.camera_unique[first[k]];
       unique_area[first[k]] += im.area[k];
@@ -853,6 +878,8 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   }
   r.camera_seen_area_sum = std::move(seen_area);
   r.camera_unique_area_sum = std::move(unique_area);
+  lap(3);
+  if (++calls % 500 == 0) std::fprintf(stderr, "alloc %.4f cpb %.4f blocks %.4f assign %.4f final %.4f ms/call (n %zu)\n", 1e3*T[0]/calls, 1e3*T[1]/calls, 1e3*T[2]/calls, 1e3*T[4]/calls, 1e3*T[3]/calls, n);
   return r;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 
 #include "vantage/core/error.hpp"
 
@@ -11,6 +12,9 @@ namespace vantage::scene {
 namespace {
 constexpr double kInfD = std::numeric_limits<double>::infinity();
 constexpr float kNoSurface = -std::numeric_limits<float>::infinity();
+// A gap this small is not taken as "above the surface" by the slope bounds: far above the
+// rounding of a gap, far below anything an audit resolves.
+constexpr double kAboveM = 1e-6;
 }  // namespace
 
 HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin)
@@ -31,6 +35,18 @@ HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, con
   inv_h_.resize(static_cast<std::size_t>(ncy_));
   for (int i = 0; i < ncx_; ++i) inv_w_[i] = 1.0 / (xs_[i + 1] - xs_[i]);
   for (int j = 0; j < ncy_; ++j) inv_h_[j] = 1.0 / (ys_[j + 1] - ys_[j]);
+  // How far the spacing's guess of a cell can be from the float table's: the guess and the
+  // table are both monotone, so their largest difference at the vertices (plus one for points
+  // between them) bounds it everywhere.
+  auto guess_slack = [](const std::vector<double>& v, double inv) {
+    int slack = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double g = std::floor((v[k] - v[0]) * inv);
+      slack = std::max(slack, static_cast<int>(std::min(std::abs(g - static_cast<double>(k)), 1e6)));
+    }
+    return slack + 1;
+  };
+  guess_slack_ = std::max(guess_slack(xs_, inv_dx_), guess_slack(ys_, inv_dy_));
   zf_.resize(field.z.size());
   for (std::size_t k = 0; k < field.z.size(); ++k) {
     const float z = field.z[k];
@@ -233,12 +249,11 @@ double HeightFieldOccluder::min_clearance(const Vec3& o, const Vec3& d, double t
 // cell is tested exactly and the walk steps into the next cell. Cells are located on the float
 // vertex table, so that a point within float rounding of a cell line may be placed in the cell
 // behind: the neighbourhood still holds the whole step, and the step still ends at least one
-// cell ahead. `above` needs a gap of more than 1 µm (far above the rounding of the gap, far
-// below anything the audit resolves); it is set by an exact evaluation at the start, by every
-// skip (each ends above the surface) and by each exact cell whose exit gap is clear.
+// cell ahead. `above` needs a gap of more than kAboveM; it is set by an exact evaluation at the
+// start, by every skip (each ends above the surface) and by each exact cell whose exit gap is
+// clear.
 template <class Count>
 bool HeightFieldOccluder::walk(const Vec3& o, const Vec3& d, double t0, double t1, double margin_m, Count& count) const {
-  constexpr double kAboveM = 1e-6;
   Steps st;
   if (!clip(o, d, t0, t1, st)) return false;
   const int sx = st.sx, sy = st.sy;
@@ -373,58 +388,61 @@ float HeightFieldOccluder::slope_bound(int i0, int i1, int j0, int j1) const {
   return slope_.back().front();
 }
 
+double HeightFieldOccluder::height_at(double x, double y) const {
+  if (!(x >= xs_.front() && x <= xs_.back() && y >= ys_.front() && y <= ys_.back())) return NAN;
+  const int i = locate_x(x), j = locate_y(y);
+  const double z[4] = {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)};
+  if (std::isnan(z[0] + z[1] + z[2] + z[3])) return NAN;
+  return -gap_at(i, j, z, Vec3(x, y, 0.0), Vec3::Zero(), 0.0, 0.0, 0.0);
+}
+
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
-  // First the whole packet at once: a lane whose segment lies over the grid, starts above the
-  // surface and rises faster than the steepest triangle anywhere near the packet (one slope
-  // bound for the box of all 16 segments) cannot meet the surface, by the same Lipschitz
-  // argument as the walk's slope skips. Rays from a bucket of ground samples up to a camera in a
-  // cone round the vertical nearly all pass that test, which costs a fraction of a walk. The
-  // other lanes are walked one by one. (A test of the bundle's upper part against the height
-  // pyramid cost more than it saved; measured with bench --dem: 0.058 vs 0.061 ms per camera.)
-  constexpr double kAboveM = 1e-6;  // as the walk's
+  // First one slope bound for the whole packet: the steepest triangle near the box of its
+  // segments. A lane whose segment lies over the grid, starts above the surface and rises faster
+  // than that cannot meet the surface, by the same Lipschitz argument as the walk's slope skips:
+  // rays from a bucket of ground samples up to a camera in a cone round the vertical nearly all
+  // pass, at a fraction of a walk's cost. The others are walked. (A test of the bundle's upper
+  // part against the height pyramid cost more than it saved; measured with bench --dem: 0.058
+  // vs 0.061 ms per camera.)
   const double xlo = xs_.front(), xhi = xs_.back(), ylo = ys_.front(), yhi = ys_.back();
-  // Each lane reads the heights of its first cell, a cache miss on a large DEM: those lines
-  // are fetched for all lanes first, so that the misses overlap instead of following one another.
+  double bx0 = kInfD, bx1 = -kInfD, by0 = kInfD, by1 = -kInfD;
   const std::size_t row = static_cast<std::size_t>(ncx_ + 1);
   for (int k = 0; k < 16; ++k) {
-    if (mask.valid[k] == 0) continue;
-    const double x = p.org_x[k] + static_cast<double>(p.tnear[k]) * p.dir_x[k];
-    const double y = p.org_y[k] + static_cast<double>(p.tnear[k]) * p.dir_y[k];
-    const int i = std::clamp(static_cast<int>((x - xlo) * inv_dx_), 0, ncx_ - 1);
-    const int j = std::clamp(static_cast<int>((y - ylo) * inv_dy_), 0, ncy_ - 1);
-    const float* z = zf_.data() + static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i);
-    __builtin_prefetch(z);
-    __builtin_prefetch(z + row);
-  }
-  int quick = 0;
-  int i0 = ncx_, i1 = -1, j0 = ncy_, j1 = -1;
-  double run[16];
-  for (int k = 0; k < 16; ++k) {
-    run[k] = -1.0;
     if (mask.valid[k] == 0) continue;
     const double t0 = p.tnear[k], t1 = p.tfar[k];
     const double xa = p.org_x[k] + t0 * p.dir_x[k], ya = p.org_y[k] + t0 * p.dir_y[k];
     const double xb = p.org_x[k] + t1 * p.dir_x[k], yb = p.org_y[k] + t1 * p.dir_y[k];
-    if (!(t0 <= t1 && xa >= xlo && xa <= xhi && xb >= xlo && xb <= xhi && ya >= ylo && ya <= yhi && yb >= ylo && yb <= yhi))
-      continue;
-    const int ia = locate_x(xa), ib = locate_x(xb), ja = locate_y(ya), jb = locate_y(yb);
-    const double z[4] = {vz(ia, ja), vz(ia + 1, ja), vz(ia + 1, ja + 1), vz(ia, ja + 1)};
-    if (std::isnan(z[0] + z[1] + z[2] + z[3])) continue;
-    const Vec3 o(p.org_x[k], p.org_y[k], p.org_z[k]), d(p.dir_x[k], p.dir_y[k], p.dir_z[k]);
-    if (!(gap_at(ia, ja, z, o, d, o.z(), d.z(), t0) > kAboveM)) continue;
-    run[k] = std::sqrt(d.x() * d.x() + d.y() * d.y());
-    ++quick;
-    // The box of cells the segment may touch, one cell wider for points on a cell line.
-    i0 = std::min(i0, std::min(ia, ib) - 1), i1 = std::max(i1, std::max(ia, ib) + 1);
-    j0 = std::min(j0, std::min(ja, jb) - 1), j1 = std::max(j1, std::max(ja, jb) + 1);
+    bx0 = std::min(bx0, std::min(xa, xb)), bx1 = std::max(bx1, std::max(xa, xb));
+    by0 = std::min(by0, std::min(ya, yb)), by1 = std::max(by1, std::max(ya, yb));
+    // Each lane reads the heights of its first cell, a cache miss on a large DEM: those lines
+    // are fetched for all lanes now, so that the misses overlap instead of following one another.
+    const int i = std::clamp(static_cast<int>((xa - xlo) * inv_dx_), 0, ncx_ - 1);
+    const int j = std::clamp(static_cast<int>((ya - ylo) * inv_dy_), 0, ncy_ - 1);
+    const float* z = zf_.data() + static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i);
+    __builtin_prefetch(z);
+    __builtin_prefetch(z + row);
   }
-  const double slope = quick > 0 ? slope_bound(std::max(i0, 0), std::min(i1, ncx_ - 1), std::max(j0, 0), std::min(j1, ncy_ - 1))
-                                 : 0.0;
+  // Only a box over the grid gets a bound (a lane off it is walked); its cells from the
+  // spacing's guess, widened by the guess's slack and one cell for points on a cell line.
+  const bool over = bx0 >= xlo && bx1 <= xhi && by0 >= ylo && by1 <= yhi;
+  double slope = kInfD;
+  if (over) {
+    const int w = guess_slack_ + 1;
+    slope = slope_bound(std::max(static_cast<int>((bx0 - xlo) * inv_dx_) - w, 0),
+                        std::min(static_cast<int>((bx1 - xlo) * inv_dx_) + w, ncx_ - 1),
+                        std::max(static_cast<int>((by0 - ylo) * inv_dy_) - w, 0),
+                        std::min(static_cast<int>((by1 - ylo) * inv_dy_) + w, ncy_ - 1));
+  }
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
-    if (run[k] >= 0.0 && static_cast<double>(p.dir_z[k]) > slope * run[k]) continue;
-    if (occluded(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]), p.tnear[k], p.tfar[k], 0.0))
-      p.tfar[k] = -std::numeric_limits<float>::infinity();
+    const Vec3 o(p.org_x[k], p.org_y[k], p.org_z[k]), d(p.dir_x[k], p.dir_y[k], p.dir_z[k]);
+    const double t0 = p.tnear[k], t1 = p.tfar[k];
+    if (over && t0 <= t1 && d.z() > slope * std::sqrt(d.x() * d.x() + d.y() * d.y())) {
+      const int i = locate_x(o.x() + t0 * d.x()), j = locate_y(o.y() + t0 * d.y());
+      const double z[4] = {vz(i, j), vz(i + 1, j), vz(i + 1, j + 1), vz(i, j + 1)};
+      if (!std::isnan(z[0] + z[1] + z[2] + z[3]) && gap_at(i, j, z, o, d, o.z(), d.z(), t0) > kAboveM) continue;
+    }
+    if (occluded(o, d, t0, t1, 0.0)) p.tfar[k] = -std::numeric_limits<float>::infinity();
   }
 }
 

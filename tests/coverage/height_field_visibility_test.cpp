@@ -202,3 +202,38 @@ TEST(HeightFieldVisibility, SharedTerrainDemsAgreeRayByRay) {
   }
   EXPECT_GT(hidden, 1000u);  // real occlusion to agree on (St Helens' crater, most of it)
 }
+
+// Whether a camera is under the terrain: on a pure DEM the grid's own triangle answers, the
+// scene within 1 cm of it. Both kernels must say the same at random points above, under, just
+// above and just under the surface (2 mm either side: the scene's own query decides there), and
+// off the grid (no surface: not under it).
+TEST(HeightFieldVisibility, CamerasUnderTheTerrainAreFoundWithoutTheScene) {
+  scene::Scene s;
+  s.add_height_field(mountains_field());
+  s.commit();
+  const auto target = coverage::build_raster_target(s, coverage::SamplingOptions{});
+  coverage::VisibilityOptions vo;
+  const coverage::VisibilityKernel walk(s, target, vo);
+  vo.height_field_walk = false;
+  const coverage::VisibilityKernel embree(s, target, vo);
+  ASSERT_TRUE(walk.uses_height_field());
+  const Aabb3 b = s.bounds();
+  Rng rng(7);
+  int under = 0, over = 0;
+  for (int n = 0; n < 400; ++n) {
+    const double x = rng.uniform(b.min.x(), b.max.x()), y = rng.uniform(b.min.y(), b.max.y());
+    const auto top = s.top_surface(x, y);
+    ASSERT_TRUE(top.has_value());
+    const double offsets[] = {-30.0, 40.0, 0.002, -0.002, rng.uniform(-1.0, 1.0)};
+    for (const double dz : offsets) {
+      const Vec3 c(x, y, top->position.z() + dz);
+      const bool w = walk.below_surface(c), e = embree.below_surface(c);
+      EXPECT_EQ(w, e) << "dz " << dz;
+      EXPECT_EQ(w, dz < 0.0) << "dz " << dz;
+      (w ? under : over) += 1;
+    }
+  }
+  EXPECT_GT(under, 700);
+  EXPECT_GT(over, 700);
+  EXPECT_FALSE(walk.below_surface(Vec3(b.max.x() + 50.0, b.max.y() + 50.0, b.min.z() - 100.0)));
+}

@@ -40,6 +40,10 @@ class HeightFieldOccluder {
   /// Thread-safe.
   void occluded16(const PacketMask16& mask, RayPacket16& packet) const;
 
+  /// The surface height at (x, y) (float frame), on the cell's triangle as the walk sees it;
+  /// NaN off the grid or over a nodata cell.
+  double height_at(double x, double y) const;
+
   /// The least vertical clearance of the segment over the surface, m (negative: under it);
   /// +inf when no part of the segment is over the DEM. Walks every cell crossed (no pyramid):
   /// for diagnostics (grazing rays), not for the hot path.
@@ -78,6 +82,7 @@ class HeightFieldOccluder {
   double oz_ = 0.0;                        // origin.z: float-frame z = float(z − oz_)
   int ncx_ = 0, ncy_ = 0;                  // cells
   double inv_dx_ = 1.0, inv_dy_ = 1.0;
+  int guess_slack_ = 1;                    // cells between the spacing's guess of a cell and the table's, at most
   std::vector<double> xs_, ys_;            // float-frame vertex coordinates (float values)
   std::vector<double> inv_w_, inv_h_;      // 1 / cell width, height on those vertices
   std::vector<float> zf_;                  // float-frame vertex heights, NaN for nodata
