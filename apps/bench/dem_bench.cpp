@@ -108,6 +108,7 @@ struct DemFigures {
   // The kernel on its default path (the height-field walk on this pure DEM) on all threads and
   // on one; the kernel forced onto Embree on one; bare loops over the kernel's recorded rays.
   double kernel_s = 0, kernel1_s = 0, kernel_embree1_s = 0, bare_s = 0, bare1_s = 0, bare_hf1_s = 0, gdal_s = 0;
+  double gdal_over_vantage1_per_repeat = 0;  // the median over repeats of each repeat's GDAL / vantage (1 thread)
   bool height_field = false;
   Agreement ag;
   RayAgreement rays;
@@ -202,35 +203,6 @@ void compare_rays(const scene::Scene& scene, const coverage::RecordedRays& rec, 
   }
 }
 
-// Step 5: the audit kernel on its default path, all threads and one thread; the same kernel
-// forced onto Embree on one thread (its result compared sample by sample); bare Embree and bare
-// height-field loops over the recorded rays. Leaves the default kernel's result in `result`.
-void time_kernel(const scene::Scene& scene, const coverage::VisibilityKernel& kernel,
-                 const coverage::VisibilityKernel& embree_kernel, const std::vector<Vec3>& positions, int repeats,
-                 coverage::CoverageResult& result, DemFigures& f) {
-  f.height_field = kernel.uses_height_field();
-  f.kernel_s = median_seconds(repeats, [&] { result = kernel.accumulate(positions); });
-  coverage::CoverageResult embree_result;
-  {
-    ThreadLimit one(1);
-    f.kernel1_s = median_seconds(repeats, [&] { kernel.accumulate(positions); });
-    f.kernel_embree1_s = median_seconds(repeats, [&] { embree_result = embree_kernel.accumulate(positions); });
-  }
-  for (std::size_t s = 0; s < result.count.size(); ++s)
-    f.rays.samples_differ += (result.count[s] != embree_result.count[s] || result.best_range_m[s] != embree_result.best_range_m[s])
-                                 ? 1
-                                 : 0;
-  auto rec = kernel.record_rays(positions);
-  f.bare_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
-  {
-    ThreadLimit one(1);
-    f.bare1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
-    if (f.height_field) f.bare_hf1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec, true); });
-  }
-  compare_rays(scene, rec, f);
-  f.rays_cast = result.rays_cast;
-}
-
 // Adds to `ag` the cells of camera c's viewshed `vs` inside its cone, compared with what the
 // kernel saw there.
 void compare_viewshed(const io::Viewshed& vs, const io::GdalRaster& dem, const Grid& g, const camera::ConeCamera& cone,
@@ -257,29 +229,68 @@ void compare_viewshed(const io::Viewshed& vs, const io::GdalRaster& dem, const G
     }
 }
 
-// Step 6: GDAL's viewshed per observer on the same raster: observer `agl_m` above its cell, target
-// on the ground, no curvature (the Embree scene is flat too), GDAL's default edge mode, range
-// just past the cone's reach. GDAL runs one observer on one thread. The last repeat is compared.
-void time_gdal_viewshed(const io::GdalRaster& dem, const std::vector<Camera>& cams, const camera::ConeCamera& cone,
-                        const coverage::Target& target, const coverage::CoverageResult& result, int repeats,
-                        DemFigures& f) {
+// GDAL's viewshed per observer on the same raster, one pass over every camera: observer `agl_m`
+// above its cell, target on the ground, no curvature (the Embree scene is flat too), GDAL's
+// default edge mode, range just past the cone's reach. GDAL runs one observer on one thread.
+// Returns the seconds; with `compare`, adds its cells inside the cones to f.ag.
+double gdal_pass(const io::GdalRaster& dem, const std::vector<Camera>& cams, const camera::ConeCamera& cone,
+                 const coverage::Target& target, const coverage::CoverageResult& result, bool compare, DemFigures& f) {
   const double cell = f.grid.cell();
-  std::vector<double> tg;
-  for (int r = 0; r < repeats; ++r) {
-    const bool compare = r + 1 == repeats;
-    double total = 0;
-    for (const auto& c : cams) {
-      auto t0 = Clock::now();
-      io::Viewshed vs = dem.viewshed(c.p.x(), c.p.y(), f.agl_m, c.bound_m + cell);
-      total += seconds_since(t0);
-      if (compare) compare_viewshed(vs, dem, f.grid, cone, c, target, result, f.ag);
-      t0 = Clock::now();
-      vs.close();
-      total += seconds_since(t0);
-    }
-    tg.push_back(total);
+  double total = 0;
+  for (const auto& c : cams) {
+    auto t0 = Clock::now();
+    io::Viewshed vs = dem.viewshed(c.p.x(), c.p.y(), f.agl_m, c.bound_m + cell);
+    total += seconds_since(t0);
+    if (compare) compare_viewshed(vs, dem, f.grid, cone, c, target, result, f.ag);
+    t0 = Clock::now();
+    vs.close();
+    total += seconds_since(t0);
   }
-  f.gdal_s = median(tg);
+  return total;
+}
+
+// Step 5: the contenders, each repeat timing every one of them once, back to back: the kernel
+// on its default path on all threads and on one, the same kernel forced onto Embree on one, and
+// GDAL's viewshed over every camera (one thread). A shared machine's speed drifts over seconds;
+// interleaved, the drift is the same for all of them, and the vantage/GDAL ratio is also taken
+// per repeat (its median reported beside the ratio of the medians). Then bare Embree and bare
+// height-field loops over the kernel's recorded rays. Leaves the default kernel's result in
+// `result`; the walk's and Embree's results are compared sample by sample, GDAL's cell by cell.
+void time_contenders(const scene::Scene& scene, const coverage::VisibilityKernel& kernel,
+                     const coverage::VisibilityKernel& embree_kernel, const io::GdalRaster& dem,
+                     const std::vector<Camera>& cams, const camera::ConeCamera& cone, const coverage::Target& target,
+                     int repeats, coverage::CoverageResult& result, DemFigures& f) {
+  std::vector<Vec3> positions;
+  for (const auto& c : cams) positions.push_back(c.p);
+  f.height_field = kernel.uses_height_field();
+  result = kernel.accumulate(positions);
+  const coverage::CoverageResult embree_result = embree_kernel.accumulate(positions);
+  std::vector<double> all, one_thread, embree1, gdal, ratio;
+  for (int r = 0; r < repeats; ++r) {
+    all.push_back(seconds_of([&] { kernel.accumulate(positions); }));
+    {
+      ThreadLimit one(1);
+      one_thread.push_back(seconds_of([&] { kernel.accumulate(positions); }));
+      embree1.push_back(seconds_of([&] { embree_kernel.accumulate(positions); }));
+    }
+    gdal.push_back(gdal_pass(dem, cams, cone, target, result, r + 1 == repeats, f));
+    ratio.push_back(gdal.back() / one_thread.back());
+  }
+  f.kernel_s = median(all), f.kernel1_s = median(one_thread), f.kernel_embree1_s = median(embree1), f.gdal_s = median(gdal);
+  f.gdal_over_vantage1_per_repeat = median(ratio);
+  for (std::size_t s = 0; s < result.count.size(); ++s)
+    f.rays.samples_differ += (result.count[s] != embree_result.count[s] || result.best_range_m[s] != embree_result.best_range_m[s])
+                                 ? 1
+                                 : 0;
+  auto rec = kernel.record_rays(positions);
+  f.bare_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
+  {
+    ThreadLimit one(1);
+    f.bare1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
+    if (f.height_field) f.bare_hf1_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec, true); });
+  }
+  compare_rays(scene, rec, f);
+  f.rays_cast = result.rays_cast;
 }
 
 double share(std::uint64_t part, std::uint64_t cells) {
@@ -327,6 +338,7 @@ nlohmann::ordered_json to_json(const DemFigures& f, int repeats) {
   j["bare_height_field_ms_per_camera"] = 1e3 * f.bare_hf1_s / n_cams;
   j["gdal_ms_per_observer"] = 1e3 * f.gdal_s / n_cams;
   j["gdal_over_vantage_1thread"] = f.gdal_s / f.kernel1_s;
+  j["gdal_over_vantage_1thread_per_repeat"] = f.gdal_over_vantage1_per_repeat;
   j["gdal_over_vantage"] = f.gdal_s / f.kernel_s;
   j["thread_scaling"] = f.kernel1_s / f.kernel_s;
   j["cone_cells"] = f.ag.cells;
@@ -374,8 +386,9 @@ void print_human(const DemFigures& f) {
               static_cast<unsigned long long>(f.rays.grazing), static_cast<unsigned long long>(f.rays.samples_differ));
   std::printf("           the walk per ray: %.2f pyramid skips, %.2f cells one by one, %.2f exact triangle tests\n",
               share(f.rays.skips, f.rays.rays), share(f.rays.cells, f.rays.rays), share(f.rays.exact_tests, f.rays.rays));
-  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time, %.2fx its %d-thread time\n",
-              1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_s / f.kernel_s, max_threads());
+  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time (%.2fx as the median of each "
+              "repeat's ratio), %.2fx its %d-thread time\n",
+              1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_over_vantage1_per_repeat, f.gdal_s / f.kernel_s, max_threads());
   std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
               100.0 * share(f.ag.agree, f.ag.cells), static_cast<unsigned long long>(f.ag.cells),
               100.0 * share(f.ag.vantage_only, f.ag.cells), 100.0 * share(f.ag.gdal_only, f.ag.cells));
@@ -405,8 +418,7 @@ void run_dem_bench(const DemBenchOptions& o) {
   f.footprint_radius_m = o.footprint_radius_m;
   f.agl_m = o.footprint_radius_m / cone.tan_half();
   const std::vector<Camera> cams = place_cameras(scene, dem, f, o.cameras, cone.tan_half());
-  std::vector<Vec3> positions;
-  for (const auto& c : cams) positions.push_back(c.p), f.max_bound_m = std::max(f.max_bound_m, c.bound_m);
+  for (const auto& c : cams) f.max_bound_m = std::max(f.max_bound_m, c.bound_m);
   f.cameras = cams.size();
 
   const coverage::SamplingOptions so = cone_sampling(f.grid, cams);
@@ -422,8 +434,7 @@ void run_dem_bench(const DemBenchOptions& o) {
   vo.height_field_walk = true;
   const coverage::VisibilityKernel kernel(scene, target, vo);
   coverage::CoverageResult result;
-  time_kernel(scene, kernel, embree_kernel, positions, o.repeats, result, f);
-  time_gdal_viewshed(dem, cams, cone, target, result, o.repeats, f);
+  time_contenders(scene, kernel, embree_kernel, dem, cams, cone, target, o.repeats, result, f);
 
   const auto j = to_json(f, o.repeats);
   if (o.json)

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include "vantage/core/aligned_vector.hpp"
 #include "vantage/core/budget.hpp"
@@ -181,6 +181,31 @@ struct VisibilityKernel::Impl {
   AlignedVector<std::int32_t> slot_valid;
   std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
   static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
+  // accumulate()'s per-slot working arrays, kept between calls: they are put back with every
+  // slot at its default again (each block resets the slots it wrote as it finishes), so a call
+  // neither allocates nor fills them (on bench --dem that fill was about 5 MB per call). A
+  // second concurrent call, or one after a call that failed part way, gets fresh ones.
+  struct Scratch {
+    AlignedVector<std::uint32_t> count, first;
+    AlignedVector<float> best_range2, best_q;
+  };
+  mutable std::mutex scratch_mutex;
+  mutable std::unique_ptr<Scratch> scratch_cache;
+  std::unique_ptr<Scratch> take_scratch() const {
+    {
+      std::lock_guard<std::mutex> lock(scratch_mutex);
+      if (scratch_cache) return std::move(scratch_cache);
+    }
+    auto sc = std::make_unique<Scratch>();
+    const std::size_t n = id.size();
+    sc->count.assign(n, 0), sc->first.assign(n, kNoCamera), sc->best_range2.assign(n, kInf);
+    sc->best_q.assign(opt.frustum ? n : 0, kInf);
+    return sc;
+  }
+  void give_back(std::unique_ptr<Scratch> sc) const {
+    std::lock_guard<std::mutex> lock(scratch_mutex);
+    if (!scratch_cache) scratch_cache = std::move(sc);
+  }
   float zmin = 0, zmax = 0;
   Vec3 origin;
   // Culling constants.
@@ -629,9 +654,15 @@ struct VisibilityKernel::Impl {
   }
 
   // Runs `make_sink(block)`'s sink over every (block, camera) pair, in parallel over blocks.
-  template <class SinkFactory>
+  struct NoAfterBlock {
+    template <class Sink>
+    void operator()(std::size_t, Sink&) const {}
+  };
+  // `after_block(block, sink)` runs once a block's cameras are all traced, on the same thread.
+  template <class SinkFactory, class AfterBlock = NoAfterBlock>
   void for_each_block(const std::vector<Shot>& shots, const std::vector<std::vector<std::uint32_t>>& per_block,
-                      SinkFactory&& make_sink, const std::function<void(double)>* progress = nullptr) const {
+                      SinkFactory&& make_sink, const std::function<void(double)>* progress = nullptr,
+                      AfterBlock&& after_block = AfterBlock{}) const {
     std::uint64_t total = 0;
     for (const auto& b : per_block) total += b.size();
     std::atomic<std::uint64_t> done{0};
@@ -652,6 +683,7 @@ struct VisibilityKernel::Impl {
           sink.end_camera(c);
         }
         sink.finish();
+        after_block(blk, sink);
       }
     });
   }
@@ -678,10 +710,12 @@ struct AccumulateSink {
   std::uint64_t cur_seen = 0;
   ExactSum cur_area;
   float* best_q = nullptr;  // frustum only: per-slot best GSD key (cull16_frustum's q)
+  std::vector<std::uint32_t> touched;  // groups with a sample seen (repeats allowed), for the block's finish
 
   void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
   void footprint(int n) { footprint_pairs += static_cast<std::uint64_t>(n); }
   void seen(std::uint32_t cam, std::uint32_t slot, float range) {
+    if (count[slot] == 0) touched.push_back(slot / 16);
     ++count[slot];
     if (range * range < best_range2[slot]) best_range2[slot] = range * range;
     if (first[slot] == kNoCamera) first[slot] = cam;
@@ -699,6 +733,7 @@ struct AccumulateSink {
     const float* __restrict ar = area + s0;
     alignas(64) float seen_area[16];
     const int n = accumulate16(cam, mask.valid, packet.tfar, d2, ar, c, br, fc, seen_area);
+    if (n > 0) touched.push_back(static_cast<std::uint32_t>(s0 / 16));
     for (int w = 8; w > 0; w /= 2)
       for (int k = 0; k < w; ++k) seen_area[k] += seen_area[k + w];
     cur_seen += static_cast<std::uint64_t>(n);
@@ -810,30 +845,64 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
 CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cameras,
                                             const std::function<void(double)>& progress) const {
   const Impl& im = *impl_;
-  static double T[6]; static int calls = 0;
-  auto c0 = std::chrono::steady_clock::now();
-  auto lap = [&](int k) { auto c1 = std::chrono::steady_clock::now(); T[k] += std::chrono::duration<double>(c1 - c0).count(); c0 = c1; };
-  const std::size_t n = im.id.size();
-  AlignedVector<std::uint32_t> count(n, 0), first(n, kNoCamera);
-  AlignedVector<float> best_range2(n, kInf);
-  AlignedVector<float> best_q(im.opt.frustum ? n : 0, kInf);
+  std::unique_ptr<Impl::Scratch> scratch = im.take_scratch();
+  AlignedVector<std::uint32_t>& count = scratch->count;
+  AlignedVector<std::uint32_t>& first = scratch->first;
+  AlignedVector<float>& best_range2 = scratch->best_range2;
+  AlignedVector<float>& best_q = scratch->best_q;
   std::vector<char> below;
   std::vector<Impl::Shot> shots;
-  lap(0);
   const auto per_block = im.cameras_per_block(cameras, shots, below);
-  lap(1);
   const std::size_t nblocks = per_block.size();
-  std::vector<std::vector<AccumulateSink::CameraTally>> tallies(nblocks);
+  std::vector<std::vector<AccumulateSink::CameraTally>> tallies(nblocks), uniques(nblocks);
   std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
-  im.for_each_block(shots, per_block, [&](std::size_t blk) {
-    AccumulateSink sink{count.data(), best_range2.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
-                        &block_rays[blk], &block_pairs[blk], 0, ExactSum{}};
-    sink.best_q = best_q.empty() ? nullptr : best_q.data();
-    return sink;
-  }, &progress);
-  lap(2);
-
   CoverageResult r;
+  const std::size_t ns = im.target.size();
+  r.count.assign(ns, 0);
+  r.best_range_m.assign(ns, kInf);
+  r.best_gsd_cm.assign(ns, kInf);
+  r.first_camera.assign(ns, kNoCamera);
+  // A block's slots are final once its cameras are traced (a sample has its one slot in one
+  // block): the groups where a camera saw something go into the sample arrays right then, on
+  // the block's thread and while they are in its caches (a serial pass over all slots
+  // afterwards was a fifth of the kernel's time on bench --dem). Slots no camera saw keep the
+  // defaults; samples seen once are tallied per camera (their unique area), in block order
+  // afterwards, as exact sums. A group listed twice is all defaults by its second turn.
+  auto finish_block = [&](std::size_t blk, AccumulateSink& sink) {
+    const std::vector<std::uint32_t>& cams = per_block[blk];  // ascending
+    std::vector<AccumulateSink::CameraTally> u(cams.size());
+    for (const std::uint32_t g : sink.touched) {
+      for (std::size_t k = std::size_t{g} * 16; k < std::size_t{g} * 16 + 16; ++k) {
+        if (count[k] == 0) continue;
+        const std::uint32_t s = im.id[k];
+        if (s == Impl::kNoSample) continue;
+        r.count[s] = count[k];
+        r.best_range_m[s] = std::sqrt(best_range2[k]);
+        r.first_camera[s] = first[k];
+        r.best_gsd_cm[s] = im.opt.frustum ? static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm)
+                                          : static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
+        if (count[k] == 1) {
+          auto& t = u[static_cast<std::size_t>(std::lower_bound(cams.begin(), cams.end(), first[k]) - cams.begin())];
+          ++t.seen;
+          t.area_m2 += im.area[k];
+        }
+        count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
+        if (!best_q.empty()) best_q[k] = kInf;
+      }
+    }
+    for (std::size_t c = 0; c < cams.size(); ++c)
+      if (u[c].seen > 0) uniques[blk].push_back({cams[c], u[c].seen, u[c].area_m2});
+  };
+  im.for_each_block(
+      shots, per_block,
+      [&](std::size_t blk) {
+        AccumulateSink sink{count.data(), best_range2.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
+                            &block_rays[blk], &block_pairs[blk], 0, ExactSum{}, nullptr, {}};
+        sink.best_q = best_q.empty() ? nullptr : best_q.data();
+        return sink;
+      },
+      &progress, finish_block);
+
   const std::size_t nc = cameras.size();
   r.camera_seen.assign(nc, 0);
   r.camera_unique.assign(nc, 0);
@@ -849,37 +918,19 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
       r.camera_seen[t.camera] += t.seen;
       seen_area[t.camera] += t.area_m2;
     }
-  }
-  for (char b : below) r.cameras_below_surface += static_cast<std::uint64_t>(b);
-  const std::size_t ns = im.target.size();
-  r.count.assign(ns, 0);
-  r.best_range_m.assign(ns, kInf);
-  r.best_gsd_cm.assign(ns, kInf);
-  r.first_camera.assign(ns, kNoCamera);
-  for (std::size_t k = 0; k < n; ++k) {
-    // A slot no camera saw keeps the defaults just assigned: most of a large target, and the
-    // sample writes below are scattered (slots run bucket by bucket, samples row by row).
-    if (count[k] == 0) continue;
-    const std::uint32_t s = im.id[k];
-    if (s == Impl::kNoSample) continue;
-    r.count[s] = count[k];
-    r.best_range_m[s] = std::sqrt(best_range2[k]);
-    r.first_camera[s] = first[k];
-    r.best_gsd_cm[s] = im.opt.frustum ? static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm)
-                                      : static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
-    if (count[k] == 1) {
-      ++r.camera_unique[first[k]];
-      unique_area[first[k]] += im.area[k];
+    for (const auto& t : uniques[blk]) {
+      r.camera_unique[t.camera] += t.seen;
+      unique_area[t.camera] += t.area_m2;
     }
   }
+  for (char b : below) r.cameras_below_surface += static_cast<std::uint64_t>(b);
+  im.give_back(std::move(scratch));
   for (std::size_t c = 0; c < nc; ++c) {
     r.camera_seen_area_m2[c] = seen_area[c].value();
     r.camera_unique_area_m2[c] = unique_area[c].value();
   }
   r.camera_seen_area_sum = std::move(seen_area);
   r.camera_unique_area_sum = std::move(unique_area);
-  lap(3);
-  if (++calls % 500 == 0) std::fprintf(stderr, "alloc %.4f cpb %.4f blocks %.4f assign %.4f final %.4f ms/call (n %zu)\n", 1e3*T[0]/calls, 1e3*T[1]/calls, 1e3*T[2]/calls, 1e3*T[4]/calls, 1e3*T[3]/calls, n);
   return r;
 }
 
