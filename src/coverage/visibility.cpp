@@ -51,12 +51,17 @@ struct CullParams {
 // lifted samples to the camera. Compiled for AVX-512, AVX2 and the baseline and chosen at load
 // time: this loop is the kernel's whole overhead over Embree, and 16 lanes fill one AVX-512
 // register. Returns the lanes in the cone in the low 16 bits and the lanes to trace above them.
+// 3. on a pure DEM, `slope` bounds the terrain's slope around the bucket and the camera
+// (HeightFieldOccluder::slope_bound_box; +inf otherwise): a lane whose lifted sample is above
+// the surface (slot_valid > 0) and whose ray rises faster than that is seen without a walk (the
+// Lipschitz argument of the occluder's slope skips; the bound's 1e-6 relative margin covers
+// this float arithmetic). `trace` gets the lanes still to trace.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16(
     const CullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
     const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
     const std::int32_t* __restrict gv, std::int32_t* __restrict valid, float* __restrict d2,
-    scene::RayPacket16* __restrict packet) {
-  int in_cone = 0, any = 0;
+    scene::RayPacket16* __restrict packet, float slope, std::int32_t* __restrict trace) {
+  int in_cone = 0, any = 0, to_trace = 0;
   for (int k = 0; k < 16; ++k) {
     const float dx = c.cx - gx[k], dy = c.cy - gy[k], dz = c.cz - gz[k];
     const float rh2 = dx * dx + dy * dy;
@@ -71,8 +76,14 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull1
     d2[k] = dd;
     // 3. the occlusion ray from the lifted sample to the camera; tfar = 1 in units of dir.
     put_ray(packet, k, c.cx, c.cy, c.cz, gx[k], gy[k], gz[k], nx[k], ny[k], nz[k]);
+    const float rx = packet->dir_x[k], ry = packet->dir_y[k], rz = packet->dir_z[k];
+    const int clear = (gv[k] > 0) & (rz > slope * std::sqrt(rx * rx + ry * ry));
+    const int walk = ok & (clear ^ 1);
+    trace[k] = -walk;
+    to_trace += walk;
   }
-  return static_cast<std::uint32_t>(in_cone) | (static_cast<std::uint32_t>(any) << 16);
+  return static_cast<std::uint32_t>(in_cone) | (static_cast<std::uint32_t>(any) << 16) |
+         (static_cast<std::uint32_t>(to_trace != 0) << 31);
 }
 
 // What cull16_frustum needs: the camera, its axes (forward, right, up) and the half-angle
@@ -175,10 +186,13 @@ struct VisibilityKernel::Impl {
   // a camera visits only the blocks and bucket rows its cone can reach on this terrain, not the
   // square its reach over the target's lowest point would give (on Rainier, 20× more buckets).
   std::vector<float> block_zmin;
-  // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding.
+  // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding, +1 for
+  // a real sample whose lifted ray origin is more than HeightFieldOccluder::kAboveM above a
+  // pure DEM (cull16's quick test may then decide it).
   AlignedVector<float> px, py, pz, qx, qy, qz;  // q = normal
   AlignedVector<float> area;
   AlignedVector<std::int32_t> slot_valid;
+  std::vector<float> bucket_box;  // pure DEMs: per bucket its samples' x, y extent (xlo, ylo, xhi, yhi), float frame
   std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
   static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
   // accumulate()'s per-slot working arrays, kept between calls: they are put back with every
@@ -247,6 +261,31 @@ struct VisibilityKernel::Impl {
       if (std::isfinite(reach)) frustum_reach = static_cast<float>(reach);
     }
     build_index();
+  }
+
+  // On a pure DEM: which slots' ray origins (the sample lifted as put_ray lifts it, the same
+  // float arithmetic) are above the surface; a camera-independent fact of the target, found
+  // once here rather than for every ray.
+  void mark_starts_above() {
+    if (!hf) return;
+    check_time_budget("indexing the samples");
+    const std::size_t nb = bucket_group.size() - 1;
+    bucket_box.assign(4 * nb, 0.0f);
+    for (std::size_t b = 0; b < nb; ++b) {
+      float xl = kInf, yl = kInf, xh = -kInf, yh = -kInf;
+      for (std::size_t k = std::size_t{bucket_group[b]} * 16; k < std::size_t{bucket_group[b + 1]} * 16; ++k) {
+        if (slot_valid[k] == 0) continue;
+        xl = std::min(xl, px[k]), yl = std::min(yl, py[k]), xh = std::max(xh, px[k]), yh = std::max(yh, py[k]);
+      }
+      bucket_box[4 * b] = xl, bucket_box[4 * b + 1] = yl, bucket_box[4 * b + 2] = xh, bucket_box[4 * b + 3] = yh;
+    }
+    for (std::size_t k = 0; k < slot_valid.size(); ++k) {
+      if (slot_valid[k] == 0) continue;
+      const float ox = px[k] + kSurfaceOffsetM * qx[k], oy = py[k] + kSurfaceOffsetM * qy[k];
+      const float oz = pz[k] + kSurfaceOffsetM * qz[k];
+      const double z = hf->height_at(ox, oy);
+      if (!std::isnan(z) && static_cast<double>(oz) - z > scene::HeightFieldOccluder::kAboveM) slot_valid[k] = 1;
+    }
   }
 
   void build_index() {
@@ -328,6 +367,7 @@ struct VisibilityKernel::Impl {
       zmin = std::min(zmin, pz[k]);
       zmax = std::max(zmax, pz[k]);
     }
+    mark_starts_above();
     block_zmin.assign(static_cast<std::size_t>(nblx) * nbly, kInf);
     for (int j = 0; j < nby; ++j)
       for (int i = 0; i < nbx; ++i) {
@@ -480,7 +520,7 @@ struct VisibilityKernel::Impl {
   std::uint64_t trace_camera(std::uint32_t cam, const Shot& shot, const BucketRange& br, Sink& sink) const {
     const float cx = shot.cx, cy = shot.cy, cz = shot.cz;
     scene::RayPacket16 packet;
-    scene::PacketMask16 mask;
+    scene::PacketMask16 mask, trace;  // the lanes to account for; those still to trace
     alignas(64) float d2[16];
     alignas(64) float q[16];
     for (int k = 0; k < 16; ++k) {
@@ -540,6 +580,16 @@ struct VisibilityKernel::Impl {
         if constexpr (requires { sink.keep_bucket(std::uint32_t{0}, 0.0f); }) {
           if (!sink.keep_bucket(static_cast<std::uint32_t>(b), min_range2(shot, b, xlo, xhi, ylo, yhi))) continue;
         }
+        // The terrain's slope bound around this bucket's rays (their origins lie in the bucket's
+        // sample box, lifted 1 cm at most; they end at the camera), for cull16's quick test.
+        float slope = kInf;
+        if constexpr (!kFrustum) {
+          if (hf) {
+            constexpr float kLift = 2 * kSurfaceOffsetM;
+            slope = hf->slope_bound_box(std::min(bucket_box[4 * b], cx) - kLift, std::min(bucket_box[4 * b + 1], cy) - kLift,
+                                        std::max(bucket_box[4 * b + 2], cx) + kLift, std::max(bucket_box[4 * b + 3], cy) + kLift);
+          }
+        }
         for (std::uint32_t g = g0; g < g1; ++g) {
           const std::size_t s0 = static_cast<std::size_t>(g) * 16;
           const float* __restrict gx = spx + s0;
@@ -550,14 +600,19 @@ struct VisibilityKernel::Impl {
           const float* __restrict nz = sqz + s0;
           const std::int32_t* __restrict gv = svalid + s0;
           int in_cone, any;
+          bool walk = true;
           auto cull = [&](const std::int32_t* lanes) {
             if constexpr (kFrustum) return cull16_frustum(fp, gx, gy, gz, nx, ny, nz, lanes, mask.valid, d2, q, &packet);
-            else return cull16(cp, gx, gy, gz, nx, ny, nz, lanes, mask.valid, d2, &packet);
+            else {
+              const std::uint32_t r = cull16(cp, gx, gy, gz, nx, ny, nz, lanes, mask.valid, d2, &packet, slope, trace.valid);
+              walk = (r >> 31) != 0;
+              return r & 0x7FFFFFFFu;
+            }
           };
           if constexpr (requires { sink.skip(std::uint32_t{0}); }) {
             // Sinks may drop samples before tracing (incremental coverage: samples others see).
             alignas(64) std::int32_t gv2[16];
-            for (int k = 0; k < 16; ++k) gv2[k] = (gv[k] != 0 && !sink.skip(static_cast<std::uint32_t>(s0 + k))) ? -1 : 0;
+            for (int k = 0; k < 16; ++k) gv2[k] = (gv[k] != 0 && !sink.skip(static_cast<std::uint32_t>(s0 + k))) ? gv[k] : 0;
             const std::uint32_t r = cull(gv2);
             in_cone = static_cast<int>(r & 0xFFFFu), any = static_cast<int>(r >> 16);
           } else {
@@ -571,10 +626,17 @@ struct VisibilityKernel::Impl {
           if (any == 0) continue;
           for (int k = 0; k < 16; ++k) packet.tfar[k] = 1.0f;
           sink.on_packet(mask, packet);
-          if (hf)
-            hf->occluded16(mask, packet);
-          else
-            scene.occluded16(mask, packet, true);
+          if constexpr (kFrustum) {
+            if (hf)
+              hf->occluded16(mask, packet);
+            else
+              scene.occluded16(mask, packet, true);
+          } else if (walk) {
+            if (hf)
+              hf->occluded16(trace, packet);
+            else
+              scene.occluded16(trace, packet, true);
+          }
           rays += static_cast<std::uint64_t>(any);
           if constexpr (requires { sink.seen16(cam, s0, mask, packet, d2, q); }) {
             sink.seen16(cam, s0, mask, packet, d2, kFrustum ? q : nullptr);

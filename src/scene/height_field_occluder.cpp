@@ -12,9 +12,6 @@ namespace vantage::scene {
 namespace {
 constexpr double kInfD = std::numeric_limits<double>::infinity();
 constexpr float kNoSurface = -std::numeric_limits<float>::infinity();
-// A gap this small is not taken as "above the surface" by the slope bounds: far above the
-// rounding of a gap, far below anything an audit resolves.
-constexpr double kAboveM = 1e-6;
 }  // namespace
 
 HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin)
@@ -396,6 +393,18 @@ double HeightFieldOccluder::height_at(double x, double y) const {
   return -gap_at(i, j, z, Vec3(x, y, 0.0), Vec3::Zero(), 0.0, 0.0, 0.0);
 }
 
+float HeightFieldOccluder::slope_bound_box(double xlo, double ylo, double xhi, double yhi) const {
+  if (!(xlo >= xs_.front() && xhi <= xs_.back() && ylo >= ys_.front() && yhi <= ys_.back()))
+    return std::numeric_limits<float>::infinity();
+  // The cells from the spacing's guess, widened by the guess's slack and one cell for points on
+  // a cell line.
+  const int w = guess_slack_ + 1;
+  return slope_bound(std::max(static_cast<int>((xlo - xs_[0]) * inv_dx_) - w, 0),
+                     std::min(static_cast<int>((xhi - xs_[0]) * inv_dx_) + w, ncx_ - 1),
+                     std::max(static_cast<int>((ylo - ys_[0]) * inv_dy_) - w, 0),
+                     std::min(static_cast<int>((yhi - ys_[0]) * inv_dy_) + w, ncy_ - 1));
+}
+
 void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) const {
   // First one slope bound for the whole packet: the steepest triangle near the box of its
   // segments. A lane whose segment lies over the grid, starts above the surface and rises faster
@@ -422,17 +431,9 @@ void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) c
     __builtin_prefetch(z);
     __builtin_prefetch(z + row);
   }
-  // Only a box over the grid gets a bound (a lane off it is walked); its cells from the
-  // spacing's guess, widened by the guess's slack and one cell for points on a cell line.
+  // Only a box over the grid gets a bound (a lane off it is walked).
   const bool over = bx0 >= xlo && bx1 <= xhi && by0 >= ylo && by1 <= yhi;
-  double slope = kInfD;
-  if (over) {
-    const int w = guess_slack_ + 1;
-    slope = slope_bound(std::max(static_cast<int>((bx0 - xlo) * inv_dx_) - w, 0),
-                        std::min(static_cast<int>((bx1 - xlo) * inv_dx_) + w, ncx_ - 1),
-                        std::max(static_cast<int>((by0 - ylo) * inv_dy_) - w, 0),
-                        std::min(static_cast<int>((by1 - ylo) * inv_dy_) + w, ncy_ - 1));
-  }
+  const double slope = over ? slope_bound_box(bx0, by0, bx1, by1) : kInfD;
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;
     const Vec3 o(p.org_x[k], p.org_y[k], p.org_z[k]), d(p.dir_x[k], p.dir_y[k], p.dir_z[k]);

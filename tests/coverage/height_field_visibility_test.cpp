@@ -237,3 +237,39 @@ TEST(HeightFieldVisibility, CamerasUnderTheTerrainAreFoundWithoutTheScene) {
   EXPECT_GT(over, 700);
   EXPECT_FALSE(walk.below_surface(Vec3(b.max.x() + 50.0, b.max.y() + 50.0, b.min.z() - 100.0)));
 }
+
+// A washboard whose creases run along every cell's diagonal (z = A·tri(x/dx + y/dy), flanks of
+// slope A·√2/dx = 2.1): the audit's samples sit at the cell centres, on those creases, and each
+// ray starts at its sample lifted 1 cm along the normal of one flank. In a valley that start is
+// under the other, steeper flank, so the ray meets it at once; on a ridge it is above both.
+// With a narrow cone every ray rises faster (≥ 3.7) than any flank, so only the start decides:
+// the kernel's quick test must not take a valley start for one above the surface. Embree
+// decides every ray the long way; the audits must be identical, the valleys hidden.
+TEST(HeightFieldVisibility, RayStartsUnderAValleyFlankAreHidden) {
+  geometry::HeightField f;
+  f.nx = 121, f.ny = 121, f.dx = f.dy = 1.0, f.x0 = 402000.0, f.y0 = 5110000.0;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) f.z.push_back(static_cast<float>(900.0 + ((i + j) % 2 == 0 ? 0.0 : 1.5)));
+  scene::Scene s;
+  s.add_height_field(f);
+  s.commit();
+  coverage::SamplingOptions so;
+  so.frame = coverage::RasterFrame{f.x0, f.y0, f.dx, f.nx - 1, f.ny - 1};  // cell centres
+  const auto target = coverage::build_raster_target(s, so);
+  const auto cams = lattice_cameras(s, 6, 40.0);
+  coverage::VisibilityOptions vo;
+  vo.cone.fov_deg = 30.0;
+  expect_same_audit(s, target, cams, vo);
+  // About half the samples in the cones (the valley ones) are hidden.
+  const auto r = coverage::VisibilityKernel(s, target, vo).accumulate(cams);
+  std::size_t in_cones = 0, seen = 0;
+  for (std::size_t k = 0; k < target.size(); ++k) {
+    bool in = false;
+    for (const auto& c : cams) in = in || vo.cone.contains(c, Vec3(target.x[k], target.y[k], target.z[k]));
+    in_cones += in;
+    seen += r.count[k] > 0;
+  }
+  ASSERT_GT(in_cones, 1000u);
+  EXPECT_GT(seen, in_cones / 4);
+  EXPECT_LT(seen, in_cones * 3 / 4);
+}

@@ -44,6 +44,17 @@ class HeightFieldOccluder {
   /// NaN off the grid or over a nodata cell.
   double height_at(double x, double y) const;
 
+  /// A gap this small is not taken as "above the surface" by the slope bounds: far above the
+  /// rounding of a gap, far below anything an audit resolves.
+  static constexpr double kAboveM = 1e-6;
+
+  /// An upper bound of the terrain's slope |∇z| (rise per horizontal metre) under any segment
+  /// that stays inside the box [xlo, xhi] × [ylo, yhi] (float frame), with a relative margin
+  /// (1e-6) above the rounding of float arithmetic; +inf when the box is not wholly over the
+  /// grid or holds a nodata cell. A segment that starts more than kAboveM above the surface,
+  /// stays in the box and rises faster than this cannot meet the surface (the gap only grows).
+  float slope_bound_box(double xlo, double ylo, double xhi, double yhi) const;
+
   /// The least vertical clearance of the segment over the surface, m (negative: under it);
   /// +inf when no part of the segment is over the DEM. Walks every cell crossed (no pyramid):
   /// for diagnostics (grazing rays), not for the hot path.
