@@ -172,6 +172,8 @@ struct VisibilityKernel::Impl {
   // The exact height-field walk when the scene is one DEM and the caller asks for it: the same
   // surface as Embree's grid, traced by a DDA over a max pyramid instead of a BVH.
   const scene::HeightFieldOccluder* hf = nullptr;
+  // Buildings on one DEM with the walk asked for: the walk for the DEM, Embree for the meshes.
+  const scene::HeightFieldOccluder* terrain = nullptr;
 
   // Bucket grid in the scene's float frame.
   float bx0 = 0, by0 = 0, bsize = 1;
@@ -234,7 +236,7 @@ struct VisibilityKernel::Impl {
   Impl(const scene::Scene& s, const Target& t, const VisibilityOptions& o) : scene(s), target(t), opt(o) {
     opt.validate();
     origin = scene.origin();
-    if (opt.height_field_walk) hf = scene.height_field_occluder();
+    if (opt.height_field_walk) hf = scene.height_field_occluder(), terrain = scene.terrain_occluder();
     tan_half = static_cast<float>(opt.cone.tan_half());
     tan2 = tan_half * tan_half;
     limit_incidence = opt.max_incidence_deg < 90.0;
@@ -627,15 +629,11 @@ struct VisibilityKernel::Impl {
           for (int k = 0; k < 16; ++k) packet.tfar[k] = 1.0f;
           sink.on_packet(mask, packet);
           if constexpr (kFrustum) {
-            if (hf)
-              hf->occluded16(mask, packet);
-            else
-              scene.occluded16(mask, packet, true);
+            occlude(mask, packet);
           } else if (walk) {
-            if (hf)
-              hf->occluded16(trace, packet);
-            else
-              scene.occluded16(trace, packet, true);
+            if constexpr (requires { sink.prune16(s0, mask, d2); })
+              for (int k = 0; k < 16; ++k) trace.valid[k] &= mask.valid[k];
+            occlude(trace, packet);
           }
           rays += static_cast<std::uint64_t>(any);
           if constexpr (requires { sink.seen16(cam, s0, mask, packet, d2, q); }) {
@@ -651,6 +649,22 @@ struct VisibilityKernel::Impl {
   }
 
   Vec3 to_float_frame(const Vec3& p) const { return p - origin; }
+
+  // The lanes of `m` that meet the scene get tfar = -inf: on a pure DEM by the height-field
+  // walk; with buildings on one DEM by Embree over the meshes, then the walk for the lanes still
+  // clear (a ray is occluded when either says so); otherwise by Embree over everything.
+  void occlude(const scene::PacketMask16& m, scene::RayPacket16& p) const {
+    if (hf) return hf->occluded16(m, p);
+    if (!terrain) return scene.occluded16(m, p, true);
+    scene.occluded16_meshes(m, p, true);
+    scene::PacketMask16 rest;
+    int any = 0;
+    for (int k = 0; k < 16; ++k) {
+      rest.valid[k] = (m.valid[k] != 0 && p.tfar[k] != -kInf) ? -1 : 0;
+      any |= rest.valid[k];
+    }
+    if (any != 0) terrain->occluded16(rest, p);
+  }
 
   // The camera model is chosen once per camera, not per sample (STYLE.md: dispatch per batch).
   template <class Sink>
@@ -1095,7 +1109,7 @@ RecordedRays VisibilityKernel::record_rays(const std::vector<camera::Pose>& came
   return rec;
 }
 
-bool VisibilityKernel::uses_height_field() const { return impl_->hf != nullptr; }
+bool VisibilityKernel::uses_height_field() const { return impl_->hf != nullptr || impl_->terrain != nullptr; }
 
 std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec, bool height_field) const {
   const Impl& im = *impl_;

@@ -61,6 +61,7 @@ struct Scene::Impl {
   detail::DeviceErrors errors;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  RTCScene mesh_scene = nullptr;  // buildings on terrain: the meshes alone (their geometry shared with `scene`)
   std::vector<geometry::TriangleMesh> meshes;  // double copies: normals, point queries
   std::vector<geometry::HeightField> fields;
   std::vector<GeomInfo> geoms;
@@ -70,10 +71,12 @@ struct Scene::Impl {
   Aabb3 bounds;
   std::size_t triangles = 0;
   bool committed = false;
-  std::unique_ptr<HeightFieldOccluder> occluder;  // pure-DEM scenes only
+  std::unique_ptr<HeightFieldOccluder> occluder;  // scenes with one DEM (pure, or with meshes on it)
+  bool pure_dem = false;
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
+    if (mesh_scene) rtcReleaseScene(mesh_scene);
     if (device) rtcReleaseDevice(device);
   }
 
@@ -249,6 +252,7 @@ void Scene::Impl::attach_mesh(std::size_t g) {
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = m.triangles[i][k];
   rtcCommitGeometry(geom);
   rtcAttachGeometryByID(scene, geom, static_cast<unsigned>(geoms.size()));
+  if (mesh_scene) rtcAttachGeometryByID(mesh_scene, geom, static_cast<unsigned>(geoms.size()));
   geoms.push_back({false, g});
   rtcReleaseGeometry(geom);
 }
@@ -298,8 +302,13 @@ void Scene::commit() {
   // error, i.e. < 1 mm over a 10 km scene, whatever the absolute coordinates are.
   const Vec3 c = 0.5 * (im.bounds.min + im.bounds.max);
   im.origin = Vec3(std::round(c.x()), std::round(c.y()), std::round(c.z()));
-  const bool pure_dem = im.meshes.empty() && im.fields.size() == 1;
+  im.pure_dem = im.meshes.empty() && im.fields.size() == 1;
+  const bool terrain = im.fields.size() == 1;  // the walk answers the DEM, pure or under meshes
   im.scene = rtcNewScene(im.device);
+  if (terrain && !im.pure_dem) {
+    im.mesh_scene = rtcNewScene(im.device);
+    rtcSetSceneBuildQuality(im.mesh_scene, RTC_BUILD_QUALITY_HIGH);
+  }
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
   // DEMs are large and regular: the compact layout saves a fifth of the peak memory of a
   // 4000 × 4000 grid (633 → 505 MB added, measured by bench --dem) at the same tracing speed.
@@ -311,15 +320,20 @@ void Scene::commit() {
   rtcSetSceneProgressMonitorFunction(im.scene, [](void*, double) { return !time_budget_exceeded(); }, nullptr);
   check_time_budget("building the scene");
   rtcCommitScene(im.scene);
+  if (im.mesh_scene) {
+    rtcSetSceneProgressMonitorFunction(im.mesh_scene, [](void*, double) { return !time_budget_exceeded(); }, nullptr);
+    rtcCommitScene(im.mesh_scene);
+  }
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE) {
     check_time_budget("building the scene");  // cancelled by the monitor: the usual message
     throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
   }
-  if (pure_dem) im.occluder = std::make_unique<HeightFieldOccluder>(im.fields.front(), im.origin);
+  if (terrain) im.occluder = std::make_unique<HeightFieldOccluder>(im.fields.front(), im.origin);
   im.committed = true;
 }
 
-const HeightFieldOccluder* Scene::height_field_occluder() const { return impl_->occluder.get(); }
+const HeightFieldOccluder* Scene::height_field_occluder() const { return impl_->pure_dem ? impl_->occluder.get() : nullptr; }
+const HeightFieldOccluder* Scene::terrain_occluder() const { return impl_->mesh_scene ? impl_->occluder.get() : nullptr; }
 
 const Vec3& Scene::origin() const { return impl_->origin; }
 const Aabb3& Scene::bounds() const { return impl_->bounds; }
@@ -554,6 +568,14 @@ void Scene::occluded16(const PacketMask16& mask, RayPacket16& packet, bool coher
   rtcInitIntersectContext(&ctx);
   if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcOccluded16(mask.valid, impl_->scene, &ctx, reinterpret_cast<RTCRay16*>(&packet));
+}
+
+void Scene::occluded16_meshes(const PacketMask16& mask, RayPacket16& packet, bool coherent) const {
+  if (!impl_->mesh_scene) throw Error(ErrorCategory::kInternal, "occluded16_meshes: the scene is not meshes on one DEM");
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded16(mask.valid, impl_->mesh_scene, &ctx, reinterpret_cast<RTCRay16*>(&packet));
 }
 
 }  // namespace vantage::scene

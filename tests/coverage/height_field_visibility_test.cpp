@@ -273,3 +273,83 @@ TEST(HeightFieldVisibility, RayStartsUnderAValleyFlankAreHidden) {
   EXPECT_GT(seen, in_cones / 4);
   EXPECT_LT(seen, in_cones * 3 / 4);
 }
+
+namespace {
+
+// Closed boxes standing on the terrain (their floor 5 m under the ground under their centre, so
+// that they sit in the slope), `n` × `n` of them over the field.
+geometry::TriangleMesh boxes_on(const scene::Scene& ground, int n, double size_m, double height_m) {
+  geometry::TriangleMesh m;
+  const Aabb3 b = ground.bounds();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double cx = b.min.x() + (i + 0.5) * (b.max.x() - b.min.x()) / n;
+      const double cy = b.min.y() + (j + 0.3) * (b.max.y() - b.min.y()) / n;
+      const auto top = ground.top_surface(cx, cy);
+      if (!top) continue;
+      const double z0 = top->position.z() - 5.0, z1 = top->position.z() + height_m, h = 0.5 * size_m;
+      const auto v0 = static_cast<std::uint32_t>(m.vertices.size());
+      for (int k = 0; k < 8; ++k)
+        m.vertices.emplace_back(cx + ((k & 1) ? h : -h), cy + ((k & 2) ? h : -h), (k & 4) ? z1 : z0);
+      const std::uint32_t f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                      {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+      for (const auto& t : f) m.triangles.push_back({v0 + t[0], v0 + t[1], v0 + t[2]});
+    }
+  return m;
+}
+
+}  // namespace
+
+// Buildings on terrain: the walk answers the DEM, Embree the meshes alone, and a ray is occluded
+// when either says so. Every ray of the audit must agree with Embree over the whole scene
+// (grazing ones apart), the audit must be identical, and the buildings must hide something the
+// bare terrain does not.
+TEST(HeightFieldVisibility, BuildingsOnTerrainAgreeWithEmbreeOverTheWholeScene) {
+  const geometry::HeightField field = mountains_field();
+  scene::Scene bare;
+  bare.add_height_field(field);
+  bare.commit();
+  scene::Scene s;
+  s.add_height_field(field);
+  s.add_mesh(boxes_on(bare, 8, 40.0, 35.0));
+  s.commit();
+  ASSERT_EQ(s.height_field_occluder(), nullptr);
+  const auto* terrain = s.terrain_occluder();
+  ASSERT_NE(terrain, nullptr);
+  coverage::SamplingOptions so;
+  so.resolution_m = 6.0;
+  const auto target = coverage::build_raster_target(s, so);
+  const auto cams = lattice_cameras(bare, 8, 60.0);
+  coverage::VisibilityOptions vo;
+  vo.cone.fov_deg = 100.0;
+  const coverage::VisibilityKernel kernel(s, target, vo);
+  EXPECT_TRUE(kernel.uses_height_field());
+  // Ray by ray: meshes then terrain, against the whole scene.
+  const auto rec = kernel.record_rays(cams);
+  std::uint64_t rays = 0, hidden = 0, differ = 0;
+  for (std::size_t p = 0; p < rec.packets.size(); ++p) {
+    scene::RayPacket16 e = rec.packets[p], h = rec.packets[p];
+    s.occluded16(rec.masks[p], e, true);
+    s.occluded16_meshes(rec.masks[p], h, true);
+    scene::PacketMask16 rest = rec.masks[p];
+    for (int k = 0; k < 16; ++k)
+      if (h.tfar[k] == kHit) rest.valid[k] = 0;
+    terrain->occluded16(rest, h);
+    for (int k = 0; k < 16; ++k) {
+      if (rec.masks[p].valid[k] == 0) continue;
+      ++rays;
+      hidden += e.tfar[k] == kHit;
+      differ += (e.tfar[k] == kHit) != (h.tfar[k] == kHit);
+    }
+  }
+  EXPECT_GT(rays, 20'000u);
+  EXPECT_GT(hidden, rays / 50);
+  EXPECT_EQ(differ, 0u);
+  expect_same_audit(s, target, cams, vo);
+  // The boxes hide ground the bare terrain shows: covered share lower than over the bare DEM
+  // (its own target: the samples on the roofs are not in the bare one).
+  const auto bare_target = coverage::build_raster_target(bare, so);
+  const auto with = coverage::compute_metrics(target, kernel.accumulate(cams));
+  const auto without = coverage::compute_metrics(bare_target, coverage::VisibilityKernel(bare, bare_target, vo).accumulate(cams));
+  EXPECT_LT(with.coverage, without.coverage - 0.005);
+}

@@ -30,7 +30,8 @@ struct VisibilityOptions {
   double max_gsd_cm = INFINITY;           ///< 4. GSD limit (cm), with `optics`
   camera::Optics optics;                  ///< for GSD = range · pitch / focal
   /// 3. on a pure-DEM scene, trace occlusion with the exact height-field walk
-  /// (scene::HeightFieldOccluder: the same triangles as Embree's grid) instead of Embree.
+  /// (scene::HeightFieldOccluder: the same triangles as Embree's grid) instead of Embree; with
+  /// buildings on one DEM, the walk for the DEM and Embree for the meshes alone.
   /// Results differ only on rays grazing the surface (< 1 mm; none in the tests and benchmarks).
   /// On by default: faster than Embree on terrain (README, bench --dem); off forces Embree.
   bool height_field_walk = true;
@@ -141,7 +142,8 @@ class VisibilityKernel {
   /// `height_field` traces them with the scene's HeightFieldOccluder instead of Embree (throws
   /// vantage::Error when the scene has none).
   std::uint64_t trace_recorded(RecordedRays& rays, bool height_field = false) const;
-  /// True when occlusion goes through the height-field walk (a pure-DEM scene, height_field_walk on).
+  /// True when occlusion goes through the height-field walk (height_field_walk on, and a pure-DEM
+  /// scene, or buildings on one DEM: then the walk answers the DEM and Embree the meshes).
   bool uses_height_field() const;
 
   const Target& target() const;

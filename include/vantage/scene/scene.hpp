@@ -71,6 +71,14 @@ class Scene {
   /// otherwise nullptr. Valid as long as the scene.
   const HeightFieldOccluder* height_field_occluder() const;
 
+  /// Buildings on terrain: when the scene is one DEM and meshes, the height-field occlusion test
+  /// over the DEM alone (terrain_occluder) and occluded16 over the meshes alone
+  /// (occluded16_meshes, a second BVH of the same mesh geometry); a ray is occluded when either
+  /// says so, exactly when occluded16 over the whole scene would. nullptr / not callable
+  /// otherwise. Valid as long as the scene.
+  const HeightFieldOccluder* terrain_occluder() const;
+  void occluded16_meshes(const PacketMask16& mask, RayPacket16& packet, bool coherent) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
