@@ -51,11 +51,11 @@ struct CullParams {
 // lifted samples to the camera. Compiled for AVX-512, AVX2 and the baseline and chosen at load
 // time: this loop is the kernel's whole overhead over Embree, and 16 lanes fill one AVX-512
 // register. Returns the lanes in the cone in the low 16 bits and the lanes to trace above them.
-// 3. on a pure DEM, `slope` bounds the terrain's slope around the bucket and the camera
+// 3. on a walked DEM, `slope` bounds the terrain's slope around the bucket and the camera
 // (HeightFieldOccluder::slope_bound_box; +inf otherwise): a lane whose lifted sample is above
-// the surface (slot_valid > 0) and whose ray rises faster than that is seen without a walk (the
-// Lipschitz argument of the occluder's slope skips; the bound's 1e-6 relative margin covers
-// this float arithmetic). `trace` gets the lanes still to trace.
+// the DEM (slot_valid > 0) and whose ray rises faster than that cannot meet the terrain, with
+// no walk (the Lipschitz argument of the occluder's slope skips; the bound's 1e-6 relative
+// margin covers this float arithmetic). `trace` gets the lanes whose terrain test is still open.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16(
     const CullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
     const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
@@ -174,6 +174,10 @@ struct VisibilityKernel::Impl {
   const scene::HeightFieldOccluder* hf = nullptr;
   // Buildings on one DEM with the walk asked for: the walk for the DEM, Embree for the meshes.
   const scene::HeightFieldOccluder* terrain = nullptr;
+  // Whether the rays the quick test leaves open are walked (a large DEM, where Embree's BVH
+  // falls out of the caches and the walk is faster) or handed to Embree (a small one, where
+  // Embree's coherent packets are: measured below in README, "Height fields").
+  bool walk_open_lanes = false;
 
   // Bucket grid in the scene's float frame.
   float bx0 = 0, by0 = 0, bsize = 1;
@@ -189,8 +193,8 @@ struct VisibilityKernel::Impl {
   // square its reach over the target's lowest point would give (on Rainier, 20× more buckets).
   std::vector<float> block_zmin;
   // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding, +1 for
-  // a real sample whose lifted ray origin is more than HeightFieldOccluder::kAboveM above a
-  // pure DEM (cull16's quick test may then decide it).
+  // a real sample whose lifted ray origin is more than HeightFieldOccluder::kAboveM above the
+  // walked DEM (cull16's quick test may then clear its ray of the terrain).
   AlignedVector<float> px, py, pz, qx, qy, qz;  // q = normal
   AlignedVector<float> area;
   AlignedVector<std::int32_t> slot_valid;
@@ -237,6 +241,8 @@ struct VisibilityKernel::Impl {
     opt.validate();
     origin = scene.origin();
     if (opt.height_field_walk) hf = scene.height_field_occluder(), terrain = scene.terrain_occluder();
+    if (const scene::HeightFieldOccluder* dem = hf ? hf : terrain)
+      walk_open_lanes = dem->cells() >= opt.walk_from_cells;
     tan_half = static_cast<float>(opt.cone.tan_half());
     tan2 = tan_half * tan_half;
     limit_incidence = opt.max_incidence_deg < 90.0;
@@ -265,11 +271,12 @@ struct VisibilityKernel::Impl {
     build_index();
   }
 
-  // On a pure DEM: which slots' ray origins (the sample lifted as put_ray lifts it, the same
-  // float arithmetic) are above the surface; a camera-independent fact of the target, found
-  // once here rather than for every ray.
+  // On a walked DEM (pure, or under buildings): which slots' ray origins (the sample lifted as
+  // put_ray lifts it, the same float arithmetic) are above the DEM; a camera-independent fact
+  // of the target, found once here rather than for every ray.
   void mark_starts_above() {
-    if (!hf) return;
+    const scene::HeightFieldOccluder* dem = walked_dem();
+    if (!dem) return;
     check_time_budget("indexing the samples");
     const std::size_t nb = bucket_group.size() - 1;
     bucket_box.assign(4 * nb, 0.0f);
@@ -285,7 +292,7 @@ struct VisibilityKernel::Impl {
       if (slot_valid[k] == 0) continue;
       const float ox = px[k] + kSurfaceOffsetM * qx[k], oy = py[k] + kSurfaceOffsetM * qy[k];
       const float oz = pz[k] + kSurfaceOffsetM * qz[k];
-      const double z = hf->height_at(ox, oy);
+      const double z = dem->height_at(ox, oy);
       if (!std::isnan(z) && static_cast<double>(oz) - z > scene::HeightFieldOccluder::kAboveM) slot_valid[k] = 1;
     }
   }
@@ -586,9 +593,9 @@ struct VisibilityKernel::Impl {
         // sample box, lifted 1 cm at most; they end at the camera), for cull16's quick test.
         float slope = kInf;
         if constexpr (!kFrustum) {
-          if (hf) {
+          if (const scene::HeightFieldOccluder* dem = walked_dem()) {
             constexpr float kLift = 2 * kSurfaceOffsetM;
-            slope = hf->slope_bound_box(std::min(bucket_box[4 * b], cx) - kLift, std::min(bucket_box[4 * b + 1], cy) - kLift,
+            slope = dem->slope_bound_box(std::min(bucket_box[4 * b], cx) - kLift, std::min(bucket_box[4 * b + 1], cy) - kLift,
                                         std::max(bucket_box[4 * b + 2], cx) + kLift, std::max(bucket_box[4 * b + 3], cy) + kLift);
           }
         }
@@ -629,11 +636,11 @@ struct VisibilityKernel::Impl {
           for (int k = 0; k < 16; ++k) packet.tfar[k] = 1.0f;
           sink.on_packet(mask, packet);
           if constexpr (kFrustum) {
-            occlude(mask, packet);
-          } else if (walk) {
+            occlude(mask, mask, true, packet);
+          } else {
             if constexpr (requires { sink.prune16(s0, mask, d2); })
               for (int k = 0; k < 16; ++k) trace.valid[k] &= mask.valid[k];
-            occlude(trace, packet);
+            occlude(mask, trace, walk, packet);
           }
           rays += static_cast<std::uint64_t>(any);
           if constexpr (requires { sink.seen16(cam, s0, mask, packet, d2, q); }) {
@@ -650,21 +657,45 @@ struct VisibilityKernel::Impl {
 
   Vec3 to_float_frame(const Vec3& p) const { return p - origin; }
 
-  // The lanes of `m` that meet the scene get tfar = -inf: on a pure DEM by the height-field
-  // walk; with buildings on one DEM by Embree over the meshes, then the walk for the lanes still
-  // clear (a ray is occluded when either says so); otherwise by Embree over everything.
-  void occlude(const scene::PacketMask16& m, scene::RayPacket16& p) const {
-    if (hf) return hf->occluded16(m, p);
-    if (!terrain) return scene.occluded16(m, p, true);
-    scene.occluded16_meshes(m, p, true);
+  // The lanes of `all` that meet the scene get tfar = -inf. `dem` holds the lanes whose DEM part
+  // is still open (cull16's quick test cleared the others of the terrain; `any_dem` when there is
+  // one). On a large walked DEM the height-field walk decides those (with buildings, Embree over
+  // the meshes decides every lane first, the walk those of `dem` still clear: occluded when
+  // either says so); on a small one Embree does; with no walked DEM, Embree over everything
+  // (`dem` is then `all`).
+  void occlude(const scene::PacketMask16& all, const scene::PacketMask16& dem, bool any_dem, scene::RayPacket16& p) const {
+    if (!hf && !terrain) return scene.occluded16(all, p, true);
+    if (!walk_open_lanes) {
+      // A DEM whose BVH stays in cache: Embree over the whole scene for the lanes still open,
+      // the meshes alone for those the quick test cleared of the terrain.
+      if (any_dem) scene.occluded16(dem, p, true);
+      if (!terrain) return;
+      scene::PacketMask16 cleared;
+      int any = 0;
+      for (int k = 0; k < 16; ++k) {
+        cleared.valid[k] = (all.valid[k] != 0 && dem.valid[k] == 0) ? -1 : 0;
+        any |= cleared.valid[k];
+      }
+      if (any != 0) scene.occluded16_meshes(cleared, p, true);
+      return;
+    }
+    if (hf) {
+      if (any_dem) hf->occluded16(dem, p);
+      return;
+    }
+    scene.occluded16_meshes(all, p, true);
+    if (!any_dem) return;
     scene::PacketMask16 rest;
     int any = 0;
     for (int k = 0; k < 16; ++k) {
-      rest.valid[k] = (m.valid[k] != 0 && p.tfar[k] != -kInf) ? -1 : 0;
+      rest.valid[k] = (dem.valid[k] != 0 && p.tfar[k] != -kInf) ? -1 : 0;
       any |= rest.valid[k];
     }
     if (any != 0) terrain->occluded16(rest, p);
   }
+
+  // The DEM the walk answers for (pure, or under buildings), else nullptr.
+  const scene::HeightFieldOccluder* walked_dem() const { return hf ? hf : terrain; }
 
   // The camera model is chosen once per camera, not per sample (STYLE.md: dispatch per batch).
   template <class Sink>

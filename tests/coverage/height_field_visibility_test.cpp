@@ -89,8 +89,12 @@ RayAgreement compare_rays(const scene::Scene& s, const coverage::VisibilityKerne
 
 // The audit's kernel pass and metrics both ways (what coverage.json and coverage.tif are written
 // from): identical per-sample results and metrics.
+// The walk kernel both ways: rays its quick slope test leaves open walked (walk_from_cells = 0,
+// as on a large DEM) and handed to Embree (the default on these small ones).
 void expect_same_audit(const scene::Scene& s, const coverage::Target& target, const std::vector<Vec3>& cams,
-                       const coverage::VisibilityOptions& vo, bool expect_holes = true) {
+                       const coverage::VisibilityOptions& vo, bool expect_holes = true);
+void expect_same_audit_once(const scene::Scene& s, const coverage::Target& target, const std::vector<Vec3>& cams,
+                            const coverage::VisibilityOptions& vo, bool expect_holes) {
   coverage::VisibilityOptions ho = vo, eo = vo;
   ho.height_field_walk = true;
   eo.height_field_walk = false;
@@ -114,6 +118,16 @@ void expect_same_audit(const scene::Scene& s, const coverage::Target& target, co
     EXPECT_LT(hm.coverage, 1.0);
   }
   EXPECT_GT(hm.coverage, 0.0);
+}
+
+void expect_same_audit(const scene::Scene& s, const coverage::Target& target, const std::vector<Vec3>& cams,
+                       const coverage::VisibilityOptions& vo, bool expect_holes) {
+  coverage::VisibilityOptions walked = vo;
+  walked.walk_from_cells = 0;
+  expect_same_audit_once(s, target, cams, walked, expect_holes);
+  coverage::VisibilityOptions handed = vo;
+  handed.walk_from_cells = std::size_t{1} << 40;
+  expect_same_audit_once(s, target, cams, handed, expect_holes);
 }
 
 }  // namespace

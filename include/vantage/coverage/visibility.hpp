@@ -3,6 +3,7 @@
 /// occlusion, by batched Embree occlusion rays. Never loops over all (sample, camera) pairs:
 /// samples are indexed in 4×4-cell buckets and each camera visits only the buckets inside its
 /// footprint bound; surviving rays are traced 16 at a time with the COHERENT flag.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -35,6 +36,10 @@ struct VisibilityOptions {
   /// Results differ only on rays grazing the surface (< 1 mm; none in the tests and benchmarks).
   /// On by default: faster than Embree on terrain (README, bench --dem); off forces Embree.
   bool height_field_walk = true;
+  /// With height_field_walk: rays the quick slope test leaves open are walked on DEMs of at least
+  /// this many cells, handed to Embree on smaller ones (whose BVH stays in cache, where Embree's
+  /// coherent packets beat the walk; README "Height fields" has the measurements).
+  std::size_t walk_from_cells = 2'000'000;
   /// Throws a usage error naming the option that is out of range.
   void validate() const;
 };

@@ -69,6 +69,9 @@ class HeightFieldOccluder {
   };
   WalkSteps walk_steps(const Vec3& org, const Vec3& dir, double t0, double t1) const;
 
+  /// Cells of the grid.
+  std::size_t cells() const { return static_cast<std::size_t>(ncx_) * static_cast<std::size_t>(ncy_); }
+
   /// Bytes of the heights, the pyramids and the vertex coordinate tables.
   std::size_t memory_bytes() const;
 
