@@ -289,6 +289,7 @@ struct VisibilityKernel::Impl {
       bucket_box[4 * b] = xl, bucket_box[4 * b + 1] = yl, bucket_box[4 * b + 2] = xh, bucket_box[4 * b + 3] = yh;
     }
     for (std::size_t k = 0; k < slot_valid.size(); ++k) {
+      if ((k & 0xFFFFF) == 0) check_time_budget("indexing the samples");  // a clock read per 1 M slots
       if (slot_valid[k] == 0) continue;
       const float ox = px[k] + kSurfaceOffsetM * qx[k], oy = py[k] + kSurfaceOffsetM * qy[k];
       const float oz = pz[k] + kSurfaceOffsetM * qz[k];
