@@ -83,8 +83,8 @@ float HeightFieldOccluder::cell_slope(int i, int j, double a, double b, double c
   auto norm = [](double gx, double gy) { return std::sqrt(gx * gx + gy * gy); };
   const double lower = norm((b - a) * iw, (d - a) * ih);  // s + u <= 1: z = a + s(b − a) + u(d − a)
   const double upper = norm((c - d) * iw, (c - b) * ih);  // s + u > 1: z = c + (1 − s)(d − c) + (1 − u)(b − c)
-  const float g = static_cast<float>(std::max(lower, upper) * (1.0 + 1e-6));
-  return std::nextafter(g, std::numeric_limits<float>::infinity());
+  // 2e-6 up, then to the nearest float (at most 6e-8 relative down): still at least 1e-6 up.
+  return static_cast<float>(std::max(lower, upper) * (1.0 + 2e-6));
 }
 
 // The max pyramid over level 1 (w × h blocks of 2 × 2 cells) up to one block, each level then
