@@ -198,7 +198,7 @@ struct VisibilityKernel::Impl {
   AlignedVector<float> px, py, pz, qx, qy, qz;  // q = normal
   AlignedVector<float> area;
   AlignedVector<std::int32_t> slot_valid;
-  std::vector<float> bucket_box;  // pure DEMs: per bucket its samples' x, y extent (xlo, ylo, xhi, yhi), float frame
+  std::vector<float> bucket_box;  // walked DEMs: per bucket its samples' x, y extent (xlo, ylo, xhi, yhi), float frame
   std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
   static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
   // accumulate()'s per-slot working arrays, kept between calls: they are put back with every
@@ -966,10 +966,17 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
   CoverageResult r;
   const std::size_t ns = im.target.size();
-  r.count.assign(ns, 0);
-  r.best_range_m.assign(ns, kInf);
-  r.best_gsd_cm.assign(ns, kInf);
-  r.first_camera.assign(ns, kNoCamera);
+  // The four result arrays filled with their defaults side by side: 16 bytes per sample of
+  // fresh pages, the largest serial step left (it held the 2-thread scaling of bench --dem
+  // under 1.7×).
+  parallel_for(4, 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t a = b; a < e; ++a) {
+      if (a == 0) r.count.assign(ns, 0);
+      if (a == 1) r.best_range_m.assign(ns, kInf);
+      if (a == 2) r.best_gsd_cm.assign(ns, kInf);
+      if (a == 3) r.first_camera.assign(ns, kNoCamera);
+    }
+  });
   // A block's slots are final once its cameras are traced (a sample has its one slot in one
   // block): the groups where a camera saw something go into the sample arrays right then, on
   // the block's thread and while they are in its caches (a serial pass over all slots

@@ -394,7 +394,8 @@ double HeightFieldOccluder::height_at(double x, double y) const {
 }
 
 float HeightFieldOccluder::slope_bound_box(double xlo, double ylo, double xhi, double yhi) const {
-  if (!(xlo >= xs_.front() && xhi <= xs_.back() && ylo >= ys_.front() && yhi <= ys_.back()))
+  // An empty box (a packet with no lane) gets no bound either.
+  if (!(xlo >= xs_.front() && xhi <= xs_.back() && ylo >= ys_.front() && yhi <= ys_.back() && xlo <= xhi && ylo <= yhi))
     return std::numeric_limits<float>::infinity();
   // The cells from the spacing's guess, widened by the guess's slack and one cell for points on
   // a cell line.
@@ -432,7 +433,7 @@ void HeightFieldOccluder::occluded16(const PacketMask16& mask, RayPacket16& p) c
     __builtin_prefetch(z + row);
   }
   // Only a box over the grid gets a bound (a lane off it is walked).
-  const bool over = bx0 >= xlo && bx1 <= xhi && by0 >= ylo && by1 <= yhi;
+  const bool over = bx0 >= xlo && bx1 <= xhi && by0 >= ylo && by1 <= yhi && bx0 <= bx1 && by0 <= by1;
   const double slope = over ? slope_bound_box(bx0, by0, bx1, by1) : kInfD;
   for (int k = 0; k < 16; ++k) {
     if (mask.valid[k] == 0) continue;

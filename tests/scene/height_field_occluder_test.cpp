@@ -412,3 +412,25 @@ TEST(HeightFieldOccluder, AStartUnderTheSurfaceIsNotTakenForAbove) {
     }
   }
 }
+
+// A packet with no lane (all of them hit a building first, say) is left as it is, and so is
+// the empty box its lanes span: no slope bound is looked up for it (UBSan once caught the cell
+// index of an infinite box overflowing).
+TEST(HeightFieldOccluder, AnEmptyPacketIsLeftAlone) {
+  scene::Scene s;
+  s.add_height_field(smooth_field(true));
+  s.commit();
+  const auto* hf = s.height_field_occluder();
+  ASSERT_NE(hf, nullptr);
+  Rng rng(3);
+  scene::RayPacket16 p = rising_packet(s, rng, 0.1, 0.5), q = p;
+  scene::PacketMask16 none;
+  for (int k = 0; k < 16; ++k) none.valid[k] = 0;
+  hf->occluded16(none, q);
+  for (int k = 0; k < 16; ++k) EXPECT_EQ(q.tfar[k], p.tfar[k]);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(hf->slope_bound_box(inf, inf, -inf, -inf), std::numeric_limits<float>::infinity());
+  EXPECT_LT(hf->slope_bound_box(s.bounds().min.x() + 10 - s.origin().x(), s.bounds().min.y() + 10 - s.origin().y(),
+                                s.bounds().min.x() + 20 - s.origin().x(), s.bounds().min.y() + 20 - s.origin().y()),
+            1.0f);
+}

@@ -20,12 +20,12 @@ namespace vantage::scene {
 
 class HeightFieldOccluder {
  public:
-  /// Builds the max pyramid of `field` in the float frame of `origin` (Scene::origin()): vertex
-  /// (i, j) is at float(x0 + i·dx − origin.x), float(y0 + j·dy − origin.y),
-  /// float(z(i, j) − origin.z), as Embree stores it. Nodata cells (any NaN corner) have no
-  /// surface. The float-frame heights are copied (the walk reads them, not `field`). O(cells)
-  /// time; memory about 1 2/3 floats per cell (the heights and the two dilated pyramids). Throws vantage::Error when the field has fewer
-  /// than 2 × 2 samples.
+  /// Builds the max and slope pyramids of `field` in the float frame of `origin`
+  /// (Scene::origin()): vertex (i, j) is at float(x0 + i·dx − origin.x), float(y0 + j·dy −
+  /// origin.y), float(z(i, j) − origin.z), as Embree stores it. Nodata cells (any NaN corner)
+  /// have no surface. The float-frame heights are copied (the walk reads them, not `field`).
+  /// O(cells) time; memory about 1 2/3 floats per cell (the heights and the two dilated
+  /// pyramids). Throws vantage::Error when the field has fewer than 2 × 2 samples.
   HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin);
 
   /// True when the segment org + t·dir, t ∈ [t0, t1] (float frame, metres) crosses or touches
