@@ -57,14 +57,24 @@ struct Tally {
   int rays = 0, occluded = 0, differ = 0, differ_not_grazing = 0;
 };
 
+// One packet with every lane on, through Embree (not robust) and through the height field.
+struct BothWays {
+  scene::RayPacket16 embree, walk;
+};
+BothWays trace_both(const scene::Scene& s, const scene::RayPacket16& p) {
+  scene::PacketMask16 mask;
+  for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
+  BothWays b{p, p};
+  s.occluded16(mask, b.embree, false);
+  s.height_field_occluder()->occluded16(mask, b.walk);
+  return b;
+}
+
 // Traces one packet both ways and tallies the lanes.
 void compare_packet(const scene::Scene& s, const scene::RayPacket16& p, Tally& t) {
   const scene::HeightFieldOccluder* hf = s.height_field_occluder();
-  scene::PacketMask16 mask;
-  for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
-  scene::RayPacket16 a = p, b = p;
-  s.occluded16(mask, a, false);
-  hf->occluded16(mask, b);
+  const BothWays both = trace_both(s, p);
+  const scene::RayPacket16 &a = both.embree, &b = both.walk;
   for (int k = 0; k < 16; ++k) {
     const bool ea = a.tfar[k] == -std::numeric_limits<float>::infinity();
     const bool eb = b.tfar[k] == -std::numeric_limits<float>::infinity();
@@ -159,11 +169,8 @@ GridLineTally grid_line_segments(const geometry::HeightField& f, std::uint64_t s
       if (k == 15) to = Vec3(x + rng.uniform(-20, 20), y + rng.uniform(-20, 20), z0 + 80.0);
       set_lane(p, k, Vec3(x, y, z0) - o, to - o);
     }
-    scene::PacketMask16 mask;
-    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
-    scene::RayPacket16 e = p, h = p;
-    s.occluded16(mask, e, false);
-    hf->occluded16(mask, h);
+    const BothWays both = trace_both(s, p);
+    const scene::RayPacket16 &e = both.embree, &h = both.walk;
     for (int k = 0; k < 16; ++k) {
       const double c = hf->min_clearance(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]),
                                          p.tnear[k], p.tfar[k]);
@@ -310,11 +317,8 @@ TEST(HeightFieldOccluder, RaysSteeperThanTheTerrainSkipAtOnce) {
   int rays = 0;
   for (int n = 0; n < 50; ++n) {
     scene::RayPacket16 p = rising_packet(s, rng, 1.0, 4.0);
-    scene::PacketMask16 mask;
-    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
-    scene::RayPacket16 e = p, h = p;
-    s.occluded16(mask, e, false);
-    hf->occluded16(mask, h);
+    const BothWays both = trace_both(s, p);
+    const scene::RayPacket16 &e = both.embree, &h = both.walk;
     for (int k = 0; k < 16; ++k) {
       const auto st = hf->walk_steps(Vec3(p.org_x[k], p.org_y[k], p.org_z[k]), Vec3(p.dir_x[k], p.dir_y[k], p.dir_z[k]),
                                      p.tnear[k], p.tfar[k]);
@@ -344,11 +348,8 @@ TEST(HeightFieldOccluder, SlopeBoundsStayExactNearCliffsAndForGentleRays) {
   int rays = 0, occluded = 0, stepped = 0, at_once = 0, embree_differs = 0;
   for (int n = 0; n < 300; ++n) {
     scene::RayPacket16 p = rising_packet(s, rng, n % 3 == 0 ? -0.5 : 0.05, 3.0);
-    scene::PacketMask16 mask;
-    for (int k = 0; k < 16; ++k) mask.valid[k] = -1;
-    scene::RayPacket16 e = p, h = p;
-    s.occluded16(mask, e, false);
-    hf->occluded16(mask, h);
+    const BothWays both = trace_both(s, p);
+    const scene::RayPacket16 &e = both.embree, &h = both.walk;
     for (int k = 0; k < 16; ++k) {
       const Vec3 org(p.org_x[k], p.org_y[k], p.org_z[k]), dir(p.dir_x[k], p.dir_y[k], p.dir_z[k]);
       const double c = hf->min_clearance(org, dir, p.tnear[k], p.tfar[k]);
