@@ -224,6 +224,7 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/height_field_occluder_test.cpp
   tests/io/dem_test.cpp
   tests/cli/dem_cli_test.cpp
+  tests/cli/docs_cli_test.cpp
   tests/cli/tiled_cli_test.cpp
   tests/cli/mpi_cli_test.cpp
   tests/scene/leg_clearance_test.cpp

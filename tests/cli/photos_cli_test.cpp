@@ -286,14 +286,13 @@ TEST(PhotosCli, PlannedVsFlownFindsTheMissingPhotosAndTheLostArea) {
   EXPECT_EQ(t["flown"]["extra_photos"].size(), 12u);
 }
 
-TEST(PhotosCli, TheOptionsAreInHelpAndInTheReadmesAuditSection) {
+// The manual's audit page (docs/audit.md; docs_cli_test checks every option of every --help).
+TEST(PhotosCli, TheOptionsAreInHelpAndOnTheAuditPage) {
   const std::string dir = vantage::testing::temp_dir("photos_cli_help");
   const auto r = run_cli("audit --help", dir);
   ASSERT_EQ(r.exit_code, 0);
-  const std::string readme = slurp(std::string(VANTAGE_SOURCE_DIR) + "/README.md");
-  const auto begin = readme.find("### `vantage audit`"), end = readme.find("### `vantage optimize`");
-  ASSERT_NE(begin, std::string::npos);
-  const std::string audit = readme.substr(begin, end - begin);
+  const std::string audit = slurp(std::string(VANTAGE_SOURCE_DIR) + "/docs/audit.md");
+  ASSERT_FALSE(audit.empty());
   for (const char* opt : {"--photos", "--photos-glob", "--photo-altitude", "--match-distance", "--home"}) {
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
     EXPECT_NE(audit.find(std::string("`") + opt + " "), std::string::npos) << opt;
