@@ -136,8 +136,13 @@ if(VANTAGE_BUILD_TESTS)
     VANTAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     VANTAGE_MPIEXEC="$<$<BOOL:${VANTAGE_MPIEXEC}>:${VANTAGE_MPIEXEC}>"
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>"
+    VANTAGE_TEST_HOOKS_PATH="$<TARGET_FILE:vantage_test_hooks>"
     VANTAGE_SHARED_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../shared/data")
-  add_dependencies(vantage_tests vantage_cli)
+  add_dependencies(vantage_tests vantage_cli vantage_test_hooks)
+  # The commit's kill/pause hook for the CLI tests, preloaded into the real binary: the shipped
+  # library and CLI hold only a weak reference to it (src/io/staged_directory.cpp).
+  add_library(vantage_test_hooks MODULE tests/support/commit_hook.cpp)
+  target_link_libraries(vantage_test_hooks PRIVATE vantage_warnings)
   # OMPL (optional, Debian libompl-dev): tests/plan/dubins_test.cpp compares our Dubins lengths
   # with its DubinsStateSpace. The library itself does not use it.
   # Only libompl itself is linked: Debian's omplConfig.cmake also lists the Boost .so links of

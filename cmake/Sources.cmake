@@ -6,6 +6,7 @@ set(VANTAGE_SOURCES
   src/core/sort_ids.cpp
   src/core/budget.cpp
   src/core/isolated.cpp
+  src/core/process_memory.cpp
   # geometry
   src/geometry/triangle_mesh.cpp
   src/geometry/polygon.cpp
@@ -26,8 +27,9 @@ set(VANTAGE_SOURCES
   src/io/input_text.cpp
   src/io/georeference.cpp
   src/io/georeference_sidecar.cpp
-  # io/flight_plan: one file per mission format, the dispatcher and the altitude resolution
-  src/io/flight_plan/flight_plan.cpp
+  # flight plans: the dispatcher, the waypoint CSV, the altitude resolution and the camera events
+  # (io/X.cpp beside include/vantage/io/X.hpp), and one file per mission format (io/flight_plan/)
+  src/io/flight_plan.cpp
   src/io/flight_plan/mavlink.cpp
   src/io/flight_plan/zip.cpp
   src/io/flight_plan/qgc.cpp
@@ -35,16 +37,16 @@ set(VANTAGE_SOURCES
   src/io/flight_plan/kml.cpp
   src/io/flight_plan/dji_wpml.cpp
   src/io/flight_plan/litchi.cpp
-  src/io/flight_plan/local_csv.cpp
-  src/io/flight_plan/resolve.cpp
-  src/io/flight_plan/camera_events.cpp
+  src/io/waypoints_csv.cpp
+  src/io/plan_resolve.cpp
+  src/io/camera_events.cpp
   src/io/staged_directory.cpp
   src/io/gdal_raster.cpp
   src/io/obstacles.cpp
   src/io/tsplib.cpp
   # io: photos (EXIF/XMP via exiv2, isolated) and camera lists
   src/io/photo_exif.cpp
-  src/io/photo_files.cpp
+  src/io/photos.cpp
   src/io/photo_lists.cpp
   # camera
   src/camera/cone.cpp
@@ -193,6 +195,7 @@ set(VANTAGE_CLI_SOURCES
 )
 
 set(VANTAGE_TEST_SOURCES
+  tests/support/commit_hook.cpp
   tests/io/georeference_test.cpp
   tests/io/flight_plan_test.cpp
   tests/io/camera_events_test.cpp
@@ -206,6 +209,9 @@ set(VANTAGE_TEST_SOURCES
   tests/io/photos_test.cpp
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
+  tests/core/process_memory_test.cpp
+  tests/core/quantile_test.cpp
+  tests/core/header_pairing_test.cpp
   tests/core/sort_ids_test.cpp
   tests/core/exact_sum_test.cpp
   tests/core/isolated_test.cpp

@@ -18,6 +18,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   # ccache: CI compiles the same sources for the Release and the sanitizer build
   ccache
+  # clang-format: the style of .clang-format (`clang-format --dry-run` on what you touch)
+  clang-format
   # headless browser: the report test renders the HTML report (tests/report/html_report_test.cpp); skipped when absent
   chromium
 )

@@ -9,14 +9,11 @@
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "vantage/coverage/sampling.hpp"
 
 namespace vantage::bench {
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double cpu_seconds() {
   timespec ts{};
@@ -30,18 +27,9 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-double proc_status_mb(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string k(key);
-  while (std::getline(in, line))
-    if (line.compare(0, k.size(), k) == 0) return std::stod(line.substr(k.size() + 1)) / 1024.0;
-  return 0.0;
-}
-
 void reset_peak_rss() {
   malloc_trim(0);
-  std::ofstream("/proc/self/clear_refs") << "5";
+  reset_peak_resident_memory();
 }
 
 ChildRun run_command(const std::string& cmd) {

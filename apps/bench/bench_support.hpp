@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/clock.hpp"
+#include "vantage/core/process_memory.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
@@ -16,8 +18,7 @@ namespace vantage::bench {
 
 using Clock = std::chrono::steady_clock;
 
-/// Wall seconds since `t0`.
-double seconds_since(Clock::time_point t0);
+using vantage::seconds_since;  // wall seconds since a Clock::time_point (core/clock.hpp)
 
 /// Wall seconds of one call of `f`.
 template <class F>
@@ -41,12 +42,10 @@ double median_seconds(int repeats, F&& f) {
   return median(std::move(t));
 }
 
-/// A size line of /proc/self/status ("VmRSS:", "VmHWM:" …), MB; 0 when absent.
-double proc_status_mb(const char* key);
-/// Resident memory of this process now, MB.
-inline double rss_mb() { return proc_status_mb("VmRSS:"); }
+/// Resident memory of this process now, MB (core/process_memory.hpp).
+inline double rss_mb() { return static_cast<double>(resident_memory_bytes()) / 1048576.0; }
 /// Peak resident memory since the start or the last reset_peak_rss(), MB.
-inline double peak_rss_mb() { return proc_status_mb("VmHWM:"); }
+inline double peak_rss_mb() { return static_cast<double>(peak_resident_memory_bytes()) / 1048576.0; }
 /// Gives freed memory back and restarts the VmHWM peak (writing 5 to clear_refs), so that the
 /// next peak is that of what runs after it.
 void reset_peak_rss();

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "vantage/core/error.hpp"
+#include "vantage/core/process_memory.hpp"
 
 namespace vantage {
 namespace {
@@ -50,16 +51,6 @@ void release_free_memory() {
 #if defined(__GLIBC__)
   ::malloc_trim(0);
 #endif
-}
-
-std::size_t resident_memory_bytes() {
-  std::FILE* f = std::fopen("/proc/self/statm", "r");
-  if (!f) return 0;
-  unsigned long size = 0, resident = 0;
-  const int n = std::fscanf(f, "%lu %lu", &size, &resident);
-  std::fclose(f);
-  if (n != 2) return 0;
-  return static_cast<std::size_t>(resident) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
 
 void check_memory(double bytes, const std::string& what) {

@@ -19,6 +19,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/process_memory.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define VANTAGE_SANITIZED 1
@@ -51,16 +52,6 @@ bool write_all(int fd, const char* data, std::size_t n) {
   return true;
 }
 
-// Field `field` (0 = total size, 1 = resident) of /proc/<pid>/statm, in bytes; 0 when unreadable.
-std::size_t statm_bytes(const std::string& pid, int field) {
-  std::FILE* f = std::fopen(("/proc/" + pid + "/statm").c_str(), "r");
-  if (!f) return 0;
-  unsigned long v[2] = {0, 0};
-  const int n = std::fscanf(f, "%lu %lu", &v[0], &v[1]);
-  std::fclose(f);
-  return n > field ? static_cast<std::size_t>(v[field]) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) : 0;
-}
-
 [[noreturn]] void child_main(int fd, const std::function<std::string()>& work, std::size_t memory_bytes) {
   // A crash inside the library must not leave a core file of a multi-GB address space behind.
   const rlimit no_core{0, 0};
@@ -68,7 +59,7 @@ std::size_t statm_bytes(const std::string& pid, int field) {
 #ifndef VANTAGE_SANITIZED
   // The sanitizers reserve terabytes of shadow address space: an address-space limit would stop
   // them, so sanitized builds rely on the parent's resident-memory watch alone.
-  const std::size_t limit = statm_bytes("self", 0) + memory_bytes;
+  const std::size_t limit = process_memory("self").size_bytes + memory_bytes;
   const rlimit as{limit, limit};
   ::setrlimit(RLIMIT_AS, &as);
 #else
@@ -170,7 +161,7 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
       timed_out = true;
       break;
     }
-    if (statm_bytes(child, 1) > resident_limit) {
+    if (process_memory(child).resident_bytes > resident_limit) {
       over_memory = true;
       break;
     }

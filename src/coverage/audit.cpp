@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/band_exchange.hpp"
 #include "vantage/coverage/trajectory.hpp"
@@ -85,7 +86,7 @@ Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, con
   count_below_surface(a, scene);
   const auto t0 = std::chrono::steady_clock::now();
   a.result = kernel.accumulate(posed, progress);
-  a.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  a.trace_seconds = seconds_since(t0);
   a.metrics = compute_metrics(target, a.result);
   if (target.is_surface()) a.surface = compute_surface_metrics(target, a.result, kernel.visible_sets(posed), posed);
   check_legs(a, scene, target.resolution_m, routes, s);
@@ -99,7 +100,7 @@ Audit finish_tiled(Audit a, const scene::Scene& scene, const SamplingOptions& sa
   count_below_surface(a, scene);
   const auto t0 = std::chrono::steady_clock::now();
   TiledCoverage tc = audit_raster_tiled(scene, sampling, posed_cameras(a), s.visibility, rows_per_tile, sink, progress, exchange);
-  a.trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  a.trace_seconds = seconds_since(t0);
   a.result = std::move(tc.totals);
   a.metrics = std::move(tc.metrics);
   a.tiling = AuditTiling{tc.frame, tc.tiles, tc.rows_per_tile, tc.largest_tile_samples, std::move(tc.seen_gsd_cm)};

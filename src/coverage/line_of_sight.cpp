@@ -7,6 +7,7 @@
 #include <functional>
 #include <cmath>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 
@@ -373,7 +374,7 @@ LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wp
     out.fresnel_share = fresnel_len / out.length_m;
     out.certified_share = certified_len / out.length_m;
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.seconds = seconds_since(t0);
   return out;
 }
 

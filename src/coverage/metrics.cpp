@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "vantage/core/exact_sum.hpp"
+#include "vantage/core/quantile.hpp"
 
 namespace vantage::coverage {
 
@@ -77,8 +78,8 @@ void set_gsd_statistics(std::vector<float>& gsd, CoverageMetrics& m) {
   const auto [lo, hi] = std::minmax_element(gsd.begin(), gsd.end());
   m.gsd_min_cm = *lo;
   m.gsd_max_cm = *hi;
-  const std::size_t med = gsd.size() / 2;
-  const std::size_t p95 = std::min(gsd.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * gsd.size())) - 1);
+  const std::size_t med = median_index(gsd.size());
+  const std::size_t p95 = nearest_rank_index(gsd.size(), 0.95);
   std::nth_element(gsd.begin(), gsd.begin() + static_cast<std::ptrdiff_t>(med), gsd.end());
   m.gsd_median_cm = gsd[med];
   if (p95 > med) std::nth_element(gsd.begin() + static_cast<std::ptrdiff_t>(med) + 1, gsd.begin() + static_cast<std::ptrdiff_t>(p95), gsd.end());

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 
@@ -195,7 +196,7 @@ ReturnToHome return_to_home(const scene::Scene& scene, const std::vector<Vec3>& 
                               : std::max({std::min(s.step_m, 1.0), kFinestCell_m, std::sqrt(area / kMaxCells)});
   const auto r0 = std::chrono::steady_clock::now();
   const RaisedSurface raised = raised_surface(scene, box, out.cell_m, s.clearance_m, heights);
-  out.raster_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+  out.raster_seconds = seconds_since(r0);
   const double floor_z = home.z() + s.altitude_m;
   parallel_for(samples.size(), 256, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
@@ -227,7 +228,7 @@ ReturnToHome return_to_home(const scene::Scene& scene, const std::vector<Vec3>& 
   }
   out.samples = samples.size();
   out.unsafe_share = total > 0 ? unsafe_len / total : (out.unsafe_samples > 0 ? 1.0 : 0.0);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.seconds = seconds_since(t0);
   return out;
 }
 

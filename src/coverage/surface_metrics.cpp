@@ -5,6 +5,7 @@
 
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
+#include "vantage/core/quantile.hpp"
 
 namespace vantage::coverage {
 
@@ -13,12 +14,9 @@ namespace {
 // already decide whether two of them are 20° apart.
 constexpr std::size_t kMaxViews = 64;
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+// The median and p95 as the audit's own (core/quantile.hpp); 0 for no values.
+double median_of(std::vector<double> v) { return v.empty() ? 0.0 : select_in_place(v, median_index(v.size())); }
+double p95_of(std::vector<double> v) { return v.empty() ? 0.0 : select_in_place(v, nearest_rank_index(v.size(), 0.95)); }
 }  // namespace
 
 SurfaceMetrics compute_surface_metrics(const Target& t, const CoverageResult& r, const VisibleSets& sets,
@@ -89,9 +87,9 @@ SurfaceMetrics compute_surface_metrics(const Target& t, const CoverageResult& r,
       cm.coverage = cm.covered_area_m2 / cm.area_m2;
       cm.multi_view_share = cm.multi_view_area_m2 / cm.area_m2;
     }
-    cm.gsd_median_cm = quantile(gsd[c], 0.5);
-    cm.gsd_p95_cm = quantile(gsd[c], 0.95);
-    cm.incidence_median_deg = quantile(inc[c], 0.5);
+    cm.gsd_median_cm = median_of(gsd[c]);
+    cm.gsd_p95_cm = p95_of(gsd[c]);
+    cm.incidence_median_deg = median_of(inc[c]);
     double sum = 0;
     for (double v : inc[c]) sum += v;
     cm.incidence_mean_deg = inc[c].empty() ? 0.0 : sum / static_cast<double>(inc[c].size());

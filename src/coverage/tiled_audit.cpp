@@ -8,6 +8,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/process_memory.hpp"
 #include "vantage/coverage/band_exchange.hpp"
 
 namespace vantage::coverage {

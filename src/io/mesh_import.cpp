@@ -19,6 +19,7 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/process_memory.hpp"
 #include "vantage/core/isolated.hpp"
 
 namespace vantage::io::detail {

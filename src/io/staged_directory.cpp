@@ -8,17 +8,17 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <system_error>
-#include <thread>
 
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
+
+// Called after each rename of a commit (0 before the first); defined only by the tests.
+extern "C" void vantage_test_commit_hook(std::size_t renamed) __attribute__((weak));
 
 namespace vantage::io {
 namespace fs = std::filesystem;
@@ -26,16 +26,11 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kManifest = ".vantage-files";
 
-// Test-only hook (tests/io/staged_directory_test.cpp, tests/cli): VANTAGE_TEST_COMMIT_HOOK=kill:N
-// makes the commit SIGKILL itself after N renames (a crash between two renames); pause:MS makes
-// it wait MS milliseconds, holding the lock, before the first.
+// The tests' crash and pause points inside a commit. The shipped library and CLI define no hook:
+// this weak reference stays null unless the test binary links tests/support/commit_hook.cpp or a
+// CLI test preloads it (libvantage_test_hooks.so, tests/cli/commit_cli_test.cpp).
 void commit_hook(std::size_t renamed) {
-  const char* hook = std::getenv("VANTAGE_TEST_COMMIT_HOOK");
-  if (!hook) return;
-  const std::string h = hook;
-  if (h.rfind("kill:", 0) == 0 && std::strtoul(h.c_str() + 5, nullptr, 10) == renamed) ::raise(SIGKILL);
-  if (h.rfind("pause:", 0) == 0 && renamed == 0)
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::strtoul(h.c_str() + 6, nullptr, 10)));
+  if (vantage_test_commit_hook) vantage_test_commit_hook(renamed);
 }
 
 // What a commit does, written down before it starts. On disk: a header line, then NUL-terminated

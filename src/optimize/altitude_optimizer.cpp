@@ -14,6 +14,7 @@
 #include "incremental_coverage.hpp"
 #include "incremental_gsd.hpp"
 #include "vantage/core/budget.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/sort_ids.hpp"
@@ -422,7 +423,7 @@ bool Optimizer::budget_spent() {
     status_ = OptimizeStatus::kEvaluationBudget;
     stopped_ = true;
   } else if ((p_.max_seconds > 0.0 &&
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >= p_.max_seconds) ||
+              seconds_since(t0_) >= p_.max_seconds) ||
              time_budget_spent()) {  // the run's --max-seconds (plan waypoints --optimize-altitudes)
     status_ = OptimizeStatus::kTimeBudget;
     stopped_ = true;
@@ -1067,7 +1068,7 @@ OptimizeResult Optimizer::run(const std::vector<double>& initial_z, const std::v
   res.camera_traces = traces_.load();
   res.rays = rays_.load();
   res.sweeps = sweeps_;
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  res.seconds = seconds_since(t0_);
   return res;
 }
 

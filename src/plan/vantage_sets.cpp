@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "vantage/core/clock.hpp"
+
 namespace vantage::plan {
 
 namespace {
@@ -10,9 +12,6 @@ namespace {
 // uncompressed ids (a few hundred thousand per camera at most) stay small.
 constexpr std::size_t kTraceChunk = 128;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 }  // namespace
 
 RunSets trace_run_sets(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& cameras,

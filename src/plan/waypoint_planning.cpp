@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/optimize/altitude_optimizer.hpp"
 #include "vantage/plan/tour_order.hpp"
@@ -91,7 +92,7 @@ PlannedWaypoints plan_waypoints(const site::Site& site, const coverage::Visibili
   const PlanningProblem problem{&site.scene, &kernel, &site.area, &site.obstacles};
   const auto t0 = std::chrono::steady_clock::now();
   out.generated = generator->generate(problem);
-  out.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.planning_seconds = seconds_since(t0);
   if (out.generated.positions.empty()) throw Error(ErrorCategory::kInput, p.method + ": no waypoint was produced");
   // Chosen order is no flight order: fly them as a short open tour instead.
   for (const std::size_t k : short_tour_order(out.generated.positions)) out.positions.push_back(out.generated.positions[k]);

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/report/coverage_json.hpp"
 #include "vantage/report/coverage_ply.hpp"
@@ -183,7 +184,7 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
   }
   if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
   AuditContext ctx = audit_context(f);
-  ctx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.started).count();
+  ctx.seconds = seconds_since(f.started);
   write_coverage_json(out.path("coverage.json"), *f.target, a.result, a.metrics, ctx);
 }
 
@@ -249,7 +250,7 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
   AuditContext ctx = audit_context(f);
   ctx.seen_gsd_cm = &a.tiling->seen_gsd_cm;
   ctx.seen_sample_area_m2 = static_cast<float>(frame_.resolution_m * frame_.resolution_m);
-  ctx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - files.started).count();
+  ctx.seconds = seconds_since(files.started);
   write_coverage_json(out_.path("coverage.json"), whole, a.result, a.metrics, ctx);
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/io/waypoints_csv.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/gsd_map.hpp"
@@ -73,7 +74,7 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   write_heatmap(out.path("after.png"), out.path("after.map.json"), f, s.after, s.result.z, "after optimize", shading);
   write_gsd_maps(out, f);
   OptimizeContext ctx = f.context;
-  ctx.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.started).count();
+  ctx.total_seconds = seconds_since(f.started);
   write_optimize_json(out.path("optimize.json"), s, *f.constraints, ctx);
   return plan_name;
 }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "vantage/core/clock.hpp"
 #include "vantage/io/waypoints_csv.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -14,9 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void write_plan_heatmap(const std::string& path, const std::string& map_json, const site::Site& site, const coverage::Target& target,
                         const coverage::CoverageResult& result, const std::vector<Vec3>& positions, const std::string& title,

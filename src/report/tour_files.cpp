@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "padded_map.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -20,10 +21,6 @@ namespace vantage::report {
 namespace {
 
 namespace tour = plan::tour;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // The pieces of one aircraft's path; the first one marks its start.
 void add_track_pieces(const std::vector<tour::PathPoint>& path, std::vector<MapTrackPiece>& out) {

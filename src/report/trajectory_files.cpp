@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "padded_map.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/plan/tour/tour.hpp"
 #include "vantage/report/georaster.hpp"
@@ -20,10 +21,6 @@ namespace vantage::report {
 namespace {
 
 namespace tj = plan::trajectory;
-
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Yaw of the horizontal velocity, degrees clockwise from north; the previous one at rest.
 double yaw_deg(const Vec3& v, double previous) {
@@ -322,7 +319,7 @@ TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const Trajecto
     });
   }
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, plan_waypoints(f), nullptr, *f.site);
-  r.total_seconds = since(f.started);
+  r.total_seconds = seconds_since(f.started);
   write_trajectory_json(out.path("trajectory.json"), r);
   return r;
 }

@@ -31,9 +31,13 @@ std::string audit_args(const std::string& out, int fov_deg, bool samples) {
          std::to_string(fov_deg) + (samples ? " --samples-csv" : "") + " --out " + out;
 }
 
-// Starts the CLI with `env` (NAME=value, may be empty) in the background; returns its pid.
+// Starts the CLI with `env` (NAME=value, may be empty) in the background; returns its pid. The
+// commit hook the env sets lives in the test library preloaded here, not in the shipped binary
+// (ASan, when the build has it, must be told that its runtime need not come first).
 pid_t start_cli(const std::string& args, const std::string& env, const std::string& log) {
-  const std::string cmd = (env.empty() ? "" : env + " ") + std::string("exec ") + VANTAGE_CLI_PATH + " " + args + " >" + log + " 2>&1";
+  const std::string hooks = std::string("LD_PRELOAD=") + VANTAGE_TEST_HOOKS_PATH +
+                            " ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0 ";
+  const std::string cmd = (env.empty() ? "" : hooks + env + " ") + std::string("exec ") + VANTAGE_CLI_PATH + " " + args + " >" + log + " 2>&1";
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
@@ -119,4 +123,16 @@ TEST(CommitCli, RunKilledMidCommitIsFinishedByTheNextRun) {
     const std::string n = e.path().filename().string();
     EXPECT_TRUE(n[0] != '.' || n == ".stdout" || n == ".stderr") << n;  // no staging folder, lock or journal left
   }
+}
+
+// The hook is the tests' alone: the shipped binary, not preloaded, ignores the variable and commits.
+TEST(CommitCli, TheShippedBinaryHasNoCommitHook) {
+  const std::string dir = vantage::testing::temp_dir("commit_no_hook");
+  const std::string out = dir + "/out";
+  const auto r = vantage::testing::run_shell("VANTAGE_TEST_COMMIT_HOOK=kill:1 " + std::string(VANTAGE_CLI_PATH) + " " +
+                                                 audit_args(out, 90, false),
+                                             dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(fov_of(out), 90.0);
+  EXPECT_FALSE(fs::exists(dir + "/.out.commit"));
 }

@@ -60,9 +60,11 @@ const std::vector<LibraryRule> kLibraries = {
     // The operating system: atomic writes and staging (io/), the process's malloc policy and the
     // terminal test for progress lines (the CLI), the benchmarks' process memory.
     // The budgets (physical RAM) and the isolated child of untrusted imports (fork, rlimits,
-    // pipe, signals: core/budget.cpp, core/isolated.cpp); flock and pid checks of staging (io/).
+    // pipe, signals: core/budget.cpp, core/isolated.cpp); flock and pid checks of staging (io/);
+    // the page size of /proc's memory figures (core/process_memory.cpp).
     {"POSIX", {"unistd.h", "fcntl.h", "malloc.h", "sys/", "poll.h", "signal.h"},
-     {"src/io/", "src/core/budget.cpp", "src/core/isolated.cpp", "apps/vantage/main.cpp", "apps/vantage/options.cpp",
+     {"src/io/", "src/core/budget.cpp", "src/core/isolated.cpp", "src/core/process_memory.cpp", "apps/vantage/main.cpp",
+      "apps/vantage/options.cpp",
       "apps/bench/"}},
 };
 

@@ -10,6 +10,7 @@
 #include "support/scenes.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/core/process_memory.hpp"
 
 // The zip layer is private to io/flight_plan (src/io/flight_plan/formats.hpp); declared here.
 namespace vantage::io::detail {

@@ -25,9 +25,6 @@ inline constexpr double kDefaultMemoryShare = 0.75;
 /// (glibc keeps them mapped once its mmap threshold has grown). Costs a walk of the free lists.
 void release_free_memory();
 
-/// Resident memory of this process now, bytes (/proc/self/statm; 0 when unreadable). One syscall.
-std::size_t resident_memory_bytes();
-
 /// Refuses an allocation of `bytes` (may be a double: sizes from input overflow size_t) for
 /// `what` when it and the memory already resident exceed the budget: throws vantage::Error
 /// (kInput) "<what> needs 4.2 GB of memory; --max-memory is 500 MB". O(1).

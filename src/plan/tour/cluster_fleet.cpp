@@ -7,6 +7,7 @@
 #include <set>
 
 #include "vantage/core/budget.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/plan/tour/clusters.hpp"
 
@@ -168,7 +169,7 @@ ClusterFleet plan_cluster_fleet(const std::vector<Vec2>& pts, int uavs, const To
   for (int pass = 0; pass < kMaxPasses && uavs > 1 && !time_budget_spent() && improve(fleet.aircraft, planner); ++pass) {
   }
   fleet.longest_m = max_length(fleet.aircraft);
-  fleet.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fleet.seconds = seconds_since(t0);
   return fleet;
 }
 

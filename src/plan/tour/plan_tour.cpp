@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "vantage/core/budget.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/plan/tour/csa.hpp"
 #include "vantage/plan/tour/etsp.hpp"
@@ -140,7 +141,7 @@ PlannedTour plan_tour(const std::vector<Vec2>& pts, const TourParams& p) {
   PlannedTour out;
   const auto t0 = std::chrono::steady_clock::now();
   out.tour = run_method(pts, p, out.etsp_length_m);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.seconds = seconds_since(t0);
   if (pts.size() <= kLowerBoundMaxPoints)
     out.lower_bound_m = std::max(0.0, spanning_tree_length(pts) - 2.0 * p.delta_m * double(pts.size()));
   return out;

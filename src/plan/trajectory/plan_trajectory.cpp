@@ -5,21 +5,18 @@
 #include <cmath>
 
 #include "routes.hpp"
+#include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/plan/turns.hpp"
 
 namespace vantage::plan::trajectory {
 
 namespace {
 
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // Ground-track curvature below this (a radius over 1 km) is straight flight for the turn count.
 constexpr double kStraightCurvature = 1e-3;
 // A straight stretch longer than this ends a turn.
 constexpr double kStraightBreakM = 2.0;
-constexpr double kSharpTurnRad = 2.0 * M_PI / 3.0;
 
 }  // namespace
 
@@ -113,9 +110,9 @@ Trajectory plan_trajectory(const site::Site& site, const std::vector<Vec3>& wps,
   for (std::size_t k = 0; k < t.chain.joints.size(); ++k) t.joint_visit.push_back(int(k));
   const auto c0 = std::chrono::steady_clock::now();
   t.clearance = detail::check_and_repair(site.scene, t.chain, t.joint_visit, p.clearance_m, 2 * t.order.size() + 4, t.vias);
-  t.clearance_seconds = since(c0);
+  t.clearance_seconds = seconds_since(c0);
   t.profile = speed_profile(t.chain, p.limits, p.periodic, p.ds_m);
-  t.seconds = since(t0);
+  t.seconds = seconds_since(t0);
   return t;
 }
 

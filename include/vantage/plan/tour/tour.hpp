@@ -9,6 +9,7 @@
 #include "vantage/core/types.hpp"
 #include "vantage/plan/tour/dubins.hpp"
 #include "vantage/plan/tour/headings.hpp"
+#include "vantage/plan/turns.hpp"
 
 namespace vantage::plan::tour {
 
@@ -33,12 +34,6 @@ Tour make_tour(std::string method, std::vector<std::size_t> order, std::vector<P
 /// The tour of a heading result: each waypoint passed exactly at its position.
 Tour make_tour(std::string method, const std::vector<Vec2>& points, const HeadedTour& headed, double turn_radius_m,
                bool closed);
-
-/// A turn is a maximal run of arcs in one direction (left or right), followed across waypoints
-/// and legs until a straight piece or a turn the other way. A sharp turn is a turn that sweeps
-/// more than this: 120°, i.e. the heading changes by more than 120° within about 2ρ of flight — a
-/// near reversal, which blurs video and costs time at the minimum radius.
-inline constexpr double kSharpTurnRad = 2.0 * M_PI / 3.0;
 
 /// What a tour costs and how it flies.
 struct TourMetrics {
