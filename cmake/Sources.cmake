@@ -46,6 +46,11 @@ set(VANTAGE_SOURCES
   src/io/photo_exif.cpp
   src/io/photo_files.cpp
   src/io/photo_lists.cpp
+  # io: camera events of flight logs (DataFlash, ULog, DJI MRK)
+  src/io/flight_logs.cpp
+  src/io/flight_log_dataflash.cpp
+  src/io/flight_log_ulog.cpp
+  src/io/flight_log_mrk.cpp
   # camera
   src/camera/cone.cpp
   src/camera/frustum.cpp
@@ -204,6 +209,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/geojson_polygon_test.cpp
   tests/io/tsplib_test.cpp
   tests/io/photos_test.cpp
+  tests/io/flight_logs_test.cpp
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
   tests/core/sort_ids_test.cpp

@@ -12,11 +12,13 @@ namespace vantage::cli {
 void add_photo_options(CLI::App* sub, site::PhotoInputs& photos, double& match_distance_m) {
   sub->add_option("--photos", photos.path,
                   "Audit what was flown: a folder of photos (JPEG/TIFF/DNG, recursive; EXIF GPS and DJI XMP gimbal angles), an "
-                  "OpenDroneMap geo.txt, or a CSV image,lat,lon,alt[,yaw,pitch,roll]; with --plan/--waypoints: planned vs flown");
+                  "OpenDroneMap geo.txt, a CSV image,lat,lon,alt[,yaw,pitch,roll], or a flight log's camera events (ArduPilot DataFlash "
+                  ".bin/.log CAM/TRIG, PX4 .ulg camera_capture, DJI .MRK); with --plan/--waypoints: planned vs flown");
   sub->add_option("--photos-glob", photos.globs, "File name patterns of the photos in the --photos folder, case-insensitive (default *.jpg *.jpeg *.tif *.tiff *.dng)");
   sub->add_option("--photo-altitude", photos.altitude,
                   "Which altitude places a photo: gps (EXIF GPSAltitude above sea level, default), relative (DJI RelativeAltitude "
-                  "above the takeoff; needs --home LAT,LON[,ALT]) or absolute (DJI AbsoluteAltitude)")
+                  "above the takeoff; a DataFlash log's RelAlt; needs --home LAT,LON[,ALT]) or absolute (DJI AbsoluteAltitude; a DataFlash "
+                  "log's GPSAlt)")
       ->check(CLI::IsMember({"gps", "relative", "absolute"}));
   sub->add_option("--match-distance", match_distance_m,
                   fmt::format("Planned vs flown: a photo within this distance of a planned camera is its photo, metres (default {:g})",

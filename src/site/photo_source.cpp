@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "vantage/core/error.hpp"
+#include "vantage/io/flight_logs.hpp"
 
 namespace vantage::site {
 namespace fs = std::filesystem;
@@ -71,13 +72,22 @@ std::optional<double> chosen_altitude(const io::PhotoMetadata& m, const std::str
   return m.gps_altitude_m;
 }
 
-std::string missing_altitude(const std::string& mode, bool list) {
+// What a photo source is: photos (EXIF/XMP), a camera list (geo.txt, CSV) or a flight log.
+enum class Source { kPhotos, kList, kLog };
+
+std::string missing_altitude(const std::string& mode, Source src) {
+  if (src == Source::kLog) return "no altitude: the log's camera event has none for --photo-altitude " + mode;
+  const bool list = src == Source::kList;
   if (mode == "relative") return "no altitude: no drone-dji:RelativeAltitude (--photo-altitude relative)";
   if (mode == "absolute") return "no altitude: no drone-dji:AbsoluteAltitude (--photo-altitude absolute)";
   return list ? "no altitude: the line has no z" : "no altitude: no EXIF GPSAltitude (--photo-altitude gps; try relative or absolute)";
 }
 
-std::string altitude_note(const std::string& mode, bool list) {
+std::string altitude_note(const std::string& mode, Source src) {
+  if (src == Source::kLog)
+    return mode == "relative" ? "photo altitudes: the log's altitude above home (--photo-altitude relative) + the takeoff's z"
+                              : "photo altitudes: the log's, for --photo-altitude " + mode + " (see the log's note on its datum)";
+  const bool list = src == Source::kList;
   if (list) return "photo altitudes: the list's z, metres in its CRS's vertical datum, taken as the site's (no geoid offset applied)";
   if (mode == "relative") return "photo altitudes: DJI RelativeAltitude above the takeoff (--photo-altitude relative) + the takeoff's z";
   if (mode == "absolute")
@@ -150,8 +160,14 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
   std::error_code ec;
   if (!fs::exists(in.path, ec)) throw_io_error(in.path, "--photos: no such file or folder");
   const bool list = is_list(in.path);
+  const Source src = !list ? Source::kPhotos : io::is_camera_log(in.path) ? Source::kLog : Source::kList;
   std::vector<io::PhotoMetadata> meta;
-  if (list) {
+  if (src == Source::kLog) {
+    io::CameraLog log = io::read_camera_log(in.path);
+    meta = std::move(log.events);
+    out.skipped = std::move(log.skipped);
+    for (auto& n : log.notes) out.notes.push_back(std::move(n));
+  } else if (list) {
     if (in.altitude != "gps")
       throw_usage_error("--photo-altitude " + in.altitude + " reads DJI XMP from photos; " + in.path + " is a list whose z is absolute");
     const std::string ext = fs::path(in.path).extension().string();
@@ -171,7 +187,7 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
   }
   const io::Georeference* g = site.georeference();
   if (!g) throw_input_error(in.path, 0, "photos are placed in lat/lon but the site has no CRS; give --crs/--origin");
-  out.notes.push_back(altitude_note(in.altitude, list));
+  out.notes.push_back(altitude_note(in.altitude, src));
   const double base_z = in.altitude == "relative" ? home_z(in, site, *g, out.notes) : 0.0;
 
   // Positions in the local frame, one PROJ operation per CRS (EXIF and CSV: WGS84).
@@ -206,7 +222,7 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
     }
     const auto alt = chosen_altitude(m, in.altitude);
     if (!alt) {
-      skip("no altitude", missing_altitude(in.altitude, list));
+      skip("no altitude", missing_altitude(in.altitude, src));
       continue;
     }
     Vec3 p;

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "support/cli.hpp"
+#include "support/flight_log_writer.hpp"
 #include "support/photo_writer.hpp"
 #include "support/scenes.hpp"
 #include "vantage/io/georeference.hpp"
@@ -183,6 +184,57 @@ TEST(PhotosCli, GeoTxtAndCsvOfTheSamePositionsGiveTheSameCoverage) {
       EXPECT_NEAR(u->at(shot.name)["z"].get<double>(), ua.at(shot.name)["z"].get<double>(), 0.01);
       EXPECT_NEAR(u->at(shot.name)["pitch_deg"].get<double>(), shot.pitch, 0.01);
     }
+}
+
+static std::string fmt_fixed(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10f", v);
+  return b;
+}
+
+TEST(PhotosCli, DataFlashULogAndMrkOfTheSamePositionsGiveTheCsvsCoverage) {
+  const Site s = make_site("photos_cli_logs");
+  auto shots = grid_shots();
+  for (std::size_t k = 0; k < shots.size(); ++k) shots[k].yaw = 15.0 * static_cast<double>(k);
+  std::ofstream csv(s.dir + "/cams.csv");
+  std::vector<vantage::testing::LogShot> logged;
+  char line[256];
+  for (const auto& shot : shots) {
+    const Vec3 ll = s.g.wgs84_from_local(shot.p);
+    std::snprintf(line, sizeof line, "%s,%.10f,%.10f,%.4f,%.2f,%.2f,0\n", shot.name.c_str(), ll.x(), ll.y(), ll.z(), shot.yaw, shot.pitch);
+    csv << line;
+    vantage::testing::LogShot l;
+    l.lat = ll.x(), l.lon = ll.y(), l.alt = ll.z(), l.yaw = shot.yaw, l.pitch = shot.pitch, l.roll = 0;
+    l.tow_s = 100000 + 2.0 * static_cast<double>(logged.size());
+    logged.push_back(l);
+  }
+  csv.close();
+  vantage::testing::write_bytes(s.dir + "/flight.bin", vantage::testing::dataflash_log(logged, false, 0, false));
+  vantage::testing::write_bytes(s.dir + "/flight.ulg", vantage::testing::ulog_log(logged));
+  std::ofstream(s.dir + "/100_0001_Timestamp.MRK") << vantage::testing::mrk_log(logged);
+  const json c = audit_json(s, "--photos " + s.dir + "/cams.csv" + kCamera, s.dir + "/c");
+  EXPECT_GT(c["coverage"].get<double>(), 0.3);
+  // The MRK has no attitude: its cameras look along the track, as those of a CSV without angles.
+  std::ofstream bare(s.dir + "/bare.csv");
+  for (std::size_t k = 0; k < shots.size(); ++k)
+    bare << shots[k].name << "," << fmt_fixed(logged[k].lat) << "," << fmt_fixed(logged[k].lon) << "," << logged[k].alt << "\n";
+  bare.close();
+  const json c0 = audit_json(s, "--photos " + s.dir + "/bare.csv" + kCamera, s.dir + "/c0");
+  for (const char* log : {"flight.bin", "flight.ulg", "100_0001_Timestamp.MRK"}) {
+    const json j = audit_json(s, "--photos " + s.dir + "/" + log + kCamera, s.dir + "/" + log + ".out");
+    const json& ref = std::string(log).ends_with(".MRK") ? c0 : c;
+    EXPECT_NEAR(j["coverage"].get<double>(), ref["coverage"].get<double>(), 2e-3) << log;
+    ASSERT_EQ(j["photos"]["used"].size(), shots.size()) << log;
+    for (std::size_t k = 0; k < shots.size(); ++k) {
+      EXPECT_NEAR(j["photos"]["used"][k]["x"].get<double>(), shots[k].p.x(), 0.02) << log << " " << k;
+      EXPECT_NEAR(j["photos"]["used"][k]["z"].get<double>(), shots[k].p.z(), 0.02) << log << " " << k;
+    }
+  }
+  // RelAlt needs the takeoff's height: without --home it is a usage error that says so.
+  const auto r = run_cli("audit " + s.site_args + " --photos " + s.dir + "/flight.bin --photo-altitude relative" + kCamera + " --out " + s.dir + "/rel",
+                         s.dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--home"), std::string::npos) << r.err;
 }
 
 TEST(PhotosCli, AFolderOfOnlyUnusableFilesIsAnErrorNamingIt) {

@@ -17,7 +17,7 @@ namespace vantage::site {
 
 /// --photos PATH, --photos-glob, --photo-altitude, and --home for relative altitudes.
 struct PhotoInputs {
-  std::string path;  ///< a folder of photos, a geo.txt (.txt) or a camera CSV (.csv)
+  std::string path;  ///< a folder of photos, a geo.txt (.txt), a camera CSV (.csv) or a flight log (io/flight_logs.hpp)
   std::vector<std::string> globs = io::kDefaultPhotoGlobs;
   /// Which altitude places a photo: "gps" (EXIF GPSAltitude above sea level; a list's z; the
   /// default), "relative" (DJI RelativeAltitude above the takeoff + the takeoff's z from --home)
