@@ -141,6 +141,7 @@ set(VANTAGE_SOURCES
   src/report/svg_plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_js.cpp
   src/report/json_file.cpp
+  src/report/json_stream.cpp
   src/report/record_json.cpp
   src/report/camera_record.cpp
   src/report/text.cpp

@@ -43,7 +43,7 @@ AuditContext audit_context(const AuditFiles& f) {
   ctx.photos = f.photos;
   ctx.flown = f.flown;
   ctx.waypoints = f.plan->waypoints;
-  for (const auto& r : f.plan->report.waypoints) ctx.altitude_references.push_back(r.description);
+  ctx.altitudes = f.plan->report.waypoints;
   ctx.cameras = a.cameras.size();
   ctx.mode = a.video ? "video" : f.camera_model == "events" ? "events" : "photo";
   ctx.camera_model_reason = f.camera_model_reason;
@@ -53,8 +53,8 @@ AuditContext audit_context(const AuditFiles& f) {
   ctx.camera_events = f.camera_counts;
   if (ctx.camera_sources.empty()) {
     // Callers that set no sources (fleet, trajectory): the cameras are the waypoints or along-track.
-    ctx.camera_sources.assign(a.cameras.size(), a.video ? "along_track" : "waypoint");
-    ctx.camera_events[a.video ? "along_track" : "waypoint"] = a.cameras.size();
+    ctx.camera_source_fallback = a.video ? "along_track" : "waypoint";
+    ctx.camera_events[ctx.camera_source_fallback] = a.cameras.size();
   }
   ctx.along_track_step_m = f.settings.along_track_m.value_or(0.0);
   ctx.along_track_source = f.along_track_source;

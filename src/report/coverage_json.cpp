@@ -11,6 +11,7 @@
 
 #include "area_histogram.hpp"
 #include "json_file.hpp"
+#include "json_stream.hpp"
 #include "photos_json.hpp"
 #include "sight_json.hpp"
 #include "vantage/coverage/surface_target.hpp"
@@ -19,89 +20,84 @@
 namespace vantage::report {
 
 using nlohmann::ordered_json;
+using detail::JsonObjectStream;
 
 namespace {
 // JSON has no infinity: limits that are off are written as null.
 ordered_json limit(double v, double off) { return (std::isfinite(v) && v != off && v > 0) ? ordered_json(v) : ordered_json(); }
 }  // namespace
 
-void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
-                         const coverage::CoverageMetrics& m, const AuditContext& ctx) {
-  ordered_json j;
-  j["coverage"] = m.coverage;
-  j["covered_area_m2"] = m.covered_area_m2;
-  j["target_area_m2"] = m.target_area_m2;
-  j["uncovered_area_m2"] = m.uncovered_area_m2;
-  j["samples"] = m.samples;
-  j["covered_samples"] = m.covered_samples;
-  j["resolution_m"] = target.resolution_m;
-  j["grid"] = {{"x0", target.x0}, {"y0", target.y0}, {"nx", target.nx}, {"ny", target.ny}};
-  j["cameras"] = ctx.cameras;
-  j["mode"] = ctx.mode;
-  if (ctx.mode == "video") {
-    j["along_track_step_m"] = ctx.along_track_step_m;
-    if (!ctx.along_track_source.empty()) j["along_track_source"] = ctx.along_track_source;
+namespace {
+
+ordered_json pose_json(const camera::PoseRecord& p) {
+  return ordered_json{{"yaw_deg", p.attitude.yaw_deg},   {"pitch_deg", p.attitude.pitch_deg}, {"roll_deg", p.attitude.roll_deg},
+                      {"yaw_source", p.yaw_source},      {"pitch_source", p.pitch_source},    {"roll_source", p.roll_source}};
+}
+
+ordered_json camera_json(const AuditContext& ctx) {
+  if (ctx.frustum) {
+    const auto& f = *ctx.frustum;
+    return {{"model", "frustum"},
+            {"preset", ctx.camera_preset.empty() ? ordered_json() : ordered_json(ctx.camera_preset)},
+            {"sensor_mm", {f.sensor_width_mm, f.sensor_height_mm}},
+            {"image_px", {f.image_width_px, f.image_height_px}},
+            {"focal_mm", f.focal_mm},
+            {"pixel_pitch_um", f.pixel_pitch_um()},
+            {"orientation", f.portrait ? "portrait" : "landscape"},
+            {"hfov_deg", 2.0 * std::atan(f.tan_half_right()) * 180.0 / M_PI},
+            {"vfov_deg", 2.0 * std::atan(f.tan_half_up()) * 180.0 / M_PI},
+            {"max_range_m", limit(ctx.max_range_m, 0)},
+            {"max_gsd_cm", limit(ctx.max_gsd_cm, 0)},
+            {"max_incidence_deg", limit(ctx.max_incidence_deg, 90)}};
   }
-  if (ctx.video_step_m) {
-    j["video_step_m"] = *ctx.video_step_m;
-    j["video_step_source"] = ctx.video_step_source;
-  }
-  if (!ctx.camera_model_reason.empty()) j["camera_model_reason"] = ctx.camera_model_reason;
-  j["camera_events"] = ordered_json::object();
-  for (const auto& [rule, n] : ctx.camera_events) j["camera_events"][rule] = n;
-  ordered_json cams = ordered_json::array();
+  return {{"model", "cone"},
+          {"fov_deg", ctx.fov_deg},
+          {"pixel_pitch_um", ctx.pixel_pitch_um},
+          {"focal_mm", ctx.focal_mm},
+          {"max_range_m", limit(ctx.max_range_m, 0)},
+          {"max_gsd_cm", limit(ctx.max_gsd_cm, 0)},
+          {"max_incidence_deg", limit(ctx.max_incidence_deg, 90)}};
+}
+
+ordered_json classes_json(const coverage::SurfaceMetrics& surface) {
+  ordered_json classes;
+  for (const auto& c : surface.classes)
+    classes[coverage::surface_class_name(c.surface_class)] = {
+        {"coverage", c.coverage},
+        {"area_m2", c.area_m2},
+        {"covered_area_m2", c.covered_area_m2},
+        {"samples", c.samples},
+        {"multiplicity_histogram", c.multiplicity_histogram_m2},
+        {"gsd_cm", {{"median", c.gsd_median_cm}, {"p95", c.gsd_p95_cm}}},
+        {"incidence_deg", {{"median", c.incidence_median_deg}, {"mean", c.incidence_mean_deg}}},
+        {"multi_view_area_m2", c.multi_view_area_m2},
+        {"multi_view_share", c.multi_view_share}};
+  return classes;
+}
+
+// The per-camera, per-waypoint and per-leg records are written one by one as they are made
+// (JsonObjectStream): a plan of a million waypoints never has its document in memory.
+void camera_positions_json(JsonObjectStream& out, const coverage::CoverageResult& result, const AuditContext& ctx) {
+  out.begin_array("camera_positions");
   for (std::size_t k = 0; k < ctx.camera_positions.size(); ++k) {
     const Vec3& p = ctx.camera_positions[k];
     ordered_json o = {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}};
-    o["source"] = k < ctx.camera_sources.size() ? ordered_json(ctx.camera_sources[k]) : ordered_json();
+    o["source"] = k < ctx.camera_sources.size()                           ? ordered_json(ctx.camera_sources[k])
+                  : ctx.camera_sources.empty() && !ctx.camera_source_fallback.empty() ? ordered_json(ctx.camera_source_fallback)
+                                                                                       : ordered_json();
     if (k < ctx.camera_items.size() && !ctx.camera_items[k].empty()) o["item"] = ctx.camera_items[k];
     if (k < result.camera_seen_area_m2.size()) {
       o["seen_area_m2"] = result.camera_seen_area_m2[k];
       o["unique_area_m2"] = result.camera_unique_area_m2[k];
     }
-    cams.push_back(std::move(o));
+    out.element(o);
   }
-  j["camera_positions"] = std::move(cams);
-  j["rays_cast"] = result.rays_cast;
-  j["footprint_pairs"] = result.footprint_pairs;
-  j["cameras_below_surface"] = result.cameras_below_surface;
-  j["multiplicity_histogram"] = m.multiplicity_histogram_m2;
-  j["gsd_cm"] = {{"min", m.gsd_min_cm}, {"mean", m.gsd_mean_cm}, {"median", m.gsd_median_cm}, {"p95", m.gsd_p95_cm},
-                 {"max", m.gsd_max_cm}};
-  // The best-GSD distribution (area per bin) for the report's plot.
-  j["gsd_histogram_cm"] =
-      ctx.seen_gsd_cm ? detail::area_histogram(*ctx.seen_gsd_cm, std::vector<float>(ctx.seen_gsd_cm->size(), ctx.seen_sample_area_m2), 12)
-                      : detail::area_histogram(result.best_gsd_cm, target.area_m2, 12);
-  if (ctx.frustum) {
-    const auto& f = *ctx.frustum;
-    j["camera"] = {{"model", "frustum"},
-                   {"preset", ctx.camera_preset.empty() ? ordered_json() : ordered_json(ctx.camera_preset)},
-                   {"sensor_mm", {f.sensor_width_mm, f.sensor_height_mm}},
-                   {"image_px", {f.image_width_px, f.image_height_px}},
-                   {"focal_mm", f.focal_mm},
-                   {"pixel_pitch_um", f.pixel_pitch_um()},
-                   {"orientation", f.portrait ? "portrait" : "landscape"},
-                   {"hfov_deg", 2.0 * std::atan(f.tan_half_right()) * 180.0 / M_PI},
-                   {"vfov_deg", 2.0 * std::atan(f.tan_half_up()) * 180.0 / M_PI},
-                   {"max_range_m", limit(ctx.max_range_m, 0)},
-                   {"max_gsd_cm", limit(ctx.max_gsd_cm, 0)},
-                   {"max_incidence_deg", limit(ctx.max_incidence_deg, 90)}};
-  } else {
-    j["camera"] = {{"model", "cone"},
-                   {"fov_deg", ctx.fov_deg},
-                   {"pixel_pitch_um", ctx.pixel_pitch_um},
-                   {"focal_mm", ctx.focal_mm},
-                   {"max_range_m", limit(ctx.max_range_m, 0)},
-                   {"max_gsd_cm", limit(ctx.max_gsd_cm, 0)},
-                   {"max_incidence_deg", limit(ctx.max_incidence_deg, 90)}};
-  }
-  auto pose_json = [](const camera::PoseRecord& p) {
-    return ordered_json{{"yaw_deg", p.attitude.yaw_deg},     {"pitch_deg", p.attitude.pitch_deg},
-                        {"roll_deg", p.attitude.roll_deg},   {"yaw_source", p.yaw_source},
-                        {"pitch_source", p.pitch_source},    {"roll_source", p.roll_source}};
-  };
-  ordered_json wps = ordered_json::array();
+  out.end_array();
+}
+
+void waypoints_json(JsonObjectStream& out, const coverage::CoverageResult& result, const AuditContext& ctx) {
   const bool photo = ctx.mode == "photo";
+  out.begin_array("waypoints");
   for (std::size_t k = 0; k < ctx.waypoints.size(); ++k) {
     const auto& w = ctx.waypoints[k];
     ordered_json o;
@@ -110,81 +106,119 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     o["y"] = w.position.y();
     o["z"] = w.position.z();
     // In video mode cameras sit between waypoints too, so per-waypoint areas are per photo only.
-    if (k < ctx.altitude_references.size()) o["altitude_reference"] = ctx.altitude_references[k];
+    if (k < ctx.altitudes.size()) o["altitude_reference"] = ctx.altitudes[k].description;
     if (photo && ctx.frustum && k < ctx.poses.size()) o["pose"] = pose_json(ctx.poses[k]);
     if (photo && k < result.camera_seen_area_m2.size()) {
       o["seen_area_m2"] = result.camera_seen_area_m2[k];
       o["unique_area_m2"] = result.camera_unique_area_m2[k];
     }
-    wps.push_back(std::move(o));  // moved, not copied: a long plan's waypoints are most of the document
+    out.element(o);
   }
-  j["waypoints"] = std::move(wps);
+  out.end_array();
   if (!photo && ctx.frustum) {
-    ordered_json poses = ordered_json::array();
-    for (const auto& p : ctx.poses) poses.push_back(pose_json(p));
-    j["camera_poses"] = std::move(poses);
+    out.begin_array("camera_poses");
+    for (const auto& p : ctx.poses) out.element(pose_json(p));
+    out.end_array();
   }
-  j["target"] = target.is_surface() ? "surface" : "raster";
-  if (ctx.surface) {
-    ordered_json classes;
-    for (const auto& c : ctx.surface->classes)
-      classes[coverage::surface_class_name(c.surface_class)] = {
-          {"coverage", c.coverage},
-          {"area_m2", c.area_m2},
-          {"covered_area_m2", c.covered_area_m2},
-          {"samples", c.samples},
-          {"multiplicity_histogram", c.multiplicity_histogram_m2},
-          {"gsd_cm", {{"median", c.gsd_median_cm}, {"p95", c.gsd_p95_cm}}},
-          {"incidence_deg", {{"median", c.incidence_median_deg}, {"mean", c.incidence_mean_deg}}},
-          {"multi_view_area_m2", c.multi_view_area_m2},
-          {"multi_view_share", c.multi_view_share}};
-    j["classes"] = classes;
-    j["multi_view_min_separation_deg"] = ctx.surface->min_separation_deg;
-  }
-  ordered_json holes = ordered_json::array();
-  for (const auto& h : m.holes)
-    holes.push_back({{"area_m2", h.area_m2}, {"centroid", {h.centroid.x(), h.centroid.y()}}, {"cells", h.cells}});
-  j["holes"] = holes;
-  j["hole_count"] = m.hole_count;
-  ordered_json legs = ordered_json::array();
-  std::size_t unsafe = 0;
+}
+
+// Returns the number of unsafe legs.
+std::size_t legs_json(JsonObjectStream& out, const AuditContext& ctx) {
+  out.begin_array("legs");
+  std::size_t unsafe = 0, written = 0;
   const auto* los = ctx.line_of_sight;
   for (const auto& l : ctx.legs) {
     const bool bad = l.intersects || l.min_clearance_m < ctx.clearance_m;
     unsafe += bad ? 1 : 0;
     ordered_json leg = {{"from", l.from},
-                    {"to", l.to},
-                    {"length_m", l.length_m},
-                    {"min_clearance_m", l.min_clearance_m},
-                    {"clearance_is_lower_bound", l.capped},
-                    {"at", {l.at.x(), l.at.y(), l.at.z()}},
-                    {"intersects", l.intersects},
-                    {"unsafe", bad}};
-    if (los && legs.size() < los->legs.size())
-      detail::add_leg_sight(leg, los->legs[legs.size()], !los->pilots.empty(), !los->radios.empty());
-    legs.push_back(std::move(leg));
+                        {"to", l.to},
+                        {"length_m", l.length_m},
+                        {"min_clearance_m", l.min_clearance_m},
+                        {"clearance_is_lower_bound", l.capped},
+                        {"at", {l.at.x(), l.at.y(), l.at.z()}},
+                        {"intersects", l.intersects},
+                        {"unsafe", bad}};
+    if (los && written < los->legs.size()) detail::add_leg_sight(leg, los->legs[written], !los->pilots.empty(), !los->radios.empty());
+    out.element(leg);
+    ++written;
   }
-  j["legs"] = legs;
-  j["clearance_m"] = ctx.clearance_m;
-  j["unsafe_legs"] = unsafe;
-  if (los) j["line_of_sight"] = detail::line_of_sight_json(*los);
-  if (ctx.rth) j["rth"] = detail::rth_json(*ctx.rth);
-  j["crs"] = ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs);
-  if (ctx.geographic_bounds) {
-    const auto& g = *ctx.geographic_bounds;
-    j["geographic_bounds"] = {{"lat_min", g[0]}, {"lon_min", g[1]}, {"lat_max", g[2]}, {"lon_max", g[3]}};
-  } else {
-    j["geographic_bounds"] = nullptr;
-  }
-  j["triangles"] = ctx.triangles;
-  j["inputs"] = ctx.inputs;
-  j["warnings"] = ctx.warnings;
-  j["threads"] = ctx.threads;
-  j["seconds"] = ctx.seconds;
-  j["trace_seconds"] = ctx.trace_seconds;
-  if (ctx.photos) j["photos"] = detail::photos_json(*ctx.photos, ctx.poses);
-  if (ctx.flown && ctx.photos) j["flown"] = detail::flown_json(*ctx.flown, *ctx.photos);
-  detail::write_json_file(path, j);
+  out.end_array();
+  return unsafe;
+}
+
+}  // namespace
+
+void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                         const coverage::CoverageMetrics& m, const AuditContext& ctx) {
+  io::write_file_atomically(path, [&](std::ostream& os) {
+    JsonObjectStream j(os);
+    j.put("coverage", m.coverage);
+    j.put("covered_area_m2", m.covered_area_m2);
+    j.put("target_area_m2", m.target_area_m2);
+    j.put("uncovered_area_m2", m.uncovered_area_m2);
+    j.put("samples", m.samples);
+    j.put("covered_samples", m.covered_samples);
+    j.put("resolution_m", target.resolution_m);
+    j.put("grid", {{"x0", target.x0}, {"y0", target.y0}, {"nx", target.nx}, {"ny", target.ny}});
+    j.put("cameras", ctx.cameras);
+    j.put("mode", ctx.mode);
+    if (ctx.mode == "video") {
+      j.put("along_track_step_m", ctx.along_track_step_m);
+      if (!ctx.along_track_source.empty()) j.put("along_track_source", ctx.along_track_source);
+    }
+    if (ctx.video_step_m) {
+      j.put("video_step_m", *ctx.video_step_m);
+      j.put("video_step_source", ctx.video_step_source);
+    }
+    if (!ctx.camera_model_reason.empty()) j.put("camera_model_reason", ctx.camera_model_reason);
+    ordered_json events = ordered_json::object();
+    for (const auto& [rule, n] : ctx.camera_events) events[rule] = n;
+    j.put("camera_events", events);
+    camera_positions_json(j, result, ctx);
+    j.put("rays_cast", result.rays_cast);
+    j.put("footprint_pairs", result.footprint_pairs);
+    j.put("cameras_below_surface", result.cameras_below_surface);
+    j.put("multiplicity_histogram", m.multiplicity_histogram_m2);
+    j.put("gsd_cm", {{"min", m.gsd_min_cm}, {"mean", m.gsd_mean_cm}, {"median", m.gsd_median_cm}, {"p95", m.gsd_p95_cm}, {"max", m.gsd_max_cm}});
+    // The best-GSD distribution (area per bin) for the report's plot.
+    j.put("gsd_histogram_cm",
+          ctx.seen_gsd_cm
+              ? detail::area_histogram(*ctx.seen_gsd_cm, std::vector<float>(ctx.seen_gsd_cm->size(), ctx.seen_sample_area_m2), 12)
+              : detail::area_histogram(result.best_gsd_cm, target.area_m2, 12));
+    j.put("camera", camera_json(ctx));
+    waypoints_json(j, result, ctx);
+    j.put("target", target.is_surface() ? "surface" : "raster");
+    if (ctx.surface) {
+      j.put("classes", classes_json(*ctx.surface));
+      j.put("multi_view_min_separation_deg", ctx.surface->min_separation_deg);
+    }
+    ordered_json holes = ordered_json::array();
+    for (const auto& h : m.holes)
+      holes.push_back({{"area_m2", h.area_m2}, {"centroid", {h.centroid.x(), h.centroid.y()}}, {"cells", h.cells}});
+    j.put("holes", holes);
+    j.put("hole_count", m.hole_count);
+    const std::size_t unsafe = legs_json(j, ctx);
+    j.put("clearance_m", ctx.clearance_m);
+    j.put("unsafe_legs", unsafe);
+    if (ctx.line_of_sight) j.put("line_of_sight", detail::line_of_sight_json(*ctx.line_of_sight));
+    if (ctx.rth) j.put("rth", detail::rth_json(*ctx.rth));
+    j.put("crs", ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs));
+    if (ctx.geographic_bounds) {
+      const auto& g = *ctx.geographic_bounds;
+      j.put("geographic_bounds", {{"lat_min", g[0]}, {"lon_min", g[1]}, {"lat_max", g[2]}, {"lon_max", g[3]}});
+    } else {
+      j.put("geographic_bounds", nullptr);
+    }
+    j.put("triangles", ctx.triangles);
+    j.put("inputs", ctx.inputs);
+    j.put("warnings", ctx.warnings);
+    j.put("threads", ctx.threads);
+    j.put("seconds", ctx.seconds);
+    j.put("trace_seconds", ctx.trace_seconds);
+    if (ctx.photos) j.put("photos", detail::photos_json(*ctx.photos, ctx.poses));
+    if (ctx.flown && ctx.photos) j.put("flown", detail::flown_json(*ctx.flown, *ctx.photos));
+    j.finish();
+  });
 }
 
 void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r) {

@@ -65,28 +65,40 @@ struct Result {
   fs::path dir;      // its folder
   std::string rel;   // folder relative to the report root ("." for the root)
   json j;
-  std::map<std::string, std::size_t> listed_of;  // coverage.json: per-waypoint arrays cut to kMaxListedWaypoints, their full sizes
+  std::map<std::string, std::size_t> listed_of;  // coverage.json: arrays cut while parsing (per waypoint, legs), their full sizes
   std::string anchor;
   Verdict verdict;
 };
 
+// A leg of coverage.json the page shows: unsafe (or not saying it is safe), or with line-of-sight
+// figures. The others are only counted.
+bool leg_shown(const json& leg) {
+  if (!leg.is_object() || leg.contains("los_share") || leg.contains("fresnel_share")) return true;
+  const auto unsafe = leg.find("unsafe");
+  return unsafe == leg.end() || !unsafe->is_boolean() || unsafe->get<bool>();
+}
+
 // coverage.json as the page needs it: the per-waypoint and per-camera arrays cut to their first
-// kMaxListedWaypoints entries while parsing (the others are discarded as they are read), so the
-// page's memory does not grow with the plan; `sizes` gets each cut array's full length.
+// kMaxListedWaypoints entries and the legs to those it shows (leg_shown) while parsing (the
+// others are discarded as they are read), so the page's memory does not grow with the plan;
+// `sizes` gets each cut array's full length. (Discarding also keeps the parse linear: nlohmann's
+// callback parser scans the parent array at the end of every object it keeps.)
 json read_coverage_for_page(const std::string& path, std::map<std::string, std::size_t>& sizes) {
   std::ifstream in(path);
   if (!in) throw_io_error(path, "cannot open");
   std::string key;  // the top-level key last seen
-  bool counting = false;
+  bool counting = false, legs = false;
   std::size_t count = 0;
   const json::parser_callback_t cut = [&](int depth, json::parse_event_t event, json& parsed) {
     using E = json::parse_event_t;
     if (depth == 1 && event == E::key) key = parsed.get<std::string>();
     if (depth == 1 && event == E::array_start)
-      counting = key == "waypoints" || key == "camera_positions" || key == "camera_poses", count = 0;
-    if (depth == 1 && event == E::array_end && counting) counting = false, sizes[key] = count;
-    if (counting && depth == 2 && (event == E::object_end || event == E::array_end || event == E::value))
-      return ++count <= kMaxListedWaypoints;
+      counting = key == "waypoints" || key == "camera_positions" || key == "camera_poses", legs = key == "legs", count = 0;
+    if (depth == 1 && event == E::array_end && (counting || legs)) counting = legs = false, sizes[key] = count;
+    if ((counting || legs) && depth == 2 && (event == E::object_end || event == E::array_end || event == E::value)) {
+      ++count;
+      return counting ? count <= kMaxListedWaypoints : leg_shown(parsed);
+    }
     return true;
   };
   try {
@@ -120,6 +132,22 @@ json optional_json(const fs::path& p) {
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return nullptr;
   return detail::read_json_file(p.string());
+}
+
+// A heatmap's .map.json sidecar (null when absent); without its "waypoints" unless `waypoints`.
+json sidecar_json(const fs::path& p, bool waypoints) {
+  std::error_code ec;
+  if (waypoints || !fs::is_regular_file(p, ec)) return optional_json(p);
+  std::ifstream in(p);
+  if (!in) throw_io_error(p.string(), "cannot open");
+  const json::parser_callback_t drop = [](int depth, json::parse_event_t event, json& parsed) {
+    return !(depth == 1 && event == json::parse_event_t::key && parsed == "waypoints");
+  };
+  try {
+    return json::parse(in, drop);
+  } catch (const json::parse_error&) {
+    throw_input_error(p.string(), 0, "malformed JSON");
+  }
 }
 
 // A CSV as rows of named columns (the result CSVs: a header line, numbers). Empty when absent.
@@ -224,6 +252,12 @@ std::size_t count_big_holes(const json& holes, double area_m2) {
   return n;
 }
 
+// An audit's number of legs: its "legs" hold only those the page shows (read_coverage_for_page).
+std::size_t leg_count(const Result& r) {
+  if (const auto n = r.listed_of.find("legs"); n != r.listed_of.end()) return n->second;
+  return r.j.contains("legs") && r.j["legs"].is_array() ? r.j["legs"].size() : 0;
+}
+
 Verdict Report::judge(const Result& r) const {
   const json& j = r.j;
   const double target = target_for(r);
@@ -241,7 +275,7 @@ Verdict Report::judge(const Result& r) const {
       parts.push_back(fmt::format("worst GSD {} cm (p95), {} cm max", fixed(jnum(j["gsd_cm"], "p95"), 2),
                                   fixed(jnum(j["gsd_cm"], "max"), 2)));
     const double unsafe = jnum(j, "unsafe_legs");
-    const std::size_t legs = j.contains("legs") && j["legs"].is_array() ? j["legs"].size() : 0;
+    const std::size_t legs = leg_count(r);
     if (legs > 0) {
       ok = ok && !(unsafe > 0);
       parts.push_back(fmt::format("{} of {} legs unsafe", fixed(unsafe, 0), legs));
@@ -251,7 +285,7 @@ Verdict Report::judge(const Result& r) const {
     ok = ok && big == 0;
     parts.push_back(fmt::format("{}{} hole{} ≥ {} m² ({} in all)", big == listed && big > 0 ? "≥ " : "", big,
                                 big == 1 ? "" : "s", fixed(options_.hole_area_m2, 0), fixed(jnum(j, "hole_count"), 0)));
-    detail::sight_verdict(j, parts, ok);
+    detail::sight_verdict(j, legs, parts, ok);
   } else if (r.name == "optimize.json") {
     if (j.contains("after")) coverage_part(jnum(j["after"], "coverage"));
     parts.push_back("status " + jstr(j, "status"));
@@ -465,7 +499,12 @@ std::string Report::map(const Result& r, const std::string& png, const std::vect
   const fs::path file = r.dir / png;
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return "";
-  const json sidecar = optional_json(fs::path(file).replace_extension(".map.json"));
+  // Holes too, unless the result marked its own (the audit's, from coverage.json): numbered
+  // H1 … by area, with the nearest of the map's waypoints.
+  const bool own_holes = std::any_of(marks.begin(), marks.end(), [](const MapMark& m) { return m.kind == "hole"; });
+  // The sidecar's waypoints serve only those two: a map with markers and holes of its own (an
+  // audit's) is read without them, as a plan's are several hundred bytes each in a DOM.
+  const json sidecar = sidecar_json(fs::path(file).replace_extension(".map.json"), marks.empty() || !own_holes);
   std::vector<MapMark> all = marks;
   // Without markers of its own a map still gets its numbered waypoints from the sidecar (in the
   // order the map numbers them: flight order for tours).
@@ -477,9 +516,6 @@ std::string Report::map(const Result& r, const std::string& png, const std::vect
                      (added ? "added waypoint " : "waypoint ") + n,
                      {fmt::format("x {}, y {}, z {} m", fixed(jnum(w, "x"), 1), fixed(jnum(w, "y"), 1), fixed(jnum(w, "z"), 1))}});
     }
-  // Holes too, unless the result marked its own (the audit's, from coverage.json): numbered
-  // H1 … by area, with the nearest of the map's waypoints.
-  const bool own_holes = std::any_of(marks.begin(), marks.end(), [](const MapMark& m) { return m.kind == "hole"; });
   if (!own_holes && sidecar.is_object() && sidecar.contains("holes") && sidecar["holes"].is_array()) {
     const json wps = sidecar.value("waypoints", json::array());
     const auto& holes = sidecar["holes"];
@@ -689,9 +725,9 @@ std::string Report::audit(const Result& r) {
     o << detail::table_html({"hole", "area", "centroid x, y", "nearest waypoint", "distance",
                              fill ? "add a waypoint at (fill-gaps)" : "add a waypoint at (run plan fill-gaps)"},
                             hole_rows, "sortable holes");
-  if (!legs.empty()) {
+  if (const std::size_t all_legs = leg_count(r); all_legs > 0) {
     o << "<h4>Unsafe legs (closer than " << fixed(jnum(j, "clearance_m"), 1) << " m to a surface)</h4>";
-    if (leg_rows.empty()) o << "<p>none of " << legs.size() << " legs</p>";
+    if (leg_rows.empty()) o << "<p>none of " << all_legs << " legs</p>";
     else o << detail::table_html({"from", "to", "clearance", "closest at x, y, z", "through a surface"}, leg_rows, "sortable legs");
   }
   o << detail::sight_html(j);

@@ -4,7 +4,7 @@ namespace vantage::report::detail {
 
 using nlohmann::ordered_json;
 
-ordered_json photos_json(const site::LoadedPhotos& photos, const std::vector<camera::PoseRecord>& poses) {
+ordered_json photos_json(const site::LoadedPhotos& photos, std::span<const camera::PoseRecord> poses) {
   ordered_json used = ordered_json::array();
   for (std::size_t k = 0; k < photos.used.size(); ++k) {
     const auto& p = photos.used[k];

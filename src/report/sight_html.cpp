@@ -18,10 +18,9 @@ std::string rth_text(const json& r) {
 
 }  // namespace
 
-void sight_verdict(const json& j, std::vector<std::string>& parts, bool& ok) {
+void sight_verdict(const json& j, std::size_t legs, std::vector<std::string>& parts, bool& ok) {
   if (j.contains("line_of_sight") && j["line_of_sight"].is_object()) {
     const json& l = j["line_of_sight"];
-    const std::size_t legs = j.contains("legs") && j["legs"].is_array() ? j["legs"].size() : 0;
     if (l.contains("observers") && l["observers"].is_array() && !l["observers"].empty()) {
       const double lost = jnum(l, "legs_with_loss"), beyond = jnum(l, "legs_beyond_vlos");
       ok = ok && !(lost > 0) && !(beyond > 0);

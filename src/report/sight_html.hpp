@@ -10,7 +10,8 @@ namespace vantage::report::detail {
 
 /// Adds the verdict's parts ("line of sight lost on 2 of 16 legs", "RTH at 40 m unsafe …") and
 /// clears `ok` when the line of sight is lost, the VLOS range exceeded or the return unsafe.
-void sight_verdict(const json& coverage, std::vector<std::string>& parts, bool& ok);
+/// `legs`: the audit's number of legs (its "legs" as the page read them hold only some).
+void sight_verdict(const json& coverage, std::size_t legs, std::vector<std::string>& parts, bool& ok);
 /// Key figures: line of sight kept, the RTH verdict.
 void sight_tiles(const json& coverage, std::vector<Tile>& tiles);
 /// The per-leg table of line of sight and the return-to-home paragraph; "" without either record.

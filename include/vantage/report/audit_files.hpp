@@ -5,6 +5,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,11 @@ struct AuditFiles {
   /// How the audit's cameras were placed: "waypoints", "events" or "along-track", and why.
   std::string camera_model = "waypoints";
   std::string camera_model_reason;
-  std::vector<std::string> camera_sources;  ///< per Audit::cameras entry: the rule that placed it
-  std::vector<std::string> camera_items;    ///< per camera: the plan item whose rule placed it ("" = none)
+  /// Per Audit::cameras entry: the rule that placed it, and the plan item whose rule placed it
+  /// ("" = none). Views of the caller's vectors (a long plan's labels are not copied), which
+  /// must outlive write_audit_files / TiledAuditFiles::finish.
+  std::span<const std::string> camera_sources;
+  std::span<const std::string> camera_items;
   std::map<std::string, std::size_t> camera_counts;  ///< cameras per rule
   std::vector<std::string> camera_notes;              ///< assumptions of the camera placement
   /// Where settings.along_track_m came from in video mode ("--along-track", "--cameras along-track").

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,21 +17,25 @@
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/coverage/surface_metrics.hpp"
 #include "vantage/coverage/target.hpp"
+#include "vantage/io/plan_resolve.hpp"
 #include "vantage/scene/leg_clearance.hpp"
 #include "vantage/site/photo_source.hpp"
 
 namespace vantage::report {
 
-/// What the audit knew besides the kernel's result.
+/// What the audit knew besides the kernel's result. The per-waypoint and per-camera records are
+/// views of the caller's vectors (not copies: a long plan's records are most of an audit's
+/// memory); they must outlive write_coverage_json.
 struct AuditContext {
   std::vector<std::string> inputs;   ///< mesh / DEM / plan files
-  std::vector<Waypoint> waypoints;   ///< the plan's waypoints (photo positions)
+  std::span<const Waypoint> waypoints;  ///< the plan's waypoints (photo positions)
   std::size_t cameras = 0;           ///< camera positions traced (= waypoints in photo mode)
   std::string mode = "photo";        ///< "photo" (waypoints), "events" or "video" (along-track)
   std::string camera_model_reason;   ///< why these cameras (the default or --cameras)
-  std::vector<Vec3> camera_positions;      ///< every traced camera, local frame
-  std::vector<std::string> camera_sources;  ///< per camera: the rule that placed it
-  std::vector<std::string> camera_items;    ///< per camera: the plan item of that rule
+  std::span<const Vec3> camera_positions;        ///< every traced camera, local frame
+  std::span<const std::string> camera_sources;   ///< per camera: the rule that placed it
+  std::string camera_source_fallback;            ///< every camera's rule when camera_sources is empty ("" = null)
+  std::span<const std::string> camera_items;     ///< per camera: the plan item of that rule
   std::map<std::string, std::size_t> camera_events;  ///< cameras per rule
   double along_track_step_m = 0.0;   ///< video mode only
   std::string along_track_source;    ///< video mode: the option that set the step
@@ -44,14 +49,14 @@ struct AuditContext {
   double seconds = 0.0;              ///< wall time of the whole audit
   double trace_seconds = 0.0;        ///< wall time of the visibility kernel
   std::vector<std::string> warnings;
-  std::vector<std::string> altitude_references;  ///< per waypoint: how its z was obtained
+  std::span<const io::ResolvedAltitude> altitudes;  ///< per waypoint: how its z was obtained (its description)
   std::string crs;                               ///< CRS name of the input coordinates ("" = none)
   std::optional<std::array<double, 4>> geographic_bounds;  ///< lat_min, lon_min, lat_max, lon_max of the target
-  std::vector<scene::LegClearance> legs;
+  std::span<const scene::LegClearance> legs;
   double clearance_m = 0.0;  ///< legs closer than this are flagged unsafe
   std::optional<camera::FrustumCamera> frustum;  ///< the camera model when it is a frustum (else the cone)
   std::string camera_preset;                     ///< its --camera-preset name, if any
-  std::vector<camera::PoseRecord> poses;         ///< per traced camera (written for a frustum)
+  std::span<const camera::PoseRecord> poses;     ///< per traced camera (written for a frustum)
   const coverage::SurfaceMetrics* surface = nullptr;  ///< a surface target's class metrics
   /// A tiled audit's result has no per-sample arrays: the best GSD of every seen sample (each
   /// of area seen_sample_area_m2) for the GSD histogram.
@@ -67,7 +72,9 @@ struct AuditContext {
   const coverage::ReturnToHome* rth = nullptr;
 };
 
-/// Writes coverage.json (keys documented in the README), atomically.
+/// Writes coverage.json (keys documented in the README), atomically: record by record, as
+/// nlohmann's dump(2) of the whole document would (the same bytes), in memory independent of
+/// the number of waypoints, cameras and legs.
 void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
                          const coverage::CoverageMetrics& metrics, const AuditContext& context);
 
