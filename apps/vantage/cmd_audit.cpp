@@ -405,7 +405,8 @@ void run_audit(const AuditOptions& in) {
   const auto progress = progress_printer(o.run.quiet, shown);
   const std::vector<std::string> plan_losses = stage_out_plan(o, run, format, plan, site);
   const std::optional<Cameras> planned = plan_given ? std::optional(place_cameras(choice, plan, o)) : std::nullopt;
-  const Cameras cams = photos ? photo_cameras(*photos) : *planned;
+  const std::optional<Cameras> photo_cams = photos ? std::optional(photo_cameras(*photos)) : std::nullopt;
+  const Cameras& cams = photo_cams ? *photo_cams : *planned;  // not a copy: a long plan's labels are most of its memory
   if (!o.run.quiet && planned)
     fmt::print("{}cameras: {} ({}), from {}\n", photos ? "planned " : "", planned->positions.size(), counts_text(planned->counts),
                planned->reason);

@@ -27,6 +27,22 @@ std::vector<const scene::LegClearance*> Audit::unsafe_legs(double clearance_m) c
   return out;
 }
 
+namespace {
+
+// The routes of an audit as views of the caller's waypoints: a plan is not copied to be audited
+// (a million waypoints are 200 MB as Waypoint).
+using RouteViews = std::vector<const std::vector<Waypoint>*>;
+// The routes' lengths: their waypoints are Audit::waypoints, concatenated in route order.
+using RouteSizes = std::vector<std::size_t>;
+
+Audit audit_route_views(const scene::Scene& scene, const Target& target, const RouteViews& wroutes, const AuditSettings& s,
+                        const std::function<void(double)>& progress);
+Audit audit_route_views_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const RouteViews& wroutes,
+                              const AuditSettings& s, int rows_per_tile, const TileSink& sink,
+                              const std::function<void(double)>& progress, BandExchange* exchange);
+
+}  // namespace
+
 Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
                  const AuditSettings& s, const std::function<void(double)>& progress) {
   return audit_routes(scene, target, std::vector<std::vector<Vec3>>{waypoints}, s, progress);
@@ -34,7 +50,7 @@ Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vec
 
 Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Waypoint>& waypoints,
                  const AuditSettings& s, const std::function<void(double)>& progress) {
-  return audit_routes(scene, target, std::vector<std::vector<Waypoint>>{waypoints}, s, progress);
+  return audit_route_views(scene, target, {&waypoints}, s, progress);
 }
 
 namespace {
@@ -64,21 +80,27 @@ void count_below_surface(Audit& a, const scene::Scene& scene) {
 
 // Legs at half the sampling resolution: a wall thinner than that between two samples is
 // thinner than the coverage raster resolves anyway.
-void check_legs(Audit& a, const scene::Scene& scene, double resolution_m, const std::vector<std::vector<Vec3>>& routes,
-                const AuditSettings& s) {
+void check_legs(Audit& a, const scene::Scene& scene, double resolution_m, const RouteSizes& routes, const AuditSettings& s) {
   std::size_t offset = 0;  // leg ends index the concatenated waypoints
-  for (const auto& route : routes) {
-    for (auto leg : scene::leg_clearances(scene, route, s.closed, std::clamp(resolution_m / 2, 0.5, 10.0),
-                                          std::max(500.0, 10.0 * s.clearance_m))) {
+  const auto legs_of = [&](const std::vector<Vec3>& route) {
+    return scene::leg_clearances(scene, route, s.closed, std::clamp(resolution_m / 2, 0.5, 10.0), std::max(500.0, 10.0 * s.clearance_m));
+  };
+  if (routes.size() == 1 && routes[0] == a.waypoints.size()) {
+    a.legs = legs_of(a.waypoints);  // one route: its waypoints are the audit's, as they are
+    return;
+  }
+  for (const std::size_t n : routes) {
+    const auto first = a.waypoints.begin() + static_cast<std::ptrdiff_t>(offset);
+    for (auto leg : legs_of(std::vector<Vec3>(first, first + static_cast<std::ptrdiff_t>(n)))) {
       leg.from += offset, leg.to += offset;
       a.legs.push_back(leg);
     }
-    offset += route.size();
+    offset += n;
   }
 }
 
 // The audit with `a.waypoints`, `a.cameras` and `a.poses` already filled.
-Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, const std::vector<std::vector<Vec3>>& routes,
+Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, const RouteSizes& routes,
                    const AuditSettings& s, const std::function<void(double)>& progress) {
   const std::vector<camera::Pose> posed = posed_cameras(a);
   const VisibilityKernel kernel(scene, target, s.visibility);
@@ -93,7 +115,7 @@ Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, con
 }
 
 // finish_audit traced in tiles over the raster of `sampling`.
-Audit finish_tiled(Audit a, const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<std::vector<Vec3>>& routes,
+Audit finish_tiled(Audit a, const scene::Scene& scene, const SamplingOptions& sampling, const RouteSizes& routes,
                    const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress,
                    BandExchange* exchange) {
   count_below_surface(a, scene);
@@ -109,21 +131,29 @@ Audit finish_tiled(Audit a, const scene::Scene& scene, const SamplingOptions& sa
 }
 
 // The waypoints, cameras and poses of routes flown together.
-Audit prepare_routes(const std::vector<std::vector<Waypoint>>& wroutes, const AuditSettings& s, std::vector<std::vector<Vec3>>& routes) {
+Audit prepare_routes(const RouteViews& wroutes, const AuditSettings& s, RouteSizes& routes) {
   s.validate();
   Audit a;
   a.video = s.along_track_m.has_value();
-  for (const auto& wr : wroutes) {
+  for (const auto* wr : wroutes) {
     std::vector<Vec3> route;
-    for (const auto& w : wr) route.push_back(w.position);
-    a.waypoints.insert(a.waypoints.end(), route.begin(), route.end());
+    route.reserve(wr->size());
+    for (const auto& w : *wr) route.push_back(w.position);
     // Video frames between waypoints carry no plan angles: they look along the track (or as
     // --heading / --gimbal-pitch say).
-    const std::vector<Vec3> cams = s.along_track_m ? along_track_positions(route, *s.along_track_m, s.closed) : route;
-    a.cameras.insert(a.cameras.end(), cams.begin(), cams.end());
-    const auto poses = camera::resolve_attitudes(s.along_track_m ? bare_waypoints(cams) : wr, s.attitude, s.closed);
-    a.poses.insert(a.poses.end(), poses.begin(), poses.end());
-    routes.push_back(std::move(route));
+    std::vector<camera::PoseRecord> poses;
+    if (s.along_track_m) {
+      const std::vector<Vec3> cams = along_track_positions(route, *s.along_track_m, s.closed);
+      a.cameras.insert(a.cameras.end(), cams.begin(), cams.end());
+      poses = camera::resolve_attitudes(bare_waypoints(cams), s.attitude, s.closed);
+    } else {
+      a.cameras.insert(a.cameras.end(), route.begin(), route.end());
+      poses = camera::resolve_attitudes(*wr, s.attitude, s.closed);
+    }
+    if (a.poses.empty()) a.poses = std::move(poses);
+    else a.poses.insert(a.poses.end(), std::make_move_iterator(poses.begin()), std::make_move_iterator(poses.end()));
+    a.waypoints.insert(a.waypoints.end(), route.begin(), route.end());
+    routes.push_back(route.size());
   }
   return a;
 }
@@ -150,22 +180,20 @@ Audit audit_cameras(const scene::Scene& scene, const Target& target, const std::
 
 Audit audit_cameras(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
                     const std::vector<Waypoint>& cameras, const AuditSettings& s, const std::function<void(double)>& progress) {
-  return finish_audit(prepare_cameras(waypoints, cameras, s), scene, target, {waypoints}, s, progress);
+  return finish_audit(prepare_cameras(waypoints, cameras, s), scene, target, {waypoints.size()}, s, progress);
 }
 
 Audit audit_cameras_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Vec3>& waypoints,
                           const std::vector<Waypoint>& cameras, const AuditSettings& s, int rows_per_tile, const TileSink& sink,
                           const std::function<void(double)>& progress, BandExchange* exchange) {
-  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints}, s, rows_per_tile, sink, progress,
+  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints.size()}, s, rows_per_tile, sink, progress,
                       exchange);
 }
 
 Audit audit_plan_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Waypoint>& waypoints,
                        const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress,
                        BandExchange* exchange) {
-  std::vector<std::vector<Vec3>> routes;
-  Audit a = prepare_routes({waypoints}, s, routes);
-  return finish_tiled(std::move(a), scene, sampling, routes, s, rows_per_tile, sink, progress, exchange);
+  return audit_route_views_tiled(scene, sampling, {&waypoints}, s, rows_per_tile, sink, progress, exchange);
 }
 
 Audit audit_routes(const scene::Scene& scene, const Target& target, const std::vector<std::vector<Vec3>>& routes,
@@ -177,9 +205,28 @@ Audit audit_routes(const scene::Scene& scene, const Target& target, const std::v
 
 Audit audit_routes(const scene::Scene& scene, const Target& target, const std::vector<std::vector<Waypoint>>& wroutes,
                    const AuditSettings& s, const std::function<void(double)>& progress) {
-  std::vector<std::vector<Vec3>> routes;
+  RouteViews views;
+  for (const auto& r : wroutes) views.push_back(&r);
+  return audit_route_views(scene, target, views, s, progress);
+}
+
+namespace {
+
+Audit audit_route_views(const scene::Scene& scene, const Target& target, const RouteViews& wroutes, const AuditSettings& s,
+                        const std::function<void(double)>& progress) {
+  RouteSizes routes;
   Audit a = prepare_routes(wroutes, s, routes);
   return finish_audit(std::move(a), scene, target, routes, s, progress);
 }
+
+Audit audit_route_views_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const RouteViews& wroutes,
+                              const AuditSettings& s, int rows_per_tile, const TileSink& sink,
+                              const std::function<void(double)>& progress, BandExchange* exchange) {
+  RouteSizes routes;
+  Audit a = prepare_routes(wroutes, s, routes);
+  return finish_tiled(std::move(a), scene, sampling, routes, s, rows_per_tile, sink, progress, exchange);
+}
+
+}  // namespace
 
 }  // namespace vantage::coverage

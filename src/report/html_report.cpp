@@ -502,9 +502,14 @@ std::string Report::map(const Result& r, const std::string& png, const std::vect
   // Holes too, unless the result marked its own (the audit's, from coverage.json): numbered
   // H1 … by area, with the nearest of the map's waypoints.
   const bool own_holes = std::any_of(marks.begin(), marks.end(), [](const MapMark& m) { return m.kind == "hole"; });
-  // The sidecar's waypoints serve only those two: a map with markers and holes of its own (an
-  // audit's) is read without them, as a plan's are several hundred bytes each in a DOM.
-  const json sidecar = sidecar_json(fs::path(file).replace_extension(".map.json"), marks.empty() || !own_holes);
+  // The sidecar's waypoints serve only those two: a map with markers of its own (an audit's) is
+  // read without them (a plan's are several hundred bytes each in a DOM), and again with them
+  // only when the sidecar has holes to mark that the result did not.
+  const fs::path sidecar_file = fs::path(file).replace_extension(".map.json");
+  json sidecar = sidecar_json(sidecar_file, marks.empty());
+  if (!own_holes && !marks.empty() && sidecar.is_object() && sidecar.contains("holes") && sidecar["holes"].is_array() &&
+      !sidecar["holes"].empty())
+    sidecar = sidecar_json(sidecar_file, true);
   std::vector<MapMark> all = marks;
   // Without markers of its own a map still gets its numbered waypoints from the sidecar (in the
   // order the map numbers them: flight order for tours).

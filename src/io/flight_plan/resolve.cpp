@@ -329,6 +329,9 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
   const double origin_u = georef ? georef->origin().z() : 0.0;
   PlanHome home(plan, georef, surface_z, rep);
   std::vector<Waypoint> out;
+  // Reserved: a million-waypoint plan would otherwise hold up to twice its waypoints while growing.
+  out.reserve(plan.position_count());
+  rep.waypoints.reserve(out.capacity());
   for (std::size_t i = 0; i < plan.items.size(); ++i) {
     const PlanItem& item = plan.items[i];
     if (!item.has_position()) continue;
