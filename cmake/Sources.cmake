@@ -291,6 +291,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/commit_cli_test.cpp
   tests/cli/deadline_cli_test.cpp
   tests/report/result_json_test.cpp
+  tests/report/json_stream_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp
   tests/cli/report_cli_test.cpp

@@ -148,6 +148,7 @@ Cameras place_cameras(const CameraChoice& choice, const site::LoadedPlan& plan, 
   } else {
     c.positions = positions;
     c.sources.assign(c.positions.size(), "waypoint");
+    c.items.reserve(positions.size());
     for (std::size_t k = 0; k < positions.size(); ++k)
       c.items.push_back(k < plan.report.waypoints.size() ? item_label(plan.report.waypoints[k].item_index) : "");
   }
@@ -390,7 +391,7 @@ void run_audit(const AuditOptions& in) {
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);
-  const site::LoadedPlan plan = plan_given || !photos_given ? site::load_plan(o.plan, site) : photos_only_plan(o);
+  site::LoadedPlan plan = plan_given || !photos_given ? site::load_plan(o.plan, site) : photos_only_plan(o);
   apply_plan_orientation(o, plan);
   std::optional<site::LoadedPhotos> photos;
   if (photos_given) {
@@ -424,6 +425,9 @@ void run_audit(const AuditOptions& in) {
                                        target ? &*target : nullptr);
   files.line_of_sight = sight.los ? &*sight.los : nullptr;
   files.rth = sight.rth ? &*sight.rth : nullptr;
+  // Cameras placed, output plan staged, home taken: the trace and the files need only the
+  // waypoints now, and a long plan's items would double what the audit holds per waypoint.
+  plan.release_plan_items();
   coverage::Audit audit;
   std::optional<coverage::FlownComparison> flown;
   if (target && photos) {

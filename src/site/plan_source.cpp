@@ -81,12 +81,17 @@ io::PlanFormat LoadedPlan::format() const {
   return plan && plan->source_format ? *plan->source_format : io::PlanFormat::kLocalCsv;
 }
 
+void LoadedPlan::release_plan_items() {
+  if (plan) std::vector<io::PlanItem>().swap(plan->items);
+}
+
 namespace {
 
 LoadedPlan load_csv(const std::string& path) {
   LoadedPlan out;
   out.source = path;
   out.waypoints = io::read_waypoints_csv(path);
+  out.report.waypoints.reserve(out.waypoints.size());
   for (std::size_t k = 0; k < out.waypoints.size(); ++k) {
     io::ResolvedAltitude r;
     r.item_index = k;

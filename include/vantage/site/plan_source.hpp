@@ -38,6 +38,11 @@ struct LoadedPlan {
   std::vector<Vec3> positions() const;
   /// The format the plan was read in (kLocalCsv for --waypoints).
   io::PlanFormat format() const;
+  /// Frees the flight plan's items (the template of an output plan, the source of its camera
+  /// events, item labels and home) once a command has taken what it needs from them: a long
+  /// plan's items are most of what it holds, ~0.5 KB each (issue 33). The waypoints, their
+  /// report, the source and the plan's other fields stay; the plan can no longer be written back.
+  void release_plan_items();
 };
 
 /// Reads and resolves the plan against the site (surface, georeference). Throws vantage::Error
