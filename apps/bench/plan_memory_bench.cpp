@@ -21,6 +21,8 @@ namespace vantage::bench {
 namespace {
 
 constexpr double kSide_m = 400.0;
+// Issue 33: at most 1 KB per waypoint in an audit with the default outputs.
+constexpr double kTargetBytesPerWaypoint = 1024.0;
 // The KML's points in lon/lat from this corner; the plane's local frame is UTM 32N metres about
 // the corner's projection (--crs, --origin).
 constexpr double kLat0 = 46.4995, kLon0 = 9.0;
@@ -88,9 +90,10 @@ void run_plan_memory_bench(const PlanMemoryBenchOptions& o) {
       std::filesystem::remove(plan);
     }
     const double per_wp_bytes = (peak[1] - peak[0]) * 1024.0 * 1024.0 / static_cast<double>(o.large - o.small);
-    fmt::print("  {}: {} waypoints {:6.0f} MB ({:.1f} s), {} waypoints {:6.0f} MB ({:.1f} s) -> {:.0f} bytes per waypoint "
-               "(target <= 1024)\n",
-               format, o.small, peak[0], secs[0], o.large, peak[1], secs[1], per_wp_bytes);
+    fmt::print("  {}: {} waypoints {:6.0f} MB ({:.1f} s), {} waypoints {:6.0f} MB ({:.1f} s) -> {:.0f} bytes per waypoint, "
+               "{} the {} byte target\n",
+               format, o.small, peak[0], secs[0], o.large, peak[1], secs[1], per_wp_bytes,
+               per_wp_bytes <= kTargetBytesPerWaypoint ? "within" : "OVER", kTargetBytesPerWaypoint);
   }
   std::filesystem::remove_all(dir);
 }
