@@ -8,6 +8,7 @@
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/io/obj_writer.hpp"
+#include "vantage/site/plan_source.hpp"
 
 using namespace vantage;
 
@@ -171,4 +172,38 @@ TEST(Site, AnAreaMissingAYUpMeshSaysTryUpY) {
     EXPECT_EQ(std::string(e.what()).find("--up"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("misses the surface"), std::string::npos) << e.what();
   }
+}
+
+TEST(Site, ReleasedPlanItemsLeaveTheWaypointsAndTheirReport) {
+  // audit frees a long plan's items once its cameras are placed (issue 33): what it still uses
+  // (waypoints, their altitude records, the notes and the source) stays as load_plan made it.
+  const auto dir = vantage::testing::temp_dir("site_release_items");
+  const std::string mesh = dir + "/plane.obj";
+  io::write_obj(mesh, vantage::testing::plane_mesh(0, 0, 100));
+  site::SiteInputs in;
+  in.meshes = {mesh};
+  in.crs = "EPSG:32632";
+  in.origin = {500000, 5149547.8};
+  const site::Site s = site::load_site(in);
+  site::PlanInputs p;
+  p.plan = write(dir + "/line.kml",
+                 "<kml xmlns=\"http://www.opengis.net/kml/2.2\"><Document><Placemark><LineString><altitudeMode>absolute"
+                 "</altitudeMode><coordinates>9.0001,46.5001,60 9.0002,46.5002,61 9.0003,46.5003,62</coordinates>"
+                 "</LineString></Placemark></Document></kml>\n");
+  site::LoadedPlan plan = site::load_plan(p, s);
+  ASSERT_TRUE(plan.plan);
+  ASSERT_EQ(plan.plan->items.size(), 3u);
+  const std::vector<Vec3> before = plan.positions();
+  const std::vector<std::string> notes = plan.report.notes;
+  const std::string third = plan.report.waypoints.at(2).description;
+  plan.release_plan_items();
+  EXPECT_TRUE(plan.plan->items.empty());
+  EXPECT_EQ(plan.plan->items.capacity(), 0u);  // freed, not only cleared
+  EXPECT_EQ(plan.positions(), before);
+  EXPECT_EQ(plan.positions()[2].z(), 62.0);
+  ASSERT_EQ(plan.report.waypoints.size(), 3u);
+  EXPECT_EQ(plan.report.waypoints[2].description, third);
+  EXPECT_EQ(plan.report.notes, notes);
+  EXPECT_EQ(plan.source, p.plan);
+  EXPECT_EQ(plan.format(), io::PlanFormat::kKml);
 }
