@@ -148,6 +148,7 @@ set(VANTAGE_SOURCES
   src/report/svg_plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_js.cpp
   src/report/json_file.cpp
+  src/report/json_stream.cpp
   src/report/record_json.cpp
   src/report/camera_record.cpp
   src/report/text.cpp
@@ -303,6 +304,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/commit_cli_test.cpp
   tests/cli/deadline_cli_test.cpp
   tests/report/result_json_test.cpp
+  tests/report/json_stream_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp
   tests/cli/report_cli_test.cpp
