@@ -97,6 +97,8 @@ set(VANTAGE_SOURCES
   src/plan/tour_order.cpp
   src/plan/waypoint_generator.cpp
   src/plan/waypoint_planning.cpp
+  src/plan/planner_status.cpp
+  src/plan/planner.cpp
   # plan/tour: the fixed-wing tour (paper Sec. 2.2.2)
   src/plan/tour/dubins.cpp
   src/plan/tour/etsp.cpp
@@ -174,6 +176,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_plan.cpp
   apps/vantage/cmd_tour.cpp
   apps/vantage/cmd_trajectory.cpp
+  apps/vantage/cmd_plan_methods.cpp
   # the benchmarks (`vantage bench`)
   apps/bench/bench_command.cpp
   apps/bench/bench_support.cpp
@@ -205,6 +208,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/tsplib_test.cpp
   tests/io/photos_test.cpp
   tests/core/layering_test.cpp
+  tests/core/budget_scan_test.cpp
   tests/core/rng_test.cpp
   tests/core/sort_ids_test.cpp
   tests/core/exact_sum_test.cpp
@@ -265,6 +269,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/headings_test.cpp
   tests/plan/tour_test.cpp
   tests/plan/cluster_fleet_test.cpp
+  tests/plan/fleet_tours_test.cpp
   tests/plan/fleet_test.cpp
   tests/plan/spiral_test.cpp
   tests/plan/clusters_test.cpp
@@ -272,6 +277,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/ga_test.cpp
   tests/plan/gwo_test.cpp
   tests/plan/tour_methods_test.cpp
+  tests/plan/planner_test.cpp
   tests/plan/neighbourhoods_test.cpp
   tests/plan/bezier_test.cpp
   tests/plan/speed_profile_test.cpp
@@ -279,6 +285,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/lio_test.cpp
   tests/cli/plan_cli_test.cpp
   tests/cli/tour_cli_test.cpp
+  tests/cli/planner_cli_test.cpp
   tests/cli/trajectory_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp

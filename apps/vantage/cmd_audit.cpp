@@ -335,6 +335,7 @@ void run_audit_rank(const AuditOptions& in) {
   AuditOptions o = in;
   o.camera.apply(o.audit.visibility, o.audit.attitude);
   const WorkerRun run(o.run);
+  o.site.budget = o.audit.visibility.budget = run.budget;
   o.plan.validate();
   o.audit.validate();
   check_tiled_options(o);
@@ -383,6 +384,7 @@ void run_audit(const AuditOptions& in) {
   }
   o.camera.apply(o.audit.visibility, o.audit.attitude);
   Run run(o.run);
+  o.site.budget = o.audit.visibility.budget = run.budget;
   if (plan_given || !photos_given) o.plan.validate();
   o.audit.validate();
   o.sight.validate();

@@ -42,15 +42,18 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
   fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out, plan_name.empty() ? "" : ", ", plan_name);
 }
 
-void run_optimize(const OptimizeOptions& o) {
+void run_optimize(const OptimizeOptions& in) {
+  OptimizeOptions o = in;
   RunOptions run_options = o.run;
   run_options.max_seconds = o.params.max_seconds;  // optimize's own --max-seconds bounds the whole run too
   // A probe may straddle the budget and the best plan's audits come after it: the README's
   // promise is the whole run within 2x --max-seconds.
   run_options.finish_seconds = o.params.max_seconds;
   Run run(run_options);
+  o.site.budget = o.visibility.budget = run.budget;
   o.plan.validate();
   optimize::AltitudeParams params = o.params;
+  params.budget = run.budget;
   params.objective = optimize::parse_objective(o.objective);
   params.validate();
   o.visibility.validate();

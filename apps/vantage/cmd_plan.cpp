@@ -51,8 +51,10 @@ void print_planned(const report::WaypointsRecord& r, const plan::PlannedWaypoint
   fmt::print("wrote {}/waypoints.csv, waypoints.json, coverage.png{}{}\n", o.run.out, o.out_plan.empty() ? "" : ", ", o.out_plan);
 }
 
-void run_waypoints(const WaypointsOptions& o) {
+void run_waypoints(const WaypointsOptions& in) {
+  WaypointsOptions o = in;
   Run run(o.run);
+  o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   o.visibility.validate();
   o.params.generator_params(o.visibility.cone.fov_deg);  // option errors before any loading
   const site::Site site = site::load_site(o.site);
@@ -88,11 +90,14 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
   fmt::print("wrote {}/waypoints.csv, fill_gaps.json, coverage.png{}{}\n", out, plan_out.empty() ? "" : ", ", plan_out);
 }
 
-void run_fill_gaps(const FillGapsOptions& o) {
+void run_fill_gaps(const FillGapsOptions& in) {
+  FillGapsOptions o = in;
   Run run(o.run);
+  o.site.budget = o.visibility.budget = run.budget;
   o.plan.validate();
   o.visibility.validate();
-  const auto params = o.candidates.vantage_set_params(o.visibility.cone.fov_deg);
+  auto params = o.candidates.vantage_set_params(o.visibility.cone.fov_deg);
+  params.cover.budget = run.budget;
   const site::Site site = site::load_site(o.site);
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
@@ -151,6 +156,7 @@ void setup_plan(CLI::App& app) {
   setup_fill_gaps(*plan);
   setup_tour(*plan);
   setup_trajectory(*plan);
+  setup_plan_methods(*plan);
 }
 
 }  // namespace vantage::cli

@@ -153,14 +153,17 @@ report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site&
                                const std::vector<double>& z) {
   std::vector<std::vector<std::size_t>> orders;
   std::vector<double> lengths;
-  for (const auto& a : aircraft) orders.push_back(a.tour.order), lengths.push_back(a.tour.length_m());
+  plan::PlannerStatus status = plan::PlannerStatus::kComplete;
+  for (const auto& a : aircraft)
+    orders.push_back(a.tour.order), lengths.push_back(a.tour.length_m()), status = plan::worse(status, a.status);
   const auto routes = fleet::tour_fleet_routes(aircraft, z, o.along_track_m, o.speed_mps, o.fleet.mode());
   return write_fleet_evaluation(run.out, site, target, o.visibility, o.fleet, routes, orders, lengths,
                                 [&](int k, fleet::FleetMode mode) -> std::optional<std::vector<coverage::TimedRoute>> {
                                   if (mode == fleet::FleetMode::kPartition && std::size_t(k) > xy.size()) return std::nullopt;
                                   return fleet::tour_fleet_routes(fleet::plan_fleet_tours(xy, o.params, k, mode), z,
                                                                   o.along_track_m, o.speed_mps, mode);
-                                });
+                                },
+                                status);
 }
 
 // No surface and no area: nothing to audit. The tour needs only the waypoints; the site holds
@@ -195,6 +198,7 @@ void run_tour(const TourOptions& in) {
   if (!audited && o.fleet.any())
     throw_usage_error("--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
   Run run(o.run);
+  o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   const site::Site site = site_for(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);

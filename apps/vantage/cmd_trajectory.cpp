@@ -137,7 +137,7 @@ PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, 
   std::vector<std::string> skipped;
   for (const std::string& m : methods) {
     // --max-seconds: auto keeps what it has planned (at least one method).
-    if (automatic && !planned.empty() && time_budget_spent()) {
+    if (automatic && !planned.empty() && o.params.budget.spent()) {
       skipped.push_back(m);
       continue;
     }
@@ -191,7 +191,8 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
                                      const coverage::Target& target, const std::vector<Vec3>& waypoints,
                                      const fleet::FleetTrajectories& planned) {
   std::vector<double> lengths;
-  for (const auto& t : planned.aircraft) lengths.push_back(t.profile.length_m);
+  plan::PlannerStatus status = plan::PlannerStatus::kComplete;
+  for (const auto& t : planned.aircraft) lengths.push_back(t.profile.length_m), status = plan::worse(status, t.status);
   const auto routes = fleet::trajectory_fleet_routes(planned.aircraft, o.along_track_m, o.fleet.mode());
   return write_fleet_evaluation(
       run.out, site, target, o.visibility, o.fleet, routes, planned.orders, lengths,
@@ -202,7 +203,8 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
         if (m == fleet::FleetMode::kSpaced && k > 1) p.periodic = true;
         return fleet::trajectory_fleet_routes(fleet::plan_fleet_trajectories(site, waypoints, p, k, m).aircraft,
                                               o.along_track_m, m);
-      });
+      },
+      status);
 }
 
 void run_trajectory(const TrajectoryOptions& in) {
@@ -210,6 +212,7 @@ void run_trajectory(const TrajectoryOptions& in) {
   validate(o);
   const fleet::FleetMode mode = o.fleet.mode();
   Run run(o.run);
+  o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);

@@ -22,6 +22,8 @@ void setup_plan(CLI::App& app);
 void setup_tour(CLI::App& plan);
 /// `vantage plan trajectory` (cmd_trajectory.cpp), added by setup_plan.
 void setup_trajectory(CLI::App& plan);
+/// `vantage plan methods` (cmd_plan_methods.cpp), added by setup_plan.
+void setup_plan_methods(CLI::App& plan);
 
 /// `vantage optimize`: altitude refinement against measured coverage (cmd_optimize.cpp).
 void setup_optimize(CLI::App& app);

@@ -110,9 +110,9 @@ int run_command(int argc, char** argv) {
       vantage::cli::check_mission_file(app, mission);
     app.parse(argc, argv);
     // One line for every command whose best-so-far loop (set cover, 2-opt, SOM, the optimizer …) ran out.
-    if (vantage::time_budget_stopped())
+    if (const vantage::Budget& budget = vantage::cli::run_budget(); budget.stopped())
       std::fprintf(stderr, "vantage: warning: stopped at --max-seconds %g: the results are the best found so far\n",
-                   vantage::time_budget_seconds());
+                   budget.seconds());
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line, like every other error; usage errors exit 1.

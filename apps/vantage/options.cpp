@@ -163,19 +163,25 @@ void RunOptions::validate() const {
 }
 
 namespace {
-// Validates, then sets the process-wide budgets before any input is read.
-const RunOptions& validated(const RunOptions& o) {
+// The budget of this process's one run, for main's closing note (a loop stopped at it).
+Budget the_run_budget;
+
+// Validates, sets the process's memory cap before any input is read, and starts the run's
+// time budget.
+Budget run_budget_of(const RunOptions& o) {
   o.validate();
   set_memory_budget_bytes(o.max_memory.empty() ? 0 : parse_size(o.max_memory, "--max-memory"));
-  set_time_budget_seconds(o.max_seconds, o.finish_seconds);
-  return o;
+  the_run_budget = Budget(o.max_seconds, o.finish_seconds);
+  return the_run_budget;
 }
 }  // namespace
 
-Run::Run(const RunOptions& o)
-    : started(std::chrono::steady_clock::now()), limit(validated(o).threads), out(o.out) {}
+const Budget& run_budget() { return the_run_budget; }
 
-WorkerRun::WorkerRun(const RunOptions& o) : limit(validated(o).threads) {}
+Run::Run(const RunOptions& o)
+    : started(std::chrono::steady_clock::now()), budget(run_budget_of(o)), limit(o.threads), out(o.out) {}
+
+WorkerRun::WorkerRun(const RunOptions& o) : budget(run_budget_of(o)), limit(o.threads) {}
 
 namespace {
 coverage::MpiWorld* the_mpi_world = nullptr;
@@ -308,13 +314,16 @@ report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site:
                                            const coverage::VisibilityOptions& visibility, const FleetOptions& o,
                                            const std::vector<coverage::TimedRoute>& routes,
                                            const std::vector<std::vector<std::size_t>>& orders,
-                                           const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for) {
+                                           const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for,
+                                           plan::PlannerStatus status) {
+  const plan::BudgetWatch watch(visibility.budget);  // --max-uavs plans fleets again
   const coverage::VisibilityKernel kernel(site.scene, target, visibility);
   const double horizon_s = o.horizon_s.value_or(0.0);
   const plan::fleet::FleetEvaluation evaluation = plan::fleet::evaluate_fleet(kernel, routes, horizon_s, o.revisit_s);
   std::optional<plan::fleet::FleetSizing> sizing;
   if (o.max_uavs) sizing = plan::fleet::size_fleet(kernel, *o.max_uavs, *o.revisit_s, horizon_s, routes_for);
   report::FleetRecord record = fleet_record(o, routes, orders, lengths_m, evaluation, sizing);
+  record.status = plan::planner_status_name(plan::worse(status, watch.status()));
   report::write_fleet_files(out, {&site, &target, &evaluation.revisit, record});
   return record;
 }

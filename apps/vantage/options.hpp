@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/mpi_world.hpp"
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/plan/fleet/fleet.hpp"
+#include "vantage/plan/planner_status.hpp"
 #include "vantage/report/fleet_files.hpp"
 #include "vantage/site/plan_source.hpp"
 #include "vantage/site/site.hpp"
@@ -72,6 +74,9 @@ void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& pla
 struct Run {
   explicit Run(const RunOptions& options);
   std::chrono::steady_clock::time_point started;
+  /// --max-seconds (and the finishing time of RunOptions): the command passes it to every long
+  /// library call (the site, the visibility options, the planners' parameters).
+  Budget budget;
   ThreadLimit limit;
   io::StagedDirectory out;
   /// Writes report.html into the staged set (the page `vantage report` writes over the folder:
@@ -84,8 +89,12 @@ struct Run {
 /// (rank 0 writes every file).
 struct WorkerRun {
   explicit WorkerRun(const RunOptions& options);
+  Budget budget;
   ThreadLimit limit;
 };
+
+/// The budget of the run this process made last (Run, WorkerRun); unlimited before.
+const Budget& run_budget();
 
 /// The MPI world this process runs in (main sets it when started by mpirun or with --mpi), or null.
 coverage::MpiWorld* mpi_world();
@@ -136,11 +145,14 @@ report::FleetRecord fleet_record(const FleetOptions& o, const std::vector<covera
 void print_fleet(const report::FleetRecord& r, const std::string& out);
 /// The revisit evaluation of `routes` (--horizon, --revisit), the --max-uavs sizing over
 /// `routes_for`, and fleet.json / revisit.png / revisit.tif staged into `out`; returns the record.
+/// `status` is the planned loops' (fleet.json's status, made worse when the sizing's plans stop
+/// at the budget of `visibility`).
 report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site::Site& site, const coverage::Target& target,
                                            const coverage::VisibilityOptions& visibility, const FleetOptions& o,
                                            const std::vector<coverage::TimedRoute>& routes,
                                            const std::vector<std::vector<std::size_t>>& orders,
-                                           const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for);
+                                           const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for,
+                                           plan::PlannerStatus status);
 
 /// A progress callback that prints "tracing NN %" on stderr when it is a terminal and not quiet;
 /// empty otherwise. `shown` must outlive it. Call end_progress after the work.

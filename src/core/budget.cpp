@@ -7,6 +7,7 @@
 #include <malloc.h>
 #endif
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -18,17 +19,6 @@
 namespace vantage {
 namespace {
 std::atomic<std::size_t> g_memory_budget{0};
-// Deadline as steady-clock nanoseconds since its epoch; 0 = none.
-std::atomic<long long> g_deadline_ns{0};
-// Where work without a best-so-far result gives up (check_time_budget); >= g_deadline_ns.
-std::atomic<long long> g_hard_deadline_ns{0};
-std::atomic<long long> g_budget_ns{0};
-// A best-so-far loop stopped at the budget (time_budget_spent() returned true).
-std::atomic<bool> g_stopped{false};
-
-long long now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 }  // namespace
 
 std::size_t physical_memory_bytes() {
@@ -111,58 +101,72 @@ std::string size_text(double bytes) {
   return buf;
 }
 
-void set_time_budget_seconds(double seconds, double finish_seconds) {
-  g_stopped.store(false);
-  if (!(seconds > 0.0) || !std::isfinite(seconds)) {
-    g_deadline_ns.store(0);
-    g_hard_deadline_ns.store(0);
-    g_budget_ns.store(0);
-    return;
-  }
+Budget::Budget(double seconds, double finish_seconds, std::size_t memory_bytes) : s_(std::make_shared<State>()) {
+  s_->memory_bytes = memory_bytes;
+  if (!(seconds > 0.0) || !std::isfinite(seconds)) return;
   const long long budget = static_cast<long long>(seconds * 1e9);
   const long long finish = std::isfinite(finish_seconds) && finish_seconds > 0.0 ? static_cast<long long>(finish_seconds * 1e9) : 0;
   const long long now = now_ns();
-  g_budget_ns.store(budget);
-  g_deadline_ns.store(now + budget);
-  g_hard_deadline_ns.store(now + budget + finish);
+  s_->budget_ns = budget;
+  s_->deadline_ns.store(now + budget);
+  s_->hard_deadline_ns.store(now + budget + finish);
 }
 
-double time_budget_seconds() { return static_cast<double>(g_budget_ns.load()) * 1e-9; }
+long long Budget::now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
-double seconds_left() {
-  const long long d = g_deadline_ns.load(std::memory_order_relaxed);
-  if (d == 0) return std::numeric_limits<double>::infinity();
+void Budget::cancel() const {
+  if (!s_) return;
+  s_->cancelled.store(true);
+  // Both deadlines to the past: every check then sees the cancel with the one clock read it makes.
+  s_->deadline_ns.store(std::numeric_limits<long long>::min());
+  s_->hard_deadline_ns.store(std::numeric_limits<long long>::min());
+}
+
+bool Budget::cancelled() const { return s_ && s_->cancelled.load(); }
+
+double Budget::seconds() const { return s_ ? static_cast<double>(s_->budget_ns) * 1e-9 : 0.0; }
+
+double Budget::seconds_left() const {
+  if (!s_) return std::numeric_limits<double>::infinity();
+  if (cancelled()) return 0.0;
+  const long long d = s_->deadline_ns.load(std::memory_order_relaxed);
+  if (d == kNever) return std::numeric_limits<double>::infinity();
   return static_cast<double>(d - now_ns()) * 1e-9;
 }
 
-bool time_budget_spent() {
-  const long long d = g_deadline_ns.load(std::memory_order_relaxed);
-  if (d == 0 || now_ns() < d) return false;
-  if (!g_stopped.exchange(true)) {
+bool Budget::record_stop() const {
+  if (s_->stops.fetch_add(1) == 0 && !s_->cancelled.load()) {
     // The best result so far still has to be audited and written: one more budget for that.
-    const long long finish = d + g_budget_ns.load();
-    long long hard = g_hard_deadline_ns.load();
-    while (hard < finish && !g_hard_deadline_ns.compare_exchange_weak(hard, finish)) {
+    const long long finish = s_->deadline_ns.load() + s_->budget_ns;
+    long long hard = s_->hard_deadline_ns.load();
+    while (hard < finish && !s_->hard_deadline_ns.compare_exchange_weak(hard, finish)) {
     }
   }
   return true;
 }
 
-bool time_budget_stopped() { return g_stopped.load(); }
-
-bool time_budget_exceeded() {
-  const long long d = g_hard_deadline_ns.load(std::memory_order_relaxed);
-  return d != 0 && now_ns() >= d;
+void Budget::throw_stopped(const char* what) const {
+  // kInput, as check_memory's refusals: the input needs more than the budget (exit 2).
+  if (cancelled()) throw Error(ErrorCategory::kInput, std::string("cancelled: ") + what + " did not finish; nothing was written");
+  char seconds_text[32];
+  std::snprintf(seconds_text, sizeof seconds_text, "%g", seconds());
+  throw Error(ErrorCategory::kInput, std::string("stopped at --max-seconds ") + seconds_text + ": " + what +
+                                          " did not finish; nothing was written (raise --max-seconds)");
 }
 
-void check_time_budget(const char* what) {
-  const long long d = g_hard_deadline_ns.load(std::memory_order_relaxed);
-  if (d == 0 || now_ns() < d) return;
-  char seconds[32];
-  std::snprintf(seconds, sizeof seconds, "%g", time_budget_seconds());
-  // kInput, as check_memory's refusals: the input needs more than the budget (exit 2).
-  throw Error(ErrorCategory::kInput, std::string("stopped at --max-seconds ") + seconds + ": " + what +
-                                          " did not finish; nothing was written (raise --max-seconds)");
+std::size_t Budget::memory_bytes() const {
+  const std::size_t process = memory_budget_bytes();
+  return s_ && s_->memory_bytes ? std::min(s_->memory_bytes, process) : process;
+}
+
+void Budget::check_memory(double bytes, const std::string& what) const {
+  if (!s_ || !s_->memory_bytes || s_->memory_bytes >= memory_budget_bytes()) return vantage::check_memory(bytes, what);
+  const double budget = static_cast<double>(s_->memory_bytes);
+  if (std::isfinite(bytes) && bytes <= budget) return;
+  throw Error(ErrorCategory::kInput, what + " needs " + (std::isfinite(bytes) ? size_text(bytes) : std::string("unbounded")) +
+                                         " of memory; its memory budget is " + size_text(budget));
 }
 
 }  // namespace vantage

@@ -139,7 +139,7 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
     memory = budget > used + (std::size_t(64) << 20) ? budget - used : std::size_t(64) << 20;
   }
   double seconds = limits.seconds;
-  if (!(seconds > 0.0)) seconds = std::min(kDefaultIsolatedSeconds, std::max(1.0, seconds_left()));
+  if (!(seconds > 0.0)) seconds = std::min(kDefaultIsolatedSeconds, std::max(1.0, limits.budget.seconds_left()));
 
   int fds[2];
   if (::pipe(fds) != 0) throw Error(ErrorCategory::kInternal, "cannot create a pipe for the " + what + " import");

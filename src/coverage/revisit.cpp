@@ -97,7 +97,7 @@ RevisitResult revisit(const VisibilityKernel& kernel, const std::vector<TimedRou
     std::vector<double> first(m, 0.0), last(m, 0.0), max_gap(m, 0.0), gap_sum(m, 0.0);
     std::vector<std::uint32_t> count(m, 0), gaps(m, 0);
     for (const Event& e : events) {
-      if (((&e - events.data()) & 1023) == 0) check_time_budget("the revisit trace");  // a clock read per 1024 events
+      if (((&e - events.data()) & 1023) == 0) kernel.options().budget.check("the revisit trace");  // a clock read per 1024 events
       const std::uint32_t* lo = sets.ids.data() + sets.offsets[e.camera];
       const std::uint32_t* hi = sets.ids.data() + sets.offsets[e.camera + 1];
       for (const std::uint32_t* id = std::lower_bound(lo, hi, static_cast<std::uint32_t>(begin)); id != hi && *id < end; ++id) {

@@ -163,6 +163,7 @@ RasterPlan plan_raster(const scene::Scene& scene, const SamplingOptions& options
   // the centres of its north row and east column on the boundary, outside.)
   const auto& fr = options.frame;
   RasterPlan plan;
+  plan.budget = options.budget;
   plan.area = options.area ? *options.area
               : fr         ? geometry::rectangle({fr->x0, fr->y0}, {fr->x0 + fr->nx * fr->resolution_m, fr->y0 + fr->ny * fr->resolution_m})
                            : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
@@ -217,12 +218,12 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
     for (int i = 0; i < t.nx; ++i) row += t.cell_state[static_cast<std::size_t>(j) * t.nx + i] != CellState::kOutside;
     queries += (row + 15) / 16 * 16;
   }
-  check_time_budget("building the sample raster");
+  plan.budget.check("building the sample raster");
   std::vector<double> cx, cy;
   std::vector<std::int32_t> cell_of;  // -1: padding
   cx.reserve(queries), cy.reserve(queries), cell_of.reserve(queries);
   for (int j = 0; j < t.ny; ++j) {
-    if ((j & 63) == 0) check_time_budget("building the sample raster");
+    if ((j & 63) == 0) plan.budget.check("building the sample raster");
     for (int i = 0; i < t.nx; ++i) {
       const std::size_t c = static_cast<std::size_t>(j) * t.nx + i;
       if (t.cell_state[c] == CellState::kOutside) continue;
@@ -240,8 +241,8 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
   const std::size_t n = cx.size();
   std::vector<double> z(n);
   std::vector<float> nx(n), ny(n), nz(n);
-  scene.top_surface_many(n, cx.data(), cy.data(), z.data(), nx.data(), ny.data(), nz.data());
-  check_time_budget("building the sample raster");
+  scene.top_surface_many(n, cx.data(), cy.data(), z.data(), nx.data(), ny.data(), nz.data(), plan.budget);
+  plan.budget.check("building the sample raster");
   const double cell_area = t.resolution_m * t.resolution_m;
   std::size_t next_partial = 0;
   std::size_t found = 0;
@@ -279,6 +280,7 @@ Target build_raster_target(const scene::Scene& scene, const SamplingOptions& opt
 
 SamplingOptions site_sampling(const site::Site& site) {
   SamplingOptions s;
+  s.budget = site.budget;
   s.area = site.area;
   if (site.resolution_m) s.resolution_m = *site.resolution_m;
   if (site.grid) s.frame = RasterFrame{site.grid->x0, site.grid->y0, site.grid->cell_m, site.grid->nx, site.grid->ny};

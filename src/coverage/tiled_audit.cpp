@@ -175,7 +175,7 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
     if (band.size() > 0) r = VisibilityKernel(scene, band, options).accumulate(cameras);
   };
   for (int t = 0; t < tiles; ++t) {
-    check_time_budget("the tiled audit");
+    options.budget.check("the tiled audit");
     const int owner = exchange ? exchange->owner(t) : 0;
     Target band;
     CoverageResult r;

@@ -312,7 +312,7 @@ struct VisibilityKernel::Impl {
   void mark_starts_above() {
     const scene::HeightFieldOccluder* dem = walked_dem();
     if (!dem) return;
-    check_time_budget("indexing the samples");
+    opt.budget.check("indexing the samples");
     const std::size_t nb = bucket_group.size() - 1;
     bucket_box.assign(4 * nb, 0.0f);
     for (std::size_t b = 0; b < nb; ++b) {
@@ -324,7 +324,7 @@ struct VisibilityKernel::Impl {
       bucket_box[4 * b] = xl, bucket_box[4 * b + 1] = yl, bucket_box[4 * b + 2] = xh, bucket_box[4 * b + 3] = yh;
     }
     for (std::size_t k = 0; k < slot_valid.size(); ++k) {
-      if ((k & 0xFFFFF) == 0) check_time_budget("indexing the samples");  // a clock read per 1 M slots
+      if ((k & 0xFFFFF) == 0) opt.budget.check("indexing the samples");  // a clock read per 1 M slots
       if (slot_valid[k] == 0) continue;
       const float ox = px[k] + kSurfaceOffsetM * qx[k], oy = py[k] + kSurfaceOffsetM * qy[k];
       const float oz = pz[k] + kSurfaceOffsetM * qz[k];
@@ -368,7 +368,7 @@ struct VisibilityKernel::Impl {
 
     // Counting sort of samples into buckets; within a bucket samples keep raster order.
     // --max-seconds: a clock read before each pass over the samples (seconds on 36M samples).
-    check_time_budget("indexing the samples");
+    opt.budget.check("indexing the samples");
     const std::size_t nb = static_cast<std::size_t>(nbx) * nby;
     std::vector<std::uint32_t> bucket_of(n), bucket_count(nb, 0);
     for (std::size_t s = 0; s < n; ++s) {
@@ -390,7 +390,7 @@ struct VisibilityKernel::Impl {
     qz.assign(slots, 1), area.assign(slots, 0), slot_valid.assign(slots, 0), id.assign(slots, kNoSample);
     std::vector<std::uint32_t> fill(nb);
     for (std::size_t b = 0; b < nb; ++b) fill[b] = bucket_group[b] * 16;
-    check_time_budget("indexing the samples");
+    opt.budget.check("indexing the samples");
     bucket_zmin.assign(nb, kInf);
     bucket_zmax.assign(nb, -kInf);
     zmin = kInf;
@@ -748,7 +748,7 @@ struct VisibilityKernel::Impl {
   // One camera's whole footprint traced into `sink`; a camera under the surface sees nothing.
   template <class Sink>
   std::uint64_t trace_whole_camera(const camera::Pose& camera, Sink& sink) const {
-    check_time_budget("the visibility kernel");  // per camera: the optimizer's probes, visible sets
+    opt.budget.check("the visibility kernel");  // per camera: the optimizer's probes, visible sets
     if (below_surface(camera.position)) return 0;
     const Shot shot = make_shot(camera);
     if (shot.br.empty()) return 0;
@@ -825,7 +825,7 @@ struct VisibilityKernel::Impl {
         const BucketRange block = block_range(blk);
         for (std::uint32_t c : per_block[blk]) {
           // --max-seconds: one clock read per (block, camera), against hundreds of rays each.
-          check_time_budget("the visibility kernel");
+          opt.budget.check("the visibility kernel");
           const BucketRange br = intersect(shots[c].br, block);
           if (br.empty()) continue;
           sink.rays += trace(c, shots[c], br, sink);

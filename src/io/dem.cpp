@@ -78,7 +78,7 @@ GDALDataset* warp_to_utm(GDALDataset* src, const std::string& path, int& epsg) {
 
 }  // namespace
 
-void probe_raster(const std::string& path) {
+void probe_raster(const std::string& path, const Budget& budget) {
   // In the child: open, read the metadata, decode band 1 block row by block row into one reused
   // buffer (GDAL's drivers crash on truncated strips and bad offsets while decoding, not only
   // while opening). Its errors are not reported from here: the parent's own open and read meet
@@ -108,7 +108,7 @@ void probe_raster(const std::string& path) {
         }
         return "ok";
       },
-      path, "GDAL");
+      path, "GDAL", IsolationLimits{0, 0.0, {}, budget});
 }
 
 namespace {
@@ -172,7 +172,7 @@ Dem read_dem(const std::string& path);
 
 }  // namespace
 
-Dem load_dem(const std::string& path) {
+Dem load_dem(const std::string& path, const Budget& budget) {
   // GDAL's virtual file systems (/vsimem/, /vsizip/, /vsicurl/ …) are not on the disk.
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) throw_io_error(path, "no such file");
@@ -180,7 +180,9 @@ Dem load_dem(const std::string& path) {
   // read (and warped) by GDAL in a child process: a crash or hang in a driver becomes one line,
   // and the heights come back through a pipe (one copy; measured in the README).
   if (path.rfind("/vsimem/", 0) == 0) return read_dem(path);
-  return deserialize(run_isolated([&] { return serialize(read_dem(path)); }, path, "GDAL"), path);
+  IsolationLimits limits;
+  limits.budget = budget;
+  return deserialize(run_isolated([&] { return serialize(read_dem(path)); }, path, "GDAL", limits), path);
 }
 
 namespace {

@@ -282,8 +282,8 @@ ImportResult import_isolated(const std::string& path, const MeshLoadOptions& opt
   // Imports run at tens of MB/s, so 30 s + 2 s/MB is far beyond any honest file.
   double seconds = options.import_seconds;
   if (!(seconds > 0.0)) seconds = 30.0 + 2.0 * file_bytes / double(1 << 20);
-  seconds = std::min(seconds, std::max(1.0, seconds_left()));
-  IsolationLimits limits{0, seconds};
+  seconds = std::min(seconds, std::max(1.0, options.budget.seconds_left()));
+  IsolationLimits limits{0, seconds, {}, options.budget};
   // A malformed file of a few hundred bytes can declare billions of elements: the import gets
   // memory in proportion to the file (0 = the budget left, which run_isolated works out).
   if (!memory_budget_given()) {

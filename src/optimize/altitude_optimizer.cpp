@@ -423,7 +423,7 @@ bool Optimizer::budget_spent() {
     stopped_ = true;
   } else if ((p_.max_seconds > 0.0 &&
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >= p_.max_seconds) ||
-             time_budget_spent()) {  // the run's --max-seconds (plan waypoints --optimize-altitudes)
+             p_.budget.spent()) {  // the caller's budget (the run's --max-seconds)
     status_ = OptimizeStatus::kTimeBudget;
     stopped_ = true;
   }

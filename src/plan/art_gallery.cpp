@@ -123,7 +123,8 @@ std::map<std::uint32_t, double> guards(const PolygonTriangulation& tri, const Co
 
 // Shortest spanning tree over the rings (Prim) among the triangulation's edges that join two
 // different rings: these are diagonals of P, and edges of one triangulation never cross.
-std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, ArtGalleryPolygonStats& stats) {
+std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, ArtGalleryPolygonStats& stats,
+                                            const Budget& budget) {
   const std::size_t rings = tri.ring_start.size() - 1;
   std::vector<std::array<bool, 3>> cut(tri.triangles.size(), {false, false, false});
   struct Candidate {
@@ -146,7 +147,7 @@ std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, Art
   std::vector<bool> joined(rings, false);
   joined[0] = true;
   for (std::size_t added = 1; added < rings; ++added) {
-    check_time_budget("the art-gallery hole bridging");  // O(rings x diagonals): many obstacles
+    budget.check("the art-gallery hole bridging");  // O(rings x diagonals): many obstacles
     bool found = false;
     for (const Candidate& c : candidates) {
       const std::uint32_t a = tri.triangles[c.t][static_cast<std::size_t>((c.k + 1) % 3)];
@@ -266,7 +267,7 @@ std::size_t guard_ground(const FreeSpace& fs, const ArtGalleryParams& params, co
                          ArtGalleryPolygonStats& stats, GuardSet& guards_out) {
   const PolygonTriangulation tri = geometry::triangulate_polygon(fs.polygon);
   stats.triangles = tri.triangles.size();
-  const auto cut = join_holes(tri, stats);
+  const auto cut = join_holes(tri, stats, params.budget);
   const Colouring col = three_colour(tri, cut);
   stats.copies = col.copy_vertex.size();
   stats.colour_classes = col.classes;

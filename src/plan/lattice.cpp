@@ -114,7 +114,8 @@ double polygon_perimeter(const geometry::Polygon& p) {
   return l;
 }
 
-std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const Vec2& hi, const TriangularLattice& lat) {
+std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const Vec2& hi, const TriangularLattice& lat,
+                           const Budget& budget) {
   const double r = lat.radius_m * (1.0 - kRadiusShrink);
   const double s = kSqrt3 * r;
   const Vec2 a = s * Vec2(std::cos(lat.lambda_rad), std::sin(lat.lambda_rad));
@@ -135,7 +136,7 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   if (!(nodes < 1e9)) throw_input_error("", 0, fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise --altitude", lat.radius_m, nodes));
   std::vector<Vec2> out;
   for (long j = static_cast<long>(std::floor(jmin)); j <= static_cast<long>(std::ceil(jmax)); ++j) {
-    check_time_budget("the lattice");  // one clock read per row of nodes
+    budget.check("the lattice");  // one clock read per row of nodes
     for (long i = static_cast<long>(std::floor(imin)); i <= static_cast<long>(std::ceil(imax)); ++i) {
       const Vec2 v = origin + static_cast<double>(i) * a + static_cast<double>(j) * b;
       if (v.x() < lo.x() - r || v.x() > hi.x() + r || v.y() < lo.y() - r || v.y() > hi.y() + r) continue;
@@ -157,7 +158,7 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
   LatticePolygonChoice best;
   best.count = SIZE_MAX;
   // --max-seconds: the best of the trials so far (trial 0, the anchored lattice, always runs).
-  for (int t = 0; t < p.trials && (t == 0 || !time_budget_spent()); ++t) {
+  for (int t = 0; t < p.trials && (t == 0 || !p.budget.spent()); ++t) {
     TriangularLattice lat;
     lat.radius_m = radius;
     const Vec2 anchor = polygon.outer.front();
@@ -172,7 +173,7 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
       const Vec2 o = anchor + u * a + v * b;
       lat.x0_m = o.x(), lat.y0_m = o.y();
     }
-    const std::size_t n = covering(edges, lo, hi, lat).size();
+    const std::size_t n = covering(edges, lo, hi, lat, p.budget).size();
     if (n < best.count) best.count = n, best.lattice = lat;
   }
   if (previous) {
@@ -181,7 +182,7 @@ LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radiu
     TriangularLattice lat = *previous;
     const Vec2 c = 0.5 * (lo + hi), o = c + (radius / previous->radius_m) * (Vec2(lat.x0_m, lat.y0_m) - c);
     lat.x0_m = o.x(), lat.y0_m = o.y(), lat.radius_m = radius;
-    const std::size_t n = covering(edges, lo, hi, lat).size();
+    const std::size_t n = covering(edges, lo, hi, lat, p.budget).size();
     if (n < best.count) best.count = n, best.lattice = lat;
   }
   const double area = polygon_area(polygon);
@@ -210,11 +211,11 @@ double expected_lattice_count(double area_m2, double perimeter_m, double radius_
   return (area_m2 + perimeter_m * 6.0 * radius_m / (2.0 * M_PI) + hex) / hex;
 }
 
-std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const TriangularLattice& lattice) {
+std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const TriangularLattice& lattice, const Budget& budget) {
   const auto edges = polygon_edges(polygon);
   Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
   for (const auto& e : edges) lo = lo.cwiseMin(e.a), hi = hi.cwiseMax(e.a);
-  return covering(edges, lo, hi, lattice);
+  return covering(edges, lo, hi, lattice, budget);
 }
 
 void LatticeParams::validate() const {
@@ -263,7 +264,7 @@ LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticePara
   }
   best.sweep = std::move(sweep);
   for (std::size_t k = 0; k < area.polygons.size(); ++k) {
-    const auto v = covering_vertices(area.polygons[k], best.polygons[k].lattice);
+    const auto v = covering_vertices(area.polygons[k], best.polygons[k].lattice, params.budget);
     best.xy.insert(best.xy.end(), v.begin(), v.end());
   }
   return best;

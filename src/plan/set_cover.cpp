@@ -161,7 +161,7 @@ SetCoverResult greedy_set_cover(const RunSets& sets, const std::vector<float>& w
   const double slack = 1e-12 * r.total_weight;
   while (r.covered_weight + slack < goal) {
     // --max-seconds: the best set so far, with its status (one clock read per chosen set).
-    if (r.chosen.size() >= params.max_sets || (!r.chosen.empty() && time_budget_spent())) {
+    if (r.chosen.size() >= params.max_sets || (!r.chosen.empty() && params.budget.spent())) {
       r.status = SetCoverStatus::kBudget;
       return r;
     }

@@ -11,7 +11,7 @@ namespace {
 double dist(const Vec3& a, const Vec3& b) { return (a.head<2>() - b.head<2>()).norm(); }
 }  // namespace
 
-std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int max_passes) {
+std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int max_passes, const Budget& budget) {
   const std::size_t n = points.size();
   std::vector<std::size_t> order;
   if (n == 0) return order;
@@ -38,7 +38,7 @@ std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int m
   for (int pass = 0; pass < max_passes; ++pass) {
     bool improved = false;
     // --max-seconds: the order so far (one clock read per O(n) row of moves).
-    for (std::size_t i = 0; i + 2 < n && !time_budget_spent(); ++i)
+    for (std::size_t i = 0; i + 2 < n && !budget.spent(); ++i)
       for (std::size_t j = i + 2; j < n; ++j) {
         const Vec3 &a = points[order[i]], &b = points[order[i + 1]], &c = points[order[j]];
         double before = dist(a, b), after = dist(a, c);

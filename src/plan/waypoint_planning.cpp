@@ -39,6 +39,7 @@ GeneratorParams WaypointPlanningParams::generator_params(double fov_deg) const {
   gp.art_gallery.c2_m = candidates.clearance_m;
   gp.art_gallery.ground_relief_m = relief_c_m;
   gp.greedy = candidates.vantage_set_params(fov_deg);
+  gp.lattice.budget = gp.art_gallery.budget = gp.greedy.cover.budget = budget;
   if (method == "lattice") gp.lattice.validate();
   if (method == "art-gallery") gp.art_gallery.validate();
   return gp;
@@ -60,6 +61,7 @@ AltitudeRefinement refine_altitudes(const site::Site& site, const coverage::Visi
   ap.target_coverage = std::min(p.candidates.target_coverage, before.coverage);
   ap.seed = p.seed;
   ap.max_seconds = p.optimize_seconds;
+  ap.budget = p.budget;
   ap.objective = optimize::Objective::kHeightMean;
   std::vector<Vec2> xy;
   std::vector<double> z0;
@@ -89,13 +91,17 @@ PlannedWaypoints plan_waypoints(const site::Site& site, const coverage::Visibili
   if (!generator) throw_usage_error("--method must be lattice, art-gallery or greedy (got '" + p.method + "')");
   PlannedWaypoints out;
   const PlanningProblem problem{&site.scene, &kernel, &site.area, &site.obstacles};
+  const BudgetWatch watch(p.budget);
   const auto t0 = std::chrono::steady_clock::now();
   out.generated = generator->generate(problem);
   out.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (out.generated.positions.empty()) throw Error(ErrorCategory::kInput, p.method + ": no waypoint was produced");
   // Chosen order is no flight order: fly them as a short open tour instead.
-  for (const std::size_t k : short_tour_order(out.generated.positions)) out.positions.push_back(out.generated.positions[k]);
+  for (const std::size_t k : short_tour_order(out.generated.positions, 50, p.budget)) out.positions.push_back(out.generated.positions[k]);
   if (p.optimize_altitudes) out.refinement = refine_altitudes(site, kernel, p, out.positions);
+  out.status = out.generated.status == GenerationStatus::kTargetUnreachable ? PlannerStatus::kInfeasible
+               : out.generated.status == GenerationStatus::kBudget          ? PlannerStatus::kStoppedAtBudget
+                                                                            : watch.status();
   out.result = kernel.accumulate(out.positions);
   out.metrics = coverage::compute_metrics(kernel.target(), out.result);
   return out;

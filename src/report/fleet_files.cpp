@@ -37,6 +37,7 @@ nlohmann::ordered_json fleet_json(const FleetRecord& r) {
   ordered_json j;
   j["uavs"] = r.uavs;
   j["mode"] = r.mode;
+  j["status"] = r.status;
   ordered_json aircraft = ordered_json::array();
   for (const auto& a : r.aircraft)
     aircraft.push_back({{"uav", a.uav}, {"waypoints", a.waypoints}, {"period_s", a.period_s},

@@ -47,7 +47,7 @@ WaypointsRecord waypoints_record(const WaypointsFiles& f) {
   r.uncovered_area_m2 = m.uncovered_area_m2;
   r.hole_count = m.hole_count;
   r.route_length_m = plan::route_length(pos, false);
-  r.status = plan::generation_status_name(g.status);
+  r.status = plan::planner_status_name(f.planned->status);
   r.status_message = g.status_message;
   r.planning_seconds = f.planned->planning_seconds;
   r.samples = f.target->size();

@@ -160,6 +160,9 @@ TourRecord tour_record(const TourFiles& f) {
   const auto& aircraft = *f.aircraft;
   TourRecord r;
   r.method = aircraft.front().tour.method;
+  plan::PlannerStatus status = plan::PlannerStatus::kComplete;
+  for (const auto& a : aircraft) status = plan::worse(status, a.status);
+  r.status = plan::planner_status_name(status);
   r.closed = aircraft.front().tour.closed;
   r.uavs = aircraft.size();
   r.turn_radius_m = f.params->turn_radius_m;

@@ -13,6 +13,7 @@ using R = TourRecord;
 const std::vector<detail::Key<R>> kKeys = {
     {"vehicle", &R::vehicle},
     {"method", &R::method},
+    {"status", &R::status},
     {"closed", &R::closed},
     {"count", &R::count},
     {"turn_radius_m", &R::turn_radius_m},

@@ -154,6 +154,9 @@ std::vector<Waypoint> plan_waypoints(const TrajectoryFiles& f) {
 void add_fleet(const TrajectoryFiles& f, TrajectoryRecord& r) {
   std::vector<const tj::Trajectory*> all{f.trajectory};
   all.insert(all.end(), f.others.begin(), f.others.end());
+  plan::PlannerStatus status = plan::PlannerStatus::kComplete;
+  for (const auto* t : all) status = plan::worse(status, t->status);
+  r.status = plan::planner_status_name(status);
   const std::size_t uavs = std::max<std::size_t>(f.uavs, all.size());
   for (std::size_t k = 0; k < uavs; ++k) {
     const tj::Trajectory& t = f.spaced ? *f.trajectory : *all[std::min(k, all.size() - 1)];
@@ -267,6 +270,7 @@ TrajectoryRecord trajectory_record(const TrajectoryFiles& f) {
   const tj::TrajectoryParams& p = *f.params;
   TrajectoryRecord r;
   r.method = t.method;
+  r.status = plan::planner_status_name(t.status);
   r.requested_method = f.requested_method.empty() ? t.method : f.requested_method;
   r.auto_summary = f.auto_summary;
   r.periodic = p.periodic;

@@ -13,6 +13,7 @@ using R = TrajectoryRecord;
 const std::vector<detail::Key<R>> kKeys = {
     {"vehicle", &R::vehicle},
     {"method", &R::method},
+    {"status", &R::status},
     {"requested_method", &R::requested_method},
     {"auto_summary", &R::auto_summary},
     {"periodic", &R::periodic},

@@ -294,7 +294,7 @@ void Scene::Impl::attach_grid(std::size_t f) {
   rtcReleaseGeometry(geom);
 }
 
-void Scene::commit() {
+void Scene::commit(const Budget& budget) {
   auto& im = *impl_;
   if (im.committed) return;
   if (im.triangles == 0 && im.fields.empty()) throw Error(ErrorCategory::kInput, "scene has no geometry");
@@ -317,15 +317,17 @@ void Scene::commit() {
   for (std::size_t g = 0; g < im.meshes.size(); ++g) im.attach_mesh(g);
   for (std::size_t f = 0; f < im.fields.size(); ++f) im.attach_grid(f);
   // --max-seconds: Embree asks this between steps of the BVH build; false cancels the build.
-  rtcSetSceneProgressMonitorFunction(im.scene, [](void*, double) { return !time_budget_exceeded(); }, nullptr);
-  check_time_budget("building the scene");
+  const auto monitor = [](void* b, double) { return !static_cast<const Budget*>(b)->exceeded(); };
+  void* const user = const_cast<Budget*>(&budget);  // read only, by the monitor
+  rtcSetSceneProgressMonitorFunction(im.scene, monitor, user);
+  budget.check("building the scene");
   rtcCommitScene(im.scene);
   if (im.mesh_scene) {
-    rtcSetSceneProgressMonitorFunction(im.mesh_scene, [](void*, double) { return !time_budget_exceeded(); }, nullptr);
+    rtcSetSceneProgressMonitorFunction(im.mesh_scene, monitor, user);
     rtcCommitScene(im.mesh_scene);
   }
   if (rtcGetDeviceError(im.device) != RTC_ERROR_NONE) {
-    check_time_budget("building the scene");  // cancelled by the monitor: the usual message
+    budget.check("building the scene");  // cancelled by the monitor: the usual message
     throw Error(ErrorCategory::kInternal, im.errors.describe("scene build failed"));
   }
   if (terrain) im.occluder = std::make_unique<HeightFieldOccluder>(im.fields.front(), im.origin);
@@ -414,13 +416,13 @@ std::optional<Hit> Scene::top_surface(double x, double y) const {
   return hit;
 }
 
-void Scene::top_surface_many(std::size_t n, const double* x, const double* y, double* z, float* nx, float* ny,
-                             float* nz) const {
+void Scene::top_surface_many(std::size_t n, const double* x, const double* y, double* z, float* nx, float* ny, float* nz,
+                             const Budget& budget) const {
   const auto& im = *impl_;
   const float top = static_cast<float>(im.bounds.max.z() + 1.0 - im.origin.z());
   constexpr std::size_t kChunk = 4096;
   parallel_for(n, kChunk, [&](std::size_t begin, std::size_t end) {
-    check_time_budget("finding the surface under the samples");  // a clock read per 4096 queries
+    budget.check("finding the surface under the samples");  // a clock read per 4096 queries
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // parallel vertical rays in raster order

@@ -50,6 +50,7 @@ Aabb3 load_meshes(const SiteInputs& in, Site& site) {
   io::MeshLoadOptions mo;
   mo.up = in.up == "y" ? io::UpAxis::kY : io::UpAxis::kZ;
   mo.scale = in.scale;
+  mo.budget = in.budget;
   for (const auto& path : in.meshes) {
     auto r = io::load_mesh(path, mo);
     const Aabb3 b = r.mesh.bounds();
@@ -94,7 +95,7 @@ void check_area_meets_surface(const Site& site, const std::string& hint) {
 
 // Obstacles stand on the terrain: on the lowest DEM height under each footprint.
 void load_dem(const SiteInputs& in, Site& site) {
-  io::Dem dem = io::load_dem(in.dem);
+  io::Dem dem = io::load_dem(in.dem, in.budget);
   const auto& g = dem.grid;
   std::string line = fmt::format("dem {}: {} x {} cells of {:.3g} x {:.3g} m, {} nodata", in.dem, g.width, g.height, g.cell_x_m,
                                  g.cell_y_m, dem.nodata_cells);
@@ -182,6 +183,7 @@ geometry::MultiPolygon default_area(const SiteInputs& in, const Site& site) {
 Site load_site(const SiteInputs& in) {
   in.validate();
   Site site;
+  site.budget = in.budget;
   site.resolution_m = in.resolution_m;
   site.flat_ground = in.meshes.empty() && in.dem.empty();
   std::optional<io::AreaFile> area_file;
@@ -209,7 +211,7 @@ Site load_site(const SiteInputs& in) {
     }
   }
   add_flat_ground_and_prisms(in, site);
-  site.scene.commit();
+  site.scene.commit(in.budget);
   site.triangles = site.scene.triangle_count();
   if (!site.flat_ground) site.area = area_file ? area_in_local(in, *area_file, site, site.scene.bounds()) : default_area(in, site);
   const std::string hint = up_axis_hint(in, mesh_bounds);

@@ -162,7 +162,9 @@ TEST(PlanCli, UnreachableTargetIsReportedWithWhatWasReached) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("not reached"), std::string::npos) << r.err;
   const auto j = read_json(dir + "/out/waypoints.json");
-  EXPECT_EQ(j["status"], "target_unreachable");
+  // issue 26: one status vocabulary for every result file; the reason says which goal failed.
+  EXPECT_EQ(j["status"], "infeasible");
+  EXPECT_NE(j["status_message"].get<std::string>().find("target"), std::string::npos) << j["status_message"];
   EXPECT_LT(j["coverage"].get<double>(), 0.999);
   EXPECT_GT(j["coverage"].get<double>(), 0.9);
 }

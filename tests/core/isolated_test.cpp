@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -123,44 +124,75 @@ TEST(Budget, CheckMemoryRefusesWhatTheBudgetCannotHold) {
 }
 
 TEST(Budget, TimeBudget) {
-  EXPECT_FALSE(time_budget_spent());
-  set_time_budget_seconds(0.05);
-  EXPECT_GT(seconds_left(), 0.0);
+  EXPECT_FALSE(Budget().spent());
+  const Budget b(0.05);
+  EXPECT_GT(b.seconds_left(), 0.0);
+  EXPECT_FALSE(b.spent());
   std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  EXPECT_TRUE(time_budget_spent());
-  set_time_budget_seconds(0);
-  EXPECT_FALSE(time_budget_spent());
+  EXPECT_TRUE(b.spent());
+  EXPECT_FALSE(Budget(0).spent());
 }
 
 // Work without a best-so-far result gives up at the budget; once a best-so-far loop has stopped
 // at it, the rest of the run has one more budget to finish that result, then gives up too.
-TEST(Budget, CheckTimeBudgetThrowsPastTheDeadline) {
-  set_time_budget_seconds(0.05);
-  EXPECT_NO_THROW(check_time_budget("the test"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  try {
-    check_time_budget("the test kernel");
-    ADD_FAILURE() << "no throw past the deadline";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInput);
-    EXPECT_EQ(e.exit_code(), 2);
-    EXPECT_NE(std::string(e.what()).find("stopped at --max-seconds 0.05: the test kernel did not finish"), std::string::npos)
-        << e.what();
+TEST(Budget, CheckThrowsPastTheDeadline) {
+  {
+    const Budget b(0.05);
+    EXPECT_NO_THROW(b.check("the test"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    try {
+      b.check("the test kernel");
+      ADD_FAILURE() << "no throw past the deadline";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.category(), ErrorCategory::kInput);
+      EXPECT_EQ(e.exit_code(), 2);
+      EXPECT_NE(std::string(e.what()).find("stopped at --max-seconds 0.05: the test kernel did not finish"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(b.stopped());
   }
-  EXPECT_FALSE(time_budget_stopped());
-  // A best-so-far loop notices the budget: the deadline for finishing moves to 2x the budget.
-  set_time_budget_seconds(0.05);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  EXPECT_TRUE(time_budget_spent());
-  EXPECT_TRUE(time_budget_stopped());
-  EXPECT_NO_THROW(check_time_budget("finishing"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_THROW(check_time_budget("finishing"), Error);
-  // Finishing time granted up front (optimize): a probe straddling the budget still completes.
-  set_time_budget_seconds(0.05, 0.1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  EXPECT_NO_THROW(check_time_budget("a probe"));
-  set_time_budget_seconds(0);
-  EXPECT_NO_THROW(check_time_budget("no budget"));
-  EXPECT_FALSE(time_budget_stopped());
+  {
+    // A best-so-far loop notices the budget: the deadline for finishing moves to 2x the budget.
+    const Budget b(0.05);
+    const Budget copy = b;  // copies share the state
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    EXPECT_TRUE(copy.spent());
+    EXPECT_TRUE(b.stopped());
+    EXPECT_EQ(b.stops(), 1u);
+    EXPECT_NO_THROW(b.check("finishing"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_THROW(b.check("finishing"), Error);
+  }
+  {
+    // Finishing time granted up front (optimize): a probe straddling the budget still completes.
+    const Budget b(0.05, 0.1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    EXPECT_NO_THROW(b.check("a probe"));
+  }
+  const Budget none;
+  EXPECT_NO_THROW(none.check("no budget"));
+  none.cancel();  // the unlimited budget cannot be cancelled
+  EXPECT_FALSE(none.spent());
+  EXPECT_FALSE(none.stopped());
+}
+
+// A cancel from any copy stops every holder at its next check, with no deadline at all.
+TEST(Budget, CancelStopsEveryCopy) {
+  const Budget b = Budget::cancellable();
+  const Budget held = b;
+  EXPECT_FALSE(held.spent());
+  EXPECT_NO_THROW(held.check("before"));
+  EXPECT_EQ(held.seconds_left(), std::numeric_limits<double>::infinity());
+  std::thread([b] { b.cancel(); }).join();
+  EXPECT_TRUE(held.cancelled());
+  EXPECT_TRUE(held.spent());
+  EXPECT_EQ(held.seconds_left(), 0.0);
+  try {
+    held.check("the kernel");
+    ADD_FAILURE() << "no throw after cancel";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cancelled: the kernel did not finish"), std::string::npos) << e.what();
+  }
+  // Another budget is untouched.
+  EXPECT_FALSE(Budget(100.0).spent());
 }

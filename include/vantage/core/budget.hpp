@@ -1,8 +1,13 @@
 #pragma once
-/// Process-wide resource budgets: the memory a run may use (--max-memory) and the wall-clock
-/// time it may take (--max-seconds). Set once by the CLI before work starts; read by every
-/// allocation whose size comes from input and by every long loop. Thread-safe reads.
+/// Resource budgets. The memory a process may use (--max-memory) is a process-wide cap, set
+/// once before work starts and read by every allocation whose size comes from input; the time a
+/// call may take (--max-seconds), with its cancel flag and an optional memory limit of its own,
+/// is a Budget value passed to each long call. Thread-safe reads.
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
 #include <string>
 
 namespace vantage {
@@ -40,28 +45,80 @@ std::size_t parse_size(const std::string& text, const std::string& option);
 /// "4.2 GB", "512 MB", "12 KB", "100 B" (powers of 1024).
 std::string size_text(double bytes);
 
-/// Sets the wall-clock budget of the run, seconds from now; 0 = none. `finish_seconds` is extra
-/// time granted from the start to the work that finishes a best-so-far result (optimize: its
-/// probes may straddle the budget and its final audits come after it).
-void set_time_budget_seconds(double seconds, double finish_seconds = 0.0);
-/// The budget as set, seconds (0 = none).
-double time_budget_seconds();
-/// Seconds left of the run's budget (+infinity without one). One clock read.
-double seconds_left();
-/// True once the run's time budget is spent. For loops that can stop with their best result so
-/// far (set cover, 2-opt, SOM, …): the first true also grants the rest of the run one more budget
-/// to finish that result (its audit and files), so the whole run stops within 2× --max-seconds,
-/// and records the stop for time_budget_stopped(). One clock read: cheap per outer iteration.
-bool time_budget_spent();
-/// True when a loop stopped early because of the budget (time_budget_spent() returned true).
-bool time_budget_stopped();
-/// For work that has no result before it ends (the visibility kernel, a lattice, a trace):
-/// throws vantage::Error (kInput, exit 2) "stopped at --max-seconds S: <what> did not finish; …" once
-/// the run is past its deadline (the budget, or the finishing time granted above). One clock
-/// read: call it between cameras, tiles or rows, not per ray.
-void check_time_budget(const char* what);
-/// True once the run is past that deadline (what check_time_budget would throw on), for work
-/// that can only be cancelled by a callback (Embree's BVH build) and must not throw there.
-bool time_budget_exceeded();
+/// The budget of one long call: a wall-clock deadline, a memory limit and a cancel flag, passed
+/// in as an argument (or a field of the call's options) — nothing in the library reads a
+/// process-wide time budget, so two calls may run under two budgets and one may be cancelled
+/// while the other finishes. A value type: copies share one state (the deadlines, the cancel
+/// flag, whether a loop stopped at it), so the budget handed to a call is the one another
+/// thread cancels. The default budget is unlimited and costs one null test per check.
+/// Thread-safe: any copy may be checked or cancelled from any thread.
+class Budget {
+ public:
+  /// Unlimited: no deadline, no memory limit of its own, cannot be cancelled.
+  Budget() = default;
+  /// `seconds` from now (0 or non-finite: no deadline); `finish_seconds` is extra time granted
+  /// from the start to the work that finishes a best-so-far result (optimize: its probes may
+  /// straddle the budget and its final audits come after it); `memory_bytes` a memory limit
+  /// (0: the process's memory budget alone). Always cancellable.
+  explicit Budget(double seconds, double finish_seconds = 0.0, std::size_t memory_bytes = 0);
+  /// A budget with no deadline that another thread may cancel().
+  static Budget cancellable() { return Budget(0.0); }
+
+  /// Stops every call holding a copy: loops with a best-so-far result end at their next check
+  /// (spent()), work without one throws at its next check(). No effect on the unlimited budget.
+  void cancel() const;
+  bool cancelled() const;
+
+  /// The deadline as set, seconds (0 = none).
+  double seconds() const;
+  /// Seconds left (+infinity without a deadline, 0 once cancelled). One clock read.
+  double seconds_left() const;
+  /// For loops that can stop with their best result so far (set cover, 2-opt, SOM, …): true
+  /// once the deadline has passed or the budget was cancelled. The first true grants the rest
+  /// of the work one more budget to finish that result (its audit and files), so the whole run
+  /// stops within 2× the budget, and counts a stop (stops()). One clock read: cheap per outer
+  /// iteration.
+  bool spent() const {
+    if (!s_) return false;
+    return now_ns() >= s_->deadline_ns.load(std::memory_order_relaxed) && record_stop();
+  }
+  /// How many times spent() returned true: a call compares it before and after to tell a
+  /// result cut short (stopped_at_budget) from a finished one.
+  std::uint64_t stops() const { return s_ ? s_->stops.load(std::memory_order_relaxed) : 0; }
+  /// True when some loop stopped at this budget.
+  bool stopped() const { return stops() > 0; }
+  /// True once past the deadline for work without a best-so-far result (the budget, or the
+  /// finishing time granted above) or cancelled: for work that can only be cancelled by a
+  /// callback (Embree's BVH build) and must not throw there.
+  bool exceeded() const { return s_ && now_ns() >= s_->hard_deadline_ns.load(std::memory_order_relaxed); }
+  /// For work that has no result before it ends (the visibility kernel, a lattice, a trace):
+  /// throws vantage::Error (kInput, exit 2) "stopped at --max-seconds S: <what> did not finish;
+  /// …" (or "cancelled: <what> did not finish") once exceeded(). One clock read: call it between
+  /// cameras, tiles or rows, not per ray.
+  void check(const char* what) const {
+    if (exceeded()) throw_stopped(what);
+  }
+
+  /// The memory limit, bytes: the smaller of this budget's own and the process's
+  /// (memory_budget_bytes()).
+  std::size_t memory_bytes() const;
+  /// check_memory against memory_bytes().
+  void check_memory(double bytes, const std::string& what) const;
+
+ private:
+  struct State {
+    std::atomic<long long> deadline_ns{kNever};       // steady-clock ns; best-so-far loops stop here
+    std::atomic<long long> hard_deadline_ns{kNever};  // >= deadline_ns; work without a result stops here
+    long long budget_ns = 0;                          // the budget as set; 0 = none
+    std::size_t memory_bytes = 0;
+    std::atomic<std::uint64_t> stops{0};
+    std::atomic<bool> cancelled{false};
+  };
+  static constexpr long long kNever = std::numeric_limits<long long>::max();
+  static long long now_ns();
+  bool record_stop() const;
+  [[noreturn]] void throw_stopped(const char* what) const;
+  std::shared_ptr<State> s_;
+};
 
 }  // namespace vantage

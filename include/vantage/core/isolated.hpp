@@ -5,14 +5,17 @@
 #include <functional>
 #include <string>
 
+#include "vantage/core/budget.hpp"
+
 namespace vantage {
 
 struct IsolationLimits {
   std::size_t memory_bytes = 0;  ///< address space the child may add to what it inherits; 0 = the memory budget left
-  double seconds = 0.0;          ///< wall-clock limit; 0 = the run's time budget left, else kDefaultIsolatedSeconds
+  double seconds = 0.0;          ///< wall-clock limit; 0 = `budget`'s time left, at most kDefaultIsolatedSeconds
   /// What set memory_bytes, for the out-of-memory message ("the import limit for a 309 B file");
   /// empty = the message names --max-memory.
   std::string memory_rule = {};
+  Budget budget = {};  ///< the caller's budget: bounds the child's time when `seconds` is 0
 };
 /// Time a single isolated import may take when the run has no --max-seconds: generous for a big
 /// city model, short enough that a hang is noticed.

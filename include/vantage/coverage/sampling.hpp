@@ -21,6 +21,7 @@ struct SamplingOptions {
   std::optional<geometry::MultiPolygon> area;  ///< area of interest; default: the frame's extent, else the scene's XY bounds
   std::size_t max_samples = 50'000'000;        ///< refuse finer rasters (memory guard)
   std::optional<RasterFrame> frame;            ///< use this raster (resolution_m is then ignored)
+  Budget budget;                               ///< checked between rows of the raster
 };
 
 /// A round cell size (1, 2 or 5 × 10^k m) giving at most about 250 000 cells over `area_m2`:
@@ -33,6 +34,7 @@ struct RasterPlan {
   geometry::MultiPolygon area;
   RasterFrame frame;
   double nx = 0.0, ny = 0.0;
+  Budget budget;  ///< SamplingOptions::budget
 };
 /// The raster of SamplingOptions, checked (the area is not empty, the resolution positive, at
 /// most max_samples cells) but not sampled. O(area vertices). Throws a usage error as

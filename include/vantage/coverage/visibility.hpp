@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vantage/camera/cone.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/camera/frustum.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/target.hpp"
@@ -40,6 +41,10 @@ struct VisibilityOptions {
   /// this many cells, handed to Embree on smaller ones (whose BVH stays in cache, where Embree's
   /// coherent packets beat the walk; README "Height fields" has the measurements).
   std::size_t walk_from_cells = 2'000'000;
+  /// The budget of every call of a kernel built with these options: checked once per
+  /// (block, camera) while tracing and between passes of the index build; past it the call
+  /// throws (Budget::check). Unlimited by default.
+  Budget budget;
   /// Throws a usage error naming the option that is out of range.
   void validate() const;
 };

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/geometry/height_field.hpp"
 
 namespace vantage::io {
@@ -38,7 +39,7 @@ struct Dem {
 /// vantage::Error ("<file>: GDAL crashed on it (SIGSEGV)…", "… did not finish within N s")
 /// before this process opens it (GdalRaster, which keeps the dataset open here). Errors GDAL
 /// reports itself are left to the caller's own open. Cost: a fork plus one decode of the raster.
-void probe_raster(const std::string& path);
+void probe_raster(const std::string& path, const Budget& budget = {});
 
 /// Reads band 1 — in a forked child process (core/isolated.hpp, under --max-memory and the
 /// run's time budget) except for /vsimem/ paths, so that a crash or hang inside GDAL becomes a
@@ -47,7 +48,7 @@ void probe_raster(const std::string& path);
 /// Reads band 1; nodata (the band's nodata value, and non-finite values) becomes NaN.
 /// Throws vantage::Error naming the file: unreadable, rotated geotransform, all nodata.
 /// `path` may be a GDAL virtual path (/vsimem/…, /vsizip/…).
-Dem load_dem(const std::string& path);
+Dem load_dem(const std::string& path, const Budget& budget = {});
 
 /// Routes GDAL's messages (warnings included) to nowhere for the whole process: its errors come
 /// back through CPLGetLastErrorMsg into our one-line errors. Call once at start.

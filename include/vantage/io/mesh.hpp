@@ -3,6 +3,7 @@
 /// triangulated, in double precision.
 #include <string>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
 
 namespace vantage::io {
@@ -15,6 +16,7 @@ struct MeshLoadOptions {
   /// Wall-clock limit of the assimp import child, seconds; 0 = 30 s + 2 s per MB of file, and
   /// never past the run's --max-seconds. A malformed file can loop inside assimp for ever.
   double import_seconds = 0.0;
+  Budget budget;  ///< the caller's: the import child never runs past its deadline
   void validate() const;
 };
 

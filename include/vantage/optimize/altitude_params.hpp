@@ -5,6 +5,8 @@
 #include <optional>
 #include <string_view>
 
+#include "vantage/core/budget.hpp"
+
 namespace vantage::optimize {
 
 /// What phase B minimises among plans that keep the coverage floor (issue 10). GSD is each
@@ -51,6 +53,8 @@ struct AltitudeParams {
   /// of waypoints, so a run may exceed them by one group; the result is the best plan so far.
   std::uint64_t max_evaluations = 0;
   double max_seconds = 0.0;
+  /// The caller's budget (deadline, cancel), checked with the two above.
+  Budget budget;
   /// --objective: what phase B minimises (see Objective).
   Objective objective = Objective::kGsdMean;
   /// --relief-c: c of the paper's Algorithm 1, lines 11–15, the relief allowed over the even

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/geometry/extrude.hpp"
 #include "vantage/geometry/polygon.hpp"
@@ -28,6 +29,7 @@ struct ArtGalleryParams {
   /// c: the ground's relief, |z_g| ≤ c off the obstacles (Table 4: c = 0.2 m; --relief-c). The
   /// CLI raises it to the relief measured on the target when that is more.
   double ground_relief_m = 0.2;
+  Budget budget;  ///< joining the holes throws past it (no result before the end)
   /// The paper's z = 0: every altitude of Step II (Zmin, Zmax, c, b) is measured from this local
   /// z. The CLI takes the lowest ground sample, so that a scene on terrain far above the datum
   /// of its coordinates is handled as the paper's flat-ground scene shifted up.

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/geometry/polygon.hpp"
 
@@ -35,7 +36,8 @@ double expected_lattice_count(double area_m2, double perimeter_m, double radius_
 
 /// Vertices of `lattice` whose hexagon has a positive-area overlap with `polygon` (outer ring
 /// minus holes), in (j, i) raster order. O(vertices · polygon edges).
-std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const TriangularLattice& lattice);
+std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const TriangularLattice& lattice,
+                                    const Budget& budget = {});
 
 struct LatticeParams {
   /// Height of the waypoints above the highest target surface (m): R = height · tan(α/2).
@@ -50,6 +52,9 @@ struct LatticeParams {
   /// sweep step also tries the previous step's best, scaled to the new radius.
   int trials = 256;
   std::uint64_t seed = 1;
+  /// The trials stop at it with the best lattice so far (trial 0 always runs); enumerating a
+  /// lattice's nodes throws past it.
+  Budget budget;
   /// Throws vantage::Error (kUsage) naming the CLI option that is out of range.
   void validate() const;
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::plan {
@@ -46,6 +47,8 @@ struct SetCoverParams {
   std::size_t max_sets = std::numeric_limits<std::size_t>::max();
   /// C1: chosen sets' positions keep at least this distance (m); 0 = off. Needs positions.
   double min_separation_m = 0.0;
+  /// Stops at it with the sets chosen so far (status kBudget; one clock read per chosen set).
+  Budget budget;
   /// Throws vantage::Error (kUsage) naming the CLI option that is out of range.
   void validate() const;
 };

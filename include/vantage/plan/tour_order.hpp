@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::plan {
@@ -13,6 +14,6 @@ namespace vantage::plan {
 /// Visiting order (a permutation of 0..n-1) of a short open tour through `points`, by XY
 /// distance: nearest neighbour from the point nearest the south-west corner of their bounds,
 /// then 2-opt until no move shortens it (or `max_passes` passes). Deterministic. O(n²) per pass.
-std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int max_passes = 50);
+std::vector<std::size_t> short_tour_order(const std::vector<Vec3>& points, int max_passes = 50, const Budget& budget = {});
 
 }  // namespace vantage::plan

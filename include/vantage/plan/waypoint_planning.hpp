@@ -9,6 +9,7 @@
 
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/visibility.hpp"
+#include "vantage/plan/planner_status.hpp"
 #include "vantage/plan/vantage_sets.hpp"
 #include "vantage/plan/waypoint_generator.hpp"
 #include "vantage/site/site.hpp"
@@ -40,6 +41,9 @@ struct WaypointPlanningParams {
   std::uint64_t seed = 1;
   bool optimize_altitudes = false;  ///< then lower each waypoint with the altitude optimizer
   double optimize_seconds = 30.0;
+  /// The budget of the call: the generator's best-so-far loops, the optimizer and the audit's
+  /// kernel (when built with it) stop or throw at it.
+  Budget budget;
   /// The generator parameters for a cone of `fov_deg`, validated for `method`.
   GeneratorParams generator_params(double fov_deg) const;
 };
@@ -60,6 +64,9 @@ struct PlannedWaypoints {
   coverage::CoverageResult result;  ///< the audit of `positions`
   coverage::CoverageMetrics metrics;
   double planning_seconds = 0.0;  ///< the generator alone
+  /// complete; stopped_at_budget (the generator or the flight order stopped at the budget);
+  /// infeasible (greedy: the target coverage is out of reach; generated.status_message says why).
+  PlannerStatus status = PlannerStatus::kComplete;
 };
 
 /// Runs the method over the site. `kernel` is over the site's target. Throws vantage::Error for

@@ -34,6 +34,8 @@ struct FleetCurvePoint {
 struct FleetRecord {
   std::size_t uavs = 1;
   std::string mode;  ///< spaced or partition
+  /// complete or stopped_at_budget: the worst of the planned loops' (plan::planner_status_name).
+  std::string status = "complete";
   std::vector<FleetAircraftRecord> aircraft;
   std::optional<double> min_separation_m;  ///< null for one aircraft
   double horizon_s = 0.0;

@@ -42,6 +42,8 @@ struct TourAircraftRow {
 struct TourRecord {
   std::string vehicle = "fixed-wing";
   std::string method;
+  /// complete or stopped_at_budget (plan::planner_status_name): the worst of the aircraft's.
+  std::string status = "complete";
   bool closed = true;
   std::size_t count = 0;  ///< waypoints
   std::size_t uavs = 1;

@@ -43,6 +43,8 @@ struct TrajectoryAircraftRow {
 struct TrajectoryRecord {
   std::string vehicle = "multirotor";
   std::string method;            ///< the method flown
+  /// complete or stopped_at_budget (plan::planner_status_name): the worst of the aircraft's.
+  std::string status = "complete";
   std::string requested_method;  ///< as asked: "auto" or the method itself
   std::string auto_summary;      ///< auto: which won and by how much, in words
   bool periodic = false;

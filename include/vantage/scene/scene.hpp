@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/geometry/height_field.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
@@ -38,8 +39,9 @@ class Scene {
   /// grid primitives over one shared vertex buffer (12 bytes a sample, no index buffer); tiles
   /// with nodata become triangles for their complete cells only, so nodata is a hole.
   void add_height_field(geometry::HeightField field);
-  /// Builds the BVH. Throws vantage::Error when the scene is empty.
-  void commit();
+  /// Builds the BVH. Throws vantage::Error when the scene is empty, or when `budget` runs out
+  /// (Embree's build is cancelled from its progress callback).
+  void commit(const Budget& budget = {});
 
   /// Float-frame origin: input = origin + float-frame coordinates.
   const Vec3& origin() const;
@@ -55,9 +57,9 @@ class Scene {
   /// The highest surface under (x, y): a vertical ray from above the scene. Normal faces up.
   std::optional<Hit> top_surface(double x, double y) const;
   /// Top surface at many points (parallel). Writes z (NaN when no surface) and the up-facing unit
-  /// normal per point. Arrays of size n.
-  void top_surface_many(std::size_t n, const double* x, const double* y, double* z, float* nx, float* ny,
-                        float* nz) const;
+  /// normal per point. Arrays of size n. Checks `budget` once per 4096 queries.
+  void top_surface_many(std::size_t n, const double* x, const double* y, double* z, float* nx, float* ny, float* nz,
+                        const Budget& budget = {}) const;
   /// Distance from p to the nearest surface point, searched up to max_radius (returns
   /// max_radius when nothing is nearer). Exact for triangles (Embree point query).
   double clearance(const Vec3& p, double max_radius) const;

@@ -34,6 +34,8 @@ struct SiteInputs {
   std::string area;               ///< GeoJSON area of interest (empty = the surface's XY bounds)
   std::string area_crs;           ///< CRS of `area`'s coordinates ("local" = the input's)
   std::optional<double> resolution_m;  ///< target sample spacing (unset = the DEM's cells, else a default)
+  /// The budget of loading (the import children, the scene build), kept as Site::budget.
+  Budget budget;
 
   /// Throws a usage error naming the option: no surface and no area, a non-positive scale or
   /// resolution, a negative ground margin or level height, --origin without --crs, --area-crs
@@ -71,6 +73,9 @@ struct Site {
   std::vector<std::uint32_t> mesh_first_face;
   std::vector<std::string> log;       ///< one line per loaded input and assumption, for a verbose CLI
   std::vector<std::string> warnings;  ///< problems that do not stop the run (obstacles outside the area …)
+  /// The budget the site was loaded under (SiteInputs::budget): the target sampling of the site
+  /// (coverage::site_sampling) checks it too.
+  Budget budget;
 
   /// The georeference or nullptr.
   const io::Georeference* georeference() const { return georef ? &*georef : nullptr; }

@@ -116,7 +116,7 @@ double subset_time(const std::vector<Vec3>& points, const std::vector<std::size_
 
 std::vector<std::vector<std::size_t>> partition_waypoints(const std::vector<Vec3>& points, int uavs,
                                                           const trajectory::VehicleLimits& limits, std::uint64_t seed,
-                                                          std::size_t min_size) {
+                                                          std::size_t min_size, const Budget& budget) {
   if (uavs < 1) throw_usage_error("--uavs must be at least 1");
   min_size = std::max<std::size_t>(min_size, 1);
   if (static_cast<std::size_t>(uavs) * min_size > points.size())
@@ -145,12 +145,12 @@ std::vector<std::vector<std::size_t>> partition_waypoints(const std::vector<Vec3
       big->erase(near);
       std::sort(sets[c].begin(), sets[c].end());
     }
-  balance_partition(points, sets, limits, min_size);
+  balance_partition(points, sets, limits, min_size, budget);
   return sets;
 }
 
 void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<std::size_t>>& sets,
-                       const trajectory::VehicleLimits& limits, std::size_t min_size) {
+                       const trajectory::VehicleLimits& limits, std::size_t min_size, const Budget& budget) {
   const std::size_t k = sets.size();
   if (k < 2) return;
   std::vector<double> time(k);
@@ -158,7 +158,7 @@ void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<
   std::size_t evaluations = 0;
   // Local moves (min–max): take a waypoint off the slowest loop onto another when the slower of
   // the two new loops is faster than the slowest was; the best such move each pass.
-  while (evaluations < kMaxPartitionEvaluations && !time_budget_spent()) {  // --max-seconds: the partition so far
+  while (evaluations < kMaxPartitionEvaluations && !budget.spent()) {  // --max-seconds: the partition so far
     const std::size_t worst = static_cast<std::size_t>(std::max_element(time.begin(), time.end()) - time.begin());
     if (sets[worst].size() <= min_size) break;
     double best = time[worst];
@@ -190,7 +190,7 @@ void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<
 }
 
 bool split_slowest(const std::vector<Vec3>& points, std::vector<std::vector<std::size_t>>& sets,
-                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size) {
+                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size, const Budget& budget) {
   min_size = std::max<std::size_t>(min_size, 1);
   std::size_t cut = sets.size();
   double slowest = -1.0;
@@ -202,13 +202,13 @@ bool split_slowest(const std::vector<Vec3>& points, std::vector<std::vector<std:
   if (cut == sets.size()) return false;
   std::vector<Vec3> sub;
   for (std::size_t i : sets[cut]) sub.push_back(points[i]);
-  std::vector<std::vector<std::size_t>> halves = partition_waypoints(sub, 2, limits, seed, min_size);
+  std::vector<std::vector<std::size_t>> halves = partition_waypoints(sub, 2, limits, seed, min_size, budget);
   std::vector<std::size_t> whole = sets[cut];
   for (auto& h : halves)
     for (auto& i : h) i = whole[i];
   sets[cut] = halves[0];
   sets.push_back(halves[1]);
-  balance_partition(points, sets, limits, min_size);
+  balance_partition(points, sets, limits, min_size, budget);
   return true;
 }
 

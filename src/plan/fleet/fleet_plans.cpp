@@ -4,18 +4,70 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include "vantage/plan/tour/cluster_fleet.hpp"
 
 namespace vantage::plan::fleet {
 
+namespace {
+
+std::vector<tour::PlannedTour> cluster_fleet_tours(const std::vector<Vec2>& xy, int uavs, const tour::TourParams& p) {
+  std::vector<tour::PlannedTour> out;
+  for (auto& a : tour::plan_cluster_fleet(xy, uavs, p).aircraft) out.push_back(std::move(a.planned));
+  return out;
+}
+
+double longest_m(const std::vector<tour::PlannedTour>& tours) {
+  double m = 0.0;
+  for (const auto& t : tours) m = std::max(m, t.tour.length_m());
+  return m;
+}
+
+// `fleet` with its longest loop's share flown by two aircraft (the cluster fleet of that share,
+// its labels kept); nullopt when that share is a single waypoint.
+std::optional<std::vector<tour::PlannedTour>> split_longest(const std::vector<Vec2>& xy, const tour::TourParams& p,
+                                                            const std::vector<tour::PlannedTour>& fleet) {
+  std::size_t worst = 0;
+  for (std::size_t k = 1; k < fleet.size(); ++k)
+    if (fleet[k].tour.length_m() > fleet[worst].tour.length_m()) worst = k;
+  std::vector<std::size_t> share = fleet[worst].tour.order;
+  if (share.size() < 2) return std::nullopt;
+  std::sort(share.begin(), share.end());
+  std::vector<Vec2> sub;
+  tour::TourParams sp = p;
+  sp.cluster_of.clear();
+  for (std::size_t i : share) {
+    sub.push_back(xy[i]);
+    if (!p.cluster_of.empty()) sp.cluster_of.push_back(p.cluster_of[i]);
+  }
+  std::vector<tour::PlannedTour> out;
+  for (std::size_t k = 0; k < fleet.size(); ++k)
+    if (k != worst) out.push_back(fleet[k]);
+  for (tour::PlannedTour& t : cluster_fleet_tours(sub, 2, sp)) {
+    for (std::size_t& i : t.tour.order) i = share[i];
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<tour::PlannedTour> plan_fleet_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs,
                                                 FleetMode mode) {
   if (uavs == 1) return {tour::plan_tour(xy, p)};
   if (mode == FleetMode::kSpaced) return std::vector<tour::PlannedTour>(std::size_t(uavs), tour::plan_tour(xy, p));
-  std::vector<tour::PlannedTour> out;
-  for (auto& a : tour::plan_cluster_fleet(xy, uavs, p).aircraft) out.push_back(std::move(a.planned));
-  return out;
+  // Grown one aircraft at a time from the two-aircraft cluster fleet: for each K the K−1 fleet
+  // with its longest loop's share split between two aircraft, and a fresh cluster fleet of K,
+  // the one with the shorter longest loop kept (the fresh one on a tie). So K aircraft are never
+  // slower than the K−1 kept before unless both candidates are (issue 35).
+  std::vector<tour::PlannedTour> fleet = cluster_fleet_tours(xy, 2, p);
+  for (int k = 3; k <= uavs; ++k) {
+    std::vector<tour::PlannedTour> fresh = cluster_fleet_tours(xy, k, p);
+    std::optional<std::vector<tour::PlannedTour>> grown = split_longest(xy, p, fleet);
+    fleet = grown && longest_m(*grown) < longest_m(fresh) ? std::move(*grown) : std::move(fresh);
+  }
+  return fleet;
 }
 
 std::vector<coverage::TimedRoute> tour_fleet_routes(const std::vector<tour::PlannedTour>& tours, const std::vector<double>& z,
@@ -69,8 +121,8 @@ FleetTrajectories plan_fleet_trajectories(const site::Site& site, const std::vec
   for (int k = 2; k <= uavs; ++k) {
     const double before = makespan_s(f);
     std::vector<std::vector<std::size_t>> grown = sets;
-    const bool split = split_slowest(waypoints, grown, p.limits, p.seed, kMinShare);
-    const auto fresh = partition_waypoints(waypoints, k, p.limits, p.seed, kMinShare);
+    const bool split = split_slowest(waypoints, grown, p.limits, p.seed, kMinShare, p.budget);
+    const auto fresh = partition_waypoints(waypoints, k, p.limits, p.seed, kMinShare, p.budget);
     FleetTrajectories a = split ? plan_sets(grown) : FleetTrajectories{};
     FleetTrajectories b = plan_sets(fresh);
     const bool take_split = split && makespan_s(a) <= makespan_s(b);

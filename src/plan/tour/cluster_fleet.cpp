@@ -165,7 +165,7 @@ ClusterFleet plan_cluster_fleet(const std::vector<Vec2>& pts, int uavs, const To
     load[k] += own[std::size_t(c)];
   }
   for (auto& a : fleet.aircraft) a.planned = planner.plan(a.clusters);
-  for (int pass = 0; pass < kMaxPasses && uavs > 1 && !time_budget_spent() && improve(fleet.aircraft, planner); ++pass) {
+  for (int pass = 0; pass < kMaxPasses && uavs > 1 && !params.budget.spent() && improve(fleet.aircraft, planner); ++pass) {
   }
   fleet.longest_m = max_length(fleet.aircraft);
   fleet.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

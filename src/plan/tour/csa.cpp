@@ -92,8 +92,9 @@ std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts,
 }
 
 // The DP headings on `order`, or the spirals' traversal headings when those are shorter.
-HeadedTour refine(const std::vector<Vec2>& pts, std::vector<std::size_t> order, double rho, bool closed, int headings) {
-  HeadedTour dp = dp_headings(pts, order, rho, headings, closed);
+HeadedTour refine(const std::vector<Vec2>& pts, std::vector<std::size_t> order, double rho, bool closed, int headings,
+                  const Budget& budget) {
+  HeadedTour dp = dp_headings(pts, order, rho, headings, closed, budget);
   HeadedTour sp;
   sp.theta = traversal_headings(pts, order, closed);
   sp.order = std::move(order);
@@ -119,7 +120,7 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
       throw_usage_error("cluster labels: " + std::to_string(options.cluster_of.size()) + " given for " +
                         std::to_string(n) + " waypoints");
     return refine(points, clustered_order(points, groups_of(options.cluster_of), closed, options.seed), turn_radius_m,
-                  closed, options.headings);
+                  closed, options.headings, options.budget);
   }
   std::vector<int> ks;
   if (options.clusters > 0) {
@@ -133,10 +134,10 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
   }
   HeadedTour best;
   for (int k : ks) {
-    if (!best.order.empty() && time_budget_spent()) break;  // --max-seconds: the best K so far
+    if (!best.order.empty() && options.budget.spent()) break;  // --max-seconds: the best K so far
     const std::vector<int> label = k == 1 ? std::vector<int>(n, 0) : kmeans_clusters(points, k, options.seed);
     HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m,
-                          closed, options.headings);
+                          closed, options.headings, options.budget);
     if (best.order.empty() || t.length_m < best.length_m) best = std::move(t);
   }
   return best;

@@ -98,7 +98,8 @@ std::vector<std::vector<Index>> nearest_neighbours(const std::vector<Vec2>& pts,
 /// tour is open: a closed tour through it is an open path with free ends.
 class Search {
  public:
-  Search(const std::vector<Vec2>& pts, bool closed, int k) : pts_(pts), n_(static_cast<Index>(pts.size())) {
+  Search(const std::vector<Vec2>& pts, bool closed, int k, const Budget& budget)
+      : pts_(pts), n_(static_cast<Index>(pts.size())), budget_(budget) {
     dummy_ = closed ? -1 : n_;
     size_ = closed ? n_ : n_ + 1;
     neigh_ = nearest_neighbours(pts, k);
@@ -194,7 +195,7 @@ class Search {
   /// 2-opt and Or-opt from every city in the queue until none improves.
   void local_search() {
     // --max-seconds: the tour as improved so far (every step keeps a valid tour).
-    while (!queue_.empty() && !time_budget_spent()) {
+    while (!queue_.empty() && !budget_.spent()) {
       const Index a = queue_.front();
       queue_.pop_front();
       in_queue_[a] = 0;
@@ -217,7 +218,7 @@ class Search {
     double cur = length();
     std::vector<Index> saved_tour, saved_pos, buf;
     const int max_seg = std::max(1, std::min(kKickSegment, (size_ - 2) / 3));
-    for (long k = 0; k < kicks && !time_budget_spent(); ++k) {
+    for (long k = 0; k < kicks && !budget_.spent(); ++k) {
       saved_tour = tour_;
       saved_pos = pos_;
       const Index i = static_cast<Index>(rng.below(size_));
@@ -388,6 +389,7 @@ class Search {
 
   const std::vector<Vec2>& pts_;
   Index n_ = 0, size_ = 0, dummy_ = -1;
+  Budget budget_;  // the local search and the kicks stop at it with the tour so far
   double eps_ = 0.0;
   double gain_ = 0.0;
   std::vector<std::vector<Index>> neigh_;
@@ -429,7 +431,7 @@ EtspTour etsp_tour(const std::vector<Vec2>& points, const EtspOptions& options) 
       throw Error(ErrorCategory::kInput, "ETSP: point " + std::to_string(i) + " has a non-finite coordinate");
   const std::size_t n = points.size();
   if (n <= (options.closed ? 4u : 3u)) return exact_small(points, options.closed);
-  Search search(points, options.closed, options.neighbours);
+  Search search(points, options.closed, options.neighbours, options.budget);
   search.construct_greedy();
   search.push_all();
   search.local_search();

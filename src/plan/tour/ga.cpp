@@ -43,7 +43,7 @@ class Ga {
     const long cap = static_cast<long>(kMaxLegEvaluations / (static_cast<double>(pop) * static_cast<double>(n)));
     const long generations = std::min<long>(o_.generations, std::max<long>(cap, 1));
     std::vector<Individual> next;
-    for (long g = 0; g < generations && !time_budget_spent(); ++g) {  // --max-seconds: the best so far
+    for (long g = 0; g < generations && !o_.budget.spent(); ++g) {  // --max-seconds: the best so far
       sort(cur);
       next.assign(cur.begin(), cur.begin() + static_cast<long>(std::min(kElite, pop)));
       while (next.size() < pop) {
@@ -73,6 +73,7 @@ class Ga {
     EtspOptions eo;
     eo.closed = closed_;
     eo.seed = o_.seed;
+    eo.budget = o_.budget;
     const HeadedTour aa = alternating_headings(pts_, etsp_tour(pts_, eo).order, rho_, closed_);
     Individual ind;
     ind.perm = aa.order;

@@ -40,7 +40,7 @@ class Gwo {
     for (Wolf& w : pack) evaluate(w), offer(lead, w);
     const long cap = long(kMaxLegEvaluations / (double(pop) * double(n)));
     const long iterations = std::min<long>(o_.iterations, std::max<long>(cap, 1));
-    for (long it = 0; it < iterations && !time_budget_spent(); ++it) {  // --max-seconds: α so far
+    for (long it = 0; it < iterations && !o_.budget.spent(); ++it) {  // --max-seconds: α so far
       const double a = kA0 * (1.0 - double(it) / double(std::max<long>(iterations, 1)));
       for (Wolf& w : pack) {
         move(w.key, lead, &Wolf::key, a);
@@ -90,6 +90,7 @@ class Gwo {
     EtspOptions eo;
     eo.closed = closed_;
     eo.seed = o_.seed;
+    eo.budget = o_.budget;
     const HeadedTour aa = alternating_headings(pts_, etsp_tour(pts_, eo).order, rho_, closed_);
     Wolf w;
     w.key.resize(pts_.size());

@@ -41,7 +41,15 @@ struct Level {
   std::vector<std::uint32_t> group;    // each pose's index into `position`
   std::vector<Vec2> position;
 };
-using Candidates = std::vector<Level>;
+// An exact sweep past its budget: it has no tour before its last level, so the caller falls back
+// to the tour it already has (dp_headings: the alternating headings on the same order).
+struct SweepStopped {};
+
+// One level per order position, and the budget the sweeps over them check.
+struct Candidates : std::vector<Level> {
+  using std::vector<Level>::vector;
+  Budget budget;
+};
 
 // Candidate headings at position p for order position k: the uniform grid, then the directions
 // from p towards the next waypoint and from the previous waypoint towards p (at the waypoint
@@ -64,9 +72,10 @@ void add_position(Level& level, const Vec2& p, const std::vector<Vec2>& pts, con
 // dp_headings' candidates: every heading at the waypoint. Then, for δ > 0, the same headings at
 // each boundary sample; the waypoint's come first so that dp_headings' choice is among them.
 Candidates candidates(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, int headings, double delta,
-                      int boundary_samples, bool closed) {
+                      int boundary_samples, bool closed, const Budget& budget) {
   const std::size_t n = order.size();
   Candidates cand(n);
+  cand.budget = budget;
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2& c = pts[order[k]];
     add_position(cand[k], c, pts, order, k, headings, closed);
@@ -164,8 +173,9 @@ Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& star
       for (std::size_t s = 0; s < starts; ++s) key[i] = std::min(key[i], cur[s * ci + i]);
       if (std::isfinite(key[i])) sources.push_back(i);
     }
-    // An exact sweep has no tour before its last level: past --max-seconds it gives up.
-    check_time_budget("the Dubins heading search");
+    // An exact sweep has no tour before its last level: past its budget it gives up (one clock
+    // read per level).
+    if (cand.budget.exceeded()) throw SweepStopped{};
     next.assign(starts * cj, kInf);
     w.from[k].assign(starts * cj, -1);
     for (std::size_t j = 0; j < cj; ++j) {
@@ -364,18 +374,25 @@ HeadedTour alternating_headings(const std::vector<Vec2>& pts, const std::vector<
 }
 
 HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, int headings,
-                       bool closed) {
+                       bool closed, const Budget& budget) {
   check(pts, order, rho);
   if (headings < 1) throw_usage_error("--headings must be at least 1");
-  const Candidates cand = candidates(pts, order, headings, 0.0, 0, closed);
+  const Candidates cand = candidates(pts, order, headings, 0.0, 0, closed, budget);
   Choice best;
-  if (closed) {
-    // Exact: every start heading in one sweep, the closing leg returning to it.
-    std::vector<std::size_t> all(cand[0].pose.size());
-    std::iota(all.begin(), all.end(), 0);
-    best = best_loop(cand, all, rho);
-  } else {
-    best = best_open(cand, rho);
+  try {
+    if (closed) {
+      // Exact: every start heading in one sweep, the closing leg returning to it.
+      std::vector<std::size_t> all(cand[0].pose.size());
+      std::iota(all.begin(), all.end(), 0);
+      best = best_loop(cand, all, rho);
+    } else {
+      best = best_open(cand, rho);
+    }
+  } catch (const SweepStopped&) {
+    // Past the budget: the alternating headings on the same order, a tour in O(n), counted as
+    // a stop so that the result says stopped_at_budget.
+    (void)budget.spent();
+    return alternating_headings(pts, order, rho, closed);
   }
   HeadedTour t;
   t.order = order;
@@ -385,17 +402,17 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
 }
 
 NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho,
-                                    int headings, double delta, int boundary_samples, bool closed) {
+                                    int headings, double delta, int boundary_samples, bool closed, const Budget& budget) {
   if (!(delta >= 0.0) || !std::isfinite(delta)) throw_usage_error("--delta must be ≥ 0 metres");
   if (delta > 0.0 && boundary_samples < 1) throw_usage_error("--boundary-samples must be at least 1");
-  const HeadedTour base = dp_headings(pts, order, rho, headings, closed);
+  const HeadedTour base = dp_headings(pts, order, rho, headings, closed, budget);
   NeighbourhoodTour t;
   t.order = order;
   t.length_m = base.length_m;
   for (std::size_t k = 0; k < order.size(); ++k) t.poses.push_back(pose(pts[order[k]], base.theta[k]));
   if (delta == 0.0) return t;
 
-  const Candidates cand = candidates(pts, order, headings, delta, boundary_samples, closed);
+  const Candidates cand = candidates(pts, order, headings, delta, boundary_samples, closed, budget);
   // dp_headings' tour as candidate indices: the waypoint's own headings come first in cand[k],
   // in dp_headings' order, so the first equal heading is the one it chose.
   Choice incumbent{base.length_m, {}};
@@ -405,10 +422,16 @@ NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vec
     incumbent.index.push_back(i);
   }
   Choice best;
-  if (closed) {
-    best = search_loop(cand, rho, std::move(incumbent), t.exact);
-  } else {
-    best = best_open(cand, rho);  // over a superset of dp_headings' candidates: never longer
+  try {
+    if (closed) {
+      best = search_loop(cand, rho, std::move(incumbent), t.exact);
+    } else {
+      best = best_open(cand, rho);  // over a superset of dp_headings' candidates: never longer
+    }
+  } catch (const SweepStopped&) {
+    (void)budget.spent();  // past the budget: dp_headings' tour, a stop
+    t.exact = false;
+    return t;
   }
   if (!(best.length_m < t.length_m)) return t;
   t.length_m = best.length_m;

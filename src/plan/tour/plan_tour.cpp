@@ -43,7 +43,7 @@ Tour with_delta(const std::string& name, const std::vector<Vec2>& pts, const Hea
   Tour t = exact(name, pts, h, p);
   if (p.delta_m <= 0.0) return t;
   const NeighbourhoodTour nb =
-      dp_neighbourhoods(pts, h.order, p.turn_radius_m, p.headings, p.delta_m, p.delta_samples, p.closed);
+      dp_neighbourhoods(pts, h.order, p.turn_radius_m, p.headings, p.delta_m, p.delta_samples, p.closed, p.budget);
   Tour d = make_tour(name, nb.order, nb.poses, p.turn_radius_m, p.closed);
   return d.length_m() < t.length_m() ? d : t;
 }
@@ -53,15 +53,16 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
   EtspOptions eo;
   eo.closed = p.closed;
   eo.seed = p.seed;
+  eo.budget = p.budget;
   const EtspTour etsp = etsp_tour(pts, eo);
   etsp_length = etsp.length_m;
   if (p.method == "alternating") return exact(p.method, pts, alternating_headings(pts, etsp.order, rho, p.closed), p);
   if (p.method == "dp") {
     if (p.delta_m > 0.0) {
-      const NeighbourhoodTour nb = dp_neighbourhoods(pts, etsp.order, rho, p.headings, p.delta_m, p.delta_samples, p.closed);
+      const NeighbourhoodTour nb = dp_neighbourhoods(pts, etsp.order, rho, p.headings, p.delta_m, p.delta_samples, p.closed, p.budget);
       return make_tour(p.method, nb.order, nb.poses, rho, p.closed);
     }
-    return exact(p.method, pts, dp_headings(pts, etsp.order, rho, p.headings, p.closed), p);
+    return exact(p.method, pts, dp_headings(pts, etsp.order, rho, p.headings, p.closed, p.budget), p);
   }
   if (p.method == "spiral") return exact(p.method, pts, spiral_tour(pts, rho, p.closed), p);
   if (p.method == "csa") {
@@ -70,6 +71,7 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
     co.cluster_of = p.cluster_of;
     co.headings = p.headings;
     co.seed = p.seed;
+    co.budget = p.budget;
     return with_delta(p.method, pts, csa_tour(pts, rho, p.closed, co), p);
   }
   if (p.method == "ga") {
@@ -78,6 +80,7 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
     go.generations = p.ga_generations;
     go.headings = p.headings;
     go.seed = p.seed;
+    go.budget = p.budget;
     return exact(p.method, pts, ga_tour(pts, rho, p.closed, go), p);
   }
   if (p.method == "gwo") {
@@ -85,6 +88,7 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
     go.population = p.gwo_population;
     go.iterations = p.gwo_iterations;
     go.seed = p.seed;
+    go.budget = p.budget;
     return exact(p.method, pts, gwo_tour(pts, rho, p.closed, go), p);
   }
   throw Error(ErrorCategory::kInternal, "tour: unknown method " + p.method);
@@ -114,7 +118,7 @@ const std::vector<std::string>& tour_method_names() {
   return names;
 }
 
-double spanning_tree_length(const std::vector<Vec2>& pts) {
+double spanning_tree_length(const std::vector<Vec2>& pts, const Budget& budget) {
   const std::size_t n = pts.size();
   if (n < 2) return 0.0;
   std::vector<double> best(n, std::numeric_limits<double>::infinity());
@@ -122,7 +126,7 @@ double spanning_tree_length(const std::vector<Vec2>& pts) {
   best[0] = 0.0;
   double total = 0.0;
   for (std::size_t it = 0; it < n; ++it) {
-    if ((it & 255) == 0) check_time_budget("the spanning-tree bound");  // O(n^2): 20 000 points take seconds
+    if ((it & 255) == 0 && budget.exceeded()) return -1.0;  // O(n^2): past the budget, no bound
     std::size_t u = n;
     for (std::size_t v = 0; v < n; ++v)
       if (!in[v] && (u == n || best[v] < best[u])) u = v;
@@ -138,11 +142,14 @@ PlannedTour plan_tour(const std::vector<Vec2>& pts, const TourParams& p) {
   p.validate();
   check_points(pts, p);
   PlannedTour out;
+  const BudgetWatch watch(p.budget);
   const auto t0 = std::chrono::steady_clock::now();
   out.tour = run_method(pts, p, out.etsp_length_m);
+  out.status = watch.status();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (pts.size() <= kLowerBoundMaxPoints)
-    out.lower_bound_m = std::max(0.0, spanning_tree_length(pts) - 2.0 * p.delta_m * double(pts.size()));
+  // Past the budget the tour is kept without its bound (the bound has no value before its end).
+  if (const double mst = pts.size() <= kLowerBoundMaxPoints ? spanning_tree_length(pts, p.budget) : -1.0; mst >= 0.0)
+    out.lower_bound_m = std::max(0.0, mst - 2.0 * p.delta_m * double(pts.size()));
   return out;
 }
 

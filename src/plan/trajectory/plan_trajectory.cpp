@@ -100,6 +100,7 @@ Trajectory plan_trajectory(const site::Site& site, const std::vector<Vec3>& wps,
     if (!wps[k].allFinite())
       throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + " has a coordinate that is not a finite number");
   const auto t0 = std::chrono::steady_clock::now();
+  const BudgetWatch watch(p.budget);
   detail::Route route;
   if (p.method == "som") route = detail::som_route(wps, p);
   else if (p.method == "tos") route = detail::tos_route(site, wps, p);
@@ -116,6 +117,7 @@ Trajectory plan_trajectory(const site::Site& site, const std::vector<Vec3>& wps,
   t.clearance_seconds = since(c0);
   t.profile = speed_profile(t.chain, p.limits, p.periodic, p.ds_m);
   t.seconds = since(t0);
+  t.status = watch.status();
   return t;
 }
 

@@ -15,12 +15,13 @@ namespace vantage::plan::trajectory::detail {
 namespace {
 
 // The ETSP order of the waypoints' ground positions, starting at waypoint 0 (p₁).
-std::vector<std::size_t> etsp_order(const std::vector<Vec3>& wps, std::uint64_t seed) {
+std::vector<std::size_t> etsp_order(const std::vector<Vec3>& wps, std::uint64_t seed, const Budget& budget) {
   std::vector<Vec2> xy;
   for (const Vec3& w : wps) xy.emplace_back(w.x(), w.y());
   tour::EtspOptions o;
   o.closed = true;
   o.seed = seed;
+  o.budget = budget;
   return tour::etsp_tour(xy, o).order;
 }
 
@@ -106,6 +107,7 @@ Route som_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
   SomParams s;
   s.delta_m = p.delta_m;
   s.seed = p.seed;
+  s.budget = p.budget;
   // The map learns in time-scaled space: a metre of climb counts v_hor / v_ver metres, so that
   // the order it finds is short in flight time, not in distance (a multirotor climbs slowly).
   const double zscale = p.limits.v_hor / p.limits.v_ver;
@@ -117,7 +119,7 @@ Route som_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
   // δ the polished ETSP order competes (the SOM's ring can fold where a local search would not).
   improve_order(t.visit, t.order, p.limits);
   if (p.delta_m == 0.0 && wps.size() > 3) {
-    std::vector<std::size_t> order = etsp_order(wps, p.seed);
+    std::vector<std::size_t> order = etsp_order(wps, p.seed, p.budget);
     std::vector<Vec3> visit = in_order(wps, order);
     improve_order(visit, order, p.limits);
     if (loop_time(visit, p.limits) < loop_time(t.visit, p.limits) - 1e-9) t.visit = visit, t.order = order;
@@ -159,7 +161,7 @@ Route tos_route(const site::Site& site, const std::vector<Vec3>& wps, const Traj
   r.waypoints.push_back(wps.front());
   for (const Vec2& q : lattice.xy) r.waypoints.emplace_back(q.x(), q.y(), altitude);
   if (r.waypoints.size() < 2) r.waypoints.push_back(Vec3(wps.front().x(), wps.front().y(), altitude));
-  r.order = etsp_order(r.waypoints, p.seed);
+  r.order = etsp_order(r.waypoints, p.seed, p.budget);
   r.chain = optimise_chain(initial_chain(in_order(r.waypoints, r.order), true), p.limits, p.periodic, p.lio);
   return r;
 }
@@ -167,7 +169,7 @@ Route tos_route(const site::Site& site, const std::vector<Vec3>& wps, const Traj
 Route alternating_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
   Route r;
   r.waypoints = wps;
-  r.order = etsp_order(wps, p.seed);
+  r.order = etsp_order(wps, p.seed, p.budget);
   const std::vector<Vec3> v = in_order(wps, r.order);
   BezierChain chain = initial_chain(v, true);
   const std::size_t n = v.size();
@@ -246,7 +248,7 @@ Route ea_route(const std::vector<Vec3>& wps, const TrajectoryParams& p) {
     return g;
   };
   std::vector<Genome> pop;
-  pop.push_back(fresh(etsp_order(wps, p.seed)));  // the seed individual: ETSP order, bisectors
+  pop.push_back(fresh(etsp_order(wps, p.seed, p.budget)));  // the seed individual: ETSP order, bisectors
   while (pop.size() < std::size_t(p.ea_population)) {
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), 0);

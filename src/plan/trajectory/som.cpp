@@ -98,7 +98,7 @@ SomTour som_tour(const std::vector<Vec3> &points, const SomParams &params) {
   Rng rng(params.seed);
 
   int epoch = 0;
-  while (epoch < params.max_epochs && !time_budget_spent()) {  // --max-seconds: the ring so far
+  while (epoch < params.max_epochs && !params.budget.spent()) {  // --max-seconds: the ring so far
     ++epoch;
     // Π(P): a fresh random permutation each epoch (Fisher–Yates).
     for (std::size_t i = n - 1; i > 0; --i)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/coverage/revisit.hpp"
 #include "vantage/plan/tour/tour.hpp"
@@ -53,23 +54,25 @@ double loop_time_estimate(const std::vector<Vec3>& points, const std::vector<std
 /// Splits `points` into `uavs` subsets (input indices, ascending) balanced by loop time:
 /// k-means seeds on XY, then moves of one waypoint from the slowest subset to another while the
 /// slowest loop (ETSP order, loop_time_estimate) gets faster. Every point is in exactly one
-/// subset; each has at least `min_size` points. Throws a usage error naming --uavs unless
+/// subset; each has at least `min_size` points. The moves stop at `budget` with the partition so
+/// far. Throws a usage error naming --uavs unless
 /// 1 ≤ uavs and uavs·min_size ≤ points. Deterministic for a seed. Cost: O(passes · n · K) ETSP
 /// local searches on a share of the points (capped at kMaxPartitionEvaluations).
 std::vector<std::vector<std::size_t>> partition_waypoints(const std::vector<Vec3>& points, int uavs,
                                                           const trajectory::VehicleLimits& limits, std::uint64_t seed,
-                                                          std::size_t min_size = 1);
+                                                          std::size_t min_size = 1, const Budget& budget = {});
 
 /// The local moves of partition_waypoints alone, from `sets` (input indices, each ≥ min_size):
 /// a waypoint off the slowest loop onto another while the slowest gets faster. Deterministic.
 void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<std::size_t>>& sets,
-                       const trajectory::VehicleLimits& limits, std::size_t min_size);
+                       const trajectory::VehicleLimits& limits, std::size_t min_size, const Budget& budget = {});
 
 /// `sets` with one more subset: the slowest subset that holds 2·min_size points is cut in two
 /// by k-means on XY (seeded), then balance_partition. Returns false (sets unchanged) when no
 /// subset can be cut.
 bool split_slowest(const std::vector<Vec3>& points, std::vector<std::vector<std::size_t>>& sets,
-                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size);
+                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size,
+                   const Budget& budget = {});
 
 /// Cap of the loop evaluations of partition_waypoints' local moves (keeps 1000 waypoints well
 /// under seconds).

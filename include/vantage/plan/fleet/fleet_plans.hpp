@@ -13,8 +13,11 @@
 namespace vantage::plan::fleet {
 
 /// Tours of `uavs` fixed-wing aircraft through `xy` by the method of `p`: one tour (uavs = 1),
-/// K copies of one loop (spaced) or the cluster fleet (partition, tour::plan_cluster_fleet).
-/// Throws what plan_tour throws.
+/// K copies of one loop (spaced) or one loop per share (partition): the cluster fleet of two
+/// (tour::plan_cluster_fleet), then grown one aircraft at a time — for each K the better
+/// (shorter longest loop) of the K−1 fleet with its longest share split between two aircraft
+/// and a fresh cluster fleet of K — so that K + 1 aircraft are never slower than K unless both
+/// candidates are. Throws what plan_tour throws. Cost: about 2·K cluster fleets.
 std::vector<tour::PlannedTour> plan_fleet_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs,
                                                 FleetMode mode);
 

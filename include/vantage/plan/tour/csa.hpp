@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/plan/tour/headings.hpp"
 
@@ -24,6 +25,7 @@ struct CsaOptions {
   int headings = 16;
   /// Seed of k-means++ and of the ETSP over the cluster centroids.
   std::uint64_t seed = 1;
+  Budget budget;  ///< the search stops at it with the best tour so far
   /// Throws vantage::Error (usage) naming the option: --clusters negative, --headings < 1, a
   /// negative label.
   void validate() const;

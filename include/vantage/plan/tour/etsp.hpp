@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::plan::tour {
@@ -24,6 +25,8 @@ struct EtspOptions {
   long kicks = -1;
   /// Seed of the kicks (vantage::Rng). The result depends only on the points and the options.
   std::uint64_t seed = 1;
+  /// The local search and the kicks stop at it with the tour so far (always a valid tour).
+  Budget budget;
   /// Throws vantage::Error (usage) naming the bad field.
   void validate() const;
 };

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/plan/tour/dubins.hpp"
 
@@ -37,9 +38,10 @@ HeadedTour alternating_headings(const std::vector<Vec2>& points, const std::vect
 /// heading tried, all in one pass over the legs), C = headings + 2; a pair's Dubins length is
 /// computed only when a lower bound says it could improve the best so far, which never changes
 /// the result (1 000 waypoints, 16 headings, closed: 0.05 s). Throws vantage::Error for ρ ≤ 0, headings < 1, or fewer
-/// than two points.
+/// than two points. Past `budget` (Budget::exceeded) the exact sweep gives up and the result is
+/// alternating_headings on the same order, with a stop counted on the budget (stopped_at_budget).
 HeadedTour dp_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m,
-                       int headings, bool closed);
+                       int headings, bool closed, const Budget& budget = {});
 
 /// A tour through δ-neighbourhoods: each waypoint order[k] is passed at poses[k], which lies
 /// within δ of it, with that pose's heading.
@@ -80,9 +82,10 @@ double dubins_tour_length(const NeighbourhoodTour& tour, double turn_radius_m, b
 /// first loop and one pass proved the optimum: 5.6 s in all. Memory O(32 · n · C).
 /// Single-threaded, deterministic.
 /// Throws vantage::Error (usage) for ρ ≤ 0, headings < 1, δ < 0 or not finite, boundary_samples
-/// < 1 when δ > 0, or fewer than two points.
+/// < 1 when δ > 0, or fewer than two points. Past `budget` the result is dp_headings' tour (or its
+/// fallback), `exact` false, with a stop counted on the budget.
 NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
                                     double turn_radius_m, int headings, double delta_m, int boundary_samples,
-                                    bool closed);
+                                    bool closed, const Budget& budget = {});
 
 }  // namespace vantage::plan::tour

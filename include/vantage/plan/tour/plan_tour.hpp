@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
+#include "vantage/plan/planner_status.hpp"
 #include "vantage/plan/tour/tour.hpp"
 
 namespace vantage::plan::tour {
@@ -30,6 +32,10 @@ struct TourParams {
   int ga_generations = 300;
   int gwo_population = 30;   ///< gwo: wolves
   int gwo_iterations = 200;  ///< gwo: iterations
+  /// The budget of the call: the ETSP search, GA, GWO and csa's clusterings stop at it with the
+  /// best tour so far; past it the exact heading sweeps fall back to the alternating headings
+  /// and the lower bound is left out (PlannedTour::status then says stopped_at_budget).
+  Budget budget;
   /// Throws a usage error naming the option (--method, --turn-radius, --headings, --delta, …).
   void validate() const;
 };
@@ -47,6 +53,8 @@ struct PlannedTour {
   /// waypoint), when cheap (≤ 5000 waypoints); else negative.
   double lower_bound_m = -1.0;
   double seconds = 0.0;  ///< wall time of the method
+  /// complete, or stopped_at_budget when a loop of the method stopped at TourParams::budget.
+  PlannerStatus status = PlannerStatus::kComplete;
 };
 
 /// Plans a tour through `points` (XY, metres). Validates `params` and the points (a non-finite
@@ -54,7 +62,7 @@ struct PlannedTour {
 /// clusters than waypoints, a usage error). Deterministic for given points and parameters.
 PlannedTour plan_tour(const std::vector<Vec2>& points, const TourParams& params);
 
-/// Length of the minimum spanning tree of `points` (Prim, O(n²)).
-double spanning_tree_length(const std::vector<Vec2>& points);
+/// Length of the minimum spanning tree of `points` (Prim, O(n²)); −1 when `budget` runs out first.
+double spanning_tree_length(const std::vector<Vec2>& points, const Budget& budget = {});
 
 }  // namespace vantage::plan::tour

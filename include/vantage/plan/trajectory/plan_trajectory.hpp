@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/plan/planner_status.hpp"
 #include "vantage/plan/trajectory/bezier.hpp"
 #include "vantage/plan/trajectory/lio.hpp"
 #include "vantage/plan/trajectory/speed_profile.hpp"
@@ -33,6 +34,8 @@ struct TrajectoryParams {
   double fov_deg = 90.0;        ///< tos: the camera cone its lattice is laid out for
   int ea_population = 40;
   int ea_generations = 80;
+  /// The budget of the call: the SOM epochs and the ETSP searches stop at it with the best so far.
+  Budget budget;
   /// Throws a usage error naming the option.
   void validate() const;
 };
@@ -98,6 +101,8 @@ struct Trajectory {
   std::size_t vias = 0;                   ///< via points inserted by the clearance repair
   double seconds = 0.0;                   ///< wall time of planning (clearance included)
   double clearance_seconds = 0.0;         ///< of which the clearance checks and repair
+  /// complete, or stopped_at_budget when a loop of the method stopped at TrajectoryParams::budget.
+  PlannerStatus status = PlannerStatus::kComplete;
   /// Curves still closer than the required clearance after the repair.
   std::size_t violations() const;
   /// Least clearance over all curves.

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 
 namespace vantage::plan::trajectory {
@@ -27,6 +28,7 @@ struct SomParams {
   double eta = 0.1; ///< gain decreasing rate η: γ ← (1 − η)·γ per epoch
   double gain0 = 0.0; ///< initial gain γ₀ (ring-distance scale of eq. 15); 0:
                       ///< the paper's 12.41 n + 0.6
+  Budget budget;      ///< the epochs stop at it with the ring so far
   /// Throws vantage::Error (usage): "--delta" negative or not finite,
   /// max_epochs < 1, μ outside (0, 1], η outside [0, 1), gain0 negative or not
   /// finite.
