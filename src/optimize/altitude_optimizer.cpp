@@ -424,7 +424,7 @@ bool Optimizer::budget_spent() {
     stopped_ = true;
   } else if ((p_.max_seconds > 0.0 &&
               seconds_since(t0_) >= p_.max_seconds) ||
-             time_budget_spent()) {  // the run's --max-seconds (plan waypoints --optimize-altitudes)
+             p_.budget.spent()) {  // the caller's budget (the run's --max-seconds)
     status_ = OptimizeStatus::kTimeBudget;
     stopped_ = true;
   }
