@@ -180,5 +180,6 @@ install(FILES ${CMAKE_BINARY_DIR}/vantageConfig.cmake DESTINATION ${CMAKE_INSTAL
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND VANTAGE_BUILD_TESTS)
   set_source_files_properties(tests/cli/hostile_catalogue_test.cpp tests/report/html_report_test.cpp tests/report/svg_plot_test.cpp
                               tests/cli/report_cli_test.cpp tests/core/header_pairing_test.cpp tests/cli/docs_cli_test.cpp
+                              tests/core/budget_scan_test.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
