@@ -3,6 +3,7 @@ set(VANTAGE_SOURCES
   # core
   src/core/error.cpp
   src/core/parallel.cpp
+  src/core/sha256.cpp
   src/core/sort_ids.cpp
   src/core/budget.cpp
   src/core/isolated.cpp
@@ -49,6 +50,7 @@ set(VANTAGE_SOURCES
   # camera
   src/camera/cone.cpp
   src/camera/frustum.cpp
+  src/camera/frustum_spec.cpp
   # scene
   src/scene/scene.cpp
   src/scene/height_field_occluder.cpp
@@ -73,6 +75,8 @@ set(VANTAGE_SOURCES
   src/coverage/audit.cpp
   src/coverage/revisit.cpp
   src/coverage/flown.cpp
+  src/coverage/hole_remedy.cpp
+  src/coverage/plan_cameras.cpp
   src/coverage/line_of_sight.cpp
   src/coverage/return_to_home.cpp
   src/coverage/rth_home.cpp
@@ -127,6 +131,15 @@ set(VANTAGE_SOURCES
   src/report/sight_html.cpp
   src/report/georaster.cpp
   src/report/html_report.cpp
+  src/report/report_page.cpp
+  src/report/result_kinds.cpp
+  src/report/section_audit.cpp
+  src/report/section_fill_gaps.cpp
+  src/report/section_fleet.cpp
+  src/report/section_optimize.cpp
+  src/report/section_tour.cpp
+  src/report/section_trajectory.cpp
+  src/report/section_waypoints.cpp
   src/report/paper_page.cpp
   src/report/heatmap.cpp
   src/report/coverage_ply.cpp
@@ -136,7 +149,6 @@ set(VANTAGE_SOURCES
   src/report/heatmap_labels.cpp
   src/report/map_sidecar.cpp
   src/report/area_histogram.cpp
-  src/report/sha256.cpp
   src/report/html_page.cpp
   src/report/svg_plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_js.cpp
@@ -207,6 +219,7 @@ set(VANTAGE_TEST_SOURCES
   tests/core/layering_test.cpp
   tests/core/rng_test.cpp
   tests/core/sort_ids_test.cpp
+  tests/core/sha256_test.cpp
   tests/core/exact_sum_test.cpp
   tests/core/isolated_test.cpp
   tests/io/mesh_hostile_test.cpp
@@ -229,6 +242,8 @@ set(VANTAGE_TEST_SOURCES
   tests/scene/leg_clearance_test.cpp
   tests/scene/path_clearance_test.cpp
   tests/camera/frustum_test.cpp
+  tests/coverage/plan_cameras_test.cpp
+  tests/coverage/hole_remedy_test.cpp
   tests/coverage/cone_culling_test.cpp
   tests/coverage/gsd_statistics_test.cpp
   tests/coverage/visibility_test.cpp
@@ -292,6 +307,7 @@ set(VANTAGE_TEST_SOURCES
   tests/report/result_json_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp
+  tests/report/result_names_test.cpp
   tests/cli/report_cli_test.cpp
   tests/site/site_test.cpp
 )

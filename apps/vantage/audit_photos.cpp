@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "vantage/core/error.hpp"
+#include "vantage/coverage/plan_cameras.hpp"
 #include "vantage/report/text.hpp"
 
 namespace vantage::cli {
@@ -42,9 +43,7 @@ void apply_photo_camera(const site::LoadedPhotos& photos, const CameraChoice& ca
   const bool image_given = preset || !camera.image.empty();
   const camera::FrustumCamera f =
       site::photo_frustum(in, *vis.frustum, focal_given, sensor_given, image_given, !camera.orientation.empty());
-  vis.frustum = f;
-  vis.optics.focal_mm = f.focal_mm;
-  vis.optics.pixel_pitch_um = f.pixel_pitch_um();
+  coverage::use_frustum(vis, f);
   const bool states_any = in.focal_mm || in.sensor_mm || in.image_px;
   if (!quiet)
     fmt::print("camera: {}; traced as {:.2f} x {:.2f} mm, {:g} mm, {} x {} px {}\n",
@@ -75,12 +74,6 @@ void print_photos(const site::LoadedPhotos& photos, bool quiet) {
       if (s.kind == kind && shown++ < 3) names += (names.empty() ? "" : "; ") + s.file + ": " + s.why;
     warn(fmt::format("{} photo(s) skipped ({}): {}{}", n, kind, names, n > 3 ? "; …" : ""));
   }
-}
-
-void mark_photo_poses(std::vector<camera::PoseRecord>& poses, std::size_t n) {
-  for (std::size_t k = 0; k < std::min(n, poses.size()); ++k)
-    for (std::string* s : {&poses[k].yaw_source, &poses[k].pitch_source, &poses[k].roll_source})
-      if (s->rfind("plan:", 0) == 0) *s = "photo:" + s->substr(5);
 }
 
 void print_flown(const coverage::FlownComparison& c) {

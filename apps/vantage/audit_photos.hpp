@@ -30,9 +30,6 @@ void apply_photo_camera(const site::LoadedPhotos& photos, const CameraChoice& ca
 /// The photos line, the notes, and one warning per kind of skipped photo with its count.
 void print_photos(const site::LoadedPhotos& photos, bool quiet);
 
-/// Poses of the first `n` cameras came from photos: their sources say "photo:<tag>", not "plan:".
-void mark_photo_poses(std::vector<camera::PoseRecord>& poses, std::size_t n);
-
 /// The planned-vs-flown lines.
 void print_flown(const coverage::FlownComparison& flown);
 

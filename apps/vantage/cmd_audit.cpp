@@ -2,15 +2,13 @@
 // the coverage it really has, and whether its legs are safe.
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cmath>
-#include <map>
-#include <string>
-#include <vector>
-#include <memory>
-#include <optional>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "audit_photos.hpp"
 #include "commands.hpp"
@@ -21,9 +19,8 @@
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/mpi_world.hpp"
+#include "vantage/coverage/plan_cameras.hpp"
 #include "vantage/coverage/sampling.hpp"
-#include "vantage/coverage/trajectory.hpp"
-#include "vantage/io/camera_events.hpp"
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/text.hpp"
@@ -53,112 +50,40 @@ struct AuditOptions {
   SightOptions sight;                  ///< --pilot, --gcs, --rth-altitude …
 };
 
-// The camera model --cameras asks for (empty model: choose from the plan).
-struct CameraChoice {
-  std::string model;  // "", "waypoints", "events" or "along-track"
-  std::optional<double> step_m;
-  std::string step_source;  // the option that set step_m
-};
-
-CameraChoice camera_choice(const AuditOptions& o) {
-  CameraChoice c;
-  if (o.speed_mps && !(*o.speed_mps > 0.0 && std::isfinite(*o.speed_mps))) throw_usage_error("--speed must be a positive number of m/s");
-  if (o.video_step_m && !(*o.video_step_m > 0.0 && std::isfinite(*o.video_step_m)))
-    throw_usage_error("--video-step must be a positive number of metres");
+// --cameras, --along-track, --speed and --video-step as the library's choice of cameras.
+coverage::CameraChoice camera_choice(const AuditOptions& o) {
+  coverage::CameraChoice c;
+  c.speed_mps = o.speed_mps, c.video_step_m = o.video_step_m, c.closed = o.audit.closed;
+  c.along_track_m = o.audit.along_track_m;
   if (o.cameras.empty()) {
-    if (o.audit.along_track_m) c.model = "along-track", c.step_m = o.audit.along_track_m, c.step_source = "--along-track";
+    if (c.along_track_m) c.model = "along-track";
+    c.validate();
     return c;
   }
   c.model = o.cameras[0];
   if (c.model == "along-track") {
     if (o.cameras.size() != 2) throw_usage_error("--cameras along-track needs a STEP in metres");
-    double step = 0.0;
+    double step = NAN;
     try {
       std::size_t used = 0;
       step = std::stod(o.cameras[1], &used);
       if (used != o.cameras[1].size()) step = NAN;
     } catch (const std::exception&) {
-      step = NAN;
     }
-    if (!(step > 0.0 && std::isfinite(step))) throw_usage_error("--cameras along-track STEP must be a positive number of metres");
-    if (o.audit.along_track_m && *o.audit.along_track_m != step)
-      throw_usage_error("--along-track and --cameras along-track give different steps; give one");
-    c.step_m = step;
-    c.step_source = "--cameras along-track";
-  } else if (c.model == "waypoints" || c.model == "events") {
-    if (o.cameras.size() != 1) throw_usage_error("--cameras " + c.model + " takes no STEP");
-    if (o.audit.along_track_m) throw_usage_error("--along-track contradicts --cameras " + c.model);
-  } else {
-    throw_usage_error("--cameras must be waypoints, events or along-track STEP");
+    c.along_track_m = step;
+  } else if ((c.model == "waypoints" || c.model == "events") && o.cameras.size() != 1) {
+    throw_usage_error("--cameras " + c.model + " takes no STEP");
   }
+  c.validate();
+  if (o.audit.along_track_m && *o.audit.along_track_m != *c.along_track_m)
+    throw_usage_error("--along-track and --cameras along-track give different steps; give one");
   return c;
 }
 
-// The cameras of the audit and why: the plan's events by default when it has any.
-struct Cameras {
-  std::string model, reason;
-  std::vector<Vec3> positions;
-  std::vector<Waypoint> posed;       // per position, with the plan's attitude at that photo (events)
-  std::vector<std::string> sources;  // per position: camera_rule_name
-  std::vector<std::string> items;    // per position: the item whose rule placed it
-  std::map<std::string, std::size_t> counts;
-  std::vector<std::string> notes;
-};
-
-Cameras place_cameras(const CameraChoice& choice, const site::LoadedPlan& plan, const AuditOptions& o) {
-  Cameras c;
-  const bool has_rules = plan.plan && io::plan_has_camera_rules(*plan.plan);
-  c.model = choice.model;
-  if (c.model.empty()) {
-    c.model = has_rules ? "events" : "waypoints";
-    c.reason = has_rules ? "the plan's camera triggers (the default when a plan has any; --cameras waypoints for photos at the waypoints)"
-                         : "a photo at each waypoint (the plan has no camera trigger; the default then)";
-  } else {
-    c.reason = "--cameras " + c.model;
-  }
-  const auto item_label = [&](std::size_t item) {
-    return plan.plan && item < plan.plan->items.size() ? plan.plan->items[item].source_location : std::string();
-  };
-  if (c.model == "events") {
-    if (!has_rules)
-      throw_input_error(plan.source, 0, "--cameras events: the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
-    io::CameraEventOptions eo;
-    eo.speed_mps = o.speed_mps;
-    if (o.video_step_m) eo.video_step_m = *o.video_step_m;
-    const io::CameraEvents ev = io::plan_camera_events(*plan.plan, plan.waypoints, plan.report, eo);
-    for (const auto& e : ev.events) {
-      c.positions.push_back(e.position);
-      Waypoint w;
-      w.position = e.position;
-      w.yaw_deg = e.yaw_deg, w.pitch_deg = e.pitch_deg, w.roll_deg = e.roll_deg;
-      w.yaw_source = e.yaw_source, w.pitch_source = e.pitch_source, w.roll_source = e.roll_source;
-      c.posed.push_back(std::move(w));
-      c.sources.emplace_back(io::camera_rule_name(e.rule));
-      c.items.push_back(item_label(e.item_index));
-    }
-    c.counts = ev.counts;
-    c.notes = ev.notes;
-    return c;
-  }
-  const auto positions = plan.positions();
-  if (c.model == "along-track") {
-    c.positions = coverage::along_track_positions(positions, *choice.step_m, o.audit.closed);
-    c.sources.assign(c.positions.size(), "along_track");
-    c.items.assign(c.positions.size(), "");
-  } else {
-    c.positions = positions;
-    c.sources.assign(c.positions.size(), "waypoint");
-    for (std::size_t k = 0; k < positions.size(); ++k)
-      c.items.push_back(k < plan.report.waypoints.size() ? item_label(plan.report.waypoints[k].item_index) : "");
-  }
-  c.counts[c.sources.empty() ? "waypoint" : c.sources.front()] = c.positions.size();
-  return c;
-}
-
-std::string counts_text(const std::map<std::string, std::size_t>& counts) {
-  std::string s;
-  for (const auto& [rule, n] : counts) s += (s.empty() ? "" : ", ") + fmt::format("{} {}", rule, n);
-  return s;
+// The option that set the along-track step (coverage.json along_track_source), "" without one.
+std::string step_source(const AuditOptions& o) {
+  if (!o.cameras.empty()) return o.cameras[0] == "along-track" ? "--cameras along-track" : "";
+  return o.audit.along_track_m ? "--along-track" : "";
 }
 
 void print_audit(const coverage::Audit& a, double clearance_m, const std::string& written) {
@@ -213,17 +138,17 @@ std::vector<std::string> stage_out_plan(const AuditOptions& o, Run& run, const s
 
 // What write_audit_files needs of the run.
 report::AuditFiles audit_files(const AuditOptions& o, const Run& run, const site::Site& site, const site::LoadedPlan& plan,
-                               const coverage::Target* target, const CameraChoice& choice, const Cameras& cams,
+                               const coverage::CameraChoice& choice, const coverage::PlanCameras& cams,
                                const std::vector<std::string>& plan_losses) {
   report::AuditFiles files;
-  files.site = &site, files.plan = &plan, files.target = target;
+  files.site = &site, files.plan = &plan;
   files.settings = o.audit;
   files.hillshade = hillshade_on(o.hillshade, site);
   files.samples_csv = o.samples_csv;
   files.threads = max_threads();
   files.started = run.started;
   files.camera_preset = o.camera.preset;
-  files.settings.along_track_m = choice.step_m;
+  files.settings.along_track_m = choice.along_track_m;
   files.camera_model = cams.model;
   files.camera_model_reason = cams.reason;
   files.camera_sources = cams.sources;
@@ -231,43 +156,13 @@ report::AuditFiles audit_files(const AuditOptions& o, const Run& run, const site
   files.camera_counts = cams.counts;
   files.camera_notes = cams.notes;
   files.camera_notes.insert(files.camera_notes.end(), plan_losses.begin(), plan_losses.end());
-  files.along_track_source = choice.step_source;
+  files.along_track_source = step_source(o);
   // Video stretches have no frame spacing in any plan format: say which one the audit used.
-  if (const auto v = cams.counts.find("video"); v != cams.counts.end() && v->second > 0) {
-    files.video_step_m = o.video_step_m.value_or(io::CameraEventOptions{}.video_step_m);
+  if (cams.video_step_m) {
+    files.video_step_m = *cams.video_step_m;
     files.video_step_source = o.video_step_m ? "--video-step" : "default (--video-step to change)";
   }
   return files;
-}
-
-// The cameras with their attitudes: the plan's at trigger events, none (along the track) for video frames.
-std::vector<Waypoint> posed_cameras(const Cameras& cams) {
-  if (cams.model == "events") return cams.posed;
-  std::vector<Waypoint> w(cams.positions.size());
-  for (std::size_t k = 0; k < w.size(); ++k) w[k].position = cams.positions[k];
-  return w;
-}
-
-// A plan in other coordinates than the surface (a local CSV over a national-grid mesh, a missing
-// --crs/--origin) audits to 0 % without an error; say why before the numbers do.
-void warn_cameras_off_area(const site::Site& site, const std::vector<Vec3>& positions) {
-  if (positions.empty()) return;
-  const auto [lo, hi] = site.area.bounds();
-  const double reach_m = std::max(100.0, std::max(hi.x() - lo.x(), hi.y() - lo.y()));
-  for (const Vec3& p : positions)
-    if (p.x() > lo.x() - reach_m && p.x() < hi.x() + reach_m && p.y() > lo.y() - reach_m && p.y() < hi.y() + reach_m) return;
-  const Vec3& p = positions.front();
-  warn(fmt::format("all {} cameras lie far off the area of interest (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}; the first at {:.2f}, {:.2f}): "
-                   "is the plan in the surface's coordinates? (--crs/--origin, or a plan in lon/lat)",
-                   positions.size(), lo.x(), hi.x(), lo.y(), hi.y(), p.x(), p.y()));
-}
-
-// The audit of the plan's own cameras (untiled).
-coverage::Audit planned_audit(const site::Site& site, const coverage::Target& target, const site::LoadedPlan& plan, const Cameras& cams,
-                              const coverage::AuditSettings& settings, const std::function<void(double)>& progress = {}) {
-  return cams.model == "waypoints" ? coverage::audit_plan(site.scene, target, plan.waypoints, settings, progress)
-         : cams.model == "events"  ? coverage::audit_cameras(site.scene, target, plan.positions(), cams.posed, settings, progress)
-                                   : coverage::audit_cameras(site.scene, target, plan.positions(), cams.positions, settings, progress);
 }
 
 void check_tiled_options(const AuditOptions& o) {
@@ -284,30 +179,24 @@ coverage::SamplingOptions tiled_sampling(const site::Site& site) {
 }
 
 // The cameras traced in tiles, the bands shared among the MPI ranks when there are several.
-coverage::Audit trace_tiled(const AuditOptions& o, const site::Site& site, const site::LoadedPlan& plan, const Cameras& cams,
-                            const coverage::AuditSettings& settings, const coverage::TileSink& sink,
+coverage::Audit trace_tiled(const AuditOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                            const coverage::PlanCameras& cams, const coverage::TileSink& sink,
                             const std::function<void(double)>& progress) {
-  const coverage::SamplingOptions sampling = tiled_sampling(site);
-  coverage::MpiWorld* world = mpi_world();
-  return cams.model == "waypoints"
-             ? coverage::audit_plan_tiled(site.scene, sampling, plan.waypoints, settings, o.tile_rows, sink, progress, world)
-             : coverage::audit_cameras_tiled(site.scene, sampling, plan.positions(), posed_cameras(cams), settings, o.tile_rows,
-                                             sink, progress, world);
+  return coverage::audit_plan_cameras_tiled(site.scene, tiled_sampling(site), plan, cams, o.audit, o.tile_rows, sink, progress,
+                                            mpi_world());
 }
 
 // --tiled / --tile-rows (or MPI ranks): the raster traced in bands of rows, each band's cells
 // written to coverage.tif and reduced into the heatmap as soon as it is traced; coverage.json at the end.
-coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan, const Cameras& cams,
-                            const coverage::AuditSettings& settings, report::AuditFiles& files,
-                            const std::function<void(double)>& progress) {
+coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan,
+                            const coverage::PlanCameras& cams, report::AuditFiles& files, const std::function<void(double)>& progress) {
   check_tiled_options(o);
   const coverage::RasterPlan raster = coverage::plan_raster(site.scene, tiled_sampling(site));
   report::TiledAuditFiles out(run.out, site, raster.frame);
   const auto sink = [&](const coverage::Target& band, const coverage::CoverageResult& r) { out.add(band, r); };
-  coverage::Audit audit = trace_tiled(o, site, plan, cams, settings, sink, progress);
+  coverage::Audit audit = trace_tiled(o, site, plan, cams, sink, progress);
   // Every rank's outcome before anything is written: a rank that failed fails the run.
   if (coverage::MpiWorld* world = mpi_world()) world->gather_outcomes();
-  audit.video = cams.model == "along-track";
   const auto& t = *audit.tiling;
   const int ranks = mpi_world() ? mpi_world()->size() : 1;
   if (!o.run.quiet)
@@ -322,11 +211,8 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
 
 // A survey's CameraCalc says which sensor side runs across the track; --orientation overrides.
 void apply_plan_orientation(AuditOptions& o, const site::LoadedPlan& plan) {
-  if (!o.audit.visibility.frustum || !o.camera.orientation.empty() || !plan.plan || !plan.plan->camera_portrait) return;
-  o.audit.visibility.frustum->portrait = *plan.plan->camera_portrait;
-  if (!o.run.quiet)
-    fmt::print("camera: {} (CameraCalc.Landscape of {})\n", *plan.plan->camera_portrait ? "portrait" : "landscape",
-               plan.plan->camera_portrait_source);
+  if (!o.camera.orientation.empty()) return;
+  if (const auto line = coverage::adopt_plan_orientation(o.audit.visibility, plan); line && !o.run.quiet) fmt::print("{}\n", *line);
 }
 
 // A worker rank of `mpirun -n K vantage audit`: the inputs and cameras rank 0 has, its share of
@@ -338,14 +224,11 @@ void run_audit_rank(const AuditOptions& in) {
   o.plan.validate();
   o.audit.validate();
   check_tiled_options(o);
-  const CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o);
   const site::Site site = site::load_site(o.site);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   apply_plan_orientation(o, plan);
-  const Cameras cams = place_cameras(choice, plan, o);
-  coverage::AuditSettings settings = o.audit;
-  settings.along_track_m.reset();
-  trace_tiled(o, site, plan, cams, settings, {}, {});
+  trace_tiled(o, site, plan, coverage::plan_cameras(plan, choice), {}, {});
 }
 
 // --photos without --plan/--waypoints: no plan, no legs; the photos are the cameras.
@@ -355,26 +238,8 @@ site::LoadedPlan photos_only_plan(const AuditOptions& o) {
   return p;
 }
 
-// The photos as cameras (Cameras of place_cameras), in LoadedPhotos::used order.
-Cameras photo_cameras(const site::LoadedPhotos& photos) {
-  Cameras c;
-  c.model = "photos";
-  c.reason = "the photos of " + photos.source + " (--photos)";
-  c.posed = photos.cameras();
-  for (const auto& p : photos.used) {
-    c.positions.push_back(p.pose.position);
-    c.sources.emplace_back("photo");
-    c.items.push_back(p.file);
-  }
-  c.counts["photo"] = c.positions.size();
-  return c;
-}
-
-void run_audit(const AuditOptions& in) {
-  if (mpi_world() && mpi_world()->rank() != 0) return run_audit_rank(in);
-  AuditOptions o = in;
-  const bool photos_given = !o.photos.path.empty();
-  const bool plan_given = !o.plan.waypoints.empty() || !o.plan.plan.empty();
+// Usage checks of --photos (before anything is read), then the options every audit validates.
+void validate_options(AuditOptions& o, bool photos_given) {
   if (photos_given) {
     check_photo_options(o.camera, o.camera_option && o.camera_option->count() > 0, o.tiled || o.tile_rows > 0 || mpi_world(),
                         !o.cameras.empty(), o.out_plan, o.match_distance_m);
@@ -382,82 +247,94 @@ void run_audit(const AuditOptions& in) {
     o.photos.validate();
   }
   o.camera.apply(o.audit.visibility, o.audit.attitude);
+}
+
+// The photos of --photos, placed on the site, and the frustum their EXIF describes.
+std::optional<site::LoadedPhotos> load_photos(AuditOptions& o, const site::Site& site) {
+  if (o.photos.path.empty()) return std::nullopt;
+  site::LoadedPhotos photos = site::load_photos(o.photos, site);
+  print_photos(photos, o.run.quiet);
+  apply_photo_camera(photos, o.camera, o.audit.visibility, o.run.quiet);
+  return photos;
+}
+
+// The cameras line, the notes of their placement, and a warning when they miss the area.
+void print_cameras(const std::optional<coverage::PlanCameras>& planned, const coverage::PlanCameras& cams, const site::Site& site,
+                   bool quiet) {
+  if (!quiet && planned)
+    fmt::print("{}cameras: {} ({}), from {}\n", cams.model == "photos" ? "planned " : "", planned->positions.size(),
+               coverage::camera_counts_text(planned->counts), planned->reason);
+  if (planned)
+    for (const auto& note : planned->notes) warn(note);
+  if (const auto off = coverage::cameras_off_area(site.area, cams.positions)) warn(*off);
+}
+
+// The untiled audit: the plan's cameras, or the photos (and with a plan, planned vs flown).
+coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, const coverage::Target& target, const site::LoadedPlan& plan,
+                              const coverage::PlanCameras& cams, const std::optional<coverage::PlanCameras>& planned,
+                              std::optional<coverage::FlownComparison>& flown, const std::function<void(double)>& progress) {
+  if (cams.model != "photos") return coverage::audit_plan_cameras(site.scene, target, plan, cams, o.audit, progress);
+  coverage::FlownAudit f = coverage::audit_photos_flown(site.scene, target, plan, cams, planned ? &*planned : nullptr, o.audit,
+                                                        o.match_distance_m, progress);
+  flown = std::move(f.flown);
+  return std::move(f.audit);
+}
+
+// The files an audit wrote, for the last line.
+std::string written_files(const AuditOptions& o, const coverage::Audit& audit) {
+  return fmt::format("{}/coverage.json, {}{}{}{}", o.run.out,
+                     o.camera.target == "surface" ? "coverage.ply, facades.png"
+                     : audit.tiling               ? "coverage.png, coverage.tif"
+                                                  : "coverage.png, coverage.tif, holes.geojson",
+                     o.samples_csv ? ", samples.csv" : "", o.out_plan.empty() ? "" : ", ", o.out_plan);
+}
+
+void run_audit(const AuditOptions& in) {
+  if (mpi_world() && mpi_world()->rank() != 0) return run_audit_rank(in);
+  AuditOptions o = in;
+  const bool photos_given = !o.photos.path.empty();
+  const bool plan_given = !o.plan.waypoints.empty() || !o.plan.plan.empty();
+  validate_options(o, photos_given);
   Run run(o.run);
   if (plan_given || !photos_given) o.plan.validate();
   o.audit.validate();
   o.sight.validate();
-  const CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o);
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = plan_given || !photos_given ? site::load_plan(o.plan, site) : photos_only_plan(o);
   apply_plan_orientation(o, plan);
-  std::optional<site::LoadedPhotos> photos;
-  if (photos_given) {
-    photos = site::load_photos(o.photos, site);
-    print_photos(*photos, o.run.quiet);
-    apply_photo_camera(*photos, o.camera, o.audit.visibility, o.run.quiet);
-  }
+  const std::optional<site::LoadedPhotos> photos = load_photos(o, site);
   // A tiled audit builds its target tile by tile, during the trace; MPI ranks share the tiles.
   const bool tiled = o.tiled || o.tile_rows > 0 || mpi_world();
   const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
   std::atomic<int> shown{-1};
   const auto progress = progress_printer(o.run.quiet, shown);
   const std::vector<std::string> plan_losses = stage_out_plan(o, run, format, plan, site);
-  const std::optional<Cameras> planned = plan_given ? std::optional(place_cameras(choice, plan, o)) : std::nullopt;
-  const Cameras cams = photos ? photo_cameras(*photos) : *planned;
-  if (!o.run.quiet && planned)
-    fmt::print("{}cameras: {} ({}), from {}\n", photos ? "planned " : "", planned->positions.size(), counts_text(planned->counts),
-               planned->reason);
-  if (planned)
-    for (const auto& note : planned->notes) warn(note);
-  warn_cameras_off_area(site, cams.positions);
-  coverage::AuditSettings settings = o.audit;
-  settings.along_track_m.reset();
-  // Cameras at the waypoints take the plan's own yaw, pitch and roll (frustum cameras); trigger
-  // positions take the attitude in force where they fire, looking along the leg when the plan
-  // states no heading; along-track frames look along the track.
-  report::AuditFiles files = audit_files(o, run, site, plan, nullptr, choice, cams, plan_losses);
+  const auto planned = plan_given ? std::optional(coverage::plan_cameras(plan, choice)) : std::nullopt;
+  const coverage::PlanCameras cams = photos ? coverage::photo_cameras(*photos) : *planned;
+  print_cameras(planned, cams, site, o.run.quiet);
+  report::AuditFiles files = audit_files(o, run, site, plan, choice, cams, plan_losses);
   // Before the trace: an observer outside the site fails at once, and nothing is written.
   const SightResults sight = run_sight(o.sight, site, plan, o.plan.home, plan.positions(), o.audit.closed, o.audit.clearance_m, o.run.quiet,
                                        target ? &*target : nullptr);
   files.line_of_sight = sight.los ? &*sight.los : nullptr;
   files.rth = sight.rth ? &*sight.rth : nullptr;
-  coverage::Audit audit;
   std::optional<coverage::FlownComparison> flown;
-  if (target && photos) {
-    // What was flown: the photos are the cameras; the plan (if any) only gives the legs and the comparison.
-    audit = coverage::audit_cameras(site.scene, *target, plan.positions(), cams.posed, settings, progress);
-    mark_photo_poses(audit.poses, cams.posed.size());
-    if (planned) {
-      const coverage::Audit plan_audit = planned_audit(site, *target, plan, *planned, settings);
-      flown = coverage::compare_flown(*target, plan_audit.result, audit.result, plan_audit.cameras, plan_audit.poses, audit.cameras,
-                                      audit.poses, o.match_distance_m);
-      files.flown = &*flown;
-    }
-    files.photos = &*photos;
-  } else if (target) {
-    audit = planned_audit(site, *target, plan, cams, settings, progress);
-  } else {
-    audit = tiled_audit(o, run, site, plan, cams, settings, files, progress);
-  }
-  audit.video = cams.model == "along-track";
+  const coverage::Audit audit = target ? trace_untiled(o, site, *target, plan, cams, planned, flown, progress)
+                                       : tiled_audit(o, run, site, plan, cams, files, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
   if (target) {
-    files.target = &*target;
-    files.audit = &audit;
+    files.target = &*target, files.audit = &audit;
+    files.photos = photos ? &*photos : nullptr;
+    files.flown = flown ? &*flown : nullptr;
     report::write_audit_files(run.out, files);
   }
   run.commit();
-  const bool surface = o.camera.target == "surface";
   if (flown) print_flown(*flown);
-  print_audit(audit, o.audit.clearance_m,
-              fmt::format("{}/coverage.json, {}{}{}{}", o.run.out,
-                          surface       ? "coverage.ply, facades.png"
-                          : audit.tiling ? "coverage.png, coverage.tif"
-                                         : "coverage.png, coverage.tif, holes.geojson",
-                          o.samples_csv ? ", samples.csv" : "", o.out_plan.empty() ? "" : ", ", o.out_plan));
+  print_audit(audit, o.audit.clearance_m, written_files(o, audit));
 }
 
 }  // namespace

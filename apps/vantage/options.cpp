@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <system_error>
 
+#include "vantage/camera/frustum_spec.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
+#include "vantage/coverage/plan_cameras.hpp"
 #include "vantage/report/html_report.hpp"
 
 namespace vantage::cli {
@@ -133,26 +135,20 @@ void CameraChoice::apply(coverage::VisibilityOptions& vis, camera::AttitudeOverr
       if (given) throw_usage_error(std::string(name) + " needs --camera frustum (or --camera-preset)");
     return;
   }
-  camera::FrustumCamera f = preset.empty() ? camera::FrustumCamera{} : camera::camera_preset(preset);
-  const bool pitch_given = pitch && pitch->count() > 0;
-  if (!sensor.empty()) std::tie(f.sensor_width_mm, f.sensor_height_mm) = parse_pair(sensor, "--sensor");
+  camera::FrustumSpec spec;
+  spec.preset = preset;
+  if (!sensor.empty()) {
+    const auto [w, h] = parse_pair(sensor, "--sensor");
+    spec.sensor_mm = {w, h};
+  }
   if (!image.empty()) {
     const auto [w, h] = parse_pair(image, "--image");
-    f.image_width_px = static_cast<int>(std::lround(w)), f.image_height_px = static_cast<int>(std::lround(h));
-    // Image size × pixel pitch gives the sensor when it is not given.
-    if (sensor.empty() && pitch_given)
-      f.sensor_width_mm = w * vis.optics.pixel_pitch_um * 1e-3, f.sensor_height_mm = h * vis.optics.pixel_pitch_um * 1e-3;
-  } else if (pitch_given) {
-    f.image_width_px = static_cast<int>(std::lround(f.sensor_width_mm / (vis.optics.pixel_pitch_um * 1e-3)));
-    f.image_height_px = static_cast<int>(std::lround(f.sensor_height_mm / (vis.optics.pixel_pitch_um * 1e-3)));
+    spec.image_px = {w, h};
   }
-  if (focal && focal->count() > 0) f.focal_mm = vis.optics.focal_mm;
-  f.portrait = orientation == "portrait";
-  f.validate();
-  vis.frustum = f;
-  // coverage.json's optics describe the frustum.
-  vis.optics.focal_mm = f.focal_mm;
-  vis.optics.pixel_pitch_um = f.pixel_pitch_um();
+  if (pitch && pitch->count() > 0) spec.pixel_pitch_um = vis.optics.pixel_pitch_um;
+  if (focal && focal->count() > 0) spec.focal_mm = vis.optics.focal_mm;
+  spec.portrait = orientation == "portrait";
+  coverage::use_frustum(vis, camera::make_frustum(spec));
 }
 
 void RunOptions::validate() const {

@@ -2,6 +2,7 @@
 
 #include <proj.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -210,6 +211,15 @@ std::optional<std::string> Georeference::vertical_crs_name() const {
 std::string Georeference::operation_name() const {
   const char* name = proj_get_name(impl_->op.get());
   return name ? name : "";
+}
+
+std::array<double, 4> geographic_bounds(const Georeference& g, const Vec2& lo, const Vec2& hi) {
+  std::array<double, 4> b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& c : {Vec3(lo.x(), lo.y(), 0), Vec3(hi.x(), hi.y(), 0), Vec3(lo.x(), hi.y(), 0), Vec3(hi.x(), lo.y(), 0)}) {
+    const Vec3 ll = g.wgs84_from_local(c);
+    b[0] = std::min(b[0], ll.x()), b[1] = std::min(b[1], ll.y()), b[2] = std::max(b[2], ll.x()), b[3] = std::max(b[3], ll.y());
+  }
+  return b;
 }
 
 }  // namespace vantage::io

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "vantage/core/error.hpp"
+#include "vantage/io/georeference.hpp"
 #include "vantage/report/coverage_json.hpp"
 #include "vantage/report/coverage_ply.hpp"
 #include "vantage/report/facade_render.hpp"
@@ -19,13 +20,7 @@ namespace {
 
 // lat_min, lon_min, lat_max, lon_max of the target's raster.
 std::array<double, 4> geographic_bounds(const io::Georeference& g, const coverage::Target& t) {
-  const Vec3 lo(t.x0, t.y0, 0), hi(t.x0 + t.nx * t.resolution_m, t.y0 + t.ny * t.resolution_m, 0);
-  std::array<double, 4> b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (const Vec3& c : {lo, hi, Vec3(lo.x(), hi.y(), 0), Vec3(hi.x(), lo.y(), 0)}) {
-    const Vec3 ll = g.wgs84_from_local(c);
-    b[0] = std::min(b[0], ll.x()), b[1] = std::min(b[1], ll.y()), b[2] = std::max(b[2], ll.x()), b[3] = std::max(b[3], ll.y());
-  }
-  return b;
+  return io::geographic_bounds(g, Vec2(t.x0, t.y0), Vec2(t.x0 + t.nx * t.resolution_m, t.y0 + t.ny * t.resolution_m));
 }
 
 AuditContext audit_context(const AuditFiles& f) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <iterator>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "area_histogram.hpp"
 #include "json_file.hpp"
+#include "result_readers.hpp"
 #include "photos_json.hpp"
 #include "sight_json.hpp"
 #include "vantage/coverage/surface_target.hpp"
@@ -21,23 +23,45 @@ namespace vantage::report {
 using nlohmann::ordered_json;
 
 namespace {
+// coverage.json's scalar keys, one table per run of them in the file's order (the objects and
+// arrays between them are written by hand): write_coverage_json puts them, read_coverage_json
+// gets them.
+using A = AuditSummary;
+const std::vector<detail::Key<A>> kAreaKeys = {
+    {"coverage", &A::coverage},         {"covered_area_m2", &A::covered_area_m2}, {"target_area_m2", &A::target_area_m2},
+    {"uncovered_area_m2", &A::uncovered_area_m2}, {"samples", &A::samples},   {"covered_samples", &A::covered_samples},
+    {"resolution_m", &A::resolution_m},
+};
+const std::vector<detail::Key<A>> kCameraKeys = {{"cameras", &A::cameras}, {"mode", &A::mode}};
+const std::vector<detail::Key<A>> kRayKeys = {
+    {"rays_cast", &A::rays_cast}, {"footprint_pairs", &A::footprint_pairs}, {"cameras_below_surface", &A::cameras_below_surface}};
+const std::vector<detail::Key<A>> kHoleKeys = {{"hole_count", &A::hole_count}};
+const std::vector<detail::Key<A>> kLegKeys = {{"clearance_m", &A::clearance_m}, {"unsafe_legs", &A::unsafe_legs}};
+const std::vector<detail::Key<A>> kRunKeys = {
+    {"triangles", &A::triangles}, {"inputs", &A::inputs},   {"warnings", &A::warnings},
+    {"threads", &A::threads},     {"seconds", &A::seconds}, {"trace_seconds", &A::trace_seconds}};
+
 // JSON has no infinity: limits that are off are written as null.
 ordered_json limit(double v, double off) { return (std::isfinite(v) && v != off && v > 0) ? ordered_json(v) : ordered_json(); }
 }  // namespace
 
 void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
                          const coverage::CoverageMetrics& m, const AuditContext& ctx) {
+  AuditSummary s;
+  s.coverage = m.coverage, s.covered_area_m2 = m.covered_area_m2, s.target_area_m2 = m.target_area_m2;
+  s.uncovered_area_m2 = m.uncovered_area_m2, s.samples = m.samples, s.covered_samples = m.covered_samples;
+  s.resolution_m = target.resolution_m;
+  s.cameras = ctx.cameras, s.mode = ctx.mode;
+  s.rays_cast = result.rays_cast, s.footprint_pairs = result.footprint_pairs, s.cameras_below_surface = result.cameras_below_surface;
+  s.hole_count = m.hole_count;
+  s.clearance_m = ctx.clearance_m;
+  s.triangles = ctx.triangles, s.inputs = ctx.inputs, s.warnings = ctx.warnings;
+  s.threads = static_cast<std::size_t>(std::max(ctx.threads, 0));
+  s.seconds = ctx.seconds, s.trace_seconds = ctx.trace_seconds;
   ordered_json j;
-  j["coverage"] = m.coverage;
-  j["covered_area_m2"] = m.covered_area_m2;
-  j["target_area_m2"] = m.target_area_m2;
-  j["uncovered_area_m2"] = m.uncovered_area_m2;
-  j["samples"] = m.samples;
-  j["covered_samples"] = m.covered_samples;
-  j["resolution_m"] = target.resolution_m;
+  detail::put_keys(j, s, kAreaKeys);
   j["grid"] = {{"x0", target.x0}, {"y0", target.y0}, {"nx", target.nx}, {"ny", target.ny}};
-  j["cameras"] = ctx.cameras;
-  j["mode"] = ctx.mode;
+  detail::put_keys(j, s, kCameraKeys);
   if (ctx.mode == "video") {
     j["along_track_step_m"] = ctx.along_track_step_m;
     if (!ctx.along_track_source.empty()) j["along_track_source"] = ctx.along_track_source;
@@ -62,9 +86,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     cams.push_back(std::move(o));
   }
   j["camera_positions"] = std::move(cams);
-  j["rays_cast"] = result.rays_cast;
-  j["footprint_pairs"] = result.footprint_pairs;
-  j["cameras_below_surface"] = result.cameras_below_surface;
+  detail::put_keys(j, s, kRayKeys);
   j["multiplicity_histogram"] = m.multiplicity_histogram_m2;
   j["gsd_cm"] = {{"min", m.gsd_min_cm}, {"mean", m.gsd_mean_cm}, {"median", m.gsd_median_cm}, {"p95", m.gsd_p95_cm},
                  {"max", m.gsd_max_cm}};
@@ -145,7 +167,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
   for (const auto& h : m.holes)
     holes.push_back({{"area_m2", h.area_m2}, {"centroid", {h.centroid.x(), h.centroid.y()}}, {"cells", h.cells}});
   j["holes"] = holes;
-  j["hole_count"] = m.hole_count;
+  detail::put_keys(j, s, kHoleKeys);
   ordered_json legs = ordered_json::array();
   std::size_t unsafe = 0;
   const auto* los = ctx.line_of_sight;
@@ -165,8 +187,8 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     legs.push_back(std::move(leg));
   }
   j["legs"] = legs;
-  j["clearance_m"] = ctx.clearance_m;
-  j["unsafe_legs"] = unsafe;
+  s.unsafe_legs = unsafe;
+  detail::put_keys(j, s, kLegKeys);
   if (los) j["line_of_sight"] = detail::line_of_sight_json(*los);
   if (ctx.rth) j["rth"] = detail::rth_json(*ctx.rth);
   j["crs"] = ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs);
@@ -176,12 +198,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
   } else {
     j["geographic_bounds"] = nullptr;
   }
-  j["triangles"] = ctx.triangles;
-  j["inputs"] = ctx.inputs;
-  j["warnings"] = ctx.warnings;
-  j["threads"] = ctx.threads;
-  j["seconds"] = ctx.seconds;
-  j["trace_seconds"] = ctx.trace_seconds;
+  detail::put_keys(j, s, kRunKeys);
   if (ctx.photos) j["photos"] = detail::photos_json(*ctx.photos, ctx.poses);
   if (ctx.flown && ctx.photos) j["flown"] = detail::flown_json(*ctx.flown, *ctx.photos);
   detail::write_json_file(path, j);
@@ -201,27 +218,51 @@ void write_samples_csv(const std::string& path, const coverage::Target& t, const
   });
 }
 
-namespace {
-using A = AuditSummary;
-const std::vector<detail::Key<A>> kSummaryKeys = {
-    {"coverage", &A::coverage},       {"covered_area_m2", &A::covered_area_m2},
-    {"target_area_m2", &A::target_area_m2}, {"cameras", &A::cameras},
-    {"mode", &A::mode},               {"samples", &A::samples},
-    {"resolution_m", &A::resolution_m}, {"hole_count", &A::hole_count},
-    {"unsafe_legs", &A::unsafe_legs}, {"rays_cast", &A::rays_cast},
-    {"seconds", &A::seconds},
-};
-}  // namespace
-
-AuditSummary read_coverage_json(const std::string& path) {
-  const nlohmann::json j = detail::read_json_file(path);
+AuditSummary audit_summary_from_json(const nlohmann::json& j, const std::string& path) {
   AuditSummary a;
-  detail::get_keys(j, a, kSummaryKeys, path);
+  for (const auto* keys : {&kAreaKeys, &kCameraKeys, &kRayKeys, &kHoleKeys, &kLegKeys, &kRunKeys}) detail::get_keys(j, a, *keys, path);
   if (j.contains("gsd_cm")) {
     a.gsd_median_cm = detail::field(j["gsd_cm"], "median", a.gsd_median_cm, path);
     a.gsd_p95_cm = detail::field(j["gsd_cm"], "p95", a.gsd_p95_cm, path);
+    a.gsd_max_cm = detail::field(j["gsd_cm"], "max", a.gsd_max_cm, path);
   }
-  if (j.contains("legs") && j["legs"].is_array()) a.legs = j["legs"].size();
+  if (j.contains("holes") && j["holes"].is_array())
+    for (const auto& h : j["holes"]) {
+      HoleRecord hole;
+      hole.area_m2 = detail::field(h, "area_m2", hole.area_m2, path);
+      const auto c = detail::field(h, "centroid", std::vector<double>{}, path);
+      if (c.size() != 2) throw_input_error(path, 0, "key \"centroid\" of a hole is not [x, y]");
+      hole.centroid = Vec2(c[0], c[1]);
+      hole.cells = detail::field(h, "cells", hole.cells, path);
+      a.holes.push_back(hole);
+    }
+  a.multiplicity_histogram_m2 = detail::field(j, "multiplicity_histogram", a.multiplicity_histogram_m2, path);
+  const auto point = [&](const nlohmann::json& o, const char* key) {
+    const auto v = detail::field(o, key, std::vector<double>{}, path);
+    if (v.size() != 3) throw_input_error(path, 0, std::string("key \"") + key + "\" is not [x, y, z]");
+    return Vec3(v[0], v[1], v[2]);
+  };
+  if (j.contains("waypoints") && j["waypoints"].is_array())
+    for (const auto& w : j["waypoints"]) {
+      AuditWaypointRecord row;
+      row.index = detail::field(w, "index", a.waypoints.size(), path);
+      row.position = Vec3(detail::field(w, "x", 0.0, path), detail::field(w, "y", 0.0, path), detail::field(w, "z", 0.0, path));
+      row.altitude_reference = detail::field(w, "altitude_reference", row.altitude_reference, path);
+      row.seen_area_m2 = detail::optional_number(w, "seen_area_m2", path);
+      row.unique_area_m2 = detail::optional_number(w, "unique_area_m2", path);
+      a.waypoints.push_back(std::move(row));
+    }
+  if (j.contains("legs") && j["legs"].is_array()) {
+    a.legs = j["legs"].size();
+    for (const auto& l : j["legs"]) {
+      AuditLegRecord leg;
+      leg.from = detail::field(l, "from", leg.from, path), leg.to = detail::field(l, "to", leg.to, path);
+      leg.min_clearance_m = detail::field(l, "min_clearance_m", leg.min_clearance_m, path);
+      if (l.contains("at")) leg.at = point(l, "at");
+      leg.intersects = detail::field(l, "intersects", false, path), leg.unsafe = detail::field(l, "unsafe", false, path);
+      a.leg_records.push_back(leg);
+    }
+  }
   if (j.contains("line_of_sight")) {
     const auto& l = j["line_of_sight"];
     a.line_of_sight = true;
@@ -239,5 +280,7 @@ AuditSummary read_coverage_json(const std::string& path) {
   }
   return a;
 }
+
+AuditSummary read_coverage_json(const std::string& path) { return audit_summary_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

@@ -1,5 +1,6 @@
 #include "vantage/report/fill_gaps_json.hpp"
 
+#include "result_readers.hpp"
 #include "record_json.hpp"
 
 namespace vantage::report {
@@ -34,12 +35,13 @@ void write_fill_gaps_json(const std::string& path, const FillGapsRecord& r) {
   detail::write_json_file(path, j);
 }
 
-FillGapsRecord read_fill_gaps_json(const std::string& path) {
-  const nlohmann::json j = detail::read_json_file(path);
+FillGapsRecord fill_gaps_record_from_json(const nlohmann::json& j, const std::string& path) {
   FillGapsRecord r;
   detail::get_keys(j, r, kKeys, path);
   if (j.contains("camera")) r.camera = detail::camera_from_json(j["camera"], path);
   return r;
 }
+
+FillGapsRecord read_fill_gaps_json(const std::string& path) { return fill_gaps_record_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

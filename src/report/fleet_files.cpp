@@ -6,6 +6,7 @@
 
 #include "report/area_histogram.hpp"
 #include "report/json_file.hpp"
+#include "report/result_readers.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -32,26 +33,47 @@ std::vector<double> revisit_bin_edges(double max_s) {
 
 namespace {
 
+// fleet.json's keys, one table per run of them in the file's order: the writer puts them, the
+// reader gets them.
+using F = FleetRecord;
+using FA = FleetAircraftRecord;
+using RS = coverage::RevisitSummary;
+using FC = FleetCurvePoint;
+const std::vector<detail::Key<F>> kHeadKeys = {{"uavs", &F::uavs}, {"mode", &F::mode}};
+const std::vector<detail::Key<FA>> kAircraftKeys = {{"uav", &FA::uav},           {"waypoints", &FA::waypoints},
+                                                    {"period_s", &FA::period_s}, {"start_offset_s", &FA::start_offset_s},
+                                                    {"length_m", &FA::length_m}, {"time_s", &FA::time_s}};
+const std::vector<detail::Key<F>> kSeparationKeys = {{"min_separation_m", &F::min_separation_m}, {"horizon_s", &F::horizon_s}};
+const std::vector<detail::Key<RS>> kRevisitKeys = {{"mean", &RS::mean_s}, {"p50", &RS::p50_s}, {"p95", &RS::p95_s}, {"max", &RS::max_s}};
+const std::vector<detail::Key<RS>> kShareKeys = {{"mean_gap_s", &RS::mean_gap_s}, {"seen_share", &RS::seen_share}};
+const std::vector<detail::Key<F>> kWithinKeys = {{"revisit_within_s", &F::revisit_within_s},
+                                                 {"revisited_within_share", &F::revisited_within_share}};
+const std::vector<detail::Key<FC>> kCurveKeys = {{"uavs", &FC::uavs}, {"mode", &FC::mode}, {"p95_s", &FC::p95_s}};
+
 nlohmann::ordered_json fleet_json(const FleetRecord& r) {
   using nlohmann::ordered_json;
   ordered_json j;
-  j["uavs"] = r.uavs;
-  j["mode"] = r.mode;
+  detail::put_keys(j, r, kHeadKeys);
   ordered_json aircraft = ordered_json::array();
-  for (const auto& a : r.aircraft)
-    aircraft.push_back({{"uav", a.uav}, {"waypoints", a.waypoints}, {"period_s", a.period_s},
-                        {"start_offset_s", a.start_offset_s}, {"length_m", a.length_m}, {"time_s", a.time_s}});
+  for (const auto& a : r.aircraft) {
+    ordered_json row;
+    detail::put_keys(row, a, kAircraftKeys);
+    aircraft.push_back(std::move(row));
+  }
   j["aircraft"] = aircraft;
-  j["min_separation_m"] = detail::or_null(r.min_separation_m);
-  j["horizon_s"] = r.horizon_s;
-  j["revisit_s"] = {{"mean", r.revisit.mean_s}, {"p50", r.revisit.p50_s}, {"p95", r.revisit.p95_s}, {"max", r.revisit.max_s}};
-  j["mean_gap_s"] = r.revisit.mean_gap_s;
-  j["seen_share"] = r.revisit.seen_share;
-  j["revisit_within_s"] = detail::or_null(r.revisit_within_s);
-  j["revisited_within_share"] = detail::or_null(r.revisited_within_share);
+  detail::put_keys(j, r, kSeparationKeys);
+  ordered_json revisit;
+  detail::put_keys(revisit, r.revisit, kRevisitKeys);
+  j["revisit_s"] = revisit;
+  detail::put_keys(j, r.revisit, kShareKeys);
+  detail::put_keys(j, r, kWithinKeys);
   if (!r.curve.empty()) {
     ordered_json curve = ordered_json::array();
-    for (const auto& c : r.curve) curve.push_back({{"uavs", c.uavs}, {"mode", c.mode}, {"p95_s", c.p95_s}});
+    for (const auto& c : r.curve) {
+      ordered_json point;
+      detail::put_keys(point, c, kCurveKeys);
+      curve.push_back(std::move(point));
+    }
     j["uavs_curve"] = curve;
     j["smallest_uavs"] = r.smallest_uavs ? ordered_json(*r.smallest_uavs) : ordered_json(nullptr);
   }
@@ -96,5 +118,31 @@ void write_fleet_files(io::StagedDirectory& out, const FleetFiles& f) {
   j["revisit_histogram_s"] = detail::area_histogram(f.revisit->revisit_s, f.target->area_m2, 12);
   detail::write_json_file(out.path("fleet.json"), j);
 }
+
+FleetRecord fleet_record_from_json(const nlohmann::json& j, const std::string& path) {
+  FleetRecord r;
+  detail::get_keys(j, r, kHeadKeys, path);
+  if (j.contains("aircraft") && j["aircraft"].is_array())
+    for (const auto& a : j["aircraft"]) {
+      FleetAircraftRecord row;
+      detail::get_keys(a, row, kAircraftKeys, path);
+      r.aircraft.push_back(std::move(row));
+    }
+  detail::get_keys(j, r, kSeparationKeys, path);
+  if (j.contains("revisit_s")) detail::get_keys(j["revisit_s"], r.revisit, kRevisitKeys, path);
+  detail::get_keys(j, r.revisit, kShareKeys, path);
+  detail::get_keys(j, r, kWithinKeys, path);
+  if (j.contains("uavs_curve") && j["uavs_curve"].is_array())
+    for (const auto& c : j["uavs_curve"]) {
+      FleetCurvePoint point;
+      detail::get_keys(c, point, kCurveKeys, path);
+      r.curve.push_back(std::move(point));
+    }
+  if (j.contains("smallest_uavs") && !j["smallest_uavs"].is_null())
+    r.smallest_uavs = detail::field<std::size_t>(j, "smallest_uavs", 0, path);
+  return r;
+}
+
+FleetRecord read_fleet_json(const std::string& path) { return fleet_record_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "json_file.hpp"
+#include "result_readers.hpp"
 
 namespace vantage::report {
 
@@ -170,8 +171,7 @@ void write_optimize_json(const std::string& path, const optimize::AltitudeStudy&
   detail::write_json_file(path, j);
 }
 
-OptimizeSummary read_optimize_json(const std::string& path) {
-  const json j = detail::read_json_file(path);
+OptimizeSummary optimize_summary_from_json(const nlohmann::json& j, const std::string& path) {
   using detail::field;
   OptimizeSummary s;
   s.status = field(j, "status", s.status, path);
@@ -182,7 +182,10 @@ OptimizeSummary read_optimize_json(const std::string& path) {
     for (const auto& [name, b] : j["baselines"].items()) s.baselines.emplace_back(name, figures_from_json(b, path));
   s.evaluations = field(j, "evaluations", s.evaluations, path);
   s.seconds = field(j, "seconds", s.seconds, path);
+  if (j.contains("parameters")) s.target_coverage = detail::optional_number(j["parameters"], "target_coverage", path);
   return s;
 }
+
+OptimizeSummary read_optimize_json(const std::string& path) { return optimize_summary_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

@@ -1,6 +1,7 @@
 #include "vantage/report/tour_json.hpp"
 
 #include "json_file.hpp"
+#include "result_readers.hpp"
 
 namespace vantage::report {
 
@@ -112,8 +113,7 @@ void write_tour_json(const std::string& path, const TourRecord& r) {
   detail::write_json_file(path, j);
 }
 
-TourRecord read_tour_json(const std::string& path) {
-  const json j = detail::read_json_file(path);
+TourRecord tour_record_from_json(const nlohmann::json& j, const std::string& path) {
   TourRecord r;
   detail::get_keys(j, r, kKeys, path);
   if (j.contains("aircraft") && j["aircraft"].is_array())
@@ -126,5 +126,7 @@ TourRecord read_tour_json(const std::string& path) {
     }
   return r;
 }
+
+TourRecord read_tour_json(const std::string& path) { return tour_record_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

@@ -1,6 +1,7 @@
 #include "vantage/report/trajectory_json.hpp"
 
 #include "json_file.hpp"
+#include "result_readers.hpp"
 
 namespace vantage::report {
 
@@ -128,8 +129,7 @@ void write_trajectory_json(const std::string& path, const TrajectoryRecord& r) {
   detail::write_json_file(path, j);
 }
 
-TrajectoryRecord read_trajectory_json(const std::string& path) {
-  const json j = detail::read_json_file(path);
+TrajectoryRecord trajectory_record_from_json(const nlohmann::json& j, const std::string& path) {
   TrajectoryRecord r;
   detail::get_keys(j, r, kKeys, path);
   if (j.contains("limits")) detail::get_keys(j["limits"], r, kLimitKeys, path);
@@ -147,5 +147,7 @@ TrajectoryRecord read_trajectory_json(const std::string& path) {
   r.aircraft = read_rows(j, "aircraft", kAircraftKeys, path);
   return r;
 }
+
+TrajectoryRecord read_trajectory_json(const std::string& path) { return trajectory_record_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

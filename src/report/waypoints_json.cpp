@@ -1,5 +1,6 @@
 #include "vantage/report/waypoints_json.hpp"
 
+#include "result_readers.hpp"
 #include "record_json.hpp"
 
 namespace vantage::report {
@@ -112,8 +113,7 @@ void write_waypoints_json(const std::string& path, const WaypointsRecord& r) {
   detail::write_json_file(path, j);
 }
 
-WaypointsRecord read_waypoints_json(const std::string& path) {
-  const json j = detail::read_json_file(path);
+WaypointsRecord waypoints_record_from_json(const nlohmann::json& j, const std::string& path) {
   WaypointsRecord r;
   detail::get_keys(j, r, kKeys, path);
   r.bound_kind = detail::field(j, "bound_kind", r.bound_kind, path);
@@ -128,5 +128,7 @@ WaypointsRecord read_waypoints_json(const std::string& path) {
   if (j.contains("waypoints")) r.waypoints = read_rows(j["waypoints"], path);
   return r;
 }
+
+WaypointsRecord read_waypoints_json(const std::string& path) { return waypoints_record_from_json(detail::read_json_file(path), path); }
 
 }  // namespace vantage::report

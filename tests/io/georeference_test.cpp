@@ -85,6 +85,20 @@ TEST(Georeference, RoundTripsAndShiftsByOrigin) {
   EXPECT_TRUE((local.crs_from_local(p) - Vec3(594507.8527, 5189496.9692, 160.0)).norm() < 1e-3);
 }
 
+TEST(Georeference, GeographicBoundsOfALocalBoxSpanItsMetresInDegrees) {
+  const Georeference local("EPSG:32610", Vec3(594000.0, 5189000.0, 0.0));
+  const auto b = geographic_bounds(local, Vec2(0, 0), Vec2(1000, 1000));
+  // A kilometre is 1/111.2 of a degree of latitude at 46.85° N and 1/(111.32 cos 46.85°) of one of
+  // longitude; the UTM grid turns against the meridians there by < 1°, widening both spans by < 2 %.
+  EXPECT_NEAR(b[2] - b[0], 1000.0 / 111'170.0, 0.02 * 1000.0 / 111'170.0);
+  EXPECT_NEAR(b[3] - b[1], 1000.0 / (111'320.0 * std::cos(46.85 * M_PI / 180.0)), 0.02 * 0.01311);
+  const Vec3 sw = local.wgs84_from_local(Vec3(0, 0, 0));
+  EXPECT_LE(b[0], sw.x());
+  EXPECT_LE(b[1], sw.y());
+  EXPECT_GT(b[2], sw.x());
+  EXPECT_GT(b[3], sw.y());
+}
+
 TEST(Georeference, AcceptsProjStringsAndCopies) {
   const Georeference a("+proj=utm +zone=10 +datum=WGS84 +units=m +no_defs");
   const Georeference b = a;

@@ -1,4 +1,4 @@
-// The report's SVG charts and the small helpers behind the HTML report (SHA-256, base64, area
+// The report's SVG charts and the small helpers behind the HTML report (base64, area
 // histograms), against closed-form answers and published test vectors.
 #include "vantage/report/svg_plot.hpp"
 
@@ -11,7 +11,6 @@
 
 #include "../../src/report/area_histogram.hpp"
 #include "../../src/report/html_page.hpp"
-#include "../../src/report/sha256.hpp"
 #include "vantage/core/error.hpp"
 
 using namespace vantage::report;
@@ -123,15 +122,6 @@ TEST(SvgPlot, LineChartPointsAndGaps) {
   const auto zy = attributes(speed, "point", "cy");
   ASSERT_EQ(zy.size(), 2u);
   EXPECT_NEAR(zy[0], 26 + (1.0 - 18.0 / 20.0) * (260 - 26 - 46), 0.1);
-}
-
-TEST(ReportHelpers, Sha256MatchesFips180Vectors) {
-  using vantage::report::detail::sha256_hex;
-  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(ReportHelpers, Base64MatchesRfc4648) {

@@ -11,6 +11,7 @@
 /// because PROJ silently skips one whose grid is missing (EGM2008 here), and a 30-50 m error in
 /// z is worse than a stated assumption. A CRS whose horizontal transformation from WGS84 would
 /// change heights is refused at construction.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,6 +73,11 @@ class Georeference {
   Vec3 origin_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The geographic bounds of the local XY box [lo, hi]: lat_min, lon_min, lat_max, lon_max
+/// (degrees) over its four corners mapped to WGS84 (a box's edges bow little in lat/lon at the
+/// sizes of a site). Throws as wgs84_from_local. O(1).
+std::array<double, 4> geographic_bounds(const Georeference& georef, const Vec2& lo, const Vec2& hi);
 
 /// The sidecar file that georeferences a mesh: `<mesh_path>.georef.json`, e.g.
 /// `site.obj.georef.json` = {"crs": "EPSG:28992", "origin": [155000.0, 463000.0, 0.0]}.

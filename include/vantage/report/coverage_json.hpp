@@ -71,18 +71,50 @@ struct AuditContext {
 void write_coverage_json(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
                          const coverage::CoverageMetrics& metrics, const AuditContext& context);
 
-/// The figures of a coverage.json that summaries show.
+/// One of coverage.json's largest holes.
+struct HoleRecord {
+  double area_m2 = 0.0;
+  Vec2 centroid = Vec2::Zero();  ///< local frame
+  std::size_t cells = 0;
+};
+
+/// One waypoint of coverage.json (its photo's areas in photo mode only).
+struct AuditWaypointRecord {
+  std::size_t index = 0;
+  Vec3 position = Vec3::Zero();  ///< local frame
+  std::string altitude_reference;
+  std::optional<double> seen_area_m2, unique_area_m2;
+};
+
+/// One leg of coverage.json.
+struct AuditLegRecord {
+  std::size_t from = 0, to = 0;  ///< 0-based waypoints
+  double min_clearance_m = 0.0;
+  Vec3 at = Vec3::Zero();        ///< where the clearance is least
+  bool intersects = false, unsafe = false;
+};
+
+/// The figures of a coverage.json that summaries show. Its scalar keys are written and read
+/// through one key table (coverage_json.cpp), so the writer and the reader cannot drift apart.
 struct AuditSummary {
-  double coverage = 0.0, covered_area_m2 = 0.0, target_area_m2 = 0.0;
+  double coverage = 0.0, covered_area_m2 = 0.0, target_area_m2 = 0.0, uncovered_area_m2 = 0.0;
+  std::size_t samples = 0, covered_samples = 0;
+  double resolution_m = 0.0;
   std::size_t cameras = 0;
   std::string mode = "photo";
-  std::size_t samples = 0;
-  double resolution_m = 0.0;
-  double gsd_median_cm = 0.0, gsd_p95_cm = 0.0;
+  std::uint64_t rays_cast = 0, footprint_pairs = 0, cameras_below_surface = 0;
+  double gsd_median_cm = 0.0, gsd_p95_cm = 0.0, gsd_max_cm = 0.0;
   std::size_t hole_count = 0;
+  std::vector<HoleRecord> holes;  ///< the largest, largest first
+  std::vector<double> multiplicity_histogram_m2;  ///< area seen by k cameras, k = 0, 1, …
+  std::vector<AuditWaypointRecord> waypoints;
+  std::vector<AuditLegRecord> leg_records;        ///< `legs` of them
   std::size_t legs = 0, unsafe_legs = 0;
-  std::uint64_t rays_cast = 0;
-  double seconds = 0.0;
+  double clearance_m = 0.0;  ///< legs closer than this are unsafe
+  std::size_t triangles = 0;
+  std::vector<std::string> inputs, warnings;
+  std::size_t threads = 0;
+  double seconds = 0.0, trace_seconds = 0.0;
   /// The `line_of_sight` and `rth` records, when the audit had them.
   bool line_of_sight = false;
   std::size_t legs_with_loss = 0;

@@ -54,6 +54,11 @@ struct FleetFiles {
 /// georeferenced site) into `out` (staged). Throws vantage::Error on I/O failures.
 void write_fleet_files(io::StagedDirectory& out, const FleetFiles& files);
 
+/// Reads a fleet.json (the keys write_fleet_files writes, through the same tables); absent keys
+/// keep their defaults, a malformed file or a key of the wrong type is a kInput error naming the
+/// file and key.
+FleetRecord read_fleet_json(const std::string& path);
+
 /// Upper edges (seconds) of the revisit colour bins: 1, 2 or 5 × 10^k steps, at most 7 bins,
 /// up to `max_s`. Empty for max_s ≤ 0 or not finite.
 std::vector<double> revisit_bin_edges(double max_s);

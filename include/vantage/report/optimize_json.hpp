@@ -3,6 +3,7 @@
 /// and its one reader (the figures `vantage report` shows). Keys in the README.
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,6 +53,7 @@ struct OptimizeSummary {
   std::vector<std::pair<std::string, PlanFigures>> baselines;  ///< "uniform", "paper_rule"
   std::uint64_t evaluations = 0;
   double seconds = 0.0;
+  std::optional<double> target_coverage;  ///< parameters.target_coverage
 };
 
 /// Reads the summary of an optimize.json; absent keys keep their defaults; a malformed file or

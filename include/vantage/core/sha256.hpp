@@ -1,9 +1,9 @@
 #pragma once
-// Private: SHA-256 (FIPS 180-4) of the report's input files, so that a report says exactly which
-// files it audited. Small and dependency-free; not constant-time (not for secrets).
+/// SHA-256 (FIPS 180-4), so that a report says exactly which input files it read. Small and
+/// dependency-free; not constant-time (not for secrets).
 #include <string>
 
-namespace vantage::report::detail {
+namespace vantage {
 
 /// Lower-case hex SHA-256 of `bytes`. O(size).
 std::string sha256_hex(const std::string& bytes);
@@ -12,4 +12,4 @@ std::string sha256_hex(const std::string& bytes);
 /// when it cannot be read.
 std::string sha256_file_hex(const std::string& path);
 
-}  // namespace vantage::report::detail
+}  // namespace vantage

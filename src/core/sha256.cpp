@@ -1,4 +1,4 @@
-#include "sha256.hpp"
+#include "vantage/core/sha256.hpp"
 
 #include <array>
 #include <cstdint>
@@ -7,7 +7,7 @@
 
 #include "vantage/core/error.hpp"
 
-namespace vantage::report::detail {
+namespace vantage {
 
 namespace {
 
@@ -95,4 +95,4 @@ std::string sha256_file_hex(const std::string& path) {
   return h.hex();
 }
 
-}  // namespace vantage::report::detail
+}  // namespace vantage
