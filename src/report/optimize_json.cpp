@@ -94,22 +94,44 @@ ordered_json baselines_json(const optimize::AltitudeStudy& s) {
   return {{"uniform", uj}, {"paper_rule", pj}};
 }
 
-ordered_json waypoints_json(const optimize::AltitudeStudy& s, const optimize::AltitudeConstraints& c) {
-  ordered_json wps = ordered_json::array();
+// optimize.json's waypoint rows: the writer puts these keys, the reader gets them.
+using W = OptimizeWaypointRow;
+const std::vector<detail::Key<W>> kWaypointKeys = {
+    {"index", &W::index},
+    {"x", &W::x},
+    {"y", &W::y},
+    {"surface_z", &W::surface_z},
+    {"z_before", &W::z_before},
+    {"z_after", &W::z_after},
+    {"height_before_m", &W::height_before_m},
+    {"height_after_m", &W::height_after_m},
+    {"z_uniform", &W::z_uniform},
+    {"z_paper_rule", &W::z_paper_rule},
+    {"paper_rule_line", &W::paper_rule_line},
+};
+
+std::vector<W> waypoint_rows(const optimize::AltitudeStudy& s, const optimize::AltitudeConstraints& c) {
   const auto& zb = s.z_before;
   const auto& za = s.result.z;
-  for (std::size_t i = 0; i < zb.size(); ++i)
-    wps.push_back({{"index", i},
-                   {"x", c.xy(i).x()},
-                   {"y", c.xy(i).y()},
-                   {"surface_z", c.surface_z(i)},
-                   {"z_before", zb[i]},
-                   {"z_after", za[i]},
-                   {"height_before_m", c.height_above_surface(i, zb[i])},
-                   {"height_after_m", c.height_above_surface(i, za[i])},
-                   {"z_uniform", s.uniform.z[i]},
-                   {"z_paper_rule", s.paper.z[i]},
-                   {"paper_rule_line", s.paper.waypoints[i].line}});
+  std::vector<W> rows(zb.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    W& w = rows[i];
+    w.index = i, w.x = c.xy(i).x(), w.y = c.xy(i).y(), w.surface_z = c.surface_z(i);
+    w.z_before = zb[i], w.z_after = za[i];
+    w.height_before_m = c.height_above_surface(i, zb[i]), w.height_after_m = c.height_above_surface(i, za[i]);
+    w.z_uniform = s.uniform.z[i], w.z_paper_rule = s.paper.z[i];
+    w.paper_rule_line = static_cast<std::size_t>(s.paper.waypoints[i].line);
+  }
+  return rows;
+}
+
+ordered_json waypoints_json(const optimize::AltitudeStudy& s, const optimize::AltitudeConstraints& c) {
+  ordered_json wps = ordered_json::array();
+  for (const W& w : waypoint_rows(s, c)) {
+    ordered_json row;
+    detail::put_keys(row, w, kWaypointKeys);
+    wps.push_back(std::move(row));
+  }
   return wps;
 }
 
@@ -183,6 +205,12 @@ OptimizeSummary optimize_summary_from_json(const nlohmann::json& j, const std::s
   s.evaluations = field(j, "evaluations", s.evaluations, path);
   s.seconds = field(j, "seconds", s.seconds, path);
   if (j.contains("parameters")) s.target_coverage = detail::optional_number(j["parameters"], "target_coverage", path);
+  if (j.contains("waypoints") && j["waypoints"].is_array())
+    for (const auto& w : j["waypoints"]) {
+      OptimizeWaypointRow row;
+      detail::get_keys(w, row, kWaypointKeys, path);
+      s.waypoints.push_back(row);
+    }
   return s;
 }
 

@@ -68,12 +68,12 @@ class OptimizeSection final : public Section {
     c.value_format = "{:.4g}";
     o << "<div class=\"plots\"><div class=\"plot\" data-plot=\"coverage-altitude\">" << svg_line_chart(series, c) << "</div>";
     // Heights per waypoint, before and after.
-    if (j.contains("waypoints") && j["waypoints"].is_array() && !j["waypoints"].empty()) {
+    const std::vector<OptimizeWaypointRow>& wps = summary.waypoints;
+    if (!wps.empty()) {
       SvgSeries before{"before", {}, {}, true, true, {}}, after{"after", {}, {}, true, true, {}};
-      for (std::size_t i = 0; i < j["waypoints"].size(); ++i) {
-        const auto& w = j["waypoints"][i];
-        before.x.push_back(double(i + 1)), before.y.push_back(jnum(w, "height_before_m"));
-        after.x.push_back(double(i + 1)), after.y.push_back(jnum(w, "height_after_m"));
+      for (std::size_t i = 0; i < wps.size(); ++i) {
+        before.x.push_back(double(i + 1)), before.y.push_back(wps[i].height_before_m);
+        after.x.push_back(double(i + 1)), after.y.push_back(wps[i].height_after_m);
       }
       SvgChart hc;
       hc.title = "Height above the surface per waypoint";
@@ -96,11 +96,10 @@ class OptimizeSection final : public Section {
       << table_html({"plan", "coverage", "mean height", "mean GSD", "GSD p95", "worst/best GSD", "violations"}, rows,
                             "sortable plans");
     std::vector<std::vector<Cell>> wrows;
-    for (std::size_t i = 0; j.contains("waypoints") && i < j["waypoints"].size(); ++i) {
-      const auto& w = j["waypoints"][i];
-      wrows.push_back({Cell::number(double(i + 1), 0), Cell::number(jnum(w, "x"), 1), Cell::number(jnum(w, "y"), 1),
-                       Cell::number(jnum(w, "z_before"), 1), Cell::number(jnum(w, "z_after"), 1),
-                       Cell::number(jnum(w, "height_after_m") - jnum(w, "height_before_m"), 1, "m")});
+    for (std::size_t i = 0; i < wps.size(); ++i) {
+      const OptimizeWaypointRow& w = wps[i];
+      wrows.push_back({Cell::number(double(i + 1), 0), Cell::number(w.x, 1), Cell::number(w.y, 1), Cell::number(w.z_before, 1),
+                       Cell::number(w.z_after, 1), Cell::number(w.height_after_m - w.height_before_m, 1, "m")});
     }
     if (!wrows.empty())
       o << "<h4>Waypoints</h4>" << table_html({"#", "x", "y", "z before", "z after", "change"}, wrows, "sortable waypoints");

@@ -5,12 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "support/cli.hpp"
 #include "support/html.hpp"
 #include "support/scenes.hpp"
+#include "vantage/report/coverage_json.hpp"
+#include "vantage/report/fleet_files.hpp"
 
 using namespace vantage::testing;
 namespace fs = std::filesystem;
@@ -152,4 +156,38 @@ TEST_F(ReportCli, AFailingRunLeavesNoReport) {
   const std::string before = slurp(dir_ + "/trajectory/report.html");
   ASSERT_NE(run_cli(args + dir_ + "/trajectory", dir_, dir_).exit_code, 0);
   EXPECT_EQ(slurp(dir_ + "/trajectory/report.html"), before);
+}
+
+// The typed readers the report reads through hold what the files hold (read here a second time
+// without a schema): coverage.json's holes, legs and waypoints, fleet.json's aircraft and revisit.
+TEST_F(ReportCli, TypedReadersHoldWhatTheFilesHold) {
+  const auto raw = json("audit/coverage.json");
+  const vantage::report::AuditSummary a = vantage::report::read_coverage_json(dir_ + "/audit/coverage.json");
+  EXPECT_EQ(a.clearance_m, raw["clearance_m"].get<double>());
+  EXPECT_EQ(a.footprint_pairs, raw["footprint_pairs"].get<std::uint64_t>());
+  EXPECT_EQ(a.gsd_max_cm, raw["gsd_cm"]["max"].get<double>());
+  ASSERT_EQ(a.holes.size(), raw["holes"].size());
+  ASSERT_FALSE(a.holes.empty());
+  EXPECT_EQ(a.holes[0].area_m2, raw["holes"][0]["area_m2"].get<double>());
+  EXPECT_EQ(a.holes[0].centroid.y(), raw["holes"][0]["centroid"][1].get<double>());
+  ASSERT_EQ(a.leg_records.size(), raw["legs"].size());
+  EXPECT_EQ(a.leg_records.back().to, raw["legs"].back()["to"].get<std::size_t>());
+  EXPECT_EQ(a.leg_records.back().at.z(), raw["legs"].back()["at"][2].get<double>());
+  ASSERT_EQ(a.waypoints.size(), raw["waypoints"].size());
+  EXPECT_EQ(a.waypoints[3].position.x(), raw["waypoints"][3]["x"].get<double>());
+  EXPECT_EQ(*a.waypoints[3].unique_area_m2, raw["waypoints"][3]["unique_area_m2"].get<double>());
+  EXPECT_EQ(a.multiplicity_histogram_m2.size(), raw["multiplicity_histogram"].size());
+  EXPECT_EQ(a.warnings.size(), raw["warnings"].size());
+
+  ASSERT_TRUE(fs::exists(dir_ + "/tour/fleet.json"));
+  const auto fleet = json("tour/fleet.json");
+  const vantage::report::FleetRecord f = vantage::report::read_fleet_json(dir_ + "/tour/fleet.json");
+  EXPECT_EQ(f.uavs, fleet["uavs"].get<std::size_t>());
+  EXPECT_EQ(f.mode, fleet["mode"].get<std::string>());
+  ASSERT_EQ(f.aircraft.size(), fleet["aircraft"].size());
+  EXPECT_EQ(f.aircraft[0].waypoints, fleet["aircraft"][0]["waypoints"].get<std::vector<std::size_t>>());
+  EXPECT_EQ(f.aircraft[0].period_s, fleet["aircraft"][0]["period_s"].get<double>());
+  EXPECT_EQ(f.revisit.p95_s, fleet["revisit_s"]["p95"].get<double>());
+  EXPECT_EQ(f.revisit.seen_share, fleet["seen_share"].get<double>());
+  EXPECT_EQ(f.min_separation_m.has_value(), !fleet["min_separation_m"].is_null());
 }

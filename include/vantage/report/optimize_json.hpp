@@ -46,6 +46,16 @@ struct PlanFigures {
 /// The figures optimize.json holds for an evaluated plan.
 PlanFigures plan_figures(const optimize::PlanEvaluation& e);
 
+/// One waypoint of optimize.json: where it is, its z and height above the surface before and
+/// after, and the baselines' z.
+struct OptimizeWaypointRow {
+  std::size_t index = 0;
+  double x = 0.0, y = 0.0, surface_z = 0.0;
+  double z_before = 0.0, z_after = 0.0, height_before_m = 0.0, height_after_m = 0.0;
+  double z_uniform = 0.0, z_paper_rule = 0.0;
+  std::size_t paper_rule_line = 0;  ///< the line of the paper's rule that decided (11, 13 or 15)
+};
+
 struct OptimizeSummary {
   std::string status;
   std::string objective;  ///< "gsd-mean", "gsd-p95", "height-mean" (empty in files before issue 10)
@@ -54,6 +64,7 @@ struct OptimizeSummary {
   std::uint64_t evaluations = 0;
   double seconds = 0.0;
   std::optional<double> target_coverage;  ///< parameters.target_coverage
+  std::vector<OptimizeWaypointRow> waypoints;
 };
 
 /// Reads the summary of an optimize.json; absent keys keep their defaults; a malformed file or
