@@ -40,6 +40,7 @@ set(VANTAGE_SOURCES
   src/io/flight_plan/litchi.cpp
   src/io/waypoints_csv.cpp
   src/io/plan_resolve.cpp
+  src/io/photo_plan.cpp
   src/io/camera_events.cpp
   src/io/staged_directory.cpp
   src/io/gdal_raster.cpp
@@ -105,6 +106,7 @@ set(VANTAGE_SOURCES
   src/plan/candidates.cpp
   src/plan/vantage_sets.cpp
   src/plan/fill_gaps.cpp
+  src/plan/refly.cpp
   src/plan/tour_order.cpp
   src/plan/waypoint_generator.cpp
   src/plan/waypoint_planning.cpp

@@ -2,10 +2,12 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/plan_cameras.hpp"
+#include "vantage/plan/waypoint_planning.hpp"
 #include "vantage/report/text.hpp"
 
 namespace vantage::cli {
@@ -26,12 +28,13 @@ void add_photo_options(CLI::App* sub, site::PhotoInputs& photos, double& match_d
                               coverage::kDefaultMatchDistance_m));
 }
 
-void check_photo_options(CameraChoice& camera, bool camera_given, bool tiled, bool cameras_given, const std::string& out_plan,
+void check_photo_options(CameraChoice& camera, bool camera_given, bool tiled, bool cameras_given, bool out_plan_without_plan,
                          double match_distance_m) {
   if (!(match_distance_m > 0.0 && std::isfinite(match_distance_m))) throw_usage_error("--match-distance must be a positive number of metres");
   if (tiled) throw_usage_error("--photos is not traced in tiles (--tiled, --tile-rows)");
   if (cameras_given) throw_usage_error("--cameras places the plan's cameras; with --photos the photos are the cameras");
-  if (!out_plan.empty()) throw_usage_error("--out-plan with --photos (a re-fly plan) is not written yet; run plan fill-gaps on the result");
+  if (out_plan_without_plan)
+    throw_usage_error("--out-plan with --photos writes the re-fly plan of a plan: give the plan too (--plan or --waypoints)");
   if (!camera_given && camera.preset.empty()) camera.model = "frustum";
 }
 
@@ -49,7 +52,7 @@ void apply_photo_camera(const site::LoadedPhotos& photos, const CameraChoice& ca
   const bool states_any = in.focal_mm || in.sensor_mm || in.image_px;
   if (!quiet)
     fmt::print("camera: {}; traced as {:.2f} x {:.2f} mm, {:g} mm, {} x {} px {}\n",
-               states_any ? fmt::format("{} ({} photos)", in.description, in.photos) : std::string("the photos state none"),
+               states_any ? fmt::format("{} ({} photos)", in.description, in.photos) : (photos.kind == "photos" ? std::string("the photos state none") : "the " + photos.kind + " states none"),
                f.sensor_width_mm, f.sensor_height_mm, f.focal_mm, f.image_width_px, f.image_height_px,
                f.portrait ? "portrait" : "landscape");
   if (in.other_camera_photos > 0)
@@ -86,6 +89,55 @@ void print_flown(const coverage::FlownComparison& c) {
   fmt::print("photos: {} of {} planned cameras matched within {:g} m (largest offset {:.2f} m), {} missing, {} extra\n",
              c.matches.size(), c.planned_cameras.size(), c.match_distance_m, worst, c.missing_photos.size(), c.extra_photos.size());
   if (!c.missing_photos.empty()) warn(fmt::format("{} planned photo(s) missing; see \"flown\" in coverage.json", c.missing_photos.size()));
+}
+
+namespace {
+
+// The planned cameras with the attitudes the plan's audit gave them: the waypoints' own for
+// photos at the waypoints, the posed triggers' otherwise.
+std::vector<Waypoint> planned_poses(const site::LoadedPlan& plan, const coverage::PlanCameras& planned) {
+  return planned.model == "waypoints" ? plan.waypoints : planned.posed_cameras();
+}
+
+// Re-fly candidates fly where the plan flew: at its cameras' median height above the surface.
+plan::VantageSetParams refly_params(const site::Site& site, const std::vector<Waypoint>& cameras, double fov_deg) {
+  plan::CandidateOptions c;
+  const io::SurfaceQuery surface = site.surface_query();
+  std::vector<double> heights;
+  for (const auto& w : cameras)
+    if (const auto z = surface ? surface(w.position.x(), w.position.y()) : std::nullopt) heights.push_back(w.position.z() - *z);
+  if (!heights.empty()) {
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
+    const double h = std::clamp(heights[heights.size() / 2], c.zmin_m, c.zmax_m);
+    c.heights_m = {h};
+  }
+  return c.vantage_set_params(fov_deg);
+}
+
+}  // namespace
+
+plan::ReflyResult stage_refly(io::StagedDirectory& out, const std::string& out_plan, io::PlanFormat format, const site::Site& site,
+                              const site::LoadedPlan& plan, const coverage::PlanCameras& planned, const coverage::Target& target,
+                              const coverage::AuditSettings& settings, const coverage::FlownComparison& flown) {
+  const std::vector<Waypoint> cameras = planned_poses(plan, planned);
+  const plan::ReflyResult r = plan::plan_refly(site.scene, target, site.area, settings, cameras, flown,
+                                               refly_params(site, cameras, settings.visibility.cone.fov_deg));
+  if (!r.waypoints.empty()) site::write_refly_plan_staged(out, out_plan, format, r.waypoints, plan, site);
+  return r;
+}
+
+void print_refly(const plan::ReflyResult& r, const std::string& out_plan, std::optional<double> speed_mps) {
+  if (r.waypoints.empty()) {
+    fmt::print("re-fly: nothing to fly again (the photos see all the plan sees); {} not written\n", out_plan);
+    return;
+  }
+  const std::string time = speed_mps && *speed_mps > 0
+                               ? fmt::format(", about {:.1f} min at {:g} m/s plus the photos' stops", r.length_m / *speed_mps / 60.0, *speed_mps)
+                               : std::string(" (the plan states no speed: --speed for the time)");
+  fmt::print("re-fly: {} waypoints ({} planned photos missing, {} added for what the photos taken off their pose miss), {:.0f} m{}; "
+             "with the photos they see {:.2f} % of what the plan sees ({} of {} lost brought back); wrote {}\n",
+             r.waypoints.size(), r.from_missing, r.added, r.length_m, time, 100.0 * r.share_of_planned(),
+             report::area_text(r.recovered_area_m2), report::area_text(r.lost_area_m2), out_plan);
 }
 
 }  // namespace vantage::cli

@@ -243,7 +243,7 @@ site::LoadedPlan photos_only_plan(const AuditOptions& o) {
 void validate_options(AuditOptions& o, bool photos_given) {
   if (photos_given) {
     check_photo_options(o.camera, o.camera_option && o.camera_option->count() > 0, o.tiled || o.tile_rows > 0 || mpi_world(),
-                        !o.cameras.empty(), o.out_plan, o.match_distance_m);
+                        !o.cameras.empty(), !o.out_plan.empty() && o.plan.waypoints.empty() && o.plan.plan.empty(), o.match_distance_m);
     o.photos.home = o.plan.home;
     o.photos.validate();
   }
@@ -282,12 +282,13 @@ coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, con
 }
 
 // The files an audit wrote, for the last line.
-std::string written_files(const AuditOptions& o, const coverage::Audit& audit) {
+std::string written_files(const AuditOptions& o, const coverage::Audit& audit, bool flown, bool out_plan_written) {
   return fmt::format("{}/coverage.json, {}{}{}{}", o.run.out,
                      o.camera.target == "surface" ? "coverage.ply, facades.png"
                      : audit.tiling               ? "coverage.png, coverage.tif"
+                     : flown                      ? "coverage.png, coverage_planned.png, coverage.tif, holes.geojson"
                                                   : "coverage.png, coverage.tif, holes.geojson",
-                     o.samples_csv ? ", samples.csv" : "", o.out_plan.empty() ? "" : ", ", o.out_plan);
+                     o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "", out_plan_written ? o.out_plan : "");
 }
 
 void run_audit(const AuditOptions& in) {
@@ -313,7 +314,9 @@ void run_audit(const AuditOptions& in) {
   const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
   std::atomic<int> shown{-1};
   const auto progress = progress_printer(o.run.quiet, shown);
-  const std::vector<std::string> plan_losses = stage_out_plan(o, run, format, plan, site);
+  // With --photos, --out-plan is the re-fly plan, written after the trace.
+  const bool refly = photos_given && format;
+  const std::vector<std::string> plan_losses = refly ? std::vector<std::string>{} : stage_out_plan(o, run, format, plan, site);
   const auto planned = plan_given ? std::optional(coverage::plan_cameras(plan, choice)) : std::nullopt;
   const auto photo_cams = photos ? std::optional(coverage::photo_cameras(*photos)) : std::nullopt;
   const coverage::PlanCameras& cams = photo_cams ? *photo_cams : *planned;  // not a copy: a long plan's labels are most of its memory
@@ -326,12 +329,14 @@ void run_audit(const AuditOptions& in) {
   files.rth = sight.rth ? &*sight.rth : nullptr;
   // Cameras placed, output plan staged, home taken: the trace and the files need only the
   // waypoints now, and a long plan's items would double what the audit holds per waypoint.
-  plan.release_plan_items();
+  if (!refly) plan.release_plan_items();  // (the re-fly plan keeps the plan's home, speed and frame)
   std::optional<coverage::FlownComparison> flown;
   const coverage::Audit audit = target ? trace_untiled(o, site, *target, plan, cams, planned, flown, progress)
                                        : tiled_audit(o, run, site, plan, cams, files, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
+  const auto refly_plan = refly && flown ? std::optional(stage_refly(run.out, o.out_plan, *format, site, plan, *planned, *target, o.audit, *flown))
+                                         : std::nullopt;
   if (target) {
     files.target = &*target, files.audit = &audit;
     files.photos = photos ? &*photos : nullptr;
@@ -340,7 +345,9 @@ void run_audit(const AuditOptions& in) {
   }
   run.commit();
   if (flown) print_flown(*flown);
-  print_audit(audit, o.audit.clearance_m, written_files(o, audit));
+  if (refly_plan) print_refly(*refly_plan, o.out_plan, plan.plan && plan.plan->speed_mps ? plan.plan->speed_mps : o.speed_mps);
+  const bool plan_written = !o.out_plan.empty() && !(refly_plan && refly_plan->waypoints.empty());
+  print_audit(audit, o.audit.clearance_m, written_files(o, audit, flown && o.camera.target != "surface", plan_written));
 }
 
 }  // namespace
@@ -351,7 +358,7 @@ void setup_audit(CLI::App& app) {
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
   add_run_options(sub, o->run, "Output directory (coverage.json, coverage.png, coverage.tif, holes.geojson)");
-  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the plan's waypoints as this plan file (format from the extension)");
+  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the plan's waypoints as this plan file (format from the extension); with --photos, the re-fly plan of what the flight lost");
   add_camera_options(sub, o->audit.visibility);
   add_frustum_options(sub, o->camera);
   sub->add_option("--along-track", o->audit.along_track_m,

@@ -148,8 +148,10 @@ Audit audit_plan_cameras(const scene::Scene& scene, const Target& target, const 
   // Cameras at the waypoints take the plan's own yaw, pitch and roll (frustum cameras); trigger
   // positions and photos take the attitude stated where they fire, looking along the leg when
   // none is; along-track frames look along the track.
+  // The posed cameras by reference (not posed_cameras()' copy: a long plan's events are most of its memory).
   Audit a = cameras.model == "waypoints" ? audit_plan(scene, target, plan.waypoints, settings, progress)
-                                         : audit_cameras(scene, target, plan.positions(), cameras.posed_cameras(), settings, progress);
+            : cameras.posed.empty()      ? audit_cameras(scene, target, plan.positions(), cameras.positions, settings, progress)
+                                         : audit_cameras(scene, target, plan.positions(), cameras.posed, settings, progress);
   a.video = cameras.video();
   return a;
 }

@@ -128,16 +128,52 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
   hm.waypoints = a.waypoints;
   // An events audit traces the trigger positions, not the waypoints: the map shows both.
   if (f.camera_model == "events") hm.cameras = a.cameras;
+  // What was flown: where the photos were taken, beside the plan's waypoints.
+  if (f.camera_model == "photos") hm.cameras = a.cameras, hm.cameras_label = "photo position";
   hm.draw_path = a.video || !a.legs.empty();
   if (f.hillshade) hm.hillshade = hillshade(target);
   hm.warnings = unsafe_leg_markers(a, f.settings.clearance_m);
   if (f.line_of_sight) add_sight(hm, *f.line_of_sight, a.waypoints);
   if (f.rth && f.rth->unsafe_samples > 0)
     hm.warnings.push_back({f.rth->worst.at.head<2>(), fmt::format("RTH needs {:.0f} m", f.rth->worst.safe_rth_altitude_m)});
-  hm.title = fmt::format("{} - coverage {} of {}, {} waypoints{}", f.site->label, percent_text(a.metrics.coverage),
-                         area_text(a.metrics.target_area_m2), a.waypoints.size(),
-                         a.video ? " (video)" : f.camera_model == "events" ? fmt::format(", {} camera events", a.cameras.size()) : "");
+  // Photos (or a log's camera events) are the cameras of a flown audit; the plan, when given, only its waypoints.
+  const std::string cameras = f.camera_model == "photos" ? fmt::format("{} photos", a.cameras.size())
+                              : a.video                  ? fmt::format("{} waypoints (video)", a.waypoints.size())
+                              : f.camera_model == "events"
+                                  ? fmt::format("{} waypoints, {} camera events", a.waypoints.size(), a.cameras.size())
+                                  : fmt::format("{} waypoints", a.waypoints.size());
+  const std::string planned = f.camera_model == "photos" && !a.waypoints.empty() ? fmt::format(", {} planned waypoints", a.waypoints.size()) : "";
+  hm.title = fmt::format("{} - coverage {} of {}, {}{}", f.site->label, percent_text(a.metrics.coverage),
+                         area_text(a.metrics.target_area_m2), cameras, planned);
   return hm;
+}
+
+// Planned vs flown: the planned cameras that got no photo, crossed on the map (the first few labelled).
+void add_missing_photos(HeatmapInput& hm, const coverage::FlownComparison& flown) {
+  constexpr std::size_t kLabelled = 12;
+  for (std::size_t n = 0; n < flown.missing_photos.size(); ++n) {
+    const std::size_t k = flown.missing_photos[n];
+    if (k >= flown.planned_cameras.size()) continue;
+    hm.warnings.push_back({flown.planned_cameras[k].head<2>(), n < kLabelled ? fmt::format("no photo at planned {}", k + 1) : ""});
+  }
+}
+
+// coverage_planned.png: what the plan's cameras would have seen, on the flown map's frame and
+// colours, the planned cameras drawn and the missing photos crossed (report.html shows the two side by side).
+void write_planned_heatmap(io::StagedDirectory& out, const AuditFiles& f, const HeatmapInput& flown_map) {
+  const auto& c = *f.flown;
+  HeatmapInput hm;
+  hm.target = flown_map.target;
+  hm.count = c.planned_count;
+  hm.waypoints = f.audit->waypoints;
+  // The plan's trigger positions when they are not its waypoints.
+  if (f.audit->waypoints != c.planned_cameras) hm.cameras = c.planned_cameras;
+  hm.draw_path = flown_map.draw_path;
+  hm.hillshade = flown_map.hillshade;
+  add_missing_photos(hm, c);
+  hm.title = fmt::format("{} - planned: coverage {}, {} planned cameras, {} without a photo", f.site->label,
+                         percent_text(c.coverage_planned), c.planned_cameras.size(), c.missing_photos.size());
+  write_coverage_heatmap(out.path("coverage_planned.png"), std::move(hm), out.path("coverage_planned.map.json"));
 }
 
 }  // namespace
@@ -173,7 +209,12 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
                            percent_text(rc.coverage), a.cameras.size());
     write_facades_png(out.path("facades.png"), fr);
   } else {
-    write_coverage_heatmap(out.path("coverage.png"), audit_heatmap(f, *f.target, a.result.count), out.path("coverage.map.json"));
+    HeatmapInput flown = audit_heatmap(f, *f.target, a.result.count);
+    if (f.flown) {
+      add_missing_photos(flown, *f.flown);
+      write_planned_heatmap(out, f, flown);
+    }
+    write_coverage_heatmap(out.path("coverage.png"), std::move(flown), out.path("coverage.map.json"));
     write_coverage_geotiff(out.path("coverage.tif"), *f.target, a.result, geo);
     write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
   }

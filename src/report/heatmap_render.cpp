@@ -624,7 +624,7 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
     if (in.draw_path && n >= 2 && in.track.empty()) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
   }
   if (ov.cameras > 0)
-    add(LegendSymbol::kCamera, 0, "camera position (plan trigger)", std::to_string(ov.cameras), kLegendStyle, kRowPx, ov.waypoints > 0 ? 0 : 4);
+    add(LegendSymbol::kCamera, 0, hershey_text(in.cameras_label), std::to_string(ov.cameras), kLegendStyle, kRowPx, ov.waypoints > 0 ? 0 : 4);
   if (!in.track.empty()) {
     if (ov.waypoints == 0) add(LegendSymbol::kNone, 0, "Flight path", "", kHeadingStyle, kRowPx + 4, 22);
     const bool valued = std::any_of(in.track.begin(), in.track.end(), [](const MapTrackPiece& p) {

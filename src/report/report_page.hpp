@@ -51,7 +51,7 @@ struct Result {
   std::string rel;   // folder relative to the report root ("." for the root)
   json j;          // as parsed (its generic parts: parameters, inputs, warnings, the keys of later versions)
   Record record;   // its figures, through the file's reader
-  std::map<std::string, std::size_t> listed_of;  // coverage.json: per-waypoint arrays cut to kMaxListedWaypoints, their full sizes
+  std::map<std::string, std::size_t> listed_of;  // coverage.json: arrays cut while parsing (per waypoint, legs), their full sizes
   std::string anchor;
   Verdict verdict;
   const char* label() const { return result_file(kind).label; }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "report_page.hpp"
@@ -122,7 +123,11 @@ class AuditSection final : public Section {
                           Cell::text(l.intersects ? "yes" : "no")});
     }
     o << "<div class=\"two-col\"><div>";
-    o << page.map(r, "coverage.png", marks, "coverage: how many cameras see each cell");
+    const bool flown = std::filesystem::is_regular_file(r.dir / "coverage_planned.png");
+    o << page.map(r, "coverage.png", marks,
+                  flown ? "flown: how many photos see each cell (✗ planned photos not taken)" : "coverage: how many cameras see each cell");
+    // Planned vs flown: the plan's own map beside the photos', the missing photos crossed on both.
+    if (flown) o << "</div><div>" << page.map(r, "coverage_planned.png", {}, "planned: how many of the plan's cameras would see each cell");
     o << "</div></div>";
     // Plots: multiplicity, best GSD, per waypoint.
     o << "<div class=\"plots\">";

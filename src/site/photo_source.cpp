@@ -161,6 +161,7 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
   if (!fs::exists(in.path, ec)) throw_io_error(in.path, "--photos: no such file or folder");
   const bool list = is_list(in.path);
   const Source src = !list ? Source::kPhotos : io::is_camera_log(in.path) ? Source::kLog : Source::kList;
+  out.kind = src == Source::kLog ? "flight log" : src == Source::kList ? "camera list" : "photos";
   std::vector<io::PhotoMetadata> meta;
   if (src == Source::kLog) {
     io::CameraLog log = io::read_camera_log(in.path);

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/io/photo_plan.hpp"
+#include "vantage/io/plan_resolve.hpp"
 #include "vantage/io/waypoints_csv.hpp"
 
 namespace vantage::site {
@@ -155,17 +159,52 @@ void write_plan(const std::string& path, io::PlanFormat format, const std::vecto
   io::write_flight_plan(path, plan, format);
 }
 
-void write_plan_staged(io::StagedDirectory& out, const std::string& final_path, io::PlanFormat format,
-                       const std::vector<Waypoint>& waypoints, const LoadedPlan* source, const Site& site) {
+namespace {
+
+// `write` into `out`'s staging file for `final_path`; its errors name `final_path`, never the staging file.
+void write_staged(io::StagedDirectory& out, const std::string& final_path, const std::function<void(const std::string&)>& write) {
   const std::string staged = out.path_for(final_path);
   try {
-    write_plan(staged, format, waypoints, source, site);
+    write(staged);
   } catch (const Error& e) {
     std::string message = e.what();
     for (std::size_t at = message.find(staged); at != std::string::npos; at = message.find(staged, at + final_path.size()))
       message.replace(at, staged.size(), final_path);
     throw Error(e.category(), message, e.file() == staged ? final_path : e.file(), e.line());
   }
+}
+
+}  // namespace
+
+void write_plan_staged(io::StagedDirectory& out, const std::string& final_path, io::PlanFormat format,
+                       const std::vector<Waypoint>& waypoints, const LoadedPlan* source, const Site& site) {
+  write_staged(out, final_path, [&](const std::string& path) { write_plan(path, format, waypoints, source, site); });
+}
+
+void write_refly_plan_staged(io::StagedDirectory& out, const std::string& final_path, io::PlanFormat format,
+                             const std::vector<Waypoint>& waypoints, const LoadedPlan& source, const Site& site) {
+  write_staged(out, final_path, [&](const std::string& path) {
+    if (format == io::PlanFormat::kLocalCsv) return io::write_waypoints_csv(path, waypoints);
+    // The source's home, speed and altitude frame, none of its items: its surveys and
+    // triggers would fire again over what the flight did photograph.
+    io::FlightPlan tmpl;
+    std::optional<io::AltitudeFrame> frame;
+    if (source.plan) {
+      tmpl.home = source.plan->home;
+      tmpl.speed_mps = source.plan->speed_mps;
+      tmpl.home_current = source.plan->home_current;
+      tmpl.source_format = source.plan->source_format;
+      tmpl.source_path = source.plan->source_path;
+      for (const io::PlanItem& item : source.plan->items)
+        if (item.has_position()) {
+          if (item.frame != io::AltitudeFrame::kClampToGround) frame = item.frame;
+          break;
+        }
+    }
+    io::FlightPlan plan = io::plan_from_waypoints(waypoints, &tmpl, site.georeference(), site.surface_query(), frame);
+    io::add_photo_at_each_waypoint(plan, format, true);
+    io::write_flight_plan(path, plan, format);
+  });
 }
 
 std::vector<Waypoint> waypoints_at(const std::vector<Vec3>& positions) {

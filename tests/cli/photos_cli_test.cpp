@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <sstream>
 
 #include "support/cli.hpp"
 #include "support/flight_log_writer.hpp"
@@ -336,6 +338,123 @@ TEST(PhotosCli, PlannedVsFlownFindsTheMissingPhotosAndTheLostArea) {
   const json t = audit_json(s, "--waypoints " + s.dir + "/plan.csv --photos " + s.dir + "/photos --match-distance 0.1", s.dir + "/tight");
   EXPECT_EQ(t["flown"]["missing_photos"].size(), 16u);  // every photo sits at least 0.5 m off
   EXPECT_EQ(t["flown"]["extra_photos"].size(), 12u);
+}
+
+// samples.csv's counts (i,j,x,y,z,count), in file order.
+std::vector<int> sample_counts(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<int> counts;
+  while (std::getline(in, line)) counts.push_back(std::stoi(line.substr(line.rfind(',') + 1)));
+  return counts;
+}
+
+// The plan's 4 x 4 cameras at 25 m, 20 m apart, written to plan.csv; the flight's photos of
+// them (the first `taken`, each a little off; `pitch(k)` the gimbal pitch of photo k).
+std::vector<Shot> refly_flight(const Site& s, int taken, const std::function<double(int)>& pitch) {
+  std::ofstream plan(s.dir + "/plan.csv");
+  plan << "x,y,z,yaw\n";
+  std::vector<Shot> shots;
+  for (int k = 0; k < 16; ++k) {
+    const int i = k % 4, j = k / 4;
+    const Vec3 p(-30 + 20 * i, -30 + 20 * j, 25);
+    plan << p.x() << "," << p.y() << "," << p.z() << ",0\n";
+    char name[16];
+    std::snprintf(name, sizeof name, "P%d.jpg", k);
+    if (k < taken) shots.push_back({name, p + Vec3(0.3 * i, -0.2 * j, 0.5), 0, pitch(k)});
+  }
+  write_photos(s, s.dir + "/photos", shots);
+  return shots;
+}
+
+// Three separate audits — the plan's, the photos' (flown/, with the re-fly written) and the
+// re-fly plan's — and the samples the plan sees: {by the plan, lost by the flight, seen again
+// by the photos or the re-fly}.
+struct ReflyCheck {
+  std::size_t seen_by_plan = 0, lost_by_flight = 0, seen_again = 0;
+  json refly;  // the re-fly plan's coverage.json
+  std::string out;
+};
+ReflyCheck check_refly(const Site& s) {
+  ReflyCheck c;
+  const std::string cam = " --camera frustum" + kCamera + " --samples-csv";
+  const auto r = run_cli("audit " + s.site_args + " --waypoints " + s.dir + "/plan.csv --photos " + s.dir + "/photos" + cam +
+                             " --out-plan " + s.dir + "/refly.plan --out " + s.dir + "/flown",
+                         s.dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  c.out = r.out;
+  EXPECT_TRUE(fs::exists(s.dir + "/refly.plan")) << r.out;
+  c.refly = audit_json(s, "--plan " + s.dir + "/refly.plan" + cam, s.dir + "/refly");
+  audit_json(s, "--waypoints " + s.dir + "/plan.csv" + cam, s.dir + "/planned");
+  const auto p = sample_counts(s.dir + "/planned/samples.csv"), f = sample_counts(s.dir + "/flown/samples.csv"),
+             g = sample_counts(s.dir + "/refly/samples.csv");
+  EXPECT_EQ(p.size(), f.size());
+  EXPECT_EQ(p.size(), g.size());
+  for (std::size_t k = 0; k < std::min({p.size(), f.size(), g.size()}); ++k) {
+    if (p[k] == 0) continue;
+    ++c.seen_by_plan;
+    c.lost_by_flight += f[k] == 0 ? 1 : 0;
+    c.seen_again += f[k] > 0 || g[k] > 0 ? 1 : 0;
+  }
+  return c;
+}
+
+// A flight that missed its last row: the re-fly flies those 4 cameras again.
+TEST(PhotosCli, TheReflyPlanWithThePhotosSeesWhatThePlanSees) {
+  const Site s = make_site("photos_cli_refly");
+  refly_flight(s, 12, [](int) { return -90.0; });
+  const ReflyCheck c = check_refly(s);
+  EXPECT_NE(c.out.find("re-fly: "), std::string::npos) << c.out;
+  const json& refly = c.refly;
+  // The re-fly fires a photo at each of its waypoints (IMAGE_START_CAPTURE), the 4 missing among them.
+  ASSERT_GE(refly["waypoints"].size(), 4u);
+  EXPECT_EQ(refly["cameras"], refly["waypoints"].size());
+  EXPECT_EQ(refly["mode"], "events");
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 missing(-30 + 20 * i, 30, 25);
+    double nearest = 1e9;
+    for (const auto& w : refly["waypoints"])
+      nearest = std::min(nearest, (Vec3(w["x"].get<double>(), w["y"].get<double>(), w["z"].get<double>()) - missing).norm());
+    EXPECT_LT(nearest, 0.05) << "missing camera " << i;
+  }
+  const std::size_t seen_by_plan = c.seen_by_plan, seen_again = c.seen_again, lost_by_flight = c.lost_by_flight;
+  ASSERT_GT(lost_by_flight, 100u);  // the missing row lost real ground
+  EXPECT_GE(double(seen_again), 0.99 * double(seen_by_plan)) << seen_again << " of " << seen_by_plan;
+  // Planned beside flown: both maps cross the 4 planned cameras that got no photo; the report shows both.
+  for (const char* map : {"coverage.map.json", "coverage_planned.map.json"}) {
+    const json m = json::parse(slurp(s.dir + "/flown/" + map));
+    std::size_t crossed = 0;
+    for (const auto& mk : m["markers"])
+      if (mk["label"].get<std::string>().rfind("no photo at planned ", 0) == 0) {
+        const int k = std::stoi(mk["label"].get<std::string>().substr(20)) - 1;
+        EXPECT_GE(k, 12) << map;
+        EXPECT_NEAR(mk["x"].get<double>(), -30 + 20 * (k % 4), 1e-6) << map;
+        ++crossed;
+      }
+    EXPECT_EQ(crossed, 4u) << map;
+  }
+  ASSERT_EQ(run_cli("report " + s.dir + "/flown", s.dir).exit_code, 0);
+  const std::string page = slurp(s.dir + "/flown/index.html");
+  EXPECT_NE(page.find("coverage_planned.png"), std::string::npos);
+  EXPECT_NE(page.find("planned: how many of the plan"), std::string::npos);
+  // --out-plan with --photos needs the plan it re-flies.
+  const auto u = run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --out-plan x.plan --out " + s.dir + "/u", s.dir);
+  EXPECT_EQ(u.exit_code, 1) << u.err;
+  EXPECT_NE(u.err.find("re-fly"), std::string::npos) << u.err;
+  EXPECT_FALSE(fs::exists(s.dir + "/u"));
+}
+
+// Every photo taken, but three of the last row's gimbals looked up to the horizon's side: no
+// planned camera is missing, so what they lost comes back by fill-gaps' viewpoints alone.
+TEST(PhotosCli, TheReflyPlanCoversWhatPhotosOffTheirPoseMissed) {
+  const Site s = make_site("photos_cli_refly_pose");
+  refly_flight(s, 16, [](int k) { return k >= 13 ? -20.0 : -90.0; });
+  const ReflyCheck c = check_refly(s);
+  EXPECT_NE(c.out.find("(0 planned photos missing, "), std::string::npos) << c.out;
+  ASSERT_GT(c.lost_by_flight, 50u) << c.out;
+  EXPECT_GE(c.refly["waypoints"].size(), 1u);
+  EXPECT_GE(double(c.seen_again), 0.99 * double(c.seen_by_plan)) << c.seen_again << " of " << c.seen_by_plan << "\n" << c.out;
 }
 
 // The manual's audit page (docs/audit.md; docs_cli_test checks every option of every --help).

@@ -43,6 +43,8 @@ struct FlownComparison {
   std::vector<Vec3> planned_cameras;        ///< the plan's camera positions, local frame
   /// Per sample: seen by the plan and not by the photos (the holes the flight opened).
   std::vector<std::uint8_t> lost;
+  /// Per sample: how many of the plan's cameras see it (the planned heatmap beside the flown one).
+  std::vector<std::uint32_t> planned_count;
 };
 
 /// Compares two kernel results over one target: `planned` (of cameras `planned_poses`) and

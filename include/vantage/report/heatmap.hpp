@@ -42,6 +42,7 @@ struct HeatmapInput {
   /// Camera positions between the waypoints (where a plan's triggers fire), drawn as small dark
   /// dots under the numbered waypoints; empty: none drawn.
   std::vector<Vec3> cameras;
+  std::string cameras_label = "camera position (plan trigger)";  ///< their legend row
   /// The flown path (a tour), drawn instead of the straight waypoint path when not empty:
   /// straight pieces and arcs in two colours, the start marked, arrows in the flight direction.
   std::vector<MapTrackPiece> track;

@@ -49,6 +49,7 @@ struct PhotoIntrinsics {
 
 struct LoadedPhotos {
   std::string source;                    ///< the --photos path
+  std::string kind = "photos";           ///< what the path is: "photos", "camera list" or "flight log"
   std::vector<PhotoCamera> used;         ///< by time, then file
   std::vector<io::PhotoSkip> skipped;    ///< in reading order
   std::map<std::string, std::size_t> skip_counts;  ///< per PhotoSkip::kind

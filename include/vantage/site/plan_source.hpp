@@ -72,6 +72,12 @@ void write_plan(const std::string& path, io::PlanFormat format, const std::vecto
 /// lands there on commit). Errors name `final_path`, the user's path, never the staging file.
 void write_plan_staged(io::StagedDirectory& out, const std::string& final_path, io::PlanFormat format,
                        const std::vector<Waypoint>& waypoints, const LoadedPlan* source, const Site& site);
+/// The re-fly waypoints of `audit --photos --out-plan` as a plan in `format`, staged as
+/// write_plan_staged: the source plan's home, speed and altitude frame (of its first position
+/// item), a photo at every waypoint and a return to launch (io::add_photo_at_each_waypoint), and
+/// none of the source's items (its surveys and triggers would fire again).
+void write_refly_plan_staged(io::StagedDirectory& out, const std::string& final_path, io::PlanFormat format,
+                             const std::vector<Waypoint>& waypoints, const LoadedPlan& source, const Site& site);
 
 /// Waypoints at `positions` with nothing else set.
 std::vector<Waypoint> waypoints_at(const std::vector<Vec3>& positions);
