@@ -42,6 +42,7 @@ set(VANTAGE_SOURCES
   src/io/plan_resolve.cpp
   src/io/photo_plan.cpp
   src/io/camera_events.cpp
+  src/io/control_points.cpp
   src/io/staged_directory.cpp
   src/io/gdal_raster.cpp
   src/io/obstacles.cpp
@@ -69,6 +70,7 @@ set(VANTAGE_SOURCES
   src/site/plan_source.cpp
   src/site/footprint_scene.cpp
   src/site/photo_source.cpp
+  src/site/control_points.cpp
   # coverage
   src/coverage/target.cpp
   src/coverage/sampling.cpp
@@ -81,6 +83,7 @@ set(VANTAGE_SOURCES
   src/coverage/mpi_world.cpp
   src/coverage/trajectory.cpp
   src/coverage/audit.cpp
+  src/coverage/control_points.cpp
   src/coverage/revisit.cpp
   src/coverage/flown.cpp
   src/coverage/hole_remedy.cpp
@@ -231,6 +234,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/tsplib_test.cpp
   tests/io/photos_test.cpp
   tests/io/flight_logs_test.cpp
+  tests/io/control_points_test.cpp
   tests/core/layering_test.cpp
   tests/core/budget_scan_test.cpp
   tests/core/rng_test.cpp
@@ -280,6 +284,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/frustum_cli_test.cpp
   tests/cli/plan_audit_cli_test.cpp
   tests/cli/photos_cli_test.cpp
+  tests/cli/gcps_cli_test.cpp
   tests/cli/plan_events_cli_test.cpp
   tests/cli/plan_write_cli_test.cpp
   tests/geometry/procedural_test.cpp

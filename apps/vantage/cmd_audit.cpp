@@ -17,6 +17,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/control_points.hpp"
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/mpi_world.hpp"
 #include "vantage/coverage/plan_cameras.hpp"
@@ -24,6 +25,7 @@
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/text.hpp"
+#include "vantage/site/control_points.hpp"
 #include "vantage/site/photo_source.hpp"
 
 namespace vantage::cli {
@@ -39,6 +41,7 @@ struct AuditOptions {
   std::string plan_format;
   std::string hillshade = "auto";
   bool samples_csv = false;
+  std::string gcps, gcps_crs;        ///< --gcps FILE, --gcps-crs CRS
   std::vector<std::string> cameras;  ///< --cameras waypoints|events|along-track STEP
   std::optional<double> speed_mps;   ///< --speed, for time-triggered cameras
   bool tiled = false;                ///< --tiled: trace the raster in tiles that fit --max-memory
@@ -186,10 +189,47 @@ coverage::Audit trace_tiled(const AuditOptions& o, const site::Site& site, const
                                             mpi_world());
 }
 
+// --gcps: placed before the trace (a bad file fails before any work), seen after it.
+class ControlPoints {
+ public:
+  ControlPoints(const std::string& path, const std::string& crs, const site::Site& site) {
+    if (!path.empty()) points_ = site::load_control_points(path, crs, site);
+    else if (!crs.empty()) throw_usage_error("--gcps-crs without --gcps");
+  }
+  // The views of the audit's cameras, nullptr without --gcps (the files' `gcps`).
+  const std::vector<coverage::ControlPointView>* trace(const site::Site& site, const coverage::Audit& audit,
+                                                        const coverage::VisibilityOptions& vis) {
+    if (points_.empty()) return nullptr;
+    views_ = coverage::control_point_views(site.scene, audit, points_, vis);
+    return &views_;
+  }
+  void print(bool quiet) const {
+    if (views_.empty()) return;
+    std::string weak;
+    std::size_t ok = 0;
+    for (const auto& g : views_) {
+      ok += g.ok() ? 1 : 0;
+      if (!g.ok()) weak += fmt::format("{}{} ({})", weak.empty() ? "" : ", ", g.id, g.photos());
+      if (std::abs(g.above_surface_m) > 0.5)
+        warn(fmt::format("control point {} is {:.2f} m {} the surface: is its z in the site's vertical datum?", g.id,
+                         std::abs(g.above_surface_m), g.above_surface_m > 0 ? "above" : "below"));
+    }
+    if (!quiet)
+      fmt::print("control points: {} of {} seen by at least {} photos\n", ok, views_.size(), coverage::kMinControlPointPhotos);
+    if (!weak.empty())
+      warn(fmt::format("control point(s) seen by fewer than {} photos, which cannot be measured: {}", coverage::kMinControlPointPhotos, weak));
+  }
+
+ private:
+  std::vector<site::PlacedControlPoint> points_;
+  std::vector<coverage::ControlPointView> views_;
+};
+
 // --tiled / --tile-rows (or MPI ranks): the raster traced in bands of rows, each band's cells
 // written to coverage.tif and reduced into the heatmap as soon as it is traced; coverage.json at the end.
 coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan,
-                            const coverage::PlanCameras& cams, report::AuditFiles& files, const std::function<void(double)>& progress) {
+                            const coverage::PlanCameras& cams, report::AuditFiles& files, ControlPoints& gcps,
+                            const std::function<void(double)>& progress) {
   check_tiled_options(o);
   const coverage::RasterPlan raster = coverage::plan_raster(site.scene, tiled_sampling(site));
   report::TiledAuditFiles out(run.out, site, raster.frame);
@@ -204,6 +244,7 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
                t.frame.ny, t.frame.resolution_m, audit.metrics.samples, t.tiles, t.rows_per_tile, t.largest_tile_samples,
                ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   files.audit = &audit;
+  files.gcps = gcps.trace(site, audit, o.audit.visibility);
   out.finish(files);
   warn("a tiled audit writes no holes.geojson: the largest holes are listed in coverage.json");
   return audit;
@@ -309,6 +350,7 @@ void run_audit(const AuditOptions& in) {
   site::LoadedPlan plan = plan_given || !photos_given ? site::load_plan(o.plan, site) : photos_only_plan(o);
   apply_plan_orientation(o, plan);
   const std::optional<site::LoadedPhotos> photos = load_photos(o, site);
+  ControlPoints gcps(o.gcps, o.gcps_crs, site);
   // A tiled audit builds its target tile by tile, during the trace; MPI ranks share the tiles.
   const bool tiled = o.tiled || o.tile_rows > 0 || mpi_world();
   const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
@@ -332,19 +374,21 @@ void run_audit(const AuditOptions& in) {
   if (!refly) plan.release_plan_items();  // (the re-fly plan keeps the plan's home, speed and frame)
   std::optional<coverage::FlownComparison> flown;
   const coverage::Audit audit = target ? trace_untiled(o, site, *target, plan, cams, planned, flown, progress)
-                                       : tiled_audit(o, run, site, plan, cams, files, progress);
+                                       : tiled_audit(o, run, site, plan, cams, files, gcps, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
   const auto refly_plan = refly && flown ? std::optional(stage_refly(run.out, o.out_plan, *format, site, plan, *planned, *target, o.audit, *flown))
                                          : std::nullopt;
   if (target) {
     files.target = &*target, files.audit = &audit;
+    files.gcps = gcps.trace(site, audit, o.audit.visibility);
     files.photos = photos ? &*photos : nullptr;
     files.flown = flown ? &*flown : nullptr;
     report::write_audit_files(run.out, files);
   }
   run.commit();
   if (flown) print_flown(*flown);
+  gcps.print(o.run.quiet);
   if (refly_plan) print_refly(*refly_plan, o.out_plan, plan.plan && plan.plan->speed_mps ? plan.plan->speed_mps : o.speed_mps);
   const bool plan_written = !o.out_plan.empty() && !(refly_plan && refly_plan->waypoints.empty());
   print_audit(audit, o.audit.clearance_m, written_files(o, audit, flown && o.camera.target != "surface", plan_written));
@@ -382,6 +426,10 @@ void setup_audit(CLI::App& app) {
   add_photo_options(sub, o->photos, o->match_distance_m);
   o->camera_option = sub->get_option("--camera");
   add_sight_options(sub, o->sight);
+  sub->add_option("--gcps", o->gcps,
+                  "Ground control points, a CSV id,x,y[,z] (header optional; site coordinates, or --gcps-crs): how many photos see "
+                  "each (at least 3 to be measured)");
+  sub->add_option("--gcps-crs", o->gcps_crs, "CRS of --gcps (EPSG code, WKT or PROJ string; EPSG:4326 in lon,lat order)");
   sub->callback([o]() { run_audit(*o); });
 }
 

@@ -71,6 +71,7 @@ AuditContext audit_context(const AuditFiles& f) {
   ctx.trace_seconds = a.trace_seconds;
   ctx.line_of_sight = f.line_of_sight;
   ctx.rth = f.rth;
+  ctx.gcps = f.gcps;
   if (f.site->georef) {
     ctx.crs = f.site->georef->crs_name();
     if (f.target->is_raster()) ctx.geographic_bounds = geographic_bounds(*f.site->georef, *f.target);
@@ -133,6 +134,9 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
   hm.draw_path = a.video || !a.legs.empty();
   if (f.hillshade) hm.hillshade = hillshade(target);
   hm.warnings = unsafe_leg_markers(a, f.settings.clearance_m);
+  if (f.gcps)
+    for (const auto& g : *f.gcps)
+      if (!g.ok()) hm.warnings.push_back({g.position.head<2>(), fmt::format("GCP {}: {} photo{}", g.id, g.photos(), g.photos() == 1 ? "" : "s")});
   if (f.line_of_sight) add_sight(hm, *f.line_of_sight, a.waypoints);
   if (f.rth && f.rth->unsafe_samples > 0)
     hm.warnings.push_back({f.rth->worst.at.head<2>(), fmt::format("RTH needs {:.0f} m", f.rth->worst.safe_rth_altitude_m)});

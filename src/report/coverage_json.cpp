@@ -150,6 +150,21 @@ void waypoints_json(JsonObjectStream& out, const coverage::CoverageResult& resul
   }
 }
 
+// Each control point, the cameras that see it (indices into camera_positions) and whether that is enough.
+ordered_json gcps_json(const std::vector<coverage::ControlPointView>& gcps) {
+  ordered_json out = ordered_json::array();
+  for (const auto& g : gcps)
+    out.push_back({{"id", g.id},
+                   {"x", g.position.x()},
+                   {"y", g.position.y()},
+                   {"z", g.position.z()},
+                   {"above_surface_m", g.above_surface_m},
+                   {"photos", g.photos()},
+                   {"ok", g.ok()},
+                   {"cameras", g.cameras}});
+  return out;
+}
+
 // Returns the number of unsafe legs.
 std::size_t legs_json(JsonObjectStream& out, const AuditContext& ctx) {
   out.begin_array("legs");
@@ -231,6 +246,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     put_keys(j, s, kLegKeys);
     if (ctx.line_of_sight) j.put("line_of_sight", detail::line_of_sight_json(*ctx.line_of_sight));
     if (ctx.rth) j.put("rth", detail::rth_json(*ctx.rth));
+    if (ctx.gcps) j.put("gcps", gcps_json(*ctx.gcps));
     j.put("crs", ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs));
     if (ctx.geographic_bounds) {
       const auto& g = *ctx.geographic_bounds;

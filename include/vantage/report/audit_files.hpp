@@ -11,6 +11,7 @@
 
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/flown.hpp"
+#include "vantage/coverage/control_points.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/io/staged_directory.hpp"
@@ -54,6 +55,8 @@ struct AuditFiles {
   /// colours and observers); nullptr = not asked for.
   const coverage::LineOfSight* line_of_sight = nullptr;
   const coverage::ReturnToHome* rth = nullptr;
+  /// --gcps: which cameras see each control point (coverage.json `gcps`, crosses on the heatmap for those under 3).
+  const std::vector<coverage::ControlPointView>* gcps = nullptr;
 };
 
 /// Writes the audit's files into `out` (staged: nothing appears until out.commit()).

@@ -11,6 +11,7 @@
 #include "vantage/camera/frustum.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/coverage/flown.hpp"
+#include "vantage/coverage/control_points.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/result.hpp"
@@ -70,6 +71,8 @@ struct AuditContext {
   /// --rth-altitude: the way home. nullptr = not asked for (no keys written).
   const coverage::LineOfSight* line_of_sight = nullptr;
   const coverage::ReturnToHome* rth = nullptr;
+  /// --gcps: the control points and the cameras that see each. nullptr = none given (no key written).
+  const std::vector<coverage::ControlPointView>* gcps = nullptr;
 };
 
 /// Writes coverage.json (keys documented in the README), atomically: record by record, as
