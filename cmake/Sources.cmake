@@ -106,6 +106,7 @@ set(VANTAGE_SOURCES
   src/plan/waypoint_planning.cpp
   src/plan/planner_status.cpp
   src/plan/planner.cpp
+  src/plan/compare.cpp
   # plan/tour: the fixed-wing tour (paper Sec. 2.2.2)
   src/plan/tour/dubins.cpp
   src/plan/tour/etsp.cpp
@@ -176,6 +177,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_audit.cpp
   apps/vantage/audit_photos.cpp
   apps/vantage/sight_options.cpp
+  apps/vantage/parameter_flags.cpp
   apps/vantage/cmd_optimize.cpp
   apps/vantage/cmd_report.cpp
   apps/vantage/cmd_paper.cpp
@@ -198,6 +200,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/optimize_bench.cpp
   apps/bench/setcover_bench.cpp
   apps/bench/tour_bench.cpp
+  apps/bench/planners_bench.cpp
   apps/bench/revisit_bench.cpp
   apps/bench/trajectory_bench.cpp
   apps/bench/photos_bench.cpp
@@ -219,6 +222,7 @@ set(VANTAGE_TEST_SOURCES
   tests/io/flight_logs_test.cpp
   tests/core/layering_test.cpp
   tests/core/budget_scan_test.cpp
+  tests/core/error_parameters_test.cpp
   tests/core/rng_test.cpp
   tests/core/process_memory_test.cpp
   tests/core/quantile_test.cpp
@@ -292,6 +296,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/gwo_test.cpp
   tests/plan/tour_methods_test.cpp
   tests/plan/planner_test.cpp
+  tests/plan/compare_test.cpp
   tests/plan/neighbourhoods_test.cpp
   tests/plan/bezier_test.cpp
   tests/plan/speed_profile_test.cpp

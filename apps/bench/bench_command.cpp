@@ -46,6 +46,13 @@ void setup_bench(CLI::App& app) {
                                   "random waypoints");
   sub->add_option("--tsplib", tour->tsplib_dir, "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
   sub->add_option("--tour-waypoints", tour->waypoints, "Tour benchmark: random waypoints (default 1000)");
+  // --planners: the library's two ETSP orders and two fleet partitioners (planners_bench.cpp).
+  auto pl = std::make_shared<PlannersBenchOptions>();
+  auto pl_on = std::make_shared<bool>(false);
+  auto* pl_flag = sub->add_flag("--planners", *pl_on,
+                                "Run the planner benchmark instead: the two open-ETSP orders on TSPLIB and random scenes, the "
+                                "two fleet partitioners by tour and trajectory makespan (ratios, medians)");
+  sub->add_option("--planners-seeds", pl->seeds, "Planner benchmark: random scenes per size (default 5)");
   // --trajectory [MESH]: Algorithm 2 on random waypoints over a mesh (trajectory_bench.cpp).
   auto traj = std::make_shared<TrajectoryBenchOptions>();
   auto* traj_flag = sub->add_option("--trajectory", traj->mesh,
@@ -109,15 +116,21 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--sight-step", si->step_m, "Line-of-sight benchmark: step along the legs, m (default 1)");
   sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag,
                  repeats_flag, rv, rv_on, rv_flag, fr, fr_flag, ti, ti_on, ti_flag, sl, sl_on, sl_flag, ph, ph_on, ph_flag, si,
-                 si_flag, pm, pm_flag]() {
+                 si_flag, pm, pm_flag, pl, pl_flag]() {
     const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0) +
                       (traj_flag->count() > 0) + (rv_flag->count() > 0) + (fr_flag->count() > 0) + (ti_flag->count() > 0) +
-                      (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0);
+                      (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0) + (pl_flag->count() > 0);
     if (modes > 1)
       throw_usage_error(
           "bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory, --revisit, --frustum, --tiles, --scale, "
-          "--photos, --sight, --plan-memory");
-    if (ph_flag->count() > 0) {
+          "--photos, --sight, --plan-memory, --planners");
+    if (pl_flag->count() > 0) {
+      if (repeats_flag->count() > 0) pl->repeats = opt->repeats;
+      if (pl->seeds < 1) throw_usage_error("--planners-seeds must be at least 1");
+      pl->tsplib_dir = tour->tsplib_dir;
+      pl->json = opt->json;
+      run_planners_bench(*pl);
+    } else if (ph_flag->count() > 0) {
       if (repeats_flag->count() > 0) ph->repeats = opt->repeats;
       if (ph->photos < 1) throw_usage_error("--photos-count must be at least 1");
       run_photos_bench(*ph);

@@ -11,6 +11,7 @@
 #include "vantage/io/georeference.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/compare.hpp"
 #include "vantage/plan/fleet/fleet_plans.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
 #include "vantage/report/fleet_files.hpp"
@@ -102,24 +103,40 @@ std::vector<int> polygon_clusters(const site::Site& site, const std::vector<Vec2
   return labels;
 }
 
+// The planning problem of every method: the waypoints and the tour options.
+plan::PlannerProblem tour_problem(const TourOptions& o, const std::vector<Vec3>& waypoints) {
+  plan::PlannerProblem problem;
+  problem.waypoints = waypoints;
+  problem.tour_options = o.params;
+  return problem;
+}
+
+// The aircraft's tours of a fleet result.
+std::vector<tour::PlannedTour> tours_of(const plan::FleetResult& f) {
+  std::vector<tour::PlannedTour> tours;
+  for (const auto& a : f.aircraft) tours.push_back(*a.tour);
+  return tours;
+}
+
 // The chosen method's aircraft and, with --compare, every method's row (each planned the same way).
 struct PlannedMethods {
   std::vector<tour::PlannedTour> aircraft;
   std::vector<report::TourComparisonRow> comparison;
 };
 
-PlannedMethods plan_methods(const TourOptions& o, const std::vector<Vec2>& xy) {
+PlannedMethods plan_methods(const TourOptions& o, const plan::PlannerProblem& problem) {
   PlannedMethods out;
-  for (const std::string& m : o.compare ? tour::tour_method_names() : std::vector<std::string>{o.params.method}) {
-    tour::TourParams p = o.params;
-    p.method = m;
-    std::vector<tour::PlannedTour> tours = fleet::plan_fleet_tours(xy, p, o.uavs, o.fleet.mode());
+  plan::CompareOptions c;
+  c.fleet = {o.uavs, o.fleet.mode()};
+  c.on_result = [&](const plan::FleetResult& f) {
+    std::vector<tour::PlannedTour> tours = tours_of(f);
     if (o.compare) {
       out.comparison.push_back(report::comparison_row(tours, o.speed_mps));
-      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", m, out.comparison.back().length_m, out.comparison.back().seconds);
+      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", f.method, out.comparison.back().length_m, out.comparison.back().seconds);
     }
-    if (m == o.params.method) out.aircraft = std::move(tours);
-  }
+    if (f.method == o.params.method) out.aircraft = std::move(tours);
+  };
+  plan::compare(problem, o.compare ? tour::tour_method_names() : std::vector<std::string>{o.params.method}, o.params.budget, c);
   return out;
 }
 
@@ -149,7 +166,7 @@ coverage::Audit audit_flown(const TourOptions& o, const site::Site& site, const 
 // Persistent surveillance: the loops flown again and again, cameras every --along-track metres;
 // fleet.json, revisit.png and revisit.tif.
 report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site& site, const coverage::Target& target,
-                               const std::vector<tour::PlannedTour>& aircraft, const std::vector<Vec2>& xy,
+                               const std::vector<tour::PlannedTour>& aircraft, const plan::PlannerProblem& problem,
                                const std::vector<double>& z) {
   std::vector<std::vector<std::size_t>> orders;
   std::vector<double> lengths;
@@ -159,9 +176,10 @@ report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site&
   const auto routes = fleet::tour_fleet_routes(aircraft, z, o.along_track_m, o.speed_mps, o.fleet.mode());
   return write_fleet_evaluation(run.out, site, target, o.visibility, o.fleet, routes, orders, lengths,
                                 [&](int k, fleet::FleetMode mode) -> std::optional<std::vector<coverage::TimedRoute>> {
-                                  if (mode == fleet::FleetMode::kPartition && std::size_t(k) > xy.size()) return std::nullopt;
-                                  return fleet::tour_fleet_routes(fleet::plan_fleet_tours(xy, o.params, k, mode), z,
-                                                                  o.along_track_m, o.speed_mps, mode);
+                                  if (mode == fleet::FleetMode::kPartition && std::size_t(k) > problem.waypoints.size())
+                                    return std::nullopt;
+                                  const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, mode}, o.params.budget);
+                                  return fleet::tour_fleet_routes(tours_of(f), z, o.along_track_m, o.speed_mps, mode);
                                 },
                                 status);
 }
@@ -208,7 +226,8 @@ void run_tour(const TourOptions& in) {
   std::vector<double> z;
   for (const Vec3& w : waypoints) xy.emplace_back(w.x(), w.y()), z.push_back(w.z());
   if (o.params.clusters == 0) o.params.cluster_of = polygon_clusters(site, xy);
-  const PlannedMethods planned = plan_methods(o, xy);
+  const plan::PlannerProblem problem = tour_problem(o, waypoints);
+  const PlannedMethods planned = plan_methods(o, problem);
   std::optional<coverage::Target> target;
   std::optional<coverage::Audit> audit;
   if (audited) {
@@ -225,7 +244,7 @@ void run_tour(const TourOptions& in) {
   std::vector<std::vector<tour::PathPoint>> paths;
   for (const auto& a : planned.aircraft) paths.push_back(tour::densify(a.tour, z, o.step_m));
   std::optional<report::FleetRecord> fleet_rec;
-  if (!o.open && audited) fleet_rec = tour_fleet(o, run, site, *target, planned.aircraft, xy, z);
+  if (!o.open && audited) fleet_rec = tour_fleet(o, run, site, *target, planned.aircraft, problem, z);
   const auto warnings = delta_warnings(o);
   const auto record = report::write_tour_files(
       run.out, {&site, target ? &*target : nullptr, &o.params, o.speed_mps, o.step_m, &waypoints, &planned.aircraft, &paths,

@@ -13,6 +13,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
+#include "vantage/plan/compare.hpp"
 #include "vantage/plan/fleet/fleet_plans.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
 #include "vantage/report/fleet_files.hpp"
@@ -122,6 +123,24 @@ std::string auto_summary(const std::vector<report::TrajectoryComparisonRow>& row
   return s;
 }
 
+// The planning problem of every method: the site, the waypoints and the trajectory options.
+plan::PlannerProblem trajectory_problem(const TrajectoryOptions& o, const site::Site& site, const std::vector<Vec3>& waypoints) {
+  plan::PlannerProblem problem;
+  problem.site = &site;
+  problem.waypoints = waypoints;
+  problem.trajectory_options = o.params;
+  problem.along_track_m = o.along_track_m;
+  return problem;
+}
+
+// The aircraft's trajectories and the waypoints each visits, of a fleet result.
+fleet::FleetTrajectories trajectories_of(const plan::FleetResult& f) {
+  fleet::FleetTrajectories out;
+  for (const auto& a : f.aircraft) out.aircraft.push_back(*a.trajectory);
+  out.orders = f.orders;
+  return out;
+}
+
 PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, const coverage::Target& target,
                             const std::vector<Vec3>& waypoints, const coverage::AuditSettings& settings) {
   PlannedMethods out;
@@ -134,21 +153,20 @@ PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, 
   if (o.compare) methods = tj::trajectory_method_names();
   std::vector<tj::Trajectory> planned;
   std::vector<coverage::Audit> audits;
-  std::vector<std::string> skipped;
-  for (const std::string& m : methods) {
-    // --max-seconds: auto keeps what it has planned (at least one method).
-    if (automatic && !planned.empty() && o.params.budget.spent()) {
-      skipped.push_back(m);
-      continue;
-    }
-    tj::TrajectoryParams p = o.params;
-    p.method = m;
-    planned.push_back(tj::plan_trajectory(site, waypoints, p));
+  plan::CompareOptions each;
+  each.stop_when_spent = automatic;  // --max-seconds: auto keeps what it has planned (at least one method)
+  each.on_result = [&](const plan::FleetResult& f) {
+    planned.push_back(*f.aircraft[0].trajectory);
     audits.push_back(
         coverage::audit_plan(site.scene, target, report::sampled_positions(planned.back().profile, o.along_track_m), settings));
     out.comparison.push_back(report::trajectory_comparison_row(planned.back(), &audits.back()));
-    if ((o.compare || automatic) && !o.run.quiet) fmt::print("{}: {:.1f} s in {:.2f} s\n", m, planned.back().profile.time_s, planned.back().seconds);
-  }
+    if ((o.compare || automatic) && !o.run.quiet)
+      fmt::print("{}: {:.1f} s in {:.2f} s\n", f.method, planned.back().profile.time_s, planned.back().seconds);
+  };
+  const std::vector<std::string> skipped = plan::compare(trajectory_problem(o, site, waypoints), methods, o.params.budget, each).skipped;
+  methods.erase(std::remove_if(methods.begin(), methods.end(),
+                               [&](const std::string& m) { return std::count(skipped.begin(), skipped.end(), m) > 0; }),
+                methods.end());
   std::size_t chosen = 0;
   if (automatic) {
     std::vector<tj::MethodOutcome> outcomes;
@@ -199,10 +217,10 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
       [&](int k, fleet::FleetMode m) -> std::optional<std::vector<coverage::TimedRoute>> {
         if (m == fleet::FleetMode::kPartition && (o.params.method == "tos" || std::size_t(2 * k) > waypoints.size()))
           return std::nullopt;
-        tj::TrajectoryParams p = o.params;
-        if (m == fleet::FleetMode::kSpaced && k > 1) p.periodic = true;
-        return fleet::trajectory_fleet_routes(fleet::plan_fleet_trajectories(site, waypoints, p, k, m).aircraft,
-                                              o.along_track_m, m);
+        plan::PlannerProblem problem = trajectory_problem(o, site, waypoints);
+        if (m == fleet::FleetMode::kSpaced && k > 1) problem.trajectory_options.periodic = true;
+        const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, m}, o.params.budget);
+        return fleet::trajectory_fleet_routes(trajectories_of(f).aircraft, o.along_track_m, m);
       },
       status);
 }
@@ -229,9 +247,10 @@ void run_trajectory(const TrajectoryOptions& in) {
   PlannedMethods chosen = plan_methods(o, site, target, waypoints, settings);
   const std::string requested = o.params.method;
   o.params.method = chosen.chosen.method;  // auto: the fleet flies the winner's method
-  std::vector<std::string> fleet_notes;
-  const fleet::FleetTrajectories planned =
-      fleet::plan_fleet_trajectories(site, waypoints, o.params, o.uavs, mode, &chosen.chosen, &fleet_notes);
+  const plan::FleetResult solved =
+      plan::solve_fleet(trajectory_problem(o, site, waypoints), o.params.method, {o.uavs, mode}, o.params.budget, &chosen.chosen);
+  const std::vector<std::string>& fleet_notes = solved.notes;
+  const fleet::FleetTrajectories planned = trajectories_of(solved);
   chosen.chosen = planned.aircraft[0];
   std::vector<std::optional<double>> own_coverage;
   // Several loops: the coverage of what the whole fleet flies (the union), and each one's own.

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "mission_file.hpp"
 #include "options.hpp"
+#include "parameter_flags.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/isolated.hpp"
@@ -25,9 +26,10 @@ namespace {
 // The last error line, for the MPI ranks' verdict.
 std::string last_error;
 
-// Every error is one line of printable text, whatever the input echoed into it.
+// Every error is one line of printable text, whatever the input echoed into it; the parameters
+// a library error names are shown as this CLI's flags.
 int fail(const std::string& message, int code) {
-  last_error = vantage::printable_excerpt(message, 400);
+  last_error = vantage::printable_excerpt(vantage::cli::with_cli_flags(message), 400);
   std::fprintf(stderr, "vantage: error: %s\n", last_error.c_str());
   return code;
 }

@@ -37,12 +37,12 @@ CameraAxes axes_of(const Pose& pose) {
 
 void FrustumCamera::validate() const {
   if (!positive(sensor_width_mm) || !positive(sensor_height_mm))
-    throw_usage_error("--sensor must be WxH in positive millimetres (e.g. 13.2x8.8)");
-  if (!positive(focal_mm)) throw_usage_error("--focal must be a positive number of millimetres");
-  if (image_width_px <= 0 || image_height_px <= 0) throw_usage_error("--image must be WxH in positive pixels (e.g. 5472x3648)");
+    throw_usage_error("`sensor` must be WxH in positive millimetres (e.g. 13.2x8.8)");
+  if (!positive(focal_mm)) throw_usage_error("`focal_mm` must be a positive number of millimetres");
+  if (image_width_px <= 0 || image_height_px <= 0) throw_usage_error("`image` must be WxH in positive pixels (e.g. 5472x3648)");
   const double pw = sensor_width_mm / image_width_px, ph = sensor_height_mm / image_height_px;
   if (std::fabs(pw - ph) > kSquarePixelTolerance * std::max(pw, ph))
-    throw_usage_error("--sensor and --image give non-square pixels (" + std::to_string(pw * 1000.0) + " x " +
+    throw_usage_error("`sensor` and `image` give non-square pixels (" + std::to_string(pw * 1000.0) + " x " +
                       std::to_string(ph * 1000.0) + " µm); give both as width x height, long side first");
 }
 
@@ -124,15 +124,15 @@ const FrustumCamera& camera_preset(const std::string& name) {
     if (p.name == name) return p.camera;
     names += (names.empty() ? "" : ", ") + p.name;
   }
-  throw_usage_error("--camera-preset '" + name + "' is unknown; presets: " + names);
+  throw_usage_error("`camera_preset` '" + name + "' is unknown; presets: " + names);
 }
 
 void AttitudeOverrides::validate() const {
   if (heading != "plan" && heading != "along-track" && heading != "fixed")
-    throw_usage_error("--heading must be along-track or fixed DEG");
-  if (heading == "fixed" && !std::isfinite(fixed_heading_deg)) throw_usage_error("--heading fixed needs a finite DEG");
+    throw_usage_error("`heading` must be along-track or fixed DEG");
+  if (heading == "fixed" && !std::isfinite(fixed_heading_deg)) throw_usage_error("`heading` fixed needs a finite DEG");
   if (gimbal_pitch_deg && !(*gimbal_pitch_deg >= -90.0 && *gimbal_pitch_deg <= 90.0))
-    throw_usage_error("--gimbal-pitch must be between -90 (nadir) and 90 degrees");
+    throw_usage_error("`gimbal_pitch` must be between -90 (nadir) and 90 degrees");
 }
 
 std::vector<PoseRecord> resolve_attitudes(const std::vector<Waypoint>& wps, const AttitudeOverrides& o, bool closed) {

@@ -51,7 +51,7 @@ void check_memory(double bytes, const std::string& what) {
   if (std::isfinite(bytes) && bytes + in_use <= budget) return;
   std::string msg = what + " needs " + (std::isfinite(bytes) ? size_text(bytes) : std::string("unbounded")) + " of memory";
   if (in_use > 0.05 * budget) msg += " (" + size_text(in_use) + " already in use)";
-  msg += "; --max-memory is " + size_text(budget);
+  msg += "; `max_memory` is " + size_text(budget);
   throw Error(ErrorCategory::kInput, msg);
 }
 
@@ -143,8 +143,8 @@ void Budget::throw_stopped(const char* what) const {
   if (cancelled()) throw Error(ErrorCategory::kInput, std::string("cancelled: ") + what + " did not finish; nothing was written");
   char seconds_text[32];
   std::snprintf(seconds_text, sizeof seconds_text, "%g", seconds());
-  throw Error(ErrorCategory::kInput, std::string("stopped at --max-seconds ") + seconds_text + ": " + what +
-                                          " did not finish; nothing was written (raise --max-seconds)");
+  throw Error(ErrorCategory::kInput, std::string("stopped at `max_seconds` ") + seconds_text + ": " + what +
+                                          " did not finish; nothing was written (raise `max_seconds`)");
 }
 
 std::size_t Budget::memory_bytes() const {

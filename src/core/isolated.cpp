@@ -185,12 +185,12 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
   if (timed_out)
     throw Error(ErrorCategory::kInput,
                 prefix + what + " did not finish reading it within " + std::to_string(static_cast<long>(std::ceil(seconds))) +
-                    " s (a malformed file, or raise --max-seconds)",
+                    " s (a malformed file, or raise `max_seconds`)",
                 file);
   const auto out_of_memory = [&] {
     const std::string limit = limits.memory_rule.empty()
-                                  ? "; --max-memory is " + size_text(double(memory_budget_bytes()))
-                                  : "; " + size_text(double(memory)) + " is " + limits.memory_rule + "; raise it with --max-memory";
+                                  ? "; `max_memory` is " + size_text(double(memory_budget_bytes()))
+                                  : "; " + size_text(double(memory)) + " is " + limits.memory_rule + "; raise it with `max_memory`";
     return Error(ErrorCategory::kInput, prefix + "reading it needs more than " + size_text(double(memory)) + " of memory" + limit,
                  file);
   };

@@ -16,8 +16,8 @@ namespace vantage::coverage {
 void AuditSettings::validate() const {
   visibility.validate();
   if (along_track_m && !(*along_track_m > 0.0 && std::isfinite(*along_track_m)))
-    throw_usage_error("--along-track must be a positive number of metres");
-  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or more metres");
+    throw_usage_error("`along_track_m` must be a positive number of metres");
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("`clearance_m` must be 0 or more metres");
   attitude.validate();
 }
 
@@ -163,7 +163,7 @@ Audit prepare_routes(const RouteViews& wroutes, const AuditSettings& s, RouteSiz
 // attitude the plan commands there.
 Audit prepare_cameras(const std::vector<Vec3>& waypoints, const std::vector<Waypoint>& cameras, const AuditSettings& s) {
   s.validate();
-  if (s.along_track_m) throw_usage_error("--along-track and the plan's camera events exclude each other; give --cameras along-track STEP");
+  if (s.along_track_m) throw_usage_error("`along_track_m` and the plan's camera events exclude each other; give `cameras` along-track STEP");
   Audit a;
   a.waypoints = waypoints;
   for (const auto& c : cameras) a.cameras.push_back(c.position);

@@ -246,11 +246,11 @@ struct LegWork {
 }  // namespace
 
 void LineOfSightSettings::validate() const {
-  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--los-step must be a positive number of metres");
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("`los_step` must be a positive number of metres");
   if (!(vlos_max_distance_m > 0.0) || !std::isfinite(vlos_max_distance_m))
-    throw_usage_error("--vlos-max-distance must be a positive number of metres");
+    throw_usage_error("`vlos_max_distance` must be a positive number of metres");
   if (!(radio_frequency_ghz > 0.0) || !(radio_frequency_ghz < 1000.0))
-    throw_usage_error("--radio-frequency must be a frequency in GHz (e.g. 2.4 or 5.8)");
+    throw_usage_error("`radio_frequency` must be a frequency in GHz (e.g. 2.4 or 5.8)");
   if (!(fresnel_clear_share > 0.0 && fresnel_clear_share <= 1.0)) throw_usage_error("the Fresnel clear share must be in (0, 1]");
 }
 

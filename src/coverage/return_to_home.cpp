@@ -18,7 +18,7 @@ constexpr std::size_t kMaxPiecesPerLeg = 40'000;
 constexpr double kFinestCell_m = 0.5;
 
 // The top surface on a raster, each cell raised to the least altitude a point above it may fly
-// at and keep `clearance` to every surface point of the cells around: over a cell q at
+// at and keep `clearance_m` to every surface point of the cells around: over a cell q at
 // horizontal distance r ≤ clearance, height z_q + sqrt(clearance² − r²).
 struct RaisedSurface {
   double x0 = 0, y0 = 0, cell = 1;
@@ -135,14 +135,14 @@ const char* rth_behaviour_name(RthBehaviour b) {
 
 RthBehaviour parse_rth_behaviour(const std::string& name) {
   if (name == "climb-then-return") return RthBehaviour::kClimbThenReturn;
-  throw_usage_error("--rth must be climb-then-return (the ArduPilot RTL / PX4 Return default)");
+  throw_usage_error("`rth` must be climb-then-return (the ArduPilot RTL / PX4 Return default)");
 }
 
 void RthSettings::validate() const {
   if (!(altitude_m > 0.0) || !std::isfinite(altitude_m))
-    throw_usage_error("--rth-altitude must be a positive number of metres above home");
-  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or more metres");
-  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--los-step must be a positive number of metres");
+    throw_usage_error("`rth_altitude` must be a positive number of metres above home");
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("`clearance_m` must be 0 or more metres");
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("`los_step` must be a positive number of metres");
   if (!(cell_m >= 0.0) || !std::isfinite(cell_m)) throw_usage_error("the RTH raster cell must be 0 or more metres");
 }
 

@@ -71,7 +71,7 @@ std::vector<Event> horizon_events(const std::vector<TimedRoute>& routes, const s
 }  // namespace
 
 void RevisitSettings::validate() const {
-  if (!(horizon_s > 0.0) || !std::isfinite(horizon_s)) throw_usage_error("--horizon must be a positive number of seconds");
+  if (!(horizon_s > 0.0) || !std::isfinite(horizon_s)) throw_usage_error("`horizon_s` must be a positive number of seconds");
   if (!(continuous_s > 0.0) || !std::isfinite(continuous_s))
     throw Error(ErrorCategory::kInternal, "revisit: the continuous-visit gap must be positive");
 }

@@ -171,7 +171,7 @@ RasterPlan plan_raster(const scene::Scene& scene, const SamplingOptions& options
   const double r = options.frame              ? options.frame->resolution_m
                    : options.resolution_m > 0.0 ? options.resolution_m
                                                 : default_resolution(plan.area.area());
-  if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("--resolution must be a positive number of metres");
+  if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("`resolution` must be a positive number of metres");
   const auto [lo, hi] = plan.area.bounds();
   plan.frame.x0 = options.frame ? options.frame->x0 : lo.x();
   plan.frame.y0 = options.frame ? options.frame->y0 : lo.y();
@@ -180,7 +180,7 @@ RasterPlan plan_raster(const scene::Scene& scene, const SamplingOptions& options
   plan.ny = options.frame ? options.frame->ny : std::ceil((hi.y() - lo.y()) / r - 1e-9);
   // Doubles, not integers: huge coordinates over a fine resolution overflow any integer count.
   if (!(plan.nx * plan.ny <= static_cast<double>(options.max_samples)))
-    throw_usage_error(fmt::format("--resolution {:g} m gives {:.3g} cells, more than the limit of {}; use a coarser resolution", r,
+    throw_usage_error(fmt::format("`resolution` {:g} m gives {:.3g} cells, more than the limit of {}; use a coarser resolution", r,
                                   plan.nx * plan.ny, options.max_samples));
   plan.frame.nx = std::max(1, static_cast<int>(plan.nx));
   plan.frame.ny = std::max(1, static_cast<int>(plan.ny));
@@ -272,7 +272,7 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options) {
   const RasterPlan plan = plan_raster(scene, options);
   check_memory(plan.nx * plan.ny * kTargetBytesPerCell,
-               fmt::format("the {:.0f} x {:.0f} sample raster at --resolution {:g} m", plan.nx, plan.ny, plan.frame.resolution_m));
+               fmt::format("the {:.0f} x {:.0f} sample raster at `resolution` {:g} m", plan.nx, plan.ny, plan.frame.resolution_m));
   Target t = build_raster_band(scene, plan, 0, plan.frame.ny);
   if (t.x.empty()) throw Error(ErrorCategory::kInput, "the area of interest misses the surface: no cell has geometry under it");
   return t;

@@ -58,7 +58,7 @@ Target build_surface_target(const scene::Scene& scene, const geometry::TriangleM
   }
   if (!(area > 0.0)) throw Error(ErrorCategory::kInput, "the area of interest misses the mesh: no triangle lies in it");
   const double r = o.resolution_m > 0.0 ? o.resolution_m : default_resolution(area);
-  if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("--resolution must be a positive number of metres");
+  if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("`resolution` must be a positive number of metres");
   // Prefix sums of the samples per triangle: every triangle writes its own slots in parallel.
   std::vector<std::size_t> first(nt + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -69,7 +69,7 @@ Target build_surface_target(const scene::Scene& scene, const geometry::TriangleM
     }
     first[t + 1] = first[t] + m * m;
     if (first[t + 1] > o.max_samples)
-      throw_usage_error("--resolution " + std::to_string(r) + " m gives more than " + std::to_string(o.max_samples) +
+      throw_usage_error("`resolution` " + std::to_string(r) + " m gives more than " + std::to_string(o.max_samples) +
                         " surface samples; use a coarser resolution");
   }
   const std::size_t n = first[nt];
@@ -147,7 +147,7 @@ std::int64_t surface_sample_of(const std::vector<std::uint64_t>& off, std::uint3
 
 Target build_site_surface_target(const site::Site& site, std::uint64_t seed) {
   if (site.mesh.triangles.empty())
-    throw_usage_error("--target surface needs a mesh (--mesh or --obstacles); a DEM alone is sampled as a raster");
+    throw_usage_error("`target` surface needs a mesh (`mesh` or `obstacles`); a DEM alone is sampled as a raster");
   SurfaceSamplingOptions o;
   if (site.resolution_m) o.resolution_m = *site.resolution_m;
   if (site.area_given) o.area = site.area;

@@ -141,7 +141,7 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   const RasterPlan plan = plan_raster(scene, s);
   const RasterFrame& f = plan.frame;
   check_memory(plan.nx * plan.ny * kRunBytesPerCell,
-               fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at --resolution {:g} m", plan.nx, plan.ny,
+               fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at `resolution` {:g} m", plan.nx, plan.ny,
                            f.resolution_m));
   int rows = rows_per_tile > 0 ? (rows_per_tile + kBucketRows - 1) / kBucketRows * kBucketRows
                                : tile_rows_for_budget(f, memory_budget_bytes(), resident_memory_bytes());

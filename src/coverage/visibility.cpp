@@ -195,9 +195,9 @@ void VisibilityOptions::validate() const {
   optics.validate();
   if (frustum) frustum->validate();
   if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
-    throw_usage_error("--max-incidence must be in (0, 90] degrees");
-  if (!(max_range_m > 0.0)) throw_usage_error("--max-range must be positive");
-  if (!(max_gsd_cm > 0.0)) throw_usage_error("--max-gsd must be positive");
+    throw_usage_error("`max_incidence` must be in (0, 90] degrees");
+  if (!(max_range_m > 0.0)) throw_usage_error("`max_range_m` must be positive");
+  if (!(max_gsd_cm > 0.0)) throw_usage_error("`max_gsd_cm` must be positive");
 }
 
 struct VisibilityKernel::Impl {

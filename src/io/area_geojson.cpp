@@ -38,7 +38,7 @@ geometry::MultiPolygon area_in_local_frame(const AreaFile& file, const std::stri
   }
   if (!georef)
     throw_input_error(path, 0, "area is in " + crs +
-                                   " but the inputs have no CRS; give --crs/--origin (or a georef sidecar), or --area-crs local");
+                                   " but the inputs have no CRS; give `crs`/`origin` (or a georef sidecar), or `area_crs` local");
   auto map_ring = [&](const geometry::Ring& r) {
     try {
       return georef->local_from_other_crs(crs, r);

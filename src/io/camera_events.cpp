@@ -177,7 +177,7 @@ class Replay {
     if (options_.speed_mps) return *options_.speed_mps;
     throw_input_error(plan_.source_path, 0,
                       plan_.items[time_->item].source_location +
-                          ": the camera is triggered by time but the plan states no speed; give --speed M/S");
+                          ": the camera is triggered by time but the plan states no speed; give `speed` M/S");
   }
 
   void travel(std::size_t item, const Vec3& b) {

@@ -98,8 +98,8 @@ std::vector<PlanFormat> plan_formats_for_extension(const std::string& path) {
 PlanFormat plan_format_for_output(const std::string& path, std::optional<PlanFormat> input) {
   const std::vector<PlanFormat> choices = plan_formats_for_extension(path);
   if (choices.empty())
-    throw_usage_error("--out-plan " + path +
-                      ": cannot tell the plan format (.plan, .waypoints, .kml, .kmz, .csv); give --plan-format "
+    throw_usage_error("`out_plan` " + path +
+                      ": cannot tell the plan format (.plan, .waypoints, .kml, .kmz, .csv); give `plan_format` "
                       "qgc|wpl|kml|kmz|litchi|wpml|csv");
   if (choices.size() == 1 || !input) return choices.front();
   // A KML input written as .kmz stays KML, zipped.
@@ -108,9 +108,9 @@ PlanFormat plan_format_for_output(const std::string& path, std::optional<PlanFor
   const auto described = [](PlanFormat f) {
     return std::string(plan_format_description(f)) + " (" + std::string(plan_format_name(f)) + ")";
   };
-  throw_usage_error("--out-plan " + path + ": " + extension_of(path) + " is " + described(choices[0]) + " or " +
-                    described(choices[1]) + ", and the input is " + described(*input) + "; give --plan-format " +
-                    std::string(plan_format_name(choices[0])) + " or --plan-format " + std::string(plan_format_name(choices[1])));
+  throw_usage_error("`out_plan` " + path + ": " + extension_of(path) + " is " + described(choices[0]) + " or " +
+                    described(choices[1]) + ", and the input is " + described(*input) + "; give `plan_format` " +
+                    std::string(plan_format_name(choices[0])) + " or `plan_format` " + std::string(plan_format_name(choices[1])));
 }
 
 PlanFormat detect_plan_format(const std::string& path) {

@@ -19,7 +19,7 @@ namespace vantage::io {
 namespace fs = std::filesystem;
 
 void MeshLoadOptions::validate() const {
-  if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("--scale must be a positive number");
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("`scale` must be a positive number");
 }
 
 namespace {
@@ -35,7 +35,7 @@ MeshLoadResult load_obj(const std::string& path, const MeshLoadOptions& options)
   m.vertices.reserve(raw.vertices.size());
   for (const Vec3& v : raw.vertices) {
     const Vec3 q = (options.up == UpAxis::kY ? Vec3(v.x(), -v.z(), v.y()) : v) * options.scale;
-    if (!q.allFinite()) throw_input_error(path, 0, "a vertex is infinite after --scale");
+    if (!q.allFinite()) throw_input_error(path, 0, "a vertex is infinite after `scale`");
     m.vertices.push_back(q);
   }
   m.triangles.reserve(raw.triangles.size());

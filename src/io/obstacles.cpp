@@ -81,8 +81,8 @@ bool rings_meet(const geometry::Ring& a, const geometry::Ring& b) {
 }  // namespace
 
 std::vector<geometry::Prism> read_footprints_geojson(const std::string& path, double level_height_m) {
-  if (!(level_height_m > 0.0)) throw_usage_error("--level-height must be positive");
-  if (!(level_height_m <= 100.0)) throw_usage_error("--level-height must be at most 100 m (a storey is about 3 m)");
+  if (!(level_height_m > 0.0)) throw_usage_error("`level_height_m` must be positive");
+  if (!(level_height_m <= 100.0)) throw_usage_error("`level_height_m` must be at most 100 m (a storey is about 3 m)");
   io::GeoJsonReadOptions options;
   options.file_kind = "footprints file";
   options.top_level_name = "feature 0";

@@ -30,7 +30,7 @@ AltitudeReference reference_of(AltitudeFrame frame) {
   return AltitudeReference::kLocal;
 }
 
-const char* kNoCrs = "plan is in lat/lon but the input has no CRS; give --crs/--origin";
+const char* kNoCrs = "plan is in lat/lon but the input has no CRS; give `crs`/`origin`";
 
 void require_metric(const Georeference& georef) {
   if (georef.is_geographic()) {
@@ -87,7 +87,7 @@ class PlanHome {
   double find(const std::string& label) {
     if (!plan_.home) {
       fail("relative plan with no home: " + label +
-           " is relative to home but the plan gives no home position; give --home LAT,LON[,ALT] or --home first-waypoint");
+           " is relative to home but the plan gives no home position; give `home` LAT,LON[,ALT] or `home` first-waypoint");
     }
     if (!georef_) fail(kNoCrs);
     const HomePosition& h = *plan_.home;
@@ -213,7 +213,7 @@ std::vector<AltitudeFrame> export_frames(const FlightPlan& out, const std::vecto
   for (const std::size_t s : slots) {
     const AltitudeFrame f = frame ? *frame : usable_frame(out.items[s].frame);
     if (f != AltitudeFrame::kLocal) {
-      if (!georef) throw_usage_error("writing a lat/lon plan needs the input's CRS; give --crs/--origin");
+      if (!georef) throw_usage_error("writing a lat/lon plan needs the input's CRS; give `crs`/`origin`");
       require_metric(*georef);
     }
     frames.push_back(f);

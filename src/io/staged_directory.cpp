@@ -225,7 +225,7 @@ void apply_journal(const std::string& journal_path, const Journal& j, const std:
     roll_forward(j);
   } catch (const Blocked& b) {
     const std::vector<std::string> stuck = roll_back(j);
-    std::string what = "--out " + out_option + ": cannot put " + b.path + " in place (" + b.why + "); ";
+    std::string what = "`out` " + out_option + ": cannot put " + b.path + " in place (" + b.why + "); ";
     const bool kept_copies = std::all_of(j.moves.begin(), j.moves.end(), [](const auto& m) { return !m.backup.empty(); });
     if (stuck.empty()) {
       std::error_code ec;
@@ -251,7 +251,7 @@ void recover(const std::string& journal_path, const std::string& out) {
   Journal j;
   // Written atomically, so never truncated: anything else is not ours. Leave it for the user.
   if (!parse(bytes, j))
-    throw Error(ErrorCategory::kIo, "--out " + out + ": " + journal_path + " is not a vantage commit journal; remove it and run again",
+    throw Error(ErrorCategory::kIo, "`out` " + out + ": " + journal_path + " is not a vantage commit journal; remove it and run again",
                 out);
   try {
     apply_journal(journal_path, j, out);
@@ -286,8 +286,8 @@ int take_lock(const std::string& path, const std::string& out) {
       const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
       ::close(fd);
       throw Error(ErrorCategory::kIo,
-                  "--out " + out + " is in use by another vantage run" + (n > 0 ? " (pid " + std::string(buf) + ")" : "") +
-                      "; wait for it to finish or choose another --out",
+                  "`out` " + out + " is in use by another vantage run" + (n > 0 ? " (pid " + std::string(buf) + ")" : "") +
+                      "; wait for it to finish or choose another `out`",
                   out);
     }
     struct stat a {}, b {};
@@ -305,8 +305,8 @@ int take_lock(const std::string& path, const std::string& out) {
 }  // namespace
 
 StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
-  if (out_.empty()) throw_usage_error("--out is empty");
-  if (fs::exists(out_) && !fs::is_directory(out_)) throw_usage_error("--out " + out_ + " exists and is not a directory");
+  if (out_.empty()) throw_usage_error("`out` is empty");
+  if (fs::exists(out_) && !fs::is_directory(out_)) throw_usage_error("`out` " + out_ + " exists and is not a directory");
   const fs::path abs = fs::absolute(out_).lexically_normal();
   const fs::path name = abs.filename().empty() ? abs.parent_path().filename() : abs.filename();
   const fs::path parent = abs.filename().empty() ? abs.parent_path().parent_path() : abs.parent_path();

@@ -110,8 +110,8 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
     const auto top = scene.top_surface(xy_[i].x(), xy_[i].y());
     if (!top && !params_.absolute)
       throw Error(ErrorCategory::kInput,
-                  name + " has no surface under it, so --zmin/--zmax above the surface are undefined there "
-                         "(use --absolute for local z)");
+                  name + " has no surface under it, so `zmin`/`zmax` above the surface are undefined there "
+                         "(use `absolute` for local z)");
     surface_z_[i] = top ? top->position.z() : scene_floor;
     lo_z_[i] = params_.absolute ? params_.zmin_m : surface_z_[i] + params_.zmin_m;
     hi_z_[i] = params_.absolute ? params_.zmax_m : surface_z_[i] + params_.zmax_m;
@@ -121,7 +121,7 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
     if (mm.empty()) {
       if (params_.clearance_m > 0.0)
         throw Error(ErrorCategory::kInput, name + ": no altitude in z " + fmt::format("{:.2f}", lo_z_[i]) + ".." +
-                                               fmt::format("{:.2f}", hi_z_[i]) + " keeps --clearance " +
+                                               fmt::format("{:.2f}", hi_z_[i]) + " keeps `clearance_m` " +
                                                fmt::format("{:g}", params_.clearance_m) + " m from every surface");
       throw Error(ErrorCategory::kInput, name + ": its altitude range z " + fmt::format("{:.4f}", lo_z_[i]) + ".." +
                                              fmt::format("{:.4f}", hi_z_[i]) + " holds no whole millimetre");

@@ -335,10 +335,10 @@ void emit_waypoints(const GuardSet& guards_in, const ArtGalleryParams& params, A
 void ArtGalleryParams::validate() const {
   camera::ConeCamera{fov_deg}.validate();
   if (!(zmin_m > 0.0) || !(zmax_m > zmin_m) || !std::isfinite(zmax_m))
-    throw_usage_error("--zmin and --zmax must satisfy 0 < zmin < zmax (the paper's constraint (2))");
-  if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("--clearance must be 0 or positive metres");
+    throw_usage_error("`zmin` and `zmax` must satisfy 0 < zmin < zmax (the paper's constraint (2))");
+  if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("`clearance` must be 0 or positive metres");
   if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
-    throw_usage_error("--relief-c must be 0 or positive metres");
+    throw_usage_error("`relief_c` must be 0 or positive metres");
   if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
 }
 

@@ -11,15 +11,15 @@ namespace vantage::plan {
 
 void CandidateParams::validate() const {
   for (double h : heights_m)
-    if (!(h > 0.0) || !std::isfinite(h)) throw_usage_error("--heights must be positive metres above the surface");
+    if (!(h > 0.0) || !std::isfinite(h)) throw_usage_error("`heights` must be positive metres above the surface");
   if (!(min_height_m > 0.0) || !(max_height_m >= min_height_m) || !std::isfinite(max_height_m))
-    throw_usage_error("--zmin and --zmax must satisfy 0 < zmin <= zmax");
-  if (levels < 1) throw_usage_error("--levels must be at least 1");
+    throw_usage_error("`zmin` and `zmax` must satisfy 0 < zmin <= zmax");
+  if (levels < 1) throw_usage_error("`levels` must be at least 1");
   camera::ConeCamera{fov_deg}.validate();
   if (!(spacing_factor > 0.0) || !std::isfinite(spacing_factor))
-    throw_usage_error("--candidate-spacing must be a positive factor of the footprint radius");
-  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or positive metres");
-  if (max_candidates < 1) throw_usage_error("--max-candidates must be at least 1");
+    throw_usage_error("`candidate_spacing` must be a positive factor of the footprint radius");
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("`clearance_m` must be 0 or positive metres");
+  if (max_candidates < 1) throw_usage_error("`max_candidates` must be at least 1");
 }
 
 std::vector<double> CandidateParams::resolved_heights() const {

@@ -133,7 +133,7 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   // The (i, j) box is visited in full: at a 0.01 m altitude over a kilometre that is 1e10 nodes.
   const double nodes = (imax - imin + 2.0) * (jmax - jmin + 2.0);
   check_memory(nodes * sizeof(Vec2), fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
-  if (!(nodes < 1e9)) throw_input_error("", 0, fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise --altitude", lat.radius_m, nodes));
+  if (!(nodes < 1e9)) throw_input_error("", 0, fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise `altitude`", lat.radius_m, nodes));
   std::vector<Vec2> out;
   for (long j = static_cast<long>(std::floor(jmin)); j <= static_cast<long>(std::ceil(jmax)); ++j) {
     budget.check("the lattice");  // one clock read per row of nodes
@@ -219,12 +219,12 @@ std::vector<Vec2> covering_vertices(const geometry::Polygon& polygon, const Tria
 }
 
 void LatticeParams::validate() const {
-  if (!(height_m > 0.0) || !std::isfinite(height_m)) throw_usage_error("--altitude must be a positive height in metres");
+  if (!(height_m > 0.0) || !std::isfinite(height_m)) throw_usage_error("`altitude` must be a positive height in metres");
   camera::ConeCamera{fov_deg}.validate();
-  if (!(z_step_m >= 0.0) || !std::isfinite(z_step_m)) throw_usage_error("--z-step must be 0 (no sweep) or positive metres");
+  if (!(z_step_m >= 0.0) || !std::isfinite(z_step_m)) throw_usage_error("`z_step_m` must be 0 (no sweep) or positive metres");
   if (z_step_m > 0.0 && !(min_height_m > 0.0 && min_height_m <= height_m))
-    throw_usage_error("--zmin must be positive and not above --altitude for the altitude sweep");
-  if (trials < 1) throw_usage_error("--lattice-trials must be at least 1");
+    throw_usage_error("`zmin` must be positive and not above `altitude` for the altitude sweep");
+  if (trials < 1) throw_usage_error("`lattice_trials` must be at least 1");
 }
 
 LatticeResult plan_lattice(const geometry::MultiPolygon& area, const LatticeParams& params) {

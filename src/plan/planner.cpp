@@ -82,18 +82,7 @@ class TourPlanner final : public RegisteredPlanner {
     p.budget = budget;
     std::vector<Vec2> xy;
     for (const Vec3& w : problem.waypoints) xy.emplace_back(w.x(), w.y());
-    PlannerResult r;
-    r.method = info_.name;
-    r.family = family();
-    r.tour = tour::plan_tour(xy, p);
-    r.status = r.tour->status;
-    if (r.status == PlannerStatus::kStoppedAtBudget) r.reason = "the budget ran out: the best tour so far";
-    r.metrics = {{"count", double(xy.size())},
-                 {"length_m", r.tour->tour.length_m()},
-                 {"etsp_length_m", r.tour->etsp_length_m},
-                 {"seconds", r.tour->seconds}};
-    r.log.push_back(info_.name + ": " + std::to_string(xy.size()) + " waypoints");
-    return r;
+    return tour_result(info_.name, xy.size(), tour::plan_tour(xy, p));
   }
 };
 
@@ -106,24 +95,17 @@ class TrajectoryPlanner final : public RegisteredPlanner {
     trajectory::TrajectoryParams p = problem.trajectory_options;
     p.budget = budget;
     const BudgetWatch watch(budget);  // auto: any of its methods stopped
-    PlannerResult r;
-    r.method = info_.name;
-    r.family = family();
+    std::vector<std::string> log;
+    trajectory::Trajectory t;
     if (info_.name == "auto") {
-      r.trajectory = plan_auto(problem, p, budget, r.log);
+      t = plan_auto(problem, p, budget, log);
     } else {
       p.method = info_.name;
-      r.trajectory = trajectory::plan_trajectory(*problem.site, problem.waypoints, p);
+      t = trajectory::plan_trajectory(*problem.site, problem.waypoints, p);
     }
-    r.status = watch.status();
-    if (r.status == PlannerStatus::kStoppedAtBudget) r.reason = "the budget ran out: the best trajectory so far";
-    const trajectory::Trajectory& t = *r.trajectory;
-    r.metrics = {{"count", double(problem.waypoints.size())},
-                 {"length_m", t.profile.length_m},
-                 {"time_s", t.profile.time_s},
-                 {"clearance_violations", double(t.violations())},
-                 {"seconds", t.seconds}};
-    r.log.push_back(t.method + ": " + std::to_string(t.order.size()) + " waypoints");
+    PlannerResult r = trajectory_result(info_.name, problem.waypoints.size(), watch.status(), std::move(t));
+    log.insert(log.end(), r.log.begin(), r.log.end());
+    r.log = std::move(log);
     return r;
   }
 
@@ -192,14 +174,51 @@ std::unique_ptr<Planner> make_planner(std::string_view name) {
   return nullptr;
 }
 
-PlannerResult solve(std::string_view name, const PlannerProblem& problem, const Budget& budget) {
-  const auto planner = make_planner(name);
+std::unique_ptr<Planner> require_planner(std::string_view name) {
+  auto planner = make_planner(name);
   if (!planner) {
     std::string names;
     for (const auto& m : kMethods) names += (names.empty() ? "" : ", ") + m.name;
     throw_usage_error("unknown planning method '" + std::string(name) + "' (one of " + names + ")");
   }
-  return planner->solve(problem, budget);
+  return planner;
+}
+
+PlannerResult solve(std::string_view name, const PlannerProblem& problem, const Budget& budget) {
+  return require_planner(name)->solve(problem, budget);
+}
+
+PlannerResult tour_result(const std::string& method, std::size_t count, tour::PlannedTour planned) {
+  PlannerResult r;
+  r.method = method;
+  r.family = PlannerFamily::kTour;
+  r.status = planned.status;
+  if (r.status == PlannerStatus::kStoppedAtBudget) r.reason = "the budget ran out: the best tour so far";
+  r.metrics = {{"count", double(count)},
+               {"length_m", planned.tour.length_m()},
+               {"etsp_length_m", planned.etsp_length_m},
+               {"seconds", planned.seconds}};
+  r.log.push_back(method + ": " + std::to_string(count) + " waypoints");
+  r.tour = std::move(planned);
+  return r;
+}
+
+PlannerResult trajectory_result(const std::string& method, std::size_t count, PlannerStatus status,
+                                trajectory::Trajectory planned) {
+  PlannerResult r;
+  r.method = method;
+  r.family = PlannerFamily::kTrajectory;
+  r.status = status;
+  if (r.status == PlannerStatus::kStoppedAtBudget) r.reason = "the budget ran out: the best trajectory so far";
+  const trajectory::Trajectory& t = planned;
+  r.metrics = {{"count", double(count)},
+               {"length_m", t.profile.length_m},
+               {"time_s", t.profile.time_s},
+               {"clearance_violations", double(t.violations())},
+               {"seconds", t.seconds}};
+  r.log.push_back(t.method + ": " + std::to_string(t.order.size()) + " waypoints");
+  r.trajectory = std::move(planned);
+  return r;
 }
 
 }  // namespace vantage::plan

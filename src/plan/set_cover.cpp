@@ -30,9 +30,9 @@ void RunSets::add_runs(const std::vector<IdRun>& runs) {
 }
 
 void SetCoverParams::validate() const {
-  if (!(target_fraction > 0.0 && target_fraction <= 1.0)) throw_usage_error("--target-coverage must be in (0, 1]");
+  if (!(target_fraction > 0.0 && target_fraction <= 1.0)) throw_usage_error("`target_coverage` must be in (0, 1]");
   if (!(min_separation_m >= 0.0) || !std::isfinite(min_separation_m))
-    throw_usage_error("--separation must be 0 or a positive number of metres");
+    throw_usage_error("`separation` must be 0 or a positive number of metres");
 }
 
 std::string set_cover_status_name(SetCoverStatus status) {

@@ -89,7 +89,7 @@ PlannedWaypoints plan_waypoints(const site::Site& site, const coverage::Visibili
                                 const WaypointPlanningParams& p) {
   const GeneratorParams gp = p.generator_params(kernel.options().cone.fov_deg);
   const auto generator = make_waypoint_generator(p.method, gp);
-  if (!generator) throw_usage_error("--method must be lattice, art-gallery or greedy (got '" + p.method + "')");
+  if (!generator) throw_usage_error("`method` must be lattice, art-gallery or greedy (got '" + p.method + "')");
   PlannedWaypoints out;
   const PlanningProblem problem{&site.scene, &kernel, &site.area, &site.obstacles};
   const BudgetWatch watch(p.budget);

@@ -25,8 +25,8 @@ namespace vantage::report {
 
 void HtmlReportOptions::validate() const {
   if (target_coverage && !(*target_coverage > 0.0 && *target_coverage <= 1.0))
-    throw_usage_error("--target-coverage must be in (0, 1]");
-  if (!(hole_area_m2 >= 0.0) || !std::isfinite(hole_area_m2)) throw_usage_error("--hole-area must be a finite area ≥ 0 m²");
+    throw_usage_error("`target_coverage` must be in (0, 1]");
+  if (!(hole_area_m2 >= 0.0) || !std::isfinite(hole_area_m2)) throw_usage_error("`hole_area_m2` must be a finite area ≥ 0 m²");
 }
 
 namespace {

@@ -11,9 +11,9 @@
 namespace vantage::site {
 
 void FootprintSceneInputs::validate() const {
-  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) throw_usage_error("--margin must be 0 or positive metres");
+  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) throw_usage_error("`margin_m` must be 0 or positive metres");
   if (!(level_height_m > 0.0) || !std::isfinite(level_height_m))
-    throw_usage_error("--level-height must be a positive number of metres");
+    throw_usage_error("`level_height` must be a positive number of metres");
 }
 
 void stand_on_dem(std::vector<geometry::Prism>& prisms, const geometry::HeightField& dem, const std::string& dem_path) {

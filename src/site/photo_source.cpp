@@ -60,7 +60,7 @@ double home_z(const PhotoInputs& in, const Site& site, const io::Georeference& g
     return p.z();
   }
   const auto s = site.surface_query()(p.x(), p.y());
-  if (!s) throw_input_error(in.path, 0, "--home " + in.home + ": no surface under the takeoff; give its altitude as LAT,LON,ALT");
+  if (!s) throw_input_error(in.path, 0, "`home` " + in.home + ": no surface under the takeoff; give its altitude as LAT,LON,ALT");
   notes.push_back(fmt::format("takeoff from --home {}: on the surface, z {:.2f}", in.home, *s));
   return *s;
 }
@@ -139,11 +139,11 @@ PhotoIntrinsics intrinsics_of(const std::vector<const io::PhotoMetadata*>& photo
 
 void PhotoInputs::validate() const {
   if (altitude != "gps" && altitude != "relative" && altitude != "absolute")
-    throw_usage_error("--photo-altitude must be gps, relative or absolute");
+    throw_usage_error("`photo_altitude` must be gps, relative or absolute");
   if (globs.empty() || std::any_of(globs.begin(), globs.end(), [](const std::string& g) { return g.empty(); }))
-    throw_usage_error("--photos-glob must not be empty");
+    throw_usage_error("`photos_glob` must not be empty");
   if (altitude == "relative" && !parse_home(home))
-    throw_usage_error("--photo-altitude relative adds DJI RelativeAltitude to the takeoff's altitude: give --home LAT,LON[,ALT]");
+    throw_usage_error("`photo_altitude` relative adds DJI RelativeAltitude to the takeoff's altitude: give `home` LAT,LON[,ALT]");
 }
 
 std::vector<Waypoint> LoadedPhotos::cameras() const {
@@ -158,7 +158,7 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
   LoadedPhotos out;
   out.source = in.path;
   std::error_code ec;
-  if (!fs::exists(in.path, ec)) throw_io_error(in.path, "--photos: no such file or folder");
+  if (!fs::exists(in.path, ec)) throw_io_error(in.path, "`photos`: no such file or folder");
   const bool list = is_list(in.path);
   const Source src = !list ? Source::kPhotos : io::is_camera_log(in.path) ? Source::kLog : Source::kList;
   std::vector<io::PhotoMetadata> meta;
@@ -169,7 +169,7 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
     for (auto& n : log.notes) out.notes.push_back(std::move(n));
   } else if (list) {
     if (in.altitude != "gps")
-      throw_usage_error("--photo-altitude " + in.altitude + " reads DJI XMP from photos; " + in.path + " is a list whose z is absolute");
+      throw_usage_error("`photo_altitude` " + in.altitude + " reads DJI XMP from photos; " + in.path + " is a list whose z is absolute");
     const std::string ext = fs::path(in.path).extension().string();
     meta = (ext == ".csv" || ext == ".CSV") ? io::read_photo_csv(in.path) : io::read_geo_txt(in.path);
   } else {
@@ -182,11 +182,11 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
     if (files.empty()) {
       std::string globs;
       for (const auto& glob : in.globs) globs += (globs.empty() ? "" : ",") + glob;
-      throw_input_error(in.path, 0, "no photo file in the folder (--photos-glob " + globs + ")");
+      throw_input_error(in.path, 0, "no photo file in the folder (`photos_glob` " + globs + ")");
     }
   }
   const io::Georeference* g = site.georeference();
-  if (!g) throw_input_error(in.path, 0, "photos are placed in lat/lon but the site has no CRS; give --crs/--origin");
+  if (!g) throw_input_error(in.path, 0, "photos are placed in lat/lon but the site has no CRS; give `crs`/`origin`");
   out.notes.push_back(altitude_note(in.altitude, src));
   const double base_z = in.altitude == "relative" ? home_z(in, site, *g, out.notes) : 0.0;
 

@@ -12,7 +12,7 @@ namespace vantage::site {
 
 namespace {
 
-constexpr const char* kHomeUsage = "--home must be LAT,LON[,ALT], first-waypoint or surface";
+constexpr const char* kHomeUsage = "`home` must be LAT,LON[,ALT], first-waypoint or surface";
 
 // --home LAT,LON[,ALT] as numbers; nullopt for the keywords and for "".
 std::optional<io::HomePosition> parse_home(const std::string& text) {
@@ -34,7 +34,7 @@ std::optional<io::HomePosition> parse_home(const std::string& text) {
     start = comma + 1;
   }
   if (v.size() < 2 || v.size() > 3) throw_usage_error(kHomeUsage);
-  if (std::fabs(v[0]) > 90 || std::fabs(v[1]) > 180) throw_usage_error("--home: latitude/longitude out of range");
+  if (std::fabs(v[0]) > 90 || std::fabs(v[1]) > 180) throw_usage_error("`home`: latitude/longitude out of range");
   return io::HomePosition{v[0], v[1], v.size() == 3 ? std::optional<double>(v[2]) : std::nullopt};
 }
 
@@ -45,7 +45,7 @@ void apply_home(io::FlightPlan& plan, const std::string& home) {
     plan.home = *h;
     plan.notes.push_back("home from --home " + home);
   } else if (home == "surface") {
-    if (!plan.home) throw_input_error(plan.source_path, 0, "--home surface: the plan has no home position; give --home LAT,LON[,ALT] or --home first-waypoint");
+    if (!plan.home) throw_input_error(plan.source_path, 0, "`home` surface: the plan has no home position; give `home` LAT,LON[,ALT] or `home` first-waypoint");
     plan.home->alt_amsl_m.reset();
     plan.notes.push_back("--home surface: home on the surface under the plan's home position");
   } else {
@@ -55,19 +55,19 @@ void apply_home(io::FlightPlan& plan, const std::string& home) {
         plan.notes.push_back("--home first-waypoint: takeoff on the surface under the first waypoint (" + item.source_location + ")");
         return;
       }
-    throw_input_error(plan.source_path, 0, "--home first-waypoint: the plan has no waypoint in lat/lon");
+    throw_input_error(plan.source_path, 0, "`home` first-waypoint: the plan has no waypoint in lat/lon");
   }
 }
 
 }  // namespace
 
 void PlanInputs::validate() const {
-  if (waypoints.empty() == plan.empty()) throw_usage_error("give exactly one of --waypoints CSV or --plan FILE");
+  if (waypoints.empty() == plan.empty()) throw_usage_error("give exactly one of `waypoints` CSV or `plan` FILE");
   if (kml_relative != "auto" && kml_relative != "terrain" && kml_relative != "takeoff")
-    throw_usage_error("--kml-relative must be auto, terrain or takeoff");
+    throw_usage_error("`kml_relative` must be auto, terrain or takeoff");
   parse_home(home);
   if (altitude_default_m && !(std::isfinite(*altitude_default_m) && *altitude_default_m > -500 && *altitude_default_m < 10000))
-    throw_usage_error("--altitude-default must be a height in metres");
+    throw_usage_error("`altitude_default` must be a height in metres");
 }
 
 std::vector<Vec3> LoadedPlan::positions() const {
@@ -134,12 +134,12 @@ std::optional<io::PlanFormat> out_plan_format(const std::string& path, const std
   if (path.empty()) return std::nullopt;
   const std::optional<io::PlanFormat> f =
       name.empty() ? std::optional<io::PlanFormat>(io::plan_format_for_output(path, input_format)) : io::plan_format_from_name(name);
-  if (!f) throw_usage_error("--plan-format must be qgc, wpl, kml, kmz, litchi, wpml or csv");
+  if (!f) throw_usage_error("`plan_format` must be qgc, wpl, kml, kmz, litchi, wpml or csv");
   // The plan is staged and moved into place at the end: a place it can never go fails now.
-  io::check_writable_file_path(path, "--out-plan");
+  io::check_writable_file_path(path, "`out_plan`");
   if (!site.georef && !io::plan_format_supports(*f, io::PositionKind::kLocal, io::AltitudeFrame::kLocal))
-    throw_usage_error("--out-plan: " + std::string(io::plan_format_name(*f)) +
-                      " stores lat/lon, but the input has no georeference (--crs/--origin or a <mesh>.georef.json sidecar); "
+    throw_usage_error("`out_plan`: " + std::string(io::plan_format_name(*f)) +
+                      " stores lat/lon, but the input has no georeference (`crs`/`origin` or a <mesh>.georef.json sidecar); "
                       "use .csv");
   return f;
 }

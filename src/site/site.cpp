@@ -17,20 +17,20 @@ namespace fs = std::filesystem;
 void SiteInputs::validate() const {
   const bool surface = !meshes.empty() || !dem.empty() || !obstacles.empty();
   if (!surface && area.empty())
-    throw_usage_error("--area is required without --mesh, --dem or --obstacles (give the surface: --mesh FILE and/or --dem FILE)");
-  if (up != "z" && up != "y") throw_usage_error("--up must be z or y");
-  if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("--scale must be a positive number");
+    throw_usage_error("`area` is required without `mesh`, `dem` or `obstacles` (give the surface: `mesh` FILE and/or `dem` FILE)");
+  if (up != "z" && up != "y") throw_usage_error("`up` must be z or y");
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("`scale` must be a positive number");
   if (!(ground_margin_m >= 0.0) || !std::isfinite(ground_margin_m))
-    throw_usage_error("--ground-margin must be 0 or positive metres");
+    throw_usage_error("`ground_margin` must be 0 or positive metres");
   if (!(level_height_m > 0.0) || !std::isfinite(level_height_m))
-    throw_usage_error("--level-height must be a positive number of metres");
+    throw_usage_error("`level_height` must be a positive number of metres");
   if (resolution_m && !(*resolution_m > 0.0 && std::isfinite(*resolution_m)))
-    throw_usage_error("--resolution must be a positive number of metres");
-  if (!origin.empty() && crs.empty()) throw_usage_error("--origin needs --crs");
-  if (!origin.empty() && origin.size() != 2 && origin.size() != 3) throw_usage_error("--origin takes E,N or E,N,U");
+    throw_usage_error("`resolution` must be a positive number of metres");
+  if (!origin.empty() && crs.empty()) throw_usage_error("`origin` needs `crs`");
+  if (!origin.empty() && origin.size() != 2 && origin.size() != 3) throw_usage_error("`origin` takes E,N or E,N,U");
   for (double v : origin)
-    if (!std::isfinite(v)) throw_usage_error("--origin must be finite numbers");
-  if (!area_crs.empty() && area.empty()) throw_usage_error("--area-crs needs --area");
+    if (!std::isfinite(v)) throw_usage_error("`origin` must be finite numbers");
+  if (!area_crs.empty() && area.empty()) throw_usage_error("`area_crs` needs `area`");
 }
 
 io::SurfaceQuery Site::surface_query() const {

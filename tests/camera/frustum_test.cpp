@@ -174,7 +174,7 @@ TEST(Frustum, ValidateNamesTheOption) {
     c.validate();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--sensor"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("`sensor`"), std::string::npos);
   }
   EXPECT_THROW(camera_preset("nope"), Error);
   for (const auto& p : camera_presets()) EXPECT_NO_THROW(p.camera.validate()) << p.name;

@@ -116,7 +116,7 @@ TEST(Budget, CheckMemoryRefusesWhatTheBudgetCannotHold) {
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("the DEM's 1000000000 cells needs 4.0 GB of memory"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--max-memory is 512 MB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("`max_memory` is 512 MB"), std::string::npos) << e.what();
   }
   EXPECT_THROW(check_memory(std::numeric_limits<double>::infinity(), "x"), Error);
   set_memory_budget_bytes(0);
@@ -146,7 +146,7 @@ TEST(Budget, CheckThrowsPastTheDeadline) {
     } catch (const Error& e) {
       EXPECT_EQ(e.category(), ErrorCategory::kInput);
       EXPECT_EQ(e.exit_code(), 2);
-      EXPECT_NE(std::string(e.what()).find("stopped at --max-seconds 0.05: the test kernel did not finish"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("stopped at `max_seconds` 0.05: the test kernel did not finish"), std::string::npos)
           << e.what();
     }
     EXPECT_FALSE(b.stopped());

@@ -123,7 +123,7 @@ TEST(Revisit, BadHorizonIsAUsageError) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.category(), ErrorCategory::kUsage);
-    EXPECT_NE(std::string(e.what()).find("--horizon"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("`horizon_s`"), std::string::npos);
   }
 }
 

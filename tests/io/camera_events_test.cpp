@@ -152,7 +152,7 @@ TEST(CameraEvents, TriggerIntervalNeedsASpeedFromThePlanOrTheOption) {
     events_of(plan);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--speed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("`speed`"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("timed.plan"), std::string::npos) << e.what();
   }
   CameraEventOptions o;

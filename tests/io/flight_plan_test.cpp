@@ -194,7 +194,7 @@ TEST(FlightPlan, RelativeToHomeUsesPlanHomeThenSurfaceElseFails) {
   plan.home.reset();
   expect_error([&] { resolve_plan(plan, &georef, tilted_plane, nullptr); }, {"rel.plan", "relative plan with no home"});
   expect_error([&] { resolve_plan(plan, nullptr, tilted_plane, nullptr); },
-               {"plan is in lat/lon but the input has no CRS; give --crs/--origin"});
+               {"plan is in lat/lon but the input has no CRS; give `crs`/`origin`"});
 }
 
 TEST(FlightPlan, AboveTerrainEndsExactlyAboveTheSurface) {

@@ -151,13 +151,13 @@ TEST(MeshDeclared, ImportMemoryIsBoundedByTheFileSize) {
   const auto m = mesh_load_error(p);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_HAS(m, "reading it needs more than 1.0 GB of memory; 1.0 GB is the import limit for a 100 B file");
-  EXPECT_HAS(m, "raise it with --max-memory");
+  EXPECT_HAS(m, "raise it with `max_memory`");
   EXPECT_LT(seconds, 25.0) << m;  // hang guard: stopped by the memory limit, well before the 30 s import clock
   // With --max-memory given, the budget is the limit and the message names it.
   set_memory_budget_bytes(std::size_t(300) << 20);
   const auto b = mesh_load_error(p);
   set_memory_budget_bytes(0);
-  EXPECT_HAS(b, "of memory; --max-memory is 300 MB");
+  EXPECT_HAS(b, "of memory; `max_memory` is 300 MB");
 }
 
 TEST(MeshDeclared, FilesWithoutASurfaceSayWhatTheyHold) {

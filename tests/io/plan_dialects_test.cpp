@@ -345,7 +345,7 @@ TEST(PlanDialects, TwoDimensionalKmlNeedsAnAltitudeDefault) {
 <Placemark><LineString><coordinates>7.901,46.501 7.902,46.502</coordinates></LineString></Placemark></Document></kml>)");
   const std::string e = error_of([&] { read_flight_plan(p); });
   EXPECT_TRUE(has(e, "flat.kml")) << e;
-  EXPECT_TRUE(has(e, "--altitude-default")) << e;
+  EXPECT_TRUE(has(e, "`altitude_default`")) << e;
   PlanReadOptions o;
   o.altitude_default_m = 35.0;
   const FlightPlan plan = read_flight_plan(p, o);
@@ -362,5 +362,5 @@ TEST(PlanDialects, RelativePlanWithoutHomeSaysWhichOptionToUse) {
   const Vec3 o = Georeference("EPSG:32632").local_from_wgs84(46.5, 7.9, 0.0);
   const Georeference g("EPSG:32632", Vec3(std::round(o.x()), std::round(o.y()), 1600.0));
   const std::string e = error_of([&] { resolve_plan(plan, &g, {}); });
-  EXPECT_TRUE(has(e, "--home")) << e;
+  EXPECT_TRUE(has(e, "`home`")) << e;
 }

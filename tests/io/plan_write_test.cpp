@@ -175,13 +175,13 @@ TEST(PlanWrite, OutputFormatFollowsTheExtensionAndKeepsTheInputsWhereItIsAmbiguo
   EXPECT_EQ(plan_format_for_output("a.kmz", std::nullopt), F::kKmz);
   // Still ambiguous: one line naming both choices.
   const std::string csv = error_of([] { plan_format_for_output("out/a.csv", F::kQgcPlan); });
-  EXPECT_TRUE(has(csv, "--out-plan out/a.csv") && has(csv, "--plan-format csv") && has(csv, "--plan-format litchi") &&
+  EXPECT_TRUE(has(csv, "`out_plan` out/a.csv") && has(csv, "`plan_format` csv") && has(csv, "`plan_format` litchi") &&
               has(csv, "qgc"))
       << csv;
   EXPECT_EQ(csv.find('\n'), std::string::npos);
   const std::string kmz = error_of([] { plan_format_for_output("a.kmz", F::kLitchiCsv); });
-  EXPECT_TRUE(has(kmz, "--plan-format kmz") && has(kmz, "--plan-format wpml")) << kmz;
-  EXPECT_TRUE(has(error_of([] { plan_format_for_output("a.gpx", F::kKml); }), "give --plan-format"));
+  EXPECT_TRUE(has(kmz, "`plan_format` kmz") && has(kmz, "`plan_format` wpml")) << kmz;
+  EXPECT_TRUE(has(error_of([] { plan_format_for_output("a.gpx", F::kKml); }), "give `plan_format`"));
   try {
     plan_format_for_output("a.csv", F::kWpl);
   } catch (const Error& e) {

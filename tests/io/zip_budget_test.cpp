@@ -38,7 +38,7 @@ TEST(ZipBudget, BombStopsAtTheBudgetAndSmallEntriesReadBack) {
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("bomb.kmz: archive entry 'doc.kml' (inflated so far"), std::string::npos) << m;
-    EXPECT_NE(m.find("--max-memory is"), std::string::npos) << m;
+    EXPECT_NE(m.find("`max_memory` is"), std::string::npos) << m;
   }
   // Stopped at the first check (16 MB of output, counted twice), long before 40 MB.
   EXPECT_LE(resident_memory_bytes(), resident + (std::size_t(40) << 20));

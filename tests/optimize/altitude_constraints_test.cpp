@@ -39,23 +39,23 @@ TEST(AltitudeParams, ValidateNamesTheOptionOutOfRange) {
   AltitudeParams p;
   p.zmin_m = 50, p.zmax_m = 40;
   const auto m = usage_error_of(p);
-  EXPECT_NE(m.find("--zmin"), std::string::npos) << m;
-  EXPECT_NE(m.find("--zmax"), std::string::npos) << m;
+  EXPECT_NE(m.find("`zmin_m`"), std::string::npos) << m;
+  EXPECT_NE(m.find("`zmax_m`"), std::string::npos) << m;
   p = {};
   p.clearance_m = -1;
-  EXPECT_NE(usage_error_of(p).find("--clearance"), std::string::npos);
+  EXPECT_NE(usage_error_of(p).find("`clearance_m`"), std::string::npos);
   p = {};
   p.separation_m = -0.5;
-  EXPECT_NE(usage_error_of(p).find("--separation"), std::string::npos);
+  EXPECT_NE(usage_error_of(p).find("`separation_m`"), std::string::npos);
   p = {};
   p.target_coverage = 1.2;
-  EXPECT_NE(usage_error_of(p).find("--target-coverage"), std::string::npos);
+  EXPECT_NE(usage_error_of(p).find("`target_coverage`"), std::string::npos);
   p = {};
   p.max_gsd_ratio = 0.5;
-  EXPECT_NE(usage_error_of(p).find("--max-gsd-ratio"), std::string::npos);
+  EXPECT_NE(usage_error_of(p).find("`max_gsd_ratio`"), std::string::npos);
   p = {};
   p.zmin_m = 0.0;  // eq. 2: 0 < Zmin above the surface
-  EXPECT_NE(usage_error_of(p).find("--zmin"), std::string::npos);
+  EXPECT_NE(usage_error_of(p).find("`zmin_m`"), std::string::npos);
   p.absolute = true;  // a local z of 0 is fine
   EXPECT_EQ(usage_error_of(p), "");
 }
@@ -115,7 +115,7 @@ TEST(AltitudeConstraints, WaypointThatCanKeepClearanceNowhereIsNamed) {
     EXPECT_EQ(e.category(), ErrorCategory::kInput);
     const std::string m = e.what();
     EXPECT_NE(m.find("waypoint 2 "), std::string::npos) << m;  // the second, counted from 1
-    EXPECT_NE(m.find("--clearance"), std::string::npos) << m;
+    EXPECT_NE(m.find("`clearance_m`"), std::string::npos) << m;
   }
 }
 

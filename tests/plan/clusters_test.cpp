@@ -77,7 +77,7 @@ TEST(Clusters, BadCountOrCoordinateIsRefused) {
       kmeans_clusters(pts, k, 1);
       ADD_FAILURE() << "k " << k << " accepted";
     } catch (const Error& e) {
-      EXPECT_STREQ(e.what(), "--clusters must be between 1 and the number of waypoints (3)");
+      EXPECT_STREQ(e.what(), "`clusters` must be between 1 and the number of waypoints (3)");
       EXPECT_EQ(e.category(), ErrorCategory::kUsage);
     }
   }

@@ -110,6 +110,6 @@ TEST(Csa, BadOptionsAreRefused) {
     csa_tour(pts, 10.0, true, o);
     ADD_FAILURE() << "K > n accepted";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "--clusters must be between 1 and the number of waypoints (3)");
+    EXPECT_STREQ(e.what(), "`clusters` must be between 1 and the number of waypoints (3)");
   }
 }

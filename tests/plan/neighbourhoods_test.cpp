@@ -171,10 +171,10 @@ TEST(Neighbourhoods, BadInputIsRefused) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message(-1.0, 8, 16), "--delta must be ≥ 0 metres");
-  EXPECT_EQ(message(NAN, 8, 16), "--delta must be ≥ 0 metres");
-  EXPECT_EQ(message(5.0, 0, 16), "--boundary-samples must be at least 1");
-  EXPECT_EQ(message(5.0, 8, 0), "--headings must be at least 1");
+  EXPECT_EQ(message(-1.0, 8, 16), "`delta` must be ≥ 0 metres");
+  EXPECT_EQ(message(NAN, 8, 16), "`delta` must be ≥ 0 metres");
+  EXPECT_EQ(message(5.0, 0, 16), "`boundary_samples` must be at least 1");
+  EXPECT_EQ(message(5.0, 8, 0), "`headings` must be at least 1");
   EXPECT_NO_THROW(dp_neighbourhoods(pts, identity(2), 10.0, 16, 0.0, 0, true));  // no samples needed at δ = 0
   EXPECT_THROW(dp_neighbourhoods(pts, {0}, 10.0, 16, 5.0, 8, true), Error);
 }

@@ -118,7 +118,7 @@ TEST(Som, SmallInputsAndBadParams) {
     ADD_FAILURE() << "negative delta accepted";
   } catch (const Error &e) {
     EXPECT_EQ(e.exit_code(), 1);
-    EXPECT_NE(std::string(e.what()).find("--delta"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("`delta`"), std::string::npos);
   }
   EXPECT_THROW(som_tour({Vec3::Zero(), Vec3(NAN, 0, 0), Vec3::UnitY()}, {}),
                Error);

@@ -43,10 +43,10 @@ TEST(SpeedProfile, LimitsValidateNamingTheOption) {
     }
     return std::string();
   };
-  EXPECT_NE(message({0.0, 3, 3, 2}).find("--v-hor"), std::string::npos);
-  EXPECT_NE(message({10, -1, 3, 2}).find("--v-ver"), std::string::npos);
-  EXPECT_NE(message({10, 3, NAN, 2}).find("--a-hor"), std::string::npos);
-  EXPECT_NE(message({10, 3, 3, INFINITY}).find("--a-ver"), std::string::npos);
+  EXPECT_NE(message({0.0, 3, 3, 2}).find("`v_hor`"), std::string::npos);
+  EXPECT_NE(message({10, -1, 3, 2}).find("`v_ver`"), std::string::npos);
+  EXPECT_NE(message({10, 3, NAN, 2}).find("`a_hor`"), std::string::npos);
+  EXPECT_NE(message({10, 3, 3, INFINITY}).find("`a_ver`"), std::string::npos);
   const BezierChain leg =
       test::straight_leg(Vec3::Zero(), Vec3::UnitX(), 10, 1.0 / 3, 1.0 / 3);
   EXPECT_THROW(travel_time(leg, {}, true), Error)

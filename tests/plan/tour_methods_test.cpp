@@ -98,7 +98,7 @@ TEST(TourMethods, BadInputIsRefusedNamingTheWaypoint) {
         ADD_FAILURE() << name << " accepted rho " << rho;
       } catch (const Error& e) {
         EXPECT_EQ(e.category(), ErrorCategory::kUsage) << name;
-        EXPECT_NE(std::string(e.what()).find("--turn-radius"), std::string::npos) << name;
+        EXPECT_NE(std::string(e.what()).find("`turn_radius`"), std::string::npos) << name;
       }
     }
     EXPECT_THROW(method({{0, 0}}, 10.0, true), Error) << name;

@@ -96,5 +96,15 @@ std::vector<std::string> planner_method_names(PlannerFamily family);
 std::unique_ptr<Planner> make_planner(std::string_view name);
 /// make_planner(name)->solve(problem, budget); a usage error names an unknown method.
 PlannerResult solve(std::string_view name, const PlannerProblem& problem, const Budget& budget);
+/// make_planner(name), or a usage error naming an unknown method and listing the known ones.
+std::unique_ptr<Planner> require_planner(std::string_view name);
+
+/// The result of a tour planned by `method` through `count` waypoints: its status (a reason
+/// when stopped at its budget), metrics (count, length_m, etsp_length_m, seconds) and log.
+PlannerResult tour_result(const std::string& method, std::size_t count, tour::PlannedTour planned);
+/// The result of a planned trajectory through `count` waypoints with `status`: metrics
+/// (count, length_m, time_s, clearance_violations, seconds) and log.
+PlannerResult trajectory_result(const std::string& method, std::size_t count, PlannerStatus status,
+                                trajectory::Trajectory planned);
 
 }  // namespace vantage::plan

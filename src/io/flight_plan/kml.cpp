@@ -162,8 +162,8 @@ FlightPlan read_kml(const std::string& path, const std::string& text, const Plan
     // would audit cameras lying on it.
     if (!options.altitude_default_m) {
       throw_input_error(path, 0,
-                        "2-D KML: no coordinate has an altitude; give --altitude-default H (metres above the terrain, "
-                        "or above takeoff with --kml-relative takeoff)");
+                        "2-D KML: no coordinate has an altitude; give `altitude_default` H (metres above the terrain, "
+                        "or above takeoff with `kml_relative` takeoff)");
     }
     const AltitudeFrame frame = options.kml_relative == KmlRelativeMode::kRelativeToTakeoff ? AltitudeFrame::kRelativeToHome
                                                                                             : AltitudeFrame::kAboveTerrain;

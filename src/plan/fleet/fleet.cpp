@@ -14,13 +14,13 @@ namespace vantage::plan::fleet {
 FleetMode parse_fleet_mode(const std::string& name) {
   if (name == "spaced") return FleetMode::kSpaced;
   if (name == "partition") return FleetMode::kPartition;
-  throw_usage_error("--fleet must be spaced or partition, not '" + name + "'");
+  throw_usage_error("`fleet` must be spaced or partition, not '" + name + "'");
 }
 
 std::string fleet_mode_name(FleetMode mode) { return mode == FleetMode::kSpaced ? "spaced" : "partition"; }
 
 coverage::TimedRoute tour_route(const std::vector<tour::PathPoint>& path, double length_m, double speed_mps) {
-  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw_usage_error("--speed must be a positive number of m/s");
+  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw_usage_error("`speed_mps` must be a positive number of m/s");
   if (path.empty() || !(length_m > 0.0)) throw Error(ErrorCategory::kInternal, "tour_route: an empty path");
   coverage::TimedRoute r;
   r.period_s = length_m / speed_mps;
@@ -34,7 +34,7 @@ coverage::TimedRoute tour_route(const std::vector<tour::PathPoint>& path, double
 }
 
 coverage::TimedRoute profile_route(const trajectory::SpeedProfile& profile, double step_m) {
-  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("--along-track must be a positive number of metres");
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("`along_track` must be a positive number of metres");
   if (profile.samples.empty() || !(profile.time_s > 0.0)) throw Error(ErrorCategory::kInternal, "profile_route: an empty profile");
   coverage::TimedRoute r;
   r.period_s = profile.time_s;
@@ -50,7 +50,7 @@ coverage::TimedRoute profile_route(const trajectory::SpeedProfile& profile, doub
 }
 
 std::vector<coverage::TimedRoute> spaced_routes(const coverage::TimedRoute& loop, int uavs) {
-  if (uavs < 1) throw_usage_error("--uavs must be at least 1");
+  if (uavs < 1) throw_usage_error("`uavs` must be at least 1");
   std::vector<coverage::TimedRoute> out(static_cast<std::size_t>(uavs), loop);
   for (int k = 0; k < uavs; ++k) out[k].offset_s = loop.offset_s + k * loop.period_s / uavs;
   return out;
@@ -117,10 +117,10 @@ double subset_time(const std::vector<Vec3>& points, const std::vector<std::size_
 std::vector<std::vector<std::size_t>> partition_waypoints(const std::vector<Vec3>& points, int uavs,
                                                           const trajectory::VehicleLimits& limits, std::uint64_t seed,
                                                           std::size_t min_size, const Budget& budget) {
-  if (uavs < 1) throw_usage_error("--uavs must be at least 1");
+  if (uavs < 1) throw_usage_error("`uavs` must be at least 1");
   min_size = std::max<std::size_t>(min_size, 1);
   if (static_cast<std::size_t>(uavs) * min_size > points.size())
-    throw_usage_error("--uavs " + std::to_string(uavs) + " with --fleet partition needs at least " +
+    throw_usage_error("`uavs` " + std::to_string(uavs) + " with `fleet` partition needs at least " +
                       std::to_string(static_cast<std::size_t>(uavs) * min_size) + " waypoints (the plan has " +
                       std::to_string(points.size()) + ")");
   const std::size_t k = static_cast<std::size_t>(uavs);
@@ -218,9 +218,9 @@ namespace vantage::plan::fleet {
 
 FleetEvaluation evaluate_fleet(const coverage::VisibilityKernel& kernel, const std::vector<coverage::TimedRoute>& routes,
                                double horizon_s, std::optional<double> within_s) {
-  if (!(horizon_s >= 0.0) || !std::isfinite(horizon_s)) throw_usage_error("--horizon must be a positive number of seconds");
+  if (!(horizon_s >= 0.0) || !std::isfinite(horizon_s)) throw_usage_error("`horizon_s` must be a positive number of seconds");
   if (within_s && (!(*within_s > 0.0) || !std::isfinite(*within_s)))
-    throw_usage_error("--revisit must be a positive number of seconds");
+    throw_usage_error("`revisit` must be a positive number of seconds");
   if (routes.empty()) throw Error(ErrorCategory::kInternal, "evaluate_fleet: no aircraft");
   double longest = 0.0, largest_step = 0.0, smallest_step = std::numeric_limits<double>::infinity();
   for (const auto& r : routes) {
@@ -255,8 +255,8 @@ namespace vantage::plan::fleet {
 
 FleetSizing size_fleet(const coverage::VisibilityKernel& kernel, int max_uavs, double within_s, double horizon_s,
                        const RoutesFor& routes_for) {
-  if (max_uavs < 1) throw_usage_error("--max-uavs must be at least 1");
-  if (!(within_s > 0.0) || !std::isfinite(within_s)) throw_usage_error("--max-uavs needs --revisit S, a positive number of seconds");
+  if (max_uavs < 1) throw_usage_error("`max_uavs` must be at least 1");
+  if (!(within_s > 0.0) || !std::isfinite(within_s)) throw_usage_error("`max_uavs` needs `revisit` S, a positive number of seconds");
   FleetSizing out;
   for (int k = 1; k <= max_uavs && !out.smallest; ++k) {
     for (FleetMode mode : {FleetMode::kSpaced, FleetMode::kPartition}) {

@@ -137,9 +137,9 @@ Tour loiter_tour(std::size_t waypoint, const Vec2& at, double rho, const std::st
 
 ClusterFleet plan_cluster_fleet(const std::vector<Vec2>& pts, int uavs, const TourParams& params) {
   params.validate();
-  if (uavs < 1) throw_usage_error("--uavs must be at least 1");
+  if (uavs < 1) throw_usage_error("`uavs` must be at least 1");
   if (std::size_t(uavs) > pts.size())
-    throw_usage_error("--uavs " + std::to_string(uavs) + " is more than the " + std::to_string(pts.size()) + " waypoints");
+    throw_usage_error("`uavs` " + std::to_string(uavs) + " is more than the " + std::to_string(pts.size()) + " waypoints");
   const auto t0 = std::chrono::steady_clock::now();
   ClusterFleet fleet;
   int clusters = 0;

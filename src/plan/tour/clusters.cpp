@@ -81,7 +81,7 @@ void assign(const std::vector<Vec2>& pts, std::vector<Vec2>& centres, std::vecto
 std::vector<int> kmeans_clusters(const std::vector<Vec2>& points, int k, std::uint64_t seed) {
   const std::size_t n = points.size();
   if (k < 1 || static_cast<std::size_t>(k) > n)
-    throw_usage_error("--clusters must be between 1 and the number of waypoints (" + std::to_string(n) + ")");
+    throw_usage_error("`clusters` must be between 1 and the number of waypoints (" + std::to_string(n) + ")");
   detail::check_points_finite(points);
   const std::size_t kk = static_cast<std::size_t>(k);
   Rng rng(seed);

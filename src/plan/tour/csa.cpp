@@ -105,8 +105,8 @@ HeadedTour refine(const std::vector<Vec2>& pts, std::vector<std::size_t> order, 
 }  // namespace
 
 void CsaOptions::validate() const {
-  if (clusters < 0) throw_usage_error("--clusters must be at least 1 (or 0 for automatic)");
-  if (headings < 1) throw_usage_error("--headings must be at least 1");
+  if (clusters < 0) throw_usage_error("`clusters` must be at least 1 (or 0 for automatic)");
+  if (headings < 1) throw_usage_error("`headings` must be at least 1");
   for (int l : cluster_of)
     if (l < 0) throw_usage_error("cluster labels must not be negative");
 }

@@ -183,9 +183,9 @@ class Ga {
 }  // namespace
 
 void GaOptions::validate() const {
-  if (population < 2) throw_usage_error("--population must be at least 2");
-  if (generations < 0) throw_usage_error("--generations must not be negative");
-  if (headings < 1) throw_usage_error("--headings must be at least 1");
+  if (population < 2) throw_usage_error("`population` must be at least 2");
+  if (generations < 0) throw_usage_error("`generations` must not be negative");
+  if (headings < 1) throw_usage_error("`headings` must be at least 1");
 }
 
 HeadedTour ga_tour(const std::vector<Vec2>& points, double turn_radius_m, bool closed, const GaOptions& options) {

@@ -138,8 +138,8 @@ class Gwo {
 }  // namespace
 
 void GwoOptions::validate() const {
-  if (population < 4) throw_usage_error("--gwo-population must be at least 4");
-  if (iterations < 0) throw_usage_error("--gwo-iterations must be 0 or more");
+  if (population < 4) throw_usage_error("`gwo_population` must be at least 4");
+  if (iterations < 0) throw_usage_error("`gwo_iterations` must be 0 or more");
 }
 
 HeadedTour gwo_tour(const std::vector<Vec2>& points, double turn_radius_m, bool closed, const GwoOptions& options) {

@@ -23,7 +23,7 @@ constexpr std::size_t kStartsPerSweep = 32;
 constexpr int kMaxStartSweeps = 4;
 
 void check(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double rho) {
-  if (!(rho > 0.0) || !std::isfinite(rho)) throw_usage_error("--turn-radius must be a positive number of metres");
+  if (!(rho > 0.0) || !std::isfinite(rho)) throw_usage_error("`turn_radius` must be a positive number of metres");
   if (order.size() < 2) throw_usage_error("a tour needs at least two waypoints");
   for (std::size_t k : order)
     if (k >= points.size()) throw Error(ErrorCategory::kInternal, "tour order names a point that does not exist");
@@ -376,7 +376,7 @@ HeadedTour alternating_headings(const std::vector<Vec2>& pts, const std::vector<
 HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, int headings,
                        bool closed, const Budget& budget) {
   check(pts, order, rho);
-  if (headings < 1) throw_usage_error("--headings must be at least 1");
+  if (headings < 1) throw_usage_error("`headings` must be at least 1");
   const Candidates cand = candidates(pts, order, headings, 0.0, 0, closed, budget);
   Choice best;
   try {
@@ -403,8 +403,8 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
 
 NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho,
                                     int headings, double delta, int boundary_samples, bool closed, const Budget& budget) {
-  if (!(delta >= 0.0) || !std::isfinite(delta)) throw_usage_error("--delta must be ≥ 0 metres");
-  if (delta > 0.0 && boundary_samples < 1) throw_usage_error("--boundary-samples must be at least 1");
+  if (!(delta >= 0.0) || !std::isfinite(delta)) throw_usage_error("`delta` must be ≥ 0 metres");
+  if (delta > 0.0 && boundary_samples < 1) throw_usage_error("`boundary_samples` must be at least 1");
   const HeadedTour base = dp_headings(pts, order, rho, headings, closed, budget);
   NeighbourhoodTour t;
   t.order = order;

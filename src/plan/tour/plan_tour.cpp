@@ -27,7 +27,7 @@ void check_points(const std::vector<Vec2>& pts, const TourParams& p) {
     if (!std::isfinite(pts[k].x()) || !std::isfinite(pts[k].y()))
       throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + " has a coordinate that is not a finite number");
   if (p.clusters > int(pts.size()))
-    throw_usage_error("--clusters " + std::to_string(p.clusters) + " is more than the " + std::to_string(pts.size()) +
+    throw_usage_error("`clusters` " + std::to_string(p.clusters) + " is more than the " + std::to_string(pts.size()) +
                       " waypoints");
   if (!p.cluster_of.empty() && p.cluster_of.size() != pts.size())
     throw Error(ErrorCategory::kInternal, "tour: one cluster label per waypoint expected");
@@ -100,18 +100,18 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
 void TourParams::validate() const {
   const auto& names = tour_method_names();
   if (std::find(names.begin(), names.end(), method) == names.end())
-    throw_usage_error("--method must be one of alternating, spiral, csa, dp, ga, gwo (got '" + method + "')");
+    throw_usage_error("`method` must be one of alternating, spiral, csa, dp, ga, gwo (got '" + method + "')");
   if (!(turn_radius_m > 0.0) || !std::isfinite(turn_radius_m))
-    throw_usage_error("--turn-radius must be a positive number of metres");
-  if (headings < 1) throw_usage_error("--headings must be at least 1");
-  if (headings > 360) throw_usage_error("--headings must be at most 360");
-  if (!(delta_m >= 0.0) || !std::isfinite(delta_m)) throw_usage_error("--delta must be 0 or a positive number of metres");
-  if (delta_samples < 1 || delta_samples > 64) throw_usage_error("--delta-samples must be between 1 and 64");
-  if (clusters < 0) throw_usage_error("--clusters must be 0 (automatic) or a positive count");
-  if (ga_population < 4) throw_usage_error("--ga-population must be at least 4");
-  if (ga_generations < 0) throw_usage_error("--ga-generations must be 0 or more");
-  if (gwo_population < 4) throw_usage_error("--gwo-population must be at least 4");
-  if (gwo_iterations < 0) throw_usage_error("--gwo-iterations must be 0 or more");
+    throw_usage_error("`turn_radius` must be a positive number of metres");
+  if (headings < 1) throw_usage_error("`headings` must be at least 1");
+  if (headings > 360) throw_usage_error("`headings` must be at most 360");
+  if (!(delta_m >= 0.0) || !std::isfinite(delta_m)) throw_usage_error("`delta_m` must be 0 or a positive number of metres");
+  if (delta_samples < 1 || delta_samples > 64) throw_usage_error("`delta_samples` must be between 1 and 64");
+  if (clusters < 0) throw_usage_error("`clusters` must be 0 (automatic) or a positive count");
+  if (ga_population < 4) throw_usage_error("`ga_population` must be at least 4");
+  if (ga_generations < 0) throw_usage_error("`ga_generations` must be 0 or more");
+  if (gwo_population < 4) throw_usage_error("`gwo_population` must be at least 4");
+  if (gwo_iterations < 0) throw_usage_error("`gwo_iterations` must be 0 or more");
 }
 
 const std::vector<std::string>& tour_method_names() {

@@ -63,7 +63,7 @@ Tour make_tour(std::string method, const std::vector<Vec2>& points, const Headed
 }
 
 TourMetrics tour_metrics(const Tour& t, double speed) {
-  if (!(speed > 0.0) || !std::isfinite(speed)) throw_usage_error("--speed must be a positive number of m/s");
+  if (!(speed > 0.0) || !std::isfinite(speed)) throw_usage_error("`speed` must be a positive number of m/s");
   TourMetrics m;
   const std::vector<Piece> ps = pieces(t);
   for (const Piece& p : ps) (p.kind == SegmentKind::kStraight ? m.straight_m : m.arc_m) += p.length_m;
@@ -107,10 +107,10 @@ TourMetrics tour_metrics(const Tour& t, double speed) {
 }
 
 std::vector<PathPoint> densify(const Tour& t, const std::vector<double>& z, double step, std::size_t max_points) {
-  if (!(step > 0.0) || !std::isfinite(step)) throw_usage_error("--step must be a positive number of metres");
+  if (!(step > 0.0) || !std::isfinite(step)) throw_usage_error("`step` must be a positive number of metres");
   const double total = t.length_m();
   if (total / step + 2.0 * double(t.legs.size()) + 2.0 > double(max_points))
-    throw_usage_error("--step " + std::to_string(step) + " m would densify the " + std::to_string(total) +
+    throw_usage_error("`step` " + std::to_string(step) + " m would densify the " + std::to_string(total) +
                       " m tour into more than " + std::to_string(max_points) + " points");
   const std::size_t n = t.order.size();
   std::vector<PathPoint> out;

@@ -22,7 +22,7 @@ inline void check_points_finite(const std::vector<Vec2>& points) {
 // ρ positive and finite, every coordinate finite, at least two waypoints.
 inline void check_tour_input(const std::vector<Vec2>& points, double turn_radius_m) {
   if (!(turn_radius_m > 0.0) || !std::isfinite(turn_radius_m))
-    throw_usage_error("--turn-radius must be a positive number of metres");
+    throw_usage_error("`turn_radius` must be a positive number of metres");
   check_points_finite(points);
   if (points.size() < 2) throw_usage_error("a tour needs at least two waypoints");
 }

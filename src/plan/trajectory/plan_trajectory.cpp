@@ -23,15 +23,15 @@ constexpr double kStraightBreakM = 2.0;
 void TrajectoryParams::validate() const {
   const auto& names = trajectory_method_names();
   if (method != "auto" && std::find(names.begin(), names.end(), method) == names.end())
-    throw_usage_error("--method must be one of auto, som, tos, 3daa, ea (got '" + method + "')");
+    throw_usage_error("`method` must be one of auto, som, tos, 3daa, ea (got '" + method + "')");
   limits.validate();
-  if (!(delta_m >= 0.0) || !std::isfinite(delta_m)) throw_usage_error("--delta must be 0 or a positive number of metres");
-  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("--clearance must be 0 or more metres");
-  if (!(ds_m > 0.0) || !std::isfinite(ds_m) || ds_m > 10.0) throw_usage_error("--ds must be between 0 and 10 metres");
+  if (!(delta_m >= 0.0) || !std::isfinite(delta_m)) throw_usage_error("`delta_m` must be 0 or a positive number of metres");
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) throw_usage_error("`clearance_m` must be 0 or more metres");
+  if (!(ds_m > 0.0) || !std::isfinite(ds_m) || ds_m > 10.0) throw_usage_error("`ds_m` must be between 0 and 10 metres");
   lio.validate();
-  if (!std::isnan(tos_altitude_m) && !std::isfinite(tos_altitude_m)) throw_usage_error("--tos-altitude must be a number");
-  if (ea_population < 4) throw_usage_error("--ea-population must be at least 4");
-  if (ea_generations < 0) throw_usage_error("--ea-generations must be 0 or more");
+  if (!std::isnan(tos_altitude_m) && !std::isfinite(tos_altitude_m)) throw_usage_error("`tos_altitude_m` must be a number");
+  if (ea_population < 4) throw_usage_error("`ea_population` must be at least 4");
+  if (ea_generations < 0) throw_usage_error("`ea_generations` must be 0 or more");
 }
 
 const std::vector<std::string>& trajectory_method_names() {

@@ -149,7 +149,7 @@ Route tos_route(const site::Site& site, const std::vector<Vec3>& wps, const Traj
   }
   // Occlusion-unaware: the footprint of a flat ground at the lowest surface of the site.
   const double ground = site.scene.bounds().min.z();
-  if (!(altitude > ground)) throw_usage_error("--tos-altitude must be above the lowest surface of the site");
+  if (!(altitude > ground)) throw_usage_error("`tos_altitude` must be above the lowest surface of the site");
   LatticeParams lp;
   lp.height_m = altitude - ground;
   lp.fov_deg = p.fov_deg;

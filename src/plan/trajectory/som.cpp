@@ -48,7 +48,7 @@ Vec3 nearest_in_ball(const Vec3 &p, double delta, const Vec3 &x) {
 
 void SomParams::validate() const {
   if (!(delta_m >= 0.0) || !std::isfinite(delta_m))
-    throw_usage_error("--delta must be a distance >= 0 (metres)");
+    throw_usage_error("`delta` must be a distance >= 0 (metres)");
   if (max_epochs < 1)
     throw_usage_error("the SOM needs at least 1 epoch (i_max)");
   if (!(mu > 0.0 && mu <= 1.0))

@@ -369,13 +369,13 @@ VehicleLimits VehicleLimits::paper() { return {1.2, 0.5, 1.2, 0.5}; }
 void VehicleLimits::validate() const {
   const auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
   if (!positive(v_hor))
-    throw_usage_error("--v-hor must be a positive speed (m/s)");
+    throw_usage_error("`v_hor` must be a positive speed (m/s)");
   if (!positive(v_ver))
-    throw_usage_error("--v-ver must be a positive speed (m/s)");
+    throw_usage_error("`v_ver` must be a positive speed (m/s)");
   if (!positive(a_hor))
-    throw_usage_error("--a-hor must be a positive acceleration (m/s^2)");
+    throw_usage_error("`a_hor` must be a positive acceleration (m/s^2)");
   if (!positive(a_ver))
-    throw_usage_error("--a-ver must be a positive acceleration (m/s^2)");
+    throw_usage_error("`a_ver` must be a positive acceleration (m/s^2)");
 }
 
 double SpeedProfile::max_speed() const {
@@ -390,7 +390,7 @@ SpeedProfile speed_profile(const BezierChain &chain,
                            double ds_m, bool certify) {
   check(chain, limits, ds_m);
   if (periodic && !chain.closed)
-    throw_usage_error("--loop needs a closed trajectory");
+    throw_usage_error("`loop` needs a closed trajectory");
   SpeedProfile out;
   const std::size_t nc = chain.curves();
   if (nc == 0)
@@ -439,7 +439,7 @@ double travel_time(const BezierChain &chain, const VehicleLimits &limits,
                    bool periodic, double ds_m) {
   check(chain, limits, ds_m);
   if (periodic && !chain.closed)
-    throw_usage_error("--loop needs a closed trajectory");
+    throw_usage_error("`loop` needs a closed trajectory");
   const std::size_t nc = chain.curves();
   if (nc == 0)
     return 0.0;
@@ -466,7 +466,7 @@ std::vector<double> joint_speeds(const BezierChain &chain,
                                  double ds_m, double *time_s) {
   check(chain, limits, ds_m);
   if (periodic && !chain.closed)
-    throw_usage_error("--loop needs a closed trajectory");
+    throw_usage_error("`loop` needs a closed trajectory");
   std::vector<double> out(chain.joints.size(), 0.0);
   const std::size_t nc = chain.curves();
   if (time_s)
