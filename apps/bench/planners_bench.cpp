@@ -1,9 +1,8 @@
 // `vantage bench --planners` (issue 26): the library's two solvers of each job measured on the
 // same inputs in one run, so that one can be kept. (a) The open ETSP order of a waypoint set:
-// the nearest neighbour + 2-opt order that plan::short_tour_order computed before issue 26 (kept
-// here, below, as the baseline) against tour::etsp_tour (greedy edge, 2-opt/Or-opt on neighbour
-// lists, iterated local search), which the library now uses for it, on the TSPLIB instances of
-// the shared data and on random scenes. (b) The fleet partitioner: tour::plan_cluster_fleet (clusters
+// plan::short_tour_order (nearest neighbour + 2-opt, the flight order of generated waypoints)
+// against tour::etsp_tour (greedy edge, 2-opt/Or-opt on neighbour lists, iterated local search,
+// the tour planners' order), on the TSPLIB instances of the shared data and on random scenes. (b) The fleet partitioner: tour::plan_cluster_fleet (clusters
 // assigned min-max by Dubins tour length) against fleet::partition_waypoints (k-means then
 // single-waypoint moves by multirotor loop time), each scored by both families' makespans: the
 // longest csa Dubins tour of a share, and the slowest SOM trajectory of a share over a mesh.
@@ -11,7 +10,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +21,7 @@
 #include "vantage/plan/fleet/fleet.hpp"
 #include "vantage/plan/tour/cluster_fleet.hpp"
 #include "vantage/plan/tour/etsp.hpp"
+#include "vantage/plan/tour_order.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
 #include "vantage/site/site.hpp"
 
@@ -62,46 +61,6 @@ Scene random_scene(int n, int blobs, double side_m, std::uint64_t seed) {
   return s;
 }
 
-// The waypoint flight order of the library before issue 26: nearest neighbour from the point
-// nearest the south-west corner of the bounds (ties to the lower index), then 2-opt on the open
-// path until no move shortens it or 50 passes. O(n²) per pass.
-std::vector<std::size_t> nn_two_opt_order(const std::vector<Vec2>& points) {
-  const std::size_t n = points.size();
-  std::vector<std::size_t> order;
-  if (n == 0) return order;
-  Vec2 lo = points[0];
-  for (const auto& p : points) lo = lo.cwiseMin(p);
-  std::size_t start = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    if ((points[i] - lo).squaredNorm() < (points[start] - lo).squaredNorm()) start = i;
-  const auto dist = [&](std::size_t a, std::size_t b) { return (points[a] - points[b]).norm(); };
-  std::vector<char> used(n, 0);
-  order.push_back(start);
-  used[start] = 1;
-  for (std::size_t k = 1; k < n; ++k) {
-    std::size_t best = n;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i)
-      if (!used[i] && dist(order.back(), i) < best_d) best_d = dist(order.back(), i), best = i;
-    order.push_back(best);
-    used[best] = 1;
-  }
-  for (int pass = 0; pass < 50; ++pass) {
-    bool improved = false;
-    for (std::size_t i = 0; i + 2 < n; ++i)
-      for (std::size_t j = i + 2; j < n; ++j) {
-        double before = dist(order[i], order[i + 1]), after = dist(order[i], order[j]);
-        if (j + 1 < n) before += dist(order[j], order[j + 1]), after += dist(order[i + 1], order[j + 1]);
-        if (after < before - 1e-9) {
-          std::reverse(order.begin() + std::ptrdiff_t(i + 1), order.begin() + std::ptrdiff_t(j + 1));
-          improved = true;
-        }
-      }
-    if (!improved) break;
-  }
-  return order;
-}
-
 double open_length(const std::vector<Vec2>& xy, const std::vector<std::size_t>& order) {
   return tour::tour_length(xy, order, false);
 }
@@ -122,7 +81,7 @@ void print_median(const PlannersBenchOptions& o, const char* regime, const Ratio
               *std::max_element(r.length.begin(), r.length.end()), a, b, median(r.seconds));
 }
 
-// (a) Open ETSP orders: nearest neighbour + 2-opt against etsp_tour{closed = false}.
+// (a) Open ETSP orders: short_tour_order against etsp_tour{closed = false}.
 void etsp_rows(const PlannersBenchOptions& o) {
   std::vector<std::pair<std::string, Scene>> inputs;  // regime, scene
   const std::string dir = o.tsplib_dir.empty() ? std::string(VANTAGE_SHARED_DATA) + "/tsplib" : o.tsplib_dir;
@@ -140,15 +99,17 @@ void etsp_rows(const PlannersBenchOptions& o) {
     inputs.push_back({"random, n 400-1000", random_scene(400, 8, 1000.0, seed)});
   }
   if (!o.json)
-    std::printf("Open ETSP order (the waypoint flight order): a = nearest neighbour + 2-opt (the flight order before issue 26), b = etsp_tour (open; "
+    std::printf("Open ETSP order (the waypoint flight order): a = short_tour_order (nearest neighbour + 2-opt), b = etsp_tour (open; "
               "greedy + 2-opt/Or-opt + ILS); median of %d runs, 1 thread\n  %-22s %5s %12s %12s %8s %9s %9s\n",
               o.repeats, "input", "n", "a length", "b length", "a/b", "a s", "b s");
   Ratios tsplib, small, large;
   for (const auto& [regime, s] : inputs) {
+    std::vector<Vec3> p3;
+    for (const Vec2& p : s.xy) p3.emplace_back(p.x(), p.y(), 0.0);
     std::vector<std::size_t> a, b;
     tour::EtspOptions eo;
     eo.closed = false;
-    const double sa = median_seconds(o.repeats, [&] { a = nn_two_opt_order(s.xy); });
+    const double sa = median_seconds(o.repeats, [&] { a = plan::short_tour_order(p3); });
     const double sb = median_seconds(o.repeats, [&] { b = tour::etsp_tour(s.xy, eo).order; });
     const double la = open_length(s.xy, a), lb = open_length(s.xy, b);
     if (!o.json)

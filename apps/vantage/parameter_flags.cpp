@@ -112,6 +112,7 @@ constexpr ParameterFlag kParameterFlags[] = {
     {"up", "--up"},
     {"v_hor", "--v-hor"},
     {"v_ver", "--v-ver"},
+    {"video_step_m", "--video-step"},
     {"vlos_max_distance", "--vlos-max-distance"},
     {"waypoints", "--waypoints"},
     {"z_step_m", "--z-step"},

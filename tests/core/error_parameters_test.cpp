@@ -126,11 +126,16 @@ TEST(ErrorParameters, EveryNamedParameterHasACliFlag) {
   // The CLI's table, read as text: {"parameter", "--flag"} rows.
   const std::string table = read(kRoot / "apps/vantage/parameter_flags.cpp");
   std::set<std::string> mapped;
+  std::vector<std::string> rows;
   for (std::size_t at = table.find("{\""); at != std::string::npos; at = table.find("{\"", at + 1)) {
     const std::size_t close = table.find('"', at + 2);
-    if (table.compare(close, 5, "\", \"-") == 0) mapped.insert(table.substr(at + 2, close - at - 2));
+    if (table.compare(close, 5, "\", \"-") == 0) rows.push_back(table.substr(at + 2, close - at - 2));
   }
+  mapped.insert(rows.begin(), rows.end());
   ASSERT_GT(mapped.size(), 50u);
+  // flag_of_parameter searches the rows by bisection: sorted, each parameter once.
+  EXPECT_TRUE(std::is_sorted(rows.begin(), rows.end()));
+  EXPECT_EQ(mapped.size(), rows.size());
   std::string missing;
   for (const auto& t : thrown_literals())
     for (std::size_t open = t.literal.find('`'); open != std::string::npos; open = t.literal.find('`', open + 1)) {

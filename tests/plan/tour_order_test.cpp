@@ -1,12 +1,10 @@
-// The flight order of generated waypoints: a permutation, optimal where the answer is obvious,
-// the library's one ETSP solver's open path, flown from the end nearer the south-west corner.
+// The flight order of generated waypoints: a permutation, optimal where the answer is obvious.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "vantage/core/rng.hpp"
 #include "vantage/plan/fill_gaps.hpp"
-#include "vantage/plan/tour/etsp.hpp"
 #include "vantage/plan/tour_order.hpp"
 
 using vantage::Rng;
@@ -41,36 +39,7 @@ TEST(TourOrder, ShuffledGridBecomesAnOpenTourOfMinimalLength) {
   for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
   const double len = vantage::plan::route_length(in_order(p, order), false);
   EXPECT_GE(len, 350.0 - 1e-9);
-  // The ETSP search on a grid: within 3 % of the optimum (the shuffled order is ~7x; the nearest
-  // neighbour + 2-opt order this replaced was only held to 10 %).
-  EXPECT_LE(len, 360.0) << len;
+  // Nearest neighbour + 2-opt on a grid: within 10 % of the optimum (the shuffled order is ~7x).
+  EXPECT_LE(len, 385.0) << len;
   EXPECT_EQ(vantage::plan::short_tour_order(p), order) << "deterministic";
-}
-
-TEST(TourOrder, IsTheOpenEtspPathFromItsSouthWestEnd) {
-  // 300 random points: the order has the length of etsp_tour's open path (the one solver) and
-  // starts at whichever of its two ends is nearer the corner of the bounds.
-  Rng rng(11);
-  std::vector<Vec3> p;
-  std::vector<vantage::Vec2> xy;
-  for (int k = 0; k < 300; ++k) {
-    p.emplace_back(rng.uniform(100, 900), rng.uniform(-400, 400), 60.0);
-    xy.emplace_back(p.back().x(), p.back().y());
-  }
-  const auto order = vantage::plan::short_tour_order(p);
-  vantage::plan::tour::EtspOptions open;
-  open.closed = false;
-  const auto etsp = vantage::plan::tour::etsp_tour(xy, open);
-  EXPECT_NEAR(vantage::plan::route_length(in_order(p, order), false), etsp.length_m, 1e-6 * etsp.length_m);
-  vantage::Vec2 corner = xy[0];
-  for (const auto& q : xy) corner = corner.cwiseMin(q);
-  const auto d = [&](std::size_t k) { return (xy[k] - corner).norm(); };
-  EXPECT_TRUE(order.front() == etsp.order.front() || order.front() == etsp.order.back());
-  EXPECT_LE(d(order.front()), d(order.back()));
-  // A cancelled budget still gives a permutation (the search's order so far).
-  const vantage::Budget cancelled = vantage::Budget::cancellable();
-  cancelled.cancel();
-  std::vector<std::size_t> cut = vantage::plan::short_tour_order(p, cancelled);
-  std::sort(cut.begin(), cut.end());
-  for (std::size_t k = 0; k < cut.size(); ++k) ASSERT_EQ(cut[k], k);
 }
