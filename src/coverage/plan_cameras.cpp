@@ -43,15 +43,15 @@ void place_events(const site::LoadedPlan& plan, const CameraChoice& choice, Plan
 }  // namespace
 
 void CameraChoice::validate() const {
-  if (!positive(speed_mps)) throw_usage_error("--speed must be a positive number of m/s");
-  if (!positive(video_step_m)) throw_usage_error("--video-step must be a positive number of metres");
+  if (!positive(speed_mps)) throw_usage_error("`speed_mps` must be a positive number of m/s");
+  if (!positive(video_step_m)) throw_usage_error("`video_step_m` must be a positive number of metres");
   if (model == "along-track") {
     if (!along_track_m || !positive(along_track_m))
-      throw_usage_error("--cameras along-track STEP must be a positive number of metres");
+      throw_usage_error("`cameras` along-track STEP must be a positive number of metres");
   } else if (model.empty() || model == "waypoints" || model == "events") {
-    if (along_track_m) throw_usage_error("--along-track contradicts --cameras " + model);
+    if (along_track_m) throw_usage_error("`along_track_m` contradicts `cameras` " + model);
   } else {
-    throw_usage_error("--cameras must be waypoints, events or along-track STEP");
+    throw_usage_error("`cameras` must be waypoints, events or along-track STEP");
   }
 }
 
@@ -76,7 +76,7 @@ PlanCameras plan_cameras(const site::LoadedPlan& plan, const CameraChoice& choic
   }
   if (c.model == "events") {
     if (!has_rules)
-      throw_input_error(plan.source, 0, "--cameras events: the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
+      throw_input_error(plan.source, 0, "`cameras` events: the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
     place_events(plan, choice, c);
     return c;
   }

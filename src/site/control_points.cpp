@@ -15,7 +15,7 @@ std::vector<PlacedControlPoint> load_control_points(const std::string& path, con
   double z_shift = 0.0;  // the input's vertical datum to local z
   if (!crs.empty()) {
     const io::Georeference* g = site.georeference();
-    if (!g) throw_usage_error("--gcps-crs needs the site's georeference (--crs/--origin or a <mesh>.georef.json sidecar)");
+    if (!g) throw_usage_error("`gcps_crs` needs the site's georeference (`crs`/`origin` or a <mesh>.georef.json sidecar)");
     xy = g->local_from_other_crs(crs, xy);
     z_shift = g->local_from_crs(Vec3::Zero()).z();
   }
@@ -30,7 +30,7 @@ std::vector<PlacedControlPoint> load_control_points(const std::string& path, con
       throw_input_error(path, line,
                         fmt::format("control point '{}' at ({:.2f}, {:.2f}) lies outside the site (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}){}", p.id,
                                     q.x(), q.y(), lo.x(), hi.x(), lo.y(), hi.y(),
-                                    crs.empty() ? "; in another CRS? (--gcps-crs)" : ""));
+                                    crs.empty() ? "; in another CRS? (`gcps_crs`)" : ""));
     const auto top = site.scene.top_surface(q.x(), q.y());
     if (!top) throw_input_error(path, line, "control point '" + p.id + "' has no surface under it");
     PlacedControlPoint c;

@@ -140,10 +140,10 @@ TEST(PlanCameras, ChoiceValidationNamesTheProblem) {
   expect_throws([&] { c.validate(); }, ErrorCategory::kUsage, "contradicts");
   c.model = "fisheye";
   c.along_track_m.reset();
-  expect_throws([&] { c.validate(); }, ErrorCategory::kUsage, "--cameras must be");
+  expect_throws([&] { c.validate(); }, ErrorCategory::kUsage, "`cameras` must be");
   c.model = "";
   c.speed_mps = 0.0;
-  expect_throws([&] { c.validate(); }, ErrorCategory::kUsage, "--speed");
+  expect_throws([&] { c.validate(); }, ErrorCategory::kUsage, "`speed_mps`");
 }
 
 TEST(PlanCameras, AuditAsFlownCountsTheFootprintsOfTheTriggers) {
@@ -219,5 +219,5 @@ TEST(FrustumSpec, MissingSizeFollowsFromThePixelPitch) {
 
   camera::FrustumSpec bad;
   bad.preset = "no-such-camera";
-  expect_throws([&] { (void)camera::make_frustum(bad); }, ErrorCategory::kUsage, "--camera-preset");
+  expect_throws([&] { (void)camera::make_frustum(bad); }, ErrorCategory::kUsage, "`camera_preset`");
 }
