@@ -164,6 +164,33 @@ if(VANTAGE_FUZZ)
   include(tests/fuzz/CMakeLists.txt)
 endif()
 
+# The Python package (python/, docs/python.md): Debian's pybind11 and numpy for Debian's
+# interpreter (/usr/bin/python3, whose dist-packages hold them; a pyenv or venv python3 on PATH
+# would not see them). Not in the sanitizer and fuzz builds: an ASan-instrumented extension
+# cannot be loaded into an uninstrumented python3.
+if(VANTAGE_SANITIZE OR VANTAGE_FUZZ)
+  set(VANTAGE_PYTHON_DEFAULT OFF)
+else()
+  set(VANTAGE_PYTHON_DEFAULT ON)
+endif()
+option(VANTAGE_PYTHON "Build the Python package vantage (pybind11) into build/python" ${VANTAGE_PYTHON_DEFAULT})
+if(VANTAGE_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  # The static library is linked into the extension (a shared object): position-independent code.
+  set_target_properties(vantage PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # -fPIC inlines differently, and GCC 12 then reports a false -Wmaybe-uninitialized inside
+  # nlohmann's to_json of a key table's std::visit (the record is a const local, fully built).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set_source_files_properties(src/report/optimize_json.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  endif()
+  add_subdirectory(python)
+endif()
+
 include(GNUInstallDirs)
 install(TARGETS vantage vantage_warnings EXPORT vantageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

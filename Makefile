@@ -7,7 +7,7 @@ FUZZ_SECONDS ?= 60
 JOBS     ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build test asan fuzz demo paper bench clean
+.PHONY: all deps build test asan fuzz demo paper bench bench-python clean
 
 all: build
 
@@ -46,6 +46,10 @@ paper: build
 
 bench: build
 	$(BUILD)/vantage bench
+
+# Two audits in two Python threads against one alone: the GIL released during the trace (docs/python.md).
+bench-python: build
+	PYTHONPATH=$(BUILD)/python /usr/bin/python3 tests/python/bench_threads.py
 
 clean:
 	rm -rf $(BUILD) $(ASAN_DIR) $(FUZZ_DIR)

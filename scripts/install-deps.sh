@@ -20,6 +20,8 @@ packages=(
   ccache
   # clang-format: the style of .clang-format (`clang-format --dry-run` on what you touch)
   clang-format
+  # the Python package (python/, tests/python/): pybind11, numpy and pytest for Debian's python3
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
   # headless browser: the report test renders the HTML report (tests/report/html_report_test.cpp); skipped when absent
   chromium
 )

@@ -183,9 +183,13 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
     write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
   }
   if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
+  write_audit_json(out.path("coverage.json"), f);
+}
+
+void write_audit_json(const std::string& path, const AuditFiles& f) {
   AuditContext ctx = audit_context(f);
   ctx.seconds = seconds_since(f.started);
-  write_coverage_json(out.path("coverage.json"), *f.target, a.result, a.metrics, ctx);
+  write_coverage_json(path, *f.target, f.audit->result, f.audit->metrics, ctx);
 }
 
 TiledAuditFiles::TiledAuditFiles(io::StagedDirectory& out, const site::Site& site, const coverage::RasterFrame& frame)

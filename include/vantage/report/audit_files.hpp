@@ -58,6 +58,10 @@ struct AuditFiles {
 
 /// Writes the audit's files into `out` (staged: nothing appears until out.commit()).
 void write_audit_files(io::StagedDirectory& out, const AuditFiles& files);
+/// Writes coverage.json alone to `path` (atomically), the same bytes write_audit_files writes
+/// there: for callers that want the record without the rasters (the Python binding's
+/// Audit.summary). `files.samples_csv` and `hillshade` are ignored.
+void write_audit_json(const std::string& path, const AuditFiles& files);
 
 /// The per-cell files of a tiled audit (coverage/tiled_audit.hpp), fed tile by tile as the
 /// trace goes: coverage.tif written by blocks (the untiled file cell for cell), and the heatmap's
