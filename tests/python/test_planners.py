@@ -73,7 +73,8 @@ def test_tour_budget_gives_best_so_far():
 
 
 def test_trajectory_equals_the_cli(city, city_plan, tmp_path):
-    run_cli("plan", "trajectory", "--mesh", CITY, "--waypoints", CITY_WAYPOINTS, "--method", "som", "--out", tmp_path, "-q")
+    # The trajectory does not depend on the target raster: a coarse one keeps the CLI quick.
+    run_cli("plan", "trajectory", "--mesh", CITY, "--waypoints", CITY_WAYPOINTS, "--method", "som", "--resolution", 10, "--out", tmp_path, "-q")
     cli = read_json(tmp_path / "trajectory.json")
     t = vantage.plan_trajectory(city, city_plan.waypoints, method="som")
     assert t.status == "complete"
@@ -93,3 +94,14 @@ def test_waypoints_lattice_covers(city):
     # Its own audit says the same as an audit of its waypoints from Python.
     a = vantage.audit(city, waypoints=w.path)
     assert a.coverage == pytest.approx(w.coverage, abs=1e-12)
+
+
+def test_optimize_keeps_the_bounds_and_reports_its_coverage(city, city_plan):
+    r = vantage.optimize(city, city_plan.waypoints, zmin=10.0, zmax=120.0, max_seconds=60)
+    assert r["status"] in {"converged", "time_budget"}
+    w = r["waypoints"]
+    np.testing.assert_array_equal(w[:, :2], city_plan.waypoints[:, :2])  # x, y stay
+    height = w[:, 2] - city.surface_z(w)
+    assert height.min() >= 10.0 - 1e-3 and height.max() <= 120.0 + 1e-3
+    # The optimizer's own count of its coverage is the audit's of the same waypoints.
+    assert vantage.audit(city, waypoints=w).coverage == pytest.approx(r["coverage"], abs=1e-9)
