@@ -17,10 +17,9 @@
 #include "vantage/camera/frustum.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/plan_cameras.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/surface_target.hpp"
-#include "vantage/coverage/trajectory.hpp"
-#include "vantage/io/camera_events.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/html_report.hpp"
@@ -37,11 +36,8 @@ struct AuditRun {
   coverage::Target target;
   coverage::Audit audit;
   coverage::AuditSettings settings;  // as recorded (along_track_m set in video mode)
-  std::string camera_model, camera_reason, camera_preset, along_track_source;
-  std::vector<std::string> sources, items, notes;
-  std::map<std::string, std::size_t> counts;
-  std::optional<double> video_step_m;
-  std::string video_step_source;
+  coverage::PlanCameras cams;        // the cameras traced and why (coverage::plan_cameras)
+  std::string camera_preset, along_track_source, video_step_source;
   int threads = 0;
   double seconds = 0.0;  // wall time of the audit call
 
@@ -56,10 +52,10 @@ struct AuditRun {
     f.started = std::chrono::steady_clock::now() -
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
     f.camera_preset = camera_preset;
-    f.camera_model = camera_model, f.camera_model_reason = camera_reason;
-    f.camera_sources = sources, f.camera_items = items, f.camera_counts = counts, f.camera_notes = notes;
+    f.camera_model = cams.model, f.camera_model_reason = cams.reason;
+    f.camera_sources = cams.sources, f.camera_items = cams.items, f.camera_counts = cams.counts, f.camera_notes = cams.notes;
     f.along_track_source = along_track_source;
-    f.video_step_m = video_step_m, f.video_step_source = video_step_source;
+    f.video_step_m = cams.video_step_m, f.video_step_source = video_step_source;
     return f;
   }
 };
@@ -148,81 +144,27 @@ std::string apply_camera(const std::string& camera, AuditOptions& o, const site:
     f.image_width_px = static_cast<int>(std::lround(o.image_px->first)),
     f.image_height_px = static_cast<int>(std::lround(o.image_px->second));
   if (o.focal_mm) f.focal_mm = *o.focal_mm;
-  // As the CLI: a survey's CameraCalc says which side runs across the track unless told.
-  f.portrait = o.portrait ? *o.portrait : plan.plan && plan.plan->camera_portrait ? *plan.plan->camera_portrait : false;
+  f.portrait = o.portrait.value_or(false);
   f.validate();
-  vis.frustum = f;
-  vis.optics.focal_mm = f.focal_mm;
-  vis.optics.pixel_pitch_um = f.pixel_pitch_um();
+  coverage::use_frustum(vis, f);
+  // As the CLI: a survey's CameraCalc says which side runs across the track unless told.
+  if (!o.portrait) (void)coverage::adopt_plan_orientation(vis, plan);
   return camera == "frustum" ? "" : camera;
 }
 
-std::string item_label(const site::LoadedPlan& plan, std::size_t item) {
-  return plan.plan && item < plan.plan->items.size() ? plan.plan->items[item].source_location : std::string();
-}
-
-// The cameras and the audit: a photo at each waypoint, the plan's trigger events, or frames along the legs.
+// The cameras (coverage::plan_cameras: a photo at each waypoint, the plan's trigger events, or
+// frames along the legs) and their audit, as `vantage audit` places and traces them.
 void trace(AuditRun& r, const AuditOptions& o, bool from_plan) {
   const site::LoadedPlan& plan = r.loaded();
-  const scene::Scene& scene = r.site->scene;
-  const std::vector<Vec3> positions = plan.positions();
-  coverage::AuditSettings settings = o.settings;
-  settings.along_track_m.reset();
-  const bool has_rules = plan.plan && io::plan_has_camera_rules(*plan.plan);
-  if (o.settings.along_track_m) {
-    r.camera_model = "along-track";
-    r.camera_reason = "along_track_m";
-    r.along_track_source = "along_track_m";
-    const std::vector<Vec3> cams = coverage::along_track_positions(positions, *o.settings.along_track_m, o.settings.closed);
-    r.sources.assign(cams.size(), "along_track");
-    r.items.assign(cams.size(), "");
-    r.counts["along_track"] = cams.size();
-    r.audit = coverage::audit_cameras(scene, r.target, positions, cams, settings);
-    r.audit.video = true;
-    return;
-  }
-  const bool events = o.cameras == "events" || (o.cameras.empty() && has_rules);
-  if (events) {
-    if (!has_rules)
-      throw_input_error(plan.source, 0,
-                        "cameras=\"events\": the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
-    io::CameraEventOptions eo;
-    eo.speed_mps = o.speed_mps;
-    if (o.video_step_m) eo.video_step_m = *o.video_step_m;
-    const io::CameraEvents ev = io::plan_camera_events(*plan.plan, plan.waypoints, plan.report, eo);
-    std::vector<Waypoint> posed;
-    for (const auto& e : ev.events) {
-      Waypoint w;
-      w.position = e.position;
-      w.yaw_deg = e.yaw_deg, w.pitch_deg = e.pitch_deg, w.roll_deg = e.roll_deg;
-      w.yaw_source = e.yaw_source, w.pitch_source = e.pitch_source, w.roll_source = e.roll_source;
-      posed.push_back(std::move(w));
-      r.sources.emplace_back(io::camera_rule_name(e.rule));
-      r.items.push_back(item_label(plan, e.item_index));
-    }
-    r.camera_model = "events";
-    r.camera_reason =
-        o.cameras.empty()
-            ? "the plan's camera triggers (the default when a plan has any; --cameras waypoints for photos at the waypoints)"
-            : "--cameras events";
-    r.counts = ev.counts;
-    r.notes = ev.notes;
-    if (const auto v = ev.counts.find("video"); v != ev.counts.end() && v->second > 0) {
-      r.video_step_m = eo.video_step_m;
-      r.video_step_source = o.video_step_m ? "video_step_m" : "default (--video-step to change)";
-    }
-    r.audit = coverage::audit_cameras(scene, r.target, positions, posed, settings);
-    return;
-  }
-  r.camera_model = "waypoints";
-  r.camera_reason = !from_plan          ? "a photo at each waypoint (vantage.audit(waypoints=...))"
-                    : o.cameras.empty() ? "a photo at each waypoint (the plan has no camera trigger; the default then)"
-                                        : "--cameras waypoints";
-  r.sources.assign(positions.size(), "waypoint");
-  for (std::size_t k = 0; k < positions.size(); ++k)
-    r.items.push_back(k < plan.report.waypoints.size() ? item_label(plan, plan.report.waypoints[k].item_index) : "");
-  r.counts["waypoint"] = positions.size();
-  r.audit = coverage::audit_plan(scene, r.target, plan.waypoints, settings);
+  coverage::CameraChoice choice;
+  choice.model = o.settings.along_track_m ? "along-track" : o.cameras;
+  choice.along_track_m = o.settings.along_track_m;
+  choice.speed_mps = o.speed_mps, choice.video_step_m = o.video_step_m, choice.closed = o.settings.closed;
+  r.cams = coverage::plan_cameras(plan, choice);
+  if (!from_plan) r.cams.reason = "a photo at each waypoint (vantage.audit(waypoints=...))";
+  r.audit = coverage::audit_plan_cameras(r.site->scene, r.target, plan, r.cams, o.settings);
+  if (r.cams.video()) r.along_track_source = "along_track_m";
+  if (r.cams.video_step_m) r.video_step_source = o.video_step_m ? "video_step_m" : "default (--video-step to change)";
 }
 
 AuditPtr run_audit(const SitePtr& s, py::object waypoints, const PlanPtr& plan, const std::string& camera,
@@ -258,7 +200,6 @@ AuditPtr run_audit(const SitePtr& s, py::object waypoints, const PlanPtr& plan, 
     }
     trace(*r, o, plan != nullptr);
     r->settings = o.settings;
-    if (r->audit.video) r->settings.along_track_m = o.settings.along_track_m;
     r->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return 0;
   });
@@ -375,7 +316,7 @@ void bind_audit(py::module_& m) {
       .def_property_readonly("below_surface", [](const AuditRun& r) { return r.audit.below_surface; })
       .def_property_readonly("warnings", [](const AuditRun& r) { return r.audit.warnings; })
       .def_property_readonly(
-          "camera_model", [](const AuditRun& r) { return r.camera_model; },
+          "camera_model", [](const AuditRun& r) { return r.cams.model; },
           "waypoints, events or along-track: where the cameras were placed.")
       .def_property_readonly(
           "cameras", [](const AuditRun& r) { return matrix_of(r.audit.cameras); }, "(M, 3) float64: the traced camera positions.")
@@ -397,7 +338,7 @@ void bind_audit(py::module_& m) {
       .def("__repr__", [](const AuditRun& r) {
         char text[160];
         std::snprintf(text, sizeof text, "<vantage.Audit coverage %.2f %%, %zu cameras (%s)>", 100.0 * r.audit.metrics.coverage,
-                      r.audit.cameras.size(), r.camera_model.c_str());
+                      r.audit.cameras.size(), r.cams.model.c_str());
         return std::string(text);
       });
 
