@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 
 #include "vantage/core/aligned_vector.hpp"
 #include "vantage/core/budget.hpp"
@@ -161,21 +162,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(co
 // Per-sample bookkeeping of one traced packet (AccumulateSink::seen16): counts, best squared
 // range, first camera, and the seen area, summed over the lanes pairwise in a fixed order (lanes
 // k and k + w for w = 8, 4, 2, 1), so that results do not depend on threads. Multiversioned like
-// cull16; returns the number of lanes seen, and in bit 16 whether some lane of the group had
-// been seen before (so that the block's finish lists each group once: AccumulateSink::touched).
-// The sum is taken here, in registers: summed by the caller through a stack array, its mixed
-// scalar stores and wider loads stalled store forwarding (the hottest lines of the block loop).
+// cull16; returns the number of lanes seen. The sum is taken here, in registers: summed by the
+// caller through a stack array, its mixed scalar stores and wider loads stalled store
+// forwarding (the hottest lines of the block loop).
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
     std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
     const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2,
     std::uint32_t* __restrict first, float* __restrict seen_area_sum) {
-  int n = 0, before = 0;
+  int n = 0;
   alignas(64) float seen_area[16];
   for (int k = 0; k < 16; ++k) {
     const float b = best2[k], d = d2[k], a = area[k];
     const std::uint32_t f = first[k];
     const int hit = (valid[k] != 0) & (tfar[k] != -kInf);
-    before |= static_cast<int>(count[k] != 0);
     count[k] += static_cast<std::uint32_t>(hit);
     best2[k] = (hit & (d < b)) ? d : b;
     first[k] = (hit & (f == kNoCamera)) ? cam : f;
@@ -186,7 +185,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
   for (int k = 0; k < 8; ++k) s8[k] = seen_area[k] + seen_area[k + 8];
   for (int k = 0; k < 4; ++k) s4[k] = s8[k] + s8[k + 4];
   *seen_area_sum = (s4[0] + s4[2]) + (s4[1] + s4[3]);
-  return n | (before << 16);
+  return n;
 }
 }  // namespace
 
@@ -227,6 +226,9 @@ struct VisibilityKernel::Impl {
   // a camera visits only the blocks and bucket rows its cone can reach on this terrain, not the
   // square its reach over the target's lowest point would give (on Rainier, 20× more buckets).
   std::vector<float> block_zmin;
+  // Per block: whether the seen and unique areas of a camera over it can be summed as doubles,
+  // exactly (sums_exactly_in_double), rather than term by term into an ExactSum.
+  std::vector<char> block_area_in_double;
   // Slots (16 per group), float frame; slot_valid = -1 for a real sample, 0 for padding, +1 for
   // a real sample whose lifted ray origin is more than HeightFieldOccluder::kAboveM above the
   // walked DEM (cull16_terrain's quick test may then clear its ray of the terrain).
@@ -241,8 +243,9 @@ struct VisibilityKernel::Impl {
   // neither allocates nor fills them (on bench --dem that fill was about 5 MB per call). A
   // second concurrent call, or one after a call that failed part way, gets fresh ones.
   struct Scratch {
-    AlignedVector<std::uint32_t> count, first;
+    AlignedVector<std::uint32_t> count, first;  // first: the camera's place in its block's list
     AlignedVector<float> best_range2, best_q;
+    std::vector<std::uint8_t> group_seen;  // per group: a sample of it seen (the block's finish)
   };
   mutable std::mutex scratch_mutex;
   mutable std::unique_ptr<Scratch> scratch_cache;
@@ -255,6 +258,7 @@ struct VisibilityKernel::Impl {
     const std::size_t n = id.size();
     sc->count.assign(n, 0), sc->first.assign(n, kNoCamera), sc->best_range2.assign(n, kInf);
     sc->best_q.assign(opt.frustum ? n : 0, kInf);
+    sc->group_seen.assign(n / 16, 0);
     return sc;
   }
   void give_back(std::unique_ptr<Scratch> sc) const {
@@ -419,6 +423,40 @@ struct VisibilityKernel::Impl {
         float& m = block_zmin[static_cast<std::size_t>(j / kBlockBuckets) * nblx + i / kBlockBuckets];
         m = std::min(m, bucket_zmin[static_cast<std::size_t>(j) * nbx + i]);
       }
+    mark_area_in_double();
+  }
+
+  // A camera's seen area over a block is a sum of per-packet float sums of the slots' areas,
+  // its unique area a sum of slot areas; ExactSum rounds each term to 2⁻⁴⁰ and adds it exactly.
+  // When every nonzero area of the block is a normal float of at least 2⁻¹⁷, every such term (a
+  // float sum of them) is a multiple of q = the unit in the last place of the smallest area,
+  // itself a multiple of 2⁻⁴⁰: ExactSum takes it unrounded, and a double adds up to 2⁵² q of
+  // such terms with no rounding at all. A block whose areas total under 2⁵¹ q (each slot counts
+  // once per camera; float sums exceed the exact sums by < 1e-6) is summed in doubles and each
+  // camera's total added to its ExactSum once: the same bits, at one addition per packet.
+  void mark_area_in_double() {
+    const std::size_t nblocks = static_cast<std::size_t>(nblx) * nbly;
+    std::vector<float> min_area(nblocks, kInf);
+    std::vector<double> total(nblocks, 0.0);
+    std::vector<char> bad(nblocks, 0);
+    for (int j = 0; j < nby; ++j)
+      for (int i = 0; i < nbx; ++i) {
+        const std::size_t b = static_cast<std::size_t>(j) * nbx + i;
+        const std::size_t blk = static_cast<std::size_t>(j / kBlockBuckets) * nblx + i / kBlockBuckets;
+        for (std::size_t k = std::size_t{bucket_group[b]} * 16; k < std::size_t{bucket_group[b + 1]} * 16; ++k) {
+          const float a = area[k];
+          if (a == 0.0f) continue;
+          if (!(a >= 0x1p-17f && a <= 0x1p100f)) bad[blk] = 1;
+          min_area[blk] = std::min(min_area[blk], a);
+          total[blk] += static_cast<double>(a);
+        }
+      }
+    block_area_in_double.assign(nblocks, 0);
+    for (std::size_t blk = 0; blk < nblocks; ++blk) {
+      if (bad[blk]) continue;
+      const double q = min_area[blk] == kInf ? 1.0 : std::ldexp(1.0, std::ilogb(min_area[blk]) - 23);
+      block_area_in_double[blk] = total[blk] <= std::ldexp(q, 51) ? 1 : 0;
+    }
   }
 
   // The cone's reach over ground at float-frame height z: (cz − z)·tan(α/2) capped by the
@@ -823,11 +861,14 @@ struct VisibilityKernel::Impl {
         if (per_block[blk].empty()) continue;
         auto sink = make_sink(blk);
         const BucketRange block = block_range(blk);
-        for (std::uint32_t c : per_block[blk]) {
+        const std::vector<std::uint32_t>& cams = per_block[blk];
+        for (std::size_t i = 0; i < cams.size(); ++i) {
+          const std::uint32_t c = cams[i];
           // --max-seconds: one clock read per (block, camera), against hundreds of rays each.
           opt.budget.check("the visibility kernel");
           const BucketRange br = intersect(shots[c].br, block);
           if (br.empty()) continue;
+          if constexpr (requires { sink.begin_camera(std::uint32_t{0}); }) sink.begin_camera(static_cast<std::uint32_t>(i));
           sink.rays += trace(c, shots[c], br, sink);
           sink.end_camera(c);
         }
@@ -842,41 +883,35 @@ namespace {
 
 // Per-block accumulation sink: writes only the samples of its own block.
 struct AccumulateSink {
-  std::uint32_t* count;
-  float* best_range2;  // squared: no sqrt in the hot loop (it would not vectorise); rooted at the end
-  std::uint32_t* first;
-  const float* area;
+  std::uint32_t* count = nullptr;
+  float* best_range2 = nullptr;  // squared: no sqrt in the hot loop (it would not vectorise); rooted at the end
+  std::uint32_t* first = nullptr;  // the first camera's place in the block's camera list (local_cam)
+  const float* area = nullptr;
   struct CameraTally {
     std::uint32_t camera;
     std::uint64_t seen;
     ExactSum area_m2;
   };
-  std::vector<CameraTally>* tallies;
+  std::vector<CameraTally>* tallies = nullptr;
+  std::uint64_t* rays_out = nullptr;
+  std::uint64_t* pairs_out = nullptr;
+  std::uint8_t* group_seen = nullptr;  // set for each group with a sample seen, for the block's finish
+  float* best_q = nullptr;   // frustum only: per-slot best GSD key (cull16_frustum's q)
+  bool area_in_double = false;  // Impl::block_area_in_double of this block
   std::uint64_t rays = 0;
   std::uint64_t footprint_pairs = 0;
-  std::uint64_t* rays_out;
-  std::uint64_t* pairs_out;
+  std::uint32_t local_cam = 0;  // the camera being traced: its place in the block's list
   std::uint64_t cur_seen = 0;
+  double cur_area_double = 0.0;
   ExactSum cur_area;
-  float* best_q = nullptr;  // frustum only: per-slot best GSD key (cull16_frustum's q)
-  // Groups with a sample seen, for the block's finish: seen16 lists a group when its first
-  // samples are seen (once; seen() may repeat one).
-  std::vector<std::uint32_t> touched;
 
   void on_packet(const scene::PacketMask16&, const scene::RayPacket16&) {}
   void footprint(int n) { footprint_pairs += static_cast<std::uint64_t>(n); }
-  void seen(std::uint32_t cam, std::uint32_t slot, float range) {
-    if (count[slot] == 0) touched.push_back(slot / 16);
-    ++count[slot];
-    if (range * range < best_range2[slot]) best_range2[slot] = range * range;
-    if (first[slot] == kNoCamera) first[slot] = cam;
-    ++cur_seen;
-    cur_area += area[slot];
-  }
+  void begin_camera(std::uint32_t local) { local_cam = local; }
   // The whole packet at once, branch-free over its 16 contiguous slots (vectorised); the area
   // is summed per packet in a fixed pairwise order (accumulate16), so results do not depend on
   // threads.
-  void seen16(std::uint32_t cam, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet,
+  void seen16(std::uint32_t, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet,
               const float* d2, const float* q) {
     if (q != nullptr) keep_best16(mask.valid, packet.tfar, q, best_q + s0);
     std::uint32_t* __restrict c = count + s0;
@@ -884,17 +919,19 @@ struct AccumulateSink {
     std::uint32_t* __restrict fc = first + s0;
     const float* __restrict ar = area + s0;
     float seen_area = 0.0f;
-    const int r = accumulate16(cam, mask.valid, packet.tfar, d2, ar, c, br, fc, &seen_area);
-    const int n = r & 0xFFFF;
-    // Listed once: a second camera's packet over the same group would have the finish walk its
-    // 16 slots again for nothing (about as much work as accumulate16 itself, per packet).
-    if (n > 0 && (r >> 16) == 0) touched.push_back(static_cast<std::uint32_t>(s0 / 16));
+    const int n = accumulate16(local_cam, mask.valid, packet.tfar, d2, ar, c, br, fc, &seen_area);
+    group_seen[s0 / 16] |= static_cast<std::uint8_t>(n != 0);
     cur_seen += static_cast<std::uint64_t>(n);
-    cur_area += seen_area;
+    if (area_in_double)
+      cur_area_double += static_cast<double>(seen_area);
+    else
+      cur_area += seen_area;
   }
   void end_camera(std::uint32_t cam) {
+    if (area_in_double) cur_area += cur_area_double;
     if (cur_seen > 0) tallies->push_back({cam, cur_seen, cur_area});
     cur_seen = 0;
+    cur_area_double = 0.0;
     cur_area = ExactSum{};
   }
   void finish() {
@@ -1025,40 +1062,71 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   // A block's slots are final once its cameras are traced (a sample has its one slot in one
   // block): the groups where a camera saw something go into the sample arrays right then, on
   // the block's thread and while they are in its caches (a serial pass over all slots
-  // afterwards was a fifth of the kernel's time on bench --dem). Slots no camera saw keep the
-  // defaults; samples seen once are tallied per camera (their unique area), in block order
-  // afterwards, as exact sums. A group listed twice is all defaults by its second turn.
-  auto finish_block = [&](std::size_t blk, AccumulateSink& sink) {
+  // afterwards was a fifth of the kernel's time on bench --dem). The block's groups are walked
+  // bucket row by bucket row, in slot order (a raster's bucket row is four rows of the target),
+  // so that the writes to the sample arrays stream: in the order the groups were first seen
+  // they went to scattered lines, a third of the block loop's own time on bench city. Slots no
+  // camera saw keep the defaults; samples seen once are tallied per camera (their unique area),
+  // in block order afterwards, as exact sums.
+  std::uint8_t* const group_seen = scratch->group_seen.data();
+  auto finish_block = [&](std::size_t blk, AccumulateSink&) {
     const std::vector<std::uint32_t>& cams = per_block[blk];  // ascending
-    std::vector<AccumulateSink::CameraTally> u(cams.size());
-    for (const std::uint32_t g : sink.touched) {
-      for (std::size_t k = std::size_t{g} * 16; k < std::size_t{g} * 16 + 16; ++k) {
-        if (count[k] == 0) continue;
-        const std::uint32_t s = im.id[k];
-        if (s == Impl::kNoSample) continue;
-        r.count[s] = count[k];
-        r.best_range_m[s] = std::sqrt(best_range2[k]);
-        r.first_camera[s] = first[k];
-        r.best_gsd_cm[s] = im.opt.frustum ? static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm)
-                                          : static_cast<float>(r.best_range_m[s] * im.gsd_cm_per_m);
-        if (count[k] == 1) {
-          auto& t = u[static_cast<std::size_t>(std::lower_bound(cams.begin(), cams.end(), first[k]) - cams.begin())];
-          ++t.seen;
-          t.area_m2 += im.area[k];
+    std::vector<std::uint64_t> u_seen(cams.size(), 0);
+    std::vector<double> u_double(cams.size(), 0.0);
+    std::vector<ExactSum> u_area(cams.size());
+    const bool in_double = im.block_area_in_double[blk] != 0;
+    const Impl::BucketRange b = im.block_range(blk);
+    auto finish_slots = [&](auto frustum) {
+      for (int jb = b.j0; jb <= b.j1; ++jb) {
+        const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
+        for (std::uint32_t g = im.bucket_group[row + b.i0]; g < im.bucket_group[row + b.i1 + 1]; ++g) {
+          if (group_seen[g] == 0) continue;
+          group_seen[g] = 0;
+          for (std::size_t k = std::size_t{g} * 16; k < std::size_t{g} * 16 + 16; ++k) {
+            if (count[k] == 0) continue;
+            const std::uint32_t s = im.id[k];
+            if (s == Impl::kNoSample) continue;
+            const std::uint32_t local = first[k];
+            r.count[s] = count[k];
+            const float range = std::sqrt(best_range2[k]);
+            r.best_range_m[s] = range;
+            r.first_camera[s] = cams[local];
+            if constexpr (decltype(frustum)::value)
+              r.best_gsd_cm[s] = static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm);
+            else
+              r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
+            if (count[k] == 1) {
+              ++u_seen[local];
+              if (in_double)
+                u_double[local] += static_cast<double>(im.area[k]);
+              else
+                u_area[local] += im.area[k];
+            }
+            count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
+            if constexpr (decltype(frustum)::value) best_q[k] = kInf;
+          }
         }
-        count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
-        if (!best_q.empty()) best_q[k] = kInf;
       }
+    };
+    if (im.opt.frustum)
+      finish_slots(std::true_type{});
+    else
+      finish_slots(std::false_type{});
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      if (u_seen[c] == 0) continue;
+      if (in_double) u_area[c] += u_double[c];
+      uniques[blk].push_back({cams[c], u_seen[c], u_area[c]});
     }
-    for (std::size_t c = 0; c < cams.size(); ++c)
-      if (u[c].seen > 0) uniques[blk].push_back({cams[c], u[c].seen, u[c].area_m2});
   };
   im.for_each_block(
       shots, per_block,
       [&](std::size_t blk) {
-        AccumulateSink sink{count.data(), best_range2.data(), first.data(), im.area.data(), &tallies[blk], 0, 0,
-                            &block_rays[blk], &block_pairs[blk], 0, ExactSum{}, nullptr, {}};
+        AccumulateSink sink;
+        sink.count = count.data(), sink.best_range2 = best_range2.data(), sink.first = first.data();
+        sink.area = im.area.data(), sink.tallies = &tallies[blk], sink.group_seen = group_seen;
+        sink.rays_out = &block_rays[blk], sink.pairs_out = &block_pairs[blk];
         sink.best_q = best_q.empty() ? nullptr : best_q.data();
+        sink.area_in_double = im.block_area_in_double[blk] != 0;
         return sink;
       },
       &progress, finish_block);
