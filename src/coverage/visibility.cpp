@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -164,7 +165,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(co
 // k and k + w for w = 8, 4, 2, 1), so that results do not depend on threads. Multiversioned like
 // cull16; returns the number of lanes seen. The sum is taken here, in registers: summed by the
 // caller through a stack array, its mixed scalar stores and wider loads stalled store
-// forwarding (the hottest lines of the block loop).
+// forwarding (the hottest lines of the block loop). The best range and the first camera are
+// chosen bitwise and stored whole: written as selects, GCC turns them into masked stores behind
+// a branch on whether any lane changes, a data-dependent branch that mispredicted on every
+// other packet.
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
     std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
     const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2,
@@ -176,9 +180,11 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
     const std::uint32_t f = first[k];
     const int hit = (valid[k] != 0) & (tfar[k] != -kInf);
     count[k] += static_cast<std::uint32_t>(hit);
-    best2[k] = (hit & (d < b)) ? d : b;
-    first[k] = (hit & (f == kNoCamera)) ? cam : f;
-    seen_area[k] = hit ? a : 0.0f;
+    const std::uint32_t closer = 0u - static_cast<std::uint32_t>(hit & (d < b));
+    const std::uint32_t bb = std::bit_cast<std::uint32_t>(b);
+    best2[k] = std::bit_cast<float>(bb ^ ((bb ^ std::bit_cast<std::uint32_t>(d)) & closer));
+    first[k] = f ^ ((f ^ cam) & (0u - static_cast<std::uint32_t>(hit & (f == kNoCamera))));
+    seen_area[k] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(a) & (0u - static_cast<std::uint32_t>(hit)));
     n += hit;
   }
   float s8[8], s4[4];
@@ -1095,13 +1101,14 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
               r.best_gsd_cm[s] = static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm);
             else
               r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
-            if (count[k] == 1) {
-              ++u_seen[local];
-              if (in_double)
-                u_double[local] += static_cast<double>(im.area[k]);
-              else
-                u_area[local] += im.area[k];
-            }
+            // Seen once: branch-free where the areas are summed in doubles (+0 for the others),
+            // this test mispredicting about as often as not.
+            const std::uint32_t once = count[k] == 1 ? 1u : 0u;
+            u_seen[local] += once;
+            if (in_double)
+              u_double[local] += static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
+            else if (once != 0)
+              u_area[local] += im.area[k];
             count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
             if constexpr (decltype(frustum)::value) best_q[k] = kInf;
           }
