@@ -348,3 +348,45 @@ TEST(Visibility, RecordedRaysAreTheKernelsRays) {
   for (auto s : r.camera_seen) seen += s;
   EXPECT_EQ(k.trace_recorded(rec), r.rays_cast - seen);  // occluded = cast - seen
 }
+
+// A camera's seen and unique areas are summed in doubles over a block whose slot areas make
+// that exact, else term by term into an ExactSum; both give the same bits. One sample no camera
+// sees is given an area that forces the term-by-term sums (under 2⁻¹⁷ m², or so large that the
+// block's total is past the doubles' exact range): the sums of the seen samples must not change.
+TEST(Visibility, SeenAreasAreTheSameBitsSummedInDoublesOrTermByTerm) {
+  BoxOnPlane w = box_on_plane(64, 4, Vec3(20, 20, 0), Vec3(30, 30, 8), 1.0);
+  ASSERT_EQ(w.target.size(), 64u * 64u);  // one block of the kernel (64 x 64 cells)
+  for (std::size_t s = 0; s < w.target.size(); ++s) w.target.area_m2[s] = 0.3f + 0.013f * static_cast<float>(s % 11);
+  const std::vector<Vec3> cams = {{40, 40, 25}, {45, 30, 20}, {35, 50, 22}, {50, 50, 18}};
+  std::size_t corner = 0;  // the sample nearest (0, 0): 50 m and more from every camera, which reach 25 m
+  for (std::size_t s = 0; s < w.target.size(); ++s)
+    if (w.target.x[s] + w.target.y[s] < w.target.x[corner] + w.target.y[corner]) corner = s;
+  Target tiny = w.target, huge = w.target;
+  tiny.area_m2[corner] = 1e-6f;
+  huge.area_m2[corner] = 1e12f;
+  const VisibilityKernel k(w.scene, w.target, VisibilityOptions{});
+  const CoverageResult r = k.accumulate(cams);
+  EXPECT_EQ(r.count[corner], 0u);
+  for (const Target* t : {&tiny, &huge}) {
+    const CoverageResult o = VisibilityKernel(w.scene, *t, VisibilityOptions{}).accumulate(cams);
+    EXPECT_EQ(o.count, r.count);
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      EXPECT_TRUE(o.camera_seen_area_sum[c] == r.camera_seen_area_sum[c]) << "camera " << c;
+      EXPECT_TRUE(o.camera_unique_area_sum[c] == r.camera_unique_area_sum[c]) << "camera " << c;
+    }
+  }
+  // And the sums are those of the samples each camera sees (seen), and sees alone (unique).
+  for (std::size_t c = 0; c < cams.size(); ++c) {
+    std::vector<std::uint32_t> ids;
+    k.visible_samples(cams[c], ids);
+    ASSERT_GT(ids.size(), 100u);
+    double seen = 0, unique = 0;
+    for (const std::uint32_t s : ids) {
+      seen += w.target.area_m2[s];
+      if (r.count[s] == 1) unique += w.target.area_m2[s];
+    }
+    EXPECT_NEAR(r.camera_seen_area_m2[c], seen, 1e-5 * seen) << "camera " << c;
+    EXPECT_NEAR(r.camera_unique_area_m2[c], unique, 1e-5 * seen) << "camera " << c;
+    EXPECT_GT(r.camera_unique_area_m2[c], 0.0) << "camera " << c;
+  }
+}
