@@ -1077,8 +1077,11 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   std::uint8_t* const group_seen = scratch->group_seen.data();
   auto finish_block = [&](std::size_t blk, AccumulateSink&) {
     const std::vector<std::uint32_t>& cams = per_block[blk];  // ascending
-    std::vector<std::uint64_t> u_seen(cams.size(), 0);
-    std::vector<double> u_double(cams.size(), 0.0);
+    // Four tallies per camera, slot k adding to the (k mod 4)th: neighbouring samples mostly
+    // share their first camera, and through one tally each addition waited for the one before
+    // (exact sums in doubles: the order does not matter).
+    std::vector<std::uint64_t> u_seen(4 * cams.size(), 0);
+    std::vector<double> u_double(4 * cams.size(), 0.0);
     std::vector<ExactSum> u_area(cams.size());
     const bool in_double = im.block_area_in_double[blk] != 0;
     const Impl::BucketRange b = im.block_range(blk);
@@ -1104,9 +1107,10 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
             // Seen once: branch-free where the areas are summed in doubles (+0 for the others),
             // this test mispredicting about as often as not.
             const std::uint32_t once = count[k] == 1 ? 1u : 0u;
-            u_seen[local] += once;
+            const std::size_t tally = 4 * std::size_t{local} + (k & 3);
+            u_seen[tally] += once;
             if (in_double)
-              u_double[local] += static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
+              u_double[tally] += static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
             else if (once != 0)
               u_area[local] += im.area[k];
             count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
@@ -1120,9 +1124,10 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     else
       finish_slots(std::false_type{});
     for (std::size_t c = 0; c < cams.size(); ++c) {
-      if (u_seen[c] == 0) continue;
-      if (in_double) u_area[c] += u_double[c];
-      uniques[blk].push_back({cams[c], u_seen[c], u_area[c]});
+      const std::uint64_t seen_once = u_seen[4 * c] + u_seen[4 * c + 1] + u_seen[4 * c + 2] + u_seen[4 * c + 3];
+      if (seen_once == 0) continue;
+      if (in_double) u_area[c] += (u_double[4 * c] + u_double[4 * c + 1]) + (u_double[4 * c + 2] + u_double[4 * c + 3]);
+      uniques[blk].push_back({cams[c], seen_once, u_area[c]});
     }
   };
   im.for_each_block(
