@@ -167,8 +167,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(co
 // caller through a stack array, its mixed scalar stores and wider loads stalled store
 // forwarding (the hottest lines of the block loop). The best range and the first camera are
 // chosen bitwise and stored whole: written as selects, GCC turns them into masked stores behind
-// a branch on whether any lane changes, a data-dependent branch that mispredicted on every
-// other packet.
+// a branch on whether any lane changes, a data-dependent branch (perf, bench city: this
+// function's own time fell by a third without it).
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
     std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
     const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2,
@@ -1104,8 +1104,8 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
               r.best_gsd_cm[s] = static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm);
             else
               r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
-            // Seen once: branch-free where the areas are summed in doubles (+0 for the others),
-            // this test mispredicting about as often as not.
+            // Seen once: branch-free where the areas are summed in doubles (+0 for the others):
+            // whether a sample was seen once is data, not a pattern a branch predictor learns.
             const std::uint32_t once = count[k] == 1 ? 1u : 0u;
             const std::size_t tally = 4 * std::size_t{local} + (k & 3);
             u_seen[tally] += once;
