@@ -51,13 +51,8 @@ void som_against_ea(const site::Site& site, std::uint64_t seed) {
               kScenes, som_wins, ea_wins, ratio[ratio.size() / 2], ratio.front(), ratio.back(), som_s, ea_s);
 }
 
-}  // namespace
-
-void run_trajectory_bench(const TrajectoryBenchOptions& o) {
-  const ThreadLimit one(1);
-  site::SiteInputs in;
-  in.meshes = {o.mesh.empty() ? "meshes/city_small.obj" : o.mesh};
-  const site::Site site = site::load_site(in);
+// o.waypoints random points over the site, each o.min_height_m … o.max_height_m above the surface.
+std::vector<Vec3> random_waypoints(const site::Site& site, const TrajectoryBenchOptions& o) {
   const Aabb3 box = site.scene.bounds();
   Rng rng(o.seed);
   std::vector<Vec3> wps;
@@ -66,6 +61,17 @@ void run_trajectory_bench(const TrajectoryBenchOptions& o) {
     const auto top = site.scene.top_surface(x, y);
     if (top) wps.emplace_back(x, y, top->position.z() + rng.uniform(o.min_height_m, o.max_height_m));
   }
+  return wps;
+}
+
+}  // namespace
+
+void run_trajectory_bench(const TrajectoryBenchOptions& o) {
+  const ThreadLimit one(1);
+  site::SiteInputs in;
+  in.meshes = {o.mesh.empty() ? "meshes/city_small.obj" : o.mesh};
+  const site::Site site = site::load_site(in);
+  const std::vector<Vec3> wps = random_waypoints(site, o);
   tj::TrajectoryParams p;
   p.method = "som";
   tj::Trajectory t;

@@ -281,7 +281,7 @@ site::LoadedPlan photos_only_plan(const AuditOptions& o) {
 }
 
 // Usage checks of --photos (before anything is read), then the options every audit validates.
-void validate_options(AuditOptions& o, bool photos_given) {
+void validate_options(AuditOptions& o, bool photos_given, bool plan_given) {
   if (photos_given) {
     check_photo_options(o.camera, o.camera_option && o.camera_option->count() > 0, o.tiled || o.tile_rows > 0 || mpi_world(),
                         !o.cameras.empty(), !o.out_plan.empty() && o.plan.waypoints.empty() && o.plan.plan.empty(), o.match_distance_m);
@@ -289,6 +289,9 @@ void validate_options(AuditOptions& o, bool photos_given) {
     o.photos.validate();
   }
   o.camera.apply(o.audit.visibility, o.audit.attitude);
+  if (plan_given || !photos_given) o.plan.validate();
+  o.audit.validate();
+  o.sight.validate();
 }
 
 // The photos of --photos, placed on the site, and the frustum their EXIF describes.
@@ -337,12 +340,9 @@ void run_audit(const AuditOptions& in) {
   AuditOptions o = in;
   const bool photos_given = !o.photos.path.empty();
   const bool plan_given = !o.plan.waypoints.empty() || !o.plan.plan.empty();
-  validate_options(o, photos_given);
+  validate_options(o, photos_given, plan_given);
   Run run(o.run);
   o.site.budget = o.audit.visibility.budget = run.budget;
-  if (plan_given || !photos_given) o.plan.validate();
-  o.audit.validate();
-  o.sight.validate();
   const coverage::CameraChoice choice = camera_choice(o);
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));

@@ -225,6 +225,22 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
       status);
 }
 
+// Each aircraft's own coverage; several loops: `audit` becomes that of what the whole fleet flies (the union).
+std::vector<std::optional<double>> fleet_coverage(const TrajectoryOptions& o, const site::Site& site, const coverage::Target& target,
+                                                  const fleet::FleetTrajectories& planned, const coverage::AuditSettings& settings,
+                                                  fleet::FleetMode mode, coverage::Audit& audit) {
+  if (!(o.uavs > 1 && mode == fleet::FleetMode::kPartition))
+    return std::vector<std::optional<double>>(std::size_t(o.uavs), audit.metrics.coverage);
+  std::vector<std::optional<double>> own;
+  std::vector<std::vector<Vec3>> flown;
+  for (const auto& t : planned.aircraft) {
+    flown.push_back(report::sampled_positions(t.profile, o.along_track_m));
+    own.push_back(coverage::audit_plan(site.scene, target, flown.back(), settings).metrics.coverage);
+  }
+  audit = coverage::audit_routes(site.scene, target, flown, settings);
+  return own;
+}
+
 void run_trajectory(const TrajectoryOptions& in) {
   TrajectoryOptions o = in;
   validate(o);
@@ -252,18 +268,7 @@ void run_trajectory(const TrajectoryOptions& in) {
   const std::vector<std::string>& fleet_notes = solved.notes;
   const fleet::FleetTrajectories planned = trajectories_of(solved);
   chosen.chosen = planned.aircraft[0];
-  std::vector<std::optional<double>> own_coverage;
-  // Several loops: the coverage of what the whole fleet flies (the union), and each one's own.
-  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition) {
-    std::vector<std::vector<Vec3>> flown;
-    for (const auto& t : planned.aircraft) {
-      flown.push_back(report::sampled_positions(t.profile, o.along_track_m));
-      own_coverage.push_back(coverage::audit_plan(site.scene, target, flown.back(), settings).metrics.coverage);
-    }
-    chosen.audit = coverage::audit_routes(site.scene, target, flown, settings);
-  } else {
-    own_coverage.assign(std::size_t(o.uavs), chosen.audit.metrics.coverage);
-  }
+  const std::vector<std::optional<double>> own_coverage = fleet_coverage(o, site, target, planned, settings, mode, chosen.audit);
   const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned);
   const std::string first_plan = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs));
   std::vector<const tj::Trajectory*> others;  // partition: the other loops, drawn with the first
