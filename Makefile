@@ -7,7 +7,7 @@ FUZZ_SECONDS ?= 60
 JOBS     ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build test asan fuzz demo paper bench bench-python clean
+.PHONY: all deps build test asan format-check format fuzz demo paper bench bench-python clean
 
 all: build
 
@@ -28,6 +28,15 @@ asan: deps
 	cmake --build $(ASAN_DIR) -j$(JOBS)
 	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 		ctest --output-on-failure -j$(JOBS)
+
+# The style of .clang-format over the library, the programs and the bindings (.ci/run checks it;
+# `make format` applies it).
+FORMAT_FILES = git ls-files 'src/*.cpp' 'src/*.hpp' 'include/*.hpp' 'apps/*.cpp' 'apps/*.hpp' 'python/src/*.cpp' 'python/src/*.hpp'
+format-check: deps
+	$(FORMAT_FILES) | xargs clang-format --dry-run --Werror
+
+format: deps
+	$(FORMAT_FILES) | xargs clang-format -i
 
 # libFuzzer targets for every reader, each run FUZZ_SECONDS (CI: FUZZ_SECONDS=30) from the seed
 # corpora in tests/fuzz/seeds; findings land in $(FUZZ_DIR)/findings/<target>/.

@@ -47,11 +47,11 @@ void run_frustum_bench(const FrustumBenchOptions& options);
 /// `vantage bench --tiles` (tiles_bench.cpp): a raster audit traced in tiles against the same
 /// audit untiled, time and peak memory (issue 16: tiling overhead ≤ 10 %).
 struct TilesBenchOptions {
-  double size_m = 1000.0;          ///< procedural city side
+  double size_m = 1000.0;  ///< procedural city side
   std::size_t triangles = 200'000;
-  double samples_millions = 4.0;   ///< target samples over the city
-  int cameras = 400;               ///< on a square lattice, 200 m up
-  int tile_rows = 0;               ///< 0 = about 16 tiles
+  double samples_millions = 4.0;  ///< target samples over the city
+  int cameras = 400;              ///< on a square lattice, 200 m up
+  int tile_rows = 0;              ///< 0 = about 16 tiles
   int repeats = 3;
 };
 /// Runs the tiling benchmark and prints its result to stdout. Throws vantage::Error.
@@ -61,11 +61,11 @@ void run_tiles_bench(const TilesBenchOptions& options);
 /// ranks and 1 and 2 threads (time, peak memory per process), the per-tile overhead, a model of N
 /// nodes (issue 16). Writes its city and runs under the temporary directory, removed after.
 struct ScaleBenchOptions {
-  double size_m = 2000.0;             ///< city side (4 km²)
+  double size_m = 2000.0;  ///< city side (4 km²)
   std::size_t triangles = 10'000'000;
-  double resolution_m = 0.25;         ///< target cell (64 M samples over 4 km²)
-  int cameras = 2000;                 ///< on a square lattice, 120 m up
-  bool mpi = true;                    ///< also the 2-rank runs (mpirun)
+  double resolution_m = 0.25;  ///< target cell (64 M samples over 4 km²)
+  int cameras = 2000;          ///< on a square lattice, 120 m up
+  bool mpi = true;             ///< also the 2-rank runs (mpirun)
 };
 /// Runs the scale benchmark and prints its result to stdout. Throws std::runtime_error when a run fails.
 void run_scale_bench(const ScaleBenchOptions& options);
@@ -87,13 +87,13 @@ void run_dem_bench(const DemBenchOptions& options);
 /// `vantage bench --optimize MESH` (optimize_bench.cpp): a side × side lattice over the mesh,
 /// height_m above the surface; prints optimize time / one audit (target ≤ 20).
 struct OptimizeBenchOptions {
-  std::string mesh;            ///< e.g. meshes/city_small.obj
-  int side = 10;               ///< waypoints per lattice side (100 by default)
-  double height_m = 60.0;      ///< input height above the surface
-  double resolution_m = 0.0;   ///< target resolution (0 = default)
+  std::string mesh;           ///< e.g. meshes/city_small.obj
+  int side = 10;              ///< waypoints per lattice side (100 by default)
+  double height_m = 60.0;     ///< input height above the surface
+  double resolution_m = 0.0;  ///< target resolution (0 = default)
   double fov_deg = 90.0;
-  int repeats = 3;             ///< timed runs of each measurement; medians are reported
-  int threads = 0;             ///< 0 = all cores
+  int repeats = 3;  ///< timed runs of each measurement; medians are reported
+  int threads = 0;  ///< 0 = all cores
   std::uint64_t seed = 1;
 };
 /// Runs the optimizer benchmark and prints its results to stdout. Throws vantage::Error.
@@ -112,16 +112,16 @@ void run_setcover_bench(const SetCoverBenchOptions& options);
 /// `vantage bench --tour` (tour_bench.cpp): the ETSP order on TSPLIB against the proven optima,
 /// then the tour methods on seeded random waypoints; one thread.
 struct TourBenchOptions {
-  std::string tsplib_dir;          ///< instances + optima.txt; empty = the shared data's tsplib/
-  std::size_t max_cities = 1000;   ///< larger instances are left out
-  int waypoints = 1000;            ///< random waypoints of the method table
-  double side_m = 10'000.0;        ///< in a square of this side
-  double turn_radius_m = 50.0;     ///< ρ
-  int headings = 16;               ///< of the DP
-  double delta_m = 20.0;           ///< neighbourhood radius of the δ-DP
-  int boundary_samples = 8;        ///< of the δ-DP
-  int repeats = 3;                 ///< timed runs; medians are reported
-  bool json = false;               ///< one JSON object per row instead of tables
+  std::string tsplib_dir;         ///< instances + optima.txt; empty = the shared data's tsplib/
+  std::size_t max_cities = 1000;  ///< larger instances are left out
+  int waypoints = 1000;           ///< random waypoints of the method table
+  double side_m = 10'000.0;       ///< in a square of this side
+  double turn_radius_m = 50.0;    ///< ρ
+  int headings = 16;              ///< of the DP
+  double delta_m = 20.0;          ///< neighbourhood radius of the δ-DP
+  int boundary_samples = 8;       ///< of the δ-DP
+  int repeats = 3;                ///< timed runs; medians are reported
+  bool json = false;              ///< one JSON object per row instead of tables
   std::uint64_t seed = 1;
 };
 /// Runs both tables and prints them to stdout. Throws vantage::Error.
@@ -130,13 +130,13 @@ void run_tour_bench(const TourBenchOptions& options);
 /// `vantage bench --planners` (planners_bench.cpp): the two open-ETSP solvers and the two fleet
 /// partitioners of the library on the same inputs, ratios per input and medians per regime.
 struct PlannersBenchOptions {
-  std::string tsplib_dir;             ///< .tsp files; empty = the shared data's tsplib/
-  std::size_t max_cities = 1000;      ///< larger instances are left out
-  int seeds = 5;                      ///< random scenes per size
+  std::string tsplib_dir;                      ///< .tsp files; empty = the shared data's tsplib/
+  std::size_t max_cities = 1000;               ///< larger instances are left out
+  int seeds = 5;                               ///< random scenes per size
   std::string mesh = "meshes/city_small.obj";  ///< the site of the fleet trajectories
-  int fleet_waypoints = 40;           ///< waypoints of each fleet scene
-  double turn_radius_m = 40.0;        ///< ρ of the fleet tours
-  int repeats = 3;                    ///< timed runs; medians are reported
+  int fleet_waypoints = 40;                    ///< waypoints of each fleet scene
+  double turn_radius_m = 40.0;                 ///< ρ of the fleet tours
+  int repeats = 3;                             ///< timed runs; medians are reported
   bool json = false;
 };
 /// Runs both tables and prints them to stdout. Throws vantage::Error.
@@ -145,7 +145,7 @@ void run_planners_bench(const PlannersBenchOptions& options);
 /// `vantage bench --trajectory MESH` (trajectory_bench.cpp): Algorithm 2 (SOM + LIO) on seeded
 /// random waypoints over MESH, on one thread, with the time split into its parts.
 struct TrajectoryBenchOptions {
-  std::string mesh;           ///< the scene (default meshes/city_small.obj)
+  std::string mesh;  ///< the scene (default meshes/city_small.obj)
   int waypoints = 100;
   double min_height_m = 30.0, max_height_m = 80.0;  ///< above the surface under each waypoint
   int repeats = 3;

@@ -16,7 +16,8 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--city-triangles", opt->city_triangles, "Triangles of the city mesh (default 120000)");
   sub->add_option("--cameras-per-side", opt->cameras_per_side, "Camera lattice n x n (default 10)");
   sub->add_option("--samples", opt->samples_millions, "Target samples, millions (default 1)");
-  auto* repeats_flag = sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
+  auto* repeats_flag =
+      sub->add_option("--repeats", opt->repeats, "Timed runs per measurement; the median is reported (default 11)");
   sub->add_flag("--json", opt->json, "One JSON object per scene on stdout");
   sub->add_flag("!--no-scaling", opt->scaling, "Skip the 1-thread run");
   // --dem [FILE]: the DEM benchmark (dem_bench.cpp) instead of the scenes.
@@ -44,7 +45,8 @@ void setup_bench(CLI::App& app) {
   auto* tour_flag = sub->add_flag("--tour", *tour_on,
                                   "Run the tour benchmark instead: ETSP on TSPLIB vs the optima, tour methods on 1000 "
                                   "random waypoints");
-  sub->add_option("--tsplib", tour->tsplib_dir, "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
+  sub->add_option("--tsplib", tour->tsplib_dir,
+                  "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
   sub->add_option("--tour-waypoints", tour->waypoints, "Tour benchmark: random waypoints (default 1000)");
   // --planners: the library's two ETSP orders and two fleet partitioners (planners_bench.cpp).
   auto pl = std::make_shared<PlannersBenchOptions>();
@@ -87,9 +89,10 @@ void setup_bench(CLI::App& app) {
   auto sl_on = std::make_shared<bool>(false);
   auto pm = std::make_shared<PlanMemoryBenchOptions>();
   auto pm_on = std::make_shared<bool>(false);
-  auto* pm_flag = sub->add_flag("--plan-memory", *pm_on,
-                                "Run the plan-memory benchmark instead: peak RSS per waypoint of CLI audits of a waypoint CSV and a "
-                                "KML LineString (20k and 200k waypoints)");
+  auto* pm_flag =
+      sub->add_flag("--plan-memory", *pm_on,
+                    "Run the plan-memory benchmark instead: peak RSS per waypoint of CLI audits of a waypoint CSV and a "
+                    "KML LineString (20k and 200k waypoints)");
   sub->add_option("--plan-memory-small", pm->small, "Plan-memory benchmark: waypoints of the smaller plan (default 20000)");
   sub->add_option("--plan-memory-large", pm->large, "Plan-memory benchmark: waypoints of the larger plan (default 200000)");
   auto* sl_flag = sub->add_flag("--scale", *sl_on,
@@ -108,18 +111,20 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--photos-count", ph->photos, "Photo benchmark: photos (default 2000)");
   // --sight [MESH]: line of sight and return to home along a plan against its audit (sight_bench.cpp).
   auto si = std::make_shared<SightBenchOptions>();
-  auto* si_flag = sub->add_option("--sight", si->mesh,
-                                  "Run the line-of-sight benchmark instead: LOS, Fresnel and return to home along a plan at a 1 m "
-                                  "step against its audit (default meshes/city_small.obj with its plan)")
-                      ->expected(0, 1);
+  auto* si_flag =
+      sub->add_option("--sight", si->mesh,
+                      "Run the line-of-sight benchmark instead: LOS, Fresnel and return to home along a plan at a 1 m "
+                      "step against its audit (default meshes/city_small.obj with its plan)")
+          ->expected(0, 1);
   sub->add_option("--sight-plan", si->plan, "Line-of-sight benchmark: waypoints CSV (default meshes/city_small.waypoints.csv)");
   sub->add_option("--sight-step", si->step_m, "Line-of-sight benchmark: step along the legs, m (default 1)");
-  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag,
-                 repeats_flag, rv, rv_on, rv_flag, fr, fr_flag, ti, ti_on, ti_flag, sl, sl_on, sl_flag, ph, ph_on, ph_flag, si,
-                 si_flag, pm, pm_flag, pl, pl_flag]() {
+  sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag, repeats_flag,
+                 rv, rv_on, rv_flag, fr, fr_flag, ti, ti_on, ti_flag, sl, sl_on, sl_flag, ph, ph_on, ph_flag, si, si_flag, pm,
+                 pm_flag, pl, pl_flag]() {
     const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0) +
                       (traj_flag->count() > 0) + (rv_flag->count() > 0) + (fr_flag->count() > 0) + (ti_flag->count() > 0) +
-                      (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0) + (pl_flag->count() > 0);
+                      (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0) +
+                      (pl_flag->count() > 0);
     if (modes > 1)
       throw_usage_error(
           "bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory, --revisit, --frustum, --tiles, --scale, "

@@ -40,15 +40,14 @@ namespace {
 constexpr const char* kMemPath = "/vsimem/vantage_bench_dem.tif";
 
 struct Camera {
-  Vec3 p;             // position (DEM CRS), over a cell centre
+  Vec3 p;                // position (DEM CRS), over a cell centre
   int col = 0, row = 0;  // that cell, GDAL order (row 0 north)
-  double bound_m = 0;  // radius that holds the whole cone footprint on this terrain
+  double bound_m = 0;    // radius that holds the whole cone footprint on this terrain
 };
 
 // Heights of the square window of cells within `radius` of (col, row), north-first, clipped to
 // the raster; returns the window's first column and row.
-std::vector<float> read_window(const io::GdalRaster& dem, int col, int row, int radius_cells, int& c0, int& r0, int& w,
-                               int& h) {
+std::vector<float> read_window(const io::GdalRaster& dem, int col, int row, int radius_cells, int& c0, int& r0, int& w, int& h) {
   c0 = std::max(0, col - radius_cells);
   r0 = std::max(0, row - radius_cells);
   w = std::min(dem.width(), col + radius_cells + 1) - c0;
@@ -206,8 +205,7 @@ void compare_rays(const scene::Scene& scene, const coverage::RecordedRays& rec, 
 // Adds to `ag` the cells of camera c's viewshed `vs` inside its cone, compared with what the
 // kernel saw there.
 void compare_viewshed(const io::Viewshed& vs, const io::GdalRaster& dem, const Grid& g, const camera::ConeCamera& cone,
-                      const Camera& c, const coverage::Target& target, const coverage::CoverageResult& result,
-                      Agreement& ag) {
+                      const Camera& c, const coverage::Target& target, const coverage::CoverageResult& result, Agreement& ag) {
   const double cell = g.cell(), y_south = g.y_south();
   const int w = vs.width, h = vs.height, oc = vs.col0, orow = vs.row0;
   const std::vector<std::uint8_t> vis = vs.visible();
@@ -257,9 +255,9 @@ double gdal_pass(const io::GdalRaster& dem, const std::vector<Camera>& cams, con
 // height-field loops over the kernel's recorded rays. Leaves the default kernel's result in
 // `result`; the walk's and Embree's results are compared sample by sample, GDAL's cell by cell.
 void time_contenders(const scene::Scene& scene, const coverage::VisibilityKernel& kernel,
-                     const coverage::VisibilityKernel& embree_kernel, const io::GdalRaster& dem,
-                     const std::vector<Camera>& cams, const camera::ConeCamera& cone, const coverage::Target& target,
-                     int repeats, coverage::CoverageResult& result, DemFigures& f) {
+                     const coverage::VisibilityKernel& embree_kernel, const io::GdalRaster& dem, const std::vector<Camera>& cams,
+                     const camera::ConeCamera& cone, const coverage::Target& target, int repeats,
+                     coverage::CoverageResult& result, DemFigures& f) {
   std::vector<Vec3> positions;
   for (const auto& c : cams) positions.push_back(c.p);
   f.height_field = kernel.uses_height_field();
@@ -279,9 +277,8 @@ void time_contenders(const scene::Scene& scene, const coverage::VisibilityKernel
   f.kernel_s = median(all), f.kernel1_s = median(one_thread), f.kernel_embree1_s = median(embree1), f.gdal_s = median(gdal);
   f.gdal_over_vantage1_per_repeat = median(ratio);
   for (std::size_t s = 0; s < result.count.size(); ++s)
-    f.rays.samples_differ += (result.count[s] != embree_result.count[s] || result.best_range_m[s] != embree_result.best_range_m[s])
-                                 ? 1
-                                 : 0;
+    f.rays.samples_differ +=
+        (result.count[s] != embree_result.count[s] || result.best_range_m[s] != embree_result.best_range_m[s]) ? 1 : 0;
   auto rec = kernel.record_rays(positions);
   f.bare_s = median_seconds(repeats, [&] { kernel.trace_recorded(rec); });
   {
@@ -372,23 +369,27 @@ void print_human(const DemFigures& f) {
               f.build_s, f.load_s + f.build_s, f.peak_build_mb, f.peak_build_mb - f.rss_before_mb, f.rss_before_mb);
   std::printf("           %zu cameras %.1f m above the terrain, %.0f deg cone (%.0f m radius on flat ground, %.0f m at most)\n",
               f.cameras, f.agl_m, f.fov_deg, f.footprint_radius_m, f.max_bound_m);
-  std::printf("           vantage  %.3f ms/camera on 1 thread (%s), %.3f ms/camera on %d threads (%.2fx); %zu samples, %llu rays\n",
-              1e3 * f.kernel1_s / n_cams, f.height_field ? "height-field walk" : "Embree", 1e3 * f.kernel_s / n_cams,
-              max_threads(), f.kernel1_s / f.kernel_s, f.samples, static_cast<unsigned long long>(f.rays_cast));
-  std::printf("           1 thread: vantage on Embree %.3f ms/camera; bare Embree %.3f ms/camera (%.3f on %d threads); "
-              "bare height field %.3f ms/camera\n",
-              1e3 * f.kernel_embree1_s / n_cams, 1e3 * f.bare1_s / n_cams, 1e3 * f.bare_s / n_cams, max_threads(),
-              1e3 * f.bare_hf1_s / n_cams);
-  std::printf("           height field vs Embree: %llu of %llu rays differ (%llu grazing, %llu not); %llu rays graze the "
-              "surface (|clearance| < 1 mm); %llu samples differ\n",
-              static_cast<unsigned long long>(f.rays.differ), static_cast<unsigned long long>(f.rays.rays),
-              static_cast<unsigned long long>(f.rays.differ_grazing), static_cast<unsigned long long>(f.rays.differ_not_grazing),
-              static_cast<unsigned long long>(f.rays.grazing), static_cast<unsigned long long>(f.rays.samples_differ));
+  std::printf(
+      "           vantage  %.3f ms/camera on 1 thread (%s), %.3f ms/camera on %d threads (%.2fx); %zu samples, %llu rays\n",
+      1e3 * f.kernel1_s / n_cams, f.height_field ? "height-field walk" : "Embree", 1e3 * f.kernel_s / n_cams, max_threads(),
+      f.kernel1_s / f.kernel_s, f.samples, static_cast<unsigned long long>(f.rays_cast));
+  std::printf(
+      "           1 thread: vantage on Embree %.3f ms/camera; bare Embree %.3f ms/camera (%.3f on %d threads); "
+      "bare height field %.3f ms/camera\n",
+      1e3 * f.kernel_embree1_s / n_cams, 1e3 * f.bare1_s / n_cams, 1e3 * f.bare_s / n_cams, max_threads(),
+      1e3 * f.bare_hf1_s / n_cams);
+  std::printf(
+      "           height field vs Embree: %llu of %llu rays differ (%llu grazing, %llu not); %llu rays graze the "
+      "surface (|clearance| < 1 mm); %llu samples differ\n",
+      static_cast<unsigned long long>(f.rays.differ), static_cast<unsigned long long>(f.rays.rays),
+      static_cast<unsigned long long>(f.rays.differ_grazing), static_cast<unsigned long long>(f.rays.differ_not_grazing),
+      static_cast<unsigned long long>(f.rays.grazing), static_cast<unsigned long long>(f.rays.samples_differ));
   std::printf("           the walk per ray: %.2f pyramid skips, %.2f cells one by one, %.2f exact triangle tests\n",
               share(f.rays.skips, f.rays.rays), share(f.rays.cells, f.rays.rays), share(f.rays.exact_tests, f.rays.rays));
-  std::printf("           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time (%.2fx as the median of each "
-              "repeat's ratio), %.2fx its %d-thread time\n",
-              1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_over_vantage1_per_repeat, f.gdal_s / f.kernel_s, max_threads());
+  std::printf(
+      "           GDAL viewshed %.3f ms/observer (1 thread): %.2fx vantage's 1-thread time (%.2fx as the median of each "
+      "repeat's ratio), %.2fx its %d-thread time\n",
+      1e3 * f.gdal_s / n_cams, f.gdal_s / f.kernel1_s, f.gdal_over_vantage1_per_repeat, f.gdal_s / f.kernel_s, max_threads());
   std::printf("           agreement inside the cones: %.3f %% of %llu cells (vantage only %.3f %%, GDAL only %.3f %%)\n",
               100.0 * share(f.ag.agree, f.ag.cells), static_cast<unsigned long long>(f.ag.cells),
               100.0 * share(f.ag.vantage_only, f.ag.cells), 100.0 * share(f.ag.gdal_only, f.ag.cells));
@@ -437,10 +438,8 @@ void run_dem_bench(const DemBenchOptions& o) {
   time_contenders(scene, kernel, embree_kernel, dem, cams, cone, target, o.repeats, result, f);
 
   const auto j = to_json(f, o.repeats);
-  if (o.json)
-    print_json_line(j);
-  else
-    print_human(f);
+  if (o.json) print_json_line(j);
+  else print_human(f);
 }
 
 }  // namespace vantage::bench

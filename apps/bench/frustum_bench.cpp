@@ -39,8 +39,8 @@ void print_frustum_bench(const nlohmann::ordered_json& j, const std::string& pat
               j["triangles"].get<std::size_t>(), j["surface_samples"].get<std::size_t>(), j["resolution_m"].get<double>(),
               j["cameras"].get<std::size_t>(), pitch_deg);
   std::printf("  %.0f rays; kernel %.2f M rays/s, bare rtcOccluded16 %.2f M rays/s, ratio %.3f (median of runs %.3f)%s\n",
-              j["rays_cast"].get<double>(), j["kernel_rays_per_s"].get<double>() / 1e6,
-              j["bare_rays_per_s"].get<double>() / 1e6, j["ratio"].get<double>(), j["ratio_median_of_runs"].get<double>(),
+              j["rays_cast"].get<double>(), j["kernel_rays_per_s"].get<double>() / 1e6, j["bare_rays_per_s"].get<double>() / 1e6,
+              j["ratio"].get<double>(), j["ratio_median_of_runs"].get<double>(),
               j["same_rays"].get<bool>() ? "" : "  (ray sets differ!)");
   std::printf("  %d threads, target built in %.2f s, %d runs\n", j["threads"].get<int>(), j["target_s"].get<double>(),
               j["repeats"].get<int>());
@@ -96,10 +96,8 @@ void run_frustum_bench(const FrustumBenchOptions& o) {
   j["target_s"] = target_s;
   j["threads"] = max_threads();
   j["repeats"] = o.repeats;
-  if (o.json)
-    print_json_line(j);
-  else
-    print_frustum_bench(j, path, o.pitch_deg);
+  if (o.json) print_json_line(j);
+  else print_frustum_bench(j, path, o.pitch_deg);
 }
 
 }  // namespace vantage::bench

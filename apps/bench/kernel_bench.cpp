@@ -127,10 +127,8 @@ void run_kernel_bench(const KernelBenchOptions& o) {
   if (!(o.samples_millions > 0)) throw_usage_error("--samples must be positive");
   auto run = [&](SceneSpec spec) {
     const auto j = bench_scene(std::move(spec), o);
-    if (o.json)
-      print_json_line(j);
-    else
-      print_human(j);
+    if (o.json) print_json_line(j);
+    else print_human(j);
   };
   for (const auto& s : o.scenes)
     if (s != "mountains" && s != "city" && s != "none") throw_usage_error("--scene must be mountains, city or none, got " + s);

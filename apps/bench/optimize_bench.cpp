@@ -51,8 +51,7 @@ struct AuditClock {
 // load changes (other builds), a ratio of neighbouring timings holds where a ratio of medians
 // taken minutes apart does not. Prints the medians of the repeats.
 void bench_objective(optimize::Objective objective, const scene::Scene& scene, const std::vector<Vec2>& xy,
-                     optimize::AltitudeParams params, const optimize::PlanEvaluation& before, AuditClock& clock,
-                     int repeats) {
+                     optimize::AltitudeParams params, const optimize::PlanEvaluation& before, AuditClock& clock, int repeats) {
   params.objective = objective;
   const optimize::AltitudeConstraints oc(scene, xy, params);
   std::vector<double> t_opts, ratios, trace_ratios, cpu_ratios;
@@ -70,12 +69,12 @@ void bench_objective(optimize::Objective objective, const scene::Scene& scene, c
     cpu_ratios.push_back(c / mean_last_two(clock.cpu));
   }
   const auto after = optimize::evaluate_plan(clock.kernel, oc, res.z);
-  std::printf("  %s: %.3f s = %.1f x one audit (target <= 20; CPU time %.1f x; %.1f x the kernel trace alone), "
-              "%llu evaluations, %llu camera traces, %llu rays, %d rounds, %s\n",
-              std::string(optimize::objective_name(objective)).c_str(), median(t_opts), median(ratios), median(cpu_ratios),
-              median(trace_ratios), static_cast<unsigned long long>(res.evaluations),
-              static_cast<unsigned long long>(res.camera_traces), static_cast<unsigned long long>(res.rays), res.sweeps,
-              std::string(optimize::status_name(res.status)).c_str());
+  std::printf(
+      "  %s: %.3f s = %.1f x one audit (target <= 20; CPU time %.1f x; %.1f x the kernel trace alone), "
+      "%llu evaluations, %llu camera traces, %llu rays, %d rounds, %s\n",
+      std::string(optimize::objective_name(objective)).c_str(), median(t_opts), median(ratios), median(cpu_ratios),
+      median(trace_ratios), static_cast<unsigned long long>(res.evaluations), static_cast<unsigned long long>(res.camera_traces),
+      static_cast<unsigned long long>(res.rays), res.sweeps, std::string(optimize::status_name(res.status)).c_str());
   std::printf("    coverage %.2f %% -> %.2f %%, mean height %.1f -> %.1f m, mean GSD %.2f -> %.2f cm, worst/best %.1f -> %.1f\n",
               100.0 * before.coverage, 100.0 * after.coverage, before.mean_height_above_surface_m,
               after.mean_height_above_surface_m, before.mean_gsd_cm, after.mean_gsd_cm, before.gsd_ratio, after.gsd_ratio);
@@ -105,8 +104,8 @@ void run_optimize_bench(const OptimizeBenchOptions& o) {
   AuditClock clock{kernel, constraints, z0, optimize::plan_positions(constraints, z0), {}, {}, {}};
   clock.time();
   const auto before = optimize::evaluate_plan(kernel, constraints, z0);
-  std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), median of %d\n",
-              o.mesh.c_str(), target.size(), target.resolution_m, xy.size(), o.height_m, max_threads(), o.repeats);
+  std::printf("optimize bench: %s, %zu samples at %.3g m, %zu waypoints at %.0f m, %d thread(s), median of %d\n", o.mesh.c_str(),
+              target.size(), target.resolution_m, xy.size(), o.height_m, max_threads(), o.repeats);
   for (auto objective : {optimize::Objective::kGsdMean, optimize::Objective::kHeightMean})
     bench_objective(objective, scene, xy, params, before, clock, o.repeats);
   std::printf("  one audit: %.4f s (kernel trace %.4f s + metrics), median of %zu; before: coverage %.2f %%, mean GSD %.2f cm\n",

@@ -59,11 +59,12 @@ void run_photos_bench(const PhotosBenchOptions& o) {
   const double direct_cpu_s = (cpu_seconds_with_children() - cpu0) / o.repeats;
   fs::remove_all(dir, ec);
   fmt::print("photos: {} files ({} read, {} skipped), metadata only\n", files.size(), r.photos.size(), r.skipped.size());
-  fmt::print("  listing {:.3f} s; reading isolated ({} per child): wall {:.3f} s, CPU {:.3f} s = {:.0f} photos per CPU second "
-             "(target <= 2 s for 2000 on one core)\n",
-             list_s, io::kPhotoBatch, isolated_s, isolated_cpu_s, files.size() / isolated_cpu_s);
-  fmt::print("  in-process: wall {:.3f} s, CPU {:.3f} s; isolation costs x{:.2f} CPU (medians of {} runs; CPU: means)\n", direct_s,
-             direct_cpu_s, isolated_cpu_s / direct_cpu_s, o.repeats);
+  fmt::print(
+      "  listing {:.3f} s; reading isolated ({} per child): wall {:.3f} s, CPU {:.3f} s = {:.0f} photos per CPU second "
+      "(target <= 2 s for 2000 on one core)\n",
+      list_s, io::kPhotoBatch, isolated_s, isolated_cpu_s, files.size() / isolated_cpu_s);
+  fmt::print("  in-process: wall {:.3f} s, CPU {:.3f} s; isolation costs x{:.2f} CPU (medians of {} runs; CPU: means)\n",
+             direct_s, direct_cpu_s, isolated_cpu_s / direct_cpu_s, o.repeats);
 }
 
 }  // namespace vantage::bench

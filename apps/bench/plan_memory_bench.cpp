@@ -72,8 +72,10 @@ void run_plan_memory_bench(const PlanMemoryBenchOptions& o) {
   const std::string audit = fmt::format("{} audit --mesh {} --resolution 10", self_path(), mesh);
   const Vec3 corner = io::Georeference("EPSG:32632").local_from_wgs84(kLat0, kLon0, 0.0);
   const std::string geo = fmt::format(" --crs EPSG:32632 --origin {:.3f},{:.3f},0", corner.x(), corner.y());
-  fmt::print("plan memory: audits of N waypoints over a {:.0f} m plane at --resolution 10, default outputs; "
-             "peak RSS of the CLI\n", kSide_m);
+  fmt::print(
+      "plan memory: audits of N waypoints over a {:.0f} m plane at --resolution 10, default outputs; "
+      "peak RSS of the CLI\n",
+      kSide_m);
   for (const char* format : {"csv", "kml"}) {
     double peak[2] = {0, 0}, secs[2] = {0, 0};
     const std::size_t sizes[2] = {o.small, o.large};
@@ -82,7 +84,8 @@ void run_plan_memory_bench(const PlanMemoryBenchOptions& o) {
       const bool kml = std::string(format) == "kml";
       kml ? write_kml(plan, sizes[s]) : write_csv(plan, sizes[s]);
       const std::string out = fmt::format("{}/out_{}_{}", dir, format, sizes[s]);
-      const std::string cmd = audit + (kml ? geo + " --plan " : " --waypoints ") + plan + " --out " + out + " >" + out + ".log 2>&1";
+      const std::string cmd =
+          audit + (kml ? geo + " --plan " : " --waypoints ") + plan + " --out " + out + " >" + out + ".log 2>&1";
       const ChildRun r = run_command(cmd);
       if (!r.ok) throw std::runtime_error("bench --plan-memory: this run failed (see " + out + ".log): " + cmd);
       peak[s] = r.peak_mb, secs[s] = r.seconds;
@@ -90,10 +93,11 @@ void run_plan_memory_bench(const PlanMemoryBenchOptions& o) {
       std::filesystem::remove(plan);
     }
     const double per_wp_bytes = (peak[1] - peak[0]) * 1024.0 * 1024.0 / static_cast<double>(o.large - o.small);
-    fmt::print("  {}: {} waypoints {:6.0f} MB ({:.1f} s), {} waypoints {:6.0f} MB ({:.1f} s) -> {:.0f} bytes per waypoint, "
-               "{} the {} byte target\n",
-               format, o.small, peak[0], secs[0], o.large, peak[1], secs[1], per_wp_bytes,
-               per_wp_bytes <= kTargetBytesPerWaypoint ? "within" : "OVER", kTargetBytesPerWaypoint);
+    fmt::print(
+        "  {}: {} waypoints {:6.0f} MB ({:.1f} s), {} waypoints {:6.0f} MB ({:.1f} s) -> {:.0f} bytes per waypoint, "
+        "{} the {} byte target\n",
+        format, o.small, peak[0], secs[0], o.large, peak[1], secs[1], per_wp_bytes,
+        per_wp_bytes <= kTargetBytesPerWaypoint ? "within" : "OVER", kTargetBytesPerWaypoint);
   }
   std::filesystem::remove_all(dir);
 }

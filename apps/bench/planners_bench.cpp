@@ -2,8 +2,8 @@
 // same inputs in one run, so that one can be kept. (a) The open ETSP order of a waypoint set:
 // plan::short_tour_order (nearest neighbour + 2-opt, the flight order of generated waypoints)
 // against tour::etsp_tour (greedy edge, 2-opt/Or-opt on neighbour lists, iterated local search,
-// the tour planners' order), on the TSPLIB instances of the shared data and on random scenes. (b) The fleet partitioner: tour::plan_cluster_fleet (clusters
-// assigned min-max by Dubins tour length) against fleet::partition_waypoints (k-means then
+// the tour planners' order), on the TSPLIB instances of the shared data and on random scenes. (b) The fleet partitioner:
+// tour::plan_cluster_fleet (clusters assigned min-max by Dubins tour length) against fleet::partition_waypoints (k-means then
 // single-waypoint moves by multirotor loop time), each scored by both families' makespans: the
 // longest csa Dubins tour of a share, and the slowest SOM trajectory of a share over a mesh.
 // Ratios (a/b) per input, medians per regime; one thread.
@@ -72,8 +72,11 @@ struct Ratios {
 void print_median(const PlannersBenchOptions& o, const char* regime, const Ratios& r, const char* a, const char* b) {
   if (r.length.empty()) return;
   if (o.json) {
-    print_json_line({{"bench", "planners-median"}, {"regime", regime}, {"inputs", r.length.size()},
-                     {"length_ratio", median(r.length)}, {"seconds_ratio", median(r.seconds)}});
+    print_json_line({{"bench", "planners-median"},
+                     {"regime", regime},
+                     {"inputs", r.length.size()},
+                     {"length_ratio", median(r.length)},
+                     {"seconds_ratio", median(r.seconds)}});
     return;
   }
   std::printf("  median over %-24s %3zu inputs: length %s/%s %.4f (min %.4f, max %.4f), time %s/%s %.3f\n", regime,
@@ -99,9 +102,10 @@ void etsp_rows(const PlannersBenchOptions& o) {
     inputs.push_back({"random, n 400-1000", random_scene(400, 8, 1000.0, seed)});
   }
   if (!o.json)
-    std::printf("Open ETSP order (the waypoint flight order): a = short_tour_order (nearest neighbour + 2-opt), b = etsp_tour (open; "
-              "greedy + 2-opt/Or-opt + ILS); median of %d runs, 1 thread\n  %-22s %5s %12s %12s %8s %9s %9s\n",
-              o.repeats, "input", "n", "a length", "b length", "a/b", "a s", "b s");
+    std::printf(
+        "Open ETSP order (the waypoint flight order): a = short_tour_order (nearest neighbour + 2-opt), b = etsp_tour (open; "
+        "greedy + 2-opt/Or-opt + ILS); median of %d runs, 1 thread\n  %-22s %5s %12s %12s %8s %9s %9s\n",
+        o.repeats, "input", "n", "a length", "b length", "a/b", "a s", "b s");
   Ratios tsplib, small, large;
   for (const auto& [regime, s] : inputs) {
     std::vector<Vec3> p3;
@@ -115,8 +119,13 @@ void etsp_rows(const PlannersBenchOptions& o) {
     if (!o.json)
       std::printf("  %-22s %5zu %12.1f %12.1f %8.4f %9.4f %9.4f\n", s.name.c_str(), s.xy.size(), la, lb, la / lb, sa, sb);
     else
-      print_json_line({{"bench", "planners-etsp"}, {"input", s.name}, {"n", s.xy.size()}, {"a_length", la}, {"b_length", lb},
-                     {"a_seconds", sa}, {"b_seconds", sb}});
+      print_json_line({{"bench", "planners-etsp"},
+                       {"input", s.name},
+                       {"n", s.xy.size()},
+                       {"a_length", la},
+                       {"b_length", lb},
+                       {"a_seconds", sa},
+                       {"b_seconds", sb}});
     Ratios& r = regime == "tsplib" ? tsplib : regime == "random, n <= 100" ? small : large;
     r.length.push_back(la / lb), r.seconds.push_back(sa / std::max(sb, 1e-9));
   }
@@ -172,11 +181,12 @@ void fleet_rows(const PlannersBenchOptions& o) {
   tp.method = "csa";
   tp.turn_radius_m = o.turn_radius_m;
   if (!o.json)
-    std::printf("\nFleet partitioners: a = plan_cluster_fleet (clusters, min-max Dubins length), b = partition_waypoints "
-              "(k-means + moves, multirotor loop time); %s, rho %.0f m; makespans: the longest csa tour, the slowest SOM "
-              "trajectory of a share\n  %-18s %2s %10s %10s %7s %9s %9s %7s %8s %8s\n",
-              o.mesh.c_str(), o.turn_radius_m, "input", "K", "a tour m", "b tour m", "a/b", "a traj s", "b traj s", "a/b",
-              "a s", "b s");
+    std::printf(
+        "\nFleet partitioners: a = plan_cluster_fleet (clusters, min-max Dubins length), b = partition_waypoints "
+        "(k-means + moves, multirotor loop time); %s, rho %.0f m; makespans: the longest csa tour, the slowest SOM "
+        "trajectory of a share\n  %-18s %2s %10s %10s %7s %9s %9s %7s %8s %8s\n",
+        o.mesh.c_str(), o.turn_radius_m, "input", "K", "a tour m", "b tour m", "a/b", "a traj s", "b traj s", "a/b", "a s",
+        "b s");
   Ratios tours, trajectories;
   for (std::uint64_t seed = 1; seed <= std::uint64_t(o.seeds); ++seed)
     for (int blobs : {0, 4}) {
@@ -190,17 +200,22 @@ void fleet_rows(const PlannersBenchOptions& o) {
       for (int k : {2, 3, 4}) {
         Shares a, b;
         const double sa = median_seconds(o.repeats, [&] { a = cluster_shares(s.xy, k, tp); });
-        const double sb = median_seconds(o.repeats, [&] {
-          b = fleet::partition_waypoints(pts, k, tj::VehicleLimits{}, 1, 2);
-        });
+        const double sb = median_seconds(o.repeats, [&] { b = fleet::partition_waypoints(pts, k, tj::VehicleLimits{}, 1, 2); });
         const double ta = longest_tour_m(s.xy, a, tp), tb = longest_tour_m(s.xy, b, tp);
         const double ja = slowest_trajectory_s(site, pts, a), jb = slowest_trajectory_s(site, pts, b);
         if (!o.json)
           std::printf("  %-18s %2d %10.1f %10.1f %7.4f %9.1f %9.1f %7.4f %8.4f %8.4f\n", s.name.c_str(), k, ta, tb, ta / tb, ja,
                       jb, ja > 0 ? ja / jb : 0.0, sa, sb);
         else
-          print_json_line({{"bench", "planners-fleet"}, {"input", s.name}, {"uavs", k}, {"a_tour_m", ta}, {"b_tour_m", tb},
-                         {"a_trajectory_s", ja}, {"b_trajectory_s", jb}, {"a_seconds", sa}, {"b_seconds", sb}});
+          print_json_line({{"bench", "planners-fleet"},
+                           {"input", s.name},
+                           {"uavs", k},
+                           {"a_tour_m", ta},
+                           {"b_tour_m", tb},
+                           {"a_trajectory_s", ja},
+                           {"b_trajectory_s", jb},
+                           {"a_seconds", sa},
+                           {"b_seconds", sb}});
         tours.length.push_back(ta / tb), tours.seconds.push_back(sa / std::max(sb, 1e-9));
         if (ja > 0) trajectories.length.push_back(ja / jb), trajectories.seconds.push_back(sa / std::max(sb, 1e-9));
       }

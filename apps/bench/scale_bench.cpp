@@ -30,7 +30,7 @@ namespace {
 
 struct AuditRun {
   double seconds = 0, peak_mb = 0;
-  nlohmann::json coverage;  // the run's coverage.json
+  nlohmann::json coverage;           // the run's coverage.json
   int tiles = 0, rows_per_tile = 0;  // from its target line
 };
 
@@ -77,7 +77,8 @@ void write_plan(const ScaleBenchOptions& o, const std::string& path) {
   out << "x,y,z\n";
   const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(o.cameras))));
   for (int j = 0; j < side; ++j)
-    for (int i = 0; i < side; ++i) out << fmt::format("{:.2f},{:.2f},120\n", (i + 0.5) * o.size_m / side, (j + 0.5) * o.size_m / side);
+    for (int i = 0; i < side; ++i)
+      out << fmt::format("{:.2f},{:.2f},120\n", (i + 0.5) * o.size_m / side, (j + 0.5) * o.size_m / side);
 }
 
 }  // namespace
@@ -88,9 +89,10 @@ void run_scale_bench(const ScaleBenchOptions& o) {
   const std::string mesh = dir + "/city.obj", plan = dir + "/plan.csv";
   write_city(o, mesh);
   write_plan(o, plan);
-  const std::string audit = fmt::format("{} audit --mesh {} --waypoints {} --resolution {:g} --tiled", self_path(), mesh, plan,
-                                        o.resolution_m);
-  const std::string mpirun = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -q --oversubscribe --bind-to none -n ";
+  const std::string audit =
+      fmt::format("{} audit --mesh {} --waypoints {} --resolution {:g} --tiled", self_path(), mesh, plan, o.resolution_m);
+  const std::string mpirun =
+      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -q --oversubscribe --bind-to none -n ";
   struct Row {
     int ranks, threads;
     AuditRun run;
@@ -102,8 +104,8 @@ void run_scale_bench(const ScaleBenchOptions& o) {
     for (const int threads : {1, 2}) {
       if (ranks > 1 && !o.mpi) continue;
       const std::string out = fmt::format("{}/r{}t{}", dir, ranks, threads);
-      const std::string cmd = fmt::format("{}{} --threads {} --out {} >{}.log 2>&1", ranks > 1 ? mpirun + std::to_string(ranks) + " " : "",
-                                          audit, threads, out, out);
+      const std::string cmd = fmt::format("{}{} --threads {} --out {} >{}.log 2>&1",
+                                          ranks > 1 ? mpirun + std::to_string(ranks) + " " : "", audit, threads, out, out);
       rows.push_back({ranks, threads, run_child(cmd, out)});
       const auto& r = rows.back();
       fmt::print("  {} rank(s) x {} thread(s): {:7.1f} s (trace {:.1f} s), peak {:6.0f} MB per process\n", ranks, threads,
@@ -116,8 +118,9 @@ void run_scale_bench(const ScaleBenchOptions& o) {
   const auto& base = rows[1].run;  // 1 rank, 2 threads
   const int tiles = base.tiles, rows_per_tile = base.rows_per_tile;
   const std::string fine_out = dir + "/fine";
-  const AuditRun fine = run_child(
-      fmt::format("{} --threads 2 --tile-rows {} --out {} >{}.log 2>&1", audit, std::max(4, rows_per_tile / 4), fine_out, fine_out), fine_out);
+  const AuditRun fine = run_child(fmt::format("{} --threads 2 --tile-rows {} --out {} >{}.log 2>&1", audit,
+                                              std::max(4, rows_per_tile / 4), fine_out, fine_out),
+                                  fine_out);
   const int fine_tiles = fine.tiles;
   const double per_tile = (fine.seconds - base.seconds) / std::max(1, fine_tiles - tiles);
   const double samples = base.coverage["samples"].get<double>();
@@ -132,9 +135,10 @@ void run_scale_bench(const ScaleBenchOptions& o) {
     const double trace = rows[0].run.coverage["trace_seconds"].get<double>();
     const double serial = std::max(0.0, one - trace);
     const auto model = [&](int n) { return serial + trace / n + std::max(0.0, per_tile) * std::max(tiles, 4 * n) / n; };
-    fmt::print("  model (1 thread per node): T(N) = {:.1f} s + {:.1f} s / N + max(tiles, 4 N) x {:.3f} s / N; N = 2: {:.1f} s, "
-               "N = 8: {:.1f} s, N = 64: {:.1f} s\n",
-               serial, trace, std::max(0.0, per_tile), model(2), model(8), model(64));
+    fmt::print(
+        "  model (1 thread per node): T(N) = {:.1f} s + {:.1f} s / N + max(tiles, 4 N) x {:.3f} s / N; N = 2: {:.1f} s, "
+        "N = 8: {:.1f} s, N = 64: {:.1f} s\n",
+        serial, trace, std::max(0.0, per_tile), model(2), model(8), model(64));
   }
   std::filesystem::remove_all(dir);
 }

@@ -114,8 +114,8 @@ void run_setcover_bench(const SetCoverBenchOptions& o) {
               static_cast<unsigned long long>(sets.elements()), sets.runs());
   std::printf("setcover: compact sets %.1f MB (as uint32 ids they would be %.1f MB)\n", sets.bytes() / 1e6,
               (sets.elements() * 4.0 + (sets.sets() + 1) * 8.0) / 1e6);
-  std::printf("setcover: build %.2f s, greedy %.2f s: %zu sets chosen, coverage %.4f (%s; reachable %.4f)\n", build_s,
-              cover_s, r.chosen.size(), r.coverage(), plan::set_cover_status_name(r.status).c_str(), r.reachable_fraction);
+  std::printf("setcover: build %.2f s, greedy %.2f s: %zu sets chosen, coverage %.4f (%s; reachable %.4f)\n", build_s, cover_s,
+              r.chosen.size(), r.coverage(), plan::set_cover_status_name(r.status).c_str(), r.reachable_fraction);
   std::printf("setcover: %llu gain evaluations (%.2f per candidate), %llu element visits (%.2f x all pairs)\n",
               static_cast<unsigned long long>(r.gain_evaluations),
               static_cast<double>(r.gain_evaluations) / static_cast<double>(std::max<std::size_t>(1, sets.sets())),

@@ -30,13 +30,16 @@ void print_sight(const SightBenchOptions& o, std::size_t waypoints, const covera
   std::printf("sight: %s + %s, %zu waypoints, %.0f m of legs at a %.2g m step, %d threads, %d repeats (medians)\n",
               o.mesh.c_str(), o.plan.c_str(), waypoints, los.length_m, o.step_m, max_threads(), o.repeats);
   std::printf("  audit (%zu samples, %zu cameras): %.3f s\n", target.size(), audit.cameras.size(), m.audit_s);
-  std::printf("  line of sight + Fresnel: %.4f s (%zu rays, %zu distance queries; in sight %.1f %%, certified %.1f %%, "
-              "Fresnel clear %.1f %%)\n",
-              m.los_s, los.rays, los.distance_queries,
-              los.length_m > 0 ? 100.0 * (1 - los.lost_length_m / los.length_m) : 100.0, 100.0 * los.certified_share,
-              100.0 * los.fresnel_share);
-  std::printf("  return to home at %.0f m: %.4f s, of which %.4f s the raster (%zu samples, raster cell %.2f m; unsafe %.1f %%, minimum safe %.1f m)\n",
-              o.rth_altitude_m, m.rth_s, rth.raster_seconds, rth.samples, rth.cell_m, 100.0 * rth.unsafe_share, rth.min_safe_rth_altitude_m);
+  std::printf(
+      "  line of sight + Fresnel: %.4f s (%zu rays, %zu distance queries; in sight %.1f %%, certified %.1f %%, "
+      "Fresnel clear %.1f %%)\n",
+      m.los_s, los.rays, los.distance_queries, los.length_m > 0 ? 100.0 * (1 - los.lost_length_m / los.length_m) : 100.0,
+      100.0 * los.certified_share, 100.0 * los.fresnel_share);
+  std::printf(
+      "  return to home at %.0f m: %.4f s, of which %.4f s the raster (%zu samples, raster cell %.2f m; unsafe %.1f %%, minimum "
+      "safe %.1f m)\n",
+      o.rth_altitude_m, m.rth_s, rth.raster_seconds, rth.samples, rth.cell_m, 100.0 * rth.unsafe_share,
+      rth.min_safe_rth_altitude_m);
   std::printf("  LOS + RTH = %.1f %% of the audit's wall time (target <= 10 %%), %.1f %% of its CPU time\n", 100.0 * m.ratio,
               100.0 * m.cpu_ratio);
 }
@@ -92,10 +95,11 @@ void run_sight_bench(const SightBenchOptions& in) {
     ratios.push_back((l + h) / (0.5 * (a0 + a1)));
     cpu_ratios.push_back((cl + ch) / (0.5 * (ca0 + ca1)));
     if (std::getenv("VANTAGE_BENCH_VERBOSE"))
-      std::printf("  repeat %d: audit %.4f / %.4f s, LOS %.4f s, RTH %.4f s (CPU %.4f, %.4f, %.4f, %.4f s)\n", r, a0, a1, l, h, ca0,
-                  ca1, cl, ch);
+      std::printf("  repeat %d: audit %.4f / %.4f s, LOS %.4f s, RTH %.4f s (CPU %.4f, %.4f, %.4f, %.4f s)\n", r, a0, a1, l, h,
+                  ca0, ca1, cl, ch);
   }
-  print_sight(o, route.size(), target, audit, los, rth, {median(audit_s), median(los_s), median(rth_s), median(ratios), median(cpu_ratios)});
+  print_sight(o, route.size(), target, audit, los, rth,
+              {median(audit_s), median(los_s), median(rth_s), median(ratios), median(cpu_ratios)});
 }
 
 }  // namespace vantage::bench

@@ -31,8 +31,7 @@ void run_tiles_bench(const TilesBenchOptions& o) {
   std::vector<camera::Pose> cams;
   const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(o.cameras))));
   for (int j = 0; j < side; ++j)
-    for (int i = 0; i < side; ++i)
-      cams.push_back({Vec3((i + 0.5) * o.size_m / side, (j + 0.5) * o.size_m / side, 200.0), {}});
+    for (int i = 0; i < side; ++i) cams.push_back({Vec3((i + 0.5) * o.size_m / side, (j + 0.5) * o.size_m / side, 200.0), {}});
   const coverage::VisibilityOptions vis;
 
   coverage::CoverageMetrics whole_m, tiled_m;
@@ -67,8 +66,8 @@ void run_tiles_bench(const TilesBenchOptions& o) {
   const double mw = median(tw), mt = median(tt);
   fmt::print("tiles: city {:.0f} m, {} triangles, {} samples at {:.3g} m, {} cameras, {} tiles of {} rows\n", o.size_m,
              scene.triangle_count(), whole_m.samples, so.resolution_m, cams.size(), tiled.tiles, tiled.rows_per_tile);
-  fmt::print("  untiled {:.3f} s, peak +{:.0f} MB; tiled {:.3f} s, peak +{:.0f} MB (median of {})\n", mw, whole_peak, mt, tiled_peak,
-             o.repeats);
+  fmt::print("  untiled {:.3f} s, peak +{:.0f} MB; tiled {:.3f} s, peak +{:.0f} MB (median of {})\n", mw, whole_peak, mt,
+             tiled_peak, o.repeats);
   fmt::print("  tiling overhead {:+.1f} % (target <= 10 %), memory {:.2f}x untiled; coverage {:.2f} % in both, {} holes\n",
              100.0 * (mt / mw - 1.0), tiled_peak / std::max(1.0, whole_peak), 100.0 * whole_m.coverage, whole_m.hole_count);
 }

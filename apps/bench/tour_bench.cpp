@@ -14,8 +14,8 @@
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/rng.hpp"
 #include "vantage/io/tsplib.hpp"
-#include "vantage/plan/tour/etsp.hpp"
 #include "vantage/plan/tour/csa.hpp"
+#include "vantage/plan/tour/etsp.hpp"
 #include "vantage/plan/tour/headings.hpp"
 #include "vantage/plan/tour/spiral.hpp"
 
@@ -48,13 +48,13 @@ void etsp_table(const TourBenchOptions& o) {
     io::TsplibInstance inst = io::read_tsplib(path);
     if (inst.points.size() <= o.max_cities) instances.push_back(std::move(inst));
   }
-  std::sort(instances.begin(), instances.end(),
-            [](const auto& a, const auto& b) { return a.points.size() < b.points.size(); });
+  std::sort(instances.begin(), instances.end(), [](const auto& a, const auto& b) { return a.points.size() < b.points.size(); });
   if (!o.json)
-    std::printf("ETSP order on TSPLIB (%s, <= %zu cities, median of %d, 1 thread; targets: gap <= %.0f %%, < %.0f s)\n"
-                "  %-10s %5s %9s %9s %7s %8s  %s\n",
-                dir.c_str(), o.max_cities, o.repeats, kGapTargetPercent, kEtspTargetSeconds, "instance", "n", "length",
-                "optimum", "gap %", "seconds", "target");
+    std::printf(
+        "ETSP order on TSPLIB (%s, <= %zu cities, median of %d, 1 thread; targets: gap <= %.0f %%, < %.0f s)\n"
+        "  %-10s %5s %9s %9s %7s %8s  %s\n",
+        dir.c_str(), o.max_cities, o.repeats, kGapTargetPercent, kEtspTargetSeconds, "instance", "n", "length", "optimum",
+        "gap %", "seconds", "target");
   for (const io::TsplibInstance& inst : instances) {
     EtspTour t;
     const double s = median_seconds(o.repeats, [&] { t = etsp_tour(inst.points); });
@@ -62,8 +62,14 @@ void etsp_table(const TourBenchOptions& o) {
     const double gap = 100.0 * static_cast<double>(len - opt) / static_cast<double>(opt);
     const bool met = gap <= kGapTargetPercent && s < kEtspTargetSeconds;
     if (o.json) {
-      print_json_line({{"bench", "tour-etsp"}, {"instance", inst.name}, {"n", inst.points.size()}, {"length", len},
-                       {"optimum", opt}, {"gap_percent", gap}, {"seconds", s}, {"target_met", met}});
+      print_json_line({{"bench", "tour-etsp"},
+                       {"instance", inst.name},
+                       {"n", inst.points.size()},
+                       {"length", len},
+                       {"optimum", opt},
+                       {"gap_percent", gap},
+                       {"seconds", s},
+                       {"target_met", met}});
     } else {
       std::printf("  %-10s %5zu %9ld %9ld %7.2f %8.3f  %s\n", inst.name.c_str(), inst.points.size(), len, opt, gap, s,
                   met ? "met" : "MISSED");
@@ -96,8 +102,7 @@ std::vector<TourMethod> tour_methods(const TourBenchOptions& o) {
       {"etsp order", [](const TourProblem& p) { return etsp_tour(p.points).length_m; }},
       {"alternating",
        [](const TourProblem& p) { return alternating_headings(p.points, p.etsp_order, p.turn_radius_m, p.closed).length_m; }},
-      {dp_name,
-       [h](const TourProblem& p) { return dp_headings(p.points, p.etsp_order, p.turn_radius_m, h, p.closed).length_m; }},
+      {dp_name, [h](const TourProblem& p) { return dp_headings(p.points, p.etsp_order, p.turn_radius_m, h, p.closed).length_m; }},
       {nb_name,
        [h, delta, b](const TourProblem& p) {
          return dp_neighbourhoods(p.points, p.etsp_order, p.turn_radius_m, h, delta, b, p.closed).length_m;
@@ -120,19 +125,19 @@ void method_table(const TourBenchOptions& o) {
   p.turn_radius_m = o.turn_radius_m;
   p.etsp_order = etsp_tour(p.points).order;
   if (!o.json)
-    std::printf("Tour methods on %d random waypoints (seed %llu) in a %.0f m square, rho %.0f m, closed, median of %d, "
-                "1 thread\n  (Dubins methods fly the ETSP order, its time not included; target: dp %d < 2 s)\n"
-                "  %-22s %9s %12s\n",
-                o.waypoints, static_cast<unsigned long long>(o.seed), o.side_m, o.turn_radius_m, o.repeats, o.headings,
-                "method", "seconds", "length m");
+    std::printf(
+        "Tour methods on %d random waypoints (seed %llu) in a %.0f m square, rho %.0f m, closed, median of %d, "
+        "1 thread\n  (Dubins methods fly the ETSP order, its time not included; target: dp %d < 2 s)\n"
+        "  %-22s %9s %12s\n",
+        o.waypoints, static_cast<unsigned long long>(o.seed), o.side_m, o.turn_radius_m, o.repeats, o.headings, "method",
+        "seconds", "length m");
   for (const TourMethod& m : tour_methods(o)) {
     double len = 0.0;
     const double s = median_seconds(o.repeats, [&] { len = m.length_m(p); });
     if (o.json)
-      print_json_line({{"bench", "tour-methods"}, {"method", m.name}, {"waypoints", o.waypoints}, {"seconds", s},
-                       {"length_m", len}});
-    else
-      std::printf("  %-22s %9.4f %12.1f\n", m.name.c_str(), s, len);
+      print_json_line(
+          {{"bench", "tour-methods"}, {"method", m.name}, {"waypoints", o.waypoints}, {"seconds", s}, {"length_m", len}});
+    else std::printf("  %-22s %9.4f %12.1f\n", m.name.c_str(), s, len);
   }
 }
 

@@ -46,9 +46,10 @@ void som_against_ea(const site::Site& site, std::uint64_t seed) {
     ratio.push_back(som.profile.time_s / ea.profile.time_s);
   }
   std::sort(ratio.begin(), ratio.end());
-  std::printf("  som against ea on %d random scenes (6-16 waypoints): som faster on %d, ea faster on %d; som/ea flight time "
-              "median %.3f (min %.3f, max %.3f); compute %.2f s vs %.2f s in all\n",
-              kScenes, som_wins, ea_wins, ratio[ratio.size() / 2], ratio.front(), ratio.back(), som_s, ea_s);
+  std::printf(
+      "  som against ea on %d random scenes (6-16 waypoints): som faster on %d, ea faster on %d; som/ea flight time "
+      "median %.3f (min %.3f, max %.3f); compute %.2f s vs %.2f s in all\n",
+      kScenes, som_wins, ea_wins, ratio[ratio.size() / 2], ratio.front(), ratio.back(), som_s, ea_s);
 }
 
 // o.waypoints random points over the site, each o.min_height_m … o.max_height_m above the surface.
@@ -99,9 +100,10 @@ void run_trajectory_bench(const TrajectoryBenchOptions& o) {
   const tj::BezierChain start = tj::initial_chain(som.visit, true);
   const double lio_s = median_seconds(o.repeats, [&] { (void)tj::optimise_chain(start, p.limits, false, p.lio); });
   const double eval_s = median_seconds(std::max(o.repeats, 5), [&] { (void)tj::travel_time(t.chain, p.limits, false, 0.5); });
-  std::printf("Trajectory (Algorithm 2: SOM + LIO) through %d random waypoints over %s, %.0f-%.0f m above the surface, "
-              "1 thread, median of %d\n",
-              o.waypoints, in.meshes[0].c_str(), o.min_height_m, o.max_height_m, o.repeats);
+  std::printf(
+      "Trajectory (Algorithm 2: SOM + LIO) through %d random waypoints over %s, %.0f-%.0f m above the surface, "
+      "1 thread, median of %d\n",
+      o.waypoints, in.meshes[0].c_str(), o.min_height_m, o.max_height_m, o.repeats);
   std::printf("  auto (every method)       %8.3f s   (target <= 10 s):", auto_s);
   for (std::size_t k = 0; k < method_s.size(); ++k)
     std::printf(" %s %.2f s -> %.1f s%s", method_s[k].first.c_str(), method_s[k].second, method_time[k].second,
@@ -115,9 +117,10 @@ void run_trajectory_bench(const TrajectoryBenchOptions& o) {
               t.profile.length_m);
   std::size_t own = 0;
   for (const auto& c : t.clearance) own += c.violated && c.waypoint_too_close ? 1 : 0;
-  std::printf("  trajectory: %.1f s, %.0f m, least clearance %.2f m, %zu curve(s) closer than %.0f m (%zu of them at a "
-              "waypoint that is itself that close)\n",
-              t.profile.time_s, t.profile.length_m, t.min_clearance_m(), t.violations(), p.clearance_m, own);
+  std::printf(
+      "  trajectory: %.1f s, %.0f m, least clearance %.2f m, %zu curve(s) closer than %.0f m (%zu of them at a "
+      "waypoint that is itself that close)\n",
+      t.profile.time_s, t.profile.length_m, t.min_clearance_m(), t.violations(), p.clearance_m, own);
   som_against_ea(site, o.seed);
 }
 

@@ -13,8 +13,8 @@
 #include "vantage/coverage/plan_cameras.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/plan/refly.hpp"
-#include "vantage/site/plan_source.hpp"
 #include "vantage/site/photo_source.hpp"
+#include "vantage/site/plan_source.hpp"
 
 namespace vantage::cli {
 
@@ -30,7 +30,8 @@ void check_photo_options(CameraChoice& camera, bool camera_given, bool tiled, bo
 /// The frustum from the photos' EXIF where --focal, --sensor, --image, --orientation,
 /// --camera-preset did not set it; prints what it used (unless quiet) and warns about what
 /// the photos do not state.
-void apply_photo_camera(const site::LoadedPhotos& photos, const CameraChoice& camera, coverage::VisibilityOptions& vis, bool quiet);
+void apply_photo_camera(const site::LoadedPhotos& photos, const CameraChoice& camera, coverage::VisibilityOptions& vis,
+                        bool quiet);
 
 /// The photos line, the notes, and one warning per kind of skipped photo with its count.
 void print_photos(const site::LoadedPhotos& photos, bool quiet);
@@ -41,9 +42,10 @@ void print_flown(const coverage::FlownComparison& flown);
 /// --photos --out-plan F: the re-fly of what the flight lost (plan::plan_refly), its candidates
 /// at the planned cameras' median height above the surface, written into `out` as F in `format`
 /// (site::write_refly_plan_staged). Nothing is written when nothing was lost.
-plan::ReflyResult stage_refly(io::StagedDirectory& out, const std::string& out_plan, io::PlanFormat format, const site::Site& site,
-                              const site::LoadedPlan& plan, const coverage::PlanCameras& planned, const coverage::Target& target,
-                              const coverage::AuditSettings& settings, const coverage::FlownComparison& flown);
+plan::ReflyResult stage_refly(io::StagedDirectory& out, const std::string& out_plan, io::PlanFormat format,
+                              const site::Site& site, const site::LoadedPlan& plan, const coverage::PlanCameras& planned,
+                              const coverage::Target& target, const coverage::AuditSettings& settings,
+                              const coverage::FlownComparison& flown);
 
 /// The re-fly line: how many waypoints, how long (at the plan's speed, else `speed_mps`), what they bring back.
 void print_refly(const plan::ReflyResult& refly, const std::string& out_plan, std::optional<double> speed_mps);

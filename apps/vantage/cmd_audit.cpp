@@ -41,16 +41,16 @@ struct AuditOptions {
   std::string plan_format;
   std::string hillshade = "auto";
   bool samples_csv = false;
-  std::string gcps, gcps_crs;        ///< --gcps FILE, --gcps-crs CRS
-  std::vector<std::string> cameras;  ///< --cameras waypoints|events|along-track STEP
-  std::optional<double> speed_mps;   ///< --speed, for time-triggered cameras
-  bool tiled = false;                ///< --tiled: trace the raster in tiles that fit --max-memory
-  int tile_rows = 0;                 ///< --tile-rows N: tiles of N rows (implies --tiled)
-  std::optional<double> video_step_m;  ///< --video-step, frame spacing on the plan's video stretches
-  site::PhotoInputs photos;            ///< --photos: audit what was flown (photo_audit.cpp)
+  std::string gcps, gcps_crs;                                   ///< --gcps FILE, --gcps-crs CRS
+  std::vector<std::string> cameras;                             ///< --cameras waypoints|events|along-track STEP
+  std::optional<double> speed_mps;                              ///< --speed, for time-triggered cameras
+  bool tiled = false;                                           ///< --tiled: trace the raster in tiles that fit --max-memory
+  int tile_rows = 0;                                            ///< --tile-rows N: tiles of N rows (implies --tiled)
+  std::optional<double> video_step_m;                           ///< --video-step, frame spacing on the plan's video stretches
+  site::PhotoInputs photos;                                     ///< --photos: audit what was flown (photo_audit.cpp)
   double match_distance_m = coverage::kDefaultMatchDistance_m;  ///< --match-distance, planned vs flown
-  const CLI::Option* camera_option = nullptr;  ///< --camera, to know whether it was given
-  SightOptions sight;                  ///< --pilot, --gcs, --rth-altitude …
+  const CLI::Option* camera_option = nullptr;                   ///< --camera, to know whether it was given
+  SightOptions sight;                                           ///< --pilot, --gcs, --rth-altitude …
 };
 
 // --cameras, --along-track, --speed and --video-step as the library's choice of cameras.
@@ -105,7 +105,8 @@ void print_audit(const coverage::Audit& a, double clearance_m, const std::string
     fmt::print("largest hole: {} at ({:.2f}, {:.2f}); {} holes in all\n", report::area_text(m.holes[0].area_m2),
                m.holes[0].centroid.x(), m.holes[0].centroid.y(), m.hole_count);
   const std::size_t unsafe = a.unsafe_legs(clearance_m).size();
-  if (!a.legs.empty()) fmt::print("legs: {}, {} unsafe (closer than {:.1f} m or through geometry)\n", a.legs.size(), unsafe, clearance_m);
+  if (!a.legs.empty())
+    fmt::print("legs: {}, {} unsafe (closer than {:.1f} m or through geometry)\n", a.legs.size(), unsafe, clearance_m);
   if (unsafe > 0) warn(fmt::format("{} leg(s) unsafe; see \"legs\" in coverage.json", unsafe));
   fmt::print("wrote {}\n", written);
 }
@@ -119,8 +120,8 @@ coverage::Target audit_target(const AuditOptions& o, const site::Site& site) {
   }
   coverage::Target target = coverage::build_site_surface_target(site, o.camera.seed);
   if (!o.run.quiet)
-    fmt::print("target: {} surface samples on {} triangles at {:.3g} m ({})\n", target.size(), target.faces,
-               target.resolution_m, report::area_text(target.total_area_m2()));
+    fmt::print("target: {} surface samples on {} triangles at {:.3g} m ({})\n", target.size(), target.faces, target.resolution_m,
+               report::area_text(target.total_area_m2()));
   return target;
 }
 
@@ -198,7 +199,7 @@ class ControlPoints {
   }
   // The views of the audit's cameras, nullptr without --gcps (the files' `gcps`).
   const std::vector<coverage::ControlPointView>* trace(const site::Site& site, const coverage::Audit& audit,
-                                                        const coverage::VisibilityOptions& vis) {
+                                                       const coverage::VisibilityOptions& vis) {
     if (points_.empty()) return nullptr;
     views_ = coverage::control_point_views(site.scene, audit, points_, vis);
     return &views_;
@@ -217,7 +218,8 @@ class ControlPoints {
     if (!quiet)
       fmt::print("control points: {} of {} seen by at least {} photos\n", ok, views_.size(), coverage::kMinControlPointPhotos);
     if (!weak.empty())
-      warn(fmt::format("control point(s) seen by fewer than {} photos, which cannot be measured: {}", coverage::kMinControlPointPhotos, weak));
+      warn(fmt::format("control point(s) seen by fewer than {} photos, which cannot be measured: {}",
+                       coverage::kMinControlPointPhotos, weak));
   }
 
  private:
@@ -240,9 +242,9 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
   const auto& t = *audit.tiling;
   const int ranks = mpi_world() ? mpi_world()->size() : 1;
   if (!o.run.quiet)
-    fmt::print("target: {} x {} cells at {:.3g} m, {} samples, traced in {} tiles of {} rows (largest {} samples){}\n", t.frame.nx,
-               t.frame.ny, t.frame.resolution_m, audit.metrics.samples, t.tiles, t.rows_per_tile, t.largest_tile_samples,
-               ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
+    fmt::print("target: {} x {} cells at {:.3g} m, {} samples, traced in {} tiles of {} rows (largest {} samples){}\n",
+               t.frame.nx, t.frame.ny, t.frame.resolution_m, audit.metrics.samples, t.tiles, t.rows_per_tile,
+               t.largest_tile_samples, ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   files.audit = &audit;
   files.gcps = gcps.trace(site, audit, o.audit.visibility);
   out.finish(files);
@@ -253,7 +255,8 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
 // A survey's CameraCalc says which sensor side runs across the track; --orientation overrides.
 void apply_plan_orientation(AuditOptions& o, const site::LoadedPlan& plan) {
   if (!o.camera.orientation.empty()) return;
-  if (const auto line = coverage::adopt_plan_orientation(o.audit.visibility, plan); line && !o.run.quiet) fmt::print("{}\n", *line);
+  if (const auto line = coverage::adopt_plan_orientation(o.audit.visibility, plan); line && !o.run.quiet)
+    fmt::print("{}\n", *line);
 }
 
 // A worker rank of `mpirun -n K vantage audit`: the inputs and cameras rank 0 has, its share of
@@ -284,7 +287,8 @@ site::LoadedPlan photos_only_plan(const AuditOptions& o) {
 void validate_options(AuditOptions& o, bool photos_given, bool plan_given) {
   if (photos_given) {
     check_photo_options(o.camera, o.camera_option && o.camera_option->count() > 0, o.tiled || o.tile_rows > 0 || mpi_world(),
-                        !o.cameras.empty(), !o.out_plan.empty() && o.plan.waypoints.empty() && o.plan.plan.empty(), o.match_distance_m);
+                        !o.cameras.empty(), !o.out_plan.empty() && o.plan.waypoints.empty() && o.plan.plan.empty(),
+                        o.match_distance_m);
     o.photos.home = o.plan.home;
     o.photos.validate();
   }
@@ -315,8 +319,9 @@ void print_cameras(const std::optional<coverage::PlanCameras>& planned, const co
 }
 
 // The untiled audit: the plan's cameras, or the photos (and with a plan, planned vs flown).
-coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, const coverage::Target& target, const site::LoadedPlan& plan,
-                              const coverage::PlanCameras& cams, const std::optional<coverage::PlanCameras>& planned,
+coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, const coverage::Target& target,
+                              const site::LoadedPlan& plan, const coverage::PlanCameras& cams,
+                              const std::optional<coverage::PlanCameras>& planned,
                               std::optional<coverage::FlownComparison>& flown, const std::function<void(double)>& progress) {
   if (cams.model != "photos") return coverage::audit_plan_cameras(site.scene, target, plan, cams, o.audit, progress);
   coverage::FlownAudit f = coverage::audit_photos_flown(site.scene, target, plan, cams, planned ? &*planned : nullptr, o.audit,
@@ -361,12 +366,13 @@ void run_audit(const AuditOptions& in) {
   const std::vector<std::string> plan_losses = refly ? std::vector<std::string>{} : stage_out_plan(o, run, format, plan, site);
   const auto planned = plan_given ? std::optional(coverage::plan_cameras(plan, choice)) : std::nullopt;
   const auto photo_cams = photos ? std::optional(coverage::photo_cameras(*photos)) : std::nullopt;
-  const coverage::PlanCameras& cams = photo_cams ? *photo_cams : *planned;  // not a copy: a long plan's labels are most of its memory
+  const coverage::PlanCameras& cams =
+      photo_cams ? *photo_cams : *planned;  // not a copy: a long plan's labels are most of its memory
   print_cameras(planned, cams, site, o.run.quiet);
   report::AuditFiles files = audit_files(o, run, site, plan, choice, cams, plan_losses);
   // Before the trace: an observer outside the site fails at once, and nothing is written.
-  const SightResults sight = run_sight(o.sight, site, plan, o.plan.home, plan.positions(), o.audit.closed, o.audit.clearance_m, o.run.quiet,
-                                       target ? &*target : nullptr);
+  const SightResults sight = run_sight(o.sight, site, plan, o.plan.home, plan.positions(), o.audit.closed, o.audit.clearance_m,
+                                       o.run.quiet, target ? &*target : nullptr);
   files.line_of_sight = sight.los ? &*sight.los : nullptr;
   files.rth = sight.rth ? &*sight.rth : nullptr;
   // Cameras placed, output plan staged, home taken: the trace and the files need only the
@@ -377,8 +383,9 @@ void run_audit(const AuditOptions& in) {
                                        : tiled_audit(o, run, site, plan, cams, files, gcps, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
-  const auto refly_plan = refly && flown ? std::optional(stage_refly(run.out, o.out_plan, *format, site, plan, *planned, *target, o.audit, *flown))
-                                         : std::nullopt;
+  const auto refly_plan =
+      refly && flown ? std::optional(stage_refly(run.out, o.out_plan, *format, site, plan, *planned, *target, o.audit, *flown))
+                     : std::nullopt;
   if (target) {
     files.target = &*target, files.audit = &audit;
     files.gcps = gcps.trace(site, audit, o.audit.visibility);
@@ -402,7 +409,9 @@ void setup_audit(CLI::App& app) {
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
   add_run_options(sub, o->run, "Output directory (coverage.json, coverage.png, coverage.tif, holes.geojson)");
-  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the plan's waypoints as this plan file (format from the extension); with --photos, the re-fly plan of what the flight lost");
+  add_out_plan_options(sub, o->out_plan, o->plan_format,
+                       "Also write the plan's waypoints as this plan file (format from the extension); with --photos, the re-fly "
+                       "plan of what the flight lost");
   add_camera_options(sub, o->audit.visibility);
   add_frustum_options(sub, o->camera);
   sub->add_option("--along-track", o->audit.along_track_m,
@@ -426,9 +435,10 @@ void setup_audit(CLI::App& app) {
   add_photo_options(sub, o->photos, o->match_distance_m);
   o->camera_option = sub->get_option("--camera");
   add_sight_options(sub, o->sight);
-  sub->add_option("--gcps", o->gcps,
-                  "Ground control points, a CSV id,x,y[,z] (header optional; site coordinates, or --gcps-crs): how many photos see "
-                  "each (at least 3 to be measured)");
+  sub->add_option(
+      "--gcps", o->gcps,
+      "Ground control points, a CSV id,x,y[,z] (header optional; site coordinates, or --gcps-crs): how many photos see "
+      "each (at least 3 to be measured)");
   sub->add_option("--gcps-crs", o->gcps_crs, "CRS of --gcps (EPSG code, WKT or PROJ string; EPSG:4326 in lon,lat order)");
   sub->callback([o]() { run_audit(*o); });
 }

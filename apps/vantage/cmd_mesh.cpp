@@ -44,8 +44,8 @@ template <class Params>
 std::string reproducing_command(const char* generator, const Params& p, const std::string& extra) {
   std::ostringstream s;
   s.precision(17);  // round-trips any double, so the header really reproduces the mesh
-  s << "vantage mesh " << generator << " --seed " << p.seed << " --size " << p.size_x_m << ',' << p.size_y_m
-    << " --triangles " << p.triangles << extra;
+  s << "vantage mesh " << generator << " --seed " << p.seed << " --size " << p.size_x_m << ',' << p.size_y_m << " --triangles "
+    << p.triangles << extra;
   return s.str();
 }
 
@@ -53,11 +53,11 @@ void write_and_report(const char* generator, const std::string& command, const g
                       const MeshOutputOptions& o) {
   const Aabb3 box = mesh.bounds();
   io::write_obj(o.file.out, mesh,
-                command + "\n" + std::to_string(mesh.triangle_count()) + " triangles, " +
-                    std::to_string(mesh.vertices.size()) + " vertices; local ENU metres, z up");
+                command + "\n" + std::to_string(mesh.triangle_count()) + " triangles, " + std::to_string(mesh.vertices.size()) +
+                    " vertices; local ENU metres, z up");
   fmt::print("{}: {} triangles, {} vertices\n", generator, mesh.triangle_count(), mesh.vertices.size());
   fmt::print("bounds: x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]  z [{:.3f}, {:.3f}] m\n", box.min.x(), box.max.x(), box.min.y(),
-              box.max.y(), box.min.z(), box.max.z());
+             box.max.y(), box.min.z(), box.max.z());
   fmt::print("wrote {}\n", o.file.out);
 }
 
@@ -65,10 +65,8 @@ template <class Params>
 void add_common_options(CLI::App& sub, MeshOptions<Params>& o) {
   const Params defaults;
   std::ostringstream size_help;
-  size_help << "Area in metres, X or X,Y (square when one value); default " << defaults.size_x_m << ','
-            << defaults.size_y_m;
-  sub.add_option("--seed", o.params.seed, "Random seed: the same seed and options give the same mesh, bit for bit")
-      ->required();
+  size_help << "Area in metres, X or X,Y (square when one value); default " << defaults.size_x_m << ',' << defaults.size_y_m;
+  sub.add_option("--seed", o.params.seed, "Random seed: the same seed and options give the same mesh, bit for bit")->required();
   sub.add_option("--size", o.output.size_m, size_help.str())->delimiter(',')->expected(1, 2)->type_name("X[,Y]");
   sub.add_option("--triangles", o.params.triangles,
                  "Target triangle count, " + std::to_string(geometry::kMinProceduralTriangles) + " … " +
@@ -94,8 +92,7 @@ void setup_mountains(CLI::App& mesh) {
   auto o = std::make_shared<MeshOptions<geometry::MountainParams>>();
   auto* sub = mesh.add_subcommand("mountains", "Fractal terrain (ridged multifractal) as a heightfield grid");
   add_common_options(*sub, *o);
-  sub->add_option("--relief", o->params.relief_m, "Height difference lowest to highest point (m)")
-      ->capture_default_str();
+  sub->add_option("--relief", o->params.relief_m, "Height difference lowest to highest point (m)")->capture_default_str();
   sub->callback([o] {
     o->output.file.check();
     apply_size(o->output, o->params);

@@ -40,7 +40,8 @@ void run_extrude(const ExtrudeOptions& o) {
 
 void setup_mesh_extrude(CLI::App& mesh) {
   auto o = std::make_shared<ExtrudeOptions>();
-  auto* sub = mesh.add_subcommand("extrude", "Prisms from GeoJSON footprints (height or levels property) on a ground plane z = 0 or a DEM");
+  auto* sub = mesh.add_subcommand("extrude",
+                                  "Prisms from GeoJSON footprints (height or levels property) on a ground plane z = 0 or a DEM");
   sub->add_option("footprints", o->scene.footprints, "GeoJSON FeatureCollection of Polygon/MultiPolygon footprints")->required();
   sub->add_option("--area", o->scene.area, "Ground over this area's bounds (default: the footprints' bounds)");
   sub->add_option("--dem", o->scene.dem, "Stand the prisms on this DEM (GDAL raster) and use it as the ground");

@@ -32,14 +32,16 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
   fmt::print("GSD mean / p95 / worst-over-best: before {:.2f} / {:.2f} cm / {:.1f}, after {:.2f} / {:.2f} cm / {:.1f}\n",
              s.before.mean_gsd_cm, s.before.gsd_p95_cm, s.before.gsd_ratio, s.after.mean_gsd_cm, s.after.gsd_p95_cm,
              s.after.gsd_ratio);
-  fmt::print("baselines: uniform {:.1f} m -> {:.2f} %, GSD {:.2f} / {:.2f} cm / {:.1f}; paper_rule mean {:.1f} m -> {:.2f} %, "
-             "GSD {:.2f} / {:.2f} cm / {:.1f}\n",
-             s.uniform.height_m, 100.0 * s.uniform_eval.coverage, s.uniform_eval.mean_gsd_cm, s.uniform_eval.gsd_p95_cm,
-             s.uniform_eval.gsd_ratio, s.paper_eval.mean_height_above_surface_m, 100.0 * s.paper_eval.coverage,
-             s.paper_eval.mean_gsd_cm, s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
-  fmt::print("{} evaluations, {} rays in {:.2f} s; input violations: {}\n", s.result.evaluations, s.result.rays,
-             s.result.seconds, s.input_violations.size());
-  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out, plan_name.empty() ? "" : ", ", plan_name);
+  fmt::print(
+      "baselines: uniform {:.1f} m -> {:.2f} %, GSD {:.2f} / {:.2f} cm / {:.1f}; paper_rule mean {:.1f} m -> {:.2f} %, "
+      "GSD {:.2f} / {:.2f} cm / {:.1f}\n",
+      s.uniform.height_m, 100.0 * s.uniform_eval.coverage, s.uniform_eval.mean_gsd_cm, s.uniform_eval.gsd_p95_cm,
+      s.uniform_eval.gsd_ratio, s.paper_eval.mean_height_above_surface_m, 100.0 * s.paper_eval.coverage, s.paper_eval.mean_gsd_cm,
+      s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
+  fmt::print("{} evaluations, {} rays in {:.2f} s; input violations: {}\n", s.result.evaluations, s.result.rays, s.result.seconds,
+             s.input_violations.size());
+  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out,
+             plan_name.empty() ? "" : ", ", plan_name);
 }
 
 void run_optimize(const OptimizeOptions& in) {
@@ -72,8 +74,8 @@ void run_optimize(const OptimizeOptions& in) {
     for (const auto& v : study.input_violations) warn("input " + v.message());
   std::vector<std::string> inputs = site.inputs;
   inputs.push_back(plan.source);
-  const report::OptimizeContext ctx{inputs,       params, o.visibility.cone.fov_deg, target.resolution_m, target.size(),
-                                    o.visibility.max_gsd_cm, max_threads()};
+  const report::OptimizeContext ctx{
+      inputs, params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), o.visibility.max_gsd_cm, max_threads()};
   const std::string plan_name = report::write_optimize_files(
       run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
   run.commit();
@@ -87,8 +89,8 @@ void setup_optimize(CLI::App& app) {
   auto* sub = app.add_subcommand("optimize", "Refine waypoint altitudes (x, y fixed) against measured coverage");
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
-  add_run_options(sub, o->run, "Output directory (optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png)",
-                  false);
+  add_run_options(sub, o->run,
+                  "Output directory (optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png)", false);
   add_camera_options(sub, o->visibility);
   auto& p = o->params;
   sub->add_option("--zmin", p.zmin_m, "Lowest altitude, metres above the surface under each waypoint (default 10)");

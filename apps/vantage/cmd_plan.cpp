@@ -26,7 +26,8 @@ void add_candidate_options(CLI::App* app, plan::CandidateOptions& in) {
   app->add_option("--heights", in.heights_m, "Greedy: candidate heights above the surface, metres (default: --levels of --zmax)")
       ->delimiter(',');
   app->add_option("--levels", in.levels, "Greedy: candidate heights zmax·k/levels, k = 1..levels (default 4)");
-  app->add_option("--candidate-spacing", in.spacing, "Greedy: candidate XY spacing as a fraction of the footprint radius (default 0.5)");
+  app->add_option("--candidate-spacing", in.spacing,
+                  "Greedy: candidate XY spacing as a fraction of the footprint radius (default 0.5)");
   app->add_option("--max-candidates", in.max_candidates, "Greedy: at most this many candidates; spacing grows (default 20000)");
   app->add_option("--clearance", in.clearance_m, "C2: least distance from a waypoint to any surface, metres (default 0.5)");
   app->add_option("--separation", in.separation_m, "C1: least distance between greedy waypoints, metres (default 1)");
@@ -44,7 +45,8 @@ struct WaypointsOptions {
 
 void print_planned(const report::WaypointsRecord& r, const plan::PlannedWaypoints& p, const WaypointsOptions& o) {
   fmt::print("{}: {} waypoints", r.method, r.count);
-  if (r.bound) fmt::print(" ({} bound {:.0f})", r.bound_kind == "kershner_lower" ? "Kershner lower" : "Algorithm 1 upper", *r.bound);
+  if (r.bound)
+    fmt::print(" ({} bound {:.0f})", r.bound_kind == "kershner_lower" ? "Kershner lower" : "Algorithm 1 upper", *r.bound);
   fmt::print(", audited coverage {:.2f} % of {:.1f} m2, {:.2f} s\n", 100.0 * r.coverage, r.target_area_m2, r.seconds);
   for (const auto& w : p.generated.warnings) warn(w);
   if (p.generated.status != plan::GenerationStatus::kComplete) warn(p.generated.status_message);
@@ -67,7 +69,8 @@ void run_waypoints(const WaypointsOptions& in) {
                target.resolution_m, target.total_area_m2(), site.area.area());
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const plan::PlannedWaypoints planned = plan::plan_waypoints(site, kernel, o.params);
-  const auto record = report::write_waypoints_files(run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started});
+  const auto record = report::write_waypoints_files(
+      run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started});
   run.commit();
   print_planned(record, planned, o);
 }
@@ -81,7 +84,8 @@ struct FillGapsOptions {
   bool closed = false;
 };
 
-void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f, const std::string& out, const std::string& plan_out) {
+void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f, const std::string& out,
+                  const std::string& plan_out) {
   fmt::print("fill-gaps: {} waypoints covered {:.2f} %; added {}, audited coverage now {:.2f} %, route {:.1f} -> {:.1f} m\n",
              r.count_before, 100.0 * r.coverage_before, r.added, 100.0 * r.coverage, r.route_length_before_m, r.route_length_m);
   if (f.vantage.cover.status == plan::SetCoverStatus::kUnreachable)
@@ -109,7 +113,8 @@ void run_fill_gaps(const FillGapsOptions& in) {
   const auto record = report::write_fill_gaps_files(
       run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started});
   run.commit();
-  print_filled(record, r, o.run.out, plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
+  print_filled(record, r, o.run.out,
+               plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
 }
 
 void setup_waypoints(CLI::App& parent) {
@@ -150,7 +155,9 @@ void setup_fill_gaps(CLI::App& parent) {
 }  // namespace
 
 void setup_plan(CLI::App& app) {
-  auto* plan = app.add_subcommand("plan", "Plan waypoints that cover an area, fill the gaps of a plan, or fly them: tour (fixed-wing), trajectory (multirotor)");
+  auto* plan = app.add_subcommand(
+      "plan",
+      "Plan waypoints that cover an area, fill the gaps of a plan, or fly them: tour (fixed-wing), trajectory (multirotor)");
   plan->require_subcommand(1);
   setup_waypoints(*plan);
   setup_fill_gaps(*plan);

@@ -39,7 +39,8 @@ void run_methods(bool json) {
 
 void setup_plan_methods(CLI::App& plan) {
   auto json = std::make_shared<bool>(false);
-  auto* sub = plan.add_subcommand("methods", "List every planning method: its name, family (waypoints, tour, trajectory) and what it does");
+  auto* sub = plan.add_subcommand("methods",
+                                  "List every planning method: its name, family (waypoints, tour, trajectory) and what it does");
   sub->add_flag("--json", *json, "Print [{name, family, description}, ...] as JSON");
   sub->callback([json] { run_methods(*json); });
 }

@@ -8,9 +8,9 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "vantage/core/error.hpp"
-#include "vantage/io/georeference.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
+#include "vantage/io/georeference.hpp"
 #include "vantage/plan/compare.hpp"
 #include "vantage/plan/fleet/fleet_plans.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
@@ -70,10 +70,11 @@ std::vector<std::string> delta_warnings(const TourOptions& o) {
 
 void print_tour(const report::TourRecord& r, const TourOptions& o) {
   const std::string fleet = r.uavs > 1 ? fmt::format(" by {} UAVs", r.uavs) : "";
-  fmt::print("{} tour{} through {} waypoints ({}): {:.1f} m, {:.1f} s at {:g} m/s; {:.1f} m straight, {:.1f} m of turns, "
-             "{} sharp turns; ETSP {:.1f} m; {:.3f} s to plan\n",
-             r.method, fleet, r.count, r.closed ? "closed" : "open", r.length_m, r.flight_time_s, r.speed_mps, r.straight_m,
-             r.arc_m, r.sharp_turns, r.etsp_length_m, r.seconds);
+  fmt::print(
+      "{} tour{} through {} waypoints ({}): {:.1f} m, {:.1f} s at {:g} m/s; {:.1f} m straight, {:.1f} m of turns, "
+      "{} sharp turns; ETSP {:.1f} m; {:.3f} s to plan\n",
+      r.method, fleet, r.count, r.closed ? "closed" : "open", r.length_m, r.flight_time_s, r.speed_mps, r.straight_m, r.arc_m,
+      r.sharp_turns, r.etsp_length_m, r.seconds);
   if (r.uavs > 1)
     for (const auto& a : r.aircraft)
       fmt::print("  UAV {}: {} waypoints, {:.1f} m, {:.1f} s, {} sharp turns{}{}\n", a.uav, a.count, a.length_m, a.flight_time_s,
@@ -85,8 +86,8 @@ void print_tour(const report::TourRecord& r, const TourOptions& o) {
     fmt::print("coverage of {}: {:.2f} % ({} of {}), {} cameras every {:g} m\n", r.coverage_of, 100.0 * *r.coverage,
                report::area_text(*r.covered_area_m2), report::area_text(*r.target_area_m2), r.cameras, *r.along_track_m);
   if (r.unsafe_legs > 0)
-    warn(fmt::format("{} piece(s) of the flown path closer than {:g} m to a surface or through it", r.unsafe_legs,
-                     o.clearance_m));
+    warn(
+        fmt::format("{} piece(s) of the flown path closer than {:g} m to a surface or through it", r.unsafe_legs, o.clearance_m));
   if (!r.comparison.empty()) fmt::print("\n{}\n", report::comparison_markdown(r.comparison));
   std::string plans = o.out_plan;
   if (r.uavs > 1 && !o.out_plan.empty())
@@ -132,7 +133,8 @@ PlannedMethods plan_methods(const TourOptions& o, const plan::PlannerProblem& pr
     std::vector<tour::PlannedTour> tours = tours_of(f);
     if (o.compare) {
       out.comparison.push_back(report::comparison_row(tours, o.speed_mps));
-      if (!o.run.quiet) fmt::print("{}: {:.1f} m in {:.3f} s\n", f.method, out.comparison.back().length_m, out.comparison.back().seconds);
+      if (!o.run.quiet)
+        fmt::print("{}: {:.1f} m in {:.3f} s\n", f.method, out.comparison.back().length_m, out.comparison.back().seconds);
     }
     if (f.method == o.params.method) out.aircraft = std::move(tours);
   };
@@ -174,14 +176,14 @@ report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site&
   for (const auto& a : aircraft)
     orders.push_back(a.tour.order), lengths.push_back(a.tour.length_m()), status = plan::worse(status, a.status);
   const auto routes = fleet::tour_fleet_routes(aircraft, z, o.along_track_m, o.speed_mps, o.fleet.mode());
-  return write_fleet_evaluation(run.out, site, target, o.visibility, o.fleet, routes, orders, lengths,
-                                [&](int k, fleet::FleetMode mode) -> std::optional<std::vector<coverage::TimedRoute>> {
-                                  if (mode == fleet::FleetMode::kPartition && std::size_t(k) > problem.waypoints.size())
-                                    return std::nullopt;
-                                  const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, mode}, o.params.budget);
-                                  return fleet::tour_fleet_routes(tours_of(f), z, o.along_track_m, o.speed_mps, mode);
-                                },
-                                status);
+  return write_fleet_evaluation(
+      run.out, site, target, o.visibility, o.fleet, routes, orders, lengths,
+      [&](int k, fleet::FleetMode mode) -> std::optional<std::vector<coverage::TimedRoute>> {
+        if (mode == fleet::FleetMode::kPartition && std::size_t(k) > problem.waypoints.size()) return std::nullopt;
+        const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, mode}, o.params.budget);
+        return fleet::tour_fleet_routes(tours_of(f), z, o.along_track_m, o.speed_mps, mode);
+      },
+      status);
 }
 
 // No surface and no area: nothing to audit. The tour needs only the waypoints; the site holds
@@ -214,7 +216,8 @@ void run_tour(const TourOptions& in) {
   o.visibility.validate();
   const bool audited = has_surface(o.site);
   if (!audited && o.fleet.any())
-    throw_usage_error("--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
+    throw_usage_error(
+        "--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
   Run run(o.run);
   o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   const site::Site site = site_for(o.site);
@@ -292,7 +295,8 @@ void setup_tour(CLI::App& plan) {
   sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 10)");
   sub->add_option("--clearance", o->clearance_m, "Flag path pieces closer than this to any surface, metres (default 5)");
   add_run_options(sub, o->run, "Output directory (tour.json, tour.csv, tour.png)");
-  add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the flown path as a plan (.plan .waypoints .kml .kmz .csv): turns as waypoints");
+  add_out_plan_options(sub, o->out_plan, o->plan_format,
+                       "Also write the flown path as a plan (.plan .waypoints .kml .kmz .csv): turns as waypoints");
   sub->callback([o] { run_tour(*o); });
 }
 

@@ -46,18 +46,20 @@ struct TrajectoryOptions {
 void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions& o) {
   if (!r.auto_summary.empty()) fmt::print("{}\n", r.auto_summary);
   if (r.fleet == "partition") {
-    fmt::print("{} trajectories of {} UAVs through {} waypoints{}: every waypoint visited and every UAV back in {:.1f} s "
-               "(UAV {}, the slowest), {:.1f} m in all\n",
-               r.method, r.uavs, r.count, r.periodic ? " (periodic loops)" : " (closed, from rest to rest)", r.time_s,
-               r.slowest_uav, r.length_m);
+    fmt::print(
+        "{} trajectories of {} UAVs through {} waypoints{}: every waypoint visited and every UAV back in {:.1f} s "
+        "(UAV {}, the slowest), {:.1f} m in all\n",
+        r.method, r.uavs, r.count, r.periodic ? " (periodic loops)" : " (closed, from rest to rest)", r.time_s, r.slowest_uav,
+        r.length_m);
     for (const auto& a : r.aircraft)
       fmt::print("  UAV {}: {} waypoints, {:.1f} m in {:.1f} s{}\n", a.uav, a.count, a.length_m, a.time_s,
                  a.coverage ? fmt::format(", coverage of its own path {:.2f} %", 100.0 * *a.coverage) : "");
   } else {
-    fmt::print("{} trajectory through {} waypoints{}: {:.1f} m in {:.1f} s (mean {:.2f} m/s, max {:.2f} m/s), {} sharp turns; "
-               "{:.2f} s to plan\n",
-               r.method, r.count, r.periodic ? " (periodic loop)" : " (closed, from rest to rest)", r.length_m, r.time_s,
-               r.mean_speed_mps, r.max_speed_mps, r.sharp_turns, r.seconds);
+    fmt::print(
+        "{} trajectory through {} waypoints{}: {:.1f} m in {:.1f} s (mean {:.2f} m/s, max {:.2f} m/s), {} sharp turns; "
+        "{:.2f} s to plan\n",
+        r.method, r.count, r.periodic ? " (periodic loop)" : " (closed, from rest to rest)", r.length_m, r.time_s,
+        r.mean_speed_mps, r.max_speed_mps, r.sharp_turns, r.seconds);
     if (r.fleet == "spaced")
       fmt::print("  {} UAVs on this loop, {:.1f} s apart\n", r.uavs, r.uavs > 0 ? r.time_s / double(r.uavs) : 0.0);
   }
@@ -94,8 +96,10 @@ void validate(TrajectoryOptions& o) {
   o.params.validate();
   o.plan.validate();
   o.visibility.validate();
-  if (!(o.along_track_m > 0.0) || !std::isfinite(o.along_track_m)) throw_usage_error("--along-track must be a positive number of metres");
-  if (!(o.plan_step_m > 0.0) || !std::isfinite(o.plan_step_m)) throw_usage_error("--plan-step must be a positive number of metres");
+  if (!(o.along_track_m > 0.0) || !std::isfinite(o.along_track_m))
+    throw_usage_error("--along-track must be a positive number of metres");
+  if (!(o.plan_step_m > 0.0) || !std::isfinite(o.plan_step_m))
+    throw_usage_error("--plan-step must be a positive number of metres");
 }
 
 // The chosen method's trajectory and its audit (a camera every --along-track metres of the
@@ -118,8 +122,7 @@ std::string auto_summary(const std::vector<report::TrajectoryComparisonRow>& row
   } else {
     s += rows.size() > 1 ? ", the only method with its coverage and clearance" : ", the only method run";
   }
-  for (std::size_t k : c.excluded)
-    s += fmt::format("; {} ({:.1f} s) left out: {}", rows[k].method, rows[k].time_s, rows[k].note);
+  for (std::size_t k : c.excluded) s += fmt::format("; {} ({:.1f} s) left out: {}", rows[k].method, rows[k].time_s, rows[k].note);
   return s;
 }
 
@@ -163,15 +166,15 @@ PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, 
     if ((o.compare || automatic) && !o.run.quiet)
       fmt::print("{}: {:.1f} s in {:.2f} s\n", f.method, planned.back().profile.time_s, planned.back().seconds);
   };
-  const std::vector<std::string> skipped = plan::compare(trajectory_problem(o, site, waypoints), methods, o.params.budget, each).skipped;
+  const std::vector<std::string> skipped =
+      plan::compare(trajectory_problem(o, site, waypoints), methods, o.params.budget, each).skipped;
   methods.erase(std::remove_if(methods.begin(), methods.end(),
                                [&](const std::string& m) { return std::count(skipped.begin(), skipped.end(), m) > 0; }),
                 methods.end());
   std::size_t chosen = 0;
   if (automatic) {
     std::vector<tj::MethodOutcome> outcomes;
-    for (const auto& r : out.comparison)
-      outcomes.push_back({r.method, r.time_s, r.coverage, r.clearance_violations});
+    for (const auto& r : out.comparison) outcomes.push_back({r.method, r.time_s, r.coverage, r.clearance_violations});
     const tj::AutoChoice c = tj::choose_fastest(outcomes);
     chosen = c.winner;
     for (std::size_t k : c.excluded) {
@@ -205,9 +208,8 @@ PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, 
 }
 
 // Persistent surveillance of the fleet's loops: fleet.json, revisit.png and revisit.tif.
-report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const site::Site& site,
-                                     const coverage::Target& target, const std::vector<Vec3>& waypoints,
-                                     const fleet::FleetTrajectories& planned) {
+report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const site::Site& site, const coverage::Target& target,
+                                     const std::vector<Vec3>& waypoints, const fleet::FleetTrajectories& planned) {
   std::vector<double> lengths;
   plan::PlannerStatus status = plan::PlannerStatus::kComplete;
   for (const auto& t : planned.aircraft) lengths.push_back(t.profile.length_m), status = plan::worse(status, t.status);
@@ -226,9 +228,10 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
 }
 
 // Each aircraft's own coverage; several loops: `audit` becomes that of what the whole fleet flies (the union).
-std::vector<std::optional<double>> fleet_coverage(const TrajectoryOptions& o, const site::Site& site, const coverage::Target& target,
-                                                  const fleet::FleetTrajectories& planned, const coverage::AuditSettings& settings,
-                                                  fleet::FleetMode mode, coverage::Audit& audit) {
+std::vector<std::optional<double>> fleet_coverage(const TrajectoryOptions& o, const site::Site& site,
+                                                  const coverage::Target& target, const fleet::FleetTrajectories& planned,
+                                                  const coverage::AuditSettings& settings, fleet::FleetMode mode,
+                                                  coverage::Audit& audit) {
   if (!(o.uavs > 1 && mode == fleet::FleetMode::kPartition))
     return std::vector<std::optional<double>>(std::size_t(o.uavs), audit.metrics.coverage);
   std::vector<std::optional<double>> own;
@@ -274,9 +277,24 @@ void run_trajectory(const TrajectoryOptions& in) {
   std::vector<const tj::Trajectory*> others;  // partition: the other loops, drawn with the first
   if (mode == fleet::FleetMode::kPartition)
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k) others.push_back(&planned.aircraft[k]);
-  report::TrajectoryFiles files{&site,      &target, &o.params,       &chosen.chosen, others,
-                                &chosen.audit, o.along_track_m, chosen.comparison, first_plan, format,
-                                o.plan_step_m, run.started, 1, false, {}, {}, {}, {}};
+  report::TrajectoryFiles files{&site,
+                                &target,
+                                &o.params,
+                                &chosen.chosen,
+                                others,
+                                &chosen.audit,
+                                o.along_track_m,
+                                chosen.comparison,
+                                first_plan,
+                                format,
+                                o.plan_step_m,
+                                run.started,
+                                1,
+                                false,
+                                {},
+                                {},
+                                {},
+                                {}};
   files.uavs = std::size_t(o.uavs);
   files.spaced = mode == fleet::FleetMode::kSpaced;
   files.orders = planned.orders;
@@ -288,7 +306,8 @@ void run_trajectory(const TrajectoryOptions& in) {
   if (format)
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
       site::write_plan_staged(run.out, report::aircraft_plan_path(o.out_plan, k + 1, planned.aircraft.size()), *format,
-                       site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr, site);
+                              site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr,
+                              site);
   run.commit();
   for (const auto& n : fleet_notes) warn(n);
   print_trajectory(record, o);
@@ -299,7 +318,8 @@ void run_trajectory(const TrajectoryOptions& in) {
 
 void setup_trajectory(CLI::App& plan) {
   auto o = std::make_shared<TrajectoryOptions>();
-  auto* sub = plan.add_subcommand("trajectory", "Plan the smooth timed 3D trajectory a multirotor flies through a plan's waypoints");
+  auto* sub =
+      plan.add_subcommand("trajectory", "Plan the smooth timed 3D trajectory a multirotor flies through a plan's waypoints");
   add_site_options(sub, o->site);
   add_plan_options(sub, o->plan);
   add_camera_options(sub, o->visibility);

@@ -1,8 +1,8 @@
 // vantage — occlusion-aware UAV camera coverage: audit, optimize, plan.
-#include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <malloc.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -83,8 +83,9 @@ void require_non_negative_seeds(CLI::App& app) {
 // Parses the command line and runs the subcommand; returns the exit code (an error printed).
 int run_command(int argc, char** argv) {
   bool mpi_flag = false;  // read before parsing (start_mpi); declared so that parsing accepts it
-  CLI::App app{"vantage: what does the camera really see from these waypoints?\n"
-               "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
+  CLI::App app{
+      "vantage: what does the camera really see from these waypoints?\n"
+      "Ray-traced, occlusion-aware coverage audit, altitude optimisation and planning."};
   app.require_subcommand(1);
   // Missions as files: a TOML/INI file whose [audit], [optimize] … sections hold the options.
   app.set_config("--config", "", "TOML/INI mission file: a [subcommand] section of option = value lines");

@@ -66,7 +66,8 @@ void check_mission_file(const CLI::App& app, const std::string& path) {
       for (const auto& n : o->get_lnames()) known = known || n == key;
     if (!known) {
       const std::string where = section == &app ? "vantage" : "'" + section->get_name() + "'";
-      fail(path, lineno, "unknown key '" + printable_excerpt(key) + "': " + where + " has no --" + printable_excerpt(key) + " option");
+      fail(path, lineno,
+           "unknown key '" + printable_excerpt(key) + "': " + where + " has no --" + printable_excerpt(key) + " option");
     }
   }
 }

@@ -18,9 +18,9 @@
 namespace vantage::cli {
 
 void add_site_options(CLI::App* app, site::SiteInputs& in) {
-  app->add_option("--mesh", in.meshes,
-                  "Mesh file(s) assimp reads (OBJ, PLY, STL, glTF/GLB, DAE, 3DS, FBX …); repeatable");
-  app->add_option("--dem", in.dem, "DEM raster GDAL reads (GeoTIFF, ASCII grid, DTED, .hgt …); with --mesh: buildings on terrain");
+  app->add_option("--mesh", in.meshes, "Mesh file(s) assimp reads (OBJ, PLY, STL, glTF/GLB, DAE, 3DS, FBX …); repeatable");
+  app->add_option("--dem", in.dem,
+                  "DEM raster GDAL reads (GeoTIFF, ASCII grid, DTED, .hgt …); with --mesh: buildings on terrain");
   app->add_option("--up", in.up, "Up axis of the mesh files: z (default) or y (glTF)")->check(CLI::IsMember({"z", "y"}));
   app->add_option("--scale", in.scale, "Scale factor applied to mesh coordinates (default 1)");
   app->add_option("--obstacles", in.obstacles,
@@ -95,14 +95,19 @@ void add_frustum_options(CLI::App* app, CameraChoice& c) {
   app->add_option("--camera-preset", c.preset, "Frustum camera from the presets table: " + names + " (implies --camera frustum)");
   app->add_option("--sensor", c.sensor, "Frustum sensor size WxH in mm, long side first (default 13.2x8.8)");
   app->add_option("--image", c.image, "Frustum image size WxH in pixels, long side first (default 5472x3648)");
-  app->add_option("--orientation", c.orientation, "Frustum sensor as flown: landscape (long side across) or portrait; default: the plan's (QGC CameraCalc.Landscape), else landscape")
+  app->add_option("--orientation", c.orientation,
+                  "Frustum sensor as flown: landscape (long side across) or portrait; default: the plan's (QGC "
+                  "CameraCalc.Landscape), else landscape")
       ->check(CLI::IsMember({"landscape", "portrait"}));
   app->add_option("--heading", c.heading,
                   "Camera heading: along-track (towards the next waypoint) or fixed DEG (clockwise from north); default: "
                   "the plan's yaw, else along-track")
       ->expected(1, 2);
-  app->add_option("--gimbal-pitch", c.gimbal_pitch_deg, "Gimbal pitch for every camera, degrees (-90 nadir, 0 horizontal); default: the plan's, else -90");
-  app->add_option("--target", c.target, "What is covered: raster (the top surface on an XY grid, default) or surface (every triangle: roofs, walls, ground)")
+  app->add_option("--gimbal-pitch", c.gimbal_pitch_deg,
+                  "Gimbal pitch for every camera, degrees (-90 nadir, 0 horizontal); default: the plan's, else -90");
+  app->add_option(
+         "--target", c.target,
+         "What is covered: raster (the top surface on an XY grid, default) or surface (every triangle: roofs, walls, ground)")
       ->check(CLI::IsMember({"raster", "surface"}));
   app->add_option("--seed", c.seed, "Seed of the surface target's stratified samples (default 1)");
   c.focal = app->get_option("--focal");
@@ -198,8 +203,7 @@ void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help
   app->add_flag("-q,--quiet", run.quiet, "Print only the result lines");
   app->add_option("--max-memory", run.max_memory,
                   "Memory budget, e.g. 500M or 4G (default: 3/4 of physical RAM); inputs needing more are refused");
-  if (time_option)
-    app->add_option("--max-seconds", run.max_seconds, "Wall-clock budget of the run, seconds (0 = no limit)");
+  if (time_option) app->add_option("--max-seconds", run.max_seconds, "Wall-clock budget of the run, seconds (0 = no limit)");
 }
 
 void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& plan_format, const std::string& out_help) {
@@ -237,8 +241,9 @@ void print_site(const site::Site& site, bool quiet, bool warnings) {
 
 void print_target(const coverage::Target& t, const site::Site& site, bool quiet) {
   if (quiet) return;
-  const char* how = site.resolution_m ? "" : site.grid ? " (the DEM's cells; set --resolution to resample)"
-                                                       : " (default resolution; set --resolution)";
+  const char* how = site.resolution_m ? ""
+                    : site.grid       ? " (the DEM's cells; set --resolution to resample)"
+                                      : " (default resolution; set --resolution)";
   fmt::print("target: {} samples on a {} x {} raster at {:.3g} m{}\n", t.size(), t.nx, t.ny, t.resolution_m, how);
 }
 
@@ -273,7 +278,8 @@ void add_fleet_options(CLI::App* app, FleetOptions& o) {
                   "With --uavs K: partition (each aircraft its own loop through a share of the waypoints, default) or "
                   "spaced (all on one loop, period/K apart)")
       ->check(CLI::IsMember({"spaced", "partition"}));
-  app->add_option("--horizon", o.horizon_s, "Revisit: seconds of flight the loops repeat over (default 3 periods of the longest)");
+  app->add_option("--horizon", o.horizon_s,
+                  "Revisit: seconds of flight the loops repeat over (default 3 periods of the longest)");
   app->add_option("--revisit", o.revisit_s, "Revisit: report the area share revisited within this many seconds");
   app->add_option("--max-uavs", o.max_uavs, "With --revisit S: the smallest K <= N (and mode) whose p95 revisit is <= S");
 }
@@ -325,8 +331,7 @@ report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site:
 }
 
 void print_fleet(const report::FleetRecord& r, const std::string& out) {
-  if (r.uavs > 1)
-    fmt::print("fleet: {} UAVs, {}; least separation {:.1f} m\n", r.uavs, r.mode, r.min_separation_m.value_or(0.0));
+  if (r.uavs > 1) fmt::print("fleet: {} UAVs, {}; least separation {:.1f} m\n", r.uavs, r.mode, r.min_separation_m.value_or(0.0));
   fmt::print("revisit over {:.0f} s: mean {:.1f} s, p50 {:.1f} s, p95 {:.1f} s, max {:.1f} s (seen {:.1f} % of the area)\n",
              r.horizon_s, r.revisit.mean_s, r.revisit.p50_s, r.revisit.p95_s, r.revisit.max_s, 100.0 * r.revisit.seen_share);
   if (r.revisited_within_share)

@@ -57,8 +57,8 @@ struct RunOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
-  std::string max_memory;   ///< "500M", "4G"; empty = the default share of physical RAM
-  double max_seconds = 0.0;  ///< wall-clock budget of the whole run; 0 = none
+  std::string max_memory;       ///< "500M", "4G"; empty = the default share of physical RAM
+  double max_seconds = 0.0;     ///< wall-clock budget of the whole run; 0 = none
   double finish_seconds = 0.0;  ///< extra time for finishing a best-so-far result (core/budget.hpp)
   /// Throws a usage error for a negative --threads, a bad --max-memory or --max-seconds, an empty --out.
   void validate() const;

@@ -46,9 +46,12 @@ void place(std::vector<coverage::Observer>& out, const std::vector<std::string>&
     const auto p = parse_position(text, option, lonlat ? kLonLatForm : kXyForm);
     double x = p[0], y = p[1];
     if (lonlat) {
-      if (std::abs(p[0]) > 180 || std::abs(p[1]) > 90) throw_usage_error(option + " " + text + ": longitude/latitude out of range");
+      if (std::abs(p[0]) > 180 || std::abs(p[1]) > 90)
+        throw_usage_error(option + " " + text + ": longitude/latitude out of range");
       const io::Georeference* g = site.georeference();
-      if (!g) throw_usage_error(option + " needs a georeference (--crs/--origin or a <mesh>.georef.json sidecar); give the site coordinates instead");
+      if (!g)
+        throw_usage_error(
+            option + " needs a georeference (--crs/--origin or a <mesh>.georef.json sidecar); give the site coordinates instead");
       const Vec3 local = g->local_from_wgs84(p[1], p[0], 0.0);
       x = local.x(), y = local.y();
     }
@@ -74,12 +77,10 @@ void add_sight_options(CLI::App* app, SightOptions& o) {
   app->add_option("--pilot", o.pilots,
                   "Remote pilot (or visual observer) at X,Y[,H]: site coordinates, eye H m above the surface (default 1.8); "
                   "repeatable. Checks the visual line of sight along every leg");
-  app->add_option("--pilot-lonlat", o.pilots_lonlat, "A pilot at LON,LAT[,H] (WGS84 degrees; needs a georeference); repeatable")
-      ;
+  app->add_option("--pilot-lonlat", o.pilots_lonlat, "A pilot at LON,LAT[,H] (WGS84 degrees; needs a georeference); repeatable");
   app->add_option("--gcs", o.gcs,
                   "Radio antenna (ground control station) at X,Y[,H], H m above the surface (default 1.8); repeatable. "
-                  "Default: the pilots' transmitters")
-      ;
+                  "Default: the pilots' transmitters");
   app->add_option("--gcs-lonlat", o.gcs_lonlat, "A radio antenna at LON,LAT[,H] (WGS84 degrees); repeatable");
   app->add_option("--los-step", o.los.step_m,
                   "Line of sight and return to home checked from points at most this far apart along the legs, metres "
@@ -95,9 +96,9 @@ void add_sight_options(CLI::App* app, SightOptions& o) {
   app->add_option("--rth", o.rth, "Return-to-home behaviour: climb-then-return (the ArduPilot and PX4 default)");
 }
 
-SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan, const std::string& home_option,
-                       const std::vector<Vec3>& route, bool closed, double clearance_m, bool quiet,
-                       const coverage::Target* heights) {
+SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                       const std::string& home_option, const std::vector<Vec3>& route, bool closed, double clearance_m,
+                       bool quiet, const coverage::Target* heights) {
   SightResults r;
   // Every input is placed before any work: an observer or a home off the surface fails first.
   std::vector<coverage::Observer> pilots, radios;
@@ -116,11 +117,12 @@ SightResults run_sight(const SightOptions& o, const site::Site& site, const site
     const auto& l = *r.los;
     if (!quiet) {
       if (!pilots.empty())
-        fmt::print("line of sight: {} observer{}, lost on {} of {} legs ({:.1f} m of {:.0f} m, {:.1f} % in sight, {:.0f} % "
-                   "certified clear between the {:g} m samples); farthest {:.0f} m (limit {:.0f} m)\n",
-                   pilots.size(), pilots.size() == 1 ? "" : "s", l.legs_with_loss, l.legs.size(), l.lost_length_m, l.length_m,
-                   l.length_m > 0 ? 100.0 * (1.0 - l.lost_length_m / l.length_m) : 100.0, 100.0 * l.certified_share, s.step_m,
-                   l.max_distance_m, s.vlos_max_distance_m);
+        fmt::print(
+            "line of sight: {} observer{}, lost on {} of {} legs ({:.1f} m of {:.0f} m, {:.1f} % in sight, {:.0f} % "
+            "certified clear between the {:g} m samples); farthest {:.0f} m (limit {:.0f} m)\n",
+            pilots.size(), pilots.size() == 1 ? "" : "s", l.legs_with_loss, l.legs.size(), l.lost_length_m, l.length_m,
+            l.length_m > 0 ? 100.0 * (1.0 - l.lost_length_m / l.length_m) : 100.0, 100.0 * l.certified_share, s.step_m,
+            l.max_distance_m, s.vlos_max_distance_m);
       fmt::print("radio: {:g} GHz from {}: first Fresnel zone {:.0f} % clear on {:.1f} % of the route\n", s.radio_frequency_ghz,
                  s.radio_source, 100.0 * s.fresnel_clear_share, 100.0 * l.fresnel_share);
     }
@@ -137,7 +139,8 @@ SightResults run_sight(const SightOptions& o, const site::Site& site, const site
     s.behaviour = coverage::parse_rth_behaviour(o.rth);
     s.clearance_m = clearance_m;
     s.step_m = o.los.step_m;
-    r.rth = coverage::return_to_home(site.scene, route, closed, home->position, s, heights && heights->is_raster() ? heights : nullptr);
+    r.rth = coverage::return_to_home(site.scene, route, closed, home->position, s,
+                                     heights && heights->is_raster() ? heights : nullptr);
     r.rth->home_source = home->source;
     const auto& h = *r.rth;
     if (!quiet) {
@@ -146,9 +149,10 @@ SightResults run_sight(const SightOptions& o, const site::Site& site, const site
       const std::string least = h.min_safe_rth_altitude_m > 0.0
                                     ? fmt::format("{:.1f} m", h.min_safe_rth_altitude_m)
                                     : std::string("any (from every point the aircraft can fly home at its own altitude)");
-      fmt::print("return to home: {} at {:g} m above home: unsafe from {:.1f} % of the route (clearance {:g} m); minimum safe RTH "
-                 "altitude {}",
-                 coverage::rth_behaviour_name(s.behaviour), s.altitude_m, 100.0 * h.unsafe_share, s.clearance_m, least);
+      fmt::print(
+          "return to home: {} at {:g} m above home: unsafe from {:.1f} % of the route (clearance {:g} m); minimum safe RTH "
+          "altitude {}",
+          coverage::rth_behaviour_name(s.behaviour), s.altitude_m, 100.0 * h.unsafe_share, s.clearance_m, least);
       if (h.unsafe_samples > 0)
         fmt::print("; worst from ({:.1f}, {:.1f}, {:.1f}), needs {:.1f} m", h.worst.at.x(), h.worst.at.y(), h.worst.at.z(),
                    h.worst.safe_rth_altitude_m);

@@ -37,8 +37,8 @@ struct SightResults {
 /// waypoints in flight order); prints one line each unless quiet. Throws a usage error naming
 /// the option for an observer outside the site or below its surface. `heights`: the audit's raster
 /// target, whose cells the return-to-home check reuses (coverage/return_to_home.hpp).
-SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan, const std::string& home_option,
-                       const std::vector<Vec3>& route, bool closed, double clearance_m, bool quiet,
-                       const coverage::Target* heights = nullptr);
+SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                       const std::string& home_option, const std::vector<Vec3>& route, bool closed, double clearance_m,
+                       bool quiet, const coverage::Target* heights = nullptr);
 
 }  // namespace vantage::cli

@@ -11,14 +11,10 @@ namespace vantage::python {
 namespace {
 const char* category_name(ErrorCategory c) {
   switch (c) {
-    case ErrorCategory::kUsage:
-      return "usage";
-    case ErrorCategory::kInput:
-      return "input";
-    case ErrorCategory::kIo:
-      return "io";
-    case ErrorCategory::kInternal:
-      return "internal";
+    case ErrorCategory::kUsage: return "usage";
+    case ErrorCategory::kInput: return "input";
+    case ErrorCategory::kIo: return "io";
+    case ErrorCategory::kInternal: return "internal";
   }
   return "internal";
 }

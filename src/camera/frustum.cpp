@@ -78,7 +78,7 @@ std::optional<std::array<double, 4>> FrustumCamera::xy_bound(const CameraAxes& a
   // inside the slab) and the rays' crossings of the two planes, so their XY box bounds it.
   const auto rays = corner_rays(a);
   int down = 0, up = 0;
-  for (const auto& r : rays) down += r.z() < 0.0, up += r.z() > 0.0;
+  for (const auto& r : rays) down += r.z()<0.0, up += r.z()> 0.0;
   if (down != 4 && up != 4) return std::nullopt;
   const double zc = a.position.z();
   std::array<double, 4> b{INFINITY, INFINITY, -INFINITY, -INFINITY};

@@ -96,7 +96,8 @@ Budget::Budget(double seconds, double finish_seconds, std::size_t memory_bytes) 
   s_->memory_bytes = memory_bytes;
   if (!(seconds > 0.0) || !std::isfinite(seconds)) return;
   const long long budget = static_cast<long long>(seconds * 1e9);
-  const long long finish = std::isfinite(finish_seconds) && finish_seconds > 0.0 ? static_cast<long long>(finish_seconds * 1e9) : 0;
+  const long long finish =
+      std::isfinite(finish_seconds) && finish_seconds > 0.0 ? static_cast<long long>(finish_seconds * 1e9) : 0;
   const long long now = now_ns();
   s_->budget_ns = budget;
   s_->deadline_ns.store(now + budget);
@@ -144,7 +145,7 @@ void Budget::throw_stopped(const char* what) const {
   char seconds_text[32];
   std::snprintf(seconds_text, sizeof seconds_text, "%g", seconds());
   throw Error(ErrorCategory::kInput, std::string("stopped at `max_seconds` ") + seconds_text + ": " + what +
-                                          " did not finish; nothing was written (raise `max_seconds`)");
+                                         " did not finish; nothing was written (raise `max_seconds`)");
 }
 
 std::size_t Budget::memory_bytes() const {

@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <csignal>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -188,9 +188,9 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
                     " s (a malformed file, or raise `max_seconds`)",
                 file);
   const auto out_of_memory = [&] {
-    const std::string limit = limits.memory_rule.empty()
-                                  ? "; `max_memory` is " + size_text(double(memory_budget_bytes()))
-                                  : "; " + size_text(double(memory)) + " is " + limits.memory_rule + "; raise it with `max_memory`";
+    const std::string limit = limits.memory_rule.empty() ? "; `max_memory` is " + size_text(double(memory_budget_bytes()))
+                                                         : "; " + size_text(double(memory)) + " is " + limits.memory_rule +
+                                                               "; raise it with `max_memory`";
     return Error(ErrorCategory::kInput, prefix + "reading it needs more than " + size_text(double(memory)) + " of memory" + limit,
                  file);
   };
@@ -199,8 +199,8 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
     // A child at its address-space limit can also die inside an allocator that aborts.
     const std::string how = WIFSIGNALED(status) ? signal_name(WTERMSIG(status)) : "exit " + std::to_string(WEXITSTATUS(status));
     throw Error(ErrorCategory::kInput,
-                prefix + what + " crashed on it (" + how + "): the file is malformed or needs more than " + size_text(double(memory)) +
-                    " of memory",
+                prefix + what + " crashed on it (" + how + "): the file is malformed or needs more than " +
+                    size_text(double(memory)) + " of memory",
                 file);
   }
   const auto st = static_cast<Status>(data[0]);
@@ -213,8 +213,7 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
       throw Error(static_cast<ErrorCategory>(data[1]), payload, file, static_cast<long>(line));
     }
     case kOutOfMemory: throw out_of_memory();
-    default:
-      throw Error(ErrorCategory::kInput, prefix + what + " cannot read it: " + printable_excerpt(payload), file);
+    default: throw Error(ErrorCategory::kInput, prefix + what + " cannot read it: " + printable_excerpt(payload), file);
   }
 }
 

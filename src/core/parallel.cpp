@@ -5,8 +5,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <xmmintrin.h>
 #include <pmmintrin.h>
+#include <xmmintrin.h>
 
 namespace vantage {
 
@@ -37,8 +37,6 @@ void parallel_for(std::size_t n, std::size_t chunk, const std::function<void(std
       tbb::simple_partitioner());
 }
 
-int max_threads() {
-  return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-}
+int max_threads() { return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)); }
 
 }  // namespace vantage

@@ -44,13 +44,13 @@ Audit audit_route_views_tiled(const scene::Scene& scene, const SamplingOptions& 
 
 }  // namespace
 
-Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints,
-                 const AuditSettings& s, const std::function<void(double)>& progress) {
+Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints, const AuditSettings& s,
+                 const std::function<void(double)>& progress) {
   return audit_routes(scene, target, std::vector<std::vector<Vec3>>{waypoints}, s, progress);
 }
 
-Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Waypoint>& waypoints,
-                 const AuditSettings& s, const std::function<void(double)>& progress) {
+Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Waypoint>& waypoints, const AuditSettings& s,
+                 const std::function<void(double)>& progress) {
   return audit_route_views(scene, target, {&waypoints}, s, progress);
 }
 
@@ -74,7 +74,8 @@ void count_below_surface(Audit& a, const scene::Scene& scene) {
     const auto top = scene.top_surface(p.x(), p.y());
     if (top && top->position.z() > p.z()) {
       ++a.below_surface;
-      if (a.warnings.size() < 20) a.warnings.push_back("waypoint " + std::to_string(k + 1) + " is below the surface; it sees nothing");
+      if (a.warnings.size() < 20)
+        a.warnings.push_back("waypoint " + std::to_string(k + 1) + " is below the surface; it sees nothing");
     }
   }
 }
@@ -84,7 +85,8 @@ void count_below_surface(Audit& a, const scene::Scene& scene) {
 void check_legs(Audit& a, const scene::Scene& scene, double resolution_m, const RouteSizes& routes, const AuditSettings& s) {
   std::size_t offset = 0;  // leg ends index the concatenated waypoints
   const auto legs_of = [&](const std::vector<Vec3>& route) {
-    return scene::leg_clearances(scene, route, s.closed, std::clamp(resolution_m / 2, 0.5, 10.0), std::max(500.0, 10.0 * s.clearance_m));
+    return scene::leg_clearances(scene, route, s.closed, std::clamp(resolution_m / 2, 0.5, 10.0),
+                                 std::max(500.0, 10.0 * s.clearance_m));
   };
   if (routes.size() == 1 && routes[0] == a.waypoints.size()) {
     a.legs = legs_of(a.waypoints);  // one route: its waypoints are the audit's, as they are
@@ -101,8 +103,8 @@ void check_legs(Audit& a, const scene::Scene& scene, double resolution_m, const 
 }
 
 // The audit with `a.waypoints`, `a.cameras` and `a.poses` already filled.
-Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, const RouteSizes& routes,
-                   const AuditSettings& s, const std::function<void(double)>& progress) {
+Audit finish_audit(Audit a, const scene::Scene& scene, const Target& target, const RouteSizes& routes, const AuditSettings& s,
+                   const std::function<void(double)>& progress) {
   const std::vector<camera::Pose> posed = posed_cameras(a);
   const VisibilityKernel kernel(scene, target, s.visibility);
   count_below_surface(a, scene);
@@ -163,7 +165,8 @@ Audit prepare_routes(const RouteViews& wroutes, const AuditSettings& s, RouteSiz
 // attitude the plan commands there.
 Audit prepare_cameras(const std::vector<Vec3>& waypoints, const std::vector<Waypoint>& cameras, const AuditSettings& s) {
   s.validate();
-  if (s.along_track_m) throw_usage_error("`along_track_m` and the plan's camera events exclude each other; give `cameras` along-track STEP");
+  if (s.along_track_m)
+    throw_usage_error("`along_track_m` and the plan's camera events exclude each other; give `cameras` along-track STEP");
   Audit a;
   a.waypoints = waypoints;
   for (const auto& c : cameras) a.cameras.push_back(c.position);
@@ -187,13 +190,13 @@ Audit audit_cameras(const scene::Scene& scene, const Target& target, const std::
 Audit audit_cameras_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Vec3>& waypoints,
                           const std::vector<Waypoint>& cameras, const AuditSettings& s, int rows_per_tile, const TileSink& sink,
                           const std::function<void(double)>& progress, BandExchange* exchange) {
-  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints.size()}, s, rows_per_tile, sink, progress,
-                      exchange);
+  return finish_tiled(prepare_cameras(waypoints, cameras, s), scene, sampling, {waypoints.size()}, s, rows_per_tile, sink,
+                      progress, exchange);
 }
 
 Audit audit_plan_tiled(const scene::Scene& scene, const SamplingOptions& sampling, const std::vector<Waypoint>& waypoints,
-                       const AuditSettings& s, int rows_per_tile, const TileSink& sink, const std::function<void(double)>& progress,
-                       BandExchange* exchange) {
+                       const AuditSettings& s, int rows_per_tile, const TileSink& sink,
+                       const std::function<void(double)>& progress, BandExchange* exchange) {
   return audit_route_views_tiled(scene, sampling, {&waypoints}, s, rows_per_tile, sink, progress, exchange);
 }
 

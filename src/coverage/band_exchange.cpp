@@ -69,7 +69,9 @@ class Reader {
     }
   }
   bool done() const { return at_ == bytes_.size(); }
-  [[noreturn]] static void fail() { throw Error(ErrorCategory::kInternal, "a band received from another rank is truncated or malformed"); }
+  [[noreturn]] static void fail() {
+    throw Error(ErrorCategory::kInternal, "a band received from another rank is truncated or malformed");
+  }
 
  private:
   void need(std::size_t n) const {

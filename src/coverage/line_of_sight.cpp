@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
@@ -32,10 +32,8 @@ double horizontal_distance(const Vec3& a, const Vec3& b) { return (a.head<2>() -
 // Adds [a, b] to stretches, merging with the last one when they touch.
 void add_stretch(std::vector<Stretch>& s, double a, double b) {
   if (b <= a) return;
-  if (!s.empty() && a <= s.back().second + 1e-9)
-    s.back().second = std::max(s.back().second, b);
-  else
-    s.emplace_back(a, b);
+  if (!s.empty() && a <= s.back().second + 1e-9) s.back().second = std::max(s.back().second, b);
+  else s.emplace_back(a, b);
 }
 
 double stretch_length(const std::vector<Stretch>& s) {
@@ -191,7 +189,8 @@ struct LegWork {
       }
       leg.max_distance_m = 0.0;
       std::vector<double> dist(pieces + 1);
-      for (std::size_t k = 0; k <= pieces; ++k) leg.max_distance_m = std::max(leg.max_distance_m, dist[k] = nearest_pilot_m(at(t[k])));
+      for (std::size_t k = 0; k <= pieces; ++k)
+        leg.max_distance_m = std::max(leg.max_distance_m, dist[k] = nearest_pilot_m(at(t[k])));
       const double limit = settings.vlos_max_distance_m;
       for (std::size_t k = 0; k < pieces; ++k) {
         const bool f0 = dist[k] > limit, f1 = dist[k + 1] > limit;
@@ -225,7 +224,13 @@ struct LegWork {
         // A piece with one clear end counts half (the boundary is not searched: each check is a
         // whole link's worth of distance queries).
         const double mid = 0.5 * (t[k] + t[k + 1]);
-        add_stretch(leg.fresnel_blocked, ends == 0 ? t[k] : clear[k] ? mid : t[k], ends == 0 ? t[k + 1] : clear[k] ? t[k + 1] : mid);
+        add_stretch(leg.fresnel_blocked,
+                    ends == 0  ? t[k]
+                    : clear[k] ? mid
+                               : t[k],
+                    ends == 0  ? t[k + 1]
+                    : clear[k] ? t[k + 1]
+                               : mid);
       }
     }
     leg.los_lost_m = stretch_length(leg.lost);
@@ -297,8 +302,7 @@ FresnelCheck fresnel_check(const scene::Scene& scene, const Vec3& a, const Vec3&
     if (d[k] < zone(s)) return out;
   }
   std::vector<Iv> work;
-  for (std::size_t k = n; k-- > 0;)
-    work.push_back({double(k) / double(n), d[k], double(k + 1) / double(n), d[k + 1]});
+  for (std::size_t k = n; k-- > 0;) work.push_back({double(k) / double(n), d[k], double(k + 1) / double(n), d[k + 1]});
   while (!work.empty()) {
     const Iv iv = work.back();
     work.pop_back();
@@ -319,13 +323,17 @@ Observer observer_at(const scene::Scene& scene, double x, double y, double heigh
                      const std::string& option) {
   if (!std::isfinite(x) || !std::isfinite(y)) throw_usage_error(option + ": the position must be two numbers X,Y");
   if (!(height_m > 0.0) || !std::isfinite(height_m))
-    throw_usage_error(fmt::format("{}: a height of {:g} m puts the eye on or below the surface; give a height above it "
-                                  "(default 1.8 m)", option, height_m));
+    throw_usage_error(
+        fmt::format("{}: a height of {:g} m puts the eye on or below the surface; give a height above it "
+                    "(default 1.8 m)",
+                    option, height_m));
   const auto top = scene.top_surface(x, y);
   if (!top) {
     const Aabb3& b = scene.bounds();
-    throw_usage_error(fmt::format("{}: ({:.2f}, {:.2f}) has no surface under it: outside the site or over a hole in it (the surface spans x "
-                                  "{:.2f} to {:.2f}, y {:.2f} to {:.2f})", option, x, y, b.min.x(), b.max.x(), b.min.y(), b.max.y()));
+    throw_usage_error(
+        fmt::format("{}: ({:.2f}, {:.2f}) has no surface under it: outside the site or over a hole in it (the surface spans x "
+                    "{:.2f} to {:.2f}, y {:.2f} to {:.2f})",
+                    option, x, y, b.min.x(), b.max.x(), b.min.y(), b.max.y()));
   }
   Observer o;
   o.position = Vec3(x, y, top->position.z() + height_m);
@@ -335,16 +343,19 @@ Observer observer_at(const scene::Scene& scene, double x, double y, double heigh
   return o;
 }
 
-LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wps, bool closed, const std::vector<Observer>& pilots,
-                          const std::vector<Observer>& radios, const LineOfSightSettings& settings) {
+LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wps, bool closed,
+                          const std::vector<Observer>& pilots, const std::vector<Observer>& radios,
+                          const LineOfSightSettings& settings) {
   settings.validate();
   const auto t0 = std::chrono::steady_clock::now();
   LineOfSight out;
   out.pilots = pilots, out.radios = radios, out.settings = settings;
   if (wps.size() < 2) return out;
   std::vector<double> eye_clearance(pilots.size()), radio_clearance(radios.size());
-  for (std::size_t o = 0; o < pilots.size(); ++o) eye_clearance[o] = scene.clearance(pilots[o].position, pilots[o].height_m + 1.0);
-  for (std::size_t o = 0; o < radios.size(); ++o) radio_clearance[o] = scene.clearance(radios[o].position, radios[o].height_m + 1.0);
+  for (std::size_t o = 0; o < pilots.size(); ++o)
+    eye_clearance[o] = scene.clearance(pilots[o].position, pilots[o].height_m + 1.0);
+  for (std::size_t o = 0; o < radios.size(); ++o)
+    radio_clearance[o] = scene.clearance(radios[o].position, radios[o].height_m + 1.0);
   const std::size_t n = closed ? wps.size() : wps.size() - 1;
   out.legs.resize(n);
   std::vector<std::size_t> rays(n), queries(n);

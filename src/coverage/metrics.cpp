@@ -82,7 +82,9 @@ void set_gsd_statistics(std::vector<float>& gsd, CoverageMetrics& m) {
   const std::size_t p95 = nearest_rank_index(gsd.size(), 0.95);
   std::nth_element(gsd.begin(), gsd.begin() + static_cast<std::ptrdiff_t>(med), gsd.end());
   m.gsd_median_cm = gsd[med];
-  if (p95 > med) std::nth_element(gsd.begin() + static_cast<std::ptrdiff_t>(med) + 1, gsd.begin() + static_cast<std::ptrdiff_t>(p95), gsd.end());
+  if (p95 > med)
+    std::nth_element(gsd.begin() + static_cast<std::ptrdiff_t>(med) + 1, gsd.begin() + static_cast<std::ptrdiff_t>(p95),
+                     gsd.end());
   m.gsd_p95_cm = gsd[p95];
   ExactSum sum;
   for (float g : gsd) sum += g;

@@ -49,7 +49,8 @@ void MpiWorld::receive_outcome(int from, const std::vector<std::byte>& bytes) {
   std::int32_t code = 2;
   if (bytes.size() >= sizeof code) std::memcpy(&code, bytes.data(), sizeof code);
   o.code = code;
-  if (bytes.size() > sizeof code) o.message.assign(reinterpret_cast<const char*>(bytes.data()) + sizeof code, bytes.size() - sizeof code);
+  if (bytes.size() > sizeof code)
+    o.message.assign(reinterpret_cast<const char*>(bytes.data()) + sizeof code, bytes.size() - sizeof code);
 }
 
 #ifdef VANTAGE_HAVE_MPI
@@ -205,7 +206,8 @@ int MpiWorld::finish(int code, const std::string& message, std::string* failed_m
     for (int r = 1; r < size_; ++r)
       if (!outcomes_[static_cast<std::size_t>(r)].done) {
         stops.emplace_back();
-        MPI_Isend(&stop_msgs[static_cast<std::size_t>(r)], sizeof(Control), MPI_BYTE, r, kTagControl, MPI_COMM_WORLD, &stops.back());
+        MPI_Isend(&stop_msgs[static_cast<std::size_t>(r)], sizeof(Control), MPI_BYTE, r, kTagControl, MPI_COMM_WORLD,
+                  &stops.back());
       }
   for (int r = 1; r < size_; ++r) {
     while (!outcomes_[static_cast<std::size_t>(r)].done) {

@@ -69,14 +69,17 @@ PlanCameras plan_cameras(const site::LoadedPlan& plan, const CameraChoice& choic
   c.model = choice.model;
   if (c.model.empty()) {
     c.model = has_rules ? "events" : "waypoints";
-    c.reason = has_rules ? "the plan's camera triggers (the default when a plan has any; --cameras waypoints for photos at the waypoints)"
-                         : "a photo at each waypoint (the plan has no camera trigger; the default then)";
+    c.reason =
+        has_rules
+            ? "the plan's camera triggers (the default when a plan has any; --cameras waypoints for photos at the waypoints)"
+            : "a photo at each waypoint (the plan has no camera trigger; the default then)";
   } else {
     c.reason = "--cameras " + c.model;
   }
   if (c.model == "events") {
     if (!has_rules)
-      throw_input_error(plan.source, 0, "`cameras` events: the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
+      throw_input_error(plan.source, 0,
+                        "`cameras` events: the plan has no camera trigger or action (206, 214, 2000, 203, Litchi, WPML)");
     place_events(plan, choice, c);
     return c;
   }
@@ -137,13 +140,14 @@ std::optional<std::string> cameras_off_area(const geometry::MultiPolygon& area, 
     if (p.x() > lo.x() - reach_m && p.x() < hi.x() + reach_m && p.y() > lo.y() - reach_m && p.y() < hi.y() + reach_m)
       return std::nullopt;
   const Vec3& p = positions.front();
-  return fmt::format("all {} cameras lie far off the area of interest (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}; the first at {:.2f}, {:.2f}): "
-                     "is the plan in the surface's coordinates? (--crs/--origin, or a plan in lon/lat)",
-                     positions.size(), lo.x(), hi.x(), lo.y(), hi.y(), p.x(), p.y());
+  return fmt::format(
+      "all {} cameras lie far off the area of interest (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}; the first at {:.2f}, {:.2f}): "
+      "is the plan in the surface's coordinates? (--crs/--origin, or a plan in lon/lat)",
+      positions.size(), lo.x(), hi.x(), lo.y(), hi.y(), p.x(), p.y());
 }
 
-Audit audit_plan_cameras(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan, const PlanCameras& cameras,
-                         AuditSettings settings, const std::function<void(double)>& progress) {
+Audit audit_plan_cameras(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan,
+                         const PlanCameras& cameras, AuditSettings settings, const std::function<void(double)>& progress) {
   settings.along_track_m.reset();
   // Cameras at the waypoints take the plan's own yaw, pitch and roll (frustum cameras); trigger
   // positions and photos take the attitude stated where they fire, looking along the leg when
@@ -168,8 +172,9 @@ Audit audit_plan_cameras_tiled(const scene::Scene& scene, const SamplingOptions&
   return a;
 }
 
-PlanAudit audit_plan_as_flown(const site::Site& site, const Target& target, const site::LoadedPlan& plan, const CameraChoice& choice,
-                              AuditSettings settings, bool keep_orientation, const std::function<void(double)>& progress) {
+PlanAudit audit_plan_as_flown(const site::Site& site, const Target& target, const site::LoadedPlan& plan,
+                              const CameraChoice& choice, AuditSettings settings, bool keep_orientation,
+                              const std::function<void(double)>& progress) {
   if (!keep_orientation) (void)adopt_plan_orientation(settings.visibility, plan);
   PlanAudit out;
   out.cameras = plan_cameras(plan, choice);
@@ -177,9 +182,9 @@ PlanAudit audit_plan_as_flown(const site::Site& site, const Target& target, cons
   return out;
 }
 
-FlownAudit audit_photos_flown(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan, const PlanCameras& photos,
-                              const PlanCameras* planned, const AuditSettings& settings, double match_distance_m,
-                              const std::function<void(double)>& progress) {
+FlownAudit audit_photos_flown(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan,
+                              const PlanCameras& photos, const PlanCameras* planned, const AuditSettings& settings,
+                              double match_distance_m, const std::function<void(double)>& progress) {
   FlownAudit out;
   out.audit = audit_plan_cameras(scene, target, plan, photos, settings, progress);
   // The resolver names the waypoint's angles "plan:"; these came from the photos' tags.
@@ -188,8 +193,8 @@ FlownAudit audit_photos_flown(const scene::Scene& scene, const Target& target, c
       if (s->rfind("plan:", 0) == 0) *s = "photo:" + s->substr(5);
   if (planned) {
     const Audit plan_audit = audit_plan_cameras(scene, target, plan, *planned, settings);
-    out.flown = compare_flown(target, plan_audit.result, out.audit.result, plan_audit.cameras, plan_audit.poses, out.audit.cameras,
-                              out.audit.poses, match_distance_m);
+    out.flown = compare_flown(target, plan_audit.result, out.audit.result, plan_audit.cameras, plan_audit.poses,
+                              out.audit.cameras, out.audit.poses, match_distance_m);
   }
   return out;
 }

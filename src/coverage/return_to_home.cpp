@@ -32,7 +32,8 @@ struct RaisedSurface {
     const double fx = (a.x() - x0) / cell, fy = (a.y() - y0) / cell;
     const double gx = (b.x() - x0) / cell, gy = (b.y() - y0) / cell;
     int i = std::clamp(static_cast<int>(std::floor(fx)), 0, nx - 1), j = std::clamp(static_cast<int>(std::floor(fy)), 0, ny - 1);
-    const int ie = std::clamp(static_cast<int>(std::floor(gx)), 0, nx - 1), je = std::clamp(static_cast<int>(std::floor(gy)), 0, ny - 1);
+    const int ie = std::clamp(static_cast<int>(std::floor(gx)), 0, nx - 1),
+              je = std::clamp(static_cast<int>(std::floor(gy)), 0, ny - 1);
     const double dx = gx - fx, dy = gy - fy;
     const int si = dx > 0 ? 1 : -1, sj = dy > 0 ? 1 : -1;
     const double tdx = dx != 0 ? std::abs(1.0 / dx) : INFINITY, tdy = dy != 0 ? std::abs(1.0 / dy) : INFINITY;
@@ -185,13 +186,14 @@ ReturnToHome return_to_home(const scene::Scene& scene, const std::vector<Vec3>& 
   auto grow = [&](const Vec3& p) { box.min = box.min.cwiseMin(p), box.max = box.max.cwiseMax(p); };
   grow(home);
   for (const auto& r : samples) grow(r.at);
-  const double area = std::max(1.0, (box.max.x() - box.min.x() + 2 * s.clearance_m) * (box.max.y() - box.min.y() + 2 * s.clearance_m));
+  const double area =
+      std::max(1.0, (box.max.x() - box.min.x() + 2 * s.clearance_m) * (box.max.y() - box.min.y() + 2 * s.clearance_m));
   // The target's cells are reused unless they are finer than kFinestCell_m or too many: the
   // clearance disc costs (clearance / cell)² per cell.
   if (heights && !(heights->is_raster() && heights->row0 == 0 && heights->resolution_m >= kFinestCell_m &&
                    area / (heights->resolution_m * heights->resolution_m) <= kMaxCells))
     heights = nullptr;
-  out.cell_m = heights ? heights->resolution_m
+  out.cell_m = heights        ? heights->resolution_m
                : s.cell_m > 0 ? s.cell_m
                               : std::max({std::min(s.step_m, 1.0), kFinestCell_m, std::sqrt(area / kMaxCells)});
   const auto r0 = std::chrono::steady_clock::now();

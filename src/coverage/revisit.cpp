@@ -143,7 +143,8 @@ RevisitSummary summarize_revisit(const Target& target, const RevisitResult& resu
   s.seen_share = seen_area / total;
   s.mean_s = mean / seen_area;
   s.mean_gap_s = mean_gap / seen_area;
-  std::stable_sort(seen.begin(), seen.end(), [&](std::size_t a, std::size_t b) { return result.revisit_s[a] < result.revisit_s[b]; });
+  std::stable_sort(seen.begin(), seen.end(),
+                   [&](std::size_t a, std::size_t b) { return result.revisit_s[a] < result.revisit_s[b]; });
   s.max_s = result.revisit_s[seen.back()];
   // Area-weighted quantile: the least value whose cumulative area reaches q of the seen area.
   auto quantile = [&](double q) {

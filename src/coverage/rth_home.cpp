@@ -14,7 +14,10 @@ namespace {
 // The surface under (x, y), or an error naming what stood there.
 double surface_z(const site::Site& site, double x, double y, const std::string& what) {
   const auto top = site.scene.top_surface(x, y);
-  if (!top) throw_usage_error(fmt::format("{} ({:.2f}, {:.2f}) has no surface under it (outside the site or over a hole) to stand home on; give `home`", what, x, y));
+  if (!top)
+    throw_usage_error(
+        fmt::format("{} ({:.2f}, {:.2f}) has no surface under it (outside the site or over a hole) to stand home on; give `home`",
+                    what, x, y));
   return top->position.z();
 }
 
@@ -56,7 +59,9 @@ RthHome rth_home(const site::Site& site, const site::LoadedPlan& plan, const std
   }
   if (!plan.plan && !home_option.empty() && home_option != "first-waypoint") {
     const std::vector<double> v = home_numbers(home_option);
-    if (v.empty()) throw_usage_error("`home` " + home_option + ": a waypoint CSV has no home of its own; give LAT,LON[,ALT] or first-waypoint");
+    if (v.empty())
+      throw_usage_error("`home` " + home_option +
+                        ": a waypoint CSV has no home of its own; give LAT,LON[,ALT] or first-waypoint");
     if (!georef) throw_usage_error("`home` LAT,LON needs a georeference (`crs`/`origin` or a <mesh>.georef.json sidecar)");
     h.position = georef->local_from_wgs84(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
     if (v.size() == 2) h.position.z() = surface_z(site, h.position.x(), h.position.y(), "`home` " + home_option);

@@ -42,7 +42,8 @@ class CellCover {
       ring(poly.outer, +1.0, r, x0, y0);
       for (const auto& h : poly.holes) ring(h, -1.0, r, x0, y0);
     }
-    std::sort(adds_.begin(), adds_.end(), [](const Add& a, const Add& b) { return a.row != b.row ? a.row < b.row : a.col < b.col; });
+    std::sort(adds_.begin(), adds_.end(),
+              [](const Add& a, const Add& b) { return a.row != b.row ? a.row < b.row : a.col < b.col; });
   }
 
   /// Calls visit(i, j, share) for every cell of the band with share > 0, row by row.
@@ -164,11 +165,12 @@ RasterPlan plan_raster(const scene::Scene& scene, const SamplingOptions& options
   const auto& fr = options.frame;
   RasterPlan plan;
   plan.budget = options.budget;
-  plan.area = options.area ? *options.area
-              : fr         ? geometry::rectangle({fr->x0, fr->y0}, {fr->x0 + fr->nx * fr->resolution_m, fr->y0 + fr->ny * fr->resolution_m})
-                           : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
+  plan.area =
+      options.area ? *options.area
+      : fr ? geometry::rectangle({fr->x0, fr->y0}, {fr->x0 + fr->nx * fr->resolution_m, fr->y0 + fr->ny * fr->resolution_m})
+           : geometry::rectangle(sb.min.head<2>(), sb.max.head<2>());
   if (plan.area.empty()) throw_usage_error("the area of interest is empty");
-  const double r = options.frame              ? options.frame->resolution_m
+  const double r = options.frame                ? options.frame->resolution_m
                    : options.resolution_m > 0.0 ? options.resolution_m
                                                 : default_resolution(plan.area.area());
   if (!(r > 0.0) || !std::isfinite(r)) throw_usage_error("`resolution` must be a positive number of metres");
@@ -180,8 +182,8 @@ RasterPlan plan_raster(const scene::Scene& scene, const SamplingOptions& options
   plan.ny = options.frame ? options.frame->ny : std::ceil((hi.y() - lo.y()) / r - 1e-9);
   // Doubles, not integers: huge coordinates over a fine resolution overflow any integer count.
   if (!(plan.nx * plan.ny <= static_cast<double>(options.max_samples)))
-    throw_usage_error(fmt::format("`resolution` {:g} m gives {:.3g} cells, more than the limit of {}; use a coarser resolution", r,
-                                  plan.nx * plan.ny, options.max_samples));
+    throw_usage_error(fmt::format("`resolution` {:g} m gives {:.3g} cells, more than the limit of {}; use a coarser resolution",
+                                  r, plan.nx * plan.ny, options.max_samples));
   plan.frame.nx = std::max(1, static_cast<int>(plan.nx));
   plan.frame.ny = std::max(1, static_cast<int>(plan.ny));
   return plan;
@@ -271,8 +273,8 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
 
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options) {
   const RasterPlan plan = plan_raster(scene, options);
-  check_memory(plan.nx * plan.ny * kTargetBytesPerCell,
-               fmt::format("the {:.0f} x {:.0f} sample raster at `resolution` {:g} m", plan.nx, plan.ny, plan.frame.resolution_m));
+  check_memory(plan.nx * plan.ny * kTargetBytesPerCell, fmt::format("the {:.0f} x {:.0f} sample raster at `resolution` {:g} m",
+                                                                    plan.nx, plan.ny, plan.frame.resolution_m));
   Target t = build_raster_band(scene, plan, 0, plan.frame.ny);
   if (t.x.empty()) throw Error(ErrorCategory::kInput, "the area of interest misses the surface: no cell has geometry under it");
   return t;

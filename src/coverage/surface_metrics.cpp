@@ -31,7 +31,8 @@ SurfaceMetrics compute_surface_metrics(const Target& t, const CoverageResult& r,
   {
     std::vector<std::uint64_t> fill(off.begin(), off.end() - 1);
     for (std::size_t c = 0; c + 1 < sets.offsets.size(); ++c)
-      for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k) cams[fill[sets.ids[k]]++] = static_cast<std::uint32_t>(c);
+      for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k)
+        cams[fill[sets.ids[k]]++] = static_cast<std::uint32_t>(c);
   }
   const double cos_sep = std::cos(min_separation_deg * M_PI / 180.0);
   std::vector<float> best_inc(n, NAN);

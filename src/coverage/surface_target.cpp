@@ -32,8 +32,7 @@ const char* surface_class_name(SurfaceClass c) {
   return "ground";
 }
 
-Target build_surface_target(const scene::Scene& scene, const geometry::TriangleMesh& mesh,
-                            const SurfaceSamplingOptions& o) {
+Target build_surface_target(const scene::Scene& scene, const geometry::TriangleMesh& mesh, const SurfaceSamplingOptions& o) {
   const std::size_t nt = mesh.triangles.size();
   std::vector<char> inside(nt, 1);
   parallel_for(nt, 1024, [&](std::size_t t0, std::size_t t1) {
@@ -106,7 +105,8 @@ Target build_surface_target(const scene::Scene& scene, const geometry::TriangleM
           tg.surface_class[k] = SurfaceClass::kFacade;
         } else {
           // The lowest surface under the sample (at least 5 cm below it), else the scene's floor.
-          const auto below = scene.closest_hit(Vec3(q.x(), q.y(), ground_z - 1.0), Vec3::UnitZ(), q.z() - 0.05 - (ground_z - 1.0));
+          const auto below =
+              scene.closest_hit(Vec3(q.x(), q.y(), ground_z - 1.0), Vec3::UnitZ(), q.z() - 0.05 - (ground_z - 1.0));
           const double zg = below ? below->position.z() : ground_z;
           tg.surface_class[k] = q.z() - zg >= o.roof_min_height_m ? SurfaceClass::kRoof : SurfaceClass::kGround;
         }

@@ -25,7 +25,8 @@ int tile_rows_for_budget(const RasterFrame& frame, std::size_t budget_bytes, std
   // Half of what is left: the rest absorbs what grows during the run (the kept GSDs, the output
   // writers' caches) and the allocator's slack between tiles.
   const double rows = std::floor(0.5 * left / (static_cast<double>(frame.nx) * kTileBytesPerCell) / kBucketRows) * kBucketRows;
-  return static_cast<int>(std::clamp(rows, static_cast<double>(kBucketRows), static_cast<double>(std::max(frame.ny, kBucketRows))));
+  return static_cast<int>(
+      std::clamp(rows, static_cast<double>(kBucketRows), static_cast<double>(std::max(frame.ny, kBucketRows))));
 }
 
 BandMetrics::BandMetrics(int nx) : nx_(nx), prev_(static_cast<std::size_t>(nx), -1), cur_(static_cast<std::size_t>(nx), -1) {}
@@ -140,9 +141,9 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   s.max_samples = std::max(s.max_samples, kTiledMaxCells);
   const RasterPlan plan = plan_raster(scene, s);
   const RasterFrame& f = plan.frame;
-  check_memory(plan.nx * plan.ny * kRunBytesPerCell,
-               fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at `resolution` {:g} m", plan.nx, plan.ny,
-                           f.resolution_m));
+  check_memory(
+      plan.nx * plan.ny * kRunBytesPerCell,
+      fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at `resolution` {:g} m", plan.nx, plan.ny, f.resolution_m));
   int rows = rows_per_tile > 0 ? (rows_per_tile + kBucketRows - 1) / kBucketRows * kBucketRows
                                : tile_rows_for_budget(f, memory_budget_bytes(), resident_memory_bytes());
   // Several ranks: at least 4 tiles per rank, so that every rank has work and a dense stretch of
@@ -197,9 +198,10 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
       // A rank given other files traces another raster or other cameras: refuse to mix them.
       if (band.nx != f.nx || band.row0 != t * rows || band.x0 != f.x0 || band.y0 != f.y0 || band.resolution_m != f.resolution_m ||
           (band.size() > 0 && r.camera_seen.size() != nc))
-        throw Error(ErrorCategory::kInput, fmt::format("rank {} traced another target or other cameras for tile {}: every rank must "
-                                                       "run the same command on the same files",
-                                                       owner, t + 1));
+        throw Error(ErrorCategory::kInput,
+                    fmt::format("rank {} traced another target or other cameras for tile {}: every rank must "
+                                "run the same command on the same files",
+                                owner, t + 1));
     }
     if (band.size() > 0) {
       tot.rays_cast += r.rays_cast;

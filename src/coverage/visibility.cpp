@@ -12,8 +12,8 @@
 #include "vantage/core/aligned_vector.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
-#include "vantage/core/parallel.hpp"
 #include "vantage/core/exact_sum.hpp"
+#include "vantage/core/parallel.hpp"
 #include "vantage/core/sort_ids.hpp"
 #include "vantage/scene/height_field_occluder.hpp"
 
@@ -62,9 +62,9 @@ __attribute__((always_inline)) inline int cone_lane(const CullParams& c, int k, 
   const float rh2 = dx * dx + dy * dy;
   const float dd = rh2 + dz * dz;
   const float dot = nx[k] * dx + ny[k] * dy + nz[k] * dz;
-  const int cone = (gv[k] != 0) & (dz > 0.0f) & (rh2 <= dz * dz * c.tan2);            // 1. eq. 6
-  const int ok = cone & (dot > 0.0f) & (dd <= c.range2) &                              // 2., 4.
-                 (c.no_incidence_limit | (dot * dot >= c.cos2_inc * dd));              // 2. grazing
+  const int cone = (gv[k] != 0) & (dz > 0.0f) & (rh2 <= dz * dz * c.tan2);  // 1. eq. 6
+  const int ok = cone & (dot > 0.0f) & (dd <= c.range2) &                   // 2., 4.
+                 (c.no_incidence_limit | (dot * dot >= c.cos2_inc * dd));   // 2. grazing
   in_cone += cone;
   valid[k] = -ok;
   d2[k] = dd;
@@ -79,9 +79,8 @@ __attribute__((always_inline)) inline int cone_lane(const CullParams& c, int k, 
 // Returns the lanes in the cone in the low 16 bits and the lanes to trace above them.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16(
     const CullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
-    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
-    const std::int32_t* __restrict gv, std::int32_t* __restrict valid, float* __restrict d2,
-    scene::RayPacket16* __restrict packet) {
+    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz, const std::int32_t* __restrict gv,
+    std::int32_t* __restrict valid, float* __restrict d2, scene::RayPacket16* __restrict packet) {
   int in_cone = 0, any = 0;
   for (int k = 0; k < 16; ++k) any += cone_lane(c, k, gx, gy, gz, nx, ny, nz, gv, valid, d2, packet, in_cone);
   return static_cast<std::uint32_t>(in_cone) | (static_cast<std::uint32_t>(any) << 16);
@@ -96,9 +95,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull1
 // it would only cost (a square root per lane).
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16_terrain(
     const CullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
-    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
-    const std::int32_t* __restrict gv, std::int32_t* __restrict valid, float* __restrict d2,
-    scene::RayPacket16* __restrict packet, float slope, std::int32_t* __restrict trace) {
+    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz, const std::int32_t* __restrict gv,
+    std::int32_t* __restrict valid, float* __restrict d2, scene::RayPacket16* __restrict packet, float slope,
+    std::int32_t* __restrict trace) {
   int in_cone = 0, any = 0, to_trace = 0;
   for (int k = 0; k < 16; ++k) {
     const int ok = cone_lane(c, k, gx, gy, gz, nx, ny, nz, gv, valid, d2, packet, in_cone);
@@ -124,9 +123,8 @@ struct FrustumCullParams {
 // angles"; q[k] = df³/dot is the lane's squared GSD in units of (pitch/f)² (FrustumCamera::gsd_cm).
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull16_frustum(
     const FrustumCullParams& c, const float* __restrict gx, const float* __restrict gy, const float* __restrict gz,
-    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
-    const std::int32_t* __restrict gv, std::int32_t* __restrict valid, float* __restrict d2, float* __restrict q,
-    scene::RayPacket16* __restrict packet) {
+    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz, const std::int32_t* __restrict gv,
+    std::int32_t* __restrict valid, float* __restrict d2, float* __restrict q, scene::RayPacket16* __restrict packet) {
   int in_view = 0, any = 0;
   for (int k = 0; k < 16; ++k) {
     const float dx = c.cx - gx[k], dy = c.cy - gy[k], dz = c.cz - gz[k];  // sample -> camera
@@ -152,8 +150,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t cull1
 // The frustum's per-lane best GSD key of one traced packet (smaller q = finer GSD).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(const std::int32_t* __restrict valid,
                                                                               const float* __restrict tfar,
-                                                                              const float* __restrict q,
-                                                                              float* __restrict best) {
+                                                                              const float* __restrict q, float* __restrict best) {
   for (int k = 0; k < 16; ++k) {
     const int hit = (valid[k] != 0) & (tfar[k] != -kInf);
     best[k] = (hit & (q[k] < best[k])) ? q[k] : best[k];
@@ -171,8 +168,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(co
 // function's own time fell by a third without it).
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
     std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
-    const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2,
-    std::uint32_t* __restrict first, float* __restrict seen_area_sum) {
+    const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2, std::uint32_t* __restrict first,
+    float* __restrict seen_area_sum) {
   int n = 0;
   alignas(64) float seen_area[16];
   for (int k = 0; k < 16; ++k) {
@@ -199,8 +196,7 @@ void VisibilityOptions::validate() const {
   cone.validate();
   optics.validate();
   if (frustum) frustum->validate();
-  if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
-    throw_usage_error("`max_incidence` must be in (0, 90] degrees");
+  if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0)) throw_usage_error("`max_incidence` must be in (0, 90] degrees");
   if (!(max_range_m > 0.0)) throw_usage_error("`max_range_m` must be positive");
   if (!(max_gsd_cm > 0.0)) throw_usage_error("`max_gsd_cm` must be positive");
 }
@@ -286,8 +282,7 @@ struct VisibilityKernel::Impl {
     opt.validate();
     origin = scene.origin();
     if (opt.height_field_walk) hf = scene.height_field_occluder(), terrain = scene.terrain_occluder();
-    if (const scene::HeightFieldOccluder* dem = hf ? hf : terrain)
-      walk_open_lanes = dem->cells() >= opt.walk_from_cells;
+    if (const scene::HeightFieldOccluder* dem = hf ? hf : terrain) walk_open_lanes = dem->cells() >= opt.walk_from_cells;
     tan_half = static_cast<float>(opt.cone.tan_half());
     tan2 = tan_half * tan_half;
     limit_incidence = opt.max_incidence_deg < 90.0;
@@ -633,11 +628,24 @@ struct VisibilityKernel::Impl {
     const CullParams cp{cx, cy, cz, tan2, max_range2, cos2_inc, limit_incidence ? 0 : 1};
     // The DEM the quick terrain test is for (cone cameras on a walked DEM), else nullptr.
     const scene::HeightFieldOccluder* const dem = kFrustum ? nullptr : walked_dem();
-    const FrustumCullParams fp{cx, cy, cz, shot.f[0], shot.f[1], shot.f[2], shot.r[0], shot.r[1], shot.r[2], shot.u[0], shot.u[1],
+    const FrustumCullParams fp{cx,
+                               cy,
+                               cz,
+                               shot.f[0],
+                               shot.f[1],
+                               shot.f[2],
+                               shot.r[0],
+                               shot.r[1],
+                               shot.r[2],
+                               shot.u[0],
+                               shot.u[1],
                                shot.u[2],
                                opt.frustum ? static_cast<float>(opt.frustum->tan_half_right()) : 0.0f,
                                opt.frustum ? static_cast<float>(opt.frustum->tan_half_up()) : 0.0f,
-                               frustum_reach * frustum_reach, cos2_inc, frustum_max_q, limit_incidence ? 0 : 1,
+                               frustum_reach * frustum_reach,
+                               cos2_inc,
+                               frustum_max_q,
+                               limit_incidence ? 0 : 1,
                                frustum_max_q == kInf ? 1 : 0};
     for (int jb = br.j0; jb <= br.j1; ++jb) {
       const float ylo = by0 + jb * bsize, yhi = ylo + bsize;
@@ -677,8 +685,9 @@ struct VisibilityKernel::Impl {
         if constexpr (!kFrustum) {
           if (dem) {
             constexpr float kLift = 2 * kSurfaceOffsetM;
-            slope = dem->slope_bound_box(std::min(bucket_box[4 * b], cx) - kLift, std::min(bucket_box[4 * b + 1], cy) - kLift,
-                                        std::max(bucket_box[4 * b + 2], cx) + kLift, std::max(bucket_box[4 * b + 3], cy) + kLift);
+            slope =
+                dem->slope_bound_box(std::min(bucket_box[4 * b], cx) - kLift, std::min(bucket_box[4 * b + 1], cy) - kLift,
+                                     std::max(bucket_box[4 * b + 2], cx) + kLift, std::max(bucket_box[4 * b + 3], cy) + kLift);
           }
         }
         for (std::uint32_t g = g0; g < g1; ++g) {
@@ -733,7 +742,8 @@ struct VisibilityKernel::Impl {
             sink.seen16(cam, s0, mask, packet, d2, kFrustum ? q : nullptr);
           } else {
             for (int k = 0; k < 16; ++k)
-              if (mask.valid[k] != 0 && packet.tfar[k] != -kInf) sink.seen(cam, static_cast<std::uint32_t>(s0 + k), std::sqrt(d2[k]));
+              if (mask.valid[k] != 0 && packet.tfar[k] != -kInf)
+                sink.seen(cam, static_cast<std::uint32_t>(s0 + k), std::sqrt(d2[k]));
           }
         }
       }
@@ -814,7 +824,7 @@ struct VisibilityKernel::Impl {
 
   // Cameras overlapping each block, ascending (the order every block traces them in).
   std::vector<std::vector<std::uint32_t>> cameras_per_block(const std::vector<camera::Pose>& cams, std::vector<Shot>& shots,
-                                                           std::vector<char>& below) const {
+                                                            std::vector<char>& below) const {
     std::vector<std::vector<std::uint32_t>> per_block(static_cast<std::size_t>(nblx) * nbly);
     below.assign(cams.size(), 0);
     shots.assign(cams.size(), Shot{});
@@ -890,7 +900,7 @@ namespace {
 // Per-block accumulation sink: writes only the samples of its own block.
 struct AccumulateSink {
   std::uint32_t* count = nullptr;
-  float* best_range2 = nullptr;  // squared: no sqrt in the hot loop (it would not vectorise); rooted at the end
+  float* best_range2 = nullptr;    // squared: no sqrt in the hot loop (it would not vectorise); rooted at the end
   std::uint32_t* first = nullptr;  // the first camera's place in the block's camera list (local_cam)
   const float* area = nullptr;
   struct CameraTally {
@@ -902,8 +912,8 @@ struct AccumulateSink {
   std::uint64_t* rays_out = nullptr;
   std::uint64_t* pairs_out = nullptr;
   std::uint8_t* group_seen = nullptr;  // set for each group with a sample seen, for the block's finish
-  float* best_q = nullptr;   // frustum only: per-slot best GSD key (cull16_frustum's q)
-  bool area_in_double = false;  // Impl::block_area_in_double of this block
+  float* best_q = nullptr;             // frustum only: per-slot best GSD key (cull16_frustum's q)
+  bool area_in_double = false;         // Impl::block_area_in_double of this block
   std::uint64_t rays = 0;
   std::uint64_t footprint_pairs = 0;
   std::uint32_t local_cam = 0;  // the camera being traced: its place in the block's list
@@ -917,8 +927,8 @@ struct AccumulateSink {
   // The whole packet at once, branch-free over its 16 contiguous slots (vectorised); the area
   // is summed per packet in a fixed pairwise order (accumulate16), so results do not depend on
   // threads.
-  void seen16(std::uint32_t, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet,
-              const float* d2, const float* q) {
+  void seen16(std::uint32_t, std::size_t s0, const scene::PacketMask16& mask, const scene::RayPacket16& packet, const float* d2,
+              const float* q) {
     if (q != nullptr) keep_best16(mask.valid, packet.tfar, q, best_q + s0);
     std::uint32_t* __restrict c = count + s0;
     float* __restrict br = best_range2 + s0;
@@ -928,10 +938,8 @@ struct AccumulateSink {
     const int n = accumulate16(local_cam, mask.valid, packet.tfar, d2, ar, c, br, fc, &seen_area);
     group_seen[s0 / 16] |= static_cast<std::uint8_t>(n != 0);
     cur_seen += static_cast<std::uint64_t>(n);
-    if (area_in_double)
-      cur_area_double += static_cast<double>(seen_area);
-    else
-      cur_area += seen_area;
+    if (area_in_double) cur_area_double += static_cast<double>(seen_area);
+    else cur_area += seen_area;
   }
   void end_camera(std::uint32_t cam) {
     if (area_in_double) cur_area += cur_area_double;
@@ -975,10 +983,8 @@ struct PredicateListSink {
     int any = 0;
     for (int k = 0; k < 16; ++k) {
       if (mask.valid[k] == 0) continue;
-      if (keep(ctx, id[s0 + k], d2[k]))
-        ++any;
-      else
-        mask.valid[k] = 0;
+      if (keep(ctx, id[s0 + k], d2[k])) ++any;
+      else mask.valid[k] = 0;
     }
     return any;
   }
@@ -1033,8 +1039,7 @@ std::vector<camera::Pose> nadir_poses(const std::vector<Vec3>& cameras) {
 }
 }  // namespace
 
-CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras,
-                                            const std::function<void(double)>& progress) const {
+CoverageResult VisibilityKernel::accumulate(const std::vector<Vec3>& cameras, const std::function<void(double)>& progress) const {
   return accumulate(nadir_poses(cameras), progress);
 }
 
@@ -1102,27 +1107,24 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
             r.first_camera[s] = cams[local];
             if constexpr (decltype(frustum)::value)
               r.best_gsd_cm[s] = static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm);
-            else
-              r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
+            else r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
             // Seen once: branch-free where the areas are summed in doubles (+0 for the others):
             // whether a sample was seen once is data, not a pattern a branch predictor learns.
             const std::uint32_t once = count[k] == 1 ? 1u : 0u;
             const std::size_t tally = 4 * std::size_t{local} + (k & 3);
             u_seen[tally] += once;
             if (in_double)
-              u_double[tally] += static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
-            else if (once != 0)
-              u_area[local] += im.area[k];
+              u_double[tally] +=
+                  static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
+            else if (once != 0) u_area[local] += im.area[k];
             count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
             if constexpr (decltype(frustum)::value) best_q[k] = kInf;
           }
         }
       }
     };
-    if (im.opt.frustum)
-      finish_slots(std::true_type{});
-    else
-      finish_slots(std::false_type{});
+    if (im.opt.frustum) finish_slots(std::true_type{});
+    else finish_slots(std::false_type{});
     for (std::size_t c = 0; c < cams.size(); ++c) {
       const std::uint64_t seen_once = u_seen[4 * c] + u_seen[4 * c + 1] + u_seen[4 * c + 2] + u_seen[4 * c + 3];
       if (seen_once == 0) continue;
@@ -1192,8 +1194,8 @@ std::uint64_t VisibilityKernel::visible_samples_unless(const Vec3& camera, const
   return impl_->trace_whole_camera(camera::Pose{camera, {}}, sink);
 }
 
-std::uint64_t VisibilityKernel::visible_samples_unless(const Vec3& camera, const std::uint32_t* skip,
-                                                       const std::uint32_t* open, std::vector<std::uint32_t>& out) const {
+std::uint64_t VisibilityKernel::visible_samples_unless(const Vec3& camera, const std::uint32_t* skip, const std::uint32_t* open,
+                                                       std::vector<std::uint32_t>& out) const {
   BucketFilteredListSink sink{{impl_->id.data(), skip, &out}, open};
   return impl_->trace_whole_camera(camera::Pose{camera, {}}, sink);
 }
@@ -1221,9 +1223,7 @@ std::vector<std::uint32_t> VisibilityKernel::sample_buckets() const {
 
 std::size_t VisibilityKernel::bucket_count() const { return impl_->bucket_group.empty() ? 0 : impl_->bucket_group.size() - 1; }
 
-VisibleSets VisibilityKernel::visible_sets(const std::vector<Vec3>& cameras) const {
-  return visible_sets(nadir_poses(cameras));
-}
+VisibleSets VisibilityKernel::visible_sets(const std::vector<Vec3>& cameras) const { return visible_sets(nadir_poses(cameras)); }
 
 VisibleSets VisibilityKernel::visible_sets(const std::vector<camera::Pose>& cameras) const {
   std::vector<std::vector<std::uint32_t>> lists(cameras.size());
@@ -1245,9 +1245,7 @@ VisibleSets VisibilityKernel::visible_sets(const std::vector<camera::Pose>& came
   return vs;
 }
 
-RecordedRays VisibilityKernel::record_rays(const std::vector<Vec3>& cameras) const {
-  return record_rays(nadir_poses(cameras));
-}
+RecordedRays VisibilityKernel::record_rays(const std::vector<Vec3>& cameras) const { return record_rays(nadir_poses(cameras)); }
 
 RecordedRays VisibilityKernel::record_rays(const std::vector<camera::Pose>& cameras) const {
   const Impl& im = *impl_;
@@ -1257,9 +1255,7 @@ RecordedRays VisibilityKernel::record_rays(const std::vector<camera::Pose>& came
   std::vector<std::vector<scene::RayPacket16>> packets(per_block.size());
   std::vector<std::vector<scene::PacketMask16>> masks(per_block.size());
   std::vector<std::uint64_t> rays(per_block.size(), 0);
-  im.for_each_block(shots, per_block, [&](std::size_t blk) {
-    return RecordSink{&packets[blk], &masks[blk], 0};
-  });
+  im.for_each_block(shots, per_block, [&](std::size_t blk) { return RecordSink{&packets[blk], &masks[blk], 0}; });
   RecordedRays rec;
   for (std::size_t blk = 0; blk < per_block.size(); ++blk) {
     if (packets[blk].empty()) continue;
@@ -1286,10 +1282,8 @@ std::uint64_t VisibilityKernel::trace_recorded(RecordedRays& rec, bool height_fi
       std::uint64_t h = 0;
       for (std::size_t p = rec.chunk_begin[c]; p < rec.chunk_begin[c + 1]; ++p) {
         scene::RayPacket16 packet = rec.packets[p];  // fresh tfar each run
-        if (hf)
-          hf->occluded16(rec.masks[p], packet);
-        else
-          im.scene.occluded16(rec.masks[p], packet, true);
+        if (hf) hf->occluded16(rec.masks[p], packet);
+        else im.scene.occluded16(rec.masks[p], packet, true);
         for (int k = 0; k < 16; ++k) h += (rec.masks[p].valid[k] != 0 && packet.tfar[k] == -kInf) ? 1u : 0u;
       }
       hits[c] = h;

@@ -36,7 +36,8 @@ TriangleMesh extrude_prism(const Prism& prism) {
     throw Error(ErrorCategory::kInput, fmt::format("{}: height {:g} m is beyond {:g} m (the tallest building is 828 m)",
                                                    prism.source, prism.height_m, kMaxPrismHeight_m));
   if (!std::isfinite(prism.base_z_m) || std::abs(prism.base_z_m) > 1.0e5)
-    throw Error(ErrorCategory::kInput, fmt::format("{}: base height {:g} m is not a height on Earth", prism.source, prism.base_z_m));
+    throw Error(ErrorCategory::kInput,
+                fmt::format("{}: base height {:g} m is not a height on Earth", prism.source, prism.base_z_m));
   const double z0 = prism.base_z_m, z1 = prism.top_z_m();
   TriangleMesh mesh;
   add_walls(mesh, prism.footprint.outer, false, z0, z1);
@@ -55,8 +56,7 @@ TriangleMesh extrude_prism(const Prism& prism) {
 
 TriangleMesh ground_rectangle(const Vec2& min, const Vec2& max, double z_m) {
   TriangleMesh m;
-  m.add_quad(Vec3(min.x(), min.y(), z_m), Vec3(max.x(), min.y(), z_m), Vec3(max.x(), max.y(), z_m),
-             Vec3(min.x(), max.y(), z_m));
+  m.add_quad(Vec3(min.x(), min.y(), z_m), Vec3(max.x(), min.y(), z_m), Vec3(max.x(), max.y(), z_m), Vec3(min.x(), max.y(), z_m));
   return m;
 }
 
@@ -107,8 +107,7 @@ std::pair<Vec2, Vec2> footprint_bounds(const std::vector<Prism>& prisms) {
   return {lo, hi};
 }
 
-TriangleMesh extrude_scene(const std::vector<Prism>& prisms, const Vec2& ground_min, const Vec2& ground_max,
-                           double ground_z_m) {
+TriangleMesh extrude_scene(const std::vector<Prism>& prisms, const Vec2& ground_min, const Vec2& ground_max, double ground_z_m) {
   TriangleMesh mesh = ground_rectangle(ground_min, ground_max, ground_z_m);
   for (const auto& p : prisms) mesh.append(extrude_prism(p));
   return mesh;

@@ -40,8 +40,8 @@ void validate_common(const char* generator, double size_x_m, double size_y_m, st
     require(v > 0.0 && v <= kMaxProceduralSize_m, generator,
             std::string(name) + " must be in (0, " + num(kMaxProceduralSize_m) + "] m (got " + num(v) + ")");
   require(triangles >= kMinProceduralTriangles && triangles <= kMaxProceduralTriangles, generator,
-          "triangles must be in [" + std::to_string(kMinProceduralTriangles) + ", " +
-              std::to_string(kMaxProceduralTriangles) + "] (got " + std::to_string(triangles) + ")");
+          "triangles must be in [" + std::to_string(kMinProceduralTriangles) + ", " + std::to_string(kMaxProceduralTriangles) +
+              "] (got " + std::to_string(triangles) + ")");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -66,9 +66,7 @@ GridSize grid_size_for(double size_x_m, double size_y_m, std::size_t triangles) 
 
 /// Grid coordinate i of n over [0, size]: i/n is exactly 1 at the far edge, so the far edge is
 /// exactly `size` (size·i/n would not always be).
-double grid_coord(double size, std::size_t i, std::size_t n) {
-  return size * (static_cast<double>(i) / static_cast<double>(n));
-}
+double grid_coord(double size, std::size_t i, std::size_t n) { return size * (static_cast<double>(i) / static_cast<double>(n)); }
 
 /// Appends the up-facing triangles of an (nx+1)·(ny+1) vertex grid whose vertex (i, j) has index
 /// base + j·(nx+1) + i. Diagonals alternate in a checkerboard so that terrain shows no
@@ -105,14 +103,8 @@ void append_flat_grid(TriangleMesh& mesh, double size_x_m, double size_y_m, cons
 
 /// Eight unit gradients as literals: computing them with sin/cos would tie the scene to libm.
 constexpr double kDiag = 0.70710678118654752440;
-constexpr std::array<std::array<double, 2>, 8> kGradients{{{1.0, 0.0},
-                                                           {-1.0, 0.0},
-                                                           {0.0, 1.0},
-                                                           {0.0, -1.0},
-                                                           {kDiag, kDiag},
-                                                           {-kDiag, kDiag},
-                                                           {kDiag, -kDiag},
-                                                           {-kDiag, -kDiag}}};
+constexpr std::array<std::array<double, 2>, 8> kGradients{
+    {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}, {kDiag, kDiag}, {-kDiag, kDiag}, {kDiag, -kDiag}, {-kDiag, -kDiag}}};
 /// 2D gradient noise with unit gradients peaks at ±√2/2; this maps it to about [-1, 1].
 constexpr double kNoiseScale = 1.41421356237309504880;
 
@@ -230,8 +222,7 @@ constexpr double kOutskirtsHeightShare = 0.35;
 /// them; widths are drawn in [block_min, block_max] and stretched to fill `length` exactly.
 std::vector<std::pair<double, double>> block_intervals(double length, const CityParams& p, Rng& rng) {
   const double mean = 0.5 * (p.block_min_m + p.block_max_m);
-  const auto n =
-      static_cast<std::size_t>(std::max(1.0, std::floor((length - p.street_width_m) / (p.street_width_m + mean))));
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::floor((length - p.street_width_m) / (p.street_width_m + mean))));
   std::vector<double> widths(n);
   double sum = 0.0;
   for (auto& w : widths) sum += (w = rng.uniform(p.block_min_m, p.block_max_m));
@@ -363,8 +354,7 @@ std::vector<Building> plan_buildings(const CityParams& p) {
     if (kind_u < p.gabled_share) {
       b.kind = BuildingKind::kGabled;
       b.wall_height_m = p.min_height_m + kGableEaveShare * range * height_u;
-      b.roof_rise_m =
-          0.5 * std::min(f.width(), f.height()) * (kGableRiseMin + (kGableRiseMax - kGableRiseMin) * rise_u);
+      b.roof_rise_m = 0.5 * std::min(f.width(), f.height()) * (kGableRiseMin + (kGableRiseMax - kGableRiseMin) * rise_u);
     } else {
       // Downtown: taller towards the centre; u^1.5 (via sqrt, exact in IEEE) skews towards low.
       const double dx = 0.5 * (f.x0 + f.x1) - cx, dy = 0.5 * (f.y0 + f.y1) - cy;
@@ -378,8 +368,7 @@ std::vector<Building> plan_buildings(const CityParams& p) {
   // Towers: a partial Fisher–Yates shuffle over the wide-enough buildings.
   std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < buildings.size(); ++i)
-    if (std::min(buildings[i].footprint.width(), buildings[i].footprint.height()) >= kMinTowerSide_m)
-      candidates.push_back(i);
+    if (std::min(buildings[i].footprint.width(), buildings[i].footprint.height()) >= kMinTowerSide_m) candidates.push_back(i);
   const std::size_t towers = std::min(candidates.size(), static_cast<std::size_t>(p.tower_count));
   for (std::size_t t = 0; t < towers; ++t) {
     std::swap(candidates[t], candidates[t + tower_rng.below(candidates.size() - t)]);
@@ -403,16 +392,15 @@ void CityParams::validate() const {
           "block_min_m must be > 0 and <= block_max_m (got " + num(block_min_m) + ", " + num(block_max_m) + ")");
   const double smallest = 2.0 * street_width_m + block_min_m;
   require(std::min(size_x_m, size_y_m) >= smallest, g,
-          "size must be at least 2·street_width_m + block_min_m = " + num(smallest) + " m on each side (got " +
-              num(size_x_m) + " × " + num(size_y_m) + ")");
+          "size must be at least 2·street_width_m + block_min_m = " + num(smallest) + " m on each side (got " + num(size_x_m) +
+              " × " + num(size_y_m) + ")");
   require(lot_max_m > 0.0, g, "lot_max_m must be > 0 (got " + num(lot_max_m) + ")");
   require(setback_m >= 0.0, g, "setback_m must be >= 0 (got " + num(setback_m) + ")");
   require(empty_lot_share >= 0.0 && empty_lot_share < 1.0, g,
           "empty_lot_share must be in [0, 1) (got " + num(empty_lot_share) + ")");
   require(min_height_m > 0.0 && min_height_m <= max_height_m, g,
           "min_height_m must be > 0 and <= max_height_m (got " + num(min_height_m) + ", " + num(max_height_m) + ")");
-  require(gabled_share >= 0.0 && gabled_share <= 1.0, g,
-          "gabled_share must be in [0, 1] (got " + num(gabled_share) + ")");
+  require(gabled_share >= 0.0 && gabled_share <= 1.0, g, "gabled_share must be in [0, 1] (got " + num(gabled_share) + ")");
   require(tower_count >= 0, g, "tower_count must be >= 0 (got " + std::to_string(tower_count) + ")");
   require(tower_min_height_m > 0.0 && tower_min_height_m <= tower_max_height_m, g,
           "tower_min_height_m must be > 0 and <= tower_max_height_m (got " + num(tower_min_height_m) + ", " +
@@ -437,8 +425,7 @@ void PlaneParams::validate() const { validate_common("plane", size_x_m, size_y_m
 TriangleMesh make_plane(const PlaneParams& params) {
   params.validate();
   TriangleMesh mesh;
-  append_flat_grid(mesh, params.size_x_m, params.size_y_m,
-                   grid_size_for(params.size_x_m, params.size_y_m, params.triangles));
+  append_flat_grid(mesh, params.size_x_m, params.size_y_m, grid_size_for(params.size_x_m, params.size_y_m, params.triangles));
   return mesh;
 }
 
@@ -449,10 +436,9 @@ TriangleMesh make_city(const CityParams& params) {
   for (const auto& b : buildings) building_tris += building_triangles(b, params.building_bottoms);
   // The ground needs at least one cell (two triangles).
   if (building_tris + 2 > params.triangles)
-    throw_usage_error("city: the " + std::to_string(buildings.size()) + " buildings of a " + num(params.size_x_m) +
-                      " × " + num(params.size_y_m) + " m city need " + std::to_string(building_tris) +
-                      " triangles; ask for at least " + std::to_string(building_tris + 2) +
-                      " triangles or a smaller size");
+    throw_usage_error("city: the " + std::to_string(buildings.size()) + " buildings of a " + num(params.size_x_m) + " × " +
+                      num(params.size_y_m) + " m city need " + std::to_string(building_tris) + " triangles; ask for at least " +
+                      std::to_string(building_tris + 2) + " triangles or a smaller size");
 
   TriangleMesh mesh;
   const GridSize ground = grid_size_for(params.size_x_m, params.size_y_m, params.triangles - building_tris);
@@ -466,14 +452,13 @@ TriangleMesh make_city(const CityParams& params) {
 TriangleMesh make_mountains(const MountainParams& params) {
   params.validate();
   const GridSize g = grid_size_for(params.size_x_m, params.size_y_m, params.triangles);
-  const double cell_m =
-      std::max(params.size_x_m / static_cast<double>(g.nx), params.size_y_m / static_cast<double>(g.ny));
+  const double cell_m = std::max(params.size_x_m / static_cast<double>(g.nx), params.size_y_m / static_cast<double>(g.ny));
 
   // Drop octaves whose wavelength is under two cells: the grid cannot represent them (Nyquist)
   // and they would only add aliasing noise.
   int octave_count = 1;
-  for (double wavelength = params.feature_size_m / kLacunarity;
-       octave_count < params.octaves && wavelength >= 2.0 * cell_m; wavelength /= kLacunarity)
+  for (double wavelength = params.feature_size_m / kLacunarity; octave_count < params.octaves && wavelength >= 2.0 * cell_m;
+       wavelength /= kLacunarity)
     ++octave_count;
   const auto ridge_octaves = make_octaves(stream_seed(params.seed, 1), octave_count);
   // The massif (where the ridges stand tall) and the warp need only the coarse shape.

@@ -86,8 +86,8 @@ PolygonTriangulation triangulate_polygon(const Polygon& polygon) {
     handles[v] = cdt.insert(Cdt::Point(out.vertices[v].x(), out.vertices[v].y()));
     if (cdt.number_of_vertices() != v + 1)
       throw Error(ErrorCategory::kInput, "triangulation: vertex " + std::to_string(v) + " at (" +
-                                             std::to_string(out.vertices[v].x()) + ", " +
-                                             std::to_string(out.vertices[v].y()) + ") repeats another vertex");
+                                             std::to_string(out.vertices[v].x()) + ", " + std::to_string(out.vertices[v].y()) +
+                                             ") repeats another vertex");
     handles[v]->info() = static_cast<std::uint32_t>(v);
   }
   try {

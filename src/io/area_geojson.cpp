@@ -28,8 +28,8 @@ geometry::MultiPolygon area_in_local_frame(const AreaFile& file, const std::stri
   const auto [lo, hi] = file.area.bounds();
   if (crs.empty() && georef) {
     const bool lonlat = lo.x() >= -180.0 && hi.x() <= 180.0 && lo.y() >= -90.0 && hi.y() <= 90.0;
-    const bool on_scene = lo.x() <= scene_xy.max.x() && hi.x() >= scene_xy.min.x() && lo.y() <= scene_xy.max.y() &&
-                          hi.y() >= scene_xy.min.y();
+    const bool on_scene =
+        lo.x() <= scene_xy.max.x() && hi.x() >= scene_xy.min.x() && lo.y() <= scene_xy.max.y() && hi.y() >= scene_xy.min.y();
     if (lonlat && !on_scene) crs = "OGC:CRS84";
   }
   if (crs.empty() || crs == "local") {
@@ -37,8 +37,9 @@ geometry::MultiPolygon area_in_local_frame(const AreaFile& file, const std::stri
     return file.area;
   }
   if (!georef)
-    throw_input_error(path, 0, "area is in " + crs +
-                                   " but the inputs have no CRS; give `crs`/`origin` (or a georef sidecar), or `area_crs` local");
+    throw_input_error(
+        path, 0,
+        "area is in " + crs + " but the inputs have no CRS; give `crs`/`origin` (or a georef sidecar), or `area_crs` local");
   auto map_ring = [&](const geometry::Ring& r) {
     try {
       return georef->local_from_other_crs(crs, r);
@@ -53,9 +54,10 @@ geometry::MultiPolygon area_in_local_frame(const AreaFile& file, const std::stri
     for (const auto& h : poly.holes) q.holes.push_back(map_ring(h));
     out.polygons.push_back(std::move(q));
   }
-  if (note) *note = (crs == "OGC:CRS84" && crs_override.empty() && file.crs.empty() ? "in WGS84 longitude/latitude (RFC 7946)"
-                                                                                    : "in " + crs) +
-                    std::string(", converted to ") + georef->crs_name();
+  if (note)
+    *note = (crs == "OGC:CRS84" && crs_override.empty() && file.crs.empty() ? "in WGS84 longitude/latitude (RFC 7946)"
+                                                                            : "in " + crs) +
+            std::string(", converted to ") + georef->crs_name();
   return out;
 }
 

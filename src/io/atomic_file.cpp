@@ -17,8 +17,8 @@ std::string temporary_name(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path p(path);
   const std::string stem = p.stem().string();
-  const std::string tmp = "." + stem + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-                          p.extension().string();
+  const std::string tmp =
+      "." + stem + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + p.extension().string();
   return (p.parent_path() / tmp).string();
 }
 

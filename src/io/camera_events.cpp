@@ -1,8 +1,8 @@
 // Camera events: the plan replayed item by item, firing the camera as its triggers say.
 #include "vantage/io/camera_events.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "io/flight_plan/formats.hpp"
 #include "vantage/core/error.hpp"
@@ -70,10 +70,8 @@ class Replay {
   }
 
   void photo(CameraRule rule, std::size_t item) {
-    if (have_pos_)
-      emit(pos_, rule, item);
-    else
-      pending_.emplace_back(rule, item);
+    if (have_pos_) emit(pos_, rule, item);
+    else pending_.emplace_back(rule, item);
   }
 
   void start_distance(std::size_t item, double d_m, bool immediately) {
@@ -116,7 +114,8 @@ class Replay {
     if (!err.empty()) throw_input_error(plan_.source_path, 0, item.source_location + ": " + err);
     PlanItem probe;
     if (!mav_.fill(probe).empty()) return;  // reported by the reader at the next waypoint
-    if (probe.yaw_deg && probe.yaw_source.rfind("NAV_WAYPOINT", 0) != 0) att_.yaw_deg = probe.yaw_deg, att_.yaw_source = probe.yaw_source;
+    if (probe.yaw_deg && probe.yaw_source.rfind("NAV_WAYPOINT", 0) != 0)
+      att_.yaw_deg = probe.yaw_deg, att_.yaw_source = probe.yaw_source;
     if (probe.pitch_deg) att_.pitch_deg = probe.pitch_deg, att_.pitch_source = probe.pitch_source;
     if (probe.roll_deg) att_.roll_deg = probe.roll_deg, att_.roll_source = probe.roll_source;
   }
@@ -128,9 +127,10 @@ class Replay {
 
   CameraEvents finish() {
     const auto still_on = [&](std::size_t item, const char* what) {
-      out_.notes.push_back(fmt::format("{} trigger set at {} is still on at the end of the mission; no positions after "
-                                       "the last waypoint are modelled",
-                                       what, plan_.items[item].source_location));
+      out_.notes.push_back(
+          fmt::format("{} trigger set at {} is still on at the end of the mission; no positions after "
+                      "the last waypoint are modelled",
+                      what, plan_.items[item].source_location));
     };
     if (dist_) still_on(dist_->item, "the distance");
     if (time_ && time_->active()) still_on(time_->item, "the time");
@@ -158,7 +158,8 @@ class Replay {
   };
 
   void emit(const Vec3& p, CameraRule rule, std::size_t item) {
-    CameraEvent e{p, rule, item, att_.yaw_deg, att_.pitch_deg, att_.roll_deg, att_.yaw_source, att_.pitch_source, att_.roll_source};
+    CameraEvent e{
+        p, rule, item, att_.yaw_deg, att_.pitch_deg, att_.roll_deg, att_.yaw_source, att_.pitch_source, att_.roll_source};
     // On a leg without a commanded heading the camera looks along the leg (a survey's transect).
     if (!e.yaw_deg && leg_yaw_deg_) e.yaw_deg = leg_yaw_deg_, e.yaw_source = "transect";
     out_.events.push_back(std::move(e));
@@ -286,23 +287,16 @@ void run_command(Replay& r, const FlightPlan& plan, std::size_t i) {
       }
       break;
     }
-    case kImageStopCapture:
-      r.stop_time();
-      break;
+    case kImageStopCapture: r.stop_time(); break;
     case kDoTriggerControl:
       if (p[0] == 0.0) r.stop_distance(), r.stop_time();
       break;
     case kDoDigicamControl:
       if (std::isfinite(p[4]) && p[4] != 0.0) r.photo(CameraRule::kPhoto, i);  // param 5: shoot
       break;
-    case kVideoStartCapture:
-      r.start_video(i);
-      break;
-    case kVideoStopCapture:
-      r.stop_video();
-      break;
-    default:
-      break;
+    case kVideoStartCapture: r.start_video(i); break;
+    case kVideoStopCapture: r.stop_video(); break;
+    default: break;
   }
 }
 
@@ -310,32 +304,20 @@ void run_actions(Replay& r, const FlightPlan& plan, std::size_t i) {
   const PlanItem& item = plan.items[i];
   for (const CameraAction& a : item.camera_actions) {
     switch (a.kind) {
-      case CameraAction::Kind::kPhoto:
-        r.photo(CameraRule::kPhoto, i);
-        break;
+      case CameraAction::Kind::kPhoto: r.photo(CameraRule::kPhoto, i); break;
       case CameraAction::Kind::kStartDistance:
         r.start_distance(i, positive(plan, item, a.value, "photo distance interval"), true);
         break;
-      case CameraAction::Kind::kStartTime:
-        r.start_time(i, positive(plan, item, a.value, "photo time interval"), 0, true);
-        break;
+      case CameraAction::Kind::kStartTime: r.start_time(i, positive(plan, item, a.value, "photo time interval"), 0, true); break;
       case CameraAction::Kind::kStopInterval:
         r.stop_distance();
         r.stop_time();
         break;
-      case CameraAction::Kind::kStartVideo:
-        r.start_video(i);
-        break;
-      case CameraAction::Kind::kStopVideo:
-        r.stop_video();
-        break;
-      case CameraAction::Kind::kHover:
-        r.hold(a.value);
-        break;
+      case CameraAction::Kind::kStartVideo: r.start_video(i); break;
+      case CameraAction::Kind::kStopVideo: r.stop_video(); break;
+      case CameraAction::Kind::kHover: r.hold(a.value); break;
       case CameraAction::Kind::kSetHeading:
-      case CameraAction::Kind::kSetPitch:
-        r.turn(a);
-        break;
+      case CameraAction::Kind::kSetPitch: r.turn(a); break;
     }
   }
 }
@@ -344,18 +326,12 @@ void run_actions(Replay& r, const FlightPlan& plan, std::size_t i) {
 
 std::string_view camera_rule_name(CameraRule rule) {
   switch (rule) {
-    case CameraRule::kWaypoint:
-      return "waypoint";
-    case CameraRule::kPhoto:
-      return "photo";
-    case CameraRule::kDistance:
-      return "distance";
-    case CameraRule::kTime:
-      return "time";
-    case CameraRule::kVideo:
-      return "video";
-    case CameraRule::kAlongTrack:
-      return "along_track";
+    case CameraRule::kWaypoint: return "waypoint";
+    case CameraRule::kPhoto: return "photo";
+    case CameraRule::kDistance: return "distance";
+    case CameraRule::kTime: return "time";
+    case CameraRule::kVideo: return "video";
+    case CameraRule::kAlongTrack: return "along_track";
   }
   return "waypoint";
 }
@@ -371,8 +347,8 @@ bool plan_has_camera_rules(const FlightPlan& plan) {
   return false;
 }
 
-CameraEvents plan_camera_events(const FlightPlan& plan, const std::vector<Waypoint>& waypoints,
-                                const ResolveReport& report, const CameraEventOptions& options) {
+CameraEvents plan_camera_events(const FlightPlan& plan, const std::vector<Waypoint>& waypoints, const ResolveReport& report,
+                                const CameraEventOptions& options) {
   if (!(options.video_step_m > 0.0) || !std::isfinite(options.video_step_m))
     throw_usage_error("the video frame spacing must be a positive number of metres");
   if (report.waypoints.size() != waypoints.size())

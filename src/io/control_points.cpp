@@ -44,8 +44,9 @@ Columns header_columns(const std::vector<std::string_view>& cells, const std::st
   }
   for (int f = 1; f <= 2; ++f)
     if (c[f] < 0)
-      throw_input_error(path, static_cast<long>(line),
-                        std::string("the header names no ") + kField[f] + " column (id,x,y[,z]; easting/northing or lon/lat also read)");
+      throw_input_error(
+          path, static_cast<long>(line),
+          std::string("the header names no ") + kField[f] + " column (id,x,y[,z]; easting/northing or lon/lat also read)");
   return c;
 }
 
@@ -54,7 +55,8 @@ bool is_number(std::string_view s) {
   return detail::parse_number(trim(s), v) && std::isfinite(v);
 }
 
-double number(const std::vector<std::string_view>& cells, int column, const char* field, const std::string& path, std::size_t line) {
+double number(const std::vector<std::string_view>& cells, int column, const char* field, const std::string& path,
+              std::size_t line) {
   if (column < 0 || static_cast<std::size_t>(column) >= cells.size())
     throw_input_error(path, static_cast<long>(line), std::string("no ") + field + " (expected id,x,y[,z])");
   double v = 0;
@@ -89,7 +91,7 @@ std::vector<ControlPoint> read_control_points(const std::string& path) {
     ControlPoint p;
     p.line = line;
     p.id = c[0] >= 0 && static_cast<std::size_t>(c[0]) < cells.size() ? std::string(trim(cells[static_cast<std::size_t>(c[0])]))
-                                                                        : std::to_string(out.size() + 1);
+                                                                      : std::to_string(out.size() + 1);
     if (p.id.empty()) throw_input_error(path, static_cast<long>(line), "empty id");
     p.x = number(cells, c[1], "x", path, line);
     p.y = number(cells, c[2], "y", path, line);

@@ -1,9 +1,9 @@
 #include "vantage/io/dem.hpp"
 
+#include <fmt/format.h>
 #include <gdal_priv.h>
 #include <gdalwarper.h>
 #include <ogr_spatialref.h>
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -33,10 +33,11 @@ GDALDataset* warp_to_utm(GDALDataset* src, const std::string& path, int& epsg) {
   const double lon_span = src->GetRasterXSize() * gt[1];
   const double lat_north = gt[3], lat_south = gt[3] + src->GetRasterYSize() * gt[5];
   if (lon_span > 6.0)
-    throw_input_error(path, 0,
-                      fmt::format("geographic DEM spans {:.1f}° of longitude, more than one UTM zone (6°); clip it or warp it to a "
-                                  "projected CRS first (gdalwarp -t_srs)",
-                                  lon_span));
+    throw_input_error(
+        path, 0,
+        fmt::format("geographic DEM spans {:.1f}° of longitude, more than one UTM zone (6°); clip it or warp it to a "
+                    "projected CRS first (gdalwarp -t_srs)",
+                    lon_span));
   if (lat_north > 84.0 || lat_south < -80.0)
     throw_input_error(path, 0,
                       fmt::format("geographic DEM reaches {:.1f}° latitude, beyond UTM (84° N to 80° S); warp it to a polar "
@@ -100,7 +101,8 @@ void probe_raster(const std::string& path, const Budget& budget) {
         if (w <= 0 || h <= 0 || static_cast<double>(w) * h * 16.0 > static_cast<double>(memory_budget_bytes())) return {};
         int bx = 0, by = 0;
         band->GetBlockSize(&bx, &by);
-        const int rows = std::clamp(by, 1, std::max(1, static_cast<int>((std::size_t(64) << 20) / (sizeof(float) * std::size_t(w)))));
+        const int rows =
+            std::clamp(by, 1, std::max(1, static_cast<int>((std::size_t(64) << 20) / (sizeof(float) * std::size_t(w)))));
         std::vector<float> buf(static_cast<std::size_t>(w) * rows);
         for (int r = 0; r < h; r += rows) {
           const int n = std::min(rows, h - r);
@@ -244,8 +246,8 @@ Dem read_dem(const std::string& path) {
   // Straight into place, south row first, with a negative line spacing: no second copy of a
   // 4000 × 4000 DEM at the peak.
   const auto line = static_cast<GSpacing>(w) * static_cast<GSpacing>(sizeof(float));
-  if (band->RasterIO(GF_Read, 0, 0, w, h, hf.z.data() + static_cast<std::size_t>(h - 1) * w, w, h, GDT_Float32,
-                     sizeof(float), -line, nullptr) != CE_None)
+  if (band->RasterIO(GF_Read, 0, 0, w, h, hf.z.data() + static_cast<std::size_t>(h - 1) * w, w, h, GDT_Float32, sizeof(float),
+                     -line, nullptr) != CE_None)
     throw_input_error(path, 0, "cannot read band 1: " + std::string(CPLGetLastErrorMsg()));
   const float nd = static_cast<float>(nodata);
   for (float& v : hf.z)

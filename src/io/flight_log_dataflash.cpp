@@ -28,13 +28,22 @@ struct FieldType {
 };
 std::optional<FieldType> field_type(char c) {
   switch (c) {
-    case 'b': case 'B': case 'M': return FieldType{1, 1};
-    case 'h': case 'H': return FieldType{2, 1};
+    case 'b':
+    case 'B':
+    case 'M': return FieldType{1, 1};
+    case 'h':
+    case 'H': return FieldType{2, 1};
     case 'g': return FieldType{2, 1};  // IEEE half
-    case 'i': case 'I': case 'f': return FieldType{4, 1};
-    case 'd': case 'q': case 'Q': return FieldType{8, 1};
-    case 'c': case 'C': return FieldType{2, 0.01};
-    case 'e': case 'E': return FieldType{4, 0.01};
+    case 'i':
+    case 'I':
+    case 'f': return FieldType{4, 1};
+    case 'd':
+    case 'q':
+    case 'Q': return FieldType{8, 1};
+    case 'c':
+    case 'C': return FieldType{2, 0.01};
+    case 'e':
+    case 'E': return FieldType{4, 0.01};
     case 'L': return FieldType{4, 1e-7};
     case 'n': return FieldType{4, 1};
     case 'N': return FieldType{16, 1};
@@ -56,12 +65,18 @@ double field_value(char c, const std::uint8_t* p, double scale) {
   double v = 0;
   switch (c) {
     case 'b': v = load_le<std::int8_t>(p); break;
-    case 'B': case 'M': v = load_le<std::uint8_t>(p); break;
-    case 'h': case 'c': v = load_le<std::int16_t>(p); break;
-    case 'H': case 'C': v = load_le<std::uint16_t>(p); break;
+    case 'B':
+    case 'M': v = load_le<std::uint8_t>(p); break;
+    case 'h':
+    case 'c': v = load_le<std::int16_t>(p); break;
+    case 'H':
+    case 'C': v = load_le<std::uint16_t>(p); break;
     case 'g': v = half_to_double(load_le<std::uint16_t>(p)); break;
-    case 'i': case 'e': case 'L': v = load_le<std::int32_t>(p); break;
-    case 'I': case 'E': v = load_le<std::uint32_t>(p); break;
+    case 'i':
+    case 'e':
+    case 'L': v = load_le<std::int32_t>(p); break;
+    case 'I':
+    case 'E': v = load_le<std::uint32_t>(p); break;
     case 'f': v = load_le<float>(p); break;
     case 'd': v = load_le<double>(p); break;
     case 'q': v = static_cast<double>(load_le<std::int64_t>(p)); break;
@@ -140,12 +155,15 @@ void finish(CameraLog& log, const std::string& path, std::size_t cams, std::size
     std::erase_if(log.events, [](const PhotoMetadata& m) { return m.file.find("#TRIG") != std::string::npos; });
     std::erase_if(log.skipped, [](const PhotoSkip& s) { return s.file.find("#TRIG") != std::string::npos; });
   }
-  log.notes.push_back(fmt::format("camera events: {} {} message(s) of {}{}", cam ? cams : trigs, cam ? "CAM" : "TRIG", path,
-                                  cam && trigs > 0 ? fmt::format(" ({} TRIG left out: the same shots' trigger commands)", trigs) : ""));
-  log.notes.push_back("DataFlash altitudes: Alt (the autopilot's, m above sea level) for --photo-altitude gps, RelAlt (above home) "
-                      "for relative, GPSAlt (the receiver's) for absolute; no geoid offset applied");
-  log.notes.push_back("DataFlash attitude: CAM/TRIG log the vehicle's roll, pitch and yaw, not the camera's: the yaw is taken as "
-                      "the camera's, its pitch is --gimbal-pitch (default nadir)");
+  log.notes.push_back(
+      fmt::format("camera events: {} {} message(s) of {}{}", cam ? cams : trigs, cam ? "CAM" : "TRIG", path,
+                  cam && trigs > 0 ? fmt::format(" ({} TRIG left out: the same shots' trigger commands)", trigs) : ""));
+  log.notes.push_back(
+      "DataFlash altitudes: Alt (the autopilot's, m above sea level) for --photo-altitude gps, RelAlt (above home) "
+      "for relative, GPSAlt (the receiver's) for absolute; no geoid offset applied");
+  log.notes.push_back(
+      "DataFlash attitude: CAM/TRIG log the vehicle's roll, pitch and yaw, not the camera's: the yaw is taken as "
+      "the camera's, its pitch is --gimbal-pitch (default nadir)");
 }
 
 }  // namespace
@@ -184,15 +202,18 @@ CameraLog read_dataflash_bin(const std::string& path) {
       for (const char c : f.chars) {
         const auto t = field_type(c);
         if (!t)
-          throw_input_error(path, 0, fmt::format("byte {}: FMT of {}: format character '{}' is none of DataFlash's", at, f.name, c));
+          throw_input_error(path, 0,
+                            fmt::format("byte {}: FMT of {}: format character '{}' is none of DataFlash's", at, f.name, c));
         f.offsets.push_back(off);
         off += t->bytes;
       }
       if (off != f.length)
-        throw_input_error(path, 0, fmt::format("byte {}: FMT of {}: its fields ('{}') take {} bytes, the record says {}", at, f.name,
-                                               f.chars, off, f.length));
+        throw_input_error(path, 0,
+                          fmt::format("byte {}: FMT of {}: its fields ('{}') take {} bytes, the record says {}", at, f.name,
+                                      f.chars, off, f.length));
       if (f.labels.size() != f.chars.size())
-        throw_input_error(path, 0, fmt::format("byte {}: FMT of {}: {} labels for {} fields", at, f.name, f.labels.size(), f.chars.size()));
+        throw_input_error(
+            path, 0, fmt::format("byte {}: FMT of {}: {} labels for {} fields", at, f.name, f.labels.size(), f.chars.size()));
       formats[described] = std::move(f);
       in.skip(kFmtLength);
       continue;
@@ -223,9 +244,10 @@ CameraLog read_dataflash_bin(const std::string& path) {
   }
   if (in.available() > 0 && truncated_at == 0) truncated_at = in.offset();
   if (truncated_at > 0)
-    log.notes.push_back(fmt::format("the log ends inside a message at byte {} (cut short, as when power is lost): the events "
-                                    "before it are read",
-                                    truncated_at));
+    log.notes.push_back(
+        fmt::format("the log ends inside a message at byte {} (cut short, as when power is lost): the events "
+                    "before it are read",
+                    truncated_at));
   if (skipped_bytes > 0)
     log.notes.push_back(fmt::format("{} byte(s) of the log held no message (corrupted) and were passed over", skipped_bytes));
   finish(log, path, cams, trigs);

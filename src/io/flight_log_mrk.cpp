@@ -46,7 +46,8 @@ CameraLog read_dji_mrk(const std::string& path) {
     for (const std::string_view w : words) {
       if (w.size() > 2 && w.front() == '[' && w.back() == ']') {
         double x = 0;
-        if (!parse_number(w.substr(1, w.size() - 2), x)) throw_input_error(path, line, "GPS week is not a number: '" + std::string(w) + "'");
+        if (!parse_number(w.substr(1, w.size() - 2), x))
+          throw_input_error(path, line, "GPS week is not a number: '" + std::string(w) + "'");
         week = x;
         continue;
       }
@@ -65,7 +66,8 @@ CameraLog read_dji_mrk(const std::string& path) {
       if (!v.count(need)) throw_input_error(path, line, std::string("no ") + need + " field (expected '<value>," + need + "')");
     if (plain.size() < 2) throw_input_error(path, line, "expected the photo's index and its seconds of the GPS week first");
     double index = 0, seconds = 0;
-    if (!parse_number(plain[0], index)) throw_input_error(path, line, "photo index is not a number: '" + std::string(plain[0]) + "'");
+    if (!parse_number(plain[0], index))
+      throw_input_error(path, line, "photo index is not a number: '" + std::string(plain[0]) + "'");
     if (!parse_number(plain[1], seconds) || !std::isfinite(seconds))
       throw_input_error(path, line, "seconds of the GPS week is not a number: '" + std::string(plain[1]) + "'");
     PhotoMetadata m;
@@ -93,8 +95,9 @@ CameraLog read_dji_mrk(const std::string& path) {
   for (const auto& [name, count] : by_quality) q += fmt::format("{}{} {}", q.empty() ? "" : ", ", count, name);
   log.notes.push_back(fmt::format("camera events: {} MRK line(s) of {} ({}); the antenna-to-sensor offsets applied",
                                   log.events.size() + log.skipped.size(), path, q.empty() ? "none with a fix" : q));
-  log.notes.push_back("MRK altitudes: Ellh, m above the WGS84 ellipsoid, taken as the site's vertical datum: no geoid offset "
-                      "applied (where the site's heights are above sea level, the cameras are off by the geoid's height there: h = H + N)");
+  log.notes.push_back(
+      "MRK altitudes: Ellh, m above the WGS84 ellipsoid, taken as the site's vertical datum: no geoid offset "
+      "applied (where the site's heights are above sea level, the cameras are off by the geoid's height there: h = H + N)");
   return log;
 }
 

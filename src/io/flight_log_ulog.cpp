@@ -152,7 +152,8 @@ CameraLog read_ulog(const std::string& path) {
       // appended data, it reads: the appended messages follow in the same stream).
       if (size < 16) r.fail(at, "flag-bits message shorter than 16 bytes");
       for (int k = 0; k < 8; ++k)
-        if (p[8 + k] & (k == 0 ? 0xFE : 0xFF)) r.fail(at, fmt::format("incompatible flag bits 0x{:02x} in byte {} that this reader does not know", p[8 + k], k));
+        if (p[8 + k] & (k == 0 ? 0xFE : 0xFF))
+          r.fail(at, fmt::format("incompatible flag bits 0x{:02x} in byte {} that this reader does not know", p[8 + k], k));
     } else if (type == 'F') {
       r.parse_format(std::string_view(reinterpret_cast<const char*>(p), size), at);
     } else if (type == 'A') {
@@ -161,7 +162,8 @@ CameraLog read_ulog(const std::string& path) {
     } else if (type == 'D') {
       if (size < 2) r.fail(at, "data message shorter than its id");
       const auto sub = r.subscribed_.find(load_le<std::uint16_t>(p));
-      if (sub == r.subscribed_.end()) r.fail(at, fmt::format("data of message id {} that was never subscribed", load_le<std::uint16_t>(p)));
+      if (sub == r.subscribed_.end())
+        r.fail(at, fmt::format("data of message id {} that was never subscribed", load_le<std::uint16_t>(p)));
       if (sub->second == "camera_capture") {
         const auto& l = r.capture_layout(at);
         if (size - 2u < l.size) r.fail(at, fmt::format("camera_capture sample of {} bytes, its format {}", size - 2, l.size));
@@ -207,10 +209,12 @@ CameraLog read_ulog(const std::string& path) {
   }
   if (in.available() > 0 && truncated_at == 0) truncated_at = in.offset();
   if (truncated_at > 0)
-    log.notes.push_back(fmt::format("the log ends inside a message at byte {} (cut short): the events before it are read", truncated_at));
+    log.notes.push_back(
+        fmt::format("the log ends inside a message at byte {} (cut short): the events before it are read", truncated_at));
   if (serial == 0) throw_input_error(path, 0, "the log has no camera_capture message: no camera event was logged");
   log.notes.push_back(fmt::format("camera events: {} camera_capture message(s) of {}", serial, path));
-  log.notes.push_back("ULog altitudes: camera_capture.alt, m above sea level, taken as the site's vertical datum (no geoid offset)");
+  log.notes.push_back(
+      "ULog altitudes: camera_capture.alt, m above sea level, taken as the site's vertical datum (no geoid offset)");
   if (low_pitch > 0)
     log.notes.push_back(fmt::format(
         "{} capture(s) have a camera pitch within 30 deg of horizontal: PX4 logs the vehicle's attitude when there is no "

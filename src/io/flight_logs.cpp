@@ -63,9 +63,9 @@ CameraLog read_camera_log(const std::string& path) {
 
 std::string utc_of_gps_time(int week, double seconds) {
   // Unix times at which GPS − UTC grew by one second (IERS Bulletin C), from 1 s in July 1981.
-  static constexpr std::array<std::int64_t, 18> kLeaps = {
-      362793600,  394329600,  425865600,  489024000,  567993600,  631152000,  662688000,  709948800,  741484800,
-      773020800,  820454400,  867715200,  915148800,  1136073600, 1230768000, 1341100800, 1435708800, 1483228800};
+  static constexpr std::array<std::int64_t, 18> kLeaps = {362793600, 394329600,  425865600,  489024000,  567993600,  631152000,
+                                                          662688000, 709948800,  741484800,  773020800,  820454400,  867715200,
+                                                          915148800, 1136073600, 1230768000, 1341100800, 1435708800, 1483228800};
   constexpr std::int64_t kGpsEpoch = 315964800;  // 1980-01-06T00:00:00Z
   const double t_gps = static_cast<double>(kGpsEpoch) + week * 604800.0 + seconds;
   int leap = 0;

@@ -22,15 +22,12 @@ struct FormatName {
   std::string_view alias;
 };
 constexpr FormatName kFormatNames[] = {
-    {PlanFormat::kQgcPlan, "qgc", "plan"},  {PlanFormat::kWpl, "wpl", "waypoints"},
-    {PlanFormat::kKml, "kml", ""},          {PlanFormat::kKmz, "kmz", ""},
-    {PlanFormat::kLitchiCsv, "litchi", ""}, {PlanFormat::kDjiWpml, "wpml", "dji"},
+    {PlanFormat::kQgcPlan, "qgc", "plan"},   {PlanFormat::kWpl, "wpl", "waypoints"}, {PlanFormat::kKml, "kml", ""},
+    {PlanFormat::kKmz, "kmz", ""},           {PlanFormat::kLitchiCsv, "litchi", ""}, {PlanFormat::kDjiWpml, "wpml", "dji"},
     {PlanFormat::kLocalCsv, "csv", "local"},
 };
 
-std::string extension_of(const std::string& path) {
-  return detail::to_lower(std::filesystem::path(path).extension().string());
-}
+std::string extension_of(const std::string& path) { return detail::to_lower(std::filesystem::path(path).extension().string()); }
 
 std::string first_line(std::string_view text) {
   for (const auto line : detail::lines_of(detail::strip_bom(text))) {
@@ -49,19 +46,15 @@ PlanFormat zip_flavour(const std::string& path) {
 
 PlanFormat csv_flavour(const std::string& line) {
   const std::string lower = detail::to_lower(line);
-  return lower.find("latitude") != std::string::npos && lower.find("longitude") != std::string::npos
-             ? PlanFormat::kLitchiCsv
-             : PlanFormat::kLocalCsv;
+  return lower.find("latitude") != std::string::npos && lower.find("longitude") != std::string::npos ? PlanFormat::kLitchiCsv
+                                                                                                     : PlanFormat::kLocalCsv;
 }
 
 std::string_view position_kind_name(PositionKind kind) {
   switch (kind) {
-    case PositionKind::kNone:
-      return "no position";
-    case PositionKind::kGeographic:
-      return "lat/lon";
-    case PositionKind::kLocal:
-      return "local x/y";
+    case PositionKind::kNone: return "no position";
+    case PositionKind::kGeographic: return "lat/lon";
+    case PositionKind::kLocal: return "local x/y";
   }
   return "?";
 }
@@ -73,8 +66,7 @@ bool parse_finite(std::string_view field, double& value) { return parse_number(f
 }  // namespace detail
 
 std::size_t FlightPlan::position_count() const {
-  return static_cast<std::size_t>(
-      std::count_if(items.begin(), items.end(), [](const PlanItem& i) { return i.has_position(); }));
+  return static_cast<std::size_t>(std::count_if(items.begin(), items.end(), [](const PlanItem& i) { return i.has_position(); }));
 }
 
 std::optional<PlanFormat> plan_format_from_extension(const std::string& path) {
@@ -149,36 +141,24 @@ std::string_view plan_format_name(PlanFormat format) {
 
 std::string_view plan_format_description(PlanFormat format) {
   switch (format) {
-    case PlanFormat::kQgcPlan:
-      return "a QGroundControl .plan";
-    case PlanFormat::kWpl:
-      return "MAVLink QGC WPL";
-    case PlanFormat::kKml:
-      return "KML";
-    case PlanFormat::kKmz:
-      return "a KMZ";
-    case PlanFormat::kLitchiCsv:
-      return "a Litchi CSV";
-    case PlanFormat::kDjiWpml:
-      return "a DJI WPML KMZ";
-    case PlanFormat::kLocalCsv:
-      return "the waypoint CSV x,y,z";
+    case PlanFormat::kQgcPlan: return "a QGroundControl .plan";
+    case PlanFormat::kWpl: return "MAVLink QGC WPL";
+    case PlanFormat::kKml: return "KML";
+    case PlanFormat::kKmz: return "a KMZ";
+    case PlanFormat::kLitchiCsv: return "a Litchi CSV";
+    case PlanFormat::kDjiWpml: return "a DJI WPML KMZ";
+    case PlanFormat::kLocalCsv: return "the waypoint CSV x,y,z";
   }
   return "?";
 }
 
 std::string_view altitude_frame_name(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl:
-      return "AMSL";
-    case AltitudeFrame::kRelativeToHome:
-      return "relative to home";
-    case AltitudeFrame::kAboveTerrain:
-      return "above terrain";
-    case AltitudeFrame::kClampToGround:
-      return "clamp to ground";
-    case AltitudeFrame::kLocal:
-      return "local z";
+    case AltitudeFrame::kAmsl: return "AMSL";
+    case AltitudeFrame::kRelativeToHome: return "relative to home";
+    case AltitudeFrame::kAboveTerrain: return "above terrain";
+    case AltitudeFrame::kClampToGround: return "clamp to ground";
+    case AltitudeFrame::kLocal: return "local z";
   }
   return "?";
 }
@@ -190,19 +170,14 @@ bool plan_format_supports(PlanFormat format, PositionKind kind, AltitudeFrame fr
   if (kind != PositionKind::kGeographic) return false;
   switch (format) {
     case PlanFormat::kQgcPlan:
-    case PlanFormat::kWpl:
-      return frame == F::kAmsl || frame == F::kRelativeToHome || frame == F::kAboveTerrain;
+    case PlanFormat::kWpl: return frame == F::kAmsl || frame == F::kRelativeToHome || frame == F::kAboveTerrain;
     case PlanFormat::kKml:
-    case PlanFormat::kKmz:
-      return frame == F::kAmsl || frame == F::kAboveTerrain || frame == F::kClampToGround;
-    case PlanFormat::kLitchiCsv:
-      return frame == F::kRelativeToHome || frame == F::kAboveTerrain;
+    case PlanFormat::kKmz: return frame == F::kAmsl || frame == F::kAboveTerrain || frame == F::kClampToGround;
+    case PlanFormat::kLitchiCsv: return frame == F::kRelativeToHome || frame == F::kAboveTerrain;
     // waylines.wpml has no AMSL mode (only WGS84 ellipsoidal heights, which need a geoid model)
     // and no above-ground mode outside mapping missions, so only takeoff-relative is honest.
-    case PlanFormat::kDjiWpml:
-      return frame == F::kRelativeToHome;
-    case PlanFormat::kLocalCsv:
-      break;
+    case PlanFormat::kDjiWpml: return frame == F::kRelativeToHome;
+    case PlanFormat::kLocalCsv: break;
   }
   return false;
 }
@@ -210,12 +185,9 @@ bool plan_format_supports(PlanFormat format, PositionKind kind, AltitudeFrame fr
 AltitudeFrame default_altitude_frame(PlanFormat format) {
   switch (format) {
     case PlanFormat::kLitchiCsv:
-    case PlanFormat::kDjiWpml:
-      return AltitudeFrame::kRelativeToHome;
-    case PlanFormat::kLocalCsv:
-      return AltitudeFrame::kLocal;
-    default:
-      return AltitudeFrame::kAmsl;
+    case PlanFormat::kDjiWpml: return AltitudeFrame::kRelativeToHome;
+    case PlanFormat::kLocalCsv: return AltitudeFrame::kLocal;
+    default: return AltitudeFrame::kAmsl;
   }
 }
 
@@ -223,12 +195,8 @@ FlightPlan read_flight_plan(const std::string& path, const PlanReadOptions& opti
   const PlanFormat format = options.format ? *options.format : detect_plan_format(path);
   FlightPlan plan;
   switch (format) {
-    case PlanFormat::kKmz:
-      plan = detail::read_kmz(path, options);
-      break;
-    case PlanFormat::kDjiWpml:
-      plan = detail::read_dji_wpml(path);
-      break;
+    case PlanFormat::kKmz: plan = detail::read_kmz(path, options); break;
+    case PlanFormat::kDjiWpml: plan = detail::read_dji_wpml(path); break;
     default: {
       const std::string text = detail::read_file_bytes(path);
       if (format == PlanFormat::kQgcPlan) plan = detail::read_qgc_plan(path, text);
@@ -249,10 +217,13 @@ std::vector<std::string> plan_write_losses(const FlightPlan& plan, PlanFormat fo
   const std::string to = std::string(plan_format_name(format));
   if (plan.source_format == PlanFormat::kQgcPlan && format != PlanFormat::kQgcPlan) {
     const detail::QgcExtras x = detail::qgc_extras(plan.source_document);
-    if (x.fence_shapes > 0) out.push_back(to + " has no geofence: " + std::to_string(x.fence_shapes) + " geofence shape(s) dropped");
-    if (x.rally_points > 0) out.push_back(to + " has no rally points: " + std::to_string(x.rally_points) + " rally point(s) dropped");
+    if (x.fence_shapes > 0)
+      out.push_back(to + " has no geofence: " + std::to_string(x.fence_shapes) + " geofence shape(s) dropped");
+    if (x.rally_points > 0)
+      out.push_back(to + " has no rally points: " + std::to_string(x.rally_points) + " rally point(s) dropped");
     if (x.complex_items > 0)
-      out.push_back(std::to_string(x.complex_items) + " survey/complex item(s) written as their waypoints (the pattern is not kept)");
+      out.push_back(std::to_string(x.complex_items) +
+                    " survey/complex item(s) written as their waypoints (the pattern is not kept)");
   }
   const bool has_commands = format == PlanFormat::kQgcPlan || format == PlanFormat::kWpl;
   std::size_t commands = 0, actions = 0;
@@ -266,8 +237,8 @@ std::vector<std::string> plan_write_losses(const FlightPlan& plan, PlanFormat fo
   const bool has_actions = format == PlanFormat::kLitchiCsv || format == PlanFormat::kDjiWpml;
   if (!has_actions && actions > 0)
     out.push_back(to + " stores no camera actions: " + std::to_string(actions) + " camera action(s) dropped");
-  const bool any_speed =
-      plan.speed_mps || std::any_of(plan.items.begin(), plan.items.end(), [](const PlanItem& i) { return i.speed_mps.has_value(); });
+  const bool any_speed = plan.speed_mps || std::any_of(plan.items.begin(), plan.items.end(),
+                                                       [](const PlanItem& i) { return i.speed_mps.has_value(); });
   if (format == PlanFormat::kDjiWpml && !any_speed)
     out.push_back("wpml needs a flight speed and the plan states none: autoFlightSpeed written as " +
                   detail::format_number(kWpmlDefaultSpeed_mps) + " m/s");
@@ -283,32 +254,19 @@ void write_flight_plan(const std::string& path, const FlightPlan& plan, PlanForm
     if (!plan_format_supports(format, item.position, item.frame)) {
       throw_usage_error(path + ": format '" + std::string(plan_format_name(format)) + "' cannot store item " +
                         std::to_string(i + 1) + " (" + std::string(position_kind_name(item.position)) + ", " +
-                        std::string(altitude_frame_name(item.frame)) +
-                        "); export it in another altitude frame or format");
+                        std::string(altitude_frame_name(item.frame)) + "); export it in another altitude frame or format");
     }
   }
   const auto write_text = [&](const std::string& bytes) {
     write_file_atomically(path, [&](std::ostream& out) { out << bytes; });
   };
   switch (format) {
-    case PlanFormat::kQgcPlan:
-      write_text(detail::write_qgc_plan(plan));
-      break;
-    case PlanFormat::kWpl:
-      write_text(detail::write_wpl(plan));
-      break;
-    case PlanFormat::kKml:
-      write_text(detail::write_kml(plan));
-      break;
-    case PlanFormat::kLitchiCsv:
-      write_text(detail::write_litchi_csv(plan));
-      break;
-    case PlanFormat::kLocalCsv:
-      write_text(detail::write_local_csv(plan));
-      break;
-    case PlanFormat::kKmz:
-      write_path_atomically(path, [&](const std::string& tmp) { detail::write_kmz(plan, tmp); });
-      break;
+    case PlanFormat::kQgcPlan: write_text(detail::write_qgc_plan(plan)); break;
+    case PlanFormat::kWpl: write_text(detail::write_wpl(plan)); break;
+    case PlanFormat::kKml: write_text(detail::write_kml(plan)); break;
+    case PlanFormat::kLitchiCsv: write_text(detail::write_litchi_csv(plan)); break;
+    case PlanFormat::kLocalCsv: write_text(detail::write_local_csv(plan)); break;
+    case PlanFormat::kKmz: write_path_atomically(path, [&](const std::string& tmp) { detail::write_kmz(plan, tmp); }); break;
     case PlanFormat::kDjiWpml:
       write_path_atomically(path, [&](const std::string& tmp) { detail::write_dji_wpml(plan, tmp); });
       break;

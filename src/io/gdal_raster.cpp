@@ -86,8 +86,8 @@ GdalRaster GdalRaster::resample(const std::string& source, int size, const std::
   if (const OGRSpatialReference* srs = src->GetSpatialRef(); !srs || !srs->IsProjected())
     throw_input_error(source, 0, "needs a DEM in a projected (metric) CRS; warp it first (gdalwarp -t_srs EPSG:326xx)");
   const std::string n = std::to_string(size);
-  const char* argv[] = {"-of", "GTiff", "-outsize", n.c_str(), n.c_str(), "-r", "bilinear", "-ot", "Float32",
-                        "-co", "TILED=YES", nullptr};
+  const char* argv[] = {"-of",      "GTiff", "-outsize", n.c_str(), n.c_str(),   "-r",
+                        "bilinear", "-ot",   "Float32",  "-co",     "TILED=YES", nullptr};
   GDALTranslateOptions* opts = GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr);
   int usage_error = 0;
   DatasetPtr out(GDALDataset::FromHandle(GDALTranslate(out_path.c_str(), GDALDataset::ToHandle(src.get()), opts, &usage_error)));
@@ -118,9 +118,9 @@ Viewshed GdalRaster::viewshed(double x, double y, double observer_height_m, doub
   Viewshed v;
   v.impl_ = std::make_unique<Viewshed::Impl>();
   // Visible 255, invisible 0, out of range 0; target height 0 (the ground), curvature 0.
-  v.impl_->ds.reset(GDALDataset::FromHandle(GDALViewshedGenerate(
-      GDALRasterBand::ToHandle(impl_->band), "MEM", "", nullptr, x, y, observer_height_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0,
-      GVM_Edge, max_distance_m, nullptr, nullptr, GVOT_NORMAL, nullptr)));
+  v.impl_->ds.reset(GDALDataset::FromHandle(GDALViewshedGenerate(GDALRasterBand::ToHandle(impl_->band), "MEM", "", nullptr, x, y,
+                                                                 observer_height_m, 0.0, 255.0, 0.0, 0.0, -1.0, 0.0, GVM_Edge,
+                                                                 max_distance_m, nullptr, nullptr, GVOT_NORMAL, nullptr)));
   if (!v.impl_->ds) throw Error(ErrorCategory::kInternal, "GDALViewshedGenerate failed: " + std::string(CPLGetLastErrorMsg()));
   const auto vgt = geotransform(*v.impl_->ds);
   const auto& gt = impl_->gt;

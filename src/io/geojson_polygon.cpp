@@ -60,8 +60,7 @@ GeoJsonPolygon parse_polygon(const json& rings, const std::string& path, const s
   return out;
 }
 
-void parse_geometry(const json& g, const std::string& path, const std::string& where,
-                    std::vector<GeoJsonPolygon>& out) {
+void parse_geometry(const json& g, const std::string& path, const std::string& where, std::vector<GeoJsonPolygon>& out) {
   if (!g.is_object()) throw_input_error(path, 0, where + ": expected a GeoJSON object");
   const std::string type = type_of(g);
   if (type == "Polygon") {
@@ -69,8 +68,7 @@ void parse_geometry(const json& g, const std::string& path, const std::string& w
   } else if (type == "MultiPolygon") {
     const json& c = member(g, "coordinates");
     if (!c.is_array()) throw_input_error(path, 0, where + ": MultiPolygon without coordinates");
-    for (std::size_t k = 0; k < c.size(); ++k)
-      out.push_back(parse_polygon(c[k], path, where + " polygon " + std::to_string(k)));
+    for (std::size_t k = 0; k < c.size(); ++k) out.push_back(parse_polygon(c[k], path, where + " polygon " + std::to_string(k)));
   } else {
     throw_input_error(path, 0, where + ": geometry type \"" + type + "\" is not a Polygon or MultiPolygon");
   }
@@ -95,8 +93,7 @@ GeoJsonProperties parse_properties(const json& feature) {
 
 // One entry where a Feature may stand: a Feature, or (unless Features are required) a bare
 // Polygon / MultiPolygon.
-GeoJsonFeature parse_entry(const json& j, const std::string& path, const std::string& where,
-                           const GeoJsonReadOptions& options) {
+GeoJsonFeature parse_entry(const json& j, const std::string& path, const std::string& where, const GeoJsonReadOptions& options) {
   const bool features_only = options.require_features.has_value();
   if (!j.is_object() || (features_only && type_of(j) != "Feature")) {
     throw_input_error(path, 0, where + (features_only ? ": expected a GeoJSON Feature" : ": expected a GeoJSON object"));
@@ -136,8 +133,7 @@ geometry::MultiPolygon GeoJsonDocument::all_polygons() const {
   return out;
 }
 
-GeoJsonDocument parse_geojson_polygons(std::string_view text, const std::string& path,
-                                       const GeoJsonReadOptions& options) {
+GeoJsonDocument parse_geojson_polygons(std::string_view text, const std::string& path, const GeoJsonReadOptions& options) {
   json j;
   try {
     j = json::parse(text);

@@ -38,8 +38,7 @@ bool is_geographic_type(PJ_TYPE t) {
 /// A bare PROJ string ("+proj=utm +zone=10") is an operation, not a CRS, unless it says so.
 PjPtr create_crs(PJ_CONTEXT* ctx, const std::string& crs) {
   PjPtr pj(proj_create(ctx, crs.c_str()));
-  if (pj && !proj_is_crs(pj.get()) && crs.find("proj=") != std::string::npos &&
-      crs.find("type=crs") == std::string::npos) {
+  if (pj && !proj_is_crs(pj.get()) && crs.find("proj=") != std::string::npos && crs.find("type=crs") == std::string::npos) {
     pj.reset(proj_create(ctx, (crs + " +type=crs").c_str()));
   }
   return pj;
@@ -88,8 +87,7 @@ Georeference::Georeference(const std::string& crs, const Vec3& origin_crs)
     if (base) type = proj_get_type(base.get());
   }
   if (type == PJ_TYPE_GEOCENTRIC_CRS || type == PJ_TYPE_VERTICAL_CRS) {
-    throw Error(ErrorCategory::kInput, "CRS '" + crs + "' is " +
-                                           (type == PJ_TYPE_VERTICAL_CRS ? "vertical-only" : "geocentric") +
+    throw Error(ErrorCategory::kInput, "CRS '" + crs + "' is " + (type == PJ_TYPE_VERTICAL_CRS ? "vertical-only" : "geocentric") +
                                            "; give a projected CRS (e.g. a UTM zone) for the input");
   }
 
@@ -97,8 +95,7 @@ Georeference::Georeference(const std::string& crs, const Vec3& origin_crs)
   PjPtr raw(wgs84 ? proj_create_crs_to_crs_from_pj(ctx, wgs84.get(), m.horizontal.get(), nullptr, nullptr) : nullptr);
   if (raw) m.op.reset(proj_normalize_for_visualization(ctx, raw.get()));
   if (!m.op) {
-    throw Error(ErrorCategory::kInput,
-                "no transformation from WGS84 to CRS '" + crs + "' (PROJ: " + proj_error(ctx) + ")");
+    throw Error(ErrorCategory::kInput, "no transformation from WGS84 to CRS '" + crs + "' (PROJ: " + proj_error(ctx) + ")");
   }
 
   // Probe one point inside the CRS's area of use (else the origin) at two heights: the
@@ -120,11 +117,10 @@ Georeference::Georeference(const std::string& crs, const Vec3& origin_crs)
   for (const double h : {0.0, 1000.0}) {
     const PJ_COORD out = m.trans(PJ_FWD, lon, lat, h);
     if (std::isfinite(out.xyz.z) && std::fabs(out.xyz.z - h) > kHeightPassTolerance_m) {
-      throw Error(ErrorCategory::kInput,
-                  "CRS '" + crs + "': PROJ's transformation from WGS84 would change heights by " +
-                      std::to_string(out.xyz.z - h) +
-                      " m; vantage passes heights through unchanged (metres above the input's vertical "
-                      "datum, taken as AMSL) and applies no geoid model. Give a 2D CRS");
+      throw Error(ErrorCategory::kInput, "CRS '" + crs + "': PROJ's transformation from WGS84 would change heights by " +
+                                             std::to_string(out.xyz.z - h) +
+                                             " m; vantage passes heights through unchanged (metres above the input's vertical "
+                                             "datum, taken as AMSL) and applies no geoid model. Give a 2D CRS");
     }
   }
 }
@@ -145,8 +141,8 @@ Vec3 Georeference::local_from_wgs84(double lat_deg, double lon_deg, double h_m) 
   }
   const PJ_COORD out = impl_->trans(PJ_FWD, lon_deg, lat_deg, h_m);
   if (!std::isfinite(out.xyz.x) || !std::isfinite(out.xyz.y)) {
-    throw Error(ErrorCategory::kInput, "cannot transform lat " + std::to_string(lat_deg) + ", lon " +
-                                           std::to_string(lon_deg) + " into " + crs_name());
+    throw Error(ErrorCategory::kInput,
+                "cannot transform lat " + std::to_string(lat_deg) + ", lon " + std::to_string(lon_deg) + " into " + crs_name());
   }
   // h passes through (see the header): only the horizontal part comes from PROJ.
   return Vec3(out.xyz.x, out.xyz.y, h_m) - origin_;
@@ -173,8 +169,8 @@ std::vector<Vec2> Georeference::local_from_other_crs(const std::string& other_cr
   PjPtr raw(proj_create_crs_to_crs_from_pj(ctx, src.get(), m.horizontal.get(), nullptr, nullptr));
   PjPtr op(raw ? proj_normalize_for_visualization(ctx, raw.get()) : nullptr);
   if (!op)
-    throw Error(ErrorCategory::kInput, "no transformation from '" + other_crs + "' to " + crs_name() + " (PROJ: " +
-                                           proj_error(ctx) + ")");
+    throw Error(ErrorCategory::kInput,
+                "no transformation from '" + other_crs + "' to " + crs_name() + " (PROJ: " + proj_error(ctx) + ")");
   std::vector<Vec2> out;
   out.reserve(points.size());
   for (const Vec2& q : points) {

@@ -117,9 +117,9 @@ Declared check_ply(const std::string& path) {
   }
   lines_with_data += line_has_data;
   if (static_cast<double>(lines_with_data) < all)
-    throw_input_error(path, 0,
-                      fmt::format("PLY declares {:.0f} elements (one per line in ASCII) but its body has {} lines", all,
-                                  lines_with_data));
+    throw_input_error(
+        path, 0,
+        fmt::format("PLY declares {:.0f} elements (one per line in ASCII) but its body has {} lines", all, lines_with_data));
   return d;
 }
 
@@ -182,16 +182,17 @@ Declared check_off(const std::string& path) {
   // and one corner at the least).
   if (counts[0] * 2.0 * dims + counts[1] * 4.0 > data_bytes)
     throw_input_error(path, lineno,
-                      fmt::format("OFF declares {:.0f} vertices and {:.0f} faces, more than its {:.0f} bytes can hold",
-                                  counts[0], counts[1], data_bytes));
+                      fmt::format("OFF declares {:.0f} vertices and {:.0f} faces, more than its {:.0f} bytes can hold", counts[0],
+                                  counts[1], data_bytes));
   for (std::uint64_t v = 0; v < *d.vertices; ++v) {
-    if (!next(f, line))
-      throw_input_error(path, lineno, fmt::format("OFF declares {} vertices, the file has {}", *d.vertices, v));
+    if (!next(f, line)) throw_input_error(path, lineno, fmt::format("OFF declares {} vertices, the file has {}", *d.vertices, v));
     const unsigned fields = dims + (homogeneous ? 1 : 0);
     if (f.size() < fields) throw_input_error(path, lineno, fmt::format("vertex {} has fewer than {} coordinates", v + 1, fields));
     for (unsigned k = 0; k < fields; ++k) {
       double x = 0;
-      if (!parse_number(f[k], x)) throw_input_error(path, lineno, fmt::format("vertex {}: '{}' is not a number", v + 1, printable_excerpt(std::string(f[k]), 20)));
+      if (!parse_number(f[k], x))
+        throw_input_error(path, lineno,
+                          fmt::format("vertex {}: '{}' is not a number", v + 1, printable_excerpt(std::string(f[k]), 20)));
       if (!std::isfinite(x)) throw_input_error(path, lineno, fmt::format("vertex {} is NaN or infinite", v + 1));
     }
   }
@@ -199,11 +200,13 @@ Declared check_off(const std::string& path) {
     if (!next(f, line)) throw_input_error(path, lineno, fmt::format("OFF declares {} faces, the file has {}", *d.faces, i));
     double n = 0;
     if (!parse_number(f[0], n) || n != std::floor(n) || n < 0)
-      throw_input_error(path, lineno, fmt::format("face {}: corner count '{}' is not a whole number", i + 1, printable_excerpt(std::string(f[0]), 20)));
+      throw_input_error(
+          path, lineno,
+          fmt::format("face {}: corner count '{}' is not a whole number", i + 1, printable_excerpt(std::string(f[0]), 20)));
     if (n == 0 || n > 9)
-      throw_input_error(path, lineno,
-                        fmt::format("face {} has {:.0f} corners; assimp reads OFF faces of 1 to 9 corners (triangulate it first)",
-                                    i + 1, n));
+      throw_input_error(
+          path, lineno,
+          fmt::format("face {} has {:.0f} corners; assimp reads OFF faces of 1 to 9 corners (triangulate it first)", i + 1, n));
     if (f.size() < n + 1) throw_input_error(path, lineno, fmt::format("face {} lists fewer than its {:.0f} corners", i + 1, n));
     for (std::size_t k = 1; k <= static_cast<std::size_t>(n); ++k) {
       double idx = 0;
@@ -391,7 +394,9 @@ class GltfCheck {
     if (bytes == nullptr) return std::nullopt;
     View out;
     out.component = acc.value("componentType", 0);
-    const int comp_bytes = out.component == 5126 || out.component == 5125 ? 4 : out.component == 5123 || out.component == 5122 ? 2 : 1;
+    const int comp_bytes = out.component == 5126 || out.component == 5125   ? 4
+                           : out.component == 5123 || out.component == 5122 ? 2
+                                                                            : 1;
     const std::string type = acc.value("type", "");
     const int n = type == "VEC3" ? 3 : type == "VEC2" ? 2 : type == "VEC4" ? 4 : 1;
     out.size = static_cast<std::size_t>(comp_bytes * n);
@@ -421,7 +426,8 @@ class GltfCheck {
         float xyz[3];
         std::memcpy(xyz, pos->data + i * pos->stride, sizeof xyz);
         if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
-          throw_input_error(path_, 0, fmt::format("{}: POSITION vertex {} (accessor {}) is NaN or infinite", where, i, pos_index));
+          throw_input_error(path_, 0,
+                            fmt::format("{}: POSITION vertex {} (accessor {}) is NaN or infinite", where, i, pos_index));
       }
     std::size_t corners = vertices;
     if (prim.contains("indices") && prim["indices"].is_number_unsigned()) {
@@ -433,12 +439,13 @@ class GltfCheck {
           const char* e = idx->data + i * idx->stride;
           std::uint32_t value = 0;
           if (idx->component == 5125) std::memcpy(&value, e, 4);
-          else if (idx->component == 5123) value = static_cast<std::uint32_t>(static_cast<unsigned char>(e[0]) | (static_cast<unsigned char>(e[1]) << 8));
+          else if (idx->component == 5123)
+            value = static_cast<std::uint32_t>(static_cast<unsigned char>(e[0]) | (static_cast<unsigned char>(e[1]) << 8));
           else value = static_cast<unsigned char>(e[0]);
           if (value >= vertices)
             throw_input_error(path_, 0,
-                              fmt::format("{}: index {} (accessor {}) is {}, out of range of its {} vertices", where, i, idx_index,
-                                          value, vertices));
+                              fmt::format("{}: index {} (accessor {}) is {}, out of range of its {} vertices", where, i,
+                                          idx_index, value, vertices));
         }
     }
     if (mode == 4) return corners / 3;

@@ -1,9 +1,9 @@
 #include "mesh_import.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <array>
@@ -19,8 +19,8 @@
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
-#include "vantage/core/process_memory.hpp"
 #include "vantage/core/isolated.hpp"
+#include "vantage/core/process_memory.hpp"
 
 namespace vantage::io::detail {
 namespace fs = std::filesystem;
@@ -66,7 +66,8 @@ struct Collector {
       for (unsigned k = 0; k < node->mNumMeshes; ++k) {
         const unsigned index = node->mMeshes[k];
         if (index >= scene->mNumMeshes || scene->mMeshes == nullptr)
-          throw_input_error(path, 0, "a node refers to mesh " + std::to_string(index) + " of " + std::to_string(scene->mNumMeshes));
+          throw_input_error(path, 0,
+                            "a node refers to mesh " + std::to_string(index) + " of " + std::to_string(scene->mNumMeshes));
         if (scene->mMeshes[index] != nullptr) add_mesh(*scene->mMeshes[index], transform);
       }
       if (node->mNumChildren > 0 && node->mChildren != nullptr)
@@ -97,8 +98,9 @@ struct Collector {
       if (face.mIndices == nullptr) throw_input_error(path, 0, "face " + std::to_string(f + 1) + " has no index array");
       for (unsigned k = 0; k < 3; ++k)
         if (face.mIndices[k] >= mesh.mNumVertices)
-          throw_input_error(path, 0, "face " + std::to_string(f + 1) + " refers to vertex " + std::to_string(face.mIndices[k]) +
-                                         " of " + std::to_string(mesh.mNumVertices));
+          throw_input_error(path, 0,
+                            "face " + std::to_string(f + 1) + " refers to vertex " + std::to_string(face.mIndices[k]) + " of " +
+                                std::to_string(mesh.mNumVertices));
       const std::array<std::uint32_t, 3> t{base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]};
       // Zero-area triangles (real data has them) carry no surface and upset normals.
       const double a2 = geometry::twice_area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
@@ -119,8 +121,9 @@ struct WireHeader {
 
 std::string serialize(const ImportResult& in) {
   const MeshLoadResult& r = in.result;
-  const WireHeader h{r.meshes,          r.degenerate_dropped, r.non_triangles_dropped, r.mesh.vertices.size(), r.mesh.triangles.size(),
-                     in.raw.vertices,   in.raw.faces,         in.raw.triangles};
+  const WireHeader h{
+      r.meshes,        r.degenerate_dropped, r.non_triangles_dropped, r.mesh.vertices.size(), r.mesh.triangles.size(),
+      in.raw.vertices, in.raw.faces,         in.raw.triangles};
   std::string out(sizeof h + h.vertices * 3 * sizeof(double) + h.triangles * 3 * sizeof(std::uint32_t), '\0');
   char* p = out.data();
   std::memcpy(p, &h, sizeof h);
@@ -193,7 +196,8 @@ ImportCounts scan_raw(const aiScene& scene, const std::string& path) {
       ++skeleton_meshes;
       continue;
     }
-    if (mesh->mNumVertices > 0 && mesh->mVertices == nullptr) throw_input_error(path, 0, mesh_name(*mesh, m) + " has no vertex array");
+    if (mesh->mNumVertices > 0 && mesh->mVertices == nullptr)
+      throw_input_error(path, 0, mesh_name(*mesh, m) + " has no vertex array");
     if (mesh->mNumFaces > 0 && mesh->mFaces == nullptr) throw_input_error(path, 0, mesh_name(*mesh, m) + " has no face array");
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
@@ -206,9 +210,10 @@ ImportCounts scan_raw(const aiScene& scene, const std::string& path) {
         throw_input_error(path, 0, mesh_name(*mesh, m) + ": face " + std::to_string(f + 1) + " has no index array");
       for (unsigned k = 0; k < face.mNumIndices; ++k)
         if (face.mIndices[k] >= mesh->mNumVertices)
-          throw_input_error(path, 0, mesh_name(*mesh, m) + ": face " + std::to_string(f + 1) + " refers to vertex " +
-                                         std::to_string(std::uint64_t(face.mIndices[k]) + 1) + " of " +
-                                         std::to_string(mesh->mNumVertices));
+          throw_input_error(path, 0,
+                            mesh_name(*mesh, m) + ": face " + std::to_string(f + 1) + " refers to vertex " +
+                                std::to_string(std::uint64_t(face.mIndices[k]) + 1) + " of " +
+                                std::to_string(mesh->mNumVertices));
       points += face.mNumIndices == 1;
       lines += face.mNumIndices == 2;
       c.triangles += face.mNumIndices == 3;
@@ -223,7 +228,8 @@ ImportCounts scan_raw(const aiScene& scene, const std::string& path) {
                                   scene.mNumAnimations == 1 ? "" : "s", skeleton_meshes > 0 ? " and its skeleton" : ""));
   if (surfaces == 0 && lines > 0)
     throw_input_error(path, 0, fmt::format("holds only lines ({} segments), no faces: not a surface", lines));
-  if (surfaces == 0 && lines == 0 && c.vertices == 0) throw_input_error(path, 0, "holds no mesh: nothing assimp read is a surface");
+  if (surfaces == 0 && lines == 0 && c.vertices == 0)
+    throw_input_error(path, 0, "holds no mesh: nothing assimp read is a surface");
   if (surfaces == 0 && c.vertices > 0)
     throw_input_error(path, 0,
                       fmt::format("is a point cloud ({} points, no faces): not a surface; mesh it first (e.g. Poisson "
@@ -298,8 +304,7 @@ ImportResult import_isolated(const std::string& path, const MeshLoadOptions& opt
                                        size_text(file_bytes), zipped ? "compressed " : "", k);
     }
   }
-  return deserialize(
-      run_isolated([&] { return serialize(import_with_assimp(path, options)); }, path, "assimp", limits), path);
+  return deserialize(run_isolated([&] { return serialize(import_with_assimp(path, options)); }, path, "assimp", limits), path);
 }
 
 }  // namespace vantage::io::detail

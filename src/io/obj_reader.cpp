@@ -59,7 +59,8 @@ geometry::TriangleMesh read_obj(const std::string& path, ObjReadStats& stats) {
         while (!s.empty() && s.front() != ' ' && s.front() != '\t') s.remove_prefix(1);  // /vt/vn
         const long n = static_cast<long>(mesh.vertices.size());
         const long v = idx > 0 ? idx - 1 : n + idx;  // negative: relative to the end
-        if (v < 0 || v >= n) throw_input_error(path, lineno, "face refers to vertex " + std::to_string(idx) + " that does not exist");
+        if (v < 0 || v >= n)
+          throw_input_error(path, lineno, "face refers to vertex " + std::to_string(idx) + " that does not exist");
         face.push_back(v);
       }
       ++stats.polygons;
@@ -68,8 +69,8 @@ geometry::TriangleMesh read_obj(const std::string& path, ObjReadStats& stats) {
         continue;
       }
       for (std::size_t k = 1; k + 1 < face.size(); ++k)
-        mesh.triangles.push_back({static_cast<std::uint32_t>(face[0]), static_cast<std::uint32_t>(face[k]),
-                                  static_cast<std::uint32_t>(face[k + 1])});
+        mesh.triangles.push_back(
+            {static_cast<std::uint32_t>(face[0]), static_cast<std::uint32_t>(face[k]), static_cast<std::uint32_t>(face[k + 1])});
     } else if (s[0] == 'o' && (s[1] == ' ' || s[1] == '\t')) {
       ++stats.objects;
     }

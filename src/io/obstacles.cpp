@@ -8,7 +8,6 @@
 #include <optional>
 #include <variant>
 
-
 #include "vantage/core/error.hpp"
 #include "vantage/io/geojson_polygon.hpp"
 
@@ -43,10 +42,11 @@ double feature_height(const io::GeoJsonFeature& feature, const std::string& path
   if (!(*h > 0.0) || !std::isfinite(*h))
     throw_input_error(path, 0, where + ": height must be positive (got " + std::to_string(*h) + " m)");
   if (*h > geometry::kMaxPrismHeight_m)
-    throw_input_error(path, 0,
-                      fmt::format("{}: height {:g} m{} is beyond {:g} m (the tallest building is 828 m): a unit mistake?", where, *h,
-                                  has_height ? "" : fmt::format(" ({:g} levels of {:g} m)", *h / level_height_m, level_height_m),
-                                  geometry::kMaxPrismHeight_m));
+    throw_input_error(
+        path, 0,
+        fmt::format("{}: height {:g} m{} is beyond {:g} m (the tallest building is 828 m): a unit mistake?", where, *h,
+                    has_height ? "" : fmt::format(" ({:g} levels of {:g} m)", *h / level_height_m, level_height_m),
+                    geometry::kMaxPrismHeight_m));
   return *h;
 }
 
@@ -115,8 +115,7 @@ int containing_polygon(const geometry::Prism& prism, const geometry::MultiPolygo
   return -1;
 }
 
-std::vector<std::string> check_obstacles_in_area(const std::vector<geometry::Prism>& prisms,
-                                                 const geometry::MultiPolygon& area) {
+std::vector<std::string> check_obstacles_in_area(const std::vector<geometry::Prism>& prisms, const geometry::MultiPolygon& area) {
   std::vector<std::string> problems;
   for (const auto& p : prisms) {
     const int k = containing_polygon(p, area);
@@ -124,13 +123,11 @@ std::vector<std::string> check_obstacles_in_area(const std::vector<geometry::Pri
     if (!crosses) {
       const auto& poly = area.polygons[static_cast<std::size_t>(k)];
       crosses = rings_meet(p.footprint.outer, poly.outer);
-      for (const auto& h : poly.holes) crosses = crosses || rings_meet(p.footprint.outer, h) ||
-                                                 geometry::ring_contains(p.footprint.outer, h.front());
+      for (const auto& h : poly.holes)
+        crosses = crosses || rings_meet(p.footprint.outer, h) || geometry::ring_contains(p.footprint.outer, h.front());
     }
-    if (k < 0)
-      problems.push_back(p.source + " lies outside the area");
-    else if (crosses)
-      problems.push_back(p.source + " crosses or touches the area's boundary");
+    if (k < 0) problems.push_back(p.source + " lies outside the area");
+    else if (crosses) problems.push_back(p.source + " crosses or touches the area's boundary");
   }
   for (std::size_t a = 0; a < prisms.size(); ++a)
     for (std::size_t b = a + 1; b < prisms.size(); ++b) {

@@ -153,7 +153,8 @@ PhotoMetadata read_photo_metadata(const std::string& path) {
     first_angle(xmp, {{"drone-dji", "GimbalRollDegree"}, {"GPano", "PoseRollDegrees"}}, m.roll_deg, m.roll_source);
     // EXIF's image direction is the camera's heading when it is referred to true north.
     if (!m.yaw_deg && exif_text(exif, "Exif.GPSInfo.GPSImgDirectionRef") == "T")
-      if (const auto dir = exif_number(exif, "Exif.GPSInfo.GPSImgDirection")) m.yaw_deg = *dir, m.yaw_source = "exif:GPSImgDirection";
+      if (const auto dir = exif_number(exif, "Exif.GPSInfo.GPSImgDirection"))
+        m.yaw_deg = *dir, m.yaw_source = "exif:GPSImgDirection";
     m.time = iso_time(exif);
     m.focal_mm = exif_number(exif, "Exif.Photo.FocalLength");
     m.focal_35mm = exif_number(exif, "Exif.Photo.FocalLengthIn35mmFilm");

@@ -22,7 +22,8 @@ std::string geo_txt_crs(std::string_view line, const std::string& path) {
       throw_input_error(path, 1, "CRS line 'WGS84 UTM " + zone + "': the zone must be 1-60 followed by N or S");
     return "EPSG:" + std::to_string((hemi == 'N' ? 32600 : 32700) + int(z));
   }
-  if (line.empty()) throw_input_error(path, 1, "the first line must name the CRS (EPSG:xxxx, a PROJ string or WGS84 UTM <zone>N|S)");
+  if (line.empty())
+    throw_input_error(path, 1, "the first line must name the CRS (EPSG:xxxx, a PROJ string or WGS84 UTM <zone>N|S)");
   return std::string(line);
 }
 
@@ -34,10 +35,11 @@ double field_number(std::string_view field, const std::string& path, long line, 
 }
 
 // The optional yaw, pitch, roll of a list line (fields k, k+1, k+2 when present).
-void list_angles(const std::vector<std::string_view>& f, std::size_t k, const std::string& path, long line, const std::string& tag,
-                 PhotoMetadata& m) {
+void list_angles(const std::vector<std::string_view>& f, std::size_t k, const std::string& path, long line,
+                 const std::string& tag, PhotoMetadata& m) {
   if (f.size() <= k) return;
-  if (f.size() < k + 3) throw_input_error(path, line, "yaw, pitch and roll come together (got " + std::to_string(f.size() - k) + " of them)");
+  if (f.size() < k + 3)
+    throw_input_error(path, line, "yaw, pitch and roll come together (got " + std::to_string(f.size() - k) + " of them)");
   m.yaw_deg = field_number(f[k], path, line, "yaw");
   m.pitch_deg = field_number(f[k + 1], path, line, "pitch");
   m.roll_deg = field_number(f[k + 2], path, line, "roll");
@@ -65,8 +67,10 @@ std::vector<PhotoMetadata> read_geo_txt(const std::string& path) {
     m.xy = Vec2(field_number(f[1], path, line, "x"), field_number(f[2], path, line, "y"));
     if (f.size() > 3) m.gps_altitude_m = field_number(f[3], path, line, "z");
     // ODM documents 0 for angles that are not available: three zeros say nothing about the pose.
-    list_angles(std::vector<std::string_view>(f.begin(), f.begin() + std::min<std::size_t>(f.size(), 7)), 4, path, line, "geo.txt", m);
-    if (m.yaw_deg && *m.yaw_deg == 0 && *m.pitch_deg == 0 && *m.roll_deg == 0) m.yaw_deg.reset(), m.pitch_deg.reset(), m.roll_deg.reset();
+    list_angles(std::vector<std::string_view>(f.begin(), f.begin() + std::min<std::size_t>(f.size(), 7)), 4, path, line,
+                "geo.txt", m);
+    if (m.yaw_deg && *m.yaw_deg == 0 && *m.pitch_deg == 0 && *m.roll_deg == 0)
+      m.yaw_deg.reset(), m.pitch_deg.reset(), m.roll_deg.reset();
     out.push_back(std::move(m));
   }
   if (out.empty()) throw_input_error(path, 0, "no image line after the CRS line");

@@ -19,7 +19,9 @@ using nlohmann::json;
 bool photo_glob_match(const std::string& pattern, const std::string& name) {
   // Iterative wildcard match with one backtrack point (the last '*'): linear in practice.
   std::size_t p = 0, n = 0, star = std::string::npos, mark = 0;
-  const auto same = [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b)); };
+  const auto same = [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+  };
   while (n < name.size()) {
     if (p < pattern.size() && (pattern[p] == '?' || (pattern[p] != '*' && same(pattern[p], name[n])))) {
       ++p, ++n;
@@ -35,7 +37,8 @@ bool photo_glob_match(const std::string& pattern, const std::string& name) {
   return p == pattern.size();
 }
 
-std::vector<std::string> find_photo_files(const std::string& folder, const std::vector<std::string>& globs, std::size_t* ignored) {
+std::vector<std::string> find_photo_files(const std::string& folder, const std::vector<std::string>& globs,
+                                          std::size_t* ignored) {
   std::vector<std::string> files;
   std::size_t others = 0;
   std::error_code ec;
@@ -47,10 +50,8 @@ std::vector<std::string> find_photo_files(const std::string& folder, const std::
     if (!it->is_regular_file(fe)) continue;
     const std::string name = it->path().filename().string();
     const bool match = std::any_of(globs.begin(), globs.end(), [&](const std::string& g) { return photo_glob_match(g, name); });
-    if (match)
-      files.push_back(it->path().string());
-    else
-      ++others;
+    if (match) files.push_back(it->path().string());
+    else ++others;
   }
   std::sort(files.begin(), files.end());
   if (ignored) *ignored = others;
@@ -140,8 +141,7 @@ void collect(const std::string& payload, const std::vector<std::string>& files, 
   for (std::size_t k = 0; k < j.size(); ++k) {
     if (j[k].contains("error"))
       out.skipped.push_back({files[first + k], "unreadable", "unreadable: " + j[k]["error"].get<std::string>()});
-    else
-      out.photos.push_back(from_json(j[k]["m"]));
+    else out.photos.push_back(from_json(j[k]["m"]));
   }
 }
 
@@ -153,8 +153,8 @@ PhotoReadResult read_photo_files(const std::vector<std::string>& files) {
   for (std::size_t first = 0; first < files.size(); first += kPhotoBatch) {
     const std::size_t last = std::min(files.size(), first + kPhotoBatch);
     try {
-      collect(run_isolated([&] { return read_batch(files, first, last); }, files[first], "exiv2", {0, kBatchSeconds}), files, first,
-              out);
+      collect(run_isolated([&] { return read_batch(files, first, last); }, files[first], "exiv2", {0, kBatchSeconds}), files,
+              first, out);
       continue;
     } catch (const Error&) {
       // The child crashed or hung on one of these files: read them again one per child.

@@ -17,15 +17,11 @@ std::optional<double> surface_at(const SurfaceQuery& surface_z, double x, double
 
 AltitudeReference reference_of(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl:
-      return AltitudeReference::kAmsl;
-    case AltitudeFrame::kRelativeToHome:
-      return AltitudeReference::kRelativeToHome;
+    case AltitudeFrame::kAmsl: return AltitudeReference::kAmsl;
+    case AltitudeFrame::kRelativeToHome: return AltitudeReference::kRelativeToHome;
     case AltitudeFrame::kAboveTerrain:
-    case AltitudeFrame::kClampToGround:
-      return AltitudeReference::kAboveTerrain;
-    case AltitudeFrame::kLocal:
-      return AltitudeReference::kLocal;
+    case AltitudeFrame::kClampToGround: return AltitudeReference::kAboveTerrain;
+    case AltitudeFrame::kLocal: return AltitudeReference::kLocal;
   }
   return AltitudeReference::kLocal;
 }
@@ -98,8 +94,8 @@ class PlanHome {
     } else {
       const auto s = surface_at(surface_z_, p.x(), p.y());
       if (!s) {
-        fail("relative plan: the plan gives no home altitude and there is no surface under home (" + fixed(p.x()) +
-             ", " + fixed(p.y()) + ")");
+        fail("relative plan: the plan gives no home altitude and there is no surface under home (" + fixed(p.x()) + ", " +
+             fixed(p.y()) + ")");
       }
       p.z() = *s;
       rep_.home_source = HomeSource::kSurface;
@@ -119,8 +115,8 @@ class PlanHome {
 
 // What one position item's altitude is added to, and the report line saying so. `xy` is the
 // item's local position (z unused).
-ResolvedAltitude resolve_altitude(const PlanItem& item, const Vec3& xy, const std::string& label, double origin_u,
-                                  PlanHome& home, const SurfaceQuery& surface_z, const std::string& file) {
+ResolvedAltitude resolve_altitude(const PlanItem& item, const Vec3& xy, const std::string& label, double origin_u, PlanHome& home,
+                                  const SurfaceQuery& surface_z, const std::string& file) {
   ResolvedAltitude r;
   r.frame = item.frame;
   r.reference = reference_of(item.frame);
@@ -223,8 +219,7 @@ std::vector<AltitudeFrame> export_frames(const FlightPlan& out, const std::vecto
 
 // Local z of home for relative items: the plan's home (its altitude, else the surface under
 // it, which then becomes its altitude), else the surface under waypoint 1, set as home.
-double export_home_z(FlightPlan& out, const Vec3& first_waypoint, const Georeference& georef,
-                     const SurfaceQuery& surface_z) {
+double export_home_z(FlightPlan& out, const Vec3& first_waypoint, const Georeference& georef, const SurfaceQuery& surface_z) {
   if (out.home) {
     const HomePosition& h = *out.home;
     const Vec3 p = georef.local_from_wgs84(h.lat_deg, h.lon_deg, h.alt_amsl_m.value_or(0.0));
@@ -271,26 +266,19 @@ void place_waypoint_numbers(PlanItem& item, const Waypoint& w, std::size_t k, Al
     amsl_m = g.z();
   }
   switch (f) {
-    case AltitudeFrame::kAmsl:
-      item.altitude_m = amsl_m;
-      break;
-    case AltitudeFrame::kRelativeToHome:
-      item.altitude_m = w.position.z() - home_z;
-      break;
+    case AltitudeFrame::kAmsl: item.altitude_m = amsl_m; break;
+    case AltitudeFrame::kRelativeToHome: item.altitude_m = w.position.z() - home_z; break;
     case AltitudeFrame::kAboveTerrain: {
       const auto s = surface_at(surface_z, w.position.x(), w.position.y());
       if (!s) {
-        throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + ": no surface under (" +
-                                               fixed(w.position.x()) + ", " + fixed(w.position.y()) +
-                                               ") for an above-terrain altitude");
+        throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + ": no surface under (" + fixed(w.position.x()) +
+                                               ", " + fixed(w.position.y()) + ") for an above-terrain altitude");
       }
       item.altitude_m = w.position.z() - *s;
       break;
     }
     case AltitudeFrame::kLocal:
-    case AltitudeFrame::kClampToGround:
-      item.altitude_m = w.position.z();
-      break;
+    case AltitudeFrame::kClampToGround: item.altitude_m = w.position.z(); break;
   }
 }
 
@@ -310,8 +298,8 @@ void keep_unmoved_numbers(PlanItem& item, const PlanItem& before, AltitudeFrame 
   if (std::fabs(item.altitude_m - before.altitude_m) < kSameAlt_m) item.altitude_m = before.altitude_m;
 }
 
-void place_waypoint(PlanItem& item, const Waypoint& w, std::size_t k, AltitudeFrame f, const Georeference* georef,
-                    double home_z, const SurfaceQuery& surface_z) {
+void place_waypoint(PlanItem& item, const Waypoint& w, std::size_t k, AltitudeFrame f, const Georeference* georef, double home_z,
+                    const SurfaceQuery& surface_z) {
   const PlanItem before = item;  // the template's item (no position for a new one)
   place_waypoint_numbers(item, w, k, f, georef, home_z, surface_z);
   keep_unmoved_numbers(item, before, f);
@@ -335,11 +323,10 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
   for (std::size_t i = 0; i < plan.items.size(); ++i) {
     const PlanItem& item = plan.items[i];
     if (!item.has_position()) continue;
-    const std::string label = "waypoint " + std::to_string(out.size() + 1) +
-                              (item.source_location.empty() ? "" : " (" + item.source_location + ")");
-    Vec3 p = item.position == PositionKind::kGeographic
-                 ? georef->local_from_wgs84(item.lat_deg, item.lon_deg, item.altitude_m)
-                 : Vec3(item.x_m, item.y_m, 0.0);
+    const std::string label =
+        "waypoint " + std::to_string(out.size() + 1) + (item.source_location.empty() ? "" : " (" + item.source_location + ")");
+    Vec3 p = item.position == PositionKind::kGeographic ? georef->local_from_wgs84(item.lat_deg, item.lon_deg, item.altitude_m)
+                                                        : Vec3(item.x_m, item.y_m, 0.0);
     ResolvedAltitude r = resolve_altitude(item, p, label, origin_u, home, surface_z, plan.source_path);
     r.item_index = i;
     p.z() = r.base_z_m + (item.frame == AltitudeFrame::kClampToGround ? 0.0 : item.altitude_m);
@@ -358,8 +345,7 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
 }
 
 FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const FlightPlan* template_plan,
-                               const Georeference* georef, const SurfaceQuery& surface_z,
-                               std::optional<AltitudeFrame> frame) {
+                               const Georeference* georef, const SurfaceQuery& surface_z, std::optional<AltitudeFrame> frame) {
   if (waypoints.empty()) throw Error(ErrorCategory::kInput, "no waypoints to export");
   if (frame == AltitudeFrame::kClampToGround) {
     throw_usage_error("clamp-to-ground cannot hold a waypoint's height; choose AMSL, relative or above-terrain");

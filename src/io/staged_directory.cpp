@@ -234,7 +234,8 @@ void apply_journal(const std::string& journal_path, const Journal& j, const std:
                           : "the commit was given up (a journal of an earlier vantage keeps no copies to restore)";
     } else {
       // The journal stays, so the next run tries again to finish or restore.
-      what += "and could not restore " + stuck.front() + (stuck.size() > 1 ? " and " + std::to_string(stuck.size() - 1) + " more" : "");
+      what += "and could not restore " + stuck.front() +
+              (stuck.size() > 1 ? " and " + std::to_string(stuck.size() - 1) + " more" : "");
     }
     throw Error(ErrorCategory::kIo, what, b.path);
   }
@@ -251,8 +252,8 @@ void recover(const std::string& journal_path, const std::string& out) {
   Journal j;
   // Written atomically, so never truncated: anything else is not ours. Leave it for the user.
   if (!parse(bytes, j))
-    throw Error(ErrorCategory::kIo, "`out` " + out + ": " + journal_path + " is not a vantage commit journal; remove it and run again",
-                out);
+    throw Error(ErrorCategory::kIo,
+                "`out` " + out + ": " + journal_path + " is not a vantage commit journal; remove it and run again", out);
   try {
     apply_journal(journal_path, j, out);
   } catch (const Error& e) {
@@ -290,7 +291,8 @@ int take_lock(const std::string& path, const std::string& out) {
                       "; wait for it to finish or choose another `out`",
                   out);
     }
-    struct stat a {}, b {};
+    struct stat a {
+    }, b{};
     if (::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
       const std::string pid = std::to_string(::getpid());
       if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
@@ -362,7 +364,8 @@ StagedDirectory::StagedDirectory(std::string out) : out_(std::move(out)) {
   if (fs::is_directory(out_, ec))
     for (fs::directory_iterator it(out_, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string n = it->path().filename().string();
-      if (!n.empty() && n[0] == '.' && n.find(".tmp") != std::string::npos && !alive(pid_in(n, ".tmp"))) fs::remove(it->path(), ec);
+      if (!n.empty() && n[0] == '.' && n.find(".tmp") != std::string::npos && !alive(pid_in(n, ".tmp")))
+        fs::remove(it->path(), ec);
       // A file a dead run's commit set aside, once its journal is dealt with (recover above).
       if (!n.empty() && n[0] == '.' && n.find(".vantage-prev-") != std::string::npos && !alive(pid_in(n, ".vantage-prev-")))
         fs::remove(it->path(), ec);
@@ -405,8 +408,7 @@ std::string StagedDirectory::path_for(const std::string& final_path) {
       return mirrored;
     }
   }
-  const std::string staged =
-      (fs::path(stage_) / (std::to_string(files_.size()) + "_" + f.filename().string())).string();
+  const std::string staged = (fs::path(stage_) / (std::to_string(files_.size()) + "_" + f.filename().string())).string();
   files_.emplace_back(staged, final_path);
   return staged;
 }

@@ -67,8 +67,7 @@ TsplibInstance read_tsplib(const std::string& path) {
     if (h.key == "NAME") {
       inst.name = std::string(h.value);
     } else if (h.key == "TYPE") {
-      if (h.value != "TSP")
-        throw_input_error(path, line_no, "TYPE " + std::string(h.value) + " is not supported (only TSP)");
+      if (h.value != "TSP") throw_input_error(path, line_no, "TYPE " + std::string(h.value) + " is not supported (only TSP)");
     } else if (h.key == "DIMENSION") {
       long d = 0;
       if (!parse_integer(h.value, d) || d < 1)
@@ -119,9 +118,9 @@ TsplibInstance read_tsplib(const std::string& path) {
     ++count;
   }
   if (count != *dimension)
-    throw_input_error(path, dimension_line,
-                      "DIMENSION is " + std::to_string(*dimension) + " but NODE_COORD_SECTION has " +
-                          std::to_string(count) + " nodes");
+    throw_input_error(
+        path, dimension_line,
+        "DIMENSION is " + std::to_string(*dimension) + " but NODE_COORD_SECTION has " + std::to_string(count) + " nodes");
   inst.points.reserve(nodes.size());
   for (const auto& p : nodes) inst.points.push_back(*p);
   if (inst.name.empty()) inst.name = std::filesystem::path(path).stem().string();

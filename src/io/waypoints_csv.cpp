@@ -1,6 +1,6 @@
 // Local CSV: x,y,z[,yaw[,pitch[,roll]]] in the input's local frame (metres; yaw in degrees
-// clockwise from north, gimbal pitch in degrees with −90 nadir, roll in degrees). The one reader of the format: `--plan f.csv` (read_flight_plan) and `--waypoints f.csv`
-// (read_waypoints_csv) both come here, so that one file gives one set of cameras.
+// clockwise from north, gimbal pitch in degrees with −90 nadir, roll in degrees). The one reader of the format: `--plan f.csv`
+// (read_flight_plan) and `--waypoints f.csv` (read_waypoints_csv) both come here, so that one file gives one set of cameras.
 //
 // Accepted: a UTF-8 BOM, CRLF line ends, '#' comment lines and blank lines anywhere; one
 // separator per file (',', ';' or tab, told by the first row); an optional header on the first
@@ -37,7 +37,7 @@ std::string separator_name(char sep) { return sep == '\t' ? "tab" : fmt::format(
 struct CsvLayout {
   char separator = ',';
   std::array<std::size_t, 6> column = {0, 1, 2, 3, 4, 5};  ///< field index of each of kColumnNames (kNoColumn: none)
-  long header_line = 0;                              ///< 0 without a header
+  long header_line = 0;                                    ///< 0 without a header
   std::size_t header_fields = 0;
 };
 
@@ -58,8 +58,8 @@ void check_separator(std::string_view row, const CsvLayout& layout, const std::s
     if (other == layout.separator || (other == '\t' && layout.separator != '\t')) continue;
     if (row.find(other) != std::string_view::npos) {
       throw_input_error(path, line,
-                        "found " + separator_name(other) + " but the file's separator is " +
-                            separator_name(layout.separator) + " (numbers take a decimal point)");
+                        "found " + separator_name(other) + " but the file's separator is " + separator_name(layout.separator) +
+                            " (numbers take a decimal point)");
     }
   }
 }
@@ -100,21 +100,20 @@ void map_header(const std::vector<std::string_view>& fields, CsvLayout& layout, 
 }
 
 // Positional columns without a header: x, y, z and optional yaw, pitch, roll.
-void check_width(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path,
-                 long line) {
+void check_width(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path, long line) {
   const std::size_t n = fields.size();
   if (layout.header_line > 0) {
     if (n > layout.header_fields) {
-      throw_input_error(path, line,
-                        fmt::format("{} columns, but the header (line {}) names {}", n, layout.header_line,
-                                    layout.header_fields));
+      throw_input_error(
+          path, line, fmt::format("{} columns, but the header (line {}) names {}", n, layout.header_line, layout.header_fields));
     }
     return;
   }
   if (n < 3) throw_input_error(path, line, fmt::format("expected x,y,z[,yaw[,pitch[,roll]]], found {} columns", n));
   if (n > 6) {
-    throw_input_error(path, line,
-                      fmt::format("too many columns: expected x,y,z[,yaw[,pitch[,roll]]], found {} (a header row names extra ones)", n));
+    throw_input_error(
+        path, line,
+        fmt::format("too many columns: expected x,y,z[,yaw[,pitch[,roll]]], found {} (a header row names extra ones)", n));
   }
 }
 
@@ -135,8 +134,7 @@ std::optional<double> field_value(const std::vector<std::string_view>& fields, c
   return v;
 }
 
-PlanItem read_row(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path,
-                  long line) {
+PlanItem read_row(const std::vector<std::string_view>& fields, const CsvLayout& layout, const std::string& path, long line) {
   check_width(fields, layout, path, line);
   double xyz[3];
   for (std::size_t k = 0; k < 3; ++k) {

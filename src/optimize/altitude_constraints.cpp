@@ -109,9 +109,9 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
       throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(i + 1) + " has a non-finite position");
     const auto top = scene.top_surface(xy_[i].x(), xy_[i].y());
     if (!top && !params_.absolute)
-      throw Error(ErrorCategory::kInput,
-                  name + " has no surface under it, so `zmin`/`zmax` above the surface are undefined there "
-                         "(use `absolute` for local z)");
+      throw Error(ErrorCategory::kInput, name +
+                                             " has no surface under it, so `zmin`/`zmax` above the surface are undefined there "
+                                             "(use `absolute` for local z)");
     surface_z_[i] = top ? top->position.z() : scene_floor;
     lo_z_[i] = params_.absolute ? params_.zmin_m : surface_z_[i] + params_.zmin_m;
     hi_z_[i] = params_.absolute ? params_.zmax_m : surface_z_[i] + params_.zmax_m;
@@ -135,9 +135,8 @@ AltitudeConstraints::AltitudeConstraints(const scene::Scene& scene, std::vector<
   if (c1 > 0.0) {
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return xy_[a].x() < xy_[b].x() || (xy_[a].x() == xy_[b].x() && a < b);
-    });
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return xy_[a].x() < xy_[b].x() || (xy_[a].x() == xy_[b].x() && a < b); });
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n && xy_[order[b]].x() - xy_[order[a]].x() < c1; ++b) {
         const std::uint32_t i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
@@ -187,15 +186,13 @@ std::vector<Violation> AltitudeConstraints::check(const std::vector<double>& z) 
     if (v > params_.zmax_m + kEps) out.push_back({Violation::Kind::kAboveMax, i, std::nullopt, v, params_.zmax_m});
     if (params_.clearance_m > 0.0) {
       const double q = scene_->clearance(Vec3(xy_[i].x(), xy_[i].y(), z[i]), params_.clearance_m);
-      if (q < params_.clearance_m - kEps)
-        out.push_back({Violation::Kind::kClearance, i, std::nullopt, q, params_.clearance_m});
+      if (q < params_.clearance_m - kEps) out.push_back({Violation::Kind::kClearance, i, std::nullopt, q, params_.clearance_m});
     }
   }
   for (const auto& p : pairs_) {
     if (p.i >= n || p.j >= n) continue;
     const double d = (Vec3(xy_[p.i].x(), xy_[p.i].y(), z[p.i]) - Vec3(xy_[p.j].x(), xy_[p.j].y(), z[p.j])).norm();
-    if (d < params_.separation_m - kEps)
-      out.push_back({Violation::Kind::kSeparation, p.i, p.j, d, params_.separation_m});
+    if (d < params_.separation_m - kEps) out.push_back({Violation::Kind::kSeparation, p.i, p.j, d, params_.separation_m});
   }
   return out;
 }

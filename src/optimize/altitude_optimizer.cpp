@@ -17,8 +17,8 @@
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
-#include "vantage/core/sort_ids.hpp"
 #include "vantage/core/rng.hpp"
+#include "vantage/core/sort_ids.hpp"
 #include "vantage/optimize/plan_evaluation.hpp"
 
 namespace vantage::optimize {
@@ -85,7 +85,7 @@ enum class Phase {
 struct Probe {
   double u = 0.0;  // position in the concatenated allowed intervals
   double z = 0.0;
-  std::int64_t gain = 0;  // area units the waypoint adds to what the others cover
+  std::int64_t gain = 0;         // area units the waypoint adds to what the others cover
   double gsd_ratio_bound = 0.0;  // the plan's GSD ratio with this height (GSD mode; safe-side bound)
   bool gsd_ok = true;
 };
@@ -177,13 +177,13 @@ class Optimizer {
   struct VisitOutcome {
     bool changed = false;
     double z = 0.0;
-    bool traced = false;               // `seen` holds what the waypoint sees at z (unsorted)
+    bool traced = false;  // `seen` holds what the waypoint sees at z (unsorted)
     std::vector<std::uint32_t> seen;
   };
   struct GsdContext;
   struct Visit;
-  VisitOutcome visit(std::size_t i, const std::vector<std::uint32_t>& current_set, Phase phase,
-                     std::int64_t slack_units, std::uint64_t salt, const GsdContext* gsd) const;
+  VisitOutcome visit(std::size_t i, const std::vector<std::uint32_t>& current_set, Phase phase, std::int64_t slack_units,
+                     std::uint64_t salt, const GsdContext* gsd) const;
   std::optional<Probe> current_probe(std::size_t i, const AllowedMap& map, const std::vector<std::uint32_t>& current_set,
                                      const GsdContext* gsd) const;
   void probe_heights(Visit& v, const std::optional<Probe>& cur, bool lowering, std::uint64_t salt) const;
@@ -201,7 +201,7 @@ class Optimizer {
 
   // ---- GSD-ratio bookkeeping (only with max_gsd_ratio)
   struct GsdContext {
-    std::vector<float> others_range;  // per sample: best slant range among the other waypoints (inf: none)
+    std::vector<float> others_range;         // per sample: best slant range among the other waypoints (inf: none)
     std::vector<std::uint32_t> top, bottom;  // samples the others see, by others_range desc / asc
     double limit = kInf;
   };
@@ -219,8 +219,7 @@ class Optimizer {
     const Probe* probe_at(double u, bool last) const;
   };
   GsdContext gsd_context(std::size_t i, const std::vector<std::uint32_t>& old_set) const;
-  double gsd_ratio_with(std::size_t i, double z, const std::vector<std::uint32_t>& sorted_ids,
-                        const GsdContext& ctx) const;
+  double gsd_ratio_with(std::size_t i, double z, const std::vector<std::uint32_t>& sorted_ids, const GsdContext& ctx) const;
   void gsd_update(std::size_t i, GsdContext& ctx);
   double plan_gsd_ratio(const std::vector<double>& z);
   void raise_for_gsd_ratio();
@@ -239,10 +238,10 @@ class Optimizer {
   std::vector<std::vector<std::uint32_t>> conflicts_;  // sorted neighbour lists
   std::vector<double> z_;
   std::vector<char> dirty_;
-  std::vector<float> best_range_;  // GSD mode: per-sample best slant range of the plan
+  std::vector<float> best_range_;              // GSD mode: per-sample best slant range of the plan
   std::optional<detail::IncrementalGsd> gsd_;  // GSD objectives: per-sample best two GSDs
-  bool gsd_live_ = false;  // gsd_ matches the counts (phase B of a GSD objective)
-  int lower_round_ = 0;    // rounds of phase B so far
+  bool gsd_live_ = false;                      // gsd_ matches the counts (phase B of a GSD objective)
+  int lower_round_ = 0;                        // rounds of phase B so far
   double incremental_error_ = 0.0;
   std::uint64_t incremental_checks_ = 0;
   std::int64_t floor_units_ = 0;
@@ -267,8 +266,7 @@ void Optimizer::build_conflicts() {
   // margin absorb the float cone test.
   const double margin = 2.0 * std::max(t.resolution_m, 0.01) + 0.1;
   std::vector<double> reach(n_);
-  for (std::size_t i = 0; i < n_; ++i)
-    reach[i] = std::min(vo.cone.footprint_radius(con_.hi_z(i) - zmin), cap) + margin;
+  for (std::size_t i = 0; i < n_; ++i) reach[i] = std::min(vo.cone.footprint_radius(con_.hi_z(i) - zmin), cap) + margin;
   const double max_reach = n_ ? *std::max_element(reach.begin(), reach.end()) : 0.0;
   std::vector<std::uint32_t> order(n_);
   std::iota(order.begin(), order.end(), 0u);
@@ -356,7 +354,8 @@ std::vector<double> Optimizer::voronoi_cover_start() const {
     need[arg] = std::max(need[arg], t.z[s] + cone.height_for_radius(best + kCoverMarginM));
   }
   std::vector<double> z(n_);
-  for (std::size_t i = 0; i < n_; ++i) z[i] = std::clamp(std::isfinite(need[i]) ? need[i] : con_.lo_z(i), con_.lo_z(i), con_.hi_z(i));
+  for (std::size_t i = 0; i < n_; ++i)
+    z[i] = std::clamp(std::isfinite(need[i]) ? need[i] : con_.lo_z(i), con_.lo_z(i), con_.hi_z(i));
   return z;
 }
 
@@ -422,8 +421,7 @@ bool Optimizer::budget_spent() {
   if (p_.max_evaluations > 0 && evaluations_.load() >= p_.max_evaluations) {
     status_ = OptimizeStatus::kEvaluationBudget;
     stopped_ = true;
-  } else if ((p_.max_seconds > 0.0 &&
-              seconds_since(t0_) >= p_.max_seconds) ||
+  } else if ((p_.max_seconds > 0.0 && seconds_since(t0_) >= p_.max_seconds) ||
              p_.budget.spent()) {  // the caller's budget (the run's --max-seconds)
     status_ = OptimizeStatus::kTimeBudget;
     stopped_ = true;
@@ -469,8 +467,7 @@ Optimizer::GsdContext Optimizer::gsd_context(std::size_t i, const std::vector<st
   return c;
 }
 
-double Optimizer::gsd_ratio_with(std::size_t i, double z, const std::vector<std::uint32_t>& ids,
-                                 const GsdContext& c) const {
+double Optimizer::gsd_ratio_with(std::size_t i, double z, const std::vector<std::uint32_t>& ids, const GsdContext& c) const {
   double hi = 0.0, lo = kInf;
   for (std::uint32_t s : ids) {
     const double r = std::min<double>(c.others_range[s], sample_range(i, z, s));
@@ -564,8 +561,7 @@ Probe Optimizer::evaluate(std::size_t i, const AllowedMap& map, double u, const 
 }
 
 // The current height as a probe (its gain: what the waypoint adds now), when it is allowed.
-std::optional<Probe> Optimizer::current_probe(std::size_t i, const AllowedMap& map,
-                                              const std::vector<std::uint32_t>& current_set,
+std::optional<Probe> Optimizer::current_probe(std::size_t i, const AllowedMap& map, const std::vector<std::uint32_t>& current_set,
                                               const GsdContext* gsd) const {
   const auto cur_u = map.to_u(z_[i]);
   if (!cur_u) return std::nullopt;
@@ -833,7 +829,8 @@ void Optimizer::verify_incremental() {
       sum += static_cast<__int128>(cov_.units(static_cast<std::uint32_t>(s))) * best[s];
       units += cov_.units(static_cast<std::uint32_t>(s));
     }
-  const double full = units > 0 ? static_cast<double>(sum) / static_cast<double>(units) / detail::IncrementalGsd::kQuantaPerCm : 0.0;
+  const double full =
+      units > 0 ? static_cast<double>(sum) / static_cast<double>(units) / detail::IncrementalGsd::kQuantaPerCm : 0.0;
   const double inc = gsd_->mean_cm();
   incremental_error_ = std::max(incremental_error_, std::abs(inc - full) / std::max(std::abs(full), 1e-300));
   ++incremental_checks_;
@@ -842,8 +839,7 @@ void Optimizer::verify_incremental() {
 // Phase B of a GSD objective starts from the plan with the lowest objective among the phase A
 // result and the given plans that keep the floor (the input, the references): descent from it
 // then can only end at or below every one of them.
-void Optimizer::choose_lowering_start(const std::vector<std::vector<double>>& candidates,
-                                      const std::vector<Measured>& measured) {
+void Optimizer::choose_lowering_start(const std::vector<std::vector<double>>& candidates, const std::vector<Measured>& measured) {
   gsd_live_ = true;
   gsd_->rebuild(z_);
   double best = objective_now();
@@ -863,8 +859,7 @@ void Optimizer::choose_lowering_start(const std::vector<std::vector<double>>& ca
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const auto& c = candidates[k];
     if (c.size() != n_ || !con_.check(c).empty()) continue;
-    if (k < measured.size() && (measured[k].units < floor_units_ || measured[k].estimate > best * (1.0 + margin)))
-      continue;
+    if (k < measured.size() && (measured[k].units < floor_units_ || measured[k].estimate > best * (1.0 + margin))) continue;
     if (loaded_is_best) saved.emplace(Saved{z_, cov_, *gsd_, best_range_});
     load_state(c);
     const double v = objective_now();
@@ -901,8 +896,7 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
     // edits the shared histogram: one at a time. The mean is a ratio of sums over disjoint
     // footprints, so moves that each lower it lower it together (the mediant inequality).
     const bool by_objective = phase == Phase::kLower && gsd_objective();
-    const std::size_t batch_cap =
-        p_.max_gsd_ratio || (by_objective && p_.objective == Objective::kGsdP95) ? 1 : kMaxBatch;
+    const std::size_t batch_cap = p_.max_gsd_ratio || (by_objective && p_.objective == Objective::kGsdP95) ? 1 : kMaxBatch;
     std::size_t next = 0;
     while (next < order.size() && !budget_spent()) {
       std::vector<std::uint32_t> batch;
@@ -910,8 +904,7 @@ void Optimizer::run_phase(Phase phase, int max_sweeps) {
         const std::uint32_t w = order[k];
         if (done[w]) continue;
         bool clash = false;
-        for (std::uint32_t m : batch)
-          clash = clash || std::binary_search(conflicts_[w].begin(), conflicts_[w].end(), m);
+        for (std::uint32_t m : batch) clash = clash || std::binary_search(conflicts_[w].begin(), conflicts_[w].end(), m);
         if (clash) continue;
         batch.push_back(w);
         done[w] = 1;
@@ -1086,8 +1079,7 @@ std::string_view status_name(OptimizeStatus status) {
 }
 
 OptimizeResult optimize_altitudes(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& constraints,
-                                  const std::vector<double>& initial_z,
-                                  const std::vector<std::vector<double>>& reference_plans) {
+                                  const std::vector<double>& initial_z, const std::vector<std::vector<double>>& reference_plans) {
   if (initial_z.size() != constraints.size())
     throw_usage_error("optimize_altitudes: " + std::to_string(initial_z.size()) + " initial heights for " +
                       std::to_string(constraints.size()) + " waypoints");

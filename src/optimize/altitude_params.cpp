@@ -44,8 +44,7 @@ void AltitudeParams::validate() const {
     throw_usage_error("`target_coverage` must be in (0, 1] (a fraction of the target area)");
   if (max_gsd_ratio && !(*max_gsd_ratio >= 1.0 && std::isfinite(*max_gsd_ratio)))
     throw_usage_error("`max_gsd_ratio` must be at least 1");
-  if (!(coverage_tolerance >= 0.0 && coverage_tolerance < 1.0))
-    throw_usage_error("`coverage_tolerance` must be in [0, 1)");
+  if (!(coverage_tolerance >= 0.0 && coverage_tolerance < 1.0)) throw_usage_error("`coverage_tolerance` must be in [0, 1)");
   if (!(height_tolerance_m > 0.0 && std::isfinite(height_tolerance_m)))
     throw_usage_error("`height_tolerance` must be a positive number of metres");
   if (!(max_seconds >= 0.0)) throw_usage_error("`max_seconds` must be 0 (no limit) or positive");

@@ -52,9 +52,9 @@ struct DisjointSets {
 struct WallRegions {
   std::vector<double> h;  // per cell: surface z, NaN without a sample
   DisjointSets ds{0};
-  std::vector<char> obstacle;     // per region root
-  std::vector<int> region_index;  // per region root: index into top / members, -1 when no obstacle
-  std::vector<double> top;        // per obstacle: b
+  std::vector<char> obstacle;             // per region root
+  std::vector<int> region_index;          // per region root: index into top / members, -1 when no obstacle
+  std::vector<double> top;                // per obstacle: b
   std::vector<std::vector<int>> members;  // per obstacle: its cells
 
   // Obstacle index of cell c, -1 when c is ground or has no sample.
@@ -168,8 +168,8 @@ int obstacle_under(const coverage::Target& t, WallRegions& g, const Vec2& q) {
 }
 
 // Lines 11–15 for waypoint w at q with its d_l: returns z (not yet capped) and fills `info`.
-double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeConstraints& con,
-                    const camera::ConeCamera& cone, std::size_t w, const Vec2& q, double d_l, PaperRuleWaypoint& info) {
+double paper_rule_z(const coverage::Target& t, WallRegions& g, const AltitudeConstraints& con, const camera::ConeCamera& cone,
+                    std::size_t w, const Vec2& q, double d_l, PaperRuleWaypoint& info) {
   // Cell corners are the polygon vertices of a raster region: half a diagonal past the centre.
   const double corner = t.resolution_m * M_SQRT1_2;
   info.d_l_m = d_l;
@@ -240,8 +240,8 @@ void search_uniform_objective(const coverage::VisibilityKernel& kernel, const Al
 
 }  // namespace
 
-UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& con,
-                                 double target_coverage, Objective objective, double tolerance_m) {
+UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const AltitudeConstraints& con, double target_coverage,
+                                 Objective objective, double tolerance_m) {
   const auto& p = con.params();
   const std::size_t n = con.size();
   double h_lo = p.zmin_m, h_hi = p.zmax_m;
@@ -305,8 +305,7 @@ UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const
   return out;
 }
 
-PaperRuleBaseline paper_rule_baseline(const coverage::Target& t, const AltitudeConstraints& con,
-                                      const camera::ConeCamera& cone) {
+PaperRuleBaseline paper_rule_baseline(const coverage::Target& t, const AltitudeConstraints& con, const camera::ConeCamera& cone) {
   if (!t.is_raster()) throw_usage_error("the paper_rule baseline needs a raster target");
   const std::size_t n = con.size();
   WallRegions regions = wall_regions(t);

@@ -20,8 +20,8 @@ bool ranks_before(std::int64_t qa, std::uint32_t ca, std::int64_t qb, std::uint3
 }
 }  // namespace
 
-IncrementalGsd::IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov,
-                               std::vector<Vec2> xy, bool percentile)
+IncrementalGsd::IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov, std::vector<Vec2> xy,
+                               bool percentile)
     : kernel_(&kernel), cov_(&cov), xy_(std::move(xy)), percentile_(percentile) {
   const std::size_t n = kernel.target().size();
   q1_.assign(n, kNone), q2_.assign(n, kNone);

@@ -23,8 +23,7 @@ class IncrementalGsd {
 
   /// `xy` are the cameras' fixed horizontal positions; `percentile` keeps the histogram the
   /// 95th percentile needs (log bins of 1e-4 relative width). `cov` must outlive the object.
-  IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov, std::vector<Vec2> xy,
-                 bool percentile);
+  IncrementalGsd(const coverage::VisibilityKernel& kernel, const IncrementalCoverage& cov, std::vector<Vec2> xy, bool percentile);
 
   /// Quantised GSD of sample s from camera c at local z. Deterministic (double arithmetic).
   std::int64_t gsd_q(std::size_t camera, double z, std::uint32_t s) const;
@@ -70,8 +69,7 @@ class IncrementalGsd {
   /// footprints are disjoint may run concurrently: they touch disjoint bytes of the scratch mark.
   double mean_with(std::size_t i, double z, const std::vector<std::uint32_t>& owned_ids,
                    const std::vector<std::uint32_t>& ids) const;
-  double p95_with(std::size_t i, double z, const std::vector<std::uint32_t>& owned_ids,
-                  const std::vector<std::uint32_t>& ids);
+  double p95_with(std::size_t i, double z, const std::vector<std::uint32_t>& owned_ids, const std::vector<std::uint32_t>& ids);
 
   /// Camera i moved to z and sees `ids` (already in the coverage) instead of `old_ids`. Samples
   /// whose best two held i are recomputed from the cameras in `neighbours` (every camera that
@@ -95,16 +93,16 @@ class IncrementalGsd {
   static void for_union(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b, F&& f);
   // f(s, best GSD of s with the probe) for every s of owned_ids ∪ ids whose best GSD changes.
   template <class F>
-  void for_changes(std::size_t i, double z, const std::vector<std::uint32_t>& owned_ids,
-                   const std::vector<std::uint32_t>& ids, F&& f) const;
+  void for_changes(std::size_t i, double z, const std::vector<std::uint32_t>& owned_ids, const std::vector<std::uint32_t>& ids,
+                   F&& f) const;
 
   const coverage::VisibilityKernel* kernel_;  // pointers, not references: the state is copyable (snapshots)
   const IncrementalCoverage* cov_;
   std::vector<Vec2> xy_;
   std::vector<std::int64_t> q1_, q2_;
   std::vector<std::uint32_t> o1_, o2_;
-  __int128 sum_ = 0;         // Σ units × q1 over covered samples
-  std::int64_t units_ = 0;   // Σ units over covered samples
+  __int128 sum_ = 0;        // Σ units × q1 over covered samples
+  std::int64_t units_ = 0;  // Σ units over covered samples
   bool percentile_ = false;
   std::vector<std::int64_t> tree_;  // Fenwick tree of area units per log bin
   // Per bucket of the kernel's index (its samples in CSR): the largest best and second-best
@@ -112,9 +110,9 @@ class IncrementalGsd {
   std::vector<std::uint32_t> sample_bucket_, bucket_start_, bucket_samples_;
   std::vector<std::int64_t> bucket_q1_, bucket_q2_;
   std::vector<std::uint32_t> bucket_owner_lo_, bucket_owner_hi_;
-  std::vector<char> bucket_flag_;  // scratch of move
-  mutable std::vector<std::uint8_t> mark_;  // 2: seen by the probe (scratch of for_changes)
-  double quanta_per_m_ = 0.0;               // GSD quanta per metre of slant range
+  std::vector<char> bucket_flag_;                          // scratch of move
+  mutable std::vector<std::uint8_t> mark_;                 // 2: seen by the probe (scratch of for_changes)
+  double quanta_per_m_ = 0.0;                              // GSD quanta per metre of slant range
   double zmin_ = std::numeric_limits<double>::infinity();  // lowest target sample
   double range_cap_m_ = std::numeric_limits<double>::infinity();
   double reach_margin_m_ = 0.0;

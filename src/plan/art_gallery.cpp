@@ -139,8 +139,7 @@ std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, Art
       if (u < 0 || static_cast<std::uint32_t>(u) < t) continue;  // each interior edge once
       const std::uint32_t a = tri.triangles[t][static_cast<std::size_t>((k + 1) % 3)];
       const std::uint32_t b = tri.triangles[t][static_cast<std::size_t>((k + 2) % 3)];
-      if (tri.ring_of(a) != tri.ring_of(b))
-        candidates.push_back({(tri.vertices[a] - tri.vertices[b]).norm(), t, k});
+      if (tri.ring_of(a) != tri.ring_of(b)) candidates.push_back({(tri.vertices[a] - tri.vertices[b]).norm(), t, k});
     }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.length < y.length; });
@@ -158,7 +157,8 @@ std::vector<std::array<bool, 3>> join_holes(const PolygonTriangulation& tri, Art
       cut[c.t][static_cast<std::size_t>(c.k)] = true;
       const auto u = static_cast<std::uint32_t>(tri.neighbours[c.t][static_cast<std::size_t>(c.k)]);
       for (int m = 0; m < 3; ++m)
-        if (tri.neighbours[u][static_cast<std::size_t>(m)] == static_cast<std::int32_t>(c.t)) cut[u][static_cast<std::size_t>(m)] = true;
+        if (tri.neighbours[u][static_cast<std::size_t>(m)] == static_cast<std::int32_t>(c.t))
+          cut[u][static_cast<std::size_t>(m)] = true;
       stats.diagonals.push_back({tri.vertices[a], tri.vertices[b]});
       found = true;
       break;
@@ -231,8 +231,9 @@ class GuardSet {
 void check_obstacles(const geometry::MultiPolygon& area, const std::vector<geometry::Prism>& obstacles) {
   const auto problems = io::check_obstacles_in_area(obstacles, area);
   if (!problems.empty())
-    throw Error(ErrorCategory::kInput, "art-gallery needs every obstacle strictly inside the area: " + problems.front() +
-                                           (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : ""));
+    throw Error(ErrorCategory::kInput,
+                "art-gallery needs every obstacle strictly inside the area: " + problems.front() +
+                    (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : ""));
   for (const auto& o : obstacles) {
     if (!o.footprint.holes.empty())
       throw Error(ErrorCategory::kInput, o.source + ": art-gallery takes footprints without courtyards (holes)");
@@ -276,8 +277,8 @@ std::size_t guard_ground(const FreeSpace& fs, const ArtGalleryParams& params, co
   for (const auto& [v, d_l] : guards(tri, col, colour)) {
     const std::uint32_t ring = tri.ring_of(v);
     const geometry::Prism* obstacle = ring == 0 ? nullptr : fs.hole_obstacle[ring - 1];
-    guards_out.place(tri.vertices[v], obstacle ? obstacle_guard(tri.vertices[v], d_l, *obstacle, params, cone)
-                                               : ground_guard(d_l, params, cone));
+    guards_out.place(tri.vertices[v],
+                     obstacle ? obstacle_guard(tri.vertices[v], d_l, *obstacle, params, cone) : ground_guard(d_l, params, cone));
   }
   return col.classes[static_cast<std::size_t>(colour)];
 }
@@ -322,9 +323,10 @@ void emit_waypoints(const GuardSet& guards_in, const ArtGalleryParams& params, A
     w.reach_m = g.reach;
     w.clamped = g.z > params.zmax_m;
     if (w.clamped) {
-      result.warnings.push_back(fmt::format("waypoint at ({:.2f}, {:.2f}) needs z {:.2f} m > zmax {:.2f} m; clamped, so it may not "
-                                            "see its whole fan",
-                                            xy.first, xy.second, params.datum_z_m + g.z, params.datum_z_m + params.zmax_m));
+      result.warnings.push_back(
+          fmt::format("waypoint at ({:.2f}, {:.2f}) needs z {:.2f} m > zmax {:.2f} m; clamped, so it may not "
+                      "see its whole fan",
+                      xy.first, xy.second, params.datum_z_m + g.z, params.datum_z_m + params.zmax_m));
     }
     result.waypoints.push_back(w);
   }
@@ -337,8 +339,7 @@ void ArtGalleryParams::validate() const {
   if (!(zmin_m > 0.0) || !(zmax_m > zmin_m) || !std::isfinite(zmax_m))
     throw_usage_error("`zmin` and `zmax` must satisfy 0 < zmin < zmax (the paper's constraint (2))");
   if (!(c2_m >= 0.0) || !std::isfinite(c2_m)) throw_usage_error("`clearance` must be 0 or positive metres");
-  if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m))
-    throw_usage_error("`relief_c` must be 0 or positive metres");
+  if (!(ground_relief_m >= 0.0) || !std::isfinite(ground_relief_m)) throw_usage_error("`relief_c` must be 0 or positive metres");
   if (!std::isfinite(datum_z_m)) throw_usage_error("the ground datum must be finite");
 }
 

@@ -62,8 +62,8 @@ double FleetResult::makespan() const {
   return m;
 }
 
-FleetResult solve_fleet(const PlannerProblem& problem, std::string_view method, const FleetRequest& fleet,
-                        const Budget& budget, const trajectory::Trajectory* single) {
+FleetResult solve_fleet(const PlannerProblem& problem, std::string_view method, const FleetRequest& fleet, const Budget& budget,
+                        const trajectory::Trajectory* single) {
   fleet.validate();
   const auto planner = require_planner(method);
   FleetResult f;

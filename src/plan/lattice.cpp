@@ -55,10 +55,8 @@ bool segment_enters(const Hexagon& h, const Vec2& p, const Vec2& q) {
       continue;
     }
     const double t = -num / den;
-    if (den > 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
+    if (den > 0.0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
     if (t0 >= t1) return false;
   }
   return (t1 - t0) * d.norm() > 1e-9;
@@ -124,16 +122,20 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   // Lattice coordinates of the bounding box grown by R bound the (i, j) to visit.
   const double det = cross(a, b);
   double imin = INFINITY, imax = -INFINITY, jmin = INFINITY, jmax = -INFINITY;
-  for (const Vec2& c : {Vec2(lo.x() - r, lo.y() - r), Vec2(hi.x() + r, lo.y() - r), Vec2(hi.x() + r, hi.y() + r),
-                        Vec2(lo.x() - r, hi.y() + r)}) {
+  for (const Vec2& c :
+       {Vec2(lo.x() - r, lo.y() - r), Vec2(hi.x() + r, lo.y() - r), Vec2(hi.x() + r, hi.y() + r), Vec2(lo.x() - r, hi.y() + r)}) {
     const Vec2 d = c - origin;
     const double i = cross(d, b) / det, j = cross(a, d) / det;
     imin = std::min(imin, i), imax = std::max(imax, i), jmin = std::min(jmin, j), jmax = std::max(jmax, j);
   }
   // The (i, j) box is visited in full: at a 0.01 m altitude over a kilometre that is 1e10 nodes.
   const double nodes = (imax - imin + 2.0) * (jmax - jmin + 2.0);
-  check_memory(nodes * sizeof(Vec2), fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
-  if (!(nodes < 1e9)) throw_input_error("", 0, fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise `altitude`", lat.radius_m, nodes));
+  check_memory(nodes * sizeof(Vec2),
+               fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
+  if (!(nodes < 1e9))
+    throw_input_error("", 0,
+                      fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise `altitude`",
+                                  lat.radius_m, nodes));
   std::vector<Vec2> out;
   for (long j = static_cast<long>(std::floor(jmin)); j <= static_cast<long>(std::ceil(jmax)); ++j) {
     budget.check("the lattice");  // one clock read per row of nodes
@@ -146,8 +148,8 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   return out;
 }
 
-LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radius, const LatticeParams& p,
-                                  std::uint64_t stream, const TriangularLattice* previous) {
+LatticePolygonChoice best_lattice(const geometry::Polygon& polygon, double radius, const LatticeParams& p, std::uint64_t stream,
+                                  const TriangularLattice* previous) {
   const auto edges = polygon_edges(polygon);
   Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
   for (const auto& e : edges) lo = lo.cwiseMin(e.a), hi = hi.cwiseMax(e.a);

@@ -62,7 +62,8 @@ class WaypointPlanner final : public RegisteredPlanner {
     const GeneratedWaypoints& g = r.waypoints->generated;
     r.status = r.waypoints->status;
     r.reason = g.status_message;
-    if (r.status == PlannerStatus::kStoppedAtBudget && r.reason.empty()) r.reason = "the budget ran out: the best waypoints so far";
+    if (r.status == PlannerStatus::kStoppedAtBudget && r.reason.empty())
+      r.reason = "the budget ran out: the best waypoints so far";
     r.metrics = {{"count", double(r.waypoints->positions.size())},
                  {"coverage", r.waypoints->metrics.coverage},
                  {"seconds", r.waypoints->planning_seconds}};
@@ -112,8 +113,8 @@ class TrajectoryPlanner final : public RegisteredPlanner {
  private:
   // auto: the methods of auto_method_order while the budget lasts (at least one), the fastest
   // kept (choose_fastest; with a target, by the coverage of cameras every along_track_m too).
-  static trajectory::Trajectory plan_auto(const PlannerProblem& problem, trajectory::TrajectoryParams p,
-                                          const Budget& budget, std::vector<std::string>& log) {
+  static trajectory::Trajectory plan_auto(const PlannerProblem& problem, trajectory::TrajectoryParams p, const Budget& budget,
+                                          std::vector<std::string>& log) {
     std::vector<trajectory::Trajectory> planned;
     std::vector<trajectory::MethodOutcome> outcomes;
     for (const std::string& m : trajectory::auto_method_order()) {

@@ -12,7 +12,9 @@ std::string planner_status_name(PlannerStatus status) {
 }
 
 PlannerStatus worse(PlannerStatus a, PlannerStatus b) {
-  const auto rank = [](PlannerStatus s) { return s == PlannerStatus::kInfeasible ? 2 : s == PlannerStatus::kStoppedAtBudget ? 1 : 0; };
+  const auto rank = [](PlannerStatus s) {
+    return s == PlannerStatus::kInfeasible ? 2 : s == PlannerStatus::kStoppedAtBudget ? 1 : 0;
+  };
   return rank(a) >= rank(b) ? a : b;
 }
 

@@ -1,5 +1,5 @@
-#include "vantage/core/budget.hpp"
 #include "vantage/plan/set_cover.hpp"
+#include "vantage/core/budget.hpp"
 
 #include <cmath>
 #include <optional>
@@ -76,8 +76,7 @@ double reachable_weight(const RunSets& sets, const std::vector<float>& weights, 
 // elements get covered, by submodularity).
 class LazyGreedy {
  public:
-  LazyGreedy(const RunSets& sets, const std::vector<float>& weights, std::vector<std::uint8_t> covered,
-             SetCoverResult& r)
+  LazyGreedy(const RunSets& sets, const std::vector<float>& weights, std::vector<std::uint8_t> covered, SetCoverResult& r)
       : sets_(sets), weights_(weights), covered_(std::move(covered)), r_(r) {
     std::vector<Entry> initial;
     initial.reserve(sets.sets());

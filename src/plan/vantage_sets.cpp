@@ -14,8 +14,7 @@ constexpr std::size_t kTraceChunk = 128;
 
 }  // namespace
 
-RunSets trace_run_sets(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& cameras,
-                       std::uint64_t* rays_cast) {
+RunSets trace_run_sets(const coverage::VisibilityKernel& kernel, const std::vector<Vec3>& cameras, std::uint64_t* rays_cast) {
   RunSets sets;
   for (std::size_t b = 0; b < cameras.size(); b += kTraceChunk) {
     const std::vector<Vec3> chunk(cameras.begin() + static_cast<std::ptrdiff_t>(b),

@@ -42,10 +42,11 @@ class LatticeGenerator final : public WaypointGenerator {
                  {"trials", static_cast<double>(params_.trials)}};
     for (std::size_t k = 0; k < r.polygons.size(); ++k) {
       const auto& p = r.polygons[k];
-      g.texts.emplace_back("polygon_" + std::to_string(k),
-                           fmt::format("lambda {:.4f} rad, x0 {:.3f}, y0 {:.3f}, ", p.lattice.lambda_rad, p.lattice.x0_m, p.lattice.y0_m) +
-                               fmt::format("count {:.0f}, kershner {:.0f}, expected {:.2f}", static_cast<double>(p.count),
-                                   static_cast<double>(p.kershner), p.expected));
+      g.texts.emplace_back(
+          "polygon_" + std::to_string(k),
+          fmt::format("lambda {:.4f} rad, x0 {:.3f}, y0 {:.3f}, ", p.lattice.lambda_rad, p.lattice.x0_m, p.lattice.y0_m) +
+              fmt::format("count {:.0f}, kershner {:.0f}, expected {:.2f}", static_cast<double>(p.count),
+                          static_cast<double>(p.kershner), p.expected));
     }
     std::string sweep;
     for (const auto& s : r.sweep) sweep += fmt::format("{:.2f}:{:.0f} ", s.height_m, static_cast<double>(s.count));
@@ -93,11 +94,10 @@ class ArtGalleryGenerator final : public WaypointGenerator {
       g.texts.emplace_back("polygon_" + std::to_string(k),
                            "n " + std::to_string(s.n) + ", holes k " + std::to_string(s.k) + ", obstacle vertices " +
                                std::to_string(s.obstacle_vertices) + ", area-hole vertices " +
-                               std::to_string(s.area_hole_vertices) + ", copies " + std::to_string(s.copies) +
-                               ", triangles " + std::to_string(s.triangles) + ", colour classes " +
-                               std::to_string(s.colour_classes[0]) + "/" + std::to_string(s.colour_classes[1]) + "/" +
-                               std::to_string(s.colour_classes[2]) + ", roof guards " + std::to_string(s.roof_guards) +
-                               ", bound " + std::to_string(s.bound));
+                               std::to_string(s.area_hole_vertices) + ", copies " + std::to_string(s.copies) + ", triangles " +
+                               std::to_string(s.triangles) + ", colour classes " + std::to_string(s.colour_classes[0]) + "/" +
+                               std::to_string(s.colour_classes[1]) + "/" + std::to_string(s.colour_classes[2]) +
+                               ", roof guards " + std::to_string(s.roof_guards) + ", bound " + std::to_string(s.bound));
     }
     g.warnings = r.warnings;
     return g;
@@ -157,19 +157,21 @@ class GreedyGenerator final : public WaypointGenerator {
                                              std::to_string(r.candidates.rejected_no_surface) + " without surface under them)");
     if (r.cover.status == SetCoverStatus::kUnreachable) {
       g.status = GenerationStatus::kTargetUnreachable;
-      g.status_message = fmt::format("target coverage {:.2f} % not reached: the chosen set covers {:.2f} %, and all {:.0f} candidates "
-                             "together cover only {:.2f} %",
-                             100.0 * params_.cover.target_fraction, 100.0 * r.cover.coverage(),
-                             static_cast<double>(r.candidates.positions.size()), 100.0 * r.cover.reachable_fraction) +
-                         (r.candidates.spacing_scale > 1.01
-                              ? fmt::format(" ({:.2f} % of the target is seen by no candidate: to stay within --max-candidates {:.0f} "
-                                    "the candidate lattice was spread {:.1f} times wider than --candidate-spacing, leaving gaps "
-                                    "between footprints; raise --max-candidates or --zmax)",
-                                    100.0 * (1.0 - r.cover.reachable_fraction),
-                                    static_cast<double>(params_.candidates.max_candidates), r.candidates.spacing_scale)
-                              : fmt::format(" ({:.2f} % of the target is seen by no candidate: occluded, or out of every footprint; "
-                                    "try more --heights, a finer --candidate-spacing or a smaller --clearance)",
-                                    100.0 * (1.0 - r.cover.reachable_fraction)));
+      g.status_message =
+          fmt::format(
+              "target coverage {:.2f} % not reached: the chosen set covers {:.2f} %, and all {:.0f} candidates "
+              "together cover only {:.2f} %",
+              100.0 * params_.cover.target_fraction, 100.0 * r.cover.coverage(),
+              static_cast<double>(r.candidates.positions.size()), 100.0 * r.cover.reachable_fraction) +
+          (r.candidates.spacing_scale > 1.01
+               ? fmt::format(" ({:.2f} % of the target is seen by no candidate: to stay within --max-candidates {:.0f} "
+                             "the candidate lattice was spread {:.1f} times wider than --candidate-spacing, leaving gaps "
+                             "between footprints; raise --max-candidates or --zmax)",
+                             100.0 * (1.0 - r.cover.reachable_fraction), static_cast<double>(params_.candidates.max_candidates),
+                             r.candidates.spacing_scale)
+               : fmt::format(" ({:.2f} % of the target is seen by no candidate: occluded, or out of every footprint; "
+                             "try more --heights, a finer --candidate-spacing or a smaller --clearance)",
+                             100.0 * (1.0 - r.cover.reachable_fraction)));
     } else if (r.cover.status == SetCoverStatus::kBudget) {
       g.status = GenerationStatus::kBudget;
       g.status_message = "stopped at the waypoint budget";

@@ -98,7 +98,8 @@ PlannedWaypoints plan_waypoints(const site::Site& site, const coverage::Visibili
   out.planning_seconds = seconds_since(t0);
   if (out.generated.positions.empty()) throw Error(ErrorCategory::kInput, p.method + ": no waypoint was produced");
   // Chosen order is no flight order: fly them as a short open tour instead.
-  for (const std::size_t k : short_tour_order(out.generated.positions, 50, p.budget)) out.positions.push_back(out.generated.positions[k]);
+  for (const std::size_t k : short_tour_order(out.generated.positions, 50, p.budget))
+    out.positions.push_back(out.generated.positions[k]);
   if (p.optimize_altitudes) out.refinement = refine_altitudes(site, kernel, p, out.positions);
   out.status = out.generated.status == GenerationStatus::kTargetUnreachable ? PlannerStatus::kInfeasible
                : out.generated.status == GenerationStatus::kBudget          ? PlannerStatus::kStoppedAtBudget

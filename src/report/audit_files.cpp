@@ -93,8 +93,9 @@ std::vector<MapMarker> unsafe_leg_markers(const coverage::Audit& a, double clear
   for (const auto* l : unsafe) {
     std::string label;
     if (std::find(worst.begin(), worst.end(), l) != worst.end())
-      label = fmt::format("leg {}-{} {}", l->from + 1, l->to + 1,
-                          l->intersects ? std::string("hits geometry") : fmt::format("{} m", static_cast<int>(l->min_clearance_m)));
+      label =
+          fmt::format("leg {}-{} {}", l->from + 1, l->to + 1,
+                      l->intersects ? std::string("hits geometry") : fmt::format("{} m", static_cast<int>(l->min_clearance_m)));
     markers.push_back({l->at.head<2>(), label});
   }
   return markers;
@@ -136,7 +137,9 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
   hm.warnings = unsafe_leg_markers(a, f.settings.clearance_m);
   if (f.gcps)
     for (const auto& g : *f.gcps)
-      if (!g.ok()) hm.warnings.push_back({g.position.head<2>(), fmt::format("GCP {}: {} photo{}", g.id, g.photos(), g.photos() == 1 ? "" : "s")});
+      if (!g.ok())
+        hm.warnings.push_back(
+            {g.position.head<2>(), fmt::format("GCP {}: {} photo{}", g.id, g.photos(), g.photos() == 1 ? "" : "s")});
   if (f.line_of_sight) add_sight(hm, *f.line_of_sight, a.waypoints);
   if (f.rth && f.rth->unsafe_samples > 0)
     hm.warnings.push_back({f.rth->worst.at.head<2>(), fmt::format("RTH needs {:.0f} m", f.rth->worst.safe_rth_altitude_m)});
@@ -146,7 +149,8 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
                               : f.camera_model == "events"
                                   ? fmt::format("{} waypoints, {} camera events", a.waypoints.size(), a.cameras.size())
                                   : fmt::format("{} waypoints", a.waypoints.size());
-  const std::string planned = f.camera_model == "photos" && !a.waypoints.empty() ? fmt::format(", {} planned waypoints", a.waypoints.size()) : "";
+  const std::string planned =
+      f.camera_model == "photos" && !a.waypoints.empty() ? fmt::format(", {} planned waypoints", a.waypoints.size()) : "";
   hm.title = fmt::format("{} - coverage {} of {}, {}{}", f.site->label, percent_text(a.metrics.coverage),
                          area_text(a.metrics.target_area_m2), cameras, planned);
   return hm;
@@ -158,7 +162,8 @@ void add_missing_photos(HeatmapInput& hm, const coverage::FlownComparison& flown
   for (std::size_t n = 0; n < flown.missing_photos.size(); ++n) {
     const std::size_t k = flown.missing_photos[n];
     if (k >= flown.planned_cameras.size()) continue;
-    hm.warnings.push_back({flown.planned_cameras[k].head<2>(), n < kLabelled ? fmt::format("no photo at planned {}", k + 1) : ""});
+    hm.warnings.push_back(
+        {flown.planned_cameras[k].head<2>(), n < kLabelled ? fmt::format("no photo at planned {}", k + 1) : ""});
   }
 }
 
@@ -273,7 +278,8 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
     const Vec2 p = reduced.cell_centre(static_cast<int>(c % rnx_), static_cast<int>(c / rnx_));
     reduced.cell_state[c] = coverage::CellState::kTarget;
     reduced.cell_sample[c] = static_cast<std::int32_t>(reduced.size());
-    reduced.add_sample(Vec3(p.x(), p.y(), zsum_[c] / cells_[c]), Vec3::UnitZ(), cells_[c] * frame_.resolution_m * frame_.resolution_m);
+    reduced.add_sample(Vec3(p.x(), p.y(), zsum_[c] / cells_[c]), Vec3::UnitZ(),
+                       cells_[c] * frame_.resolution_m * frame_.resolution_m);
     reduced.cell.back() = static_cast<std::int32_t>(c);
     count.push_back(least_[c]);
   }
@@ -288,7 +294,8 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
   write_coverage_heatmap(out_.path("coverage.png"), hm, out_.path("coverage.map.json"));
   // coverage.json: the whole raster's frame, the totals, and the kept GSDs for its histogram.
   coverage::Target whole;
-  whole.x0 = frame_.x0, whole.y0 = frame_.y0, whole.resolution_m = frame_.resolution_m, whole.nx = frame_.nx, whole.ny = frame_.ny;
+  whole.x0 = frame_.x0, whole.y0 = frame_.y0, whole.resolution_m = frame_.resolution_m, whole.nx = frame_.nx,
+  whole.ny = frame_.ny;
   AuditFiles f = files;
   f.target = &whole;
   AuditContext ctx = audit_context(f);

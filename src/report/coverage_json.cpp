@@ -13,16 +13,16 @@
 #include "area_histogram.hpp"
 #include "json_file.hpp"
 #include "json_stream.hpp"
-#include "result_readers.hpp"
 #include "photos_json.hpp"
+#include "result_readers.hpp"
 #include "sight_json.hpp"
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/io/atomic_file.hpp"
 
 namespace vantage::report {
 
-using nlohmann::ordered_json;
 using detail::JsonObjectStream;
+using nlohmann::ordered_json;
 
 namespace {
 // coverage.json's scalar keys, one table per run of them in the file's order (the objects and
@@ -30,8 +30,12 @@ namespace {
 // gets them.
 using A = AuditSummary;
 const std::vector<detail::Key<A>> kAreaKeys = {
-    {"coverage", &A::coverage},         {"covered_area_m2", &A::covered_area_m2}, {"target_area_m2", &A::target_area_m2},
-    {"uncovered_area_m2", &A::uncovered_area_m2}, {"samples", &A::samples},   {"covered_samples", &A::covered_samples},
+    {"coverage", &A::coverage},
+    {"covered_area_m2", &A::covered_area_m2},
+    {"target_area_m2", &A::target_area_m2},
+    {"uncovered_area_m2", &A::uncovered_area_m2},
+    {"samples", &A::samples},
+    {"covered_samples", &A::covered_samples},
     {"resolution_m", &A::resolution_m},
 };
 const std::vector<detail::Key<A>> kCameraKeys = {{"cameras", &A::cameras}, {"mode", &A::mode}};
@@ -39,9 +43,9 @@ const std::vector<detail::Key<A>> kRayKeys = {
     {"rays_cast", &A::rays_cast}, {"footprint_pairs", &A::footprint_pairs}, {"cameras_below_surface", &A::cameras_below_surface}};
 const std::vector<detail::Key<A>> kHoleKeys = {{"hole_count", &A::hole_count}};
 const std::vector<detail::Key<A>> kLegKeys = {{"clearance_m", &A::clearance_m}, {"unsafe_legs", &A::unsafe_legs}};
-const std::vector<detail::Key<A>> kRunKeys = {
-    {"triangles", &A::triangles}, {"inputs", &A::inputs},   {"warnings", &A::warnings},
-    {"threads", &A::threads},     {"seconds", &A::seconds}, {"trace_seconds", &A::trace_seconds}};
+const std::vector<detail::Key<A>> kRunKeys = {{"triangles", &A::triangles}, {"inputs", &A::inputs},
+                                              {"warnings", &A::warnings},   {"threads", &A::threads},
+                                              {"seconds", &A::seconds},     {"trace_seconds", &A::trace_seconds}};
 
 // put_keys into the stream: the keys' values as put_keys makes them, one top-level key each.
 template <class R>
@@ -58,8 +62,8 @@ ordered_json limit(double v, double off) { return (std::isfinite(v) && v != off 
 namespace {
 
 ordered_json pose_json(const camera::PoseRecord& p) {
-  return ordered_json{{"yaw_deg", p.attitude.yaw_deg},   {"pitch_deg", p.attitude.pitch_deg}, {"roll_deg", p.attitude.roll_deg},
-                      {"yaw_source", p.yaw_source},      {"pitch_source", p.pitch_source},    {"roll_source", p.roll_source}};
+  return ordered_json{{"yaw_deg", p.attitude.yaw_deg}, {"pitch_deg", p.attitude.pitch_deg}, {"roll_deg", p.attitude.roll_deg},
+                      {"yaw_source", p.yaw_source},    {"pitch_source", p.pitch_source},    {"roll_source", p.roll_source}};
 }
 
 ordered_json camera_json(const AuditContext& ctx) {
@@ -110,9 +114,9 @@ void camera_positions_json(JsonObjectStream& out, const coverage::CoverageResult
   for (std::size_t k = 0; k < ctx.camera_positions.size(); ++k) {
     const Vec3& p = ctx.camera_positions[k];
     ordered_json o = {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}};
-    o["source"] = k < ctx.camera_sources.size()                           ? ordered_json(ctx.camera_sources[k])
+    o["source"] = k < ctx.camera_sources.size()                                       ? ordered_json(ctx.camera_sources[k])
                   : ctx.camera_sources.empty() && !ctx.camera_source_fallback.empty() ? ordered_json(ctx.camera_source_fallback)
-                                                                                       : ordered_json();
+                                                                                      : ordered_json();
     if (k < ctx.camera_items.size() && !ctx.camera_items[k].empty()) o["item"] = ctx.camera_items[k];
     if (k < result.camera_seen_area_m2.size()) {
       o["seen_area_m2"] = result.camera_seen_area_m2[k];
@@ -181,7 +185,8 @@ std::size_t legs_json(JsonObjectStream& out, const AuditContext& ctx) {
                         {"at", {l.at.x(), l.at.y(), l.at.z()}},
                         {"intersects", l.intersects},
                         {"unsafe", bad}};
-    if (los && written < los->legs.size()) detail::add_leg_sight(leg, los->legs[written], !los->pilots.empty(), !los->radios.empty());
+    if (los && written < los->legs.size())
+      detail::add_leg_sight(leg, los->legs[written], !los->pilots.empty(), !los->radios.empty());
     out.element(leg);
     ++written;
   }
@@ -199,7 +204,8 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     s.uncovered_area_m2 = m.uncovered_area_m2, s.samples = m.samples, s.covered_samples = m.covered_samples;
     s.resolution_m = target.resolution_m;
     s.cameras = ctx.cameras, s.mode = ctx.mode;
-    s.rays_cast = result.rays_cast, s.footprint_pairs = result.footprint_pairs, s.cameras_below_surface = result.cameras_below_surface;
+    s.rays_cast = result.rays_cast, s.footprint_pairs = result.footprint_pairs,
+    s.cameras_below_surface = result.cameras_below_surface;
     s.hole_count = m.hole_count;
     s.clearance_m = ctx.clearance_m;
     s.triangles = ctx.triangles, s.inputs = ctx.inputs, s.warnings = ctx.warnings;
@@ -224,7 +230,11 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     camera_positions_json(j, result, ctx);
     put_keys(j, s, kRayKeys);
     j.put("multiplicity_histogram", m.multiplicity_histogram_m2);
-    j.put("gsd_cm", {{"min", m.gsd_min_cm}, {"mean", m.gsd_mean_cm}, {"median", m.gsd_median_cm}, {"p95", m.gsd_p95_cm}, {"max", m.gsd_max_cm}});
+    j.put("gsd_cm", {{"min", m.gsd_min_cm},
+                     {"mean", m.gsd_mean_cm},
+                     {"median", m.gsd_median_cm},
+                     {"p95", m.gsd_p95_cm},
+                     {"max", m.gsd_max_cm}});
     // The best-GSD distribution (area per bin) for the report's plot.
     j.put("gsd_histogram_cm",
           ctx.seen_gsd_cm
@@ -277,7 +287,8 @@ void write_samples_csv(const std::string& path, const coverage::Target& t, const
 
 AuditSummary audit_summary_from_json(const nlohmann::json& j, const std::string& path) {
   AuditSummary a;
-  for (const auto* keys : {&kAreaKeys, &kCameraKeys, &kRayKeys, &kHoleKeys, &kLegKeys, &kRunKeys}) detail::get_keys(j, a, *keys, path);
+  for (const auto* keys : {&kAreaKeys, &kCameraKeys, &kRayKeys, &kHoleKeys, &kLegKeys, &kRunKeys})
+    detail::get_keys(j, a, *keys, path);
   if (j.contains("gsd_cm")) {
     a.gsd_median_cm = detail::field(j["gsd_cm"], "median", a.gsd_median_cm, path);
     a.gsd_p95_cm = detail::field(j["gsd_cm"], "p95", a.gsd_p95_cm, path);

@@ -27,9 +27,8 @@ std::array<std::uint8_t, 3> multiplicity_rgb(std::uint32_t k) {
   }
 }
 
-void write_coverage_ply(const std::string& path, const geometry::TriangleMesh& mesh,
-                        const std::vector<std::uint32_t>& seen, const std::vector<float>& coverage,
-                        const std::vector<std::uint32_t>* colour_count) {
+void write_coverage_ply(const std::string& path, const geometry::TriangleMesh& mesh, const std::vector<std::uint32_t>& seen,
+                        const std::vector<float>& coverage, const std::vector<std::uint32_t>* colour_count) {
   const auto& colour = colour_count ? *colour_count : seen;
   if (seen.size() != mesh.triangles.size() || coverage.size() != mesh.triangles.size() || colour.size() != seen.size())
     throw Error(ErrorCategory::kInternal, "write_coverage_ply: one seen_count and coverage per triangle");

@@ -24,14 +24,15 @@ const cv::Vec3b kOther(185, 185, 185);  // geometry that is not a target (a DEM)
 
 cv::Vec3b bgr(const std::array<std::uint8_t, 3>& rgb) { return {rgb[2], rgb[1], rgb[0]}; }
 
-void render_panel(const FacadeRenderInput& in, const std::vector<std::uint64_t>& face_offsets, double heading_deg,
-                  cv::Mat& panel, const std::string& label) {
+void render_panel(const FacadeRenderInput& in, const std::vector<std::uint64_t>& face_offsets, double heading_deg, cv::Mat& panel,
+                  const std::string& label) {
   const Aabb3& b = in.scene->bounds();
   const Vec3 centre = 0.5 * (b.min + b.max);
   const camera::CameraAxes v = camera::axes_of({centre, {heading_deg, -in.elevation_deg, 0.0}});
   double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
   std::vector<Vec3> pts;
-  for (int k = 0; k < 8; ++k) pts.emplace_back(k & 1 ? b.max.x() : b.min.x(), k & 2 ? b.max.y() : b.min.y(), k & 4 ? b.max.z() : b.min.z());
+  for (int k = 0; k < 8; ++k)
+    pts.emplace_back(k & 1 ? b.max.x() : b.min.x(), k & 2 ? b.max.y() : b.min.y(), k & 4 ? b.max.z() : b.min.z());
   // Fitted to the scene, not the cameras: a wide block of cameras would shrink the buildings to
   // a few pixels; cameras outside the frame are clipped.
   for (const Vec3& p : pts) {
@@ -95,8 +96,10 @@ void render_panel(const FacadeRenderInput& in, const std::vector<std::uint64_t>&
   // Legend under the view.
   int x = 8;
   const int y = panel.rows - kLegendPx + 10;
-  const std::pair<const char*, cv::Vec3b> items[] = {{"unseen", bgr(multiplicity_rgb(0))},  {"1 camera", bgr(multiplicity_rgb(1))},
-                                                     {"2 cameras", bgr(multiplicity_rgb(2))}, {"3+ cameras", bgr(multiplicity_rgb(3))},
+  const std::pair<const char*, cv::Vec3b> items[] = {{"unseen", bgr(multiplicity_rgb(0))},
+                                                     {"1 camera", bgr(multiplicity_rgb(1))},
+                                                     {"2 cameras", bgr(multiplicity_rgb(2))},
+                                                     {"3+ cameras", bgr(multiplicity_rgb(3))},
                                                      {"not a target", kOther}};
   for (const auto& [text, c] : items) {
     cv::rectangle(panel, {x, y}, {x + 16, y + 14}, cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
@@ -105,7 +108,8 @@ void render_panel(const FacadeRenderInput& in, const std::vector<std::uint64_t>&
     x += 32 + 9 * static_cast<int>(std::string(text).size());
   }
   cv::circle(panel, {x + 6, y + 7}, 3, cv::Scalar(150, 60, 20), cv::FILLED, cv::LINE_AA);
-  cv::putText(panel, "camera (tick: view)", {x + 14, y + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  cv::putText(panel, "camera (tick: view)", {x + 14, y + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(40, 40, 40), 1,
+              cv::LINE_AA);
 }
 }  // namespace
 
@@ -123,7 +127,9 @@ void write_facades_png(const std::string& path, const FacadeRenderInput& in) {
   cv::putText(img, in.title, {10, 27}, cv::FONT_HERSHEY_SIMPLEX, 0.65, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", img, png)) throw Error(ErrorCategory::kIo, "cannot encode " + path);
-  io::write_file_atomically(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size())); });
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  });
 }
 
 }  // namespace vantage::report

@@ -1,7 +1,7 @@
 #include "vantage/report/fill_gaps_json.hpp"
 
-#include "result_readers.hpp"
 #include "record_json.hpp"
+#include "result_readers.hpp"
 
 namespace vantage::report {
 
@@ -42,6 +42,8 @@ FillGapsRecord fill_gaps_record_from_json(const nlohmann::json& j, const std::st
   return r;
 }
 
-FillGapsRecord read_fill_gaps_json(const std::string& path) { return fill_gaps_record_from_json(detail::read_json_file(path), path); }
+FillGapsRecord read_fill_gaps_json(const std::string& path) {
+  return fill_gaps_record_from_json(detail::read_json_file(path), path);
+}
 
 }  // namespace vantage::report

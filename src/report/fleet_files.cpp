@@ -44,7 +44,8 @@ const std::vector<detail::Key<FA>> kAircraftKeys = {{"uav", &FA::uav},          
                                                     {"period_s", &FA::period_s}, {"start_offset_s", &FA::start_offset_s},
                                                     {"length_m", &FA::length_m}, {"time_s", &FA::time_s}};
 const std::vector<detail::Key<F>> kSeparationKeys = {{"min_separation_m", &F::min_separation_m}, {"horizon_s", &F::horizon_s}};
-const std::vector<detail::Key<RS>> kRevisitKeys = {{"mean", &RS::mean_s}, {"p50", &RS::p50_s}, {"p95", &RS::p95_s}, {"max", &RS::max_s}};
+const std::vector<detail::Key<RS>> kRevisitKeys = {
+    {"mean", &RS::mean_s}, {"p50", &RS::p50_s}, {"p95", &RS::p95_s}, {"max", &RS::max_s}};
 const std::vector<detail::Key<RS>> kShareKeys = {{"mean_gap_s", &RS::mean_gap_s}, {"seen_share", &RS::seen_share}};
 const std::vector<detail::Key<F>> kWithinKeys = {{"revisit_within_s", &F::revisit_within_s},
                                                  {"revisited_within_share", &F::revisited_within_share}};

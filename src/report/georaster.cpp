@@ -45,9 +45,7 @@ std::array<double, 6> geotransform(const coverage::Target& t, const GeoFrame& f)
 }
 
 // Row r of the north-up output is target row ny-1-r.
-std::size_t cell_of(const coverage::Target& t, int col, int row) {
-  return static_cast<std::size_t>(t.ny - 1 - row) * t.nx + col;
-}
+std::size_t cell_of(const coverage::Target& t, int col, int row) { return static_cast<std::size_t>(t.ny - 1 - row) * t.nx + col; }
 
 }  // namespace
 
@@ -83,8 +81,7 @@ void write_float_bands(const std::string& path, const coverage::Target& t, const
       GDALRasterBand* b = ds->GetRasterBand(int(k) + 1);
       b->SetDescription(names[k].c_str());
       b->SetNoDataValue(kNoData);
-      if (b->RasterIO(GF_Write, 0, 0, t.nx, t.ny, const_cast<float*>(bands[k].data()), t.nx, t.ny, GDT_Float32, 0, 0) !=
-          CE_None)
+      if (b->RasterIO(GF_Write, 0, 0, t.nx, t.ny, const_cast<float*>(bands[k].data()), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None)
         throw_io_error(path, "cannot write GeoTIFF bands");
     }
     ds.reset();  // flush and close before the rename
@@ -173,7 +170,8 @@ void CoverageGeoTiffWriter::close() {
   CPLErrorReset();
   impl_->ds->FlushCache();
   impl_->ds.reset();  // writes the last blocks and the directory
-  if (CPLGetLastErrorType() == CE_Failure) throw_io_error(impl_->path, "cannot finish the GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+  if (CPLGetLastErrorType() == CE_Failure)
+    throw_io_error(impl_->path, "cannot finish the GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
 }
 
 void write_revisit_geotiff(const std::string& path, const coverage::Target& t, const std::vector<float>& revisit_s,
@@ -276,9 +274,11 @@ std::vector<float> hillshade(const coverage::Target& t) {
       if (s < 0) continue;
       const double c = t.z[s];
       const double dzdx = ((z(i + 1, j + 1, c) + 2 * z(i + 1, j, c) + z(i + 1, j - 1, c)) -
-                           (z(i - 1, j + 1, c) + 2 * z(i - 1, j, c) + z(i - 1, j - 1, c))) / (8 * r);
+                           (z(i - 1, j + 1, c) + 2 * z(i - 1, j, c) + z(i - 1, j - 1, c))) /
+                          (8 * r);
       const double dzdy = ((z(i - 1, j + 1, c) + 2 * z(i, j + 1, c) + z(i + 1, j + 1, c)) -
-                           (z(i - 1, j - 1, c) + 2 * z(i, j - 1, c) + z(i + 1, j - 1, c))) / (8 * r);
+                           (z(i - 1, j - 1, c) + 2 * z(i, j - 1, c) + z(i + 1, j - 1, c))) /
+                          (8 * r);
       const Vec3 n = Vec3(-dzdx, -dzdy, 1.0).normalized();
       shade[static_cast<std::size_t>(j) * t.nx + i] = static_cast<float>(std::max(0.0, n.x() * lx + n.y() * ly + n.z() * lz));
     }

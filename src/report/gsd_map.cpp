@@ -43,7 +43,8 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   if (in.best_gsd_cm.size() != t->size()) throw_usage_error("GSD map: one GSD per target sample expected");
   const int longest = std::max(200, in.long_side_px);
   const double px = static_cast<double>(longest) / std::max(t->nx, t->ny);
-  const int w = std::max(1, static_cast<int>(std::lround(t->nx * px))), h = std::max(1, static_cast<int>(std::lround(t->ny * px)));
+  const int w = std::max(1, static_cast<int>(std::lround(t->nx * px))),
+            h = std::max(1, static_cast<int>(std::lround(t->ny * px)));
   // A band under the map says what the two colours outside the ramp mean.
   constexpr int kKeyPx = 28;
   cv::Mat image(h + kTitlePx + 2 * kMarginPx + kKeyPx, w + kBarPx + 2 * kMarginPx, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -89,8 +90,7 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
     cv::putText(image, fmt::format("{}{:.2f} cm", k == 4 ? ">=" : "", v), cv::Point(bar.x + bar.width + 4, y + 5),
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::putText(image, "GSD", cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::putText(image, "GSD", cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const int ky = map.y + h + 10;
   const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), "never seen"},
                                                      {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
@@ -148,13 +148,21 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
                       {"heading", false},
                       {"swatch_px", {bar.x + 1, sy, bar.width - 2, sh}}});
   }
-  legend.push_back({{"text", "never seen"}, {"value", share(unseen)}, {"heading", false},
+  legend.push_back({{"text", "never seen"},
+                    {"value", share(unseen)},
+                    {"heading", false},
                     {"swatch_px", {key_swatch[0].x, key_swatch[0].y, key_swatch[0].width, key_swatch[0].height}}});
-  legend.push_back({{"text", "no target (outside the area or no surface)"}, {"value", ""}, {"heading", false},
+  legend.push_back({{"text", "no target (outside the area or no surface)"},
+                    {"value", ""},
+                    {"heading", false},
                     {"swatch_px", {key_swatch[1].x, key_swatch[1].y, key_swatch[1].width, key_swatch[1].height}}});
   auto& wps = j["waypoints"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < in.waypoints.size(); ++i)
-    wps.push_back({{"number", i + 1}, {"x", in.waypoints[i].x()}, {"y", in.waypoints[i].y()}, {"z", in.waypoints[i].z()}, {"added", false}});
+    wps.push_back({{"number", i + 1},
+                   {"x", in.waypoints[i].x()},
+                   {"y", in.waypoints[i].y()},
+                   {"z", in.waypoints[i].z()},
+                   {"added", false}});
   // Never-seen regions, as the audit finds them (8-connected cells, largest first).
   std::vector<std::uint32_t> seen(in.best_gsd_cm.size());
   for (std::size_t k = 0; k < seen.size(); ++k) seen[k] = std::isfinite(in.best_gsd_cm[k]) ? 1u : 0u;

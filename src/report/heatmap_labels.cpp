@@ -29,8 +29,8 @@ std::size_t next_round_stride(std::size_t stride) {
 LabelPlacer::LabelPlacer(cv::Size area, TextStyle style) : occupied_(area, 0), style_(style) {}
 
 void LabelPlacer::block_disc(const cv::Point2d& centre, double radius_px) {
-  cv::circle(occupied_, cv::Point(cvRound(centre.x), cvRound(centre.y)), std::max(1, cvRound(radius_px)),
-             cv::Scalar(255), cv::FILLED);
+  cv::circle(occupied_, cv::Point(cvRound(centre.x), cvRound(centre.y)), std::max(1, cvRound(radius_px)), cv::Scalar(255),
+             cv::FILLED);
 }
 
 cv::Size LabelPlacer::box_size(const std::string& text) const {
@@ -77,8 +77,7 @@ LabelPlacer LabelPlacer::clone() const {
   return copy;
 }
 
-WaypointLabels place_waypoint_labels(const LabelPlacer& placer, const std::vector<cv::Point2d>& anchors,
-                                     double clearance_px) {
+WaypointLabels place_waypoint_labels(const LabelPlacer& placer, const std::vector<cv::Point2d>& anchors, double clearance_px) {
   WaypointLabels best;
   const std::size_t n = anchors.size();
   if (n == 0) return best;
@@ -109,9 +108,8 @@ WaypointLabels place_waypoint_labels(const LabelPlacer& placer, const std::vecto
     }
     double cover_px = 0.0;
     for (const PlacedLabel& l : result.labels) cover_px += l.box.area();
-    const bool good =
-        static_cast<double>(result.labels.size()) >= kMinPlacedShare * static_cast<double>(wanted.size()) &&
-        cover_px <= kMaxLabelCover * static_cast<double>(placer.area().area());
+    const bool good = static_cast<double>(result.labels.size()) >= kMinPlacedShare * static_cast<double>(wanted.size()) &&
+                      cover_px <= kMaxLabelCover * static_cast<double>(placer.area().area());
     best = std::move(result);
     if (good || stride >= n) break;
     stride = next_round_stride(stride);

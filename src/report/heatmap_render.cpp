@@ -96,11 +96,7 @@ std::string format_share(std::size_t part, std::size_t whole) {
 
 std::string ordinal(int n) {
   const int tens = n % 100, ones = n % 10;
-  const char* suffix = (tens >= 11 && tens <= 13) ? "th"
-                       : ones == 1                ? "st"
-                       : ones == 2                ? "nd"
-                       : ones == 3                ? "rd"
-                                                  : "th";
+  const char* suffix = (tens >= 11 && tens <= 13) ? "th" : ones == 1 ? "st" : ones == 2 ? "nd" : ones == 3 ? "rd" : "th";
   return std::to_string(n) + suffix;
 }
 
@@ -112,9 +108,7 @@ double round_length(double max_m) {
   return p;
 }
 
-[[noreturn]] void internal(const std::string& message) {
-  throw Error(ErrorCategory::kInternal, "coverage heatmap: " + message);
-}
+[[noreturn]] void internal(const std::string& message) { throw Error(ErrorCategory::kInternal, "coverage heatmap: " + message); }
 
 void validate(const HeatmapInput& in) {
   if (!in.target) throw_usage_error("coverage heatmap: no target given");
@@ -127,11 +121,10 @@ void validate(const HeatmapInput& in) {
   const std::size_t cells = std::size_t(t.nx) * std::size_t(t.ny);
   const std::string raster = std::to_string(t.nx) + " x " + std::to_string(t.ny) + " = " + std::to_string(cells);
   if (t.cell_state.size() != cells || t.cell_sample.size() != cells)
-    internal("raster has " + raster + " cells but cell_state has " + std::to_string(t.cell_state.size()) +
-             " and cell_sample " + std::to_string(t.cell_sample.size()) + " entries");
+    internal("raster has " + raster + " cells but cell_state has " + std::to_string(t.cell_state.size()) + " and cell_sample " +
+             std::to_string(t.cell_sample.size()) + " entries");
   if (in.count.size() != t.size())
-    internal("count has " + std::to_string(in.count.size()) + " values for " + std::to_string(t.size()) +
-             " target samples");
+    internal("count has " + std::to_string(in.count.size()) + " values for " + std::to_string(t.size()) + " target samples");
   if (in.hillshade && in.hillshade->size() != cells)
     internal("hillshade has " + std::to_string(in.hillshade->size()) + " values for " + raster + " cells");
   if (in.long_side_px < 1000 || in.long_side_px > 16384)
@@ -148,9 +141,7 @@ void validate(const HeatmapInput& in) {
 /// Map pixel (continuous; pixel k spans [k, k+1)) of a point in the target's coordinates.
 struct MapTransform {
   double x0, y0, px_per_m_x, px_per_m_y, height_px;
-  cv::Point2d operator()(double x, double y) const {
-    return {(x - x0) * px_per_m_x, height_px - (y - y0) * px_per_m_y};
-  }
+  cv::Point2d operator()(double x, double y) const { return {(x - x0) * px_per_m_x, height_px - (y - y0) * px_per_m_y}; }
 };
 
 /// Pixel-centre coordinates for cv drawing functions, which put integer coordinates at centres.
@@ -168,9 +159,7 @@ cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const Cou
       const std::size_t c = std::size_t(j) * std::size_t(nx) + std::size_t(i);
       cv::Vec3b colour;
       switch (t.cell_state[c]) {
-        case coverage::CellState::kOutside:
-          colour = outside_colour();
-          break;
+        case coverage::CellState::kOutside: colour = outside_colour(); break;
         case coverage::CellState::kNoSurface:
           colour = no_surface_colour();
           hatched(row, i) = 1;
@@ -191,10 +180,8 @@ cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const Cou
     }
   }
   std::vector<int> src_col(std::size_t(map_size.width)), src_row(std::size_t(map_size.height));
-  for (int x = 0; x < map_size.width; ++x)
-    src_col[std::size_t(x)] = std::min(nx - 1, int((x + 0.5) * nx / map_size.width));
-  for (int y = 0; y < map_size.height; ++y)
-    src_row[std::size_t(y)] = std::min(ny - 1, int((y + 0.5) * ny / map_size.height));
+  for (int x = 0; x < map_size.width; ++x) src_col[std::size_t(x)] = std::min(nx - 1, int((x + 0.5) * nx / map_size.width));
+  for (int y = 0; y < map_size.height; ++y) src_row[std::size_t(y)] = std::min(ny - 1, int((y + 0.5) * ny / map_size.height));
   cv::Mat3b map(map_size);
   for (int y = 0; y < map_size.height; ++y) {
     const int r = src_row[std::size_t(y)];
@@ -224,10 +211,8 @@ void draw_cross(cv::Mat& img, const cv::Point2d& p, int half) {
   for (int pass = 0; pass < 2; ++pass) {
     const cv::Scalar& colour = pass == 0 ? kWhite : kWarningRed;
     const int thick = pass == 0 ? 6 : 3;
-    cv::line(img, fixed(c + cv::Point2d(-half, -half)), fixed(c + cv::Point2d(half, half)), colour, thick, cv::LINE_AA,
-             kShift);
-    cv::line(img, fixed(c + cv::Point2d(-half, half)), fixed(c + cv::Point2d(half, -half)), colour, thick, cv::LINE_AA,
-             kShift);
+    cv::line(img, fixed(c + cv::Point2d(-half, -half)), fixed(c + cv::Point2d(half, half)), colour, thick, cv::LINE_AA, kShift);
+    cv::line(img, fixed(c + cv::Point2d(-half, half)), fixed(c + cv::Point2d(half, -half)), colour, thick, cv::LINE_AA, kShift);
   }
 }
 
@@ -357,10 +342,8 @@ MapFrame map_frame(const HeatmapInput& in) {
   const coverage::Target& t = *in.target;
   const int nx = t.nx, ny = t.ny;
   cv::Size map_size;
-  if (nx >= ny)
-    map_size = {in.long_side_px, std::max(1, int(std::lround(double(in.long_side_px) * ny / nx)))};
-  else
-    map_size = {std::max(1, int(std::lround(double(in.long_side_px) * nx / ny))), in.long_side_px};
+  if (nx >= ny) map_size = {in.long_side_px, std::max(1, int(std::lround(double(in.long_side_px) * ny / nx)))};
+  else map_size = {std::max(1, int(std::lround(double(in.long_side_px) * nx / ny))), in.long_side_px};
   const MapTransform to_map{t.x0, t.y0, map_size.width / (nx * t.resolution_m), map_size.height / (ny * t.resolution_m),
                             double(map_size.height)};
   return {map_size, to_map};
@@ -391,8 +374,7 @@ CellStats cell_stats(const HeatmapInput& in) {
   const coverage::Target& t = *in.target;
   std::uint32_t max_count = 0;
   for (std::size_t c = 0; c < t.cell_state.size(); ++c)
-    if (t.cell_state[c] == coverage::CellState::kTarget)
-      max_count = std::max(max_count, in.count[std::size_t(t.cell_sample[c])]);
+    if (t.cell_state[c] == coverage::CellState::kTarget) max_count = std::max(max_count, in.count[std::size_t(t.cell_sample[c])]);
   CellStats st;
   st.bins = make_count_bins(max_count);
   st.cells_in_bin.assign(std::size_t(st.bins.bins) + 1, 0);
@@ -455,8 +437,7 @@ void draw_start(cv::Mat& img, const cv::Point2d& p, int radius) {
 /// Colours of the value bins of a track (a speed, an altitude): light yellow-orange to dark red,
 /// apart from the viridis of the coverage and the magenta of the never-seen cells.
 cv::Scalar track_value_colour(int bin, int bins) {
-  static const cv::Scalar ramp[] = {{150, 230, 255}, {80, 190, 253}, {60, 141, 252}, {44, 78, 240}, {38, 24, 200},
-                                    {38, 0, 128}};
+  static const cv::Scalar ramp[] = {{150, 230, 255}, {80, 190, 253}, {60, 141, 252}, {44, 78, 240}, {38, 24, 200}, {38, 0, 128}};
   const int k = bins <= 1 ? 5 : std::clamp(int(std::lround(5.0 * bin / (bins - 1))), 0, 5);
   return ramp[k];
 }
@@ -480,7 +461,8 @@ void draw_track(cv::Mat3b& map, const HeatmapInput& in, const MapFrame& frame) {
     for (const Vec2& q : piece.points) line.push_back(fixed(centre_coords(frame.to_map(q.x(), q.y()))));
     const cv::Scalar colour = std::isfinite(piece.value) && !in.track_bins.empty()
                                   ? track_value_colour(value_bin(piece.value, in.track_bins), int(in.track_bins.size()))
-                                  : piece.arc ? kTrackArc : kTrackStraight;
+                              : piece.arc ? kTrackArc
+                                          : kTrackStraight;
     draw_track_piece(map, line, colour, std::isfinite(piece.value) ? 3 : 2);
   }
   for (const MapTrackPiece& piece : in.track) {
@@ -525,8 +507,7 @@ OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::
   std::vector<cv::Point2d> wp_px, warn_px;
   for (const Vec3& w : in.waypoints) wp_px.push_back(frame.to_map(w.x(), w.y()));
   for (const MapMarker& m : in.warnings) warn_px.push_back(frame.to_map(m.xy.x(), m.xy.y()));
-  const double wp_spacing_px =
-      wp_px.empty() ? INFINITY : std::sqrt(double(frame.size.area()) / double(wp_px.size()));
+  const double wp_spacing_px = wp_px.empty() ? INFINITY : std::sqrt(double(frame.size.area()) / double(wp_px.size()));
   OverlaySummary sum;
   sum.waypoints = wp_px.size();
   sum.warnings = warn_px.size();
@@ -549,10 +530,8 @@ OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::
   for (const PlacedLabel& l : wp_labels.labels) L.label_boxes.push_back(l.box);
   sum.numbered = !wp_labels.labels.empty();
 
-  if (!in.track.empty())
-    draw_track(map, in, frame);
-  else if (in.draw_path && wp_px.size() >= 2)
-    draw_path(map, wp_px, wp_spacing_px, sum.crowded);
+  if (!in.track.empty()) draw_track(map, in, frame);
+  else if (in.draw_path && wp_px.size() >= 2) draw_path(map, wp_px, wp_spacing_px, sum.crowded);
   for (const MapSightPiece& p : in.sight)
     draw_sight_piece(map, frame.to_map(p.a.x(), p.a.y()), frame.to_map(p.b.x(), p.b.y()), p.lost);
   // Trigger positions under the waypoints: the numbered waypoints stay readable on top.
@@ -584,8 +563,7 @@ struct LegendPlan {
 
 LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const OverlaySummary& ov, HeatmapLayout& L) {
   LegendPlan plan;
-  auto add = [&](LegendSymbol symbol, int bin, std::string text, std::string value, TextStyle style, int height,
-                 int gap) {
+  auto add = [&](LegendSymbol symbol, int bin, std::string text, std::string value, TextStyle style, int height, int gap) {
     LegendRow r;
     r.symbol = symbol;
     r.bin = bin;
@@ -604,10 +582,9 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
     return std::size_t(b) <= in.bin_labels.size() ? hershey_text(in.bin_labels[std::size_t(b) - 1]) : bins.label(b);
   };
   for (int b = bins.bins; b >= 1; --b)
-    add(LegendSymbol::kCount, b, bin_label(b), format_share(st.cells_in_bin[std::size_t(b)], st.target_cells),
-        kLegendStyle, kBarRowPx, b == bins.bins ? 4 : 0);
-  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(st.cells_in_bin[0], st.target_cells), kLegendStyle, kRowPx,
-      10);
+    add(LegendSymbol::kCount, b, bin_label(b), format_share(st.cells_in_bin[std::size_t(b)], st.target_cells), kLegendStyle,
+        kBarRowPx, b == bins.bins ? 4 : 0);
+  add(LegendSymbol::kNeverSeen, 0, "never seen", format_share(st.cells_in_bin[0], st.target_cells), kLegendStyle, kRowPx, 10);
   add(LegendSymbol::kNoSurface, 0, "no surface (not a target)", "", kLegendStyle, kRowPx, 14);
   add(LegendSymbol::kOutside, 0, "outside the area", "", kLegendStyle, kRowPx, 0);
   if (ov.waypoints > 0 || ov.warnings > 0 || ov.cameras > 0)
@@ -624,19 +601,20 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
     if (in.draw_path && n >= 2 && in.track.empty()) add(LegendSymbol::kPath, 0, "flight path", "", kLegendStyle, kRowPx, 0);
   }
   if (ov.cameras > 0)
-    add(LegendSymbol::kCamera, 0, hershey_text(in.cameras_label), std::to_string(ov.cameras), kLegendStyle, kRowPx, ov.waypoints > 0 ? 0 : 4);
+    add(LegendSymbol::kCamera, 0, hershey_text(in.cameras_label), std::to_string(ov.cameras), kLegendStyle, kRowPx,
+        ov.waypoints > 0 ? 0 : 4);
   if (!in.track.empty()) {
     if (ov.waypoints == 0) add(LegendSymbol::kNone, 0, "Flight path", "", kHeadingStyle, kRowPx + 4, 22);
-    const bool valued = std::any_of(in.track.begin(), in.track.end(), [](const MapTrackPiece& p) {
-      return std::isfinite(p.value);
-    }) && !in.track_bins.empty();
+    const bool valued =
+        std::any_of(in.track.begin(), in.track.end(), [](const MapTrackPiece& p) { return std::isfinite(p.value); }) &&
+        !in.track_bins.empty();
     if (valued) {
       L.track_bins = int(in.track_bins.size());
       for (std::size_t b = 0; b < in.track_bins.size(); ++b) {
         const double lo = b == 0 ? 0.0 : in.track_bins[b - 1];
         add(LegendSymbol::kTrackValue, int(b),
-            fmt::format("{} {:.3g}-{:.3g} {}", in.track_value_name, lo, in.track_bins[b], in.track_value_unit), "",
-            kLegendStyle, kRowPx, b == 0 ? 4 : 0);
+            fmt::format("{} {:.3g}-{:.3g} {}", in.track_value_name, lo, in.track_bins[b], in.track_value_unit), "", kLegendStyle,
+            kRowPx, b == 0 ? 4 : 0);
       }
     } else {
       add(LegendSymbol::kTrackStraight, 0, "straight flight", "", kLegendStyle, kRowPx, 4);
@@ -658,10 +636,10 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
   add(LegendSymbol::kNorth, 0, "north up", "", kLegendStyle, kRowPx + 6, 14);
   const coverage::Target& t = *in.target;
   add(LegendSymbol::kNone, 0,
-      in.full_nx > 0 ? fmt::format("cell {:g} m, {} x {} cells", in.full_resolution_m, in.full_nx, in.full_ny)
-                     : fmt::format("cell {:g} m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells",
-      "",
-      kSmallStyle, kRowPx - 6, 4);
+      in.full_nx > 0
+          ? fmt::format("cell {:g} m, {} x {} cells", in.full_resolution_m, in.full_nx, in.full_ny)
+          : fmt::format("cell {:g} m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells",
+      "", kSmallStyle, kRowPx - 6, 4);
   if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx - 6, 0);
   return plan;
 }
@@ -737,11 +715,8 @@ void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bo
   const cv::Rect& s = r.swatch;
   const cv::Point2d mid(s.x + s.width / 2.0, s.y + s.height / 2.0);
   switch (r.symbol) {
-    case LegendSymbol::kNone:
-      break;
-    case LegendSymbol::kCount:
-      canvas(s).setTo(scalar(count_colour(r.bin)));
-      break;
+    case LegendSymbol::kNone: break;
+    case LegendSymbol::kCount: canvas(s).setTo(scalar(count_colour(r.bin))); break;
     case LegendSymbol::kNeverSeen:
       canvas(s).setTo(scalar(never_seen_colour()));
       cv::rectangle(canvas, s.tl() - cv::Point(1, 1), s.br(), kFrame, 1);
@@ -756,12 +731,10 @@ void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bo
       break;
     case LegendSymbol::kWaypoint:
     case LegendSymbol::kAddedWaypoint:
-      draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded,
-               r.symbol == LegendSymbol::kAddedWaypoint);
+      draw_dot(canvas, mid, crowded ? 2 : std::max(L.dot_radius_px, 4), crowded, r.symbol == LegendSymbol::kAddedWaypoint);
       break;
     case LegendSymbol::kPath: {
-      const cv::Point a = fixed(centre_coords({double(s.x), mid.y})),
-                      b = fixed(centre_coords({double(s.x + s.width), mid.y}));
+      const cv::Point a = fixed(centre_coords({double(s.x), mid.y})), b = fixed(centre_coords({double(s.x + s.width), mid.y}));
       cv::line(canvas, a, b, kInk, 2, cv::LINE_AA, kShift);
       break;
     }
@@ -772,27 +745,19 @@ void draw_swatch(cv::Mat& canvas, const LegendRow& r, const HeatmapLayout& L, bo
                                            fixed(centre_coords({double(s.x + s.width), mid.y}))};
       const cv::Scalar colour = r.symbol == LegendSymbol::kTrackValue ? track_value_colour(r.bin, L.track_bins)
                                 : r.symbol == LegendSymbol::kTrackArc ? kTrackArc
-                                                                       : kTrackStraight;
+                                                                      : kTrackStraight;
       draw_track_piece(canvas, line, colour, 3);
       break;
     }
-    case LegendSymbol::kTrackStart:
-      draw_start(canvas, mid, kStartRadiusPx);
-      break;
+    case LegendSymbol::kTrackStart: draw_start(canvas, mid, kStartRadiusPx); break;
     case LegendSymbol::kSightClear:
     case LegendSymbol::kSightLost:
       draw_sight_piece(canvas, {double(s.x) + 0.5, mid.y + 0.5}, {double(s.x + s.width) + 0.5, mid.y + 0.5},
                        r.symbol == LegendSymbol::kSightLost);
       break;
-    case LegendSymbol::kObserver:
-      draw_observer(canvas, {mid.x + 0.5, mid.y + 0.5});
-      break;
-    case LegendSymbol::kCamera:
-      draw_camera(canvas, mid);
-      break;
-    case LegendSymbol::kWarning:
-      draw_cross(canvas, mid, kCrossHalfPx);
-      break;
+    case LegendSymbol::kObserver: draw_observer(canvas, {mid.x + 0.5, mid.y + 0.5}); break;
+    case LegendSymbol::kCamera: draw_camera(canvas, mid); break;
+    case LegendSymbol::kWarning: draw_cross(canvas, mid, kCrossHalfPx); break;
     case LegendSymbol::kNorth: {
       const cv::Point tip(cvRound(mid.x), s.y);
       const std::vector<std::vector<cv::Point>> arrow = {
@@ -823,8 +788,7 @@ void draw_scale_bar(cv::Mat& canvas, const HeatmapLayout& L) {
   const cv::Point o = L.scale_bar_origin;
   for (int k = 0; k < 4; ++k) {
     const int xa = o.x + L.scale_bar_px * k / 4, xb = o.x + L.scale_bar_px * (k + 1) / 4;
-    cv::rectangle(canvas, cv::Rect(xa, o.y, std::max(1, xb - xa), kScaleBarHeightPx), k % 2 == 0 ? kInk : kWhite,
-                  cv::FILLED);
+    cv::rectangle(canvas, cv::Rect(xa, o.y, std::max(1, xb - xa), kScaleBarHeightPx), k % 2 == 0 ? kInk : kWhite, cv::FILLED);
   }
   cv::rectangle(canvas, cv::Rect(o.x, o.y, L.scale_bar_px, kScaleBarHeightPx), kInk, 1);
   const int small_h = text_size("0", kSmallStyle).height;

@@ -50,9 +50,26 @@ struct TextStyle {
 std::string hershey_text(const std::string& utf8);
 
 /// What a legend row shows in its swatch.
-enum class LegendSymbol { kNone, kCount, kNeverSeen, kNoSurface, kOutside, kWaypoint, kAddedWaypoint, kPath,
-                          kTrackStraight, kTrackArc, kTrackValue, kTrackStart, kWarning, kNorth, kCamera,
-                          kSightClear, kSightLost, kObserver };
+enum class LegendSymbol {
+  kNone,
+  kCount,
+  kNeverSeen,
+  kNoSurface,
+  kOutside,
+  kWaypoint,
+  kAddedWaypoint,
+  kPath,
+  kTrackStraight,
+  kTrackArc,
+  kTrackValue,
+  kTrackStart,
+  kWarning,
+  kNorth,
+  kCamera,
+  kSightClear,
+  kSightLost,
+  kObserver
+};
 
 /// One row of the legend, canvas pixels.
 struct LegendRow {
@@ -112,8 +129,7 @@ class LabelPlacer {
   /// Places `text` beside a symbol of radius `clearance_px` at `anchor`; nullopt when no position
   /// is free and inside the area, unless `force`: then it goes to the upper right, moved inside the
   /// area, covering whatever is there. A placed label blocks its box.
-  std::optional<PlacedLabel> place(const cv::Point2d& anchor, double clearance_px, const std::string& text,
-                                   bool force = false);
+  std::optional<PlacedLabel> place(const cv::Point2d& anchor, double clearance_px, const std::string& text, bool force = false);
   LabelPlacer clone() const;
   cv::Size area() const { return occupied_.size(); }
   /// Size of the box a label with `text` takes, plate included.
@@ -135,7 +151,6 @@ struct WaypointLabels {
   std::vector<std::size_t> waypoint;  ///< 0-based index of each placed label
   std::vector<PlacedLabel> labels;
 };
-WaypointLabels place_waypoint_labels(const LabelPlacer& placer, const std::vector<cv::Point2d>& anchors,
-                                     double clearance_px);
+WaypointLabels place_waypoint_labels(const LabelPlacer& placer, const std::vector<cv::Point2d>& anchors, double clearance_px);
 
 }  // namespace vantage::report::detail

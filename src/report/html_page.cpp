@@ -65,8 +65,8 @@ Cell Cell::number(double v, int decimals, const std::string& unit) {
   return {xml_escape(fixed(v, decimals) + (unit.empty() || !std::isfinite(v) ? "" : " " + unit)), v};
 }
 
-std::string table_html(const std::vector<std::string>& head, const std::vector<std::vector<Cell>>& rows,
-                       const std::string& cls, const std::string& id) {
+std::string table_html(const std::vector<std::string>& head, const std::vector<std::vector<Cell>>& rows, const std::string& cls,
+                       const std::string& id) {
   std::ostringstream o;
   o << "<table class=\"" << cls << "\"" << (id.empty() ? "" : " id=\"" + xml_escape(id) + "\"") << "><thead><tr>";
   for (const auto& h : head) o << "<th>" << xml_escape(h) << "</th>";
@@ -98,7 +98,8 @@ void flatten(const json& j, const std::string& prefix, std::vector<std::vector<C
       bool scalars = v.size() <= 16;
       for (const auto& e : v) scalars = scalars && !e.is_structured();
       if (!scalars) continue;  // lists of records have their own tables
-      for (std::size_t k = 0; k < v.size(); ++k) text += (k ? ", " : "") + (v[k].is_string() ? v[k].get<std::string>() : v[k].dump());
+      for (std::size_t k = 0; k < v.size(); ++k)
+        text += (k ? ", " : "") + (v[k].is_string() ? v[k].get<std::string>() : v[k].dump());
     } else if (v.is_string()) {
       text = v.get<std::string>();
     } else if (v.is_null()) {
@@ -154,13 +155,13 @@ std::string map_viewer_html(const Assets& assets, const fs::path& png, const jso
       << "\" src=\"" << src << "\"><script type=\"application/json\">" << spec_text << "</script></div>";
   } else {
     // No sidecar (an older result, a GSD map): the image as it is, scaled to the column.
-    o << "<div class=\"plain-image\"><img class=\"map-image\" alt=\"" << xml_escape(caption) << "\" src=\"" << src
-      << "\"></div>";
+    o << "<div class=\"plain-image\"><img class=\"map-image\" alt=\"" << xml_escape(caption) << "\" src=\"" << src << "\"></div>";
   }
   o << "</div>";
   if (sidecar.is_object() && sidecar.contains("legend")) {
     o << "<div class=\"map-legend\">";
-    if (const std::string t = jstr(sidecar, "title"); !t.empty()) o << "<div class=\"legend-title\">" << xml_escape(t) << "</div>";
+    if (const std::string t = jstr(sidecar, "title"); !t.empty())
+      o << "<div class=\"legend-title\">" << xml_escape(t) << "</div>";
     for (const auto& row : sidecar["legend"]) {
       const bool heading = row.value("heading", false);
       const std::string text = row.value("text", std::string()), value = row.value("value", std::string());
@@ -168,15 +169,15 @@ std::string map_viewer_html(const Assets& assets, const fs::path& png, const jso
       if (row.contains("swatch_px") && row["swatch_px"].is_array() && row["swatch_px"].size() == 4) {
         const auto& s = row["swatch_px"];
         // The swatch is cut out of the PNG itself by the viewer script (drawn by the same code as the map).
-        o << "<span class=\"swatch\" style=\"width:" << s[2].get<int>() << "px;height:" << s[3].get<int>()
-          << "px\" data-px=\"" << s[0].get<int>() << ',' << s[1].get<int>() << ',' << s[2].get<int>() << ','
-          << s[3].get<int>() << "\"></span>";
+        o << "<span class=\"swatch\" style=\"width:" << s[2].get<int>() << "px;height:" << s[3].get<int>() << "px\" data-px=\""
+          << s[0].get<int>() << ',' << s[1].get<int>() << ',' << s[2].get<int>() << ',' << s[3].get<int>() << "\"></span>";
       }
       o << "<span class=\"legend-text\">" << xml_escape(text) << "</span>";
       if (!value.empty()) o << "<span class=\"legend-value\">" << xml_escape(value) << "</span>";
       o << "</div>";
     }
-    o << "<div class=\"legend-help\">wheel or +/− to zoom, drag to pan, double-click to fit; click a marker for its numbers</div>";
+    o << "<div class=\"legend-help\">wheel or +/− to zoom, drag to pan, double-click to fit; click a marker for its "
+         "numbers</div>";
     o << "</div>";
   }
   o << "</figure>\n";

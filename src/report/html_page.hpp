@@ -30,11 +30,11 @@ std::string base64(const std::string& bytes);
 /// A key figure: `key` and `value` go into data attributes so that a test reads them back.
 struct Tile {
   std::string label;
-  std::string text;   ///< what is shown
-  std::string key;    ///< e.g. "coverage" (may be empty)
-  double value = 0.0; ///< the number behind `text` as the JSON holds it
-  int state = 0;      ///< 1 good, -1 bad, 0 neutral
-  std::string note;   ///< small line under the value
+  std::string text;    ///< what is shown
+  std::string key;     ///< e.g. "coverage" (may be empty)
+  double value = 0.0;  ///< the number behind `text` as the JSON holds it
+  int state = 0;       ///< 1 good, -1 bad, 0 neutral
+  std::string note;    ///< small line under the value
 };
 std::string tiles_html(const std::vector<Tile>& tiles);
 
@@ -46,8 +46,8 @@ struct Cell {
   static Cell number(double v, int decimals, const std::string& unit = "");
 };
 /// A table with a head row; `cls` e.g. "sortable". `id` may be empty.
-std::string table_html(const std::vector<std::string>& head, const std::vector<std::vector<Cell>>& rows,
-                       const std::string& cls, const std::string& id = "");
+std::string table_html(const std::vector<std::string>& head, const std::vector<std::vector<Cell>>& rows, const std::string& cls,
+                       const std::string& id = "");
 /// Every scalar of a JSON object (nested objects flattened as "a.b"), arrays of scalars joined;
 /// a key/value table. New keys of a result file appear here without code changes.
 std::string parameters_html(const json& object);
@@ -71,15 +71,15 @@ class Assets {
 /// A marker on a map: metres in the map's frame.
 struct MapMark {
   double x = 0.0, y = 0.0;
-  std::string label;               ///< on the marker
-  std::string kind;                ///< waypoint, added, hole, unsafe
-  std::string title;               ///< first line of the popup
-  std::vector<std::string> info;   ///< more lines
+  std::string label;              ///< on the marker
+  std::string kind;               ///< waypoint, added, hole, unsafe
+  std::string title;              ///< first line of the popup
+  std::vector<std::string> info;  ///< more lines
 };
 
 /// The pan/zoom viewer of one heatmap and its legend as HTML. `sidecar` is the parsed
 /// *.map.json (null: the whole image is shown, no legend). `id` names the viewer (data-map).
-std::string map_viewer_html(const Assets& assets, const fs::path& png, const json& sidecar,
-                            const std::vector<MapMark>& marks, const std::string& id, const std::string& caption);
+std::string map_viewer_html(const Assets& assets, const fs::path& png, const json& sidecar, const std::vector<MapMark>& marks,
+                            const std::string& id, const std::string& caption);
 
 }  // namespace vantage::report::detail

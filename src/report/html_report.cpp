@@ -11,9 +11,9 @@
 
 #include "json_file.hpp"
 #include "report_page.hpp"
-#include "viewer_js.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "viewer_js.hpp"
 
 namespace vantage::report {
 
@@ -92,8 +92,8 @@ std::vector<Tile> summary_tiles(const Page& page, const std::vector<Result>& res
     t.push_back({"worst GSD (p95)", fixed(worst_gsd, 2) + " cm", "summary.worst_gsd_p95_cm", worst_gsd, 0, where(worst)});
   const double hole_m2 = page.options().hole_area_m2;
   t.push_back({"unsafe legs", fixed(unsafe, 0), "summary.unsafe_legs", unsafe, unsafe > 0 ? -1 : 1, "audits and tours"});
-  t.push_back({"holes ≥ " + fixed(hole_m2, 0) + " m²", fixed(big_holes, 0), "summary.big_holes", big_holes, big_holes > 0 ? -1 : 1,
-               "of the 10 largest per audit"});
+  t.push_back({"holes ≥ " + fixed(hole_m2, 0) + " m²", fixed(big_holes, 0), "summary.big_holes", big_holes,
+               big_holes > 0 ? -1 : 1, "of the 10 largest per audit"});
   if (tight)
     t.push_back({"least clearance", fixed(least_clearance, 2) + " m", "summary.least_clearance_m", least_clearance,
                  least_clearance >= required_clearance ? 1 : -1, where(tight)});
@@ -110,7 +110,8 @@ const char* kStyle =
     "min-width:120px;background:#fafafa}.tile.good{border-color:#9fd49f;background:#f3fbf3}.tile.bad{border-color:#f0a0a0;"
     "background:#fff3f3}.tile-label{font-size:12px;color:#666}.tile-value{font-size:22px;font-weight:600}"
     ".tile-note{font-size:11px;color:#777}"
-    "table{border-collapse:collapse;margin:.3em 0;font-size:13px}th,td{padding:2px 10px;text-align:left;border-bottom:1px solid #eee}"
+    "table{border-collapse:collapse;margin:.3em 0;font-size:13px}th,td{padding:2px 10px;text-align:left;border-bottom:1px solid "
+    "#eee}"
     "td.num{text-align:right;font-variant-numeric:tabular-nums}table.sortable th{cursor:pointer;user-select:none}"
     "table.sortable th[data-sort=asc]::after{content:' \\25B2'}table.sortable th[data-sort=desc]::after{content:' \\25BC'}"
     "table.params td:first-child{color:#555}code{font-size:11px}"
@@ -123,7 +124,8 @@ const char* kStyle =
     ".mv-marker{position:absolute;transform:translate(-50%,-50%);pointer-events:auto;font:bold 11px sans-serif;"
     "padding:1px 4px;border-radius:9px;border:1px solid #000;background:#fff;cursor:pointer}"
     ".mv-crowded .mv-waypoint,.mv-crowded .mv-added{font-size:0;padding:3px;min-width:0}"
-    ".mv-hole{background:#ffe0f0;border-color:#b0007a}.mv-added{background:#fff2b3;border-color:#a06000}.mv-unsafe{background:#d62728;color:#fff}"
+    ".mv-hole{background:#ffe0f0;border-color:#b0007a}.mv-added{background:#fff2b3;border-color:#a06000}.mv-unsafe{background:#"
+    "d62728;color:#fff}"
     ".mv-popup{position:absolute;background:#fff;border:1px solid #888;padding:6px 8px;font-size:12px;"
     "box-shadow:0 2px 6px rgba(0,0,0,.3);z-index:5;max-width:320px}"
     ".mv-toolbar{display:flex;gap:6px;align-items:center;margin-bottom:3px}.mv-caption{font-weight:600;margin-right:auto}"
@@ -145,21 +147,36 @@ std::string page_html(Page& page, std::vector<Result>& results) {
   // Summary first: the verdict line, the folder's worst figures, one verdict per result.
   const auto bad = std::count_if(results.begin(), results.end(), [](const Result& r) { return r.verdict.state < 0; });
   o << "<section id=\"summary\"><p class=\"verdict-line\" data-results=\"" << results.size() << "\" data-problems=\"" << bad
-    << "\"><b>" << (bad == 0 ? "All results pass their checks" : fmt::format("{} of {} results need attention", bad, results.size()))
+    << "\"><b>"
+    << (bad == 0 ? "All results pass their checks" : fmt::format("{} of {} results need attention", bad, results.size()))
     << "</b> (coverage against target, worst GSD, unsafe legs, holes ≥ " << fixed(options.hole_area_m2, 0) << " m²).</p>";
   o << tiles_html(summary_tiles(page, results));
   o << "<ul class=\"verdicts\">";
   for (const auto& r : results)
-    o << "<li class=\"" << (r.verdict.state > 0 ? "good" : r.verdict.state < 0 ? "bad" : "") << "\"><span class=\"badge\">"
-      << (r.verdict.state > 0 ? "OK" : r.verdict.state < 0 ? "CHECK" : "INFO") << "</span> <a href=\"#" << h(r.anchor) << "\">"
-      << h(r.rel) << " — " << r.label() << "</a>: " << h(r.verdict.text) << "</li>";
+    o << "<li class=\""
+      << (r.verdict.state > 0   ? "good"
+          : r.verdict.state < 0 ? "bad"
+                                : "")
+      << "\"><span class=\"badge\">"
+      << (r.verdict.state > 0   ? "OK"
+          : r.verdict.state < 0 ? "CHECK"
+                                : "INFO")
+      << "</span> <a href=\"#" << h(r.anchor) << "\">" << h(r.rel) << " — " << r.label() << "</a>: " << h(r.verdict.text)
+      << "</li>";
   o << "</ul>";
   o << "</section>\n";
   for (const auto& r : results) {
     o << "<section class=\"result\" id=\"" << h(r.anchor) << "\" data-kind=\"" << r.label() << "\" data-file=\""
       << h(fs::relative(r.file, page.root()).generic_string()) << "\"><h2>" << h(r.rel) << " — " << r.label() << "</h2>";
-    o << "<p class=\"verdict " << (r.verdict.state > 0 ? "good" : r.verdict.state < 0 ? "bad" : "") << "\"><b>"
-      << (r.verdict.state > 0 ? "OK" : r.verdict.state < 0 ? "CHECK" : "INFO") << "</b> " << h(r.verdict.text) << "</p>";
+    o << "<p class=\"verdict "
+      << (r.verdict.state > 0   ? "good"
+          : r.verdict.state < 0 ? "bad"
+                                : "")
+      << "\"><b>"
+      << (r.verdict.state > 0   ? "OK"
+          : r.verdict.state < 0 ? "CHECK"
+                                : "INFO")
+      << "</b> " << h(r.verdict.text) << "</p>";
     o << tiles_html(section_of(r.kind).tiles(page, r));
     if (r.j.contains("warnings") && r.j["warnings"].is_array() && !r.j["warnings"].empty()) {
       o << "<ul class=\"warnings\">";
@@ -206,14 +223,13 @@ std::size_t write_html_report(const std::string& dir, const HtmlReportOptions& o
     if (r.rel.empty()) r.rel = fs::absolute(r.dir, ec).lexically_normal().parent_path().filename().string();
     results.push_back(std::move(r));
   }
-  if (results.empty())
-    throw_input_error(dir, 0, "no " + detail::result_file_list() + " under it");
-  std::sort(results.begin(), results.end(), [](const Result& a, const Result& b) {
-    return a.dir != b.dir ? a.dir < b.dir : a.kind < b.kind;
-  });
+  if (results.empty()) throw_input_error(dir, 0, "no " + detail::result_file_list() + " under it");
+  std::sort(results.begin(), results.end(),
+            [](const Result& a, const Result& b) { return a.dir != b.dir ? a.dir < b.dir : a.kind < b.kind; });
   for (std::size_t k = 0; k < results.size(); ++k) {
-    results[k].j = results[k].kind == ResultKind::kAudit ? detail::read_coverage_for_page(results[k].file.string(), results[k].listed_of)
-                                                       : detail::read_json_file(results[k].file.string());
+    results[k].j = results[k].kind == ResultKind::kAudit
+                       ? detail::read_coverage_for_page(results[k].file.string(), results[k].listed_of)
+                       : detail::read_json_file(results[k].file.string());
     if (!results[k].j.is_object()) throw_input_error(results[k].file.string(), 0, "not a JSON object");
     results[k].record = detail::record_from_json(results[k].kind, results[k].j, results[k].file.string());
     // The page's coverage.json holds only the legs it shows; the audit has as many as were counted.

@@ -49,10 +49,8 @@ void put_keys(nlohmann::ordered_json& j, const R& r, const std::vector<Key<R>>& 
   for (const auto& k : keys)
     std::visit(
         [&](auto m) {
-          if constexpr (std::is_same_v<decltype(m), std::optional<double> R::*>)
-            j[k.name] = or_null(r.*m);
-          else
-            j[k.name] = r.*m;
+          if constexpr (std::is_same_v<decltype(m), std::optional<double> R::*>) j[k.name] = or_null(r.*m);
+          else j[k.name] = r.*m;
         },
         k.member);
 }
@@ -63,10 +61,8 @@ void get_keys(const nlohmann::json& j, R& r, const std::vector<Key<R>>& keys, co
   for (const auto& k : keys)
     std::visit(
         [&](auto m) {
-          if constexpr (std::is_same_v<decltype(m), std::optional<double> R::*>)
-            r.*m = optional_number(j, k.name, path);
-          else
-            r.*m = field(j, k.name, r.*m, path);
+          if constexpr (std::is_same_v<decltype(m), std::optional<double> R::*>) r.*m = optional_number(j, k.name, path);
+          else r.*m = field(j, k.name, r.*m, path);
         },
         k.member);
 }

@@ -4,8 +4,8 @@
 
 #include "json_file.hpp"
 #include "json_stream.hpp"
-#include "vantage/io/atomic_file.hpp"
 #include "vantage/coverage/metrics.hpp"
+#include "vantage/io/atomic_file.hpp"
 
 namespace vantage::report::detail {
 
@@ -18,8 +18,7 @@ void put_sidecar_holes(nlohmann::ordered_json& j, const coverage::Target& target
   j["hole_count"] = found.size();
 }
 
-void write_map_sidecar(const std::string& path, const std::string& /*png_path*/, const HeatmapInput& in,
-                       const HeatmapLayout& L) {
+void write_map_sidecar(const std::string& path, const std::string& /*png_path*/, const HeatmapInput& in, const HeatmapLayout& L) {
   const coverage::Target& t = *in.target;
   using nlohmann::ordered_json;
   nlohmann::ordered_json legend = ordered_json::array();

@@ -27,8 +27,9 @@ std::string write_optimized_plan(io::StagedDirectory& out, const OptimizeFiles& 
   return name;
 }
 
-void write_heatmap(const std::string& path, const std::string& map_json, const OptimizeFiles& f, const optimize::PlanEvaluation& e,
-                   const std::vector<double>& z, const char* label, const std::optional<std::vector<float>>& shading) {
+void write_heatmap(const std::string& path, const std::string& map_json, const OptimizeFiles& f,
+                   const optimize::PlanEvaluation& e, const std::vector<double>& z, const char* label,
+                   const std::optional<std::vector<float>>& shading) {
   HeatmapInput hm;
   hm.target = f.target;
   hm.count = e.result.count;

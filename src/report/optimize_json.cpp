@@ -138,8 +138,11 @@ ordered_json waypoints_json(const optimize::AltitudeStudy& s, const optimize::Al
 ordered_json violations_json(const std::vector<optimize::Violation>& vs) {
   ordered_json a = ordered_json::array();
   for (const auto& v : vs) {
-    ordered_json e = {{"waypoint", v.waypoint},      {"kind", violation_kind_name(v.kind)}, {"value_m", v.value_m},
-                      {"limit_m", v.limit_m},        {"message", v.message()}};
+    ordered_json e = {{"waypoint", v.waypoint},
+                      {"kind", violation_kind_name(v.kind)},
+                      {"value_m", v.value_m},
+                      {"limit_m", v.limit_m},
+                      {"message", v.message()}};
     if (v.other) e["other"] = *v.other;
     a.push_back(e);
   }
@@ -214,6 +217,8 @@ OptimizeSummary optimize_summary_from_json(const nlohmann::json& j, const std::s
   return s;
 }
 
-OptimizeSummary read_optimize_json(const std::string& path) { return optimize_summary_from_json(detail::read_json_file(path), path); }
+OptimizeSummary read_optimize_json(const std::string& path) {
+  return optimize_summary_from_json(detail::read_json_file(path), path);
+}
 
 }  // namespace vantage::report

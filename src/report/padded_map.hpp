@@ -10,7 +10,7 @@
 namespace vantage::report::detail {
 
 struct PaddedMap {
-  coverage::Target target;                ///< the grown raster (samples unchanged)
+  coverage::Target target;                  ///< the grown raster (samples unchanged)
   std::optional<std::vector<float>> shade;  ///< the hillshade of the grown raster, when asked
 };
 

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <utility>
 #include <optional>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "json_file.hpp"
@@ -29,8 +29,8 @@ struct PaperTour {
   const char* paper;  // the paper's
   double seconds;
 };
-constexpr PaperTour kTable1[] = {{"spiral", "SA", 3.21}, {"alternating", "AA", 3.69}, {"ga", "GA", 10.36},
-                                 {"gwo", "GWO", 16.14}, {"csa", "Proposed (CSA)", 4.84}, {"dp", "—", -1.0}};
+constexpr PaperTour kTable1[] = {{"spiral", "SA", 3.21}, {"alternating", "AA", 3.69},     {"ga", "GA", 10.36},
+                                 {"gwo", "GWO", 16.14},  {"csa", "Proposed (CSA)", 4.84}, {"dp", "—", -1.0}};
 struct PaperTrajectory {
   const char* ours;
   const char* paper;
@@ -67,7 +67,8 @@ std::optional<FleetSummary> read_fleet(const fs::path& file) {
     f.revisit_mean_s = detail::field<double>(j["revisit_s"], "mean", 0.0, path);
   f.min_separation_m = detail::optional_number(j, "min_separation_m", path);
   if (j.contains("aircraft") && j["aircraft"].is_array())
-    for (const auto& a : j["aircraft"]) f.longest_period_s = std::max(f.longest_period_s, detail::field<double>(a, "period_s", 0.0, path));
+    for (const auto& a : j["aircraft"])
+      f.longest_period_s = std::max(f.longest_period_s, detail::field<double>(a, "period_s", 0.0, path));
   return f;
 }
 
@@ -80,8 +81,8 @@ bool table1(std::ostream& o, const fs::path& dir) {
   const fs::path rel = "table1/2-tour";
   if (!fs::exists(dir / rel / "tour.json")) return missing(o, rel / "tour.json"), false;
   const TourRecord t = read_tour_json((dir / rel / "tour.json").string());
-  o << "<p>" << t.count << " lattice waypoints at 120 m (90° cone), turning radius " << t.turn_radius_m << " m, "
-    << t.speed_mps << " m/s, closed loop. The paper compares execution times (its machine) and, in words, length and "
+  o << "<p>" << t.count << " lattice waypoints at 120 m (90° cone), turning radius " << t.turn_radius_m << " m, " << t.speed_mps
+    << " m/s, closed loop. The paper compares execution times (its machine) and, in words, length and "
        "sharp turns: CSA shorter than SA and GWO, fewer sharp turns than AA and GA.</p>\n"
     << "<table><tr><th>method</th><th>paper</th><th>paper time (s)</th><th>our time (s)</th><th>length (m)</th>"
        "<th>sharp turns</th><th>flight time (s)</th></tr>\n";
@@ -91,15 +92,17 @@ bool table1(std::ostream& o, const fs::path& dir) {
   for (const auto& p : kTable1)
     for (const auto& r : t.comparison)
       if (r.method == p.ours)
-        o << "<tr><td>" << r.method << "</td><td>" << p.paper << "</td><td>" << (p.seconds > 0 ? fmt::format("{:.2f}", p.seconds) : "—")
-          << "</td><td>" << fmt::format("{:.3f}", r.seconds) << "</td><td>" << f1(r.length_m) << "</td><td>" << r.sharp_turns
-          << "</td><td>" << f1(r.flight_time_s) << "</td></tr>\n";
+        o << "<tr><td>" << r.method << "</td><td>" << p.paper << "</td><td>"
+          << (p.seconds > 0 ? fmt::format("{:.2f}", p.seconds) : "—") << "</td><td>" << fmt::format("{:.3f}", r.seconds)
+          << "</td><td>" << f1(r.length_m) << "</td><td>" << r.sharp_turns << "</td><td>" << f1(r.flight_time_s)
+          << "</td></tr>\n";
   o << "</table>\n";
   if (csa) {
     o << "<ul>";
     for (const auto& r : t.comparison) {
       if (r.method == "spiral" || r.method == "gwo")
-        o << "<li>CSA shorter than " << (r.method == "spiral" ? "SA" : "GWO") << ": " << (csa->length_m < r.length_m ? "yes" : "<b>no</b>") << " ("
+        o << "<li>CSA shorter than " << (r.method == "spiral" ? "SA" : "GWO") << ": "
+          << (csa->length_m < r.length_m ? "yes" : "<b>no</b>") << " ("
           << fmt::format("{:+.1f} %", 100.0 * (csa->length_m / r.length_m - 1.0)) << ")</li>";
       if (r.method == "alternating" || r.method == "ga")
         o << "<li>CSA fewer sharp turns than " << r.method << ": " << (csa->sharp_turns < r.sharp_turns ? "yes" : "<b>no</b>")
@@ -171,16 +174,17 @@ bool scene(std::ostream& o, const fs::path& dir, std::size_t& runs) {
   }
   o << "<p class=\"caveat\">The paper's Table 3 mean speeds (6.5–6.8 m/s) exceed its own Table 4 limits "
        "(v_hor = 1.2 m/s, v_ver = 0.5 m/s), so its times cannot be reproduced as printed: under the Table 4 limits our "
-    << (table4_ratio.second > 0.0 ? fmt::format("loops take {:.1f}–{:.1f}× its coverage times", table4_ratio.first,
-                                                table4_ratio.second)
-                                  : std::string("loops are slower than its coverage times"))
+    << (table4_ratio.second > 0.0
+            ? fmt::format("loops take {:.1f}–{:.1f}× its coverage times", table4_ratio.first, table4_ratio.second)
+            : std::string("loops are slower than its coverage times"))
     << ", and the same comparison under realistic limits is shown beside them. Its execution times are of another "
        "machine and implementation.</p>\n";
   o << "<h3>Sec. 3.3.2 — one UAV against two and three (Table 4 limits, flying loops)</h3>\n";
   const auto base = read_fleet(dir / "scene/4-1uav/fleet.json");
   if (!base) return missing(o, "scene/4-1uav/fleet.json"), any;
   o << "<table><tr><th>run</th><th>UAVs</th><th>longest loop (s)</th><th>least separation (m)</th>"
-       "<th>mean gap between visits (s; 0 = always in view)</th><th>vs one UAV</th><th>mean revisit interval (s)</th><th>vs one UAV</th>"
+       "<th>mean gap between visits (s; 0 = always in view)</th><th>vs one UAV</th><th>mean revisit interval (s)</th><th>vs one "
+       "UAV</th>"
        "<th>paper</th></tr>\n";
   for (const char* rel : {"scene/4-1uav", "scene/5-2uav-spaced", "scene/5-2uav-partition", "scene/6-3uav-partition"}) {
     const auto f = read_fleet(dir / rel / "fleet.json");
@@ -190,10 +194,13 @@ bool scene(std::ostream& o, const fs::path& dir, std::size_t& runs) {
     }
     ++runs;
     const bool first = f->uavs == 1;
-    auto change = [&](double v, double b) { return first || b <= 0.0 ? std::string("—") : fmt::format("{:+.0f} %", 100.0 * (v / b - 1.0)); };
+    auto change = [&](double v, double b) {
+      return first || b <= 0.0 ? std::string("—") : fmt::format("{:+.0f} %", 100.0 * (v / b - 1.0));
+    };
     const std::string paper = first ? "—"
-                              : f->uavs == 2 ? fmt::format("about {:+.0f} % (mean time between observations)", -100.0 * kPaperRevisitDrop)
-                                             : "not given (three paths leave overlaps uncovered)";
+                              : f->uavs == 2
+                                  ? fmt::format("about {:+.0f} % (mean time between observations)", -100.0 * kPaperRevisitDrop)
+                                  : "not given (three paths leave overlaps uncovered)";
     o << "<tr><td>" << rel << "</td><td>" << f->uavs << " " << f->mode << "</td><td>" << f1(f->longest_period_s) << "</td><td>"
       << (f->min_separation_m ? f1(*f->min_separation_m) : "—") << "</td><td>" << f1(f->mean_gap_s) << "</td><td>"
       << change(f->mean_gap_s, base->mean_gap_s) << "</td><td>" << f1(f->revisit_mean_s) << "</td><td>"

@@ -26,8 +26,12 @@ ordered_json photos_json(const site::LoadedPhotos& photos, std::span<const camer
   for (const auto& s : photos.skipped) skipped.push_back({{"file", s.file}, {"kind", s.kind}, {"why", s.why}});
   ordered_json counts = ordered_json::object();
   for (const auto& [kind, n] : photos.skip_counts) counts[kind] = n;
-  return {{"source", photos.source}, {"used", std::move(used)}, {"skipped", std::move(skipped)}, {"skipped_counts", std::move(counts)},
-          {"camera", photos.intrinsics.description}, {"notes", photos.notes}};
+  return {{"source", photos.source},
+          {"used", std::move(used)},
+          {"skipped", std::move(skipped)},
+          {"skipped_counts", std::move(counts)},
+          {"camera", photos.intrinsics.description},
+          {"notes", photos.notes}};
 }
 
 ordered_json flown_json(const coverage::FlownComparison& c, const site::LoadedPhotos& photos) {
@@ -50,16 +54,11 @@ ordered_json flown_json(const coverage::FlownComparison& c, const site::LoadedPh
                        {"pitch_deviation_deg", m.pitch_deviation_deg}});
   std::size_t lost_samples = 0;
   for (const auto l : c.lost) lost_samples += l;
-  return {{"match_distance_m", c.match_distance_m},
-          {"planned_cameras", c.planned_cameras.size()},
-          {"photos", photos.used.size()},
-          {"coverage_planned", c.coverage_planned},
-          {"coverage_flown", c.coverage_flown},
-          {"lost_area_m2", c.lost_area_m2},
-          {"lost_samples", lost_samples},
-          {"gained_area_m2", c.gained_area_m2},
-          {"missing_photos", std::move(missing)},
-          {"extra_photos", std::move(extra)},
+  return {{"match_distance_m", c.match_distance_m}, {"planned_cameras", c.planned_cameras.size()},
+          {"photos", photos.used.size()},           {"coverage_planned", c.coverage_planned},
+          {"coverage_flown", c.coverage_flown},     {"lost_area_m2", c.lost_area_m2},
+          {"lost_samples", lost_samples},           {"gained_area_m2", c.gained_area_m2},
+          {"missing_photos", std::move(missing)},   {"extra_photos", std::move(extra)},
           {"offsets", std::move(offsets)}};
 }
 

@@ -15,10 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
-void write_plan_heatmap(const std::string& path, const std::string& map_json, const site::Site& site, const coverage::Target& target,
-                        const coverage::CoverageResult& result, const std::vector<Vec3>& positions, const std::string& title,
-                        std::vector<char> added = {}) {
+void write_plan_heatmap(const std::string& path, const std::string& map_json, const site::Site& site,
+                        const coverage::Target& target, const coverage::CoverageResult& result,
+                        const std::vector<Vec3>& positions, const std::string& title, std::vector<char> added = {}) {
   HeatmapInput hm;
   if (site.terrain) hm.hillshade = hillshade(target);
   hm.target = &target;
@@ -106,8 +105,8 @@ FillGapsRecord fill_gaps_record(const FillGapsFiles& f) {
 WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsFiles& f) {
   const auto& pos = f.planned->positions;
   io::write_waypoints_csv(out.path("waypoints.csv"), site::waypoints_at(pos));
-  const std::string title = fmt::format("{} - {}: {} waypoints, coverage {:.2f} %", f.site->label, f.params->method,
-                                        pos.size(), 100.0 * f.planned->metrics.coverage);
+  const std::string title = fmt::format("{} - {}: {} waypoints, coverage {:.2f} %", f.site->label, f.params->method, pos.size(),
+                                        100.0 * f.planned->metrics.coverage);
   write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, f.planned->result, pos, title);
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
   WaypointsRecord r = waypoints_record(f);
@@ -126,7 +125,8 @@ FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFil
                                         f.plan->waypoints.size(), r.added, 100.0 * f.audited_coverage, 100.0 * r.coverage_before);
   std::vector<char> added(r.route.size(), 0);
   for (std::size_t k = 0; k < r.route.size(); ++k) added[k] = r.origin[k] < 0 ? 1 : 0;
-  write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, *f.audit, r.route, title, std::move(added));
+  write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, *f.audit, r.route, title,
+                     std::move(added));
   FillGapsRecord j = fill_gaps_record(f);
   j.seconds = seconds_since(f.started);
   write_fill_gaps_json(out.path("fill_gaps.json"), j);

@@ -18,8 +18,7 @@ namespace {
 
 constexpr int kPanelHeightPx = 300;
 constexpr int kLeftPx = 90, kRightPx = 90, kTopPx = 46, kBottomPx = 46;
-const cv::Scalar kInk(35, 35, 35), kGrid(225, 225, 225), kGround(185, 185, 185), kAltitude(140, 60, 20),
-    kSpeed(0, 120, 240);
+const cv::Scalar kInk(35, 35, 35), kGrid(225, 225, 225), kGround(185, 185, 185), kAltitude(140, 60, 20), kSpeed(0, 120, 240);
 constexpr double kFont = 0.45;
 
 // A round step giving about `ticks` intervals over `span`.
@@ -39,7 +38,6 @@ int text_width(const std::string& s, double scale = kFont) {
   int base = 0;
   return cv::getTextSize(detail::hershey_text(s), cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base).width;
 }
-
 
 cv::Mat3b render_profile(const ProfileInput& in, int width) {
   const std::size_t n = in.distance_m.size();
@@ -81,7 +79,8 @@ cv::Mat3b render_profile(const ProfileInput& in, int width) {
     cv::fillConvexPoly(img, quad, kGround, cv::LINE_AA);
   }
   std::vector<cv::Point> alt;
-  for (std::size_t k = 0; k < n; ++k) alt.emplace_back(int(std::lround(X(in.distance_m[k]))), int(std::lround(Y(in.altitude_m[k]))));
+  for (std::size_t k = 0; k < n; ++k)
+    alt.emplace_back(int(std::lround(X(in.distance_m[k]))), int(std::lround(Y(in.altitude_m[k]))));
   cv::polylines(img, alt, false, kAltitude, 2, cv::LINE_AA);
   // Speed on its own axis at the right.
   if (!in.speed_mps.empty()) {

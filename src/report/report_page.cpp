@@ -194,9 +194,13 @@ std::string Page::map(const Result& r, const std::string& png, const std::vector
     for (const auto& w : sidecar["waypoints"]) {
       const std::string n = fixed(jnum(w, "number"), 0);
       const bool added = w.value("added", false);
-      all.push_back({jnum(w, "x"), jnum(w, "y"), n, added ? "added" : "waypoint",
-                     (added ? "added waypoint " : "waypoint ") + n,
-                     {fmt::format("x {}, y {}, z {} m", fixed(jnum(w, "x"), 1), fixed(jnum(w, "y"), 1), fixed(jnum(w, "z"), 1))}});
+      all.push_back(
+          {jnum(w, "x"),
+           jnum(w, "y"),
+           n,
+           added ? "added" : "waypoint",
+           (added ? "added waypoint " : "waypoint ") + n,
+           {fmt::format("x {}, y {}, z {} m", fixed(jnum(w, "x"), 1), fixed(jnum(w, "y"), 1), fixed(jnum(w, "z"), 1))}});
     }
   if (!own_holes && sidecar.is_object() && sidecar.contains("holes") && sidecar["holes"].is_array()) {
     const json wps = sidecar.value("waypoints", json::array());
@@ -247,7 +251,8 @@ std::string Page::per_waypoint_chart(const std::vector<WaypointArea>& wps, const
   // A long plan: the largest and the smallest (the first to move or drop), not every bar.
   const std::size_t all = w.size();
   if (all > kMaxListedWaypoints)
-    w.erase(w.begin() + static_cast<std::ptrdiff_t>(kMaxListedWaypoints / 2), w.end() - static_cast<std::ptrdiff_t>(kMaxListedWaypoints / 2));
+    w.erase(w.begin() + static_cast<std::ptrdiff_t>(kMaxListedWaypoints / 2),
+            w.end() - static_cast<std::ptrdiff_t>(kMaxListedWaypoints / 2));
   // Two charts in the same order: unique area is often a few per cent of the seen area and would
   // vanish inside its bar.
   std::vector<SvgBar> unique, seen;
@@ -259,9 +264,10 @@ std::string Page::per_waypoint_chart(const std::vector<WaypointArea>& wps, const
     seen.push_back({std::to_string(w[k].number), w[k].seen, -1.0, marked, tip});
   }
   SvgChart c;
-  c.title = all > w.size() ? fmt::format("Unique area per waypoint, the {0} largest and the {0} smallest of {1} (red: adds least)",
-                                          w.size() / 2, all)
-                           : std::string("Unique area per waypoint, largest first (red: adds least)");
+  c.title = all > w.size()
+                ? fmt::format("Unique area per waypoint, the {0} largest and the {0} smallest of {1} (red: adds least)",
+                              w.size() / 2, all)
+                : std::string("Unique area per waypoint, largest first (red: adds least)");
   c.x_label = "waypoint";
   c.y_label = "m²";
   c.width_px = std::clamp(int(80 + 22 * w.size()), 560, 1300);

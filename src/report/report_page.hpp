@@ -39,18 +39,19 @@ struct Verdict {
 };
 
 /// A result file's typed record, as its reader (result_readers.hpp) reads it.
-using Record = std::variant<AuditSummary, OptimizeSummary, WaypointsRecord, FillGapsRecord, TourRecord, TrajectoryRecord, FleetRecord>;
+using Record =
+    std::variant<AuditSummary, OptimizeSummary, WaypointsRecord, FillGapsRecord, TourRecord, TrajectoryRecord, FleetRecord>;
 /// The record of a file of `kind` parsed as `j`. Throws what its reader throws.
 Record record_from_json(ResultKind kind, const json& j, const std::string& path);
 
 /// One result file of the folder.
 struct Result {
-  fs::path file;     // the result file
+  fs::path file;  // the result file
   ResultKind kind = ResultKind::kAudit;
-  fs::path dir;      // its folder
-  std::string rel;   // folder relative to the report root ("." for the root)
-  json j;          // as parsed (its generic parts: parameters, inputs, warnings, the keys of later versions)
-  Record record;   // its figures, through the file's reader
+  fs::path dir;     // its folder
+  std::string rel;  // folder relative to the report root ("." for the root)
+  json j;           // as parsed (its generic parts: parameters, inputs, warnings, the keys of later versions)
+  Record record;    // its figures, through the file's reader
   std::map<std::string, std::size_t> listed_of;  // coverage.json: arrays cut while parsing (per waypoint, legs), their full sizes
   std::string anchor;
   Verdict verdict;
@@ -89,7 +90,10 @@ Csv read_csv(const fs::path& p);
 class Page {
  public:
   Page(fs::path root, fs::path page, const HtmlReportOptions& options, const std::vector<Result>& results)
-      : root_(std::move(root)), page_(std::move(page)), options_(options), assets_(page_.parent_path(), options.single_file),
+      : root_(std::move(root)),
+        page_(std::move(page)),
+        options_(options),
+        assets_(page_.parent_path(), options.single_file),
         all_(results) {}
 
   const HtmlReportOptions& options() const { return options_; }

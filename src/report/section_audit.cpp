@@ -48,7 +48,8 @@ class AuditSection final : public Section {
     t.push_back({"covered", fmt::format("{} m²", fixed(a.covered_area_m2, 0)), "covered_area_m2", a.covered_area_m2, 0,
                  "of " + fixed(a.target_area_m2, 0) + " m²"});
     t.push_back({"best GSD, median", fixed(a.gsd_median_cm, 2) + " cm", "gsd_cm.median", a.gsd_median_cm, 0, ""});
-    t.push_back({"worst GSD (p95)", fixed(a.gsd_p95_cm, 2) + " cm", "gsd_cm.p95", a.gsd_p95_cm, 0, "max " + fixed(a.gsd_max_cm, 2) + " cm"});
+    t.push_back({"worst GSD (p95)", fixed(a.gsd_p95_cm, 2) + " cm", "gsd_cm.p95", a.gsd_p95_cm, 0,
+                 "max " + fixed(a.gsd_max_cm, 2) + " cm"});
     const double largest = a.holes.empty() ? 0.0 : a.holes.front().area_m2;
     t.push_back({"holes", std::to_string(a.hole_count), "hole_count", double(a.hole_count),
                  largest >= page.options().hole_area_m2 ? -1 : 1, "largest " + fixed(largest, 0) + " m²"});
@@ -81,10 +82,15 @@ class AuditSection final : public Section {
     std::vector<MapMark> marks;
     for (std::size_t i = 0; i < listed; ++i) {
       const Vec3& p = wps[i].position;
-      marks.push_back({p.x(), p.y(), std::to_string(i + 1), "waypoint", fmt::format("waypoint {}", i + 1),
+      marks.push_back({p.x(),
+                       p.y(),
+                       std::to_string(i + 1),
+                       "waypoint",
+                       fmt::format("waypoint {}", i + 1),
                        {fmt::format("x {}, y {}, z {} m", fixed(p.x(), 1), fixed(p.y(), 1), fixed(p.z(), 1)),
                         "height: " + wps[i].altitude_reference,
-                        fmt::format("seen {} m², unique {} m²", fixed(area(wps[i].seen_area_m2), 0), fixed(area(wps[i].unique_area_m2), 0))}});
+                        fmt::format("seen {} m², unique {} m²", fixed(area(wps[i].seen_area_m2), 0),
+                                    fixed(area(wps[i].unique_area_m2), 0))}});
     }
     std::vector<Vec3> wp_xyz;
     for (const auto& w : wps) wp_xyz.push_back(w.position);
@@ -97,17 +103,23 @@ class AuditSection final : public Section {
       std::string suggestion = "–";
       if (remedy.added) {
         const Vec3& at = added[remedy.added->index];
-        suggestion = remedy.aimed ? fmt::format("({:.1f}, {:.1f}, {:.1f}), {:.0f} m away", at.x(), at.y(), at.z(), remedy.added->distance_m)
+        suggestion = remedy.aimed ? fmt::format("({:.1f}, {:.1f}, {:.1f}), {:.0f} m away", at.x(), at.y(), at.z(),
+                                                remedy.added->distance_m)
                                   : "none nearer than waypoint " + std::to_string(remedy.waypoint->index + 1);
       }
       const bool near = remedy.waypoint.has_value();
       const std::size_t wp = near ? remedy.waypoint->index : 0;
       const double dist = near ? remedy.waypoint->distance_m : NAN;
       const double hole_m2 = a.holes[k].area_m2;
-      marks.push_back({x, y, "H" + std::to_string(k + 1), "hole", fmt::format("hole {} (rank by area)", k + 1),
+      marks.push_back({x,
+                       y,
+                       "H" + std::to_string(k + 1),
+                       "hole",
+                       fmt::format("hole {} (rank by area)", k + 1),
                        {fmt::format("area {} m²", fixed(hole_m2, 0)), fmt::format("centroid {:.1f}, {:.1f}", x, y),
                         near ? fmt::format("nearest waypoint {} at {:.0f} m", wp + 1, dist) : ""}});
-      hole_rows.push_back({Cell::number(double(k + 1), 0), Cell::number(hole_m2, 0, "m²"), Cell::text(fmt::format("{:.1f}, {:.1f}", x, y)),
+      hole_rows.push_back({Cell::number(double(k + 1), 0), Cell::number(hole_m2, 0, "m²"),
+                           Cell::text(fmt::format("{:.1f}, {:.1f}", x, y)),
                            near ? Cell::number(double(wp + 1), 0) : Cell::text("–"),
                            near ? Cell::number(dist, 0, "m") : Cell::text("–"), Cell::text(suggestion)});
     }
@@ -116,18 +128,26 @@ class AuditSection final : public Section {
       if (!l.unsafe) continue;
       const double x = l.at.x(), y = l.at.y(), z = l.at.z();
       const std::size_t from = l.from + 1, to = l.to + 1;
-      marks.push_back({x, y, "!", "unsafe", fmt::format("unsafe leg {} → {}", from, to),
-                       {fmt::format("clearance {} m", fixed(l.min_clearance_m, 1)), l.intersects ? "passes through a surface" : ""}});
+      marks.push_back(
+          {x,
+           y,
+           "!",
+           "unsafe",
+           fmt::format("unsafe leg {} → {}", from, to),
+           {fmt::format("clearance {} m", fixed(l.min_clearance_m, 1)), l.intersects ? "passes through a surface" : ""}});
       leg_rows.push_back({Cell::number(double(from), 0), Cell::number(double(to), 0), Cell::number(l.min_clearance_m, 2, "m"),
                           Cell::text(fmt::format("{}, {}, {}", fixed(x, 1), fixed(y, 1), fixed(z, 1))),
                           Cell::text(l.intersects ? "yes" : "no")});
     }
     o << "<div class=\"two-col\"><div>";
     const bool flown = std::filesystem::is_regular_file(r.dir / "coverage_planned.png");
-    o << page.map(r, "coverage.png", marks,
-                  flown ? "flown: how many photos see each cell (✗ planned photos not taken)" : "coverage: how many cameras see each cell");
+    o << page.map(
+        r, "coverage.png", marks,
+        flown ? "flown: how many photos see each cell (✗ planned photos not taken)" : "coverage: how many cameras see each cell");
     // Planned vs flown: the plan's own map beside the photos', the missing photos crossed on both.
-    if (flown) o << "</div><div>" << page.map(r, "coverage_planned.png", {}, "planned: how many of the plan's cameras would see each cell");
+    if (flown)
+      o << "</div><div>"
+        << page.map(r, "coverage_planned.png", {}, "planned: how many of the plan's cameras would see each cell");
     o << "</div></div>";
     // Plots: multiplicity, best GSD, per waypoint.
     o << "<div class=\"plots\">";
@@ -135,7 +155,8 @@ class AuditSection final : public Section {
       std::vector<SvgBar> bars;
       const std::vector<double>& mh = a.multiplicity_histogram_m2;
       for (std::size_t k = 0; k < mh.size(); ++k)
-        bars.push_back({std::to_string(k), mh[k], -1.0, k == 0, fmt::format("seen by {} camera{}: {:.0f} m²", k, k == 1 ? "" : "s", mh[k])});
+        bars.push_back(
+            {std::to_string(k), mh[k], -1.0, k == 0, fmt::format("seen by {} camera{}: {:.0f} m²", k, k == 1 ? "" : "s", mh[k])});
       SvgChart c;
       c.title = "Area by number of cameras that see it (red: never seen)";
       c.x_label = "cameras";
@@ -154,8 +175,8 @@ class AuditSection final : public Section {
     if (hole_rows.empty()) o << "<p>none</p>";
     else
       o << table_html({"hole", "area", "centroid x, y", "nearest waypoint", "distance",
-                               fill ? "add a waypoint at (fill-gaps)" : "add a waypoint at (run plan fill-gaps)"},
-                              hole_rows, "sortable holes");
+                       fill ? "add a waypoint at (fill-gaps)" : "add a waypoint at (run plan fill-gaps)"},
+                      hole_rows, "sortable holes");
     if (a.legs > 0) {
       o << "<h4>Unsafe legs (closer than " << fixed(a.clearance_m, 1) << " m to a surface)</h4>";
       if (leg_rows.empty()) o << "<p>none of " << a.legs << " legs</p>";
@@ -176,15 +197,43 @@ class AuditSection final : public Section {
     if (!wp_rows.empty())
       o << "<h4>Waypoints (click a heading to sort)</h4>"
         << table_html({"#", "x", "y", "z", "seen", "unique", "height"}, wp_rows, "sortable waypoints");
-    o << page.parameters_and_inputs(j, {"resolution_m", "samples", "cameras", "mode", "along_track_step_m", "clearance_m", "triangles",
-                                   "crs", "threads", "seconds", "rays_cast", "camera", "grid"});
+    o << page.parameters_and_inputs(j, {"resolution_m", "samples", "cameras", "mode", "along_track_step_m", "clearance_m",
+                                        "triangles", "crs", "threads", "seconds", "rays_cast", "camera", "grid"});
     // Keys this page does not know yet (added by later versions) are still shown.
-    static const std::vector<std::string> known = {
-        "coverage", "covered_area_m2", "target_area_m2", "uncovered_area_m2", "samples", "covered_samples", "resolution_m",
-        "grid", "cameras", "mode", "along_track_step_m", "rays_cast", "footprint_pairs", "cameras_below_surface",
-        "multiplicity_histogram", "gsd_cm", "gsd_histogram_cm", "camera", "waypoints", "holes", "hole_count", "legs",
-        "clearance_m", "unsafe_legs", "crs", "geographic_bounds", "triangles", "inputs", "warnings", "threads", "seconds",
-        "trace_seconds", "line_of_sight", "rth"};
+    static const std::vector<std::string> known = {"coverage",
+                                                   "covered_area_m2",
+                                                   "target_area_m2",
+                                                   "uncovered_area_m2",
+                                                   "samples",
+                                                   "covered_samples",
+                                                   "resolution_m",
+                                                   "grid",
+                                                   "cameras",
+                                                   "mode",
+                                                   "along_track_step_m",
+                                                   "rays_cast",
+                                                   "footprint_pairs",
+                                                   "cameras_below_surface",
+                                                   "multiplicity_histogram",
+                                                   "gsd_cm",
+                                                   "gsd_histogram_cm",
+                                                   "camera",
+                                                   "waypoints",
+                                                   "holes",
+                                                   "hole_count",
+                                                   "legs",
+                                                   "clearance_m",
+                                                   "unsafe_legs",
+                                                   "crs",
+                                                   "geographic_bounds",
+                                                   "triangles",
+                                                   "inputs",
+                                                   "warnings",
+                                                   "threads",
+                                                   "seconds",
+                                                   "trace_seconds",
+                                                   "line_of_sight",
+                                                   "rth"};
     json more = json::object();
     for (auto it = j.begin(); it != j.end(); ++it)
       if (std::find(known.begin(), known.end(), it.key()) == known.end()) more[it.key()] = it.value();

@@ -28,7 +28,8 @@ class FillGapsSection final : public Section {
     std::vector<Tile> t;
     t.push_back(coverage_tile("coverage", f.coverage, "coverage", page.target_for(r)));
     t.push_back({"coverage before", percent(f.coverage_before), "coverage_before", f.coverage_before, 0, ""});
-    t.push_back({"waypoints added", std::to_string(f.added), "added", double(f.added), 0, "to " + std::to_string(f.count_before)});
+    t.push_back(
+        {"waypoints added", std::to_string(f.added), "added", double(f.added), 0, "to " + std::to_string(f.count_before)});
     t.push_back({"route", fixed(f.route_length_m, 0) + " m", "route_length_m", f.route_length_m, 0,
                  "before " + fixed(f.route_length_before_m, 0) + " m"});
     return t;

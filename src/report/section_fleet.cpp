@@ -47,10 +47,12 @@ class FleetSection final : public Section {
                         "revisit interval, s (lower edge of each bin)", 560);
     std::vector<std::vector<Cell>> rows;
     for (const FleetAircraftRecord& a : r.as<FleetRecord>().aircraft)
-      rows.push_back({Cell::number(double(a.uav), 0), Cell::number(double(a.waypoints.size()), 0), Cell::number(a.length_m, 0, "m"),
-                      Cell::number(a.period_s, 1, "s"), Cell::number(a.start_offset_s, 1, "s")});
+      rows.push_back({Cell::number(double(a.uav), 0), Cell::number(double(a.waypoints.size()), 0),
+                      Cell::number(a.length_m, 0, "m"), Cell::number(a.period_s, 1, "s"),
+                      Cell::number(a.start_offset_s, 1, "s")});
     if (!rows.empty())
-      o << "<h4>Aircraft</h4>" << table_html({"UAV", "waypoints", "loop length", "period", "start offset"}, rows, "sortable aircraft");
+      o << "<h4>Aircraft</h4>"
+        << table_html({"UAV", "waypoints", "loop length", "period", "start offset"}, rows, "sortable aircraft");
     json params = j;
     params.erase("aircraft");
     params.erase("revisit_histogram_s");

@@ -57,7 +57,11 @@ class OptimizeSection final : public Section {
     plans.insert(plans.end(), summary.baselines.begin(), summary.baselines.end());
     std::vector<SvgSeries> series;
     for (const auto& [name, p] : plans)
-      series.push_back({name, {p.mean_height_above_surface_m}, {100.0 * p.coverage}, true, false,
+      series.push_back({name,
+                        {p.mean_height_above_surface_m},
+                        {100.0 * p.coverage},
+                        true,
+                        false,
                         {fmt::format("{}: coverage {}, mean height {} m, mean GSD {} cm", name, percent(p.coverage),
                                      fixed(p.mean_height_above_surface_m, 1), fixed(p.mean_gsd_cm, 2))}});
     SvgChart c;
@@ -83,18 +87,22 @@ class OptimizeSection final : public Section {
       o << "<div class=\"plot\" data-plot=\"heights\">" << svg_line_chart({before, after}, hc) << "</div>";
     }
     o << "</div>";
-    o << "<div class=\"maps-row\">" << page.map(r, "before.png", {}, "coverage before") << page.map(r, "after.png", {}, "coverage after")
-      << "</div>";
+    o << "<div class=\"maps-row\">" << page.map(r, "before.png", {}, "coverage before")
+      << page.map(r, "after.png", {}, "coverage after") << "</div>";
     o << "<div class=\"maps-row\">" << page.map(r, "gsd_before.png", {}, "best GSD before")
       << page.map(r, "gsd_after.png", {}, "best GSD after") << "</div>";
     std::vector<std::vector<Cell>> rows;
     for (const auto& [name, p] : plans)
-      rows.push_back({Cell::text(name), {h(percent(p.coverage)), p.coverage}, Cell::number(p.mean_height_above_surface_m, 1, "m"),
-                      Cell::number(p.mean_gsd_cm, 2, "cm"), Cell::number(p.gsd_cm.p95, 2, "cm"), Cell::number(p.gsd_ratio, 2),
+      rows.push_back({Cell::text(name),
+                      {h(percent(p.coverage)), p.coverage},
+                      Cell::number(p.mean_height_above_surface_m, 1, "m"),
+                      Cell::number(p.mean_gsd_cm, 2, "cm"),
+                      Cell::number(p.gsd_cm.p95, 2, "cm"),
+                      Cell::number(p.gsd_ratio, 2),
                       Cell::number(double(p.constraint_violations), 0)});
     o << "<h4>Plans compared</h4>"
       << table_html({"plan", "coverage", "mean height", "mean GSD", "GSD p95", "worst/best GSD", "violations"}, rows,
-                            "sortable plans");
+                    "sortable plans");
     std::vector<std::vector<Cell>> wrows;
     for (std::size_t i = 0; i < wps.size(); ++i) {
       const OptimizeWaypointRow& w = wps[i];

@@ -19,8 +19,8 @@ class TourSection final : public Section {
     std::vector<std::string> parts;
     bool ok = tour.unsafe_legs == 0;
     parts.push_back(fmt::format("{} unsafe legs", tour.unsafe_legs));
-    parts.push_back(fmt::format("{} m, {} s; {} of {} turns sharp", fixed(tour.length_m, 0), fixed(tour.flight_time_s, 0), tour.sharp_turns,
-                                tour.turns));
+    parts.push_back(fmt::format("{} m, {} s; {} of {} turns sharp", fixed(tour.length_m, 0), fixed(tour.flight_time_s, 0),
+                                tour.sharp_turns, tour.turns));
     if (tour.coverage) coverage_part(*tour.coverage, page.target_for(r), parts, ok);
     return verdict_of(ok, parts);
   }
@@ -33,8 +33,8 @@ class TourSection final : public Section {
     t.push_back({"length", fixed(tour.length_m, 0) + " m", "length_m", tour.length_m, 0, fixed(tour.arc_m, 0) + " m of turns"});
     t.push_back({"sharp turns", std::to_string(tour.sharp_turns), "sharp_turns", double(tour.sharp_turns), 0,
                  "of " + std::to_string(tour.turns)});
-    t.push_back({"unsafe legs", std::to_string(tour.unsafe_legs), "unsafe_legs", double(tour.unsafe_legs), tour.unsafe_legs > 0 ? -1 : 1,
-                 ""});
+    t.push_back({"unsafe legs", std::to_string(tour.unsafe_legs), "unsafe_legs", double(tour.unsafe_legs),
+                 tour.unsafe_legs > 0 ? -1 : 1, ""});
     if (tour.coverage) t.push_back(coverage_tile("coverage of the flown path", *tour.coverage, "coverage", page.target_for(r)));
     return t;
   }
@@ -79,8 +79,9 @@ class TourSection final : public Section {
       rows.push_back({Cell::number(double(k + 1), 0), Cell::text(legs[k].word), Cell::number(legs[k].length_m, 1, "m")});
     if (!rows.empty()) o << "<h4>Legs (Dubins words)</h4>" << table_html({"leg", "word", "length"}, rows, "sortable legs");
     o << page.file_links(r, {"tour.csv", "tour.json", "compare.csv", "compare.md"});
-    o << page.parameters_and_inputs(j, {"vehicle", "method", "closed", "count", "turn_radius_m", "speed_mps", "delta_m", "headings", "seed",
-                                   "uavs", "step_m", "along_track_m", "lower_bound_m", "etsp_length_m", "seconds"});
+    o << page.parameters_and_inputs(
+        j, {"vehicle", "method", "closed", "count", "turn_radius_m", "speed_mps", "delta_m", "headings", "seed", "uavs", "step_m",
+            "along_track_m", "lower_bound_m", "etsp_length_m", "seconds"});
     return o.str();
   }
 };

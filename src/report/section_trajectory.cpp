@@ -33,7 +33,8 @@ class TrajectorySection final : public Section {
     t.push_back({"length", fixed(tr.length_m, 0) + " m", "length_m", tr.length_m, 0, ""});
     t.push_back({"least clearance", fixed(tr.min_clearance_m, 2) + " m", "min_clearance_m", tr.min_clearance_m,
                  tr.min_clearance_m >= tr.clearance_m ? 1 : -1, "required " + fixed(tr.clearance_m, 1) + " m"});
-    t.push_back({"sharp turns", std::to_string(tr.sharp_turns), "sharp_turns", double(tr.sharp_turns), 0, "of " + std::to_string(tr.turns)});
+    t.push_back({"sharp turns", std::to_string(tr.sharp_turns), "sharp_turns", double(tr.sharp_turns), 0,
+                 "of " + std::to_string(tr.turns)});
     if (tr.coverage) t.push_back(coverage_tile("coverage of the flown path", *tr.coverage, "coverage", page.target_for(r)));
     return t;
   }
@@ -53,10 +54,15 @@ class TrajectorySection final : public Section {
     std::vector<std::vector<Cell>> rows;
     for (const ClearanceViolationRow& v : r.as<TrajectoryRecord>().clearance_violations) {
       const double x = v.at.x(), y = v.at.y(), z = v.at.z();
-      marks.push_back({x, y, "!", "unsafe", fmt::format("curve {} too close", v.curve + 1),
+      marks.push_back({x,
+                       y,
+                       "!",
+                       "unsafe",
+                       fmt::format("curve {} too close", v.curve + 1),
                        {fmt::format("clearance {} m", fixed(v.min_clearance_m, 2))}});
       rows.push_back({Cell::number(double(v.curve + 1), 0), Cell::number(v.min_clearance_m, 2, "m"),
-                      Cell::text(fmt::format("{}, {}, {}", fixed(x, 1), fixed(y, 1), fixed(z, 1))), Cell::text(v.intersects ? "yes" : "no")});
+                      Cell::text(fmt::format("{}, {}, {}", fixed(x, 1), fixed(y, 1), fixed(z, 1))),
+                      Cell::text(v.intersects ? "yes" : "no")});
     }
     o << page.map(r, "trajectory.png", marks, "the flown trajectory, coloured by speed");
     const Csv csv = read_csv(r.dir / "trajectory.csv");
@@ -68,7 +74,8 @@ class TrajectorySection final : public Section {
         const auto& row = csv.rows[i];
         if (i > 0) {
           const auto& p = csv.rows[i - 1];
-          s += std::sqrt(std::pow(row[std::size_t(cx)] - p[std::size_t(cx)], 2) + std::pow(row[std::size_t(cy)] - p[std::size_t(cy)], 2) +
+          s += std::sqrt(std::pow(row[std::size_t(cx)] - p[std::size_t(cx)], 2) +
+                         std::pow(row[std::size_t(cy)] - p[std::size_t(cy)], 2) +
                          std::pow(row[std::size_t(cz)] - p[std::size_t(cz)], 2));
         }
         a.x.push_back(s), a.y.push_back(row[std::size_t(cz)]);
@@ -82,8 +89,8 @@ class TrajectorySection final : public Section {
                        : table_html({"curve", "clearance", "closest at x, y, z", "through a surface"}, rows, "sortable legs"));
     o << comparison_table(j.value("comparison", json::array()));
     o << page.file_links(r, {"trajectory.csv", "trajectory.json", "compare.csv", "compare.md"});
-    o << page.parameters_and_inputs(j, {"vehicle", "method", "periodic", "count", "delta_m", "seed", "clearance_m", "along_track_m",
-                                   "seconds", "limits"});
+    o << page.parameters_and_inputs(
+        j, {"vehicle", "method", "periodic", "count", "delta_m", "seed", "clearance_m", "along_track_m", "seconds", "limits"});
     return o.str();
   }
 };

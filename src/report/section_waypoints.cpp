@@ -62,8 +62,8 @@ class WaypointsSection final : public Section {
     if (!rows.empty())
       o << "<h4>Waypoints</h4>" << table_html({"#", "x", "y", "z", "seen", "unique"}, rows, "sortable waypoints");
     o << page.file_links(r, {"waypoints.csv", "waypoints.json"});
-    o << page.parameters_and_inputs(j, {"method", "status", "bound", "bound_kind", "zmin_m", "zmax_m", "seed", "resolution_m", "samples",
-                                   "camera", "details"});
+    o << page.parameters_and_inputs(j, {"method", "status", "bound", "bound_kind", "zmin_m", "zmax_m", "seed", "resolution_m",
+                                        "samples", "camera", "details"});
     return o.str();
   }
 };

@@ -42,14 +42,16 @@ void sight_tiles(const json& j, std::vector<Tile>& t) {
   if (j.contains("line_of_sight") && j["line_of_sight"].is_object()) {
     const json& l = j["line_of_sight"];
     const double share = jnum(l, "los_share");
-    t.push_back({"line of sight", percent(share), "line_of_sight.los_share", share, share < 1.0 ? -1 : 1,
-                 fmt::format("lost {} m; farthest {} m", fixed(jnum(l, "lost_length_m"), 0), fixed(jnum(l, "max_distance_m"), 0))});
+    t.push_back(
+        {"line of sight", percent(share), "line_of_sight.los_share", share, share < 1.0 ? -1 : 1,
+         fmt::format("lost {} m; farthest {} m", fixed(jnum(l, "lost_length_m"), 0), fixed(jnum(l, "max_distance_m"), 0))});
   }
   if (j.contains("rth") && j["rth"].is_object()) {
     const json& r = j["rth"];
     const double safe = jnum(r, "min_safe_rth_altitude_m");
-    t.push_back({"safe RTH altitude", safe > 0 ? fixed(safe, 1) + " m" : std::string("any (own altitude)"), "rth.min_safe_rth_altitude_m", safe,
-                 jnum(r, "unsafe_share") > 0 ? -1 : 1, "set " + fixed(jnum(r, "altitude_m"), 0) + " m"});
+    t.push_back({"safe RTH altitude", safe > 0 ? fixed(safe, 1) + " m" : std::string("any (own altitude)"),
+                 "rth.min_safe_rth_altitude_m", safe, jnum(r, "unsafe_share") > 0 ? -1 : 1,
+                 "set " + fixed(jnum(r, "altitude_m"), 0) + " m"});
   }
 }
 
@@ -75,7 +77,8 @@ std::string sight_html(const json& j) {
       if (!leg.contains("los_share") && !leg.contains("fresnel_share")) continue;
       rows.push_back({Cell::number(jnum(leg, "from") + 1, 0), Cell::number(jnum(leg, "to") + 1, 0),
                       Cell::number(jnum(leg, "length_m"), 1, "m"), Cell::number(100.0 * jnum(leg, "los_share"), 1, "%"),
-                      Cell::number(jnum(leg, "los_lost_m"), 1, "m"), Cell::number(100.0 * jnum(leg, "los_certified_share"), 0, "%"),
+                      Cell::number(jnum(leg, "los_lost_m"), 1, "m"),
+                      Cell::number(100.0 * jnum(leg, "los_certified_share"), 0, "%"),
                       Cell::number(jnum(leg, "max_distance_m"), 0, "m"), Cell::number(jnum(leg, "beyond_vlos_m"), 1, "m"),
                       Cell::number(100.0 * jnum(leg, "fresnel_share"), 1, "%")});
     }
@@ -91,8 +94,8 @@ std::string sight_html(const json& j) {
     o << "<h4>Return to home</h4><p>" << rth_text(r) << ". Behaviour " << jstr(r, "behaviour") << ", clearance "
       << fixed(jnum(r, "clearance_m"), 1) << " m, home " << jstr(home, "source") << ".";
     if (at.size() == 3 && jnum(r, "unsafe_share") > 0)
-      o << fmt::format(" Worst from ({:.1f}, {:.1f}, {:.1f}) on leg {}: the way home needs {} m above home{}.", at[0].get<double>(),
-                       at[1].get<double>(), at[2].get<double>(), fixed(jnum(worst, "leg") + 1, 0),
+      o << fmt::format(" Worst from ({:.1f}, {:.1f}, {:.1f}) on leg {}: the way home needs {} m above home{}.",
+                       at[0].get<double>(), at[1].get<double>(), at[2].get<double>(), fixed(jnum(worst, "leg") + 1, 0),
                        fixed(jnum(worst, "safe_rth_altitude_m"), 1),
                        worst.value("climb_blocked", false) ? " (and something above it blocks the climb)" : "");
     o << "</p>";

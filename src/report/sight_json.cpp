@@ -15,8 +15,8 @@ ordered_json stretches_json(const std::vector<coverage::Stretch>& s) {
 }
 
 ordered_json observer_json(const coverage::Observer& o) {
-  return {{"label", o.label}, {"x", o.position.x()}, {"y", o.position.y()}, {"z", o.position.z()},
-          {"height_m", o.height_m}, {"source", o.source}};
+  return {{"label", o.label},    {"x", o.position.x()},    {"y", o.position.y()},
+          {"z", o.position.z()}, {"height_m", o.height_m}, {"source", o.source}};
 }
 
 ordered_json xyz(const Vec3& p) { return ordered_json::array({p.x(), p.y(), p.z()}); }
@@ -92,8 +92,8 @@ ordered_json rth_json(const coverage::ReturnToHome& r) {
   j["min_safe_rth_altitude_m"] = r.min_safe_rth_altitude_m;
   ordered_json unsafe = ordered_json::array();
   for (const auto& s : r.unsafe)
-    unsafe.push_back({{"at", xyz(s.at)}, {"leg", s.leg}, {"safe_rth_altitude_m", s.safe_rth_altitude_m},
-                      {"climb_blocked", s.climb_blocked}});
+    unsafe.push_back(
+        {{"at", xyz(s.at)}, {"leg", s.leg}, {"safe_rth_altitude_m", s.safe_rth_altitude_m}, {"climb_blocked", s.climb_blocked}});
   j["unsafe"] = unsafe;
   j["unsafe_listed_max"] = coverage::ReturnToHome::kMaxListed;
   j["seconds"] = r.seconds;

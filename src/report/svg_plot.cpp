@@ -48,26 +48,30 @@ void draw_y_axis(std::ostringstream& o, const Frame& f, const SvgChart& c) {
   for (int k = 0; k <= ticks; ++k) {
     const double v = f.y.lo + k * f.y.step;
     const double y = f.sy(v);
-    o << "<line class=\"grid\" x1=\"" << px(f.left) << "\" x2=\"" << px(f.left + f.width) << "\" y1=\"" << px(y)
-      << "\" y2=\"" << px(y) << "\" stroke=\"#e4e4e4\"/>";
+    o << "<line class=\"grid\" x1=\"" << px(f.left) << "\" x2=\"" << px(f.left + f.width) << "\" y1=\"" << px(y) << "\" y2=\""
+      << px(y) << "\" stroke=\"#e4e4e4\"/>";
     o << "<text class=\"ytick\" x=\"" << px(f.left - 5) << "\" y=\"" << px(y + 4) << "\" text-anchor=\"end\">"
       << xml_escape(fmt_value(c.value_format, std::abs(v) < 1e-12 * f.y.step ? 0.0 : v)) << "</text>";
   }
-  o << "<line x1=\"" << px(f.left) << "\" x2=\"" << px(f.left) << "\" y1=\"" << px(f.top) << "\" y2=\""
-    << px(f.top + f.height) << "\" stroke=\"#444\"/>";
+  o << "<line x1=\"" << px(f.left) << "\" x2=\"" << px(f.left) << "\" y1=\"" << px(f.top) << "\" y2=\"" << px(f.top + f.height)
+    << "\" stroke=\"#444\"/>";
   o << "<line x1=\"" << px(f.left) << "\" x2=\"" << px(f.left + f.width) << "\" y1=\"" << px(f.sy(std::max(f.y.lo, 0.0)))
     << "\" y2=\"" << px(f.sy(std::max(f.y.lo, 0.0))) << "\" stroke=\"#444\"/>";
   if (!c.y_label.empty())
-    o << "<text class=\"ylabel\" transform=\"translate(12," << px(f.top + f.height / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
-      << xml_escape(c.y_label) << "</text>";
+    o << "<text class=\"ylabel\" transform=\"translate(12," << px(f.top + f.height / 2)
+      << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(c.y_label) << "</text>";
   if (!c.x_label.empty())
-    o << "<text class=\"xlabel\" x=\"" << px(f.left + f.width / 2) << "\" y=\"" << c.height_px - 4
-      << "\" text-anchor=\"middle\">" << xml_escape(c.x_label) << "</text>";
+    o << "<text class=\"xlabel\" x=\"" << px(f.left + f.width / 2) << "\" y=\"" << c.height_px - 4 << "\" text-anchor=\"middle\">"
+      << xml_escape(c.x_label) << "</text>";
 }
 
 Frame plot_frame(const SvgChart& c, AxisRange x, AxisRange y) {
-  return {double(kLeftPx), double(kTopPx), double(std::max(40, c.width_px - kLeftPx - kRightPx)),
-          double(std::max(40, c.height_px - kTopPx - kBottomPx)), x, y};
+  return {double(kLeftPx),
+          double(kTopPx),
+          double(std::max(40, c.width_px - kLeftPx - kRightPx)),
+          double(std::max(40, c.height_px - kTopPx - kBottomPx)),
+          x,
+          y};
 }
 
 }  // namespace
@@ -136,15 +140,15 @@ std::string svg_bar_chart(const std::vector<SvgBar>& bars, const SvgChart& chart
     const double v = std::isfinite(b.value) ? b.value : 0.0;
     const double top = std::min(base, f.sy(v)), h = std::abs(f.sy(v) - base);
     const std::string tip = b.tooltip.empty() ? b.label + ": " + fmt_value(chart.value_format, b.value) : b.tooltip;
-    o << "<g><title>" << xml_escape(tip) << "</title><rect class=\"bar" << (b.marked ? " marked" : "") << "\" data-index=\""
-      << i << "\" data-label=\"" << xml_escape(b.label) << "\" data-value=\"" << fmt::format("{}", b.value) << "\" x=\""
-      << px(x) << "\" y=\"" << px(top) << "\" width=\"" << px(std::max(0.5, slot - gap)) << "\" height=\"" << px(h)
-      << "\" fill=\"" << (b.marked ? kMarkedColour : kBarColour) << "\"/>";
+    o << "<g><title>" << xml_escape(tip) << "</title><rect class=\"bar" << (b.marked ? " marked" : "") << "\" data-index=\"" << i
+      << "\" data-label=\"" << xml_escape(b.label) << "\" data-value=\"" << fmt::format("{}", b.value) << "\" x=\"" << px(x)
+      << "\" y=\"" << px(top) << "\" width=\"" << px(std::max(0.5, slot - gap)) << "\" height=\"" << px(h) << "\" fill=\""
+      << (b.marked ? kMarkedColour : kBarColour) << "\"/>";
     if (b.inner >= 0.0 && std::isfinite(b.inner)) {
       const double it = f.sy(b.inner);
       o << "<rect class=\"bar-inner\" data-value=\"" << fmt::format("{}", b.inner) << "\" x=\"" << px(x + 0.2 * (slot - gap))
-        << "\" y=\"" << px(it) << "\" width=\"" << px(std::max(0.5, 0.6 * (slot - gap))) << "\" height=\""
-        << px(base - it) << "\" fill=\"" << (b.marked ? "#7f1010" : kInnerColour) << "\"/>";
+        << "\" y=\"" << px(it) << "\" width=\"" << px(std::max(0.5, 0.6 * (slot - gap))) << "\" height=\"" << px(base - it)
+        << "\" fill=\"" << (b.marked ? "#7f1010" : kInnerColour) << "\"/>";
     }
     o << "</g>";
     if (i % stride == 0 || i + 1 == bars.size())

@@ -106,9 +106,9 @@ void write_tour_png(const std::string& path, const std::string& map_json, const 
   for (const auto& flown : *f.paths) add_track_pieces(flown, hm.track);
   std::string cov = r.coverage ? fmt::format(", coverage of the flown path {:.2f} %", 100.0 * *r.coverage) : "";
   const std::string fleet = r.uavs > 1 ? fmt::format(" by {} UAVs", r.uavs) : "";
-  hm.title = fmt::format("{} - {} tour{}: {} waypoints, {:.0f} m, {:.0f} s at {:g} m/s, rho {:g} m, {} sharp turns{}",
-                         f.site->label, r.method, fleet, r.count, r.length_m, r.flight_time_s, r.speed_mps, r.turn_radius_m,
-                         r.sharp_turns, cov);
+  hm.title =
+      fmt::format("{} - {} tour{}: {} waypoints, {:.0f} m, {:.0f} s at {:g} m/s, rho {:g} m, {} sharp turns{}", f.site->label,
+                  r.method, fleet, r.count, r.length_m, r.flight_time_s, r.speed_mps, r.turn_radius_m, r.sharp_turns, cov);
   write_map_with_profile(path, hm, side_view(*f.site, *f.paths, *f.aircraft, f.target != nullptr), map_json);
 }
 
@@ -126,8 +126,8 @@ void write_comparison(io::StagedDirectory& out, const std::vector<TourComparison
   io::write_file_atomically(out.path("compare.csv"), [&](std::ostream& o) {
     o << "method,flight_time_s,length_m,straight_m,arc_m,turns,sharp_turns,seconds\n";
     for (const auto& c : rows)
-      o << fmt::format("{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{:.3f}\n", c.method, c.flight_time_s, c.length_m,
-                       c.straight_m, c.arc_m, c.turns, c.sharp_turns, c.seconds);
+      o << fmt::format("{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{:.3f}\n", c.method, c.flight_time_s, c.length_m, c.straight_m,
+                       c.arc_m, c.turns, c.sharp_turns, c.seconds);
   });
   io::write_file_atomically(out.path("compare.md"), [&](std::ostream& o) { o << comparison_markdown(rows); });
 }
@@ -233,8 +233,8 @@ std::string comparison_markdown(const std::vector<TourComparisonRow>& rows) {
   std::string s = "| method | flight time (s) | length (m) | straight (m) | arcs (m) | turns | sharp turns | compute (s) |\n";
   s += "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : rows)
-    s += fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {} | {} | {:.3f} |\n", c.method, c.flight_time_s,
-                     c.length_m, c.straight_m, c.arc_m, c.turns, c.sharp_turns, c.seconds);
+    s += fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {} | {} | {:.3f} |\n", c.method, c.flight_time_s, c.length_m,
+                     c.straight_m, c.arc_m, c.turns, c.sharp_turns, c.seconds);
   return s;
 }
 
@@ -250,7 +250,7 @@ TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
       std::vector<Vec3> pos;
       for (const auto& p : tour::flyable_points((*f.aircraft)[u].tour, z)) pos.push_back(p.position);
       site::write_plan_staged(out, aircraft_plan_path(f.out_plan, u + 1, f.aircraft->size()), *f.plan_format,
-                       site::waypoints_at(pos), nullptr, *f.site);
+                              site::waypoints_at(pos), nullptr, *f.site);
     }
   }
   r.total_seconds = seconds_since(f.started);

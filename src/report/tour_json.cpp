@@ -50,17 +50,22 @@ const std::vector<detail::Key<R>> kKeys = {
 
 using C = TourComparisonRow;
 const std::vector<detail::Key<C>> kComparisonKeys = {
-    {"method", &C::method},   {"length_m", &C::length_m},       {"straight_m", &C::straight_m},
-    {"arc_m", &C::arc_m},     {"turns", &C::turns},             {"sharp_turns", &C::sharp_turns},
-    {"flight_time_s", &C::flight_time_s}, {"seconds", &C::seconds},
+    {"method", &C::method}, {"length_m", &C::length_m},       {"straight_m", &C::straight_m},       {"arc_m", &C::arc_m},
+    {"turns", &C::turns},   {"sharp_turns", &C::sharp_turns}, {"flight_time_s", &C::flight_time_s}, {"seconds", &C::seconds},
 };
 
 using A = TourAircraftRow;
 const std::vector<detail::Key<A>> kAircraftKeys = {
-    {"uav", &A::uav},         {"count", &A::count},     {"length_m", &A::length_m},
-    {"straight_m", &A::straight_m}, {"arc_m", &A::arc_m}, {"turns", &A::turns},
-    {"sharp_turns", &A::sharp_turns}, {"flight_time_s", &A::flight_time_s},
-    {"time_s", &A::flight_time_s}, {"coverage", &A::coverage},
+    {"uav", &A::uav},
+    {"count", &A::count},
+    {"length_m", &A::length_m},
+    {"straight_m", &A::straight_m},
+    {"arc_m", &A::arc_m},
+    {"turns", &A::turns},
+    {"sharp_turns", &A::sharp_turns},
+    {"flight_time_s", &A::flight_time_s},
+    {"time_s", &A::flight_time_s},
+    {"coverage", &A::coverage},
 };
 
 // The lists of one aircraft's tour, into `j` (its own object, or the top level for one UAV).

@@ -114,10 +114,11 @@ void write_png(const std::string& path, const std::string& map_json, const Traje
     for (const auto& c : a->clearance)
       if (c.violated) hm.warnings.push_back({{c.at.x(), c.at.y()}, fmt::format("{:.1f} m", c.min_clearance_m)});
   const std::string cov = r.coverage ? fmt::format(", coverage {:.2f} %", 100.0 * *r.coverage) : "";
-  hm.title = all.size() > 1 ? fmt::format("{} - {} trajectories of {} UAVs: {} waypoints, {:.0f} m, all done in {:.1f} s (UAV {}){}",
-                                          f.site->label, r.method, all.size(), r.count, r.length_m, r.time_s, r.slowest_uav, cov)
-                            : fmt::format("{} - {} trajectory: {} waypoints, {:.0f} m in {:.1f} s (mean {:.1f} m/s){}",
-                                          f.site->label, r.method, r.count, r.length_m, r.time_s, r.mean_speed_mps, cov);
+  hm.title = all.size() > 1
+                 ? fmt::format("{} - {} trajectories of {} UAVs: {} waypoints, {:.0f} m, all done in {:.1f} s (UAV {}){}",
+                               f.site->label, r.method, all.size(), r.count, r.length_m, r.time_s, r.slowest_uav, cov)
+                 : fmt::format("{} - {} trajectory: {} waypoints, {:.0f} m in {:.1f} s (mean {:.1f} m/s){}", f.site->label,
+                               r.method, r.count, r.length_m, r.time_s, r.mean_speed_mps, cov);
   ProfileInput side = side_view(*f.site, t);
   if (all.size() > 1) side.title = "side view of UAV 1: altitude (blue) and speed (orange) over distance";
   write_map_with_profile(path, hm, side, map_json);
@@ -207,7 +208,8 @@ std::vector<Vec3> sampled_positions(const tj::SpeedProfile& profile, double step
   // Every joint too (a sample at the start of a curve): the waypoints were chosen to be seen from.
   for (const auto& s : profile.samples)
     if (s.s >= next || s.param == 0.0) out.push_back(s.p), next = s.s + step;
-  if (!profile.samples.empty() && (out.empty() || out.back() != profile.samples.back().p)) out.push_back(profile.samples.back().p);
+  if (!profile.samples.empty() && (out.empty() || out.back() != profile.samples.back().p))
+    out.push_back(profile.samples.back().p);
   return out;
 }
 
@@ -253,7 +255,8 @@ TrajectoryComparisonRow trajectory_comparison_row(const tj::Trajectory& t, const
 
 std::string trajectory_comparison_markdown(const std::vector<TrajectoryComparisonRow>& rows) {
   std::string s =
-      "| method | time (s) | length (m) | mean speed (m/s) | max speed (m/s) | waypoints | sharp turns | coverage | clearance violations | compute (s) |\n";
+      "| method | time (s) | length (m) | mean speed (m/s) | max speed (m/s) | waypoints | sharp turns | coverage | clearance "
+      "violations | compute (s) |\n";
   s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : rows)
     s += fmt::format("| {} | {:.1f} | {:.1f} | {:.2f} | {:.2f} | {} | {} | {} | {} | {:.2f} |\n", c.method, c.time_s, c.length_m,

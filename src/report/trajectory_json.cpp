@@ -69,7 +69,7 @@ const std::vector<detail::Key<C>> kComparisonKeys = {
 
 using A = TrajectoryAircraftRow;
 const std::vector<detail::Key<A>> kAircraftKeys = {
-    {"uav", &A::uav},     {"count", &A::count},       {"length_m", &A::length_m}, {"time_s", &A::time_s},
+    {"uav", &A::uav},           {"count", &A::count},       {"length_m", &A::length_m}, {"time_s", &A::time_s},
     {"offset_s", &A::offset_s}, {"coverage", &A::coverage}, {"order", &A::order},
 };
 
@@ -139,16 +139,17 @@ TrajectoryRecord trajectory_record_from_json(const nlohmann::json& j, const std:
     for (const auto& v : j["visits"]) r.visits.push_back(read_point(v, path, "visits"));
   if (j.contains("clearance_violations") && j["clearance_violations"].is_array())
     for (const auto& v : j["clearance_violations"])
-      r.clearance_violations.push_back({detail::field(v, "curve", std::size_t(0), path),
-                                        detail::field(v, "min_clearance_m", 0.0, path),
-                                        v.contains("at") ? read_point(v["at"], path, "at") : Vec3::Zero(),
-                                        detail::field(v, "intersects", false, path),
-                                        detail::field(v, "waypoint_too_close", false, path)});
+      r.clearance_violations.push_back(
+          {detail::field(v, "curve", std::size_t(0), path), detail::field(v, "min_clearance_m", 0.0, path),
+           v.contains("at") ? read_point(v["at"], path, "at") : Vec3::Zero(), detail::field(v, "intersects", false, path),
+           detail::field(v, "waypoint_too_close", false, path)});
   r.comparison = read_rows(j, "comparison", kComparisonKeys, path);
   r.aircraft = read_rows(j, "aircraft", kAircraftKeys, path);
   return r;
 }
 
-TrajectoryRecord read_trajectory_json(const std::string& path) { return trajectory_record_from_json(detail::read_json_file(path), path); }
+TrajectoryRecord read_trajectory_json(const std::string& path) {
+  return trajectory_record_from_json(detail::read_json_file(path), path);
+}
 
 }  // namespace vantage::report

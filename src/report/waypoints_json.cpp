@@ -1,7 +1,7 @@
 #include "vantage/report/waypoints_json.hpp"
 
-#include "result_readers.hpp"
 #include "record_json.hpp"
+#include "result_readers.hpp"
 
 namespace vantage::report {
 
@@ -129,6 +129,8 @@ WaypointsRecord waypoints_record_from_json(const nlohmann::json& j, const std::s
   return r;
 }
 
-WaypointsRecord read_waypoints_json(const std::string& path) { return waypoints_record_from_json(detail::read_json_file(path), path); }
+WaypointsRecord read_waypoints_json(const std::string& path) {
+  return waypoints_record_from_json(detail::read_json_file(path), path);
+}
 
 }  // namespace vantage::report

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 
 #include "vantage/core/error.hpp"
 
@@ -14,8 +14,7 @@ constexpr double kInfD = std::numeric_limits<double>::infinity();
 constexpr float kNoSurface = -std::numeric_limits<float>::infinity();
 }  // namespace
 
-HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin)
-    : oz_(origin.z()) {
+HeightFieldOccluder::HeightFieldOccluder(const geometry::HeightField& field, const Vec3& origin) : oz_(origin.z()) {
   if (field.nx < 2 || field.ny < 2) throw Error(ErrorCategory::kInput, "DEM needs at least 2 x 2 samples");
   ncx_ = field.nx - 1;
   ncy_ = field.ny - 1;
@@ -91,7 +90,8 @@ float HeightFieldOccluder::cell_slope(int i, int j, double a, double b, double c
 // dilated by its 3 × 3 block neighbourhood: from any point of block b the segment may run on
 // for at least one block's width in any direction under that one bound. `widths` gets the
 // blocks per row of each level.
-std::vector<std::vector<float>> HeightFieldOccluder::dilated_pyramid(std::vector<float> l1, int w, int h, std::vector<int>& widths) {
+std::vector<std::vector<float>> HeightFieldOccluder::dilated_pyramid(std::vector<float> l1, int w, int h,
+                                                                     std::vector<int>& widths) {
   std::vector<std::vector<float>> level;  // level[L − 1]: max over blocks of 2^L × 2^L cells
   level.push_back(std::move(l1));
   widths.assign(1, w);
@@ -157,8 +157,8 @@ std::vector<std::vector<float>> HeightFieldOccluder::dilated_pyramid(std::vector
 [[gnu::always_inline]] inline double HeightFieldOccluder::gap_at(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d,
                                                                  double oz, double dz, double t) const {
   const double s = (o.x() + t * d.x() - xs_[i]) * inv_w_[i], u = (o.y() + t * d.y() - ys_[j]) * inv_h_[j];
-  const double zs = s + u <= 1.0 ? z[0] + s * (z[1] - z[0]) + u * (z[3] - z[0])
-                                 : z[2] + (1.0 - s) * (z[3] - z[2]) + (1.0 - u) * (z[1] - z[2]);
+  const double zs =
+      s + u <= 1.0 ? z[0] + s * (z[1] - z[0]) + u * (z[3] - z[0]) : z[2] + (1.0 - s) * (z[3] - z[2]) + (1.0 - u) * (z[1] - z[2]);
   return oz + t * dz - zs;
 }
 
@@ -168,9 +168,9 @@ std::vector<std::vector<float>> HeightFieldOccluder::dilated_pyramid(std::vector
 // with a break only where the segment crosses the diagonal: its extremes are at the entry, the
 // exit or that crossing. Exact for the two triangles, with no epsilon. False for a nodata cell.
 // z holds the corners (i, j), (i+1, j), (i+1, j+1), (i, j+1).
-[[gnu::always_inline]] inline bool HeightFieldOccluder::cell_gaps(int i, int j, const double (&z)[4], const Vec3& o, const Vec3& d,
-                                                                  double oz, double dz, double t, double te, double& lo,
-                                                                  double& hi, double& ge) const {
+[[gnu::always_inline]] inline bool HeightFieldOccluder::cell_gaps(int i, int j, const double (&z)[4], const Vec3& o,
+                                                                  const Vec3& d, double oz, double dz, double t, double te,
+                                                                  double& lo, double& hi, double& ge) const {
   if (std::isnan(z[0]) || std::isnan(z[1]) || std::isnan(z[2]) || std::isnan(z[3])) return false;
   const double x0 = xs_[i], y0 = ys_[j];
   const double isx = inv_w_[i], isy = inv_h_[j];

@@ -56,7 +56,8 @@ std::vector<LegClearance> leg_clearances(const Scene& scene, const std::vector<V
         const double d1 = scene.clearance(a + t1 * (c - a), radius), d2 = scene.clearance(a + t2 * (c - a), radius);
         if (d1 < best) best = d1, best_t = t1;
         if (d2 < best) best = d2, best_t = t2;
-        if (d1 < d2) hi = t2; else lo = t1;
+        if (d1 < d2) hi = t2;
+        else lo = t1;
       }
       leg.min_clearance_m = leg.intersects ? 0.0 : best;
       leg.capped = !leg.intersects && best >= radius;

@@ -8,7 +8,7 @@ namespace vantage::scene {
 
 namespace {
 
-constexpr double kFinestM = 1e-3;      // intervals shorter than this (in path length) are not split
+constexpr double kFinestM = 1e-3;  // intervals shorter than this (in path length) are not split
 constexpr std::size_t kMaxQueries = 200'000;
 
 struct Sample {
@@ -17,8 +17,8 @@ struct Sample {
 
 }  // namespace
 
-PathClearance path_clearance(const Scene& scene, const std::function<Vec3(double)>& point, double speed_bound,
-                             double required, double radius) {
+PathClearance path_clearance(const Scene& scene, const std::function<Vec3(double)>& point, double speed_bound, double required,
+                             double radius) {
   PathClearance out;
   const double K = std::max(speed_bound, 1e-9);
   auto distance = [&](double u) {
@@ -45,8 +45,8 @@ PathClearance path_clearance(const Scene& scene, const std::function<Vec3(double
       work.pop_back();
       const double span = K * (b.u - a.u);
       const double bound = 0.5 * (a.d + b.d - span);
-      const bool settled = bound >= required || a.d < required || b.d < required || span <= kFinestM ||
-                           out.queries >= kMaxQueries;
+      const bool settled =
+          bound >= required || a.d < required || b.d < required || span <= kFinestM || out.queries >= kMaxQueries;
       if (settled) {
         out.certified_m = std::min(out.certified_m, std::max(0.0, std::min({bound, a.d, b.d})));
         continue;

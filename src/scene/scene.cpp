@@ -61,12 +61,12 @@ struct Scene::Impl {
   detail::DeviceErrors errors;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  RTCScene mesh_scene = nullptr;  // buildings on terrain: the meshes alone (their geometry shared with `scene`)
+  RTCScene mesh_scene = nullptr;               // buildings on terrain: the meshes alone (their geometry shared with `scene`)
   std::vector<geometry::TriangleMesh> meshes;  // double copies: normals, point queries
   std::vector<geometry::HeightField> fields;
   std::vector<GeomInfo> geoms;
   std::vector<std::vector<GridTile>> tiles;  // per field
-  std::vector<unsigned> field_geom;           // per field: its grid's geometry id, else its triangles'
+  std::vector<unsigned> field_geom;          // per field: its grid's geometry id, else its triangles'
   Vec3 origin = Vec3::Zero();
   Aabb3 bounds;
   std::size_t triangles = 0;
@@ -210,7 +210,6 @@ void split_field(const geometry::HeightField& f, std::vector<GridTile>& full, ge
 }
 }  // namespace
 
-
 // The steps of Scene::commit.
 
 // DEM tiles with nodata become ordinary meshes (appended to `meshes`); complete tiles become
@@ -234,10 +233,10 @@ void Scene::Impl::split_fields() {
 void Scene::Impl::attach_mesh(std::size_t g) {
   const auto& m = meshes[g];
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), m.vertices.size()));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), m.triangles.size()));
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
+  auto* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
   if (!v || !idx) {
     rtcReleaseGeometry(geom);
     throw Error(ErrorCategory::kInternal, errors.describe("cannot allocate geometry buffers"));
@@ -263,10 +262,10 @@ void Scene::Impl::attach_grid(std::size_t f) {
   if (tiles[f].empty()) return;
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_GRID);
   const std::size_t nv = static_cast<std::size_t>(hf.nx) * hf.ny;
-  auto* v = static_cast<float*>(
-      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-  auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
-                                                          sizeof(RTCGrid), tiles[f].size()));
+  auto* v =
+      static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* g = static_cast<RTCGrid*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), tiles[f].size()));
   if (!v || !g) {
     rtcReleaseGeometry(geom);
     throw Error(ErrorCategory::kInternal, errors.describe("cannot allocate DEM buffers"));
@@ -454,8 +453,8 @@ void Scene::top_surface_many(std::size_t n, const double* x, const double* y, do
         if (!im.fields.empty()) {
           const auto f = im.field_top(x[s], y[s]);
           const bool missed = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID;
-          if (f && (missed || im.origin.z() + static_cast<double>(top) - static_cast<double>(rh.ray.tfar[k]) <
-                                  f->z - Impl::kBelowFieldM)) {
+          if (f && (missed ||
+                    im.origin.z() + static_cast<double>(top) - static_cast<double>(rh.ray.tfar[k]) < f->z - Impl::kBelowFieldM)) {
             z[s] = f->z;
             nx[s] = static_cast<float>(f->normal.x());
             ny[s] = static_cast<float>(f->normal.y());

@@ -27,10 +27,10 @@ std::vector<PlacedControlPoint> load_control_points(const std::string& path, con
     const Vec2& q = xy[k];
     const long line = static_cast<long>(p.line);
     if (!(q.x() >= lo.x() && q.x() <= hi.x() && q.y() >= lo.y() && q.y() <= hi.y()))
-      throw_input_error(path, line,
-                        fmt::format("control point '{}' at ({:.2f}, {:.2f}) lies outside the site (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}){}", p.id,
-                                    q.x(), q.y(), lo.x(), hi.x(), lo.y(), hi.y(),
-                                    crs.empty() ? "; in another CRS? (`gcps_crs`)" : ""));
+      throw_input_error(
+          path, line,
+          fmt::format("control point '{}' at ({:.2f}, {:.2f}) lies outside the site (x {:.2f}..{:.2f}, y {:.2f}..{:.2f}){}", p.id,
+                      q.x(), q.y(), lo.x(), hi.x(), lo.y(), hi.y(), crs.empty() ? "; in another CRS? (`gcps_crs`)" : ""));
     const auto top = site.scene.top_surface(q.x(), q.y());
     if (!top) throw_input_error(path, line, "control point '" + p.id + "' has no surface under it");
     PlacedControlPoint c;

@@ -80,7 +80,8 @@ std::string missing_altitude(const std::string& mode, Source src) {
   const bool list = src == Source::kList;
   if (mode == "relative") return "no altitude: no drone-dji:RelativeAltitude (--photo-altitude relative)";
   if (mode == "absolute") return "no altitude: no drone-dji:AbsoluteAltitude (--photo-altitude absolute)";
-  return list ? "no altitude: the line has no z" : "no altitude: no EXIF GPSAltitude (--photo-altitude gps; try relative or absolute)";
+  return list ? "no altitude: the line has no z"
+              : "no altitude: no EXIF GPSAltitude (--photo-altitude gps; try relative or absolute)";
 }
 
 std::string altitude_note(const std::string& mode, Source src) {
@@ -88,12 +89,15 @@ std::string altitude_note(const std::string& mode, Source src) {
     return mode == "relative" ? "photo altitudes: the log's altitude above home (--photo-altitude relative) + the takeoff's z"
                               : "photo altitudes: the log's, for --photo-altitude " + mode + " (see the log's note on its datum)";
   const bool list = src == Source::kList;
-  if (list) return "photo altitudes: the list's z, metres in its CRS's vertical datum, taken as the site's (no geoid offset applied)";
-  if (mode == "relative") return "photo altitudes: DJI RelativeAltitude above the takeoff (--photo-altitude relative) + the takeoff's z";
+  if (list)
+    return "photo altitudes: the list's z, metres in its CRS's vertical datum, taken as the site's (no geoid offset applied)";
+  if (mode == "relative")
+    return "photo altitudes: DJI RelativeAltitude above the takeoff (--photo-altitude relative) + the takeoff's z";
   if (mode == "absolute")
     return "photo altitudes: DJI AbsoluteAltitude (--photo-altitude absolute), taken as metres in the site's vertical datum "
            "(no geoid offset applied)";
-  return "photo altitudes: EXIF GPSAltitude, metres above sea level (GPSAltitudeRef), taken as the site's vertical datum (no geoid "
+  return "photo altitudes: EXIF GPSAltitude, metres above sea level (GPSAltitudeRef), taken as the site's vertical datum (no "
+         "geoid "
          "offset applied; --photo-altitude relative|absolute for DJI's XMP altitudes)";
 }
 
@@ -113,7 +117,8 @@ PhotoIntrinsics intrinsics_of(const std::vector<const io::PhotoMetadata*>& photo
     ++counts[Key{m->focal_mm.value_or(0), m->focal_35mm.value_or(0), m->width_px, m->height_px, m->make, m->model}];
   PhotoIntrinsics in;
   if (counts.empty()) return in;
-  const auto best = std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto best =
+      std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   const auto& [f, f35, w, h, make, model] = best->first;
   in.photos = best->second;
   in.other_camera_photos = photos.size() - best->second;
@@ -170,13 +175,15 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
     for (auto& n : log.notes) out.notes.push_back(std::move(n));
   } else if (list) {
     if (in.altitude != "gps")
-      throw_usage_error("`photo_altitude` " + in.altitude + " reads DJI XMP from photos; " + in.path + " is a list whose z is absolute");
+      throw_usage_error("`photo_altitude` " + in.altitude + " reads DJI XMP from photos; " + in.path +
+                        " is a list whose z is absolute");
     const std::string ext = fs::path(in.path).extension().string();
     meta = (ext == ".csv" || ext == ".CSV") ? io::read_photo_csv(in.path) : io::read_geo_txt(in.path);
   } else {
     std::size_t ignored = 0;
     const std::vector<std::string> files = io::find_photo_files(in.path, in.globs, &ignored);
-    if (ignored > 0) out.notes.push_back(fmt::format("{} file(s) in {} do not match --photos-glob and were not read", ignored, in.path));
+    if (ignored > 0)
+      out.notes.push_back(fmt::format("{} file(s) in {} do not match --photos-glob and were not read", ignored, in.path));
     io::PhotoReadResult r = io::read_photo_files(files);
     meta = std::move(r.photos);
     out.skipped = std::move(r.skipped);
@@ -263,8 +270,9 @@ LoadedPhotos load_photos(const PhotoInputs& in, const Site& site) {
     throw_input_error(in.path, 0, "no usable photo (" + (why.empty() ? std::string("none read") : why) + ")");
   }
   out.intrinsics = intrinsics_of(used_meta);
-  std::stable_sort(out.used.begin(), out.used.end(),
-                   [](const PhotoCamera& a, const PhotoCamera& b) { return std::tie(a.time, a.file) < std::tie(b.time, b.file); });
+  std::stable_sort(out.used.begin(), out.used.end(), [](const PhotoCamera& a, const PhotoCamera& b) {
+    return std::tie(a.time, a.file) < std::tie(b.time, b.file);
+  });
   return out;
 }
 

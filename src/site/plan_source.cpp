@@ -49,14 +49,17 @@ void apply_home(io::FlightPlan& plan, const std::string& home) {
     plan.home = *h;
     plan.notes.push_back("home from --home " + home);
   } else if (home == "surface") {
-    if (!plan.home) throw_input_error(plan.source_path, 0, "`home` surface: the plan has no home position; give `home` LAT,LON[,ALT] or `home` first-waypoint");
+    if (!plan.home)
+      throw_input_error(plan.source_path, 0,
+                        "`home` surface: the plan has no home position; give `home` LAT,LON[,ALT] or `home` first-waypoint");
     plan.home->alt_amsl_m.reset();
     plan.notes.push_back("--home surface: home on the surface under the plan's home position");
   } else {
     for (const auto& item : plan.items)
       if (item.position == io::PositionKind::kGeographic) {
         plan.home = io::HomePosition{item.lat_deg, item.lon_deg, std::nullopt};
-        plan.notes.push_back("--home first-waypoint: takeoff on the surface under the first waypoint (" + item.source_location + ")");
+        plan.notes.push_back("--home first-waypoint: takeoff on the surface under the first waypoint (" + item.source_location +
+                             ")");
         return;
       }
     throw_input_error(plan.source_path, 0, "`home` first-waypoint: the plan has no waypoint in lat/lon");
@@ -136,8 +139,9 @@ std::optional<io::PlanFormat> input_plan_format(const PlanInputs& inputs) {
 std::optional<io::PlanFormat> out_plan_format(const std::string& path, const std::string& name, const Site& site,
                                               std::optional<io::PlanFormat> input_format) {
   if (path.empty()) return std::nullopt;
-  const std::optional<io::PlanFormat> f =
-      name.empty() ? std::optional<io::PlanFormat>(io::plan_format_for_output(path, input_format)) : io::plan_format_from_name(name);
+  const std::optional<io::PlanFormat> f = name.empty()
+                                              ? std::optional<io::PlanFormat>(io::plan_format_for_output(path, input_format))
+                                              : io::plan_format_from_name(name);
   if (!f) throw_usage_error("`plan_format` must be qgc, wpl, kml, kmz, litchi, wpml or csv");
   // The plan is staged and moved into place at the end: a place it can never go fails now.
   io::check_writable_file_path(path, "`out_plan`");
@@ -148,8 +152,8 @@ std::optional<io::PlanFormat> out_plan_format(const std::string& path, const std
   return f;
 }
 
-void write_plan(const std::string& path, io::PlanFormat format, const std::vector<Waypoint>& waypoints,
-                const LoadedPlan* source, const Site& site) {
+void write_plan(const std::string& path, io::PlanFormat format, const std::vector<Waypoint>& waypoints, const LoadedPlan* source,
+                const Site& site) {
   const io::FlightPlan* tmpl = source && source->plan ? &*source->plan : nullptr;
   if (format == io::PlanFormat::kLocalCsv && !tmpl) {
     io::write_waypoints_csv(path, waypoints);

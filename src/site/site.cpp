@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 void SiteInputs::validate() const {
   const bool surface = !meshes.empty() || !dem.empty() || !obstacles.empty();
   if (!surface && area.empty())
-    throw_usage_error("`area` is required without `mesh`, `dem` or `obstacles` (give the surface: `mesh` FILE and/or `dem` FILE)");
+    throw_usage_error(
+        "`area` is required without `mesh`, `dem` or `obstacles` (give the surface: `mesh` FILE and/or `dem` FILE)");
   if (up != "z" && up != "y") throw_usage_error("`up` must be z or y");
   if (!(scale > 0.0) || !std::isfinite(scale)) throw_usage_error("`scale` must be a positive number");
   if (!(ground_margin_m >= 0.0) || !std::isfinite(ground_margin_m))
@@ -56,8 +57,8 @@ Aabb3 load_meshes(const SiteInputs& in, Site& site) {
     const Aabb3 b = r.mesh.bounds();
     std::string line = fmt::format("mesh {}: {} triangles", path, r.mesh.triangle_count());
     if (r.degenerate_dropped) line += fmt::format(" ({} degenerate dropped)", r.degenerate_dropped);
-    line += fmt::format(", bounds x {:.2f}..{:.2f} y {:.2f}..{:.2f} z {:.2f}..{:.2f}", b.min.x(), b.max.x(), b.min.y(),
-                        b.max.y(), b.min.z(), b.max.z());
+    line += fmt::format(", bounds x {:.2f}..{:.2f} y {:.2f}..{:.2f} z {:.2f}..{:.2f}", b.min.x(), b.max.x(), b.min.y(), b.max.y(),
+                        b.min.z(), b.max.z());
     site.log.push_back(line);
     all.extend(b);
     site.degenerate_dropped += r.degenerate_dropped;
@@ -86,11 +87,11 @@ void check_area_meets_surface(const Site& site, const std::string& hint) {
   const Aabb3 s = site.scene.bounds();
   if (s.empty() || !lo.allFinite() || !hi.allFinite()) return;
   if (lo.x() <= s.max.x() && hi.x() >= s.min.x() && lo.y() <= s.max.y() && hi.y() >= s.min.y()) return;
-  throw Error(ErrorCategory::kInput,
-              fmt::format("the area of interest misses the surface: the area spans x {:.1f}..{:.1f} y {:.1f}..{:.1f}, the "
-                          "surface x {:.1f}..{:.1f} y {:.1f}..{:.1f}{}",
-                          lo.x(), hi.x(), lo.y(), hi.y(), s.min.x(), s.max.x(), s.min.y(), s.max.y(),
-                          hint.empty() ? "" : "; " + hint));
+  throw Error(
+      ErrorCategory::kInput,
+      fmt::format("the area of interest misses the surface: the area spans x {:.1f}..{:.1f} y {:.1f}..{:.1f}, the "
+                  "surface x {:.1f}..{:.1f} y {:.1f}..{:.1f}{}",
+                  lo.x(), hi.x(), lo.y(), hi.y(), s.min.x(), s.max.x(), s.min.y(), s.max.y(), hint.empty() ? "" : "; " + hint));
 }
 
 // Obstacles stand on the terrain: on the lowest DEM height under each footprint.
@@ -213,7 +214,8 @@ Site load_site(const SiteInputs& in) {
   add_flat_ground_and_prisms(in, site);
   site.scene.commit(in.budget);
   site.triangles = site.scene.triangle_count();
-  if (!site.flat_ground) site.area = area_file ? area_in_local(in, *area_file, site, site.scene.bounds()) : default_area(in, site);
+  if (!site.flat_ground)
+    site.area = area_file ? area_in_local(in, *area_file, site, site.scene.bounds()) : default_area(in, site);
   const std::string hint = up_axis_hint(in, mesh_bounds);
   if (!site.flat_ground) check_area_meets_surface(site, hint);
   if (!hint.empty()) site.warnings.push_back(hint + " (coverage of a mesh on its side is meaningless)");

@@ -19,9 +19,9 @@ namespace vantage::camera {
 
 /// Orientation of a camera, degrees (see the file comment for the conventions).
 struct Attitude {
-  double yaw_deg = 0.0;     ///< heading, clockwise from north
-  double pitch_deg = -90.0; ///< gimbal pitch: 0 horizontal, −90 nadir
-  double roll_deg = 0.0;    ///< positive: the image's right side goes down
+  double yaw_deg = 0.0;      ///< heading, clockwise from north
+  double pitch_deg = -90.0;  ///< gimbal pitch: 0 horizontal, −90 nadir
+  double roll_deg = 0.0;     ///< positive: the image's right side goes down
 };
 
 /// A camera position with its orientation.
@@ -98,8 +98,8 @@ const FrustumCamera& camera_preset(const std::string& name);
 
 /// Where a camera's heading and gimbal pitch come from.
 struct AttitudeOverrides {
-  std::string heading = "plan";          ///< "plan" (the waypoint's yaw, else along-track), "along-track" or "fixed"
-  double fixed_heading_deg = 0.0;        ///< with heading == "fixed"
+  std::string heading = "plan";            ///< "plan" (the waypoint's yaw, else along-track), "along-track" or "fixed"
+  double fixed_heading_deg = 0.0;          ///< with heading == "fixed"
   std::optional<double> gimbal_pitch_deg;  ///< replaces every waypoint's pitch when set
   /// Throws a usage error naming --heading or --gimbal-pitch when out of range.
   void validate() const;

@@ -12,12 +12,12 @@
 namespace vantage::camera {
 
 struct FrustumSpec {
-  std::string preset;                            ///< camera_presets() name; empty: FrustumCamera{}'s defaults
+  std::string preset;                              ///< camera_presets() name; empty: FrustumCamera{}'s defaults
   std::optional<std::array<double, 2>> sensor_mm;  ///< width x height, long side first, mm
   std::optional<std::array<double, 2>> image_px;   ///< width x height, long side first, pixels (rounded)
-  std::optional<double> focal_mm;                ///< replaces the preset's lens
-  std::optional<double> pixel_pitch_um;          ///< with image_px and no sensor: the sensor; with neither: the image
-  bool portrait = false;                         ///< long side along the image's `up` as flown
+  std::optional<double> focal_mm;                  ///< replaces the preset's lens
+  std::optional<double> pixel_pitch_um;            ///< with image_px and no sensor: the sensor; with neither: the image
+  bool portrait = false;                           ///< long side along the image's `up` as flown
 };
 
 /// The camera `spec` describes, validated (FrustumCamera::validate's errors; camera_preset's for

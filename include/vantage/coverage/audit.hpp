@@ -44,10 +44,10 @@ struct Audit {
   CoverageResult result;
   CoverageMetrics metrics;
   std::vector<scene::LegClearance> legs;
-  std::size_t below_surface = 0;       ///< waypoints inside a building or the ground
-  std::vector<std::string> warnings;   ///< one per waypoint below the surface (the first 20)
-  double trace_seconds = 0.0;          ///< wall time of the kernel
-  bool video = false;                  ///< cameras along the legs (AuditSettings::along_track_m)
+  std::size_t below_surface = 0;          ///< waypoints inside a building or the ground
+  std::vector<std::string> warnings;      ///< one per waypoint below the surface (the first 20)
+  double trace_seconds = 0.0;             ///< wall time of the kernel
+  bool video = false;                     ///< cameras along the legs (AuditSettings::along_track_m)
   std::vector<camera::PoseRecord> poses;  ///< per traced camera: the attitude used and where it came from
   std::optional<SurfaceMetrics> surface;  ///< for a surface target: metrics by class and per triangle
   std::optional<AuditTiling> tiling;      ///< set by the tiled audits: result then holds per-camera totals only

@@ -21,10 +21,10 @@ inline constexpr double kDefaultMatchDistance_m = 5.0;
 /// A planned camera and the photo matched to it.
 struct FlownMatch {
   std::size_t planned = 0, photo = 0;
-  double offset_m = 0.0;             ///< 3-D distance photo − planned
+  double offset_m = 0.0;                        ///< 3-D distance photo − planned
   double horizontal_m = 0.0, vertical_m = 0.0;  ///< its horizontal length and z difference (photo above: positive)
-  double yaw_deviation_deg = 0.0;    ///< photo yaw − planned yaw, wrapped to (−180, 180]
-  double pitch_deviation_deg = 0.0;  ///< photo gimbal pitch − planned
+  double yaw_deviation_deg = 0.0;               ///< photo yaw − planned yaw, wrapped to (−180, 180]
+  double pitch_deviation_deg = 0.0;             ///< photo gimbal pitch − planned
 };
 
 /// Pairs each planned camera with at most one photo within `max_distance_m` (3-D): the closest
@@ -35,12 +35,12 @@ std::vector<FlownMatch> match_photos(const std::vector<Vec3>& planned, const std
 struct FlownComparison {
   double match_distance_m = kDefaultMatchDistance_m;
   double coverage_planned = 0.0, coverage_flown = 0.0;  ///< area shares of the same target
-  double lost_area_m2 = 0.0;    ///< seen by the plan's cameras, by no photo
-  double gained_area_m2 = 0.0;  ///< seen by a photo, by none of the plan's cameras
-  std::vector<std::size_t> missing_photos;  ///< planned cameras with no photo
-  std::vector<std::size_t> extra_photos;    ///< photos matched to no planned camera
-  std::vector<FlownMatch> matches;          ///< by planned index, with the attitudes' deviations
-  std::vector<Vec3> planned_cameras;        ///< the plan's camera positions, local frame
+  double lost_area_m2 = 0.0;                            ///< seen by the plan's cameras, by no photo
+  double gained_area_m2 = 0.0;                          ///< seen by a photo, by none of the plan's cameras
+  std::vector<std::size_t> missing_photos;              ///< planned cameras with no photo
+  std::vector<std::size_t> extra_photos;                ///< photos matched to no planned camera
+  std::vector<FlownMatch> matches;                      ///< by planned index, with the attitudes' deviations
+  std::vector<Vec3> planned_cameras;                    ///< the plan's camera positions, local frame
   /// Per sample: seen by the plan and not by the photos (the holes the flight opened).
   std::vector<std::uint8_t> lost;
   /// Per sample: how many of the plan's cameras see it (the planned heatmap beside the flown one).

@@ -31,11 +31,11 @@ constexpr double kVlosMaxDistance_m = 500.0;
 constexpr double kFresnelClearShare = 0.6;
 
 struct LineOfSightSettings {
-  double step_m = 1.0;                                ///< samples along each leg at most this far apart
-  double vlos_max_distance_m = kVlosMaxDistance_m;    ///< horizontal distance to the nearest observer
+  double step_m = 1.0;                              ///< samples along each leg at most this far apart
+  double vlos_max_distance_m = kVlosMaxDistance_m;  ///< horizontal distance to the nearest observer
   std::string vlos_source = "default: UK CAA CAP 722 (6th ed.) 3.11, 500 m horizontally from the remote pilot";
-  std::string radio_source;                          ///< where the antennas came from (for the record)
-  double radio_frequency_ghz = 2.4;                   ///< for the Fresnel zone
+  std::string radio_source;          ///< where the antennas came from (for the record)
+  double radio_frequency_ghz = 2.4;  ///< for the Fresnel zone
   double fresnel_clear_share = kFresnelClearShare;
   /// Distance queries allowed to certify one sample pair's sweep (0 = no certification).
   std::size_t certify_queries = 48;
@@ -49,18 +49,18 @@ using Stretch = std::pair<double, double>;
 struct LegSight {
   std::size_t from = 0, to = 0;  ///< waypoint indices
   double length_m = 0.0;
-  std::size_t samples = 0;        ///< aircraft positions checked (ends included)
+  std::size_t samples = 0;  ///< aircraft positions checked (ends included)
   /// Share of the leg's length in some observer's line of sight. Sampled every step; where two
   /// neighbouring samples disagree the boundary is found by bisection to 1 cm.
   double los_share = 1.0;
   double los_lost_m = 0.0;
-  std::vector<Stretch> lost;      ///< out of every observer's sight
+  std::vector<Stretch> lost;  ///< out of every observer's sight
   /// Share of the length between two samples in sight whose whole sweep (the triangle from the
   /// eye to both) is certified clear by a 1-Lipschitz distance bound: nothing, however thin, hides
   /// the aircraft there. The rest is in sight at the samples only.
   double los_certified_share = 0.0;
-  double max_distance_m = 0.0;    ///< largest horizontal distance to the nearest observer
-  double beyond_vlos_m = 0.0;     ///< length farther than LineOfSightSettings::vlos_max_distance_m from every observer
+  double max_distance_m = 0.0;  ///< largest horizontal distance to the nearest observer
+  double beyond_vlos_m = 0.0;   ///< length farther than LineOfSightSettings::vlos_max_distance_m from every observer
   std::vector<Stretch> beyond_vlos;
   /// Share of the leg whose radio link to some antenna has ≥ fresnel_clear_share of its first
   /// Fresnel zone clear (by pieces between samples: a piece counts half when one end is clear).
@@ -69,8 +69,8 @@ struct LegSight {
 };
 
 struct LineOfSight {
-  std::vector<Observer> pilots;   ///< visual observers (the remote pilot first)
-  std::vector<Observer> radios;   ///< the antennas the Fresnel zone is checked from
+  std::vector<Observer> pilots;  ///< visual observers (the remote pilot first)
+  std::vector<Observer> radios;  ///< the antennas the Fresnel zone is checked from
   LineOfSightSettings settings;
   std::vector<LegSight> legs;
   std::size_t legs_with_loss = 0;
@@ -78,8 +78,8 @@ struct LineOfSight {
   double max_distance_m = 0.0;
   double beyond_vlos_m = 0.0;
   std::size_t legs_beyond_vlos = 0;
-  double fresnel_share = 1.0;     ///< over the whole route, length-weighted
-  double certified_share = 0.0;   ///< length-weighted los_certified_share
+  double fresnel_share = 1.0;    ///< over the whole route, length-weighted
+  double certified_share = 0.0;  ///< length-weighted los_certified_share
   std::size_t rays = 0, distance_queries = 0;
   double seconds = 0.0;
 };
@@ -99,9 +99,9 @@ double fresnel_radius_m(double wavelength_m, double d1_m, double d2_m);
 double wavelength_m(double frequency_ghz);
 
 struct FresnelCheck {
-  bool clear = false;           ///< every point of the link has ≥ share·r1 to the nearest surface (certified)
-  bool blocked_line = false;    ///< the straight link itself hits a surface
-  double worst_ratio = 0.0;     ///< least (distance to the surface) / r1 found at a sample (≥ share when clear)
+  bool clear = false;         ///< every point of the link has ≥ share·r1 to the nearest surface (certified)
+  bool blocked_line = false;  ///< the straight link itself hits a surface
+  double worst_ratio = 0.0;   ///< least (distance to the surface) / r1 found at a sample (≥ share when clear)
   std::size_t queries = 0;
 };
 

@@ -25,8 +25,8 @@ struct CoverageMetrics {
   std::size_t covered_samples = 0;
   // Best GSD over seen samples (cm); 0 when nothing is seen.
   double gsd_min_cm = 0.0, gsd_mean_cm = 0.0, gsd_median_cm = 0.0, gsd_p95_cm = 0.0, gsd_max_cm = 0.0;
-  std::vector<Hole> holes;    ///< largest first, at most max_holes
-  std::size_t hole_count = 0; ///< all uncovered regions
+  std::vector<Hole> holes;     ///< largest first, at most max_holes
+  std::size_t hole_count = 0;  ///< all uncovered regions
 };
 
 /// O(samples). Holes only for raster targets.

@@ -37,15 +37,15 @@ struct CameraChoice {
 
 /// The placed cameras, one entry per camera in firing order in every per-camera vector.
 struct PlanCameras {
-  std::string model;   ///< "waypoints", "events", "along-track" or "photos"
-  std::string reason;  ///< why these cameras (the default or the choice)
-  std::vector<Vec3> positions;       ///< local frame
-  std::vector<Waypoint> posed;       ///< "events", "photos": with the attitude the plan (or the photo) states there
-  std::vector<std::string> sources;  ///< the rule that placed each (io::camera_rule_name, "photo")
-  std::vector<std::string> items;    ///< the plan item of that rule (its source location), or the photo file
+  std::string model;                          ///< "waypoints", "events", "along-track" or "photos"
+  std::string reason;                         ///< why these cameras (the default or the choice)
+  std::vector<Vec3> positions;                ///< local frame
+  std::vector<Waypoint> posed;                ///< "events", "photos": with the attitude the plan (or the photo) states there
+  std::vector<std::string> sources;           ///< the rule that placed each (io::camera_rule_name, "photo")
+  std::vector<std::string> items;             ///< the plan item of that rule (its source location), or the photo file
   std::map<std::string, std::size_t> counts;  ///< cameras per source
-  std::vector<std::string> notes;    ///< the assumptions made (speed used, triggers left on …)
-  std::optional<double> video_step_m;  ///< the frame spacing used, when some cameras are video frames
+  std::vector<std::string> notes;             ///< the assumptions made (speed used, triggers left on …)
+  std::optional<double> video_step_m;         ///< the frame spacing used, when some cameras are video frames
   /// The cameras as waypoints: `posed`, else the positions with no attitude (they look along the track).
   std::vector<Waypoint> posed_cameras() const;
   /// Along-track frames: the audit is a video audit.
@@ -80,8 +80,8 @@ std::optional<std::string> cameras_off_area(const geometry::MultiPolygon& area, 
 /// The audit of `plan` as flown with `cameras` (of plan_cameras or photo_cameras): the kernel
 /// over the cameras, the plan's legs. settings.along_track_m is ignored (the cameras say it);
 /// Audit::video is set for along-track frames. Identical results on any thread count.
-Audit audit_plan_cameras(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan, const PlanCameras& cameras,
-                         AuditSettings settings, const std::function<void(double)>& progress = {});
+Audit audit_plan_cameras(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan,
+                         const PlanCameras& cameras, AuditSettings settings, const std::function<void(double)>& progress = {});
 
 /// audit_plan_cameras traced in tiles over the raster of `sampling` (audit_plan_tiled's
 /// contract: `sink` gets every band, `exchange` shares them among ranks).
@@ -96,8 +96,8 @@ struct PlanAudit {
 };
 /// plan_cameras, then audit_plan_cameras over `target`. With a frustum in settings.visibility the
 /// plan's CameraCalc orientation is adopted unless `keep_orientation`. Throws as both.
-PlanAudit audit_plan_as_flown(const site::Site& site, const Target& target, const site::LoadedPlan& plan, const CameraChoice& choice,
-                              AuditSettings settings, bool keep_orientation = false,
+PlanAudit audit_plan_as_flown(const site::Site& site, const Target& target, const site::LoadedPlan& plan,
+                              const CameraChoice& choice, AuditSettings settings, bool keep_orientation = false,
                               const std::function<void(double)>& progress = {});
 
 /// What was flown: `photos` (of photo_cameras) audited over `target` with the plan's legs (a
@@ -108,8 +108,8 @@ struct FlownAudit {
   Audit audit;
   std::optional<FlownComparison> flown;
 };
-FlownAudit audit_photos_flown(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan, const PlanCameras& photos,
-                              const PlanCameras* planned, const AuditSettings& settings, double match_distance_m,
-                              const std::function<void(double)>& progress = {});
+FlownAudit audit_photos_flown(const scene::Scene& scene, const Target& target, const site::LoadedPlan& plan,
+                              const PlanCameras& photos, const PlanCameras* planned, const AuditSettings& settings,
+                              double match_distance_m, const std::function<void(double)>& progress = {});
 
 }  // namespace vantage::coverage

@@ -21,10 +21,10 @@ const char* rth_behaviour_name(RthBehaviour b);
 RthBehaviour parse_rth_behaviour(const std::string& name);
 
 struct RthSettings {
-  double altitude_m = 0.0;     ///< the return altitude above home (RTL_ALT); > 0
+  double altitude_m = 0.0;  ///< the return altitude above home (RTL_ALT); > 0
   RthBehaviour behaviour = RthBehaviour::kClimbThenReturn;
-  double clearance_m = 5.0;    ///< least distance to any surface the way home must keep
-  double step_m = 1.0;         ///< return checked from route samples at most this far apart
+  double clearance_m = 5.0;  ///< least distance to any surface the way home must keep
+  double step_m = 1.0;       ///< return checked from route samples at most this far apart
   /// Cell of the surface raster the way home is checked on, metres (0 = about the step, at most
   /// 4 M cells over the route's and home's box).
   double cell_m = 0.0;
@@ -35,10 +35,10 @@ struct RthSettings {
 /// One point of the route the return was checked from.
 struct RthSample {
   Vec3 at = Vec3::Zero();
-  std::size_t leg = 0;           ///< index of the leg it lies on
-  double return_z = 0.0;         ///< the altitude it flies home at: max(at.z, home.z + altitude_m)
-  double required_z = 0.0;       ///< least altitude whose straight way home keeps the clearance
-  bool climb_blocked = false;    ///< something above the aircraft stops the climb
+  std::size_t leg = 0;         ///< index of the leg it lies on
+  double return_z = 0.0;       ///< the altitude it flies home at: max(at.z, home.z + altitude_m)
+  double required_z = 0.0;     ///< least altitude whose straight way home keeps the clearance
+  bool climb_blocked = false;  ///< something above the aircraft stops the climb
   bool unsafe = false;
   /// The return altitude above home that would be safe from here: required_z − home.z, or 0
   /// when the aircraft is high enough to fly home at its own altitude.
@@ -47,16 +47,16 @@ struct RthSample {
 
 struct ReturnToHome {
   Vec3 home = Vec3::Zero();
-  std::string home_source;       ///< where home came from (the plan's, --home, the first waypoint's ground)
+  std::string home_source;  ///< where home came from (the plan's, --home, the first waypoint's ground)
   RthSettings settings;
-  double cell_m = 0.0;           ///< raster cell actually used
+  double cell_m = 0.0;  ///< raster cell actually used
   std::size_t samples = 0, unsafe_samples = 0;
-  double unsafe_share = 0.0;     ///< share of the route's length from which the return is unsafe
-  RthSample worst;               ///< the sample needing the highest return altitude
+  double unsafe_share = 0.0;  ///< share of the route's length from which the return is unsafe
+  RthSample worst;            ///< the sample needing the highest return altitude
   /// The plan's minimum safe RTH altitude: the return from every sample clears at it.
   double min_safe_rth_altitude_m = 0.0;
   double seconds = 0.0;
-  double raster_seconds = 0.0;   ///< of which sampling and raising the surface raster
+  double raster_seconds = 0.0;    ///< of which sampling and raising the surface raster
   std::vector<RthSample> unsafe;  ///< the unsafe samples (at most kMaxListed, in route order)
   static constexpr std::size_t kMaxListed = 200;
 };

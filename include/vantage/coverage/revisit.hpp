@@ -58,8 +58,7 @@ struct RevisitSummary {
 /// threads. Cost: the kernel over Σ positions, plus O(events · blocks · log) + O(observations).
 /// Throws a usage error for a bad horizon, vantage::Error (internal) for a route whose sizes or
 /// times are inconsistent.
-RevisitResult revisit(const VisibilityKernel& kernel, const std::vector<TimedRoute>& routes,
-                      const RevisitSettings& settings);
+RevisitResult revisit(const VisibilityKernel& kernel, const std::vector<TimedRoute>& routes, const RevisitSettings& settings);
 
 /// The area-weighted summary of `result` over `target`. O(samples log samples).
 RevisitSummary summarize_revisit(const Target& target, const RevisitResult& result);

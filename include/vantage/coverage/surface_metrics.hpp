@@ -17,7 +17,7 @@ struct ClassMetrics {
   SurfaceClass surface_class = SurfaceClass::kGround;
   std::size_t samples = 0;
   double area_m2 = 0.0, covered_area_m2 = 0.0;
-  double coverage = 0.0;  ///< covered / area, 0 for an empty class
+  double coverage = 0.0;                          ///< covered / area, 0 for an empty class
   std::vector<double> multiplicity_histogram_m2;  ///< [k] = area seen by exactly k cameras
   double gsd_median_cm = 0.0, gsd_p95_cm = 0.0;
   double incidence_median_deg = 0.0, incidence_mean_deg = 0.0;  ///< smallest angle between normal and a view ray
@@ -29,8 +29,8 @@ struct ClassMetrics {
 struct SurfaceMetrics {
   std::array<ClassMetrics, 3> classes;  ///< indexed by SurfaceClass
   double min_separation_deg = 20.0;
-  std::vector<std::uint32_t> face_seen_count;  ///< per mesh triangle: most cameras seeing one of its samples
-  std::vector<float> face_coverage;            ///< per mesh triangle: share of its area seen
+  std::vector<std::uint32_t> face_seen_count;    ///< per mesh triangle: most cameras seeing one of its samples
+  std::vector<float> face_coverage;              ///< per mesh triangle: share of its area seen
   std::vector<std::uint32_t> face_median_count;  ///< per mesh triangle: median cameras over its (equal-area) samples
 };
 

@@ -14,8 +14,8 @@
 namespace vantage::coverage {
 
 struct SurfaceSamplingOptions {
-  double resolution_m = 0.0;    ///< sample spacing; 0 = default_resolution() of the mesh area
-  std::uint64_t seed = 1;       ///< the jitter of the stratified samples
+  double resolution_m = 0.0;                   ///< sample spacing; 0 = default_resolution() of the mesh area
+  std::uint64_t seed = 1;                      ///< the jitter of the stratified samples
   std::optional<geometry::MultiPolygon> area;  ///< only triangles whose centroid lies inside
   std::size_t max_samples = 20'000'000;        ///< refuse finer sampling (memory guard)
   /// Samples whose normal is within 60° of horizontal (|n_z| < 0.5) are facades; the others are
@@ -32,8 +32,7 @@ struct SurfaceSamplingOptions {
 /// ground), is not sampled: no camera can see it. Deterministic for a seed on any thread count. O(samples). Throws a usage error
 /// naming --resolution for a non-positive value or too many samples, and kInput when no
 /// triangle lies in the area.
-Target build_surface_target(const scene::Scene& scene, const geometry::TriangleMesh& mesh,
-                            const SurfaceSamplingOptions& options);
+Target build_surface_target(const scene::Scene& scene, const geometry::TriangleMesh& mesh, const SurfaceSamplingOptions& options);
 
 /// build_surface_target on a site's mesh (its meshes, prisms and flat ground; a DEM is not
 /// sampled) with its area and --resolution. Throws a usage error when the site has no mesh.

@@ -30,7 +30,7 @@ struct Target {
   /// of the raster whose south-west corner is (x0, y0), so that its cell centres are the same
   /// doubles as the whole raster's. 0 for a whole raster.
   int row0 = 0;
-  std::vector<CellState> cell_state;   ///< nx·ny, index j·nx + i
+  std::vector<CellState> cell_state;      ///< nx·ny, index j·nx + i
   std::vector<std::int32_t> cell_sample;  ///< nx·ny sample index or -1
 
   // Samples.

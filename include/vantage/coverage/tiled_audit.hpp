@@ -64,10 +64,10 @@ class BandMetrics {
 
 /// What a tiled audit gives for the whole target.
 struct TiledCoverage {
-  CoverageResult totals;     ///< per-camera arrays and ray counts of the whole target; no per-sample arrays
-  CoverageMetrics metrics;   ///< as compute_metrics on the whole target
-  RasterFrame frame;         ///< the whole raster
-  int tiles = 0;             ///< bands traced (bands without a surface cell count)
+  CoverageResult totals;    ///< per-camera arrays and ray counts of the whole target; no per-sample arrays
+  CoverageMetrics metrics;  ///< as compute_metrics on the whole target
+  RasterFrame frame;        ///< the whole raster
+  int tiles = 0;            ///< bands traced (bands without a surface cell count)
   int rows_per_tile = 0;
   std::size_t largest_tile_samples = 0;
   std::vector<float> seen_gsd_cm;  ///< best GSD of every seen sample, ascending

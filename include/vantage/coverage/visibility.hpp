@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "vantage/camera/cone.hpp"
-#include "vantage/core/budget.hpp"
 #include "vantage/camera/frustum.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/scene/ray_packet.hpp"
@@ -22,15 +22,15 @@ namespace vantage::coverage {
 
 /// The four criteria of DESIGN.md's coverage model.
 struct VisibilityOptions {
-  camera::ConeCamera cone;                ///< 1. field of view (the paper's downward cone)
+  camera::ConeCamera cone;  ///< 1. field of view (the paper's downward cone)
   /// 1. when set, every camera's field of view is this frustum at the camera's pose instead of
   /// the cone; GSD then comes from its pixel pitch and focal length (not `optics`), per sample
   /// from the range and incidence (FrustumCamera::gsd_cm).
   std::optional<camera::FrustumCamera> frustum;
-  double max_incidence_deg = 90.0;        ///< 2. facing: angle between normal and view ray < this
-  double max_range_m = INFINITY;          ///< 4. slant range limit (m)
-  double max_gsd_cm = INFINITY;           ///< 4. GSD limit (cm), with `optics`
-  camera::Optics optics;                  ///< for GSD = range · pitch / focal
+  double max_incidence_deg = 90.0;  ///< 2. facing: angle between normal and view ray < this
+  double max_range_m = INFINITY;    ///< 4. slant range limit (m)
+  double max_gsd_cm = INFINITY;     ///< 4. GSD limit (cm), with `optics`
+  camera::Optics optics;            ///< for GSD = range · pitch / focal
   /// 3. on a pure-DEM scene, trace occlusion with the exact height-field walk
   /// (scene::HeightFieldOccluder: the same triangles as Embree's grid) instead of Embree; with
   /// buildings on one DEM, the walk for the DEM and Embree for the meshes alone.
@@ -78,12 +78,10 @@ class VisibilityKernel {
   /// unique areas. Parallel over sample blocks; identical results on 1 or N threads.
   /// `progress`, when set, is called from worker threads with the fraction of work done (0..1)
   /// after each block; it must be thread-safe and cheap.
-  CoverageResult accumulate(const std::vector<Vec3>& cameras,
-                            const std::function<void(double)>& progress = {}) const;
+  CoverageResult accumulate(const std::vector<Vec3>& cameras, const std::function<void(double)>& progress = {}) const;
   /// accumulate() for posed cameras: with a frustum each camera looks along its attitude
   /// (the Vec3 overloads pose every camera at nadir, heading north); the cone ignores attitudes.
-  CoverageResult accumulate(const std::vector<camera::Pose>& cameras,
-                            const std::function<void(double)>& progress = {}) const;
+  CoverageResult accumulate(const std::vector<camera::Pose>& cameras, const std::function<void(double)>& progress = {}) const;
 
   /// Samples seen from one camera position, ascending, appended to `out`; returns rays traced.
   /// Sequential and thread-safe: callers parallelise over cameras.
@@ -95,8 +93,7 @@ class VisibilityKernel {
   /// sample, size target().size()); the others are dropped before any ray is traced. Seen ids
   /// are appended to `out` unsorted; returns rays traced. For incremental coverage, where only
   /// samples no other camera sees can change the covered area. Sequential and thread-safe.
-  std::uint64_t visible_samples_unless(const Vec3& camera, const std::uint32_t* skip,
-                                       std::vector<std::uint32_t>& out) const;
+  std::uint64_t visible_samples_unless(const Vec3& camera, const std::uint32_t* skip, std::vector<std::uint32_t>& out) const;
   /// visible_samples_unless that also skips whole buckets: `open[b]` (indexed by bucket, see
   /// sample_buckets()) is 0 only when every sample of bucket b has skip != 0; such buckets are
   /// not even culled. Same result as the overload without it. Sequential and thread-safe.
@@ -111,8 +108,7 @@ class VisibilityKernel {
   /// visible_samples restricted to the samples `keep(ctx, …)` accepts; the others cost no ray.
   /// Seen ids are appended to `out` unsorted; returns rays traced. One indirect call per in-cone
   /// sample. Sequential and thread-safe.
-  std::uint64_t visible_samples_if(const Vec3& camera, SampleFilter keep, const void* ctx,
-                                   std::vector<std::uint32_t>& out) const;
+  std::uint64_t visible_samples_if(const Vec3& camera, SampleFilter keep, const void* ctx, std::vector<std::uint32_t>& out) const;
 
   /// Decides whether a bucket inside the footprint bound is worth culling at all: called with
   /// the bucket's index (see sample_buckets()) and a lower bound of the squared slant range

@@ -50,9 +50,9 @@ struct CameraEventOptions {
 };
 
 struct CameraEvents {
-  std::vector<CameraEvent> events;  ///< in flight order
+  std::vector<CameraEvent> events;            ///< in flight order
   std::map<std::string, std::size_t> counts;  ///< events per camera_rule_name
-  std::vector<std::string> notes;  ///< assumptions (speed used, triggers left on at the end, …)
+  std::vector<std::string> notes;             ///< assumptions (speed used, triggers left on at the end, …)
 };
 
 /// Whether `plan` has any camera command or action (then `audit` uses its events by default).
@@ -68,7 +68,7 @@ bool plan_has_camera_rules(const FlightPlan& plan);
 /// options.speed_mps; holds (NAV_WAYPOINT param 1, Litchi stay, WPML hover) add time at the
 /// waypoint. Throws vantage::Error (kInput) naming the plan and item when a time trigger has no
 /// speed ("give --speed"), or a trigger value is not a finite positive number. O(items + events).
-CameraEvents plan_camera_events(const FlightPlan& plan, const std::vector<Waypoint>& waypoints,
-                                const ResolveReport& report, const CameraEventOptions& options = {});
+CameraEvents plan_camera_events(const FlightPlan& plan, const std::vector<Waypoint>& waypoints, const ResolveReport& report,
+                                const CameraEventOptions& options = {});
 
 }  // namespace vantage::io

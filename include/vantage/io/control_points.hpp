@@ -10,9 +10,9 @@ namespace vantage::io {
 
 struct ControlPoint {
   std::string id;
-  double x = 0.0, y = 0.0;   ///< as written (the file's CRS: local, projected or lon/lat)
-  std::optional<double> z;   ///< as written; unset when the row has no z
-  std::size_t line = 0;      ///< 1-based row of the file, for messages
+  double x = 0.0, y = 0.0;  ///< as written (the file's CRS: local, projected or lon/lat)
+  std::optional<double> z;  ///< as written; unset when the row has no z
+  std::size_t line = 0;     ///< 1-based row of the file, for messages
 };
 
 /// Reads a GCP CSV: one point per row `id,x,y[,z]`, separated by commas, semicolons or tabs

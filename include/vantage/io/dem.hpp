@@ -23,14 +23,14 @@ struct DemGrid {
 };
 
 struct Dem {
-  geometry::HeightField heights;          ///< sample (i, j) at the DEM cell centre, row 0 south
-  DemGrid grid;                           ///< the file's cells (kept when `heights` moves into a scene)
-  std::string crs_wkt;                    ///< the file's CRS (empty when it has none)
-  std::string reprojected_from;           ///< set when a geographic (degree) DEM was warped to UTM
-  int reprojected_to_epsg = 0;            ///< that UTM zone's EPSG code
+  geometry::HeightField heights;  ///< sample (i, j) at the DEM cell centre, row 0 south
+  DemGrid grid;                   ///< the file's cells (kept when `heights` moves into a scene)
+  std::string crs_wkt;            ///< the file's CRS (empty when it has none)
+  std::string reprojected_from;   ///< set when a geographic (degree) DEM was warped to UTM
+  int reprojected_to_epsg = 0;    ///< that UTM zone's EPSG code
   std::size_t nodata_cells = 0;
   std::string path;
-  std::shared_ptr<void> keepalive_;       ///< internal: a source dataset the reading needed
+  std::shared_ptr<void> keepalive_;  ///< internal: a source dataset the reading needed
 };
 
 /// Opens `path` with GDAL in a forked child process (core/isolated.hpp, under --max-memory and
@@ -43,11 +43,10 @@ void probe_raster(const std::string& path, const Budget& budget = {});
 
 /// Reads band 1 — in a forked child process (core/isolated.hpp, under --max-memory and the
 /// run's time budget) except for /vsimem/ paths, so that a crash or hang inside GDAL becomes a
-/// one-line error; the heights come back through a pipe. A DEM in geographic coordinates (degrees) is warped to the UTM zone of its centre
-/// (bilinear), so heights and cells are in metres; `reprojected_from` says so.
-/// Reads band 1; nodata (the band's nodata value, and non-finite values) becomes NaN.
-/// Throws vantage::Error naming the file: unreadable, rotated geotransform, all nodata.
-/// `path` may be a GDAL virtual path (/vsimem/…, /vsizip/…).
+/// one-line error; the heights come back through a pipe. A DEM in geographic coordinates (degrees) is warped to the UTM zone of
+/// its centre (bilinear), so heights and cells are in metres; `reprojected_from` says so. Reads band 1; nodata (the band's nodata
+/// value, and non-finite values) becomes NaN. Throws vantage::Error naming the file: unreadable, rotated geotransform, all
+/// nodata. `path` may be a GDAL virtual path (/vsimem/…, /vsizip/…).
 Dem load_dem(const std::string& path, const Budget& budget = {});
 
 /// Routes GDAL's messages (warnings included) to nowhere for the whole process: its errors come

@@ -100,7 +100,7 @@ struct PlanItem {
   /// from yaw_deg and the position on output.
   std::array<double, 7> mav_params{0, 0, 0, NAN, 0, 0, 0};
   bool auto_continue = true;
-  std::string name;  ///< KML placemark name and the like; may be empty
+  std::string name;         ///< KML placemark name and the like; may be empty
   std::string description;  ///< KML placemark description (kept on a KML round trip); may be empty
   /// .plan pass-through: the item's original JSON (re-serialised, same values and key order)
   /// and its JSON pointer in FlightPlan::source_document. Empty for other formats.

@@ -18,7 +18,7 @@ class Viewshed {
   ~Viewshed();
   Viewshed(Viewshed&&) noexcept;
   Viewshed& operator=(Viewshed&&) noexcept;
-  int col0 = 0, row0 = 0;    ///< the window's first raster column and row (row 0 north)
+  int col0 = 0, row0 = 0;  ///< the window's first raster column and row (row 0 north)
   int width = 0, height = 0;
   /// Row-major (north first) flags of the window: 1 where GDAL sees the cell. Throws kInternal
   /// when GDAL cannot read its result.

@@ -75,8 +75,7 @@ struct GeoJsonReadOptions {
 /// polygon without rings, a position that is not [x, y] or not finite, a ring with fewer than
 /// three distinct points (consecutive repeats and the closing position do not count), a ring
 /// that intersects itself or has no area. A document without any polygon is not an error here.
-GeoJsonDocument parse_geojson_polygons(std::string_view text, const std::string& path,
-                                       const GeoJsonReadOptions& options = {});
+GeoJsonDocument parse_geojson_polygons(std::string_view text, const std::string& path, const GeoJsonReadOptions& options = {});
 
 /// parse_geojson_polygons on the contents of `path`; kIo "cannot open <file_kind>" when the
 /// file cannot be read.

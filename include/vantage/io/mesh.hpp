@@ -22,8 +22,8 @@ struct MeshLoadOptions {
 
 struct MeshLoadResult {
   geometry::TriangleMesh mesh;
-  std::size_t meshes = 0;               ///< assimp meshes read
-  std::size_t degenerate_dropped = 0;   ///< zero-area triangles removed
+  std::size_t meshes = 0;                 ///< assimp meshes read
+  std::size_t degenerate_dropped = 0;     ///< zero-area triangles removed
   std::size_t non_triangles_dropped = 0;  ///< points and lines removed
 };
 

@@ -28,9 +28,9 @@ struct PhotoMetadata {
   std::optional<double> yaw_deg, pitch_deg, roll_deg;
   std::string yaw_source, pitch_source, roll_source;
   std::string time;  ///< ISO 8601 local time of EXIF DateTimeOriginal (+ SubSecTimeOriginal, OffsetTimeOriginal); "" when absent
-  std::optional<double> focal_mm;     ///< EXIF FocalLength
-  std::optional<double> focal_35mm;   ///< EXIF FocalLengthIn35mmFilm
-  int width_px = 0, height_px = 0;    ///< EXIF PixelX/YDimension, else the image's own header (never decoded); 0 = unknown
+  std::optional<double> focal_mm;    ///< EXIF FocalLength
+  std::optional<double> focal_35mm;  ///< EXIF FocalLengthIn35mmFilm
+  int width_px = 0, height_px = 0;   ///< EXIF PixelX/YDimension, else the image's own header (never decoded); 0 = unknown
   std::string make, model;
 };
 

@@ -70,7 +70,6 @@ std::vector<Waypoint> resolve_plan(const FlightPlan& plan, const Georeference* g
 /// the first waypoint (then set as the plan's home). Above-terrain needs surface_z under each
 /// waypoint. Throws vantage::Error (kUsage for an impossible request, kInput for missing data).
 FlightPlan plan_from_waypoints(const std::vector<Waypoint>& waypoints, const FlightPlan* template_plan,
-                               const Georeference* georef, const SurfaceQuery& surface_z,
-                               std::optional<AltitudeFrame> frame);
+                               const Georeference* georef, const SurfaceQuery& surface_z, std::optional<AltitudeFrame> frame);
 
 }  // namespace vantage::io

@@ -13,8 +13,8 @@ class StagedDirectory {
   /// `out` must be a directory or not exist (usage error naming it otherwise). Takes the lock
   /// `.<name>.lock` next to it (flock: a second run on the same --out fails at once with a line
   /// naming the first run's pid), finishes a commit a killed run left half done (its journal,
-  /// see commit()) or, when it cannot be finished, puts back the set before it (kIo only when neither can), removes the staging folders, set-aside files and hidden
-  /// temporaries that dead runs left, and creates the staging folder `.<name>.staging-<pid>`
+  /// see commit()) or, when it cannot be finished, puts back the set before it (kIo only when neither can), removes the staging
+  /// folders, set-aside files and hidden temporaries that dead runs left, and creates the staging folder `.<name>.staging-<pid>`
   /// (kIo error when that fails).
   explicit StagedDirectory(std::string out);
   /// Removes the staging folder and whatever was not committed (and, without a commit, the
@@ -38,8 +38,9 @@ class StagedDirectory {
   /// wrote (its manifest `.vantage-files`) that this run did not, so the directory holds one
   /// run's set. All of it is first written to a journal `.<name>.commit` beside the lock, so a
   /// run killed half-way through is finished by the next run on this directory (the
-  /// constructor), which then sees one run's complete set. Each file replaced or removed is first set aside (`.<file>.vantage-prev-<pid>`) until the set is whole;
-  /// a commit that cannot complete (a rename refused) puts the previous set back, removes its journal and throws kIo naming the path that blocked it.
+  /// constructor), which then sees one run's complete set. Each file replaced or removed is first set aside
+  /// (`.<file>.vantage-prev-<pid>`) until the set is whole; a commit that cannot complete (a rename refused) puts the previous
+  /// set back, removes its journal and throws kIo naming the path that blocked it.
   void commit();
   /// The output directory.
   const std::string& out() const { return out_; }
@@ -47,10 +48,10 @@ class StagedDirectory {
  private:
   std::string out_;
   std::string stage_;
-  std::string mirror_;   // stage_/<name of out>: the output directory as it will be
-  std::string out_abs_;  // out_, absolute and normalised, to tell its files from others
+  std::string mirror_;                                      // stage_/<name of out>: the output directory as it will be
+  std::string out_abs_;                                     // out_, absolute and normalised, to tell its files from others
   std::vector<std::pair<std::string, std::string>> files_;  // staged path, final path
-  std::vector<std::string> created_;                         // missing parents, deepest first
+  std::vector<std::string> created_;                        // missing parents, deepest first
   bool committed_ = false;
   std::vector<std::string> names_;  // result names asked for through path()
   std::string lock_;                // the lock file

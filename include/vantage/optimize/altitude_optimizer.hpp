@@ -3,8 +3,8 @@
 /// z_i is chosen so that the occlusion-aware coverage the visibility kernel measures is as high
 /// as it can be and, among plans of equal coverage (within AltitudeParams::coverage_tolerance),
 /// the objective (AltitudeParams::objective: mean or 95th-percentile best GSD, or mean height) is
-/// lowest; with a target coverage F, the objective is minimised subject to coverage ≥ F. Every returned plan keeps the constraints of
-/// AltitudeConstraints (range, clearance, separation; the GSD ratio when asked).
+/// lowest; with a target coverage F, the objective is minimised subject to coverage ≥ F. Every returned plan keeps the
+/// constraints of AltitudeConstraints (range, clearance, separation; the GSD ratio when asked).
 ///
 /// Method (details in src/optimize/altitude_optimizer.cpp): a start that covers each waypoint's
 /// Voronoi cell by eq. 6 (ignoring occlusion), then block-coordinate rounds over the waypoints.
@@ -56,7 +56,7 @@ struct OptimizeResult {
   std::uint64_t rays = 0;           ///< occlusion rays traced
   int sweeps = 0;                   ///< rounds over the waypoints (both phases)
   double seconds = 0.0;
-  std::string start;                ///< "voronoi_cover", "input" or "reference"
+  std::string start;  ///< "voronoi_cover", "input" or "reference"
 };
 
 /// Optimises the altitudes of the waypoints of `constraints` (their x, y), starting from and

@@ -13,10 +13,10 @@
 namespace vantage::optimize {
 
 struct AltitudeStudy {
-  std::vector<double> z_before;          ///< the input altitudes (local z)
+  std::vector<double> z_before;             ///< the input altitudes (local z)
   std::vector<Violation> input_violations;  ///< constraints the input plan breaks
-  OptimizeResult result;                 ///< the optimized altitudes; evaluations and seconds summed over runs
-  int runs = 1;                          ///< optimizer runs (2 when the retry below ran)
+  OptimizeResult result;                    ///< the optimized altitudes; evaluations and seconds summed over runs
+  int runs = 1;                             ///< optimizer runs (2 when the retry below ran)
   PlanEvaluation before, after;
   UniformBaseline uniform;
   PlanEvaluation uniform_eval;

@@ -15,12 +15,12 @@
 namespace vantage::optimize {
 
 struct UniformBaseline {
-  double height_m = 0.0;   ///< the common height above the surface under each waypoint (m)
-  std::vector<double> z;   ///< local z per waypoint (m), whole millimetres
-  double coverage = 0.0;   ///< measured coverage of z, 0..1
-  double objective = 0.0;  ///< the objective of z, as evaluate_plan measures it
-  double lowest_height_m = 0.0;  ///< the lowest common height that reaches the target
-  bool reached = false;    ///< false: no height in range reaches the target; z is the best found
+  double height_m = 0.0;          ///< the common height above the surface under each waypoint (m)
+  std::vector<double> z;          ///< local z per waypoint (m), whole millimetres
+  double coverage = 0.0;          ///< measured coverage of z, 0..1
+  double objective = 0.0;         ///< the objective of z, as evaluate_plan measures it
+  double lowest_height_m = 0.0;   ///< the lowest common height that reaches the target
+  bool reached = false;           ///< false: no height in range reaches the target; z is the best found
   std::uint64_t evaluations = 0;  ///< whole-plan traces done by the search
 };
 
@@ -39,12 +39,12 @@ UniformBaseline uniform_baseline(const coverage::VisibilityKernel& kernel, const
 
 /// How the paper's rule set one waypoint's altitude.
 struct PaperRuleWaypoint {
-  int line = 11;          ///< Algorithm 1 line that decided: 11 (even area), 13 (beside an obstacle), 15 (above one)
-  double d_l_m = 0.0;     ///< longest Delaunay edge at the waypoint (XY)
-  double c_m = 0.0;       ///< highest "even" (non-obstacle) surface within d_l (local z)
-  double b_m = 0.0;       ///< highest obstacle top within d_l (local z; NaN when none)
-  double d_hat_m = 0.0;   ///< max(d_e, d_l) of the obstacle that decided (0 for line 11)
-  bool capped = false;    ///< the rule asked for more than Zmax; z is Zmax (the paper's loop bound)
+  int line = 11;         ///< Algorithm 1 line that decided: 11 (even area), 13 (beside an obstacle), 15 (above one)
+  double d_l_m = 0.0;    ///< longest Delaunay edge at the waypoint (XY)
+  double c_m = 0.0;      ///< highest "even" (non-obstacle) surface within d_l (local z)
+  double b_m = 0.0;      ///< highest obstacle top within d_l (local z; NaN when none)
+  double d_hat_m = 0.0;  ///< max(d_e, d_l) of the obstacle that decided (0 for line 11)
+  bool capped = false;   ///< the rule asked for more than Zmax; z is Zmax (the paper's loop bound)
 };
 
 struct PaperRuleBaseline {

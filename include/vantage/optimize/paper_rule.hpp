@@ -27,9 +27,9 @@ struct PaperRuleInputs {
 };
 
 struct PaperRuleAltitude {
-  double z_m = 0.0;     ///< local z, not yet capped at Zmax (line 9's loop bound)
-  int line = 11;        ///< the line that decided: 11 (even area), 13 (beside an obstacle), 15 (above one)
-  double d_hat_m = 0.0; ///< d̂ = max(d_e, d_l) of the obstacle that decided (0 for line 11)
+  double z_m = 0.0;      ///< local z, not yet capped at Zmax (line 9's loop bound)
+  int line = 11;         ///< the line that decided: 11 (even area), 13 (beside an obstacle), 15 (above one)
+  double d_hat_m = 0.0;  ///< d̂ = max(d_e, d_l) of the obstacle that decided (0 for line 11)
 };
 
 /// z = max{Zmin, ground + c + d_l / tan(α/2), b + c2 + d̂ / tan(α/2) for each obstacle}. The

@@ -10,17 +10,17 @@
 namespace vantage::optimize {
 
 struct PlanEvaluation {
-  double coverage = 0.0;         ///< area-weighted fraction of the target seen, 0..1
+  double coverage = 0.0;  ///< area-weighted fraction of the target seen, 0..1
   double covered_area_m2 = 0.0;
   double target_area_m2 = 0.0;
   double mean_height_above_surface_m = 0.0;  ///< over waypoints, z − top surface under each
   double max_height_above_surface_m = 0.0;
-  double mean_gsd_cm = 0.0;      ///< mean over seen samples of their best GSD (0 when none)
-  double gsd_p50_cm = 0.0;       ///< median, 95th percentile and maximum of the same (cm), as the audit
+  double mean_gsd_cm = 0.0;  ///< mean over seen samples of their best GSD (0 when none)
+  double gsd_p50_cm = 0.0;   ///< median, 95th percentile and maximum of the same (cm), as the audit
   double gsd_p95_cm = 0.0;
   double gsd_max_cm = 0.0;
-  double gsd_ratio = 0.0;        ///< worst / best of the per-sample best GSD (0 when none seen)
-  std::size_t violations = 0;    ///< constraints broken (AltitudeConstraints::check)
+  double gsd_ratio = 0.0;           ///< worst / best of the per-sample best GSD (0 when none seen)
+  std::size_t violations = 0;       ///< constraints broken (AltitudeConstraints::check)
   coverage::CoverageResult result;  ///< per-sample counts, for heatmaps
 };
 

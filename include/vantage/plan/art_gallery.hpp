@@ -47,22 +47,22 @@ enum class AltitudeRule {
 struct ArtGalleryWaypoint {
   Vec3 position = Vec3::Zero();
   AltitudeRule rule = AltitudeRule::kLine11;
-  double reach_m = 0.0;   ///< d_l or d̂: the horizontal distance the cone must reach
-  bool clamped = false;   ///< the rule asked for more than Zmax (the while loop's bound)
+  double reach_m = 0.0;  ///< d_l or d̂: the horizontal distance the cone must reach
+  bool clamped = false;  ///< the rule asked for more than Zmax (the while loop's bound)
 };
 
 /// Counts of one area polygon, for the bound and the report.
 struct ArtGalleryPolygonStats {
-  std::size_t n = 0;                   ///< vertices of the area polygon's outer ring
-  std::size_t k = 0;                   ///< holes: obstacles plus the area's own holes
-  std::size_t obstacle_vertices = 0;   ///< n_1 + … + n_k of the obstacles
-  std::size_t area_hole_vertices = 0;  ///< vertices of the area's own holes (no top face)
-  std::size_t copies = 0;              ///< vertex copies of the cut polygon: n + Σ hole vertices + 2k
-  std::size_t triangles = 0;           ///< of the free space
+  std::size_t n = 0;                                   ///< vertices of the area polygon's outer ring
+  std::size_t k = 0;                                   ///< holes: obstacles plus the area's own holes
+  std::size_t obstacle_vertices = 0;                   ///< n_1 + … + n_k of the obstacles
+  std::size_t area_hole_vertices = 0;                  ///< vertices of the area's own holes (no top face)
+  std::size_t copies = 0;                              ///< vertex copies of the cut polygon: n + Σ hole vertices + 2k
+  std::size_t triangles = 0;                           ///< of the free space
   std::array<std::size_t, 3> colour_classes{0, 0, 0};  ///< ground component's class sizes
-  std::size_t roof_guards = 0;         ///< smallest classes of the roofs, summed
-  std::size_t bound = 0;               ///< ⌊(n + 2Σn_i + 2k)/3⌋ (area holes count once, + 2 each)
-  std::vector<std::array<Vec2, 2>> diagonals;  ///< the k hole-joining diagonals
+  std::size_t roof_guards = 0;                         ///< smallest classes of the roofs, summed
+  std::size_t bound = 0;                               ///< ⌊(n + 2Σn_i + 2k)/3⌋ (area holes count once, + 2 each)
+  std::vector<std::array<Vec2, 2>> diagonals;          ///< the k hole-joining diagonals
 };
 
 struct ArtGalleryResult {

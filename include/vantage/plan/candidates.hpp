@@ -36,10 +36,10 @@ struct CandidateParams {
 
 struct CandidateSet {
   std::vector<Vec3> positions;
-  std::vector<double> height_m;  ///< height above the surface of each candidate
-  std::size_t rejected_clearance = 0;  ///< too close to a surface (C2)
-  std::size_t rejected_no_surface = 0; ///< no surface under the XY position
-  double spacing_scale = 1.0;          ///< > 1 when max_candidates enlarged the spacing
+  std::vector<double> height_m;         ///< height above the surface of each candidate
+  std::size_t rejected_clearance = 0;   ///< too close to a surface (C2)
+  std::size_t rejected_no_surface = 0;  ///< no surface under the XY position
+  double spacing_scale = 1.0;           ///< > 1 when max_candidates enlarged the spacing
   /// Lowest heights left out to stay within max_candidates, before any spacing grows.
   std::vector<double> dropped_heights_m;
 };

@@ -47,8 +47,8 @@ struct FleetResult {
 /// fleet::plan_fleet_trajectories). `single`: the one-aircraft trajectory already planned by
 /// this method on this problem (reused, not planned again). Throws a usage error for an
 /// unknown method, a fleet of a waypoints method and what the planner throws.
-FleetResult solve_fleet(const PlannerProblem& problem, std::string_view method, const FleetRequest& fleet,
-                        const Budget& budget, const trajectory::Trajectory* single = nullptr);
+FleetResult solve_fleet(const PlannerProblem& problem, std::string_view method, const FleetRequest& fleet, const Budget& budget,
+                        const trajectory::Trajectory* single = nullptr);
 
 struct CompareOptions {
   FleetRequest fleet;  ///< every method flown by this fleet

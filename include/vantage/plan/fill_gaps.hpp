@@ -22,8 +22,8 @@ struct FillGapsResult {
   std::vector<Vec3> route;   ///< the extended plan's waypoints in flight order
   std::vector<long> origin;  ///< per route point, as insert_cheapest returns
   std::size_t added = 0;
-  double coverage_before = 0.0;  ///< audited fraction of the target's area
-  double planned_coverage = 0.0; ///< after, as the set cover counts it (the caller audits)
+  double coverage_before = 0.0;   ///< audited fraction of the target's area
+  double planned_coverage = 0.0;  ///< after, as the set cover counts it (the caller audits)
   double length_before_m = 0.0, length_after_m = 0.0;
   VantageSetResult vantage;  ///< candidates and set cover restricted to the uncovered samples
 };

@@ -72,9 +72,9 @@ struct LatticeSweepStep {
 };
 
 struct LatticeResult {
-  std::vector<Vec2> xy;  ///< waypoint positions (all polygons)
-  double height_m = 0.0;  ///< chosen height above the highest surface
-  double radius_m = 0.0;  ///< R at that height
+  std::vector<Vec2> xy;      ///< waypoint positions (all polygons)
+  double height_m = 0.0;     ///< chosen height above the highest surface
+  double radius_m = 0.0;     ///< R at that height
   std::size_t kershner = 0;  ///< sum over polygons
   double expected = 0.0;     ///< sum over polygons
   std::vector<LatticePolygonChoice> polygons;

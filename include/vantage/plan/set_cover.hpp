@@ -70,9 +70,9 @@ struct SetCoverResult {
   double coverage() const { return total_weight > 0.0 ? covered_weight / total_weight : 0.0; }
   /// Fraction covered by all sets together (plus the initial cover): the most any choice reaches.
   double reachable_fraction = 0.0;
-  double initial_fraction = 0.0;          ///< fraction covered before any set was chosen
-  std::uint64_t gain_evaluations = 0;     ///< set gains computed (lazy evaluation keeps this low)
-  std::uint64_t elements_scanned = 0;     ///< element visits in those evaluations
+  double initial_fraction = 0.0;       ///< fraction covered before any set was chosen
+  std::uint64_t gain_evaluations = 0;  ///< set gains computed (lazy evaluation keeps this low)
+  std::uint64_t elements_scanned = 0;  ///< element visits in those evaluations
 };
 
 /// Greedy: repeatedly take the set adding the most uncovered weight (ties: the lowest index),
@@ -81,7 +81,6 @@ struct SetCoverResult {
 /// marks elements already covered (fill-gaps). `positions` (one per set) only with
 /// min_separation_m > 0. O(Σ|S| + evaluations · |S|) time, O(elements + sets) extra memory.
 SetCoverResult greedy_set_cover(const RunSets& sets, const std::vector<float>& weights, const SetCoverParams& params,
-                                const std::vector<std::uint8_t>& initially_covered = {},
-                                const std::vector<Vec3>& positions = {});
+                                const std::vector<std::uint8_t>& initially_covered = {}, const std::vector<Vec3>& positions = {});
 
 }  // namespace vantage::plan

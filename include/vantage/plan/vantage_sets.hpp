@@ -24,7 +24,7 @@ struct VantageSetParams {
 struct VantageSetResult {
   std::vector<Vec3> waypoints;  ///< in the order the greedy chose them
   CandidateSet candidates;
-  SetCoverResult cover;             ///< coverage fractions of the target's area
+  SetCoverResult cover;               ///< coverage fractions of the target's area
   std::size_t visible_set_bytes = 0;  ///< memory of the compact (run) visible sets
   std::uint64_t visible_ids = 0;      ///< total visible (candidate, sample) pairs
   std::uint64_t rays_cast = 0;

@@ -18,14 +18,14 @@ namespace vantage::plan {
 
 /// The candidate options `plan waypoints` (greedy) and `plan fill-gaps` share.
 struct CandidateOptions {
-  double zmin_m = 4.0;    ///< lowest height above the surface (the paper's H_min)
-  double zmax_m = 120.0;  ///< highest (the usual legal ceiling)
+  double zmin_m = 4.0;            ///< lowest height above the surface (the paper's H_min)
+  double zmax_m = 120.0;          ///< highest (the usual legal ceiling)
   std::vector<double> heights_m;  ///< explicit candidate heights (default: `levels` of zmax)
   int levels = 4;
   double spacing = 0.5;  ///< candidate XY spacing as a fraction of the footprint radius
   std::size_t max_candidates = 20000;
-  double clearance_m = 0.5;      ///< C2
-  double separation_m = 1.0;     ///< C1
+  double clearance_m = 0.5;   ///< C2
+  double separation_m = 1.0;  ///< C1
   double target_coverage = 0.99;
   /// The vantage-set parameters for a cone of `fov_deg`, validated (usage errors name the option).
   VantageSetParams vantage_set_params(double fov_deg) const;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "vantage/coverage/audit.hpp"
-#include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/control_points.hpp"
+#include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/io/staged_directory.hpp"
@@ -28,9 +28,9 @@ struct AuditFiles {
   const coverage::Target* target = nullptr;
   const coverage::Audit* audit = nullptr;
   coverage::AuditSettings settings;
-  bool hillshade = false;    ///< terrain shading under the heatmap
-  bool samples_csv = false;  ///< also samples.csv
-  int threads = 0;           ///< worker threads used (for the record)
+  bool hillshade = false;                         ///< terrain shading under the heatmap
+  bool samples_csv = false;                       ///< also samples.csv
+  int threads = 0;                                ///< worker threads used (for the record)
   std::chrono::steady_clock::time_point started;  ///< start of the run: coverage.json's `seconds`
   /// How the audit's cameras were placed: "waypoints", "events" or "along-track", and why.
   std::string camera_model = "waypoints";
@@ -41,16 +41,16 @@ struct AuditFiles {
   std::span<const std::string> camera_sources;
   std::span<const std::string> camera_items;
   std::map<std::string, std::size_t> camera_counts;  ///< cameras per rule
-  std::vector<std::string> camera_notes;              ///< assumptions of the camera placement
+  std::vector<std::string> camera_notes;             ///< assumptions of the camera placement
   /// Where settings.along_track_m came from in video mode ("--along-track", "--cameras along-track").
   std::string along_track_source;
   /// Frame spacing of the plan's video stretches (events mode), metres, and where it came from
   /// ("--video-step", or the default); unset when the plan records no video.
   std::optional<double> video_step_m;
   std::string video_step_source;
-  std::string camera_preset;  ///< --camera-preset, for the record
-  const site::LoadedPhotos* photos = nullptr;           ///< `audit --photos`: coverage.json `photos`
-  const coverage::FlownComparison* flown = nullptr;     ///< with a plan as well: coverage.json `flown`
+  std::string camera_preset;                         ///< --camera-preset, for the record
+  const site::LoadedPhotos* photos = nullptr;        ///< `audit --photos`: coverage.json `photos`
+  const coverage::FlownComparison* flown = nullptr;  ///< with a plan as well: coverage.json `flown`
   /// --pilot / --gcs and --rth-altitude results (coverage.json records, the heatmap's sight
   /// colours and observers); nullptr = not asked for.
   const coverage::LineOfSight* line_of_sight = nullptr;

@@ -10,8 +10,8 @@
 
 #include "vantage/camera/frustum.hpp"
 #include "vantage/core/types.hpp"
-#include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/control_points.hpp"
+#include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/result.hpp"
@@ -28,36 +28,36 @@ namespace vantage::report {
 /// views of the caller's vectors (not copies: a long plan's records are most of an audit's
 /// memory); they must outlive write_coverage_json.
 struct AuditContext {
-  std::vector<std::string> inputs;   ///< mesh / DEM / plan files
-  std::span<const Waypoint> waypoints;  ///< the plan's waypoints (photo positions)
-  std::size_t cameras = 0;           ///< camera positions traced (= waypoints in photo mode)
-  std::string mode = "photo";        ///< "photo" (waypoints), "events" or "video" (along-track)
-  std::string camera_model_reason;   ///< why these cameras (the default or --cameras)
-  std::span<const Vec3> camera_positions;        ///< every traced camera, local frame
-  std::span<const std::string> camera_sources;   ///< per camera: the rule that placed it
-  std::string camera_source_fallback;            ///< every camera's rule when camera_sources is empty ("" = null)
-  std::span<const std::string> camera_items;     ///< per camera: the plan item of that rule
+  std::vector<std::string> inputs;                   ///< mesh / DEM / plan files
+  std::span<const Waypoint> waypoints;               ///< the plan's waypoints (photo positions)
+  std::size_t cameras = 0;                           ///< camera positions traced (= waypoints in photo mode)
+  std::string mode = "photo";                        ///< "photo" (waypoints), "events" or "video" (along-track)
+  std::string camera_model_reason;                   ///< why these cameras (the default or --cameras)
+  std::span<const Vec3> camera_positions;            ///< every traced camera, local frame
+  std::span<const std::string> camera_sources;       ///< per camera: the rule that placed it
+  std::string camera_source_fallback;                ///< every camera's rule when camera_sources is empty ("" = null)
+  std::span<const std::string> camera_items;         ///< per camera: the plan item of that rule
   std::map<std::string, std::size_t> camera_events;  ///< cameras per rule
-  double along_track_step_m = 0.0;   ///< video mode only
-  std::string along_track_source;    ///< video mode: the option that set the step
-  std::optional<double> video_step_m;  ///< events with video stretches: frame spacing, metres
-  std::string video_step_source;       ///< where video_step_m came from
+  double along_track_step_m = 0.0;                   ///< video mode only
+  std::string along_track_source;                    ///< video mode: the option that set the step
+  std::optional<double> video_step_m;                ///< events with video stretches: frame spacing, metres
+  std::string video_step_source;                     ///< where video_step_m came from
   double fov_deg = 90.0;
   double pixel_pitch_um = 0.0, focal_mm = 0.0;
   double max_range_m = 0.0, max_gsd_cm = 0.0, max_incidence_deg = 90.0;  ///< 0 / 90 = no limit
   std::size_t triangles = 0;
   int threads = 0;
-  double seconds = 0.0;              ///< wall time of the whole audit
-  double trace_seconds = 0.0;        ///< wall time of the visibility kernel
+  double seconds = 0.0;        ///< wall time of the whole audit
+  double trace_seconds = 0.0;  ///< wall time of the visibility kernel
   std::vector<std::string> warnings;
-  std::span<const io::ResolvedAltitude> altitudes;  ///< per waypoint: how its z was obtained (its description)
-  std::string crs;                               ///< CRS name of the input coordinates ("" = none)
+  std::span<const io::ResolvedAltitude> altitudes;         ///< per waypoint: how its z was obtained (its description)
+  std::string crs;                                         ///< CRS name of the input coordinates ("" = none)
   std::optional<std::array<double, 4>> geographic_bounds;  ///< lat_min, lon_min, lat_max, lon_max of the target
   std::span<const scene::LegClearance> legs;
-  double clearance_m = 0.0;  ///< legs closer than this are flagged unsafe
-  std::optional<camera::FrustumCamera> frustum;  ///< the camera model when it is a frustum (else the cone)
-  std::string camera_preset;                     ///< its --camera-preset name, if any
-  std::span<const camera::PoseRecord> poses;     ///< per traced camera (written for a frustum)
+  double clearance_m = 0.0;                           ///< legs closer than this are flagged unsafe
+  std::optional<camera::FrustumCamera> frustum;       ///< the camera model when it is a frustum (else the cone)
+  std::string camera_preset;                          ///< its --camera-preset name, if any
+  std::span<const camera::PoseRecord> poses;          ///< per traced camera (written for a frustum)
   const coverage::SurfaceMetrics* surface = nullptr;  ///< a surface target's class metrics
   /// A tiled audit's result has no per-sample arrays: the best GSD of every seen sample (each
   /// of area seen_sample_area_m2) for the GSD histogram.
@@ -100,7 +100,7 @@ struct AuditWaypointRecord {
 struct AuditLegRecord {
   std::size_t from = 0, to = 0;  ///< 0-based waypoints
   double min_clearance_m = 0.0;
-  Vec3 at = Vec3::Zero();        ///< where the clearance is least
+  Vec3 at = Vec3::Zero();  ///< where the clearance is least
   bool intersects = false, unsafe = false;
 };
 
@@ -115,10 +115,10 @@ struct AuditSummary {
   std::uint64_t rays_cast = 0, footprint_pairs = 0, cameras_below_surface = 0;
   double gsd_median_cm = 0.0, gsd_p95_cm = 0.0, gsd_max_cm = 0.0;
   std::size_t hole_count = 0;
-  std::vector<HoleRecord> holes;  ///< the largest, largest first
+  std::vector<HoleRecord> holes;                  ///< the largest, largest first
   std::vector<double> multiplicity_histogram_m2;  ///< area seen by k cameras, k = 0, 1, …
   std::vector<AuditWaypointRecord> waypoints;
-  std::vector<AuditLegRecord> leg_records;        ///< `legs` of them
+  std::vector<AuditLegRecord> leg_records;  ///< `legs` of them
   std::size_t legs = 0, unsafe_legs = 0;
   double clearance_m = 0.0;  ///< legs closer than this are unsafe
   std::size_t triangles = 0;

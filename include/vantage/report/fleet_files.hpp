@@ -41,7 +41,7 @@ struct FleetRecord {
   double horizon_s = 0.0;
   coverage::RevisitSummary revisit;
   std::optional<double> revisit_within_s, revisited_within_share;
-  std::vector<FleetCurvePoint> curve;  ///< --max-uavs: K → p95 revisit
+  std::vector<FleetCurvePoint> curve;        ///< --max-uavs: K → p95 revisit
   std::optional<std::size_t> smallest_uavs;  ///< --max-uavs: the smallest K meeting --revisit
 };
 

@@ -15,7 +15,7 @@ struct GsdMapInput {
   std::vector<Vec3> waypoints;               ///< drawn as dots
   std::string title;
   double scale_lo_cm = 0.0, scale_hi_cm = 1.0;  ///< the colour bar's range; values outside are clamped
-  int long_side_px = 1000;                   ///< map size (long side), ≥ 200
+  int long_side_px = 1000;                      ///< map size (long side), ≥ 200
 };
 
 /// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile

@@ -34,11 +34,11 @@ struct MapSightPiece {
 };
 
 struct HeatmapInput {
-  const coverage::Target* target = nullptr;   ///< must be a raster target
-  std::vector<std::uint32_t> count;           ///< per sample multiplicity (size = target samples)
-  std::vector<Vec3> waypoints;                ///< drawn as numbered dots (1-based numbers)
-  std::vector<char> waypoint_added;           ///< optional, per waypoint: 1 = added by the planner (drawn apart)
-  bool draw_path = false;                     ///< connect the waypoints in order
+  const coverage::Target* target = nullptr;  ///< must be a raster target
+  std::vector<std::uint32_t> count;          ///< per sample multiplicity (size = target samples)
+  std::vector<Vec3> waypoints;               ///< drawn as numbered dots (1-based numbers)
+  std::vector<char> waypoint_added;          ///< optional, per waypoint: 1 = added by the planner (drawn apart)
+  bool draw_path = false;                    ///< connect the waypoints in order
   /// Camera positions between the waypoints (where a plan's triggers fire), drawn as small dark
   /// dots under the numbered waypoints; empty: none drawn.
   std::vector<Vec3> cameras;
@@ -54,14 +54,14 @@ struct HeatmapInput {
   /// bin_labels[b − 1] names bin b in the legend (e.g. "<= 60 s"), under `legend_heading`.
   std::vector<std::string> bin_labels;
   std::string legend_heading;
-  std::string title;                          ///< e.g. "city_small — coverage 93.4 %"
+  std::string title;                            ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
-  std::vector<MapMarker> warnings;            ///< drawn as red crosses with labels
+  std::vector<MapMarker> warnings;              ///< drawn as red crosses with labels
   /// The route by line of sight, drawn over the path: in sight thin cyan, lost thick orange.
   std::vector<MapSightPiece> sight;
   /// The pilots and radio antennas, drawn as labelled diamonds.
   std::vector<MapMarker> observers;
-  int long_side_px = 1400;                    ///< output size of the long side of the map (≥ 1000)
+  int long_side_px = 1400;  ///< output size of the long side of the map (≥ 1000)
   /// A map of a reduced raster (a tiled audit's): when not empty, the cells of the full raster
   /// seen exactly k times, [k], so that the legend states the true shares and colour bins, and
   /// the full raster's cell size and size for its note.

@@ -25,7 +25,7 @@ struct WaypointsFiles {
   const coverage::VisibilityOptions* visibility = nullptr;
   const plan::WaypointPlanningParams* params = nullptr;
   const plan::PlannedWaypoints* planned = nullptr;
-  std::string out_plan;                      ///< a flight plan to write too (empty = none)
+  std::string out_plan;                       ///< a flight plan to write too (empty = none)
   std::optional<io::PlanFormat> plan_format;  ///< its format (site::out_plan_format)
   std::chrono::steady_clock::time_point started;
 };
@@ -37,7 +37,7 @@ struct FillGapsFiles {
   const site::Site* site = nullptr;
   const coverage::Target* target = nullptr;
   const coverage::VisibilityOptions* visibility = nullptr;
-  const site::LoadedPlan* plan = nullptr;          ///< the plan that was extended
+  const site::LoadedPlan* plan = nullptr;  ///< the plan that was extended
   const plan::FillGapsResult* result = nullptr;
   const coverage::CoverageResult* audit = nullptr;  ///< of result->route
   double audited_coverage = 0.0;

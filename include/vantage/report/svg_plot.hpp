@@ -23,7 +23,7 @@ std::string xml_escape(const std::string& text);
 /// One bar. `inner` (when ≥ 0) is drawn as a darker bar inside this one from the baseline
 /// (e.g. a waypoint's unique area inside its seen area).
 struct SvgBar {
-  std::string label;    ///< under the bar (thinned out when crowded), and in the tooltip
+  std::string label;  ///< under the bar (thinned out when crowded), and in the tooltip
   double value = 0.0;
   double inner = -1.0;  ///< < 0: none
   bool marked = false;  ///< drawn in the warning colour (e.g. the waypoints that add least)
@@ -47,10 +47,10 @@ std::string svg_bar_chart(const std::vector<SvgBar>& bars, const SvgChart& chart
 /// One series of a line chart; x and y have the same length (pairs with a non-finite value are
 /// gaps in the line, and are not drawn as points).
 struct SvgSeries {
-  std::string name;              ///< in the legend
+  std::string name;  ///< in the legend
   std::vector<double> x, y;
-  bool points = false;           ///< a <circle class="point"> per finite pair (else a line only)
-  bool line = true;              ///< a <polyline class="series"> through the pairs
+  bool points = false;                ///< a <circle class="point"> per finite pair (else a line only)
+  bool line = true;                   ///< a <polyline class="series"> through the pairs
   std::vector<std::string> tooltips;  ///< optional, one per pair, for the points
 };
 

@@ -26,16 +26,16 @@ struct TourFiles {
   /// One planned tour per UAV, and its path (densify(tour, z, step)).
   const std::vector<plan::tour::PlannedTour>* aircraft = nullptr;
   const std::vector<std::vector<plan::tour::PathPoint>>* paths = nullptr;
-  const coverage::Audit* audit = nullptr;                      ///< of the flown paths, or null
-  double along_track_m = 0.0;                                  ///< its camera spacing
-  double clearance_m = 0.0;                                    ///< its unsafe-leg distance
-  std::vector<TourComparisonRow> comparison;                   ///< --compare
+  const coverage::Audit* audit = nullptr;     ///< of the flown paths, or null
+  double along_track_m = 0.0;                 ///< its camera spacing
+  double clearance_m = 0.0;                   ///< its unsafe-leg distance
+  std::vector<TourComparisonRow> comparison;  ///< --compare
   /// Empty: none. With several UAVs one file per aircraft: NAME-uav1.EXT, NAME-uav2.EXT, …
   std::string out_plan;
   std::optional<io::PlanFormat> plan_format;
   std::vector<std::string> warnings;
   std::chrono::steady_clock::time_point started;
-  std::string note;  ///< tour.json "note" (why no coverage was audited), empty for none
+  std::string note;                                      ///< tour.json "note" (why no coverage was audited), empty for none
   std::vector<std::optional<double>> aircraft_coverage;  ///< per UAV: its own path's, when audited
 };
 

@@ -24,9 +24,9 @@ struct TrajectoryComparisonRow {
   double time_s = 0.0, length_m = 0.0, mean_speed_mps = 0.0, max_speed_mps = 0.0, seconds = 0.0;
   std::size_t waypoints = 0, sharp_turns = 0, clearance_violations = 0;
   std::optional<double> coverage;
-  bool chosen = false;       ///< the trajectory written (auto's winner, or the --method given)
-  double behind_s = 0.0;     ///< time_s minus the chosen one's (negative: faster but not eligible)
-  std::string note;          ///< why auto left it out, if it did
+  bool chosen = false;    ///< the trajectory written (auto's winner, or the --method given)
+  double behind_s = 0.0;  ///< time_s minus the chosen one's (negative: faster but not eligible)
+  std::string note;       ///< why auto left it out, if it did
 };
 
 /// One aircraft of a fleet (--uavs K): its own loop (partition) or its place on the one loop
@@ -35,14 +35,14 @@ struct TrajectoryAircraftRow {
   std::size_t uav = 1;    ///< 1-based
   std::size_t count = 0;  ///< waypoints it visits
   double length_m = 0.0, time_s = 0.0;
-  double offset_s = 0.0;  ///< spaced: how far ahead on the loop it flies, seconds
+  double offset_s = 0.0;           ///< spaced: how far ahead on the loop it flies, seconds
   std::optional<double> coverage;  ///< of its own path alone
   std::vector<std::size_t> order;  ///< 0-based input indices in flight order (empty for tos)
 };
 
 struct TrajectoryRecord {
   std::string vehicle = "multirotor";
-  std::string method;            ///< the method flown
+  std::string method;  ///< the method flown
   /// complete or stopped_at_budget (plan::planner_status_name): the worst of the aircraft's.
   std::string status = "complete";
   std::string requested_method;  ///< as asked: "auto" or the method itself
@@ -50,7 +50,7 @@ struct TrajectoryRecord {
   bool periodic = false;
   std::size_t count = 0;  ///< waypoints visited (all aircraft's)
   std::size_t uavs = 1;
-  std::string fleet;      ///< "spaced" or "partition" with several aircraft, else empty
+  std::string fleet;  ///< "spaced" or "partition" with several aircraft, else empty
   /// What `coverage` is of: "the flown path", or the union of the fleet's paths.
   std::string coverage_of = "the flown path";
   double v_hor = 0, v_ver = 0, a_hor = 0, a_ver = 0;  ///< the limits used ("limits" in JSON)
@@ -68,9 +68,9 @@ struct TrajectoryRecord {
   std::optional<double> coverage, covered_area_m2, target_area_m2, along_track_m;
   std::size_t cameras = 0;
   double seconds = 0.0, clearance_seconds = 0.0, total_seconds = 0.0;
-  std::vector<double> curve_time_s;   ///< per curve (leg), seconds
-  std::vector<std::size_t> order;     ///< input indices (tos: indices into `visits`' own lattice)
-  std::vector<Vec3> visits;           ///< the waypoints in visiting order, where they are passed
+  std::vector<double> curve_time_s;  ///< per curve (leg), seconds
+  std::vector<std::size_t> order;    ///< input indices (tos: indices into `visits`' own lattice)
+  std::vector<Vec3> visits;          ///< the waypoints in visiting order, where they are passed
   std::vector<TrajectoryComparisonRow> comparison;
   std::vector<TrajectoryAircraftRow> aircraft;  ///< one per UAV
   std::vector<std::string> inputs, warnings;

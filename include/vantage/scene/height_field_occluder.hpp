@@ -85,23 +85,23 @@ class HeightFieldOccluder {
   float slope_bound(int i0, int i1, int j0, int j1) const;
   static std::vector<std::vector<float>> dilated_pyramid(std::vector<float> l1, int w, int h, std::vector<int>& widths);
   struct Steps {
-    int sx = 0, sy = 0;             // signs of dir.x, dir.y
-    double inv_x = 0, inv_y = 0;    // their inverses (0 when the sign is 0)
+    int sx = 0, sy = 0;           // signs of dir.x, dir.y
+    double inv_x = 0, inv_y = 0;  // their inverses (0 when the sign is 0)
   };
   bool clip(const Vec3& o, const Vec3& d, double& t0, double& t1, Steps& st) const;
   int locate_x(double x) const;
   int locate_y(double y) const;
   double vz(int i, int j) const;
 
-  double oz_ = 0.0;                        // origin.z: float-frame z = float(z − oz_)
-  int ncx_ = 0, ncy_ = 0;                  // cells
+  double oz_ = 0.0;        // origin.z: float-frame z = float(z − oz_)
+  int ncx_ = 0, ncy_ = 0;  // cells
   double inv_dx_ = 1.0, inv_dy_ = 1.0;
-  int guess_slack_ = 1;                    // cells between the spacing's guess of a cell and the table's, at most
-  std::vector<double> xs_, ys_;            // float-frame vertex coordinates (float values)
-  std::vector<double> inv_w_, inv_h_;      // 1 / cell width, height on those vertices
-  std::vector<float> zf_;                  // float-frame vertex heights, NaN for nodata
-  double zmax_ = 0.0;                      // highest valid vertex, float frame
-  std::vector<int> level_w_;               // blocks per row of level L (index L − 1); L = 1: 2 × 2 cells
+  int guess_slack_ = 1;                      // cells between the spacing's guess of a cell and the table's, at most
+  std::vector<double> xs_, ys_;              // float-frame vertex coordinates (float values)
+  std::vector<double> inv_w_, inv_h_;        // 1 / cell width, height on those vertices
+  std::vector<float> zf_;                    // float-frame vertex heights, NaN for nodata
+  double zmax_ = 0.0;                        // highest valid vertex, float frame
+  std::vector<int> level_w_;                 // blocks per row of level L (index L − 1); L = 1: 2 × 2 cells
   std::vector<std::vector<float>> dilated_;  // dilated_[L − 1]: max over the 3 × 3 blocks of level L around each
   std::vector<std::vector<float>> slope_;    // the same for the steepest triangle gradient |∇z| (+inf over holes)
 };

@@ -22,7 +22,7 @@ struct PathClearance {
   /// The path passes through geometry: a chord between two consecutive samples hits a surface
   /// (then min_clearance_m = certified_m = 0 and `at` is where it enters).
   bool intersects = false;
-  std::size_t queries = 0;       ///< distance queries made
+  std::size_t queries = 0;  ///< distance queries made
 };
 
 /// The clearance of `point` over u ∈ [0, 1] with speed bound `speed_bound_m` (K above, metres per

@@ -19,8 +19,8 @@ namespace vantage::scene {
 class HeightFieldOccluder;  // scene/height_field_occluder.hpp: only its users pay for the header
 
 struct Hit {
-  Vec3 position;   ///< input coordinates
-  Vec3 normal;     ///< unit geometric normal, turned to face the query's origin
+  Vec3 position;  ///< input coordinates
+  Vec3 normal;    ///< unit geometric normal, turned to face the query's origin
   double distance = 0.0;
   std::uint32_t geometry = 0;   ///< index of the geometry in the order it was added
   std::uint32_t primitive = 0;  ///< triangle index within that geometry

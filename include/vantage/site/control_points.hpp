@@ -10,10 +10,10 @@ namespace vantage::site {
 
 struct PlacedControlPoint {
   std::string id;
-  Vec3 position;                  ///< local frame
-  Vec3 normal = Vec3::UnitZ();    ///< of the surface under it (the kernel's facing and incidence tests)
-  bool z_from_surface = false;    ///< the file gave no z: the surface's height there
-  double above_surface_m = 0.0;   ///< its z less the surface's height there (a GCP lies on the ground)
+  Vec3 position;                 ///< local frame
+  Vec3 normal = Vec3::UnitZ();   ///< of the surface under it (the kernel's facing and incidence tests)
+  bool z_from_surface = false;   ///< the file gave no z: the surface's height there
+  double above_surface_m = 0.0;  ///< its z less the surface's height there (a GCP lies on the ground)
 };
 
 /// The points of `path` (io::read_control_points) in the site's local frame: as written (the

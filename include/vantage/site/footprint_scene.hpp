@@ -26,9 +26,9 @@ struct FootprintScene {
   geometry::TriangleMesh mesh;
   std::vector<geometry::Prism> prisms;
   Vec2 ground_min = Vec2::Zero(), ground_max = Vec2::Zero();  ///< the ground plane (without a DEM)
-  std::size_t outside_area = 0;  ///< footprints not inside --area
-  double top_z_m = 0.0;          ///< the highest roof
-  std::string ground;            ///< "a ground plane z = 0" or "the DEM <file>"
+  std::size_t outside_area = 0;                               ///< footprints not inside --area
+  double top_z_m = 0.0;                                       ///< the highest roof
+  std::string ground;                                         ///< "a ground plane z = 0" or "the DEM <file>"
 };
 
 /// Reads the inputs and builds the mesh. Throws vantage::Error naming the file (a malformed

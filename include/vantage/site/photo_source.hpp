@@ -48,12 +48,12 @@ struct PhotoIntrinsics {
 };
 
 struct LoadedPhotos {
-  std::string source;                    ///< the --photos path
-  std::string kind = "photos";           ///< what the path is: "photos", "camera list" or "flight log"
-  std::vector<PhotoCamera> used;         ///< by time, then file
-  std::vector<io::PhotoSkip> skipped;    ///< in reading order
+  std::string source;                              ///< the --photos path
+  std::string kind = "photos";                     ///< what the path is: "photos", "camera list" or "flight log"
+  std::vector<PhotoCamera> used;                   ///< by time, then file
+  std::vector<io::PhotoSkip> skipped;              ///< in reading order
   std::map<std::string, std::size_t> skip_counts;  ///< per PhotoSkip::kind
-  std::vector<std::string> notes;        ///< the altitude and its datum, files the glob left out …
+  std::vector<std::string> notes;                  ///< the altitude and its datum, files the glob left out …
   PhotoIntrinsics intrinsics;
   /// The used photos' poses, in `used` order.
   std::vector<Waypoint> cameras() const;
@@ -74,7 +74,7 @@ LoadedPhotos load_photos(const PhotoInputs& inputs, const Site& site);
 
 /// The frustum the photos describe: `base` with each of focal, sensor and image size replaced
 /// by the photos' where `keep_*` is false and the photos state it. Validated.
-camera::FrustumCamera photo_frustum(const PhotoIntrinsics& intrinsics, camera::FrustumCamera base, bool keep_focal, bool keep_sensor,
-                                    bool keep_image, bool keep_orientation);
+camera::FrustumCamera photo_frustum(const PhotoIntrinsics& intrinsics, camera::FrustumCamera base, bool keep_focal,
+                                    bool keep_sensor, bool keep_image, bool keep_orientation);
 
 }  // namespace vantage::site

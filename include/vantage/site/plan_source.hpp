@@ -65,8 +65,8 @@ std::optional<io::PlanFormat> out_plan_format(const std::string& path, const std
 /// Writes `waypoints` (local frame) as a plan in `format`, atomically. With `source` (a plan
 /// read by load_plan) its other items pass through unchanged; a local CSV without a source is
 /// the waypoint CSV x,y,z[,yaw].
-void write_plan(const std::string& path, io::PlanFormat format, const std::vector<Waypoint>& waypoints,
-                const LoadedPlan* source, const Site& site);
+void write_plan(const std::string& path, io::PlanFormat format, const std::vector<Waypoint>& waypoints, const LoadedPlan* source,
+                const Site& site);
 
 /// write_plan into `out`'s staging folder for `final_path` (io::StagedDirectory::path_for, so it
 /// lands there on commit). Errors name `final_path`, the user's path, never the staging file.

@@ -28,11 +28,11 @@ struct SiteInputs {
   double scale = 1.0;               ///< factor on mesh coordinates
   std::string obstacles;            ///< GeoJSON footprints with height/levels, extruded as prisms
   double level_height_m = io::kDefaultLevelHeight_m;
-  double ground_margin_m = 10.0;  ///< without meshes or DEM: the ground plane extends this far beyond the area
-  std::string crs;                ///< CRS of the local coordinates (EPSG:…, WKT, PROJ); empty = sidecar / DEM
-  std::vector<double> origin;     ///< where local (0,0,0) lies in `crs`: E,N[,U]
-  std::string area;               ///< GeoJSON area of interest (empty = the surface's XY bounds)
-  std::string area_crs;           ///< CRS of `area`'s coordinates ("local" = the input's)
+  double ground_margin_m = 10.0;       ///< without meshes or DEM: the ground plane extends this far beyond the area
+  std::string crs;                     ///< CRS of the local coordinates (EPSG:…, WKT, PROJ); empty = sidecar / DEM
+  std::vector<double> origin;          ///< where local (0,0,0) lies in `crs`: E,N[,U]
+  std::string area;                    ///< GeoJSON area of interest (empty = the surface's XY bounds)
+  std::string area_crs;                ///< CRS of `area`'s coordinates ("local" = the input's)
   std::optional<double> resolution_m;  ///< target sample spacing (unset = the DEM's cells, else a default)
   /// The budget of loading (the import children, the scene build), kept as Site::budget.
   Budget budget;
@@ -52,18 +52,18 @@ struct SampleGrid {
 
 /// A loaded site. Move-only (it owns the Embree scene).
 struct Site {
-  scene::Scene scene;                       ///< committed
-  std::optional<io::Dem> dem;               ///< the DEM's metadata (its heights moved into the scene)
-  std::optional<io::Georeference> georef;   ///< --crs/--origin, else the first mesh's sidecar, else the DEM's CRS
-  geometry::MultiPolygon area;              ///< area of interest, local frame (never empty)
-  bool area_given = false;                  ///< false: the surface's XY bounds (or the DEM's extent)
-  std::vector<geometry::Prism> obstacles;   ///< prisms from SiteInputs::obstacles, standing on their base
-  std::optional<double> resolution_m;       ///< as given
-  std::optional<SampleGrid> grid;           ///< the raster to sample on, when it is fixed by the DEM
-  std::vector<std::string> inputs;          ///< every surface file, in load order
-  std::string label;                        ///< short name for titles ("rainier.tif + city.obj")
-  bool terrain = false;                     ///< a DEM or prisms: heatmaps draw a hillshade under the colours
-  bool flat_ground = false;                 ///< no mesh or DEM: the ground is the plane z = 0
+  scene::Scene scene;                      ///< committed
+  std::optional<io::Dem> dem;              ///< the DEM's metadata (its heights moved into the scene)
+  std::optional<io::Georeference> georef;  ///< --crs/--origin, else the first mesh's sidecar, else the DEM's CRS
+  geometry::MultiPolygon area;             ///< area of interest, local frame (never empty)
+  bool area_given = false;                 ///< false: the surface's XY bounds (or the DEM's extent)
+  std::vector<geometry::Prism> obstacles;  ///< prisms from SiteInputs::obstacles, standing on their base
+  std::optional<double> resolution_m;      ///< as given
+  std::optional<SampleGrid> grid;          ///< the raster to sample on, when it is fixed by the DEM
+  std::vector<std::string> inputs;         ///< every surface file, in load order
+  std::string label;                       ///< short name for titles ("rainier.tif + city.obj")
+  bool terrain = false;                    ///< a DEM or prisms: heatmaps draw a hillshade under the colours
+  bool flat_ground = false;                ///< no mesh or DEM: the ground is the plane z = 0
   std::size_t triangles = 0;
   std::size_t degenerate_dropped = 0;
   /// Every triangle of the meshes, prisms and flat ground (not the DEM), input coordinates, in

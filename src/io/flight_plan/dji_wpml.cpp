@@ -1,9 +1,9 @@
 // DJI WPML KMZ: wpmz/template.kml (the editable template) and wpmz/waylines.wpml (the route
 // the aircraft executes); format notes §3.4.
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 #include "io/flight_plan/formats.hpp"
@@ -25,8 +25,7 @@ double number_of(const pugi::xml_node& node, const Source& src, std::string_view
   double v = 0;
   if (!node) throw_input_error(src.file, 0, "missing " + std::string(what));
   if (!parse_finite(text_of(node), v)) {
-    throw_input_error(src.file, line_of(node, src.text),
-                      std::string(what) + " '" + text_of(node) + "' is not a finite number");
+    throw_input_error(src.file, line_of(node, src.text), std::string(what) + " '" + text_of(node) + "' is not a finite number");
   }
   return v;
 }
@@ -70,7 +69,8 @@ std::optional<double> heading_of(const pugi::xml_node& param, const Source& src,
     double lat = 0, lon = 0;
     if (!poi || parts.size() < 2 || !parse_finite(parts[0], lat) || !parse_finite(parts[1], lon) || std::fabs(lat) > 90 ||
         std::fabs(lon) > 180 || (lat == 0 && lon == 0))
-      throw_input_error(src.file, line_of(param, src.text), "waypointHeadingMode towardPOI needs a waypointPoiPoint \"lat,lon,alt\"");
+      throw_input_error(src.file, line_of(param, src.text),
+                        "waypointHeadingMode towardPOI needs a waypointPoiPoint \"lat,lon,alt\"");
     constexpr double kDeg = M_PI / 180.0;
     const double de = (lon - at.lon_deg) * std::cos(at.lat_deg * kDeg), dn = lat - at.lat_deg;
     if (std::hypot(de, dn) < 1e-12)
@@ -82,7 +82,8 @@ std::optional<double> heading_of(const pugi::xml_node& param, const Source& src,
     throw_input_error(src.file, line_of(param, src.text),
                       "unknown waypointHeadingMode '" + mode + "' (followWayline, manually, fixed, smoothTransition, towardPOI)");
   const pugi::xml_node angle = child_named(param, "waypointHeadingAngle");
-  if (!angle) throw_input_error(src.file, line_of(param, src.text), "waypointHeadingMode " + mode + " needs a waypointHeadingAngle");
+  if (!angle)
+    throw_input_error(src.file, line_of(param, src.text), "waypointHeadingMode " + mode + " needs a waypointHeadingAngle");
   source = "waypointHeadingParam";
   return yaw_from_dji(angle_of(angle, src, "waypointHeadingAngle", -180.0, 180.0));
 }
@@ -111,8 +112,7 @@ PlanItem placemark_item(const pugi::xml_node& pm, const Source& src) {
   double lon = 0, lat = 0;
   if (parts.size() < 2 || !parse_finite(parts[0], lon) || !parse_finite(parts[1], lat) || std::fabs(lat) > 90.0 ||
       std::fabs(lon) > 180.0) {
-    throw_input_error(src.file, line_of(coords, src.text),
-                      "bad coordinates '" + text_of(coords) + "' (expected lon,lat)");
+    throw_input_error(src.file, line_of(coords, src.text), "bad coordinates '" + text_of(coords) + "' (expected lon,lat)");
   }
   PlanItem item;
   item.position = PositionKind::kGeographic;
@@ -160,19 +160,23 @@ void read_action_groups(const pugi::xml_node& pm, const Source& src, std::vector
         // (gimbalHeadingYawBase north), since a yaw from the nose needs the aircraft's heading.
         const bool evenly = func == "gimbalEvenlyRotate";
         if (evenly || text_of(child_named(fp, "gimbalPitchRotateEnable")) == "1")
-          a.turns.push_back({Kind::kSetPitch, angle_of(child_named(fp, "gimbalPitchRotateAngle"), src, "gimbalPitchRotateAngle",
-                                                       kMinPitch_deg, kMaxPitch_deg), func});
+          a.turns.push_back(
+              {Kind::kSetPitch,
+               angle_of(child_named(fp, "gimbalPitchRotateAngle"), src, "gimbalPitchRotateAngle", kMinPitch_deg, kMaxPitch_deg),
+               func});
         if (!evenly && text_of(child_named(fp, "gimbalYawRotateEnable")) == "1") {
           const double yaw = angle_of(child_named(fp, "gimbalYawRotateAngle"), src, "gimbalYawRotateAngle", -180.0, 180.0);
           if (text_of(child_named(fp, "gimbalHeadingYawBase")) != "north" && yaw != 0.0)
             throw_input_error(src.file, line_of(act, src.text),
                               "gimbalRotate turns the gimbal's yaw from the aircraft's nose, whose heading vantage does not "
                               "know here; use gimbalHeadingYawBase north");
-          if (text_of(child_named(fp, "gimbalHeadingYawBase")) == "north") a.turns.push_back({Kind::kSetHeading, yaw_from_dji(yaw), func});
+          if (text_of(child_named(fp, "gimbalHeadingYawBase")) == "north")
+            a.turns.push_back({Kind::kSetHeading, yaw_from_dji(yaw), func});
         }
       }
       if (func == "rotateYaw")
-        a.turns.push_back({Kind::kSetHeading, yaw_from_dji(angle_of(child_named(fp, "aircraftHeading"), src, "aircraftHeading", -180.0, 180.0)),
+        a.turns.push_back({Kind::kSetHeading,
+                           yaw_from_dji(angle_of(child_named(fp, "aircraftHeading"), src, "aircraftHeading", -180.0, 180.0)),
                            func});
       a.actions.emplace_back(func, hover_s);
     }
@@ -211,7 +215,8 @@ void attach_actions(std::vector<Indexed>& items, const std::vector<ActionGroup>&
       }
       if (g.trigger == "multipleDistance" || g.trigger == "multipleTiming") {
         if (func != "takePhoto") continue;
-        first->camera_actions.push_back({g.trigger == "multipleDistance" ? Kind::kStartDistance : Kind::kStartTime, g.trigger_param});
+        first->camera_actions.push_back(
+            {g.trigger == "multipleDistance" ? Kind::kStartDistance : Kind::kStartTime, g.trigger_param});
         last->camera_actions.push_back({Kind::kStopInterval, 0});
       } else if (g.trigger == "reachPoint" || g.trigger.empty()) {
         if (func == "takePhoto") first->camera_actions.push_back({Kind::kPhoto, 0});
@@ -300,8 +305,7 @@ void read_template(const Source& src, FlightPlan& plan) {
     std::vector<pugi::xml_node> placemarks;
     descendants_named(folder, "Placemark", placemarks);
     if (placemarks.empty()) continue;  // mapping templates: the route is in waylines.wpml
-    if (!mode)
-      throw_input_error(src.file, line_of(folder, src.text), "Folder has no waylineCoordinateSysParam/heightMode");
+    if (!mode) throw_input_error(src.file, line_of(folder, src.text), "Folder has no waylineCoordinateSysParam/heightMode");
     const AltitudeFrame frame = frame_of_mode(text_of(mode), mode, src);
     // wpmz 1.0.0 put globalHeight inside waylineCoordinateSysParam; later versions in the Folder.
     pugi::xml_node global_height = child_named(folder, "globalHeight");
@@ -309,7 +313,8 @@ void read_template(const Source& src, FlightPlan& plan) {
     const pugi::xml_node global_heading = child_named(folder, "globalWaypointHeadingParam");
     const std::string pitch_mode = text_of(child_named(folder, "gimbalPitchMode"));
     if (!pitch_mode.empty() && pitch_mode != "manual" && pitch_mode != "usePointSetting")
-      throw_input_error(src.file, line_of(folder, src.text), "gimbalPitchMode '" + pitch_mode + "' is not manual or usePointSetting");
+      throw_input_error(src.file, line_of(folder, src.text),
+                        "gimbalPitchMode '" + pitch_mode + "' is not manual or usePointSetting");
     read_flight_speed(folder, src, plan);
     std::vector<Indexed> items;
     std::vector<ActionGroup> groups;
@@ -323,7 +328,8 @@ void read_template(const Source& src, FlightPlan& plan) {
       item.altitude_m = height ? number_of(height, src, use_global ? "globalHeight" : "height") : NAN;
       item.frame = frame;
       const bool global = text_of(child_named(pm, "useGlobalHeadingParam")) == "1";
-      item.yaw_deg = heading_of(global ? global_heading : child_named(pm, "waypointHeadingParam"), src, item, item.yaw_source, plan);
+      item.yaw_deg =
+          heading_of(global ? global_heading : child_named(pm, "waypointHeadingParam"), src, item, item.yaw_source, plan);
       read_point_pitch(pm, src, item);
       const pugi::xml_node index = child_named(pm, "index");
       items.push_back({index ? number_of(index, src, "index") : static_cast<double>(items.size()), std::move(item)});
@@ -420,10 +426,8 @@ void add_action(pugi::xml_node group, int id, const char* func, std::optional<do
   add_text(action, "wpml:actionId", std::to_string(id));
   add_text(action, "wpml:actionActuatorFunc", func);
   pugi::xml_node param = action.append_child("wpml:actionActuatorFuncParam");
-  if (hover_s)
-    add_text(param, "wpml:hoverTime", format_number(*hover_s));
-  else
-    add_text(param, "wpml:payloadPositionIndex", "0");
+  if (hover_s) add_text(param, "wpml:hoverTime", format_number(*hover_s));
+  else add_text(param, "wpml:payloadPositionIndex", "0");
 }
 
 /// A gimbal pitch (gimbalRotate, absolute, from north) or aircraft heading (rotateYaw) action.
@@ -436,11 +440,11 @@ void add_turn_action(pugi::xml_node group, int id, const CameraAction& a) {
   if (pitch) {
     // The full parameter set DJI's own files carry; only the pitch is enabled.
     const std::pair<const char*, std::string> fields[] = {
-        {"wpml:gimbalHeadingYawBase", "north"},   {"wpml:gimbalRotateMode", "absoluteAngle"},
-        {"wpml:gimbalPitchRotateEnable", "1"},    {"wpml:gimbalPitchRotateAngle", format_number(a.value)},
-        {"wpml:gimbalRollRotateEnable", "0"},     {"wpml:gimbalRollRotateAngle", "0"},
-        {"wpml:gimbalYawRotateEnable", "0"},      {"wpml:gimbalYawRotateAngle", "0"},
-        {"wpml:gimbalRotateTimeEnable", "0"},     {"wpml:gimbalRotateTime", "0"},
+        {"wpml:gimbalHeadingYawBase", "north"}, {"wpml:gimbalRotateMode", "absoluteAngle"},
+        {"wpml:gimbalPitchRotateEnable", "1"},  {"wpml:gimbalPitchRotateAngle", format_number(a.value)},
+        {"wpml:gimbalRollRotateEnable", "0"},   {"wpml:gimbalRollRotateAngle", "0"},
+        {"wpml:gimbalYawRotateEnable", "0"},    {"wpml:gimbalYawRotateAngle", "0"},
+        {"wpml:gimbalRotateTimeEnable", "0"},   {"wpml:gimbalRotateTime", "0"},
         {"wpml:payloadPositionIndex", "0"}};
     for (const auto& [tag, value] : fields) add_text(param, tag, value);
   } else {
@@ -528,8 +532,7 @@ double flight_speed(const FlightPlan& plan, const std::vector<const PlanItem*>& 
 /// wpmz/template.kml: the route as DJI Pilot 2 edits it.
 std::string template_kml(const std::vector<const PlanItem*>& items, double speed_mps) {
   const std::string now_ms = std::to_string(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count());
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   pugi::xml_document tpl;
   pugi::xml_node tdoc = new_document(tpl);
   add_text(tdoc, "wpml:author", "vantage");
@@ -596,8 +599,7 @@ FlightPlan read_dji_wpml(const std::string& path) {
   const std::vector<std::string> names = zip_entry_names(path);
   const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   if (!has(kTemplateEntry) && !has(kWaylinesEntry)) {
-    throw_input_error(path, 0,
-                      std::string("not a DJI WPML package (no ") + kTemplateEntry + " or " + kWaylinesEntry + ")");
+    throw_input_error(path, 0, std::string("not a DJI WPML package (no ") + kTemplateEntry + " or " + kWaylinesEntry + ")");
   }
   FlightPlan plan;
   // Pilot 2 regenerates the route from the template when the two disagree, so the template

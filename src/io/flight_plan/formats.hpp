@@ -86,7 +86,7 @@ class MavAttitudeState {
   std::optional<double> nav_yaw_;          // the current waypoint's own param 4
   std::optional<double> current_heading_;  // the last heading stated, for a relative CONDITION_YAW
   std::optional<double> course_;           // the leg being flown (set_course)
-  std::string course_leg_;                  // its items, for the source: "item 2 to item 4"
+  std::string course_leg_;                 // its items, for the source: "item 2 to item 4"
   bool gimbal_earth_ = false;
   std::string vehicle_yaw_source_, gimbal_yaw_source_, pitch_source_, roll_source_;
 };

@@ -50,8 +50,9 @@ void items_of(const pugi::xml_node& geometry, const std::string& name, KmlContex
     static const char* const kField[] = {"longitude", "latitude", "altitude"};
     for (std::size_t k = 0; k < parts.size(); ++k)
       if (!parse_finite(parts[k], v[k]))
-        throw_input_error(ctx.file, line, std::string(kField[k]) + " '" + std::string(parts[k]) + "' of coordinate tuple '" +
-                                              std::string(tuple) + "' is not a finite number");
+        throw_input_error(ctx.file, line,
+                          std::string(kField[k]) + " '" + std::string(parts[k]) + "' of coordinate tuple '" + std::string(tuple) +
+                              "' is not a finite number");
     if (std::fabs(v[0]) > 180.0 || std::fabs(v[1]) > 90.0) {
       throw_input_error(ctx.file, line, "coordinate '" + std::string(tuple) + "' out of range (KML is lon,lat)");
     }
@@ -81,18 +82,13 @@ bool declares_dji(const pugi::xml_node& node) {
   return false;
 }
 
-bool is_dji_legacy(const pugi::xml_node& root) {
-  return declares_dji(root) || declares_dji(child_named(root, "Document"));
-}
+bool is_dji_legacy(const pugi::xml_node& root) { return declares_dji(root) || declares_dji(child_named(root, "Document")); }
 
 std::string_view kml_mode(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kAmsl:
-      return "absolute";
-    case AltitudeFrame::kAboveTerrain:
-      return "relativeToGround";
-    default:
-      return "clampToGround";
+    case AltitudeFrame::kAmsl: return "absolute";
+    case AltitudeFrame::kAboveTerrain: return "relativeToGround";
+    default: return "clampToGround";
   }
 }
 
@@ -107,13 +103,12 @@ FlightPlan read_kml(const std::string& path, const std::string& text, const Plan
   load_xml(doc, path, text);
   const pugi::xml_node root = doc.document_element();
   if (local_name(root) != "kml") {
-    throw_input_error(path, line_of(root, text),
-                      "not a KML document (root element <" + std::string(root.name()) + ">)");
+    throw_input_error(path, line_of(root, text), "not a KML document (root element <" + std::string(root.name()) + ">)");
   }
   const bool dji = is_dji_legacy(root);
-  KmlContext ctx{path, text,
-                 options.kml_relative == KmlRelativeMode::kRelativeToTakeoff ||
-                     (options.kml_relative == KmlRelativeMode::kAuto && dji)};
+  KmlContext ctx{
+      path, text,
+      options.kml_relative == KmlRelativeMode::kRelativeToTakeoff || (options.kml_relative == KmlRelativeMode::kAuto && dji)};
 
   std::vector<pugi::xml_node> placemarks;
   descendants_named(root, "Placemark", placemarks);
@@ -176,9 +171,8 @@ FlightPlan read_kml(const std::string& path, const std::string& text, const Plan
                          " (--altitude-default)");
   }
   if (ctx.used_takeoff_reading) {
-    plan.notes.push_back(
-        dji ? "DJI KML 'relativeToGround' read as relative to takeoff (DJI's meaning), not above terrain"
-            : "KML 'relativeToGround' read as relative to takeoff, as requested");
+    plan.notes.push_back(dji ? "DJI KML 'relativeToGround' read as relative to takeoff (DJI's meaning), not above terrain"
+                             : "KML 'relativeToGround' read as relative to takeoff, as requested");
   }
   return plan;
 }
@@ -241,8 +235,6 @@ std::string write_kml(const FlightPlan& plan) {
   return out.str();
 }
 
-void write_kmz(const FlightPlan& plan, const std::string& tmp_path) {
-  write_zip(tmp_path, {{"doc.kml", write_kml(plan)}});
-}
+void write_kmz(const FlightPlan& plan, const std::string& tmp_path) { write_zip(tmp_path, {{"doc.kml", write_kml(plan)}}); }
 
 }  // namespace vantage::io::detail

@@ -15,7 +15,7 @@ namespace vantage::io::detail {
 namespace {
 constexpr double kMetresPerFoot = 0.3048;
 constexpr double kMpsPerMph = 0.44704;  // 1609.344 m / 3600 s
-constexpr int kActionSlots = 15;  // actiontype1 … actiontype15
+constexpr int kActionSlots = 15;        // actiontype1 … actiontype15
 
 // Columns of a Litchi header row, found by name; each quantity's unit comes from the name's
 // suffix: altitude(m) or altitude(ft), speed(m/s), speed(km/h) or speed(mph).
@@ -139,14 +139,13 @@ FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
     if (trim(lines[n]).empty()) continue;
     const auto fields = split(lines[n], ',');
     if (fields.size() != header.size()) {
-      throw_input_error(
-          path, line, "expected " + std::to_string(header.size()) + " columns, found " + std::to_string(fields.size()));
+      throw_input_error(path, line,
+                        "expected " + std::to_string(header.size()) + " columns, found " + std::to_string(fields.size()));
     }
     const auto number = [&](std::size_t c) {
       double v = 0;
       if (!parse_finite(fields[c], v)) {
-        throw_input_error(path, line,
-                          std::string(trim(header[c])) + " '" + std::string(fields[c]) + "' is not a finite number");
+        throw_input_error(path, line, std::string(trim(header[c])) + " '" + std::string(fields[c]) + "' is not a finite number");
       }
       return v;
     };
@@ -180,25 +179,31 @@ FlightPlan read_litchi_csv(const std::string& path, const std::string& text) {
       if (!cols.poi_lat || !cols.poi_lon || !cols.poi_alt)
         throw_input_error(path, line, "gimbalmode 1 (focus POI) needs the poi_latitude, poi_longitude and poi_altitude columns");
       const double plat = number(*cols.poi_lat), plon = number(*cols.poi_lon), palt = number(*cols.poi_alt) * cols.poi_alt_scale;
-      if (plat == 0.0 && plon == 0.0) throw_input_error(path, line, "gimbalmode 1 (focus POI) but the row has no POI (poi_latitude/longitude 0)");
-      if (std::abs(plat) > 90.0 || std::abs(plon) > 180.0) throw_input_error(path, line, "poi_latitude/poi_longitude out of range");
+      if (plat == 0.0 && plon == 0.0)
+        throw_input_error(path, line, "gimbalmode 1 (focus POI) but the row has no POI (poi_latitude/longitude 0)");
+      if (std::abs(plat) > 90.0 || std::abs(plon) > 180.0)
+        throw_input_error(path, line, "poi_latitude/poi_longitude out of range");
       const double pmode = cols.poi_mode ? number(*cols.poi_mode) : 0.0;
       // Both heights must share a reference for the angle: above takeoff for both (mode 0).
       if (pmode != 0.0 || mode != 0.0)
-        throw_input_error(path, line, "gimbalmode 1 (focus POI): the gimbal pitch needs the waypoint and the POI above "
-                                      "takeoff (altitudemode and poi_altitudemode 0); vantage has no terrain for the other");
+        throw_input_error(path, line,
+                          "gimbalmode 1 (focus POI): the gimbal pitch needs the waypoint and the POI above "
+                          "takeoff (altitudemode and poi_altitudemode 0); vantage has no terrain for the other");
       const double pitch = pitch_towards_poi(item, plat, plon, palt);
-      if (pitch < kMinPitch_deg) throw_input_error(path, line, "gimbalmode 1: the POI is straight below; the pitch would be below -90");
+      if (pitch < kMinPitch_deg)
+        throw_input_error(path, line, "gimbalmode 1: the POI is straight below; the pitch would be below -90");
       item.pitch_deg = std::min(pitch, kMaxPitch_deg), item.pitch_source = "poi";
     } else if (gmode == 0.0) {
       if (held_pitch) item.pitch_deg = held_pitch, item.pitch_source = held_pitch_source;
     } else {
-      throw_input_error(path, line, "gimbalmode " + format_number(gmode) + " is not 0 (disabled), 1 (focus POI) or 2 (interpolate)");
+      throw_input_error(path, line,
+                        "gimbalmode " + format_number(gmode) + " is not 0 (disabled), 1 (focus POI) or 2 (interpolate)");
     }
     item.source_location = "line " + std::to_string(line);
     if (cols.speed) {
       const double v = number(*cols.speed) * cols.speed_scale;
-      if (!std::isfinite(v) || v < 0 || v > 100) throw_input_error(path, line, cols.speed_name + " must be 0 (cruise) to 100 m/s");
+      if (!std::isfinite(v) || v < 0 || v > 100)
+        throw_input_error(path, line, cols.speed_name + " must be 0 (cruise) to 100 m/s");
       if (v > 0) item.speed_mps = v;
     }
     double dist = cols.photo_dist ? number(*cols.photo_dist) : -1.0;
@@ -273,23 +278,22 @@ std::string write_litchi_csv(const FlightPlan& plan) {
     // Gimbal interpolated to the item's pitch (nadir when it has none). Litchi's ranges.
     const double pitch = item.pitch_deg.value_or(-90.0);
     if (!(pitch >= kMinPitch_deg && pitch <= kMaxPitch_deg))
-      throw_usage_error("Litchi's gimbal pitch runs from -90 to 30 degrees; " + item.source_location + " has " + format_number(pitch));
+      throw_usage_error("Litchi's gimbal pitch runs from -90 to 30 degrees; " + item.source_location + " has " +
+                        format_number(pitch));
     // Only headings outside 0-360 are wrapped: adding 360 to one inside would round away its last bits.
     double heading = item.yaw_deg.value_or(0.0);
     if (!(heading >= 0.0 && heading <= 360.0)) heading = std::fmod(std::fmod(heading, 360.0) + 360.0, 360.0);
-    out << format_number(item.lat_deg) << ',' << format_number(item.lon_deg) << ',' << format_number(item.altitude_m)
-        << ',' << format_number(heading) << ",0,0,2," << format_number(pitch);
+    out << format_number(item.lat_deg) << ',' << format_number(item.lon_deg) << ',' << format_number(item.altitude_m) << ','
+        << format_number(heading) << ",0,0,2," << format_number(pitch);
     for (std::size_t k = 0; k < static_cast<std::size_t>(kActionSlots); ++k) {
-      if (k < actions.size())
-        out << ',' << actions[k].first << ',' << format_number(actions[k].second);
-      else
-        out << ",-1,0";
+      if (k < actions.size()) out << ',' << actions[k].first << ',' << format_number(actions[k].second);
+      else out << ",-1,0";
     }
     // Speed 0 is Litchi's "cruise speed of the mission", which the CSV does not hold: the plan's
     // own speed is written instead where it has one, so time triggers keep their spacing.
     const double speed = item.speed_mps ? *item.speed_mps : plan.speed_mps.value_or(0.0);
-    out << ',' << (item.frame == AltitudeFrame::kAboveTerrain ? 1 : 0) << ',' << format_number(speed)
-        << ",0,0,0,0," << format_number(time) << ',' << format_number(dist) << "\n";
+    out << ',' << (item.frame == AltitudeFrame::kAboveTerrain ? 1 : 0) << ',' << format_number(speed) << ",0,0,0,0,"
+        << format_number(time) << ',' << format_number(dist) << "\n";
   }
   return out.str();
 }

@@ -1,6 +1,6 @@
 // MAVLink mission-item conventions shared by the QGC .plan and WPL readers and writers.
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "vantage/core/error.hpp"
 
@@ -34,10 +34,8 @@ bool mav_command_has_yaw(int command) {
     case 21:
     case 22:
     case 84:
-    case 85:
-      return true;
-    default:
-      return false;  // LOITER_TURNS/TIME/TO_ALT use param 4 for the cross-track exit, SPLINE not at all
+    case 85: return true;
+    default: return false;  // LOITER_TURNS/TIME/TO_ALT use param 4 for the cross-track exit, SPLINE not at all
   }
 }
 
@@ -47,25 +45,19 @@ std::optional<AltitudeFrame> altitude_frame_from_mav(int mav_frame) {
     case 5:  // GLOBAL_INT: degrees·1e7 on the wire, degrees in files
       return AltitudeFrame::kAmsl;
     case 3:  // GLOBAL_RELATIVE_ALT
-    case 6:
-      return AltitudeFrame::kRelativeToHome;
+    case 6: return AltitudeFrame::kRelativeToHome;
     case 10:  // GLOBAL_TERRAIN_ALT
-    case 11:
-      return AltitudeFrame::kAboveTerrain;
-    default:
-      return std::nullopt;
+    case 11: return AltitudeFrame::kAboveTerrain;
+    default: return std::nullopt;
   }
 }
 
 int mav_frame_for(const PlanItem& item) {
   if (altitude_frame_from_mav(item.mav_frame) == item.frame) return item.mav_frame;
   switch (item.frame) {
-    case AltitudeFrame::kRelativeToHome:
-      return 3;
-    case AltitudeFrame::kAboveTerrain:
-      return 10;
-    default:
-      return 0;
+    case AltitudeFrame::kRelativeToHome: return 3;
+    case AltitudeFrame::kAboveTerrain: return 10;
+    default: return 0;
   }
 }
 
@@ -79,7 +71,8 @@ std::string position_from_mav_params(PlanItem& item) {
   // NaN (QGC's null) or 0, 0 mean "where the vehicle is" for takeoff, land and loiter; a
   // waypoint without its position is a damaged item, never a silent skip.
   const bool needs_position = *item.mav_command == 16 || *item.mav_command == 82;
-  if (std::isnan(lat) != std::isnan(lon)) return std::isnan(lat) ? "latitude (param 5) is missing" : "longitude (param 6) is missing";
+  if (std::isnan(lat) != std::isnan(lon))
+    return std::isnan(lat) ? "latitude (param 5) is missing" : "longitude (param 6) is missing";
   if (std::isnan(lat) && needs_position) return "latitude/longitude (params 5/6) are missing";
   if (!std::isfinite(lat) || (lat == 0.0 && lon == 0.0)) return {};
   if (std::fabs(lat) > 90.0 || std::fabs(lon) > 180.0) {
@@ -133,7 +126,8 @@ std::string MavAttitudeState::apply(const PlanItem& item) {
       // 4 relative (0 absolute heading, 1 offset from the current heading).
       if (!(err = angle_param(p[0], 0.0, 360.0, "CONDITION_YAW angle (param 1)", a)).empty()) return err;
       if (!a) return "CONDITION_YAW angle (param 1) is missing";
-      if (!(p[2] == -1.0 || p[2] == 0.0 || p[2] == 1.0)) return fmt::format("CONDITION_YAW direction (param 3) {} is not -1, 0 or 1", p[2]);
+      if (!(p[2] == -1.0 || p[2] == 0.0 || p[2] == 1.0))
+        return fmt::format("CONDITION_YAW direction (param 3) {} is not -1, 0 or 1", p[2]);
       if (!(p[3] == 0.0 || p[3] == 1.0)) return fmt::format("CONDITION_YAW relative (param 4) {} is not 0 or 1", p[3]);
       if (p[3] == 1.0) {
         // Relative to the heading in force; the plan must have stated one (a vantage rule: the
@@ -199,8 +193,9 @@ std::string MavAttitudeState::fill(PlanItem& item) const {
     item.yaw_deg = wrap_heading(nav_yaw_.value_or(vehicle_yaw_.value_or(0.0)) + offset);
     item.yaw_source = offset != 0.0 ? source + "+" + gimbal_yaw_source_ : source;
   } else if (gimbal_yaw_ && *gimbal_yaw_ != 0.0) {
-    return gimbal_yaw_source_ + " turns the gimbal relative to the vehicle's heading, which the plan does not state before "
-                                "this item (set a CONDITION_YAW or NAV_WAYPOINT yaw, or lock the gimbal's yaw to north)";
+    return gimbal_yaw_source_ +
+           " turns the gimbal relative to the vehicle's heading, which the plan does not state before "
+           "this item (set a CONDITION_YAW or NAV_WAYPOINT yaw, or lock the gimbal's yaw to north)";
   }
   if (pitch_) item.pitch_deg = pitch_, item.pitch_source = pitch_source_;
   if (roll_) item.roll_deg = roll_, item.roll_source = roll_source_;

@@ -3,8 +3,8 @@
 #include <array>
 #include <cmath>
 #include <functional>
-#include <stdexcept>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "io/flight_plan/formats.hpp"
 #include "io/input_text.hpp"
@@ -18,12 +18,9 @@ using Json = nlohmann::ordered_json;  // ordered: a written-back plan keeps QGC'
 /// QGC's AltitudeMode for a frame (QGC source: 1 Relative, 2 Absolute, 4 TerrainFrame).
 int qgc_altitude_mode(AltitudeFrame frame) {
   switch (frame) {
-    case AltitudeFrame::kRelativeToHome:
-      return 1;
-    case AltitudeFrame::kAboveTerrain:
-      return 4;
-    default:
-      return 2;
+    case AltitudeFrame::kRelativeToHome: return 1;
+    case AltitudeFrame::kAboveTerrain: return 4;
+    default: return 2;
   }
 }
 
@@ -32,8 +29,7 @@ Json param_json(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 /// Visits every SimpleItem of mission.items, descending into complex items' generated Items.
 /// A complex item with only VisualTransectPoints goes to `regenerate` (may be empty: then it is
 /// skipped). `fail(location, message)` reports a malformed item and must throw.
-void walk_items(const Json& items,
-                const std::function<void(const Json&, const std::string&, const std::string&)>& visit,
+void walk_items(const Json& items, const std::function<void(const Json&, const std::string&, const std::string&)>& visit,
                 const std::function<void(const std::string&, const std::string&)>& fail,
                 const std::function<void(const Json&, const std::string&)>& regenerate = {}) {
   for (std::size_t k = 0; k < items.size(); ++k) {
@@ -45,9 +41,9 @@ void walk_items(const Json& items,
     if (type == "SimpleItem") {
       visit(item, pointer, loc);
     } else if (type == "ComplexItem") {
-      const std::string kind =
-          item.contains("complexItemType") && item["complexItemType"].is_string() ? item["complexItemType"].get<std::string>()
-                                                                                 : std::string("complex item");
+      const std::string kind = item.contains("complexItemType") && item["complexItemType"].is_string()
+                                   ? item["complexItemType"].get<std::string>()
+                                   : std::string("complex item");
       const Json* generated = nullptr;
       const Json* visual = nullptr;
       if (item.contains("TransectStyleComplexItem") && item["TransectStyleComplexItem"].is_object()) {
@@ -65,7 +61,9 @@ void walk_items(const Json& items,
       if (!generated || !generated->is_array() || generated->empty()) {
         fail(loc, kind +
                       " carries no generated waypoints (TransectStyleComplexItem.Items or VisualTransectPoints) and vantage "
-                      "does not regenerate QGroundControl's " + kind + " pattern; save the plan with QGroundControl 4.2 or "
+                      "does not regenerate QGroundControl's " +
+                      kind +
+                      " pattern; save the plan with QGroundControl 4.2 or "
                       "later, or export the mission as QGC WPL");
       }
       for (std::size_t j = 0; j < generated->size(); ++j) {
@@ -137,7 +135,8 @@ std::vector<PlanItem> regenerated_items(const Json& item, const std::string& loc
   const double turnaround = std::max(0.0, number_or(t, "TurnAroundDistance", 0.0));
   const bool in_turns = bool_or(t, "CameraTriggerInTurnAround", true);
   const bool hover = bool_or(t, "HoverAndCapture", false);
-  if (!std::isfinite(trigger) || trigger < 0) throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintFrontal is not a distance");
+  if (!std::isfinite(trigger) || trigger < 0)
+    throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintFrontal is not a distance");
   if (points.size() % 2 != 0)
     throw_input_error(path, 0, loc + ": VisualTransectPoints must hold an entry and an exit per transect (an even count)");
   std::vector<std::array<double, 2>> ll;
@@ -195,11 +194,13 @@ std::vector<PlanItem> regenerated_items(const Json& item, const std::string& loc
 }
 
 /// A number member of a structure scan, or an error naming it and what to do.
-double structure_number(const Json& j, const char* key, const std::string& where, const std::string& loc, const std::string& path) {
+double structure_number(const Json& j, const char* key, const std::string& where, const std::string& loc,
+                        const std::string& path) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>()))
-    throw_input_error(path, 0, loc + ": " + where + key +
-                                   " is missing or not a number; save the structure scan with QGroundControl 4 or later, or "
-                                   "export the mission as QGC WPL");
+    throw_input_error(path, 0,
+                      loc + ": " + where + key +
+                          " is missing or not a number; save the structure scan with QGroundControl 4 or later, or "
+                          "export the mission as QGC WPL");
   return j[key].get<double>();
 }
 
@@ -216,9 +217,10 @@ double structure_number(const Json& j, const char* key, const std::string& where
 std::vector<PlanItem> structure_scan_items(const Json& item, const std::string& loc, const std::string& path) {
   const int version = item.contains("version") && item["version"].is_number_integer() ? item["version"].get<int>() : 0;
   if (version != 3)
-    throw_input_error(path, 0, loc + ": structure scan version " + std::to_string(version) +
-                                   " (vantage lays out version 3, QGroundControl 4); re-save the plan with QGroundControl 4 or "
-                                   "later, or export the mission as QGC WPL");
+    throw_input_error(path, 0,
+                      loc + ": structure scan version " + std::to_string(version) +
+                          " (vantage lays out version 3, QGroundControl 4); re-save the plan with QGroundControl 4 or "
+                          "later, or export the mission as QGC WPL");
   const Json empty = Json::object();
   const Json& cc = item.contains("CameraCalc") && item["CameraCalc"].is_object() ? item["CameraCalc"] : empty;
   const double entrance = structure_number(item, "EntranceAltitude", "", loc, path);
@@ -233,8 +235,10 @@ std::vector<PlanItem> structure_scan_items(const Json& item, const std::string& 
   constexpr int kMaxLayers = 1000;  // QGC's editor stops far below; more is damage
   if (layers_value < 1 || layers_value > kMaxLayers || layers_value != std::floor(layers_value))
     throw_input_error(path, 0, loc + ": Layers must be a whole number 1-" + std::to_string(kMaxLayers));
-  if (!(frontal > 0)) throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintFrontal (the layer height) must be positive");
-  if (side < 0 || distance < 0) throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintSide and DistanceToSurface must not be negative");
+  if (!(frontal > 0))
+    throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintFrontal (the layer height) must be positive");
+  if (side < 0 || distance < 0)
+    throw_input_error(path, 0, loc + ": CameraCalc.AdjustedFootprintSide and DistanceToSurface must not be negative");
   if (!item.contains("polygon") || !item["polygon"].is_array() || item["polygon"].size() < 3)
     throw_input_error(path, 0, loc + ": polygon must hold at least 3 [lat, lon] vertices (the structure's outline)");
   std::vector<std::array<double, 2>> ll;  // lat, lon
@@ -316,7 +320,8 @@ Json parse_bounded(const std::string& text, const std::string& path) {
   } catch (const Json::parse_error& e) {
     throw_input_error(path, line_of_offset(text, e.byte), "malformed JSON (" + std::string(e.what()) + ")");
   } catch (const std::length_error&) {
-    throw_input_error(path, 0, "JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep; not a QGroundControl plan");
+    throw_input_error(path, 0,
+                      "JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep; not a QGroundControl plan");
   } catch (const Json::exception& e) {
     // e.g. out_of_range 406: a number beyond the double range (found by fuzz_qgc).
     throw_input_error(path, 0, "unreadable JSON value (" + std::string(e.what()) + ")");
@@ -464,15 +469,17 @@ Json skeleton(const FlightPlan& plan) {
 void read_camera_orientation(const Json& items, const std::string& path, FlightPlan& plan) {
   for (std::size_t k = 0; k < items.size(); ++k) {
     const Json& item = items[k];
-    if (!item.is_object() || !item.contains("TransectStyleComplexItem") || !item["TransectStyleComplexItem"].is_object()) continue;
+    if (!item.is_object() || !item.contains("TransectStyleComplexItem") || !item["TransectStyleComplexItem"].is_object())
+      continue;
     const Json& t = item["TransectStyleComplexItem"];
     if (!t.contains("CameraCalc") || !t["CameraCalc"].is_object() || !t["CameraCalc"].contains("Landscape")) continue;
     const Json& l = t["CameraCalc"]["Landscape"];
     const std::string loc = "item " + std::to_string(k + 1);
     if (!l.is_boolean()) throw_input_error(path, 0, loc + ": CameraCalc.Landscape is not true or false");
     if (plan.camera_portrait && *plan.camera_portrait != !l.get<bool>())
-      throw_input_error(path, 0, loc + ": CameraCalc.Landscape differs from " + plan.camera_portrait_source +
-                                     "'s; vantage audits one camera per plan");
+      throw_input_error(
+          path, 0,
+          loc + ": CameraCalc.Landscape differs from " + plan.camera_portrait_source + "'s; vantage audits one camera per plan");
     if (!plan.camera_portrait) plan.camera_portrait = !l.get<bool>(), plan.camera_portrait_source = loc;
   }
 }
@@ -491,8 +498,7 @@ Json simple_item_from_v1(const Json& item, const std::string& loc, const std::st
     params.push_back(item[key]);
   }
   const Json& c = item.contains("coordinate") ? item["coordinate"] : Json();
-  if (!c.is_array() || c.size() != 3)
-    throw_input_error(path, 0, loc + ": coordinate must be [lat, lon, alt]");
+  if (!c.is_array() || c.size() != 3) throw_input_error(path, 0, loc + ": coordinate must be [lat, lon, alt]");
   for (std::size_t k = 0; k < 3; ++k) {
     if (!(c[k].is_number() || c[k].is_null()))
       throw_input_error(path, 0, loc + ": coordinate[" + std::to_string(k) + "] is not a number");
@@ -525,9 +531,10 @@ Json plan_from_mission(const Json& doc, const std::string& path) {
   } else {
     if (!doc.contains("items") || !doc["items"].is_array()) throw_input_error(path, 0, "mission: missing items");
     if (doc.contains("complexItems") && doc["complexItems"].is_array() && !doc["complexItems"].empty())
-      throw_input_error(path, 0, "complexItems: the " + std::to_string(doc["complexItems"].size()) +
-                                     " survey item(s) of a version-1 .mission are not laid out by vantage; open the mission in "
-                                     "QGroundControl and save it as .plan, or export it as QGC WPL");
+      throw_input_error(path, 0,
+                        "complexItems: the " + std::to_string(doc["complexItems"].size()) +
+                            " survey item(s) of a version-1 .mission are not laid out by vantage; open the mission in "
+                            "QGroundControl and save it as .plan, or export it as QGC WPL");
     Json items = Json::array();
     for (std::size_t k = 0; k < doc["items"].size(); ++k)
       items.push_back(simple_item_from_v1(doc["items"][k], "item " + std::to_string(k + 1), path));
@@ -556,7 +563,8 @@ FlightPlan read_qgc_plan(const std::string& path, const std::string& text) {
   if (!doc.is_object()) throw_input_error(path, 0, "not a QGroundControl plan (expected a JSON object)");
   // QGroundControl's .mission (before 3.2) as its loader reads it: fileType "Mission", or no
   // fileType with top-level items (version 1 wrote none).
-  const bool mission_file = doc.contains("fileType") ? doc["fileType"] == "Mission" : !doc.contains("mission") && doc.contains("items");
+  const bool mission_file =
+      doc.contains("fileType") ? doc["fileType"] == "Mission" : !doc.contains("mission") && doc.contains("items");
   if (mission_file) doc = plan_from_mission(doc, path);
   if (doc.contains("fileType") && doc["fileType"] != "Plan")
     throw_input_error(path, 0, "not a QGroundControl plan (fileType " + doc["fileType"].dump() + ")");
@@ -579,7 +587,8 @@ FlightPlan read_qgc_plan(const std::string& path, const std::string& text) {
     }
   }
   // The speed QGC plans with: hover speed for multirotors, cruise speed for fixed wing and VTOL.
-  const int vehicle = mission.contains("vehicleType") && mission["vehicleType"].is_number_integer() ? mission["vehicleType"].get<int>() : 2;
+  const int vehicle =
+      mission.contains("vehicleType") && mission["vehicleType"].is_number_integer() ? mission["vehicleType"].get<int>() : 2;
   const bool fixed_wing = vehicle == 1 || (vehicle >= 19 && vehicle <= 25);
   const double speed = number_or(mission, fixed_wing ? "cruiseSpeed" : "hoverSpeed", NAN);
   if (std::isfinite(speed) && speed > 0) plan.speed_mps = speed;
@@ -599,12 +608,14 @@ FlightPlan read_qgc_plan(const std::string& path, const std::string& text) {
         if (complex.contains("complexItemType") && complex["complexItemType"] == "StructureScan" &&
             !complex.contains("TransectStyleComplexItem")) {
           for (PlanItem& item : structure_scan_items(complex, loc, path)) plan.items.push_back(std::move(item));
-          plan.notes.push_back(loc + ": QGroundControl stores no rows for a structure scan; its layers, waypoints and "
+          plan.notes.push_back(loc +
+                               ": QGroundControl stores no rows for a structure scan; its layers, waypoints and "
                                "camera triggers were laid out as QGroundControl generates them");
           return;
         }
         for (PlanItem& item : regenerated_items(complex, loc, path)) plan.items.push_back(std::move(item));
-        plan.notes.push_back(loc + " has no TransectStyleComplexItem.Items; its waypoints and camera triggers were "
+        plan.notes.push_back(loc +
+                             " has no TransectStyleComplexItem.Items; its waypoints and camera triggers were "
                              "regenerated from VisualTransectPoints (approximate: QGroundControl's own turnarounds may differ)");
       });
   apply_mav_attitudes(plan, path);
@@ -626,7 +637,8 @@ QgcExtras qgc_extras(const std::string& source_document) {
   };
   x.fence_shapes = size_of(doc, "geoFence", "polygons") + size_of(doc, "geoFence", "circles");
   x.rally_points = size_of(doc, "rallyPoints", "points");
-  if (doc.contains("mission") && doc["mission"].is_object() && doc["mission"].contains("items") && doc["mission"]["items"].is_array())
+  if (doc.contains("mission") && doc["mission"].is_object() && doc["mission"].contains("items") &&
+      doc["mission"]["items"].is_array())
     for (const Json& item : doc["mission"]["items"])
       x.complex_items += item.is_object() && item.contains("type") && item["type"] == "ComplexItem" ? 1 : 0;
   return x;
@@ -638,8 +650,7 @@ std::string write_qgc_plan(const FlightPlan& plan) {
 
   std::vector<std::string> doc_pointers;
   walk_items(
-      doc["mission"]["items"],
-      [&](const Json&, const std::string& p, const std::string&) { doc_pointers.push_back(p); },
+      doc["mission"]["items"], [&](const Json&, const std::string& p, const std::string&) { doc_pointers.push_back(p); },
       [](const std::string& loc, const std::string& message) {
         throw Error(ErrorCategory::kInternal, "source plan no longer parses: " + loc + ": " + message);
       });
@@ -669,8 +680,8 @@ std::string write_qgc_plan(const FlightPlan& plan) {
   Json& home = doc["mission"]["plannedHomePosition"];
   if (plan.home) {
     const double alt = plan.home->alt_amsl_m.value_or(0.0);
-    const bool same = home.is_array() && home.size() == 3 && home[0].is_number() && home[1].is_number() &&
-                      home[2].is_number() && std::fabs(home[0].get<double>() - plan.home->lat_deg) < 1e-10 &&
+    const bool same = home.is_array() && home.size() == 3 && home[0].is_number() && home[1].is_number() && home[2].is_number() &&
+                      std::fabs(home[0].get<double>() - plan.home->lat_deg) < 1e-10 &&
                       std::fabs(home[1].get<double>() - plan.home->lon_deg) < 1e-10 &&
                       std::fabs(home[2].get<double>() - alt) < 1e-6;
     if (!same) home = Json::array({plan.home->lat_deg, plan.home->lon_deg, alt});

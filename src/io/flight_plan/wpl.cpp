@@ -34,13 +34,14 @@ FlightPlan read_wpl(const std::string& path, const std::string& text) {
     const long line = static_cast<long>(n + 1);
     const std::string_view content = trim(lines[n]);
     if (content.empty() || content.front() == '#') continue;  // blank and comment lines, as pymavlink skips them
-    const auto fields = split_blanks(lines[n]);  // tabs by the spec; some tools write spaces
+    const auto fields = split_blanks(lines[n]);               // tabs by the spec; some tools write spaces
     if (fields.size() != kColumns) {
       throw_input_error(path, line, "expected 12 columns, found " + std::to_string(fields.size()));
     }
     Row row{line, {}};
-    static const char* const kColumnNames[] = {"INDEX",  "CURRENT", "FRAME",  "COMMAND", "PARAM1", "PARAM2",
-                                               "PARAM3", "PARAM4",  "PARAM5 latitude", "PARAM6 longitude",  "PARAM7 altitude", "AUTOCONTINUE"};
+    static const char* const kColumnNames[] = {"INDEX",           "CURRENT",          "FRAME",           "COMMAND",
+                                               "PARAM1",          "PARAM2",           "PARAM3",          "PARAM4",
+                                               "PARAM5 latitude", "PARAM6 longitude", "PARAM7 altitude", "AUTOCONTINUE"};
     for (std::size_t c = 0; c < kColumns; ++c) {
       const std::string column = "column " + std::to_string(c + 1) + " ('" + std::string(fields[c]) + "'";
       if (!parse_number(fields[c], row.v[c])) throw_input_error(path, line, column + ") is not a number");
@@ -54,7 +55,8 @@ FlightPlan read_wpl(const std::string& path, const std::string& text) {
     for (std::size_t c = 0; c < 4; ++c) {
       const double x = row.v[c];
       if (!std::isfinite(x) || x < 0 || x > 65535 || x != std::floor(x))
-        throw_input_error(path, line, std::string(kIntColumns[c]) + " '" + std::string(fields[c]) + "' is not an integer 0-65535");
+        throw_input_error(path, line,
+                          std::string(kIntColumns[c]) + " '" + std::string(fields[c]) + "' is not an integer 0-65535");
     }
     rows.push_back(row);
   }
@@ -117,8 +119,7 @@ FlightPlan read_wpl(const std::string& path, const std::string& text) {
     plan.notes.push_back("every waypoint's yaw (param 4) is 0, as Mission Planner writes an unused param; read as no yaw");
   }
   apply_mav_attitudes(plan, path);
-  if (swapped)
-    plan.notes.push_back("latitude and longitude columns were swapped (longitude first) and read as lon, lat");
+  if (swapped) plan.notes.push_back("latitude and longitude columns were swapped (longitude first) and read as lon, lat");
   return plan;
 }
 
@@ -139,8 +140,8 @@ std::string write_wpl(const FlightPlan& plan) {
       }
     }
   }
-  out << "0\t" << plan.home_current.value_or(1) << "\t0\t16\t0\t0\t0\t0\t" << format_number(home[0]) << '\t' << format_number(home[1]) << '\t'
-      << format_number(home[2]) << "\t1\n";
+  out << "0\t" << plan.home_current.value_or(1) << "\t0\t16\t0\t0\t0\t0\t" << format_number(home[0]) << '\t'
+      << format_number(home[1]) << '\t' << format_number(home[2]) << "\t1\n";
   int index = 1;
   for (const PlanItem& item : with_speed_commands(with_attitude_commands(plan.items, plan.home))) {
     if (!item.has_position() && !item.mav_command) continue;

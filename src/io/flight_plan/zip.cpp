@@ -1,10 +1,10 @@
 // ZIP containers (KMZ, DJI WPML) through libzip.
 #include <zip.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <filesystem>
-#include <fmt/format.h>
 #include <memory>
 
 #include "io/flight_plan/formats.hpp"
@@ -24,8 +24,7 @@ Archive open_for_reading(const std::string& path) {
   int err = 0;
   zip_t* z = zip_open(path.c_str(), ZIP_RDONLY, &err);
   if (!z) {
-    if (err == ZIP_ER_OPEN || err == ZIP_ER_NOENT || err == ZIP_ER_READ)
-      throw_io_error(path, "cannot open for reading");
+    if (err == ZIP_ER_OPEN || err == ZIP_ER_NOENT || err == ZIP_ER_READ) throw_io_error(path, "cannot open for reading");
     zip_error_t error;
     zip_error_init_with_code(&error, err);
     const std::string what = zip_error_strerror(&error);
@@ -54,8 +53,7 @@ std::vector<std::string> zip_entry_names(const std::string& path) {
   std::vector<std::string> names;
   const zip_int64_t n = zip_get_num_entries(z.get(), 0);
   for (zip_int64_t i = 0; i < n; ++i) {
-    if (const char* name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS))
-      names.emplace_back(name);
+    if (const char* name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), ZIP_FL_ENC_GUESS)) names.emplace_back(name);
   }
   return names;
 }
@@ -83,19 +81,22 @@ std::string read_zip_entry(const std::string& path, const std::string& entry) {
     if (got < 0) throw_input_error(path, 0, "cannot read archive entry '" + printable_excerpt(entry) + "'");
     if (got == 0) break;
     if (static_cast<double>(data.size()) + static_cast<double>(got) > ceiling)
-      throw_input_error(path, 0, "archive entry '" + printable_excerpt(entry) + "' inflates past " + size_text(ceiling) + ", " +
-                                     fmt::format("{:g}", kInflateRatio) + " times the archive's " + size_text(archive_bytes) +
-                                     " (and at least " + size_text(kInflateFloor) + "): no plan compresses that far; a ZIP bomb? "
-                                     "(unzip it and pass the .kml if it is a plan)");
+      throw_input_error(path, 0,
+                        "archive entry '" + printable_excerpt(entry) + "' inflates past " + size_text(ceiling) + ", " +
+                            fmt::format("{:g}", kInflateRatio) + " times the archive's " + size_text(archive_bytes) +
+                            " (and at least " + size_text(kInflateFloor) +
+                            "): no plan compresses that far; a ZIP bomb? "
+                            "(unzip it and pass the .kml if it is a plan)");
     data.append(chunk.data(), static_cast<std::size_t>(got));
     if (data.size() >= checked + kCheckEvery) {
       checked = data.size();
       // Twice the size: the string's next growth and the parser's copy.
-      check_memory(2.0 * static_cast<double>(data.size()),
-                   path + ": archive entry '" + printable_excerpt(entry) + "' (inflated so far " + size_text(double(data.size())) + ")");
+      check_memory(2.0 * static_cast<double>(data.size()), path + ": archive entry '" + printable_excerpt(entry) +
+                                                               "' (inflated so far " + size_text(double(data.size())) + ")");
     }
   }
-  if (data.size() != st.size) throw_input_error(path, 0, "archive entry '" + printable_excerpt(entry) + "' is not the size it declares");
+  if (data.size() != st.size)
+    throw_input_error(path, 0, "archive entry '" + printable_excerpt(entry) + "' is not the size it declares");
   return data;
 }
 

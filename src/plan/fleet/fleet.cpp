@@ -35,7 +35,8 @@ coverage::TimedRoute tour_route(const std::vector<tour::PathPoint>& path, double
 
 coverage::TimedRoute profile_route(const trajectory::SpeedProfile& profile, double step_m) {
   if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("`along_track` must be a positive number of metres");
-  if (profile.samples.empty() || !(profile.time_s > 0.0)) throw Error(ErrorCategory::kInternal, "profile_route: an empty profile");
+  if (profile.samples.empty() || !(profile.time_s > 0.0))
+    throw Error(ErrorCategory::kInternal, "profile_route: an empty profile");
   coverage::TimedRoute r;
   r.period_s = profile.time_s;
   double next = 0.0;
@@ -66,8 +67,8 @@ Vec3 position_at(const coverage::TimedRoute& route, double t_s) {
   const std::size_t j = static_cast<std::size_t>(it - route.times_s.begin());  // first time > u
   const std::size_t a = j == 0 ? n - 1 : j - 1, b = j == n ? 0 : j;
   double ta = route.times_s[a], tb = route.times_s[b];
-  if (j == 0) ta -= route.period_s;               // before the first position: from the last one
-  if (j == n) tb += route.period_s;               // after the last: towards the first, next period
+  if (j == 0) ta -= route.period_s;  // before the first position: from the last one
+  if (j == n) tb += route.period_s;  // after the last: towards the first, next period
   const double w = tb > ta ? (u - ta) / (tb - ta) : 0.0;
   return route.positions[a] + w * (route.positions[b] - route.positions[a]);
 }
@@ -177,7 +178,8 @@ void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<
         to.insert(std::upper_bound(to.begin(), to.end(), w), w);
         const double to_t = subset_time(points, to, limits);
         ++evaluations;
-        if (std::max(from_t, to_t) < best - 1e-9) best = std::max(from_t, to_t), best_i = i, best_to = c, best_from_t = from_t, best_to_t = to_t;
+        if (std::max(from_t, to_t) < best - 1e-9)
+          best = std::max(from_t, to_t), best_i = i, best_to = c, best_from_t = from_t, best_to_t = to_t;
       }
     }
     if (best_to == k) break;
@@ -256,7 +258,8 @@ namespace vantage::plan::fleet {
 FleetSizing size_fleet(const coverage::VisibilityKernel& kernel, int max_uavs, double within_s, double horizon_s,
                        const RoutesFor& routes_for) {
   if (max_uavs < 1) throw_usage_error("`max_uavs` must be at least 1");
-  if (!(within_s > 0.0) || !std::isfinite(within_s)) throw_usage_error("`max_uavs` needs `revisit` S, a positive number of seconds");
+  if (!(within_s > 0.0) || !std::isfinite(within_s))
+    throw_usage_error("`max_uavs` needs `revisit` S, a positive number of seconds");
   FleetSizing out;
   for (int k = 1; k <= max_uavs && !out.smallest; ++k) {
     for (FleetMode mode : {FleetMode::kSpaced, FleetMode::kPartition}) {
@@ -265,7 +268,8 @@ FleetSizing size_fleet(const coverage::VisibilityKernel& kernel, int max_uavs, d
       if (!routes) continue;
       const FleetEvaluation e = evaluate_fleet(kernel, *routes, horizon_s);
       out.curve.push_back({k, mode, e.summary.p95_s});
-      if (e.summary.p95_s <= within_s && (!out.smallest || e.summary.p95_s < out.smallest->p95_s)) out.smallest = out.curve.back();
+      if (e.summary.p95_s <= within_s && (!out.smallest || e.summary.p95_s < out.smallest->p95_s))
+        out.smallest = out.curve.back();
     }
   }
   return out;

@@ -37,8 +37,8 @@ std::vector<std::vector<std::size_t>> groups_of(const std::vector<int>& label) {
 // flown forward (counter-clockwise, inward) or backward (outward): the one whose Euclidean
 // length from `from` through the cluster to `to` is least (an absent end counts zero). Cost
 // O(h · m) for m points, h on the outer layer.
-std::vector<std::size_t> cluster_path(const std::vector<Vec2>& pts, const std::vector<std::size_t>& members,
-                                      const Vec2* from, const Vec2* to) {
+std::vector<std::size_t> cluster_path(const std::vector<Vec2>& pts, const std::vector<std::size_t>& members, const Vec2* from,
+                                      const Vec2* to) {
   const auto layers = convex_layers(pts, members);
   std::vector<std::size_t> best;
   double best_cost = 0.0;
@@ -62,9 +62,8 @@ std::vector<std::size_t> cluster_path(const std::vector<Vec2>& pts, const std::v
 
 // The clusters in the ETSP order of their centroids, each flown as the spiral that best joins
 // the previous cluster's exit to the next cluster's centroid.
-std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts,
-                                         const std::vector<std::vector<std::size_t>>& groups, bool closed,
-                                         std::uint64_t seed) {
+std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts, const std::vector<std::vector<std::size_t>>& groups,
+                                         bool closed, std::uint64_t seed) {
   if (groups.size() == 1) return spiral_order(pts, groups[0]);
   std::vector<Vec2> centroid;
   for (const auto& g : groups) {
@@ -84,8 +83,7 @@ std::vector<std::size_t> clustered_order(const std::vector<Vec2>& pts,
     Vec2 from = v > 0 ? pts[order.back()] : centroid[visit.back()];
     Vec2 to = v + 1 < visit.size() ? centroid[visit[v + 1]] : (closed ? pts[order.front()] : Vec2::Zero());
     const bool has_from = v > 0 || closed, has_to = v + 1 < visit.size() || closed;
-    const std::vector<std::size_t> part =
-        cluster_path(pts, groups[visit[v]], has_from ? &from : nullptr, has_to ? &to : nullptr);
+    const std::vector<std::size_t> part = cluster_path(pts, groups[visit[v]], has_from ? &from : nullptr, has_to ? &to : nullptr);
     order.insert(order.end(), part.begin(), part.end());
   }
   return order;
@@ -117,10 +115,10 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
   const std::size_t n = points.size();
   if (!options.cluster_of.empty()) {
     if (options.cluster_of.size() != n)
-      throw_usage_error("cluster labels: " + std::to_string(options.cluster_of.size()) + " given for " +
-                        std::to_string(n) + " waypoints");
-    return refine(points, clustered_order(points, groups_of(options.cluster_of), closed, options.seed), turn_radius_m,
-                  closed, options.headings, options.budget);
+      throw_usage_error("cluster labels: " + std::to_string(options.cluster_of.size()) + " given for " + std::to_string(n) +
+                        " waypoints");
+    return refine(points, clustered_order(points, groups_of(options.cluster_of), closed, options.seed), turn_radius_m, closed,
+                  options.headings, options.budget);
   }
   std::vector<int> ks;
   if (options.clusters > 0) {
@@ -136,8 +134,8 @@ HeadedTour csa_tour(const std::vector<Vec2>& points, double turn_radius_m, bool 
   for (int k : ks) {
     if (!best.order.empty() && options.budget.spent()) break;  // --max-seconds: the best K so far
     const std::vector<int> label = k == 1 ? std::vector<int>(n, 0) : kmeans_clusters(points, k, options.seed);
-    HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m,
-                          closed, options.headings, options.budget);
+    HeadedTour t = refine(points, clustered_order(points, groups_of(label), closed, options.seed), turn_radius_m, closed,
+                          options.headings, options.budget);
     if (best.order.empty() || t.length_m < best.length_m) best = std::move(t);
   }
   return best;

@@ -90,8 +90,7 @@ Word lrl(const Frame& f) {
 
 void check_radius(double rho) {
   if (!(rho > 0.0) || !std::isfinite(rho))
-    throw Error(ErrorCategory::kUsage, "Dubins path: the turning radius must be positive and finite, got " +
-                                           std::to_string(rho));
+    throw Error(ErrorCategory::kUsage, "Dubins path: the turning radius must be positive and finite, got " + std::to_string(rho));
 }
 
 // The best word and its normalised lengths; no allocation.

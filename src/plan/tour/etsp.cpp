@@ -225,8 +225,7 @@ class Search {
       const int l1 = 1 + static_cast<int>(rng.below(max_seg)), l2 = 1 + static_cast<int>(rng.below(max_seg));
       auto at = [&](long p) { return tour_[p % size_]; };
       // Segments B = (i+1 … i+l1) and C = (i+l1+1 … i+l1+l2) swap: A C B D.
-      const Index a = at(i), b0 = at(i + 1), b1 = at(i + l1), c0 = at(i + l1 + 1), c1 = at(i + l1 + l2),
-                  d0 = at(i + l1 + l2 + 1);
+      const Index a = at(i), b0 = at(i + 1), b1 = at(i + l1), c0 = at(i + l1 + 1), c1 = at(i + l1 + l2), d0 = at(i + l1 + l2 + 1);
       const double delta = dist(a, c0) + dist(c1, b0) + dist(b1, d0) - dist(a, b0) - dist(b1, c0) - dist(c1, d0);
       buf.clear();
       for (int s = 0; s < l2; ++s) buf.push_back(at(i + l1 + 1 + s));
@@ -297,10 +296,8 @@ class Search {
   /// Replaces tour edges (a, b) and (c, d) by (a, c) and (b, d); b follows a and d follows c in
   /// the same direction (either).
   void two_opt_move(Index a, Index b, Index c, Index d) {
-    if (succ(a) == b)
-      reverse_path(b, c);
-    else
-      reverse_path(a, d);
+    if (succ(a) == b) reverse_path(b, c);
+    else reverse_path(a, d);
   }
 
   bool improve_2opt(Index a) {
@@ -382,8 +379,8 @@ class Search {
       c_partner = (c_partner == s1 ? s2 : s1);
     }
     const Index p = bwd(s1), nx = fwd(s2);
-    two_opt_move(p, s1, c, e);                 // p c … nx s2 … s1 e
-    if (c != nx) two_opt_move(p, c, nx, s2);   // p nx … c s2 … s1 e
+    two_opt_move(p, s1, c, e);                        // p c … nx s2 … s1 e
+    if (c != nx) two_opt_move(p, c, nx, s2);          // p nx … c s2 … s1 e
     if (c_partner == s1) two_opt_move(c, s2, s1, e);  // c s1 … s2 e
   }
 
@@ -414,7 +411,8 @@ EtspTour exact_small(const std::vector<Vec2>& pts, bool closed) {
 }  // namespace
 
 void EtspOptions::validate() const {
-  if (neighbours < 2) throw Error(ErrorCategory::kUsage, "ETSP: neighbours must be at least 2, got " + std::to_string(neighbours));
+  if (neighbours < 2)
+    throw Error(ErrorCategory::kUsage, "ETSP: neighbours must be at least 2, got " + std::to_string(neighbours));
 }
 
 double tour_length(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, bool closed) {
@@ -436,8 +434,7 @@ EtspTour etsp_tour(const std::vector<Vec2>& points, const EtspOptions& options) 
   search.push_all();
   search.local_search();
   long kicks = options.kicks;
-  if (kicks < 0)
-    kicks = std::min(kKicksPerCity * static_cast<long>(n), static_cast<long>(kKickWork / static_cast<double>(n)));
+  if (kicks < 0) kicks = std::min(kKicksPerCity * static_cast<long>(n), static_cast<long>(kKickWork / static_cast<double>(n)));
   Rng rng(options.seed);
   search.iterate(kicks, rng);
   EtspTour out;

@@ -1,5 +1,5 @@
-#include "vantage/core/budget.hpp"
 #include "vantage/plan/tour/ga.hpp"
+#include "vantage/core/budget.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -151,15 +151,9 @@ class Ga {
       // A uniform value, or along the leg to the successor or from the predecessor (where the
       // alternating algorithm puts headings).
       switch (rng_.below(3)) {
-        case 0:
-          ind.theta[p] = random_heading();
-          break;
-        case 1:
-          ind.theta[p] = direction(p, ind.perm[(k + 1) % n]);
-          break;
-        default:
-          ind.theta[p] = direction(ind.perm[(k + n - 1) % n], p);
-          break;
+        case 0: ind.theta[p] = random_heading(); break;
+        case 1: ind.theta[p] = direction(p, ind.perm[(k + 1) % n]); break;
+        default: ind.theta[p] = direction(ind.perm[(k + n - 1) % n], p); break;
       }
     }
   }

@@ -37,8 +37,8 @@ Pose2 pose(const Vec2& p, double theta) { return {p.x(), p.y(), theta}; }
 // then each boundary sample, every one with the same list of headings.
 struct Level {
   std::vector<Pose2> pose;
-  std::vector<Vec2> unit;              // (cos θ, sin θ) of each pose
-  std::vector<std::uint32_t> group;    // each pose's index into `position`
+  std::vector<Vec2> unit;            // (cos θ, sin θ) of each pose
+  std::vector<std::uint32_t> group;  // each pose's index into `position`
   std::vector<Vec2> position;
 };
 // An exact sweep past its budget: it has no tour before its last level, so the caller falls back
@@ -54,8 +54,8 @@ struct Candidates : std::vector<Level> {
 // Candidate headings at position p for order position k: the uniform grid, then the directions
 // from p towards the next waypoint and from the previous waypoint towards p (at the waypoint
 // itself, that is where the alternating algorithm puts them).
-void add_position(Level& level, const Vec2& p, const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
-                  std::size_t k, int headings, bool closed) {
+void add_position(Level& level, const Vec2& p, const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, std::size_t k,
+                  int headings, bool closed) {
   const std::size_t n = order.size();
   const auto g = static_cast<std::uint32_t>(level.position.size());
   level.position.push_back(p);
@@ -161,8 +161,7 @@ Sweep sweep(const Candidates& cand, const std::vector<std::vector<double>>& star
       }
     leave.resize(ci * gj);
     for (std::size_t i = 0; i < ci; ++i)
-      for (std::size_t b = 0; b < gj; ++b)
-        leave[i * gj + b] = turn(from_level.unit[i], chord_unit[from_level.group[i] * gj + b]);
+      for (std::size_t b = 0; b < gj; ++b) leave[i * gj + b] = turn(from_level.unit[i], chord_unit[from_level.group[i] * gj + b]);
     arrive.resize(gi * cj);
     for (std::size_t a = 0; a < gi; ++a)
       for (std::size_t j = 0; j < cj; ++j) arrive[a * cj + j] = turn(to_level.unit[j], chord_unit[a * gj + to_level.group[j]]);
@@ -230,8 +229,7 @@ std::vector<std::size_t> back_track(const Sweep& w, const Candidates& cand, std:
   const std::size_t n = cand.size();
   std::vector<std::size_t> idx(n);
   idx[n - 1] = last;
-  for (std::size_t k = n - 1; k > 0; --k)
-    idx[k - 1] = static_cast<std::size_t>(w.from[k][s * cand[k].pose.size() + idx[k]]);
+  for (std::size_t k = n - 1; k > 0; --k) idx[k - 1] = static_cast<std::size_t>(w.from[k][s * cand[k].pose.size() + idx[k]]);
   return idx;
 }
 
@@ -352,8 +350,7 @@ double dubins_tour_length(const NeighbourhoodTour& t, double rho, bool closed) {
   return len;
 }
 
-HeadedTour alternating_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho,
-                                bool closed) {
+HeadedTour alternating_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, bool closed) {
   check(pts, order, rho);
   const std::size_t n = order.size();
   HeadedTour t;
@@ -373,8 +370,8 @@ HeadedTour alternating_headings(const std::vector<Vec2>& pts, const std::vector<
   return t;
 }
 
-HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, int headings,
-                       bool closed, const Budget& budget) {
+HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, int headings, bool closed,
+                       const Budget& budget) {
   check(pts, order, rho);
   if (headings < 1) throw_usage_error("`headings` must be at least 1");
   const Candidates cand = candidates(pts, order, headings, 0.0, 0, closed, budget);
@@ -401,8 +398,8 @@ HeadedTour dp_headings(const std::vector<Vec2>& pts, const std::vector<std::size
   return t;
 }
 
-NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho,
-                                    int headings, double delta, int boundary_samples, bool closed, const Budget& budget) {
+NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, double rho, int headings,
+                                    double delta, int boundary_samples, bool closed, const Budget& budget) {
   if (!(delta >= 0.0) || !std::isfinite(delta)) throw_usage_error("`delta` must be ≥ 0 metres");
   if (delta > 0.0 && boundary_samples < 1) throw_usage_error("`boundary_samples` must be at least 1");
   const HeadedTour base = dp_headings(pts, order, rho, headings, closed, budget);

@@ -60,7 +60,8 @@ Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_
   if (p.method == "alternating") return exact(p.method, pts, alternating_headings(pts, etsp.order, rho, p.closed), p);
   if (p.method == "dp") {
     if (p.delta_m > 0.0) {
-      const NeighbourhoodTour nb = dp_neighbourhoods(pts, etsp.order, rho, p.headings, p.delta_m, p.delta_samples, p.closed, p.budget);
+      const NeighbourhoodTour nb =
+          dp_neighbourhoods(pts, etsp.order, rho, p.headings, p.delta_m, p.delta_samples, p.closed, p.budget);
       return make_tour(p.method, nb.order, nb.poses, rho, p.closed);
     }
     return exact(p.method, pts, dp_headings(pts, etsp.order, rho, p.headings, p.closed, p.budget), p);

@@ -106,13 +106,11 @@ std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& poi
   return layers_of(points, std::move(all));
 }
 
-std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points,
-                                                    const std::vector<std::size_t>& subset) {
+std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points, const std::vector<std::size_t>& subset) {
   return layers_of(points, subset);
 }
 
-std::vector<double> traversal_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order,
-                                       bool closed) {
+std::vector<double> traversal_headings(const std::vector<Vec2>& pts, const std::vector<std::size_t>& order, bool closed) {
   const std::size_t n = order.size();
   std::vector<double> theta(n, 0.0);
   // The unit chord from position k to k+1 (zero when the points coincide or there is none).
@@ -128,10 +126,8 @@ std::vector<double> traversal_headings(const std::vector<Vec2>& pts, const std::
     const Vec2 out = chord(k);
     const Vec2 sum = in + out;
     double th = previous;
-    if (sum.squaredNorm() > 1e-18)
-      th = std::atan2(sum.y(), sum.x());
-    else if (in.squaredNorm() > 0.0)
-      th = std::atan2(in.y(), in.x()) + M_PI / 2;  // a reversal: turn left, the spiral's sense
+    if (sum.squaredNorm() > 1e-18) th = std::atan2(sum.y(), sum.x());
+    else if (in.squaredNorm() > 0.0) th = std::atan2(in.y(), in.x()) + M_PI / 2;  // a reversal: turn left, the spiral's sense
     theta[k] = previous = th;
   }
   return theta;

@@ -52,8 +52,7 @@ Tour make_tour(std::string method, std::vector<std::size_t> order, std::vector<P
 }
 
 Tour make_tour(std::string method, const std::vector<Vec2>& points, const HeadedTour& h, double rho, bool closed) {
-  if (h.theta.size() != h.order.size())
-    throw Error(ErrorCategory::kInternal, "tour: headings and order differ in size");
+  if (h.theta.size() != h.order.size()) throw Error(ErrorCategory::kInternal, "tour: headings and order differ in size");
   std::vector<Pose2> poses;
   for (std::size_t k = 0; k < h.order.size(); ++k) {
     const Vec2& p = points.at(h.order[k]);

@@ -10,21 +10,16 @@ namespace {
 
 // 8-point Gauss–Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun,
 // Table 25.4).
-constexpr std::array<double, 4> kGlNode = {
-    0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-    0.9602898564975363};
-constexpr std::array<double, 4> kGlWeight = {
-    0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-    0.1012285362903763};
+constexpr std::array<double, 4> kGlNode = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+constexpr std::array<double, 4> kGlWeight = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 
 /// ∫_a^b |Γ'(t)| dt by the 8-point rule.
-template <class F> double gauss8(const F &speed, double a, double b) {
+template <class F>
+double gauss8(const F& speed, double a, double b) {
   const double c = 0.5 * (a + b);
   const double h = 0.5 * (b - a);
   double sum = 0.0;
-  for (std::size_t i = 0; i < kGlNode.size(); ++i)
-    sum +=
-        kGlWeight[i] * (speed(c - h * kGlNode[i]) + speed(c + h * kGlNode[i]));
+  for (std::size_t i = 0; i < kGlNode.size(); ++i) sum += kGlWeight[i] * (speed(c - h * kGlNode[i]) + speed(c + h * kGlNode[i]));
   return sum * h;
 }
 
@@ -33,68 +28,56 @@ template <class F> double gauss8(const F &speed, double a, double b) {
 /// converges fast on every piece that does not hold the kink and bisection
 /// isolates the kink.
 template <class F>
-double adaptive(const F &speed, double a, double b, double whole, double tol,
-                int depth) {
+double adaptive(const F& speed, double a, double b, double whole, double tol, int depth) {
   const double m = 0.5 * (a + b);
   const double left = gauss8(speed, a, m);
   const double right = gauss8(speed, m, b);
-  if (depth <= 0 || std::abs(left + right - whole) <= tol)
-    return left + right;
-  return adaptive(speed, a, m, left, 0.5 * tol, depth - 1) +
-         adaptive(speed, m, b, right, 0.5 * tol, depth - 1);
+  if (depth <= 0 || std::abs(left + right - whole) <= tol) return left + right;
+  return adaptive(speed, a, m, left, 0.5 * tol, depth - 1) + adaptive(speed, m, b, right, 0.5 * tol, depth - 1);
 }
 
-} // namespace
+}  // namespace
 
-Vec3 tangent_direction(const Joint &joint) {
+Vec3 tangent_direction(const Joint& joint) {
   const double c = std::cos(joint.psi);
-  return {std::cos(joint.theta) * c, std::sin(joint.theta) * c,
-          std::sin(joint.psi)};
+  return {std::cos(joint.theta) * c, std::sin(joint.theta) * c, std::sin(joint.psi)};
 }
 
 std::size_t BezierChain::curves() const {
-  if (joints.size() < 2)
-    return 0;
+  if (joints.size() < 2) return 0;
   return closed ? joints.size() : joints.size() - 1;
 }
 
-std::size_t BezierChain::end_joint(std::size_t k) const {
-  return k + 1 == joints.size() ? 0 : k + 1;
-}
+std::size_t BezierChain::end_joint(std::size_t k) const { return k + 1 == joints.size() ? 0 : k + 1; }
 
 std::array<Vec3, 4> BezierChain::control(std::size_t k) const {
   assert(k < curves());
-  const Joint &a = joints[k];
-  const Joint &b = joints[end_joint(k)];
-  return {a.p, a.p + a.l_out * tangent_direction(a),
-          b.p - b.l_in * tangent_direction(b), b.p};
+  const Joint& a = joints[k];
+  const Joint& b = joints[end_joint(k)];
+  return {a.p, a.p + a.l_out * tangent_direction(a), b.p - b.l_in * tangent_direction(b), b.p};
 }
 
 Vec3 BezierChain::point(std::size_t k, double t) const {
   const auto c = control(k);
   const double u = 1.0 - t;
-  return u * u * u * c[0] + 3.0 * t * u * u * c[1] + 3.0 * t * t * u * c[2] +
-         t * t * t * c[3];
+  return u * u * u * c[0] + 3.0 * t * u * u * c[1] + 3.0 * t * t * u * c[2] + t * t * t * c[3];
 }
 
 Vec3 BezierChain::derivative(std::size_t k, double t) const {
   const auto c = control(k);
   const double u = 1.0 - t;
-  return 3.0 * (u * u * (c[1] - c[0]) + 2.0 * t * u * (c[2] - c[1]) +
-                t * t * (c[3] - c[2]));
+  return 3.0 * (u * u * (c[1] - c[0]) + 2.0 * t * u * (c[2] - c[1]) + t * t * (c[3] - c[2]));
 }
 
 Vec3 BezierChain::second_derivative(std::size_t k, double t) const {
   const auto c = control(k);
-  return 6.0 * ((1.0 - t) * (c[2] - 2.0 * c[1] + c[0]) +
-                t * (c[3] - 2.0 * c[2] + c[1]));
+  return 6.0 * ((1.0 - t) * (c[2] - 2.0 * c[1] + c[0]) + t * (c[3] - 2.0 * c[2] + c[1]));
 }
 
 double BezierChain::curvature(std::size_t k, double t) const {
   const Vec3 d1 = derivative(k, t);
   const double speed = d1.norm();
-  if (speed == 0.0)
-    return std::numeric_limits<double>::infinity();
+  if (speed == 0.0) return std::numeric_limits<double>::infinity();
   return d1.cross(second_derivative(k, t)).norm() / (speed * speed * speed);
 }
 
@@ -110,16 +93,14 @@ double BezierChain::length(std::size_t k) const {
   // The control polygon bounds the length from above: a scale for the absolute
   // tolerance that also holds when the curve degenerates to a point.
   const double scale = q0.norm() + q1.norm() + q2.norm();
-  if (scale == 0.0)
-    return 0.0;
+  if (scale == 0.0) return 0.0;
   return adaptive(speed, 0.0, 1.0, whole, 1e-12 * scale, 40);
 }
 
 double BezierChain::total_length() const {
   double sum = 0.0;
-  for (std::size_t k = 0; k < curves(); ++k)
-    sum += length(k);
+  for (std::size_t k = 0; k < curves(); ++k) sum += length(k);
   return sum;
 }
 
-} // namespace vantage::plan::trajectory
+}  // namespace vantage::plan::trajectory

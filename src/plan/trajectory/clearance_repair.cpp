@@ -31,7 +31,8 @@ double highest_surface_near(const scene::Scene& scene, const Vec3& q, double rad
   double top = -INFINITY;
   for (int i = -2; i <= 2; ++i)
     for (int j = -2; j <= 2; ++j)
-      if (const auto h = scene.top_surface(q.x() + radius * i / 2.0, q.y() + radius * j / 2.0)) top = std::max(top, h->position.z());
+      if (const auto h = scene.top_surface(q.x() + radius * i / 2.0, q.y() + radius * j / 2.0))
+        top = std::max(top, h->position.z());
   return top;
 }
 

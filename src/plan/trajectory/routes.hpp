@@ -12,7 +12,7 @@ namespace vantage::plan::trajectory::detail {
 struct Route {
   std::vector<std::size_t> order;  // indices into `waypoints`, order[0] = 0
   std::vector<Vec3> waypoints;
-  BezierChain chain;               // one joint per visit, in order
+  BezierChain chain;  // one joint per visit, in order
 };
 
 /// Algorithm 2: SOM order and visits, the initial chain, LIO.

@@ -71,8 +71,7 @@ void balance_partition(const std::vector<Vec3>& points, std::vector<std::vector<
 /// by k-means on XY (seeded), then balance_partition. Returns false (sets unchanged) when no
 /// subset can be cut.
 bool split_slowest(const std::vector<Vec3>& points, std::vector<std::vector<std::size_t>>& sets,
-                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size,
-                   const Budget& budget = {});
+                   const trajectory::VehicleLimits& limits, std::uint64_t seed, std::size_t min_size, const Budget& budget = {});
 
 /// Cap of the loop evaluations of partition_waypoints' local moves (keeps 1000 waypoints well
 /// under seconds).
@@ -88,8 +87,8 @@ struct FleetEvaluation {
   coverage::RevisitResult revisit;
   coverage::RevisitSummary summary;
   double horizon_s = 0.0;
-  double continuous_s = 0.0;      ///< observations closer than this are one visit
-  double min_separation_m = 0.0;  ///< +inf for one aircraft
+  double continuous_s = 0.0;                     ///< observations closer than this are one visit
+  double min_separation_m = 0.0;                 ///< +inf for one aircraft
   std::optional<double> within_s, within_share;  ///< --revisit S and the area share revisited within S
 };
 
@@ -112,7 +111,7 @@ struct SizingPoint {
 };
 
 struct FleetSizing {
-  std::vector<SizingPoint> curve;  ///< K = 1, 2, … in order; both modes per K (one at K = 1)
+  std::vector<SizingPoint> curve;       ///< K = 1, 2, … in order; both modes per K (one at K = 1)
   std::optional<SizingPoint> smallest;  ///< the first K (lower p95 between the modes) with p95 ≤ within_s
 };
 

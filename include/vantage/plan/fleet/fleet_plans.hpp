@@ -18,8 +18,7 @@ namespace vantage::plan::fleet {
 /// (shorter longest loop) of the K−1 fleet with its longest share split between two aircraft
 /// and a fresh cluster fleet of K — so that K + 1 aircraft are never slower than K unless both
 /// candidates are. Throws what plan_tour throws. Cost: about 2·K cluster fleets.
-std::vector<tour::PlannedTour> plan_fleet_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs,
-                                                FleetMode mode);
+std::vector<tour::PlannedTour> plan_fleet_tours(const std::vector<Vec2>& xy, const tour::TourParams& p, int uavs, FleetMode mode);
 
 /// Cameras every `step_m` metres along each tour at altitude `z` (per waypoint), flown at
 /// `speed_mps`, as timed loops; spaced: the first loop offset K times (spaced_routes).

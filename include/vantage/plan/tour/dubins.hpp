@@ -32,8 +32,8 @@ std::array<SegmentKind, 3> segment_kinds(DubinsWord word);
 
 /// One point along a Dubins path.
 struct DubinsSample {
-  double s = 0.0;  ///< arc length from the start, metres
-  Pose2 pose;      ///< position and heading (heading in [0, 2π))
+  double s = 0.0;                             ///< arc length from the start, metres
+  Pose2 pose;                                 ///< position and heading (heading in [0, 2π))
   SegmentKind kind = SegmentKind::kStraight;  ///< the segment the point lies on
   int segment = 0;                            ///< its index, 0..2
   /// True on a turning segment (kind is left or right).
@@ -43,9 +43,9 @@ struct DubinsSample {
 /// A shortest Dubins path between two configurations. A value type; thread-safe to read.
 struct DubinsPath {
   Pose2 start;
-  double turn_radius_m = 1.0;                   ///< ρ
+  double turn_radius_m = 1.0;  ///< ρ
   DubinsWord word = DubinsWord::kLSL;
-  std::array<double, 3> segment_m{0, 0, 0};     ///< lengths of the word's three segments, metres
+  std::array<double, 3> segment_m{0, 0, 0};  ///< lengths of the word's three segments, metres
 
   /// Total length, metres.
   double length() const { return segment_m[0] + segment_m[1] + segment_m[2]; }

@@ -16,7 +16,7 @@ struct GaOptions {
   int generations = 300;   ///< generations at most (≥ 0); fewer for large n, see ga_tour
   int headings = 16;       ///< discretised headings a mutation draws from (≥ 1), as dp_headings
   std::uint64_t seed = 1;  ///< vantage::Rng seed: the same seed gives the same tour
-  Budget budget;  ///< the search stops at it with the best tour so far
+  Budget budget;           ///< the search stops at it with the best tour so far
   /// Throws vantage::Error (usage) naming the option that is out of range.
   void validate() const;
 };

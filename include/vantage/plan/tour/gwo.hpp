@@ -16,7 +16,7 @@ struct GwoOptions {
   int population = 30;     ///< wolves (≥ 4: α, β, δ and at least one ω)
   int iterations = 200;    ///< iterations at most (≥ 0); fewer for large n, see gwo_tour
   std::uint64_t seed = 1;  ///< vantage::Rng seed: the same seed gives the same tour
-  Budget budget;  ///< the search stops at it with the best tour so far
+  Budget budget;           ///< the search stops at it with the best tour so far
   /// Throws vantage::Error (usage) naming --gwo-population or --gwo-iterations.
   void validate() const;
 };

@@ -27,8 +27,8 @@ double dubins_tour_length(const std::vector<Vec2>& points, const HeadedTour& tou
 /// the others are Dubins paths between those headings. A closed tour of odd length ends with
 /// one more point headed towards its successor. Throws vantage::Error for ρ ≤ 0 or an order
 /// with fewer than two points. O(n).
-HeadedTour alternating_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
-                                double turn_radius_m, bool closed);
+HeadedTour alternating_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m,
+                                bool closed);
 
 /// The shortest tour over a candidate set of headings per point, by dynamic programming along
 /// the order. The candidates are `headings` equally spaced values (the first at 0) plus the
@@ -40,8 +40,8 @@ HeadedTour alternating_headings(const std::vector<Vec2>& points, const std::vect
 /// the result (1 000 waypoints, 16 headings, closed: 0.05 s). Throws vantage::Error for ρ ≤ 0, headings < 1, or fewer
 /// than two points. Past `budget` (Budget::exceeded) the exact sweep gives up and the result is
 /// alternating_headings on the same order, with a stop counted on the budget (stopped_at_budget).
-HeadedTour dp_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m,
-                       int headings, bool closed, const Budget& budget = {});
+HeadedTour dp_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m, int headings,
+                       bool closed, const Budget& budget = {});
 
 /// A tour through δ-neighbourhoods: each waypoint order[k] is passed at poses[k], which lies
 /// within δ of it, with that pose's heading.
@@ -84,8 +84,7 @@ double dubins_tour_length(const NeighbourhoodTour& tour, double turn_radius_m, b
 /// Throws vantage::Error (usage) for ρ ≤ 0, headings < 1, δ < 0 or not finite, boundary_samples
 /// < 1 when δ > 0, or fewer than two points. Past `budget` the result is dp_headings' tour (or its
 /// fallback), `exact` false, with a stop counted on the budget.
-NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
-                                    double turn_radius_m, int headings, double delta_m, int boundary_samples,
-                                    bool closed, const Budget& budget = {});
+NeighbourhoodTour dp_neighbourhoods(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, double turn_radius_m,
+                                    int headings, double delta_m, int boundary_samples, bool closed, const Budget& budget = {});
 
 }  // namespace vantage::plan::tour

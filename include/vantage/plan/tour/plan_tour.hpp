@@ -21,13 +21,13 @@ struct TourParams {
   /// dp and csa: each waypoint may be passed anywhere within δ metres (DTSPN); 0: exactly.
   /// The other methods pass the waypoints exactly.
   double delta_m = 0.0;
-  int delta_samples = 8;        ///< candidate points on each δ-circle (plus its centre)
-  int clusters = 0;             ///< csa: k-means clusters; 0 = automatic
+  int delta_samples = 8;  ///< candidate points on each δ-circle (plus its centre)
+  int clusters = 0;       ///< csa: k-means clusters; 0 = automatic
   /// csa: given clusters (e.g. the disjoint polygons of the area), one label per waypoint; used
   /// instead of k-means when not empty.
   std::vector<int> cluster_of;
-  bool closed = true;           ///< a loop (surveillance circuit) or an open path
-  std::uint64_t seed = 1;       ///< ETSP kicks, k-means, GA
+  bool closed = true;      ///< a loop (surveillance circuit) or an open path
+  std::uint64_t seed = 1;  ///< ETSP kicks, k-means, GA
   int ga_population = 60;
   int ga_generations = 300;
   int gwo_population = 30;   ///< gwo: wolves

@@ -24,18 +24,16 @@ std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& poi
 /// bisector of the incoming and outgoing chord directions (radians CCW from +x). An end of an
 /// open order takes its one chord; a point where the path reverses turns left (the spiral's
 /// sense); a zero-length chord (a duplicate point) is skipped. O(n).
-std::vector<double> traversal_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order,
-                                       bool closed);
+std::vector<double> traversal_headings(const std::vector<Vec2>& points, const std::vector<std::size_t>& order, bool closed);
 
 /// The onion layers of the points `subset` (indices into `points`), as above.
-std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points,
-                                                    const std::vector<std::size_t>& subset);
+std::vector<std::vector<std::size_t>> convex_layers(const std::vector<Vec2>& points, const std::vector<std::size_t>& subset);
 
 /// The layers chained into one open spiral path: layer 0 from its position `first` (modulo its
 /// size), each layer flown in its (counter-clockwise) order, each next one entered at its point
 /// nearest to where the previous one was left (ties: the first in layer order). O(n).
-std::vector<std::size_t> chain_layers(const std::vector<Vec2>& points,
-                                      const std::vector<std::vector<std::size_t>>& layers, std::size_t first);
+std::vector<std::size_t> chain_layers(const std::vector<Vec2>& points, const std::vector<std::vector<std::size_t>>& layers,
+                                      std::size_t first);
 
 /// The spiral order of the points `subset`: chain_layers of their convex_layers from the outer
 /// layer's first vertex (lowest x). An open path: a closed tour adds the leg back itself.

@@ -15,12 +15,12 @@ namespace vantage::plan::tour {
 
 /// A tour through input waypoints. A value type; thread-safe to read.
 struct Tour {
-  std::string method;                ///< the method that produced it (alternating, dp, …)
-  double turn_radius_m = 1.0;        ///< ρ
-  bool closed = true;                ///< a loop back to the first waypoint (surveillance circuit)
-  std::vector<std::size_t> order;    ///< 0-based input indices in flight order
-  std::vector<Pose2> poses;          ///< where and how order[k] is passed (within δ of it)
-  std::vector<DubinsPath> legs;      ///< legs[k]: poses[k] → poses[k + 1]; closed adds the leg back to poses[0]
+  std::string method;              ///< the method that produced it (alternating, dp, …)
+  double turn_radius_m = 1.0;      ///< ρ
+  bool closed = true;              ///< a loop back to the first waypoint (surveillance circuit)
+  std::vector<std::size_t> order;  ///< 0-based input indices in flight order
+  std::vector<Pose2> poses;        ///< where and how order[k] is passed (within δ of it)
+  std::vector<DubinsPath> legs;    ///< legs[k]: poses[k] → poses[k + 1]; closed adds the leg back to poses[0]
 
   /// Sum of the legs, metres.
   double length_m() const;
@@ -28,12 +28,10 @@ struct Tour {
 
 /// The tour through `points` in `order` with the given passing poses: computes the legs. Throws
 /// vantage::Error (internal) when the sizes do not match.
-Tour make_tour(std::string method, std::vector<std::size_t> order, std::vector<Pose2> poses, double turn_radius_m,
-               bool closed);
+Tour make_tour(std::string method, std::vector<std::size_t> order, std::vector<Pose2> poses, double turn_radius_m, bool closed);
 
 /// The tour of a heading result: each waypoint passed exactly at its position.
-Tour make_tour(std::string method, const std::vector<Vec2>& points, const HeadedTour& headed, double turn_radius_m,
-               bool closed);
+Tour make_tour(std::string method, const std::vector<Vec2>& points, const HeadedTour& headed, double turn_radius_m, bool closed);
 
 /// What a tour costs and how it flies.
 struct TourMetrics {
@@ -51,11 +49,11 @@ TourMetrics tour_metrics(const Tour& tour, double speed_mps);
 
 /// One point of the densified path.
 struct PathPoint {
-  double s = 0.0;          ///< arc length from the start, metres (horizontal)
-  Vec3 position;           ///< x, y on the Dubins path; z interpolated linearly in s along each leg
-  double theta = 0.0;      ///< heading, radians CCW from +x, in [0, 2π)
-  bool on_arc = false;     ///< on a turning piece
-  std::size_t leg = 0;     ///< index into Tour::legs
+  double s = 0.0;       ///< arc length from the start, metres (horizontal)
+  Vec3 position;        ///< x, y on the Dubins path; z interpolated linearly in s along each leg
+  double theta = 0.0;   ///< heading, radians CCW from +x, in [0, 2π)
+  bool on_arc = false;  ///< on a turning piece
+  std::size_t leg = 0;  ///< index into Tour::legs
 };
 
 /// The path every `step_m` metres along each leg, with each leg's end point (so every passing

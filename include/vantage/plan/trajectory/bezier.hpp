@@ -17,18 +17,18 @@ namespace vantage::plan::trajectory {
 /// A joint of the chain: where two consecutive curves meet, and their common
 /// tangent there.
 struct Joint {
-  Vec3 p = Vec3::Zero(); ///< position, metres
-  double theta = 0.0;    ///< heading θ, radians counter-clockwise from +x (any
-                         ///< value, modulo 2π)
-  double psi = 0.0; ///< climb angle ψ, radians above the horizontal (−π/2..π/2)
-  double l_in = 1.0;  ///< tangent length before the joint (l_b of the incoming
-                      ///< curve), metres, ≥ 0
-  double l_out = 1.0; ///< tangent length after the joint (l_a of the outgoing
-                      ///< curve), metres, ≥ 0
+  Vec3 p = Vec3::Zero();  ///< position, metres
+  double theta = 0.0;     ///< heading θ, radians counter-clockwise from +x (any
+                          ///< value, modulo 2π)
+  double psi = 0.0;       ///< climb angle ψ, radians above the horizontal (−π/2..π/2)
+  double l_in = 1.0;      ///< tangent length before the joint (l_b of the incoming
+                          ///< curve), metres, ≥ 0
+  double l_out = 1.0;     ///< tangent length after the joint (l_a of the outgoing
+                          ///< curve), metres, ≥ 0
 };
 
 /// The unit tangent of a joint, eq. 5: (cos θ cos ψ, sin θ cos ψ, sin ψ). O(1).
-Vec3 tangent_direction(const Joint &joint);
+Vec3 tangent_direction(const Joint& joint);
 
 /// A chain of cubic Bézier curves through `joints`. Curve k runs from joint k
 /// to joint k+1; a closed chain has one more curve, from the last joint back to
@@ -64,4 +64,4 @@ struct BezierChain {
   double total_length() const;
 };
 
-} // namespace vantage::plan::trajectory
+}  // namespace vantage::plan::trajectory

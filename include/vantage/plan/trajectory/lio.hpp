@@ -15,10 +15,9 @@ namespace vantage::plan::trajectory {
 
 /// Parameters of optimise_chain.
 struct LioParams {
-  int sweeps = 3; ///< passes over all joints
-  int max_evaluations_per_joint =
-      60;            ///< budget of the local optimiser per joint and sweep
-  double ds_m = 0.5; ///< sampling step of the travel-time evaluations, metres
+  int sweeps = 3;                      ///< passes over all joints
+  int max_evaluations_per_joint = 60;  ///< budget of the local optimiser per joint and sweep
+  double ds_m = 0.5;                   ///< sampling step of the travel-time evaluations, metres
   /// Consecutive joints optimised together (their θ, ψ, l_in, l_out at once, over the
   /// block + 1 curves they shape): 1 is the paper's LIO; 2 finds moves a single joint cannot
   /// (two corners that trade speed). The evaluation budget scales with it.
@@ -32,7 +31,7 @@ struct LioParams {
 /// bisector of the neighbouring chords (the chord itself at the ends of an open
 /// chain), climb clamped to ±60°, tangent lengths a third of the adjacent
 /// chords. O(n). Throws vantage::Error (input) for a non-finite coordinate.
-BezierChain initial_chain(const std::vector<Vec3> &visits, bool closed);
+BezierChain initial_chain(const std::vector<Vec3>& visits, bool closed);
 
 /// LIO: `chain` with θ, ψ, l_in, l_out of each joint optimised in turn (bounds:
 /// ψ within ±60°, θ within ±π of its start, lengths in [0.05, 1] × the adjacent
@@ -41,7 +40,6 @@ BezierChain initial_chain(const std::vector<Vec3> &visits, bool closed);
 /// Deterministic. Throws vantage::Error (usage) on bad limits or params. Cost:
 /// sweeps × joints × (max_evaluations_per_joint × the two curves' travel time +
 /// one E(Γ)).
-BezierChain optimise_chain(BezierChain chain, const VehicleLimits &limits,
-                           bool periodic, const LioParams &params = {});
+BezierChain optimise_chain(BezierChain chain, const VehicleLimits& limits, bool periodic, const LioParams& params = {});
 
-} // namespace vantage::plan::trajectory
+}  // namespace vantage::plan::trajectory

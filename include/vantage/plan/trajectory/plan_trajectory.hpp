@@ -23,15 +23,15 @@ struct TrajectoryParams {
   /// here: the command plans every method and keeps choose_fastest's.
   std::string method = "auto";
   VehicleLimits limits;
-  bool periodic = false;        ///< --loop: persistent surveillance, no stop at p₁
-  double delta_m = 0.0;         ///< som: pass each waypoint (but the first) within δ
-  std::uint64_t seed = 1;       ///< SOM permutations, the EA
-  double clearance_m = 5.0;     ///< C2: least distance to any surface along the curve
-  double ds_m = 0.25;           ///< arc-length step of the speed profile
+  bool periodic = false;     ///< --loop: persistent surveillance, no stop at p₁
+  double delta_m = 0.0;      ///< som: pass each waypoint (but the first) within δ
+  std::uint64_t seed = 1;    ///< SOM permutations, the EA
+  double clearance_m = 5.0;  ///< C2: least distance to any surface along the curve
+  double ds_m = 0.25;        ///< arc-length step of the speed profile
   LioParams lio;
   /// tos: its one altitude (absolute z, metres); NaN = the mean height of the given waypoints.
   double tos_altitude_m = std::numeric_limits<double>::quiet_NaN();
-  double fov_deg = 90.0;        ///< tos: the camera cone its lattice is laid out for
+  double fov_deg = 90.0;  ///< tos: the camera cone its lattice is laid out for
   int ea_population = 40;
   int ea_generations = 80;
   /// The budget of the call: the SOM epochs and the ETSP searches stop at it with the best so far.
@@ -49,8 +49,8 @@ const std::vector<std::string>& auto_method_order();
 /// One method's result as `auto` compares them.
 struct MethodOutcome {
   std::string method;
-  double time_s = 0.0;                 ///< E(Γ), seconds
-  std::optional<double> coverage;      ///< of the flown path, 0..1 (none: not audited)
+  double time_s = 0.0;             ///< E(Γ), seconds
+  std::optional<double> coverage;  ///< of the flown path, 0..1 (none: not audited)
   std::size_t clearance_violations = 0;
 };
 
@@ -93,9 +93,9 @@ struct Trajectory {
   /// (0-based input indices); for tos its own lattice waypoints (`waypoints` below), indexed
   /// into those.
   std::vector<std::size_t> order;
-  std::vector<Vec3> waypoints;        ///< what `order` indexes (the input, or tos's lattice)
-  BezierChain chain;                  ///< closed; joints are the visits plus any via points
-  std::vector<int> joint_visit;       ///< per joint: its position in `order`, or −1 for a via point
+  std::vector<Vec3> waypoints;   ///< what `order` indexes (the input, or tos's lattice)
+  BezierChain chain;             ///< closed; joints are the visits plus any via points
+  std::vector<int> joint_visit;  ///< per joint: its position in `order`, or −1 for a via point
   SpeedProfile profile;
   std::vector<CurveClearance> clearance;  ///< one per curve of `chain`
   std::size_t vias = 0;                   ///< via points inserted by the clearance repair

@@ -20,15 +20,15 @@ namespace vantage::plan::trajectory {
 
 /// Parameters of som_tour (defaults: the paper's Algorithm 2).
 struct SomParams {
-  double delta_m = 0.0; ///< radius δ of the neighbourhood of every waypoint but
-                        ///< p₁ (δ = 0 there), metres
-  std::uint64_t seed = 1; ///< seed of the permutations Π(P) (vantage::Rng)
-  int max_epochs = 100;   ///< i_max
-  double mu = 0.5;        ///< learning rate μ (eq. 14)
-  double eta = 0.1; ///< gain decreasing rate η: γ ← (1 − η)·γ per epoch
-  double gain0 = 0.0; ///< initial gain γ₀ (ring-distance scale of eq. 15); 0:
-                      ///< the paper's 12.41 n + 0.6
-  Budget budget;      ///< the epochs stop at it with the ring so far
+  double delta_m = 0.0;    ///< radius δ of the neighbourhood of every waypoint but
+                           ///< p₁ (δ = 0 there), metres
+  std::uint64_t seed = 1;  ///< seed of the permutations Π(P) (vantage::Rng)
+  int max_epochs = 100;    ///< i_max
+  double mu = 0.5;         ///< learning rate μ (eq. 14)
+  double eta = 0.1;        ///< gain decreasing rate η: γ ← (1 − η)·γ per epoch
+  double gain0 = 0.0;      ///< initial gain γ₀ (ring-distance scale of eq. 15); 0:
+                           ///< the paper's 12.41 n + 0.6
+  Budget budget;           ///< the epochs stop at it with the ring so far
   /// Throws vantage::Error (usage): "--delta" negative or not finite,
   /// max_epochs < 1, μ outside (0, 1], η outside [0, 1), gain0 negative or not
   /// finite.
@@ -42,13 +42,13 @@ struct SomTour {
   /// s_p: where order[k] is visited, within δ of points[order[k]]; visit[0] =
   /// p₁ exactly.
   std::vector<Vec3> visit;
-  int epochs = 0; ///< epochs run
+  int epochs = 0;  ///< epochs run
 };
 
 /// The SOM tour through `points` (3D, metres; points[0] is p₁, the start).
 /// Deterministic for the points and params. Throws vantage::Error: usage for
 /// bad params, input for a non-finite coordinate. Cost: O(epochs · n²) (n ≤ 2
 /// points: immediate); single-threaded.
-SomTour som_tour(const std::vector<Vec3> &points, const SomParams &params);
+SomTour som_tour(const std::vector<Vec3>& points, const SomParams& params);
 
-} // namespace vantage::plan::trajectory
+}  // namespace vantage::plan::trajectory

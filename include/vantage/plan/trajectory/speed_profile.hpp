@@ -27,10 +27,10 @@ namespace vantage::plan::trajectory {
 /// The vehicle's limits. Defaults: a real multirotor (10 m/s, 3 m/s, 3 m/s², 2
 /// m/s²).
 struct VehicleLimits {
-  double v_hor = 10.0; ///< maximal horizontal speed, m/s
-  double v_ver = 3.0;  ///< maximal vertical speed, m/s
-  double a_hor = 3.0;  ///< maximal horizontal acceleration, m/s²
-  double a_ver = 2.0;  ///< maximal vertical acceleration, m/s²
+  double v_hor = 10.0;  ///< maximal horizontal speed, m/s
+  double v_ver = 3.0;   ///< maximal vertical speed, m/s
+  double a_hor = 3.0;   ///< maximal horizontal acceleration, m/s²
+  double a_ver = 2.0;   ///< maximal vertical acceleration, m/s²
   /// The paper's Table 4: a_ver 0.5 m/s², a_hor 1.2 m/s², v_ver 0.5 m/s,
   /// v_hor 1.2 m/s.
   static VehicleLimits paper();
@@ -41,20 +41,17 @@ struct VehicleLimits {
 
 /// One sample of a speed profile (a point of the fine arc-length sampling).
 struct ProfileSample {
-  double s = 0.0;         ///< arc length from the start, metres
-  double t = 0.0;         ///< time from the start, seconds
-  Vec3 p = Vec3::Zero();  ///< position, metres
-  Vec3 v = Vec3::Zero();  ///< velocity vector, m/s (speed · unit tangent)
-  double speed = 0.0;     ///< |v|, m/s
-  double curvature = 0.0; ///< 3D curvature κ, 1/m (of the curve the sample
-                          ///< starts; +∞ at a cusp)
-  double curvature_h =
-      0.0; ///< curvature κ_h of the ground track (XY projection), 1/m
-  double tangential_acc =
-      0.0; ///< s̈ on the piece of profile right after the sample, m/s²
-  std::size_t curve =
-      0; ///< the curve the sample lies on (the outgoing one at a joint)
-  double param = 0.0; ///< Bézier parameter t of the sample on `curve`
+  double s = 0.0;               ///< arc length from the start, metres
+  double t = 0.0;               ///< time from the start, seconds
+  Vec3 p = Vec3::Zero();        ///< position, metres
+  Vec3 v = Vec3::Zero();        ///< velocity vector, m/s (speed · unit tangent)
+  double speed = 0.0;           ///< |v|, m/s
+  double curvature = 0.0;       ///< 3D curvature κ, 1/m (of the curve the sample
+                                ///< starts; +∞ at a cusp)
+  double curvature_h = 0.0;     ///< curvature κ_h of the ground track (XY projection), 1/m
+  double tangential_acc = 0.0;  ///< s̈ on the piece of profile right after the sample, m/s²
+  std::size_t curve = 0;        ///< the curve the sample lies on (the outgoing one at a joint)
+  double param = 0.0;           ///< Bézier parameter t of the sample on `curve`
 };
 
 /// A speed profile along a chain: samples from the start (s = 0, t = 0) to the
@@ -62,10 +59,9 @@ struct ProfileSample {
 /// again).
 struct SpeedProfile {
   std::vector<ProfileSample> samples;
-  double time_s = 0.0;   ///< E(Γ), seconds
-  double length_m = 0.0; ///< arc length of the sampled chain, metres
-  std::vector<double>
-      curve_time_s; ///< time spent on each curve, seconds (sums to time_s)
+  double time_s = 0.0;               ///< E(Γ), seconds
+  double length_m = 0.0;             ///< arc length of the sampled chain, metres
+  std::vector<double> curve_time_s;  ///< time spent on each curve, seconds (sums to time_s)
   /// Largest sample speed, m/s; 0 for no samples. O(samples).
   double max_speed() const;
 };
@@ -89,31 +85,27 @@ struct SpeedProfile {
 /// place) takes no time; the vehicle stops there (its direction is undefined).
 /// Cost: O(length / ds), ~0.2 µs per sample (measured: 2.2 ms for 100
 /// curves, 4.8 km, ds 0.5 m).
-SpeedProfile speed_profile(const BezierChain &chain,
-                           const VehicleLimits &limits, bool periodic,
-                           double ds_m = 0.25, bool certify = true);
+SpeedProfile speed_profile(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m = 0.25,
+                           bool certify = true);
 
 /// E(Γ): speed_profile(…, certify = false).time_s without storing the samples
 /// (a lower bound of the certified profile's time, within a few per cent). Allocation-free
 /// after the first call on a thread (per-thread scratch); thread-safe. Same
 /// errors and cost as speed_profile.
-double travel_time(const BezierChain &chain, const VehicleLimits &limits,
-                   bool periodic, double ds_m = 0.5);
+double travel_time(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m = 0.5);
 
 /// Time on the consecutive curves first, first+1, …, first+count−1 (modulo
 /// curves() when closed) alone, entering at a speed of at most v_start_max and
 /// leaving at most v_end_max (m/s; 0 = at rest). What LIO evaluates when it
 /// moves one joint: only the curves it touches change. Same cost per sample and
 /// errors as travel_time (no `periodic` check: the ends are given).
-double window_time(const BezierChain &chain, const VehicleLimits &limits,
-                   std::size_t first, std::size_t count, double v_start_max,
-                   double v_end_max, double ds_m = 0.5);
+double window_time(const BezierChain& chain, const VehicleLimits& limits, std::size_t first, std::size_t count,
+                   double v_start_max, double v_end_max, double ds_m = 0.5);
 
 /// The speed at every joint of the time-optimal profile (joint j at index j;
 /// for an open chain the ends are 0, for a closed rest-to-rest profile joint 0
 /// is 0), and E(Γ) in *time_s when given. Same cost as travel_time.
-std::vector<double> joint_speeds(const BezierChain &chain,
-                                 const VehicleLimits &limits, bool periodic,
-                                 double ds_m = 0.5, double *time_s = nullptr);
+std::vector<double> joint_speeds(const BezierChain& chain, const VehicleLimits& limits, bool periodic, double ds_m = 0.5,
+                                 double* time_s = nullptr);
 
-} // namespace vantage::plan::trajectory
+}  // namespace vantage::plan::trajectory
