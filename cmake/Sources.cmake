@@ -192,6 +192,9 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/options.cpp
   apps/vantage/mission_file.cpp
   apps/vantage/cmd_audit.cpp
+  apps/vantage/cmd_batch.cpp
+  apps/vantage/batch_manifest.cpp
+  apps/vantage/batch_summary.cpp
   apps/vantage/audit_photos.cpp
   apps/vantage/sight_options.cpp
   apps/vantage/parameter_flags.cpp
@@ -221,6 +224,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/revisit_bench.cpp
   apps/bench/trajectory_bench.cpp
   apps/bench/photos_bench.cpp
+  apps/bench/batch_bench.cpp
 )
 
 set(VANTAGE_TEST_SOURCES
@@ -289,6 +293,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_audit_cli_test.cpp
   tests/cli/photos_cli_test.cpp
   tests/cli/gcps_cli_test.cpp
+  tests/cli/batch_cli_test.cpp
   tests/cli/plan_events_cli_test.cpp
   tests/cli/plan_write_cli_test.cpp
   tests/geometry/procedural_test.cpp

@@ -164,6 +164,20 @@ struct RevisitBenchOptions {
 /// Runs the revisit benchmark and prints its results to stdout. Throws vantage::Error.
 void run_revisit_bench(const RevisitBenchOptions& options);
 
+/// `vantage bench --batch` (batch_bench.cpp): `plans` plans of `waypoints` waypoints over a generated
+/// city through one `vantage batch` against one `vantage audit` per plan (issue 32: ratio ≤ 0.6).
+struct BatchBenchOptions {
+  int plans = 20;
+  int waypoints = 8;
+  std::size_t triangles = 2'000'000;
+  double size_m = 1000.0;
+  double resolution_m = 2.0;
+  int threads = 0;
+  int repeats = 1;  ///< timed runs of both, interleaved; medians are reported
+};
+/// Writes the city and the plans under the temporary directory, times both, prints, removes them. Throws vantage::Error.
+void run_batch_bench(const BatchBenchOptions& options);
+
 /// `vantage bench --photos` (photos_bench.cpp): the metadata of `photos` geotagged JPEGs read
 /// through the isolated reader and in-process (issue 28: 2000 photos ≤ 2 s on one core).
 struct PhotosBenchOptions {

@@ -109,6 +109,14 @@ void setup_bench(CLI::App& app) {
                                 "Run the photo metadata benchmark instead: 2000 geotagged JPEGs written, their EXIF/XMP read "
                                 "(isolated, and in-process)");
   sub->add_option("--photos-count", ph->photos, "Photo benchmark: photos (default 2000)");
+  // --batch: many plans through one `vantage batch` against one audit process each (batch_bench.cpp).
+  auto ba = std::make_shared<BatchBenchOptions>();
+  auto* ba_flag =
+      sub->add_flag("--batch", "Run the batch benchmark instead: plans through vantage batch against separate audits");
+  sub->add_option("--batch-plans", ba->plans, "Batch benchmark: plans (default 20)");
+  sub->add_option("--batch-waypoints", ba->waypoints, "Batch benchmark: waypoints per plan (default 8)");
+  sub->add_option("--batch-triangles", ba->triangles, "Batch benchmark: triangles of the generated city (default 2000000)");
+  sub->add_option("--batch-threads", ba->threads, "Batch benchmark: --threads of both (default 0 = all cores)");
   // --sight [MESH]: line of sight and return to home along a plan against its audit (sight_bench.cpp).
   auto si = std::make_shared<SightBenchOptions>();
   auto* si_flag =
@@ -120,16 +128,19 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--sight-step", si->step_m, "Line-of-sight benchmark: step along the legs, m (default 1)");
   sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag, repeats_flag,
                  rv, rv_on, rv_flag, fr, fr_flag, ti, ti_on, ti_flag, sl, sl_on, sl_flag, ph, ph_on, ph_flag, si, si_flag, pm,
-                 pm_flag, pl, pl_flag]() {
+                 pm_flag, pl, pl_flag, ba, ba_flag]() {
     const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0) +
                       (traj_flag->count() > 0) + (rv_flag->count() > 0) + (fr_flag->count() > 0) + (ti_flag->count() > 0) +
                       (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0) +
-                      (pl_flag->count() > 0);
+                      (pl_flag->count() > 0) + (ba_flag->count() > 0);
     if (modes > 1)
       throw_usage_error(
           "bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory, --revisit, --frustum, --tiles, --scale, "
-          "--photos, --sight, --plan-memory, --planners");
-    if (pl_flag->count() > 0) {
+          "--photos, --sight, --plan-memory, --planners, --batch");
+    if (ba_flag->count() > 0) {
+      if (repeats_flag->count() > 0) ba->repeats = opt->repeats;
+      run_batch_bench(*ba);
+    } else if (pl_flag->count() > 0) {
       if (repeats_flag->count() > 0) pl->repeats = opt->repeats;
       if (pl->seeds < 1) throw_usage_error("--planners-seeds must be at least 1");
       pl->tsplib_dir = tour->tsplib_dir;

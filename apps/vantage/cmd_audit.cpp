@@ -10,10 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "audit_photos.hpp"
+#include "audit_options.hpp"
 #include "commands.hpp"
-#include "options.hpp"
-#include "sight_options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/audit.hpp"
@@ -30,28 +28,6 @@
 
 namespace vantage::cli {
 namespace {
-
-struct AuditOptions {
-  site::SiteInputs site;
-  site::PlanInputs plan;
-  coverage::AuditSettings audit;
-  CameraChoice camera;
-  RunOptions run;
-  std::string out_plan;
-  std::string plan_format;
-  std::string hillshade = "auto";
-  bool samples_csv = false;
-  std::string gcps, gcps_crs;                                   ///< --gcps FILE, --gcps-crs CRS
-  std::vector<std::string> cameras;                             ///< --cameras waypoints|events|along-track STEP
-  std::optional<double> speed_mps;                              ///< --speed, for time-triggered cameras
-  bool tiled = false;                                           ///< --tiled: trace the raster in tiles that fit --max-memory
-  int tile_rows = 0;                                            ///< --tile-rows N: tiles of N rows (implies --tiled)
-  std::optional<double> video_step_m;                           ///< --video-step, frame spacing on the plan's video stretches
-  site::PhotoInputs photos;                                     ///< --photos: audit what was flown (photo_audit.cpp)
-  double match_distance_m = coverage::kDefaultMatchDistance_m;  ///< --match-distance, planned vs flown
-  const CLI::Option* camera_option = nullptr;                   ///< --camera, to know whether it was given
-  SightOptions sight;                                           ///< --pilot, --gcs, --rth-altitude …
-};
 
 // --cameras, --along-track, --speed and --video-step as the library's choice of cameras.
 coverage::CameraChoice camera_choice(const AuditOptions& o) {
@@ -340,16 +316,20 @@ std::string written_files(const AuditOptions& o, const coverage::Audit& audit, b
                      o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "", out_plan_written ? o.out_plan : "");
 }
 
-void run_audit(const AuditOptions& in) {
-  if (mpi_world() && mpi_world()->rank() != 0) return run_audit_rank(in);
-  AuditOptions o = in;
+// The summary of a finished audit (a batch's row).
+AuditOutcome outcome_of(const coverage::Audit& audit, double clearance_m) {
+  const auto& m = audit.metrics;
+  AuditOutcome out;
+  out.coverage = m.coverage, out.covered_area_m2 = m.covered_area_m2, out.holes = m.hole_count;
+  out.unsafe_legs = audit.unsafe_legs(clearance_m).size();
+  out.gsd_p95_cm = m.covered_samples > 0 ? m.gsd_p95_cm : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+// The audit once the options are checked, the run is set up and the site is loaded.
+AuditOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoice& choice, const site::Site& site) {
   const bool photos_given = !o.photos.path.empty();
   const bool plan_given = !o.plan.waypoints.empty() || !o.plan.plan.empty();
-  validate_options(o, photos_given, plan_given);
-  Run run(o.run);
-  o.site.budget = o.audit.visibility.budget = run.budget;
-  const coverage::CameraChoice choice = camera_choice(o);
-  const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);
   site::LoadedPlan plan = plan_given || !photos_given ? site::load_plan(o.plan, site) : photos_only_plan(o);
@@ -394,52 +374,78 @@ void run_audit(const AuditOptions& in) {
     report::write_audit_files(run.out, files);
   }
   run.commit();
+  if (o.batch_row) return outcome_of(audit, o.audit.clearance_m);
   if (flown) print_flown(*flown);
   gcps.print(o.run.quiet);
   if (refly_plan) print_refly(*refly_plan, o.out_plan, plan.plan && plan.plan->speed_mps ? plan.plan->speed_mps : o.speed_mps);
   const bool plan_written = !o.out_plan.empty() && !(refly_plan && refly_plan->waypoints.empty());
   print_audit(audit, o.audit.clearance_m, written_files(o, audit, flown && o.camera.target != "surface", plan_written));
+  return outcome_of(audit, o.audit.clearance_m);
+}
+
+void run_audit(const AuditOptions& in) {
+  if (mpi_world() && mpi_world()->rank() != 0) return run_audit_rank(in);
+  AuditOptions o = in;
+  validate_options(o, !o.photos.path.empty(), !o.plan.waypoints.empty() || !o.plan.plan.empty());
+  Run run(o.run);
+  o.site.budget = o.audit.visibility.budget = run.budget;
+  const coverage::CameraChoice choice = camera_choice(o);
+  const site::Site site = site::load_site(o.site);
+  audit_site(o, run, choice, site);
 }
 
 }  // namespace
 
-void setup_audit(CLI::App& app) {
-  auto o = std::make_shared<AuditOptions>();
-  auto* sub = app.add_subcommand("audit", "Ray-trace a plan's camera positions and report the coverage it really has");
-  add_site_options(sub, o->site);
-  add_plan_options(sub, o->plan);
-  add_run_options(sub, o->run, "Output directory (coverage.json, coverage.png, coverage.tif, holes.geojson)");
-  add_out_plan_options(sub, o->out_plan, o->plan_format,
+AuditOutcome run_audit_on(const AuditOptions& in, const site::Site& site) {
+  AuditOptions o = in;
+  validate_options(o, !o.photos.path.empty(), !o.plan.waypoints.empty() || !o.plan.plan.empty());
+  Run run(o.run);
+  o.audit.visibility.budget = run.budget;
+  const coverage::CameraChoice choice = camera_choice(o);
+  return audit_site(o, run, choice, site);
+}
+
+void add_audit_options(CLI::App* sub, AuditOptions& o, bool site_options) {
+  if (site_options) add_site_options(sub, o.site);
+  add_plan_options(sub, o.plan);
+  add_run_options(sub, o.run, "Output directory (coverage.json, coverage.png, coverage.tif, holes.geojson)");
+  add_out_plan_options(sub, o.out_plan, o.plan_format,
                        "Also write the plan's waypoints as this plan file (format from the extension); with --photos, the re-fly "
                        "plan of what the flight lost");
-  add_camera_options(sub, o->audit.visibility);
-  add_frustum_options(sub, o->camera);
-  sub->add_option("--along-track", o->audit.along_track_m,
+  add_camera_options(sub, o.audit.visibility);
+  add_frustum_options(sub, o.camera);
+  sub->add_option("--along-track", o.audit.along_track_m,
                   "Video mode: a camera position every STEP metres along the legs (= --cameras along-track STEP)");
-  sub->add_option("--cameras", o->cameras,
+  sub->add_option("--cameras", o.cameras,
                   "Camera positions: waypoints (a photo at each), events (where the plan's triggers fire: 206, 214, 2000, 203, "
                   "Litchi and WPML actions) or along-track STEP; default: events when the plan has any, else waypoints")
       ->expected(1, 2);
-  sub->add_option("--speed", o->speed_mps, "Ground speed for time-triggered cameras when the plan states none, m/s");
-  sub->add_option("--video-step", o->video_step_m,
+  sub->add_option("--speed", o.speed_mps, "Ground speed for time-triggered cameras when the plan states none, m/s");
+  sub->add_option("--video-step", o.video_step_m,
                   "Spacing of the frames audited on the plan's video stretches (Litchi 2/3, WPML startRecord, 2500), metres "
                   "(default 2)");
-  sub->add_flag("--closed", o->audit.closed, "The route returns from the last waypoint to the first");
-  sub->add_option("--clearance", o->audit.clearance_m, "Flag legs passing closer than this to any surface, metres (default 5)");
-  add_hillshade_option(sub, o->hillshade);
-  sub->add_flag("--samples-csv", o->samples_csv, "Also write samples.csv (i,j,x,y,z,count per target sample)");
-  sub->add_flag("--tiled", o->tiled,
+  sub->add_flag("--closed", o.audit.closed, "The route returns from the last waypoint to the first");
+  sub->add_option("--clearance", o.audit.clearance_m, "Flag legs passing closer than this to any surface, metres (default 5)");
+  add_hillshade_option(sub, o.hillshade);
+  sub->add_flag("--samples-csv", o.samples_csv, "Also write samples.csv (i,j,x,y,z,count per target sample)");
+  sub->add_flag("--tiled", o.tiled,
                 "Trace the raster target in tiles (bands of rows) that fit --max-memory, writing coverage.tif as it goes: "
                 "the same results in bounded memory, for targets too large to hold");
-  sub->add_option("--tile-rows", o->tile_rows, "Tiles of this many raster rows (rounded up to a multiple of 4; implies --tiled)");
-  add_photo_options(sub, o->photos, o->match_distance_m);
-  o->camera_option = sub->get_option("--camera");
-  add_sight_options(sub, o->sight);
+  sub->add_option("--tile-rows", o.tile_rows, "Tiles of this many raster rows (rounded up to a multiple of 4; implies --tiled)");
+  add_photo_options(sub, o.photos, o.match_distance_m);
+  o.camera_option = sub->get_option("--camera");
+  add_sight_options(sub, o.sight);
   sub->add_option(
-      "--gcps", o->gcps,
+      "--gcps", o.gcps,
       "Ground control points, a CSV id,x,y[,z] (header optional; site coordinates, or --gcps-crs): how many photos see "
       "each (at least 3 to be measured)");
-  sub->add_option("--gcps-crs", o->gcps_crs, "CRS of --gcps (EPSG code, WKT or PROJ string; EPSG:4326 in lon,lat order)");
+  sub->add_option("--gcps-crs", o.gcps_crs, "CRS of --gcps (EPSG code, WKT or PROJ string; EPSG:4326 in lon,lat order)");
+}
+
+void setup_audit(CLI::App& app) {
+  auto o = std::make_shared<AuditOptions>();
+  auto* sub = app.add_subcommand("audit", "Ray-trace a plan's camera positions and report the coverage it really has");
+  add_audit_options(sub, *o);
   sub->callback([o]() { run_audit(*o); });
 }
 

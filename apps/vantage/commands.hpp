@@ -7,6 +7,8 @@
 namespace vantage::cli {
 
 void setup_audit(CLI::App& app);
+/// `vantage batch`: many plans audited on one site (cmd_batch.cpp).
+void setup_batch(CLI::App& app);
 /// `vantage bench`: the benchmarks, in apps/bench/.
 using bench::setup_bench;
 void setup_report(CLI::App& app);

@@ -93,6 +93,7 @@ int run_command(int argc, char** argv) {
   app.set_version_flag("--version", "vantage 0.1.0");
   app.add_flag("--mpi", mpi_flag, "Start MPI even when no launcher set its environment (mpirun is detected without it)");
   vantage::cli::setup_audit(app);
+  vantage::cli::setup_batch(app);
   vantage::cli::setup_optimize(app);
   vantage::cli::setup_bench(app);
   vantage::cli::setup_report(app);
@@ -116,6 +117,7 @@ int run_command(int argc, char** argv) {
     if (const vantage::Budget& budget = vantage::cli::run_budget(); budget.stopped())
       std::fprintf(stderr, "vantage: warning: stopped at --max-seconds %g: the results are the best found so far\n",
                    budget.seconds());
+    return vantage::cli::requested_exit_code();
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line, like every other error; usage errors exit 1.

@@ -186,7 +186,10 @@ WorkerRun::WorkerRun(const RunOptions& o) : budget(run_budget_of(o)), limit(o.th
 
 namespace {
 coverage::MpiWorld* the_mpi_world = nullptr;
+int the_exit_code = 0;
 }  // namespace
+void set_exit_code(int code) { the_exit_code = code; }
+int requested_exit_code() { return the_exit_code; }
 coverage::MpiWorld* mpi_world() { return the_mpi_world; }
 void set_mpi_world(coverage::MpiWorld* world) { the_mpi_world = world; }
 

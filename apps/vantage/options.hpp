@@ -93,6 +93,11 @@ struct WorkerRun {
   ThreadLimit limit;
 };
 
+/// An exit code other than 0 or an error's for a command that finished (vantage batch: 3 when
+/// some rows failed); 0 unless set.
+void set_exit_code(int code);
+int requested_exit_code();
+
 /// The budget of the run this process made last (Run, WorkerRun); unlimited before.
 const Budget& run_budget();
 

@@ -1,0 +1,45 @@
+#pragma once
+// The summary a `vantage batch` run writes (summary.csv and summary.json, or one pair per shard)
+// and the merge of the shards' summaries into one.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "batch_manifest.hpp"
+
+namespace vantage::cli {
+
+/// One manifest row's outcome. The numbers are NaN (empty in the CSV, null in the JSON) for a
+/// row that failed.
+struct BatchResult {
+  std::size_t row = 0;  ///< the row's index in the manifest
+  std::string id;
+  std::string command = "audit";
+  bool ok = false;
+  double coverage = 0.0, covered_area_m2 = 0.0, gsd_p95_cm = 0.0;
+  std::size_t holes = 0, unsafe_legs = 0;
+  double seconds = 0.0;
+  std::string message;  ///< the row's one-line error, empty when it succeeded
+};
+
+/// The summary's file stem: "summary", or "summary-K-of-N" for shard K of N.
+std::string summary_stem(const Shard& shard);
+
+/// Writes DIR/<stem>.csv (id,status,coverage,covered_area_m2,holes,unsafe_legs,gsd_p95_cm,seconds,message)
+/// and DIR/<stem>.json (the same rows with the manifest, its checksum and row count, and the shard),
+/// each atomically. Throws vantage::Error (kIo) naming the file.
+void write_batch_summary(const std::string& dir, const Shard& shard, const BatchManifest& manifest,
+                         const std::vector<BatchResult>& results);
+
+/// What a merge found.
+struct MergedSummary {
+  std::size_t rows = 0, failed = 0, shards = 0;
+};
+
+/// `vantage batch --merge DIR`: reads every DIR/summary-K-of-N.json, checks that they come from
+/// one manifest (checksum) and one N, that every shard 0..N-1 is there once and that every
+/// manifest row is there exactly once, then writes DIR/summary.csv and DIR/summary.json. Throws
+/// vantage::Error (kInput) naming the file and what is missing or twice; nothing is written then.
+MergedSummary merge_batch_summaries(const std::string& dir);
+
+}  // namespace vantage::cli
