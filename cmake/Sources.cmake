@@ -141,6 +141,7 @@ set(VANTAGE_SOURCES
   src/plan/trajectory/lio.cpp
   # report
   src/report/coverage_json.cpp
+  src/report/batch_summary.cpp
   src/report/photos_json.cpp
   src/report/sight_json.cpp
   src/report/sight_html.cpp
@@ -194,7 +195,6 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_audit.cpp
   apps/vantage/cmd_batch.cpp
   apps/vantage/batch_manifest.cpp
-  apps/vantage/batch_summary.cpp
   apps/vantage/audit_photos.cpp
   apps/vantage/sight_options.cpp
   apps/vantage/parameter_flags.cpp

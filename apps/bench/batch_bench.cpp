@@ -57,13 +57,13 @@ void run_batch_bench(const BatchBenchOptions& o) {
              o.plans, o.waypoints, o.size_m, mesh.triangles.size(), o.resolution_m, o.threads, o.repeats);
   std::vector<double> batch_s, separate_s;
   for (int r = 0; r < o.repeats; ++r) {
-    const ChildRun b = run_command(fmt::format("{} batch {}/plans.csv {} -q --out {}/batch", exe, d, site, d));
+    const ChildRun b = run_command(fmt::format("{} batch {}/plans.csv {} -q --out {}/batch >/dev/null", exe, d, site, d));
     if (!b.ok) throw Error(ErrorCategory::kInternal, "bench --batch: vantage batch failed");
     batch_s.push_back(b.seconds);
     double total = 0.0;
     for (int p = 0; p < o.plans; ++p) {
-      const ChildRun a =
-          run_command(fmt::format("{} audit {} --waypoints {}/p{:02d}.csv -q --out {}/alone/p{:02d}", exe, site, d, p, d, p));
+      const ChildRun a = run_command(
+          fmt::format("{} audit {} --waypoints {}/p{:02d}.csv -q --out {}/alone/p{:02d} >/dev/null", exe, site, d, p, d, p));
       if (!a.ok) throw Error(ErrorCategory::kInternal, "bench --batch: vantage audit failed");
       total += a.seconds;
     }

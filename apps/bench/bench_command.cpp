@@ -111,8 +111,9 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--photos-count", ph->photos, "Photo benchmark: photos (default 2000)");
   // --batch: many plans through one `vantage batch` against one audit process each (batch_bench.cpp).
   auto ba = std::make_shared<BatchBenchOptions>();
+  auto ba_on = std::make_shared<bool>(false);
   auto* ba_flag =
-      sub->add_flag("--batch", "Run the batch benchmark instead: plans through vantage batch against separate audits");
+      sub->add_flag("--batch", *ba_on, "Run the batch benchmark instead: plans through vantage batch against separate audits");
   sub->add_option("--batch-plans", ba->plans, "Batch benchmark: plans (default 20)");
   sub->add_option("--batch-waypoints", ba->waypoints, "Batch benchmark: waypoints per plan (default 8)");
   sub->add_option("--batch-triangles", ba->triangles, "Batch benchmark: triangles of the generated city (default 2000000)");

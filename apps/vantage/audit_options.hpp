@@ -42,21 +42,12 @@ struct AuditOptions {
   SightOptions sight;      ///< --pilot, --gcs, --rth-altitude …
 };
 
-/// What a finished audit measured, for a batch's summary row.
-struct AuditOutcome {
-  double coverage = 0.0;  ///< share of the target seen
-  double covered_area_m2 = 0.0;
-  std::size_t holes = 0;
-  std::size_t unsafe_legs = 0;
-  double gsd_p95_cm = 0.0;  ///< NaN when no sample was seen
-};
-
 /// Declares every option of `vantage audit` on `sub` (the site's too unless `site_options` is false:
 /// a batch gives the site once).
 void add_audit_options(CLI::App* sub, AuditOptions& o, bool site_options = true);
 
 /// The audit on a loaded site (`site` loaded from o.site), as `vantage audit` runs it: validates
 /// o, writes o.run.out's files, prints unless o.run.quiet. Throws what `vantage audit` fails with.
-AuditOutcome run_audit_on(const AuditOptions& o, const site::Site& site);
+CommandOutcome run_audit_on(const AuditOptions& o, const site::Site& site);
 
 }  // namespace vantage::cli

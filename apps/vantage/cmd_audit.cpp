@@ -228,6 +228,18 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
   return audit;
 }
 
+// --tiled, --tile-rows or MPI ranks; without them, a raster too large for --max-memory is traced in
+// tiles all the same (the same results), and said. A surface target, --samples-csv and --photos
+// need the whole target: there the untiled audit's refusal names what it needs.
+bool traced_in_tiles(const AuditOptions& o, const site::Site& site, bool photos) {
+  if (o.tiled || o.tile_rows > 0 || mpi_world()) return true;
+  if (o.camera.target == "surface" || photos || o.samples_csv) return false;
+  if (coverage::raster_target_fits(site.scene, coverage::site_sampling(site))) return false;
+  if (!o.run.quiet)
+    fmt::print("target: the whole sample raster does not fit --max-memory: traced in tiles (as --tiled; the same results)\n");
+  return true;
+}
+
 // A survey's CameraCalc says which sensor side runs across the track; --orientation overrides.
 void apply_plan_orientation(AuditOptions& o, const site::LoadedPlan& plan) {
   if (!o.camera.orientation.empty()) return;
@@ -317,9 +329,9 @@ std::string written_files(const AuditOptions& o, const coverage::Audit& audit, b
 }
 
 // The summary of a finished audit (a batch's row).
-AuditOutcome outcome_of(const coverage::Audit& audit, double clearance_m) {
+CommandOutcome outcome_of(const coverage::Audit& audit, double clearance_m) {
   const auto& m = audit.metrics;
-  AuditOutcome out;
+  CommandOutcome out;
   out.coverage = m.coverage, out.covered_area_m2 = m.covered_area_m2, out.holes = m.hole_count;
   out.unsafe_legs = audit.unsafe_legs(clearance_m).size();
   out.gsd_p95_cm = m.covered_samples > 0 ? m.gsd_p95_cm : std::numeric_limits<double>::quiet_NaN();
@@ -327,7 +339,7 @@ AuditOutcome outcome_of(const coverage::Audit& audit, double clearance_m) {
 }
 
 // The audit once the options are checked, the run is set up and the site is loaded.
-AuditOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoice& choice, const site::Site& site) {
+CommandOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoice& choice, const site::Site& site) {
   const bool photos_given = !o.photos.path.empty();
   const bool plan_given = !o.plan.waypoints.empty() || !o.plan.plan.empty();
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
@@ -337,7 +349,7 @@ AuditOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoice&
   const std::optional<site::LoadedPhotos> photos = load_photos(o, site);
   ControlPoints gcps(o.gcps, o.gcps_crs, site);
   // A tiled audit builds its target tile by tile, during the trace; MPI ranks share the tiles.
-  const bool tiled = o.tiled || o.tile_rows > 0 || mpi_world();
+  const bool tiled = traced_in_tiles(o, site, photos_given);
   const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
   std::atomic<int> shown{-1};
   const auto progress = progress_printer(o.run.quiet, shown);
@@ -396,7 +408,7 @@ void run_audit(const AuditOptions& in) {
 
 }  // namespace
 
-AuditOutcome run_audit_on(const AuditOptions& in, const site::Site& site) {
+CommandOutcome run_audit_on(const AuditOptions& in, const site::Site& site) {
   AuditOptions o = in;
   validate_options(o, !o.photos.path.empty(), !o.plan.waypoints.empty() || !o.plan.plan.empty());
   Run run(o.run);

@@ -16,19 +16,22 @@
 
 #include "audit_options.hpp"
 #include "batch_manifest.hpp"
-#include "batch_summary.hpp"
 #include "commands.hpp"
+#include "fill_gaps_options.hpp"
+#include "optimize_options.hpp"
 #include "options.hpp"
 #include "parameter_flags.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/isolated.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/report/batch_summary.hpp"
 
 namespace vantage::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using report::BatchResult;
 
 struct BatchOptions {
   std::string manifest;
@@ -47,13 +50,41 @@ struct Given {
   std::vector<std::string> tokens;
 };
 
-// The audit parser of one row, bound to the row's options (CLI11 keeps pointers into both).
+// The commands a row may run.
+const std::vector<std::string>& row_commands() {
+  static const std::vector<std::string> k = {"audit", "optimize", "fill-gaps"};
+  return k;
+}
+
+// The parser of one row's command, bound to that command's options (CLI11 keeps pointers into both).
 struct RowParser {
-  AuditOptions options;
+  std::string command;
+  AuditOptions audit;
+  OptimizeOptions optimize;
+  FillGapsOptions fill;
   CLI::App app{"batch row"};
-  RowParser() { add_audit_options(&app, options, false); }
+  explicit RowParser(const std::string& c) : command(c) {
+    if (c == "audit") add_audit_options(&app, audit, false);
+    else if (c == "optimize") add_optimize_options(&app, optimize, false);
+    else if (c == "fill-gaps") add_fill_gaps_options(&app, fill, false);
+    else throw_usage_error(fmt::format("command \"{}\": vantage batch runs audit, optimize and fill-gaps rows", c));
+  }
   const CLI::Option* option(const std::string& name) const { return app.get_option_no_throw("--" + name); }
+  // After parsing: the batch's run options, then the command on the loaded site.
+  CommandOutcome run(const RunOptions& batch, const site::Site& site) {
+    const auto with = [&](RunOptions& r) { r.threads = batch.threads, r.max_memory = batch.max_memory, r.quiet = true; };
+    if (command == "audit") return with(audit.run), audit.batch_row = true, run_audit_on(audit, site);
+    if (command == "optimize") return with(optimize.run), optimize.batch_row = true, run_optimize_on(optimize, site);
+    return with(fill.run), fill.batch_row = true, run_fill_gaps_on(fill, site);
+  }
 };
+
+// The first of `parsers` that has option `name`, or nullptr.
+const CLI::Option* any_option(const std::vector<const RowParser*>& parsers, const std::string& name) {
+  for (const RowParser* p : parsers)
+    if (const CLI::Option* o = p->option(name)) return o;
+  return nullptr;
+}
 
 // Columns that are not a row's audit options: the batch gives them once.
 const std::set<std::string>& batch_level_columns() {
@@ -93,14 +124,15 @@ int values_per_occurrence(const CLI::Option& opt) {
 // Splits the audit options given after the batch's into one group per option, so that a
 // manifest column of the same name replaces the group. An option takes the tokens after it
 // up to its item count (flags none) or the next option.
-std::vector<Given> group_defaults(const std::vector<std::string>& tokens, const RowParser& parser) {
+std::vector<Given> group_defaults(const std::vector<std::string>& tokens, const std::vector<const RowParser*>& parsers) {
   std::vector<Given> groups;
   for (std::size_t i = 0; i < tokens.size();) {
     const std::string& t = tokens[i];
-    if (t.rfind("--", 0) != 0) throw_usage_error(fmt::format("batch: \"{}\" is not an option of vantage audit", t));
+    if (t.rfind("--", 0) != 0) throw_usage_error(fmt::format("batch: \"{}\" is not an option of the rows' commands", t));
     const std::string name = t.substr(2, t.find('=') - 2);
-    const CLI::Option* opt = parser.option(name);
-    if (!opt) throw_usage_error(fmt::format("batch: {} is not an option of vantage audit (see vantage audit --help)", t));
+    const CLI::Option* opt = any_option(parsers, name);
+    if (!opt)
+      throw_usage_error(fmt::format("batch: {} is not an option of vantage audit (or of the rows' optimize, fill-gaps)", t));
     Given g{name, {t}};
     ++i;
     if (t.find('=') == std::string::npos && opt->get_items_expected_max() > 0) {
@@ -114,7 +146,7 @@ std::vector<Given> group_defaults(const std::vector<std::string>& tokens, const 
 }
 
 // Checks the manifest's columns against vantage audit's options before any row runs.
-void check_columns(const BatchManifest& m, const RowParser& parser) {
+void check_columns(const BatchManifest& m, const std::vector<const RowParser*>& parsers) {
   const std::set<std::string> site = site_option_names();
   for (const std::string& c : m.columns) {
     const std::string name = column_option(c);
@@ -122,10 +154,10 @@ void check_columns(const BatchManifest& m, const RowParser& parser) {
     if (batch_level_columns().count(name) || site.count(name))
       throw_usage_error(
           fmt::format("{}: column \"{}\" is a site or run option: give it once on the vantage batch command line", m.path, c));
-    if (!parser.option(name))
+    if (!any_option(parsers, name))
       throw_usage_error(
-          fmt::format("{}: column \"{}\" is not an option of vantage audit (columns: id, command, resolution and "
-                      "audit options such as plan, waypoints, camera_fov, cameras, target)",
+          fmt::format("{}: column \"{}\" is not an option of vantage audit (or of the rows' optimize, fill-gaps; "
+                      "columns: id, command, resolution and options such as plan, waypoints, camera_fov, cameras)",
                       m.path, c));
   }
 }
@@ -158,6 +190,9 @@ std::vector<std::string> row_tokens(const BatchRow& row, const std::vector<Given
     if (column == "command" || name == "resolution") continue;
     named.insert(name);
     const CLI::Option* opt = parser.option(name);
+    if (!opt)
+      throw_usage_error(fmt::format("column \"{}\" is not an option of vantage {}", column,
+                                    parser.command == "fill-gaps" ? "plan fill-gaps" : parser.command));
     if (opt->get_items_expected_max() == 0) {  // a flag
       if (truth(column, value)) groups.push_back({name, {"--" + name}});
       continue;
@@ -174,8 +209,9 @@ std::vector<std::string> row_tokens(const BatchRow& row, const std::vector<Given
     groups.push_back(std::move(g));
   }
   std::vector<std::string> tokens;
+  // A default applies to the rows whose command has the option (--cameras is not optimize's).
   for (const auto& g : defaults)
-    if (!named.count(g.name)) tokens.insert(tokens.end(), g.tokens.begin(), g.tokens.end());
+    if (!named.count(g.name) && parser.option(g.name)) tokens.insert(tokens.end(), g.tokens.begin(), g.tokens.end());
   for (const auto& g : groups) tokens.insert(tokens.end(), g.tokens.begin(), g.tokens.end());
   return tokens;
 }
@@ -213,23 +249,19 @@ BatchResult run_row(const BatchOptions& b, const BatchRow& row, const std::vecto
   r.row = row.index, r.id = row.id, r.command = row_command(row);
   const auto started = std::chrono::steady_clock::now();
   try {
-    if (r.command != "audit") throw_usage_error(fmt::format("command \"{}\": vantage batch runs audit rows", r.command));
-    RowParser parser;
+    RowParser parser(r.command);
     const std::string dir = fs::path(b.manifest).parent_path().string();
-    std::vector<std::string> tokens = row_tokens(row, group_defaults(defaults_tokens, parser), parser, dir);
+    std::vector<std::string> tokens = row_tokens(row, group_defaults(defaults_tokens, {&parser}), parser, dir);
     tokens.insert(tokens.begin(), {"--out", (fs::path(b.out) / row.id).string()});
     std::reverse(tokens.begin(), tokens.end());  // CLI11 parses a vector from its back
     parser.app.parse(tokens);
-    AuditOptions& o = parser.options;
-    o.site = b.site;
-    o.run.threads = b.run.threads, o.run.max_memory = b.run.max_memory, o.run.quiet = true;
-    o.batch_row = true;
-    const AuditOutcome a = run_audit_on(o, site);
+    const CommandOutcome a = parser.run(b.run, site);
     r.ok = true;
     r.coverage = a.coverage, r.covered_area_m2 = a.covered_area_m2, r.holes = a.holes;
     r.unsafe_legs = a.unsafe_legs, r.gsd_p95_cm = a.gsd_p95_cm;
   } catch (const CLI::ParseError& e) {
-    r.message = error_line(std::string(e.what()) + " (see vantage audit --help)");
+    r.message = error_line(std::string(e.what()) +
+                           fmt::format(" (see vantage {} --help)", r.command == "fill-gaps" ? "plan fill-gaps" : r.command));
   } catch (const Error& e) {
     r.message = error_line(e.what());
   } catch (const std::bad_alloc&) {
@@ -244,15 +276,16 @@ BatchResult run_row(const BatchOptions& b, const BatchRow& row, const std::vecto
 void print_row(const BatchResult& r, std::size_t done, std::size_t total, bool quiet) {
   if (quiet) return;
   if (r.ok)
-    fmt::print("[{}/{}] {}: {:.2f} % covered, {} holes, {} unsafe legs ({:.2f} s)\n", done, total, r.id, 100.0 * r.coverage,
-               r.holes, r.unsafe_legs, r.seconds);
+    fmt::print("[{}/{}] {}: {}{:.2f} % covered{}{} ({:.2f} s)\n", done, total, r.id, r.command == "audit" ? "" : r.command + ", ",
+               100.0 * r.coverage, r.holes ? fmt::format(", {} holes", *r.holes) : "",
+               r.unsafe_legs ? fmt::format(", {} unsafe legs", *r.unsafe_legs) : "", r.seconds);
   else fmt::print("[{}/{}] {}: error: {}\n", done, total, r.id, r.message);
   std::fflush(stdout);
 }
 
 void run_merge(const BatchOptions& b) {
   if (!b.manifest.empty() || !b.out.empty()) throw_usage_error("--merge DIR takes no MANIFEST and no --out");
-  const MergedSummary m = merge_batch_summaries(b.merge);
+  const report::MergedSummary m = report::merge_batch_summaries(b.merge);
   fmt::print("merged {} shards: {} rows, {} failed; wrote {}/summary.csv, summary.json\n", m.shards, m.rows, m.failed, b.merge);
   if (m.failed > 0) set_exit_code(m.failed == m.rows ? 2 : 3);
 }
@@ -284,9 +317,15 @@ void run_batch(const BatchOptions& in) {
   const Shard shard = resolve_shard(b.shard, b.shard_count);
   const BatchManifest m = read_batch_manifest(b.manifest);
   {
-    RowParser parser;
-    group_defaults(b.defaults, parser);  // a bad default fails before anything runs
-    check_columns(m, parser);
+    // The parsers of the commands the rows name (a row naming another command fails alone).
+    std::vector<std::unique_ptr<RowParser>> owned;
+    std::vector<const RowParser*> parsers;
+    std::set<std::string> used{"audit"};
+    for (const auto& row : m.rows) used.insert(row_command(row));
+    for (const auto& c : row_commands())
+      if (used.count(c)) owned.push_back(std::make_unique<RowParser>(c)), parsers.push_back(owned.back().get());
+    group_defaults(b.defaults, parsers);  // a bad default fails before anything runs
+    check_columns(m, parsers);
   }
   std::size_t mine = 0;
   for (const auto& row : m.rows) mine += shard.runs(row.index) ? 1 : 0;
@@ -309,12 +348,16 @@ void run_batch(const BatchOptions& in) {
     }
   }
   std::sort(results.begin(), results.end(), [](const BatchResult& x, const BatchResult& y) { return x.row < y.row; });
-  write_batch_summary(b.out, shard, m, results);
+  report::BatchSummaryInfo info;
+  info.manifest = m.path, info.manifest_sha256 = m.sha256, info.manifest_rows = m.rows.size();
+  info.sharded = shard.sharded(), info.shard = shard.k, info.shards = shard.n, info.shard_source = shard.source;
+  report::write_batch_summary(b.out, info, results);
+  const std::string stem = report::summary_stem(info);
   const auto failed = static_cast<std::size_t>(std::count_if(results.begin(), results.end(), [](auto& r) { return !r.ok; }));
-  fmt::print("batch: {} of {} rows succeeded; wrote {}/{}.csv, {}.json\n", results.size() - failed, results.size(), b.out,
-             summary_stem(shard), summary_stem(shard));
+  fmt::print("batch: {} of {} rows succeeded; wrote {}/{}.csv, {}.json\n", results.size() - failed, results.size(), b.out, stem,
+             stem);
   if (failed > 0 && failed == results.size())
-    throw Error(ErrorCategory::kInput, fmt::format("no row of {} could run (see {}/{}.csv)", m.path, b.out, summary_stem(shard)));
+    throw Error(ErrorCategory::kInput, fmt::format("no row of {} could run (see {}/{}.csv)", m.path, b.out, stem));
   if (failed > 0) set_exit_code(3);
 }
 
@@ -322,13 +365,13 @@ void run_batch(const BatchOptions& in) {
 
 void setup_batch(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
-  auto* sub = app.add_subcommand(
-      "batch",
-      "Audit many plans on one site (loaded once): a CSV manifest id,plan,… whose other columns are audit options; "
-      "vantage audit options given after these apply to every row");
+  auto* sub = app.add_subcommand("batch",
+                                 "Run many plans on one site, loaded once: a CSV manifest id,plan,… whose other columns are "
+                                 "options of the row's command (audit, optimize, fill-gaps); those commands' options given after "
+                                 "these apply to every row");
   sub->add_option("manifest", o->manifest,
-                  "CSV manifest: a header naming id and the columns (plan or waypoints, and audit options such as "
-                  "camera_fov, cameras, target, resolution), a row per plan");
+                  "CSV manifest: a header naming id and the columns (command, plan or waypoints, resolution, and options "
+                  "such as camera_fov, cameras, target), a row per plan");
   sub->add_option("--out", o->out, "Output folder: DIR/<id>/ holds each row's audit files, DIR/summary.csv its summary");
   add_site_options(sub, o->site);
   sub->add_option("--threads", o->run.threads, "Worker threads (default 0 = all cores)");

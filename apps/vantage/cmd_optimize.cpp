@@ -3,10 +3,11 @@
 #include <fmt/core.h>
 
 #include <chrono>
+#include <limits>
 #include <memory>
 
 #include "commands.hpp"
-#include "options.hpp"
+#include "optimize_options.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/optimize/altitude_study.hpp"
@@ -14,16 +15,6 @@
 
 namespace vantage::cli {
 namespace {
-
-struct OptimizeOptions {
-  site::SiteInputs site;
-  site::PlanInputs plan;
-  coverage::VisibilityOptions visibility;
-  optimize::AltitudeParams params;
-  RunOptions run;
-  std::string hillshade = "auto";
-  std::string objective = "gsd-mean";
-};
 
 void print_study(const optimize::AltitudeStudy& s, const std::string& out, const std::string& plan_name) {
   fmt::print("coverage: before {:.2f} % -> after {:.2f} %; mean height above the surface {:.1f} -> {:.1f} m ({})\n",
@@ -44,23 +35,29 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
              plan_name.empty() ? "" : ", ", plan_name);
 }
 
-void run_optimize(const OptimizeOptions& in) {
-  OptimizeOptions o = in;
+// The run's budgets: optimize's own --max-seconds bounds the whole run too.
+RunOptions optimize_run_options(const OptimizeOptions& o) {
   RunOptions run_options = o.run;
   run_options.max_seconds = o.params.max_seconds;  // optimize's own --max-seconds bounds the whole run too
   // A probe may straddle the budget and the best plan's audits come after it: the README's
   // promise is the whole run within 2x --max-seconds.
   run_options.finish_seconds = o.params.max_seconds;
-  Run run(run_options);
-  o.site.budget = o.visibility.budget = run.budget;
+  return run_options;
+}
+
+// The parameters checked and bound to the run's budget, before anything is loaded.
+optimize::AltitudeParams checked_params(OptimizeOptions& o, const Run& run) {
+  o.visibility.budget = run.budget;
   o.plan.validate();
   optimize::AltitudeParams params = o.params;
   params.budget = run.budget;
   params.objective = optimize::parse_objective(o.objective);
   params.validate();
   o.visibility.validate();
-  const site::Site site = site::load_site(o.site);
-  print_site(site, o.run.quiet);
+  return params;
+}
+
+CommandOutcome optimize_site(OptimizeOptions& o, Run& run, const optimize::AltitudeParams& params, const site::Site& site) {
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const coverage::Target target = coverage::build_site_target(site);
   print_target(target, site, o.run.quiet);
@@ -79,26 +76,45 @@ void run_optimize(const OptimizeOptions& in) {
   const std::string plan_name = report::write_optimize_files(
       run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
   run.commit();
-  print_study(study, o.run.out, plan_name);
+  if (!o.batch_row) print_study(study, o.run.out, plan_name);
+  CommandOutcome out;
+  out.coverage = study.after.coverage, out.covered_area_m2 = study.after.covered_area_m2;
+  out.gsd_p95_cm = study.after.coverage > 0.0 ? study.after.gsd_p95_cm : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+void run_optimize(const OptimizeOptions& in) {
+  OptimizeOptions o = in;
+  Run run(optimize_run_options(o));
+  const optimize::AltitudeParams params = checked_params(o, run);
+  o.site.budget = run.budget;
+  const site::Site site = site::load_site(o.site);
+  print_site(site, o.run.quiet);
+  optimize_site(o, run, params, site);
 }
 
 }  // namespace
 
-void setup_optimize(CLI::App& app) {
-  auto o = std::make_shared<OptimizeOptions>();
-  auto* sub = app.add_subcommand("optimize", "Refine waypoint altitudes (x, y fixed) against measured coverage");
-  add_site_options(sub, o->site);
-  add_plan_options(sub, o->plan);
-  add_run_options(sub, o->run,
+CommandOutcome run_optimize_on(const OptimizeOptions& in, const site::Site& site) {
+  OptimizeOptions o = in;
+  Run run(optimize_run_options(o));
+  const optimize::AltitudeParams params = checked_params(o, run);
+  return optimize_site(o, run, params, site);
+}
+
+void add_optimize_options(CLI::App* sub, OptimizeOptions& o, bool site_options) {
+  if (site_options) add_site_options(sub, o.site);
+  add_plan_options(sub, o.plan);
+  add_run_options(sub, o.run,
                   "Output directory (optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png)", false);
-  add_camera_options(sub, o->visibility);
-  auto& p = o->params;
+  add_camera_options(sub, o.visibility);
+  auto& p = o.params;
   sub->add_option("--zmin", p.zmin_m, "Lowest altitude, metres above the surface under each waypoint (default 10)");
   sub->add_option("--zmax", p.zmax_m, "Highest altitude, metres above the surface (default 120, the 400 ft limit)");
   sub->add_flag("--absolute", p.absolute, "--zmin/--zmax are local z, not heights above the surface");
   sub->add_option("--clearance", p.clearance_m, "C2: minimum distance from every surface, metres (default 5; 0 = off)");
   sub->add_option("--separation", p.separation_m, "C1: minimum distance between waypoints, metres (default 5; 0 = off)");
-  sub->add_option("--objective", o->objective,
+  sub->add_option("--objective", o.objective,
                   "What to minimise at the coverage kept: gsd-mean (default: mean best GSD of the seen samples), "
                   "gsd-p95 (its 95th percentile) or height-mean (mean height above the surface)");
   sub->add_option("--target-coverage", p.target_coverage,
@@ -111,7 +127,13 @@ void setup_optimize(CLI::App& app) {
   sub->add_option("--seed", p.seed, "Seed of the multi-start probes (default 1)");
   sub->add_option("--max-evaluations", p.max_evaluations, "Stop after this many coverage evaluations (0 = no limit)");
   sub->add_option("--max-seconds", p.max_seconds, "Stop after this many seconds (0 = no limit)");
-  add_hillshade_option(sub, o->hillshade);
+  add_hillshade_option(sub, o.hillshade);
+}
+
+void setup_optimize(CLI::App& app) {
+  auto o = std::make_shared<OptimizeOptions>();
+  auto* sub = app.add_subcommand("optimize", "Refine waypoint altitudes (x, y fixed) against measured coverage");
+  add_optimize_options(sub, *o);
   sub->callback([o]() { run_optimize(*o); });
 }
 

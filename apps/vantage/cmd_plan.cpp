@@ -5,11 +5,12 @@
 
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 
 #include "commands.hpp"
-#include "options.hpp"
+#include "fill_gaps_options.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/coverage/sampling.hpp"
@@ -75,15 +76,6 @@ void run_waypoints(const WaypointsOptions& in) {
   print_planned(record, planned, o);
 }
 
-struct FillGapsOptions {
-  site::SiteInputs site;
-  site::PlanInputs plan;
-  coverage::VisibilityOptions visibility;
-  plan::CandidateOptions candidates;
-  RunOptions run;
-  bool closed = false;
-};
-
 void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f, const std::string& out,
                   const std::string& plan_out) {
   fmt::print("fill-gaps: {} waypoints covered {:.2f} %; added {}, audited coverage now {:.2f} %, route {:.1f} -> {:.1f} m\n",
@@ -94,28 +86,65 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
   fmt::print("wrote {}/waypoints.csv, fill_gaps.json, coverage.png{}{}\n", out, plan_out.empty() ? "" : ", ", plan_out);
 }
 
-void run_fill_gaps(const FillGapsOptions& in) {
-  FillGapsOptions o = in;
-  Run run(o.run);
-  o.site.budget = o.visibility.budget = run.budget;
+// The candidates' parameters, checked and bound to the run's budget before anything is loaded.
+plan::VantageSetParams checked_fill_params(FillGapsOptions& o, const Run& run) {
+  o.visibility.budget = run.budget;
   o.plan.validate();
   o.visibility.validate();
   auto params = o.candidates.vantage_set_params(o.visibility.cone.fov_deg);
   params.cover.budget = run.budget;
-  const site::Site site = site::load_site(o.site);
-  print_site(site, o.run.quiet);
+  return params;
+}
+
+CommandOutcome fill_site(const FillGapsOptions& o, Run& run, const plan::VantageSetParams& params, const site::Site& site) {
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const coverage::Target target = coverage::build_site_target(site);
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const plan::FillGapsResult r = plan::plan_fill_gaps(kernel, site.scene, site.area, plan.positions(), params, o.closed);
   const coverage::CoverageResult audit = kernel.accumulate(r.route);
-  const double coverage = coverage::compute_metrics(target, audit).coverage;
+  const coverage::CoverageMetrics m = coverage::compute_metrics(target, audit);
+  const double coverage = m.coverage;
   const auto record = report::write_fill_gaps_files(
       run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started});
   run.commit();
-  print_filled(record, r, o.run.out,
-               plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
+  if (!o.batch_row)
+    print_filled(record, r, o.run.out,
+                 plan.plan ? (std::filesystem::path(o.run.out) / std::filesystem::path(plan.source).filename()).string() : "");
+  CommandOutcome out;
+  out.coverage = m.coverage, out.covered_area_m2 = m.covered_area_m2, out.holes = m.hole_count;
+  out.gsd_p95_cm = m.covered_samples > 0 ? m.gsd_p95_cm : std::numeric_limits<double>::quiet_NaN();
+  return out;
 }
+
+void run_fill_gaps(const FillGapsOptions& in) {
+  FillGapsOptions o = in;
+  Run run(o.run);
+  const plan::VantageSetParams params = checked_fill_params(o, run);
+  o.site.budget = run.budget;
+  const site::Site site = site::load_site(o.site);
+  print_site(site, o.run.quiet);
+  fill_site(o, run, params, site);
+}
+
+}  // namespace
+
+CommandOutcome run_fill_gaps_on(const FillGapsOptions& in, const site::Site& site) {
+  FillGapsOptions o = in;
+  Run run(o.run);
+  const plan::VantageSetParams params = checked_fill_params(o, run);
+  return fill_site(o, run, params, site);
+}
+
+void add_fill_gaps_options(CLI::App* sub, FillGapsOptions& o, bool site_options) {
+  if (site_options) add_site_options(sub, o.site);
+  add_plan_options(sub, o.plan);
+  add_camera_options(sub, o.visibility);
+  add_candidate_options(sub, o.candidates);
+  add_run_options(sub, o.run, "Output directory (waypoints.csv, fill_gaps.json, coverage.png, the plan)");
+  sub->add_flag("--closed", o.closed, "The route returns to its first waypoint (insertion cost counts that leg)");
+}
+
+namespace {
 
 void setup_waypoints(CLI::App& parent) {
   auto o = std::make_shared<WaypointsOptions>();
@@ -143,12 +172,7 @@ void setup_waypoints(CLI::App& parent) {
 void setup_fill_gaps(CLI::App& parent) {
   auto o = std::make_shared<FillGapsOptions>();
   auto* sub = parent.add_subcommand("fill-gaps", "Add the fewest waypoints that bring an existing plan to a target coverage");
-  add_site_options(sub, o->site);
-  add_plan_options(sub, o->plan);
-  add_camera_options(sub, o->visibility);
-  add_candidate_options(sub, o->candidates);
-  add_run_options(sub, o->run, "Output directory (waypoints.csv, fill_gaps.json, coverage.png, the plan)");
-  sub->add_flag("--closed", o->closed, "The route returns to its first waypoint (insertion cost counts that leg)");
+  add_fill_gaps_options(sub, *o);
   sub->callback([o] { run_fill_gaps(*o); });
 }
 

@@ -93,6 +93,14 @@ struct WorkerRun {
   ThreadLimit limit;
 };
 
+/// What a finished command measured, for a batch's summary row (NaN / nullopt where it does not apply).
+struct CommandOutcome {
+  double coverage = 0.0;  ///< share of the target seen
+  double covered_area_m2 = 0.0;
+  std::optional<std::size_t> holes, unsafe_legs;
+  double gsd_p95_cm = 0.0;  ///< NaN when no sample was seen
+};
+
 /// An exit code other than 0 or an error's for a command that finished (vantage batch: 3 when
 /// some rows failed); 0 unless set.
 void set_exit_code(int code);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
@@ -278,6 +279,22 @@ Target build_raster_target(const scene::Scene& scene, const SamplingOptions& opt
   Target t = build_raster_band(scene, plan, 0, plan.frame.ny);
   if (t.x.empty()) throw Error(ErrorCategory::kInput, "the area of interest misses the surface: no cell has geometry under it");
   return t;
+}
+
+bool raster_target_fits(const scene::Scene& scene, const SamplingOptions& options) {
+  SamplingOptions unlimited = options;
+  unlimited.max_samples = std::numeric_limits<std::size_t>::max();
+  const RasterPlan plan = plan_raster(scene, unlimited);
+  // Past the cell limit the raster is refused, not tiled: such a resolution is a slip more often
+  // than a survey (--tiled traces it when meant).
+  if (!(plan.nx * plan.ny <= static_cast<double>(options.max_samples))) return true;
+  try {
+    check_memory(plan.nx * plan.ny * kTargetBytesPerCell, "the sample raster");
+    return true;
+  } catch (const Error& e) {
+    if (e.category() == ErrorCategory::kInput) return false;  // check_memory's refusal
+    throw;
+  }
 }
 
 SamplingOptions site_sampling(const site::Site& site) {

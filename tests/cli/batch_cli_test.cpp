@@ -47,7 +47,7 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 // coverage.json without the keys that time the run.
 json without_timing(json j) {
   if (j.is_object()) {
-    for (const char* k : {"seconds", "trace_seconds", "started", "elapsed_s"}) j.erase(k);
+    for (const char* k : {"seconds", "trace_seconds", "total_seconds", "started", "elapsed_s"}) j.erase(k);
     for (auto& [k, v] : j.items()) v = without_timing(v);
   } else if (j.is_array()) {
     for (auto& v : j) v = without_timing(v);
@@ -62,8 +62,10 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
   while (std::getline(in, line)) {
     std::vector<std::string> cells(1);
     bool quoted = false;
-    for (char c : line) {
-      if (c == '"') quoted = !quoted;
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      const char c = line[k];
+      if (c == '"' && quoted && k + 1 < line.size() && line[k + 1] == '"') cells.back() += '"', ++k;
+      else if (c == '"') quoted = !quoted;
       else if (c == ',' && !quoted) cells.emplace_back();
       else cells.back() += c;
     }
@@ -93,10 +95,9 @@ TEST(BatchCli, RowsWriteTheAuditsFilesAndABrokenRowFailsAlone) {
   const auto r = run_cli("batch " + s.dir + "/manifest.csv " + s.site + " --out " + s.dir + "/out --camera-fov 60", s.dir);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;  // some rows failed
   // Each good row equals `vantage audit` run alone with the same options.
-  const std::vector<std::pair<std::string, std::string>> alone = {
-      {"a", "--plan " + s.dir + "/p1.csv --camera-fov 60"},
-      {"b", "--plan " + s.dir + "/p2.csv --camera-fov 80 --closed"},
-      {"d", "--plan " + s.dir + "/p4.csv --camera-fov 60"}};
+  const std::vector<std::pair<std::string, std::string>> alone = {{"a", "--plan " + s.dir + "/p1.csv --camera-fov 60"},
+                                                                  {"b", "--plan " + s.dir + "/p2.csv --camera-fov 80 --closed"},
+                                                                  {"d", "--plan " + s.dir + "/p4.csv --camera-fov 60"}};
   for (const auto& [id, args] : alone) {
     const auto a = run_cli("audit " + s.site + " " + args + " --out " + s.dir + "/alone_" + id, s.dir);
     ASSERT_EQ(a.exit_code, 0) << a.err;
@@ -205,12 +206,47 @@ TEST(BatchCli, RowsAtTheirOwnResolutionMatchAuditAtIt) {
       run_cli("batch " + s.dir + "/m.csv --mesh " + s.dir + "/block.obj --resolution 4 -q --out " + s.dir + "/out", s.dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const auto& [id, res] : std::vector<std::pair<std::string, std::string>>{{"fine", "1"}, {"coarse", "4"}}) {
-    const auto a = run_cli("audit --mesh " + s.dir + "/block.obj --resolution " + res + " --plan " + s.dir +
-                               "/p1.csv -q --out " + s.dir + "/alone_" + id,
+    const auto a = run_cli("audit --mesh " + s.dir + "/block.obj --resolution " + res + " --plan " + s.dir + "/p1.csv -q --out " +
+                               s.dir + "/alone_" + id,
                            s.dir);
     ASSERT_EQ(a.exit_code, 0) << a.err;
     EXPECT_EQ(without_timing(json::parse(slurp(s.dir + "/out/" + id + "/coverage.json"))),
               without_timing(json::parse(slurp(s.dir + "/alone_" + id + "/coverage.json"))))
         << id;
   }
+}
+
+TEST(BatchCli, OptimizeAndFillGapsRowsMatchTheirCommands) {
+  const Scene s = make_scene("batch_commands");
+  write(s.dir + "/m.csv",
+        "id,command,plan,max_evaluations,target_coverage,zmax\n"
+        "opt,optimize,p1.csv,30,,60\n"
+        "fill,fill-gaps,p2.csv,,0.6,\n"
+        "wrong,audit,p3.csv,,,60\n");
+  const auto r = run_cli("batch " + s.dir + "/m.csv " + s.site + " -q --out " + s.dir + "/out --camera-fov 70", s.dir);
+  ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
+  const auto opt = run_cli("optimize " + s.site + " --plan " + s.dir +
+                               "/p1.csv --max-evaluations 30 --zmax 60 --camera-fov 70 -q --out " + s.dir + "/alone_opt",
+                           s.dir);
+  ASSERT_EQ(opt.exit_code, 0) << opt.err;
+  const auto fill = run_cli("plan fill-gaps " + s.site + " --plan " + s.dir +
+                                "/p2.csv --target-coverage 0.6 --camera-fov 70 -q --out " + s.dir + "/alone_fill",
+                            s.dir);
+  ASSERT_EQ(fill.exit_code, 0) << fill.err;
+  EXPECT_EQ(without_timing(json::parse(slurp(s.dir + "/out/opt/optimize.json"))),
+            without_timing(json::parse(slurp(s.dir + "/alone_opt/optimize.json"))));
+  EXPECT_EQ(slurp(s.dir + "/out/opt/optimized.csv"), slurp(s.dir + "/alone_opt/optimized.csv"));
+  EXPECT_EQ(without_timing(json::parse(slurp(s.dir + "/out/fill/fill_gaps.json"))),
+            without_timing(json::parse(slurp(s.dir + "/alone_fill/fill_gaps.json"))));
+  EXPECT_EQ(slurp(s.dir + "/out/fill/waypoints.csv"), slurp(s.dir + "/alone_fill/waypoints.csv"));
+  const auto rows = csv_rows(s.dir + "/out/summary.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  const json o = json::parse(slurp(s.dir + "/out/opt/optimize.json"));
+  EXPECT_NEAR(std::stod(rows[1][2]), o["after"]["coverage"].get<double>(), 1e-6);
+  EXPECT_EQ(rows[1][4], "");  // optimize has no holes or legs in its result
+  const json f = json::parse(slurp(s.dir + "/out/fill/fill_gaps.json"));
+  EXPECT_NEAR(std::stod(rows[2][2]), f["coverage"].get<double>(), 1e-6);
+  EXPECT_GE(std::stod(rows[2][2]), 0.6);
+  EXPECT_EQ(rows[3][1], "error");
+  EXPECT_NE(rows[3][8].find("\"zmax\" is not an option of vantage audit"), std::string::npos) << rows[3][8];
 }

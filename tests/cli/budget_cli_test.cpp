@@ -35,7 +35,8 @@ TEST(BudgetCli, HostileInputsStayWithinMaxMemory) {
       "audit --mesh " + d + "/run.off" + tail,
       "audit --dem " + d + "/cells.asc" + tail,
       "audit --mesh " + d + "/plane.obj --along-track 1e-7" + tail,
-      "audit --mesh " + d + "/plane.obj --resolution 0.02" + tail,
+      // (Without --samples-csv, which needs the whole raster, this audit traces in tiles: tiled_cli_test.)
+      "audit --mesh " + d + "/plane.obj --resolution 0.02 --samples-csv" + tail,
   };
   for (const auto& args : cases) {
     const auto t0 = std::chrono::steady_clock::now();

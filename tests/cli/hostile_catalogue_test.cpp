@@ -178,7 +178,7 @@ std::vector<Row> rows() {
       // ---- budgets ----
       {"along_track_billion", {kPlaneFile, {"wp.csv", "x,y,z\n0,0,40\n100,0,40\n"}}, "audit " + kSite + " --along-track 1e-7 --max-memory 500M", 2,
        "--along-track 1e-07 m: 1e\\+09 camera positions needs"},
-      {"resolution_fine_over_budget", {kPlaneFile, kWpFile}, "audit " + kSite + " --resolution 0.02 --max-memory 200M", 2,
+      {"resolution_fine_over_budget", {kPlaneFile, kWpFile}, "audit " + kSite + " --resolution 0.02 --max-memory 200M --samples-csv", 2,
        "the 5000 x 5000 sample raster at --resolution 0\\.02 m needs"},
   };
 }

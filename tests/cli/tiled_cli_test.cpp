@@ -80,10 +80,8 @@ TEST(TiledCli, FourMillionSamplesStayWithinMaxMemory) {
   const std::string d = vantage::testing::temp_dir("tiled_cli_memory");
   std::ofstream(d + "/plane.obj") << "v 0 0 0\nv 1000 0 0\nv 1000 1000 0\nv 0 1000 0\nf 1 2 3\nf 1 3 4\n";
   std::ofstream(d + "/wp.csv") << "x,y,z\n300,300,60\n700,700,60\n";
-  // 2000 x 2000 cells at 0.5 m: the untiled audit needs about 512 MB and is refused under 200 MB.
+  // 2000 x 2000 cells at 0.5 m: the untiled audit needs about 512 MB, more than 200 MB allows.
   const std::string base = "audit --mesh " + d + "/plane.obj --waypoints " + d + "/wp.csv --resolution 0.5 --max-memory 200M -q";
-  const auto whole = run_measured(base + " --out " + d + "/whole");
-  EXPECT_EQ(whole.exit_code, 2);
   const auto tiled = run_measured(base + " --tiled --out " + d + "/tiled");
   ASSERT_EQ(tiled.exit_code, 0);
   std::printf("tiled 4M-sample audit under --max-memory 200M: peak %.0f MB\n", tiled.peak_mb);
@@ -92,4 +90,30 @@ TEST(TiledCli, FourMillionSamplesStayWithinMaxMemory) {
   EXPECT_EQ(j["samples"].get<int>(), 4'000'000);
   // Two 90° cones 60 m up over a plane: two discs of radius 60 m, apart.
   EXPECT_NEAR(j["covered_area_m2"].get<double>(), 2 * M_PI * 60.0 * 60.0, 0.01 * 2 * M_PI * 3600.0);
+}
+
+// Issue 32: without --tiled, a raster that does not fit --max-memory is traced in tiles by itself
+// (and says so) with the --tiled results; where the whole raster is needed (--samples-csv) the
+// refusal names the resolution and the budget.
+TEST(TiledCli, ARasterOverMaxMemoryTilesByItself) {
+  const std::string d = vantage::testing::temp_dir("tiled_cli_auto");
+  std::ofstream(d + "/plane.obj") << "v 0 0 0\nv 1000 0 0\nv 1000 1000 0\nv 0 1000 0\nf 1 2 3\nf 1 3 4\n";
+  std::ofstream(d + "/wp.csv") << "x,y,z\n300,300,60\n700,700,60\n";
+  const std::string base = "audit --mesh " + d + "/plane.obj --waypoints " + d + "/wp.csv --resolution 0.5 --max-memory 200M";
+  const auto tiled = run_cli(base + " -q --tiled --out " + d + "/tiled", d);
+  ASSERT_EQ(tiled.exit_code, 0) << tiled.err;
+  const auto by_itself = run_cli(base + " --out " + d + "/auto", d);
+  ASSERT_EQ(by_itself.exit_code, 0) << by_itself.err;
+  EXPECT_NE(by_itself.out.find("does not fit --max-memory: traced in tiles"), std::string::npos) << by_itself.out;
+  EXPECT_EQ(json_without_timing(d + "/auto/coverage.json").dump(), json_without_timing(d + "/tiled/coverage.json").dump());
+  // Within the budget nothing changes: the sample city is traced whole (its holes.geojson is written).
+  const auto small = run_cli("audit --mesh " + kCity + " --waypoints " + kCityPlan + " --out " + d + "/city", d);
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  EXPECT_EQ(small.out.find("traced in tiles"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(d + "/city/holes.geojson"));
+  const auto csv = run_cli(base + " -q --samples-csv --out " + d + "/csv", d);
+  EXPECT_EQ(csv.exit_code, 2);
+  EXPECT_NE(csv.err.find("--resolution 0.5 m needs"), std::string::npos) << csv.err;
+  EXPECT_NE(csv.err.find("--max-memory is 200 MB"), std::string::npos) << csv.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/csv"));
 }

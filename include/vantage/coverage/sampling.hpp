@@ -49,6 +49,11 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
 /// under their centre are kNoSurface. Throws vantage::Error when the resolution is not positive, the raster would be
 /// too large, or no cell of the area has a surface ("area misses the mesh").
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options);
+/// Whether build_raster_target's memory check would pass: false when the whole raster needs more
+/// than the budget allows, where an audit traces in tiles instead (coverage/tiled_audit.hpp). A
+/// raster over options.max_samples cells counts as fitting: build_raster_target refuses it by its
+/// cell limit, as before. Throws what plan_raster throws.
+bool raster_target_fits(const scene::Scene& scene, const SamplingOptions& options);
 
 /// The sampling every command uses on a site: its area, its --resolution, else the DEM's own
 /// cells when it has a DEM with square cells, else default_resolution().

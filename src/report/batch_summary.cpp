@@ -1,5 +1,5 @@
 // summary.csv / summary.json of `vantage batch`, and the merge of a job array's shard summaries.
-#include "batch_summary.hpp"
+#include "vantage/report/batch_summary.hpp"
 
 #include <fmt/core.h>
 
@@ -15,7 +15,7 @@
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
 
-namespace vantage::cli {
+namespace vantage::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -33,11 +33,18 @@ std::string number(double v, int digits) { return std::isfinite(v) ? fmt::format
 
 json number_json(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+json count_json(const std::optional<std::size_t>& n) { return n ? json(*n) : json(nullptr); }
+std::string count_text(const std::optional<std::size_t>& n) { return n ? std::to_string(*n) : std::string(); }
+std::optional<std::size_t> count_of(const json& j) {
+  return j.is_null() ? std::nullopt : std::optional<std::size_t>(j.get<std::size_t>());
+}
+
 json result_json(const BatchResult& r) {
   json j = {{"row", r.row}, {"id", r.id}, {"command", r.command}, {"status", r.ok ? "ok" : "error"}};
   if (r.ok) {
     j["coverage"] = number_json(r.coverage), j["covered_area_m2"] = number_json(r.covered_area_m2);
-    j["holes"] = r.holes, j["unsafe_legs"] = r.unsafe_legs, j["gsd_p95_cm"] = number_json(r.gsd_p95_cm);
+    j["holes"] = count_json(r.holes), j["unsafe_legs"] = count_json(r.unsafe_legs);
+    j["gsd_p95_cm"] = number_json(r.gsd_p95_cm);
   } else {
     for (const char* k : {"coverage", "covered_area_m2", "holes", "unsafe_legs", "gsd_p95_cm"}) j[k] = nullptr;
   }
@@ -53,7 +60,7 @@ BatchResult result_of(const json& j) {
   const auto num = [&](const char* k) { return j.at(k).is_null() ? NAN : j.at(k).get<double>(); };
   if (r.ok) {
     r.coverage = num("coverage"), r.covered_area_m2 = num("covered_area_m2"), r.gsd_p95_cm = num("gsd_p95_cm");
-    r.holes = j.at("holes").get<std::size_t>(), r.unsafe_legs = j.at("unsafe_legs").get<std::size_t>();
+    r.holes = count_of(j.at("holes")), r.unsafe_legs = count_of(j.at("unsafe_legs"));
   }
   r.seconds = j.at("seconds").get<double>(), r.message = j.at("message").get<std::string>();
   return r;
@@ -64,9 +71,9 @@ void write_csv(const std::string& path, const std::vector<BatchResult>& results)
     o << "id,status,coverage,covered_area_m2,holes,unsafe_legs,gsd_p95_cm,seconds,message\n";
     for (const auto& r : results)
       o << csv_field(r.id) << ',' << (r.ok ? "ok" : "error") << ',' << (r.ok ? number(r.coverage, 6) : "") << ','
-        << (r.ok ? number(r.covered_area_m2, 2) : "") << ',' << (r.ok ? std::to_string(r.holes) : "") << ','
-        << (r.ok ? std::to_string(r.unsafe_legs) : "") << ',' << (r.ok ? number(r.gsd_p95_cm, 3) : "") << ','
-        << number(r.seconds, 3) << ',' << csv_field(r.message) << '\n';
+        << (r.ok ? number(r.covered_area_m2, 2) : "") << ',' << (r.ok ? count_text(r.holes) : "") << ','
+        << (r.ok ? count_text(r.unsafe_legs) : "") << ',' << (r.ok ? number(r.gsd_p95_cm, 3) : "") << ',' << number(r.seconds, 3)
+        << ',' << csv_field(r.message) << '\n';
   });
 }
 
@@ -98,15 +105,15 @@ json read_json(const std::string& path) {
 
 }  // namespace
 
-std::string summary_stem(const Shard& shard) {
-  return shard.sharded() ? fmt::format("summary-{}-of-{}", shard.k, shard.n) : std::string("summary");
+std::string summary_stem(const BatchSummaryInfo& info) {
+  return info.sharded ? fmt::format("summary-{}-of-{}", info.shard, info.shards) : std::string("summary");
 }
 
-void write_batch_summary(const std::string& dir, const Shard& shard, const BatchManifest& manifest,
-                         const std::vector<BatchResult>& results) {
-  const std::string stem = (fs::path(dir) / summary_stem(shard)).string();
-  const json shard_json = shard.sharded() ? json{{"k", shard.k}, {"n", shard.n}, {"source", shard.source}} : json(nullptr);
-  write_json(stem + ".json", summary_json(manifest.path, manifest.sha256, manifest.rows.size(), shard_json, results));
+void write_batch_summary(const std::string& dir, const BatchSummaryInfo& info, const std::vector<BatchResult>& results) {
+  const std::string stem = (fs::path(dir) / summary_stem(info)).string();
+  const json shard_json =
+      info.sharded ? json{{"k", info.shard}, {"n", info.shards}, {"source", info.shard_source}} : json(nullptr);
+  write_json(stem + ".json", summary_json(info.manifest, info.manifest_sha256, info.manifest_rows, shard_json, results));
   write_csv(stem + ".csv", results);
 }
 
@@ -159,4 +166,4 @@ MergedSummary merge_batch_summaries(const std::string& dir) {
   return out;
 }
 
-}  // namespace vantage::cli
+}  // namespace vantage::report
