@@ -110,7 +110,7 @@ set(VANTAGE_SOURCES
   src/plan/vantage_sets.cpp
   src/plan/fill_gaps.cpp
   src/plan/refly.cpp
-  src/plan/tour_order.cpp
+  src/plan/flight_order.cpp
   src/plan/waypoint_generator.cpp
   src/plan/waypoint_planning.cpp
   src/plan/planner_status.cpp
@@ -303,7 +303,8 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/art_gallery_test.cpp
   tests/plan/set_cover_test.cpp
   tests/plan/vantage_sets_test.cpp
-  tests/plan/tour_order_test.cpp
+  tests/plan/flight_order_test.cpp
+  tests/plan/input_order_test.cpp
   tests/plan/dubins_test.cpp
   tests/plan/etsp_test.cpp
   tests/plan/headings_test.cpp

@@ -127,19 +127,17 @@ struct TourBenchOptions {
 /// Runs both tables and prints them to stdout. Throws vantage::Error.
 void run_tour_bench(const TourBenchOptions& options);
 
-/// `vantage bench --planners` (planners_bench.cpp): the two open-ETSP solvers and the two fleet
-/// partitioners of the library on the same inputs, ratios per input and medians per regime.
+/// `vantage bench --planners` (planners_bench.cpp): the two fleet partitioners of the library on
+/// the same inputs, ratios per input and medians.
 struct PlannersBenchOptions {
-  std::string tsplib_dir;                      ///< .tsp files; empty = the shared data's tsplib/
-  std::size_t max_cities = 1000;               ///< larger instances are left out
-  int seeds = 5;                               ///< random scenes per size
+  int seeds = 5;                               ///< random scenes per kind
   std::string mesh = "meshes/city_small.obj";  ///< the site of the fleet trajectories
   int fleet_waypoints = 40;                    ///< waypoints of each fleet scene
   double turn_radius_m = 40.0;                 ///< ρ of the fleet tours
   int repeats = 3;                             ///< timed runs; medians are reported
   bool json = false;
 };
-/// Runs both tables and prints them to stdout. Throws vantage::Error.
+/// Runs the table and prints it to stdout. Throws vantage::Error.
 void run_planners_bench(const PlannersBenchOptions& options);
 
 /// `vantage bench --trajectory MESH` (trajectory_bench.cpp): Algorithm 2 (SOM + LIO) on seeded

@@ -48,13 +48,13 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--tsplib", tour->tsplib_dir,
                   "Tour benchmark: folder of .tsp files and optima.txt (default: the shared data's)");
   sub->add_option("--tour-waypoints", tour->waypoints, "Tour benchmark: random waypoints (default 1000)");
-  // --planners: the library's two ETSP orders and two fleet partitioners (planners_bench.cpp).
+  // --planners: the library's two fleet partitioners (planners_bench.cpp).
   auto pl = std::make_shared<PlannersBenchOptions>();
   auto pl_on = std::make_shared<bool>(false);
   auto* pl_flag = sub->add_flag("--planners", *pl_on,
-                                "Run the planner benchmark instead: the two open-ETSP orders on TSPLIB and random scenes, the "
-                                "two fleet partitioners by tour and trajectory makespan (ratios, medians)");
-  sub->add_option("--planners-seeds", pl->seeds, "Planner benchmark: random scenes per size (default 5)");
+                                "Run the planner benchmark instead: the two fleet partitioners by tour and trajectory makespan "
+                                "(ratios, medians)");
+  sub->add_option("--planners-seeds", pl->seeds, "Planner benchmark: random scenes per kind (default 5)");
   // --trajectory [MESH]: Algorithm 2 on random waypoints over a mesh (trajectory_bench.cpp).
   auto traj = std::make_shared<TrajectoryBenchOptions>();
   auto* traj_flag = sub->add_option("--trajectory", traj->mesh,
@@ -132,7 +132,6 @@ void setup_bench(CLI::App& app) {
     if (pl_flag->count() > 0) {
       if (repeats_flag->count() > 0) pl->repeats = opt->repeats;
       if (pl->seeds < 1) throw_usage_error("--planners-seeds must be at least 1");
-      pl->tsplib_dir = tour->tsplib_dir;
       pl->json = opt->json;
       run_planners_bench(*pl);
     } else if (ph_flag->count() > 0) {

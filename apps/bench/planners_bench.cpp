@@ -1,15 +1,12 @@
-// `vantage bench --planners` (issue 26): the library's two solvers of each job measured on the
-// same inputs in one run, so that one can be kept. (a) The open ETSP order of a waypoint set:
-// plan::short_tour_order (nearest neighbour + 2-opt, the flight order of generated waypoints)
-// against tour::etsp_tour (greedy edge, 2-opt/Or-opt on neighbour lists, iterated local search,
-// the tour planners' order), on the TSPLIB instances of the shared data and on random scenes. (b) The fleet partitioner:
-// tour::plan_cluster_fleet (clusters assigned min-max by Dubins tour length) against fleet::partition_waypoints (k-means then
-// single-waypoint moves by multirotor loop time), each scored by both families' makespans: the
-// longest csa Dubins tour of a share, and the slowest SOM trajectory of a share over a mesh.
-// Ratios (a/b) per input, medians per regime; one thread.
+// `vantage bench --planners` (issue 26): the library's two fleet partitioners measured on the
+// same inputs in one run: tour::plan_cluster_fleet (clusters assigned min-max by Dubins tour
+// length) against fleet::partition_waypoints (k-means then single-waypoint moves by multirotor
+// loop time), each scored by both families' makespans: the longest csa Dubins tour of a share,
+// and the slowest SOM trajectory of a share over a mesh. Ratios (a/b) per input, medians; one
+// thread. (Its ETSP table went with plan::short_tour_order: the flight order is now
+// tour::etsp_tour's open path, the better of the two by 3-13 % on 34 of 34 inputs.)
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,23 +14,15 @@
 #include "bench_support.hpp"
 #include "vantage/core/parallel.hpp"
 #include "vantage/core/rng.hpp"
-#include "vantage/io/tsplib.hpp"
 #include "vantage/plan/fleet/fleet.hpp"
 #include "vantage/plan/tour/cluster_fleet.hpp"
-#include "vantage/plan/tour/etsp.hpp"
-#include "vantage/plan/tour_order.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
 #include "vantage/site/site.hpp"
-
-#ifndef VANTAGE_SHARED_DATA
-#define VANTAGE_SHARED_DATA "../shared/data"
-#endif
 
 namespace vantage::bench {
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace tour = plan::tour;
 namespace fleet = plan::fleet;
 namespace tj = plan::trajectory;
@@ -61,10 +50,6 @@ Scene random_scene(int n, int blobs, double side_m, std::uint64_t seed) {
   return s;
 }
 
-double open_length(const std::vector<Vec2>& xy, const std::vector<std::size_t>& order) {
-  return tour::tour_length(xy, order, false);
-}
-
 struct Ratios {
   std::vector<double> length, seconds;
 };
@@ -82,56 +67,6 @@ void print_median(const PlannersBenchOptions& o, const char* regime, const Ratio
   std::printf("  median over %-24s %3zu inputs: length %s/%s %.4f (min %.4f, max %.4f), time %s/%s %.3f\n", regime,
               r.length.size(), a, b, median(r.length), *std::min_element(r.length.begin(), r.length.end()),
               *std::max_element(r.length.begin(), r.length.end()), a, b, median(r.seconds));
-}
-
-// (a) Open ETSP orders: short_tour_order against etsp_tour{closed = false}.
-void etsp_rows(const PlannersBenchOptions& o) {
-  std::vector<std::pair<std::string, Scene>> inputs;  // regime, scene
-  const std::string dir = o.tsplib_dir.empty() ? std::string(VANTAGE_SHARED_DATA) + "/tsplib" : o.tsplib_dir;
-  if (fs::exists(dir))
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() != ".tsp") continue;
-      io::TsplibInstance inst = io::read_tsplib(e.path().string());
-      if (inst.points.size() > o.max_cities) continue;
-      inputs.push_back({"tsplib", {inst.name, inst.points}});
-    }
-  std::sort(inputs.begin(), inputs.end(), [](const auto& a, const auto& b) { return a.second.xy.size() < b.second.xy.size(); });
-  for (std::uint64_t seed = 1; seed <= std::uint64_t(o.seeds); ++seed) {
-    for (int n : {24, 100}) inputs.push_back({"random, n <= 100", random_scene(n, 0, 1000.0, seed)});
-    for (int n : {400, 1000}) inputs.push_back({"random, n 400-1000", random_scene(n, 0, 1000.0, seed)});
-    inputs.push_back({"random, n 400-1000", random_scene(400, 8, 1000.0, seed)});
-  }
-  if (!o.json)
-    std::printf(
-        "Open ETSP order (the waypoint flight order): a = short_tour_order (nearest neighbour + 2-opt), b = etsp_tour (open; "
-        "greedy + 2-opt/Or-opt + ILS); median of %d runs, 1 thread\n  %-22s %5s %12s %12s %8s %9s %9s\n",
-        o.repeats, "input", "n", "a length", "b length", "a/b", "a s", "b s");
-  Ratios tsplib, small, large;
-  for (const auto& [regime, s] : inputs) {
-    std::vector<Vec3> p3;
-    for (const Vec2& p : s.xy) p3.emplace_back(p.x(), p.y(), 0.0);
-    std::vector<std::size_t> a, b;
-    tour::EtspOptions eo;
-    eo.closed = false;
-    const double sa = median_seconds(o.repeats, [&] { a = plan::short_tour_order(p3); });
-    const double sb = median_seconds(o.repeats, [&] { b = tour::etsp_tour(s.xy, eo).order; });
-    const double la = open_length(s.xy, a), lb = open_length(s.xy, b);
-    if (!o.json)
-      std::printf("  %-22s %5zu %12.1f %12.1f %8.4f %9.4f %9.4f\n", s.name.c_str(), s.xy.size(), la, lb, la / lb, sa, sb);
-    else
-      print_json_line({{"bench", "planners-etsp"},
-                       {"input", s.name},
-                       {"n", s.xy.size()},
-                       {"a_length", la},
-                       {"b_length", lb},
-                       {"a_seconds", sa},
-                       {"b_seconds", sb}});
-    Ratios& r = regime == "tsplib" ? tsplib : regime == "random, n <= 100" ? small : large;
-    r.length.push_back(la / lb), r.seconds.push_back(sa / std::max(sb, 1e-9));
-  }
-  print_median(o, "TSPLIB", tsplib, "a", "b");
-  print_median(o, "random, n <= 100", small, "a", "b");
-  print_median(o, "random, n 400-1000", large, "a", "b");
 }
 
 // The shares of each partitioner, as input indices.
@@ -170,7 +105,7 @@ double slowest_trajectory_s(const site::Site& site, const std::vector<Vec3>& pts
   return m;
 }
 
-// (b) Fleet partitioners, each share flown by both families.
+// Fleet partitioners, each share flown by both families.
 void fleet_rows(const PlannersBenchOptions& o) {
   site::SiteInputs in;
   in.meshes = {o.mesh};
@@ -182,7 +117,7 @@ void fleet_rows(const PlannersBenchOptions& o) {
   tp.turn_radius_m = o.turn_radius_m;
   if (!o.json)
     std::printf(
-        "\nFleet partitioners: a = plan_cluster_fleet (clusters, min-max Dubins length), b = partition_waypoints "
+        "Fleet partitioners: a = plan_cluster_fleet (clusters, min-max Dubins length), b = partition_waypoints "
         "(k-means + moves, multirotor loop time); %s, rho %.0f m; makespans: the longest csa tour, the slowest SOM "
         "trajectory of a share\n  %-18s %2s %10s %10s %7s %9s %9s %7s %8s %8s\n",
         o.mesh.c_str(), o.turn_radius_m, "input", "K", "a tour m", "b tour m", "a/b", "a traj s", "b traj s", "a/b", "a s",
@@ -228,7 +163,6 @@ void fleet_rows(const PlannersBenchOptions& o) {
 
 void run_planners_bench(const PlannersBenchOptions& o) {
   const ThreadLimit one(1);
-  etsp_rows(o);
   fleet_rows(o);
 }
 

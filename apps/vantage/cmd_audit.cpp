@@ -54,8 +54,9 @@ struct AuditOptions {
 };
 
 // --cameras, --along-track, --speed and --video-step as the library's choice of cameras.
-coverage::CameraChoice camera_choice(const AuditOptions& o) {
+coverage::CameraChoice camera_choice(const AuditOptions& o, const Budget& budget) {
   coverage::CameraChoice c;
+  c.budget = budget;
   c.speed_mps = o.speed_mps, c.video_step_m = o.video_step_m, c.closed = o.audit.closed;
   c.along_track_m = o.audit.along_track_m;
   if (o.cameras.empty()) {
@@ -269,7 +270,7 @@ void run_audit_rank(const AuditOptions& in) {
   o.plan.validate();
   o.audit.validate();
   check_tiled_options(o);
-  const coverage::CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o, run.budget);
   const site::Site site = site::load_site(o.site);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   apply_plan_orientation(o, plan);
@@ -348,7 +349,7 @@ void run_audit(const AuditOptions& in) {
   validate_options(o, photos_given, plan_given);
   Run run(o.run);
   o.site.budget = o.audit.visibility.budget = run.budget;
-  const coverage::CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o, run.budget);
   const site::Site site = site::load_site(o.site);
   const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
   print_site(site, o.run.quiet);

@@ -123,7 +123,7 @@ int run_command(int argc, char** argv) {
   } catch (const vantage::Error& e) {
     return fail(e.what(), e.exit_code());
   } catch (const std::bad_alloc&) {
-    return fail("out of memory (--max-memory is " + vantage::size_text(double(vantage::memory_budget_bytes())) +
+    return fail("out of memory (--max-memory is " + vantage::size_text(double(vantage::cli::run_budget().memory_bytes())) +
                     "); use a coarser --resolution or a smaller input",
                 2);
   } catch (const std::filesystem::filesystem_error& e) {

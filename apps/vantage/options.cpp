@@ -167,12 +167,11 @@ namespace {
 // The budget of this process's one run, for main's closing note (a loop stopped at it).
 Budget the_run_budget;
 
-// Validates, sets the process's memory cap before any input is read, and starts the run's
-// time budget.
+// Validates and starts the run's budget (--max-seconds, --max-memory) before any input is read:
+// every library call of the command gets it.
 Budget run_budget_of(const RunOptions& o) {
   o.validate();
-  set_memory_budget_bytes(o.max_memory.empty() ? 0 : parse_size(o.max_memory, "--max-memory"));
-  the_run_budget = Budget(o.max_seconds, o.finish_seconds);
+  the_run_budget = Budget(o.max_seconds, o.finish_seconds, o.max_memory.empty() ? 0 : parse_size(o.max_memory, "--max-memory"));
   return the_run_budget;
 }
 }  // namespace

@@ -18,9 +18,6 @@
 #include "vantage/core/process_memory.hpp"
 
 namespace vantage {
-namespace {
-std::atomic<std::size_t> g_memory_budget{0};
-}  // namespace
 
 std::size_t physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
@@ -28,14 +25,9 @@ std::size_t physical_memory_bytes() {
   return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page);
 }
 
-std::size_t memory_budget_bytes() {
-  const std::size_t b = g_memory_budget.load(std::memory_order_relaxed);
-  return b ? b : static_cast<std::size_t>(kDefaultMemoryShare * static_cast<double>(physical_memory_bytes()));
+std::size_t default_memory_bytes() {
+  return static_cast<std::size_t>(kDefaultMemoryShare * static_cast<double>(physical_memory_bytes()));
 }
-
-void set_memory_budget_bytes(std::size_t bytes) { g_memory_budget.store(bytes, std::memory_order_relaxed); }
-
-bool memory_budget_given() { return g_memory_budget.load(std::memory_order_relaxed) != 0; }
 
 void release_free_memory() {
 #if defined(__GLIBC__)
@@ -43,8 +35,8 @@ void release_free_memory() {
 #endif
 }
 
-void check_memory(double bytes, const std::string& what) {
-  const double budget = static_cast<double>(memory_budget_bytes());
+void Budget::check_memory(double bytes, const std::string& what) const {
+  const double budget = static_cast<double>(memory_bytes());
   // Small requests are not worth a /proc read.
   if (bytes < 0.01 * budget && std::isfinite(bytes)) return;
   const double in_use = static_cast<double>(resident_memory_bytes());
@@ -148,17 +140,6 @@ void Budget::throw_stopped(const char* what) const {
                                          " did not finish; nothing was written (raise `max_seconds`)");
 }
 
-std::size_t Budget::memory_bytes() const {
-  const std::size_t process = memory_budget_bytes();
-  return s_ && s_->memory_bytes ? std::min(s_->memory_bytes, process) : process;
-}
-
-void Budget::check_memory(double bytes, const std::string& what) const {
-  if (!s_ || !s_->memory_bytes || s_->memory_bytes >= memory_budget_bytes()) return vantage::check_memory(bytes, what);
-  const double budget = static_cast<double>(s_->memory_bytes);
-  if (std::isfinite(bytes) && bytes <= budget) return;
-  throw Error(ErrorCategory::kInput, what + " needs " + (std::isfinite(bytes) ? size_text(bytes) : std::string("unbounded")) +
-                                         " of memory; its memory budget is " + size_text(budget));
-}
+std::size_t Budget::memory_bytes() const { return memory_given() ? s_->memory_bytes : default_memory_bytes(); }
 
 }  // namespace vantage

@@ -126,7 +126,7 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
                          const IsolationLimits& limits) {
   std::size_t memory = limits.memory_bytes;
   if (memory == 0) {
-    const std::size_t budget = memory_budget_bytes(), used = resident_memory_bytes();
+    const std::size_t budget = limits.budget.memory_bytes(), used = resident_memory_bytes();
     memory = budget > used + (std::size_t(64) << 20) ? budget - used : std::size_t(64) << 20;
   }
   double seconds = limits.seconds;
@@ -188,7 +188,7 @@ std::string run_isolated(const std::function<std::string()>& work, const std::st
                     " s (a malformed file, or raise `max_seconds`)",
                 file);
   const auto out_of_memory = [&] {
-    const std::string limit = limits.memory_rule.empty() ? "; `max_memory` is " + size_text(double(memory_budget_bytes()))
+    const std::string limit = limits.memory_rule.empty() ? "; `max_memory` is " + size_text(double(limits.budget.memory_bytes()))
                                                          : "; " + size_text(double(memory)) + " is " + limits.memory_rule +
                                                                "; raise it with `max_memory`";
     return Error(ErrorCategory::kInput, prefix + "reading it needs more than " + size_text(double(memory)) + " of memory" + limit,

@@ -146,7 +146,7 @@ Audit prepare_routes(const RouteViews& wroutes, const AuditSettings& s, RouteSiz
     // --heading / --gimbal-pitch say).
     std::vector<camera::PoseRecord> poses;
     if (s.along_track_m) {
-      const std::vector<Vec3> cams = along_track_positions(route, *s.along_track_m, s.closed);
+      const std::vector<Vec3> cams = along_track_positions(route, *s.along_track_m, s.closed, s.visibility.budget);
       a.cameras.insert(a.cameras.end(), cams.begin(), cams.end());
       poses = camera::resolve_attitudes(bare_waypoints(cams), s.attitude, s.closed);
     } else {

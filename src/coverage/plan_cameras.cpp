@@ -85,7 +85,7 @@ PlanCameras plan_cameras(const site::LoadedPlan& plan, const CameraChoice& choic
   }
   const auto positions = plan.positions();
   if (c.model == "along-track") {
-    c.positions = along_track_positions(positions, *choice.along_track_m, choice.closed);
+    c.positions = along_track_positions(positions, *choice.along_track_m, choice.closed, choice.budget);
     c.sources.assign(c.positions.size(), "along_track");
     c.items.assign(c.positions.size(), "");
   } else {

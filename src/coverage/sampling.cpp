@@ -273,8 +273,9 @@ Target build_raster_band(const scene::Scene& scene, const RasterPlan& plan, int 
 
 Target build_raster_target(const scene::Scene& scene, const SamplingOptions& options) {
   const RasterPlan plan = plan_raster(scene, options);
-  check_memory(plan.nx * plan.ny * kTargetBytesPerCell, fmt::format("the {:.0f} x {:.0f} sample raster at `resolution` {:g} m",
-                                                                    plan.nx, plan.ny, plan.frame.resolution_m));
+  options.budget.check_memory(
+      plan.nx * plan.ny * kTargetBytesPerCell,
+      fmt::format("the {:.0f} x {:.0f} sample raster at `resolution` {:g} m", plan.nx, plan.ny, plan.frame.resolution_m));
   Target t = build_raster_band(scene, plan, 0, plan.frame.ny);
   if (t.x.empty()) throw Error(ErrorCategory::kInput, "the area of interest misses the surface: no cell has geometry under it");
   return t;

@@ -141,11 +141,11 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
   s.max_samples = std::max(s.max_samples, kTiledMaxCells);
   const RasterPlan plan = plan_raster(scene, s);
   const RasterFrame& f = plan.frame;
-  check_memory(
+  options.budget.check_memory(
       plan.nx * plan.ny * kRunBytesPerCell,
       fmt::format("the per-cell results of the {:.0f} x {:.0f} raster at `resolution` {:g} m", plan.nx, plan.ny, f.resolution_m));
   int rows = rows_per_tile > 0 ? (rows_per_tile + kBucketRows - 1) / kBucketRows * kBucketRows
-                               : tile_rows_for_budget(f, memory_budget_bytes(), resident_memory_bytes());
+                               : tile_rows_for_budget(f, options.budget.memory_bytes(), resident_memory_bytes());
   // Several ranks: at least 4 tiles per rank, so that every rank has work and a dense stretch of
   // cameras is shared (every rank computes the same rows from the same raster).
   if (rows_per_tile <= 0 && exchange && exchange->size() > 1) {
@@ -171,8 +171,8 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
     // check below sees what is really in use.
     if (t > 0) release_free_memory();
     // Checked before the band is built: the estimate covers its target, index and results.
-    check_memory(static_cast<double>(f.nx) * std::min(rows, f.ny - t * rows) * kTileBytesPerCell,
-                 fmt::format("a tile of {} x {} cells", f.nx, std::min(rows, f.ny - t * rows)));
+    options.budget.check_memory(static_cast<double>(f.nx) * std::min(rows, f.ny - t * rows) * kTileBytesPerCell,
+                                fmt::format("a tile of {} x {} cells", f.nx, std::min(rows, f.ny - t * rows)));
     band = build_raster_band(scene, plan, t * rows, rows);
     if (band.size() > 0) r = VisibilityKernel(scene, band, options).accumulate(cameras);
   };

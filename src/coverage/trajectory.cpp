@@ -9,7 +9,7 @@
 
 namespace vantage::coverage {
 
-std::vector<Vec3> along_track_positions(const std::vector<Vec3>& wps, double step_m, bool closed) {
+std::vector<Vec3> along_track_positions(const std::vector<Vec3>& wps, double step_m, bool closed, const Budget& budget) {
   if (!(step_m > 0.0) || !std::isfinite(step_m)) throw_usage_error("`along_track_m` step must be a positive number of metres");
   std::vector<Vec3> out;
   if (wps.empty()) return out;
@@ -18,7 +18,7 @@ std::vector<Vec3> along_track_positions(const std::vector<Vec3>& wps, double ste
   double total = 1.0;
   for (std::size_t l = 0; l < legs; ++l) total += std::ceil((wps[(l + 1) % wps.size()] - wps[l]).norm() / step_m - 1e-9);
   // A camera position, its visibility record and its row in the outputs.
-  check_memory(total * 64.0, fmt::format("`along_track_m` {:g} m: {:.3g} camera positions", step_m, total));
+  budget.check_memory(total * 64.0, fmt::format("`along_track_m` {:g} m: {:.3g} camera positions", step_m, total));
   out.reserve(static_cast<std::size_t>(total));
   out.push_back(wps[0]);
   for (std::size_t l = 0; l < legs; ++l) {

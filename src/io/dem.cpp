@@ -98,7 +98,7 @@ void probe_raster(const std::string& path, const Budget& budget) {
         (void)band->GetNoDataValue(&has_nodata);
         const int w = ds->GetRasterXSize(), h = ds->GetRasterYSize();
         // Sizes the parent refuses (--max-memory) are not decoded here either.
-        if (w <= 0 || h <= 0 || static_cast<double>(w) * h * 16.0 > static_cast<double>(memory_budget_bytes())) return {};
+        if (w <= 0 || h <= 0 || static_cast<double>(w) * h * 16.0 > static_cast<double>(budget.memory_bytes())) return {};
         int bx = 0, by = 0;
         band->GetBlockSize(&bx, &by);
         const int rows =
@@ -170,7 +170,7 @@ Dem deserialize(const std::string& bytes, const std::string& path) {
   return d;
 }
 
-Dem read_dem(const std::string& path);
+Dem read_dem(const std::string& path, const Budget& budget);
 
 }  // namespace
 
@@ -181,14 +181,14 @@ Dem load_dem(const std::string& path, const Budget& budget) {
   // /vsimem/ files are our own (tests, benchmarks), in this process's memory. A user's file is
   // read (and warped) by GDAL in a child process: a crash or hang in a driver becomes one line,
   // and the heights come back through a pipe (one copy; measured in the README).
-  if (path.rfind("/vsimem/", 0) == 0) return read_dem(path);
+  if (path.rfind("/vsimem/", 0) == 0) return read_dem(path, budget);
   IsolationLimits limits;
   limits.budget = budget;
-  return deserialize(run_isolated([&] { return serialize(read_dem(path)); }, path, "GDAL", limits), path);
+  return deserialize(run_isolated([&] { return serialize(read_dem(path, budget)); }, path, "GDAL", limits), path);
 }
 
 namespace {
-Dem read_dem(const std::string& path) {
+Dem read_dem(const std::string& path, const Budget& budget) {
   GDALAllRegister();
   CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's messages become our one-line errors
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
@@ -241,7 +241,7 @@ Dem read_dem(const std::string& path) {
   hf.x0 = gt[0] + 0.5 * gt[1];
   hf.y0 = gt[3] + (h - 0.5) * gt[5];  // centre of the last (southern) row
   // The heights, and the scene's and the target's copies per cell downstream.
-  check_memory(static_cast<double>(w) * h * 16.0, fmt::format("{}: its {} x {} cells", path, w, h));
+  budget.check_memory(static_cast<double>(w) * h * 16.0, fmt::format("{}: its {} x {} cells", path, w, h));
   hf.z.resize(static_cast<std::size_t>(w) * h);
   // Straight into place, south row first, with a negative line spacing: no second copy of a
   // 4000 × 4000 DEM at the peak.

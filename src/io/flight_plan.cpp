@@ -196,7 +196,7 @@ FlightPlan read_flight_plan(const std::string& path, const PlanReadOptions& opti
   FlightPlan plan;
   switch (format) {
     case PlanFormat::kKmz: plan = detail::read_kmz(path, options); break;
-    case PlanFormat::kDjiWpml: plan = detail::read_dji_wpml(path); break;
+    case PlanFormat::kDjiWpml: plan = detail::read_dji_wpml(path, options.budget); break;
     default: {
       const std::string text = detail::read_file_bytes(path);
       if (format == PlanFormat::kQgcPlan) plan = detail::read_qgc_plan(path, text);

@@ -86,7 +86,7 @@ MeshLoadResult load_mesh(const std::string& path, const MeshLoadOptions& options
   } else {
     // Every format assimp reads: the import child bounds what a malformed file can do, and
     // what the file declares is checked before and compared after.
-    const detail::Declared declared = detail::check_declared(path);
+    const detail::Declared declared = detail::check_declared(path, options.budget);
     detail::ImportResult imported = detail::import_isolated(path, options);
     detail::compare_declared(declared, imported.raw, path);
     result = std::move(imported.result);

@@ -34,7 +34,7 @@ std::string lower_extension(const std::string& path) {
 
 // ---- PLY ------------------------------------------------------------------------------------
 
-Declared check_ply(const std::string& path) {
+Declared check_ply(const std::string& path, const Budget& budget) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   long lineno = 0;
@@ -93,8 +93,8 @@ Declared check_ply(const std::string& path) {
     all += e.count;
   }
   // Per vertex: assimp's floats and normals, our doubles, the join's hash; per face: both index copies.
-  check_memory(vertices * 96.0 + faces * 64.0,
-               fmt::format("{}: its declared {:.0f} vertices and {:.0f} faces", path, vertices, faces));
+  budget.check_memory(vertices * 96.0 + faces * 64.0,
+                      fmt::format("{}: its declared {:.0f} vertices and {:.0f} faces", path, vertices, faces));
   if (!ascii) return d;
   // ASCII PLY holds one element per line; assimp makes up the faces of a body that ends early.
   long body_line = lineno + 1, lines_with_data = 0;
@@ -468,18 +468,18 @@ bool starts_with_file(const std::string& path, std::string_view magic) {
 
 }  // namespace
 
-Declared check_declared(const std::string& path) {
+Declared check_declared(const std::string& path, const Budget& budget) {
   std::string ext = lower_extension(path);
   if (ext.empty()) {  // assimp finds the format by content: so do we, for the formats checked here
     if (starts_with_file(path, "ply")) ext = "ply";
     else if (starts_with_file(path, "glTF")) ext = "glb";
     else if (starts_with_file(path, "OFF")) ext = "off";
   }
-  if (ext == "ply") return check_ply(path);
+  if (ext == "ply") return check_ply(path, budget);
   if (ext == "off") return check_off(path);
   if (ext == "stl") return check_stl(path);
   if (ext == "gltf" || ext == "glb") {
-    check_memory(static_cast<double>(fs::file_size(path)) * 2.0, path + ": checking its glTF buffers");
+    budget.check_memory(static_cast<double>(fs::file_size(path)) * 2.0, path + ": checking its glTF buffers");
     try {
       return GltfCheck(path, starts_with_file(path, "glTF")).run();
     } catch (const nlohmann::json::exception& e) {

@@ -23,7 +23,7 @@ struct Declared {
 /// numbers or not finite, indices out of range, OFF faces assimp would drop, glTF compression
 /// assimp cannot decode (meshopt, Draco). Other formats: an empty Declared. Reads the file once,
 /// O(size).
-Declared check_declared(const std::string& path);
+Declared check_declared(const std::string& path, const Budget& budget);
 
 /// Refuses a result whose counts differ from the declaration ("OFF declares 5 faces; assimp read
 /// 4"): the difference would be surface silently lost or made up. O(1).

@@ -293,11 +293,11 @@ ImportResult import_isolated(const std::string& path, const MeshLoadOptions& opt
   IsolationLimits limits{0, seconds, {}, options.budget};
   // A malformed file of a few hundred bytes can declare billions of elements: the import gets
   // memory in proportion to the file (0 = the budget left, which run_isolated works out).
-  if (!memory_budget_given()) {
+  if (!options.budget.memory_given()) {
     const bool zipped = is_compressed_container(path);
     const double k = zipped ? kImportBytesPerZippedByte : kImportBytesPerFileByte;
     const double relative = std::max(kImportMinimumBytes, k * file_bytes);
-    const double budget = static_cast<double>(memory_budget_bytes()), used = static_cast<double>(resident_memory_bytes());
+    const double budget = static_cast<double>(options.budget.memory_bytes()), used = static_cast<double>(resident_memory_bytes());
     if (relative < budget - used) {
       limits.memory_bytes = static_cast<std::size_t>(relative);
       limits.memory_rule = fmt::format("the import limit for a {} {}file (the larger of 1 GB and {:.0f} x its size)",

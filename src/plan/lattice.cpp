@@ -130,8 +130,8 @@ std::vector<Vec2> covering(const std::vector<Edge>& edges, const Vec2& lo, const
   }
   // The (i, j) box is visited in full: at a 0.01 m altitude over a kilometre that is 1e10 nodes.
   const double nodes = (imax - imin + 2.0) * (jmax - jmin + 2.0);
-  check_memory(nodes * sizeof(Vec2),
-               fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
+  budget.check_memory(nodes * sizeof(Vec2),
+                      fmt::format("the lattice of footprint radius {:.3g} m over the area ({:.3g} nodes)", lat.radius_m, nodes));
   if (!(nodes < 1e9))
     throw_input_error("", 0,
                       fmt::format("the lattice of footprint radius {:.3g} m has {:.3g} nodes over the area; raise `altitude`",

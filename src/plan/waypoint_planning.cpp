@@ -6,7 +6,7 @@
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/optimize/altitude_optimizer.hpp"
-#include "vantage/plan/tour_order.hpp"
+#include "vantage/plan/flight_order.hpp"
 
 namespace vantage::plan {
 
@@ -98,8 +98,7 @@ PlannedWaypoints plan_waypoints(const site::Site& site, const coverage::Visibili
   out.planning_seconds = seconds_since(t0);
   if (out.generated.positions.empty()) throw Error(ErrorCategory::kInput, p.method + ": no waypoint was produced");
   // Chosen order is no flight order: fly them as a short open tour instead.
-  for (const std::size_t k : short_tour_order(out.generated.positions, 50, p.budget))
-    out.positions.push_back(out.generated.positions[k]);
+  for (const std::size_t k : flight_order(out.generated.positions, p.budget)) out.positions.push_back(out.generated.positions[k]);
   if (p.optimize_altitudes) out.refinement = refine_altitudes(site, kernel, p, out.positions);
   out.status = out.generated.status == GenerationStatus::kTargetUnreachable ? PlannerStatus::kInfeasible
                : out.generated.status == GenerationStatus::kBudget          ? PlannerStatus::kStoppedAtBudget

@@ -123,6 +123,7 @@ LoadedPlan load_plan(const PlanInputs& in, const Site& site) {
                     : in.kml_relative == "takeoff" ? io::KmlRelativeMode::kRelativeToTakeoff
                                                    : io::KmlRelativeMode::kAuto;
   ro.altitude_default_m = in.altitude_default_m;
+  ro.budget = site.budget;
   out.plan = io::read_flight_plan(in.plan, ro);
   apply_home(*out.plan, in.home);
   out.waypoints = io::resolve_plan(*out.plan, site.georeference(), site.surface_query(), &out.report);

@@ -1,5 +1,6 @@
-// The library reads no process-global time budget (issue 26): every long call takes a Budget
-// value, so two calls may run under two budgets and one may be cancelled. This test reads the
+// The library reads no process-global budget of time or memory (issue 26): every long call takes
+// a Budget value, so two calls may run under two budgets (deadlines, memory limits) and one may
+// be cancelled. This test reads the
 // sources of src/ and include/ and fails on the old global API or on a Budget kept at namespace
 // scope (a global, a static, a thread_local) — the ways a budget would become ambient again.
 #include <gtest/gtest.h>
@@ -15,6 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path kRoot(VANTAGE_SOURCE_DIR);
+
+const char* const kOldMemoryApi =
+    R"(\b(memory_budget_bytes|set_memory_budget_bytes|memory_budget_given|g_memory_budget)\b|([(,=!;{]|\breturn|^)\s*(vantage::)?check_memory\s*\()";
 
 struct Finding {
   std::string file;
@@ -53,6 +57,13 @@ TEST(BudgetScan, NoProcessGlobalTimeBudgetInTheLibrary) {
   EXPECT_TRUE(found.empty()) << "the library reads a process-global time budget:\n" << describe(found);
 }
 
+TEST(BudgetScan, NoProcessGlobalMemoryBudgetInTheLibrary) {
+  // The process-wide memory cap this issue removed, and a free check_memory() (which read it):
+  // a memory check is a member of the Budget the call was given.
+  const auto found = scan(std::regex(kOldMemoryApi));
+  EXPECT_TRUE(found.empty()) << "the library reads a process-global memory budget:\n" << describe(found);
+}
+
 TEST(BudgetScan, NoBudgetAtNamespaceScope) {
   // A declaration at column 0 is at namespace scope in this codebase's layout (members and
   // locals are indented): a Budget there would be read by every call.
@@ -76,6 +87,15 @@ TEST(BudgetScan, PatternsMatchWhatTheyForbid) {
   EXPECT_TRUE(std::regex_search("static Budget the_budget{};", global));
   EXPECT_FALSE(std::regex_search("  Budget budget;", global));
   EXPECT_FALSE(std::regex_search("Budget::Budget(double seconds) {", global));
+  const std::regex memory(kOldMemoryApi);
+  EXPECT_TRUE(std::regex_search("  if (bytes > memory_budget_bytes()) return;", memory));
+  EXPECT_TRUE(std::regex_search("  set_memory_budget_bytes(0);", memory));
+  EXPECT_TRUE(std::regex_search("  check_memory(w * h * 16.0, what);", memory));
+  EXPECT_TRUE(std::regex_search("  return vantage::check_memory(bytes, what);", memory));
+  EXPECT_FALSE(std::regex_search("  budget.check_memory(w * h * 16.0, what);", memory));
+  EXPECT_FALSE(std::regex_search("  options.budget.check_memory(bytes, what);", memory));
+  EXPECT_FALSE(std::regex_search("  void check_memory(double bytes, const std::string& what) const;", memory));
+  EXPECT_FALSE(std::regex_search("void Budget::check_memory(double bytes, const std::string& what) const {", memory));
 }
 
 }  // namespace

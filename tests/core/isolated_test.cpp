@@ -109,18 +109,36 @@ TEST(Budget, SizesParseAndPrint) {
 }
 
 TEST(Budget, CheckMemoryRefusesWhatTheBudgetCannotHold) {
-  set_memory_budget_bytes(std::size_t(512) << 20);
-  EXPECT_NO_THROW(check_memory(1e6, "a small array"));
+  const Budget budget(0.0, 0.0, std::size_t(512) << 20);
+  EXPECT_TRUE(budget.memory_given());
+  EXPECT_EQ(budget.memory_bytes(), std::size_t(512) << 20);
+  EXPECT_NO_THROW(budget.check_memory(1e6, "a small array"));
   try {
-    check_memory(4.0 * (1 << 30), "the DEM's 1000000000 cells");
+    budget.check_memory(4.0 * (1 << 30), "the DEM's 1000000000 cells");
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("the DEM's 1000000000 cells needs 4.0 GB of memory"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("`max_memory` is 512 MB"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(check_memory(std::numeric_limits<double>::infinity(), "x"), Error);
-  set_memory_budget_bytes(0);
-  EXPECT_NEAR(double(memory_budget_bytes()), kDefaultMemoryShare * double(physical_memory_bytes()), 4096.0);
+  EXPECT_THROW(budget.check_memory(std::numeric_limits<double>::infinity(), "x"), Error);
+  // Without a limit given: the default share of RAM, for the unlimited budget too.
+  for (const Budget& b : {Budget(), Budget(5.0)}) {
+    EXPECT_FALSE(b.memory_given());
+    EXPECT_NEAR(double(b.memory_bytes()), kDefaultMemoryShare * double(physical_memory_bytes()), 4096.0);
+    EXPECT_NO_THROW(b.check_memory(1e6, "a small array"));
+    EXPECT_THROW(b.check_memory(4.0 * double(physical_memory_bytes()), "four times the RAM"), Error);
+  }
+}
+
+TEST(Budget, TwoCallsHoldTwoMemoryLimits) {
+  // The memory limit is the call's, not the process's: a tight budget refuses what another
+  // call's default budget accepts at the same time.
+  const Budget tight(0.0, 0.0, std::size_t(64) << 20), loose;
+  EXPECT_THROW(tight.check_memory(double(std::size_t(1) << 30), "a 1 GB raster"), Error);
+  if (physical_memory_bytes() >= (std::size_t(4) << 30)) {  // 1 GB is within the default 3/4 of 4 GB
+    EXPECT_NO_THROW(loose.check_memory(double(std::size_t(1) << 30), "a 1 GB raster"));
+  }
+  EXPECT_EQ(Budget(tight).memory_bytes(), std::size_t(64) << 20) << "copies share the limit";
 }
 
 TEST(Budget, TimeBudget) {

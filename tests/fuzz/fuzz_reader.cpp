@@ -41,11 +41,10 @@ void write(const std::string& path, const std::uint8_t* data, std::size_t size) 
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // Small budgets: a fuzzer's findings are about crashes, not about a 4 GB allocation.
-  vantage::set_memory_budget_bytes(std::size_t(1) << 30);
-  return 0;
-}
+// Small budgets: a fuzzer's findings are about crashes, not about a 4 GB allocation.
+vantage::Budget fuzz_budget() { return vantage::Budget(0.0, 0.0, std::size_t(1) << 30); }
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return 0; }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace vantage;
@@ -54,7 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // One target per plan format: the extension picks the reader.
     const std::string path = scratch(VANTAGE_FUZZ_PLAN);
     write(path, data, size);
-    (void)io::read_flight_plan(path);
+    io::PlanReadOptions ro;
+    ro.budget = fuzz_budget();
+    (void)io::read_flight_plan(path, ro);
 #elif defined(VANTAGE_FUZZ_WAYPOINTS)
     const std::string path = scratch(".csv");
     write(path, data, size);
@@ -75,6 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     write(path, data + 1, size - 1);
     io::MeshLoadOptions o;
     o.import_seconds = 2.0;  // well inside libFuzzer's -timeout: a hang is the guard's to report
+    o.budget = fuzz_budget();
     (void)io::load_mesh(path, o);
 #elif defined(VANTAGE_FUZZ_MISSION)
     static CLI::App* app = [] {

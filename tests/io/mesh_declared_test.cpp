@@ -146,7 +146,7 @@ TEST(MeshDeclared, ImportMemoryIsBoundedByTheFileSize) {
   const std::string x = "xof 0302txt 0032\nMesh m {\n 200000000;\n 0.0;0.0;0.0;,\n 1.0;0.0;0.0;,\n 0.0;1.0;0.0;;\n 1;\n 3;0,1,2;;\n}\n";
   const auto p = write_bytes(dir, "big.x", x);
   ASSERT_EQ(x.size(), 100u);
-  set_memory_budget_bytes(0);  // the default: no --max-memory
+  // The default budget: no --max-memory.
   const auto t0 = std::chrono::steady_clock::now();
   const auto m = mesh_load_error(p);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -154,9 +154,7 @@ TEST(MeshDeclared, ImportMemoryIsBoundedByTheFileSize) {
   EXPECT_HAS(m, "raise it with `max_memory`");
   EXPECT_LT(seconds, 25.0) << m;  // hang guard: stopped by the memory limit, well before the 30 s import clock
   // With --max-memory given, the budget is the limit and the message names it.
-  set_memory_budget_bytes(std::size_t(300) << 20);
-  const auto b = mesh_load_error(p);
-  set_memory_budget_bytes(0);
+  const auto b = mesh_load_error(p, Budget(0.0, 0.0, std::size_t(300) << 20));
   EXPECT_HAS(b, "of memory; `max_memory` is 300 MB");
 }
 

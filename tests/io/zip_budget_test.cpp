@@ -14,7 +14,7 @@
 
 // The zip layer is private to io/flight_plan (src/io/flight_plan/formats.hpp); declared here.
 namespace vantage::io::detail {
-std::string read_zip_entry(const std::string& path, const std::string& entry);
+std::string read_zip_entry(const std::string& path, const std::string& entry, const Budget& budget);
 void write_zip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& entries);
 }  // namespace vantage::io::detail
 
@@ -28,12 +28,12 @@ TEST(ZipBudget, BombStopsAtTheBudgetAndSmallEntriesReadBack) {
     std::vector<std::pair<std::string, std::string>> entries{{"doc.kml", std::string(40u << 20, ' ')}, {"small.txt", "hello"}};
     io::detail::write_zip(bomb, entries);
   }
-  EXPECT_EQ(io::detail::read_zip_entry(bomb, "small.txt"), "hello");
+  EXPECT_EQ(io::detail::read_zip_entry(bomb, "small.txt", Budget()), "hello");
   const std::size_t resident = resident_memory_bytes();
-  set_memory_budget_bytes(resident + (std::size_t(24) << 20));
+  const Budget tight(0.0, 0.0, resident + (std::size_t(24) << 20));
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    io::detail::read_zip_entry(bomb, "doc.kml");
+    io::detail::read_zip_entry(bomb, "doc.kml", tight);
     ADD_FAILURE() << "the 40 MB entry was read under a 24 MB margin";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -43,8 +43,7 @@ TEST(ZipBudget, BombStopsAtTheBudgetAndSmallEntriesReadBack) {
   // Stopped at the first check (16 MB of output, counted twice), long before 40 MB.
   EXPECT_LE(resident_memory_bytes(), resident + (std::size_t(40) << 20));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);  // hang guard
-  set_memory_budget_bytes(0);
-  EXPECT_EQ(io::detail::read_zip_entry(bomb, "doc.kml").size(), std::size_t(40) << 20);
+  EXPECT_EQ(io::detail::read_zip_entry(bomb, "doc.kml", Budget()).size(), std::size_t(40) << 20);
 }
 
 TEST(ZipBudget, EntryIsInflatedOnlyToAHundredTimesTheArchive) {
@@ -53,9 +52,8 @@ TEST(ZipBudget, EntryIsInflatedOnlyToAHundredTimesTheArchive) {
   // 72 MiB of one byte: an archive of about 70 KB, so its ceiling is the 64 MiB floor.
   io::detail::write_zip(bomb, {{"doc.kml", std::string(std::size_t(72) << 20, ' ')}});
   const std::size_t resident = resident_memory_bytes();
-  set_memory_budget_bytes(0);  // no --max-memory: the ratio alone stops it
   try {
-    io::detail::read_zip_entry(bomb, "doc.kml");
+    io::detail::read_zip_entry(bomb, "doc.kml", Budget());  // no --max-memory: the ratio alone stops it
     ADD_FAILURE() << "a 1000:1 entry was inflated whole";
   } catch (const Error& e) {
     const std::string m = e.what();

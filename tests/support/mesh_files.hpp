@@ -19,9 +19,11 @@ inline std::string write_bytes(const std::string& dir, const std::string& name, 
 
 /// The error load_mesh throws on `path`, checked to be one line naming the file with exit code 2
 /// (the CLI's); "no error" when it loads.
-inline std::string mesh_load_error(const std::string& path) {
+inline std::string mesh_load_error(const std::string& path, const Budget& budget = {}) {
   try {
-    io::load_mesh(path);
+    io::MeshLoadOptions o;
+    o.budget = budget;
+    io::load_mesh(path, o);
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_EQ(e.exit_code(), 2) << m;

@@ -1,8 +1,7 @@
 #pragma once
-/// Resource budgets. The memory a process may use (--max-memory) is a process-wide cap, set
-/// once before work starts and read by every allocation whose size comes from input; the time a
-/// call may take (--max-seconds), with its cancel flag and an optional memory limit of its own,
-/// is a Budget value passed to each long call. Thread-safe reads.
+/// Resource budgets: the time a call may take (--max-seconds), its cancel flag and the memory it
+/// may use (--max-memory) are one Budget value passed to each long call; nothing in the library
+/// reads a process-wide budget. Thread-safe reads.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -15,25 +14,16 @@ namespace vantage {
 /// Physical RAM of the machine, bytes (sysconf). O(1).
 std::size_t physical_memory_bytes();
 
-/// The memory budget, bytes. Default: kDefaultMemoryShare of physical RAM.
-std::size_t memory_budget_bytes();
-/// Sets the memory budget; 0 restores the default. Not meant to be changed while work runs.
-void set_memory_budget_bytes(std::size_t bytes);
-/// True when the budget was set (--max-memory), false while it is the default share of RAM: work
-/// with its own limit relative to the input (the mesh import) then defers to the user's budget.
-bool memory_budget_given();
-/// Share of physical RAM a run may use by default: the rest is left to the OS and other work.
+/// Share of physical RAM a call may use when its budget sets no memory limit: the rest is left to
+/// the OS and other work.
 inline constexpr double kDefaultMemoryShare = 0.75;
+/// kDefaultMemoryShare of physical_memory_bytes(). O(1).
+std::size_t default_memory_bytes();
 
 /// Gives the allocator's free memory back to the OS (glibc malloc_trim; nothing elsewhere), so
 /// that resident_memory_bytes() counts what is in use after a large phase frees its buffers
 /// (glibc keeps them mapped once its mmap threshold has grown). Costs a walk of the free lists.
 void release_free_memory();
-
-/// Refuses an allocation of `bytes` (may be a double: sizes from input overflow size_t) for
-/// `what` when it and the memory already resident exceed the budget: throws vantage::Error
-/// (kInput) "<what> needs 4.2 GB of memory; --max-memory is 500 MB". O(1).
-void check_memory(double bytes, const std::string& what);
 
 /// Parses a size: "500M", "4G", "1.5G", "64K", "123456" (bytes); K/M/G/T are powers of 1024.
 /// Throws a usage error naming `option` for anything else or a size below 1 MB.
@@ -55,8 +45,8 @@ class Budget {
   Budget() = default;
   /// `seconds` from now (0 or non-finite: no deadline); `finish_seconds` is extra time granted
   /// from the start to the work that finishes a best-so-far result (optimize: its probes may
-  /// straddle the budget and its final audits come after it); `memory_bytes` a memory limit
-  /// (0: the process's memory budget alone). Always cancellable.
+  /// straddle the budget and its final audits come after it); `memory_bytes` the memory limit
+  /// (0: default_memory_bytes(), the limit not given). Always cancellable.
   explicit Budget(double seconds, double finish_seconds = 0.0, std::size_t memory_bytes = 0);
   /// A budget with no deadline that another thread may cancel().
   static Budget cancellable() { return Budget(0.0); }
@@ -96,10 +86,15 @@ class Budget {
     if (exceeded()) throw_stopped(what);
   }
 
-  /// The memory limit, bytes: the smaller of this budget's own and the process's
-  /// (memory_budget_bytes()).
+  /// The memory limit, bytes: the one given, else default_memory_bytes() (also for the unlimited
+  /// budget: memory is finite).
   std::size_t memory_bytes() const;
-  /// check_memory against memory_bytes().
+  /// True when a memory limit was given (--max-memory), false while it is the default share of
+  /// RAM: work with its own limit relative to the input (the mesh import) then defers to it.
+  bool memory_given() const { return s_ && s_->memory_bytes != 0; }
+  /// Refuses an allocation of `bytes` (may be a double: sizes from input overflow size_t) for
+  /// `what` when it and the memory already resident exceed memory_bytes(): throws
+  /// vantage::Error (kInput) "<what> needs 4.2 GB of memory; `max_memory` is 500 MB". O(1).
   void check_memory(double bytes, const std::string& what) const;
 
  private:

@@ -15,7 +15,7 @@ struct IsolationLimits {
   /// What set memory_bytes, for the out-of-memory message ("the import limit for a 309 B file");
   /// empty = the message names --max-memory.
   std::string memory_rule = {};
-  Budget budget = {};  ///< the caller's budget: bounds the child's time when `seconds` is 0
+  Budget budget = {};  ///< the caller's budget: bounds the child's time when `seconds` is 0, its memory when `memory_bytes` is
 };
 /// Time a single isolated import may take when the run has no --max-seconds: generous for a big
 /// city model, short enough that a hang is noticed.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vantage/camera/frustum.hpp"
+#include "vantage/core/budget.hpp"
 #include "vantage/core/types.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/flown.hpp"
@@ -30,6 +31,7 @@ struct CameraChoice {
   std::optional<double> speed_mps;      ///< ground speed for time triggers when the plan states none
   std::optional<double> video_step_m;   ///< frame spacing on video stretches (default io::CameraEventOptions's)
   bool closed = false;                  ///< the route returns from the last waypoint to the first
+  Budget budget;                        ///< the memory the camera positions may take
   /// Throws a usage error for an unknown model, "along-track" without a positive step, a step with
   /// another model, or a non-positive speed or video step.
   void validate() const;

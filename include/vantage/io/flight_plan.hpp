@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/core/budget.hpp"
+
 namespace vantage::io {
 
 enum class PlanFormat {
@@ -153,6 +155,8 @@ struct PlanReadOptions {
   /// metres above the terrain (above takeoff with kml_relative kRelativeToTakeoff). Unset: such a
   /// KML is refused.
   std::optional<double> altitude_default_m;
+  /// The memory the reading may take (a KMZ entry is inflated under it).
+  Budget budget;
 };
 
 /// Format of an existing file, from its extension and, where that is ambiguous or missing, its

@@ -595,7 +595,7 @@ std::string waylines_wpml(const std::vector<const PlanItem*>& items, double spee
 
 }  // namespace
 
-FlightPlan read_dji_wpml(const std::string& path) {
+FlightPlan read_dji_wpml(const std::string& path, const Budget& budget) {
   const std::vector<std::string> names = zip_entry_names(path);
   const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   if (!has(kTemplateEntry) && !has(kWaylinesEntry)) {
@@ -604,9 +604,9 @@ FlightPlan read_dji_wpml(const std::string& path) {
   FlightPlan plan;
   // Pilot 2 regenerates the route from the template when the two disagree, so the template
   // wins; mapping templates carry no Placemarks and then the executable route is read.
-  if (has(kTemplateEntry)) read_template({path + "/" + kTemplateEntry, read_zip_entry(path, kTemplateEntry)}, plan);
+  if (has(kTemplateEntry)) read_template({path + "/" + kTemplateEntry, read_zip_entry(path, kTemplateEntry, budget)}, plan);
   if (plan.position_count() == 0 && has(kWaylinesEntry)) {
-    read_waylines({path + "/" + kWaylinesEntry, read_zip_entry(path, kWaylinesEntry)}, plan);
+    read_waylines({path + "/" + kWaylinesEntry, read_zip_entry(path, kWaylinesEntry, budget)}, plan);
   }
   // Template points without a height: the executable route's executeHeight, point for point.
   std::size_t missing = 0;
@@ -616,7 +616,7 @@ FlightPlan read_dji_wpml(const std::string& path) {
     if (!has(kWaylinesEntry))
       throw_input_error(where, 0, "a Placemark has no height (wpml:height or globalHeight) and there is no waylines.wpml");
     FlightPlan route;
-    read_waylines({path + "/" + kWaylinesEntry, read_zip_entry(path, kWaylinesEntry)}, route);
+    read_waylines({path + "/" + kWaylinesEntry, read_zip_entry(path, kWaylinesEntry, budget)}, route);
     if (route.items.size() != plan.items.size())
       throw_input_error(where, 0, "a Placemark has no height and waylines.wpml holds a different number of points");
     for (std::size_t k = 0; k < plan.items.size(); ++k) {

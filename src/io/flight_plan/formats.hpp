@@ -16,7 +16,7 @@ FlightPlan read_qgc_plan(const std::string& path, const std::string& text);
 FlightPlan read_wpl(const std::string& path, const std::string& text);
 FlightPlan read_kml(const std::string& path, const std::string& text, const PlanReadOptions& options);
 FlightPlan read_kmz(const std::string& path, const PlanReadOptions& options);
-FlightPlan read_dji_wpml(const std::string& path);
+FlightPlan read_dji_wpml(const std::string& path, const Budget& budget);
 FlightPlan read_litchi_csv(const std::string& path, const std::string& text);
 FlightPlan read_local_csv(const std::string& path, const std::string& text);
 
@@ -120,8 +120,9 @@ std::string position_from_mav_params(PlanItem& item);
 // --- ZIP (KMZ, WPML), via libzip ---
 bool looks_like_zip(const std::string& bytes);
 std::vector<std::string> zip_entry_names(const std::string& path);
-/// Throws kInput naming `path` and `entry` when it is missing.
-std::string read_zip_entry(const std::string& path, const std::string& entry);
+/// Throws kInput naming `path` and `entry` when it is missing, or when the entry inflates past
+/// what `budget`'s memory holds.
+std::string read_zip_entry(const std::string& path, const std::string& entry, const Budget& budget);
 void write_zip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& entries);
 
 }  // namespace vantage::io::detail

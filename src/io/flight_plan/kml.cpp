@@ -192,7 +192,7 @@ FlightPlan read_kmz(const std::string& path, const PlanReadOptions& options) {
   }
   if (entry.empty()) throw_input_error(path, 0, "KMZ holds no .kml document");
   // Messages name the entry inside the archive like a path: "route.kmz/doc.kml:12: …".
-  return read_kml(path + "/" + entry, read_zip_entry(path, entry), options);
+  return read_kml(path + "/" + entry, read_zip_entry(path, entry, options.budget), options);
 }
 
 std::string write_kml(const FlightPlan& plan) {

@@ -58,7 +58,7 @@ std::vector<std::string> zip_entry_names(const std::string& path) {
   return names;
 }
 
-std::string read_zip_entry(const std::string& path, const std::string& entry) {
+std::string read_zip_entry(const std::string& path, const std::string& entry, const Budget& budget) {
   Archive z = open_for_reading(path);
   zip_stat_t st;
   zip_stat_init(&st);
@@ -91,8 +91,9 @@ std::string read_zip_entry(const std::string& path, const std::string& entry) {
     if (data.size() >= checked + kCheckEvery) {
       checked = data.size();
       // Twice the size: the string's next growth and the parser's copy.
-      check_memory(2.0 * static_cast<double>(data.size()), path + ": archive entry '" + printable_excerpt(entry) +
-                                                               "' (inflated so far " + size_text(double(data.size())) + ")");
+      budget.check_memory(
+          2.0 * static_cast<double>(data.size()),
+          path + ": archive entry '" + printable_excerpt(entry) + "' (inflated so far " + size_text(double(data.size())) + ")");
     }
   }
   if (data.size() != st.size)

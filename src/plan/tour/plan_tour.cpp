@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../canonical_order.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
@@ -47,6 +48,17 @@ Tour with_delta(const std::string& name, const std::vector<Vec2>& pts, const Hea
       dp_neighbourhoods(pts, h.order, p.turn_radius_m, p.headings, p.delta_m, p.delta_samples, p.closed, p.budget);
   Tour d = make_tour(name, nb.order, nb.poses, p.turn_radius_m, p.closed);
   return d.length_m() < t.length_m() ? d : t;
+}
+
+// A closed tour is the same loop from any of its waypoints: start it at the input's first, where
+// the operator launches (the convention of every closed tour here).
+void start_at_first_waypoint(Tour& t) {
+  const auto it = std::find(t.order.begin(), t.order.end(), std::size_t{0});
+  if (it == t.order.end() || t.legs.size() != t.order.size() || t.poses.size() != t.order.size()) return;
+  const std::ptrdiff_t r = it - t.order.begin();
+  std::rotate(t.order.begin(), t.order.begin() + r, t.order.end());
+  std::rotate(t.poses.begin(), t.poses.begin() + r, t.poses.end());
+  std::rotate(t.legs.begin(), t.legs.begin() + r, t.legs.end());
 }
 
 Tour run_method(const std::vector<Vec2>& pts, const TourParams& p, double& etsp_length) {
@@ -144,13 +156,24 @@ PlannedTour plan_tour(const std::vector<Vec2>& pts, const TourParams& p) {
   p.validate();
   check_points(pts, p);
   PlannedTour out;
+  // The methods run on the waypoints in their canonical order (by x, then y, then the given
+  // cluster label), so that the tour does not depend on the order of the input.
+  std::vector<Vec3> keys;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    keys.emplace_back(pts[k].x(), pts[k].y(), p.cluster_of.empty() ? 0.0 : double(p.cluster_of[k]));
+  const std::vector<std::size_t> perm = plan::detail::canonical_order(keys);
+  const std::vector<Vec2> sorted = plan::detail::permuted(pts, perm);
+  TourParams q = p;
+  if (!p.cluster_of.empty()) q.cluster_of = plan::detail::permuted(p.cluster_of, perm);
   const BudgetWatch watch(p.budget);
   const auto t0 = std::chrono::steady_clock::now();
-  out.tour = run_method(pts, p, out.etsp_length_m);
+  out.tour = run_method(sorted, q, out.etsp_length_m);
+  plan::detail::map_back(out.tour.order, perm);
+  if (p.closed) start_at_first_waypoint(out.tour);
   out.status = watch.status();
   out.seconds = seconds_since(t0);
   // Past the budget the tour is kept without its bound (the bound has no value before its end).
-  if (const double mst = pts.size() <= kLowerBoundMaxPoints ? spanning_tree_length(pts, p.budget) : -1.0; mst >= 0.0)
+  if (const double mst = pts.size() <= kLowerBoundMaxPoints ? spanning_tree_length(sorted, p.budget) : -1.0; mst >= 0.0)
     out.lower_bound_m = std::max(0.0, mst - 2.0 * p.delta_m * double(pts.size()));
   return out;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "../canonical_order.hpp"
 #include "routes.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
@@ -98,11 +99,19 @@ Trajectory plan_trajectory(const site::Site& site, const std::vector<Vec3>& wps,
       throw Error(ErrorCategory::kInput, "waypoint " + std::to_string(k + 1) + " has a coordinate that is not a finite number");
   const auto t0 = std::chrono::steady_clock::now();
   const BudgetWatch watch(p.budget);
+  // p₁ is the start; the others go to the method in their canonical order (by x, y, z), so that
+  // the trajectory does not depend on the order in which they were given.
+  const std::vector<std::size_t> perm = plan::detail::canonical_order(wps, 1);
+  const std::vector<Vec3> sorted = plan::detail::permuted(wps, perm);
   detail::Route route;
-  if (p.method == "som") route = detail::som_route(wps, p);
-  else if (p.method == "tos") route = detail::tos_route(site, wps, p);
-  else if (p.method == "3daa") route = detail::alternating_route(wps, p);
-  else route = detail::ea_route(wps, p);
+  if (p.method == "som") route = detail::som_route(sorted, p);
+  else if (p.method == "tos") route = detail::tos_route(site, sorted, p);
+  else if (p.method == "3daa") route = detail::alternating_route(sorted, p);
+  else route = detail::ea_route(sorted, p);
+  if (p.method != "tos") {  // tos's order indexes its own lattice
+    plan::detail::map_back(route.order, perm);
+    route.waypoints = wps;
+  }
   Trajectory t;
   t.method = p.method;
   t.order = route.order;
