@@ -30,8 +30,9 @@ namespace vantage::cli {
 namespace {
 
 // --cameras, --along-track, --speed and --video-step as the library's choice of cameras.
-coverage::CameraChoice camera_choice(const AuditOptions& o) {
+coverage::CameraChoice camera_choice(const AuditOptions& o, const Budget& budget) {
   coverage::CameraChoice c;
+  c.budget = budget;
   c.speed_mps = o.speed_mps, c.video_step_m = o.video_step_m, c.closed = o.audit.closed;
   c.along_track_m = o.audit.along_track_m;
   if (o.cameras.empty()) {
@@ -257,7 +258,7 @@ void run_audit_rank(const AuditOptions& in) {
   o.plan.validate();
   o.audit.validate();
   check_tiled_options(o);
-  const coverage::CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o, run.budget);
   const site::Site site = site::load_site(o.site);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   apply_plan_orientation(o, plan);
@@ -401,7 +402,7 @@ void run_audit(const AuditOptions& in) {
   validate_options(o, !o.photos.path.empty(), !o.plan.waypoints.empty() || !o.plan.plan.empty());
   Run run(o.run);
   o.site.budget = o.audit.visibility.budget = run.budget;
-  const coverage::CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o, run.budget);
   const site::Site site = site::load_site(o.site);
   audit_site(o, run, choice, site);
 }
@@ -413,7 +414,7 @@ CommandOutcome run_audit_on(const AuditOptions& in, const site::Site& site) {
   validate_options(o, !o.photos.path.empty(), !o.plan.waypoints.empty() || !o.plan.plan.empty());
   Run run(o.run);
   o.audit.visibility.budget = run.budget;
-  const coverage::CameraChoice choice = camera_choice(o);
+  const coverage::CameraChoice choice = camera_choice(o, run.budget);
   return audit_site(o, run, choice, site);
 }
 

@@ -339,7 +339,8 @@ void run_batch(const BatchOptions& in) {
   for (const auto& [resolution, rows] : groups) {
     site::SiteInputs inputs = b.site;
     inputs.resolution_m = resolution;
-    const ThreadLimit limit(b.run.threads);
+    const WorkerRun loading(b.run);  // the threads and the --max-memory budget the site is loaded under
+    inputs.budget = loading.budget;
     const site::Site site = site::load_site(inputs);
     if (!b.run.quiet) print_site(site, false);
     for (const BatchRow* row : rows) {
