@@ -145,6 +145,8 @@ set(VANTAGE_SOURCES
   src/report/sight_json.cpp
   src/report/sight_html.cpp
   src/report/georaster.cpp
+  src/report/geopackage.cpp
+  src/report/gpkg_styles.cpp
   src/report/html_report.cpp
   src/report/report_page.cpp
   src/report/result_kinds.cpp
@@ -289,12 +291,14 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_audit_cli_test.cpp
   tests/cli/photos_cli_test.cpp
   tests/cli/gcps_cli_test.cpp
+  tests/cli/gpkg_cli_test.cpp
   tests/cli/plan_events_cli_test.cpp
   tests/cli/plan_write_cli_test.cpp
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
   tests/report/heatmap_cameras_test.cpp
   tests/report/heatmap_sight_test.cpp
+  tests/report/geopackage_test.cpp
   tests/report/gsd_map_test.cpp
   tests/report/paper_page_test.cpp
   tests/geometry/extrude_test.cpp

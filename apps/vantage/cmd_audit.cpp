@@ -331,13 +331,14 @@ coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, con
 }
 
 // The files an audit wrote, for the last line.
-std::string written_files(const AuditOptions& o, const coverage::Audit& audit, bool flown, bool out_plan_written) {
-  return fmt::format("{}/coverage.json, {}{}{}{}", o.run.out,
+std::string written_files(const AuditOptions& o, const coverage::Audit& audit, bool flown, bool out_plan_written, bool georef) {
+  return fmt::format("{}/coverage.json, {}{}{}{}{}", o.run.out,
                      o.camera.target == "surface" ? "coverage.ply, facades.png"
                      : audit.tiling               ? "coverage.png, coverage.tif"
                      : flown                      ? "coverage.png, coverage_planned.png, coverage.tif, holes.geojson"
                                                   : "coverage.png, coverage.tif, holes.geojson",
-                     o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "", out_plan_written ? o.out_plan : "");
+                     georef ? ", coverage.gpkg" : "", o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "",
+                     out_plan_written ? o.out_plan : "");
 }
 
 void run_audit(const AuditOptions& in) {
@@ -398,7 +399,8 @@ void run_audit(const AuditOptions& in) {
   gcps.print(o.run.quiet);
   if (refly_plan) print_refly(*refly_plan, o.out_plan, plan.plan && plan.plan->speed_mps ? plan.plan->speed_mps : o.speed_mps);
   const bool plan_written = !o.out_plan.empty() && !(refly_plan && refly_plan->waypoints.empty());
-  print_audit(audit, o.audit.clearance_m, written_files(o, audit, flown && o.camera.target != "surface", plan_written));
+  print_audit(audit, o.audit.clearance_m,
+              written_files(o, audit, flown && o.camera.target != "surface", plan_written, site.georef.has_value()));
 }
 
 }  // namespace

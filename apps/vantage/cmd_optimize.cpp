@@ -77,7 +77,7 @@ void run_optimize(const OptimizeOptions& in) {
   const report::OptimizeContext ctx{
       inputs, params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), o.visibility.max_gsd_cm, max_threads()};
   const std::string plan_name = report::write_optimize_files(
-      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
+      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started, &o.visibility});
   run.commit();
   print_study(study, o.run.out, plan_name);
 }

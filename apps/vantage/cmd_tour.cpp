@@ -252,7 +252,7 @@ void run_tour(const TourOptions& in) {
   const auto record = report::write_tour_files(
       run.out, {&site, target ? &*target : nullptr, &o.params, o.speed_mps, o.step_m, &waypoints, &planned.aircraft, &paths,
                 audit ? &*audit : nullptr, o.along_track_m, o.clearance_m, planned.comparison, o.out_plan, format, warnings,
-                run.started, audited ? "" : kNoAuditNote, own});
+                run.started, audited ? "" : kNoAuditNote, own, &o.visibility});
   run.commit();
   for (const auto& w : warnings) warn(w);
   if (!audited && !o.run.quiet) fmt::print("note: {}\n", kNoAuditNote);

@@ -294,7 +294,8 @@ void run_trajectory(const TrajectoryOptions& in) {
                                 {},
                                 {},
                                 {},
-                                {}};
+                                {},
+                                &o.visibility};
   files.uavs = std::size_t(o.uavs);
   files.spaced = mode == fleet::FleetMode::kSpaced;
   files.orders = planned.orders;

@@ -12,6 +12,7 @@
 #include "vantage/report/coverage_json.hpp"
 #include "vantage/report/coverage_ply.hpp"
 #include "vantage/report/facade_render.hpp"
+#include "vantage/report/geopackage.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/text.hpp"
 
@@ -185,6 +186,24 @@ void write_planned_heatmap(io::StagedDirectory& out, const AuditFiles& f, const 
   write_coverage_heatmap(out.path("coverage_planned.png"), std::move(hm), out.path("coverage_planned.map.json"));
 }
 
+// coverage.gpkg's layers of an audit: the plan's waypoints and legs, the traced cameras'
+// footprints, the holes (an untiled raster audit) and the photos.
+GpkgContent audit_gpkg(const AuditFiles& f, const coverage::Target* target) {
+  const auto& a = *f.audit;
+  GpkgContent c;
+  c.site = f.site;
+  c.visibility = &f.settings.visibility;
+  c.waypoints = f.plan->waypoints;
+  set_audit(c, a, target);
+  c.cameras_are_waypoints = !a.video && f.camera_model == "waypoints" && a.cameras.size() == c.waypoints.size();
+  c.legs_layer = true;
+  c.legs = a.legs;
+  c.clearance_m = f.settings.clearance_m;
+  c.line_of_sight = f.line_of_sight;
+  c.photos = f.photos;
+  return c;
+}
+
 }  // namespace
 
 GeoFrame geo_frame(const site::Site& site) {
@@ -228,6 +247,7 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
     write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
   }
   if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
+  write_coverage_gpkg_if_georeferenced(out, audit_gpkg(f, f.target));
   write_audit_json(out.path("coverage.json"), f);
 }
 
@@ -292,6 +312,7 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
     hm.full_resolution_m = frame_.resolution_m, hm.full_nx = frame_.nx, hm.full_ny = frame_.ny;
   }
   write_coverage_heatmap(out_.path("coverage.png"), hm, out_.path("coverage.map.json"));
+  write_coverage_gpkg_if_georeferenced(out_, audit_gpkg(files, nullptr));  // no per-cell result: no holes layer
   // coverage.json: the whole raster's frame, the totals, and the kept GSDs for its histogram.
   coverage::Target whole;
   whole.x0 = frame_.x0, whole.y0 = frame_.y0, whole.resolution_m = frame_.resolution_m, whole.nx = frame_.nx,

@@ -10,17 +10,16 @@
 #include <optional>
 #include <string>
 
+#include "gdal_support.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/io/atomic_file.hpp"
 
 namespace vantage::report {
 
-namespace {
-
-// The CRS as GDAL wants it. frame.crs_wkt holds whatever named the CRS: a DEM's WKT, or the
-// user's --crs ("EPSG:32631", a PROJ string); SetFromUserInput reads all of them.
-std::optional<OGRSpatialReference> spatial_ref(const GeoFrame& frame, const std::string& path) {
+// frame.crs_wkt holds whatever named the CRS: a DEM's WKT, or the user's --crs ("EPSG:32631",
+// a PROJ string); SetFromUserInput reads all of them.
+std::optional<OGRSpatialReference> detail::spatial_ref(const GeoFrame& frame, const std::string& path) {
   if (frame.crs_wkt.empty()) return std::nullopt;
   OGRSpatialReference srs;
   CPLPushErrorHandler(CPLQuietErrorHandler);
@@ -31,8 +30,14 @@ std::optional<OGRSpatialReference> spatial_ref(const GeoFrame& frame, const std:
   return srs;
 }
 
+namespace {
+
+using detail::spatial_ref;
+
 // One nodata value for both bands: GeoTIFF stores a single TIFFTAG_GDAL_NODATA per file.
 constexpr float kNoData = -1.0f;
+// The bands of coverage.tif.
+const std::vector<std::string> kCoverageBands = {"seen count", "best GSD (cm)"};
 // A target cell no camera saw, in the revisit raster (a time is never negative).
 constexpr float kNeverSeen = -2.0f;
 
@@ -51,41 +56,74 @@ std::size_t cell_of(const coverage::Target& t, int col, int row) { return static
 
 namespace {
 
-// Creation options of every GeoTIFF written here: tiled, deflate at its fastest level (at the
-// default level 6 compressing took 13 s of a 72 s audit of 36 M samples; the count and GSD
-// bands, mostly runs of equal values, compress well at any level). The caller frees the list.
+// Deflate at its fastest level (at the default level 6 compressing took 13 s of a 72 s audit of
+// 36 M samples; the count and GSD bands, mostly runs of equal values, compress well at any level).
+constexpr const char* kDeflateLevel = "1";
+
+// Creation options of the block-by-block GeoTIFF a tiled audit fills before it becomes a COG:
+// tiled, deflate. The caller frees the list.
 char** compressed_tiled() {
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-  opts = CSLSetNameValue(opts, "ZLEVEL", "1");
+  opts = CSLSetNameValue(opts, "ZLEVEL", kDeflateLevel);
   opts = CSLSetNameValue(opts, "TILED", "YES");
   return opts;
 }
 
-// One Float32 GeoTIFF of the raster with these bands (each nx·ny, north-up rows), nodata kNoData.
+// `src` copied to `path` as a Cloud-Optimized GeoTIFF (GDAL's COG driver): 512-pixel tiles,
+// overviews down to one tile, deflate, the IFDs and tile index ahead of the pixels so that a
+// client reads a window with a few range requests. Overviews by nearest neighbour: an overview
+// cell is one cell's count or GSD, never a blend that no cell has (and nodata stays nodata).
+// `named` names the output in errors.
+void write_cog(GDALDataset& src, const std::string& path, const std::string& named) {
+  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
+  if (!cog) throw Error(ErrorCategory::kInternal, "GDAL has no COG driver");
+  char** opts = nullptr;
+  opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+  opts = CSLSetNameValue(opts, "LEVEL", kDeflateLevel);
+  opts = CSLSetNameValue(opts, "RESAMPLING", "NEAREST");
+  opts = CSLSetNameValue(opts, "OVERVIEWS", "AUTO");
+  opts = CSLSetNameValue(opts, "BIGTIFF", "IF_SAFER");  // beyond 4 GB a classic TIFF cannot address its tiles
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> out(cog->CreateCopy(path.c_str(), &src, FALSE, opts, nullptr, nullptr));
+  CSLDestroy(opts);
+  if (!out) throw_io_error(named, "cannot write the Cloud-Optimized GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+  CPLErrorReset();
+  out.reset();
+  if (CPLGetLastErrorType() == CE_Failure)
+    throw_io_error(named, "cannot finish the Cloud-Optimized GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+}
+
+// Band descriptions, nodata, geotransform and CRS of every raster written here.
+void describe(GDALDataset& ds, const coverage::Target& t, const GeoFrame& frame, const std::vector<std::string>& names,
+              const std::string& path) {
+  auto gt = geotransform(t, frame);
+  ds.SetGeoTransform(gt.data());
+  if (const auto srs = spatial_ref(frame, path)) ds.SetSpatialRef(&*srs);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    GDALRasterBand* b = ds.GetRasterBand(int(k) + 1);
+    b->SetDescription(names[k].c_str());
+    b->SetNoDataValue(kNoData);
+  }
+}
+
+// One Float32 COG of the raster with these bands (each nx·ny, north-up rows), nodata kNoData.
+// GDAL's GeoTIFF has one sample type for all bands, so counts (exact integers) are Float32 like
+// the other bands rather than UInt16. The bands are wrapped, not copied, by an in-memory dataset.
 void write_float_bands(const std::string& path, const coverage::Target& t, const GeoFrame& frame,
                        const std::vector<std::vector<float>>& bands, const std::vector<std::string>& names) {
-  io::write_path_atomically(path, [&](const std::string& tmp) {
-    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
-    if (!drv) throw Error(ErrorCategory::kInternal, "GDAL has no GTiff driver");
-    char** opts = compressed_tiled();
-    // GDAL's GeoTIFF driver has one sample type for all bands, so counts (exact integers) are
-    // Float32 like the other bands rather than UInt16.
-    std::unique_ptr<GDALDataset> ds(drv->Create(tmp.c_str(), t.nx, t.ny, int(bands.size()), GDT_Float32, opts));
-    CSLDestroy(opts);
-    if (!ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
-    auto gt = geotransform(t, frame);
-    ds->SetGeoTransform(gt.data());
-    if (const auto srs = spatial_ref(frame, path)) ds->SetSpatialRef(&*srs);
-    for (std::size_t k = 0; k < bands.size(); ++k) {
-      GDALRasterBand* b = ds->GetRasterBand(int(k) + 1);
-      b->SetDescription(names[k].c_str());
-      b->SetNoDataValue(kNoData);
-      if (b->RasterIO(GF_Write, 0, 0, t.nx, t.ny, const_cast<float*>(bands[k].data()), t.nx, t.ny, GDT_Float32, 0, 0) != CE_None)
-        throw_io_error(path, "cannot write GeoTIFF bands");
-    }
-    ds.reset();  // flush and close before the rename
-  });
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  if (!mem) throw Error(ErrorCategory::kInternal, "GDAL has no MEM driver");
+  std::unique_ptr<GDALDataset> ds(mem->Create("", t.nx, t.ny, 0, GDT_Float32, nullptr));
+  if (!ds) throw Error(ErrorCategory::kInternal, "GDAL cannot create an in-memory raster");
+  for (const auto& band : bands) {
+    char** bopts = CSLSetNameValue(nullptr, "DATAPOINTER", CPLSPrintf("%p", static_cast<const void*>(band.data())));
+    const CPLErr e = ds->AddBand(GDT_Float32, bopts);
+    CSLDestroy(bopts);
+    if (e != CE_None) throw Error(ErrorCategory::kInternal, "GDAL cannot wrap a raster band");
+  }
+  describe(*ds, t, frame, names, path);
+  io::write_path_atomically(path, [&](const std::string& tmp) { write_cog(*ds, tmp, path); });
 }
 
 }  // namespace
@@ -104,19 +142,28 @@ void write_coverage_geotiff(const std::string& path, const coverage::Target& t, 
       count[o] = static_cast<float>(r.count[s]);  // exact below 2^24
       if (r.count[s] > 0 && std::isfinite(r.best_gsd_cm[s])) gsd[o] = r.best_gsd_cm[s];
     }
-  write_float_bands(path, t, frame, {count, gsd}, {"seen count", "best GSD (cm)"});
+  write_float_bands(path, t, frame, {count, gsd}, kCoverageBands);
 }
 
 struct CoverageGeoTiffWriter::Impl {
   std::string path;
+  std::string blocks;      // the tiled GeoTIFF filled block by block, copied into the COG by close()
   coverage::Target frame;  // the whole raster's frame, no samples
   std::unique_ptr<GDALDataset> ds;
+  ~Impl() {
+    ds.reset();
+    if (!blocks.empty()) VSIUnlink(blocks.c_str());
+  }
 };
 
 CoverageGeoTiffWriter::CoverageGeoTiffWriter(const std::string& path, const coverage::RasterFrame& f, const GeoFrame& geo)
     : impl_(std::make_unique<Impl>()) {
   GDALAllRegister();
   impl_->path = path;
+  // A COG's tiles follow its overviews and index, so it cannot be written block by block: the
+  // blocks go to a hidden GeoTIFF beside it, copied into the COG at close().
+  const std::string::size_type slash = path.find_last_of('/');
+  impl_->blocks = path.substr(0, slash + 1) + "." + path.substr(slash + 1) + ".blocks.tif";
   coverage::Target& t = impl_->frame;
   t.x0 = f.x0, t.y0 = f.y0, t.resolution_m = f.resolution_m, t.nx = f.nx, t.ny = f.ny;
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
@@ -128,18 +175,10 @@ CoverageGeoTiffWriter::CoverageGeoTiffWriter(const std::string& path, const cove
   // needs only the blocks of the rows being filled, two 256-row block rows of both bands.
   const GIntBig block_rows = static_cast<GIntBig>(t.nx) * 256 * 4 * 2 * 2 + (GIntBig(8) << 20);
   if (GDALGetCacheMax64() > block_rows) GDALSetCacheMax64(block_rows);
-  impl_->ds.reset(drv->Create(path.c_str(), t.nx, t.ny, 2, GDT_Float32, opts));
+  impl_->ds.reset(drv->Create(impl_->blocks.c_str(), t.nx, t.ny, 2, GDT_Float32, opts));
   CSLDestroy(opts);
   if (!impl_->ds) throw_io_error(path, "cannot create GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
-  auto gt = geotransform(t, geo);
-  impl_->ds->SetGeoTransform(gt.data());
-  if (const auto srs = spatial_ref(geo, path)) impl_->ds->SetSpatialRef(&*srs);
-  const char* names[2] = {"seen count", "best GSD (cm)"};
-  for (int k = 0; k < 2; ++k) {
-    GDALRasterBand* b = impl_->ds->GetRasterBand(k + 1);
-    b->SetDescription(names[k]);
-    b->SetNoDataValue(kNoData);
-  }
+  describe(*impl_->ds, t, geo, kCoverageBands, path);
 }
 
 CoverageGeoTiffWriter::~CoverageGeoTiffWriter() = default;
@@ -172,6 +211,12 @@ void CoverageGeoTiffWriter::close() {
   impl_->ds.reset();  // writes the last blocks and the directory
   if (CPLGetLastErrorType() == CE_Failure)
     throw_io_error(impl_->path, "cannot finish the GeoTIFF: " + std::string(CPLGetLastErrorMsg()));
+  std::unique_ptr<GDALDataset> blocks(GDALDataset::Open(impl_->blocks.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!blocks) throw_io_error(impl_->path, "cannot reopen the GeoTIFF blocks: " + std::string(CPLGetLastErrorMsg()));
+  write_cog(*blocks, impl_->path, impl_->path);
+  blocks.reset();
+  VSIUnlink(impl_->blocks.c_str());
+  impl_->blocks.clear();
 }
 
 void write_revisit_geotiff(const std::string& path, const coverage::Target& t, const std::vector<float>& revisit_s,
@@ -192,12 +237,12 @@ void write_revisit_geotiff(const std::string& path, const coverage::Target& t, c
   write_float_bands(path, t, frame, {revisit, gap}, {"revisit interval (s)", "mean gap between visits (s)"});
 }
 
-void write_holes_geojson(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
-                         const GeoFrame& frame) {
-  require_raster(t, path);
+detail::HolePolygons detail::hole_polygons(const coverage::Target& t, const std::vector<std::uint32_t>& count,
+                                           const GeoFrame& frame) {
   GDALAllRegister();
+  HolePolygons out;
   std::vector<std::int32_t> labels;
-  const auto holes = coverage::find_holes(t, r.count, &labels);
+  out.holes = coverage::find_holes(t, count, &labels);
   // Label raster (north-up) in memory: hole rank + 1, 0 elsewhere.
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
   std::unique_ptr<GDALDataset> ras(mem->Create("", t.nx, t.ny, 1, GDT_Int32, nullptr));
@@ -212,17 +257,26 @@ void write_holes_geojson(const std::string& path, const coverage::Target& t, con
   GDALRasterBand* band = ras->GetRasterBand(1);
   if (band->RasterIO(GF_Write, 0, 0, t.nx, t.ny, north_up.data(), t.nx, t.ny, GDT_Int32, 0, 0) != CE_None)
     throw Error(ErrorCategory::kInternal, "cannot fill the hole label raster");
-  // Polygonize into memory first (8-connected, like find_holes), then copy each polygon with
-  // its hole's area and cell count into the GeoJSON file.
+  // Polygonize into memory (8-connected, like find_holes); the writers copy each polygon with
+  // its hole's numbers into their files.
   GDALDriver* memv = GetGDALDriverManager()->GetDriverByName("Memory");
-  std::unique_ptr<GDALDataset> mv(memv->Create("", 0, 0, 0, GDT_Unknown, nullptr));
-  OGRLayer* poly = mv->CreateLayer("holes", nullptr, wkbPolygon, nullptr);
+  out.dataset.reset(memv->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+  out.layer = out.dataset->CreateLayer("holes", nullptr, wkbPolygon, nullptr);
   OGRFieldDefn rank("rank", OFTInteger);
-  poly->CreateField(&rank);
+  out.layer->CreateField(&rank);
   char** popts = CSLSetNameValue(nullptr, "8CONNECTED", "8");
-  const CPLErr perr = GDALPolygonize(band, band, poly, 0, popts, nullptr, nullptr);
+  const CPLErr perr = GDALPolygonize(band, band, out.layer, 0, popts, nullptr, nullptr);
   CSLDestroy(popts);
   if (perr != CE_None) throw Error(ErrorCategory::kInternal, "GDAL polygonize failed: " + std::string(CPLGetLastErrorMsg()));
+  return out;
+}
+
+void write_holes_geojson(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
+                         const GeoFrame& frame) {
+  require_raster(t, path);
+  const detail::HolePolygons polygons = detail::hole_polygons(t, r.count, frame);
+  const auto& holes = polygons.holes;
+  OGRLayer* poly = polygons.layer;
   io::write_path_atomically(path, [&](const std::string& tmp) {
     GDALDriver* gj = GetGDALDriverManager()->GetDriverByName("GeoJSON");
     if (!gj) throw Error(ErrorCategory::kInternal, "GDAL has no GeoJSON driver");

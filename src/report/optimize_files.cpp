@@ -6,6 +6,7 @@
 
 #include "vantage/core/clock.hpp"
 #include "vantage/io/waypoints_csv.hpp"
+#include "vantage/report/geopackage.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/gsd_map.hpp"
 #include "vantage/report/heatmap.hpp"
@@ -74,6 +75,8 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   write_heatmap(out.path("before.png"), out.path("before.map.json"), f, s.before, s.z_before, "before", shading);
   write_heatmap(out.path("after.png"), out.path("after.map.json"), f, s.after, s.result.z, "after optimize", shading);
   write_gsd_maps(out, f);
+  // The optimized plan's layers: what its cameras see after the optimization.
+  if (f.visibility) write_route_gpkg(out, *f.site, *f.visibility, *f.target, s.after.result, optimized);
   OptimizeContext ctx = f.context;
   ctx.total_seconds = seconds_since(f.started);
   write_optimize_json(out.path("optimize.json"), s, *f.constraints, ctx);

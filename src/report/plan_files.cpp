@@ -6,6 +6,7 @@
 
 #include "vantage/core/clock.hpp"
 #include "vantage/io/waypoints_csv.hpp"
+#include "vantage/report/geopackage.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 
@@ -109,6 +110,7 @@ WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsF
                                         100.0 * f.planned->metrics.coverage);
   write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, f.planned->result, pos, title);
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
+  write_route_gpkg(out, *f.site, *f.visibility, *f.target, f.planned->result, site::waypoints_at(pos));
   WaypointsRecord r = waypoints_record(f);
   r.seconds = seconds_since(f.started);
   write_waypoints_json(out.path("waypoints.json"), r);
@@ -127,6 +129,7 @@ FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFil
   for (std::size_t k = 0; k < r.route.size(); ++k) added[k] = r.origin[k] < 0 ? 1 : 0;
   write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, *f.audit, r.route, title,
                      std::move(added));
+  write_route_gpkg(out, *f.site, *f.visibility, *f.target, *f.audit, route);
   FillGapsRecord j = fill_gaps_record(f);
   j.seconds = seconds_since(f.started);
   write_fill_gaps_json(out.path("fill_gaps.json"), j);

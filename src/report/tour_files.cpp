@@ -11,6 +11,7 @@
 #include "padded_map.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/report/geopackage.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/profile_plot.hpp"
@@ -238,6 +239,30 @@ std::string comparison_markdown(const std::vector<TourComparisonRow>& rows) {
   return s;
 }
 
+namespace {
+
+// coverage.gpkg: the input waypoints with their visit and aircraft, each aircraft's path (M =
+// seconds at the constant --speed), and the audit's cameras and holes when the paths were audited.
+void write_tour_gpkg(io::StagedDirectory& out, const TourFiles& f) {
+  if (!f.site->georef || !f.visibility) return;
+  GpkgContent c = flight_gpkg(*f.site, *f.visibility, *f.waypoints);
+  for (std::size_t u = 0; u < f.aircraft->size(); ++u) add_visits(c, (*f.aircraft)[u].tour.order, u + 1);
+  for (std::size_t u = 0; u < f.paths->size(); ++u) {
+    GpkgPath p;
+    p.uav = u + 1;
+    for (const auto& q : (*f.paths)[u]) {
+      p.points.push_back(q.position);
+      p.t_s.push_back(f.speed_mps > 0 ? q.s / f.speed_mps : 0.0);
+    }
+    p.length_m = (*f.paths)[u].empty() ? 0.0 : (*f.paths)[u].back().s;
+    c.paths.push_back(std::move(p));
+  }
+  if (f.audit) set_audit(c, *f.audit, f.target);
+  write_coverage_gpkg(out.path("coverage.gpkg"), c);
+}
+
+}  // namespace
+
 TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
   TourRecord r = tour_record(f);
   write_tour_csv(out.path("tour.csv"), *f.paths);
@@ -253,6 +278,7 @@ TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
                               site::waypoints_at(pos), nullptr, *f.site);
     }
   }
+  write_tour_gpkg(out, f);
   r.total_seconds = seconds_since(f.started);
   write_tour_json(out.path("tour.json"), r);
   return r;

@@ -11,6 +11,7 @@
 #include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/plan/tour/tour.hpp"
+#include "vantage/report/geopackage.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/profile_plot.hpp"
@@ -310,6 +311,32 @@ TrajectoryRecord trajectory_record(const TrajectoryFiles& f) {
   return r;
 }
 
+namespace {
+
+// coverage.gpkg: the waypoints the trajectory visits (visit = place in its order, uav), each
+// aircraft's loop (M = seconds, with its top speed), and the audit's cameras and holes.
+void write_trajectory_gpkg(io::StagedDirectory& out, const TrajectoryFiles& f) {
+  if (!f.site->georef || !f.visibility) return;
+  const auto& first = *f.trajectory;
+  GpkgContent c = flight_gpkg(*f.site, *f.visibility, first.waypoints);
+  std::vector<const plan::trajectory::Trajectory*> all = {&first};
+  all.insert(all.end(), f.others.begin(), f.others.end());
+  for (std::size_t u = 0; u < all.size(); ++u) {
+    const auto& t = *all[u];
+    if (t.waypoints == first.waypoints) add_visits(c, t.order, u + 1);  // tos plans its own waypoints per aircraft
+    GpkgPath p;
+    p.uav = u + 1;
+    for (const auto& q : t.profile.samples) p.points.push_back(q.p), p.t_s.push_back(q.t);
+    p.length_m = t.profile.length_m;
+    p.max_speed_mps = t.profile.max_speed();
+    c.paths.push_back(std::move(p));
+  }
+  if (f.audit) set_audit(c, *f.audit, f.target);
+  write_coverage_gpkg(out.path("coverage.gpkg"), c);
+}
+
+}  // namespace
+
 TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const TrajectoryFiles& f) {
   TrajectoryRecord r = trajectory_record(f);
   write_csv(out.path("trajectory.csv"), fleet_samples(f));
@@ -326,6 +353,7 @@ TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const Trajecto
     });
   }
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, plan_waypoints(f), nullptr, *f.site);
+  write_trajectory_gpkg(out, f);
   r.total_seconds = seconds_since(f.started);
   write_trajectory_json(out.path("trajectory.json"), r);
   return r;

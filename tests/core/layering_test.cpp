@@ -16,9 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The stages, lowest first (DESIGN.md): an include may point to a lower rank or to its own module.
-const std::map<std::string, int> kRank = {{"core", 0},     {"geometry", 1}, {"io", 2},       {"camera", 2},
-                                          {"scene", 2},    {"site", 3},     {"coverage", 4}, {"optimize", 5},
-                                          {"plan", 6},     {"report", 7}};
+const std::map<std::string, int> kRank = {{"core", 0}, {"geometry", 1}, {"io", 2},       {"camera", 2}, {"scene", 2},
+                                          {"site", 3}, {"coverage", 4}, {"optimize", 5}, {"plan", 6},   {"report", 7}};
 
 // Who may include a third-party library: a header belongs to a library when its name starts with
 // one of `headers`; a file may include it when its path (from the repository root) starts with
@@ -32,7 +31,11 @@ const std::vector<LibraryRule> kLibraries = {
     {"Eigen", {"Eigen/"}, {"include/vantage/", "src/"}},
     {"Embree", {"embree3/", "embree4/"}, {"src/scene/"}},
     {"assimp", {"assimp/"}, {"src/io/mesh"}},
-    {"GDAL", {"gdal", "cpl_", "ogr"}, {"src/io/", "src/report/georaster.cpp"}},
+    // GDAL in report/: coverage.tif and holes.geojson (georaster), coverage.gpkg and its styles.
+    {"GDAL",
+     {"gdal", "cpl_", "ogr"},
+     {"src/io/", "src/report/georaster.cpp", "src/report/geopackage.cpp", "src/report/gpkg_styles.cpp",
+      "src/report/gdal_support.hpp"}},
     {"PROJ", {"proj.h", "proj/"}, {"src/io/"}},
     {"OpenCV", {"opencv2/"}, {"src/report/"}},
     // NLopt: the altitude optimizer, and LIO's local search over a trajectory joint's tangent
@@ -62,10 +65,10 @@ const std::vector<LibraryRule> kLibraries = {
     // The budgets (physical RAM) and the isolated child of untrusted imports (fork, rlimits,
     // pipe, signals: core/budget.cpp, core/isolated.cpp); flock and pid checks of staging (io/);
     // the page size of /proc's memory figures (core/process_memory.cpp).
-    {"POSIX", {"unistd.h", "fcntl.h", "malloc.h", "sys/", "poll.h", "signal.h"},
+    {"POSIX",
+     {"unistd.h", "fcntl.h", "malloc.h", "sys/", "poll.h", "signal.h"},
      {"src/io/", "src/core/budget.cpp", "src/core/isolated.cpp", "src/core/process_memory.cpp", "apps/vantage/main.cpp",
-      "apps/vantage/options.cpp",
-      "apps/bench/"}},
+      "apps/vantage/options.cpp", "apps/bench/"}},
 };
 
 bool is_std(const std::string& h) {
@@ -111,8 +114,7 @@ const fs::path kRoot(VANTAGE_SOURCE_DIR);
 
 /// Calls f(path from the root, "path:line", include) for every #include of the files under `top`.
 /// Returns the number of files read.
-int for_each_include(const char* top,
-                     const std::function<void(const std::string&, const std::string&, const Include&)>& f) {
+int for_each_include(const char* top, const std::function<void(const std::string&, const std::string&, const Include&)>& f) {
   int files = 0;
   if (!fs::exists(kRoot / top)) return 0;
   for (const auto& e : fs::recursive_directory_iterator(kRoot / top)) {
@@ -183,8 +185,8 @@ TEST(Layering, ThirdPartyHeadersStayBehindTheirWalls) {
       if (inc.quoted) {
         // A private header: next to the file, or "<module>/…" from src/, of the file's own module.
         const bool beside = fs::exists((kRoot / rel).parent_path() / inc.header);
-        const bool own_module = starts_with(rel, "src/") && starts_with(inc.header, module_of(rel) + "/") &&
-                                fs::exists(kRoot / "src" / inc.header);
+        const bool own_module =
+            starts_with(rel, "src/") && starts_with(inc.header, module_of(rel) + "/") && fs::exists(kRoot / "src" / inc.header);
         EXPECT_TRUE(beside || own_module) << where << ": \"" << inc.header
                                           << "\" is no private header of this module (use <> for libraries)";
         return;
@@ -204,8 +206,8 @@ TEST(Layering, RulesKnowTheLibrariesTheyNameAndNoHeaderTwice) {
   for (const LibraryRule& r : kLibraries)
     for (const std::string& h : r.headers) {
       for (const auto& [other, lib] : owner)
-        EXPECT_FALSE(starts_with(h, other) || starts_with(other, h)) << h << " (" << r.library << ") overlaps " << other
-                                                                     << " (" << lib << ")";
+        EXPECT_FALSE(starts_with(h, other) || starts_with(other, h))
+            << h << " (" << r.library << ") overlaps " << other << " (" << lib << ")";
       owner[h] = r.library;
     }
   EXPECT_EQ(library_of("embree3/rtcore.h")->library, std::string("Embree"));

@@ -1,6 +1,6 @@
 #pragma once
-/// Georeferenced outputs through GDAL: coverage.tif (seen count + best GSD per cell) and
-/// holes.geojson (the uncovered regions as polygons).
+/// Georeferenced outputs through GDAL: coverage.tif (seen count + best GSD per cell, a
+/// Cloud-Optimized GeoTIFF) and holes.geojson (the uncovered regions as polygons).
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,7 +19,8 @@ struct GeoFrame {
   Vec3 offset = Vec3::Zero();
 };
 
-/// GeoTIFF of a raster target: band 1 = seen count, band 2 = best GSD in cm; nodata -1 (band 1:
+/// Cloud-Optimized GeoTIFF (GDAL's COG driver: 512-pixel tiles, nearest-neighbour overviews,
+/// deflate) of a raster target: band 1 = seen count, band 2 = best GSD in cm; nodata -1 (band 1:
 /// not a target; band 2: unseen or not a target). Both bands are Float32 because GeoTIFF has one
 /// sample type and one nodata value per file; counts are exact integers in Float32. North-up; geotransform
 /// (x0, r, 0, y0 + ny·r, 0, −r) shifted by the frame's offset. Written atomically.
@@ -27,9 +28,10 @@ void write_coverage_geotiff(const std::string& path, const coverage::Target& tar
                             const GeoFrame& frame);
 
 /// coverage.tif written tile by tile (a tiled audit, coverage/tiled_audit.hpp): cell for cell the
-/// file write_coverage_geotiff writes for the whole raster, without holding it. Write into a staged
-/// directory (io/staged_directory.hpp): an unfinished file never appears under its final name.
-/// Memory: GDAL's cache of the blocks being filled (one row of 256-row blocks at most).
+/// file write_coverage_geotiff writes for the whole raster, without holding it. The tiles fill a
+/// hidden tiled GeoTIFF beside `path` that close() copies into the COG and removes. Write into a
+/// staged directory (io/staged_directory.hpp): an unfinished file never appears under its final
+/// name. Memory: GDAL's cache of the blocks being filled (one row of 256-row blocks at most).
 class CoverageGeoTiffWriter {
  public:
   /// Creates the file for the whole raster `frame`. Throws vantage::Error (kIo) naming `path`.
@@ -47,7 +49,7 @@ class CoverageGeoTiffWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// GeoTIFF of the revisit of a raster target, in the frame of coverage.tif: band 1 = revisit
+/// Cloud-Optimized GeoTIFF of the revisit of a raster target, in the frame of coverage.tif: band 1 = revisit
 /// interval (longest gap between observations), band 2 = mean gap between visits, seconds;
 /// −1 = not a target (nodata), −2 = never seen. Float32, written atomically. Throws
 /// vantage::Error for a target that is not a raster or values not one per sample.

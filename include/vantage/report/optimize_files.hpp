@@ -22,6 +22,7 @@ struct OptimizeFiles {
   OptimizeContext context;  ///< total_seconds is filled in from `started`
   bool hillshade = false;
   std::chrono::steady_clock::time_point started;
+  const coverage::VisibilityOptions* visibility = nullptr;  ///< the study's camera: coverage.gpkg (none when null)
 };
 
 /// Writes the files into `out` (staged). Returns the name of the optimized flight plan

@@ -35,8 +35,9 @@ struct TourFiles {
   std::optional<io::PlanFormat> plan_format;
   std::vector<std::string> warnings;
   std::chrono::steady_clock::time_point started;
-  std::string note;                                      ///< tour.json "note" (why no coverage was audited), empty for none
-  std::vector<std::optional<double>> aircraft_coverage;  ///< per UAV: its own path's, when audited
+  std::string note;                                         ///< tour.json "note" (why no coverage was audited), empty for none
+  std::vector<std::optional<double>> aircraft_coverage;     ///< per UAV: its own path's, when audited
+  const coverage::VisibilityOptions* visibility = nullptr;  ///< the audit's camera: coverage.gpkg (none when null)
 };
 
 /// The comparison row of the planned tours of one method (one per UAV) at speed v: lengths and

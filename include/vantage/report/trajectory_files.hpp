@@ -34,10 +34,11 @@ struct TrajectoryFiles {
   /// on `trajectory`'s loop, period/uavs apart).
   std::size_t uavs = 1;
   bool spaced = false;
-  std::vector<std::vector<std::size_t>> orders;          ///< per aircraft: input indices flown
-  std::vector<std::optional<double>> aircraft_coverage;  ///< per aircraft: its own path's
-  std::string requested_method;                          ///< "auto" or the method
-  std::string auto_summary;                              ///< auto: which won, by how much
+  std::vector<std::vector<std::size_t>> orders;             ///< per aircraft: input indices flown
+  std::vector<std::optional<double>> aircraft_coverage;     ///< per aircraft: its own path's
+  std::string requested_method;                             ///< "auto" or the method
+  std::string auto_summary;                                 ///< auto: which won, by how much
+  const coverage::VisibilityOptions* visibility = nullptr;  ///< the audit's camera: coverage.gpkg (none when null)
 };
 
 /// The record of a trajectory (and its audit, when given) as trajectory.json holds it.
