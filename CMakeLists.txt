@@ -158,6 +158,12 @@ if(VANTAGE_BUILD_TESTS)
     target_compile_definitions(vantage_tests PRIVATE VANTAGE_HAVE_OMPL)
   endif()
   gtest_discover_tests(vantage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The QGIS Processing provider (qgis/vantage) run headless by qgis_process (docs/qgis.md);
+  # skipped, with a message, where QGIS is not installed (scripts/install-deps.sh qgis).
+  add_test(NAME QgisProvider
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/qgis/provider_test.py $<TARGET_FILE:vantage_cli>
+                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/qgis_provider_test)
+  set_tests_properties(QgisProvider PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 if(VANTAGE_FUZZ)

@@ -21,6 +21,7 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j$(JOBS)
 
 test: build
+	@./scripts/install-deps.sh qgis || echo "QGIS could not be installed: the QGIS provider test (QgisProvider) will skip"
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 asan: deps

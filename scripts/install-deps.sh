@@ -30,6 +30,12 @@ packages=(
 if [ "${1:-}" = "fuzz" ]; then
   packages+=(clang libclang-rt-dev)
 fi
+# `install-deps.sh qgis`: QGIS and its Python bindings (~210 MB), for the Processing provider's
+# test (tests/qgis/provider_test.py, run headless by qgis_process); `make test` asks for it and
+# the test skips with a message when it could not be installed.
+if [ "${1:-}" = "qgis" ]; then
+  packages+=(qgis python3-qgis)
+fi
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -248,13 +248,20 @@ void print_target(const coverage::Target& t, const site::Site& site, bool quiet)
 }
 
 std::function<void(double)> progress_printer(bool quiet, std::atomic<int>& shown) {
-  if (quiet || ::isatty(STDERR_FILENO) != 1) return {};
-  return [&shown](double f) {
+  // VANTAGE_PROGRESS=lines: one line per percent on a pipe too, for a caller that reads them (the
+  // QGIS provider's progress bar, docs/qgis.md).
+  const char* mode = std::getenv("VANTAGE_PROGRESS");
+  const bool lines = mode && std::string(mode) == "lines";
+  if (quiet || (!lines && ::isatty(STDERR_FILENO) != 1)) return {};
+  return [&shown, lines](double f) {
     const int pct = static_cast<int>(f * 100.0);
     int prev = shown.load();
     while (pct > prev && !shown.compare_exchange_weak(prev, pct)) {
     }
-    if (pct > prev) fmt::print(stderr, "\rtracing {:3d} %", pct);
+    if (pct <= prev) return;
+    if (!lines) return fmt::print(stderr, "\rtracing {:3d} %", pct);
+    fmt::print(stderr, "tracing {:3d} %\n", pct);
+    std::fflush(stderr);
   };
 }
 
