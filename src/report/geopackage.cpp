@@ -180,9 +180,15 @@ std::vector<std::unique_ptr<OGRGeometry>> footprints(const GpkgContent& c, const
   const OGRMultiPolygon area = crs_area(c.site->area, geo);
   std::vector<std::unique_ptr<OGRGeometry>> out;
   ground_z.assign(c.cameras.size(), NAN);
+  // Over a gap in the surface (a tile's terrain that stops short of its bounding box) the camera
+  // still sees the ground around it: its footprint is taken on the target's lowest sample.
+  double lowest = NAN;
+  if (c.target)
+    for (const double z : c.target->z) lowest = std::isnan(lowest) ? z : std::min(lowest, z);
   for (std::size_t k = 0; k < c.cameras.size(); ++k) {
     const Vec3& p = c.cameras[k];
-    if (const auto z = ground(p.x(), p.y())) ground_z[k] = *z;
+    const auto z = ground(p.x(), p.y());
+    ground_z[k] = z ? *z : lowest;
     std::vector<Vec2> ring;
     if (std::isfinite(ground_z[k])) ring = camera_footprint(*c.visibility, p, attitude_of(c, k), ground_z[k]);
     if (ring.size() < 3) {
