@@ -74,7 +74,7 @@ CommandOutcome optimize_site(OptimizeOptions& o, Run& run, const optimize::Altit
   const report::OptimizeContext ctx{
       inputs, params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), o.visibility.max_gsd_cm, max_threads()};
   const std::string plan_name = report::write_optimize_files(
-      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started});
+      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started, &o.visibility});
   run.commit();
   if (!o.batch_row) print_study(study, o.run.out, plan_name);
   CommandOutcome out;
