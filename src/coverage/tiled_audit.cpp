@@ -171,8 +171,10 @@ TiledCoverage audit_raster_tiled(const scene::Scene& scene, const SamplingOption
     // check below sees what is really in use.
     if (t > 0) release_free_memory();
     // Checked before the band is built: the estimate covers its target, index and results.
-    options.budget.check_memory(static_cast<double>(f.nx) * std::min(rows, f.ny - t * rows) * kTileBytesPerCell,
-                                fmt::format("a tile of {} x {} cells", f.nx, std::min(rows, f.ny - t * rows)));
+    options.budget.check_memory(
+        static_cast<double>(f.nx) * std::min(rows, f.ny - t * rows) * kTileBytesPerCell,
+        fmt::format("a tile of {} x {} cells (rows of the raster at `resolution` {:g} m across the `area`)", f.nx,
+                    std::min(rows, f.ny - t * rows), f.resolution_m));
     band = build_raster_band(scene, plan, t * rows, rows);
     if (band.size() > 0) r = VisibilityKernel(scene, band, options).accumulate(cameras);
   };
