@@ -273,6 +273,13 @@ BatchResult run_row(const BatchOptions& b, const BatchRow& row, const std::vecto
   return r;
 }
 
+// A row that could not run, with its one-line message.
+BatchResult failed_row(const BatchRow& row, const std::string& message) {
+  BatchResult r;
+  r.row = row.index, r.id = row.id, r.command = row_command(row), r.message = message;
+  return r;
+}
+
 void print_row(const BatchResult& r, std::size_t done, std::size_t total, bool quiet) {
   if (quiet) return;
   if (r.ok)
@@ -299,9 +306,7 @@ std::map<std::optional<double>, std::vector<const BatchRow*>> rows_by_site(const
     try {
       groups[row_resolution(row, b.site.resolution_m)].push_back(&row);
     } catch (const Error& e) {
-      BatchResult r;
-      r.row = row.index, r.id = row.id, r.command = row_command(row), r.message = error_line(e.what());
-      failed.push_back(r);
+      failed.push_back(failed_row(row, error_line(e.what())));
     }
   }
   return groups;
@@ -341,10 +346,19 @@ void run_batch(const BatchOptions& in) {
     inputs.resolution_m = resolution;
     const WorkerRun loading(b.run);  // the threads and the --max-memory budget the site is loaded under
     inputs.budget = loading.budget;
-    const site::Site site = site::load_site(inputs);
-    if (!b.run.quiet) print_site(site, false);
+    std::optional<site::Site> site;
+    try {
+      site.emplace(site::load_site(inputs));
+    } catch (const Error& e) {  // this resolution's rows fail with the site's message; the others still run
+      for (const BatchRow* row : rows) {
+        results.push_back(failed_row(*row, error_line(e.what())));
+        print_row(results.back(), results.size(), mine, b.run.quiet);
+      }
+      continue;
+    }
+    if (!b.run.quiet) print_site(*site, false);
     for (const BatchRow* row : rows) {
-      results.push_back(run_row(b, *row, b.defaults, site));
+      results.push_back(run_row(b, *row, b.defaults, *site));
       print_row(results.back(), results.size(), mine, b.run.quiet);
     }
   }

@@ -197,6 +197,16 @@ TEST(BatchCli, ManifestAndOptionErrorsAreNamedBeforeAnyRowRuns) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no row of"), std::string::npos) << r.err;
   EXPECT_EQ(csv_rows(s.dir + "/out/summary.csv").size(), 3u);
+  // A site that cannot be loaded fails every row with its message, and the summary says so.
+  write(s.dir + "/m.csv", "id,plan\na,p1.csv\nb,p2.csv\n");
+  r = run_cli("batch --mesh " + s.dir + "/nope.obj --out " + s.dir + "/out2 " + s.dir + "/m.csv", s.dir);
+  EXPECT_EQ(r.exit_code, 2);
+  const auto rows = csv_rows(s.dir + "/out2/summary.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k][1], "error");
+    EXPECT_NE(rows[k][8].find("nope.obj"), std::string::npos) << rows[k][8];
+  }
 }
 
 TEST(BatchCli, RowsAtTheirOwnResolutionMatchAuditAtIt) {
