@@ -3,15 +3,18 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "vantage/core/error.hpp"
 #include "vantage/core/sha256.hpp"
+#include "vantage/report/batch_summary.hpp"
 
 namespace vantage::cli {
 namespace {
@@ -61,14 +64,14 @@ std::string trim(std::string s) {
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
+bool safe_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; }
+
 void check_id(const std::string& id, const std::string& path, int line) {
-  static const std::regex kSafe("[A-Za-z0-9_-][A-Za-z0-9._-]*");
-  static const std::regex kSummary("summary(-[0-9]+-of-[0-9]+)?\\.(csv|json)");
   if (id.empty()) fail(path, line, "field \"id\" is empty");
-  if (id.size() > 200 || !std::regex_match(id, kSafe))
+  if (id.size() > 200 || id[0] == '.' || !std::all_of(id.begin(), id.end(), safe_char))
     fail(path, line,
          fmt::format("id \"{}\" cannot name a folder: use letters, digits, '.', '_' and '-', not starting with '.'", id));
-  if (std::regex_match(id, kSummary)) fail(path, line, fmt::format("id \"{}\" is the name of a summary file", id));
+  if (report::is_summary_file_name(id)) fail(path, line, fmt::format("id \"{}\" is the name of a summary file", id));
 }
 
 std::string read_text(const std::string& path) {
@@ -86,6 +89,16 @@ std::string read_text(const std::string& path) {
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   if (text.find('\0') != std::string::npos) throw Error(ErrorCategory::kInput, path + ": binary data, not a CSV manifest");
   return text;
+}
+
+// A whole number of 1-9 digits at the start of `s` (advanced past it), or nullopt.
+std::optional<long> leading_number(std::string_view& s) {
+  std::size_t n = 0;
+  while (n < s.size() && n < 10 && std::isdigit(static_cast<unsigned char>(s[n]))) ++n;
+  if (n == 0 || n > 9) return std::nullopt;
+  const long v = std::stol(std::string(s.substr(0, n)));
+  s.remove_prefix(n);
+  return v;
 }
 
 bool blank(const std::vector<std::string>& fields) { return fields.size() == 1 && trim(fields[0]).empty(); }
@@ -154,10 +167,13 @@ Shard checked(long k, long n, const std::string& source) {
 
 Shard resolve_shard(const std::string& option, std::optional<int> shard_count) {
   if (!option.empty()) {
-    static const std::regex kShard("([0-9]{1,9})/([0-9]{1,9})");
-    std::smatch m;
-    if (!std::regex_match(option, m, kShard)) throw_usage_error("--shard " + option + ": give K/N, e.g. 0/4 (shards 0 to N-1)");
-    return checked(std::stol(m[1]), std::stol(m[2]), "--shard " + option);
+    std::string_view s = option;
+    const auto k = leading_number(s);
+    const bool slash = !s.empty() && s[0] == '/';
+    if (slash) s.remove_prefix(1);
+    const auto n = slash ? leading_number(s) : std::nullopt;
+    if (!k || !n || !s.empty()) throw_usage_error("--shard " + option + ": give K/N, e.g. 0/4 (shards 0 to N-1)");
+    return checked(*k, *n, "--shard " + option);
   }
   if (const auto id = env_number("SLURM_ARRAY_TASK_ID")) {
     if (const auto count = env_number("SLURM_ARRAY_TASK_COUNT"); count && !env_number("SLURM_ARRAY_TASK_MIN"))

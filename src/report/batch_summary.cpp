@@ -4,13 +4,16 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
-#include <regex>
+#include <string_view>
+#include <utility>
 
 #include "vantage/core/error.hpp"
 #include "vantage/io/atomic_file.hpp"
@@ -103,7 +106,38 @@ json read_json(const std::string& path) {
   }
 }
 
+// Digits at the start of `s` (at most 9), advanced past; -1 when there are none.
+int take_number(std::string_view& s) {
+  std::size_t d = 0;
+  while (d < s.size() && d < 10 && std::isdigit(static_cast<unsigned char>(s[d]))) ++d;
+  if (d == 0 || d > 9) return -1;
+  const int v = std::stoi(std::string(s.substr(0, d)));
+  s.remove_prefix(d);
+  return v;
+}
+
+bool take(std::string_view& s, std::string_view prefix) {
+  if (s.substr(0, prefix.size()) != prefix) return false;
+  s.remove_prefix(prefix.size());
+  return true;
+}
+
+// "summary-K-of-N.csv|json" → ((K, N), ".csv"|".json"); "summary.csv|json" → ((-1, -1), …).
+std::optional<std::pair<std::pair<int, int>, std::string>> shard_of_summary_file(const std::string& name) {
+  std::string_view s = name;
+  if (!take(s, "summary")) return std::nullopt;
+  std::pair<int, int> kn{-1, -1};
+  if (take(s, "-")) {
+    kn.first = take_number(s);
+    if (kn.first < 0 || !take(s, "-of-") || (kn.second = take_number(s)) < 0) return std::nullopt;
+  }
+  if (s != ".csv" && s != ".json") return std::nullopt;
+  return std::pair{kn, std::string(s)};
+}
+
 }  // namespace
+
+bool is_summary_file_name(const std::string& name) { return shard_of_summary_file(name).has_value(); }
 
 std::string summary_stem(const BatchSummaryInfo& info) {
   return info.sharded ? fmt::format("summary-{}-of-{}", info.shard, info.shards) : std::string("summary");
@@ -118,15 +152,13 @@ void write_batch_summary(const std::string& dir, const BatchSummaryInfo& info, c
 }
 
 MergedSummary merge_batch_summaries(const std::string& dir) {
-  static const std::regex kShardFile("summary-([0-9]+)-of-([0-9]+)\\.json");
   std::map<int, std::string> files;
   int n = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (!std::regex_match(name, m, kShardFile)) continue;
-    const int k = std::stoi(m[1]), nk = std::stoi(m[2]);
+    const auto shard = shard_of_summary_file(e.path().filename().string());
+    if (!shard || shard->second != ".json") continue;
+    const int k = shard->first.first, nk = shard->first.second;
     if (n != 0 && nk != n) merge_error(fmt::format("{}: shards of {} and of {} runs in one folder", dir, n, nk));
     n = nk, files[k] = e.path().string();
   }

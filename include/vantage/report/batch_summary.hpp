@@ -31,6 +31,9 @@ struct BatchResult {
   std::string message;  ///< the row's one-line error, empty when it succeeded
 };
 
+/// True for the names the summaries take (summary.csv, summary-3-of-8.json …): no row may use one.
+bool is_summary_file_name(const std::string& name);
+
 /// The summary's file stem: "summary", or "summary-K-of-N" for shard K of N.
 std::string summary_stem(const BatchSummaryInfo& info);
 
