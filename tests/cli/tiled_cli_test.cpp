@@ -96,6 +96,9 @@ TEST(TiledCli, FourMillionSamplesStayWithinMaxMemory) {
 // (and says so) with the --tiled results; where the whole raster is needed (--samples-csv) the
 // refusal names the resolution and the budget.
 TEST(TiledCli, ARasterOverMaxMemoryTilesByItself) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory is not the program's: 200M cannot hold the run";
+#endif
   const std::string d = vantage::testing::temp_dir("tiled_cli_auto");
   std::ofstream(d + "/plane.obj") << "v 0 0 0\nv 1000 0 0\nv 1000 1000 0\nv 0 1000 0\nf 1 2 3\nf 1 3 4\n";
   std::ofstream(d + "/wp.csv") << "x,y,z\n300,300,60\n700,700,60\n";
