@@ -312,6 +312,29 @@ std::map<std::optional<double>, std::vector<const BatchRow*>> rows_by_site(const
   return groups;
 }
 
+// The defaults and the columns checked against the parsers of the commands the rows name, before
+// any row runs (a row naming another command fails alone).
+void check_options(const BatchOptions& b, const BatchManifest& m) {
+  std::vector<std::unique_ptr<RowParser>> owned;
+  std::vector<const RowParser*> parsers;
+  std::set<std::string> used{"audit"};
+  for (const auto& row : m.rows) used.insert(row_command(row));
+  for (const auto& c : row_commands())
+    if (used.count(c)) owned.push_back(std::make_unique<RowParser>(c)), parsers.push_back(owned.back().get());
+  group_defaults(b.defaults, parsers);
+  check_columns(m, parsers);
+}
+
+// summary.csv/json (or the shard's) in manifest order; returns the summary's file stem.
+std::string write_summary(const BatchOptions& b, const BatchManifest& m, const Shard& shard, std::vector<BatchResult>& results) {
+  std::sort(results.begin(), results.end(), [](const BatchResult& x, const BatchResult& y) { return x.row < y.row; });
+  report::BatchSummaryInfo info;
+  info.manifest = m.path, info.manifest_sha256 = m.sha256, info.manifest_rows = m.rows.size();
+  info.sharded = shard.sharded(), info.shard = shard.k, info.shards = shard.n, info.shard_source = shard.source;
+  report::write_batch_summary(b.out, info, results);
+  return report::summary_stem(info);
+}
+
 void run_batch(const BatchOptions& in) {
   BatchOptions b = in;
   if (!b.merge.empty()) return run_merge(b);
@@ -321,17 +344,7 @@ void run_batch(const BatchOptions& in) {
   b.run.validate();
   const Shard shard = resolve_shard(b.shard, b.shard_count);
   const BatchManifest m = read_batch_manifest(b.manifest);
-  {
-    // The parsers of the commands the rows name (a row naming another command fails alone).
-    std::vector<std::unique_ptr<RowParser>> owned;
-    std::vector<const RowParser*> parsers;
-    std::set<std::string> used{"audit"};
-    for (const auto& row : m.rows) used.insert(row_command(row));
-    for (const auto& c : row_commands())
-      if (used.count(c)) owned.push_back(std::make_unique<RowParser>(c)), parsers.push_back(owned.back().get());
-    group_defaults(b.defaults, parsers);  // a bad default fails before anything runs
-    check_columns(m, parsers);
-  }
+  check_options(b, m);
   std::size_t mine = 0;
   for (const auto& row : m.rows) mine += shard.runs(row.index) ? 1 : 0;
   if (!b.run.quiet)
@@ -362,12 +375,7 @@ void run_batch(const BatchOptions& in) {
       print_row(results.back(), results.size(), mine, b.run.quiet);
     }
   }
-  std::sort(results.begin(), results.end(), [](const BatchResult& x, const BatchResult& y) { return x.row < y.row; });
-  report::BatchSummaryInfo info;
-  info.manifest = m.path, info.manifest_sha256 = m.sha256, info.manifest_rows = m.rows.size();
-  info.sharded = shard.sharded(), info.shard = shard.k, info.shards = shard.n, info.shard_source = shard.source;
-  report::write_batch_summary(b.out, info, results);
-  const std::string stem = report::summary_stem(info);
+  const std::string stem = write_summary(b, m, shard, results);
   const auto failed = static_cast<std::size_t>(std::count_if(results.begin(), results.end(), [](auto& r) { return !r.ok; }));
   fmt::print("batch: {} of {} rows succeeded; wrote {}/{}.csv, {}.json\n", results.size() - failed, results.size(), b.out, stem,
              stem);

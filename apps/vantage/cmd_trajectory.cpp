@@ -244,35 +244,13 @@ std::vector<std::optional<double>> fleet_coverage(const TrajectoryOptions& o, co
   return own;
 }
 
-void run_trajectory(const TrajectoryOptions& in) {
-  TrajectoryOptions o = in;
-  validate(o);
-  const fleet::FleetMode mode = o.fleet.mode();
-  Run run(o.run);
-  o.site.budget = o.visibility.budget = o.params.budget = run.budget;
-  const site::Site site = site::load_site(o.site);
-  const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
-  print_site(site, o.run.quiet);
-  const site::LoadedPlan plan = site::load_plan(o.plan, site);
-  const std::vector<Vec3> waypoints = plan.positions();
-  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition && std::size_t(o.uavs) * 2 > waypoints.size())
-    throw_usage_error(fmt::format("--uavs {} with --fleet partition needs at least {} waypoints (the plan has {})", o.uavs,
-                                  2 * o.uavs, waypoints.size()));
-  const coverage::Target target = coverage::build_site_target(site);
-  print_target(target, site, o.run.quiet);
-  coverage::AuditSettings settings;
-  settings.visibility = o.visibility;
-  settings.clearance_m = o.params.clearance_m;
-  PlannedMethods chosen = plan_methods(o, site, target, waypoints, settings);
-  const std::string requested = o.params.method;
-  o.params.method = chosen.chosen.method;  // auto: the fleet flies the winner's method
-  const plan::FleetResult solved =
-      plan::solve_fleet(trajectory_problem(o, site, waypoints), o.params.method, {o.uavs, mode}, o.params.budget, &chosen.chosen);
-  const std::vector<std::string>& fleet_notes = solved.notes;
-  const fleet::FleetTrajectories planned = trajectories_of(solved);
-  chosen.chosen = planned.aircraft[0];
-  const std::vector<std::optional<double>> own_coverage = fleet_coverage(o, site, target, planned, settings, mode, chosen.audit);
-  const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned);
+// The run's files: the first aircraft's trajectory files with the fleet's rows, then the other
+// aircraft's plans (NAME-uav2.EXT …, as plan tour names them).
+report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& run, const site::Site& site,
+                                              const coverage::Target& target, PlannedMethods& chosen,
+                                              const fleet::FleetTrajectories& planned, fleet::FleetMode mode,
+                                              const std::optional<io::PlanFormat>& format, const std::string& requested,
+                                              const std::vector<std::optional<double>>& own_coverage) {
   const std::string first_plan = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs));
   std::vector<const tj::Trajectory*> others;  // partition: the other loops, drawn with the first
   if (mode == fleet::FleetMode::kPartition)
@@ -303,12 +281,45 @@ void run_trajectory(const TrajectoryOptions& in) {
   files.requested_method = requested;
   files.auto_summary = chosen.auto_summary;
   const auto record = report::write_trajectory_files(run.out, files);
-  // The other aircraft's plans: NAME-uav2.EXT …, as plan tour names them.
   if (format)
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
       site::write_plan_staged(run.out, report::aircraft_plan_path(o.out_plan, k + 1, planned.aircraft.size()), *format,
                               site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr,
                               site);
+  return record;
+}
+
+void run_trajectory(const TrajectoryOptions& in) {
+  TrajectoryOptions o = in;
+  validate(o);
+  const fleet::FleetMode mode = o.fleet.mode();
+  Run run(o.run);
+  o.site.budget = o.visibility.budget = o.params.budget = run.budget;
+  const site::Site site = site::load_site(o.site);
+  const auto format = site::out_plan_format(o.out_plan, o.plan_format, site, site::input_plan_format(o.plan));
+  print_site(site, o.run.quiet);
+  const site::LoadedPlan plan = site::load_plan(o.plan, site);
+  const std::vector<Vec3> waypoints = plan.positions();
+  if (o.uavs > 1 && mode == fleet::FleetMode::kPartition && std::size_t(o.uavs) * 2 > waypoints.size())
+    throw_usage_error(fmt::format("--uavs {} with --fleet partition needs at least {} waypoints (the plan has {})", o.uavs,
+                                  2 * o.uavs, waypoints.size()));
+  const coverage::Target target = coverage::build_site_target(site);
+  print_target(target, site, o.run.quiet);
+  coverage::AuditSettings settings;
+  settings.visibility = o.visibility;
+  settings.clearance_m = o.params.clearance_m;
+  PlannedMethods chosen = plan_methods(o, site, target, waypoints, settings);
+  const std::string requested = o.params.method;
+  o.params.method = chosen.chosen.method;  // auto: the fleet flies the winner's method
+  const plan::FleetResult solved =
+      plan::solve_fleet(trajectory_problem(o, site, waypoints), o.params.method, {o.uavs, mode}, o.params.budget, &chosen.chosen);
+  const std::vector<std::string>& fleet_notes = solved.notes;
+  const fleet::FleetTrajectories planned = trajectories_of(solved);
+  chosen.chosen = planned.aircraft[0];
+  const std::vector<std::optional<double>> own_coverage = fleet_coverage(o, site, target, planned, settings, mode, chosen.audit);
+  const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned);
+  const report::TrajectoryRecord record =
+      write_trajectory_run(o, run, site, target, chosen, planned, mode, format, requested, own_coverage);
   run.commit();
   for (const auto& n : fleet_notes) warn(n);
   print_trajectory(record, o);
