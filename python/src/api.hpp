@@ -31,7 +31,7 @@ using PlanPtr = std::shared_ptr<Plan>;
 
 /// The Budget of one call: `max_seconds` from now (None or 0: unlimited). A negative or
 /// non-finite value is a ValueError naming max_seconds.
-Budget call_budget(const std::optional<double>& max_seconds);
+Budget call_budget(const std::optional<double>& max_seconds, const py::object& max_memory);
 
 /// Runs `work` with the GIL released and, when `threads` is given (> 0), at most that many
 /// worker threads (a ThreadLimit for the call: TBB's limit is process-wide, so calls running at

@@ -169,7 +169,7 @@ void trace(AuditRun& r, const AuditOptions& o, bool from_plan) {
 
 AuditPtr run_audit(const SitePtr& s, py::object waypoints, const PlanPtr& plan, const std::string& camera,
                    std::optional<double> resolution, std::optional<int> threads, std::optional<double> max_seconds,
-                   const py::kwargs& kw) {
+                   const py::object& max_memory, const py::kwargs& kw) {
   if (!s) throw py::type_error("site: expected a vantage.Site, got None");
   if (waypoints.is_none() == !plan) throw py::value_error("audit: give exactly one of waypoints= and plan=");
   if (plan && plan->site != s) throw py::value_error("plan: it was loaded against another site (load_plan(path, site))");
@@ -183,7 +183,7 @@ AuditPtr run_audit(const SitePtr& s, py::object waypoints, const PlanPtr& plan, 
   if (resolution && o.target == "surface")
     throw py::value_error("resolution: a surface target takes the site's (load_site(resolution=...))");
   r->camera_preset = apply_camera(camera, o, r->loaded());
-  const Budget budget = call_budget(max_seconds);
+  const Budget budget = call_budget(max_seconds, max_memory);
   o.settings.visibility.budget = budget;
   o.settings.validate();
   o.settings.visibility.validate();
@@ -344,7 +344,7 @@ void bind_audit(py::module_& m) {
 
   m.def("audit", &run_audit, py::arg("site"), py::arg("waypoints") = py::none(), py::arg("plan") = PlanPtr(), py::kw_only(),
         py::arg("camera") = "cone", py::arg("resolution") = py::none(), py::arg("threads") = py::none(),
-        py::arg("max_seconds") = py::none(),
+        py::arg("max_seconds") = py::none(), py::arg("max_memory") = py::none(),
         "Audits a plan (plan=vantage.Plan) or bare camera positions (waypoints=(N, 3) array) over the site, as "
         "`vantage audit`. camera: \"cone\" (fov_deg=90), \"frustum\" or a preset name (sensor_mm, image_px, focal_mm, "
         "portrait); options: max_range_m, max_gsd_cm, max_incidence_deg, pixel_pitch_um, heading, gimbal_pitch_deg, "

@@ -20,11 +20,26 @@ const char* category_name(ErrorCategory c) {
 }
 }  // namespace
 
-Budget call_budget(const std::optional<double>& max_seconds) {
-  if (!max_seconds || *max_seconds == 0.0) return Budget{};
-  if (!(*max_seconds > 0.0) || !std::isfinite(*max_seconds))
+// max_memory as the CLI's --max-memory: None (3/4 of RAM), a number of bytes, or a size text
+// such as "500M" or "4G" (parse_size, the CLI's parser).
+Budget call_budget(const std::optional<double>& max_seconds, const py::object& max_memory) {
+  if (max_seconds && (!(*max_seconds >= 0.0) || !std::isfinite(*max_seconds)))
     throw py::value_error("max_seconds must be None, 0 (no limit) or a positive number of seconds");
-  return Budget(*max_seconds);
+  std::size_t memory = 0;
+  if (py::isinstance<py::bool_>(max_memory)) {
+    throw py::type_error("max_memory must be None, a number of bytes or a size such as \"500M\"");
+  } else if (py::isinstance<py::int_>(max_memory)) {
+    const long long v = max_memory.cast<long long>();
+    if (v < (1ll << 20)) throw py::value_error("max_memory must be at least 1 MiB (1048576 bytes), as --max-memory");
+    memory = static_cast<std::size_t>(v);
+  } else if (py::isinstance<py::str>(max_memory)) {
+    memory = parse_size(max_memory.cast<std::string>(), "max_memory");
+  } else if (!max_memory.is_none()) {
+    throw py::type_error("max_memory must be None, a number of bytes or a size such as \"500M\"");
+  }
+  const double seconds = max_seconds ? *max_seconds : 0.0;
+  if (seconds == 0.0 && memory == 0) return Budget{};
+  return Budget(seconds, 0.0, memory);
 }
 
 void bind_errors(py::module_& m) {

@@ -46,7 +46,7 @@ py::dict metrics_of(const plan::PlannerResult& r) {
 
 PlannedPtr tour(py::handle points, double turn_radius, double speed, const std::string& method, bool closed, int headings,
                 double delta, int delta_samples, int clusters, std::uint64_t seed, double step, std::optional<int> threads,
-                std::optional<double> max_seconds) {
+                std::optional<double> max_seconds, const py::object& max_memory) {
   const auto a = checked_matrix(points, "points", 2, 3, 2);
   const auto r = a.unchecked<2>();
   plan::PlannerProblem problem;
@@ -61,7 +61,7 @@ PlannedPtr tour(py::handle points, double turn_radius, double speed, const std::
   auto& p = problem.tour_options;
   p.turn_radius_m = turn_radius, p.closed = closed, p.headings = headings, p.delta_m = delta;
   p.delta_samples = delta_samples, p.clusters = clusters, p.seed = seed;
-  const Budget budget = call_budget(max_seconds);
+  const Budget budget = call_budget(max_seconds, max_memory);
   auto out = std::make_shared<Planned>();
   out->speed_mps = speed;
   run_released(threads, [&] {
@@ -74,7 +74,7 @@ PlannedPtr tour(py::handle points, double turn_radius, double speed, const std::
 
 PlannedPtr trajectory(const SitePtr& s, py::handle waypoints, const std::string& method, double v_hor, double v_ver, double a_hor,
                       double a_ver, bool loop, double clearance, double delta, std::uint64_t seed, double along_track,
-                      std::optional<int> threads, std::optional<double> max_seconds) {
+                      std::optional<int> threads, std::optional<double> max_seconds, const py::object& max_memory) {
   if (!s) throw py::type_error("site: expected a vantage.Site, got None");
   plan::PlannerProblem problem;
   problem.site = s.get();
@@ -84,7 +84,7 @@ PlannedPtr trajectory(const SitePtr& s, py::handle waypoints, const std::string&
   p.limits.v_hor = v_hor, p.limits.v_ver = v_ver, p.limits.a_hor = a_hor, p.limits.a_ver = a_ver;
   p.periodic = loop, p.clearance_m = clearance, p.delta_m = delta, p.seed = seed;
   problem.along_track_m = along_track;
-  const Budget budget = call_budget(max_seconds);
+  const Budget budget = call_budget(max_seconds, max_memory);
   auto out = std::make_shared<Planned>();
   run_released(threads, [&] {
     // auto decides between its methods by the coverage of their flown paths (as the CLI does).
@@ -108,7 +108,8 @@ PlannedPtr trajectory(const SitePtr& s, py::handle waypoints, const std::string&
 
 PlannedPtr waypoints(const SitePtr& s, const std::string& method, double fov_deg, double zmin, double zmax,
                      double target_coverage, std::optional<double> altitude, std::uint64_t seed, bool optimize_altitudes,
-                     std::optional<double> resolution, std::optional<int> threads, std::optional<double> max_seconds) {
+                     std::optional<double> resolution, std::optional<int> threads, std::optional<double> max_seconds,
+                     const py::object& max_memory) {
   if (!s) throw py::type_error("site: expected a vantage.Site, got None");
   check_family(method, plan::PlannerFamily::kWaypoints);
   plan::PlannerProblem problem;
@@ -121,7 +122,7 @@ PlannedPtr waypoints(const SitePtr& s, const std::string& method, double fov_deg
   coverage::VisibilityOptions vis;
   vis.cone.fov_deg = fov_deg;
   vis.validate();
-  const Budget budget = call_budget(max_seconds);
+  const Budget budget = call_budget(max_seconds, max_memory);
   vis.budget = budget;
   auto out = std::make_shared<Planned>();
   run_released(threads, [&] {
@@ -140,13 +141,14 @@ PlannedPtr waypoints(const SitePtr& s, const std::string& method, double fov_deg
 
 py::dict optimize(const SitePtr& s, py::handle waypoints, double zmin, double zmax, bool absolute, double clearance,
                   double separation, std::optional<double> target_coverage, double fov_deg, std::uint64_t seed,
-                  std::optional<double> resolution, std::optional<int> threads, std::optional<double> max_seconds) {
+                  std::optional<double> resolution, std::optional<int> threads, std::optional<double> max_seconds,
+                  const py::object& max_memory) {
   if (!s) throw py::type_error("site: expected a vantage.Site, got None");
   const std::vector<Vec3> w = points3(waypoints, "waypoints");
   optimize::AltitudeParams p;
   p.zmin_m = zmin, p.zmax_m = zmax, p.absolute = absolute, p.clearance_m = clearance, p.separation_m = separation;
   p.target_coverage = target_coverage, p.seed = seed;
-  p.budget = call_budget(max_seconds);
+  p.budget = call_budget(max_seconds, max_memory);
   p.validate();
   if (resolution && (!(*resolution > 0.0) || !std::isfinite(*resolution)))
     throw py::value_error("resolution must be a positive number of metres");
@@ -291,26 +293,27 @@ void bind_planners(py::module_& m) {
   m.def("plan_tour", &tour, py::arg("points"), py::kw_only(), py::arg("turn_radius") = 50.0, py::arg("speed") = 20.0,
         py::arg("method") = "csa", py::arg("closed") = true, py::arg("headings") = 16, py::arg("delta") = 0.0,
         py::arg("delta_samples") = 8, py::arg("clusters") = 0, py::arg("seed") = 1, py::arg("step") = 5.0,
-        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(), py::arg("max_memory") = py::none(),
         "A fixed-wing tour (Dubins legs of radius turn_radius, m) through points ((N, 2) or (N, 3)), as `vantage plan "
         "tour`: method csa, dp, alternating, spiral, ga or gwo. Returns a Planned (order, length_m, time_s at speed, "
         "path every `step` m, status). Releases the GIL.");
   m.def("plan_trajectory", &trajectory, py::arg("site"), py::arg("waypoints"), py::kw_only(), py::arg("method") = "auto",
         py::arg("v_hor") = 10.0, py::arg("v_ver") = 3.0, py::arg("a_hor") = 3.0, py::arg("a_ver") = 2.0, py::arg("loop") = false,
         py::arg("clearance") = 5.0, py::arg("delta") = 0.0, py::arg("seed") = 1, py::arg("along_track") = 5.0,
-        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(), py::arg("max_memory") = py::none(),
         "A timed multirotor trajectory through waypoints (N, 3) over the site, as `vantage plan trajectory`: method "
         "som, tos, 3daa, ea or auto. Returns a Planned (order, length_m, time_s, path, t, speed, status). Releases the GIL.");
   m.def("plan_waypoints", &waypoints, py::arg("site"), py::kw_only(), py::arg("method") = "greedy", py::arg("fov_deg") = 90.0,
         py::arg("zmin") = 4.0, py::arg("zmax") = 120.0, py::arg("target_coverage") = 0.99, py::arg("altitude") = py::none(),
         py::arg("seed") = 1, py::arg("optimize_altitudes") = false, py::arg("resolution") = py::none(),
-        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(), py::arg("max_memory") = py::none(),
         "Waypoints over the site by method lattice, art-gallery or greedy, as `vantage plan waypoints`. Returns a "
         "Planned (path = the waypoints in flight order, coverage, status). Releases the GIL.");
   m.def("optimize", &optimize, py::arg("site"), py::arg("waypoints"), py::kw_only(), py::arg("zmin") = 10.0,
         py::arg("zmax") = 120.0, py::arg("absolute") = false, py::arg("clearance") = 5.0, py::arg("separation") = 5.0,
         py::arg("target_coverage") = py::none(), py::arg("fov_deg") = 90.0, py::arg("seed") = 1,
         py::arg("resolution") = py::none(), py::arg("threads") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("max_memory") = py::none(),
         "Refines the altitudes of waypoints (N, 3) against measured coverage (the optimizer of `vantage optimize`): "
         "dict waypoints (N, 3), status, coverage, mean_height_above_surface_m, evaluations, seconds. Releases the GIL.");
   m.def("read_tsplib", &read_tsplib, py::arg("path"), "A TSPLIB EUC_2D .tsp file: (name, points (N, 2) float64).");

@@ -16,7 +16,7 @@ namespace {
 SitePtr load(py::object mesh, py::object dem, py::object obstacles, std::optional<std::string> crs,
              std::optional<std::vector<double>> origin, py::object area, std::optional<std::string> area_crs,
              const std::string& up, double scale, std::optional<double> resolution, std::optional<double> level_height,
-             std::optional<double> max_seconds) {
+             std::optional<double> max_seconds, const py::object& max_memory) {
   site::SiteInputs in;
   in.meshes = paths_of(mesh, "mesh");
   if (!dem.is_none()) in.dem = path_of(dem, "dem");
@@ -33,7 +33,7 @@ SitePtr load(py::object mesh, py::object dem, py::object obstacles, std::optiona
   in.scale = scale;
   in.resolution_m = resolution;
   if (level_height) in.level_height_m = *level_height;
-  in.budget = call_budget(max_seconds);
+  in.budget = call_budget(max_seconds, max_memory);
   in.validate();
   auto s = run_released(std::nullopt, [&] { return std::make_shared<site::Site>(site::load_site(in)); });
   // The loading budget governs the loading alone: later calls on the site take their own.
@@ -122,6 +122,7 @@ void bind_site(py::module_& m) {
         py::arg("obstacles") = py::none(), py::arg("crs") = py::none(), py::arg("origin") = py::none(),
         py::arg("area") = py::none(), py::arg("area_crs") = py::none(), py::arg("up") = "z", py::arg("scale") = 1.0,
         py::arg("resolution") = py::none(), py::arg("level_height") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("max_memory") = py::none(),
         "Loads a site as `vantage audit --mesh/--dem/--obstacles/--area …` does. mesh: a path or a list of paths; "
         "dem, obstacles (GeoJSON prisms), area (GeoJSON polygon): paths; crs/origin: the CRS of the local "
         "coordinates and where their (0,0,0) lies in it; up: \"z\" or \"y\" (glTF); resolution: target sample "

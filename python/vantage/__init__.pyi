@@ -150,6 +150,7 @@ def load_site(
     resolution: float | None = ...,
     level_height: float | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
 ) -> Site: ...
 def load_plan(
     path: _Path,
@@ -170,6 +171,7 @@ def audit(
     resolution: float | None = ...,
     threads: int | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
     **options: Any,
 ) -> Audit: ...
 def methods(family: Literal["waypoints", "tour", "trajectory"] | None = ...) -> list[dict[str, str]]: ...
@@ -188,6 +190,7 @@ def plan_tour(
     step: float = ...,
     threads: int | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
 ) -> Planned: ...
 def plan_trajectory(
     site: Site,
@@ -205,6 +208,7 @@ def plan_trajectory(
     along_track: float = ...,
     threads: int | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
 ) -> Planned: ...
 def plan_waypoints(
     site: Site,
@@ -220,6 +224,7 @@ def plan_waypoints(
     resolution: float | None = ...,
     threads: int | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
 ) -> Planned: ...
 def optimize(
     site: Site,
@@ -236,6 +241,7 @@ def optimize(
     resolution: float | None = ...,
     threads: int | None = ...,
     max_seconds: float | None = ...,
+    max_memory: int | str | None = ...,
 ) -> dict[str, Any]: ...
 def read_tsplib(path: _Path) -> tuple[str, npt.NDArray[np.float64]]: ...
 def tsplib_length(points: _Points, order: Sequence[int]) -> int: ...

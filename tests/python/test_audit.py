@@ -135,6 +135,26 @@ def test_budget_stops_the_call(city, city_plan):
     assert vantage.audit(city, plan=city_plan, max_seconds=600).coverage > 0
 
 
+def test_memory_limit_of_one_call(city, city_plan, py_audit):
+    # A 20 cm raster over the sample city (4 million samples) does not fit 64 MB: refused
+    # before it is taken, with the CLI's message naming the limit.
+    with pytest.raises(vantage.Error) as e:
+        vantage.audit(city, plan=city_plan, resolution=0.2, max_memory="64M")
+    assert "max_memory" in e.value.message and e.value.exit_code == 2, e.value.message
+    # Bytes or a size text; a limit that fits changes nothing.
+    roomy = vantage.audit(city, plan=city_plan, max_memory=4 << 30)
+    np.testing.assert_array_equal(roomy.samples["count"], py_audit.samples["count"])
+    assert vantage.audit(city, plan=city_plan, max_memory="4G").coverage == py_audit.coverage
+    with pytest.raises(ValueError, match="at least 1 MiB"):
+        vantage.audit(city, plan=city_plan, max_memory=1000)
+    with pytest.raises(vantage.Error, match="max_memory must be a size"):
+        vantage.audit(city, plan=city_plan, max_memory="lots")
+    with pytest.raises(TypeError, match="max_memory"):
+        vantage.audit(city, plan=city_plan, max_memory=2.5e9)
+    # The planners take it as well.
+    assert vantage.plan_waypoints(city, method="lattice", max_memory="1G").status == "complete"
+
+
 def test_threads_give_identical_results(city, city_plan, py_audit):
     one = vantage.audit(city, plan=city_plan, threads=1)
     np.testing.assert_array_equal(one.samples["count"], py_audit.samples["count"])
