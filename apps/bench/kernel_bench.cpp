@@ -54,10 +54,16 @@ nlohmann::ordered_json bench_scene(SceneSpec spec, const KernelBenchOptions& o) 
   // VM's speed drifts by tens of percent within seconds); the medians are compared.
   auto rec = kernel.record_rays(cams);
   std::uint64_t occluded = kernel.trace_recorded(rec);
-  std::vector<double> kernel_t, bare_t;
+  // CPU seconds beside the wall seconds: on a machine shared with other work the wall ratio
+  // swings by ±0.05 from run to run of one binary, the CPU-time ratio far less.
+  std::vector<double> kernel_t, bare_t, kernel_cpu, bare_cpu;
   for (int r = 0; r < o.repeats; ++r) {
+    double c0 = cpu_seconds();
     kernel_t.push_back(seconds_of([&] { result = kernel.accumulate(cams); }));
+    kernel_cpu.push_back(cpu_seconds() - c0);
+    c0 = cpu_seconds();
     bare_t.push_back(seconds_of([&] { occluded = kernel.trace_recorded(rec); }));
+    bare_cpu.push_back(cpu_seconds() - c0);
   }
   const double kernel_s = median(kernel_t), bare_s = median(bare_t);
 
@@ -84,6 +90,8 @@ nlohmann::ordered_json bench_scene(SceneSpec spec, const KernelBenchOptions& o) 
   j["kernel_rays_per_s"] = static_cast<double>(result.rays_cast) / kernel_s;
   j["bare_rays_per_s"] = static_cast<double>(rec.rays) / bare_s;
   j["ratio"] = (static_cast<double>(result.rays_cast) / kernel_s) / (static_cast<double>(rec.rays) / bare_s);
+  j["cpu_ratio"] =
+      (static_cast<double>(result.rays_cast) / median(kernel_cpu)) / (static_cast<double>(rec.rays) / median(bare_cpu));
   j["same_rays"] = rec.rays == result.rays_cast && occluded == result.rays_cast - seen;
   j["kernel_s_median"] = kernel_s;
   j["bare_s_median"] = bare_s;
@@ -106,9 +114,9 @@ void print_human(const nlohmann::ordered_json& j) {
   std::printf("%-10s %9zu tris  %8zu samples  %4zu cams  %10.0f rays (%.4f of samples x cameras)\n",
               j["scene"].get<std::string>().c_str(), j["triangles"].get<std::size_t>(), j["samples"].get<std::size_t>(),
               j["cameras"].get<std::size_t>(), j["rays_cast"].get<double>(), j["rays_per_pair"].get<double>());
-  std::printf("           kernel %.2f M rays/s   bare rtcOccluded16 %.2f M rays/s   ratio %.3f%s\n",
+  std::printf("           kernel %.2f M rays/s   bare rtcOccluded16 %.2f M rays/s   ratio %.3f (CPU time %.3f)%s\n",
               j["kernel_rays_per_s"].get<double>() / 1e6, j["bare_rays_per_s"].get<double>() / 1e6, j["ratio"].get<double>(),
-              j["same_rays"].get<bool>() ? "" : "  (ray sets differ!)");
+              j["cpu_ratio"].get<double>(), j["same_rays"].get<bool>() ? "" : "  (ray sets differ!)");
   std::printf("           %d threads%s, build %.2f s, target %.2f s, peak RSS %.0f MB, %.1f MB per million samples\n",
               j["threads"].get<int>(),
               j.contains("speedup_vs_1_thread")

@@ -1090,35 +1090,52 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     std::vector<ExactSum> u_area(cams.size());
     const bool in_double = im.block_area_in_double[blk] != 0;
     const Impl::BucketRange b = im.block_range(blk);
+    // Every array through a local restrict pointer: through the lambda's captured references
+    // each store made the compiler reload every base pointer (two loads per array per slot).
+    std::uint32_t* __restrict cnt = count.data();
+    std::uint32_t* __restrict fst = first.data();
+    float* __restrict br2 = best_range2.data();
+    float* __restrict bq = best_q.data();
+    const std::uint32_t* __restrict ids = im.id.data();
+    const float* __restrict areas = im.area.data();
+    const std::uint32_t* __restrict cam_ids = cams.data();
+    std::uint32_t* __restrict out_count = r.count.data();
+    float* __restrict out_range = r.best_range_m.data();
+    float* __restrict out_gsd = r.best_gsd_cm.data();
+    std::uint32_t* __restrict out_first = r.first_camera.data();
+    std::uint64_t* __restrict useen = u_seen.data();
+    double* __restrict udouble = u_double.data();
+    const double gsd_cm_per_m = im.gsd_cm_per_m, frustum_gsd_k_cm = im.frustum_gsd_k_cm;
     auto finish_slots = [&](auto frustum) {
       for (int jb = b.j0; jb <= b.j1; ++jb) {
         const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
         for (std::uint32_t g = im.bucket_group[row + b.i0]; g < im.bucket_group[row + b.i1 + 1]; ++g) {
           if (group_seen[g] == 0) continue;
           group_seen[g] = 0;
-          for (std::size_t k = std::size_t{g} * 16; k < std::size_t{g} * 16 + 16; ++k) {
-            if (count[k] == 0) continue;
-            const std::uint32_t s = im.id[k];
+          const std::size_t k0 = std::size_t{g} * 16;
+          for (std::size_t k = k0; k < k0 + 16; ++k) {
+            if (cnt[k] == 0) continue;
+            const std::uint32_t s = ids[k];
             if (s == Impl::kNoSample) continue;
-            const std::uint32_t local = first[k];
-            r.count[s] = count[k];
-            const float range = std::sqrt(best_range2[k]);
-            r.best_range_m[s] = range;
-            r.first_camera[s] = cams[local];
+            const std::uint32_t local = fst[k];
+            const std::uint32_t n = cnt[k];
+            out_count[s] = n;
+            const float range = std::sqrt(br2[k]);
+            out_range[s] = range;
+            out_first[s] = cam_ids[local];
             if constexpr (decltype(frustum)::value)
-              r.best_gsd_cm[s] = static_cast<float>(std::sqrt(static_cast<double>(best_q[k])) * im.frustum_gsd_k_cm);
-            else r.best_gsd_cm[s] = static_cast<float>(range * im.gsd_cm_per_m);
+              out_gsd[s] = static_cast<float>(std::sqrt(static_cast<double>(bq[k])) * frustum_gsd_k_cm);
+            else out_gsd[s] = static_cast<float>(range * gsd_cm_per_m);
             // Seen once: branch-free where the areas are summed in doubles (+0 for the others):
             // whether a sample was seen once is data, not a pattern a branch predictor learns.
-            const std::uint32_t once = count[k] == 1 ? 1u : 0u;
+            const std::uint32_t once = n == 1 ? 1u : 0u;
             const std::size_t tally = 4 * std::size_t{local} + (k & 3);
-            u_seen[tally] += once;
+            useen[tally] += once;
             if (in_double)
-              u_double[tally] +=
-                  static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(im.area[k]) & (0u - once)));
-            else if (once != 0) u_area[local] += im.area[k];
-            count[k] = 0, first[k] = kNoCamera, best_range2[k] = kInf;  // the defaults again (Scratch)
-            if constexpr (decltype(frustum)::value) best_q[k] = kInf;
+              udouble[tally] += static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(areas[k]) & (0u - once)));
+            else if (once != 0) u_area[local] += areas[k];
+            cnt[k] = 0, fst[k] = kNoCamera, br2[k] = kInf;  // the defaults again (Scratch)
+            if constexpr (decltype(frustum)::value) bq[k] = kInf;
           }
         }
       }
