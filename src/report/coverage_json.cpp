@@ -305,6 +305,8 @@ AuditSummary audit_summary_from_json(const nlohmann::json& j, const std::string&
       a.holes.push_back(hole);
     }
   a.multiplicity_histogram_m2 = detail::field(j, "multiplicity_histogram", a.multiplicity_histogram_m2, path);
+  if (j.contains("flown"))
+    a.missing_photos = detail::field(j["flown"], "missing_photos", std::vector<nlohmann::json>{}, path).size();
   const auto point = [&](const nlohmann::json& o, const char* key) {
     const auto v = detail::field(o, key, std::vector<double>{}, path);
     if (v.size() != 3) throw_input_error(path, 0, std::string("key \"") + key + "\" is not [x, y, z]");

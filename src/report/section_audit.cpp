@@ -141,9 +141,13 @@ class AuditSection final : public Section {
     }
     o << "<div class=\"two-col\"><div>";
     const bool flown = std::filesystem::is_regular_file(r.dir / "coverage_planned.png");
-    o << page.map(
-        r, "coverage.png", marks,
-        flown ? "flown: how many photos see each cell (✗ planned photos not taken)" : "coverage: how many cameras see each cell");
+    // The cross is explained only where the map shows one.
+    const std::size_t missing = a.missing_photos.value_or(0);
+    const std::string flown_caption = missing > 0
+                                          ? fmt::format("flown: how many photos see each cell (✗ {} planned photo{} not taken)",
+                                                        missing, missing == 1 ? "" : "s")
+                                          : "flown: how many photos see each cell (every planned photo taken)";
+    o << page.map(r, "coverage.png", marks, flown ? flown_caption : "coverage: how many cameras see each cell");
     // Planned vs flown: the plan's own map beside the photos', the missing photos crossed on both.
     if (flown)
       o << "</div><div>"

@@ -50,7 +50,8 @@ Site make_site(const std::string& name) {
   vantage::testing::add_box(mesh, Vec3(-10, -10, 0), Vec3(10, 10, 10));
   s.mesh = s.dir + "/block.obj";
   io::write_obj(s.mesh, mesh);
-  s.site_args = "--mesh " + s.mesh + " --crs EPSG:32632 --origin " + std::to_string(kE) + "," + std::to_string(kN) + " --resolution 2";
+  s.site_args =
+      "--mesh " + s.mesh + " --crs EPSG:32632 --origin " + std::to_string(kE) + "," + std::to_string(kN) + " --resolution 2";
   return s;
 }
 
@@ -162,11 +163,12 @@ TEST(PhotosCli, GeoTxtAndCsvOfTheSamePositionsGiveTheSameCoverage) {
   csv << "image,lat,lon,alt,yaw,pitch,roll\n";
   char line[256];
   for (const auto& shot : shots) {
-    std::snprintf(line, sizeof line, "%s %.4f %.4f %.4f %.2f %.2f 0\n", shot.name.c_str(), kE + shot.p.x(), kN + shot.p.y(), shot.p.z(),
-                  shot.yaw, shot.pitch);
+    std::snprintf(line, sizeof line, "%s %.4f %.4f %.4f %.2f %.2f 0\n", shot.name.c_str(), kE + shot.p.x(), kN + shot.p.y(),
+                  shot.p.z(), shot.yaw, shot.pitch);
     geo << line;
     const Vec3 ll = s.g.wgs84_from_local(shot.p);
-    std::snprintf(line, sizeof line, "%s,%.10f,%.10f,%.4f,%.2f,%.2f,0\n", shot.name.c_str(), ll.x(), ll.y(), ll.z(), shot.yaw, shot.pitch);
+    std::snprintf(line, sizeof line, "%s,%.10f,%.10f,%.4f,%.2f,%.2f,0\n", shot.name.c_str(), ll.x(), ll.y(), ll.z(), shot.yaw,
+                  shot.pitch);
     csv << line;
   }
   geo.close();
@@ -203,7 +205,8 @@ TEST(PhotosCli, DataFlashULogAndMrkOfTheSamePositionsGiveTheCsvsCoverage) {
   char line[256];
   for (const auto& shot : shots) {
     const Vec3 ll = s.g.wgs84_from_local(shot.p);
-    std::snprintf(line, sizeof line, "%s,%.10f,%.10f,%.4f,%.2f,%.2f,0\n", shot.name.c_str(), ll.x(), ll.y(), ll.z(), shot.yaw, shot.pitch);
+    std::snprintf(line, sizeof line, "%s,%.10f,%.10f,%.4f,%.2f,%.2f,0\n", shot.name.c_str(), ll.x(), ll.y(), ll.z(), shot.yaw,
+                  shot.pitch);
     csv << line;
     vantage::testing::LogShot l;
     l.lat = ll.x(), l.lon = ll.y(), l.alt = ll.z(), l.yaw = shot.yaw, l.pitch = shot.pitch, l.roll = 0;
@@ -233,7 +236,8 @@ TEST(PhotosCli, DataFlashULogAndMrkOfTheSamePositionsGiveTheCsvsCoverage) {
     }
   }
   // RelAlt needs the takeoff's height: without --home it is a usage error that says so.
-  const auto r = run_cli("audit " + s.site_args + " --photos " + s.dir + "/flight.bin --photo-altitude relative" + kCamera + " --out " + s.dir + "/rel",
+  const auto r = run_cli("audit " + s.site_args + " --photos " + s.dir + "/flight.bin --photo-altitude relative" + kCamera +
+                             " --out " + s.dir + "/rel",
                          s.dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("--home"), std::string::npos) << r.err;
@@ -283,18 +287,21 @@ TEST(PhotosCli, RelativeAltitudeWithHomeGivesTheGpsAltitudesZ) {
   char home[96];
   std::snprintf(home, sizeof home, "%.10f,%.10f,%.2f", home_ll.x(), home_ll.y(), home_alt);
   const json gps = audit_json(s, "--photos " + s.dir + "/photos", s.dir + "/gps");
-  const json rel = audit_json(s, "--photos " + s.dir + "/photos --photo-altitude relative --home " + std::string(home), s.dir + "/rel");
+  const json rel =
+      audit_json(s, "--photos " + s.dir + "/photos --photo-altitude relative --home " + std::string(home), s.dir + "/rel");
   const auto ug = used_by_file(gps), ur = used_by_file(rel);
   ASSERT_EQ(ur.size(), shots.size());
   for (const auto& shot : shots) {
     EXPECT_NEAR(ur.at(shot.name)["z"].get<double>(), ug.at(shot.name)["z"].get<double>(), 0.01) << shot.name;
     EXPECT_NEAR(ur.at(shot.name)["z"].get<double>(), shot.p.z(), 0.01) << shot.name;
   }
-  const auto r = run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --photo-altitude relative --out " + s.dir + "/x", s.dir);
+  const auto r =
+      run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --photo-altitude relative --out " + s.dir + "/x", s.dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("--home"), std::string::npos) << r.err;
   // Absolute altitude asked for, none written: every photo skipped, so an error.
-  const auto a = run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --photo-altitude absolute --out " + s.dir + "/y", s.dir);
+  const auto a =
+      run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --photo-altitude absolute --out " + s.dir + "/y", s.dir);
   EXPECT_EQ(a.exit_code, 2) << a.err;
   EXPECT_NE(a.err.find("no altitude"), std::string::npos) << a.err;
 }
@@ -333,9 +340,11 @@ TEST(PhotosCli, PlannedVsFlownFindsTheMissingPhotosAndTheLostArea) {
   EXPECT_NEAR(cf, j["coverage"].get<double>(), 1e-9);
   // The missing row saw about 97 x 20 m that no photo sees; the identity lost − gained = Δcoverage · area.
   EXPECT_GT(f["lost_area_m2"].get<double>(), 1000.0);
-  EXPECT_NEAR(f["lost_area_m2"].get<double>() - f["gained_area_m2"].get<double>(), (cp - cf) * j["target_area_m2"].get<double>(), 1e-3);
+  EXPECT_NEAR(f["lost_area_m2"].get<double>() - f["gained_area_m2"].get<double>(), (cp - cf) * j["target_area_m2"].get<double>(),
+              1e-3);
   // A tighter match distance than the offsets: nothing matches.
-  const json t = audit_json(s, "--waypoints " + s.dir + "/plan.csv --photos " + s.dir + "/photos --match-distance 0.1", s.dir + "/tight");
+  const json t =
+      audit_json(s, "--waypoints " + s.dir + "/plan.csv --photos " + s.dir + "/photos --match-distance 0.1", s.dir + "/tight");
   EXPECT_EQ(t["flown"]["missing_photos"].size(), 16u);  // every photo sits at least 0.5 m off
   EXPECT_EQ(t["flown"]["extra_photos"].size(), 12u);
 }
@@ -438,8 +447,10 @@ TEST(PhotosCli, TheReflyPlanWithThePhotosSeesWhatThePlanSees) {
   const std::string page = slurp(s.dir + "/flown/index.html");
   EXPECT_NE(page.find("coverage_planned.png"), std::string::npos);
   EXPECT_NE(page.find("planned: how many of the plan"), std::string::npos);
+  EXPECT_NE(page.find("(✗ 4 planned photos not taken)"), std::string::npos);
   // --out-plan with --photos needs the plan it re-flies.
-  const auto u = run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --out-plan x.plan --out " + s.dir + "/u", s.dir);
+  const auto u =
+      run_cli("audit " + s.site_args + " --photos " + s.dir + "/photos --out-plan x.plan --out " + s.dir + "/u", s.dir);
   EXPECT_EQ(u.exit_code, 1) << u.err;
   EXPECT_NE(u.err.find("re-fly"), std::string::npos) << u.err;
   EXPECT_FALSE(fs::exists(s.dir + "/u"));
@@ -452,6 +463,8 @@ TEST(PhotosCli, TheReflyPlanCoversWhatPhotosOffTheirPoseMissed) {
   refly_flight(s, 16, [](int k) { return k >= 13 ? -20.0 : -90.0; });
   const ReflyCheck c = check_refly(s);
   EXPECT_NE(c.out.find("(0 planned photos missing, "), std::string::npos) << c.out;
+  ASSERT_EQ(run_cli("report " + s.dir + "/flown", s.dir).exit_code, 0);
+  EXPECT_NE(slurp(s.dir + "/flown/index.html").find("(every planned photo taken)"), std::string::npos);
   ASSERT_GT(c.lost_by_flight, 50u) << c.out;
   EXPECT_GE(c.refly["waypoints"].size(), 1u);
   EXPECT_GE(double(c.seen_again), 0.99 * double(c.seen_by_plan)) << c.seen_again << " of " << c.seen_by_plan << "\n" << c.out;

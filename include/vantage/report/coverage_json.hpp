@@ -112,6 +112,8 @@ struct AuditSummary {
   double resolution_m = 0.0;
   std::size_t cameras = 0;
   std::string mode = "photo";
+  /// `flown` (audit --plan --photos): the planned cameras no photo was matched to.
+  std::optional<std::size_t> missing_photos;
   std::uint64_t rays_cast = 0, footprint_pairs = 0, cameras_below_surface = 0;
   double gsd_median_cm = 0.0, gsd_p95_cm = 0.0, gsd_max_cm = 0.0;
   std::size_t hole_count = 0;
