@@ -139,7 +139,7 @@ class AuditSection final : public Section {
                           Cell::text(fmt::format("{}, {}, {}", fixed(x, 1), fixed(y, 1), fixed(z, 1))),
                           Cell::text(l.intersects ? "yes" : "no")});
     }
-    o << "<div class=\"two-col\"><div>";
+    o << "<div class=\"maps-row\">";  // side by side where the page is wide enough, as optimize's before/after
     const bool flown = std::filesystem::is_regular_file(r.dir / "coverage_planned.png");
     // The cross is explained only where the map shows one.
     const std::size_t missing = a.missing_photos.value_or(0);
@@ -149,10 +149,8 @@ class AuditSection final : public Section {
                                           : "flown: how many photos see each cell (every planned photo taken)";
     o << page.map(r, "coverage.png", marks, flown ? flown_caption : "coverage: how many cameras see each cell");
     // Planned vs flown: the plan's own map beside the photos', the missing photos crossed on both.
-    if (flown)
-      o << "</div><div>"
-        << page.map(r, "coverage_planned.png", {}, "planned: how many of the plan's cameras would see each cell");
-    o << "</div></div>";
+    if (flown) o << page.map(r, "coverage_planned.png", {}, "planned: how many of the plan's cameras would see each cell");
+    o << "</div>";
     // Plots: multiplicity, best GSD, per waypoint.
     o << "<div class=\"plots\">";
     if (!a.multiplicity_histogram_m2.empty()) {
