@@ -160,16 +160,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void keep_best16(co
 // Per-sample bookkeeping of one traced packet (AccumulateSink::seen16): counts, best squared
 // range, first camera, and the seen area, summed over the lanes pairwise in a fixed order (lanes
 // k and k + w for w = 8, 4, 2, 1), so that results do not depend on threads. Multiversioned like
-// cull16; returns the number of lanes seen. The sum is taken here, in registers: summed by the
+// cull16; returns the number of lanes seen and their area. The sum is taken here, in registers: summed by the
 // caller through a stack array, its mixed scalar stores and wider loads stalled store
 // forwarding (the hottest lines of the block loop). The best range and the first camera are
 // chosen bitwise and stored whole: written as selects, GCC turns them into masked stores behind
 // a branch on whether any lane changes, a data-dependent branch (perf, bench city: this
 // function's own time fell by a third without it).
-__attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
+struct Seen16 {
+  int lanes;   // lanes seen
+  float area;  // their area, summed pairwise
+};
+__attribute__((target_clones("avx512f", "avx2", "default"))) Seen16 accumulate16(
     std::uint32_t cam, const std::int32_t* __restrict valid, const float* __restrict tfar, const float* __restrict d2,
-    const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2, std::uint32_t* __restrict first,
-    float* __restrict seen_area_sum) {
+    const float* __restrict area, std::uint32_t* __restrict count, float* __restrict best2, std::uint32_t* __restrict first) {
   int n = 0;
   alignas(64) float seen_area[16];
   for (int k = 0; k < 16; ++k) {
@@ -187,8 +190,55 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate16(
   float s8[8], s4[4];
   for (int k = 0; k < 8; ++k) s8[k] = seen_area[k] + seen_area[k + 8];
   for (int k = 0; k < 4; ++k) s4[k] = s8[k] + s8[k + 4];
-  *seen_area_sum = (s4[0] + s4[2]) + (s4[1] + s4[3]);
-  return n;
+  // Returned in a register (the two fit one), not through the caller's stack.
+  return {n, (s4[0] + s4[2]) + (s4[1] + s4[3])};
+}
+
+// The block's finish of one 16-slot group of a cone kernel whose slots are all samples (no
+// padding): every slot's results go to the result arrays — for slots no camera saw, the
+// defaults those arrays already hold — and its scratch is reset, branch-free, so that it
+// vectorises (scatters under AVX-512); slot by slot with a branch on the count it was the
+// block loop's largest own cost (a third of it, perf on bench city). `local` gets each slot's
+// first camera (its place in the block's list) before the reset, for the caller's tallies of
+// the slots seen once, whose mask is returned. Multiversioned like cull16.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t finish16(
+    const std::uint32_t* __restrict ids, std::uint32_t* __restrict cnt, std::uint32_t* __restrict fst, float* __restrict br2,
+    const std::uint32_t* __restrict cam_ids, double gsd_cm_per_m, std::uint32_t* __restrict out_count,
+    float* __restrict out_range, float* __restrict out_gsd, std::uint32_t* __restrict out_first, bool rows4,
+    std::uint32_t* __restrict local) {
+  // Two passes: the arithmetic and the reset over the 16 contiguous slots (vectorised, the
+  // selects bitwise), then the stores to the samples' places (scattered; bitwise too, so that
+  // no branch depends on whether a slot was seen).
+  alignas(64) std::uint32_t n16[16], range16[16], gsd16[16], first16[16];
+  std::uint32_t once = 0;
+  const std::uint32_t inf_bits = std::bit_cast<std::uint32_t>(kInf);
+  for (int k = 0; k < 16; ++k) {
+    const std::uint32_t n = cnt[k];
+    const std::uint32_t seen = 0u - static_cast<std::uint32_t>(n != 0);
+    const float range = std::sqrt(br2[k]);  // +inf where unseen: the default
+    const std::uint32_t gsd = std::bit_cast<std::uint32_t>(static_cast<float>(range * gsd_cm_per_m));
+    n16[k] = n;
+    range16[k] = std::bit_cast<std::uint32_t>(range);
+    gsd16[k] = (gsd & seen) | (inf_bits & ~seen);
+    local[k] = fst[k] & seen;  // 0 where unseen: a valid place, its camera masked off
+    first16[k] = (cam_ids[local[k]] & seen) | (kNoCamera & ~seen);
+    once |= static_cast<std::uint32_t>(n == 1) << k;
+    cnt[k] = 0, fst[k] = kNoCamera, br2[k] = kInf;
+  }
+  const auto store = [&](int k, std::uint32_t s) {
+    out_count[s] = n16[k];
+    out_range[s] = std::bit_cast<float>(range16[k]);
+    out_gsd[s] = std::bit_cast<float>(gsd16[k]);
+    out_first[s] = first16[k];
+  };
+  if (rows4) {
+    // A whole 4 × 4 bucket of a raster: four runs of four consecutive samples.
+    for (int r = 0; r < 16; r += 4)
+      for (int c = 0; c < 4; ++c) store(r + c, ids[r] + static_cast<std::uint32_t>(c));
+  } else {
+    for (int k = 0; k < 16; ++k) store(k, ids[k]);
+  }
+  return once;
 }
 }  // namespace
 
@@ -239,6 +289,9 @@ struct VisibilityKernel::Impl {
   AlignedVector<std::int32_t> slot_valid;
   std::vector<float> bucket_box;  // walked DEMs: per bucket its samples' x, y extent (xlo, ylo, xhi, yhi), float frame
   std::vector<std::uint32_t> id;  // target sample index of each slot (kNoSample for padding)
+  // Per group: 0 with padding, 1 when its 16 slots are all samples, 2 when moreover its slots
+  // are four runs of four consecutive samples (a raster's whole bucket): finish16.
+  std::vector<std::uint8_t> group_full;
   static constexpr std::uint32_t kNoSample = 0xFFFFFFFFu;
   // accumulate()'s per-slot working arrays, kept between calls: they are put back with every
   // slot at its default again (each block resets the slots it wrote as it finishes), so a call
@@ -418,6 +471,12 @@ struct VisibilityKernel::Impl {
       zmax = std::max(zmax, pz[k]);
     }
     mark_starts_above();
+    group_full.assign(slots / 16, 2);
+    for (std::size_t k = 0; k < slots; ++k) {
+      std::uint8_t& f = group_full[k / 16];
+      if (id[k] == kNoSample) f = 0;
+      else if (f == 2 && k % 4 != 0 && id[k] != id[k - 1] + 1) f = 1;
+    }
     block_zmin.assign(static_cast<std::size_t>(nblx) * nbly, kInf);
     for (int j = 0; j < nby; ++j)
       for (int i = 0; i < nbx; ++i) {
@@ -934,8 +993,9 @@ struct AccumulateSink {
     float* __restrict br = best_range2 + s0;
     std::uint32_t* __restrict fc = first + s0;
     const float* __restrict ar = area + s0;
-    float seen_area = 0.0f;
-    const int n = accumulate16(local_cam, mask.valid, packet.tfar, d2, ar, c, br, fc, &seen_area);
+    const Seen16 seen = accumulate16(local_cam, mask.valid, packet.tfar, d2, ar, c, br, fc);
+    const int n = seen.lanes;
+    const float seen_area = seen.area;
     group_seen[s0 / 16] |= static_cast<std::uint8_t>(n != 0);
     cur_seen += static_cast<std::uint64_t>(n);
     if (area_in_double) cur_area_double += static_cast<double>(seen_area);
@@ -1106,6 +1166,7 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     std::uint64_t* __restrict useen = u_seen.data();
     double* __restrict udouble = u_double.data();
     const double gsd_cm_per_m = im.gsd_cm_per_m, frustum_gsd_k_cm = im.frustum_gsd_k_cm;
+    const std::uint8_t* __restrict group_full = im.group_full.data();
     auto finish_slots = [&](auto frustum) {
       for (int jb = b.j0; jb <= b.j1; ++jb) {
         const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
@@ -1113,6 +1174,25 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
           if (group_seen[g] == 0) continue;
           group_seen[g] = 0;
           const std::size_t k0 = std::size_t{g} * 16;
+          if constexpr (!decltype(frustum)::value) {
+            if (group_full[g] != 0) {
+              alignas(64) std::uint32_t local[16];
+              std::uint32_t once = finish16(ids + k0, cnt + k0, fst + k0, br2 + k0, cam_ids, gsd_cm_per_m, out_count, out_range,
+                                            out_gsd, out_first, group_full[g] == 2, local);
+              // The slots seen once, in slot order as below (the +0 of the others left out: the
+              // same sums).
+              while (once != 0) {
+                const int j = std::countr_zero(once);
+                once &= once - 1;
+                const std::size_t k = k0 + static_cast<std::size_t>(j);
+                const std::size_t tally = 4 * std::size_t{local[j]} + (k & 3);
+                useen[tally] += 1;
+                if (in_double) udouble[tally] += static_cast<double>(areas[k]);
+                else u_area[local[j]] += areas[k];
+              }
+              continue;
+            }
+          }
           for (std::size_t k = k0; k < k0 + 16; ++k) {
             if (cnt[k] == 0) continue;
             const std::uint32_t s = ids[k];
