@@ -1,12 +1,16 @@
 #pragma once
 // Scenes built in code, with answers known in closed form.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "vantage/geometry/triangle_mesh.hpp"
 
@@ -27,8 +31,8 @@ inline geometry::TriangleMesh plane_mesh(double x0, double y0, double size, int 
 /// Closed axis-aligned box with outward faces.
 inline void add_box(geometry::TriangleMesh& m, const Vec3& lo, const Vec3& hi) {
   const Vec3 p000(lo.x(), lo.y(), lo.z()), p100(hi.x(), lo.y(), lo.z()), p110(hi.x(), hi.y(), lo.z()),
-      p010(lo.x(), hi.y(), lo.z()), p001(lo.x(), lo.y(), hi.z()), p101(hi.x(), lo.y(), hi.z()),
-      p111(hi.x(), hi.y(), hi.z()), p011(lo.x(), hi.y(), hi.z());
+      p010(lo.x(), hi.y(), lo.z()), p001(lo.x(), lo.y(), hi.z()), p101(hi.x(), lo.y(), hi.z()), p111(hi.x(), hi.y(), hi.z()),
+      p011(lo.x(), hi.y(), hi.z());
   m.add_quad(p001, p101, p111, p011);  // top
   m.add_quad(p000, p010, p110, p100);  // bottom
   m.add_quad(p000, p100, p101, p001);  // -y
@@ -55,11 +59,35 @@ inline bool segment_hits_box(const Vec3& p, const Vec3& q, const Vec3& lo, const
   return true;
 }
 
-/// A fresh empty directory under the system temp dir, unique per test.
+namespace detail {
+// The test process's temp dirs, removed when it exits if every test passed: a run of the suite
+// made ~700 of them, and nothing removed them (16 800 and 13 GB in /tmp after a few sessions).
+// A failed test's files stay for a look, and VANTAGE_KEEP_TEST_DIRS=1 keeps them all.
+struct TempDirs {
+  std::vector<std::filesystem::path> dirs;
+  ~TempDirs() {
+    if (std::getenv("VANTAGE_KEEP_TEST_DIRS") != nullptr) return;
+    // UnitTest's instance was made before this one (main), so it is still alive here.
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    for (const auto& d : dirs) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  }
+};
+inline TempDirs& temp_dirs() {
+  static TempDirs t;
+  return t;
+}
+}  // namespace detail
+
+/// A fresh empty directory under the system temp dir, unique per test process; removed at the
+/// process's exit when its tests passed (detail::TempDirs).
 inline std::string temp_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("vantage_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  detail::temp_dirs().dirs.push_back(dir);
   return dir.string();
 }
 
