@@ -90,6 +90,7 @@ set(VANTAGE_SOURCES
   src/coverage/plan_cameras.cpp
   src/coverage/line_of_sight.cpp
   src/coverage/return_to_home.cpp
+  src/coverage/path_sight.cpp
   src/coverage/rth_home.cpp
   # optimize
   src/optimize/altitude_params.cpp
@@ -110,6 +111,7 @@ set(VANTAGE_SOURCES
   src/plan/vantage_sets.cpp
   src/plan/fill_gaps.cpp
   src/plan/refly.cpp
+  src/plan/flown_path.cpp
   src/plan/flight_order.cpp
   src/plan/waypoint_generator.cpp
   src/plan/waypoint_planning.cpp
@@ -164,6 +166,8 @@ set(VANTAGE_SOURCES
   src/report/facade_render.cpp
   src/report/gsd_map.cpp
   src/report/heatmap_render.cpp
+  src/report/heatmap_classes.cpp
+  src/report/sight_map.cpp
   src/report/heatmap_labels.cpp
   src/report/map_sidecar.cpp
   src/report/area_histogram.cpp
@@ -288,6 +292,7 @@ set(VANTAGE_TEST_SOURCES
   tests/coverage/revisit_test.cpp
   tests/coverage/line_of_sight_test.cpp
   tests/coverage/return_to_home_test.cpp
+  tests/coverage/path_sight_test.cpp
   tests/coverage/sampling_test.cpp
   tests/cli/audit_cli_test.cpp
   tests/cli/sight_cli_test.cpp
@@ -302,6 +307,7 @@ set(VANTAGE_TEST_SOURCES
   tests/geometry/procedural_test.cpp
   tests/report/heatmap_test.cpp
   tests/report/heatmap_cameras_test.cpp
+  tests/report/heatmap_classes_test.cpp
   tests/report/heatmap_sight_test.cpp
   tests/report/geopackage_test.cpp
   tests/report/gsd_map_test.cpp
@@ -309,6 +315,7 @@ set(VANTAGE_TEST_SOURCES
   tests/geometry/extrude_test.cpp
   tests/geometry/delaunay_test.cpp
   tests/plan/lattice_test.cpp
+  tests/plan/flown_path_test.cpp
   tests/plan/art_gallery_test.cpp
   tests/plan/set_cover_test.cpp
   tests/plan/vantage_sets_test.cpp

@@ -19,7 +19,7 @@ mkdir -p "$out"
 # ground and roofs, the mountain plan 400-680 m above the slopes.
 declare -A zmax=([city_small]=180 [mountains_small]=700)
 declare -A target=([city_small]=0.97 [mountains_small]=0.99)
-declare -A shade=([city_small]=off [mountains_small]=on)  # relief under the terrain's heatmaps
+declare -A shade=([city_small]=auto [mountains_small]=auto)  # relief under the heatmaps: the buildings, the slopes
 for name in city_small mountains_small; do
   mesh="meshes/$name.obj" plan="meshes/$name.waypoints.csv" d="$out/$name"
   echo "== $name: audit of $plan"

@@ -22,7 +22,7 @@ namespace vantage::bench {
 namespace {
 
 struct SightMedians {
-  double audit_s, los_s, rth_s, ratio, cpu_ratio;
+  double audit_s, los_s, rth_s, ratio, cpu_ratio, rth_unbounded_s;
 };
 
 void print_sight(const SightBenchOptions& o, std::size_t waypoints, const coverage::Target& target, const coverage::Audit& audit,
@@ -42,6 +42,19 @@ void print_sight(const SightBenchOptions& o, std::size_t waypoints, const covera
       rth.min_safe_rth_altitude_m);
   std::printf("  LOS + RTH = %.1f %% of the audit's wall time (target <= 10 %%), %.1f %% of its CPU time\n", 100.0 * m.ratio,
               100.0 * m.cpu_ratio);
+}
+
+// The same return without the height bound (every cell raised by the clearance disc): its time,
+// and whether the answer is the same.
+void print_unbounded(double bounded_s, double unbounded_s, double cpu_ratio, const coverage::ReturnToHome& a,
+                     const coverage::ReturnToHome& b) {
+  const bool same = a.unsafe_samples == b.unsafe_samples && a.unsafe_share == b.unsafe_share &&
+                    a.min_safe_rth_altitude_m == b.min_safe_rth_altitude_m && a.worst.at == b.worst.at &&
+                    a.worst.required_z == b.worst.required_z;
+  std::printf(
+      "  return to home without the height bound: %.4f s (with it %.2fx faster in wall time, %.2fx in CPU time); same result: "
+      "%s\n",
+      unbounded_s, bounded_s > 0 ? unbounded_s / bounded_s : 0.0, cpu_ratio, same ? "yes" : "NO");
 }
 
 }  // namespace
@@ -69,10 +82,12 @@ void run_sight_bench(const SightBenchOptions& in) {
   coverage::RthSettings rs;
   rs.altitude_m = o.rth_altitude_m;
   rs.step_m = o.step_m;
+  coverage::RthSettings unbounded = rs;
+  unbounded.height_bound = false;
   coverage::AuditSettings as;
-  std::vector<double> audit_s, los_s, rth_s, ratios, cpu_ratios;
+  std::vector<double> audit_s, los_s, rth_s, ratios, cpu_ratios, rth_unbounded_s, bound_cpu_gain;
   coverage::LineOfSight los;
-  coverage::ReturnToHome rth;
+  coverage::ReturnToHome rth, rth_unbounded;
   coverage::Audit audit;
   // Wall time on a loaded 2-core machine jumps by a scheduler slice whenever a worker thread is
   // preempted; CPU time (all threads) does not, so both ratios are given.
@@ -88,6 +103,10 @@ void run_sight_bench(const SightBenchOptions& in) {
     const double l = timed([&] { los = coverage::line_of_sight(site.scene, route, false, {pilot}, {pilot}, ls); }, cl);
     const double h = timed([&] { rth = coverage::return_to_home(site.scene, route, false, home, rs, &target); }, ch);
     const double a1 = timed([&] { audit = coverage::audit_plan(site.scene, target, route, as); }, ca1);
+    double cu = 0;
+    rth_unbounded_s.push_back(
+        timed([&] { rth_unbounded = coverage::return_to_home(site.scene, route, false, home, unbounded, &target); }, cu));
+    bound_cpu_gain.push_back(ch > 0 ? cu / ch : 0.0);
     audit_s.push_back(0.5 * (a0 + a1));
     los_s.push_back(l);
     rth_s.push_back(h);
@@ -98,8 +117,10 @@ void run_sight_bench(const SightBenchOptions& in) {
       std::printf("  repeat %d: audit %.4f / %.4f s, LOS %.4f s, RTH %.4f s (CPU %.4f, %.4f, %.4f, %.4f s)\n", r, a0, a1, l, h,
                   ca0, ca1, cl, ch);
   }
-  print_sight(o, route.size(), target, audit, los, rth,
-              {median(audit_s), median(los_s), median(rth_s), median(ratios), median(cpu_ratios)});
+  const SightMedians m{median(audit_s), median(los_s),      median(rth_s),
+                       median(ratios),  median(cpu_ratios), median(rth_unbounded_s)};
+  print_sight(o, route.size(), target, audit, los, rth, m);
+  print_unbounded(m.rth_s, m.rth_unbounded_s, median(bound_cpu_gain), rth, rth_unbounded);
 }
 
 }  // namespace vantage::bench

@@ -7,12 +7,14 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "sight_options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/io/georeference.hpp"
 #include "vantage/plan/compare.hpp"
 #include "vantage/plan/fleet/fleet_plans.hpp"
+#include "vantage/plan/flown_path.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
 #include "vantage/report/fleet_files.hpp"
 #include "vantage/report/text.hpp"
@@ -41,9 +43,11 @@ struct TourOptions {
   bool compare = false;
   std::string out_plan;
   std::string plan_format;
+  SightOptions sight;  ///< --pilot, --gcs, --rth-altitude … along the flown path
 
   void validate() const {
     params.validate();
+    sight.validate();
     if (uavs < 1) throw_usage_error("--uavs must be at least 1");
     if (uavs > 1 && open) throw_usage_error("--uavs with --open: several aircraft fly closed loops");
     fleet.validate(uavs);
@@ -205,6 +209,18 @@ site::Site site_for(const site::SiteInputs& in) {
   return site;
 }
 
+// Line of sight and return to home along the paths flown (spaced aircraft fly one path).
+SightResults tour_sight(const TourOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                        const std::vector<tour::PlannedTour>& aircraft, const std::vector<std::vector<tour::PathPoint>>& paths,
+                        const coverage::Target* target, std::vector<coverage::FlownPath>& flown) {
+  if (!o.sight.any_observer() && !o.sight.rth_altitude_m) return {};
+  for (std::size_t u = 0; u < aircraft.size(); ++u) {
+    if (o.fleet.mode() == fleet::FleetMode::kSpaced && !flown.empty()) break;
+    flown.push_back(plan::tour_flown_path(aircraft[u].tour, paths[u]));
+  }
+  return run_path_sight(o.sight, site, plan, o.plan.home, flown, o.clearance_m, o.run.quiet, "tour.json", target);
+}
+
 constexpr const char* kNoAuditNote =
     "no surface given (--mesh, --dem, --obstacles or --area): the tour is planned, its coverage is not audited";
 
@@ -218,6 +234,9 @@ void run_tour(const TourOptions& in) {
   if (!audited && o.fleet.any())
     throw_usage_error(
         "--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
+  if (!audited && (o.sight.any_observer() || o.sight.rth_altitude_m))
+    throw_usage_error(
+        "--pilot, --gcs and --rth-altitude trace the surface: they need one (--mesh, --dem, --obstacles or --area)");
   Run run(o.run);
   o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   const site::Site site = site_for(o.site);
@@ -246,13 +265,33 @@ void run_tour(const TourOptions& in) {
                       : audit_flown(o, site, *target, {planned.aircraft[u]}, z).metrics.coverage);
   std::vector<std::vector<tour::PathPoint>> paths;
   for (const auto& a : planned.aircraft) paths.push_back(tour::densify(a.tour, z, o.step_m));
+  std::vector<coverage::FlownPath> flown;
+  const SightResults sight = tour_sight(o, site, plan, planned.aircraft, paths, target ? &*target : nullptr, flown);
   std::optional<report::FleetRecord> fleet_rec;
   if (!o.open && audited) fleet_rec = tour_fleet(o, run, site, *target, planned.aircraft, problem, z);
   const auto warnings = delta_warnings(o);
-  const auto record = report::write_tour_files(
-      run.out, {&site, target ? &*target : nullptr, &o.params, o.speed_mps, o.step_m, &waypoints, &planned.aircraft, &paths,
-                audit ? &*audit : nullptr, o.along_track_m, o.clearance_m, planned.comparison, o.out_plan, format, warnings,
-                run.started, audited ? "" : kNoAuditNote, own, &o.visibility});
+  const auto record = report::write_tour_files(run.out, {&site,
+                                                         target ? &*target : nullptr,
+                                                         &o.params,
+                                                         o.speed_mps,
+                                                         o.step_m,
+                                                         &waypoints,
+                                                         &planned.aircraft,
+                                                         &paths,
+                                                         audit ? &*audit : nullptr,
+                                                         o.along_track_m,
+                                                         o.clearance_m,
+                                                         planned.comparison,
+                                                         o.out_plan,
+                                                         format,
+                                                         warnings,
+                                                         run.started,
+                                                         audited ? "" : kNoAuditNote,
+                                                         own,
+                                                         &o.visibility,
+                                                         sight.los ? &*sight.los : nullptr,
+                                                         sight.rth ? &*sight.rth : nullptr,
+                                                         flown.empty() ? nullptr : &flown});
   run.commit();
   for (const auto& w : warnings) warn(w);
   if (!audited && !o.run.quiet) fmt::print("note: {}\n", kNoAuditNote);
@@ -294,6 +333,7 @@ void setup_tour(CLI::App& plan) {
   sub->add_option("--step", o->step_m, "tour.csv: a point every STEP metres along the path (default 5)");
   sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 10)");
   sub->add_option("--clearance", o->clearance_m, "Flag path pieces closer than this to any surface, metres (default 5)");
+  add_sight_options(sub, o->sight);
   add_run_options(sub, o->run, "Output directory (tour.json, tour.csv, tour.png)");
   add_out_plan_options(sub, o->out_plan, o->plan_format,
                        "Also write the flown path as a plan (.plan .waypoints .kml .kmz .csv): turns as waypoints");

@@ -9,12 +9,14 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "sight_options.hpp"
 #include "vantage/core/budget.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/plan/compare.hpp"
 #include "vantage/plan/fleet/fleet_plans.hpp"
+#include "vantage/plan/flown_path.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
 #include "vantage/report/fleet_files.hpp"
 #include "vantage/report/text.hpp"
@@ -41,6 +43,7 @@ struct TrajectoryOptions {
   FleetOptions fleet;
   std::string out_plan;
   std::string plan_format;
+  SightOptions sight;  ///< --pilot, --gcs, --rth-altitude … along the flown curves
 };
 
 void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions& o) {
@@ -86,6 +89,7 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
 // Options checked against each other before anything is loaded.
 void validate(TrajectoryOptions& o) {
   o.fleet.validate(o.uavs);
+  o.sight.validate();
   const fleet::FleetMode mode = o.fleet.mode();
   if (o.uavs > 1 && mode == fleet::FleetMode::kPartition && o.params.method == "tos")
     throw_usage_error("--fleet partition needs a method through the given waypoints (som, 3daa, ea), not tos");
@@ -250,7 +254,8 @@ report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& r
                                               const coverage::Target& target, PlannedMethods& chosen,
                                               const fleet::FleetTrajectories& planned, fleet::FleetMode mode,
                                               const std::optional<io::PlanFormat>& format, const std::string& requested,
-                                              const std::vector<std::optional<double>>& own_coverage) {
+                                              const std::vector<std::optional<double>>& own_coverage, const SightResults& sight,
+                                              const std::vector<coverage::FlownPath>& flown) {
   const std::string first_plan = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs));
   std::vector<const tj::Trajectory*> others;  // partition: the other loops, drawn with the first
   if (mode == fleet::FleetMode::kPartition)
@@ -280,6 +285,9 @@ report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& r
   files.aircraft_coverage = own_coverage;
   files.requested_method = requested;
   files.auto_summary = chosen.auto_summary;
+  files.line_of_sight = sight.los ? &*sight.los : nullptr;
+  files.rth = sight.rth ? &*sight.rth : nullptr;
+  files.flown_paths = flown.empty() ? nullptr : &flown;
   const auto record = report::write_trajectory_files(run.out, files);
   if (format)
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
@@ -287,6 +295,18 @@ report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& r
                               site::waypoints_at(report::sampled_positions(planned.aircraft[k].profile, o.plan_step_m)), nullptr,
                               site);
   return record;
+}
+
+// Line of sight and return to home along the curves flown (spaced aircraft fly one loop).
+SightResults trajectory_sight(const TrajectoryOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                              const fleet::FleetTrajectories& planned, fleet::FleetMode mode, const coverage::Target& target,
+                              std::vector<coverage::FlownPath>& flown) {
+  if (!o.sight.any_observer() && !o.sight.rth_altitude_m) return {};
+  for (const auto& t : planned.aircraft) {
+    if (mode == fleet::FleetMode::kSpaced && !flown.empty()) break;
+    flown.push_back(plan::trajectory_flown_path(t));
+  }
+  return run_path_sight(o.sight, site, plan, o.plan.home, flown, o.params.clearance_m, o.run.quiet, "trajectory.json", &target);
 }
 
 void run_trajectory(const TrajectoryOptions& in) {
@@ -317,9 +337,11 @@ void run_trajectory(const TrajectoryOptions& in) {
   const fleet::FleetTrajectories planned = trajectories_of(solved);
   chosen.chosen = planned.aircraft[0];
   const std::vector<std::optional<double>> own_coverage = fleet_coverage(o, site, target, planned, settings, mode, chosen.audit);
+  std::vector<coverage::FlownPath> flown;
+  const SightResults sight = trajectory_sight(o, site, plan, planned, mode, target, flown);
   const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned);
   const report::TrajectoryRecord record =
-      write_trajectory_run(o, run, site, target, chosen, planned, mode, format, requested, own_coverage);
+      write_trajectory_run(o, run, site, target, chosen, planned, mode, format, requested, own_coverage, sight, flown);
   run.commit();
   for (const auto& n : fleet_notes) warn(n);
   print_trajectory(record, o);
@@ -359,6 +381,7 @@ void setup_trajectory(CLI::App& plan) {
                   "--fleet spaced flies K on one periodic loop, period/K apart");
   add_fleet_options(sub, o->fleet);
   sub->add_option("--along-track", o->along_track_m, "Coverage of the flown path: a camera every STEP metres (default 5)");
+  add_sight_options(sub, o->sight);
   add_run_options(sub, o->run, "Output directory (trajectory.json, trajectory.csv, trajectory.png)");
   add_out_plan_options(sub, o->out_plan, o->plan_format, "Also write the curve as a plan: a waypoint every --plan-step metres");
   sub->add_option("--plan-step", o->plan_step_m, "--out-plan: a waypoint every this many metres of the curve (default 5)");

@@ -226,7 +226,7 @@ void add_mesh_output_options(CLI::App* app, MeshOutput& output) {
 }
 
 void add_hillshade_option(CLI::App* app, std::string& mode) {
-  app->add_option("--hillshade", mode, "Hillshade under the heatmap: auto (on for DEMs and prisms), on, off")
+  app->add_option("--hillshade", mode, "Hillshade under the heatmap: auto (on for meshes, DEMs and prisms), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
 }
 

@@ -96,73 +96,134 @@ void add_sight_options(CLI::App* app, SightOptions& o) {
   app->add_option("--rth", o.rth, "Return-to-home behaviour: climb-then-return (the ArduPilot and PX4 default)");
 }
 
+namespace {
+
+// Observers and home placed on the site: every input checked before any work (an observer or a
+// home off the surface fails first).
+struct PlacedSight {
+  std::vector<coverage::Observer> pilots, radios;
+  std::optional<coverage::RthHome> home;
+};
+
+PlacedSight place_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                        const std::string& home_option) {
+  PlacedSight p;
+  place(p.pilots, o.pilots, false, "--pilot", "pilot", site);
+  place(p.pilots, o.pilots_lonlat, true, "--pilot-lonlat", "pilot", site);
+  place(p.radios, o.gcs, false, "--gcs", "gcs", site);
+  place(p.radios, o.gcs_lonlat, true, "--gcs-lonlat", "gcs", site);
+  if (o.rth_altitude_m) p.home = coverage::rth_home(site, plan, home_option);
+  return p;
+}
+
+coverage::LineOfSightSettings los_settings(const SightOptions& o, std::vector<coverage::Observer>& radios,
+                                           const std::vector<coverage::Observer>& pilots) {
+  coverage::LineOfSightSettings s = o.los;
+  if (o.vlos_option && o.vlos_option->count() > 0) s.vlos_source = "--vlos-max-distance";
+  s.radio_source = radios.empty() ? "the pilots' transmitters (no --gcs given)" : "--gcs";
+  if (radios.empty()) radios = pilots;
+  return s;
+}
+
+coverage::RthSettings rth_settings(const SightOptions& o, double clearance_m) {
+  coverage::RthSettings s;
+  s.altitude_m = *o.rth_altitude_m;
+  s.behaviour = coverage::parse_rth_behaviour(o.rth);
+  s.clearance_m = clearance_m;
+  s.step_m = o.los.step_m;
+  return s;
+}
+
+void print_los(const coverage::LineOfSight& l, std::size_t pilots, const std::string& file, bool quiet) {
+  const auto& s = l.settings;
+  if (!quiet) {
+    if (pilots > 0)
+      fmt::print(
+          "line of sight: {} observer{}, lost on {} of {} legs ({:.1f} m of {:.0f} m, {:.1f} % in sight, {:.0f} % "
+          "certified clear between the {:g} m samples); farthest {:.0f} m (limit {:.0f} m)\n",
+          pilots, pilots == 1 ? "" : "s", l.legs_with_loss, l.legs.size(), l.lost_length_m, l.length_m,
+          l.length_m > 0 ? 100.0 * (1.0 - l.lost_length_m / l.length_m) : 100.0, 100.0 * l.certified_share, s.step_m,
+          l.max_distance_m, s.vlos_max_distance_m);
+    fmt::print("radio: {:g} GHz from {}: first Fresnel zone {:.0f} % clear on {:.1f} % of the route\n", s.radio_frequency_ghz,
+               s.radio_source, 100.0 * s.fresnel_clear_share, 100.0 * l.fresnel_share);
+  }
+  if (l.legs_with_loss > 0)
+    warn(fmt::format("line of sight to the pilot lost on {} leg(s), {:.1f} m; see \"line_of_sight\" in {}", l.legs_with_loss,
+                     l.lost_length_m, file));
+  if (l.legs_beyond_vlos > 0)
+    warn(fmt::format("{} leg(s) fly farther than {:.0f} m from every pilot ({:.0f} m of the route)", l.legs_beyond_vlos,
+                     s.vlos_max_distance_m, l.beyond_vlos_m));
+}
+
+void print_rth(const coverage::ReturnToHome& h, bool quiet) {
+  const auto& s = h.settings;
+  if (!quiet) {
+    fmt::print("home: {}\n", h.home_source);
+    // 0 means the route's own altitude already clears every way home: "0.0 m" alone reads as a bug.
+    const std::string least = h.min_safe_rth_altitude_m > 0.0
+                                  ? fmt::format("{:.1f} m", h.min_safe_rth_altitude_m)
+                                  : std::string("any (from every point the aircraft can fly home at its own altitude)");
+    fmt::print(
+        "return to home: {} at {:g} m above home: unsafe from {:.1f} % of the route (clearance {:g} m); minimum safe RTH "
+        "altitude {}",
+        coverage::rth_behaviour_name(s.behaviour), s.altitude_m, 100.0 * h.unsafe_share, s.clearance_m, least);
+    if (h.unsafe_samples > 0)
+      fmt::print("; worst from ({:.1f}, {:.1f}, {:.1f}), needs {:.1f} m", h.worst.at.x(), h.worst.at.y(), h.worst.at.z(),
+                 h.worst.safe_rth_altitude_m);
+    fmt::print("\n");
+  }
+  if (h.unsafe_samples > 0)
+    warn(fmt::format("return to home at {:g} m is unsafe from {:.1f} % of the route; {:.1f} m would be safe", s.altitude_m,
+                     100.0 * h.unsafe_share, h.min_safe_rth_altitude_m));
+}
+
+// Both checks, by `los(pilots, radios, settings)` and `rth(home, settings)` over whatever route
+// the caller has.
+template <class Los, class Rth>
+SightResults run_checks(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                        const std::string& home_option, double clearance_m, bool quiet, const std::string& file, Los los,
+                        Rth rth) {
+  SightResults r;
+  PlacedSight p = place_sight(o, site, plan, home_option);
+  if (o.any_observer()) {
+    const coverage::LineOfSightSettings s = los_settings(o, p.radios, p.pilots);
+    r.los = los(p.pilots, p.radios, s);
+    print_los(*r.los, p.pilots.size(), file, quiet);
+  }
+  if (o.rth_altitude_m) {
+    r.rth = rth(p.home->position, rth_settings(o, clearance_m));
+    r.rth->home_source = p.home->source;
+    print_rth(*r.rth, quiet);
+  }
+  return r;
+}
+
+}  // namespace
+
 SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
                        const std::string& home_option, const std::vector<Vec3>& route, bool closed, double clearance_m,
                        bool quiet, const coverage::Target* heights) {
-  SightResults r;
-  // Every input is placed before any work: an observer or a home off the surface fails first.
-  std::vector<coverage::Observer> pilots, radios;
-  place(pilots, o.pilots, false, "--pilot", "pilot", site);
-  place(pilots, o.pilots_lonlat, true, "--pilot-lonlat", "pilot", site);
-  place(radios, o.gcs, false, "--gcs", "gcs", site);
-  place(radios, o.gcs_lonlat, true, "--gcs-lonlat", "gcs", site);
-  std::optional<coverage::RthHome> home;
-  if (o.rth_altitude_m) home = coverage::rth_home(site, plan, home_option);
-  if (o.any_observer()) {
-    coverage::LineOfSightSettings s = o.los;
-    if (o.vlos_option && o.vlos_option->count() > 0) s.vlos_source = "--vlos-max-distance";
-    s.radio_source = radios.empty() ? "the pilots' transmitters (no --gcs given)" : "--gcs";
-    if (radios.empty()) radios = pilots;
-    r.los = coverage::line_of_sight(site.scene, route, closed, pilots, radios, s);
-    const auto& l = *r.los;
-    if (!quiet) {
-      if (!pilots.empty())
-        fmt::print(
-            "line of sight: {} observer{}, lost on {} of {} legs ({:.1f} m of {:.0f} m, {:.1f} % in sight, {:.0f} % "
-            "certified clear between the {:g} m samples); farthest {:.0f} m (limit {:.0f} m)\n",
-            pilots.size(), pilots.size() == 1 ? "" : "s", l.legs_with_loss, l.legs.size(), l.lost_length_m, l.length_m,
-            l.length_m > 0 ? 100.0 * (1.0 - l.lost_length_m / l.length_m) : 100.0, 100.0 * l.certified_share, s.step_m,
-            l.max_distance_m, s.vlos_max_distance_m);
-      fmt::print("radio: {:g} GHz from {}: first Fresnel zone {:.0f} % clear on {:.1f} % of the route\n", s.radio_frequency_ghz,
-                 s.radio_source, 100.0 * s.fresnel_clear_share, 100.0 * l.fresnel_share);
-    }
-    if (l.legs_with_loss > 0)
-      warn(fmt::format("line of sight to the pilot lost on {} leg(s), {:.1f} m; see \"line_of_sight\" in coverage.json",
-                       l.legs_with_loss, l.lost_length_m));
-    if (l.legs_beyond_vlos > 0)
-      warn(fmt::format("{} leg(s) fly farther than {:.0f} m from every pilot ({:.0f} m of the route)", l.legs_beyond_vlos,
-                       s.vlos_max_distance_m, l.beyond_vlos_m));
-  }
-  if (o.rth_altitude_m) {
-    coverage::RthSettings s;
-    s.altitude_m = *o.rth_altitude_m;
-    s.behaviour = coverage::parse_rth_behaviour(o.rth);
-    s.clearance_m = clearance_m;
-    s.step_m = o.los.step_m;
-    r.rth = coverage::return_to_home(site.scene, route, closed, home->position, s,
-                                     heights && heights->is_raster() ? heights : nullptr);
-    r.rth->home_source = home->source;
-    const auto& h = *r.rth;
-    if (!quiet) {
-      fmt::print("home: {}\n", home->source);
-      // 0 means the route's own altitude already clears every way home: "0.0 m" alone reads as a bug.
-      const std::string least = h.min_safe_rth_altitude_m > 0.0
-                                    ? fmt::format("{:.1f} m", h.min_safe_rth_altitude_m)
-                                    : std::string("any (from every point the aircraft can fly home at its own altitude)");
-      fmt::print(
-          "return to home: {} at {:g} m above home: unsafe from {:.1f} % of the route (clearance {:g} m); minimum safe RTH "
-          "altitude {}",
-          coverage::rth_behaviour_name(s.behaviour), s.altitude_m, 100.0 * h.unsafe_share, s.clearance_m, least);
-      if (h.unsafe_samples > 0)
-        fmt::print("; worst from ({:.1f}, {:.1f}, {:.1f}), needs {:.1f} m", h.worst.at.x(), h.worst.at.y(), h.worst.at.z(),
-                   h.worst.safe_rth_altitude_m);
-      fmt::print("\n");
-    }
-    if (h.unsafe_samples > 0)
-      warn(fmt::format("return to home at {:g} m is unsafe from {:.1f} % of the route; {:.1f} m would be safe", s.altitude_m,
-                       100.0 * h.unsafe_share, h.min_safe_rth_altitude_m));
-  }
-  return r;
+  return run_checks(
+      o, site, plan, home_option, clearance_m, quiet, "coverage.json",
+      [&](const auto& pilots, const auto& radios, const auto& s) {
+        return coverage::line_of_sight(site.scene, route, closed, pilots, radios, s);
+      },
+      [&](const Vec3& home, const coverage::RthSettings& s) {
+        return coverage::return_to_home(site.scene, route, closed, home, s, heights && heights->is_raster() ? heights : nullptr);
+      });
+}
+
+SightResults run_path_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                            const std::string& home_option, const std::vector<coverage::FlownPath>& paths, double clearance_m,
+                            bool quiet, const std::string& file, const coverage::Target* heights) {
+  return run_checks(
+      o, site, plan, home_option, clearance_m, quiet, file,
+      [&](const auto& pilots, const auto& radios, const auto& s) {
+        return coverage::line_of_sight_along(site.scene, paths, pilots, radios, s);
+      },
+      [&](const Vec3& home, const coverage::RthSettings& s) {
+        return coverage::return_to_home_along(site.scene, paths, home, s, heights && heights->is_raster() ? heights : nullptr);
+      });
 }
 
 }  // namespace vantage::cli

@@ -1,5 +1,6 @@
 #pragma once
-// audit's line-of-sight and return-to-home options (--pilot, --pilot-lonlat, --gcs, --gcs-lonlat,
+// The line-of-sight and return-to-home options of audit, plan tour and plan trajectory (--pilot, --pilot-lonlat, --gcs,
+// --gcs-lonlat,
 // --los-step, --vlos-max-distance, --radio-frequency, --rth-altitude, --rth), and the run of
 // both checks over the plan's route.
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/path_sight.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/site/plan_source.hpp"
 #include "vantage/site/site.hpp"
@@ -40,5 +42,11 @@ struct SightResults {
 SightResults run_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
                        const std::string& home_option, const std::vector<Vec3>& route, bool closed, double clearance_m,
                        bool quiet, const coverage::Target* heights = nullptr);
+
+/// The same along flown paths (a tour's, a trajectory's, each aircraft's), per leg of the plan;
+/// `file` names the result file in the warnings.
+SightResults run_path_sight(const SightOptions& o, const site::Site& site, const site::LoadedPlan& plan,
+                            const std::string& home_option, const std::vector<coverage::FlownPath>& paths, double clearance_m,
+                            bool quiet, const std::string& file, const coverage::Target* heights = nullptr);
 
 }  // namespace vantage::cli

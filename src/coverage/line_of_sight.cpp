@@ -367,11 +367,16 @@ LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wp
       rays[l] = w.rays, queries[l] = w.queries;
     }
   });
+  for (std::size_t l = 0; l < n; ++l) out.rays += rays[l], out.distance_queries += queries[l];
+  sum_legs(out);
+  out.seconds = seconds_since(t0);
+  return out;
+}
+
+void sum_legs(LineOfSight& out) {
   // Reduced in leg order: the same sums on any thread count.
   double fresnel_len = 0.0, certified_len = 0.0;
-  for (std::size_t l = 0; l < n; ++l) {
-    const LegSight& leg = out.legs[l];
-    out.rays += rays[l], out.distance_queries += queries[l];
+  for (const LegSight& leg : out.legs) {
     out.length_m += leg.length_m;
     out.lost_length_m += leg.los_lost_m;
     out.legs_with_loss += leg.lost.empty() ? 0 : 1;
@@ -385,8 +390,6 @@ LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wp
     out.fresnel_share = fresnel_len / out.length_m;
     out.certified_share = certified_len / out.length_m;
   }
-  out.seconds = seconds_since(t0);
-  return out;
 }
 
 }  // namespace vantage::coverage

@@ -21,14 +21,32 @@ constexpr double kFinestCell_m = 0.5;
 // at and keep `clearance_m` to every surface point of the cells around: over a cell q at
 // horizontal distance r ≤ clearance, height z_q + sqrt(clearance² − r²).
 struct RaisedSurface {
+  struct Offset {
+    int di, dj;
+    double up;
+  };
   double x0 = 0, y0 = 0, cell = 1;
   int nx = 0, ny = 0;
-  std::vector<double> z;  // raised heights, -inf where no surface is near
+  std::vector<double> top;    // the surface, -inf where there is none
+  std::vector<Offset> disc;   // the cells within the clearance and what each raises its neighbour by
+  std::vector<double> bound;  // per cell: ≥ its raised height (the square around it, flat, + clearance)
+  std::vector<double> z;      // raised heights of every cell, when computed (raise_all); else on demand
 
-  double at(int i, int j) const { return z[static_cast<std::size_t>(j) * nx + i]; }
+  // The raised height of cell (i, j): as raise_all computes it (max is exact: any order agrees).
+  double raised(int i, int j) const {
+    if (!z.empty()) return z[static_cast<std::size_t>(j) * nx + i];
+    double best = -INFINITY;
+    for (const Offset& o : disc) {
+      const int ii = i + o.di, jj = j + o.dj;
+      if (ii >= 0 && jj >= 0 && ii < nx && jj < ny) best = std::max(best, top[static_cast<std::size_t>(jj) * nx + ii] + o.up);
+    }
+    return best;
+  }
 
-  // Highest raised cell the segment a → b (horizontal) crosses: every cell it touches (a DDA walk).
-  double max_along(const Vec2& a, const Vec2& b) const {
+  // Highest value(i, j) over the cells the segment a → b (horizontal) crosses: every cell it
+  // touches (a DDA walk).
+  template <class Value>
+  double max_along(const Vec2& a, const Vec2& b, Value value) const {
     const double fx = (a.x() - x0) / cell, fy = (a.y() - y0) / cell;
     const double gx = (b.x() - x0) / cell, gy = (b.y() - y0) / cell;
     int i = std::clamp(static_cast<int>(std::floor(fx)), 0, nx - 1), j = std::clamp(static_cast<int>(std::floor(fy)), 0, ny - 1);
@@ -39,7 +57,7 @@ struct RaisedSurface {
     const double tdx = dx != 0 ? std::abs(1.0 / dx) : INFINITY, tdy = dy != 0 ? std::abs(1.0 / dy) : INFINITY;
     double tx = dx != 0 ? ((dx > 0 ? std::floor(fx) + 1 - fx : fx - std::floor(fx)) * tdx) : INFINITY;
     double ty = dy != 0 ? ((dy > 0 ? std::floor(fy) + 1 - fy : fy - std::floor(fy)) * tdy) : INFINITY;
-    double best = at(i, j);
+    double best = value(i, j);
     for (int guard = 0; (i != ie || j != je) && guard < nx + ny + 2; ++guard) {
       if (tx < ty) {
         i += si, tx += tdx;
@@ -47,11 +65,57 @@ struct RaisedSurface {
         j += sj, ty += tdy;
       }
       if (i < 0 || j < 0 || i >= nx || j >= ny) break;
-      best = std::max(best, at(i, j));
+      best = std::max(best, value(i, j));
     }
     return best;
   }
+  double max_raised_along(const Vec2& a, const Vec2& b) const {
+    return max_along(a, b, [this](int i, int j) { return raised(i, j); });
+  }
+  double max_bound_along(const Vec2& a, const Vec2& b) const {
+    return max_along(a, b, [this](int i, int j) { return bound[static_cast<std::size_t>(j) * nx + i]; });
+  }
+
+  // Every cell's raised height at once: one pass per disc offset over each row (the inner loop
+  // vectorises). Worth it when the walks home would visit more cells than the raster has.
+  void raise_all() {
+    z.assign(top.size(), -INFINITY);
+    parallel_for(static_cast<std::size_t>(ny), 16, [&](std::size_t jb, std::size_t je) {
+      for (std::size_t j = jb; j < je; ++j) {
+        double* dst = &z[j * nx];
+        for (const Offset& o : disc) {
+          const long jj = static_cast<long>(j) + o.dj;
+          if (jj < 0 || jj >= ny) continue;
+          const double* src = &top[static_cast<std::size_t>(jj) * nx];
+          const int i0 = std::max(0, -o.di), i1 = std::min(nx, nx - o.di);
+          for (int i = i0; i < i1; ++i) dst[i] = std::max(dst[i], src[i + o.di] + o.up);
+        }
+      }
+    });
+  }
 };
+
+// Max of `in` over the square of ±reach cells around each cell (clamped at the edges): rows
+// elementwise over the window's rows, then along each row; contiguous inner loops that vectorise.
+std::vector<double> square_max(const std::vector<double>& in, int nx, int ny, int reach) {
+  std::vector<double> cols(in.size(), -INFINITY), out(in.size(), -INFINITY);
+  parallel_for(static_cast<std::size_t>(ny), 16, [&](std::size_t jb, std::size_t je) {
+    for (std::size_t j = jb; j < je; ++j) {
+      double* dst = &cols[j * nx];
+      const long j0 = std::max(0L, static_cast<long>(j) - reach), j1 = std::min<long>(ny - 1, static_cast<long>(j) + reach);
+      for (long jj = j0; jj <= j1; ++jj) {
+        const double* src = &in[static_cast<std::size_t>(jj) * nx];
+        for (int i = 0; i < nx; ++i) dst[i] = std::max(dst[i], src[i]);
+      }
+      double* row = &out[j * nx];
+      for (int d = -reach; d <= reach; ++d) {
+        const int i0 = std::max(0, -d), i1 = std::min(nx, nx - d);
+        for (int i = i0; i < i1; ++i) row[i] = std::max(row[i], dst[i + d]);
+      }
+    }
+  });
+  return out;
+}
 
 RaisedSurface raised_surface(const scene::Scene& scene, const Aabb3& box, double cell, double clearance, const Target* heights) {
   RaisedSurface r;
@@ -94,34 +158,20 @@ RaisedSurface raised_surface(const scene::Scene& scene, const Aabb3& box, double
     scene.top_surface_many(m, xs.data(), ys.data(), zs.data(), nx.data(), ny.data(), nz.data());
     for (std::size_t k = 0; k < m; ++k) top[traced[k]] = zs[k];
   }
-  // The disc of cells within the clearance and what each raises its neighbour by.
   const int reach = static_cast<int>(std::floor(clearance / cell));
-  struct Offset {
-    int di, dj;
-    double up;
-  };
-  std::vector<Offset> disc;
   for (int dj = -reach; dj <= reach; ++dj)
     for (int di = -reach; di <= reach; ++di) {
       const double d = cell * std::hypot(di, dj);
-      if (d <= clearance) disc.push_back({di, dj, std::sqrt(clearance * clearance - d * d)});
+      if (d <= clearance) r.disc.push_back({di, dj, std::sqrt(clearance * clearance - d * d)});
     }
   for (double& z : top)
     if (std::isnan(z)) z = -INFINITY;  // no surface: nothing to keep clear of
-  r.z.assign(n, -INFINITY);
-  // Row by row, one pass per disc offset over a contiguous run: the inner loop vectorises.
-  parallel_for(static_cast<std::size_t>(r.ny), 16, [&](std::size_t jb, std::size_t je) {
-    for (std::size_t j = jb; j < je; ++j) {
-      double* dst = &r.z[j * r.nx];
-      for (const Offset& o : disc) {
-        const long jj = static_cast<long>(j) + o.dj;
-        if (jj < 0 || jj >= r.ny) continue;
-        const double* src = &top[static_cast<std::size_t>(jj) * r.nx];
-        const int i0 = std::max(0, -o.di), i1 = std::min(r.nx, r.nx - o.di);
-        for (int i = i0; i < i1; ++i) dst[i] = std::max(dst[i], src[i + o.di] + o.up);
-      }
-    }
-  });
+  // The bound: every disc offset lies in the square of ±reach and raises by at most the
+  // clearance (the margin covers sqrt's last-bit rounding), so a way home whose bound stays
+  // below the aircraft needs nothing the exact raised cells would tell.
+  r.bound = square_max(top, r.nx, r.ny, reach);
+  for (double& b : r.bound) b += clearance * (1.0 + 1e-12) + 1e-9;
+  r.top = std::move(top);
   return r;
 }
 
@@ -197,15 +247,37 @@ ReturnToHome return_to_home(const scene::Scene& scene, const std::vector<Vec3>& 
                : s.cell_m > 0 ? s.cell_m
                               : std::max({std::min(s.step_m, 1.0), kFinestCell_m, std::sqrt(area / kMaxCells)});
   const auto r0 = std::chrono::steady_clock::now();
-  const RaisedSurface raised = raised_surface(scene, box, out.cell_m, s.clearance_m, heights);
+  RaisedSurface raised = raised_surface(scene, box, out.cell_m, s.clearance_m, heights);
   out.raster_seconds = seconds_since(r0);
   const double floor_z = home.z() + s.altitude_m;
+  const Vec2 home_xy = home.head<2>();
+  // First the bound: where the aircraft flies above it all the way home, the exact raised cells
+  // cannot change the answer (required ≤ bound ≤ its altitude ≤ the return altitude).
+  std::vector<char> exact(samples.size(), 1);
   parallel_for(samples.size(), 256, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       RthSample& r = samples[k];
-      r.required_z = raised.max_along(r.at.head<2>(), home.head<2>());
       r.return_z = std::max(r.at.z(), floor_z);
       r.climb_blocked = r.return_z > r.at.z() && scene.occluded(r.at, Vec3(r.at.x(), r.at.y(), r.return_z));
+      if (s.height_bound && r.at.z() >= raised.max_bound_along(r.at.head<2>(), home_xy)) {
+        exact[k] = 0;
+        r.required_z = NAN;  // not needed: filled in below if the record shows this sample
+        r.unsafe = r.climb_blocked;
+        r.safe_rth_altitude_m = 0.0;
+      }
+    }
+  });
+  // The rest walk the exact raised cells: on demand, or all at once when the walks would visit
+  // more cells than the raster has (each costs the disc either way).
+  double walk_cells = 0.0;
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    if (exact[k]) walk_cells += (samples[k].at.head<2>() - home_xy).lpNorm<1>() / raised.cell + 1.0;
+  if (!s.height_bound || walk_cells > double(raised.top.size())) raised.raise_all();
+  parallel_for(samples.size(), 256, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      RthSample& r = samples[k];
+      if (!exact[k]) continue;
+      r.required_z = raised.max_raised_along(r.at.head<2>(), home_xy);
       r.unsafe = r.climb_blocked || r.return_z < r.required_z;
       r.safe_rth_altitude_m = r.at.z() >= r.required_z ? 0.0 : std::max(0.0, r.required_z - home.z());
     }
@@ -228,6 +300,12 @@ ReturnToHome return_to_home(const scene::Scene& scene, const std::vector<Vec3>& 
     }
     out.min_safe_rth_altitude_m = std::max(out.min_safe_rth_altitude_m, r.safe_rth_altitude_m);
   }
+  // The samples the record shows get their exact required altitude, bounded or not.
+  auto exact_required = [&](RthSample& r) {
+    if (!std::isfinite(r.required_z)) r.required_z = raised.max_raised_along(r.at.head<2>(), home_xy);
+  };
+  exact_required(out.worst);
+  for (auto& r : out.unsafe) exact_required(r);
   out.samples = samples.size();
   out.unsafe_share = total > 0 ? unsafe_len / total : (out.unsafe_samples > 0 ? 1.0 : 0.0);
   out.seconds = seconds_since(t0);

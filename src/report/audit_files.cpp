@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "report/sight_map.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/io/georeference.hpp"
@@ -102,7 +103,7 @@ std::vector<MapMarker> unsafe_leg_markers(const coverage::Audit& a, double clear
   return markers;
 }
 
-// The legs split where the pilot's line of sight is lost, and the observers.
+// The legs split where the pilot's line of sight is lost.
 void add_sight(HeatmapInput& hm, const coverage::LineOfSight& los, const std::vector<Vec3>& waypoints) {
   for (const auto& leg : los.legs) {
     if (los.pilots.empty() || leg.from >= waypoints.size() || leg.to >= waypoints.size() || leg.length_m <= 0) continue;
@@ -116,10 +117,6 @@ void add_sight(HeatmapInput& hm, const coverage::LineOfSight& los, const std::ve
     }
     if (t < leg.length_m) hm.sight.push_back({xy(t), xy(leg.length_m), false});
   }
-  for (const auto& o : los.pilots) hm.observers.push_back({o.position.head<2>(), o.label});
-  for (const auto& o : los.radios)
-    if (std::none_of(los.pilots.begin(), los.pilots.end(), [&](const coverage::Observer& p) { return p.position == o.position; }))
-      hm.observers.push_back({o.position.head<2>(), o.label});
 }
 
 // The heatmap of `target` with these counts (the audit's own, or a tiled audit's reduced raster).
@@ -128,6 +125,8 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
   HeatmapInput hm;
   hm.target = &target;
   hm.count = std::move(count);
+  // The best GSD splits a map that the counts cannot (heatmap.hpp); a reduced raster has none.
+  if (&target == f.target) hm.gsd_cm = a.result.best_gsd_cm;
   hm.waypoints = a.waypoints;
   // An events audit traces the trigger positions, not the waypoints: the map shows both.
   if (f.camera_model == "events") hm.cameras = a.cameras;
@@ -142,8 +141,7 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
         hm.warnings.push_back(
             {g.position.head<2>(), fmt::format("GCP {}: {} photo{}", g.id, g.photos(), g.photos() == 1 ? "" : "s")});
   if (f.line_of_sight) add_sight(hm, *f.line_of_sight, a.waypoints);
-  if (f.rth && f.rth->unsafe_samples > 0)
-    hm.warnings.push_back({f.rth->worst.at.head<2>(), fmt::format("RTH needs {:.0f} m", f.rth->worst.safe_rth_altitude_m)});
+  detail::add_sight_markers(hm, f.line_of_sight, f.rth);
   // Photos (or a log's camera events) are the cameras of a flown audit; the plan, when given, only its waypoints.
   const std::string cameras = f.camera_model == "photos" ? fmt::format("{} photos", a.cameras.size())
                               : a.video                  ? fmt::format("{} waypoints (video)", a.waypoints.size())

@@ -99,6 +99,7 @@ HeatmapInput revisit_heatmap(const FleetFiles& f) {
     lo = e;
   }
   hm.legend_heading = "Revisit interval";
+  if (f.site->terrain) hm.hillshade = hillshade(*f.target);  // the city or the slopes under the colours
   const auto& r = f.record;
   hm.title = fmt::format("{} - revisit by {} UAV{} ({}): p95 {:.0f} s, mean {:.0f} s over {:.0f} s", f.site->label, r.uavs,
                          r.uavs > 1 ? "s" : "", r.mode, r.revisit.p95_s, r.revisit.mean_s, r.horizon_s);

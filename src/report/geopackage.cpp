@@ -140,19 +140,40 @@ void write_waypoints(GDALDataset& ds, const std::string& path, const OGRSpatialR
   }
 }
 
+// The line-of-sight fields of a leg of the legs or sight_legs layer; unset when not measured.
+const std::vector<FieldSpec>& sight_fields() {
+  static const std::vector<FieldSpec> f = {{"los_lost_m", OFTReal},
+                                           {"los_certified_share", OFTReal},
+                                           {"max_distance_m", OFTReal},
+                                           {"beyond_vlos_m", OFTReal},
+                                           {"fresnel_share", OFTReal}};
+  return f;
+}
+
+void set_sight_fields(OGRFeature& f, const coverage::LegSight* s, const coverage::LineOfSight* los) {
+  const bool pilots = s && los && !los->pilots.empty(), radios = s && los && !los->radios.empty();
+  set_optional(f, "los_lost_m", pilots ? std::optional(s->los_lost_m) : std::nullopt);
+  set_optional(f, "los_certified_share", pilots ? std::optional(s->los_certified_share) : std::nullopt);
+  set_optional(f, "max_distance_m", pilots ? std::optional(s->max_distance_m) : std::nullopt);
+  set_optional(f, "beyond_vlos_m", pilots ? std::optional(s->beyond_vlos_m) : std::nullopt);
+  set_optional(f, "fresnel_share", radios ? std::optional(s->fresnel_share) : std::nullopt);
+}
+
 void write_legs(GDALDataset& ds, const std::string& path, const OGRSpatialReference* srs, const GeoFrame& geo,
                 const GpkgContent& c) {
-  LayerWriter layer(ds, path, "legs", srs, wkbLineString25D,
-                    {{"from", OFTInteger},
-                     {"to", OFTInteger},
-                     {"length_m", OFTReal},
-                     {"min_clearance_m", OFTReal},
-                     {"hits_geometry", OFTInteger, OFSTBoolean},
-                     {"unsafe", OFTInteger, OFSTBoolean},
-                     {"los_share", OFTReal}});
-  std::map<std::pair<std::size_t, std::size_t>, double> los;
+  std::vector<FieldSpec> fields = {{"from", OFTInteger},
+                                   {"to", OFTInteger},
+                                   {"length_m", OFTReal},
+                                   {"min_clearance_m", OFTReal},
+                                   {"hits_geometry", OFTInteger, OFSTBoolean},
+                                   {"unsafe", OFTInteger, OFSTBoolean},
+                                   {"los_share", OFTReal}};
   if (c.line_of_sight)
-    for (const auto& l : c.line_of_sight->legs) los[{l.from, l.to}] = l.los_share;
+    for (const auto& f : sight_fields()) fields.push_back(f);
+  LayerWriter layer(ds, path, "legs", srs, wkbLineString25D, fields);
+  std::map<std::pair<std::size_t, std::size_t>, const coverage::LegSight*> los;
+  if (c.line_of_sight)
+    for (const auto& l : c.line_of_sight->legs) los[{l.from, l.to}] = &l;
   for (const auto& l : c.legs) {
     if (l.from >= c.waypoints.size() || l.to >= c.waypoints.size()) continue;
     auto f = layer.feature();
@@ -163,7 +184,9 @@ void write_legs(GDALDataset& ds, const std::string& path, const OGRSpatialRefere
     f->SetField("hits_geometry", l.intersects ? 1 : 0);
     f->SetField("unsafe", l.intersects || l.min_clearance_m < c.clearance_m ? 1 : 0);
     const auto it = los.find({l.from, l.to});
-    set_optional(*f, "los_share", it != los.end() ? std::optional(it->second) : std::nullopt);
+    const coverage::LegSight* s = it != los.end() ? it->second : nullptr;
+    set_optional(*f, "los_share", s ? std::optional(s->los_share) : std::nullopt);
+    if (c.line_of_sight) set_sight_fields(*f, s, c.line_of_sight);
     OGRLineString line;
     for (const std::size_t k : {l.from, l.to}) {
       const OGRPoint p = crs_point(c.waypoints[k].position, geo);
@@ -172,6 +195,69 @@ void write_legs(GDALDataset& ds, const std::string& path, const OGRSpatialRefere
     f->SetGeometry(&line);
     layer.add(*f);
   }
+}
+
+// A tour's or trajectory's legs as flown (the path's points of each leg), with their line of
+// sight: what the pilot keeps in sight along the curve, not along the chord.
+void write_sight_legs(GDALDataset& ds, const std::string& path, const OGRSpatialReference* srs, const GeoFrame& geo,
+                      const GpkgContent& c) {
+  std::vector<FieldSpec> fields = {{"leg", OFTInteger},
+                                   {"uav", OFTInteger},
+                                   {"from", OFTInteger},
+                                   {"to", OFTInteger},
+                                   {"length_m", OFTReal},
+                                   {"los_share", OFTReal},
+                                   {"lost", OFTInteger, OFSTBoolean}};
+  for (const auto& f : sight_fields()) fields.push_back(f);
+  LayerWriter layer(ds, path, "sight_legs", srs, wkbLineString25D, fields);
+  const coverage::LineOfSight& los = *c.line_of_sight;
+  std::size_t offset = 0;
+  for (std::size_t u = 0; u < c.flown_paths->size(); ++u) {
+    const coverage::FlownPath& fp = (*c.flown_paths)[u];
+    std::vector<OGRLineString> lines(fp.leg_ends.size());
+    for (std::size_t k = 0; k < fp.segment_leg.size() && k + 1 < fp.points.size(); ++k) {
+      OGRLineString& l = lines[fp.segment_leg[k]];
+      for (const std::size_t q : {k, k + 1}) {
+        const OGRPoint p = crs_point(fp.points[q], geo);
+        if (q == k && l.getNumPoints() > 0) continue;  // the previous segment's end
+        l.addPoint(&p);
+      }
+    }
+    for (std::size_t l = 0; l < fp.leg_ends.size() && offset + l < los.legs.size(); ++l) {
+      const coverage::LegSight& s = los.legs[offset + l];
+      auto f = layer.feature();
+      f->SetField("leg", static_cast<int>(offset + l + 1));
+      f->SetField("uav", static_cast<int>(u + 1));
+      f->SetField("from", static_cast<int>(s.from + 1));
+      f->SetField("to", static_cast<int>(s.to + 1));
+      f->SetField("length_m", s.length_m);
+      f->SetField("los_share", s.los_share);
+      f->SetField("lost", s.lost.empty() ? 0 : 1);
+      set_sight_fields(*f, &s, &los);
+      f->SetGeometry(&lines[l]);
+      layer.add(*f);
+    }
+    offset += fp.leg_ends.size();
+  }
+}
+
+// The pilots and the radio antennas where line of sight was measured from.
+void write_observers(GDALDataset& ds, const std::string& path, const OGRSpatialReference* srs, const GeoFrame& geo,
+                     const coverage::LineOfSight& los) {
+  LayerWriter layer(ds, path, "observers", srs, wkbPoint25D,
+                    {{"label", OFTString}, {"role", OFTString}, {"height_m", OFTReal}, {"source", OFTString}});
+  auto add = [&](const coverage::Observer& o, const char* role) {
+    auto f = layer.feature();
+    f->SetField("label", o.label.c_str());
+    f->SetField("role", role);
+    f->SetField("height_m", o.height_m);
+    f->SetField("source", o.source.c_str());
+    OGRPoint p = crs_point(o.position, geo);
+    f->SetGeometry(&p);
+    layer.add(*f);
+  };
+  for (const auto& o : los.pilots) add(o, "pilot");
+  for (const auto& o : los.radios) add(o, "antenna");
 }
 
 // The footprints in the CRS, each clipped by the area (an empty geometry when nothing is left).
@@ -382,6 +468,8 @@ void write_coverage_gpkg(const std::string& path, const GpkgContent& c) {
     if (!c.cameras.empty()) write_footprints(*ds, path, sr, c, shapes, ground_z), layers.push_back("footprints");
     if (!c.paths.empty()) write_paths(*ds, path, sr, geo, c), layers.push_back("path");
     if (c.photos && !c.photos->used.empty()) write_photos(*ds, path, sr, geo, c), layers.push_back("photos");
+    if (c.line_of_sight && c.flown_paths) write_sight_legs(*ds, path, sr, geo, c), layers.push_back("sight_legs");
+    if (c.line_of_sight) write_observers(*ds, path, sr, geo, *c.line_of_sight), layers.push_back("observers");
     write_layer_styles(*ds, path, layers);
     if (ds->CommitTransaction() != OGRERR_NONE)
       throw_io_error(path, "cannot commit the GeoPackage: " + std::string(CPLGetLastErrorMsg()));

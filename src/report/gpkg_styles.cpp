@@ -66,6 +66,20 @@ std::string layer_style_qml(const std::string& layer) {
                     R"(<rules key="root"><rule key="safe" filter="NOT &quot;unsafe&quot;" label="safe" symbol="0"/>)"
                     R"(<rule key="unsafe" filter="&quot;unsafe&quot;" label="unsafe" symbol="1"/></rules><symbols>)" +
                     line("0", "40,150,60,255", "0.6") + line("1", "220,30,30,255", "1.2") + "</symbols></renderer-v2>");
+  if (layer == "sight_legs")
+    // As the maps draw them: in sight cyan, a leg that loses the pilot thick orange-red.
+    return document(R"(<renderer-v2 type="RuleRenderer" symbollevels="0" enableorderby="0" forceraster="0">)"
+                    R"(<rules key="root"><rule key="clear" filter="NOT &quot;lost&quot;" label="in sight" symbol="0"/>)"
+                    R"(<rule key="lost" filter="&quot;lost&quot;" label="line of sight lost" symbol="1"/></rules><symbols>)" +
+                    line("0", "0,230,255,255", "0.6") + line("1", "255,70,0,255", "1.2") + "</symbols></renderer-v2>");
+  if (layer == "observers")
+    return document(single(symbol("0", "marker", "SimpleMarker",
+                                  {{"name", "diamond"},
+                                   {"color", "35,35,35,255"},
+                                   {"outline_color", "255,255,255,255"},
+                                   {"outline_width", "0.4"},
+                                   {"size", "3.4"}})) +
+                    labels("label", 0));
   if (layer == "holes")
     return document(single(
         symbol("0", "fill", "SimpleFill",

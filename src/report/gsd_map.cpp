@@ -41,6 +41,8 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   const auto* t = in.target;
   if (!t || !t->is_raster()) throw_usage_error("GSD map: needs a raster target");
   if (in.best_gsd_cm.size() != t->size()) throw_usage_error("GSD map: one GSD per target sample expected");
+  if (in.hillshade && in.hillshade->size() != std::size_t(t->nx) * std::size_t(t->ny))
+    throw_usage_error("GSD map: one hillshade value per raster cell expected");
   const int longest = std::max(200, in.long_side_px);
   const double px = static_cast<double>(longest) / std::max(t->nx, t->ny);
   const int w = std::max(1, static_cast<int>(std::lround(t->nx * px))),
@@ -68,6 +70,7 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
         const float g = in.best_gsd_cm[static_cast<std::size_t>(s)];
         v = std::isfinite(g) ? colour_of(g) : cv::Vec3b(255, 0, 255);
       }
+      if (in.hillshade) v = detail::shaded(v, (*in.hillshade)[static_cast<std::size_t>(j) * t->nx + i]);
       image.at<cv::Vec3b>(map.y + r, map.x + c) = v;
     }
   for (const Vec3& p : in.waypoints) {

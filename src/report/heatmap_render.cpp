@@ -1,6 +1,8 @@
 // Draws the coverage heatmap: cell colours, overlays, legend, scale bar, title.
 #include "report/heatmap_render.hpp"
 
+#include "report/heatmap_classes.hpp"
+
 #include <fmt/format.h>
 
 #include <opencv2/imgproc.hpp>
@@ -125,6 +127,8 @@ void validate(const HeatmapInput& in) {
              std::to_string(t.cell_sample.size()) + " entries");
   if (in.count.size() != t.size())
     internal("count has " + std::to_string(in.count.size()) + " values for " + std::to_string(t.size()) + " target samples");
+  if (!in.gsd_cm.empty() && in.gsd_cm.size() != t.size())
+    internal("gsd_cm has " + std::to_string(in.gsd_cm.size()) + " values for " + std::to_string(t.size()) + " target samples");
   if (in.hillshade && in.hillshade->size() != cells)
     internal("hillshade has " + std::to_string(in.hillshade->size()) + " values for " + raster + " cells");
   if (in.long_side_px < 1000 || in.long_side_px > 16384)
@@ -170,12 +174,7 @@ cv::Mat3b draw_cells(const HeatmapInput& in, const cv::Size& map_size, const Cou
           break;
         }
       }
-      if (in.hillshade) {
-        float h = (*in.hillshade)[c];
-        h = std::isfinite(h) ? std::clamp(h, 0.0f, 1.0f) : 1.0f;
-        const double f = kShadeFloor + (1.0 - kShadeFloor) * double(h);
-        for (int k = 0; k < 3; ++k) colour[k] = cv::saturate_cast<std::uint8_t>(colour[k] * f);
-      }
+      if (in.hillshade) colour = shaded(colour, (*in.hillshade)[c]);
       cells(row, i) = colour;
     }
   }
@@ -274,6 +273,13 @@ cv::Vec3b count_colour(int bin) {
   constexpr double kLow = 0.12;
   const int b = std::clamp(bin, 1, kMaxCountBins);
   return viridis(kLow + (1.0 - kLow) * (b - 1) / (kMaxCountBins - 1));
+}
+
+cv::Vec3b shaded(cv::Vec3b colour, float shade) {
+  const float h = std::isfinite(shade) ? std::clamp(shade, 0.0f, 1.0f) : 1.0f;
+  const double f = kShadeFloor + (1.0 - kShadeFloor) * double(h);
+  for (int k = 0; k < 3; ++k) colour[k] = cv::saturate_cast<std::uint8_t>(colour[k] * f);
+  return colour;
 }
 
 cv::Vec3b never_seen_colour() { return {150, 0, 255}; }  // BGR: saturated magenta-red
@@ -485,10 +491,13 @@ void draw_track(cv::Mat3b& map, const HeatmapInput& in, const MapFrame& frame) {
 const cv::Scalar kSightClear(255, 230, 0);
 const cv::Scalar kSightLost(0, 70, 255);
 
-void draw_sight_piece(cv::Mat& img, const cv::Point2d& a, const cv::Point2d& b, bool lost) {
-  const std::vector<cv::Point> line = {fixed(centre_coords(a)), fixed(centre_coords(b))};
+void draw_sight_line(cv::Mat& img, const std::vector<cv::Point2d>& points, bool lost) {
+  std::vector<cv::Point> line;
+  for (const cv::Point2d& p : points) line.push_back(fixed(centre_coords(p)));
   draw_track_piece(img, line, lost ? kSightLost : kSightClear, lost ? 4 : 2);
 }
+
+void draw_sight_piece(cv::Mat& img, const cv::Point2d& a, const cv::Point2d& b, bool lost) { draw_sight_line(img, {a, b}, lost); }
 
 /// A pilot or an antenna: a diamond, white-cased.
 void draw_observer(cv::Mat& img, const cv::Point2d& p) {
@@ -532,8 +541,12 @@ OverlaySummary draw_overlays(const HeatmapInput& in, const MapFrame& frame, cv::
 
   if (!in.track.empty()) draw_track(map, in, frame);
   else if (in.draw_path && wp_px.size() >= 2) draw_path(map, wp_px, wp_spacing_px, sum.crowded);
-  for (const MapSightPiece& p : in.sight)
-    draw_sight_piece(map, frame.to_map(p.a.x(), p.a.y()), frame.to_map(p.b.x(), p.b.y()), p.lost);
+  for (const MapSightPiece& p : in.sight) {
+    std::vector<cv::Point2d> line = {frame.to_map(p.a.x(), p.a.y())};
+    for (const Vec2& v : p.via) line.push_back(frame.to_map(v.x(), v.y()));
+    line.push_back(frame.to_map(p.b.x(), p.b.y()));
+    draw_sight_line(map, line, p.lost);
+  }
   // Trigger positions under the waypoints: the numbered waypoints stay readable on top.
   for (const Vec3& c : in.cameras) draw_camera(map, frame.to_map(c.x(), c.y()));
   sum.cameras = in.cameras.size();
@@ -577,6 +590,7 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
   const CountBins& bins = st.bins;
   add(LegendSymbol::kNone, 0, in.legend_heading.empty() ? "Coverage" : hershey_text(in.legend_heading), "% of target",
       kHeadingStyle, kRowPx + 4, 0);
+  for (const std::string& note : in.legend_notes) add(LegendSymbol::kNone, 0, hershey_text(note), "", kSmallStyle, kRowPx - 8, 0);
   // Binned values other than counts (revisit seconds) bring their own labels.
   auto bin_label = [&](int b) {
     return std::size_t(b) <= in.bin_labels.size() ? hershey_text(in.bin_labels[std::size_t(b) - 1]) : bins.label(b);
@@ -640,7 +654,7 @@ LegendPlan legend_rows(const HeatmapInput& in, const CellStats& st, const Overla
           ? fmt::format("cell {:g} m, {} x {} cells", in.full_resolution_m, in.full_nx, in.full_ny)
           : fmt::format("cell {:g} m", t.resolution_m) + ", " + std::to_string(t.nx) + " x " + std::to_string(t.ny) + " cells",
       "", kSmallStyle, kRowPx - 6, 4);
-  if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by terrain relief", "", kSmallStyle, kRowPx - 6, 0);
+  if (in.hillshade) add(LegendSymbol::kNone, 0, "colours shaded by the relief (hillshade)", "", kSmallStyle, kRowPx - 6, 0);
   return plan;
 }
 
@@ -798,10 +812,24 @@ void draw_scale_bar(cv::Mat& canvas, const HeatmapLayout& L) {
   draw_text(canvas, len, {o.x + L.scale_bar_px - text_size(len, kSmallStyle).width / 2, label_y}, kSmallStyle, kInk);
 }
 
+// `in` with the classes of a switched legend: their bins as counts, their labels and notes.
+HeatmapInput with_classes(const HeatmapInput& in, MapClasses classes) {
+  HeatmapInput out = in;
+  out.count = std::move(classes.bin);
+  out.bin_labels = std::move(classes.labels);
+  out.legend_heading = std::move(classes.heading);
+  out.legend_notes.insert(out.legend_notes.begin(), classes.notes.begin(), classes.notes.end());
+  out.full_count_histogram = std::move(classes.full_histogram);
+  return out;
+}
+
 }  // namespace
 
-RenderedHeatmap render_heatmap(const HeatmapInput& in) {
-  validate(in);
+RenderedHeatmap render_heatmap(const HeatmapInput& original) {
+  validate(original);
+  std::optional<HeatmapInput> switched;
+  if (auto classes = split_dominant_class(original)) switched = with_classes(original, std::move(*classes));
+  const HeatmapInput& in = switched ? *switched : original;
   const MapFrame frame = map_frame(in);
   const CellStats stats = cell_stats(in);
   cv::Mat3b map = draw_cells(in, frame.size, stats.bins);

@@ -34,6 +34,9 @@ CountBins make_count_bins(std::uint32_t max_count);
 /// BGR colour of count bin 1 … kMaxCountBins. Fixed across images (not stretched to the largest
 /// count) so that heatmaps of two plans of the same area can be compared side by side.
 cv::Vec3b count_colour(int bin);
+/// `colour` under a hillshade value (0..1; not finite: unshaded): times 0.55 + 0.45 · shade, the
+/// floor keeping the darkest slopes from turning every colour black. Shared by every map.
+cv::Vec3b shaded(cv::Vec3b colour, float shade);
 /// BGR colours of the cell classes that are not counts.
 cv::Vec3b never_seen_colour();
 cv::Vec3b no_surface_colour();  ///< base colour; every few pixels a darker hatch line

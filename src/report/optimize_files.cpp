@@ -34,6 +34,7 @@ void write_heatmap(const std::string& path, const std::string& map_json, const O
   HeatmapInput hm;
   hm.target = f.target;
   hm.count = e.result.count;
+  hm.gsd_cm = e.result.best_gsd_cm;
   hm.waypoints = optimize::plan_positions(*f.constraints, z);
   hm.hillshade = shading;
   hm.title = fmt::format("{} - {}: coverage {}, mean height {:.1f} m above the surface", f.site->label, label,
@@ -42,7 +43,7 @@ void write_heatmap(const std::string& path, const std::string& map_json, const O
 }
 
 // Both GSD maps on one colour scale, so that a cell's colour compares the plans.
-void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f) {
+void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f, const std::optional<std::vector<float>>& shading) {
   const auto& s = *f.study;
   // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
   const auto scale = gsd_scale({&s.before.result.best_gsd_cm, &s.after.result.best_gsd_cm});
@@ -56,6 +57,7 @@ void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f) {
                            label, e.mean_gsd_cm, e.gsd_p95_cm, e.gsd_ratio, percent_text(e.coverage));
     in.scale_lo_cm = lo;
     in.scale_hi_cm = hi;
+    in.hillshade = shading;
     write_gsd_map(out.path(std::string(name) + ".png"), in, out.path(std::string(name) + ".map.json"));
   };
   one("gsd_before", s.before, s.z_before, "before");
@@ -74,7 +76,7 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   if (f.hillshade) shading = hillshade(*f.target);
   write_heatmap(out.path("before.png"), out.path("before.map.json"), f, s.before, s.z_before, "before", shading);
   write_heatmap(out.path("after.png"), out.path("after.map.json"), f, s.after, s.result.z, "after optimize", shading);
-  write_gsd_maps(out, f);
+  write_gsd_maps(out, f, shading);
   // The optimized plan's layers: what its cameras see after the optimization.
   if (f.visibility) write_route_gpkg(out, *f.site, *f.visibility, *f.target, s.after.result, optimized);
   OptimizeContext ctx = f.context;

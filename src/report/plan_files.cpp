@@ -23,6 +23,7 @@ void write_plan_heatmap(const std::string& path, const std::string& map_json, co
   if (site.terrain) hm.hillshade = hillshade(target);
   hm.target = &target;
   hm.count = result.count;
+  hm.gsd_cm = result.best_gsd_cm;
   hm.waypoints = positions;
   hm.waypoint_added = std::move(added);
   hm.draw_path = true;

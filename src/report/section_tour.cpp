@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "report_page.hpp"
+#include "sight_html.hpp"
 #include "vantage/report/svg_plot.hpp"
 
 namespace vantage::report::detail {
@@ -22,6 +23,7 @@ class TourSection final : public Section {
     parts.push_back(fmt::format("{} m, {} s; {} of {} turns sharp", fixed(tour.length_m, 0), fixed(tour.flight_time_s, 0),
                                 tour.sharp_turns, tour.turns));
     if (tour.coverage) coverage_part(*tour.coverage, page.target_for(r), parts, ok);
+    sight_verdict(r.j, r.j.value("sight_legs", json::array()).size(), parts, ok);
     return verdict_of(ok, parts);
   }
 
@@ -36,6 +38,7 @@ class TourSection final : public Section {
     t.push_back({"unsafe legs", std::to_string(tour.unsafe_legs), "unsafe_legs", double(tour.unsafe_legs),
                  tour.unsafe_legs > 0 ? -1 : 1, ""});
     if (tour.coverage) t.push_back(coverage_tile("coverage of the flown path", *tour.coverage, "coverage", page.target_for(r)));
+    sight_tiles(r.j, t);
     return t;
   }
 
@@ -78,6 +81,7 @@ class TourSection final : public Section {
     for (std::size_t k = 0; k < legs.size(); ++k)
       rows.push_back({Cell::number(double(k + 1), 0), Cell::text(legs[k].word), Cell::number(legs[k].length_m, 1, "m")});
     if (!rows.empty()) o << "<h4>Legs (Dubins words)</h4>" << table_html({"leg", "word", "length"}, rows, "sortable legs");
+    o << sight_html(j, "sight_legs");
     o << page.file_links(r, {"tour.csv", "tour.json", "compare.csv", "compare.md"});
     o << page.parameters_and_inputs(
         j, {"vehicle", "method", "closed", "count", "turn_radius_m", "speed_mps", "delta_m", "headings", "seed", "uavs", "step_m",

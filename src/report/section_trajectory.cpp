@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "report_page.hpp"
+#include "sight_html.hpp"
 #include "vantage/report/svg_plot.hpp"
 
 namespace vantage::report::detail {
@@ -23,6 +24,7 @@ class TrajectorySection final : public Section {
                                 fixed(tr.clearance_m, 1), bad, bad == 1 ? "" : "s"));
     parts.push_back(fmt::format("{} s for {} m", fixed(tr.time_s, 1), fixed(tr.length_m, 0)));
     if (tr.coverage) coverage_part(*tr.coverage, page.target_for(r), parts, ok);
+    sight_verdict(r.j, r.j.value("sight_legs", json::array()).size(), parts, ok);
     return verdict_of(ok, parts);
   }
 
@@ -36,6 +38,7 @@ class TrajectorySection final : public Section {
     t.push_back({"sharp turns", std::to_string(tr.sharp_turns), "sharp_turns", double(tr.sharp_turns), 0,
                  "of " + std::to_string(tr.turns)});
     if (tr.coverage) t.push_back(coverage_tile("coverage of the flown path", *tr.coverage, "coverage", page.target_for(r)));
+    sight_tiles(r.j, t);
     return t;
   }
 
@@ -87,6 +90,7 @@ class TrajectorySection final : public Section {
     o << "<h4>Curves closer than the clearance</h4>"
       << (rows.empty() ? std::string("<p>none</p>")
                        : table_html({"curve", "clearance", "closest at x, y, z", "through a surface"}, rows, "sortable legs"));
+    o << sight_html(j, "sight_legs");
     o << comparison_table(j.value("comparison", json::array()));
     o << page.file_links(r, {"trajectory.csv", "trajectory.json", "compare.csv", "compare.md"});
     o << page.parameters_and_inputs(

@@ -55,9 +55,9 @@ void sight_tiles(const json& j, std::vector<Tile>& t) {
   }
 }
 
-std::string sight_html(const json& j) {
+std::string sight_html(const json& j, const char* legs_key) {
   std::ostringstream o;
-  const json legs = j.value("legs", json::array());
+  const json legs = j.value(legs_key, json::array());
   if (j.contains("line_of_sight") && j["line_of_sight"].is_object()) {
     const json& l = j["line_of_sight"];
     std::string who;

@@ -15,6 +15,8 @@ void sight_verdict(const json& coverage, std::size_t legs, std::vector<std::stri
 /// Key figures: line of sight kept, the RTH verdict.
 void sight_tiles(const json& coverage, std::vector<Tile>& tiles);
 /// The per-leg table of line of sight and the return-to-home paragraph; "" without either record.
-std::string sight_html(const json& coverage);
+/// `legs_key`: where the per-leg entries are (coverage.json's "legs", a tour's or a trajectory's
+/// "sight_legs").
+std::string sight_html(const json& coverage, const char* legs_key = "legs");
 
 }  // namespace vantage::report::detail

@@ -101,4 +101,19 @@ ordered_json rth_json(const coverage::ReturnToHome& r) {
   return j;
 }
 
+void put_path_sight(ordered_json& j, const coverage::LineOfSight* los, const coverage::ReturnToHome* rth) {
+  if (los) {
+    j["line_of_sight"] = line_of_sight_json(*los);
+    ordered_json legs = ordered_json::array();
+    for (std::size_t k = 0; k < los->legs.size(); ++k) {
+      const auto& l = los->legs[k];
+      ordered_json leg = {{"leg", k}, {"from", l.from}, {"to", l.to}, {"length_m", l.length_m}};
+      add_leg_sight(leg, l, !los->pilots.empty(), !los->radios.empty());
+      legs.push_back(std::move(leg));
+    }
+    j["sight_legs"] = legs;
+  }
+  if (rth) j["rth"] = rth_json(*rth);
+}
+
 }  // namespace vantage::report::detail

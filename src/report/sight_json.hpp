@@ -14,5 +14,9 @@ void add_leg_sight(nlohmann::ordered_json& leg, const coverage::LegSight& sight,
 nlohmann::ordered_json line_of_sight_json(const coverage::LineOfSight& los);
 /// The `rth` record: home, the altitude and behaviour, unsafe share, the worst point, the minimum safe altitude.
 nlohmann::ordered_json rth_json(const coverage::ReturnToHome& rth);
+/// A tour's or a trajectory's: `line_of_sight` and `rth` when measured, and `sight_legs`, one
+/// entry per leg of the flown path(s) (every aircraft's legs one after the other): leg, from, to,
+/// length_m and add_leg_sight's keys.
+void put_path_sight(nlohmann::ordered_json& j, const coverage::LineOfSight* los, const coverage::ReturnToHome* rth);
 
 }  // namespace vantage::report::detail

@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "padded_map.hpp"
+#include "report/sight_map.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/report/geopackage.hpp"
@@ -102,9 +103,11 @@ void write_tour_png(const std::string& path, const std::string& map_json, const 
   hm.hillshade = padded.shade;
   hm.target = &g;
   hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(g.size(), 0);
+  if (f.audit) hm.gsd_cm = f.audit->result.best_gsd_cm;
   for (const auto& a : *f.aircraft)
     for (std::size_t k : a.tour.order) hm.waypoints.push_back((*f.waypoints)[k]);
   for (const auto& flown : *f.paths) add_track_pieces(flown, hm.track);
+  if (f.flown_paths) detail::add_path_sight(hm, *f.flown_paths, f.line_of_sight, f.rth);
   std::string cov = r.coverage ? fmt::format(", coverage of the flown path {:.2f} %", 100.0 * *r.coverage) : "";
   const std::string fleet = r.uavs > 1 ? fmt::format(" by {} UAVs", r.uavs) : "";
   hm.title =
@@ -258,6 +261,8 @@ void write_tour_gpkg(io::StagedDirectory& out, const TourFiles& f) {
     c.paths.push_back(std::move(p));
   }
   if (f.audit) set_audit(c, *f.audit, f.target);
+  c.line_of_sight = f.line_of_sight;
+  c.flown_paths = f.flown_paths;
   write_coverage_gpkg(out.path("coverage.gpkg"), c);
 }
 
@@ -280,7 +285,7 @@ TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
   }
   write_tour_gpkg(out, f);
   r.total_seconds = seconds_since(f.started);
-  write_tour_json(out.path("tour.json"), r);
+  write_tour_json(out.path("tour.json"), r, f.line_of_sight, f.rth);
   return r;
 }
 

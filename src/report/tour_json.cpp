@@ -2,6 +2,7 @@
 
 #include "json_file.hpp"
 #include "result_readers.hpp"
+#include "sight_json.hpp"
 
 namespace vantage::report {
 
@@ -97,7 +98,8 @@ TourAircraftRow read_aircraft(const json& j, const std::string& path) {
 
 }  // namespace
 
-void write_tour_json(const std::string& path, const TourRecord& r) {
+void write_tour_json(const std::string& path, const TourRecord& r, const coverage::LineOfSight* los,
+                     const coverage::ReturnToHome* rth) {
   ordered_json j;
   detail::put_keys(j, r, kKeys);
   if (r.aircraft.size() == 1) put_lists(j, r.aircraft[0]);
@@ -116,6 +118,7 @@ void write_tour_json(const std::string& path, const TourRecord& r) {
     cmp.push_back(row);
   }
   j["comparison"] = cmp;
+  detail::put_path_sight(j, los, rth);
   detail::write_json_file(path, j);
 }
 

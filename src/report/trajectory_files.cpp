@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "padded_map.hpp"
+#include "report/sight_map.hpp"
 #include "vantage/core/clock.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/plan/tour/tour.hpp"
@@ -103,10 +104,12 @@ void write_png(const std::string& path, const std::string& map_json, const Traje
   hm.hillshade = padded.shade;
   hm.target = &padded.target;
   hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(f.target->size(), 0);
+  if (f.audit) hm.gsd_cm = f.audit->result.best_gsd_cm;
   for (const auto* a : all) {
     for (std::size_t k : a->order) hm.waypoints.push_back(a->waypoints[k]);
     for (auto& piece : speed_pieces(a->profile)) hm.track.push_back(std::move(piece));  // each start marked
   }
+  if (f.flown_paths) detail::add_path_sight(hm, *f.flown_paths, f.line_of_sight, f.rth);
   const double v = f.params->limits.v_hor;
   for (int b = 1; b <= 6; ++b) hm.track_bins.push_back(v * b / 6.0);
   hm.track_value_name = "speed";
@@ -332,6 +335,8 @@ void write_trajectory_gpkg(io::StagedDirectory& out, const TrajectoryFiles& f) {
     c.paths.push_back(std::move(p));
   }
   if (f.audit) set_audit(c, *f.audit, f.target);
+  c.line_of_sight = f.line_of_sight;
+  c.flown_paths = f.flown_paths;
   write_coverage_gpkg(out.path("coverage.gpkg"), c);
 }
 
@@ -355,7 +360,7 @@ TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const Trajecto
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, plan_waypoints(f), nullptr, *f.site);
   write_trajectory_gpkg(out, f);
   r.total_seconds = seconds_since(f.started);
-  write_trajectory_json(out.path("trajectory.json"), r);
+  write_trajectory_json(out.path("trajectory.json"), r, f.line_of_sight, f.rth);
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include "json_file.hpp"
 #include "result_readers.hpp"
+#include "sight_json.hpp"
 
 namespace vantage::report {
 
@@ -107,7 +108,8 @@ std::vector<Row> read_rows(const json& j, const char* name, const std::vector<de
 
 }  // namespace
 
-void write_trajectory_json(const std::string& path, const TrajectoryRecord& r) {
+void write_trajectory_json(const std::string& path, const TrajectoryRecord& r, const coverage::LineOfSight* los,
+                           const coverage::ReturnToHome* rth) {
   ordered_json j;
   detail::put_keys(j, r, kKeys);
   ordered_json limits;
@@ -127,6 +129,7 @@ void write_trajectory_json(const std::string& path, const TrajectoryRecord& r) {
   j["clearance_violations"] = bad;
   j["comparison"] = rows_json(r.comparison, kComparisonKeys);
   j["aircraft"] = rows_json(r.aircraft, kAircraftKeys);
+  detail::put_path_sight(j, los, rth);
   detail::write_json_file(path, j);
 }
 

@@ -66,6 +66,7 @@ Aabb3 load_meshes(const SiteInputs& in, Site& site) {
     site.mesh_first_face.push_back(static_cast<std::uint32_t>(site.mesh.triangles.size()));
     site.mesh.append(r.mesh);
     site.scene.add_mesh(std::move(r.mesh));
+    site.terrain = true;  // the hillshade draws the buildings and slopes under the heatmap's colours
   }
   return all;
 }

@@ -224,6 +224,37 @@ TEST(GpkgCli, PlannersWriteTheirRouteLayers) {
   EXPECT_EQ(features(*ds, "footprints"), tj["cameras"].get<GIntBig>());
 }
 
+// With --pilot: the tour's legs as flown with their line of sight (the values of tour.json's
+// sight_legs) and the pilot as a point, shifted by the origin.
+TEST(GpkgCli, TourWithAPilotWritesSightLegsAndTheObserver) {
+  const Site s = make_site("gpkg_cli_sight");
+  const auto r = run_cli(
+      "plan tour " + s.site + " --waypoints " + s.wps + " --turn-radius 5 --pilot 40,40 --out " + s.dir + "/tour -q", s.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json tj = json::parse(slurp(s.dir + "/tour/tour.json"));
+  const auto ds = open_vector(s.dir + "/tour/coverage.gpkg");
+  ASSERT_TRUE(ds);
+  ASSERT_EQ(features(*ds, "sight_legs"), GIntBig(tj["sight_legs"].size()));
+  EXPECT_EQ(features(*ds, "sight_legs"), 6);  // a closed loop through 6 waypoints
+  OGRLayer* legs = ds->GetLayerByName("sight_legs");
+  legs->ResetReading();
+  for (const auto& leg : tj["sight_legs"]) {
+    std::unique_ptr<OGRFeature> f(legs->GetNextFeature());
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->GetFieldAsInteger("from"), leg["from"].get<int>() + 1);
+    EXPECT_NEAR(f->GetFieldAsDouble("los_share"), leg["los_share"].get<double>(), 1e-12);
+    EXPECT_NEAR(f->GetFieldAsDouble("los_lost_m"), leg["los_lost_m"].get<double>(), 1e-9);
+    EXPECT_GE(f->GetGeometryRef()->toLineString()->getNumPoints(), 2);
+  }
+  ASSERT_EQ(features(*ds, "observers"), 2);  // the pilot, and again as the antenna (no --gcs)
+  std::unique_ptr<OGRFeature> pilot(ds->GetLayerByName("observers")->GetNextFeature());
+  EXPECT_STREQ(pilot->GetFieldAsString("role"), "pilot");
+  const auto* p = pilot->GetGeometryRef()->toPoint();
+  EXPECT_NEAR(p->getX(), kE + 40, 1e-6);
+  EXPECT_NEAR(p->getY(), kN + 40, 1e-6);
+  EXPECT_NEAR(p->getZ(), 1.8, 1e-6);
+}
+
 TEST(GpkgCli, WithoutAGeoreferenceNoPackage) {
   const Site s = make_site("gpkg_cli_local");
   const auto r =

@@ -115,3 +115,27 @@ TEST(ReturnToHome, ReusingTheAuditRasterGivesTheSameAnswer) {
   EXPECT_EQ(reused.min_safe_rth_altitude_m, reused2.min_safe_rth_altitude_m);
   EXPECT_EQ(reused.unsafe_share, reused2.unsafe_share);
 }
+
+// The height bound skips the exact raised cells where the aircraft flies above the bound all the
+// way home: the same record as raising every cell, over the building case (every sample exact),
+// a high route (every sample bounded) and one in between.
+TEST(ReturnToHome, HeightBoundGivesTheSameAnswer) {
+  const auto scene = building_scene();
+  for (const std::vector<Vec3>& route : {kLeg, std::vector<Vec3>{{200, -18, 60}, {200, 18, 60}},
+                                         std::vector<Vec3>{{200, -60, 20}, {200, 60, 40}, {300, 60, 40}}}) {
+    coverage::RthSettings s;
+    s.altitude_m = 25.0;
+    const auto bounded = coverage::return_to_home(scene, route, false, Vec3(0, 0, 0), s);
+    s.height_bound = false;
+    const auto all = coverage::return_to_home(scene, route, false, Vec3(0, 0, 0), s);
+    EXPECT_EQ(bounded.samples, all.samples);
+    EXPECT_EQ(bounded.unsafe_samples, all.unsafe_samples);
+    EXPECT_EQ(bounded.unsafe_share, all.unsafe_share);
+    EXPECT_EQ(bounded.min_safe_rth_altitude_m, all.min_safe_rth_altitude_m);
+    EXPECT_EQ(bounded.worst.at, all.worst.at);
+    EXPECT_EQ(bounded.worst.required_z, all.worst.required_z);
+    EXPECT_EQ(bounded.worst.safe_rth_altitude_m, all.worst.safe_rth_altitude_m);
+    ASSERT_EQ(bounded.unsafe.size(), all.unsafe.size());
+    for (std::size_t k = 0; k < all.unsafe.size(); ++k) EXPECT_EQ(bounded.unsafe[k].required_z, all.unsafe[k].required_z);
+  }
+}

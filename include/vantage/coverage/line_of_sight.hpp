@@ -93,6 +93,10 @@ LineOfSight line_of_sight(const scene::Scene& scene, const std::vector<Vec3>& wa
                           const std::vector<Observer>& pilots, const std::vector<Observer>& radios,
                           const LineOfSightSettings& settings);
 
+/// Adds the totals of `los` (length, lost length, legs with loss, largest distance, beyond VLOS,
+/// length-weighted Fresnel and certified shares) from its legs, in leg order. O(legs).
+void sum_legs(LineOfSight& los);
+
 /// The first Fresnel zone's radius at distances d1, d2 from the two ends: sqrt(λ·d1·d2/(d1+d2)).
 double fresnel_radius_m(double wavelength_m, double d1_m, double d2_m);
 /// Wavelength of a frequency in GHz, metres (c / f).

@@ -28,6 +28,11 @@ struct RthSettings {
   /// Cell of the surface raster the way home is checked on, metres (0 = about the step, at most
   /// 4 M cells over the route's and home's box).
   double cell_m = 0.0;
+  /// First bound the way home by the highest surface within the clearance's square plus the
+  /// clearance (a flat dilation, cheap): from where the aircraft flies above that bound all the
+  /// way home, the exact raised cells are not needed and not computed. The results are the same
+  /// either way (false: every cell raised, as before; for the benchmark and the tests).
+  bool height_bound = true;
   /// Throws a usage error naming --rth-altitude or --clearance.
   void validate() const;
 };

@@ -11,6 +11,7 @@
 #include "vantage/core/types.hpp"
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/path_sight.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/coverage/visibility.hpp"
@@ -53,6 +54,9 @@ struct GpkgContent {
   const coverage::LineOfSight* line_of_sight = nullptr;  ///< legs' los_share when measured
   std::vector<GpkgPath> paths;
   const site::LoadedPhotos* photos = nullptr;
+  /// A tour's or a trajectory's flown paths, cut into legs (coverage/path_sight.hpp): with
+  /// `line_of_sight`, the `sight_legs` layer (each leg as flown, its line-of-sight shares).
+  const std::vector<coverage::FlownPath>* flown_paths = nullptr;
 };
 
 /// Writes coverage.gpkg at `path` (atomically). Needs site->georef (usage error otherwise).

@@ -1,6 +1,7 @@
 #pragma once
 /// GSD maps as PNG (OpenCV): each raster cell coloured by the best GSD it is seen at, on a colour
 /// scale the caller fixes so that two maps (before / after) can be compared cell by cell.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct GsdMapInput {
   std::string title;
   double scale_lo_cm = 0.0, scale_hi_cm = 1.0;  ///< the colour bar's range; values outside are clamped
   int long_side_px = 1000;                      ///< map size (long side), ≥ 200
+  /// Optional, per raster cell (0..1): the surface's relief under the colours, as on the heatmaps.
+  std::optional<std::vector<float>> hillshade;
 };
 
 /// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile

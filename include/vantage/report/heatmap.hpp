@@ -29,8 +29,9 @@ struct MapTrackPiece {
 
 /// A stretch of the route coloured by the pilot's line of sight (coverage/line_of_sight.hpp).
 struct MapSightPiece {
-  Vec2 a, b;          ///< input coordinates
-  bool lost = false;  ///< out of every observer's sight (drawn thick, in a colour of its own)
+  Vec2 a, b;                   ///< input coordinates
+  bool lost = false;           ///< out of every observer's sight (drawn thick, in a colour of its own)
+  std::vector<Vec2> via = {};  ///< points between a and b of a curved stretch (a flown path's), in order
 };
 
 struct HeatmapInput {
@@ -54,6 +55,11 @@ struct HeatmapInput {
   /// bin_labels[b − 1] names bin b in the legend (e.g. "<= 60 s"), under `legend_heading`.
   std::vector<std::string> bin_labels;
   std::string legend_heading;
+  std::vector<std::string> legend_notes;  ///< small lines under the heading (what the colours show)
+  /// Optional, per sample: the best GSD, cm (inf = not seen). When one class of the multiplicity
+  /// legend holds nearly every target cell and doubling bins of the counts do not split it, the
+  /// map shows GSD bins instead (heatmap_classes.hpp); empty: never.
+  std::vector<float> gsd_cm;
   std::string title;                            ///< e.g. "city_small — coverage 93.4 %"
   std::optional<std::vector<float>> hillshade;  ///< optional, per raster cell, 0..1, shown under the colours
   std::vector<MapMarker> warnings;              ///< drawn as red crosses with labels

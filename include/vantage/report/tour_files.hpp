@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/path_sight.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
@@ -38,6 +39,11 @@ struct TourFiles {
   std::string note;                                         ///< tour.json "note" (why no coverage was audited), empty for none
   std::vector<std::optional<double>> aircraft_coverage;     ///< per UAV: its own path's, when audited
   const coverage::VisibilityOptions* visibility = nullptr;  ///< the audit's camera: coverage.gpkg (none when null)
+  /// The line of sight and the return to home along the flown paths (null: not measured), and
+  /// those paths (plan/flown_path.hpp), whose legs the map colours by line of sight.
+  const coverage::LineOfSight* line_of_sight = nullptr;
+  const coverage::ReturnToHome* rth = nullptr;
+  const std::vector<coverage::FlownPath>* flown_paths = nullptr;
 };
 
 /// The comparison row of the planned tours of one method (one per UAV) at speed v: lengths and

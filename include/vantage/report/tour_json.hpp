@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/return_to_home.hpp"
 
 namespace vantage::report {
 
@@ -71,8 +73,10 @@ struct TourRecord {
   std::string note;  ///< e.g. no surface given, so no coverage audited; empty: none
 };
 
-/// Writes `record` as JSON, atomically. Throws kIo naming the file.
-void write_tour_json(const std::string& path, const TourRecord& record);
+/// Writes `record` as JSON, atomically, with the line of sight and the return to home along the
+/// flown path when measured (`line_of_sight`, `rth`, `sight_legs`). Throws kIo naming the file.
+void write_tour_json(const std::string& path, const TourRecord& record, const coverage::LineOfSight* los = nullptr,
+                     const coverage::ReturnToHome* rth = nullptr);
 /// Reads a tour.json; absent keys keep their defaults, a wrong type is a kInput error naming the
 /// file and key.
 TourRecord read_tour_json(const std::string& path);

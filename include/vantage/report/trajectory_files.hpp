@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/path_sight.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/plan/trajectory/plan_trajectory.hpp"
@@ -39,6 +40,11 @@ struct TrajectoryFiles {
   std::string requested_method;                             ///< "auto" or the method
   std::string auto_summary;                                 ///< auto: which won, by how much
   const coverage::VisibilityOptions* visibility = nullptr;  ///< the audit's camera: coverage.gpkg (none when null)
+  /// The line of sight and the return to home along the flown paths (null: not measured), and
+  /// those paths (plan/flown_path.hpp), whose legs the map colours by line of sight.
+  const coverage::LineOfSight* line_of_sight = nullptr;
+  const coverage::ReturnToHome* rth = nullptr;
+  const std::vector<coverage::FlownPath>* flown_paths = nullptr;
 };
 
 /// The record of a trajectory (and its audit, when given) as trajectory.json holds it.

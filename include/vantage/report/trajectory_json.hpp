@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/return_to_home.hpp"
 
 namespace vantage::report {
 
@@ -76,8 +78,10 @@ struct TrajectoryRecord {
   std::vector<std::string> inputs, warnings;
 };
 
-/// Writes `record` as JSON, atomically. Throws kIo naming the file.
-void write_trajectory_json(const std::string& path, const TrajectoryRecord& record);
+/// Writes `record` as JSON, atomically, with the line of sight and the return to home along the
+/// flown path when measured (`line_of_sight`, `rth`, `sight_legs`). Throws kIo naming the file.
+void write_trajectory_json(const std::string& path, const TrajectoryRecord& record, const coverage::LineOfSight* los = nullptr,
+                           const coverage::ReturnToHome* rth = nullptr);
 /// Reads a trajectory.json; absent keys keep their defaults, a wrong type is a kInput error
 /// naming the file and key.
 TrajectoryRecord read_trajectory_json(const std::string& path);

@@ -62,7 +62,7 @@ struct Site {
   std::optional<SampleGrid> grid;          ///< the raster to sample on, when it is fixed by the DEM
   std::vector<std::string> inputs;         ///< every surface file, in load order
   std::string label;                       ///< short name for titles ("rainier.tif + city.obj")
-  bool terrain = false;                    ///< a DEM or prisms: heatmaps draw a hillshade under the colours
+  bool terrain = false;                    ///< a mesh, a DEM or prisms: heatmaps draw a hillshade under the colours
   bool flat_ground = false;                ///< no mesh or DEM: the ground is the plane z = 0
   std::size_t triangles = 0;
   std::size_t degenerate_dropped = 0;
