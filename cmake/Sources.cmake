@@ -84,6 +84,8 @@ set(VANTAGE_SOURCES
   src/coverage/trajectory.cpp
   src/coverage/audit.cpp
   src/coverage/control_points.cpp
+  src/coverage/view_graph.cpp
+  src/coverage/reconstruction.cpp
   src/coverage/revisit.cpp
   src/coverage/flown.cpp
   src/coverage/hole_remedy.cpp
@@ -141,6 +143,7 @@ set(VANTAGE_SOURCES
   src/plan/trajectory/lio.cpp
   # report
   src/report/coverage_json.cpp
+  src/report/reconstruction_json.cpp
   src/report/batch_summary.cpp
   src/report/photos_json.cpp
   src/report/sight_json.cpp
@@ -152,6 +155,7 @@ set(VANTAGE_SOURCES
   src/report/report_page.cpp
   src/report/result_kinds.cpp
   src/report/section_audit.cpp
+  src/report/section_reconstruction.cpp
   src/report/section_fill_gaps.cpp
   src/report/section_fleet.cpp
   src/report/section_optimize.cpp
@@ -198,6 +202,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_batch.cpp
   apps/vantage/batch_manifest.cpp
   apps/vantage/audit_photos.cpp
+  apps/vantage/audit_reconstruction.cpp
   apps/vantage/sight_options.cpp
   apps/vantage/parameter_flags.cpp
   apps/vantage/cmd_optimize.cpp
@@ -227,6 +232,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/trajectory_bench.cpp
   apps/bench/photos_bench.cpp
   apps/bench/batch_bench.cpp
+  apps/bench/recon_bench.cpp
 )
 
 set(VANTAGE_TEST_SOURCES
@@ -283,6 +289,8 @@ set(VANTAGE_TEST_SOURCES
   tests/coverage/visibility_test.cpp
   tests/coverage/height_field_visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp
+  tests/coverage/reconstruction_test.cpp
+  tests/coverage/view_graph_test.cpp
   tests/coverage/band_exchange_test.cpp
   tests/coverage/surface_target_test.cpp
   tests/coverage/revisit_test.cpp
@@ -295,6 +303,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/plan_audit_cli_test.cpp
   tests/cli/photos_cli_test.cpp
   tests/cli/gcps_cli_test.cpp
+  tests/cli/recon_cli_test.cpp
   tests/cli/batch_cli_test.cpp
   tests/cli/gpkg_cli_test.cpp
   tests/cli/plan_events_cli_test.cpp

@@ -44,6 +44,18 @@ struct FrustumBenchOptions {
 /// Runs the frustum benchmark and prints its result to stdout. Throws vantage::Error.
 void run_frustum_bench(const FrustumBenchOptions& options);
 
+/// `vantage bench --recon [MESH]` (recon_bench.cpp): a nadir survey at 80/70 % overlap audited
+/// with and without the reconstructability pass in one run (issue 27: extra cost ≤ 1×).
+struct ReconBenchOptions {
+  std::string mesh = "meshes/city_small.obj";
+  double resolution_m = 0.0;  ///< 0 = the library's default (about 250 000 cells)
+  double agl_m = 60.0;        ///< above the scene's lowest point
+  int repeats = 5;
+  bool json = false;
+};
+/// Runs the reconstructability benchmark and prints its result to stdout. Throws vantage::Error.
+void run_recon_bench(const ReconBenchOptions& options);
+
 /// `vantage bench --tiles` (tiles_bench.cpp): a raster audit traced in tiles against the same
 /// audit untiled, time and peak memory (issue 16: tiling overhead ≤ 10 %).
 struct TilesBenchOptions {

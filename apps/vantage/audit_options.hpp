@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "audit_photos.hpp"
+#include "audit_reconstruction.hpp"
 #include "options.hpp"
 #include "sight_options.hpp"
 #include "vantage/coverage/audit.hpp"
@@ -40,6 +41,7 @@ struct AuditOptions {
   const CLI::Option* camera_option = nullptr;                   ///< --camera, to know whether it was given
   bool batch_row = false;  ///< a row of vantage batch: the batch prints one line per row instead of the result lines
   SightOptions sight;      ///< --pilot, --gcs, --rth-altitude …
+  ReconOptions recon;      ///< --reconstructability, --recon-dmax, --recon-target
 };
 
 /// Declares every option of `vantage audit` on `sub` (the site's too unless `site_options` is false:

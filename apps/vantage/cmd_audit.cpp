@@ -208,7 +208,7 @@ class ControlPoints {
 // written to coverage.tif and reduced into the heatmap as soon as it is traced; coverage.json at the end.
 coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& site, const site::LoadedPlan& plan,
                             const coverage::PlanCameras& cams, report::AuditFiles& files, ControlPoints& gcps,
-                            const std::function<void(double)>& progress) {
+                            AuditReconstruction& recon, const std::function<void(double)>& progress) {
   check_tiled_options(o);
   const coverage::RasterPlan raster = coverage::plan_raster(site.scene, tiled_sampling(site));
   report::TiledAuditFiles out(run.out, site, raster.frame);
@@ -224,6 +224,8 @@ coverage::Audit tiled_audit(const AuditOptions& o, Run& run, const site::Site& s
                t.largest_tile_samples, ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   files.audit = &audit;
   files.gcps = gcps.trace(site, audit, o.audit.visibility);
+  recon.run_tiled(site, audit, tiled_sampling(site), o.audit.visibility);
+  recon.attach(files);
   out.finish(files);
   warn("a tiled audit writes no holes.geojson: the largest holes are listed in coverage.json");
   return audit;
@@ -285,6 +287,7 @@ void validate_options(AuditOptions& o, bool photos_given, bool plan_given) {
   if (plan_given || !photos_given) o.plan.validate();
   o.audit.validate();
   o.sight.validate();
+  o.recon.validate();
 }
 
 // The photos of --photos, placed on the site, and the frustum their EXIF describes.
@@ -321,13 +324,14 @@ coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, con
 
 // The files an audit wrote, for the last line.
 std::string written_files(const AuditOptions& o, const coverage::Audit& audit, bool flown, bool out_plan_written, bool georef) {
-  return fmt::format("{}/coverage.json, {}{}{}{}{}", o.run.out,
+  const bool recon_map = o.recon.on && !audit.tiling && o.camera.target != "surface";
+  return fmt::format("{}/coverage.json, {}{}{}{}{}{}", o.run.out,
                      o.camera.target == "surface" ? "coverage.ply, facades.png"
                      : audit.tiling               ? "coverage.png, coverage.tif"
                      : flown                      ? "coverage.png, coverage_planned.png, coverage.tif, holes.geojson"
                                                   : "coverage.png, coverage.tif, holes.geojson",
-                     georef ? ", coverage.gpkg" : "", o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "",
-                     out_plan_written ? o.out_plan : "");
+                     recon_map ? ", reconstructability.png" : "", georef ? ", coverage.gpkg" : "",
+                     o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "", out_plan_written ? o.out_plan : "");
 }
 
 // The summary of a finished audit (a batch's row).
@@ -350,6 +354,7 @@ CommandOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoic
   apply_plan_orientation(o, plan);
   const std::optional<site::LoadedPhotos> photos = load_photos(o, site);
   ControlPoints gcps(o.gcps, o.gcps_crs, site);
+  AuditReconstruction recon(o.recon);
   // A tiled audit builds its target tile by tile, during the trace; MPI ranks share the tiles.
   const bool tiled = traced_in_tiles(o, site, photos_given);
   const std::optional<coverage::Target> target = tiled ? std::nullopt : std::optional(audit_target(o, site));
@@ -374,7 +379,7 @@ CommandOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoic
   if (!refly) plan.release_plan_items();  // (the re-fly plan keeps the plan's home, speed and frame)
   std::optional<coverage::FlownComparison> flown;
   const coverage::Audit audit = target ? trace_untiled(o, site, *target, plan, cams, planned, flown, progress)
-                                       : tiled_audit(o, run, site, plan, cams, files, gcps, progress);
+                                       : tiled_audit(o, run, site, plan, cams, files, gcps, recon, progress);
   end_progress(progress);
   if (audit.below_surface > 0) warn(fmt::format("{} waypoint(s) below the surface see nothing", audit.below_surface));
   const auto refly_plan =
@@ -385,12 +390,15 @@ CommandOutcome audit_site(AuditOptions& o, Run& run, const coverage::CameraChoic
     files.gcps = gcps.trace(site, audit, o.audit.visibility);
     files.photos = photos ? &*photos : nullptr;
     files.flown = flown ? &*flown : nullptr;
+    recon.run(site, audit, *target, o.audit.visibility);
+    recon.attach(files);
     report::write_audit_files(run.out, files);
   }
   run.commit();
   if (o.batch_row) return outcome_of(audit, o.audit.clearance_m);
   if (flown) print_flown(*flown);
   gcps.print(o.run.quiet);
+  recon.print(o.run.quiet);
   if (refly_plan) print_refly(*refly_plan, o.out_plan, plan.plan && plan.plan->speed_mps ? plan.plan->speed_mps : o.speed_mps);
   const bool plan_written = !o.out_plan.empty() && !(refly_plan && refly_plan->waypoints.empty());
   print_audit(audit, o.audit.clearance_m,
@@ -455,6 +463,7 @@ void add_audit_options(CLI::App* sub, AuditOptions& o, bool site_options) {
       "Ground control points, a CSV id,x,y[,z] (header optional; site coordinates, or --gcps-crs): how many photos see "
       "each (at least 3 to be measured)");
   sub->add_option("--gcps-crs", o.gcps_crs, "CRS of --gcps (EPSG code, WKT or PROJ string; EPSG:4326 in lon,lat order)");
+  add_recon_options(sub, o.recon);
 }
 
 void setup_audit(CLI::App& app) {

@@ -91,6 +91,8 @@ constexpr ParameterFlag kParameterFlags[] = {
     {"plan_format", "--plan-format"},
     {"population", "--population"},
     {"radio_frequency", "--radio-frequency"},
+    {"recon_dmax", "--recon-dmax"},
+    {"recon_target", "--recon-target"},
     {"relief_c", "--relief-c"},
     {"relief_c_m", "--relief-c"},
     {"resolution", "--resolution"},

@@ -44,6 +44,13 @@ Audit audit_route_views_tiled(const scene::Scene& scene, const SamplingOptions& 
 
 }  // namespace
 
+std::vector<camera::Pose> posed_cameras(const Audit& a) {
+  std::vector<camera::Pose> posed(a.cameras.size());
+  for (std::size_t k = 0; k < posed.size(); ++k)
+    posed[k] = {a.cameras[k], k < a.poses.size() ? a.poses[k].attitude : camera::Attitude{}};
+  return posed;
+}
+
 Audit audit_plan(const scene::Scene& scene, const Target& target, const std::vector<Vec3>& waypoints, const AuditSettings& s,
                  const std::function<void(double)>& progress) {
   return audit_routes(scene, target, std::vector<std::vector<Vec3>>{waypoints}, s, progress);
@@ -60,12 +67,6 @@ std::vector<Waypoint> bare_waypoints(const std::vector<Vec3>& positions) {
   std::vector<Waypoint> w(positions.size());
   for (std::size_t k = 0; k < positions.size(); ++k) w[k].position = positions[k];
   return w;
-}
-
-std::vector<camera::Pose> posed_cameras(const Audit& a) {
-  std::vector<camera::Pose> posed(a.cameras.size());
-  for (std::size_t k = 0; k < posed.size(); ++k) posed[k] = {a.cameras[k], a.poses[k].attitude};
-  return posed;
 }
 
 void count_below_surface(Audit& a, const scene::Scene& scene) {

@@ -14,11 +14,8 @@ std::vector<ControlPointView> control_point_views(const scene::Scene& scene, con
     t.add_sample(points[k].position, points[k].normal, 1.0);
     out[k].id = points[k].id, out[k].position = points[k].position, out[k].above_surface_m = points[k].above_surface_m;
   }
-  std::vector<camera::Pose> posed(audit.cameras.size());
-  for (std::size_t c = 0; c < posed.size(); ++c)
-    posed[c] = {audit.cameras[c], c < audit.poses.size() ? audit.poses[c].attitude : camera::Attitude{}};
   const VisibilityKernel kernel(scene, t, visibility);
-  const VisibleSets sets = kernel.visible_sets(posed);
+  const VisibleSets sets = kernel.visible_sets(posed_cameras(audit));
   for (std::size_t c = 0; c < sets.cameras(); ++c)
     for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k) out[sets.ids[k]].cameras.push_back(c);
   return out;

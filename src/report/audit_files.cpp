@@ -13,6 +13,7 @@
 #include "vantage/report/coverage_ply.hpp"
 #include "vantage/report/facade_render.hpp"
 #include "vantage/report/geopackage.hpp"
+#include "vantage/report/gsd_map.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/text.hpp"
 
@@ -73,6 +74,8 @@ AuditContext audit_context(const AuditFiles& f) {
   ctx.line_of_sight = f.line_of_sight;
   ctx.rth = f.rth;
   ctx.gcps = f.gcps;
+  ctx.reconstruction = f.reconstruction;
+  ctx.recon_dmax_source = f.recon_dmax_source;
   if (f.site->georef) {
     ctx.crs = f.site->georef->crs_name();
     if (f.target->is_raster()) ctx.geographic_bounds = geographic_bounds(*f.site->georef, *f.target);
@@ -204,6 +207,28 @@ GpkgContent audit_gpkg(const AuditFiles& f, const coverage::Target* target) {
   return c;
 }
 
+// reconstructability.png: q per cell on the GSD map's scalar path, its colour bar from 0 to twice
+// the target (the target in the middle); cells with fewer than two views within d_max magenta.
+void write_reconstructability_map(io::StagedDirectory& out, const AuditFiles& f) {
+  const coverage::SampleReconstruction& rs = *f.recon_samples;
+  const coverage::Reconstruction& rec = *f.reconstruction;
+  GsdMapInput in;
+  in.target = f.target;
+  in.best_gsd_cm.resize(rs.recon.size());
+  for (std::size_t s = 0; s < rs.recon.size(); ++s) in.best_gsd_cm[s] = rs.views[s] >= 2 ? rs.recon[s] : NAN;
+  in.waypoints = f.audit->waypoints;
+  in.scale_lo_cm = 0.0;
+  in.scale_hi_cm = rec.options.target > 0 ? 2.0 * rec.options.target : gsd_scale({&in.best_gsd_cm}).second;
+  in.quantity.assign(1, 'q');  // (GCC 12 reports a false -Wrestrict on assigning a 1-char literal here)
+  in.unit.clear();
+  in.legend_heading = "reconstructability q (sum over view pairs)";
+  in.missing_label = "fewer than 2 views within dmax";
+  in.title = fmt::format("{} - reconstructability: q >= {:.2f} on {} of the area, p05 {:.2f}; {} block{}, dmax {:.0f} m",
+                         f.site->label, rec.options.target, percent_text(rec.share_at_target), rec.p05, rec.graph.blocks.size(),
+                         rec.graph.blocks.size() == 1 ? "" : "s", rec.options.dmax_m);
+  write_gsd_map(out.path("reconstructability.png"), in, out.path("reconstructability.map.json"));
+}
+
 }  // namespace
 
 GeoFrame geo_frame(const site::Site& site) {
@@ -243,10 +268,12 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
       write_planned_heatmap(out, f, flown);
     }
     write_coverage_heatmap(out.path("coverage.png"), std::move(flown), out.path("coverage.map.json"));
-    write_coverage_geotiff(out.path("coverage.tif"), *f.target, a.result, geo);
+    write_coverage_geotiff(out.path("coverage.tif"), *f.target, a.result, geo,
+                           f.recon_samples ? &f.recon_samples->recon : nullptr);
     write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
+    if (f.recon_samples && f.reconstruction) write_reconstructability_map(out, f);
   }
-  if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
+  if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result, f.recon_samples);
   write_coverage_gpkg_if_georeferenced(out, audit_gpkg(f, f.target));
   write_audit_json(out.path("coverage.json"), f);
 }

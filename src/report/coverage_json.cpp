@@ -14,8 +14,10 @@
 #include "json_file.hpp"
 #include "json_stream.hpp"
 #include "photos_json.hpp"
+#include "reconstruction_json.hpp"
 #include "result_readers.hpp"
 #include "sight_json.hpp"
+#include "vantage/core/error.hpp"
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/io/atomic_file.hpp"
 
@@ -257,6 +259,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     if (ctx.line_of_sight) j.put("line_of_sight", detail::line_of_sight_json(*ctx.line_of_sight));
     if (ctx.rth) j.put("rth", detail::rth_json(*ctx.rth));
     if (ctx.gcps) j.put("gcps", gcps_json(*ctx.gcps));
+    if (ctx.reconstruction) j.put("reconstruction", detail::reconstruction_json(*ctx.reconstruction, ctx.recon_dmax_source));
     j.put("crs", ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs));
     if (ctx.geographic_bounds) {
       const auto& g = *ctx.geographic_bounds;
@@ -271,15 +274,24 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
   });
 }
 
-void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r) {
+void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
+                       const coverage::SampleReconstruction* recon) {
+  if (recon && recon->recon.size() != t.size())
+    throw Error(ErrorCategory::kInternal, "samples.csv: reconstructability values of another target");
   io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "i,j,x,y,z,count\n";
+    out << (recon ? "i,j,x,y,z,count,recon,parallax_deg,tri_error_cm\n" : "i,j,x,y,z,count\n");
     fmt::memory_buffer buf;
     for (std::size_t s = 0; s < t.size(); ++s) {
       const int c = t.cell[s];
       const int i = c >= 0 ? c % t.nx : -1, jj = c >= 0 ? c / t.nx : -1;
       buf.clear();
-      fmt::format_to(std::back_inserter(buf), "{},{},{:.3f},{:.3f},{:.3f},{}\n", i, jj, t.x[s], t.y[s], t.z[s], r.count[s]);
+      fmt::format_to(std::back_inserter(buf), "{},{},{:.3f},{:.3f},{:.3f},{}", i, jj, t.x[s], t.y[s], t.z[s], r.count[s]);
+      if (recon) {
+        const float e = recon->tri_error_cm[s];
+        fmt::format_to(std::back_inserter(buf), ",{:.4f},{:.2f},", recon->recon[s], recon->parallax_deg[s]);
+        if (std::isfinite(e)) fmt::format_to(std::back_inserter(buf), "{:.2f}", e);
+      }
+      buf.push_back('\n');
       out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     }
   });

@@ -129,7 +129,8 @@ void write_float_bands(const std::string& path, const coverage::Target& t, const
 }  // namespace
 
 void write_coverage_geotiff(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
-                            const GeoFrame& frame) {
+                            const GeoFrame& frame, const std::vector<float>* recon) {
+  if (recon && recon->size() != t.size()) throw Error(ErrorCategory::kInternal, path + ": reconstructability of another target");
   require_raster(t, path);
   GDALAllRegister();
   std::vector<float> count(static_cast<std::size_t>(t.nx) * t.ny, kNoData);
@@ -142,7 +143,16 @@ void write_coverage_geotiff(const std::string& path, const coverage::Target& t, 
       count[o] = static_cast<float>(r.count[s]);  // exact below 2^24
       if (r.count[s] > 0 && std::isfinite(r.best_gsd_cm[s])) gsd[o] = r.best_gsd_cm[s];
     }
-  write_float_bands(path, t, frame, {count, gsd}, kCoverageBands);
+  if (!recon) return write_float_bands(path, t, frame, {count, gsd}, kCoverageBands);
+  // --reconstructability: band 3, q per target cell (0 where fewer than two views).
+  std::vector<float> q(count.size(), kNoData);
+  for (int row = 0; row < t.ny; ++row)
+    for (int col = 0; col < t.nx; ++col)
+      if (const std::int32_t s = t.cell_sample[cell_of(t, col, row)]; s >= 0)
+        q[static_cast<std::size_t>(row) * t.nx + col] = (*recon)[static_cast<std::size_t>(s)];
+  std::vector<std::string> names = kCoverageBands;
+  names.push_back("reconstructability q");
+  write_float_bands(path, t, frame, {count, gsd, q}, names);
 }
 
 struct CoverageGeoTiffWriter::Impl {

@@ -53,6 +53,7 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   for (int k = 0; k < 256; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(k);
   cv::applyColorMap(ramp, colours, cv::COLORMAP_VIRIDIS);
   const double lo = in.scale_lo_cm, hi = std::max(in.scale_hi_cm, lo + 1e-9);
+  const std::string unit = in.unit.empty() ? "" : " " + in.unit;
   auto colour_of = [&](double g) {
     const int k = static_cast<int>(std::clamp((g - lo) / (hi - lo), 0.0, 1.0) * 255.0 + 0.5);
     return colours.at<cv::Vec3b>(0, k);
@@ -87,12 +88,13 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   for (int k = 0; k <= 4; ++k) {
     const int y = bar.y + (h - 1) * (4 - k) / 4;
     const double v = lo + (hi - lo) * k / 4.0;
-    cv::putText(image, fmt::format("{}{:.2f} cm", k == 4 ? ">=" : "", v), cv::Point(bar.x + bar.width + 4, y + 5),
+    cv::putText(image, fmt::format("{}{:.2f}{}", k == 4 ? ">=" : "", v, unit), cv::Point(bar.x + bar.width + 4, y + 5),
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::putText(image, "GSD", cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(image, detail::hershey_text(in.quantity), cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const int ky = map.y + h + 10;
-  const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), "never seen"},
+  const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), in.missing_label.c_str()},
                                                      {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
   int kx = map.x;
   std::vector<cv::Rect> key_swatch;
@@ -136,19 +138,20 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   }
   auto share = [&](double a) { return total > 0 ? fmt::format("{:.1f} %", 100.0 * a / total) : std::string("–"); };
   auto& legend = j["legend"] = nlohmann::ordered_json::array();
-  legend.push_back({{"text", "best GSD (finest first)"}, {"value", "share of area"}, {"heading", true}});
+  legend.push_back({{"text", in.legend_heading}, {"value", "share of area"}, {"heading", true}});
   for (int b = 0; b < kLegendBins; ++b) {
     const double v0 = lo + (hi - lo) * b / kLegendBins, v1 = lo + (hi - lo) * (b + 1) / kLegendBins;
     // A slice of the colour bar from the middle of the bin (the bar runs finest at the bottom).
     const int y_mid = bar.y + static_cast<int>(std::lround((h - 1) * (1.0 - (b + 0.5) / kLegendBins)));
     const int sh = std::min(12, h);
     const int sy = std::clamp(y_mid - sh / 2, bar.y, bar.y + h - sh);
-    legend.push_back({{"text", b + 1 == kLegendBins ? fmt::format("≥ {:.2f} cm", v0) : fmt::format("{:.2f} – {:.2f} cm", v0, v1)},
-                      {"value", share(bin_area[static_cast<std::size_t>(b)])},
-                      {"heading", false},
-                      {"swatch_px", {bar.x + 1, sy, bar.width - 2, sh}}});
+    legend.push_back(
+        {{"text", b + 1 == kLegendBins ? fmt::format("≥ {:.2f}{}", v0, unit) : fmt::format("{:.2f} – {:.2f}{}", v0, v1, unit)},
+         {"value", share(bin_area[static_cast<std::size_t>(b)])},
+         {"heading", false},
+         {"swatch_px", {bar.x + 1, sy, bar.width - 2, sh}}});
   }
-  legend.push_back({{"text", "never seen"},
+  legend.push_back({{"text", in.missing_label},
                     {"value", share(unseen)},
                     {"heading", false},
                     {"swatch_px", {key_swatch[0].x, key_swatch[0].y, key_swatch[0].width, key_swatch[0].height}}});

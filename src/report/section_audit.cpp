@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "report_page.hpp"
+#include "section_reconstruction.hpp"
 #include "sight_html.hpp"
 #include "vantage/coverage/hole_remedy.hpp"
 #include "vantage/report/svg_plot.hpp"
@@ -38,6 +39,7 @@ class AuditSection final : public Section {
     parts.push_back(fmt::format("{}{} hole{} ≥ {} m² ({} in all)", big == a.holes.size() && big > 0 ? "≥ " : "", big,
                                 big == 1 ? "" : "s", fixed(hole_m2, 0), a.hole_count));
     sight_verdict(r.j, a.legs, parts, ok);
+    reconstruction_verdict(r.j, parts, ok);
     return verdict_of(ok, parts);
   }
 
@@ -57,6 +59,7 @@ class AuditSection final : public Section {
                  "clearance " + fixed(a.clearance_m, 1) + " m"});
     t.push_back({"cameras", std::to_string(a.cameras), "cameras", double(a.cameras), 0, a.mode});
     sight_tiles(r.j, t);
+    reconstruction_tiles(r.j, t);
     return t;
   }
 
@@ -183,6 +186,7 @@ class AuditSection final : public Section {
       else o << table_html({"from", "to", "clearance", "closest at x, y, z", "through a surface"}, leg_rows, "sortable legs");
     }
     o << sight_html(j);
+    o << reconstruction_html(page, r);
     std::vector<std::vector<Cell>> wp_rows;
     for (std::size_t i = 0; i < listed; ++i) {
       const auto& w = wps[i];

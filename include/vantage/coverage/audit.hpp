@@ -55,6 +55,9 @@ struct Audit {
   std::vector<const scene::LegClearance*> unsafe_legs(double clearance_m) const;
 };
 
+/// The audit's cameras posed as it posed them (Audit::poses' attitudes; nadir where it has none). O(cameras).
+std::vector<camera::Pose> posed_cameras(const Audit& audit);
+
 /// Audits `waypoints` over `target` (built on `scene`). `progress` as in
 /// VisibilityKernel::accumulate. Legs are checked at half the sampling resolution (0.5 to 10 m).
 /// Identical results on any thread count.

@@ -13,6 +13,7 @@
 #include "vantage/coverage/control_points.hpp"
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/reconstruction.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/report/georaster.hpp"
@@ -57,6 +58,12 @@ struct AuditFiles {
   const coverage::ReturnToHome* rth = nullptr;
   /// --gcps: which cameras see each control point (coverage.json `gcps`, crosses on the heatmap for those under 3).
   const std::vector<coverage::ControlPointView>* gcps = nullptr;
+  /// --reconstructability: the whole target's statistics and blocks (coverage.json
+  /// `reconstruction`), where d_max came from, and the per-sample values (samples.csv columns,
+  /// reconstructability.png, coverage.tif band 3; nullptr in a tiled audit, which keeps none).
+  const coverage::Reconstruction* reconstruction = nullptr;
+  const coverage::SampleReconstruction* recon_samples = nullptr;
+  std::string recon_dmax_source;
 };
 
 /// Writes the audit's files into `out` (staged: nothing appears until out.commit()).

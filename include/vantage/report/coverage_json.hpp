@@ -14,6 +14,7 @@
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/reconstruction.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/coverage/surface_metrics.hpp"
@@ -73,6 +74,9 @@ struct AuditContext {
   const coverage::ReturnToHome* rth = nullptr;
   /// --gcps: the control points and the cameras that see each. nullptr = none given (no key written).
   const std::vector<coverage::ControlPointView>* gcps = nullptr;
+  /// --reconstructability: the statistics and blocks, and where d_max came from. nullptr = not asked for.
+  const coverage::Reconstruction* reconstruction = nullptr;
+  std::string recon_dmax_source;
 };
 
 /// Writes coverage.json (keys documented in the README), atomically: record by record, as
@@ -137,7 +141,9 @@ struct AuditSummary {
 /// a key of the wrong type is a kInput error naming the file.
 AuditSummary read_coverage_json(const std::string& path);
 
-/// Writes samples.csv: one row per target sample `i,j,x,y,z,count`, atomically.
-void write_samples_csv(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result);
+/// Writes samples.csv: one row per target sample `i,j,x,y,z,count`, atomically; with `recon`
+/// (--reconstructability) also `recon,parallax_deg,tri_error_cm` (tri_error empty below two views).
+void write_samples_csv(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
+                       const coverage::SampleReconstruction* recon = nullptr);
 
 }  // namespace vantage::report

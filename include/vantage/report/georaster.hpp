@@ -23,9 +23,10 @@ struct GeoFrame {
 /// deflate) of a raster target: band 1 = seen count, band 2 = best GSD in cm; nodata -1 (band 1:
 /// not a target; band 2: unseen or not a target). Both bands are Float32 because GeoTIFF has one
 /// sample type and one nodata value per file; counts are exact integers in Float32. North-up; geotransform
-/// (x0, r, 0, y0 + ny·r, 0, −r) shifted by the frame's offset. Written atomically.
+/// (x0, r, 0, y0 + ny·r, 0, −r) shifted by the frame's offset. With `recon` (one value per
+/// target sample: audit --reconstructability) band 3 = reconstructability q. Written atomically.
 void write_coverage_geotiff(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
-                            const GeoFrame& frame);
+                            const GeoFrame& frame, const std::vector<float>* recon = nullptr);
 
 /// coverage.tif written tile by tile (a tiled audit, coverage/tiled_audit.hpp): cell for cell the
 /// file write_coverage_geotiff writes for the whole raster, without holding it. The tiles fill a

@@ -16,6 +16,11 @@ struct GsdMapInput {
   std::string title;
   double scale_lo_cm = 0.0, scale_hi_cm = 1.0;  ///< the colour bar's range; values outside are clamped
   int long_side_px = 1000;                      ///< map size (long side), ≥ 200
+  // The same map of another per-sample quantity (reconstructability.png): its words, GSD's by default.
+  std::string quantity = "GSD";                            ///< the colour bar's heading
+  std::string unit = "cm";                                 ///< after each value ("" = none)
+  std::string legend_heading = "best GSD (finest first)";  ///< the sidecar legend's first row
+  std::string missing_label = "never seen";                ///< cells whose value is not finite (magenta)
 };
 
 /// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile

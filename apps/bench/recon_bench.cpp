@@ -1,0 +1,94 @@
+// vantage bench --recon [MESH]: the audit of a nadir photogrammetry survey (80 % front, 70 % side
+// overlap) with and without the reconstructability pass, in the same run (issue 27: the extra
+// cost at most 1× the plain audit).
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bench.hpp"
+#include "bench_support.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/core/parallel.hpp"
+#include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/reconstruction.hpp"
+#include "vantage/coverage/visibility.hpp"
+#include "vantage/io/mesh.hpp"
+
+namespace vantage::bench {
+
+namespace {
+
+// A lawnmower survey over the scene's XY bounds at `agl_m` above its lowest point, nadir, heading
+// north: photos every (1 − front)·footprint height along the lines, lines (1 − side)·footprint
+// width apart (the footprint on the ground, as survey planners compute it).
+std::vector<camera::Pose> survey(const Aabb3& box, const camera::FrustumCamera& cam, double agl_m, double front, double side) {
+  const double along = (1.0 - front) * agl_m * cam.sensor_height_mm / cam.focal_mm;  // the image's height runs north
+  const double across = (1.0 - side) * agl_m * cam.sensor_width_mm / cam.focal_mm;
+  std::vector<camera::Pose> poses;
+  for (double x = box.min.x() + 0.5 * across; x < box.max.x(); x += across)
+    for (double y = box.min.y() + 0.5 * along; y < box.max.y(); y += along)
+      poses.push_back({{x, y, box.min.z() + agl_m}, {0.0, -90.0, 0.0}});
+  return poses;
+}
+
+}  // namespace
+
+void run_recon_bench(const ReconBenchOptions& o) {
+  if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
+  if (!(o.agl_m > 0)) throw_usage_error("--recon-agl must be positive");
+  const std::string path = o.mesh.empty() ? std::string("meshes/city_small.obj") : o.mesh;
+  const scene::Scene sc = mesh_scene(io::load_mesh(path).mesh);
+  const coverage::Target target = raster_target(sc, o.resolution_m);
+  coverage::VisibilityOptions vo;
+  vo.frustum = camera::FrustumCamera{};
+  const std::vector<camera::Pose> cams = survey(sc.bounds(), *vo.frustum, o.agl_m, 0.8, 0.7);
+  coverage::ReconstructionOptions ro;
+  ro.dmax_m = coverage::default_reconstruction_dmax(sc, cams, vo);
+  const coverage::VisibilityKernel kernel(sc, target, vo);
+  coverage::CoverageResult result;
+  coverage::Reconstruction rec;
+  std::vector<double> audit_t, recon_t, ratios;
+  for (int r = 0; r < o.repeats; ++r) {
+    audit_t.push_back(seconds_of([&] {
+      result = kernel.accumulate(cams);
+      (void)coverage::compute_metrics(target, result);
+    }));
+    recon_t.push_back(seconds_of([&] {
+      coverage::ReconstructionAccumulator acc(cams, vo, ro);
+      acc.add(sc, target);
+      rec = acc.finish();
+    }));
+    ratios.push_back(recon_t.back() / audit_t.back());
+  }
+  nlohmann::ordered_json j;
+  j["scene"] = path;
+  j["samples"] = target.size();
+  j["resolution_m"] = target.resolution_m;
+  j["cameras"] = cams.size();
+  j["agl_m"] = o.agl_m;
+  j["dmax_m"] = ro.dmax_m;
+  j["audit_s_median"] = median(audit_t);
+  j["recon_s_median"] = median(recon_t);
+  j["extra_cost_ratio"] = median(recon_t) / median(audit_t);
+  j["extra_cost_ratio_median_of_runs"] = median(ratios);
+  j["share_at_target"] = rec.share_at_target;
+  j["mean"] = rec.mean;
+  j["views_5plus"] = rec.views_histogram[5];
+  j["samples_over_bound"] = rec.samples_over_bound;
+  j["blocks"] = rec.graph.blocks.size();
+  j["threads"] = max_threads();
+  j["repeats"] = o.repeats;
+  if (o.json) return print_json_line(j);
+  std::printf("%s: %zu samples at %.2f m, survey of %zu nadir frustum cameras at %.0f m (80/70 %% overlap), dmax %.0f m\n",
+              path.c_str(), target.size(), target.resolution_m, cams.size(), o.agl_m, ro.dmax_m);
+  std::printf("  audit %.3f s, reconstructability %.3f s (medians of %d): extra cost %.2fx the audit (median of runs %.2fx)\n",
+              median(audit_t), median(recon_t), o.repeats, j["extra_cost_ratio"].get<double>(), median(ratios));
+  std::printf("  q >= %.2f on %.1f %% of the area, mean %.2f, 5+ views %.1f %%, %zu samples bounded, %zu block(s), %d threads\n",
+              ro.target, 100 * rec.share_at_target, rec.mean, 100 * rec.views_histogram[5], rec.samples_over_bound,
+              rec.graph.blocks.size(), max_threads());
+}
+
+}  // namespace vantage::bench

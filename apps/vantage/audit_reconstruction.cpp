@@ -1,0 +1,96 @@
+#include "audit_reconstruction.hpp"
+
+#include <fmt/core.h>
+
+#include "options.hpp"
+#include "vantage/core/error.hpp"
+#include "vantage/report/text.hpp"
+
+namespace vantage::cli {
+
+void ReconOptions::validate() const {
+  if (!on && (dmax_m || target)) throw_usage_error("--recon-dmax and --recon-target need --reconstructability");
+  coverage::ReconstructionOptions r;
+  r.dmax_m = dmax_m.value_or(1.0);
+  if (target) r.target = *target;
+  r.validate();
+}
+
+void add_recon_options(CLI::App* sub, ReconOptions& o) {
+  sub->add_flag("--reconstructability", o.on,
+                "Score every sample for photogrammetry (Smith et al. 2018's view-pair heuristic), predict the blocks a "
+                "structure-from-motion run would produce: coverage.json \"reconstruction\", reconstructability.png");
+  sub->add_option("--recon-dmax", o.dmax_m,
+                  "Range beyond which a view does not count for reconstructability, metres (default: twice the median "
+                  "camera height over the surface, along the optical axis)");
+  sub->add_option("--recon-target", o.target, "Reconstructability q a sample needs to count as reconstructed (default 1)");
+}
+
+coverage::ReconstructionOptions AuditReconstruction::options(const site::Site& site, const coverage::Audit& audit,
+                                                             const coverage::VisibilityOptions& vis) {
+  coverage::ReconstructionOptions r;
+  if (o_.target) r.target = *o_.target;
+  if (o_.dmax_m) {
+    r.dmax_m = *o_.dmax_m;
+    dmax_source_ = "--recon-dmax";
+  } else {
+    r.dmax_m = coverage::default_reconstruction_dmax(site.scene, coverage::posed_cameras(audit), vis);
+    dmax_source_ = "default: twice the median camera height over the surface along the optical axis";
+    if (!(r.dmax_m > 0.0))
+      throw_usage_error("--reconstructability: no camera is above the surface, so --recon-dmax has no default; give it");
+  }
+  r.validate();
+  return r;
+}
+
+void AuditReconstruction::run(const site::Site& site, const coverage::Audit& audit, const coverage::Target& target,
+                              const coverage::VisibilityOptions& vis) {
+  if (!o_.on) return;
+  coverage::ReconstructionAccumulator acc(coverage::posed_cameras(audit), vis, options(site, audit, vis));
+  samples_ = acc.add(site.scene, target);
+  result_ = acc.finish();
+}
+
+void AuditReconstruction::run_tiled(const site::Site& site, const coverage::Audit& audit,
+                                    const coverage::SamplingOptions& sampling, const coverage::VisibilityOptions& vis) {
+  if (!o_.on) return;
+  const coverage::ReconstructionOptions r = options(site, audit, vis);
+  result_ =
+      coverage::reconstruct_tiled(site.scene, sampling, audit.tiling->rows_per_tile, coverage::posed_cameras(audit), vis, r);
+}
+
+void AuditReconstruction::attach(report::AuditFiles& files) const {
+  if (!result_) return;
+  files.reconstruction = &*result_;
+  files.recon_samples = samples_ ? &*samples_ : nullptr;
+  files.recon_dmax_source = dmax_source_;
+}
+
+void AuditReconstruction::print(bool quiet) const {
+  if (!result_) return;
+  const coverage::Reconstruction& r = *result_;
+  const auto& v = r.views_histogram;
+  if (!quiet)
+    fmt::print(
+        "reconstructability: q >= {:.2f} on {} of the area (mean {:.2f}, p05 {:.2f}); views 0/1/2/3/4/5+: "
+        "{:.0f}/{:.0f}/{:.0f}/{:.0f}/{:.0f}/{:.0f} %; median parallax {:.1f} deg; dmax {:.0f} m ({})\n",
+        r.options.target, report::percent_text(r.share_at_target), r.mean, r.p05, 100 * v[0], 100 * v[1], 100 * v[2], 100 * v[3],
+        100 * v[4], 100 * v[5], r.parallax_p50_deg, r.options.dmax_m,
+        dmax_source_ == "--recon-dmax" ? "--recon-dmax" : "default");
+  if (!quiet)
+    fmt::print(
+        "predicted blocks: {} ({} cameras linked, {} unlinked), {} weak link{}\n", r.graph.blocks.size(),
+        [&] {
+          std::size_t n = 0;
+          for (const auto& b : r.graph.blocks) n += b.size();
+          return n;
+        }(),
+        r.graph.unlinked.size(), r.graph.weak_links.size(), r.graph.weak_links.size() == 1 ? "" : "s");
+  if (r.graph.blocks.size() > 1)
+    warn(
+        fmt::format("the photos fall into {} blocks that a structure-from-motion run would likely reconstruct apart; "
+                    "see \"block_cameras\" in coverage.json",
+                    r.graph.blocks.size()));
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,330 @@
+#include "vantage/coverage/reconstruction.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <unordered_map>
+
+#include "vantage/core/error.hpp"
+#include "vantage/core/exact_sum.hpp"
+#include "vantage/core/parallel.hpp"
+
+namespace vantage::coverage {
+
+namespace {
+
+// Areas are summed as integers of 2⁻²⁴ m² (a float area times a power of two, rounded once per
+// term): integer sums do not depend on their order, so bands, chunks and threads may add them
+// in any order. Range ±5.5e11 m².
+constexpr double kAreaUnit = 0x1p24;
+std::int64_t fixed_area(float a) { return std::llround(static_cast<double>(a) * kAreaUnit); }
+double area_of(std::int64_t f) { return static_cast<double>(f) / kAreaUnit; }
+
+constexpr std::size_t kChunk = 2048;  // samples per parallel work item (fixed: results do not depend on threads)
+// Direction bins of the bound: 8 azimuth sectors around the normal × 3 rings off it.
+constexpr int kAzimuthBins = 8;
+constexpr double kRingLimitsDeg[] = {15.0, 35.0};
+constexpr int kBins = kAzimuthBins * 3;
+// A chunk's pair areas go into a dense matrix over the cameras it sees up to this many cameras
+// (8 MB of int64), into a hash map beyond.
+constexpr std::size_t kDenseCameras = 1024;
+
+double sigmoid(double x, double x0, double k) { return 1.0 / (1.0 + std::exp(-k * (x - x0))); }
+
+// One view of a sample.
+struct View {
+  Vec3 d;  // unit, sample -> camera
+  double range_m, cos_theta, gsd_cm, score;
+  std::uint32_t camera;
+  std::uint32_t local;  // the camera's index in the chunk's camera list
+  int bin;
+};
+
+// Two unit vectors orthogonal to n (a fixed choice per normal: the bins are the same in every band).
+void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
+  const Vec3 a = std::fabs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  t1 = a.cross(n).normalized();
+  t2 = n.cross(t1);
+}
+
+int direction_bin(const Vec3& d, const Vec3& n, const Vec3& t1, const Vec3& t2) {
+  const double off_deg = std::acos(std::clamp(d.dot(n), -1.0, 1.0)) * 180.0 / M_PI;
+  const int ring = off_deg < kRingLimitsDeg[0] ? 0 : off_deg < kRingLimitsDeg[1] ? 1 : 2;
+  const double az = std::atan2(d.dot(t2), d.dot(t1)) + M_PI;  // [0, 2π]
+  const int sector = std::min(kAzimuthBins - 1, static_cast<int>(az / (2.0 * M_PI) * kAzimuthBins));
+  return ring * kAzimuthBins + sector;
+}
+
+// Keeps `k` of the views: round-robin over the direction bins, the best score first in each
+// (ties by camera), then in camera order again.
+void bound_views(std::vector<View>& views, std::size_t k, std::vector<View>& scratch) {
+  std::sort(views.begin(), views.end(), [](const View& a, const View& b) {
+    if (a.bin != b.bin) return a.bin < b.bin;
+    if (a.score != b.score) return a.score > b.score;
+    return a.camera < b.camera;
+  });
+  std::array<std::size_t, kBins + 1> start{};
+  for (const View& v : views) ++start[static_cast<std::size_t>(v.bin) + 1];
+  for (int b = 0; b < kBins; ++b) start[b + 1] += start[b];
+  scratch.clear();
+  for (std::size_t round = 0; scratch.size() < k; ++round)
+    for (int b = 0; b < kBins && scratch.size() < k; ++b)
+      if (start[b] + round < start[b + 1]) scratch.push_back(views[start[b] + round]);
+  std::sort(scratch.begin(), scratch.end(), [](const View& a, const View& b) { return a.camera < b.camera; });
+  views.swap(scratch);
+}
+
+// What one chunk of samples adds to the totals.
+struct ChunkTotals {
+  std::vector<std::pair<std::uint64_t, std::int64_t>> pairs;  // sorted by key
+  std::array<std::int64_t, 6> views{};
+  std::size_t over_bound = 0;
+};
+
+// The per-camera slant range a sample counts within: the same test for the views and the camera areas.
+bool within(const Vec3& camera, const Vec3& s, double dmax_m, double& range_m) {
+  range_m = (camera - s).norm();
+  return range_m < dmax_m;
+}
+
+}  // namespace
+
+void ReconstructionOptions::validate() const {
+  if (!(dmax_m > 0.0) || !std::isfinite(dmax_m)) throw_usage_error("`recon_dmax` must be a positive distance in metres");
+  if (!std::isfinite(target) || target < 0.0) throw_usage_error("`recon_target` must be zero or positive");
+  const auto& c = constants;
+  if (!(c.alpha0_rad > 0 && c.alpha1_rad > c.alpha0_rad && c.alpha1_rad < M_PI && c.k0 > 0 && c.k1 > 0))
+    throw_usage_error("the reconstructability constants need 0 < alpha0 < alpha1 < pi and positive slopes k0, k1");
+  if (max_views < 2) throw_usage_error("the reconstructability bound \"max_views\" must be at least 2");
+  if (!(link_min_parallax_deg >= 0 && link_max_parallax_deg > link_min_parallax_deg && link_max_parallax_deg <= 180))
+    throw_usage_error("the view graph's parallax band needs 0 <= min < max <= 180 degrees");
+  if (!(link_max_gsd_ratio >= 1) || !(link_min_overlap >= 0 && link_min_overlap <= 1) || !(link_min_area_m2 >= 0))
+    throw_usage_error("the view graph needs a GSD ratio >= 1, an overlap share in [0, 1] and a non-negative area");
+}
+
+double default_reconstruction_dmax(const scene::Scene& scene, const std::vector<camera::Pose>& cameras,
+                                   const VisibilityOptions& visibility) {
+  std::vector<double> ranges;
+  ranges.reserve(cameras.size());
+  for (const auto& c : cameras) {
+    const auto hit = scene.top_surface(c.position.x(), c.position.y());
+    if (!hit) continue;
+    const double h = c.position.z() - hit->position.z();
+    if (!(h > 0.0)) continue;
+    double cos_off = 1.0;
+    if (visibility.frustum) cos_off = std::max(0.5, -camera::axes_of(c).forward.z());  // at most 60° off nadir
+    ranges.push_back(h / cos_off);
+  }
+  if (ranges.empty()) return 0.0;
+  const auto mid = ranges.begin() + static_cast<std::ptrdiff_t>(ranges.size() / 2);
+  std::nth_element(ranges.begin(), mid, ranges.end());
+  double median = *mid;
+  if (ranges.size() % 2 == 0) median = 0.5 * (median + *std::max_element(ranges.begin(), mid));
+  return 2.0 * median;
+}
+
+ReconstructionAccumulator::ReconstructionAccumulator(std::vector<camera::Pose> cameras, const VisibilityOptions& visibility,
+                                                     const ReconstructionOptions& options)
+    : cameras_(std::move(cameras)), visibility_(visibility), options_(options) {
+  options_.validate();
+  axes_.reserve(cameras_.size());
+  for (const auto& c : cameras_) axes_.push_back(camera::axes_of(c));
+  camera_area_fixed_.assign(cameras_.size(), 0);
+}
+
+SampleReconstruction ReconstructionAccumulator::add(const scene::Scene& scene, const Target& band) {
+  const VisibilityKernel kernel(scene, band, visibility_);
+  return add(band, kernel.visible_sets(cameras_));
+}
+
+SampleReconstruction ReconstructionAccumulator::add(const Target& t, const VisibleSets& sets) {
+  const std::size_t ns = t.size(), nc = cameras_.size();
+  if (sets.cameras() != nc) throw Error(ErrorCategory::kInternal, "reconstructability: visible sets of other cameras");
+  const double dmax = options_.dmax_m;
+  const auto sample_at = [&](std::size_t s) { return Vec3(t.x[s], t.y[s], t.z[s]); };
+  // Per camera: the area it sees within d_max (each camera its own slot).
+  parallel_for(nc, 64, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c) {
+      std::int64_t a = 0;
+      double l = 0;
+      for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k)
+        if (within(cameras_[c].position, sample_at(sets.ids[k]), dmax, l)) a += fixed_area(t.area_m2[sets.ids[k]]);
+      camera_area_fixed_[c] += a;
+    }
+  });
+  // The sets transposed: the cameras of each sample, ascending.
+  std::vector<std::uint64_t> first(ns + 1, 0);
+  for (std::uint32_t id : sets.ids) ++first[id + 1];
+  for (std::size_t s = 0; s < ns; ++s) first[s + 1] += first[s];
+  std::vector<std::uint32_t> cams(first[ns]);
+  {
+    std::vector<std::uint64_t> fill(first.begin(), first.end() - 1);
+    for (std::uint32_t c = 0; c < nc; ++c)
+      for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k) cams[fill[sets.ids[k]]++] = c;
+  }
+  SampleReconstruction out;
+  out.recon.assign(ns, 0.0f);
+  out.parallax_deg.assign(ns, 0.0f);
+  out.tri_error_cm.assign(ns, NAN);
+  out.views.assign(ns, 0);
+  const auto& k = options_.constants;
+  const double link_lo = options_.link_min_parallax_deg * M_PI / 180.0, link_hi = options_.link_max_parallax_deg * M_PI / 180.0;
+  const std::size_t chunks = (ns + kChunk - 1) / kChunk;
+  std::vector<ChunkTotals> totals(chunks);
+  parallel_for(ns, kChunk, [&](std::size_t b, std::size_t e) {
+    ChunkTotals& tot = totals[b / kChunk];
+    // The cameras this chunk's samples see, for the chunk's pair matrix.
+    std::vector<std::uint32_t> local(cams.begin() + static_cast<std::ptrdiff_t>(first[b]),
+                                     cams.begin() + static_cast<std::ptrdiff_t>(first[e]));
+    std::sort(local.begin(), local.end());
+    local.erase(std::unique(local.begin(), local.end()), local.end());
+    const std::size_t m = local.size();
+    const bool dense = m <= kDenseCameras;
+    std::vector<std::int64_t> matrix(dense ? m * m : 0, 0);
+    std::unordered_map<std::uint64_t, std::int64_t> sparse;
+    std::vector<View> views, scratch;
+    for (std::size_t s = b; s < e; ++s) {
+      const Vec3 p = sample_at(s);
+      const Vec3 n = Vec3(t.nx_[s], t.ny_[s], t.nz_[s]).normalized();
+      Vec3 t1, t2;
+      tangent_frame(n, t1, t2);
+      views.clear();
+      for (std::uint64_t v = first[s]; v < first[s + 1]; ++v) {
+        const std::uint32_t c = cams[v];
+        View w;
+        if (!within(cameras_[c].position, p, dmax, w.range_m) || !(w.range_m > 0.0)) continue;
+        w.d = (cameras_[c].position - p) / w.range_m;
+        w.cos_theta = std::max(0.0, w.d.dot(n));
+        w.gsd_cm = visibility_.frustum ? visibility_.frustum->gsd_cm(axes_[c], p, n) : visibility_.optics.gsd_cm(w.range_m);
+        w.score = (1.0 - w.range_m / dmax) * w.cos_theta;
+        w.camera = c;
+        w.local = static_cast<std::uint32_t>(std::lower_bound(local.begin(), local.end(), c) - local.begin());
+        w.bin = direction_bin(w.d, n, t1, t2);
+        views.push_back(w);
+      }
+      out.views[s] = static_cast<std::uint32_t>(views.size());
+      tot.views[std::min<std::size_t>(views.size(), 5)] += fixed_area(t.area_m2[s]);
+      if (views.size() > options_.max_views) {
+        ++tot.over_bound;
+        bound_views(views, options_.max_views, scratch);
+      }
+      double q = 0.0, alpha_max = 0.0, tri = INFINITY;
+      const std::int64_t area = fixed_area(t.area_m2[s]);
+      for (std::size_t i = 0; i < views.size(); ++i)
+        for (std::size_t j = i + 1; j < views.size(); ++j) {
+          const View &a = views[i], &c = views[j];
+          const double alpha = std::acos(std::clamp(a.d.dot(c.d), -1.0, 1.0));
+          q += sigmoid(alpha, k.alpha0_rad, k.k0) * std::min(1.0 - a.range_m / dmax, 1.0 - c.range_m / dmax) *
+               (1.0 - sigmoid(alpha, k.alpha1_rad, k.k1)) * std::min(a.cos_theta, c.cos_theta);
+          alpha_max = std::max(alpha_max, alpha);
+          const double worse = std::max(a.gsd_cm, c.gsd_cm), finer = std::min(a.gsd_cm, c.gsd_cm);
+          if (std::sin(alpha) > 0.0) tri = std::min(tri, worse / std::sin(alpha));
+          if (alpha < link_lo || alpha > link_hi || !(worse <= options_.link_max_gsd_ratio * finer)) continue;
+          if (dense) matrix[static_cast<std::size_t>(a.local) * m + c.local] += area;
+          else sparse[static_cast<std::uint64_t>(a.camera) << 32 | c.camera] += area;
+        }
+      out.recon[s] = static_cast<float>(q);
+      out.parallax_deg[s] = static_cast<float>(alpha_max * 180.0 / M_PI);
+      if (std::isfinite(tri)) out.tri_error_cm[s] = static_cast<float>(tri);
+    }
+    if (dense) {
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = i + 1; j < m; ++j)
+          if (const std::int64_t a = matrix[i * m + j]; a != 0)
+            tot.pairs.emplace_back(static_cast<std::uint64_t>(local[i]) << 32 | local[j], a);
+    } else {
+      tot.pairs.assign(sparse.begin(), sparse.end());
+      std::sort(tot.pairs.begin(), tot.pairs.end());
+    }
+  });
+  // The chunks' pair areas merged with the earlier bands' (integers: any order gives the same sums).
+  std::vector<std::pair<std::uint64_t, std::int64_t>> all = std::move(pair_area_fixed_);
+  for (auto& tot : totals) {
+    all.insert(all.end(), tot.pairs.begin(), tot.pairs.end());
+    for (int v = 0; v < 6; ++v) views_fixed_[v] += tot.views[v];
+    over_bound_ += tot.over_bound;
+  }
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  pair_area_fixed_.clear();
+  for (const auto& [key, a] : all) {
+    if (!pair_area_fixed_.empty() && pair_area_fixed_.back().first == key) pair_area_fixed_.back().second += a;
+    else pair_area_fixed_.emplace_back(key, a);
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    recon_area_.emplace_back(out.recon[s], t.area_m2[s]);
+    if (out.views[s] >= 2) parallax_area_.emplace_back(out.parallax_deg[s], t.area_m2[s]);
+  }
+  return out;
+}
+
+namespace {
+
+// The area-weighted quantile of (value, area) pairs: the least value whose cumulative area (in
+// ascending order) reaches `share` of the total. Sorts `v` (a total order: the same sequence
+// whatever order the pairs came in). 0 when empty.
+double area_quantile(std::vector<std::pair<float, float>>& v, double share) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  double total = 0.0;
+  for (const auto& [x, a] : v) total += a;
+  double cum = 0.0;
+  for (const auto& [x, a] : v) {
+    cum += a;
+    if (cum >= share * total) return x;
+  }
+  return v.back().first;
+}
+
+}  // namespace
+
+Reconstruction ReconstructionAccumulator::finish() {
+  Reconstruction r;
+  r.options = options_;
+  ExactSum total, weighted, at_target;
+  for (const auto& [q, a] : recon_area_) {
+    total += a;
+    weighted += static_cast<double>(q) * a;
+    if (q >= options_.target) at_target += a;
+  }
+  r.target_area_m2 = total.value();
+  if (r.target_area_m2 > 0) {
+    r.mean = weighted.value() / r.target_area_m2;
+    r.share_at_target = at_target.value() / r.target_area_m2;
+    for (int v = 0; v < 6; ++v) r.views_histogram[v] = area_of(views_fixed_[v]) / r.target_area_m2;
+  }
+  r.p05 = area_quantile(recon_area_, 0.05);
+  r.parallax_p50_deg = area_quantile(parallax_area_, 0.5);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const auto& [key, a] : pair_area_fixed_) {
+    const auto i = static_cast<std::uint32_t>(key >> 32), j = static_cast<std::uint32_t>(key & 0xffffffffu);
+    const double need = std::max(options_.link_min_area_m2,
+                                 options_.link_min_overlap * area_of(std::min(camera_area_fixed_[i], camera_area_fixed_[j])));
+    if (area_of(a) >= need && a > 0) edges.emplace_back(i, j);
+  }
+  r.links = edges.size();
+  r.graph = view_graph_blocks(cameras_.size(), edges);
+  r.samples_over_bound = over_bound_;
+  recon_area_.clear(), parallax_area_.clear(), pair_area_fixed_.clear();
+  return r;
+}
+
+Reconstruction reconstruct_tiled(const scene::Scene& scene, const SamplingOptions& sampling, int rows_per_tile,
+                                 const std::vector<camera::Pose>& cameras, const VisibilityOptions& visibility,
+                                 const ReconstructionOptions& options) {
+  SamplingOptions s = sampling;
+  s.max_samples = std::numeric_limits<std::size_t>::max();
+  const RasterPlan plan = plan_raster(scene, s);
+  visibility.budget.check_memory(plan.nx * plan.ny * 16.0,
+                                 fmt::format("the reconstructability values of the {:.0f} x {:.0f} raster", plan.nx, plan.ny));
+  const int rows = std::max(1, rows_per_tile);
+  ReconstructionAccumulator acc(cameras, visibility, options);
+  for (int row0 = 0; row0 < plan.frame.ny; row0 += rows) {
+    visibility.budget.check("the reconstructability of a tiled audit");
+    const Target band = build_raster_band(scene, plan, row0, rows);
+    if (band.size() > 0) acc.add(scene, band);
+  }
+  return acc.finish();
+}
+
+}  // namespace vantage::coverage
