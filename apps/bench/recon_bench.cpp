@@ -50,7 +50,7 @@ void run_recon_bench(const ReconBenchOptions& o) {
   const coverage::VisibilityKernel kernel(sc, target, vo);
   coverage::CoverageResult result;
   coverage::Reconstruction rec;
-  std::vector<double> audit_t, recon_t, ratios;
+  std::vector<double> audit_t, recon_t, ratios, sets_t;
   for (int r = 0; r < o.repeats; ++r) {
     audit_t.push_back(seconds_of([&] {
       result = kernel.accumulate(cams);
@@ -62,6 +62,8 @@ void run_recon_bench(const ReconBenchOptions& o) {
       rec = acc.finish();
     }));
     ratios.push_back(recon_t.back() / audit_t.back());
+    // Of which: the visible sets alone (the second trace of the cameras).
+    sets_t.push_back(seconds_of([&] { (void)kernel.visible_sets(cams); }));
   }
   nlohmann::ordered_json j;
   j["scene"] = path;
@@ -72,6 +74,7 @@ void run_recon_bench(const ReconBenchOptions& o) {
   j["dmax_m"] = ro.dmax_m;
   j["audit_s_median"] = median(audit_t);
   j["recon_s_median"] = median(recon_t);
+  j["sets_s_median"] = median(sets_t);
   j["extra_cost_ratio"] = median(recon_t) / median(audit_t);
   j["extra_cost_ratio_median_of_runs"] = median(ratios);
   j["share_at_target"] = rec.share_at_target;
@@ -84,8 +87,10 @@ void run_recon_bench(const ReconBenchOptions& o) {
   if (o.json) return print_json_line(j);
   std::printf("%s: %zu samples at %.2f m, survey of %zu nadir frustum cameras at %.0f m (80/70 %% overlap), dmax %.0f m\n",
               path.c_str(), target.size(), target.resolution_m, cams.size(), o.agl_m, ro.dmax_m);
-  std::printf("  audit %.3f s, reconstructability %.3f s (medians of %d): extra cost %.2fx the audit (median of runs %.2fx)\n",
-              median(audit_t), median(recon_t), o.repeats, j["extra_cost_ratio"].get<double>(), median(ratios));
+  std::printf(
+      "  audit %.3f s, reconstructability %.3f s (of which visible sets %.3f s; medians of %d): extra cost %.2fx the audit "
+      "(median of runs %.2fx)\n",
+      median(audit_t), median(recon_t), median(sets_t), o.repeats, j["extra_cost_ratio"].get<double>(), median(ratios));
   std::printf("  q >= %.2f on %.1f %% of the area, mean %.2f, 5+ views %.1f %%, %zu samples bounded, %zu block(s), %d threads\n",
               ro.target, 100 * rec.share_at_target, rec.mean, 100 * rec.views_histogram[5], rec.samples_over_bound,
               rec.graph.blocks.size(), max_threads());

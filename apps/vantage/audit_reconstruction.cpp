@@ -77,15 +77,14 @@ void AuditReconstruction::print(bool quiet) const {
         r.options.target, report::percent_text(r.share_at_target), r.mean, r.p05, 100 * v[0], 100 * v[1], 100 * v[2], 100 * v[3],
         100 * v[4], 100 * v[5], r.parallax_p50_deg, r.options.dmax_m,
         dmax_source_ == "--recon-dmax" ? "--recon-dmax" : "default");
+  std::size_t linked = 0;
+  for (const auto& b : r.graph.blocks) linked += b.size();
   if (!quiet)
     fmt::print(
-        "predicted blocks: {} ({} cameras linked, {} unlinked), {} weak link{}\n", r.graph.blocks.size(),
-        [&] {
-          std::size_t n = 0;
-          for (const auto& b : r.graph.blocks) n += b.size();
-          return n;
-        }(),
-        r.graph.unlinked.size(), r.graph.weak_links.size(), r.graph.weak_links.size() == 1 ? "" : "s");
+        "predicted blocks: {} ({} cameras linked; {} see no target within dmax, {} see some but link to none), {} weak "
+        "link{}\n",
+        r.graph.blocks.size(), linked, r.blind_cameras, r.graph.unlinked.size() - r.blind_cameras, r.graph.weak_links.size(),
+        r.graph.weak_links.size() == 1 ? "" : "s");
   if (r.graph.blocks.size() > 1)
     warn(
         fmt::format("the photos fall into {} blocks that a structure-from-motion run would likely reconstruct apart; "

@@ -32,13 +32,28 @@ constexpr std::size_t kDenseCameras = 1024;
 
 double sigmoid(double x, double x0, double k) { return 1.0 / (1.0 + std::exp(-k * (x - x0))); }
 
+// σ(α; α₀, k₀) · (1 − σ(α; α₁, k₁)) tabulated on c = cos α at kTableSteps intervals over [−1, 1]
+// and interpolated linearly: a pair then costs a dot product and a lookup instead of acos and
+// two exp (issue 27's speed target). The error is below 1e-7 for α ≥ 2° (tested against the
+// formula); below that the term's slope in c grows as 1/sin α, and so does the error, to 2e-4
+// at α → 0, where the term itself is ~0.002 (σ(0; π/16, 32)).
+constexpr int kTableSteps = 1 << 16;
+
+double table_term(const std::vector<float>& table, double c) {
+  const double u = (std::clamp(c, -1.0, 1.0) + 1.0) * (0.5 * kTableSteps);
+  const int i = std::min(static_cast<int>(u), kTableSteps - 1);
+  const double f = u - i;
+  return table[static_cast<std::size_t>(i)] + f * (table[static_cast<std::size_t>(i) + 1] - table[static_cast<std::size_t>(i)]);
+}
+
 // One view of a sample.
 struct View {
-  Vec3 d;  // unit, sample -> camera
-  double range_m, cos_theta, gsd_cm, score;
+  Vec3 d;                    // unit, sample -> camera
+  double range_term;         // 1 − l/d_max
+  double cos_theta, gsd_cm;  // incidence cosine, GSD of the view
   std::uint32_t camera;
   std::uint32_t local;  // the camera's index in the chunk's camera list
-  int bin;
+  int bin;              // direction bin (only set when the sample is bounded)
 };
 
 // Two unit vectors orthogonal to n (a fixed choice per normal: the bins are the same in every band).
@@ -48,12 +63,18 @@ void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
   t2 = n.cross(t1);
 }
 
+// The ring by the angle off the normal (comparisons of cosines) and the 45° azimuth sector by
+// the signs and sizes of the tangent components (no trigonometry).
 int direction_bin(const Vec3& d, const Vec3& n, const Vec3& t1, const Vec3& t2) {
-  const double off_deg = std::acos(std::clamp(d.dot(n), -1.0, 1.0)) * 180.0 / M_PI;
-  const int ring = off_deg < kRingLimitsDeg[0] ? 0 : off_deg < kRingLimitsDeg[1] ? 1 : 2;
-  const double az = std::atan2(d.dot(t2), d.dot(t1)) + M_PI;  // [0, 2π]
-  const int sector = std::min(kAzimuthBins - 1, static_cast<int>(az / (2.0 * M_PI) * kAzimuthBins));
-  return ring * kAzimuthBins + sector;
+  static const double cos_ring0 = std::cos(kRingLimitsDeg[0] * M_PI / 180.0),
+                      cos_ring1 = std::cos(kRingLimitsDeg[1] * M_PI / 180.0);
+  const double c = d.dot(n);
+  const int ring = c > cos_ring0 ? 0 : c > cos_ring1 ? 1 : 2;
+  const double u = d.dot(t1), v = d.dot(t2);
+  const int quadrant = u >= 0 ? (v >= 0 ? 0 : 3) : (v >= 0 ? 1 : 2);
+  // Within a quadrant, the first half is nearer its starting axis (0: +u, 1: +v, 2: −u, 3: −v).
+  const bool first_half = (quadrant % 2 == 0) ? std::fabs(u) > std::fabs(v) : std::fabs(v) > std::fabs(u);
+  return ring * kAzimuthBins + 2 * quadrant + (first_half ? 0 : 1);
 }
 
 // Keeps `k` of the views: round-robin over the direction bins, the best score first in each
@@ -61,7 +82,8 @@ int direction_bin(const Vec3& d, const Vec3& n, const Vec3& t1, const Vec3& t2) 
 void bound_views(std::vector<View>& views, std::size_t k, std::vector<View>& scratch) {
   std::sort(views.begin(), views.end(), [](const View& a, const View& b) {
     if (a.bin != b.bin) return a.bin < b.bin;
-    if (a.score != b.score) return a.score > b.score;
+    const double sa = a.range_term * a.cos_theta, sb = b.range_term * b.cos_theta;
+    if (sa != sb) return sa > sb;
     return a.camera < b.camera;
   });
   std::array<std::size_t, kBins + 1> start{};
@@ -131,6 +153,13 @@ ReconstructionAccumulator::ReconstructionAccumulator(std::vector<camera::Pose> c
   axes_.reserve(cameras_.size());
   for (const auto& c : cameras_) axes_.push_back(camera::axes_of(c));
   camera_area_fixed_.assign(cameras_.size(), 0);
+  const auto& k = options_.constants;
+  angle_term_.resize(kTableSteps + 1);
+  for (int i = 0; i <= kTableSteps; ++i) {
+    const double alpha = std::acos(std::clamp(-1.0 + 2.0 * i / kTableSteps, -1.0, 1.0));
+    angle_term_[static_cast<std::size_t>(i)] =
+        static_cast<float>(sigmoid(alpha, k.alpha0_rad, k.k0) * (1.0 - sigmoid(alpha, k.alpha1_rad, k.k1)));
+  }
 }
 
 SampleReconstruction ReconstructionAccumulator::add(const scene::Scene& scene, const Target& band) {
@@ -168,17 +197,22 @@ SampleReconstruction ReconstructionAccumulator::add(const Target& t, const Visib
   out.parallax_deg.assign(ns, 0.0f);
   out.tri_error_cm.assign(ns, NAN);
   out.views.assign(ns, 0);
-  const auto& k = options_.constants;
-  const double link_lo = options_.link_min_parallax_deg * M_PI / 180.0, link_hi = options_.link_max_parallax_deg * M_PI / 180.0;
+  // The view graph's parallax band and the bound's scratch as cosines (c = cos α decreases with α).
+  const double link_c_hi = std::cos(options_.link_min_parallax_deg * M_PI / 180.0),
+               link_c_lo = std::cos(options_.link_max_parallax_deg * M_PI / 180.0);
+  const double ratio2 = options_.link_max_gsd_ratio * options_.link_max_gsd_ratio;
   const std::size_t chunks = (ns + kChunk - 1) / kChunk;
   std::vector<ChunkTotals> totals(chunks);
   parallel_for(ns, kChunk, [&](std::size_t b, std::size_t e) {
     ChunkTotals& tot = totals[b / kChunk];
-    // The cameras this chunk's samples see, for the chunk's pair matrix.
-    std::vector<std::uint32_t> local(cams.begin() + static_cast<std::ptrdiff_t>(first[b]),
-                                     cams.begin() + static_cast<std::ptrdiff_t>(first[e]));
+    // The cameras this chunk's samples see (ascending), and each one's index among them, for the
+    // chunk's pair matrix.
+    std::vector<std::int32_t> local_of(nc, -1);
+    std::vector<std::uint32_t> local;
+    for (std::uint64_t v = first[b]; v < first[e]; ++v)
+      if (local_of[cams[v]] < 0) local_of[cams[v]] = 0, local.push_back(cams[v]);
     std::sort(local.begin(), local.end());
-    local.erase(std::unique(local.begin(), local.end()), local.end());
+    for (std::size_t i = 0; i < local.size(); ++i) local_of[local[i]] = static_cast<std::int32_t>(i);
     const std::size_t m = local.size();
     const bool dense = m <= kDenseCameras;
     std::vector<std::int64_t> matrix(dense ? m * m : 0, 0);
@@ -187,46 +221,50 @@ SampleReconstruction ReconstructionAccumulator::add(const Target& t, const Visib
     for (std::size_t s = b; s < e; ++s) {
       const Vec3 p = sample_at(s);
       const Vec3 n = Vec3(t.nx_[s], t.ny_[s], t.nz_[s]).normalized();
-      Vec3 t1, t2;
-      tangent_frame(n, t1, t2);
       views.clear();
       for (std::uint64_t v = first[s]; v < first[s + 1]; ++v) {
         const std::uint32_t c = cams[v];
         View w;
-        if (!within(cameras_[c].position, p, dmax, w.range_m) || !(w.range_m > 0.0)) continue;
-        w.d = (cameras_[c].position - p) / w.range_m;
+        double range = 0;
+        if (!within(cameras_[c].position, p, dmax, range) || !(range > 0.0)) continue;
+        w.d = (cameras_[c].position - p) / range;
+        w.range_term = 1.0 - range / dmax;
         w.cos_theta = std::max(0.0, w.d.dot(n));
-        w.gsd_cm = visibility_.frustum ? visibility_.frustum->gsd_cm(axes_[c], p, n) : visibility_.optics.gsd_cm(w.range_m);
-        w.score = (1.0 - w.range_m / dmax) * w.cos_theta;
+        w.gsd_cm = visibility_.frustum ? visibility_.frustum->gsd_cm(axes_[c], p, n) : visibility_.optics.gsd_cm(range);
         w.camera = c;
-        w.local = static_cast<std::uint32_t>(std::lower_bound(local.begin(), local.end(), c) - local.begin());
-        w.bin = direction_bin(w.d, n, t1, t2);
+        w.local = static_cast<std::uint32_t>(local_of[c]);
+        w.bin = 0;
         views.push_back(w);
       }
       out.views[s] = static_cast<std::uint32_t>(views.size());
       tot.views[std::min<std::size_t>(views.size(), 5)] += fixed_area(t.area_m2[s]);
       if (views.size() > options_.max_views) {
         ++tot.over_bound;
+        Vec3 t1, t2;
+        tangent_frame(n, t1, t2);
+        for (View& w : views) w.bin = direction_bin(w.d, n, t1, t2);
         bound_views(views, options_.max_views, scratch);
       }
-      double q = 0.0, alpha_max = 0.0, tri = INFINITY;
+      double q = 0.0, c_min = 1.0, tri2 = INFINITY;  // tri_error², as max(GSD)² / sin² α
       const std::int64_t area = fixed_area(t.area_m2[s]);
-      for (std::size_t i = 0; i < views.size(); ++i)
+      for (std::size_t i = 0; i < views.size(); ++i) {
+        const View& a = views[i];
         for (std::size_t j = i + 1; j < views.size(); ++j) {
-          const View &a = views[i], &c = views[j];
-          const double alpha = std::acos(std::clamp(a.d.dot(c.d), -1.0, 1.0));
-          q += sigmoid(alpha, k.alpha0_rad, k.k0) * std::min(1.0 - a.range_m / dmax, 1.0 - c.range_m / dmax) *
-               (1.0 - sigmoid(alpha, k.alpha1_rad, k.k1)) * std::min(a.cos_theta, c.cos_theta);
-          alpha_max = std::max(alpha_max, alpha);
+          const View& c = views[j];
+          const double cos_alpha = std::clamp(a.d.dot(c.d), -1.0, 1.0);
+          q += table_term(angle_term_, cos_alpha) * std::min(a.range_term, c.range_term) * std::min(a.cos_theta, c.cos_theta);
+          c_min = std::min(c_min, cos_alpha);
           const double worse = std::max(a.gsd_cm, c.gsd_cm), finer = std::min(a.gsd_cm, c.gsd_cm);
-          if (std::sin(alpha) > 0.0) tri = std::min(tri, worse / std::sin(alpha));
-          if (alpha < link_lo || alpha > link_hi || !(worse <= options_.link_max_gsd_ratio * finer)) continue;
+          const double sin2 = 1.0 - cos_alpha * cos_alpha;
+          if (sin2 > 0.0) tri2 = std::min(tri2, worse * worse / sin2);
+          if (cos_alpha > link_c_hi || cos_alpha < link_c_lo || !(worse * worse <= ratio2 * finer * finer)) continue;
           if (dense) matrix[static_cast<std::size_t>(a.local) * m + c.local] += area;
           else sparse[static_cast<std::uint64_t>(a.camera) << 32 | c.camera] += area;
         }
+      }
       out.recon[s] = static_cast<float>(q);
-      out.parallax_deg[s] = static_cast<float>(alpha_max * 180.0 / M_PI);
-      if (std::isfinite(tri)) out.tri_error_cm[s] = static_cast<float>(tri);
+      out.parallax_deg[s] = views.size() >= 2 ? static_cast<float>(std::acos(c_min) * 180.0 / M_PI) : 0.0f;
+      if (std::isfinite(tri2)) out.tri_error_cm[s] = static_cast<float>(std::sqrt(tri2));
     }
     if (dense) {
       for (std::size_t i = 0; i < m; ++i)
@@ -305,6 +343,7 @@ Reconstruction ReconstructionAccumulator::finish() {
   r.links = edges.size();
   r.graph = view_graph_blocks(cameras_.size(), edges);
   r.samples_over_bound = over_bound_;
+  for (const std::int64_t a : camera_area_fixed_) r.blind_cameras += a == 0 ? 1 : 0;
   recon_area_.clear(), parallax_area_.clear(), pair_area_fixed_.clear();
   return r;
 }

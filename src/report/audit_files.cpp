@@ -207,8 +207,8 @@ GpkgContent audit_gpkg(const AuditFiles& f, const coverage::Target* target) {
   return c;
 }
 
-// reconstructability.png: q per cell on the GSD map's scalar path, its colour bar from 0 to twice
-// the target (the target in the middle); cells with fewer than two views within d_max magenta.
+// reconstructability.png: q per cell on the GSD map's scalar path, its colour bar from 0; cells
+// with fewer than two views within d_max magenta.
 void write_reconstructability_map(io::StagedDirectory& out, const AuditFiles& f) {
   const coverage::SampleReconstruction& rs = *f.recon_samples;
   const coverage::Reconstruction& rec = *f.reconstruction;
@@ -218,7 +218,8 @@ void write_reconstructability_map(io::StagedDirectory& out, const AuditFiles& f)
   for (std::size_t s = 0; s < rs.recon.size(); ++s) in.best_gsd_cm[s] = rs.views[s] >= 2 ? rs.recon[s] : NAN;
   in.waypoints = f.audit->waypoints;
   in.scale_lo_cm = 0.0;
-  in.scale_hi_cm = rec.options.target > 0 ? 2.0 * rec.options.target : gsd_scale({&in.best_gsd_cm}).second;
+  // Up to the 99th percentile of q (a dense survey sums many pairs), at least twice the target.
+  in.scale_hi_cm = std::max(2.0 * rec.options.target, gsd_scale({&in.best_gsd_cm}).second);
   in.quantity.assign(1, 'q');  // (GCC 12 reports a false -Wrestrict on assigning a 1-char literal here)
   in.unit.clear();
   in.legend_heading = "reconstructability q (sum over view pairs)";

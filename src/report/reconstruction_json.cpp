@@ -35,6 +35,7 @@ nlohmann::ordered_json reconstruction_json(const coverage::Reconstruction& r, co
           {"blocks", r.graph.blocks.size()},
           {"block_cameras", r.graph.blocks},
           {"unlinked_cameras", r.graph.unlinked},
+          {"blind_cameras", r.blind_cameras},
           {"weak_links", weak}};
 }
 

@@ -174,7 +174,7 @@ namespace {
 
 // Cone cameras at 60 m (fov 60°: footprints of radius 34.6 m) over a 400 × 100 m plane: group A
 // (a 30 m square at x 40–70), group B (the same at x 330–360), and optionally a chain at y 55
-// every 35 m from x 105 to 315.
+// every 35 m from x 105 to 315; last, a camera beyond the plane.
 std::vector<camera::Pose> two_groups(bool chain, std::vector<std::uint32_t>* chain_cameras = nullptr) {
   std::vector<Vec3> p = {{40, 40, 60},  {70, 40, 60},  {40, 70, 60},  {70, 70, 60},
                          {330, 40, 60}, {360, 40, 60}, {330, 70, 60}, {360, 70, 60}};
@@ -183,6 +183,7 @@ std::vector<camera::Pose> two_groups(bool chain, std::vector<std::uint32_t>* cha
       if (chain_cameras) chain_cameras->push_back(static_cast<std::uint32_t>(p.size()));
       p.emplace_back(x, 55, 60);
     }
+  p.emplace_back(1000, 50, 60);  // over nothing: sees no sample
   return poses(p);
 }
 
@@ -212,6 +213,8 @@ TEST(Reconstruction, TwoGroupsAreTwoBlocksAndAChainJoinsThem) {
   EXPECT_EQ(apart.graph.blocks[0], (std::vector<std::uint32_t>{0, 1, 2, 3}));
   EXPECT_EQ(apart.graph.blocks[1], (std::vector<std::uint32_t>{4, 5, 6, 7}));
   EXPECT_TRUE(apart.graph.weak_links.empty());
+  EXPECT_EQ(apart.graph.unlinked, (std::vector<std::uint32_t>{8}));
+  EXPECT_EQ(apart.blind_cameras, 1u);
   std::vector<std::uint32_t> chain;
   const Reconstruction joined = blocks_of(scene, t, two_groups(true, &chain));
   ASSERT_EQ(joined.graph.blocks.size(), 1u);
@@ -219,6 +222,7 @@ TEST(Reconstruction, TwoGroupsAreTwoBlocksAndAChainJoinsThem) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> want;
   for (std::size_t k = 0; k + 1 < chain.size(); ++k) want.emplace_back(chain[k], chain[k + 1]);
   EXPECT_EQ(joined.graph.weak_links, want);
+  EXPECT_EQ(joined.graph.unlinked, (std::vector<std::uint32_t>{static_cast<std::uint32_t>(8 + chain.size())}));
 }
 
 namespace {

@@ -85,6 +85,7 @@ struct Reconstruction {
   std::size_t links = 0;          ///< edges of the view graph
   ViewGraphBlocks graph;
   std::size_t samples_over_bound = 0;  ///< samples seen by more than max_views views (bounded)
+  std::size_t blind_cameras = 0;       ///< cameras that see no target sample within d_max (unlinked, nothing to match)
 };
 
 /// Scores a target band by band (one call for an untiled target), in any order of bands: each
@@ -110,6 +111,7 @@ class ReconstructionAccumulator {
   std::vector<camera::CameraAxes> axes_;
   VisibilityOptions visibility_;
   ReconstructionOptions options_;
+  std::vector<float> angle_term_;  // σ(α; α₀, k₀)·(1 − σ(α; α₁, k₁)) on cos α (reconstruction.cpp)
   std::vector<std::pair<float, float>> recon_area_;                      // (q, area) of every sample
   std::vector<std::pair<float, float>> parallax_area_;                   // (largest parallax, area), samples with 2+ views
   std::array<std::int64_t, 6> views_fixed_{};                            // area by views, fixed point
