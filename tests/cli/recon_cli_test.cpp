@@ -34,6 +34,11 @@ TEST(ReconCli, RecordMatchesTheSamplesCsv) {
   EXPECT_NE(r.out.find("reconstructability: q >= 1.00"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("predicted blocks:"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_regular_file(dir + "/out/reconstructability.png"));
+  // The page's section: its verdict part and its map.
+  const std::string page = slurp(dir + "/out/report.html");
+  EXPECT_NE(page.find("Will it reconstruct?"), std::string::npos);
+  EXPECT_NE(page.find("reconstructable "), std::string::npos);
+  EXPECT_NE(page.find("reconstructability.png"), std::string::npos);
   const json rec = record(dir + "/out");
   ASSERT_TRUE(rec.is_object());
   EXPECT_EQ(rec["dmax_source"].get<std::string>().rfind("default", 0), 0u);
