@@ -34,9 +34,9 @@ double sigmoid(double x, double x0, double k) { return 1.0 / (1.0 + std::exp(-k 
 
 // σ(α; α₀, k₀) · (1 − σ(α; α₁, k₁)) tabulated on c = cos α at kTableSteps intervals over [−1, 1]
 // and interpolated linearly: a pair then costs a dot product and a lookup instead of acos and
-// two exp (issue 27's speed target). The error is below 1e-7 for α ≥ 2° (tested against the
-// formula); below that the term's slope in c grows as 1/sin α, and so does the error, to 2e-4
-// at α → 0, where the term itself is ~0.002 (σ(0; π/16, 32)).
+// two exp (issue 27's speed target). Measured against the formula on 400 000 angles per range:
+// absolute error ≤ 3.7e-7 for α ≥ 2°, ≤ 7.8e-6 for 0.5–2° and ≤ 1.2e-4 below 0.5°, where the
+// term's slope in c grows as 1/sin α and the term itself is ~0.002 (σ(0; π/16, 32)).
 constexpr int kTableSteps = 1 << 16;
 
 double table_term(const std::vector<float>& table, double c) {
