@@ -19,6 +19,11 @@ struct GsdMapInput {
   int long_side_px = 1000;                      ///< map size (long side), ≥ 200
   /// Optional, per raster cell (0..1): the surface's relief under the colours, as on the heatmaps.
   std::optional<std::vector<float>> hillshade;
+  // The same map of another per-sample quantity (reconstructability.png): its words, GSD's by default.
+  std::string quantity = "GSD";                            ///< the colour bar's heading
+  std::string unit = "cm";                                 ///< after each value ("" = none)
+  std::string legend_heading = "best GSD (finest first)";  ///< the sidecar legend's first row
+  std::string missing_label = "never seen";                ///< cells whose value is not finite (magenta)
 };
 
 /// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile
