@@ -71,6 +71,14 @@ set(VANTAGE_VIEWER_JS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/assets/viewer.js)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VANTAGE_VIEWER_JS})
 file(READ ${VANTAGE_VIEWER_JS} VANTAGE_VIEWER_JS_TEXT)
 configure_file(src/report/assets/viewer_js.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_js.cpp @ONLY)
+# The 3D view's page template and script (view3d.html), embedded the same way. three.js itself is
+# not: it is read from Debian's libjs-three when a page is written (report/view3d.hpp).
+set(VANTAGE_VIEW3D_HTML ${CMAKE_CURRENT_SOURCE_DIR}/src/report/assets/view3d.html)
+set(VANTAGE_VIEW3D_JS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/assets/view3d.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VANTAGE_VIEW3D_HTML} ${VANTAGE_VIEW3D_JS})
+file(READ ${VANTAGE_VIEW3D_HTML} VANTAGE_VIEW3D_HTML_TEXT)
+file(READ ${VANTAGE_VIEW3D_JS} VANTAGE_VIEW3D_JS_TEXT)
+configure_file(src/report/assets/view3d_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/view3d_assets.cpp @ONLY)
 include(cmake/Sources.cmake)
 
 add_library(vantage ${VANTAGE_SOURCES})

@@ -170,6 +170,7 @@ set(VANTAGE_SOURCES
   src/report/html_page.cpp
   src/report/svg_plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_js.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/view3d_assets.cpp
   src/report/json_file.cpp
   src/report/json_stream.cpp
   src/report/record_json.cpp
@@ -188,6 +189,8 @@ set(VANTAGE_SOURCES
   src/report/padded_map.cpp
   src/report/trajectory_json.cpp
   src/report/trajectory_files.cpp
+  src/report/view3d_scene.cpp
+  src/report/view3d_page.cpp
 )
 
 set(VANTAGE_CLI_SOURCES
@@ -305,6 +308,7 @@ set(VANTAGE_TEST_SOURCES
   tests/report/heatmap_sight_test.cpp
   tests/report/geopackage_test.cpp
   tests/report/gsd_map_test.cpp
+  tests/report/view3d_test.cpp
   tests/report/paper_page_test.cpp
   tests/geometry/extrude_test.cpp
   tests/geometry/delaunay_test.cpp
@@ -351,6 +355,7 @@ set(VANTAGE_TEST_SOURCES
   tests/report/json_stream_test.cpp
   tests/report/svg_plot_test.cpp
   tests/report/html_report_test.cpp
+  tests/report/view3d_browser_test.cpp
   tests/report/result_names_test.cpp
   tests/cli/report_cli_test.cpp
   tests/site/site_test.cpp

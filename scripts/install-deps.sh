@@ -24,6 +24,8 @@ packages=(
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
   # headless browser: the report test renders the HTML report (tests/report/html_report_test.cpp); skipped when absent
   chromium
+  # three.js: inlined into every view3d.html (the 3D view, report/view3d.hpp) when it is written
+  libjs-three
 )
 # `install-deps.sh fuzz`: the *fuzz* group as well (clang and its libFuzzer runtime), for
 # `make fuzz` only; `make test` does not need it.

@@ -23,6 +23,7 @@
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/text.hpp"
+#include "vantage/report/view3d.hpp"
 #include "vantage/site/control_points.hpp"
 #include "vantage/site/photo_source.hpp"
 
@@ -321,12 +322,13 @@ coverage::Audit trace_untiled(const AuditOptions& o, const site::Site& site, con
 
 // The files an audit wrote, for the last line.
 std::string written_files(const AuditOptions& o, const coverage::Audit& audit, bool flown, bool out_plan_written, bool georef) {
-  return fmt::format("{}/coverage.json, {}{}{}{}{}", o.run.out,
+  return fmt::format("{}/coverage.json, {}{}{}{}{}{}", o.run.out,
                      o.camera.target == "surface" ? "coverage.ply, facades.png"
                      : audit.tiling               ? "coverage.png, coverage.tif"
                      : flown                      ? "coverage.png, coverage_planned.png, coverage.tif, holes.geojson"
                                                   : "coverage.png, coverage.tif, holes.geojson",
-                     georef ? ", coverage.gpkg" : "", o.samples_csv ? ", samples.csv" : "", out_plan_written ? ", " : "",
+                     georef ? ", coverage.gpkg" : "", o.samples_csv ? ", samples.csv" : "",
+                     !audit.tiling && report::view3d_available() ? ", view3d.html" : "", out_plan_written ? ", " : "",
                      out_plan_written ? o.out_plan : "");
 }
 

@@ -15,6 +15,7 @@
 #include "vantage/report/geopackage.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/text.hpp"
+#include "vantage/report/view3d.hpp"
 
 namespace vantage::report {
 
@@ -204,6 +205,40 @@ GpkgContent audit_gpkg(const AuditFiles& f, const coverage::Target* target) {
   return c;
 }
 
+// view3d.html of an untiled audit: its surface, cameras, path and observers.
+View3dInput audit_view3d(const AuditFiles& f) {
+  const auto& a = *f.audit;
+  View3dInput v;
+  v.site = f.site;
+  v.target = f.target;
+  v.result = &a.result;
+  v.surface = a.surface ? &*a.surface : nullptr;
+  v.visibility = &f.settings.visibility;
+  for (std::size_t k = 0; k < a.cameras.size(); ++k) {
+    const std::string source = k < f.camera_sources.size()  ? f.camera_sources[k]
+                               : f.camera_model == "photos" ? "photo"
+                               : a.video                    ? "along-track"
+                                                            : "waypoint";
+    v.cameras.push_back({a.cameras[k], k < a.poses.size() ? a.poses[k].attitude : camera::Attitude{}, source});
+  }
+  v.waypoints = a.waypoints;
+  if (a.video || !a.legs.empty()) v.paths.push_back(a.waypoints);
+  if (f.line_of_sight) {
+    for (const auto& o : f.line_of_sight->pilots) v.observers.emplace_back(o.position, o.label);
+    for (const auto& o : f.line_of_sight->radios) v.observers.emplace_back(o.position, o.label);
+  }
+  v.title = fmt::format("{} - coverage {} of {}, {} cameras", f.site->label, percent_text(a.metrics.coverage),
+                        area_text(a.metrics.target_area_m2), a.cameras.size());
+  return v;
+}
+
+void write_json(const std::string& path, const AuditFiles& f, const std::vector<std::string>& notes) {
+  AuditContext ctx = audit_context(f);
+  for (const auto& n : notes) ctx.warnings.push_back(n);
+  ctx.seconds = seconds_since(f.started);
+  write_coverage_json(path, *f.target, f.audit->result, f.audit->metrics, ctx);
+}
+
 }  // namespace
 
 GeoFrame geo_frame(const site::Site& site) {
@@ -248,14 +283,12 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
   }
   if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result);
   write_coverage_gpkg_if_georeferenced(out, audit_gpkg(f, f.target));
-  write_audit_json(out.path("coverage.json"), f);
+  std::vector<std::string> notes;
+  if (std::string note = write_view3d_html(out.path("view3d.html"), audit_view3d(f)); !note.empty()) notes.push_back(note);
+  write_json(out.path("coverage.json"), f, notes);
 }
 
-void write_audit_json(const std::string& path, const AuditFiles& f) {
-  AuditContext ctx = audit_context(f);
-  ctx.seconds = seconds_since(f.started);
-  write_coverage_json(path, *f.target, f.audit->result, f.audit->metrics, ctx);
-}
+void write_audit_json(const std::string& path, const AuditFiles& f) { write_json(path, f, {}); }
 
 TiledAuditFiles::TiledAuditFiles(io::StagedDirectory& out, const site::Site& site, const coverage::RasterFrame& frame)
     : out_(out), frame_(frame) {

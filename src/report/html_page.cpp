@@ -132,6 +132,25 @@ std::string Assets::link(const fs::path& file, const std::string& text) const {
   return "<a href=\"" + xml_escape(fs::relative(file, page_dir_).generic_string()) + "\">" + xml_escape(text) + "</a>";
 }
 
+std::string view3d_html(const Assets& assets, const fs::path& view3d) {
+  std::ostringstream o;
+  o << "<div class=\"view3d\"><h3>3D view</h3><p>The surface coloured by the same scale as the map below, the cameras,"
+       " the path and the holes: drag to turn, wheel to zoom, click a camera, H for the keys. "
+    << assets.link(view3d, "view3d.html") << (assets.single_file() ? " is embedded here." : " opens it full page.") << "</p>";
+  o << "<iframe class=\"view3d-frame\" title=\"3D view\" ";
+  if (assets.single_file()) {
+    std::ifstream in(view3d, std::ios::binary);
+    if (!in) throw_io_error(view3d.string(), "cannot open to embed it in the report");
+    std::ostringstream page;
+    page << in.rdbuf();
+    o << "srcdoc=\"" << xml_escape(page.str()) << "\"";
+  } else {
+    o << "src=\"" << xml_escape(fs::relative(view3d, assets.page_dir()).generic_string()) << "\"";
+  }
+  o << "></iframe></div>";
+  return o.str();
+}
+
 std::string map_viewer_html(const Assets& assets, const fs::path& png, const json& sidecar, const std::vector<MapMark>& marks,
                             const std::string& id, const std::string& caption) {
   const std::string src = assets.src(png);

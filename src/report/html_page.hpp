@@ -62,11 +62,17 @@ class Assets {
   /// An <a> to a result file, or the plain name with single_file (no other file goes with it).
   std::string link(const fs::path& file, const std::string& text) const;
   bool single_file() const { return single_; }
+  const fs::path& page_dir() const { return page_dir_; }
 
  private:
   fs::path page_dir_;
   bool single_;
 };
+
+/// The 3D view of a result (its view3d.html) as a section: an iframe of the file beside the
+/// page, or with single_file the page itself inside the iframe (srcdoc), so that the one file
+/// still turns in 3D. Throws kIo when an embedded file cannot be read.
+std::string view3d_html(const Assets& assets, const fs::path& view3d);
 
 /// A marker on a map: metres in the map's frame.
 struct MapMark {

@@ -118,6 +118,7 @@ const char* kStyle =
     ".map-block{display:flex;gap:14px;margin:.6em 0;align-items:flex-start}.map-col{flex:1;min-width:0}"
     ".maps-row{display:flex;gap:10px;flex-wrap:wrap}.maps-row .map-block{flex:1 1 640px}"
     ".map-viewer{position:relative;height:600px;border:1px solid #bbb;background:#ececec;overflow:hidden}"
+    ".view3d-frame{display:block;width:100%;height:min(75vh,640px);border:1px solid #bbb;background:#f4f4f4}"
     ".mv-view{position:absolute;inset:0;cursor:grab;overflow:hidden}.mv-dragging{cursor:grabbing}"
     ".mv-inner{position:absolute;left:0;top:0;overflow:hidden;transform-origin:0 0}.mv-inner img{position:absolute;"
     "max-width:none}.mv-layer{position:absolute;inset:0;pointer-events:none}"
@@ -183,6 +184,7 @@ std::string page_html(Page& page, std::vector<Result>& results) {
       for (const auto& w : r.j["warnings"]) o << "<li>" << h(w.is_string() ? w.get<std::string>() : w.dump()) << "</li>";
       o << "</ul>";
     }
+    if (fs::is_regular_file(r.dir / "view3d.html")) o << view3d_html(page.assets(), r.dir / "view3d.html");
     o << section_of(r.kind).body(page, r);
     o << "</section>\n";
   }

@@ -11,6 +11,7 @@
 #include "vantage/report/gsd_map.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/text.hpp"
+#include "vantage/report/view3d.hpp"
 
 namespace vantage::report {
 
@@ -77,6 +78,17 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   write_gsd_maps(out, f);
   // The optimized plan's layers: what its cameras see after the optimization.
   if (f.visibility) write_route_gpkg(out, *f.site, *f.visibility, *f.target, s.after.result, optimized);
+  // The 3D view of the optimized plan (without three.js it is left out: optimize.json has no warnings to say so).
+  if (f.visibility) {
+    View3dInput v;
+    v.site = f.site, v.target = f.target, v.result = &s.after.result, v.visibility = f.visibility;
+    const std::vector<Vec3> route = optimize::plan_positions(*f.constraints, s.result.z);
+    v.cameras = view3d_cameras(route, "waypoint (optimized altitude)");
+    v.waypoints = route;
+    v.paths = {route};
+    v.title = fmt::format("{} - after optimize: coverage {}", f.site->label, percent_text(s.after.coverage));
+    write_view3d_html(out.path("view3d.html"), v);
+  }
   OptimizeContext ctx = f.context;
   ctx.total_seconds = seconds_since(f.started);
   write_optimize_json(out.path("optimize.json"), s, *f.constraints, ctx);

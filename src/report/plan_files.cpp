@@ -9,6 +9,7 @@
 #include "vantage/report/geopackage.hpp"
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
+#include "vantage/report/view3d.hpp"
 
 namespace vantage::report {
 
@@ -28,6 +29,19 @@ void write_plan_heatmap(const std::string& path, const std::string& map_json, co
   hm.draw_path = true;
   hm.title = title;
   write_coverage_heatmap(path, hm, map_json);
+}
+
+// view3d.html of a planned route: its waypoints as nadir cameras, the path through them.
+std::string write_route_view3d(io::StagedDirectory& out, const site::Site& site, const coverage::Target& target,
+                               const coverage::CoverageResult& result, const coverage::VisibilityOptions& visibility,
+                               const std::vector<Vec3>& route, const std::string& title) {
+  View3dInput v;
+  v.site = &site, v.target = &target, v.result = &result, v.visibility = &visibility;
+  v.cameras = view3d_cameras(route, "waypoint");
+  v.waypoints = route;
+  v.paths = {route};
+  v.title = title;
+  return write_view3d_html(out.path("view3d.html"), v);
 }
 
 WaypointsRecord waypoints_record(const WaypointsFiles& f) {
@@ -112,6 +126,8 @@ WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsF
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
   write_route_gpkg(out, *f.site, *f.visibility, *f.target, f.planned->result, site::waypoints_at(pos));
   WaypointsRecord r = waypoints_record(f);
+  if (std::string note = write_route_view3d(out, *f.site, *f.target, f.planned->result, *f.visibility, pos, title); !note.empty())
+    r.warnings.push_back(note);
   r.seconds = seconds_since(f.started);
   write_waypoints_json(out.path("waypoints.json"), r);
   return r;
@@ -130,6 +146,8 @@ FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFil
   write_plan_heatmap(out.path("coverage.png"), out.path("coverage.map.json"), *f.site, *f.target, *f.audit, r.route, title,
                      std::move(added));
   write_route_gpkg(out, *f.site, *f.visibility, *f.target, *f.audit, route);
+  // Without three.js the page is left out; fill_gaps.json has no warnings to say so (the audit's coverage.json does).
+  write_route_view3d(out, *f.site, *f.target, *f.audit, *f.visibility, r.route, title);
   FillGapsRecord j = fill_gaps_record(f);
   j.seconds = seconds_since(f.started);
   write_fill_gaps_json(out.path("fill_gaps.json"), j);

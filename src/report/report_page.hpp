@@ -98,6 +98,7 @@ class Page {
 
   const HtmlReportOptions& options() const { return options_; }
   const fs::path& root() const { return root_; }
+  const Assets& assets() const { return assets_; }
   const std::vector<Result>& results() const { return all_; }
   /// The coverage `r` is judged against: --target-coverage, its own, a sibling plan's, else kDefaultTarget.
   double target_for(const Result& r) const;

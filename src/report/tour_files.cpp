@@ -15,6 +15,8 @@
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/profile_plot.hpp"
+#include "vantage/report/text.hpp"
+#include "vantage/report/view3d.hpp"
 #include "vantage/site/plan_source.hpp"
 
 namespace vantage::report {
@@ -261,6 +263,23 @@ void write_tour_gpkg(io::StagedDirectory& out, const TourFiles& f) {
   write_coverage_gpkg(out.path("coverage.gpkg"), c);
 }
 
+// view3d.html of an audited tour: the flown paths and the cameras along them.
+void write_tour_view3d(io::StagedDirectory& out, const TourFiles& f, TourRecord& r) {
+  if (!f.audit || !f.target || !f.visibility) return;
+  View3dInput v;
+  v.site = f.site, v.target = f.target, v.result = &f.audit->result, v.visibility = f.visibility;
+  v.cameras = view3d_cameras(*f.audit, "along-track");
+  v.waypoints = *f.waypoints;
+  for (const auto& path : *f.paths) {
+    std::vector<Vec3> line;
+    for (const auto& q : path) line.push_back(q.position);
+    v.paths.push_back(std::move(line));
+  }
+  v.title = fmt::format("{} - tour: coverage {} along the flown path, {} cameras", f.site->label,
+                        percent_text(f.audit->metrics.coverage), f.audit->cameras.size());
+  if (std::string note = write_view3d_html(out.path("view3d.html"), v); !note.empty()) r.warnings.push_back(note);
+}
+
 }  // namespace
 
 TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
@@ -279,6 +298,7 @@ TourRecord write_tour_files(io::StagedDirectory& out, const TourFiles& f) {
     }
   }
   write_tour_gpkg(out, f);
+  write_tour_view3d(out, f, r);
   r.total_seconds = seconds_since(f.started);
   write_tour_json(out.path("tour.json"), r);
   return r;

@@ -15,6 +15,8 @@
 #include "vantage/report/georaster.hpp"
 #include "vantage/report/heatmap.hpp"
 #include "vantage/report/profile_plot.hpp"
+#include "vantage/report/text.hpp"
+#include "vantage/report/view3d.hpp"
 #include "vantage/site/plan_source.hpp"
 
 namespace vantage::report {
@@ -335,6 +337,22 @@ void write_trajectory_gpkg(io::StagedDirectory& out, const TrajectoryFiles& f) {
   write_coverage_gpkg(out.path("coverage.gpkg"), c);
 }
 
+// view3d.html of an audited trajectory: the curve (its profile's samples) and the cameras along it.
+void write_trajectory_view3d(io::StagedDirectory& out, const TrajectoryFiles& f, TrajectoryRecord& r) {
+  if (!f.audit || !f.target || !f.visibility) return;
+  View3dInput v;
+  v.site = f.site, v.target = f.target, v.result = &f.audit->result, v.visibility = f.visibility;
+  v.cameras = view3d_cameras(*f.audit, "along-track");
+  for (std::size_t k : f.trajectory->order)
+    if (k < f.trajectory->waypoints.size()) v.waypoints.push_back(f.trajectory->waypoints[k]);
+  std::vector<Vec3> line;
+  for (const auto& q : f.trajectory->profile.samples) line.push_back(q.p);
+  v.paths.push_back(std::move(line));
+  v.title = fmt::format("{} - trajectory {}: coverage {} along the curve, {} cameras", f.site->label, f.trajectory->method,
+                        percent_text(f.audit->metrics.coverage), f.audit->cameras.size());
+  if (std::string note = write_view3d_html(out.path("view3d.html"), v); !note.empty()) r.warnings.push_back(note);
+}
+
 }  // namespace
 
 TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const TrajectoryFiles& f) {
@@ -354,6 +372,7 @@ TrajectoryRecord write_trajectory_files(io::StagedDirectory& out, const Trajecto
   }
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, plan_waypoints(f), nullptr, *f.site);
   write_trajectory_gpkg(out, f);
+  write_trajectory_view3d(out, f, r);
   r.total_seconds = seconds_since(f.started);
   write_trajectory_json(out.path("trajectory.json"), r);
   return r;

@@ -16,11 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "support/browser.hpp"
 #include "support/cli.hpp"
 #include "support/html.hpp"
 #include "support/scenes.hpp"
 
 using vantage::testing::all_matches;
+using vantage::testing::chromium;
 using vantage::testing::count_of;
 using vantage::testing::html_plot;
 using vantage::testing::html_section;
@@ -213,12 +215,6 @@ TEST(HtmlReport, BadInputIsOneLineAndWritesNothing) {
 }
 
 namespace {
-
-std::string chromium() {
-  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
-    if (fs::exists(p)) return p;
-  return "";
-}
 
 struct Rendered {
   std::string log;
