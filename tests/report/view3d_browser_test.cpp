@@ -124,6 +124,30 @@ TEST(View3dBrowser, RendersTheNeverSeenHalfInTheLegendsColourWithoutErrorsOrRequ
   EXPECT_GT(double(legend) / double(img.total()), 0.35) << legend;
 }
 
+TEST(View3dBrowser, TheSingleFileReportEmbedsAWorkingView) {
+  const std::string browser = vt::chromium();
+  if (browser.empty()) GTEST_SKIP() << "chromium absent (scripts/install-deps.sh installs it)";
+  if (!three_js_installed()) GTEST_SKIP() << "three.js absent (libjs-three): no view3d.html is written";
+  const std::string dir = vt::temp_dir("view3d_single");
+  plane_audit(dir);
+  fs::create_directories(dir + "/alone");
+  const auto run = run_cli("report " + dir + "/out --single-file --out " + dir + "/alone/one.html", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string one = slurp(dir + "/alone/one.html");
+  EXPECT_NE(one.find("<iframe class=\"view3d-frame\" title=\"3D view\" srcdoc=\""), std::string::npos);
+  EXPECT_EQ(one.find("src=\"view3d.html\""), std::string::npos);
+  // Alone in its folder, the embedded view runs to its end (it marks its iframe in the report).
+  const auto r = vt::open_with_webgl(browser, "file://" + dir + "/alone/one.html", 1400, 900, dir, dir + "/one.png");
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  const auto frame = r.dom.find("<iframe class=\"view3d-frame\"");
+  ASSERT_NE(frame, std::string::npos);
+  EXPECT_NE(r.dom.substr(frame, r.dom.find('>', frame) - frame).find("data-ready=\"1\""), std::string::npos)
+      << "the embedded 3D view did not finish";
+  EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find("Refused to"), std::string::npos) << r.log;
+}
+
 TEST(View3dBrowser, SampleCityPageWithinBudget) {
   if (!three_js_installed()) GTEST_SKIP() << "three.js absent (libjs-three): no view3d.html is written";
   const std::string dir = vt::temp_dir("view3d_city");

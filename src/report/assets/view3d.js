@@ -94,8 +94,10 @@
   var controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.screenSpacePanning = true;
   controls.enableKeys = false;
-  scene.add(new THREE.AmbientLight(0xffffff, 0.62));
-  var sun = new THREE.DirectionalLight(0xffffff, 0.5);
+  // Mostly ambient: a lit face keeps close to its legend colour (a face up gets 0.75 + 0.24), the
+  // sun only tells the walls and slopes apart.
+  scene.add(new THREE.AmbientLight(0xffffff, 0.75));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.3);
   sun.position.set(-0.5, 0.6, 1);  // from the north-west, as the 2D maps' hillshade
   scene.add(sun);
 
@@ -143,7 +145,7 @@
   scene.add(new THREE.Points(wpGeom, new THREE.PointsMaterial({ color: 0x000000, size: 6, sizeAttenuation: false })));
 
   // Cameras: small frusta (or cones), L metres long.
-  var L = Math.min(30, Math.max(2, R * 0.03));
+  var L = Math.max(2, R * 0.025);
   var shape = spec.shape;
   function camRays(c) {
     var fw = new THREE.Vector3().fromArray(c.f), up = new THREE.Vector3().fromArray(c.u);
@@ -250,7 +252,9 @@
   function oblique() {
     leaveEye();
     controls.target.set(0, 0, 0);
-    camera.position.set(-1.3 * R, -1.5 * R, 1.4 * R);  // from the south-west, looking north-east
+    // From the south-west, looking north-east; farther on a narrow (portrait) screen.
+    var k = Math.max(1, 1.3 / Math.max(0.1, camera.aspect));
+    camera.position.set(-1.3 * R * k, -1.5 * R * k, 1.4 * R * k);
     controls.update();
   }
   function top() {
@@ -349,11 +353,15 @@
   }
   var buttons = $('v3d-buttons');
   function button(text, action) { var b = el('button', '', buttons, text); b.onclick = action; return b; }
-  var colourButton = G ? button('colour: multiplicity (G)', function () { toggleColour(); }) : null;
+  var colourButton = G ? button('', function () { toggleColour(); }) : null;
+  function colourLabel() {
+    if (colourButton) colourButton.textContent = 'colour: ' + (mode === 'gsd' ? 'best GSD' : 'multiplicity') + ' (G)';
+  }
+  colourLabel();
   function toggleColour() {
     if (!G) return;
     mode = mode === 'gsd' ? 'count' : 'gsd';
-    if (colourButton) colourButton.textContent = 'colour: ' + (mode === 'gsd' ? 'GSD' : 'multiplicity') + ' (G)';
+    colourLabel();
     paint();
     legend();
     render();
@@ -405,4 +413,6 @@
   if (/^camera:\d+$/.test(start)) lookThrough(Number(start.split(':')[1]) - 1);
   render();
   body.dataset.ready = '1';
+  // Embedded in a report of the same origin (--single-file): the report's iframe says so too.
+  if (window.frameElement) window.frameElement.dataset.ready = '1';
 })();
