@@ -224,8 +224,14 @@ View3dInput audit_view3d(const AuditFiles& f) {
   v.waypoints = a.waypoints;
   if (a.video || !a.legs.empty()) v.paths.push_back(a.waypoints);
   if (f.line_of_sight) {
-    for (const auto& o : f.line_of_sight->pilots) v.observers.emplace_back(o.position, o.label);
-    for (const auto& o : f.line_of_sight->radios) v.observers.emplace_back(o.position, o.label);
+    const auto& los = *f.line_of_sight;
+    for (const auto& o : los.pilots) v.observers.emplace_back(o.position, o.label);
+    for (const auto& o : los.radios) v.observers.emplace_back(o.position, o.label);
+    for (const auto& leg : los.legs) {
+      if (los.pilots.empty() || leg.from >= a.waypoints.size() || leg.to >= a.waypoints.size() || leg.length_m <= 0) continue;
+      const Vec3 p = a.waypoints[leg.from], d = (a.waypoints[leg.to] - p) / leg.length_m;
+      for (const auto& [lo, hi] : leg.lost) v.sight_lost.emplace_back(p + lo * d, p + hi * d);
+    }
   }
   v.title = fmt::format("{} - coverage {} of {}, {} cameras", f.site->label, percent_text(a.metrics.coverage),
                         area_text(a.metrics.target_area_m2), a.cameras.size());

@@ -166,7 +166,10 @@ json spec_json(const View3dInput& in, const View3dSurface& s, const View3dBuffer
     paths.push_back(line);
   }
   for (const auto& [p, label] : in.observers) obs.push_back({{"p", xyz(p)}, {"label", label}});
-  spec["waypoints"] = wps, spec["paths"] = paths, spec["observers"] = obs;
+  json lost = json::array();
+  for (const auto& [from, to] : in.sight_lost)
+    for (double v : {from.x(), from.y(), from.z(), to.x(), to.y(), to.z()}) lost.push_back(v);
+  spec["waypoints"] = wps, spec["paths"] = paths, spec["observers"] = obs, spec["sight_lost"] = lost;
   if (in.site->georef) spec["crs"] = in.site->georef->crs_name();
   return spec;
 }

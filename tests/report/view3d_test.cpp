@@ -76,6 +76,18 @@ TEST(View3dBuffer, DecodesToTheMeshItWasMadeFrom) {
   }
 }
 
+TEST(View3dBuffer, AFlatAxisGetsStepZeroAndDecodesExactly) {
+  View3dSurface s;
+  s.mesh = vt::plane_mesh(-5.0, 10.0, 40.0, 3, 12.25);
+  s.count.assign(s.mesh.triangles.size(), 1);
+  s.gsd_cm.assign(s.mesh.triangles.size(), 2.0f);
+  const report::View3dBuffer b = report::encode_view3d_surface(s);
+  EXPECT_EQ(b.step.z(), 0.0);  // not 1 m a step: the page sizes the scene from origin and step
+  EXPECT_DOUBLE_EQ(b.origin.z(), 12.25);
+  EXPECT_NEAR(b.step.x() * 65535.0, 40.0, 1e-9);
+  for (std::size_t v = 0; v < b.vertices; ++v) EXPECT_EQ(read_le<std::uint16_t>(b.bytes, 6 * v + 4), 0);
+}
+
 TEST(View3dDecimation, MeetsTheBudgetAndKeepsTheArea) {
   // A 100 m plane of 80 000 triangles with a 20 m box on it.
   geometry::TriangleMesh m = vt::plane_mesh(0.0, 0.0, 100.0, 200);

@@ -32,7 +32,7 @@ inline BrowserRun open_with_webgl(const std::string& browser, const std::string&
                           " --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader" +
                           " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir=" + scratch + "/chromium-profile" +
                           " --window-size=" + std::to_string(width) + "," + std::to_string(height) +
-                          " --virtual-time-budget=8000 --enable-logging=stderr --v=0 --screenshot=" + screenshot +
+                          " --virtual-time-budget=4000 --enable-logging=stderr --v=0 --screenshot=" + screenshot +
                           " --dump-dom '" + url + "' >" + scratch + "/dom.html 2>" + scratch + "/chromium.log";
   BrowserRun r;
   r.exit_code = std::system(cmd.c_str());

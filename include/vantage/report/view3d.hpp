@@ -88,6 +88,7 @@ struct View3dInput {
   std::vector<Vec3> waypoints;                          ///< numbered 1 …
   std::vector<std::vector<Vec3>> paths;                 ///< flight paths (a tour's flown path, the waypoint legs …)
   std::vector<std::pair<Vec3, std::string>> observers;  ///< pilots and antennas
+  std::vector<std::pair<Vec3, Vec3>> sight_lost;        ///< stretches of the path out of every observer's sight
   std::string title;
   std::size_t max_triangles = kView3dMaxTriangles;
   std::string three_js_dir = kThreeJsDir;

@@ -140,6 +140,14 @@
     scene.add(lines(hp, 0xffffff, true));
   }
   spec.paths.forEach(function (p) { if (p.length > 1) scene.add(lines(flatten(p), 0xff8c00, false)); });
+  if (spec.sight_lost.length) {
+    var lp = [];
+    for (var s2 = 0; s2 < spec.sight_lost.length; s2 += 3) {
+      var w3 = local([spec.sight_lost[s2], spec.sight_lost[s2 + 1], spec.sight_lost[s2 + 2]]);
+      lp.push(w3.x, w3.y, w3.z);
+    }
+    scene.add(lines(lp, 0xd62728, true));
+  }
   var wpGeom = new THREE.BufferGeometry();
   wpGeom.setAttribute('position', new THREE.BufferAttribute(new Float32Array(flatten(spec.waypoints)), 3));
   scene.add(new THREE.Points(wpGeom, new THREE.PointsMaterial({ color: 0x000000, size: 6, sizeAttenuation: false })));
@@ -344,9 +352,18 @@
       C.rows.forEach(function (r) { row(r.colour, r.label, r.share); });
     }
     row(C.neutral, spec.target === 'surface' ? 'not in the target' : 'not in the target (facades, outside the area)');
-    var r = el('div', 'row', lg);
-    el('span', 'sw', r).style.cssText = 'background:#ff8c00;height:3px;border:0';
-    el('span', '', r, 'flight path');
+    var r;
+    if (spec.paths.length) {
+      r = el('div', 'row', lg);
+      el('span', 'sw', r).style.cssText = 'background:#ff8c00;height:3px;border:0';
+      el('span', '', r, 'flight path');
+    }
+    if (spec.sight_lost.length) {
+      r = el('div', 'row', lg);
+      el('span', 'sw', r).style.cssText = 'background:#d62728;height:3px;border:0';
+      el('span', '', r, 'path out of the pilots\' line of sight');
+    }
+    if (spec.observers.length) row('#00bcd4', 'pilot / antenna');
     r = el('div', 'row', lg);
     el('span', 'sw', r).style.cssText = 'background:#fff;border:2px solid #fff;outline:1px solid #666;height:8px';
     el('span', '', r, 'hole outline (largest ' + spec.holes_outlined + ')');
