@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <map>
 #include <unordered_map>
 
 #include "vantage/core/error.hpp"
@@ -112,7 +111,22 @@ void add_cells(View3dSurface& s, const coverage::Target& t, const MergedCells& m
   auto present = [&](int i, int j) {
     return i >= 0 && j >= 0 && i < m.nx && j < m.ny && m.cells[static_cast<std::size_t>(j) * m.nx + i] > 0;
   };
-  std::map<std::tuple<int, int, double>, std::uint32_t> corner;
+  struct Corner {
+    int i, j;
+    double z;
+    bool operator==(const Corner&) const = default;
+  };
+  struct CornerHash {
+    std::size_t operator()(const Corner& c) const {
+      std::uint64_t z = 0;
+      std::memcpy(&z, &c.z, sizeof z);
+      return std::hash<std::uint64_t>()((static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.i)) * 0x9E3779B97F4A7C15ull) ^
+                                        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.j)) << 32) ^ z);
+    }
+  };
+  // Vertex numbers follow the cells' order, whatever the map's: the bytes are the same every run.
+  std::unordered_map<Corner, std::uint32_t, CornerHash> corner;
+  corner.reserve(t.size() * 2);
   auto vertex = [&](int ci, int cj, double z_cell) {
     double z = z_cell;
     if (continuous) {
