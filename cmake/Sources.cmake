@@ -189,7 +189,7 @@ set(VANTAGE_SOURCES
   src/report/padded_map.cpp
   src/report/trajectory_json.cpp
   src/report/trajectory_files.cpp
-  src/report/view3d_scene.cpp
+  src/report/view3d.cpp
   src/report/view3d_page.cpp
 )
 

@@ -137,7 +137,8 @@ std::string view3d_html(const Assets& assets, const fs::path& view3d) {
   o << "<div class=\"view3d\"><h3>3D view</h3><p>The surface coloured by the same scale as the map below, the cameras,"
        " the path and the holes: drag to turn, wheel to zoom, click a camera, H for the keys. "
     << assets.link(view3d, "view3d.html") << (assets.single_file() ? " is embedded here." : " opens it full page.") << "</p>";
-  o << "<iframe class=\"view3d-frame\" title=\"3D view\" ";
+  // Lazy: a folder of many results does not open a WebGL context per result at once.
+  o << "<iframe class=\"view3d-frame\" title=\"3D view\" loading=\"lazy\" ";
   if (assets.single_file()) {
     std::ifstream in(view3d, std::ios::binary);
     if (!in) throw_io_error(view3d.string(), "cannot open to embed it in the report");

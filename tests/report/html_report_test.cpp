@@ -238,7 +238,10 @@ Rendered render(const std::string& browser, const std::vector<std::string>& page
              "t += '<<<page ' + k + '>>>' + (d ? d.documentElement.outerHTML : 'no access'); }"
              "document.getElementById('dump').textContent = t + '<<<end>>>'; });</script></body></html>\n";
   wrapper.close();
-  const std::string cmd = browser + " --headless --no-sandbox --disable-gpu --no-first-run --hide-scrollbars" +
+  // WebGL on SwiftShader (the pages' 3D views): without it Chromium falls back to software WebGL
+  // with a console warning.
+  const std::string cmd = browser + " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader" +
+                          " --no-first-run --hide-scrollbars" +
                           " --allow-file-access-from-files --user-data-dir=" + scratch + "/chromium-profile" +
                           " --window-size=1400,1800 --virtual-time-budget=4000 --enable-logging=stderr --v=0" +
                           " --screenshot=" + screenshot + " --dump-dom file://" + scratch + "/pages.html >" + scratch +
@@ -291,7 +294,8 @@ TEST(HtmlReportBrowser, RendersWithoutErrorsAndTheSingleFileStandsAlone) {
   // Chromium's log of both pages: no script error, no file that did not load, no console message.
   EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << r.log;
   EXPECT_EQ(r.log.find("Failed to load resource"), std::string::npos) << r.log;
-  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << r.log;
+  // "CONSOLE": Chromium writes ":CONSOLE(line)" or ":CONSOLE:line" depending on its version.
+  EXPECT_EQ(r.log.find("CONSOLE"), std::string::npos) << r.log;
   const auto images = all_matches(folder, "data-images=\"([0-9]+)\"");
   ASSERT_EQ(images.size(), 1u);
   EXPECT_EQ(std::stoul(images[0]), 2u);  // the two heatmaps

@@ -95,7 +95,7 @@ TEST(View3dBrowser, RendersTheNeverSeenHalfInTheLegendsColourWithoutErrorsOrRequ
   // No script error, no console message, nothing that failed to load or was refused (the page's
   // policy forbids any fetch, and no host name resolves).
   EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << r.log;
-  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find("CONSOLE"), std::string::npos) << r.log;
   EXPECT_EQ(r.log.find("Failed to load resource"), std::string::npos) << r.log;
   EXPECT_EQ(r.log.find("Refused to"), std::string::npos) << r.log;
   // The probes as fractions of the view: headless Chromium lays the page out at a smaller height
@@ -134,17 +134,17 @@ TEST(View3dBrowser, TheSingleFileReportEmbedsAWorkingView) {
   const auto run = run_cli("report " + dir + "/out --single-file --out " + dir + "/alone/one.html", dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string one = slurp(dir + "/alone/one.html");
-  EXPECT_NE(one.find("<iframe class=\"view3d-frame\" title=\"3D view\" srcdoc=\""), std::string::npos);
+  EXPECT_NE(one.find("<iframe class=\"view3d-frame\" title=\"3D view\" loading=\"lazy\" srcdoc=\""), std::string::npos);
   EXPECT_EQ(one.find("src=\"view3d.html\""), std::string::npos);
   // Alone in its folder, the embedded view runs to its end (it marks its iframe in the report).
   const auto r = vt::open_with_webgl(browser, "file://" + dir + "/alone/one.html", 1400, 900, dir, dir + "/one.png");
   ASSERT_EQ(r.exit_code, 0) << r.log;
   const auto frame = r.dom.find("<iframe class=\"view3d-frame\"");
   ASSERT_NE(frame, std::string::npos);
-  EXPECT_NE(r.dom.substr(frame, r.dom.find('>', frame) - frame).find("data-ready=\"1\""), std::string::npos)
+  EXPECT_NE(r.dom.substr(frame, r.dom.find('>', frame) - frame).find("data-view3d-ready=\"1\""), std::string::npos)
       << "the embedded 3D view did not finish";
   EXPECT_EQ(r.log.find("Uncaught"), std::string::npos) << r.log;
-  EXPECT_EQ(r.log.find(":CONSOLE("), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find("CONSOLE"), std::string::npos) << r.log;
   EXPECT_EQ(r.log.find("Refused to"), std::string::npos) << r.log;
 }
 
@@ -160,7 +160,7 @@ TEST(View3dBrowser, SampleCityPageWithinBudget) {
   EXPECT_EQ(spec["waypoints"].size(), 16u);
   // report.html shows it below the verdict.
   const std::string report = slurp(dir + "/out/report.html");
-  EXPECT_NE(report.find("<iframe class=\"view3d-frame\" title=\"3D view\" src=\"view3d.html\""), std::string::npos);
+  EXPECT_NE(report.find("<iframe class=\"view3d-frame\" title=\"3D view\" loading=\"lazy\" src=\"view3d.html\""), std::string::npos);
   EXPECT_LT(report.find("<p class=\"verdict"), report.find("<iframe class=\"view3d-frame\""));
 }
 

@@ -431,5 +431,5 @@
   render();
   body.dataset.ready = '1';
   // Embedded in a report of the same origin (--single-file): the report's iframe says so too.
-  if (window.frameElement) window.frameElement.dataset.ready = '1';
+  if (window.frameElement) window.frameElement.dataset.view3dReady = '1';
 })();

@@ -1,4 +1,7 @@
-// The 3D view's surface: decimation, the raster's top surface, and the binary buffer.
+// The 3D view's surface: decimation, the raster's top surface, and the binary buffer (the page
+// around them: view3d_page.cpp).
+#include "vantage/report/view3d.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,7 +10,6 @@
 #include <unordered_map>
 
 #include "vantage/core/error.hpp"
-#include "vantage/report/view3d.hpp"
 
 namespace vantage::report {
 
