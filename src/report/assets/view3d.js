@@ -153,7 +153,12 @@
   scene.add(new THREE.Points(wpGeom, new THREE.PointsMaterial({ color: 0x000000, size: 6, sizeAttenuation: false })));
 
   // Cameras: small frusta (or cones), L metres long.
-  var L = Math.max(2, R * 0.025);
+  // Cameras along a track (video, tours) stand a few metres apart: their cones shrink to a third
+  // of the median spacing, or they would merge into one black tube.
+  var L = Math.max(2, R * 0.025), gaps = [];
+  for (var c = 1; c < spec.cameras.length; ++c) gaps.push(local(spec.cameras[c].p).distanceTo(local(spec.cameras[c - 1].p)));
+  gaps.sort(function (x, y) { return x - y; });
+  if (gaps.length) L = Math.max(0.5, Math.min(L, gaps[Math.floor(gaps.length / 2)] / 3));
   var shape = spec.shape;
   function camRays(c) {
     var fw = new THREE.Vector3().fromArray(c.f), up = new THREE.Vector3().fromArray(c.u);
@@ -348,7 +353,8 @@
       el('span', '', ends, G.hi_cm.toFixed(2) + '+');
       row(C.never_seen, 'never seen');
     } else {
-      el('b', '', lg, 'cameras seeing each ' + (spec.target === 'surface' ? 'face (median over its samples)' : 'cell') + ', share of the target');
+      el('b', '', lg, spec.target === 'surface' ? 'cameras seeing each face (median over its samples); share of the target area by sample'
+                                                : 'cameras seeing each cell, share of the target');
       C.rows.forEach(function (r) { row(r.colour, r.label, r.share); });
     }
     row(C.neutral, spec.target === 'surface' ? 'not in the target' : 'not in the target (facades, outside the area)');
@@ -364,9 +370,11 @@
       el('span', '', r, 'path out of the pilots\' line of sight');
     }
     if (spec.observers.length) row('#00bcd4', 'pilot / antenna');
-    r = el('div', 'row', lg);
-    el('span', 'sw', r).style.cssText = 'background:#fff;border:2px solid #fff;outline:1px solid #666;height:8px';
-    el('span', '', r, 'hole outline (largest ' + spec.holes_outlined + ')');
+    if (spec.holes.length) {
+      r = el('div', 'row', lg);
+      el('span', 'sw', r).style.cssText = 'background:#fff;border:2px solid #fff;outline:1px solid #666;height:8px';
+      el('span', '', r, 'hole outline (largest ' + spec.holes_outlined + ')');
+    }
   }
   var buttons = $('v3d-buttons');
   function button(text, action) { var b = el('button', '', buttons, text); b.onclick = action; return b; }
