@@ -57,13 +57,18 @@ void print_unbounded(double bounded_s, double unbounded_s, double cpu_ratio, con
       unbounded_s, bounded_s > 0 ? unbounded_s / bounded_s : 0.0, cpu_ratio, same ? "yes" : "NO");
 }
 
-}  // namespace
-
-void run_sight_bench(const SightBenchOptions& in) {
+SightBenchOptions checked(const SightBenchOptions& in) {
   SightBenchOptions o = in;
   if (o.mesh.empty()) o.mesh = SightBenchOptions{}.mesh;  // --sight without a value
   if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
   if (!(o.step_m > 0)) throw_usage_error("--sight-step must be a positive number of metres");
+  return o;
+}
+
+}  // namespace
+
+void run_sight_bench(const SightBenchOptions& in) {
+  const SightBenchOptions o = checked(in);
   site::SiteInputs si;
   si.meshes = {o.mesh};
   const site::Site site = site::load_site(si);

@@ -224,6 +224,44 @@ SightResults tour_sight(const TourOptions& o, const site::Site& site, const site
 constexpr const char* kNoAuditNote =
     "no surface given (--mesh, --dem, --obstacles or --area): the tour is planned, its coverage is not audited";
 
+// The waypoints' horizontal positions (the tour's) and their heights (the audit's).
+std::pair<std::vector<Vec2>, std::vector<double>> split_xy_z(const std::vector<Vec3>& waypoints) {
+  std::pair<std::vector<Vec2>, std::vector<double>> out;
+  for (const Vec3& w : waypoints) out.first.emplace_back(w.x(), w.y()), out.second.push_back(w.z());
+  return out;
+}
+
+// Options that trace the surface, refused before anything is read when there is none.
+void check_surface_options(const TourOptions& o, bool audited) {
+  if (!audited && o.fleet.any())
+    throw_usage_error(
+        "--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
+  if (!audited && (o.sight.any_observer() || o.sight.rth_altitude_m))
+    throw_usage_error(
+        "--pilot, --gcs and --rth-altitude trace the surface: they need one (--mesh, --dem, --obstacles or --area)");
+}
+
+// Several loops: each aircraft's own coverage beside the union's (spaced ones fly one path).
+std::vector<std::optional<double>> own_coverages(const TourOptions& o, const site::Site& site,
+                                                 const std::optional<coverage::Target>& target,
+                                                 const std::optional<coverage::Audit>& audit,
+                                                 const std::vector<tour::PlannedTour>& aircraft, const std::vector<double>& z) {
+  std::vector<std::optional<double>> own;
+  for (std::size_t u = 0; audit && u < aircraft.size(); ++u)
+    own.push_back(o.fleet.mode() == fleet::FleetMode::kSpaced || aircraft.size() == 1
+                      ? audit->metrics.coverage
+                      : audit_flown(o, site, *target, {aircraft[u]}, z).metrics.coverage);
+  return own;
+}
+
+void print_results(const TourOptions& o, const report::TourRecord& record, const std::optional<report::FleetRecord>& fleet_rec,
+                   const std::vector<std::string>& warnings, bool audited) {
+  for (const auto& w : warnings) warn(w);
+  if (!audited && !o.run.quiet) fmt::print("note: {}\n", kNoAuditNote);
+  print_tour(record, o);
+  if (fleet_rec) print_fleet(*fleet_rec, o.run.out);
+}
+
 void run_tour(const TourOptions& in) {
   TourOptions o = in;
   o.params.closed = !o.open;
@@ -231,12 +269,7 @@ void run_tour(const TourOptions& in) {
   o.plan.validate();
   o.visibility.validate();
   const bool audited = has_surface(o.site);
-  if (!audited && o.fleet.any())
-    throw_usage_error(
-        "--horizon, --revisit and --max-uavs evaluate coverage: they need a surface (--mesh, --dem, --obstacles or --area)");
-  if (!audited && (o.sight.any_observer() || o.sight.rth_altitude_m))
-    throw_usage_error(
-        "--pilot, --gcs and --rth-altitude trace the surface: they need one (--mesh, --dem, --obstacles or --area)");
+  check_surface_options(o, audited);
   Run run(o.run);
   o.site.budget = o.visibility.budget = o.params.budget = run.budget;
   const site::Site site = site_for(o.site);
@@ -244,9 +277,7 @@ void run_tour(const TourOptions& in) {
   print_site(site, o.run.quiet);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const std::vector<Vec3> waypoints = plan.positions();
-  std::vector<Vec2> xy;
-  std::vector<double> z;
-  for (const Vec3& w : waypoints) xy.emplace_back(w.x(), w.y()), z.push_back(w.z());
+  const auto [xy, z] = split_xy_z(waypoints);
   if (o.params.clusters == 0) o.params.cluster_of = polygon_clusters(site, xy);
   const plan::PlannerProblem problem = tour_problem(o, waypoints);
   const PlannedMethods planned = plan_methods(o, problem);
@@ -257,12 +288,7 @@ void run_tour(const TourOptions& in) {
     print_target(*target, site, o.run.quiet);
     audit = audit_flown(o, site, *target, planned.aircraft, z);
   }
-  // Several loops: each aircraft's own coverage beside the union's (spaced ones fly one path).
-  std::vector<std::optional<double>> own;
-  for (std::size_t u = 0; audit && u < planned.aircraft.size(); ++u)
-    own.push_back(o.fleet.mode() == fleet::FleetMode::kSpaced || planned.aircraft.size() == 1
-                      ? audit->metrics.coverage
-                      : audit_flown(o, site, *target, {planned.aircraft[u]}, z).metrics.coverage);
+  const std::vector<std::optional<double>> own = own_coverages(o, site, target, audit, planned.aircraft, z);
   std::vector<std::vector<tour::PathPoint>> paths;
   for (const auto& a : planned.aircraft) paths.push_back(tour::densify(a.tour, z, o.step_m));
   std::vector<coverage::FlownPath> flown;
@@ -293,10 +319,7 @@ void run_tour(const TourOptions& in) {
                                                          sight.rth ? &*sight.rth : nullptr,
                                                          flown.empty() ? nullptr : &flown});
   run.commit();
-  for (const auto& w : warnings) warn(w);
-  if (!audited && !o.run.quiet) fmt::print("note: {}\n", kNoAuditNote);
-  print_tour(record, o);
-  if (fleet_rec) print_fleet(*fleet_rec, o.run.out);
+  print_results(o, record, fleet_rec, warnings, audited);
 }
 
 }  // namespace
