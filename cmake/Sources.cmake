@@ -294,6 +294,7 @@ set(VANTAGE_TEST_SOURCES
   tests/coverage/cone_culling_test.cpp
   tests/coverage/gsd_statistics_test.cpp
   tests/coverage/visibility_test.cpp
+  tests/coverage/unfilled_results_test.cpp
   tests/coverage/height_field_visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp
   tests/coverage/reconstruction_test.cpp

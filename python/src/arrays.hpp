@@ -30,8 +30,8 @@ std::vector<Vec2> points2(py::handle obj, const char* name);
 py::array_t<double> matrix_of(const std::vector<Vec3>& points);
 
 /// A read-only 1-D view of `values` (no copy) whose base is `owner`, which must own `values`.
-template <class T>
-py::array view_of(const std::vector<T>& values, py::handle owner) {
+template <class T, class A>
+py::array view_of(const std::vector<T, A>& values, py::handle owner) {
   py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(values.size())}, {static_cast<py::ssize_t>(sizeof(T))}, values.data(),
               owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;

@@ -23,8 +23,8 @@ class Writer {
     const auto* p = reinterpret_cast<const std::byte*>(&v);
     out.insert(out.end(), p, p + sizeof(T));
   }
-  template <typename T>
-  void put(const std::vector<T>& v) {
+  template <typename T, typename A>
+  void put(const std::vector<T, A>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put(static_cast<std::uint64_t>(v.size()));
     const auto* p = reinterpret_cast<const std::byte*>(v.data());
@@ -47,8 +47,8 @@ class Reader {
     std::memcpy(&v, bytes_.data() + at_, sizeof(T));
     at_ += sizeof(T);
   }
-  template <typename T>
-  void get(std::vector<T>& v) {
+  template <typename T, typename A>
+  void get(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     get(n);
     if (n > (bytes_.size() - at_) / sizeof(T)) fail();

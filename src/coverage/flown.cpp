@@ -61,7 +61,7 @@ FlownComparison compare_flown(const Target& target, const CoverageResult& planne
   c.coverage_flown = share(target, flown);
   ExactSum lost, gained;
   c.lost.assign(target.size(), 0);
-  c.planned_count = planned.count;
+  c.planned_count.assign(planned.count.begin(), planned.count.end());
   for (std::size_t i = 0; i < target.size(); ++i) {
     const bool p = planned.count[i] > 0, f = flown.count[i] > 0;
     if (p && !f) lost.add(target.area_m2[i]), c.lost[i] = 1;

@@ -9,7 +9,7 @@
 
 namespace vantage::coverage {
 
-std::vector<Hole> find_holes(const Target& t, const std::vector<std::uint32_t>& count, std::vector<std::int32_t>* labels) {
+std::vector<Hole> find_holes(const Target& t, std::span<const std::uint32_t> count, std::vector<std::int32_t>* labels) {
   std::vector<Hole> holes;
   if (!t.is_raster()) return holes;
   const std::size_t cells = static_cast<std::size_t>(t.nx) * t.ny;

@@ -1119,17 +1119,30 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   std::vector<std::uint64_t> block_rays(nblocks, 0), block_pairs(nblocks, 0);
   CoverageResult r;
   const std::size_t ns = im.target.size();
-  // The four result arrays filled with their defaults side by side: 16 bytes per sample of
-  // fresh pages, the largest serial step left (it held the 2-thread scaling of bench --dem
-  // under 1.7×).
-  parallel_for(4, 1, [&](std::size_t b, std::size_t e) {
-    for (std::size_t a = b; a < e; ++a) {
-      if (a == 0) r.count.assign(ns, 0);
-      if (a == 1) r.best_range_m.assign(ns, kInf);
-      if (a == 2) r.best_gsd_cm.assign(ns, kInf);
-      if (a == 3) r.first_camera.assign(ns, kNoCamera);
+  // Every sample has one slot, and the result arrays (PerSample, not zeroed) get their
+  // defaults one of two ways. Where the cameras' footprint bounds hold at least two samples per
+  // sample (most samples will be seen: a survey), each block's finish writes its unseen groups
+  // too (write_unseen), every sample once; filled first and then written again they cost 16
+  // bytes per sample of memory traffic for nothing (2 % of bench city's kernel). Where they hold
+  // fewer (sparse cameras over a large DEM: most samples stay unseen), a contiguous fill first
+  // is cheaper than writing group by group (bench --dem: 1.3x the kernel's time otherwise).
+  std::uint64_t bound_groups = 0;
+  for (const Impl::Shot& shot : shots)
+    for (int jb = shot.br.j0; !shot.br.empty() && jb <= shot.br.j1; ++jb) {
+      const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
+      bound_groups += im.bucket_group[row + shot.br.i1 + 1] - im.bucket_group[row + shot.br.i0];
     }
-  });
+  const bool fill_first = 16 * bound_groups < 2 * std::uint64_t{ns};
+  r.count.resize(ns), r.best_range_m.resize(ns), r.best_gsd_cm.resize(ns), r.first_camera.resize(ns);
+  if (fill_first)
+    parallel_for(4, 1, [&](std::size_t b, std::size_t e) {
+      for (std::size_t a = b; a < e; ++a) {
+        if (a == 0) std::fill(r.count.begin(), r.count.end(), 0u);
+        if (a == 1) std::fill(r.best_range_m.begin(), r.best_range_m.end(), kInf);
+        if (a == 2) std::fill(r.best_gsd_cm.begin(), r.best_gsd_cm.end(), kInf);
+        if (a == 3) std::fill(r.first_camera.begin(), r.first_camera.end(), kNoCamera);
+      }
+    });
   // A block's slots are final once its cameras are traced (a sample has its one slot in one
   // block): the groups where a camera saw something go into the sample arrays right then, on
   // the block's thread and while they are in its caches (a serial pass over all slots
@@ -1137,9 +1150,55 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
   // bucket row by bucket row, in slot order (a raster's bucket row is four rows of the target),
   // so that the writes to the sample arrays stream: in the order the groups were first seen
   // they went to scattered lines, a third of the block loop's own time on bench city. Slots no
-  // camera saw keep the defaults; samples seen once are tallied per camera (their unique area),
+  // camera saw get the defaults; samples seen once are tallied per camera (their unique area),
   // in block order afterwards, as exact sums.
   std::uint8_t* const group_seen = scratch->group_seen.data();
+  // The samples of groups [g0, g1) (one bucket row of a block) that no camera saw get the
+  // defaults (their scratch holds them already). Consecutive whole raster buckets (group_full 2)
+  // whose four rows continue each other are written as four runs, so that a row of unseen
+  // buckets is stored like a fill; group by group and scalar it cost the DEM bench, where most
+  // groups stay unseen, more than the fill it replaces.
+  auto write_unseen = [out_count = r.count.data(), out_range = r.best_range_m.data(), out_gsd = r.best_gsd_cm.data(),
+                       out_first = r.first_camera.data(), ids = im.id.data(), full = im.group_full.data(),
+                       group_seen](std::uint32_t g0, std::uint32_t g1) {
+    auto fill = [&](std::size_t s, std::size_t n) {
+      std::fill_n(out_count + s, n, 0u), std::fill_n(out_range + s, n, kInf);
+      std::fill_n(out_gsd + s, n, kInf), std::fill_n(out_first + s, n, kNoCamera);
+    };
+    auto continues = [&](std::uint32_t g) {  // group g's rows start where group g - 1's end
+      for (int row = 0; row < 16; row += 4)
+        if (ids[std::size_t{g} * 16 + row] != ids[std::size_t{g - 1} * 16 + row] + 4) return false;
+      return true;
+    };
+    for (std::uint32_t g = g0; g < g1;) {
+      if (group_seen[g] != 0) {
+        ++g;
+        continue;
+      }
+      if (full[g] != 2) {
+        for (std::size_t k = std::size_t{g} * 16; k < std::size_t{g} * 16 + 16; ++k)
+          if (ids[k] != Impl::kNoSample) fill(ids[k], 1);
+        ++g;
+        continue;
+      }
+      std::uint32_t e = g + 1;
+      while (e < g1 && group_seen[e] == 0 && full[e] == 2 && continues(e)) ++e;
+      for (int row = 0; row < 16; row += 4) fill(ids[std::size_t{g} * 16 + row], 4 * std::size_t{e - g});
+      g = e;
+    }
+  };
+  // Blocks no camera reaches: every group unseen.
+  if (!fill_first)
+    parallel_for(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        if (!per_block[blk].empty()) continue;
+        const Impl::BucketRange b = im.block_range(blk);
+        for (int jb = b.j0; jb <= b.j1; ++jb) {
+          const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
+          write_unseen(im.bucket_group[row + b.i0], im.bucket_group[row + b.i1 + 1]);
+        }
+      }
+    });
   auto finish_block = [&](std::size_t blk, AccumulateSink&) {
     const std::vector<std::uint32_t>& cams = per_block[blk];  // ascending
     // Four tallies per camera, slot k adding to the (k mod 4)th: neighbouring samples mostly
@@ -1170,6 +1229,7 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
     auto finish_slots = [&](auto frustum) {
       for (int jb = b.j0; jb <= b.j1; ++jb) {
         const std::size_t row = static_cast<std::size_t>(jb) * im.nbx;
+        if (!fill_first) write_unseen(im.bucket_group[row + b.i0], im.bucket_group[row + b.i1 + 1]);
         for (std::uint32_t g = im.bucket_group[row + b.i0]; g < im.bucket_group[row + b.i1 + 1]; ++g) {
           if (group_seen[g] == 0) continue;
           group_seen[g] = 0;
@@ -1194,9 +1254,12 @@ CoverageResult VisibilityKernel::accumulate(const std::vector<camera::Pose>& cam
             }
           }
           for (std::size_t k = k0; k < k0 + 16; ++k) {
-            if (cnt[k] == 0) continue;
             const std::uint32_t s = ids[k];
             if (s == Impl::kNoSample) continue;
+            if (cnt[k] == 0) {
+              out_count[s] = 0, out_range[s] = kInf, out_gsd[s] = kInf, out_first[s] = kNoCamera;
+              continue;
+            }
             const std::uint32_t local = fst[k];
             const std::uint32_t n = cnt[k];
             out_count[s] = n;

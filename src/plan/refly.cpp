@@ -1,6 +1,7 @@
 #include "vantage/plan/refly.hpp"
 
 #include <algorithm>
+#include <span>
 
 #include "vantage/coverage/visibility.hpp"
 #include "vantage/plan/fill_gaps.hpp"
@@ -17,7 +18,7 @@ std::vector<Vec3> positions_of(const std::vector<Waypoint>& w) {
 }
 
 // Clears `open` where `count` saw the sample; returns the area of `lost` samples seen.
-double mark_seen(const coverage::Target& target, const std::vector<std::uint8_t>& lost, const std::vector<std::uint32_t>& count,
+double mark_seen(const coverage::Target& target, const std::vector<std::uint8_t>& lost, std::span<const std::uint32_t> count,
                  std::vector<std::uint8_t>& open) {
   double seen = 0.0;
   for (std::size_t s = 0; s < target.size() && s < count.size(); ++s)

@@ -130,7 +130,7 @@ HeatmapInput audit_heatmap(const AuditFiles& f, const coverage::Target& target, 
   hm.target = &target;
   hm.count = std::move(count);
   // The best GSD splits a map that the counts cannot (heatmap.hpp); a reduced raster has none.
-  if (&target == f.target) hm.gsd_cm = a.result.best_gsd_cm;
+  if (&target == f.target) hm.gsd_cm = plain_copy(a.result.best_gsd_cm);
   hm.waypoints = a.waypoints;
   // An events audit traces the trigger positions, not the waypoints: the map shows both.
   if (f.camera_model == "events") hm.cameras = a.cameras;
@@ -218,7 +218,7 @@ void write_reconstructability_map(io::StagedDirectory& out, const AuditFiles& f)
   in.waypoints = f.audit->waypoints;
   in.scale_lo_cm = 0.0;
   // Up to the 99th percentile of q (a dense survey sums many pairs), at least twice the target.
-  in.scale_hi_cm = std::max(2.0 * rec.options.target, gsd_scale({&in.best_gsd_cm}).second);
+  in.scale_hi_cm = std::max(2.0 * rec.options.target, gsd_scale({in.best_gsd_cm}).second);
   in.quantity.assign(1, 'q');  // (GCC 12 reports a false -Wrestrict on assigning a 1-char literal here)
   in.unit.clear();
   in.legend_heading = "reconstructability q (sum over view pairs)";
@@ -302,7 +302,7 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
                            percent_text(rc.coverage), a.cameras.size());
     write_facades_png(out.path("facades.png"), fr);
   } else {
-    HeatmapInput flown = audit_heatmap(f, *f.target, a.result.count);
+    HeatmapInput flown = audit_heatmap(f, *f.target, plain_copy(a.result.count));
     if (f.flown) {
       add_missing_photos(flown, *f.flown);
       write_planned_heatmap(out, f, flown);

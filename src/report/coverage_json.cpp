@@ -241,7 +241,7 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     j.put("gsd_histogram_cm",
           ctx.seen_gsd_cm
               ? detail::area_histogram(*ctx.seen_gsd_cm, std::vector<float>(ctx.seen_gsd_cm->size(), ctx.seen_sample_area_m2), 12)
-              : detail::area_histogram(result.best_gsd_cm, target.area_m2, 12));
+              : detail::area_histogram(plain_copy(result.best_gsd_cm), target.area_m2, 12));
     j.put("camera", camera_json(ctx));
     waypoints_json(j, result, ctx);
     j.put("target", target.is_surface() ? "surface" : "raster");

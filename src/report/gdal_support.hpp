@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,6 @@ struct HolePolygons {
   OGRLayer* layer = nullptr;
   std::vector<coverage::Hole> holes;
 };
-HolePolygons hole_polygons(const coverage::Target& target, const std::vector<std::uint32_t>& count, const GeoFrame& frame);
+HolePolygons hole_polygons(const coverage::Target& target, std::span<const std::uint32_t> count, const GeoFrame& frame);
 
 }  // namespace vantage::report::detail

@@ -247,7 +247,7 @@ void write_revisit_geotiff(const std::string& path, const coverage::Target& t, c
   write_float_bands(path, t, frame, {revisit, gap}, {"revisit interval (s)", "mean gap between visits (s)"});
 }
 
-detail::HolePolygons detail::hole_polygons(const coverage::Target& t, const std::vector<std::uint32_t>& count,
+detail::HolePolygons detail::hole_polygons(const coverage::Target& t, std::span<const std::uint32_t> count,
                                            const GeoFrame& frame) {
   GDALAllRegister();
   HolePolygons out;

@@ -24,10 +24,10 @@ constexpr int kLegendBins = 4;
 
 }  // namespace
 
-std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>& maps) {
+std::pair<double, double> gsd_scale(std::initializer_list<std::span<const float>> maps) {
   std::vector<float> all;
-  for (const auto* m : maps)
-    for (float g : *m)
+  for (const std::span<const float> m : maps)
+    for (float g : m)
       if (std::isfinite(g)) all.push_back(g);
   if (all.empty()) return {0.0, 1.0};
   std::sort(all.begin(), all.end());

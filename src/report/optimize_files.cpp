@@ -34,8 +34,8 @@ void write_heatmap(const std::string& path, const std::string& map_json, const O
                    const std::optional<std::vector<float>>& shading) {
   HeatmapInput hm;
   hm.target = f.target;
-  hm.count = e.result.count;
-  hm.gsd_cm = e.result.best_gsd_cm;
+  hm.count = plain_copy(e.result.count);
+  hm.gsd_cm = plain_copy(e.result.best_gsd_cm);
   hm.waypoints = optimize::plan_positions(*f.constraints, z);
   hm.hillshade = shading;
   hm.title = fmt::format("{} - {}: coverage {}, mean height {:.1f} m above the surface", f.site->label, label,
@@ -47,12 +47,12 @@ void write_heatmap(const std::string& path, const std::string& map_json, const O
 void write_gsd_maps(io::StagedDirectory& out, const OptimizeFiles& f, const std::optional<std::vector<float>>& shading) {
   const auto& s = *f.study;
   // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
-  const auto scale = gsd_scale({&s.before.result.best_gsd_cm, &s.after.result.best_gsd_cm});
+  const auto scale = gsd_scale({s.before.result.best_gsd_cm, s.after.result.best_gsd_cm});
   const double lo = scale.first, hi = scale.second;
   auto one = [&](const char* name, const optimize::PlanEvaluation& e, const std::vector<double>& z, const char* label) {
     GsdMapInput in;
     in.target = f.target;
-    in.best_gsd_cm = e.result.best_gsd_cm;
+    in.best_gsd_cm = plain_copy(e.result.best_gsd_cm);
     in.waypoints = optimize::plan_positions(*f.constraints, z);
     in.title = fmt::format("{} - {}: best GSD mean {:.2f} cm, p95 {:.2f} cm, worst/best {:.1f}, coverage {}", f.site->label,
                            label, e.mean_gsd_cm, e.gsd_p95_cm, e.gsd_ratio, percent_text(e.coverage));

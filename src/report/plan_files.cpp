@@ -23,8 +23,8 @@ void write_plan_heatmap(const std::string& path, const std::string& map_json, co
   HeatmapInput hm;
   if (site.terrain) hm.hillshade = hillshade(target);
   hm.target = &target;
-  hm.count = result.count;
-  hm.gsd_cm = result.best_gsd_cm;
+  hm.count = plain_copy(result.count);
+  hm.gsd_cm = plain_copy(result.best_gsd_cm);
   hm.waypoints = positions;
   hm.waypoint_added = std::move(added);
   hm.draw_path = true;

@@ -104,8 +104,8 @@ void write_tour_png(const std::string& path, const std::string& map_json, const 
   HeatmapInput hm;
   hm.hillshade = padded.shade;
   hm.target = &g;
-  hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(g.size(), 0);
-  if (f.audit) hm.gsd_cm = f.audit->result.best_gsd_cm;
+  hm.count = f.audit ? plain_copy(f.audit->result.count) : std::vector<std::uint32_t>(g.size(), 0);
+  if (f.audit) hm.gsd_cm = plain_copy(f.audit->result.best_gsd_cm);
   for (const auto& a : *f.aircraft)
     for (std::size_t k : a.tour.order) hm.waypoints.push_back((*f.waypoints)[k]);
   for (const auto& flown : *f.paths) add_track_pieces(flown, hm.track);

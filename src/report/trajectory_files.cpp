@@ -105,8 +105,8 @@ void write_png(const std::string& path, const std::string& map_json, const Traje
   HeatmapInput hm;
   hm.hillshade = padded.shade;
   hm.target = &padded.target;
-  hm.count = f.audit ? f.audit->result.count : std::vector<std::uint32_t>(f.target->size(), 0);
-  if (f.audit) hm.gsd_cm = f.audit->result.best_gsd_cm;
+  hm.count = f.audit ? plain_copy(f.audit->result.count) : std::vector<std::uint32_t>(f.target->size(), 0);
+  if (f.audit) hm.gsd_cm = plain_copy(f.audit->result.best_gsd_cm);
   for (const auto* a : all) {
     for (std::size_t k : a->order) hm.waypoints.push_back(a->waypoints[k]);
     for (auto& piece : speed_pieces(a->profile)) hm.track.push_back(std::move(piece));  // each start marked

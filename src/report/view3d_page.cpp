@@ -78,7 +78,7 @@ json count_legend(const coverage::Target& t, const coverage::CoverageResult& r) 
 // The GSD scale of the GSD maps (gsd_map.hpp), as 32 stops of the same viridis ramp; null without GSD.
 json gsd_legend(const coverage::CoverageResult& r) {
   if (std::none_of(r.best_gsd_cm.begin(), r.best_gsd_cm.end(), [](float g) { return std::isfinite(g); })) return nullptr;
-  const auto [lo, hi] = gsd_scale({&r.best_gsd_cm});
+  const auto [lo, hi] = gsd_scale({r.best_gsd_cm});
   cv::Mat ramp(1, 32, CV_8UC1), colours;
   for (int k = 0; k < 32; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(std::lround(k * 255.0 / 31));
   cv::applyColorMap(ramp, colours, cv::COLORMAP_VIRIDIS);

@@ -118,7 +118,7 @@ TiledCoverage run_group(const Case& c, int ranks, int rows, std::vector<std::vec
   ThreadExchange ex0(g, 0, ranks);
   try {
     root = audit_raster_tiled(c.scene, c.sampling, c.cameras, VisibilityOptions{}, rows,
-                              [&](const Target&, const CoverageResult& r) { counts->push_back(r.count); }, {}, &ex0);
+                              [&](const Target&, const CoverageResult& r) { counts->push_back(plain_copy(r.count)); }, {}, &ex0);
   } catch (...) {
     {
       std::lock_guard lock(g.m);

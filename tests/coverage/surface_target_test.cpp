@@ -251,7 +251,7 @@ TEST(SurfaceTarget, AccumulateAgreesWithPerCameraSets) {
   const VisibleSets sets = kernel.visible_sets(cams);
   std::vector<std::uint32_t> count(w.target.size(), 0);
   for (auto s : sets.ids) ++count[s];
-  EXPECT_EQ(count, r.count);
+  EXPECT_EQ(count, plain_copy(r.count));
   std::uint64_t total = 0;
   for (auto c : count) total += c;
   EXPECT_GT(total, 10000u);

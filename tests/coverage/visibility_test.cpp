@@ -181,7 +181,7 @@ TEST(Visibility, VisibleSetsAgreeWithAccumulate) {
     EXPECT_EQ(vs.offsets[c + 1] - vs.offsets[c], r.camera_seen[c]);
     for (auto s = vs.offsets[c]; s < vs.offsets[c + 1]; ++s) ++count[vs.ids[s]];
   }
-  EXPECT_EQ(count, r.count);
+  EXPECT_EQ(count, plain_copy(r.count));
   EXPECT_EQ(vs.rays_cast, r.rays_cast);
 }
 

@@ -19,11 +19,11 @@ TEST(GsdMap, ScaleSpansTheFinestToThe99thPercentileOfBothPlans) {
   // finest of both and ends at the 99th percentile of the 101 seen values (index 99: 99 cm).
   std::vector<float> a, b{0.5f, std::numeric_limits<float>::infinity()};
   for (int k = 1; k <= 100; ++k) a.push_back(static_cast<float>(k));
-  const auto [lo, hi] = report::gsd_scale({&a, &b});
+  const auto [lo, hi] = report::gsd_scale({a, b});
   EXPECT_DOUBLE_EQ(lo, 0.5);
   EXPECT_DOUBLE_EQ(hi, 99.0);
   const std::vector<float> none{std::numeric_limits<float>::infinity()};
-  const auto [lo0, hi0] = report::gsd_scale({&none});
+  const auto [lo0, hi0] = report::gsd_scale({none});
   EXPECT_DOUBLE_EQ(lo0, 0.0);
   EXPECT_DOUBLE_EQ(hi0, 1.0);
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// Summary metrics of a coverage result: fraction, areas, multiplicity histogram, GSD
 /// statistics and the largest uncovered regions.
+#include <span>
 #include <vector>
 
 #include "vantage/coverage/result.hpp"
@@ -38,7 +39,7 @@ void set_gsd_statistics(std::vector<float>& gsd, CoverageMetrics& m);
 
 /// All uncovered connected regions of a raster target, largest first, with per-cell labels
 /// (label[cell] = hole index or -1) when `labels` is not null.
-std::vector<Hole> find_holes(const Target& target, const std::vector<std::uint32_t>& count,
+std::vector<Hole> find_holes(const Target& target, std::span<const std::uint32_t> count,
                              std::vector<std::int32_t>* labels = nullptr);
 
 }  // namespace vantage::coverage

@@ -4,17 +4,23 @@
 #include <limits>
 #include <vector>
 
+#include "vantage/core/default_init_vector.hpp"
 #include "vantage/core/exact_sum.hpp"
 
 namespace vantage::coverage {
 
 constexpr std::uint32_t kNoCamera = std::numeric_limits<std::uint32_t>::max();
 
+/// The per-sample arrays: the kernel writes every element, so they are not zeroed first (see
+/// core/default_init_vector.hpp); whoever else builds one gives it values (assign(n, v)).
+template <class T>
+using PerSample = DefaultInitVector<T>;
+
 struct CoverageResult {
-  std::vector<std::uint32_t> count;           ///< per sample: number of cameras that see it
-  std::vector<float> best_gsd_cm;             ///< per sample: finest GSD among cameras that see it (inf if unseen or no optics)
-  std::vector<float> best_range_m;            ///< per sample: shortest slant range among cameras that see it (inf if unseen)
-  std::vector<std::uint32_t> first_camera;    ///< per sample: lowest camera index that sees it (kNoCamera if unseen)
+  PerSample<std::uint32_t> count;             ///< per sample: number of cameras that see it
+  PerSample<float> best_gsd_cm;               ///< per sample: finest GSD among cameras that see it (inf if unseen or no optics)
+  PerSample<float> best_range_m;              ///< per sample: shortest slant range among cameras that see it (inf if unseen)
+  PerSample<std::uint32_t> first_camera;      ///< per sample: lowest camera index that sees it (kNoCamera if unseen)
   std::vector<std::uint64_t> camera_seen;     ///< per camera: samples it sees
   std::vector<std::uint64_t> camera_unique;   ///< per camera: samples only it sees
   std::vector<double> camera_seen_area_m2;    ///< per camera: area it sees

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vantage/camera/frustum.hpp"
+#include "vantage/coverage/result.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/geometry/triangle_mesh.hpp"
 #include "vantage/scene/scene.hpp"
@@ -20,7 +21,7 @@ struct FacadeRenderInput {
   const std::vector<std::uint32_t>* mesh_first_face = nullptr;
   const geometry::TriangleMesh* mesh = nullptr;              ///< the sampled mesh (site::Site::mesh)
   const coverage::Target* target = nullptr;                  ///< its surface target
-  const std::vector<std::uint32_t>* sample_count = nullptr;  ///< per target sample: cameras seeing it
+  const coverage::PerSample<std::uint32_t>* sample_count = nullptr;  ///< per target sample: cameras seeing it
   std::vector<camera::Pose> cameras;                         ///< drawn as dots with a view tick
   std::string title;
   int panel_width_px = 900, panel_height_px = 760;  ///< each of the two views

@@ -1,7 +1,9 @@
 #pragma once
 /// GSD maps as PNG (OpenCV): each raster cell coloured by the best GSD it is seen at, on a colour
 /// scale the caller fixes so that two maps (before / after) can be compared cell by cell.
+#include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,7 @@ struct GsdMapInput {
 /// The shared colour range of several plans' best GSDs: from the finest to the 99th-percentile
 /// value over all of them (a few very oblique samples would otherwise flatten the scale).
 /// O(samples log samples). Returns {0, 1} when nothing is seen.
-std::pair<double, double> gsd_scale(const std::vector<const std::vector<float>*>& best_gsd_cm);
+std::pair<double, double> gsd_scale(std::initializer_list<std::span<const float>> best_gsd_cm);
 
 /// Renders the map with a colour bar in cm, never-seen cells magenta, cells without a target
 /// grey, and writes PNG atomically; when `map_json_path` is not empty, also the map's sidecar
