@@ -100,8 +100,7 @@ Case make_case() {
 }
 
 // Runs the tiled audit on `ranks` threads; rank `failing` (if any) throws before its first band.
-TiledCoverage run_group(const Case& c, int ranks, int rows, std::vector<std::vector<std::uint32_t>>* counts,
-                        int failing = -1) {
+TiledCoverage run_group(const Case& c, int ranks, int rows, std::vector<std::vector<std::uint32_t>>* counts, int failing = -1) {
   Group g;
   std::optional<TiledCoverage> root;
   std::vector<std::thread> workers;
@@ -117,8 +116,9 @@ TiledCoverage run_group(const Case& c, int ranks, int rows, std::vector<std::vec
     });
   ThreadExchange ex0(g, 0, ranks);
   try {
-    root = audit_raster_tiled(c.scene, c.sampling, c.cameras, VisibilityOptions{}, rows,
-                              [&](const Target&, const CoverageResult& r) { counts->push_back(plain_copy(r.count)); }, {}, &ex0);
+    root = audit_raster_tiled(
+        c.scene, c.sampling, c.cameras, VisibilityOptions{}, rows,
+        [&](const Target&, const CoverageResult& r) { counts->push_back(plain_copy(r.count)); }, {}, &ex0);
   } catch (...) {
     {
       std::lock_guard lock(g.m);

@@ -99,7 +99,8 @@ TEST(SurfaceTarget, SampleAreasSumToTheMeshArea) {
   add_building(m, {5, 5, 0}, {17, 11, 23});
   Rng rng(5);
   for (int k = 0; k < 20; ++k) {  // slivers and slanted triangles of every size, facing up (a floor is not sampled)
-    const Vec3 a(rng.uniform(0, 50), rng.uniform(0, 50), rng.uniform(0, 30)), b(rng.uniform(0, 50), rng.uniform(0, 50), rng.uniform(0, 30)),
+    const Vec3 a(rng.uniform(0, 50), rng.uniform(0, 50), rng.uniform(0, 30)),
+        b(rng.uniform(0, 50), rng.uniform(0, 50), rng.uniform(0, 30)),
         c(rng.uniform(0, 50), rng.uniform(0, 50), rng.uniform(0, 30));
     if ((b - a).cross(c - a).z() >= 0) m.add_triangle(a, b, c);
     else m.add_triangle(a, c, b);

@@ -95,7 +95,7 @@ TEST(Visibility, BoxShadowMatchesAnalyticShadow) {
   int hidden_checked = 0, seen_checked = 0;
   for (std::size_t s = 0; s < t.size(); ++s) {
     const Vec3 p(t.x[s], t.y[s], t.z[s]);
-    if (p.z() > 1.0) continue;  // box top: checked below
+    if (p.z() > 1.0) continue;                                         // box top: checked below
     if ((cam.head<2>() - p.head<2>()).norm() > 50.0 - 0.05) continue;  // cone edge
     if (p.x() > lo.x() - 0.3 && p.x() < hi.x() + 0.3 && p.y() > lo.y() - 0.3 && p.y() < hi.y() + 0.3) continue;
     if (segment_hits_box(p, cam, lo + m, hi - m)) {
@@ -136,7 +136,7 @@ TEST(Visibility, WallHidesSampleBehindIt) {
 TEST(Visibility, BackFacingSampleIsUnseen) {
   const auto scene = make_scene(plane_mesh(-50, -50, 100, 2, -5.0));
   Target t;
-  t.add_sample(Vec3(5, 0, 0), Vec3(1, 0, 0.2), 1.0);   // faces away from a camera at -x
+  t.add_sample(Vec3(5, 0, 0), Vec3(1, 0, 0.2), 1.0);    // faces away from a camera at -x
   t.add_sample(Vec3(-5, 0, 0), Vec3(-1, 0, 0.2), 1.0);  // faces the camera
   VisibilityKernel k(scene, t, VisibilityOptions{});
   const auto r = k.accumulate({Vec3(-2, 0, 20)});
@@ -291,9 +291,7 @@ TEST(Visibility, BucketFilterSkipsBucketsWithoutChangingTheSet) {
       ++l.asked;
       return d2 < l.r2;
     }
-    static bool keep_bucket(const void* c, std::uint32_t, float min_d2) {
-      return min_d2 < static_cast<const Limit*>(c)->r2;
-    }
+    static bool keep_bucket(const void* c, std::uint32_t, float min_d2) { return min_d2 < static_cast<const Limit*>(c)->r2; }
   };
   Limit plain{38.0 * 38.0}, bucketed{38.0 * 38.0};
   std::vector<std::uint32_t> a, b;

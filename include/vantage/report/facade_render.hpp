@@ -19,10 +19,10 @@ struct FacadeRenderInput {
   /// Per scene mesh geometry: its first triangle in the per-face arrays (site::Site::mesh_first_face);
   /// hits on other geometry (a DEM) are drawn grey.
   const std::vector<std::uint32_t>* mesh_first_face = nullptr;
-  const geometry::TriangleMesh* mesh = nullptr;              ///< the sampled mesh (site::Site::mesh)
-  const coverage::Target* target = nullptr;                  ///< its surface target
+  const geometry::TriangleMesh* mesh = nullptr;                      ///< the sampled mesh (site::Site::mesh)
+  const coverage::Target* target = nullptr;                          ///< its surface target
   const coverage::PerSample<std::uint32_t>* sample_count = nullptr;  ///< per target sample: cameras seeing it
-  std::vector<camera::Pose> cameras;                         ///< drawn as dots with a view tick
+  std::vector<camera::Pose> cameras;                                 ///< drawn as dots with a view tick
   std::string title;
   int panel_width_px = 900, panel_height_px = 760;  ///< each of the two views
   double elevation_deg = 35.0;                      ///< the views look down at this angle
