@@ -19,8 +19,10 @@ const fs::path kRoot(VANTAGE_SOURCE_DIR);
 
 // Headers with no source: types, constants, inline functions and templates only.
 const std::set<std::string> kHeaderOnly = {
-    "core/aligned_vector.hpp", "core/clock.hpp",      "core/exact_sum.hpp", "core/quantile.hpp",    "core/rng.hpp",
-    "core/types.hpp",          "coverage/result.hpp", "plan/turns.hpp",     "scene/ray_packet.hpp",
+    "core/aligned_vector.hpp", "core/clock.hpp",      "core/default_init_vector.hpp",
+    "core/exact_sum.hpp",      "core/quantile.hpp",   "core/rng.hpp",
+    "core/types.hpp",          "coverage/result.hpp", "plan/turns.hpp",
+    "scene/ray_packet.hpp",
 };
 
 std::string text_of(const fs::path& p) {
