@@ -1,9 +1,12 @@
 // vantage bench --recon [MESH]: the audit of a nadir photogrammetry survey (80 % front, 70 % side
 // overlap) with and without the reconstructability pass, in the same run (issue 27: the extra
 // cost at most 1× the plain audit).
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -34,6 +37,22 @@ std::vector<camera::Pose> survey(const Aabb3& box, const camera::FrustumCamera& 
   return poses;
 }
 
+// FNV-1a over the per-sample values' bits: equal hashes before and after a change of the
+// scoring code show the results did not move (docs/benchmarks.md).
+std::uint64_t samples_hash(const coverage::SampleReconstruction& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](std::uint32_t bits) {
+    for (int b = 0; b < 4; ++b) h = (h ^ ((bits >> (8 * b)) & 0xffu)) * 1099511628211ull;
+  };
+  for (std::size_t s = 0; s < r.recon.size(); ++s) {
+    mix(std::bit_cast<std::uint32_t>(r.recon[s]));
+    mix(std::bit_cast<std::uint32_t>(r.parallax_deg[s]));
+    mix(std::bit_cast<std::uint32_t>(r.tri_error_cm[s]));
+    mix(r.views[s]);
+  }
+  return h;
+}
+
 }  // namespace
 
 void run_recon_bench(const ReconBenchOptions& o) {
@@ -50,6 +69,7 @@ void run_recon_bench(const ReconBenchOptions& o) {
   const coverage::VisibilityKernel kernel(sc, target, vo);
   coverage::CoverageResult result;
   coverage::Reconstruction rec;
+  coverage::SampleReconstruction per_sample;
   std::vector<double> audit_t, recon_t, ratios, sets_t;
   for (int r = 0; r < o.repeats; ++r) {
     audit_t.push_back(seconds_of([&] {
@@ -58,7 +78,7 @@ void run_recon_bench(const ReconBenchOptions& o) {
     }));
     recon_t.push_back(seconds_of([&] {
       coverage::ReconstructionAccumulator acc(cams, vo, ro);
-      acc.add(sc, target);
+      per_sample = acc.add(sc, target);
       rec = acc.finish();
     }));
     ratios.push_back(recon_t.back() / audit_t.back());
@@ -82,6 +102,10 @@ void run_recon_bench(const ReconBenchOptions& o) {
   j["views_5plus"] = rec.views_histogram[5];
   j["samples_over_bound"] = rec.samples_over_bound;
   j["blocks"] = rec.graph.blocks.size();
+  j["p05"] = rec.p05;
+  j["parallax_p50_deg"] = rec.parallax_p50_deg;
+  j["links"] = rec.links;
+  j["samples_hash"] = fmt::format("{:016x}", samples_hash(per_sample));
   j["threads"] = max_threads();
   j["repeats"] = o.repeats;
   if (o.json) return print_json_line(j);
@@ -91,9 +115,13 @@ void run_recon_bench(const ReconBenchOptions& o) {
       "  audit %.3f s, reconstructability %.3f s (of which visible sets %.3f s; medians of %d): extra cost %.2fx the audit "
       "(median of runs %.2fx)\n",
       median(audit_t), median(recon_t), median(sets_t), o.repeats, j["extra_cost_ratio"].get<double>(), median(ratios));
-  std::printf("  q >= %.2f on %.1f %% of the area, mean %.2f, 5+ views %.1f %%, %zu samples bounded, %zu block(s), %d threads\n",
-              ro.target, 100 * rec.share_at_target, rec.mean, 100 * rec.views_histogram[5], rec.samples_over_bound,
-              rec.graph.blocks.size(), max_threads());
+  std::printf(
+      "  q >= %.2f on %.1f %% of the area, mean %.2f, 5+ views %.1f %%, %zu samples bounded, %zu block(s), %zu links, %d "
+      "threads\n",
+      ro.target, 100 * rec.share_at_target, rec.mean, 100 * rec.views_histogram[5], rec.samples_over_bound,
+      rec.graph.blocks.size(), rec.links, max_threads());
+  std::printf("  per-sample values hash %s (p05 %.17g, parallax p50 %.17g deg)\n", j["samples_hash"].get<std::string>().c_str(),
+              rec.p05, rec.parallax_p50_deg);
 }
 
 }  // namespace vantage::bench

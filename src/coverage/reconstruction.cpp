@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <unordered_map>
 
@@ -38,13 +39,6 @@ double sigmoid(double x, double x0, double k) { return 1.0 / (1.0 + std::exp(-k 
 // absolute error ≤ 3.7e-7 for α ≥ 2°, ≤ 7.8e-6 for 0.5–2° and ≤ 1.2e-4 below 0.5°, where the
 // term's slope in c grows as 1/sin α and the term itself is ~0.002 (σ(0; π/16, 32)).
 constexpr int kTableSteps = 1 << 16;
-
-double table_term(const std::vector<float>& table, double c) {
-  const double u = (std::clamp(c, -1.0, 1.0) + 1.0) * (0.5 * kTableSteps);
-  const int i = std::min(static_cast<int>(u), kTableSteps - 1);
-  const double f = u - i;
-  return table[static_cast<std::size_t>(i)] + f * (table[static_cast<std::size_t>(i) + 1] - table[static_cast<std::size_t>(i)]);
-}
 
 // One view of a sample.
 struct View {
@@ -95,6 +89,106 @@ void bound_views(std::vector<View>& views, std::size_t k, std::vector<View>& scr
       if (start[b] + round < start[b + 1]) scratch.push_back(views[start[b] + round]);
   std::sort(scratch.begin(), scratch.end(), [](const View& a, const View& b) { return a.camera < b.camera; });
   views.swap(scratch);
+}
+
+// The kept views of one sample as arrays, in camera order, for the pair loop.
+struct ViewArrays {
+  std::vector<double> dx, dy, dz, range_term, cos_theta, gsd_cm;
+  std::vector<std::uint32_t> camera, local;
+  void assign(const std::vector<View>& views) {
+    const std::size_t k = views.size();
+    for (auto* v : {&dx, &dy, &dz, &range_term, &cos_theta, &gsd_cm}) v->resize(k);
+    camera.resize(k), local.resize(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      const View& w = views[i];
+      dx[i] = w.d.x(), dy[i] = w.d.y(), dz[i] = w.d.z();
+      range_term[i] = w.range_term, cos_theta[i] = w.cos_theta, gsd_cm[i] = w.gsd_cm;
+      camera[i] = w.camera, local[i] = w.local;
+    }
+  }
+};
+
+// The view graph's link test on a pair: parallax band (as cosines) and GSD ratio².
+struct PairLimits {
+  double link_c_hi = 1.0, link_c_lo = -1.0, ratio2 = 4.0;
+};
+
+// The pairs (i, j > i) of one view i: per j its term of q and whether it links the two cameras,
+// and over the row the least cos α and the least tri_error².
+struct PairRow {
+  std::vector<double> w;
+  std::vector<std::uint8_t> link;
+  double c_min = 1.0, tri2 = INFINITY;
+  void resize(std::size_t n) { w.resize(n), link.resize(n); }
+};
+
+// One row of pairs over the views as arrays, without branches: the same operations in the same
+// order per pair as the loop over View structs it replaced (the same values bit for bit, bench
+// --recon's samples_hash; -ffp-contract=off: no fused multiply-adds on any clone). The sum of q
+// stays with the caller, in pair order. GCC does not vectorise it under -frounding-math (the
+// build's CGAL flag): the clones buy wider scalar code only.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void pair_terms(
+    const double* __restrict dx, const double* __restrict dy, const double* __restrict dz, const double* __restrict rt,
+    const double* __restrict ct, const double* __restrict g, std::size_t n, double ax, double ay, double az, double ar,
+    double act, double ag, const float* __restrict table, double link_c_hi, double link_c_lo, double ratio2, double* __restrict w,
+    std::uint8_t* __restrict link, double* c_min_out, double* tri2_out) {
+  double c_min = 1.0, tri2 = INFINITY;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double c = std::min(std::max(ax * dx[j] + ay * dy[j] + az * dz[j], -1.0), 1.0);  // std::clamp's value
+    // The table on cos α (kTableSteps), interpolated linearly.
+    const double u = (c + 1.0) * (0.5 * kTableSteps);
+    const int i = std::min(static_cast<int>(u), kTableSteps - 1);
+    const double f = u - i;
+    const float t0 = table[i], t1 = table[i + 1];
+    const double term = static_cast<double>(t0) + f * static_cast<double>(t1 - t0);
+    w[j] = term * std::min(ar, rt[j]) * std::min(act, ct[j]);
+    c_min = c < c_min ? c : c_min;
+    const double worse = std::max(ag, g[j]), finer = std::min(ag, g[j]);
+    const double sin2 = 1.0 - c * c;
+    const bool open = sin2 > 0.0;
+    const double q2 = worse * worse / (open ? sin2 : 1.0);
+    const double t2 = open ? q2 : INFINITY;
+    tri2 = t2 < tri2 ? t2 : tri2;
+    link[j] = static_cast<std::uint8_t>((c <= link_c_hi) & (c >= link_c_lo) & (worse * worse <= ratio2 * finer * finer));
+  }
+  *c_min_out = c_min, *tri2_out = tri2;
+}
+
+void pair_row(const ViewArrays& v, std::size_t i, const PairLimits& lim, const float* table, PairRow& row) {
+  const std::size_t j0 = i + 1, n = v.dx.size() - j0;
+  pair_terms(v.dx.data() + j0, v.dy.data() + j0, v.dz.data() + j0, v.range_term.data() + j0, v.cos_theta.data() + j0,
+             v.gsd_cm.data() + j0, n, v.dx[i], v.dy[i], v.dz[i], v.range_term[i], v.cos_theta[i], v.gsd_cm[i], table,
+             lim.link_c_hi, lim.link_c_lo, lim.ratio2, row.w.data(), row.link.data(), &row.c_min, &row.tri2);
+}
+
+// A (value, area) pair of non-negative floats as one integer whose order is the pairs' order
+// (the bits of a non-negative float sort as the float does): the quantiles then sort integers.
+std::uint64_t area_key(float value, float area) {
+  return static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(value)) << 32 | std::bit_cast<std::uint32_t>(area);
+}
+float key_value(std::uint64_t key) { return std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32)); }
+float key_area(std::uint64_t key) { return std::bit_cast<float>(static_cast<std::uint32_t>(key & 0xffffffffu)); }
+
+// LSD radix sort of 64-bit keys in 16-bit digits, digits that are the same in every key
+// skipped: the quantiles' sort (std::sort of the float pairs was a sixth of the pass).
+void sort_keys(std::vector<std::uint64_t>& keys) {
+  constexpr int kDigitBits = 16;
+  constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;
+  std::vector<std::uint64_t> other(keys.size());
+  std::vector<std::uint32_t> count(kDigits);
+  for (int shift = 0; shift < 64; shift += kDigitBits) {
+    std::fill(count.begin(), count.end(), 0u);
+    for (const std::uint64_t k : keys) ++count[(k >> shift) & (kDigits - 1)];
+    if (count[(keys.front() >> shift) & (kDigits - 1)] == keys.size()) continue;  // one digit value: already in order
+    std::uint32_t sum = 0;
+    for (auto& c : count) {
+      const std::uint32_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const std::uint64_t k : keys) other[count[(k >> shift) & (kDigits - 1)]++] = k;
+    keys.swap(other);
+  }
 }
 
 // What one chunk of samples adds to the totals.
@@ -182,57 +276,66 @@ SampleReconstruction ReconstructionAccumulator::add(const Target& t, const Visib
       camera_area_fixed_[c] += a;
     }
   });
-  // The sets transposed: the cameras of each sample, ascending.
-  std::vector<std::uint64_t> first(ns + 1, 0);
-  for (std::uint32_t id : sets.ids) ++first[id + 1];
-  for (std::size_t s = 0; s < ns; ++s) first[s + 1] += first[s];
-  std::vector<std::uint32_t> cams(first[ns]);
-  {
-    std::vector<std::uint64_t> fill(first.begin(), first.end() - 1);
-    for (std::uint32_t c = 0; c < nc; ++c)
-      for (std::uint64_t k = sets.offsets[c]; k < sets.offsets[c + 1]; ++k) cams[fill[sets.ids[k]]++] = c;
-  }
   SampleReconstruction out;
   out.recon.assign(ns, 0.0f);
   out.parallax_deg.assign(ns, 0.0f);
   out.tri_error_cm.assign(ns, NAN);
   out.views.assign(ns, 0);
-  // The view graph's parallax band and the bound's scratch as cosines (c = cos α decreases with α).
-  const double link_c_hi = std::cos(options_.link_min_parallax_deg * M_PI / 180.0),
-               link_c_lo = std::cos(options_.link_max_parallax_deg * M_PI / 180.0);
-  const double ratio2 = options_.link_max_gsd_ratio * options_.link_max_gsd_ratio;
+  PairLimits lim;
+  // The view graph's parallax band as cosines (c = cos α decreases with α).
+  lim.link_c_hi = std::cos(options_.link_min_parallax_deg * M_PI / 180.0);
+  lim.link_c_lo = std::cos(options_.link_max_parallax_deg * M_PI / 180.0);
+  lim.ratio2 = options_.link_max_gsd_ratio * options_.link_max_gsd_ratio;
   const std::size_t chunks = (ns + kChunk - 1) / kChunk;
   std::vector<ChunkTotals> totals(chunks);
   parallel_for(ns, kChunk, [&](std::size_t b, std::size_t e) {
     ChunkTotals& tot = totals[b / kChunk];
-    // The cameras this chunk's samples see (ascending), and each one's index among them, for the
-    // chunk's pair matrix.
-    std::vector<std::int32_t> local_of(nc, -1);
+    // The sets transposed over this chunk: each camera's ids are ascending, so its samples in
+    // [b, e) are one range found by bisection; walking the cameras in ascending order lists each
+    // sample's cameras ascending. `local` holds the chunk's cameras, indices into it the pair matrix.
     std::vector<std::uint32_t> local;
-    for (std::uint64_t v = first[b]; v < first[e]; ++v)
-      if (local_of[cams[v]] < 0) local_of[cams[v]] = 0, local.push_back(cams[v]);
-    std::sort(local.begin(), local.end());
-    for (std::size_t i = 0; i < local.size(); ++i) local_of[local[i]] = static_cast<std::int32_t>(i);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> range;
+    for (std::uint32_t c = 0; c < nc; ++c) {
+      const std::uint32_t* ids0 = sets.ids.data() + sets.offsets[c];
+      const std::uint32_t* ids1 = sets.ids.data() + sets.offsets[c + 1];
+      const std::uint32_t* lo = std::lower_bound(ids0, ids1, static_cast<std::uint32_t>(b));
+      const std::uint32_t* hi = std::lower_bound(lo, ids1, static_cast<std::uint32_t>(e));
+      if (lo == hi) continue;
+      local.push_back(c);
+      range.emplace_back(static_cast<std::uint64_t>(lo - sets.ids.data()), static_cast<std::uint64_t>(hi - sets.ids.data()));
+    }
+    std::vector<std::uint32_t> first(e - b + 1, 0);
+    for (const auto& [k0, k1] : range)
+      for (std::uint64_t k = k0; k < k1; ++k) ++first[sets.ids[k] - b + 1];
+    for (std::size_t s = 0; s < e - b; ++s) first[s + 1] += first[s];
+    std::vector<std::uint32_t> cams(first.back());
+    {
+      std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+      for (std::uint32_t li = 0; li < local.size(); ++li)
+        for (std::uint64_t k = range[li].first; k < range[li].second; ++k) cams[fill[sets.ids[k] - b]++] = li;
+    }
     const std::size_t m = local.size();
     const bool dense = m <= kDenseCameras;
     std::vector<std::int64_t> matrix(dense ? m * m : 0, 0);
     std::unordered_map<std::uint64_t, std::int64_t> sparse;
     std::vector<View> views, scratch;
+    ViewArrays va;
+    PairRow row;
     for (std::size_t s = b; s < e; ++s) {
       const Vec3 p = sample_at(s);
       const Vec3 n = Vec3(t.nx_[s], t.ny_[s], t.nz_[s]).normalized();
       views.clear();
-      for (std::uint64_t v = first[s]; v < first[s + 1]; ++v) {
-        const std::uint32_t c = cams[v];
+      for (std::uint32_t v = first[s - b]; v < first[s - b + 1]; ++v) {
+        const std::uint32_t c = local[cams[v]];
         View w;
-        double range = 0;
-        if (!within(cameras_[c].position, p, dmax, range) || !(range > 0.0)) continue;
-        w.d = (cameras_[c].position - p) / range;
-        w.range_term = 1.0 - range / dmax;
+        double range_m = 0;
+        if (!within(cameras_[c].position, p, dmax, range_m) || !(range_m > 0.0)) continue;
+        w.d = (cameras_[c].position - p) / range_m;
+        w.range_term = 1.0 - range_m / dmax;
         w.cos_theta = std::max(0.0, w.d.dot(n));
-        w.gsd_cm = visibility_.frustum ? visibility_.frustum->gsd_cm(axes_[c], p, n) : visibility_.optics.gsd_cm(range);
+        w.gsd_cm = visibility_.frustum ? visibility_.frustum->gsd_cm(axes_[c], p, n) : visibility_.optics.gsd_cm(range_m);
         w.camera = c;
-        w.local = static_cast<std::uint32_t>(local_of[c]);
+        w.local = cams[v];
         w.bin = 0;
         views.push_back(w);
       }
@@ -245,25 +348,27 @@ SampleReconstruction ReconstructionAccumulator::add(const Target& t, const Visib
         for (View& w : views) w.bin = direction_bin(w.d, n, t1, t2);
         bound_views(views, options_.max_views, scratch);
       }
+      va.assign(views);
+      const std::size_t k = views.size();
       double q = 0.0, c_min = 1.0, tri2 = INFINITY;  // tri_error², as max(GSD)² / sin² α
       const std::int64_t area = fixed_area(t.area_m2[s]);
-      for (std::size_t i = 0; i < views.size(); ++i) {
-        const View& a = views[i];
-        for (std::size_t j = i + 1; j < views.size(); ++j) {
-          const View& c = views[j];
-          const double cos_alpha = std::clamp(a.d.dot(c.d), -1.0, 1.0);
-          q += table_term(angle_term_, cos_alpha) * std::min(a.range_term, c.range_term) * std::min(a.cos_theta, c.cos_theta);
-          c_min = std::min(c_min, cos_alpha);
-          const double worse = std::max(a.gsd_cm, c.gsd_cm), finer = std::min(a.gsd_cm, c.gsd_cm);
-          const double sin2 = 1.0 - cos_alpha * cos_alpha;
-          if (sin2 > 0.0) tri2 = std::min(tri2, worse * worse / sin2);
-          if (cos_alpha > link_c_hi || cos_alpha < link_c_lo || !(worse * worse <= ratio2 * finer * finer)) continue;
-          if (dense) matrix[static_cast<std::size_t>(a.local) * m + c.local] += area;
-          else sparse[static_cast<std::uint64_t>(a.camera) << 32 | c.camera] += area;
+      for (std::size_t i = 0; i + 1 < k; ++i) {
+        const std::size_t len = k - i - 1;
+        row.resize(len);
+        pair_row(va, i, lim, angle_term_.data(), row);
+        // The sum in the pairs' order (i, then j ascending), as a plain loop over them would add it.
+        for (std::size_t j = 0; j < len; ++j) q += row.w[j];
+        c_min = std::min(c_min, row.c_min);
+        tri2 = std::min(tri2, row.tri2);
+        const std::uint32_t li = va.local[i];
+        for (std::size_t j = 0; j < len; ++j) {
+          if (row.link[j] == 0) continue;
+          if (dense) matrix[static_cast<std::size_t>(li) * m + va.local[i + 1 + j]] += area;
+          else sparse[static_cast<std::uint64_t>(va.camera[i]) << 32 | va.camera[i + 1 + j]] += area;
         }
       }
       out.recon[s] = static_cast<float>(q);
-      out.parallax_deg[s] = views.size() >= 2 ? static_cast<float>(std::acos(c_min) * 180.0 / M_PI) : 0.0f;
+      out.parallax_deg[s] = k >= 2 ? static_cast<float>(std::acos(c_min) * 180.0 / M_PI) : 0.0f;
       if (std::isfinite(tri2)) out.tri_error_cm[s] = static_cast<float>(std::sqrt(tri2));
     }
     if (dense) {
@@ -289,29 +394,30 @@ SampleReconstruction ReconstructionAccumulator::add(const Target& t, const Visib
     if (!pair_area_fixed_.empty() && pair_area_fixed_.back().first == key) pair_area_fixed_.back().second += a;
     else pair_area_fixed_.emplace_back(key, a);
   }
+  recon_area_.reserve(recon_area_.size() + ns);
   for (std::size_t s = 0; s < ns; ++s) {
-    recon_area_.emplace_back(out.recon[s], t.area_m2[s]);
-    if (out.views[s] >= 2) parallax_area_.emplace_back(out.parallax_deg[s], t.area_m2[s]);
+    recon_area_.push_back(area_key(out.recon[s], t.area_m2[s]));
+    if (out.views[s] >= 2) parallax_area_.push_back(area_key(out.parallax_deg[s], t.area_m2[s]));
   }
   return out;
 }
 
 namespace {
 
-// The area-weighted quantile of (value, area) pairs: the least value whose cumulative area (in
+// The area-weighted quantile of (value, area) keys: the least value whose cumulative area (in
 // ascending order) reaches `share` of the total. Sorts `v` (a total order: the same sequence
-// whatever order the pairs came in). 0 when empty.
-double area_quantile(std::vector<std::pair<float, float>>& v, double share) {
+// whatever order the keys came in). 0 when empty.
+double area_quantile(std::vector<std::uint64_t>& v, double share) {
   if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
+  sort_keys(v);
   double total = 0.0;
-  for (const auto& [x, a] : v) total += a;
+  for (const std::uint64_t key : v) total += key_area(key);
   double cum = 0.0;
-  for (const auto& [x, a] : v) {
-    cum += a;
-    if (cum >= share * total) return x;
+  for (const std::uint64_t key : v) {
+    cum += key_area(key);
+    if (cum >= share * total) return key_value(key);
   }
-  return v.back().first;
+  return key_value(v.back());
 }
 
 }  // namespace
@@ -320,7 +426,8 @@ Reconstruction ReconstructionAccumulator::finish() {
   Reconstruction r;
   r.options = options_;
   ExactSum total, weighted, at_target;
-  for (const auto& [q, a] : recon_area_) {
+  for (const std::uint64_t key : recon_area_) {
+    const float q = key_value(key), a = key_area(key);
     total += a;
     weighted += static_cast<double>(q) * a;
     if (q >= options_.target) at_target += a;

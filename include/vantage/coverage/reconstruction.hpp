@@ -111,10 +111,10 @@ class ReconstructionAccumulator {
   std::vector<camera::CameraAxes> axes_;
   VisibilityOptions visibility_;
   ReconstructionOptions options_;
-  std::vector<float> angle_term_;  // σ(α; α₀, k₀)·(1 − σ(α; α₁, k₁)) on cos α (reconstruction.cpp)
-  std::vector<std::pair<float, float>> recon_area_;                      // (q, area) of every sample
-  std::vector<std::pair<float, float>> parallax_area_;                   // (largest parallax, area), samples with 2+ views
-  std::array<std::int64_t, 6> views_fixed_{};                            // area by views, fixed point
+  std::vector<float> angle_term_;              // σ(α; α₀, k₀)·(1 − σ(α; α₁, k₁)) on cos α (reconstruction.cpp)
+  std::vector<std::uint64_t> recon_area_;      // (q, area) of every sample as area_key (reconstruction.cpp)
+  std::vector<std::uint64_t> parallax_area_;   // (largest parallax, area), samples with 2+ views
+  std::array<std::int64_t, 6> views_fixed_{};  // area by views, fixed point
   std::vector<std::int64_t> camera_area_fixed_;                          // per camera: area within d_max
   std::vector<std::pair<std::uint64_t, std::int64_t>> pair_area_fixed_;  // (i << 32 | j, area), sorted by key
   std::size_t over_bound_ = 0;
