@@ -112,6 +112,7 @@ set(VANTAGE_SOURCES
   src/plan/candidates.cpp
   src/plan/vantage_sets.cpp
   src/plan/fill_gaps.cpp
+  src/plan/recon_fill.cpp
   src/plan/refly.cpp
   src/plan/flown_path.cpp
   src/plan/flight_order.cpp
@@ -218,6 +219,7 @@ set(VANTAGE_CLI_SOURCES
   apps/vantage/cmd_mesh.cpp
   apps/vantage/cmd_mesh_extrude.cpp
   apps/vantage/cmd_plan.cpp
+  apps/vantage/fill_gaps_recon.cpp
   apps/vantage/cmd_tour.cpp
   apps/vantage/cmd_trajectory.cpp
   apps/vantage/cmd_plan_methods.cpp
@@ -332,6 +334,7 @@ set(VANTAGE_TEST_SOURCES
   tests/plan/art_gallery_test.cpp
   tests/plan/set_cover_test.cpp
   tests/plan/vantage_sets_test.cpp
+  tests/plan/recon_fill_test.cpp
   tests/plan/flight_order_test.cpp
   tests/plan/input_order_test.cpp
   tests/plan/dubins_test.cpp

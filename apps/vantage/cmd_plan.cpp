@@ -90,13 +90,17 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
 plan::VantageSetParams checked_fill_params(FillGapsOptions& o, const Run& run) {
   o.visibility.budget = run.budget;
   o.plan.validate();
+  camera::AttitudeOverrides unused;  // fill-gaps poses the plan's cameras as the plan states them
+  o.camera.apply(o.visibility, unused);
   o.visibility.validate();
+  validate_recon_fill(o);
   auto params = o.candidates.vantage_set_params(o.visibility.cone.fov_deg);
   params.cover.budget = run.budget;
   return params;
 }
 
 CommandOutcome fill_site(const FillGapsOptions& o, Run& run, const plan::VantageSetParams& params, const site::Site& site) {
+  if (o.objective == "reconstructability") return fill_site_recon(o, run, params, site);
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const coverage::Target target = coverage::build_site_target(site);
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
@@ -142,6 +146,22 @@ void add_fill_gaps_options(CLI::App* sub, FillGapsOptions& o, bool site_options)
   add_candidate_options(sub, o.candidates);
   add_run_options(sub, o.run, "Output directory (waypoints.csv, fill_gaps.json, coverage.png, the plan)");
   sub->add_flag("--closed", o.closed, "The route returns to its first waypoint (insertion cost counts that leg)");
+  sub->add_option("--objective", o.objective,
+                  "coverage (cover the samples the plan misses, default) or reconstructability (add cameras until q >= "
+                  "--recon-target on --target-coverage of the area)")
+      ->check(CLI::IsMember({"coverage", "reconstructability"}));
+  sub->add_option("--pitch-candidates", o.pitch_candidates_deg,
+                  "Reconstructability: candidate camera angles off nadir, degrees in [0, 90) (default 0; oblique ones need "
+                  "--camera frustum and are tried facing N, E, S, W)")
+      ->delimiter(',');
+  sub->add_option("--recon-dmax", o.recon_dmax_m,
+                  "Reconstructability: range beyond which a view does not count, metres (default: twice the median camera "
+                  "height over the surface, along the optical axis)");
+  sub->add_option("--recon-target", o.recon_target, "Reconstructability: q a sample needs to count as reconstructed (default 1)");
+  sub->add_option("--camera", o.camera.model,
+                  "Camera model: cone (the paper's downward cone, default) or frustum (a real sensor)")
+      ->check(CLI::IsMember({"cone", "frustum"}));
+  sub->add_option("--camera-preset", o.camera.preset, "Frustum camera from the presets table (implies --camera frustum)");
 }
 
 namespace {

@@ -86,6 +86,7 @@ constexpr ParameterFlag kParameterFlags[] = {
     {"photo_altitude", "--photo-altitude"},
     {"photos", "--photos"},
     {"photos_glob", "--photos-glob"},
+    {"pitch_candidates", "--pitch-candidates"},
     {"pixel_pitch", "--pixel-pitch"},
     {"plan", "--plan"},
     {"plan_format", "--plan-format"},

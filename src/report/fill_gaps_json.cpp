@@ -22,8 +22,13 @@ const std::vector<detail::Key<R>> kKeys = {
     {"closed", &R::closed},
     {"candidates", &R::candidates},
     {"inserted_at", &R::inserted_at},
+    {"objective", &R::objective},
     {"inputs", &R::inputs},
     {"seconds", &R::seconds},
+};
+const std::vector<detail::Key<R>> kReconKeys = {
+    {"recon_target", &R::recon_target}, {"recon_dmax_m", &R::recon_dmax_m}, {"recon_share_before", &R::recon_share_before},
+    {"recon_share", &R::recon_share},   {"recon_status", &R::recon_status},
 };
 
 }  // namespace
@@ -31,6 +36,7 @@ const std::vector<detail::Key<R>> kKeys = {
 void write_fill_gaps_json(const std::string& path, const FillGapsRecord& r) {
   nlohmann::ordered_json j;
   detail::put_keys(j, r, kKeys);
+  if (r.objective == "reconstructability") detail::put_keys(j, r, kReconKeys);
   j["camera"] = detail::camera_json(r.camera);
   detail::write_json_file(path, j);
 }
@@ -38,6 +44,7 @@ void write_fill_gaps_json(const std::string& path, const FillGapsRecord& r) {
 FillGapsRecord fill_gaps_record_from_json(const nlohmann::json& j, const std::string& path) {
   FillGapsRecord r;
   detail::get_keys(j, r, kKeys, path);
+  detail::get_keys(j, r, kReconKeys, path);
   if (j.contains("camera")) r.camera = detail::camera_from_json(j["camera"], path);
   return r;
 }

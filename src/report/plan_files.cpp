@@ -88,6 +88,11 @@ std::vector<Waypoint> route_waypoints(const plan::FillGapsResult& r, const std::
   std::vector<Waypoint> route(r.route.size());
   for (std::size_t k = 0; k < r.route.size(); ++k) {
     if (r.origin[k] >= 0) route[k] = original[static_cast<std::size_t>(r.origin[k])];
+    const auto j = static_cast<std::size_t>(-r.origin[k] - 1);
+    if (r.origin[k] < 0 && j < r.added_attitudes.size()) {
+      route[k].yaw_deg = r.added_attitudes[j].yaw_deg, route[k].pitch_deg = r.added_attitudes[j].pitch_deg;
+      route[k].yaw_source = route[k].pitch_source = "fill-gaps";
+    }
     route[k].position = r.route[k];
   }
   return route;
@@ -134,7 +139,7 @@ WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsF
   return r;
 }
 
-FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFiles& f) {
+FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFiles& f, const FillGapsRecon* recon) {
   const auto& r = *f.result;
   const std::vector<Waypoint> route = route_waypoints(r, f.plan->waypoints);
   io::write_waypoints_csv(out.path("waypoints.csv"), route);
@@ -150,6 +155,11 @@ FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFil
   // Without three.js the page is left out; fill_gaps.json has no warnings to say so (the audit's coverage.json does).
   write_route_view3d(out, *f.site, *f.target, *f.audit, *f.visibility, r.route, title);
   FillGapsRecord j = fill_gaps_record(f);
+  if (recon) {
+    j.objective = "reconstructability", j.status = recon->status;
+    j.recon_target = recon->target, j.recon_dmax_m = recon->dmax_m;
+    j.recon_share_before = recon->share_before, j.recon_share = recon->share, j.recon_status = recon->status;
+  }
   j.seconds = seconds_since(f.started);
   write_fill_gaps_json(out.path("fill_gaps.json"), j);
   return j;

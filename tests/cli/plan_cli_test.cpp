@@ -23,9 +23,9 @@ std::string write(const std::string& path, const std::string& text) {
 }
 
 std::string rectangle_geojson(double x0, double y0, double x1, double y1) {
-  return R"({"type":"Polygon","coordinates":[[[)" + std::to_string(x0) + "," + std::to_string(y0) + "],[" +
-         std::to_string(x1) + "," + std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "],[" +
-         std::to_string(x0) + "," + std::to_string(y1) + "],[" + std::to_string(x0) + "," + std::to_string(y0) + "]]]}";
+  return R"({"type":"Polygon","coordinates":[[[)" + std::to_string(x0) + "," + std::to_string(y0) + "],[" + std::to_string(x1) +
+         "," + std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "],[" + std::to_string(x0) + "," +
+         std::to_string(y1) + "],[" + std::to_string(x0) + "," + std::to_string(y0) + "]]]}";
 }
 
 // The paper's Section 3.3 scene: three obstacles of 3, 4 and 4 vertices in 20 m × 20 m.
@@ -39,8 +39,8 @@ const char* kPaperObstacles = R"({"type":"FeatureCollection","features":[
 TEST(PlanCli, LatticeOnThePlaneWritesTheDocumentedFiles) {
   const auto dir = temp_dir("plan_lattice");
   const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 700, 900));
-  const auto r = run_cli("plan waypoints --area " + area + " --method lattice --altitude 120 --resolution 5 --lattice-trials 64 --out " +
-                             dir + "/out",
+  const auto r = run_cli("plan waypoints --area " + area +
+                             " --method lattice --altitude 120 --resolution 5 --lattice-trials 64 --out " + dir + "/out",
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Kershner lower bound 17"), std::string::npos) << r.out;
@@ -102,6 +102,29 @@ TEST(PlanCli, GreedyReachesTheTargetAndFillGapsExtendsAPlan) {
   EXPECT_TRUE(fs::exists(dir + "/filled/coverage.png"));
 }
 
+TEST(PlanCli, FillGapsForReconstructabilityRaisesTheShareAtTarget) {
+  const auto dir = temp_dir("plan_recon_fill");
+  const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
+  const auto obs = write(dir + "/obstacles.geojson", kPaperObstacles);
+  write(dir + "/partial.csv", "x,y,z\n10,10,16\n");
+  const auto r = run_cli("plan fill-gaps --area " + area + " --obstacles " + obs + " --waypoints " + dir +
+                             "/partial.csv --objective reconstructability --camera frustum --pitch-candidates 0,30 --zmax 24 "
+                             "--levels 2 --resolution 0.5 --target-coverage 0.8 --out " +
+                             dir + "/filled",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto f = read_json(dir + "/filled/fill_gaps.json");
+  EXPECT_EQ(f["objective"], "reconstructability");
+  EXPECT_EQ(f["recon_status"], "reached");
+  EXPECT_EQ(f["recon_share_before"].get<double>(), 0.0);  // one photo: no pair anywhere
+  EXPECT_GE(f["recon_share"].get<double>(), 0.79);        // the audit's count, within its table's error of the greedy's
+  EXPECT_GT(f["added"].get<int>(), 1);
+  // The added cameras' attitudes go into the plan: nadir (-90) or 30 degrees off it (-60).
+  const std::string csv = slurp(dir + "/filled/waypoints.csv");
+  EXPECT_NE(csv.find("x,y,z,yaw,pitch,roll"), std::string::npos) << csv;
+  EXPECT_TRUE(csv.find(",-90.00,") != std::string::npos || csv.find(",-60.00,") != std::string::npos) << csv;
+}
+
 TEST(PlanCli, MeshExtrudeWritesPrismsOnAGround) {
   const auto dir = temp_dir("plan_extrude");
   const auto obs = write(dir + "/obstacles.geojson", kPaperObstacles);
@@ -122,10 +145,12 @@ TEST(PlanCli, BadInputGetsOneLineAndAnExitCode) {
   const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 20, 20));
   const auto bowtie = write(dir + "/bowtie.geojson", R"({"type":"Polygon","coordinates":[[[0,0],[10,10],[10,0],[0,10],[0,0]]]})");
   const auto empty = write(dir + "/empty.geojson", R"({"type":"FeatureCollection","features":[]})");
-  const auto outside = write(dir + "/outside.geojson",
-                             R"({"type":"Feature","properties":{"height":5},"geometry":{"type":"Polygon","coordinates":[[[30,3],[35,3],[33,6],[30,3]]]}})");
-  const auto flat = write(dir + "/flat.geojson",
-                          R"({"type":"Feature","properties":{"height":0},"geometry":{"type":"Polygon","coordinates":[[[3,3],[5,3],[4,6],[3,3]]]}})");
+  const auto outside = write(
+      dir + "/outside.geojson",
+      R"({"type":"Feature","properties":{"height":5},"geometry":{"type":"Polygon","coordinates":[[[30,3],[35,3],[33,6],[30,3]]]}})");
+  const auto flat = write(
+      dir + "/flat.geojson",
+      R"({"type":"Feature","properties":{"height":0},"geometry":{"type":"Polygon","coordinates":[[[3,3],[5,3],[4,6],[3,3]]]}})");
   struct Case {
     std::string args, message;
     int code;
@@ -139,6 +164,11 @@ TEST(PlanCli, BadInputGetsOneLineAndAnExitCode) {
       {"plan waypoints --area " + area + " --method greedy --target-coverage 1.5", "target-coverage", 1},
       {"plan waypoints --method lattice", "--area is required", 1},
       {"plan fill-gaps --area " + area + " --waypoints a.csv --plan b.plan", "exactly one", 1},
+      {"plan fill-gaps --area " + area +
+           " --waypoints a.csv --objective reconstructability --camera frustum --pitch-candidates 0,90",
+       "--pitch-candidates", 1},
+      {"plan fill-gaps --area " + area + " --waypoints a.csv --objective reconstructability --pitch-candidates 30", "frustum", 1},
+      {"plan fill-gaps --area " + area + " --waypoints a.csv --recon-target 2", "need --objective reconstructability", 1},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args + " --resolution 1 --out " + dir + "/out", dir);
@@ -152,13 +182,15 @@ TEST(PlanCli, UnreachableTargetIsReportedWithWhatWasReached) {
   const auto dir = temp_dir("plan_unreachable");
   const auto area = write(dir + "/area.geojson", rectangle_geojson(0, 0, 50, 50));
   // A 30 m building around a 4 m courtyard whose floor no candidate sees within 35 m.
-  const auto obs = write(dir + "/court.geojson",
-                         R"({"type":"Feature","properties":{"height":30},"geometry":{"type":"Polygon","coordinates":[)"
-                         R"([[10,10],[40,10],[40,40],[10,40],[10,10]],[[23,23],[27,23],[27,27],[23,27],[23,23]]]}})");
-  const auto r = run_cli("plan waypoints --area " + area + " --obstacles " + obs +
-                             " --method greedy --camera-fov 40 --heights 10 --clearance 2.5 --max-range 35 --target-coverage 0.999"
-                             " --resolution 1 --out " + dir + "/out",
-                         dir);
+  const auto obs =
+      write(dir + "/court.geojson", R"({"type":"Feature","properties":{"height":30},"geometry":{"type":"Polygon","coordinates":[)"
+                                    R"([[10,10],[40,10],[40,40],[10,40],[10,10]],[[23,23],[27,23],[27,27],[23,27],[23,23]]]}})");
+  const auto r =
+      run_cli("plan waypoints --area " + area + " --obstacles " + obs +
+                  " --method greedy --camera-fov 40 --heights 10 --clearance 2.5 --max-range 35 --target-coverage 0.999"
+                  " --resolution 1 --out " +
+                  dir + "/out",
+              dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("not reached"), std::string::npos) << r.err;
   const auto j = read_json(dir + "/out/waypoints.json");

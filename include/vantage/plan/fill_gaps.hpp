@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vantage/camera/frustum.hpp"
 #include "vantage/plan/vantage_sets.hpp"
 
 namespace vantage::plan {
@@ -26,6 +27,9 @@ struct FillGapsResult {
   double planned_coverage = 0.0;  ///< after, as the set cover counts it (the caller audits)
   double length_before_m = 0.0, length_after_m = 0.0;
   VantageSetResult vantage;  ///< candidates and set cover restricted to the uncovered samples
+  /// Per added waypoint (origin −(j + 1)), its camera attitude, when the filler chose one (the
+  /// reconstructability objective's oblique candidates); empty for the coverage objective.
+  std::vector<camera::Attitude> added_attitudes;
 };
 
 /// Audits `waypoints` with `kernel`, covers what they miss with candidates over `area`, inserts

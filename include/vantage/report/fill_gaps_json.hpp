@@ -16,6 +16,12 @@ struct FillGapsRecord {
   bool closed = false;
   std::size_t candidates = 0;
   std::vector<std::size_t> inserted_at;  ///< 0-based route positions of the added waypoints
+  std::string objective = "coverage";    ///< "coverage" or "reconstructability" (--objective)
+  // --objective reconstructability only (written only then): the q target, d_max, the audited
+  // share of the target area at q ≥ target before and after, the share aimed at and why the
+  // greedy stopped ("reached", "candidates_exhausted", "max_added", "stopped_at_budget").
+  double recon_target = 0.0, recon_dmax_m = 0.0, recon_share_before = 0.0, recon_share = 0.0;
+  std::string recon_status;
   CameraRecord camera;
   std::vector<std::string> inputs;
   double seconds = 0.0;

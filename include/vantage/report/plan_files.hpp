@@ -46,8 +46,15 @@ struct FillGapsFiles {
   std::chrono::steady_clock::time_point started;
 };
 
+/// --objective reconstructability's figures for fill_gaps.json (FillGapsRecord's recon_* keys).
+struct FillGapsRecon {
+  double target = 0.0, dmax_m = 0.0, share_before = 0.0, share = 0.0;
+  std::string status;
+};
+
 /// Writes the files into `out` (staged) and returns the record written as fill_gaps.json; the
 /// plan, when the input was a flight plan, goes under its own file name.
-FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFiles& files);
+/// With `recon`, the record says objective "reconstructability" and carries its figures.
+FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFiles& files, const FillGapsRecon* recon = nullptr);
 
 }  // namespace vantage::report
