@@ -86,6 +86,7 @@ set(VANTAGE_SOURCES
   src/coverage/control_points.cpp
   src/coverage/view_graph.cpp
   src/coverage/reconstruction.cpp
+  src/coverage/reachability.cpp
   src/coverage/revisit.cpp
   src/coverage/flown.cpp
   src/coverage/hole_remedy.cpp
@@ -240,6 +241,7 @@ set(VANTAGE_CLI_SOURCES
   apps/bench/photos_bench.cpp
   apps/bench/batch_bench.cpp
   apps/bench/recon_bench.cpp
+  apps/bench/reach_bench.cpp
 )
 
 set(VANTAGE_TEST_SOURCES
@@ -297,6 +299,7 @@ set(VANTAGE_TEST_SOURCES
   tests/coverage/height_field_visibility_test.cpp
   tests/coverage/tiled_audit_test.cpp
   tests/coverage/reconstruction_test.cpp
+  tests/coverage/reachability_test.cpp
   tests/coverage/view_graph_test.cpp
   tests/coverage/band_exchange_test.cpp
   tests/coverage/surface_target_test.cpp
@@ -312,6 +315,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/photos_cli_test.cpp
   tests/cli/gcps_cli_test.cpp
   tests/cli/recon_cli_test.cpp
+  tests/cli/reach_cli_test.cpp
   tests/cli/batch_cli_test.cpp
   tests/cli/gpkg_cli_test.cpp
   tests/cli/plan_events_cli_test.cpp

@@ -56,6 +56,19 @@ struct ReconBenchOptions {
 /// Runs the reconstructability benchmark and prints its result to stdout. Throws vantage::Error.
 void run_recon_bench(const ReconBenchOptions& options);
 
+/// `vantage bench --reach [MESH]` (reach_bench.cpp): the unreachable-vs-missed hemisphere test
+/// over every raster sample against bare Embree on the same packets, in one run (rays/s).
+struct ReachBenchOptions {
+  std::string mesh = "meshes/city_small.obj";
+  double resolution_m = 0.0;  ///< 0 = the library's default (about 250 000 cells)
+  double dmax_m = 120.0;      ///< twice a 60 m survey's height (the default d_max of such a survey)
+  int rays = 64;
+  int repeats = 5;
+  bool json = false;
+};
+/// Runs the reachability benchmark and prints its result to stdout. Throws vantage::Error.
+void run_reach_bench(const ReachBenchOptions& options);
+
 /// `vantage bench --tiles` (tiles_bench.cpp): a raster audit traced in tiles against the same
 /// audit untiled, time and peak memory (issue 16: tiling overhead ≤ 10 %).
 struct TilesBenchOptions {

@@ -84,6 +84,14 @@ void setup_bench(CLI::App& app) {
                       ->expected(0, 1);
   sub->add_option("--recon-resolution", re->resolution_m, "Reconstructability benchmark: raster cell, m (default: the audit's)");
   sub->add_option("--recon-agl", re->agl_m, "Reconstructability benchmark: survey height, m (default 60)");
+  // --reach: the unreachable-vs-missed test against bare Embree (reach_bench.cpp).
+  auto rh = std::make_shared<ReachBenchOptions>();
+  auto* rh_flag = sub->add_option("--reach", rh->mesh,
+                                  "Run the reachability benchmark instead: the unreachable-vs-missed hemisphere test over every "
+                                  "raster cell of MESH (default meshes/city_small.obj) against bare Embree on the same rays")
+                      ->expected(0, 1);
+  sub->add_option("--reach-resolution", rh->resolution_m, "Reachability benchmark: raster cell, m (default: the audit's)");
+  sub->add_option("--reach-rays", rh->rays, "Reachability benchmark: directions per sample (default 64)");
   // --tiles: a tiled raster audit against the untiled one (tiles_bench.cpp).
   auto ti = std::make_shared<TilesBenchOptions>();
   auto ti_on = std::make_shared<bool>(false);
@@ -137,16 +145,20 @@ void setup_bench(CLI::App& app) {
   sub->add_option("--sight-step", si->step_m, "Line-of-sight benchmark: step along the legs, m (default 1)");
   sub->callback([opt, dem, dem_flag, optb, opt_flag, sc, sc_on, sc_flag, tour, tour_on, tour_flag, traj, traj_flag, repeats_flag,
                  rv, rv_on, rv_flag, fr, fr_flag, ti, ti_on, ti_flag, sl, sl_on, sl_flag, ph, ph_on, ph_flag, si, si_flag, pm,
-                 pm_flag, pl, pl_flag, ba, ba_flag, re, re_flag]() {
+                 pm_flag, pl, pl_flag, ba, ba_flag, re, re_flag, rh, rh_flag]() {
     const int modes = (dem_flag->count() > 0) + (opt_flag->count() > 0) + (sc_flag->count() > 0) + (tour_flag->count() > 0) +
                       (traj_flag->count() > 0) + (rv_flag->count() > 0) + (fr_flag->count() > 0) + (ti_flag->count() > 0) +
                       (sl_flag->count() > 0) + (ph_flag->count() > 0) + (si_flag->count() > 0) + (pm_flag->count() > 0) +
-                      (pl_flag->count() > 0) + (ba_flag->count() > 0) + (re_flag->count() > 0);
+                      (pl_flag->count() > 0) + (ba_flag->count() > 0) + (re_flag->count() > 0) + (rh_flag->count() > 0);
     if (modes > 1)
       throw_usage_error(
           "bench: choose one of --dem, --optimize, --setcover, --tour, --trajectory, --revisit, --frustum, --tiles, --scale, "
-          "--photos, --sight, --plan-memory, --planners, --batch, --recon");
-    if (re_flag->count() > 0) {
+          "--photos, --sight, --plan-memory, --planners, --batch, --recon, --reach");
+    if (rh_flag->count() > 0) {
+      if (repeats_flag->count() > 0) rh->repeats = opt->repeats;
+      rh->json = opt->json;
+      run_reach_bench(*rh);
+    } else if (re_flag->count() > 0) {
       if (repeats_flag->count() > 0) re->repeats = opt->repeats;
       re->json = opt->json;
       run_recon_bench(*re);

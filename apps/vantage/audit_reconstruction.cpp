@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+
 #include "options.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/report/text.hpp"
@@ -14,6 +16,14 @@ void ReconOptions::validate() const {
   r.dmax_m = dmax_m.value_or(1.0);
   if (target) r.target = *target;
   r.validate();
+  if (!on && (reach_rays || reach_zmin_m || reach_incidence_deg))
+    throw_usage_error("--reach-rays, --reach-zmin and --reach-incidence need --reconstructability");
+  coverage::ReachabilityOptions reach;
+  reach.dmax_m = 1.0;
+  if (reach_rays) reach.rays = *reach_rays;
+  if (reach_zmin_m) reach.zmin_m = *reach_zmin_m;
+  if (reach_incidence_deg) reach.max_incidence_deg = *reach_incidence_deg;
+  reach.validate();
 }
 
 void add_recon_options(CLI::App* sub, ReconOptions& o) {
@@ -24,6 +34,25 @@ void add_recon_options(CLI::App* sub, ReconOptions& o) {
                   "Range beyond which a view does not count for reconstructability, metres (default: twice the median "
                   "camera height over the surface, along the optical axis)");
   sub->add_option("--recon-target", o.target, "Reconstructability q a sample needs to count as reconstructed (default 1)");
+  sub->add_option("--reach-rays", o.reach_rays,
+                  "Directions traced from each unseen sample to tell unreachable from missed (with --reconstructability; "
+                  "default 64)");
+  sub->add_option("--reach-zmin", o.reach_zmin_m,
+                  "Least height above the surface below it of a viewpoint that counts for reachability, metres (default 4)");
+  sub->add_option("--reach-incidence", o.reach_incidence_deg,
+                  "Greatest angle off a sample's normal of a viewpoint that counts for reachability, degrees (default 75, "
+                  "at most --max-incidence)");
+}
+
+coverage::ReachabilityOptions AuditReconstruction::reach_options(const coverage::ReconstructionOptions& r,
+                                                                 const coverage::VisibilityOptions& vis) const {
+  coverage::ReachabilityOptions reach;
+  reach.dmax_m = r.dmax_m, reach.seed = o_.seed;
+  if (o_.reach_rays) reach.rays = *o_.reach_rays;
+  if (o_.reach_zmin_m) reach.zmin_m = *o_.reach_zmin_m;
+  reach.max_incidence_deg = std::min(o_.reach_incidence_deg.value_or(reach.max_incidence_deg), vis.max_incidence_deg);
+  reach.validate();
+  return reach;
 }
 
 coverage::ReconstructionOptions AuditReconstruction::options(const site::Site& site, const coverage::Audit& audit,
@@ -46,17 +75,29 @@ coverage::ReconstructionOptions AuditReconstruction::options(const site::Site& s
 void AuditReconstruction::run(const site::Site& site, const coverage::Audit& audit, const coverage::Target& target,
                               const coverage::VisibilityOptions& vis) {
   if (!o_.on) return;
-  coverage::ReconstructionAccumulator acc(coverage::posed_cameras(audit), vis, options(site, audit, vis));
+  const coverage::ReconstructionOptions r = options(site, audit, vis);
+  coverage::ReconstructionAccumulator acc(coverage::posed_cameras(audit), vis, r);
   samples_ = acc.add(site.scene, target);
   result_ = acc.finish();
+  coverage::ReachabilityAccumulator reach(reach_options(r, vis));
+  reach_samples_ = reach.add(site.scene, target, audit.result.count);
+  reach_ = reach.result();
 }
 
 void AuditReconstruction::run_tiled(const site::Site& site, const coverage::Audit& audit,
                                     const coverage::SamplingOptions& sampling, const coverage::VisibilityOptions& vis) {
   if (!o_.on) return;
   const coverage::ReconstructionOptions r = options(site, audit, vis);
-  result_ =
-      coverage::reconstruct_tiled(site.scene, sampling, audit.tiling->rows_per_tile, coverage::posed_cameras(audit), vis, r);
+  // Each band's unseen samples are those no camera's visible set holds (the trace's count of 0).
+  coverage::ReachabilityAccumulator reach(reach_options(r, vis));
+  const auto classify = [&](const coverage::Target& band, const coverage::VisibleSets& sets) {
+    std::vector<std::uint8_t> seen(band.size(), 0);
+    for (const std::uint32_t id : sets.ids) seen[id] = 1;
+    reach.add(site.scene, band, seen);
+  };
+  result_ = coverage::reconstruct_tiled(site.scene, sampling, audit.tiling->rows_per_tile, coverage::posed_cameras(audit), vis, r,
+                                        classify);
+  reach_ = reach.result();
 }
 
 void AuditReconstruction::attach(report::AuditFiles& files) const {
@@ -64,6 +105,8 @@ void AuditReconstruction::attach(report::AuditFiles& files) const {
   files.reconstruction = &*result_;
   files.recon_samples = samples_ ? &*samples_ : nullptr;
   files.recon_dmax_source = dmax_source_;
+  files.reachability = reach_ ? &*reach_ : nullptr;
+  files.reach_samples = reach_samples_.empty() ? nullptr : &reach_samples_;
 }
 
 void AuditReconstruction::print(bool quiet) const {
@@ -77,6 +120,13 @@ void AuditReconstruction::print(bool quiet) const {
         r.options.target, report::percent_text(r.share_at_target), r.mean, r.p05, 100 * v[0], 100 * v[1], 100 * v[2], 100 * v[3],
         100 * v[4], 100 * v[5], r.parallax_p50_deg, r.options.dmax_m,
         dmax_source_ == "--recon-dmax" ? "--recon-dmax" : "default");
+  if (reach_ && !quiet)
+    fmt::print(
+        "unseen: {}: {} unreachable from any viewpoint {:.0f} m+ over the surface within {:.0f} m and {:.0f} deg of the "
+        "normal, {} missed by this plan ({} rays a sample)\n",
+        report::area_text(reach_->unseen_area_m2), report::area_text(reach_->unreachable_area_m2), reach_->options.zmin_m,
+        reach_->options.dmax_m, reach_->options.max_incidence_deg, report::area_text(reach_->missed_area_m2),
+        reach_->options.rays);
   std::size_t linked = 0;
   for (const auto& b : r.graph.blocks) linked += b.size();
   if (!quiet)

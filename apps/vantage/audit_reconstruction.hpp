@@ -3,10 +3,13 @@
 // the audit's target, or tiled band by band), the files' inputs and the printed lines.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vantage/coverage/audit.hpp"
+#include "vantage/coverage/reachability.hpp"
 #include "vantage/coverage/reconstruction.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/site/site.hpp"
@@ -17,7 +20,12 @@ struct ReconOptions {
   bool on = false;               ///< --reconstructability
   std::optional<double> dmax_m;  ///< --recon-dmax (default: default_reconstruction_dmax)
   std::optional<double> target;  ///< --recon-target (default ReconstructionOptions::target)
-  /// Throws a usage error for --recon-* without --reconstructability or out of range.
+  // The reachability of the unseen samples (always with --reconstructability).
+  std::optional<int> reach_rays;              ///< --reach-rays (default ReachabilityOptions::rays)
+  std::optional<double> reach_zmin_m;         ///< --reach-zmin (default ReachabilityOptions::zmin_m)
+  std::optional<double> reach_incidence_deg;  ///< --reach-incidence (default 75, at most the camera's limit)
+  std::uint64_t seed = 1;                     ///< --seed: turns the directions per sample
+  /// Throws a usage error for --recon-* or --reach-* without --reconstructability or out of range.
   void validate() const;
 };
 
@@ -44,6 +52,10 @@ class AuditReconstruction {
   std::string dmax_source_;
   std::optional<coverage::Reconstruction> result_;
   std::optional<coverage::SampleReconstruction> samples_;
+  coverage::ReachabilityOptions reach_options(const coverage::ReconstructionOptions& r,
+                                              const coverage::VisibilityOptions& vis) const;
+  std::optional<coverage::Reachability> reach_;
+  std::vector<coverage::Reach> reach_samples_;  // untiled only
 };
 
 }  // namespace vantage::cli

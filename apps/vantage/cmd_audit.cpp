@@ -288,6 +288,7 @@ void validate_options(AuditOptions& o, bool photos_given, bool plan_given) {
   if (plan_given || !photos_given) o.plan.validate();
   o.audit.validate();
   o.sight.validate();
+  o.recon.seed = o.camera.seed;
   o.recon.validate();
 }
 

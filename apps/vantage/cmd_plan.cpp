@@ -3,7 +3,9 @@
 // result is audited by the same kernel as `vantage audit`.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -17,6 +19,7 @@
 #include "vantage/plan/fill_gaps.hpp"
 #include "vantage/plan/waypoint_planning.hpp"
 #include "vantage/report/plan_files.hpp"
+#include "vantage/report/text.hpp"
 
 namespace vantage::cli {
 namespace {
@@ -83,7 +86,25 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
   if (f.vantage.cover.status == plan::SetCoverStatus::kUnreachable)
     warn(fmt::format("target coverage {:.2f} % not reached: all candidates with the plan cover only {:.2f} %",
                      100.0 * r.target_coverage, 100.0 * r.reachable_coverage));
+  if (f.reachability)
+    fmt::print("unseen before filling: {}: {} unreachable from any candidate viewpoint (none aimed at it), {} missed\n",
+               report::area_text(f.reachability->unseen_area_m2), report::area_text(f.reachability->unreachable_area_m2),
+               report::area_text(f.reachability->missed_area_m2));
   fmt::print("wrote {}/waypoints.csv, fill_gaps.json, coverage.png{}{}\n", out, plan_out.empty() ? "" : ", ", plan_out);
+}
+
+// The flyable space of the candidates for the reachability test: from their lowest height over
+// the surface, out to the slant range of a cone footprint's edge from their highest (at most
+// --max-range), within 75° of a sample's normal (at most --max-incidence).
+coverage::ReachabilityOptions fill_reach(const FillGapsOptions& o) {
+  coverage::ReachabilityOptions r;
+  const auto& c = o.candidates;
+  const double top = c.heights_m.empty() ? c.zmax_m : *std::max_element(c.heights_m.begin(), c.heights_m.end());
+  r.zmin_m = c.zmin_m;
+  r.dmax_m = std::min(top / std::cos(0.5 * o.visibility.cone.fov_deg * M_PI / 180.0), o.visibility.max_range_m);
+  r.max_incidence_deg = std::min(r.max_incidence_deg, o.visibility.max_incidence_deg);
+  r.validate();
+  return r;
 }
 
 // The candidates' parameters, checked and bound to the run's budget before anything is loaded.
@@ -100,7 +121,8 @@ CommandOutcome fill_site(const FillGapsOptions& o, Run& run, const plan::Vantage
   const site::LoadedPlan plan = site::load_plan(o.plan, site);
   const coverage::Target target = coverage::build_site_target(site);
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
-  const plan::FillGapsResult r = plan::plan_fill_gaps(kernel, site.scene, site.area, plan.positions(), params, o.closed);
+  const coverage::ReachabilityOptions reach = fill_reach(o);
+  const plan::FillGapsResult r = plan::plan_fill_gaps(kernel, site.scene, site.area, plan.positions(), params, o.closed, &reach);
   const coverage::CoverageResult audit = kernel.accumulate(r.route);
   const coverage::CoverageMetrics m = coverage::compute_metrics(target, audit);
   const double coverage = m.coverage;

@@ -109,7 +109,8 @@ void add_frustum_options(CLI::App* app, CameraChoice& c) {
          "--target", c.target,
          "What is covered: raster (the top surface on an XY grid, default) or surface (every triangle: roofs, walls, ground)")
       ->check(CLI::IsMember({"raster", "surface"}));
-  app->add_option("--seed", c.seed, "Seed of the surface target's stratified samples (default 1)");
+  app->add_option("--seed", c.seed,
+                  "Seed of the surface target's stratified samples and of the reachability directions (default 1)");
   c.focal = app->get_option("--focal");
   c.pitch = app->get_option("--pixel-pitch");
 }

@@ -350,7 +350,7 @@ Reconstruction ReconstructionAccumulator::finish() {
 
 Reconstruction reconstruct_tiled(const scene::Scene& scene, const SamplingOptions& sampling, int rows_per_tile,
                                  const std::vector<camera::Pose>& cameras, const VisibilityOptions& visibility,
-                                 const ReconstructionOptions& options) {
+                                 const ReconstructionOptions& options, const BandHook& band_hook) {
   SamplingOptions s = sampling;
   s.max_samples = std::numeric_limits<std::size_t>::max();
   const RasterPlan plan = plan_raster(scene, s);
@@ -361,7 +361,10 @@ Reconstruction reconstruct_tiled(const scene::Scene& scene, const SamplingOption
   for (int row0 = 0; row0 < plan.frame.ny; row0 += rows) {
     visibility.budget.check("the reconstructability of a tiled audit");
     const Target band = build_raster_band(scene, plan, row0, rows);
-    if (band.size() > 0) acc.add(scene, band);
+    if (band.size() == 0) continue;
+    const VisibleSets sets = VisibilityKernel(scene, band, visibility).visible_sets(cameras);
+    acc.add(band, sets);
+    if (band_hook) band_hook(band, sets);
   }
   return acc.finish();
 }

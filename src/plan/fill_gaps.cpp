@@ -1,5 +1,6 @@
 #include "vantage/plan/fill_gaps.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace vantage::plan {
@@ -44,7 +45,7 @@ double route_length(const std::vector<Vec3>& route, bool closed) {
 
 FillGapsResult plan_fill_gaps(const coverage::VisibilityKernel& kernel, const scene::Scene& scene,
                               const geometry::MultiPolygon& area, const std::vector<Vec3>& waypoints,
-                              const VantageSetParams& params, bool closed) {
+                              const VantageSetParams& params, bool closed, const coverage::ReachabilityOptions* reach) {
   params.validate();
   FillGapsResult r;
   const auto audit = kernel.accumulate(waypoints);
@@ -56,9 +57,21 @@ FillGapsResult plan_fill_gaps(const coverage::VisibilityKernel& kernel, const sc
     if (audit.count[s] > 0) covered[s] = 1, seen += target.area_m2[s];
   }
   r.coverage_before = total > 0.0 ? seen / total : 0.0;
+  VantageSetParams p = params;
+  double out_of_reach = 0.0;  // unreachable area, marked covered for the set cover only
+  if (reach) {
+    coverage::ReachabilityAccumulator acc(*reach);
+    const std::vector<coverage::Reach> classes = acc.add(scene, target, audit.count);
+    for (std::size_t s = 0; s < target.size(); ++s)
+      if (classes[s] == coverage::Reach::kUnreachable) covered[s] = 1;
+    r.reachability = acc.result();
+    out_of_reach = r.reachability->unreachable_area_m2;
+    const double t = params.cover.target_fraction;
+    if (total > 0.0) p.cover.target_fraction = std::min(1.0, t + (1.0 - t) * out_of_reach / total);
+  }
   r.route = waypoints;
   r.length_before_m = route_length(waypoints, closed);
-  if (r.coverage_before >= params.cover.target_fraction) {
+  if ((total > 0.0 ? (seen + out_of_reach) / total : 0.0) >= p.cover.target_fraction) {
     r.origin = insert_cheapest(r.route, {}, closed);
     r.planned_coverage = r.coverage_before;
     r.length_after_m = r.length_before_m;
@@ -68,7 +81,12 @@ FillGapsResult plan_fill_gaps(const coverage::VisibilityKernel& kernel, const sc
     r.vantage.cover.initial_fraction = r.vantage.cover.reachable_fraction = r.coverage_before;
     return r;
   }
-  r.vantage = plan_vantage_sets(kernel, scene, area, params, covered);
+  r.vantage = plan_vantage_sets(kernel, scene, area, p, covered);
+  if (out_of_reach > 0.0 && total > 0.0) {
+    r.vantage.cover.covered_weight -= out_of_reach;
+    r.vantage.cover.initial_fraction -= out_of_reach / total;
+    r.vantage.cover.reachable_fraction -= out_of_reach / total;
+  }
   r.origin = insert_cheapest(r.route, r.vantage.waypoints, closed);
   r.added = r.vantage.waypoints.size();
   r.planned_coverage = r.vantage.cover.coverage();

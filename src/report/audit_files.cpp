@@ -78,6 +78,7 @@ AuditContext audit_context(const AuditFiles& f) {
   ctx.gcps = f.gcps;
   ctx.reconstruction = f.reconstruction;
   ctx.recon_dmax_source = f.recon_dmax_source;
+  ctx.reachability = f.reachability;
   if (f.site->georef) {
     ctx.crs = f.site->georef->crs_name();
     if (f.target->is_raster()) ctx.geographic_bounds = geographic_bounds(*f.site->georef, *f.target);
@@ -310,10 +311,10 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
     write_coverage_heatmap(out.path("coverage.png"), std::move(flown), out.path("coverage.map.json"));
     write_coverage_geotiff(out.path("coverage.tif"), *f.target, a.result, geo,
                            f.recon_samples ? &f.recon_samples->recon : nullptr);
-    write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo);
+    write_holes_geojson(out.path("holes.geojson"), *f.target, a.result, geo, f.reach_samples);
     if (f.recon_samples && f.reconstruction) write_reconstructability_map(out, f);
   }
-  if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result, f.recon_samples);
+  if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result, f.recon_samples, f.reach_samples);
   write_coverage_gpkg_if_georeferenced(out, audit_gpkg(f, f.target));
   std::vector<std::string> notes;
   if (std::string note = write_view3d_html(out.path("view3d.html"), audit_view3d(f)); !note.empty()) notes.push_back(note);

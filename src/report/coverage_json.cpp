@@ -259,7 +259,8 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
     if (ctx.line_of_sight) j.put("line_of_sight", detail::line_of_sight_json(*ctx.line_of_sight));
     if (ctx.rth) j.put("rth", detail::rth_json(*ctx.rth));
     if (ctx.gcps) j.put("gcps", gcps_json(*ctx.gcps));
-    if (ctx.reconstruction) j.put("reconstruction", detail::reconstruction_json(*ctx.reconstruction, ctx.recon_dmax_source));
+    if (ctx.reconstruction)
+      j.put("reconstruction", detail::reconstruction_json(*ctx.reconstruction, ctx.recon_dmax_source, ctx.reachability));
     j.put("crs", ctx.crs.empty() ? ordered_json() : ordered_json(ctx.crs));
     if (ctx.geographic_bounds) {
       const auto& g = *ctx.geographic_bounds;
@@ -275,11 +276,11 @@ void write_coverage_json(const std::string& path, const coverage::Target& target
 }
 
 void write_samples_csv(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
-                       const coverage::SampleReconstruction* recon) {
-  if (recon && recon->recon.size() != t.size())
+                       const coverage::SampleReconstruction* recon, const std::vector<coverage::Reach>* reach) {
+  if ((recon && recon->recon.size() != t.size()) || (reach && reach->size() != t.size()))
     throw Error(ErrorCategory::kInternal, "samples.csv: reconstructability values of another target");
   io::write_file_atomically(path, [&](std::ostream& out) {
-    out << (recon ? "i,j,x,y,z,count,recon,parallax_deg,tri_error_cm\n" : "i,j,x,y,z,count\n");
+    out << (recon ? "i,j,x,y,z,count,recon,parallax_deg,tri_error_cm" : "i,j,x,y,z,count") << (reach ? ",reach\n" : "\n");
     fmt::memory_buffer buf;
     for (std::size_t s = 0; s < t.size(); ++s) {
       const int c = t.cell[s];
@@ -291,6 +292,7 @@ void write_samples_csv(const std::string& path, const coverage::Target& t, const
         fmt::format_to(std::back_inserter(buf), ",{:.4f},{:.2f},", recon->recon[s], recon->parallax_deg[s]);
         if (std::isfinite(e)) fmt::format_to(std::back_inserter(buf), "{:.2f}", e);
       }
+      if (reach) fmt::format_to(std::back_inserter(buf), ",{}", coverage::reach_name((*reach)[s]));
       buf.push_back('\n');
       out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     }

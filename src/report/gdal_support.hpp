@@ -25,6 +25,7 @@ struct HolePolygons {
   std::unique_ptr<GDALDataset> dataset;
   OGRLayer* layer = nullptr;
   std::vector<coverage::Hole> holes;
+  std::vector<std::int32_t> labels;  ///< per raster cell: hole index (rank − 1) or -1
 };
 HolePolygons hole_polygons(const coverage::Target& target, const std::vector<std::uint32_t>& count, const GeoFrame& frame);
 

@@ -251,7 +251,7 @@ detail::HolePolygons detail::hole_polygons(const coverage::Target& t, const std:
                                            const GeoFrame& frame) {
   GDALAllRegister();
   HolePolygons out;
-  std::vector<std::int32_t> labels;
+  std::vector<std::int32_t>& labels = out.labels;
   out.holes = coverage::find_holes(t, count, &labels);
   // Label raster (north-up) in memory: hole rank + 1, 0 elsewhere.
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
@@ -282,10 +282,18 @@ detail::HolePolygons detail::hole_polygons(const coverage::Target& t, const std:
 }
 
 void write_holes_geojson(const std::string& path, const coverage::Target& t, const coverage::CoverageResult& r,
-                         const GeoFrame& frame) {
+                         const GeoFrame& frame, const std::vector<coverage::Reach>* reach) {
   require_raster(t, path);
   const detail::HolePolygons polygons = detail::hole_polygons(t, r.count, frame);
   const auto& holes = polygons.holes;
+  // Per hole: its unreachable and missed areas.
+  std::vector<double> unreachable(holes.size(), 0.0), missed(holes.size(), 0.0);
+  if (reach)
+    for (std::size_t s = 0; s < t.size(); ++s) {
+      const std::int32_t l = t.cell[s] >= 0 ? polygons.labels[static_cast<std::size_t>(t.cell[s])] : -1;
+      if (l < 0 || static_cast<std::size_t>(l) >= holes.size()) continue;
+      ((*reach)[s] == coverage::Reach::kUnreachable ? unreachable : missed)[static_cast<std::size_t>(l)] += t.area_m2[s];
+    }
   OGRLayer* poly = polygons.layer;
   io::write_path_atomically(path, [&](const std::string& tmp) {
     GDALDriver* gj = GetGDALDriverManager()->GetDriverByName("GeoJSON");
@@ -300,6 +308,8 @@ void write_holes_geojson(const std::string& path, const coverage::Target& t, con
     layer->CreateField(&f_rank);
     layer->CreateField(&f_area);
     layer->CreateField(&f_cells);
+    OGRFieldDefn f_class("class", OFTString), f_unreachable("unreachable_share", OFTReal), f_missed("missed_share", OFTReal);
+    if (reach) layer->CreateField(&f_class), layer->CreateField(&f_unreachable), layer->CreateField(&f_missed);
     poly->ResetReading();
     while (OGRFeature* src = poly->GetNextFeature()) {
       const int k = src->GetFieldAsInteger(0);
@@ -308,6 +318,13 @@ void write_holes_geojson(const std::string& path, const coverage::Target& t, con
       if (k >= 1 && static_cast<std::size_t>(k) <= holes.size()) {
         dst->SetField(1, holes[static_cast<std::size_t>(k - 1)].area_m2);
         dst->SetField(2, static_cast<GIntBig>(holes[static_cast<std::size_t>(k - 1)].cells));
+        if (reach) {
+          const double u = unreachable[static_cast<std::size_t>(k - 1)], m = missed[static_cast<std::size_t>(k - 1)];
+          const double us = u + m > 0 ? u / (u + m) : 0.0, ms = u + m > 0 ? m / (u + m) : 0.0;
+          dst->SetField(3, us >= kHoleClassShare ? "unreachable" : ms >= kHoleClassShare ? "missed" : "mixed");
+          dst->SetField(4, std::round(us * 1000) / 1000);
+          dst->SetField(5, std::round(ms * 1000) / 1000);
+        }
       }
       dst->SetGeometry(src->GetGeometryRef());
       const OGRErr e = layer->CreateFeature(dst);

@@ -105,6 +105,12 @@ FillGapsRecord fill_gaps_record(const FillGapsFiles& f) {
   j.status = r.added == 0 && r.coverage_before >= f.target_coverage ? "already_met"
                                                                     : plan::set_cover_status_name(r.vantage.cover.status);
   j.reachable_coverage = r.vantage.cover.reachable_fraction;
+  if (r.reachability) {
+    const auto& q = *r.reachability;
+    j.unreachable_area_m2 = q.unreachable_area_m2, j.missed_area_m2 = q.missed_area_m2;
+    j.reach_dmax_m = q.options.dmax_m, j.reach_zmin_m = q.options.zmin_m, j.reach_incidence_deg = q.options.max_incidence_deg;
+    j.reach_rays = static_cast<std::size_t>(q.options.rays);
+  }
   j.route_length_before_m = r.length_before_m;
   j.route_length_m = r.length_after_m;
   j.closed = f.closed;

@@ -27,6 +27,26 @@ std::size_t blocks_of(const json& rec) {
   return it != rec.end() && it->is_array() ? it->size() : 0;
 }
 
+// How much of the unseen area no flight could see (unreachable) and how much this plan missed.
+std::string unseen_html(const json& rec) {
+  const double unseen = num(rec, "unseen_area_m2"), unreachable = num(rec, "unreachable_area_m2"),
+               missed = num(rec, "missed_area_m2");
+  const auto it = rec.find("reachability");
+  if (!std::isfinite(unseen) || it == rec.end() || !it->is_object()) return "";
+  const json& q = *it;
+  std::ostringstream o;
+  o << "<p>Unseen: " << fixed(unseen, 0) << " m². ";
+  if (!(unseen > 0)) return o.str() + "</p>";
+  o << "<b>" << fixed(unreachable, 0) << " m² (" << fixed(100 * unreachable / unseen, 1) << " %) unreachable</b>: no viewpoint "
+    << fixed(num(q, "zmin_m"), 0) << " m or more over the surface, within " << fixed(num(q, "dmax_m"), 0) << " m and "
+    << fixed(num(q, "max_incidence_deg"), 0)
+    << "° of the normal, has a clear line to it (under overhangs and bridges, in deep slots): no plan can fill it. "
+    << fixed(missed, 0) << " m² (" << fixed(100 * missed / unseen, 1)
+    << " %) missed: a camera could see it, this plan has none there (" << fixed(num(q, "rays"), 0)
+    << " directions tested per sample; holes.geojson gives each hole's class).</p>";
+  return o.str();
+}
+
 }  // namespace
 
 void reconstruction_verdict(const json& j, std::vector<std::string>& parts, bool& ok) {
@@ -62,6 +82,7 @@ std::string reconstruction_html(Page& page, const Result& r) {
     << fixed(num(*rec, "dmax_m"), 0) << " m (" << h(rec->value("dmax_source", std::string())) << ") of parallax, range and "
     << "incidence terms. Median largest parallax " << fixed(num(*rec, "parallax_p50_deg"), 1) << "°. Blocks: the cameras "
     << "linked by enough co-seen area at a matchable parallax and scale; a weak link is one whose loss splits a block.</p>";
+  o << unseen_html(*rec);
   // The cameras labelled by their block (B1 …), the weak links marked at their midpoints.
   std::vector<MapMark> marks;
   const json cams = r.j.value("camera_positions", json::array());

@@ -50,7 +50,7 @@ TEST(ReconCli, RecordMatchesTheSamplesCsv) {
   std::istringstream in(slurp(dir + "/out/samples.csv"));
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(line, "i,j,x,y,z,count,recon,parallax_deg,tri_error_cm");
+  ASSERT_EQ(line, "i,j,x,y,z,count,recon,parallax_deg,tri_error_cm,reach");  // reach: reach_cli_test
   double sum = 0, n = 0, at_target = 0;
   while (std::getline(in, line)) {
     int i, j, c;
@@ -59,7 +59,7 @@ TEST(ReconCli, RecordMatchesTheSamplesCsv) {
     sum += q, n += 1, at_target += q >= 1.0 ? 1 : 0;
     if (c < 2) {  // fewer than two cameras: nothing to pair, no tri_error
       EXPECT_EQ(q, 0.0) << line;
-      EXPECT_EQ(line.back(), ',') << line;
+      EXPECT_EQ(line.substr(0, line.rfind(',')).back(), ',') << line;
     }
   }
   ASSERT_GT(n, 1000);

@@ -113,8 +113,8 @@ TEST(PlanVantageSets, MatchArtGalleryCoverageOnThePapersScene) {
   vp.cover.target_fraction = ag_cov;
   const auto g = plan::plan_vantage_sets(*p->kernel, p->scene, p->area, vp);
   const double g_cov = audited(*p, g.waypoints);
-  std::printf("paper scene: art-gallery %zu waypoints at %.4f, greedy %zu waypoints at %.4f (%zu candidates)\n",
-              ag_cams.size(), ag_cov, g.waypoints.size(), g_cov, g.candidates.positions.size());
+  std::printf("paper scene: art-gallery %zu waypoints at %.4f, greedy %zu waypoints at %.4f (%zu candidates)\n", ag_cams.size(),
+              ag_cov, g.waypoints.size(), g_cov, g.candidates.positions.size());
   EXPECT_GE(g_cov, ag_cov - 1e-12);
   EXPECT_LE(g.waypoints.size(), ag_cams.size());
 }
@@ -166,6 +166,34 @@ TEST(PlanFillGaps, BringAPartialPlanToTheTarget) {
       EXPECT_GT(o, last);
       last = o;
     }
+}
+
+// With the reachability test, fill-gaps aims only at missed samples: on prisms (a raster with
+// nothing over any cell) all unseen area is missed and the result is the plain one; with
+// viewpoints asked higher than dmax allows, all of it is unreachable and nothing is added.
+TEST(PlanFillGaps, AimsOnlyAtMissedSamples) {
+  const auto p = make_problem(block_obstacles(), geometry::rectangle({0, 0}, {120, 120}), 2.0);
+  const std::vector<Vec3> plan_wps{{20, 20, 60}, {60, 20, 60}, {100, 60, 70}};
+  plan::VantageSetParams vp;
+  vp.candidates.max_height_m = 80.0;
+  vp.cover.target_fraction = 0.98;
+  const auto plain = plan::plan_fill_gaps(*p->kernel, p->scene, p->area, plan_wps, vp, false);
+  coverage::ReachabilityOptions ro;
+  ro.dmax_m = 100;
+  const auto r = plan::plan_fill_gaps(*p->kernel, p->scene, p->area, plan_wps, vp, false, &ro);
+  ASSERT_TRUE(r.reachability.has_value());
+  const double unseen = (1.0 - r.coverage_before) * p->target->total_area_m2();
+  EXPECT_GT(unseen, 100.0);
+  EXPECT_EQ(r.reachability->unreachable_area_m2, 0.0);
+  EXPECT_NEAR(r.reachability->missed_area_m2, unseen, 1e-6 * unseen);
+  EXPECT_EQ(r.route, plain.route);
+  EXPECT_EQ(r.vantage.cover.reachable_fraction, plain.vantage.cover.reachable_fraction);
+  ro.zmin_m = 150;  // no ray end within dmax is that high: nothing is reachable
+  const auto none = plan::plan_fill_gaps(*p->kernel, p->scene, p->area, plan_wps, vp, false, &ro);
+  EXPECT_NEAR(none.reachability->unreachable_area_m2, unseen, 1e-6 * unseen);
+  EXPECT_EQ(none.added, 0u);
+  EXPECT_EQ(none.route, plan_wps);
+  EXPECT_EQ(none.coverage_before, r.coverage_before);
 }
 
 TEST(PlanGenerators, AreLookedUpByName) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -125,8 +126,11 @@ class ReconstructionAccumulator {
 /// scored, then dropped. The same Reconstruction as one add() over the whole raster; no
 /// per-sample values are kept. Cost: a second trace of the cameras (visible sets) plus the
 /// pairs. Memory: 16 bytes per target cell (the percentiles), checked against the budget.
+/// `band_hook`, when set, gets each band and its visible sets after they are scored (the
+/// reachability of its unseen samples, coverage/reachability.hpp).
+using BandHook = std::function<void(const Target& band, const VisibleSets& sets)>;
 Reconstruction reconstruct_tiled(const scene::Scene& scene, const SamplingOptions& sampling, int rows_per_tile,
                                  const std::vector<camera::Pose>& cameras, const VisibilityOptions& visibility,
-                                 const ReconstructionOptions& options);
+                                 const ReconstructionOptions& options, const BandHook& band_hook = {});
 
 }  // namespace vantage::coverage

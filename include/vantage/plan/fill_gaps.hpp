@@ -3,8 +3,10 @@
 /// a target coverage (set cover over the samples it misses), and insert each where it lengthens
 /// the route least.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "vantage/coverage/reachability.hpp"
 #include "vantage/plan/vantage_sets.hpp"
 
 namespace vantage::plan {
@@ -26,12 +28,19 @@ struct FillGapsResult {
   double planned_coverage = 0.0;  ///< after, as the set cover counts it (the caller audits)
   double length_before_m = 0.0, length_after_m = 0.0;
   VantageSetResult vantage;  ///< candidates and set cover restricted to the uncovered samples
+  /// With a reachability test: the unseen area before filling, unreachable (no candidate is
+  /// aimed at it) and missed.
+  std::optional<coverage::Reachability> reachability;
 };
 
 /// Audits `waypoints` with `kernel`, covers what they miss with candidates over `area`, inserts
-/// the new ones. When the plan already meets the target, adds nothing.
+/// the new ones. When the plan already meets the target, adds nothing. With `reach`, the samples
+/// the plan misses are first classified (coverage/reachability.hpp) and only the missed ones are
+/// aimed at: the unreachable ones count as done for the set cover, whose target becomes the
+/// target share of the area a flight can see (t + (1 − t)·unreachable/total of the whole); the
+/// cover's figures in the result are restated without them.
 FillGapsResult plan_fill_gaps(const coverage::VisibilityKernel& kernel, const scene::Scene& scene,
                               const geometry::MultiPolygon& area, const std::vector<Vec3>& waypoints,
-                              const VantageSetParams& params, bool closed);
+                              const VantageSetParams& params, bool closed, const coverage::ReachabilityOptions* reach = nullptr);
 
 }  // namespace vantage::plan

@@ -13,6 +13,7 @@
 #include "vantage/coverage/control_points.hpp"
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
+#include "vantage/coverage/reachability.hpp"
 #include "vantage/coverage/reconstruction.hpp"
 #include "vantage/coverage/return_to_home.hpp"
 #include "vantage/io/staged_directory.hpp"
@@ -64,6 +65,11 @@ struct AuditFiles {
   const coverage::Reconstruction* reconstruction = nullptr;
   const coverage::SampleReconstruction* recon_samples = nullptr;
   std::string recon_dmax_source;
+  /// With --reconstructability: the unseen area unreachable from any flyable viewpoint and missed
+  /// (coverage.json `reconstruction`), and each sample's class (holes.geojson `class`, samples.csv
+  /// `reach`; nullptr in a tiled audit).
+  const coverage::Reachability* reachability = nullptr;
+  const std::vector<coverage::Reach>* reach_samples = nullptr;
 };
 
 /// Writes the audit's files into `out` (staged: nothing appears until out.commit()).

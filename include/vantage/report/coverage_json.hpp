@@ -14,6 +14,7 @@
 #include "vantage/coverage/flown.hpp"
 #include "vantage/coverage/line_of_sight.hpp"
 #include "vantage/coverage/metrics.hpp"
+#include "vantage/coverage/reachability.hpp"
 #include "vantage/coverage/reconstruction.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/return_to_home.hpp"
@@ -77,6 +78,8 @@ struct AuditContext {
   /// --reconstructability: the statistics and blocks, and where d_max came from. nullptr = not asked for.
   const coverage::Reconstruction* reconstruction = nullptr;
   std::string recon_dmax_source;
+  /// With it: the unseen area unreachable and missed (keys of `reconstruction`). nullptr = none.
+  const coverage::Reachability* reachability = nullptr;
 };
 
 /// Writes coverage.json (keys documented in the README), atomically: record by record, as
@@ -144,8 +147,10 @@ struct AuditSummary {
 AuditSummary read_coverage_json(const std::string& path);
 
 /// Writes samples.csv: one row per target sample `i,j,x,y,z,count`, atomically; with `recon`
-/// (--reconstructability) also `recon,parallax_deg,tri_error_cm` (tri_error empty below two views).
+/// (--reconstructability) also `recon,parallax_deg,tri_error_cm` (tri_error empty below two views),
+/// and with `reach` the last column `reach` (seen, missed or unreachable).
 void write_samples_csv(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
-                       const coverage::SampleReconstruction* recon = nullptr);
+                       const coverage::SampleReconstruction* recon = nullptr,
+                       const std::vector<coverage::Reach>* reach = nullptr);
 
 }  // namespace vantage::report

@@ -1,5 +1,6 @@
 #pragma once
 /// fill_gaps.json, the result of `vantage plan fill-gaps`: its record, one writer, one reader.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,11 @@ struct FillGapsRecord {
   double coverage_before = 0.0, coverage = 0.0, target_coverage = 0.0;
   std::string status;  ///< "already_met" or the set cover's status
   double reachable_coverage = 0.0;
+  /// The area the plan left unseen: unreachable from any viewpoint a candidate could take (none
+  /// aimed at it) and missed, with the test's limits (coverage/reachability.hpp); null without.
+  std::optional<double> unreachable_area_m2, missed_area_m2;
+  std::optional<double> reach_dmax_m, reach_zmin_m, reach_incidence_deg;
+  std::size_t reach_rays = 0;
   double route_length_before_m = 0.0, route_length_m = 0.0;
   bool closed = false;
   std::size_t candidates = 0;

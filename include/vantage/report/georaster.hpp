@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "vantage/core/types.hpp"
+#include "vantage/coverage/reachability.hpp"
 #include "vantage/coverage/result.hpp"
 #include "vantage/coverage/sampling.hpp"
 #include "vantage/coverage/target.hpp"
@@ -58,9 +59,13 @@ void write_revisit_geotiff(const std::string& path, const coverage::Target& targ
                            const std::vector<float>& mean_gap_s, const GeoFrame& frame);
 
 /// GeoJSON FeatureCollection of the uncovered 8-connected regions (GDAL polygonize), one
-/// feature per region with `rank` (1 = largest), `area_m2` and `cells`. Written atomically.
+/// feature per region with `rank` (1 = largest), `area_m2` and `cells`; with `reach` (one per
+/// sample, --reconstructability) also `class` — "unreachable" or "missed" when at least
+/// kHoleClassShare of its area is, else "mixed" — and `unreachable_share`, `missed_share`.
+/// Written atomically.
+constexpr double kHoleClassShare = 0.9;
 void write_holes_geojson(const std::string& path, const coverage::Target& target, const coverage::CoverageResult& result,
-                         const GeoFrame& frame);
+                         const GeoFrame& frame, const std::vector<coverage::Reach>* reach = nullptr);
 
 /// Hillshade (0..1) per raster cell from the sample heights: sun from the north-west at 45°,
 /// flat = cos 45°. Cells without a sample get 1.
