@@ -79,7 +79,7 @@ void run_reach_bench(const ReachBenchOptions& o) {
   if (o.json) return print_json_line(j);
   std::printf("%s: %zu samples at %.2f m, all taken as unseen; %d directions each within %.0f deg, dmax %.0f m, zmin %.0f m\n",
               path.c_str(), target.size(), target.resolution_m, ro.rays, ro.max_incidence_deg, ro.dmax_m, ro.zmin_m);
-  std::printf("  %.1f %% unreachable; %llu rays traced (%.1f a sample: the test stops at the first clear direction)\n",
+  std::printf("  %.2f %% unreachable; %llu rays traced (%.1f a sample: the test stops at the first clear direction)\n",
               100 * j["unreachable_share"].get<double>(), static_cast<unsigned long long>(total.rays_traced),
               rays / static_cast<double>(target.size()));
   std::printf(

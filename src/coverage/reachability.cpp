@@ -20,8 +20,11 @@ constexpr std::size_t kChunk = 256;  // samples per parallel work item (fixed: r
 // spreads any number of them evenly (Vogel's spiral; Keinert et al. 2015, "Spherical Fibonacci Mapping").
 const double kGoldenAngle = M_PI * (3.0 - std::sqrt(5.0));
 
+// The spiral's polar and azimuth angles as cosines and sines: a sample's turn is then one sincos
+// and a rotation, not a sincos per direction (`vantage bench --reach`: 4.6x the bare Embree
+// time with one per direction, 1.5x without).
 struct Spiral {
-  std::vector<double> cos_theta, sin_theta, phi;
+  std::vector<double> cos_theta, sin_theta, cos_phi, sin_phi;
 };
 
 // Direction k of n at cos θ_k = 1 − k/(n − 1) · (1 − cos θ_max), from the normal itself to the
@@ -36,7 +39,8 @@ Spiral spiral(const ReachabilityOptions& o) {
     const double c = o.rays == 1 ? 1.0 : 1.0 - static_cast<double>(k) / (o.rays - 1) * (1.0 - c_max);
     s.cos_theta.push_back(c);
     s.sin_theta.push_back(std::sqrt(std::max(0.0, 1.0 - c * c)));
-    s.phi.push_back(k * kGoldenAngle);
+    s.cos_phi.push_back(std::cos(k * kGoldenAngle));
+    s.sin_phi.push_back(std::sin(k * kGoldenAngle));
   }
   return s;
 }
@@ -50,10 +54,11 @@ double turn_of(std::uint64_t key, std::uint64_t seed) {
 void directions(const Vec3& n, double turn, const Spiral& sp, std::vector<Vec3>& out) {
   const Vec3 a = std::fabs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
   const Vec3 t1 = a.cross(n).normalized(), t2 = n.cross(t1);
+  const double ct = std::cos(turn), st = std::sin(turn);
   out.clear();
-  for (std::size_t k = 0; k < sp.phi.size(); ++k) {
-    const double phi = sp.phi[k] + turn;
-    out.push_back((sp.sin_theta[k] * (std::cos(phi) * t1 + std::sin(phi) * t2) + sp.cos_theta[k] * n).normalized());
+  for (std::size_t k = 0; k < sp.cos_phi.size(); ++k) {
+    const double c = sp.cos_phi[k] * ct - sp.sin_phi[k] * st, s = sp.sin_phi[k] * ct + sp.cos_phi[k] * st;  // of phi + turn
+    out.push_back(sp.sin_theta[k] * (c * t1 + s * t2) + sp.cos_theta[k] * n);
   }
 }
 
