@@ -153,7 +153,7 @@ std::vector<Vec3> reach_directions(const Vec3& n, std::uint64_t key, const Reach
 ReachabilityAccumulator::ReachabilityAccumulator(const ReachabilityOptions& options) : options_(options) { options_.validate(); }
 
 std::vector<Reach> ReachabilityAccumulator::add(const scene::Scene& scene, const Target& t,
-                                                const std::vector<std::uint32_t>& count) {
+                                                std::span<const std::uint32_t> count) {
   std::vector<std::uint8_t> seen(count.size());
   for (std::size_t s = 0; s < count.size(); ++s) seen[s] = count[s] > 0 ? 1 : 0;
   return add(scene, t, seen);

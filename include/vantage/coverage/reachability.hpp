@@ -13,6 +13,7 @@
 /// see it, this plan did not put one.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "vantage/core/exact_sum.hpp"
@@ -68,7 +69,7 @@ class ReachabilityAccumulator {
   std::vector<Reach> add(const scene::Scene& scene, const Target& band, const std::vector<std::uint8_t>& seen,
                          RecordedRays* record = nullptr);
   /// add() with the plan's camera counts per sample (seen = count > 0).
-  std::vector<Reach> add(const scene::Scene& scene, const Target& band, const std::vector<std::uint32_t>& count);
+  std::vector<Reach> add(const scene::Scene& scene, const Target& band, std::span<const std::uint32_t> count);
   /// The areas of every band added.
   Reachability result() const;
 
