@@ -106,6 +106,7 @@ set(VANTAGE_SOURCES
   src/optimize/paper_rule.cpp
   src/optimize/baselines.cpp
   src/optimize/altitude_study.cpp
+  src/optimize/recon_refine.cpp
   # plan
   src/plan/lattice.cpp
   src/plan/art_gallery.cpp
@@ -368,6 +369,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/trajectory_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
+  tests/optimize/recon_refine_test.cpp
   tests/cli/optimize_cli_test.cpp
   tests/cli/optimize_gsd_cli_test.cpp
   tests/cli/site_cli_test.cpp

@@ -29,6 +29,14 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
       s.uniform.height_m, 100.0 * s.uniform_eval.coverage, s.uniform_eval.mean_gsd_cm, s.uniform_eval.gsd_p95_cm,
       s.uniform_eval.gsd_ratio, s.paper_eval.mean_height_above_surface_m, 100.0 * s.paper_eval.coverage, s.paper_eval.mean_gsd_cm,
       s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
+  if (s.recon)
+    fmt::print(
+        "reconstructability p05 of the seen samples: before {:.3f} -> after {:.3f} (of the target {:.3f} -> {:.3f}; share at q "
+        ">= "
+        "{:g}: {:.1f} % -> {:.1f} %; dmax {:.1f} m), {} sweeps, {} evaluations, {} moves in {:.1f} s\n",
+        s.recon->before.p05, s.recon->after.p05, s.recon->before.target_p05, s.recon->after.target_p05, s.recon->target,
+        100.0 * s.recon->before.share_at_target, 100.0 * s.recon->after.share_at_target, s.recon->dmax_m, s.recon->sweeps,
+        s.recon->evaluations, s.recon->moves, s.recon->seconds);
   fmt::print("{} evaluations, {} rays in {:.2f} s; input violations: {}\n", s.result.evaluations, s.result.rays, s.result.seconds,
              s.input_violations.size());
   fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out,
@@ -114,9 +122,13 @@ void add_optimize_options(CLI::App* sub, OptimizeOptions& o, bool site_options) 
   sub->add_flag("--absolute", p.absolute, "--zmin/--zmax are local z, not heights above the surface");
   sub->add_option("--clearance", p.clearance_m, "C2: minimum distance from every surface, metres (default 5; 0 = off)");
   sub->add_option("--separation", p.separation_m, "C1: minimum distance between waypoints, metres (default 5; 0 = off)");
-  sub->add_option("--objective", o.objective,
-                  "What to minimise at the coverage kept: gsd-mean (default: mean best GSD of the seen samples), "
-                  "gsd-p95 (its 95th percentile) or height-mean (mean height above the surface)");
+  sub->add_option(
+      "--objective", o.objective,
+      "What to minimise at the coverage kept: gsd-mean (default: mean best GSD of the seen samples), "
+      "gsd-p95 (its 95th percentile), height-mean (mean height above the surface) or recon-p05 (as gsd-mean, then raise "
+      "the 5th percentile of reconstructability within --coverage-tolerance)");
+  sub->add_option("--recon-dmax", p.recon_dmax_m,
+                  "recon-p05: d_max of the reconstructability heuristic, metres (default: as audit --reconstructability)");
   sub->add_option("--target-coverage", p.target_coverage,
                   "Minimise the objective subject to coverage >= F (0 < F <= 1); default: maximise coverage");
   sub->add_option("--coverage-tolerance", p.coverage_tolerance,

@@ -385,7 +385,7 @@ Optimizer::Measured Optimizer::measure(const std::vector<double>& z) {
   const double cm_per_m = kernel_.options().optics.gsd_cm(1.0);
   if (m.units == 0) {
     m.estimate = 0.0;
-  } else if (p_.objective == Objective::kGsdMean) {
+  } else if (p_.objective == Objective::kGsdMean || p_.objective == Objective::kReconP05) {  // recon-p05: phase B as gsd-mean
     m.estimate = weighted / static_cast<double>(m.units) * cm_per_m;
   } else if (p_.objective == Objective::kGsdP95) {
     std::sort(seen.begin(), seen.end());

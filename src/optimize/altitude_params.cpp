@@ -19,14 +19,15 @@ std::string_view objective_name(Objective o) {
     case Objective::kGsdMean: return "gsd-mean";
     case Objective::kGsdP95: return "gsd-p95";
     case Objective::kHeightMean: return "height-mean";
+    case Objective::kReconP05: return "recon-p05";
   }
   return "unknown";
 }
 
 Objective parse_objective(std::string_view name) {
-  for (Objective o : {Objective::kGsdMean, Objective::kGsdP95, Objective::kHeightMean})
+  for (Objective o : {Objective::kGsdMean, Objective::kGsdP95, Objective::kHeightMean, Objective::kReconP05})
     if (name == objective_name(o)) return o;
-  throw_usage_error("`objective` must be gsd-mean, gsd-p95 or height-mean (got \"" + std::string(name) + "\")");
+  throw_usage_error("`objective` must be gsd-mean, gsd-p95, height-mean or recon-p05 (got \"" + std::string(name) + "\")");
 }
 
 void AltitudeParams::validate() const {
@@ -51,6 +52,8 @@ void AltitudeParams::validate() const {
   if (!(relief_c_m >= 0.0 && std::isfinite(relief_c_m)))
     throw_usage_error("`relief_c_m` must be a non-negative number of metres (got " + num(relief_c_m) + ")");
   if (max_sweeps < 1) throw_usage_error("`max_sweeps` must be at least 1");
+  if (!(recon_dmax_m >= 0.0 && std::isfinite(recon_dmax_m)))
+    throw_usage_error("`recon_dmax` must be positive metres (or 0 for the default)");
 }
 
 }  // namespace vantage::optimize

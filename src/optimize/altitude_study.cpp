@@ -55,6 +55,15 @@ AltitudeStudy study_altitudes(const coverage::VisibilityKernel& kernel, const Al
   s.after = evaluate_plan(kernel, constraints, s.result.z);
   evaluate_baselines(kernel, constraints, s);
   retry_against_uniform(kernel, constraints, s);
+  if (constraints.params().objective == Objective::kReconP05) {
+    s.recon = refine_recon_p05(kernel, constraints, s.result.z);
+    s.result.z = s.recon->z;
+    s.result.objective_value = s.recon->after.p05;
+    s.result.seconds += s.recon->seconds;
+    if (s.recon->stopped_at_budget && s.result.status == OptimizeStatus::kConverged)
+      s.result.status = OptimizeStatus::kTimeBudget;
+    s.after = evaluate_plan(kernel, constraints, s.result.z);
+  }
   return s;
 }
 

@@ -17,6 +17,7 @@ double objective_value(const PlanEvaluation& e, Objective objective) {
     case Objective::kGsdMean: return e.mean_gsd_cm;
     case Objective::kGsdP95: return e.gsd_p95_cm;
     case Objective::kHeightMean: return e.mean_height_above_surface_m;
+    case Objective::kReconP05: return e.mean_gsd_cm;  // its phase B and baselines run as gsd-mean
   }
   return e.mean_gsd_cm;
 }

@@ -187,6 +187,24 @@ void write_optimize_json(const std::string& path, const optimize::AltitudeStudy&
   j["max_coverage"] = r.max_coverage;
   j["floor_coverage"] = r.floor_coverage;
   j["start"] = r.start;
+  if (s.recon) {
+    const auto figures = [](const optimize::ReconFigures& f) {
+      return ordered_json{{"p05_seen", f.p05},
+                          {"p05", f.target_p05},
+                          {"mean", f.mean},
+                          {"share_at_target", f.share_at_target},
+                          {"coverage", f.coverage}};
+    };
+    j["recon_refinement"] = ordered_json{{"dmax_m", s.recon->dmax_m},
+                                         {"target", s.recon->target},
+                                         {"before", figures(s.recon->before)},
+                                         {"after", figures(s.recon->after)},
+                                         {"sweeps", s.recon->sweeps},
+                                         {"evaluations", s.recon->evaluations},
+                                         {"moves", s.recon->moves},
+                                         {"stopped_at_budget", s.recon->stopped_at_budget},
+                                         {"seconds", s.recon->seconds}};
+  }
   j["threads"] = c.threads;
   j["waypoints"] = waypoints_json(s, constraints);
   j["z_before"] = s.z_before;

@@ -31,8 +31,8 @@ struct Site {
 
 // The audit of a written plan: coverage.json.
 nlohmann::json audit(const Site& s, const std::string& plan, const std::string& dir, const std::string& extra = "") {
-  const auto r =
-      run_cli("audit " + s.surface + " --waypoints " + plan + extra + " --out " + dir + " -q", fs::path(dir).parent_path().string());
+  const auto r = run_cli("audit " + s.surface + " --waypoints " + plan + extra + " --out " + dir + " -q",
+                         fs::path(dir).parent_path().string());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return read_json(dir + "/coverage.json");
 }
@@ -76,8 +76,8 @@ nlohmann::json check_site(const Site& s, const std::string& plan, const std::str
   EXPECT_TRUE(fs::exists(dir + "/out/gsd_before.png"));
   EXPECT_TRUE(fs::exists(dir + "/out/gsd_after.png"));
   std::printf("%s %s: %s GSD before %.3f, uniform %.3f, after %.3f cm (audit); ratio after %.2f, uniform %.2f\n",
-              s.surface.c_str(), objective.c_str(), stat, input,
-              uni["gsd_cm"][stat].get<double>(), got, j["after"]["gsd_ratio"].get<double>(), uni["gsd_ratio"].get<double>());
+              s.surface.c_str(), objective.c_str(), stat, input, uni["gsd_cm"][stat].get<double>(), got,
+              j["after"]["gsd_ratio"].get<double>(), uni["gsd_ratio"].get<double>());
   return j;
 }
 
@@ -104,8 +104,8 @@ TEST(OptimizeGsdCli, DelftMeanGsdBeatsUniformAndInput) {
   if (!fs::exists(kDelft)) GTEST_SKIP() << "shared data absent";
   const Site s{" --mesh " + kDelft + " --crs EPSG:28992 --resolution 4", " --zmax 100", 0.95};
   const auto dir = temp_dir("optimize_gsd_delft_plan");
-  const auto r = run_cli("plan waypoints " + s.surface + " --method greedy --zmax 100 --target-coverage 0.97 --out " + dir + " -q",
-                         dir);
+  const auto r =
+      run_cli("plan waypoints " + s.surface + " --method greedy --zmax 100 --target-coverage 0.97 --out " + dir + " -q", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   check_site(s, dir + "/waypoints.csv", "gsd-mean", "mean");
 }
@@ -130,9 +130,11 @@ TEST(OptimizeGsdCli, MaxGsdCountsCoverageAtThatResolution) {
 
 TEST(OptimizeGsdCli, BadObjectiveAndReliefAreUsageErrors) {
   const auto dir = temp_dir("optimize_gsd_bad");
-  auto r = run_cli("optimize" + kCity.surface + " --waypoints " + kCityPlan + " --objective sharpest --out " + dir + "/out -q", dir);
+  auto r =
+      run_cli("optimize" + kCity.surface + " --waypoints " + kCityPlan + " --objective sharpest --out " + dir + "/out -q", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--objective"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gsd-mean, gsd-p95, height-mean or recon-p05"), std::string::npos) << r.err;  // the names
   r = run_cli("optimize" + kCity.surface + " --waypoints " + kCityPlan + " --relief-c -1 --out " + dir + "/out -q", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--relief-c"), std::string::npos) << r.err;

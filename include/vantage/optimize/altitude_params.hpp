@@ -17,8 +17,11 @@ enum class Objective {
   kGsdMean,     ///< area-weighted mean of the seen samples' best GSD (default)
   kGsdP95,      ///< area-weighted 95th percentile of the seen samples' best GSD
   kHeightMean,  ///< mean height above the surface over the waypoints (the paper's comparison)
+  /// Issue 27: phases A and B as kGsdMean, then a refinement that raises the area-weighted 5th
+  /// percentile of reconstructability (optimize/recon_refine.hpp) within the coverage tolerance.
+  kReconP05,
 };
-/// "gsd-mean", "gsd-p95", "height-mean".
+/// "gsd-mean", "gsd-p95", "height-mean", "recon-p05".
 std::string_view objective_name(Objective o);
 /// The Objective of a name objective_name gives; throws a usage error naming --objective otherwise.
 Objective parse_objective(std::string_view name);
@@ -67,6 +70,9 @@ struct AltitudeParams {
   /// Rounds of each phase over the waypoints; later rounds revisit only waypoints whose
   /// neighbours moved.
   int max_sweeps = 3;
+  /// --recon-dmax (kReconP05): d_max of the reconstructability heuristic, m; 0 = the audit's
+  /// default (coverage::default_reconstruction_dmax of the plan the refinement starts from).
+  double recon_dmax_m = 0.0;
 
   /// Throws a usage error naming the option (--zmin, --zmax, --clearance, …) that is out of range.
   void validate() const;
