@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "support/kernel_world.hpp"
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
@@ -22,24 +23,10 @@ using optimize::AltitudeParams;
 
 namespace {
 
-// Scene, raster target and kernel; heap-held because the kernel keeps references.
-struct World {
-  scene::Scene scene;
-  coverage::Target target;
-  std::unique_ptr<coverage::VisibilityKernel> kernel;
-};
+using World = vantage::testing::KernelWorld;
 
 std::unique_ptr<World> make_world(geometry::TriangleMesh mesh, double resolution_m, double fov_deg = 90.0) {
-  auto w = std::make_unique<World>();
-  w->scene.add_mesh(std::move(mesh));
-  w->scene.commit();
-  coverage::SamplingOptions so;
-  so.resolution_m = resolution_m;
-  w->target = coverage::build_raster_target(w->scene, so);
-  coverage::VisibilityOptions vo;
-  vo.cone.fov_deg = fov_deg;
-  w->kernel = std::make_unique<coverage::VisibilityKernel>(w->scene, w->target, vo);
-  return w;
+  return vantage::testing::make_kernel_world(std::move(mesh), resolution_m, fov_deg);
 }
 
 geometry::TriangleMesh box_city() {
@@ -79,8 +66,7 @@ void expect_constraints_hold(const scene::Scene& scene, const AltitudeConstraint
     EXPECT_GE(h, p.zmin_m - 1e-9) << "waypoint " << i;
     EXPECT_LE(h, p.zmax_m + 1e-9) << "waypoint " << i;
     if (p.clearance_m > 0) {
-      EXPECT_GE(scene.clearance(Vec3(c.xy(i).x(), c.xy(i).y(), z[i]), 2 * p.clearance_m), p.clearance_m)
-          << "waypoint " << i;
+      EXPECT_GE(scene.clearance(Vec3(c.xy(i).x(), c.xy(i).y(), z[i]), 2 * p.clearance_m), p.clearance_m) << "waypoint " << i;
     }
     for (std::size_t j = i + 1; j < z.size(); ++j) {
       const double d = (Vec3(c.xy(i).x(), c.xy(i).y(), z[i]) - Vec3(c.xy(j).x(), c.xy(j).y(), z[j])).norm();
@@ -99,9 +85,9 @@ optimize::OptimizeResult expect_must_shows(const World& w, const AltitudeConstra
   const auto after = optimize::evaluate_plan(*w.kernel, c, res.z);
   const auto uni = optimize::uniform_baseline(*w.kernel, c, after.coverage, optimize::Objective::kHeightMean);
   const auto ue = optimize::evaluate_plan(*w.kernel, c, uni.z);
-  std::printf("%s: before %.4f (%.1f m), after %.4f (%.1f m), paper %.4f (%.1f m), uniform %.4f (%.1f m); %llu evals\n",
-              name, before.coverage, before.mean_height_above_surface_m, after.coverage, after.mean_height_above_surface_m,
-              pe.coverage, pe.mean_height_above_surface_m, ue.coverage, ue.mean_height_above_surface_m,
+  std::printf("%s: before %.4f (%.1f m), after %.4f (%.1f m), paper %.4f (%.1f m), uniform %.4f (%.1f m); %llu evals\n", name,
+              before.coverage, before.mean_height_above_surface_m, after.coverage, after.mean_height_above_surface_m, pe.coverage,
+              pe.mean_height_above_surface_m, ue.coverage, ue.mean_height_above_surface_m,
               static_cast<unsigned long long>(res.evaluations));
   EXPECT_EQ(res.status, optimize::OptimizeStatus::kConverged);
   EXPECT_NEAR(res.coverage, after.coverage, 1e-9);  // incremental counts agree with a full trace
@@ -351,12 +337,12 @@ TEST(OptimizeGsd, IncrementalMeanEqualsAFullRetraceAfterEveryMove) {
     }
     // The study (what the CLI runs) also holds the result to the uniform baseline's objective.
     const auto s = optimize::study_altitudes(*w->kernel, c, input_heights(c, 60.0));
-    std::printf("box city %s: %llu moves checked, max rel error %.2e; study after %.4f cm, uniform %.4f cm (h %.1f m, %zu "
-                "violations)\n",
-                std::string(optimize::objective_name(objective)).c_str(),
-                static_cast<unsigned long long>(res.incremental_checks), res.incremental_max_rel_error,
-                optimize::objective_value(s.after, objective), s.uniform.objective, s.uniform.height_m,
-                s.uniform_eval.violations);
+    std::printf(
+        "box city %s: %llu moves checked, max rel error %.2e; study after %.4f cm, uniform %.4f cm (h %.1f m, %zu "
+        "violations)\n",
+        std::string(optimize::objective_name(objective)).c_str(), static_cast<unsigned long long>(res.incremental_checks),
+        res.incremental_max_rel_error, optimize::objective_value(s.after, objective), s.uniform.objective, s.uniform.height_m,
+        s.uniform_eval.violations);
     // (One common height may break the clearance beside the towers: then it is no plan to reach.)
     if (s.uniform_eval.violations == 0) {
       EXPECT_LE(optimize::objective_value(s.after, objective), optimize::objective_value(s.uniform_eval, objective) + 1e-9);

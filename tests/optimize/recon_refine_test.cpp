@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "support/kernel_world.hpp"
 #include "support/scenes.hpp"
 #include "vantage/core/error.hpp"
 #include "vantage/core/parallel.hpp"
@@ -18,23 +19,10 @@ using optimize::AltitudeParams;
 
 namespace {
 
-struct World {
-  scene::Scene scene;
-  coverage::Target target;
-  std::unique_ptr<coverage::VisibilityKernel> kernel;
-};
+using World = vantage::testing::KernelWorld;
 
-std::unique_ptr<World> make_world(geometry::TriangleMesh mesh, double resolution_m) {
-  auto w = std::make_unique<World>();
-  w->scene.add_mesh(std::move(mesh));
-  w->scene.commit();
-  coverage::SamplingOptions so;
-  so.resolution_m = resolution_m;
-  w->target = coverage::build_raster_target(w->scene, so);
-  coverage::VisibilityOptions vo;
-  vo.cone.fov_deg = 90.0;
-  w->kernel = std::make_unique<coverage::VisibilityKernel>(w->scene, w->target, vo);
-  return w;
+std::unique_ptr<World> make_world(geometry::TriangleMesh mesh, double resolution_m, double fov_deg = 90.0) {
+  return vantage::testing::make_kernel_world(std::move(mesh), resolution_m, fov_deg);
 }
 
 double sigmoid(double x, double x0, double k) { return 1.0 / (1.0 + std::exp(-k * (x - x0))); }
