@@ -31,7 +31,8 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
       s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
   if (s.recon)
     fmt::print(
-        "reconstructability p05 of the seen samples: before {:.3f} -> after {:.3f} (of the target {:.3f} -> {:.3f}; share at q "
+        "reconstructability p05 of the samples the start sees: before {:.3f} -> after {:.3f} (of the target {:.3f} -> {:.3f}; "
+        "share at q "
         ">= "
         "{:g}: {:.1f} % -> {:.1f} %; dmax {:.1f} m), {} sweeps, {} evaluations, {} moves in {:.1f} s\n",
         s.recon->before.p05, s.recon->after.p05, s.recon->before.target_p05, s.recon->after.target_p05, s.recon->target,

@@ -97,9 +97,13 @@ class Scorer {
     coverage::ReconstructionAccumulator acc(nadir_poses(con_, z), kernel_.options(), options_);
     const coverage::SampleReconstruction q = acc.add(t, sets);
     const coverage::Reconstruction r = acc.finish();
-    std::vector<std::pair<float, float>> seen_q;  // (q, area) of the seen samples
+    // The first plan scored (the start) fixes the samples p05 is taken over: a probe that
+    // loses one of them scores its q as 0 there, so dropping poorly seen samples from the set
+    // cannot raise the percentile.
+    if (start_seen_.empty()) start_seen_ = seen;
+    std::vector<std::pair<float, float>> seen_q;  // (q, area) of the samples the start sees
     for (std::size_t s = 0; s < t.size(); ++s)
-      if (seen[s]) seen_q.emplace_back(q.recon[s], t.area_m2[s]);
+      if (start_seen_[s]) seen_q.emplace_back(seen[s] ? q.recon[s] : 0.0f, t.area_m2[s]);
     return {seen_p05(seen_q), r.p05, r.mean, r.share_at_target, area > 0.0 ? covered / area : 0.0};
   }
 
@@ -110,6 +114,7 @@ class Scorer {
   const AltitudeConstraints& con_;
   coverage::ReconstructionOptions options_;
   std::vector<std::vector<std::uint32_t>> sets_;
+  std::vector<char> start_seen_;
   std::uint64_t evaluations_ = 0;
 };
 

@@ -1,10 +1,11 @@
 #pragma once
 /// `optimize --objective recon-p05` (issue 27): after the coverage-first optimizer, raise the
 /// worst 5 % of reconstructability — the area-weighted 5th percentile of q
-/// (coverage/reconstruction.hpp) over the samples the plan sees — by moving one waypoint's
-/// height at a time. Over the seen samples, because coverage is held separately (the
-/// tolerance): over the whole target, as coverage.json's `reconstruction.p05`, any plan that
-/// leaves 5 % unseen has p05 = 0 and nothing to raise. Both are reported.
+/// (coverage/reconstruction.hpp) over the samples the start plan sees (a probe that loses one
+/// scores 0 there) — by moving one waypoint's height at a time. Over the start's seen samples
+/// because over the whole target, as coverage.json's `reconstruction.p05`, any plan that leaves
+/// 5 % unseen has p05 = 0 and nothing to raise; and over a fixed set because over each plan's
+/// own seen samples, losing the worst-seen ones would raise it. Both p05s are reported.
 ///
 /// Method: coordinate search. Each sweep visits the waypoints in index order; for waypoint i it
 /// probes kCoarseProbes heights spread evenly over the heights it may take with the others fixed
@@ -26,7 +27,7 @@ namespace vantage::optimize {
 
 /// The reconstructability figures of one plan (the cameras at its waypoints, nadir attitude).
 struct ReconFigures {
-  double p05 = 0.0;         ///< area-weighted 5th percentile of q over the samples some waypoint sees (the objective)
+  double p05 = 0.0;  ///< area-weighted 5th percentile of q over the samples the start plan sees, unseen now = 0 (the objective)
   double target_p05 = 0.0;  ///< the same over the whole target, unseen samples scoring 0 (coverage.json's p05)
   double mean = 0.0;
   double share_at_target = 0.0;
