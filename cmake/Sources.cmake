@@ -372,6 +372,7 @@ set(VANTAGE_TEST_SOURCES
   tests/optimize/recon_refine_test.cpp
   tests/cli/optimize_cli_test.cpp
   tests/cli/optimize_gsd_cli_test.cpp
+  tests/cli/optimize_recon_cli_test.cpp
   tests/cli/site_cli_test.cpp
   tests/cli/hostile_catalogue_test.cpp
   tests/cli/budget_cli_test.cpp

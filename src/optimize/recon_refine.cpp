@@ -130,7 +130,7 @@ ReconRefinement refine_recon_p05(const coverage::VisibilityKernel& kernel, const
                                         : coverage::default_reconstruction_dmax(
                                               constraints.scene(), nadir_poses(constraints, start_z), kernel.options());
   if (!(options.dmax_m > 0.0))
-    throw_usage_error("--objective recon-p05: no waypoint is above the surface, so `recon_dmax` has no default; give it");
+    throw_usage_error("`objective` recon-p05: no waypoint is above the surface, so `recon_dmax` has no default; give it");
   options.validate();
 
   ReconRefinement out;
