@@ -358,6 +358,7 @@ set(VANTAGE_TEST_SOURCES
   tests/cli/tour_cli_test.cpp
   tests/cli/planner_cli_test.cpp
   tests/cli/trajectory_cli_test.cpp
+  tests/cli/view3d_cli_test.cpp
   tests/optimize/altitude_constraints_test.cpp
   tests/optimize/altitude_optimizer_test.cpp
   tests/cli/optimize_cli_test.cpp

@@ -23,7 +23,6 @@
 #include "vantage/coverage/surface_target.hpp"
 #include "vantage/report/audit_files.hpp"
 #include "vantage/report/text.hpp"
-#include "vantage/report/view3d.hpp"
 #include "vantage/site/control_points.hpp"
 #include "vantage/site/photo_source.hpp"
 
@@ -127,6 +126,7 @@ report::AuditFiles audit_files(const AuditOptions& o, const Run& run, const site
   files.settings = o.audit;
   files.hillshade = hillshade_on(o.hillshade, site);
   files.samples_csv = o.samples_csv;
+  files.view3d = o.run.write_view3d(o.batch_row);
   files.threads = max_threads();
   files.started = run.started;
   files.camera_preset = o.camera.preset;
@@ -332,8 +332,8 @@ std::string written_files(const AuditOptions& o, const coverage::Audit& audit, b
                      : flown                      ? "coverage.png, coverage_planned.png, coverage.tif, holes.geojson"
                                                   : "coverage.png, coverage.tif, holes.geojson",
                      recon_map ? ", reconstructability.png" : "", georef ? ", coverage.gpkg" : "",
-                     o.samples_csv ? ", samples.csv" : "", !audit.tiling && report::view3d_available() ? ", view3d.html" : "",
-                     out_plan_written ? ", " : "", out_plan_written ? o.out_plan : "");
+                     o.samples_csv ? ", samples.csv" : "", view3d_listed(o.run.out), out_plan_written ? ", " : "",
+                     out_plan_written ? o.out_plan : "");
 }
 
 // The summary of a finished audit (a batch's row).

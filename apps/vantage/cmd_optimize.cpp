@@ -31,8 +31,8 @@ void print_study(const optimize::AltitudeStudy& s, const std::string& out, const
       s.paper_eval.gsd_p95_cm, s.paper_eval.gsd_ratio);
   fmt::print("{} evaluations, {} rays in {:.2f} s; input violations: {}\n", s.result.evaluations, s.result.rays, s.result.seconds,
              s.input_violations.size());
-  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}\n", out,
-             plan_name.empty() ? "" : ", ", plan_name);
+  fmt::print("wrote {}/optimized.csv, optimize.json, before.png, after.png, gsd_before.png, gsd_after.png{}{}{}\n", out,
+             view3d_listed(out), plan_name.empty() ? "" : ", ", plan_name);
 }
 
 // The run's budgets: optimize's own --max-seconds bounds the whole run too.
@@ -73,8 +73,9 @@ CommandOutcome optimize_site(OptimizeOptions& o, Run& run, const optimize::Altit
   inputs.push_back(plan.source);
   const report::OptimizeContext ctx{
       inputs, params, o.visibility.cone.fov_deg, target.resolution_m, target.size(), o.visibility.max_gsd_cm, max_threads()};
-  const std::string plan_name = report::write_optimize_files(
-      run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site), run.started, &o.visibility});
+  const std::string plan_name =
+      report::write_optimize_files(run.out, {&site, &plan, &target, &constraints, &study, ctx, hillshade_on(o.hillshade, site),
+                                             run.started, &o.visibility, o.run.write_view3d(o.batch_row)});
   run.commit();
   if (!o.batch_row) print_study(study, o.run.out, plan_name);
   CommandOutcome out;

@@ -51,7 +51,8 @@ void print_planned(const report::WaypointsRecord& r, const plan::PlannedWaypoint
   fmt::print(", audited coverage {:.2f} % of {:.1f} m2, {:.2f} s\n", 100.0 * r.coverage, r.target_area_m2, r.seconds);
   for (const auto& w : p.generated.warnings) warn(w);
   if (p.generated.status != plan::GenerationStatus::kComplete) warn(p.generated.status_message);
-  fmt::print("wrote {}/waypoints.csv, waypoints.json, coverage.png{}{}\n", o.run.out, o.out_plan.empty() ? "" : ", ", o.out_plan);
+  fmt::print("wrote {}/waypoints.csv, waypoints.json, coverage.png{}{}{}\n", o.run.out, view3d_listed(o.run.out),
+             o.out_plan.empty() ? "" : ", ", o.out_plan);
 }
 
 void run_waypoints(const WaypointsOptions& in) {
@@ -71,7 +72,7 @@ void run_waypoints(const WaypointsOptions& in) {
   const coverage::VisibilityKernel kernel(site.scene, target, o.visibility);
   const plan::PlannedWaypoints planned = plan::plan_waypoints(site, kernel, o.params);
   const auto record = report::write_waypoints_files(
-      run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started});
+      run.out, {&site, &target, &o.visibility, &o.params, &planned, o.out_plan, format, run.started, o.run.write_view3d()});
   run.commit();
   print_planned(record, planned, o);
 }
@@ -83,7 +84,8 @@ void print_filled(const report::FillGapsRecord& r, const plan::FillGapsResult& f
   if (f.vantage.cover.status == plan::SetCoverStatus::kUnreachable)
     warn(fmt::format("target coverage {:.2f} % not reached: all candidates with the plan cover only {:.2f} %",
                      100.0 * r.target_coverage, 100.0 * r.reachable_coverage));
-  fmt::print("wrote {}/waypoints.csv, fill_gaps.json, coverage.png{}{}\n", out, plan_out.empty() ? "" : ", ", plan_out);
+  fmt::print("wrote {}/waypoints.csv, fill_gaps.json, coverage.png{}{}{}\n", out, view3d_listed(out),
+             plan_out.empty() ? "" : ", ", plan_out);
 }
 
 // The candidates' parameters, checked and bound to the run's budget before anything is loaded.
@@ -105,7 +107,8 @@ CommandOutcome fill_site(const FillGapsOptions& o, Run& run, const plan::Vantage
   const coverage::CoverageMetrics m = coverage::compute_metrics(target, audit);
   const double coverage = m.coverage;
   const auto record = report::write_fill_gaps_files(
-      run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started});
+      run.out, {&site, &target, &o.visibility, &plan, &r, &audit, coverage, params.cover.target_fraction, o.closed, run.started,
+                o.run.write_view3d(o.batch_row)});
   run.commit();
   if (!o.batch_row)
     print_filled(record, r, o.run.out,

@@ -96,8 +96,8 @@ void print_tour(const report::TourRecord& r, const TourOptions& o) {
   std::string plans = o.out_plan;
   if (r.uavs > 1 && !o.out_plan.empty())
     plans = report::aircraft_plan_path(o.out_plan, 1, r.uavs) + " … " + report::aircraft_plan_path(o.out_plan, r.uavs, r.uavs);
-  fmt::print("wrote {}/tour.json, tour.csv, tour.png{}{}{}\n", o.run.out, r.comparison.empty() ? "" : ", compare.csv, compare.md",
-             plans.empty() ? "" : ", ", plans);
+  fmt::print("wrote {}/tour.json, tour.csv, tour.png{}{}{}{}\n", o.run.out,
+             r.comparison.empty() ? "" : ", compare.csv, compare.md", view3d_listed(o.run.out), plans.empty() ? "" : ", ", plans);
 }
 
 // The clusters of csa and of a fleet: the area's disjoint polygons, when it has several.
@@ -173,7 +173,7 @@ coverage::Audit audit_flown(const TourOptions& o, const site::Site& site, const 
 // fleet.json, revisit.png and revisit.tif.
 report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site& site, const coverage::Target& target,
                                const std::vector<tour::PlannedTour>& aircraft, const plan::PlannerProblem& problem,
-                               const std::vector<double>& z) {
+                               const std::vector<double>& z, coverage::RevisitResult* revisit) {
   std::vector<std::vector<std::size_t>> orders;
   std::vector<double> lengths;
   plan::PlannerStatus status = plan::PlannerStatus::kComplete;
@@ -187,7 +187,7 @@ report::FleetRecord tour_fleet(const TourOptions& o, Run& run, const site::Site&
         const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, mode}, o.params.budget);
         return fleet::tour_fleet_routes(tours_of(f), z, o.along_track_m, o.speed_mps, mode);
       },
-      status);
+      status, revisit);
 }
 
 // No surface and no area: nothing to audit. The tour needs only the waypoints; the site holds
@@ -294,7 +294,8 @@ void run_tour(const TourOptions& in) {
   std::vector<coverage::FlownPath> flown;
   const SightResults sight = tour_sight(o, site, plan, planned.aircraft, paths, target ? &*target : nullptr, flown);
   std::optional<report::FleetRecord> fleet_rec;
-  if (!o.open && audited) fleet_rec = tour_fleet(o, run, site, *target, planned.aircraft, problem, z);
+  coverage::RevisitResult revisit;
+  if (!o.open && audited) fleet_rec = tour_fleet(o, run, site, *target, planned.aircraft, problem, z, &revisit);
   const auto warnings = delta_warnings(o);
   const auto record = report::write_tour_files(run.out, {&site,
                                                          target ? &*target : nullptr,
@@ -317,7 +318,9 @@ void run_tour(const TourOptions& in) {
                                                          &o.visibility,
                                                          sight.los ? &*sight.los : nullptr,
                                                          sight.rth ? &*sight.rth : nullptr,
-                                                         flown.empty() ? nullptr : &flown});
+                                                         flown.empty() ? nullptr : &flown,
+                                                         o.run.write_view3d(),
+                                                         fleet_rec ? &revisit : nullptr});
   run.commit();
   print_results(o, record, fleet_rec, warnings, audited);
 }

@@ -82,8 +82,8 @@ void print_trajectory(const report::TrajectoryRecord& r, const TrajectoryOptions
   if (o.uavs > 1 && !o.out_plan.empty())
     plans = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs)) + " … " +
             report::aircraft_plan_path(o.out_plan, std::size_t(o.uavs), std::size_t(o.uavs));
-  fmt::print("wrote {}/trajectory.json, trajectory.csv, trajectory.png{}{}{}\n", o.run.out,
-             r.comparison.empty() ? "" : ", compare.csv, compare.md", plans.empty() ? "" : ", ", plans);
+  fmt::print("wrote {}/trajectory.json, trajectory.csv, trajectory.png{}{}{}{}\n", o.run.out,
+             r.comparison.empty() ? "" : ", compare.csv, compare.md", view3d_listed(o.run.out), plans.empty() ? "" : ", ", plans);
 }
 
 // Options checked against each other before anything is loaded.
@@ -213,7 +213,8 @@ PlannedMethods plan_methods(const TrajectoryOptions& o, const site::Site& site, 
 
 // Persistent surveillance of the fleet's loops: fleet.json, revisit.png and revisit.tif.
 report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const site::Site& site, const coverage::Target& target,
-                                     const std::vector<Vec3>& waypoints, const fleet::FleetTrajectories& planned) {
+                                     const std::vector<Vec3>& waypoints, const fleet::FleetTrajectories& planned,
+                                     coverage::RevisitResult* revisit) {
   std::vector<double> lengths;
   plan::PlannerStatus status = plan::PlannerStatus::kComplete;
   for (const auto& t : planned.aircraft) lengths.push_back(t.profile.length_m), status = plan::worse(status, t.status);
@@ -228,7 +229,7 @@ report::FleetRecord trajectory_fleet(const TrajectoryOptions& o, Run& run, const
         const plan::FleetResult f = plan::solve_fleet(problem, o.params.method, {k, m}, o.params.budget);
         return fleet::trajectory_fleet_routes(trajectories_of(f).aircraft, o.along_track_m, m);
       },
-      status);
+      status, revisit);
 }
 
 // Each aircraft's own coverage; several loops: `audit` becomes that of what the whole fleet flies (the union).
@@ -255,7 +256,8 @@ report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& r
                                               const fleet::FleetTrajectories& planned, fleet::FleetMode mode,
                                               const std::optional<io::PlanFormat>& format, const std::string& requested,
                                               const std::vector<std::optional<double>>& own_coverage, const SightResults& sight,
-                                              const std::vector<coverage::FlownPath>& flown) {
+                                              const std::vector<coverage::FlownPath>& flown,
+                                              const coverage::RevisitResult* revisit) {
   const std::string first_plan = report::aircraft_plan_path(o.out_plan, 1, std::size_t(o.uavs));
   std::vector<const tj::Trajectory*> others;  // partition: the other loops, drawn with the first
   if (mode == fleet::FleetMode::kPartition)
@@ -288,6 +290,8 @@ report::TrajectoryRecord write_trajectory_run(const TrajectoryOptions& o, Run& r
   files.line_of_sight = sight.los ? &*sight.los : nullptr;
   files.rth = sight.rth ? &*sight.rth : nullptr;
   files.flown_paths = flown.empty() ? nullptr : &flown;
+  files.view3d = o.run.write_view3d();
+  files.revisit = revisit;
   const auto record = report::write_trajectory_files(run.out, files);
   if (format)
     for (std::size_t k = 1; k < planned.aircraft.size(); ++k)
@@ -339,9 +343,10 @@ void run_trajectory(const TrajectoryOptions& in) {
   const std::vector<std::optional<double>> own_coverage = fleet_coverage(o, site, target, planned, settings, mode, chosen.audit);
   std::vector<coverage::FlownPath> flown;
   const SightResults sight = trajectory_sight(o, site, plan, planned, mode, target, flown);
-  const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned);
+  coverage::RevisitResult revisit;
+  const report::FleetRecord fleet_rec = trajectory_fleet(o, run, site, target, waypoints, planned, &revisit);
   const report::TrajectoryRecord record =
-      write_trajectory_run(o, run, site, target, chosen, planned, mode, format, requested, own_coverage, sight, flown);
+      write_trajectory_run(o, run, site, target, chosen, planned, mode, format, requested, own_coverage, sight, flown, &revisit);
   run.commit();
   for (const auto& n : fleet_notes) warn(n);
   print_trajectory(record, o);

@@ -206,6 +206,12 @@ void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help
   app->add_option("--max-memory", run.max_memory,
                   "Memory budget, e.g. 500M or 4G (default: 3/4 of physical RAM); inputs needing more are refused");
   if (time_option) app->add_option("--max-seconds", run.max_seconds, "Wall-clock budget of the run, seconds (0 = no limit)");
+  auto* off = app->add_flag("--no-view3d", run.no_view3d, "Do not write view3d.html (the 3D view; report.html then links none)");
+  app->add_flag("--view3d", run.view3d, "Write view3d.html: the default, except in a row of vantage batch")->excludes(off);
+}
+
+std::string view3d_listed(const std::string& out) {
+  return std::filesystem::is_regular_file(std::filesystem::path(out) / "view3d.html") ? ", view3d.html" : "";
 }
 
 void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& plan_format, const std::string& out_help) {
@@ -326,7 +332,7 @@ report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site:
                                            const std::vector<coverage::TimedRoute>& routes,
                                            const std::vector<std::vector<std::size_t>>& orders,
                                            const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for,
-                                           plan::PlannerStatus status) {
+                                           plan::PlannerStatus status, coverage::RevisitResult* revisit_out) {
   const plan::BudgetWatch watch(visibility.budget);  // --max-uavs plans fleets again
   const coverage::VisibilityKernel kernel(site.scene, target, visibility);
   const double horizon_s = o.horizon_s.value_or(0.0);
@@ -336,6 +342,7 @@ report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site:
   report::FleetRecord record = fleet_record(o, routes, orders, lengths_m, evaluation, sizing);
   record.status = plan::planner_status_name(plan::worse(status, watch.status()));
   report::write_fleet_files(out, {&site, &target, &evaluation.revisit, record});
+  if (revisit_out) *revisit_out = evaluation.revisit;
   return record;
 }
 

@@ -51,8 +51,8 @@ struct CameraChoice {
 /// Declares CameraChoice's options; call after add_camera_options (it reuses --focal, --pixel-pitch).
 void add_frustum_options(CLI::App* app, CameraChoice& choice);
 
-/// --out (required), --threads, -q/--quiet, --max-memory and (unless the command binds its own)
-/// --max-seconds.
+/// --out (required), --threads, -q/--quiet, --max-memory, --no-view3d / --view3d and (unless the
+/// command binds its own) --max-seconds.
 struct RunOptions {
   std::string out;
   int threads = 0;
@@ -60,11 +60,17 @@ struct RunOptions {
   std::string max_memory;       ///< "500M", "4G"; empty = the default share of physical RAM
   double max_seconds = 0.0;     ///< wall-clock budget of the whole run; 0 = none
   double finish_seconds = 0.0;  ///< extra time for finishing a best-so-far result (core/budget.hpp)
+  /// --no-view3d leaves view3d.html out; --view3d asks for it in a batch row, which writes none
+  /// by default (a page of megabytes per row, mostly the same three.js: batch.md).
+  bool no_view3d = false, view3d = false;
+  bool write_view3d(bool batch_row = false) const { return !no_view3d && (view3d || !batch_row); }
   /// Throws a usage error for a negative --threads, a bad --max-memory or --max-seconds, an empty --out.
   void validate() const;
 };
 /// `time_option` false: the command binds --max-seconds itself (optimize) and copies it into max_seconds.
 void add_run_options(CLI::App* app, RunOptions& run, const std::string& out_help, bool time_option = true);
+/// ", view3d.html" when the committed output directory `out` holds one (the "wrote" lines), else "".
+std::string view3d_listed(const std::string& out);
 
 /// --out-plan FILE (`out_help` says what goes in it) and --plan-format.
 void add_out_plan_options(CLI::App* app, std::string& out_plan, std::string& plan_format, const std::string& out_help);
@@ -159,13 +165,13 @@ void print_fleet(const report::FleetRecord& r, const std::string& out);
 /// The revisit evaluation of `routes` (--horizon, --revisit), the --max-uavs sizing over
 /// `routes_for`, and fleet.json / revisit.png / revisit.tif staged into `out`; returns the record.
 /// `status` is the planned loops' (fleet.json's status, made worse when the sizing's plans stop
-/// at the budget of `visibility`).
+/// at the budget of `visibility`). `revisit_out`: also a copy of the per-sample revisit (the 3D view's).
 report::FleetRecord write_fleet_evaluation(io::StagedDirectory& out, const site::Site& site, const coverage::Target& target,
                                            const coverage::VisibilityOptions& visibility, const FleetOptions& o,
                                            const std::vector<coverage::TimedRoute>& routes,
                                            const std::vector<std::vector<std::size_t>>& orders,
                                            const std::vector<double>& lengths_m, const plan::fleet::RoutesFor& routes_for,
-                                           plan::PlannerStatus status);
+                                           plan::PlannerStatus status, coverage::RevisitResult* revisit_out = nullptr);
 
 /// A progress callback that prints "tracing NN %" on stderr when it is a terminal and not quiet;
 /// empty otherwise. `shown` must outlive it. Call end_progress after the work.

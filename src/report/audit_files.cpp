@@ -213,12 +213,10 @@ void write_reconstructability_map(io::StagedDirectory& out, const AuditFiles& f)
   const coverage::Reconstruction& rec = *f.reconstruction;
   GsdMapInput in;
   in.target = f.target;
-  in.best_gsd_cm.resize(rs.recon.size());
-  for (std::size_t s = 0; s < rs.recon.size(); ++s) in.best_gsd_cm[s] = rs.views[s] >= 2 ? rs.recon[s] : NAN;
+  in.best_gsd_cm = reconstructability_values(rs);
   in.waypoints = f.audit->waypoints;
   in.scale_lo_cm = 0.0;
-  // Up to the 99th percentile of q (a dense survey sums many pairs), at least twice the target.
-  in.scale_hi_cm = std::max(2.0 * rec.options.target, gsd_scale({&in.best_gsd_cm}).second);
+  in.scale_hi_cm = reconstructability_scale_hi(rec, in.best_gsd_cm);
   in.quantity.assign(1, 'q');  // (GCC 12 reports a false -Wrestrict on assigning a 1-char literal here)
   in.unit.clear();
   in.legend_heading = "reconstructability q (sum over view pairs)";
@@ -238,6 +236,7 @@ View3dInput audit_view3d(const AuditFiles& f) {
   v.result = &a.result;
   v.surface = a.surface ? &*a.surface : nullptr;
   v.visibility = &f.settings.visibility;
+  v.recon_samples = f.recon_samples, v.reconstruction = f.reconstruction;
   for (std::size_t k = 0; k < a.cameras.size(); ++k) {
     const std::string source = k < f.camera_sources.size()  ? f.camera_sources[k]
                                : f.camera_model == "photos" ? "photo"
@@ -270,6 +269,17 @@ void write_json(const std::string& path, const AuditFiles& f, const std::vector<
 }
 
 }  // namespace
+
+std::vector<float> reconstructability_values(const coverage::SampleReconstruction& rs) {
+  std::vector<float> q(rs.recon.size());
+  for (std::size_t s = 0; s < rs.recon.size(); ++s) q[s] = s < rs.views.size() && rs.views[s] >= 2 ? rs.recon[s] : NAN;
+  return q;
+}
+
+// Up to the 99th percentile of q (a dense survey sums many pairs), at least twice the target.
+double reconstructability_scale_hi(const coverage::Reconstruction& rec, const std::vector<float>& values) {
+  return std::max(2.0 * rec.options.target, gsd_scale({&values}).second);
+}
 
 GeoFrame geo_frame(const site::Site& site) {
   GeoFrame geo;
@@ -316,7 +326,8 @@ void write_audit_files(io::StagedDirectory& out, const AuditFiles& f) {
   if (f.samples_csv) write_samples_csv(out.path("samples.csv"), *f.target, a.result, f.recon_samples);
   write_coverage_gpkg_if_georeferenced(out, audit_gpkg(f, f.target));
   std::vector<std::string> notes;
-  if (std::string note = write_view3d_html(out.path("view3d.html"), audit_view3d(f)); !note.empty()) notes.push_back(note);
+  if (f.view3d)
+    if (std::string note = write_view3d_html(out.path("view3d.html"), audit_view3d(f)); !note.empty()) notes.push_back(note);
   write_json(out.path("coverage.json"), f, notes);
 }
 
@@ -331,6 +342,7 @@ TiledAuditFiles::TiledAuditFiles(io::StagedDirectory& out, const site::Site& sit
   least_.assign(n, UINT32_MAX);
   zsum_.assign(n, 0.0);
   cells_.assign(n, 0);
+  gsd_.assign(n, 0.0f);
   tif_ = std::make_unique<CoverageGeoTiffWriter>(out.path("coverage.tif"), frame, geo_frame(site));
 }
 
@@ -342,6 +354,7 @@ void TiledAuditFiles::add(const coverage::Target& band, const coverage::Coverage
     const int i = band.cell[s] % band.nx, j = band.row0 + band.cell[s] / band.nx;
     const std::size_t c = static_cast<std::size_t>(j / factor_) * rnx_ + static_cast<std::size_t>(i / factor_);
     least_[c] = std::min(least_[c], r.count[s]);
+    if (s < r.best_gsd_cm.size() && std::isfinite(r.best_gsd_cm[s])) gsd_[c] = std::max(gsd_[c], r.best_gsd_cm[s]);
     zsum_[c] += band.z[s];
     ++cells_[c];
   }
@@ -357,7 +370,8 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
   reduced.nx = rnx_, reduced.ny = rny_;
   reduced.cell_state.assign(least_.size(), coverage::CellState::kNoSurface);
   reduced.cell_sample.assign(least_.size(), -1);
-  std::vector<std::uint32_t> count;
+  coverage::CoverageResult cells;  // the reduced cells' counts and GSDs, for view3d.html
+  cells.camera_seen_area_m2 = a.result.camera_seen_area_m2, cells.camera_unique_area_m2 = a.result.camera_unique_area_m2;
   for (std::size_t c = 0; c < least_.size(); ++c) {
     if (cells_[c] == 0) continue;
     const Vec2 p = reduced.cell_centre(static_cast<int>(c % rnx_), static_cast<int>(c / rnx_));
@@ -366,9 +380,10 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
     reduced.add_sample(Vec3(p.x(), p.y(), zsum_[c] / cells_[c]), Vec3::UnitZ(),
                        cells_[c] * frame_.resolution_m * frame_.resolution_m);
     reduced.cell.back() = static_cast<std::int32_t>(c);
-    count.push_back(least_[c]);
+    cells.count.push_back(least_[c]);
+    cells.best_gsd_cm.push_back(least_[c] > 0 && gsd_[c] > 0.0f ? gsd_[c] : std::numeric_limits<float>::infinity());
   }
-  HeatmapInput hm = audit_heatmap(files, reduced, std::move(count));
+  HeatmapInput hm = audit_heatmap(files, reduced, cells.count);
   if (factor_ > 1) {
     hm.title += fmt::format(" (map: least count of {0} x {0} cells)", factor_);
     // The legend states the whole raster's shares, not the reduced map's.
@@ -378,6 +393,17 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
   }
   write_coverage_heatmap(out_.path("coverage.png"), hm, out_.path("coverage.map.json"));
   write_coverage_gpkg_if_georeferenced(out_, audit_gpkg(files, nullptr));  // no per-cell result: no holes layer
+  std::vector<std::string> notes;
+  if (files.view3d) {
+    View3dInput v = audit_view3d(files);
+    v.target = &reduced, v.result = &cells, v.surface = nullptr;
+    for (std::uint32_t n : cells_) v.merged_from_cells += n;
+    if (factor_ > 1)
+      v.merged = fmt::format(
+          "tiled audit: cells merged {0} x {0} ({1:.2f} m) as the tiles were traced, each the least count of its cells", factor_,
+          reduced.resolution_m);
+    if (std::string note = write_view3d_html(out_.path("view3d.html"), v); !note.empty()) notes.push_back(note);
+  }
   // coverage.json: the whole raster's frame, the totals, and the kept GSDs for its histogram.
   coverage::Target whole;
   whole.x0 = frame_.x0, whole.y0 = frame_.y0, whole.resolution_m = frame_.resolution_m, whole.nx = frame_.nx,
@@ -387,6 +413,7 @@ void TiledAuditFiles::finish(const AuditFiles& files) {
   AuditContext ctx = audit_context(f);
   ctx.seen_gsd_cm = &a.tiling->seen_gsd_cm;
   ctx.seen_sample_area_m2 = static_cast<float>(frame_.resolution_m * frame_.resolution_m);
+  for (const auto& n : notes) ctx.warnings.push_back(n);
   ctx.seconds = seconds_since(files.started);
   write_coverage_json(out_.path("coverage.json"), whole, a.result, a.metrics, ctx);
 }

@@ -31,6 +31,13 @@ std::vector<double> revisit_bin_edges(double max_s) {
   return edges;
 }
 
+std::uint32_t revisit_bin(float revisit_s, const std::vector<double>& edges) {
+  if (!std::isfinite(revisit_s)) return 0;
+  std::uint32_t b = 1;
+  while (b < edges.size() && revisit_s > edges[b - 1]) ++b;
+  return b;
+}
+
 namespace {
 
 // fleet.json's keys, one table per run of them in the file's order: the writer puts them, the
@@ -87,12 +94,7 @@ HeatmapInput revisit_heatmap(const FleetFiles& f) {
   hm.target = f.target;
   const std::vector<double> edges = revisit_bin_edges(f.record.revisit.max_s);
   hm.count.assign(f.target->size(), 0);
-  for (std::size_t s = 0; s < f.target->size(); ++s) {
-    if (!std::isfinite(rv.revisit_s[s])) continue;
-    std::uint32_t b = 1;
-    while (b < edges.size() && rv.revisit_s[s] > edges[b - 1]) ++b;
-    hm.count[s] = b;
-  }
+  for (std::size_t s = 0; s < f.target->size(); ++s) hm.count[s] = revisit_bin(rv.revisit_s[s], edges);
   double lo = 0.0;
   for (double e : edges) {
     hm.bin_labels.push_back(fmt::format("{:g} - {:g} s", lo, e));

@@ -69,7 +69,7 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
       cv::Vec3b v(200, 200, 200);
       if (s >= 0) {
         const float g = in.best_gsd_cm[static_cast<std::size_t>(s)];
-        v = std::isfinite(g) ? colour_of(g) : cv::Vec3b(255, 0, 255);
+        v = std::isfinite(g) ? colour_of(g) : cv::Vec3b(kGsdMissingRgb[2], kGsdMissingRgb[1], kGsdMissingRgb[0]);
       }
       if (in.hillshade) v = detail::shaded(v, (*in.hillshade)[static_cast<std::size_t>(j) * t->nx + i]);
       image.at<cv::Vec3b>(map.y + r, map.x + c) = v;
@@ -97,8 +97,9 @@ void write_gsd_map(const std::string& path, const GsdMapInput& in, const std::st
   cv::putText(image, detail::hershey_text(in.quantity), cv::Point(bar.x, bar.y - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const int ky = map.y + h + 10;
-  const std::pair<cv::Scalar, const char*> keys[] = {{cv::Scalar(255, 0, 255), in.missing_label.c_str()},
-                                                     {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
+  const std::pair<cv::Scalar, const char*> keys[] = {
+      {cv::Scalar(kGsdMissingRgb[2], kGsdMissingRgb[1], kGsdMissingRgb[0]), in.missing_label.c_str()},
+      {cv::Scalar(200, 200, 200), "no target (outside the area or no surface)"}};
   int kx = map.x;
   std::vector<cv::Rect> key_swatch;
   for (const auto& [colour, text] : keys) {

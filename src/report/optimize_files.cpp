@@ -81,7 +81,7 @@ std::string write_optimize_files(io::StagedDirectory& out, const OptimizeFiles& 
   // The optimized plan's layers: what its cameras see after the optimization.
   if (f.visibility) write_route_gpkg(out, *f.site, *f.visibility, *f.target, s.after.result, optimized);
   // The 3D view of the optimized plan (without three.js it is left out: optimize.json has no warnings to say so).
-  if (f.visibility) {
+  if (f.visibility && f.view3d) {
     View3dInput v;
     v.site = f.site, v.target = f.target, v.result = &s.after.result, v.visibility = f.visibility;
     const std::vector<Vec3> route = optimize::plan_positions(*f.constraints, s.result.z);

@@ -127,8 +127,10 @@ WaypointsRecord write_waypoints_files(io::StagedDirectory& out, const WaypointsF
   if (f.plan_format) site::write_plan_staged(out, f.out_plan, *f.plan_format, site::waypoints_at(pos), nullptr, *f.site);
   write_route_gpkg(out, *f.site, *f.visibility, *f.target, f.planned->result, site::waypoints_at(pos));
   WaypointsRecord r = waypoints_record(f);
-  if (std::string note = write_route_view3d(out, *f.site, *f.target, f.planned->result, *f.visibility, pos, title); !note.empty())
-    r.warnings.push_back(note);
+  if (f.view3d)
+    if (std::string note = write_route_view3d(out, *f.site, *f.target, f.planned->result, *f.visibility, pos, title);
+        !note.empty())
+      r.warnings.push_back(note);
   r.seconds = seconds_since(f.started);
   write_waypoints_json(out.path("waypoints.json"), r);
   return r;
@@ -148,7 +150,7 @@ FillGapsRecord write_fill_gaps_files(io::StagedDirectory& out, const FillGapsFil
                      std::move(added));
   write_route_gpkg(out, *f.site, *f.visibility, *f.target, *f.audit, route);
   // Without three.js the page is left out; fill_gaps.json has no warnings to say so (the audit's coverage.json does).
-  write_route_view3d(out, *f.site, *f.target, *f.audit, *f.visibility, r.route, title);
+  if (f.view3d) write_route_view3d(out, *f.site, *f.target, *f.audit, *f.visibility, r.route, title);
   FillGapsRecord j = fill_gaps_record(f);
   j.seconds = seconds_since(f.started);
   write_fill_gaps_json(out.path("fill_gaps.json"), j);

@@ -22,6 +22,12 @@ constexpr const char* kBarColour = "#9ecae1";
 constexpr const char* kInnerColour = "#2171b5";
 constexpr const char* kMarkedColour = "#d62728";
 
+}  // namespace
+
+const char* series_colour(std::size_t k) { return kSeriesColours[k % std::size(kSeriesColours)]; }
+
+namespace {
+
 std::string fmt_value(const std::string& spec, double v) { return fmt::format(fmt::runtime(spec), v); }
 
 // A coordinate in the SVG: one decimal is far below a pixel and keeps the files small.

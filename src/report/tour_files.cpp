@@ -270,7 +270,7 @@ void write_tour_gpkg(io::StagedDirectory& out, const TourFiles& f) {
 
 // view3d.html of an audited tour: the flown paths and the cameras along them.
 void write_tour_view3d(io::StagedDirectory& out, const TourFiles& f, TourRecord& r) {
-  if (!f.audit || !f.target || !f.visibility) return;
+  if (!f.audit || !f.target || !f.visibility || !f.view3d) return;
   View3dInput v;
   v.site = f.site, v.target = f.target, v.result = &f.audit->result, v.visibility = f.visibility;
   v.cameras = view3d_cameras(*f.audit, "along-track");
@@ -279,7 +279,9 @@ void write_tour_view3d(io::StagedDirectory& out, const TourFiles& f, TourRecord&
     std::vector<Vec3> line;
     for (const auto& q : path) line.push_back(q.position);
     v.paths.push_back(std::move(line));
+    if (f.paths->size() > 1) v.path_aircraft.push_back(v.paths.size());  // one path per aircraft, in order
   }
+  v.revisit = f.revisit;
   v.title = fmt::format("{} - tour: coverage {} along the flown path, {} cameras", f.site->label,
                         percent_text(f.audit->metrics.coverage), f.audit->cameras.size());
   if (std::string note = write_view3d_html(out.path("view3d.html"), v); !note.empty()) r.warnings.push_back(note);

@@ -344,15 +344,22 @@ void write_trajectory_gpkg(io::StagedDirectory& out, const TrajectoryFiles& f) {
 
 // view3d.html of an audited trajectory: the curve (its profile's samples) and the cameras along it.
 void write_trajectory_view3d(io::StagedDirectory& out, const TrajectoryFiles& f, TrajectoryRecord& r) {
-  if (!f.audit || !f.target || !f.visibility) return;
+  if (!f.audit || !f.target || !f.visibility || !f.view3d) return;
   View3dInput v;
   v.site = f.site, v.target = f.target, v.result = &f.audit->result, v.visibility = f.visibility;
   v.cameras = view3d_cameras(*f.audit, "along-track");
   for (std::size_t k : f.trajectory->order)
     if (k < f.trajectory->waypoints.size()) v.waypoints.push_back(f.trajectory->waypoints[k]);
-  std::vector<Vec3> line;
-  for (const auto& q : f.trajectory->profile.samples) line.push_back(q.p);
-  v.paths.push_back(std::move(line));
+  // A partition fleet: each aircraft's own loop (the first is `trajectory`); spaced aircraft share one.
+  std::vector<const plan::trajectory::Trajectory*> loops{f.trajectory};
+  loops.insert(loops.end(), f.others.begin(), f.others.end());
+  for (const auto* t : loops) {
+    std::vector<Vec3> line;
+    for (const auto& q : t->profile.samples) line.push_back(q.p);
+    v.paths.push_back(std::move(line));
+    if (loops.size() > 1) v.path_aircraft.push_back(v.paths.size());
+  }
+  v.revisit = f.revisit;
   v.title = fmt::format("{} - trajectory {}: coverage {} along the curve, {} cameras", f.site->label, f.trajectory->method,
                         percent_text(f.audit->metrics.coverage), f.audit->cameras.size());
   if (std::string note = write_view3d_html(out.path("view3d.html"), v); !note.empty()) r.warnings.push_back(note);

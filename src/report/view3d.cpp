@@ -70,11 +70,45 @@ geometry::TriangleMesh side_faces(const geometry::TriangleMesh& mesh) {
   return out;
 }
 
-void append_neutral(View3dSurface& s, const geometry::TriangleMesh& mesh) {
+void append_neutral(View3dSurface& s, const geometry::TriangleMesh& mesh, const View3dLayers* layers) {
   s.mesh.append(mesh);
   s.count.resize(s.mesh.triangles.size(), View3dSurface::kNeutral);
   s.gsd_cm.resize(s.mesh.triangles.size(), std::numeric_limits<float>::infinity());
+  if (layers && !layers->revisit_bin.empty()) s.revisit_bin.resize(s.mesh.triangles.size(), View3dSurface::kNeutral);
+  if (layers && !layers->recon_q.empty()) s.recon_q.resize(s.mesh.triangles.size(), std::numeric_limits<float>::quiet_NaN());
 }
+
+// The worst of a face's (or merged cell's) seen samples, a missing value winning: the longest
+// revisit bin (0 = not seen, the worst) and the least q (NaN = under 2 views, the worst).
+struct WorstLayers {
+  std::vector<std::uint32_t> revisit;  // rank: 0 none yet, b + 1 for bin b ≥ 1, UINT32_MAX for bin 0
+  std::vector<float> recon;            // +inf none yet
+  std::vector<char> recon_missing;
+  WorstLayers(const View3dLayers* l, std::size_t n) {
+    if (l && !l->revisit_bin.empty()) revisit.assign(n, 0);
+    if (l && !l->recon_q.empty()) recon.assign(n, std::numeric_limits<float>::infinity()), recon_missing.assign(n, 0);
+  }
+  void add(std::size_t into, const View3dLayers& l, std::size_t s) {
+    if (!revisit.empty() && s < l.revisit_bin.size()) {
+      const std::uint32_t b = l.revisit_bin[s];
+      revisit[into] = std::max(revisit[into], b == 0 ? UINT32_MAX : b + 1);
+    }
+    if (!recon.empty() && s < l.recon_q.size()) {
+      if (std::isfinite(l.recon_q[s])) recon[into] = std::min(recon[into], l.recon_q[s]);
+      else recon_missing[into] = 1;
+    }
+  }
+  // Face k of `s` from entry `from` (`seen`: the face is seen at all; else it draws never seen).
+  void put(View3dSurface& s, std::size_t from, bool seen) const {
+    if (!revisit.empty()) {
+      const std::uint32_t r = revisit[from];
+      s.revisit_bin.push_back(!seen || r == 0 || r == UINT32_MAX ? 0 : capped_count(r - 1));
+    }
+    if (!recon.empty())
+      s.recon_q.push_back(!seen || recon_missing[from] || !std::isfinite(recon[from]) ? std::numeric_limits<float>::quiet_NaN()
+                                                                                      : recon[from]);
+  }
+};
 
 // The raster's cells merged `f` × `f`: per merged cell the least count (a hole never
 // disappears), the worst best-GSD of its seen cells and the mean height.
@@ -84,18 +118,21 @@ struct MergedCells {
   std::vector<std::uint32_t> count, cells;
   std::vector<float> gsd;
   std::vector<double> z;
+  WorstLayers layers{nullptr, 0};
 };
 
-MergedCells merge_cells(const coverage::Target& t, const coverage::CoverageResult& r, int f) {
+MergedCells merge_cells(const coverage::Target& t, const coverage::CoverageResult& r, int f, const View3dLayers* layers) {
   MergedCells m;
   m.nx = (t.nx + f - 1) / f, m.ny = (t.ny + f - 1) / f, m.cell_m = t.resolution_m * f;
   const std::size_t n = static_cast<std::size_t>(m.nx) * m.ny;
   m.count.assign(n, UINT32_MAX), m.cells.assign(n, 0), m.gsd.assign(n, 0.0f), m.z.assign(n, 0.0);
+  m.layers = WorstLayers(layers, n);
   for (std::size_t s = 0; s < t.size(); ++s) {
     if (t.cell[s] < 0) continue;
     const int i = t.cell[s] % t.nx, j = t.cell[s] / t.nx;
     const std::size_t c = static_cast<std::size_t>(j / f) * m.nx + static_cast<std::size_t>(i / f);
     m.count[c] = std::min(m.count[c], r.count[s]);
+    if (layers) m.layers.add(c, *layers, s);
     const float g = s < r.best_gsd_cm.size() ? r.best_gsd_cm[s] : std::numeric_limits<float>::infinity();
     if (std::isfinite(g)) m.gsd[c] = std::max(m.gsd[c], g);
     m.z[c] += t.z[s];
@@ -155,12 +192,13 @@ void add_cells(View3dSurface& s, const coverage::Target& t, const MergedCells& m
       s.mesh.triangles.push_back({a, b, d});
       s.mesh.triangles.push_back({a, d, e});
       const float g = m.count[c] > 0 && m.gsd[c] > 0.0f ? m.gsd[c] : std::numeric_limits<float>::infinity();
-      for (int k = 0; k < 2; ++k) s.count.push_back(capped_count(m.count[c])), s.gsd_cm.push_back(g);
+      for (int k = 0; k < 2; ++k)
+        s.count.push_back(capped_count(m.count[c])), s.gsd_cm.push_back(g), m.layers.put(s, c, m.count[c] > 0);
     }
 }
 
 View3dSurface raster_surface(const site::Site& site, const coverage::Target& t, const coverage::CoverageResult& r,
-                             std::size_t max_triangles) {
+                             std::size_t max_triangles, const View3dLayers* layers) {
   View3dSurface s;
   geometry::TriangleMesh sides = side_faces(site.mesh);
   const std::size_t side_triangles = sides.triangles.size();
@@ -176,23 +214,27 @@ View3dSurface raster_surface(const site::Site& site, const coverage::Target& t, 
   }
   const double cell_budget = static_cast<double>(max_triangles - sides.triangles.size()) / 2.0;
   const int f = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(t.size()) / std::max(1.0, cell_budget)))));
-  const MergedCells m = merge_cells(t, r, f);
+  const MergedCells m = merge_cells(t, r, f, layers);
   add_cells(s, t, m, site.dem.has_value() && sides.triangles.empty());
   s.source_triangles = 2 * t.size() + side_triangles;
   if (f > 1)
     s.decimation = fmt::format("cells merged {0} x {0} ({1:.2f} m), each showing the least count of its cells", f, m.cell_m);
   s.decimation += side_note;
   if (!s.decimation.empty() && s.decimation.front() == ';') s.decimation.erase(0, 2);
-  append_neutral(s, sides);
+  append_neutral(s, sides, layers);
   return s;
 }
 
 View3dSurface mesh_surface(const site::Site& site, const coverage::Target& t, const coverage::CoverageResult& r,
-                           const coverage::SurfaceMetrics& m, std::size_t max_triangles) {
+                           const coverage::SurfaceMetrics& m, std::size_t max_triangles, const View3dLayers* layers) {
   const std::size_t faces = site.mesh.triangles.size();
   std::vector<float> face_gsd(faces, std::numeric_limits<float>::infinity());
   for (std::size_t s = 0; s < t.size() && s < r.best_gsd_cm.size(); ++s)
     if (t.face[s] < faces) face_gsd[t.face[s]] = std::min(face_gsd[t.face[s]], r.best_gsd_cm[s]);
+  WorstLayers worst(layers, faces);
+  if (layers)
+    for (std::size_t s = 0; s < t.size(); ++s)
+      if (t.face[s] < faces && r.count[s] > 0) worst.add(t.face[s], *layers, s);
   View3dSurface s;
   s.source_triangles = faces;
   DecimatedMesh d = decimate_to_budget(site.mesh, max_triangles);
@@ -204,11 +246,14 @@ View3dSurface mesh_surface(const site::Site& site, const coverage::Target& t, co
     const std::size_t f = d.source_face[k];
     if (f >= t.faces || f >= m.face_coverage.size()) {
       s.count.push_back(View3dSurface::kNeutral), s.gsd_cm.push_back(std::numeric_limits<float>::infinity());
+      if (!worst.revisit.empty()) s.revisit_bin.push_back(View3dSurface::kNeutral);
+      if (!worst.recon.empty()) s.recon_q.push_back(std::numeric_limits<float>::quiet_NaN());
       continue;
     }
     const bool seen = m.face_coverage[f] > 0.0f;
     s.count.push_back(seen ? capped_count(std::max<std::uint32_t>(1, m.face_median_count[f])) : 0);
     s.gsd_cm.push_back(seen ? face_gsd[f] : std::numeric_limits<float>::infinity());
+    worst.put(s, f, seen);
   }
   return s;
 }
@@ -246,22 +291,26 @@ DecimatedMesh decimate_to_budget(const geometry::TriangleMesh& mesh, std::size_t
 }
 
 View3dSurface view3d_surface(const site::Site& site, const coverage::Target& target, const coverage::CoverageResult& result,
-                             const coverage::SurfaceMetrics* surface, std::size_t max_triangles) {
+                             const coverage::SurfaceMetrics* surface, std::size_t max_triangles, const View3dLayers* layers) {
+  if (layers && ((!layers->revisit_bin.empty() && layers->revisit_bin.size() != target.size()) ||
+                 (!layers->recon_q.empty() && layers->recon_q.size() != target.size())))
+    throw Error(ErrorCategory::kInternal, "view3d_surface: one revisit bin and q per sample expected");
   if (result.count.size() != target.size())
     throw Error(ErrorCategory::kInternal, "view3d_surface: one count per sample expected");
   if (target.is_surface()) {
     if (!surface) throw Error(ErrorCategory::kInternal, "view3d_surface: a surface target needs its face metrics");
-    return mesh_surface(site, target, result, *surface, max_triangles);
+    return mesh_surface(site, target, result, *surface, max_triangles, layers);
   }
   if (!target.is_raster()) throw Error(ErrorCategory::kInternal, "view3d_surface: a raster or surface target expected");
-  return raster_surface(site, target, result, max_triangles);
+  return raster_surface(site, target, result, max_triangles, layers);
 }
 
 View3dBuffer encode_view3d_surface(const View3dSurface& s) {
   View3dBuffer b;
   b.vertices = s.mesh.vertices.size(), b.faces = s.mesh.triangles.size();
-  if (s.count.size() != b.faces || s.gsd_cm.size() != b.faces)
-    throw Error(ErrorCategory::kInternal, "encode_view3d_surface: one count and GSD per face expected");
+  if (s.count.size() != b.faces || s.gsd_cm.size() != b.faces || (!s.revisit_bin.empty() && s.revisit_bin.size() != b.faces) ||
+      (!s.recon_q.empty() && s.recon_q.size() != b.faces))
+    throw Error(ErrorCategory::kInternal, "encode_view3d_surface: one count, GSD (and revisit, q) per face expected");
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
   if (b.vertices > 0) {
     lo = hi = s.mesh.vertices.front();
@@ -286,6 +335,22 @@ View3dBuffer encode_view3d_surface(const View3dSurface& s) {
   for (float g : s.gsd_cm)
     put_u16(b.bytes, std::isfinite(g) ? static_cast<std::uint16_t>(std::clamp(std::lround(g * 10.0), 1L, 65534L)) : 0xFFFF);
   align4(b.bytes);
+  if (!s.revisit_bin.empty()) {
+    b.has_revisit = true, b.revisit_offset = b.bytes.size();
+    for (std::uint16_t v : s.revisit_bin) put_u16(b.bytes, v);
+    align4(b.bytes);
+  }
+  if (!s.recon_q.empty()) {
+    // The largest q in 65 000 steps (the colour ramp has 256: far finer than it shows).
+    float top = 0.0f;
+    for (float q : s.recon_q)
+      if (std::isfinite(q)) top = std::max(top, q);
+    b.has_recon = true, b.recon_offset = b.bytes.size(), b.recon_unit = top > 0.0f ? top / 65000.0 : 1e-3;
+    for (float q : s.recon_q)
+      put_u16(b.bytes,
+              std::isfinite(q) ? static_cast<std::uint16_t>(std::clamp(std::lround(q / b.recon_unit), 0L, 65534L)) : 0xFFFF);
+    align4(b.bytes);
+  }
   return b;
 }
 

@@ -16,6 +16,8 @@
 #include "vantage/core/error.hpp"
 #include "vantage/coverage/metrics.hpp"
 #include "vantage/io/atomic_file.hpp"
+#include "vantage/report/audit_files.hpp"
+#include "vantage/report/fleet_files.hpp"
 #include "vantage/report/gsd_map.hpp"
 #include "vantage/report/svg_plot.hpp"
 #include "vantage/report/view3d.hpp"
@@ -75,16 +77,62 @@ json count_legend(const coverage::Target& t, const coverage::CoverageResult& r) 
           {"neutral", hex(detail::no_surface_colour())}};
 }
 
+// `n` evenly spaced stops of the GSD maps' viridis ramp (gsd_map.cpp: 256 steps, OpenCV's).
+json viridis_stops(int n) {
+  cv::Mat ramp(1, n, CV_8UC1), colours;
+  for (int k = 0; k < n; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(std::lround(k * 255.0 / (n - 1)));
+  cv::applyColorMap(ramp, colours, cv::COLORMAP_VIRIDIS);
+  json stops = json::array();
+  for (int k = 0; k < n; ++k) stops.push_back(hex(colours.at<cv::Vec3b>(0, k)));
+  return stops;
+}
+
 // The GSD scale of the GSD maps (gsd_map.hpp), as 32 stops of the same viridis ramp; null without GSD.
 json gsd_legend(const coverage::CoverageResult& r) {
   if (std::none_of(r.best_gsd_cm.begin(), r.best_gsd_cm.end(), [](float g) { return std::isfinite(g); })) return nullptr;
   const auto [lo, hi] = gsd_scale({&r.best_gsd_cm});
-  cv::Mat ramp(1, 32, CV_8UC1), colours;
-  for (int k = 0; k < 32; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(std::lround(k * 255.0 / 31));
-  cv::applyColorMap(ramp, colours, cv::COLORMAP_VIRIDIS);
-  json stops = json::array();
-  for (int k = 0; k < 32; ++k) stops.push_back(hex(colours.at<cv::Vec3b>(0, k)));
-  return {{"lo_cm", lo}, {"hi_cm", hi}, {"stops", stops}};
+  return {{"lo_cm", lo}, {"hi_cm", hi}, {"stops", viridis_stops(32)}};
+}
+
+// The per-sample values of the revisit and reconstructability modes (empty when not measured).
+View3dLayers view3d_layers(const View3dInput& in, std::vector<double>& revisit_edges, double& recon_hi) {
+  View3dLayers l;
+  if (in.revisit && in.revisit->revisit_s.size() == in.target->size()) {
+    revisit_edges = revisit_bin_edges(coverage::summarize_revisit(*in.target, *in.revisit).max_s);
+    for (float v : in.revisit->revisit_s) l.revisit_bin.push_back(revisit_bin(v, revisit_edges));
+  }
+  if (in.recon_samples && in.reconstruction && in.recon_samples->recon.size() == in.target->size()) {
+    l.recon_q = reconstructability_values(*in.recon_samples);
+    recon_hi = reconstructability_scale_hi(*in.reconstruction, l.recon_q);
+  }
+  return l;
+}
+
+// revisit.png's legend (fleet_files.cpp): its bins' labels in the count palette; null without.
+json revisit_legend(const std::vector<double>& edges, const View3dBuffer& b) {
+  if (!b.has_revisit) return nullptr;
+  json rows = json::array();
+  double lo = 0.0;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    rows.push_back({{"bin", k + 1},
+                    {"label", fmt::format("{:g} - {:g} s", lo, edges[k])},
+                    {"colour", hex(detail::count_colour(static_cast<int>(k) + 1))}});
+    lo = edges[k];
+  }
+  return {{"offset", b.revisit_offset}, {"rows", rows}, {"never", "never seen"}};
+}
+
+// reconstructability.png's scale: 0 … hi on the full 256-step ramp, under 2 views magenta; null without.
+json recon_legend(const View3dInput& in, double hi, const View3dBuffer& b) {
+  if (!b.has_recon) return nullptr;
+  return {{"offset", b.recon_offset},
+          {"unit", b.recon_unit},
+          {"lo", 0.0},
+          {"hi", hi},
+          {"target", in.reconstruction->options.target},
+          {"stops", viridis_stops(256)},
+          {"missing", fmt::format("#{:02x}{:02x}{:02x}", kGsdMissingRgb[0], kGsdMissingRgb[1], kGsdMissingRgb[2])},
+          {"missing_label", "fewer than 2 views within dmax"}};
 }
 
 // The outlines of the largest holes of a raster target: the edges between a hole's cell and a
@@ -139,31 +187,43 @@ json shape_json(const coverage::VisibilityOptions* v) {
   return {{"kind", "cone"}, {"half_angle_deg", v ? 0.5 * v->cone.fov_deg : 45.0}};
 }
 
-json spec_json(const View3dInput& in, const View3dSurface& s, const View3dBuffer& b) {
-  json spec = {{"title", in.title},
-               {"decimation", s.decimation},
-               {"source_triangles", s.source_triangles},
-               {"faces", b.faces},
-               {"vertices", b.vertices},
-               {"origin", xyz(b.origin)},
-               {"step", xyz(b.step)},
-               {"index_offset", b.index_offset},
-               {"count_offset", b.count_offset},
-               {"gsd_offset", b.gsd_offset},
-               {"target", in.target->is_surface() ? "surface" : "raster"},
-               {"counts", count_legend(*in.target, *in.result)},
-               {"gsd", gsd_legend(*in.result)},
-               {"shape", shape_json(in.visibility)},
-               {"cameras", cameras_json(in)},
-               {"holes", hole_outlines(*in.target, *in.result)},
-               {"holes_outlined", kOutlinedHoles},
-               {"numbered", kNumberedWaypoints}};
+json spec_json(const View3dInput& in, const View3dSurface& s, const View3dBuffer& b, const std::vector<double>& revisit_edges,
+               double recon_hi) {
+  json spec = {
+      {"title", in.title},
+      {"decimation", in.merged.empty() ? s.decimation : in.merged + (s.decimation.empty() ? "" : "; " + s.decimation)},
+      {"source_triangles", s.source_triangles + 2 * (std::max(in.merged_from_cells, in.target->size()) - in.target->size())},
+      {"faces", b.faces},
+      {"vertices", b.vertices},
+      {"origin", xyz(b.origin)},
+      {"step", xyz(b.step)},
+      {"index_offset", b.index_offset},
+      {"count_offset", b.count_offset},
+      {"gsd_offset", b.gsd_offset},
+      {"target", in.target->is_surface() ? "surface" : "raster"},
+      {"counts", count_legend(*in.target, *in.result)},
+      {"gsd", gsd_legend(*in.result)},
+      {"revisit", revisit_legend(revisit_edges, b)},
+      {"recon", recon_legend(in, recon_hi, b)},
+      {"shape", shape_json(in.visibility)},
+      {"cameras", cameras_json(in)},
+      {"holes", hole_outlines(*in.target, *in.result)},
+      {"holes_outlined", kOutlinedHoles},
+      {"numbered", kNumberedWaypoints}};
   json wps = json::array(), paths = json::array(), obs = json::array();
   for (const Vec3& w : in.waypoints) wps.push_back(xyz(w));
   for (const auto& p : in.paths) {
     json line = json::array();
     for (const Vec3& v : p) line.push_back(xyz(v));
     paths.push_back(line);
+  }
+  // A fleet: each path in its aircraft's series colour, the legend one row per aircraft.
+  if (!in.path_aircraft.empty()) {
+    json aircraft = json::array(), of_path = json::array();
+    std::size_t top = 0;
+    for (std::size_t u : in.path_aircraft) of_path.push_back(u), top = std::max(top, u);
+    for (std::size_t u = 1; u <= top; ++u) aircraft.push_back({{"uav", u}, {"colour", series_colour(u - 1)}});
+    spec["aircraft"] = aircraft, spec["path_aircraft"] = of_path;
   }
   for (const auto& [p, label] : in.observers) obs.push_back({{"p", xyz(p)}, {"label", label}});
   json lost = json::array();
@@ -221,11 +281,14 @@ std::string write_view3d_html(const std::string& path, const View3dInput& in) {
                        (dir / (three.empty() ? kThreeJs : kOrbitControls)).string());
   // Halve the triangle budget until the page fits its byte budget too.
   std::size_t budget = in.max_triangles;
+  std::vector<double> revisit_edges;
+  double recon_hi = 0.0;
+  const View3dLayers layers = view3d_layers(in, revisit_edges, recon_hi);
   for (;;) {
-    const View3dSurface s = view3d_surface(*in.site, *in.target, *in.result, in.surface, budget);
+    const View3dSurface s = view3d_surface(*in.site, *in.target, *in.result, in.surface, budget, &layers);
     const View3dBuffer b = encode_view3d_surface(s);
     // "</" inside the JSON would close its script element.
-    std::string spec = spec_json(in, s, b).dump();
+    std::string spec = spec_json(in, s, b, revisit_edges, recon_hi).dump();
     for (std::size_t at = 0; (at = spec.find("</", at)) != std::string::npos; at += 3) spec.replace(at, 2, "<\\/");
     const std::string page = fill_template({{"@TITLE@", xml_escape(in.title)},
                                             {"@SPEC@", spec},

@@ -12,6 +12,7 @@
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
 #include "vantage/io/obj_writer.hpp"
+#include "vantage/report/view3d.hpp"
 
 using namespace vantage;
 using nlohmann::json;
@@ -106,7 +107,14 @@ TEST(BatchCli, RowsWriteTheAuditsFilesAndABrokenRowFailsAlone) {
     EXPECT_EQ(slurp(s.dir + "/out/" + id + "/coverage.png"), slurp(s.dir + "/alone_" + id + "/coverage.png")) << id;
     for (const char* f : {"coverage.tif", "holes.geojson", "report.html"})
       EXPECT_TRUE(fs::exists(s.dir + "/out/" + id + "/" + f));
+    // A row writes no 3D view unless asked (--view3d); the audit alone does.
+    EXPECT_FALSE(fs::exists(s.dir + "/out/" + id + "/view3d.html")) << id;
+    EXPECT_EQ(fs::exists(s.dir + "/alone_" + id + "/view3d.html"), report::view3d_available()) << id;
   }
+  write(s.dir + "/one.csv", "id,plan\na,p1.csv\n");
+  const auto asked = run_cli("batch " + s.dir + "/one.csv " + s.site + " --out " + s.dir + "/asked -q --view3d", s.dir);
+  ASSERT_EQ(asked.exit_code, 0) << asked.err;
+  EXPECT_EQ(fs::exists(s.dir + "/asked/a/view3d.html"), report::view3d_available());
   // The plans differ, so the rows do: the batch did not audit one plan five times.
   EXPECT_NE(without_timing(json::parse(slurp(s.dir + "/out/a/coverage.json")))["coverage"],
             without_timing(json::parse(slurp(s.dir + "/out/d/coverage.json")))["coverage"]);

@@ -12,10 +12,12 @@
 #include <map>
 #include <sstream>
 
+#include "support/browser.hpp"
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
 #include "vantage/core/rng.hpp"
 #include "vantage/io/mesh.hpp"
+#include "vantage/report/view3d.hpp"
 #include "vantage/scene/scene.hpp"
 
 using vantage::testing::run_cli;
@@ -88,8 +90,8 @@ void random_scene(const std::string& dir, std::uint64_t seed) {
   for (int k = 0; k < prisms; ++k) {
     const double x = rng.uniform(4, 30), y = rng.uniform(4, 30), w = rng.uniform(3, 7), h = rng.uniform(3, 9);
     obs << (k ? "," : "") << R"({"type":"Feature","properties":{"height":)" << h
-        << R"(},"geometry":{"type":"Polygon","coordinates":[[[)" << x << "," << y << "],[" << x + w << "," << y << "],["
-        << x + w << "," << y + w << "],[" << x << "," << y + w << "],[" << x << "," << y << "]]]}}";
+        << R"(},"geometry":{"type":"Polygon","coordinates":[[[)" << x << "," << y << "],[" << x + w << "," << y << "],[" << x + w
+        << "," << y + w << "],[" << x << "," << y + w << "],[" << x << "," << y << "]]]}}";
   }
   obs << "]}";
   std::ofstream(dir + "/obstacles.geojson") << obs.str();
@@ -263,6 +265,28 @@ TEST_F(TrajectoryCli, TwoUavsCutTheMeanRevisitOnThePapersScene) {
     std::printf("paper's 20 x 20 m scene, 2 UAVs %s: mean revisit %.1f s -> %.1f s, %.0f %% lower (paper: about 47 %%)\n", mode,
                 one["revisit_s"]["mean"].get<double>(), two["revisit_s"]["mean"].get<double>(), 100.0 * cut);
     EXPECT_GE(cut, 0.40) << mode;
+    // view3d.html: revisit colours on revisit.png's bins; a partition's loops each in its aircraft's colour.
+    const std::string page = slurp(dir_ + "/fleet2" + mode + "/view3d.html");
+    EXPECT_EQ(page.empty(), !vantage::report::view3d_available()) << mode;
+    if (!page.empty()) {
+      const nlohmann::json spec = vantage::testing::view3d_page_spec(page);
+      const nlohmann::json side = nlohmann::json::parse(slurp(dir_ + "/fleet2" + mode + "/revisit.map.json"));
+      ASSERT_TRUE(spec["revisit"].is_object()) << mode;
+      for (const auto& row : spec["revisit"]["rows"]) {
+        const std::string label = row["label"];
+        EXPECT_TRUE(std::any_of(side["legend"].begin(), side["legend"].end(),
+                                [&](const nlohmann::json& l) { return l["text"].get<std::string>().rfind(label, 0) == 0; }))
+            << label << " is not a bin of revisit.png";
+      }
+      if (std::string(mode) == "partition") {
+        ASSERT_EQ(spec["aircraft"].size(), 2u);
+        EXPECT_NE(spec["aircraft"][0]["colour"], spec["aircraft"][1]["colour"]);
+        EXPECT_EQ(spec["paths"].size(), 2u);
+        EXPECT_EQ(spec["path_aircraft"], nlohmann::json::array({1, 2}));
+      } else {
+        EXPECT_EQ(spec["paths"].size(), 1u) << "spaced aircraft share one loop";
+      }
+    }
     EXPECT_GT(two["min_separation_m"].get<double>(), 0.0);
     EXPECT_GE(two["revisited_within_share"].get<double>(), 0.0);
     // Every waypoint is flown: by both aircraft on the one loop, by exactly one in a partition.
@@ -340,8 +364,8 @@ TEST_F(TrajectoryCli, EveryMethodsCsvKeepsTheLimitsAndAutoIsNeverSlower) {
         // Each row is that method's own run (deterministic), and auto is not slower than any
         // method it may keep (coverage within 0.1 point of the best, fewest violations).
         EXPECT_NEAR(c["time_s"].get<double>(), alone[m]["time_s"].get<double>(), 1e-9) << m;
-        const bool eligible = c["coverage"].get<double>() >= best_cov - 1e-3 &&
-                              c["clearance_violations"].get<std::size_t>() == fewest;
+        const bool eligible =
+            c["coverage"].get<double>() >= best_cov - 1e-3 && c["clearance_violations"].get<std::size_t>() == fewest;
         if (eligible) {
           EXPECT_LE(j["time_s"].get<double>(), c["time_s"].get<double>() + 1e-9) << "seed " << seed << " " << m;
         } else if (c["time_s"].get<double>() < j["time_s"].get<double>()) {
@@ -367,7 +391,8 @@ TEST_F(TrajectoryCli, PartitionFleetReportsTheMakespanAndMoreAircraftAreNeverSlo
     for (int k = 0; k < 12; ++k) w << rng.uniform(1, 39) << "," << rng.uniform(1, 39) << "," << rng.uniform(10, 18) << "\n";
   }
   const std::string args = "plan trajectory --area " + scene + "/area.geojson --obstacles " + scene +
-                           "/obstacles.geojson --resolution 0.5 --waypoints " + scene + "/waypoints.csv --clearance 1 "
+                           "/obstacles.geojson --resolution 0.5 --waypoints " + scene +
+                           "/waypoints.csv --clearance 1 "
                            "--method 3daa ";
   double previous = INFINITY;
   for (int k = 1; k <= 3; ++k) {

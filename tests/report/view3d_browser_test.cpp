@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "support/browser.hpp"
 #include "support/cli.hpp"
 #include "support/scenes.hpp"
+#include "vantage/report/fleet_files.hpp"
 #include "vantage/report/view3d.hpp"
 
 namespace fs = std::filesystem;
@@ -30,12 +32,7 @@ namespace {
 bool three_js_installed() { return fs::exists(fs::path(report::kThreeJsDir) / "three.min.js"); }
 
 // The JSON spec inside a view3d.html.
-nlohmann::json page_spec(const std::string& page) {
-  const std::string open = "<script type=\"application/json\" id=\"v3d-spec\">";
-  const auto a = page.find(open), b = page.find("</script>", a);
-  if (a == std::string::npos || b == std::string::npos) return {};
-  return nlohmann::json::parse(page.substr(a + open.size(), b - a - open.size()));
-}
+nlohmann::json page_spec(const std::string& page) { return vt::view3d_page_spec(page); }
 
 // The spec of the page at `path`, its size and triangles checked against the budget (null when unreadable).
 nlohmann::json spec_within_budget(const std::string& path) {
@@ -160,7 +157,8 @@ TEST(View3dBrowser, SampleCityPageWithinBudget) {
   EXPECT_EQ(spec["waypoints"].size(), 16u);
   // report.html shows it below the verdict.
   const std::string report = slurp(dir + "/out/report.html");
-  EXPECT_NE(report.find("<iframe class=\"view3d-frame\" title=\"3D view\" loading=\"lazy\" src=\"view3d.html\""), std::string::npos);
+  EXPECT_NE(report.find("<iframe class=\"view3d-frame\" title=\"3D view\" loading=\"lazy\" src=\"view3d.html\""),
+            std::string::npos);
   EXPECT_LT(report.find("<p class=\"verdict"), report.find("<iframe class=\"view3d-frame\""));
 }
 
@@ -181,4 +179,132 @@ TEST(View3dBrowser, DenHaagTilePageWithinBudget) {
   const nlohmann::json spec = spec_within_budget(dir + "/out/view3d.html");
   ASSERT_TRUE(spec.is_object());
   EXPECT_GT(spec["faces"].get<std::size_t>(), 100000u);  // the tile's cells and its walls
+}
+
+namespace {
+
+// A 200 m × 100 m raster of 2 m cells at z = 0, every cell a target sample.
+coverage::Target plane_raster() {
+  coverage::Target t;
+  t.nx = 100, t.ny = 50, t.resolution_m = 2.0, t.x0 = 0.0, t.y0 = 0.0;
+  t.cell_state.assign(static_cast<std::size_t>(t.nx) * t.ny, coverage::CellState::kTarget);
+  t.cell_sample.assign(t.cell_state.size(), -1);
+  for (int j = 0; j < t.ny; ++j)
+    for (int i = 0; i < t.nx; ++i) {
+      const Vec2 c = t.cell_centre(i, j);
+      t.cell_sample[static_cast<std::size_t>(j) * t.nx + i] = static_cast<std::int32_t>(t.size());
+      t.add_sample(Vec3(c.x(), c.y(), 0.0), Vec3::UnitZ(), 4.0);
+      t.cell.back() = j * t.nx + i;
+    }
+  return t;
+}
+
+// The pixel at the page's probe k (body[data-probe], fractions of the view) of `img`.
+cv::Point probe_pixel(const std::string& dom, const cv::Mat& img, int k) {
+  const auto at = dom.find("data-probe=\"");
+  if (at == std::string::npos) return {-1, -1};
+  const std::string list = dom.substr(at + 12, dom.find('"', at + 12) - at - 12);
+  std::size_t from = 0;
+  for (int n = 0; n < k; ++n) from = list.find(';', from) + 1;
+  double fx = 0, fy = 0;
+  if (std::sscanf(list.c_str() + from, "%lf,%lf", &fx, &fy) != 2) return {-1, -1};
+  return {static_cast<int>(fx * img.cols), static_cast<int>(fy * img.rows)};
+}
+
+// The least per-channel distance from `rgb` of a pixel within `r` pixels of `p`.
+int nearest_colour_distance(const cv::Mat& img, cv::Point p, const std::array<int, 3>& rgb, int r) {
+  int best = 1000;
+  for (int y = std::max(0, p.y - r); y <= std::min(img.rows - 1, p.y + r); ++y)
+    for (int x = std::max(0, p.x - r); x <= std::min(img.cols - 1, p.x + r); ++x) {
+      const auto q = rgb_of(img.at<cv::Vec3b>(y, x));
+      best = std::min(best, std::max({std::abs(q[0] - rgb[0]), std::abs(q[1] - rgb[1]), std::abs(q[2] - rgb[2])}));
+    }
+  return best;
+}
+
+std::array<int, 3> rgb_of_hex(const std::string& h) {
+  return {std::stoi(h.substr(1, 2), nullptr, 16), std::stoi(h.substr(3, 2), nullptr, 16), std::stoi(h.substr(5, 2), nullptr, 16)};
+}
+
+}  // namespace
+
+// The colour switch's revisit and reconstructability modes and a fleet's paths: a page written
+// from values the test sets (west half revisit 40 s and q 0.5, east half 170 s and q 2.0), each
+// half's colour in the screenshot that of its value's bin on the 2D maps' scales.
+TEST(View3dBrowser, RevisitAndReconstructabilityModesAndAFleetsPathsInTheirColours) {
+  const std::string browser = vt::chromium();
+  if (browser.empty()) GTEST_SKIP() << "chromium absent (scripts/install-deps.sh installs it)";
+  if (!three_js_installed()) GTEST_SKIP() << "three.js absent (libjs-three): no view3d.html is written";
+  const std::string dir = vt::temp_dir("view3d_modes");
+  site::Site site;
+  const coverage::Target t = plane_raster();
+  coverage::CoverageResult r;
+  r.count.assign(t.size(), 2);
+  r.best_gsd_cm.assign(t.size(), 2.0f);
+  coverage::RevisitResult rv;
+  coverage::SampleReconstruction rs;
+  coverage::Reconstruction rec;
+  rec.options.target = 1.0;
+  for (std::size_t s = 0; s < t.size(); ++s) {
+    const bool west = t.x[s] < 100.0;
+    rv.revisit_s.push_back(west ? 40.0f : 170.0f);
+    rv.mean_gap_s.push_back(west ? 40.0f : 170.0f);
+    rv.observations.push_back(3);
+    rs.recon.push_back(west ? 0.5f : 2.0f);
+    rs.views.push_back(3);
+  }
+  rv.horizon_s = 200.0;
+  report::View3dInput in;
+  in.site = &site, in.target = &t, in.result = &r, in.revisit = &rv, in.recon_samples = &rs, in.reconstruction = &rec;
+  in.paths = {{Vec3(10, 30, 5), Vec3(190, 30, 5)}, {Vec3(10, 70, 5), Vec3(190, 70, 5)}};
+  in.path_aircraft = {1, 2};
+  in.title = "modes";
+  const std::string page = dir + "/view3d.html";
+  ASSERT_EQ(report::write_view3d_html(page, in), "");
+  const nlohmann::json spec = page_spec(slurp(page));
+  ASSERT_TRUE(spec["revisit"].is_object() && spec["recon"].is_object());
+  ASSERT_EQ(spec["aircraft"].size(), 2u);
+  const std::string c1 = spec["aircraft"][0]["colour"], c2 = spec["aircraft"][1]["colour"];
+  EXPECT_NE(c1, c2);
+  // The bins of revisit.png (fleet_files.hpp) for 40 s and 170 s, and their legend colours.
+  const std::vector<double> edges = report::revisit_bin_edges(170.0);
+  const std::uint32_t west_bin = report::revisit_bin(40.0f, edges), east_bin = report::revisit_bin(170.0f, edges);
+  ASSERT_NE(west_bin, east_bin);
+  // reconstructability.png's ramp: 0 … max(2 × target, p99 of q) = 2, OpenCV's viridis in 256 steps.
+  cv::Mat ramp(1, 256, CV_8UC1), viridis;
+  for (int k = 0; k < 256; ++k) ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(k);
+  cv::applyColorMap(ramp, viridis, cv::COLORMAP_VIRIDIS);
+  const std::array<int, 3> q_west = rgb_of(viridis.at<cv::Vec3b>(0, 64)), q_east = rgb_of(viridis.at<cv::Vec3b>(0, 255));
+  struct Mode {
+    const char* name;
+    std::array<int, 3> west, east;
+  };
+  for (const Mode& m : {Mode{"revisit", rgb_of(report::detail::count_colour(static_cast<int>(west_bin))),
+                             rgb_of(report::detail::count_colour(static_cast<int>(east_bin)))},
+                        Mode{"recon", q_west, q_east}}) {
+    const std::string shot = dir + "/" + m.name + ".png";
+    const auto run = vt::open_with_webgl(
+        browser, "file://" + page + "#view=top&shade=off&colour=" + m.name + "&probe=50,50,0;150,50,0;60,30,5;60,70,5", 1400, 900,
+        dir, shot);
+    ASSERT_EQ(run.exit_code, 0) << run.log;
+    EXPECT_NE(run.dom.find("data-ready=\"1\""), std::string::npos) << run.log;
+    EXPECT_NE(run.dom.find(std::string("data-colour=\"") + m.name + "\""), std::string::npos) << "the #colour= option";
+    EXPECT_EQ(run.log.find("Uncaught"), std::string::npos) << run.log;
+    const cv::Mat img = cv::imread(shot);
+    ASSERT_FALSE(img.empty());
+    const cv::Point w = probe_pixel(run.dom, img, 0), e = probe_pixel(run.dom, img, 1);
+    ASSERT_TRUE(w.inside(cv::Rect(0, 0, img.cols, img.rows)) && e.inside(cv::Rect(0, 0, img.cols, img.rows)));
+    EXPECT_TRUE(near_colour(img.at<cv::Vec3b>(w), m.west, 2)) << m.name << " west " << img.at<cv::Vec3b>(w);
+    EXPECT_TRUE(near_colour(img.at<cv::Vec3b>(e), m.east, 2)) << m.name << " east " << img.at<cv::Vec3b>(e);
+    if (std::string(m.name) == "revisit") {
+      // Each aircraft's path in its own colour: near its probe, not near the other's.
+      const cv::Point p1 = probe_pixel(run.dom, img, 2), p2 = probe_pixel(run.dom, img, 3);
+      EXPECT_LE(nearest_colour_distance(img, p1, rgb_of_hex(c1), 2), 24);
+      EXPECT_LE(nearest_colour_distance(img, p2, rgb_of_hex(c2), 2), 24);
+      EXPECT_GT(nearest_colour_distance(img, p1, rgb_of_hex(c2), 2), 60);
+      EXPECT_GT(nearest_colour_distance(img, p2, rgb_of_hex(c1), 2), 60);
+      // The legend lists the aircraft.
+      EXPECT_NE(run.dom.find("data-aircraft=\"2\""), std::string::npos);
+    }
+  }
 }

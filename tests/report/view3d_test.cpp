@@ -147,3 +147,72 @@ TEST(View3dPage, WithoutThreeJsNoPageAndANote) {
   EXPECT_NE(note.find("libjs-three"), std::string::npos) << note;
   EXPECT_FALSE(std::filesystem::exists(dir + "/view3d.html"));
 }
+
+TEST(View3dBuffer, RevisitAndReconstructabilitySectionsDecodeAndAreLeftOutWithout) {
+  View3dSurface s;
+  vt::add_box(s.mesh, Vec3(0.0, 0.0, 0.0), Vec3(10.0, 10.0, 5.0));
+  const std::size_t faces = s.mesh.triangles.size();
+  s.count.assign(faces, 2);
+  s.gsd_cm.assign(faces, 1.0f);
+  const std::size_t plain = report::encode_view3d_surface(s).bytes.size();
+  for (std::size_t f = 0; f < faces; ++f) {
+    s.revisit_bin.push_back(f == 1 ? View3dSurface::kNeutral : static_cast<std::uint16_t>(f % 8));
+    s.recon_q.push_back(f % 5 == 0 ? std::numeric_limits<float>::quiet_NaN() : 0.25f * static_cast<float>(f));
+  }
+  const report::View3dBuffer b = report::encode_view3d_surface(s);
+  ASSERT_TRUE(b.has_revisit && b.has_recon);
+  EXPECT_EQ(b.revisit_offset, plain) << "the new sections come after the old ones, which keep their place";
+  EXPECT_EQ(b.revisit_offset % 4, 0u);
+  EXPECT_EQ(b.recon_offset % 4, 0u);
+  EXPECT_EQ(b.bytes.size(), plain + 2 * ((2 * faces + 3) / 4 * 4));
+  // q up to 0.25 (faces - 1) in 65 000 steps.
+  EXPECT_NEAR(b.recon_unit, 0.25 * static_cast<double>(faces - 1) / 65000.0, 1e-9);
+  for (std::size_t f = 0; f < faces; ++f) {
+    EXPECT_EQ(read_le<std::uint16_t>(b.bytes, b.revisit_offset + 2 * f), s.revisit_bin[f]) << f;
+    const std::uint16_t q = read_le<std::uint16_t>(b.bytes, b.recon_offset + 2 * f);
+    if (std::isnan(s.recon_q[f])) EXPECT_EQ(q, 0xFFFF) << f;
+    else EXPECT_NEAR(q * b.recon_unit, s.recon_q[f], 0.5 * b.recon_unit + 1e-9) << f;
+  }
+  // Without them the page's buffer is what it was.
+  View3dSurface none = s;
+  none.revisit_bin.clear(), none.recon_q.clear();
+  const report::View3dBuffer n = report::encode_view3d_surface(none);
+  EXPECT_FALSE(n.has_revisit || n.has_recon);
+  EXPECT_EQ(n.bytes.size(), plain);
+}
+
+TEST(View3dSurface, MergedCellsShowTheWorstRevisitAndTheLeastQOfTheirCells) {
+  site::Site site;
+  const coverage::Target t = raster(40, 30, 2.0, 0.0);
+  coverage::CoverageResult r;
+  r.count.assign(t.size(), 3);
+  r.best_gsd_cm.assign(t.size(), 2.0f);
+  report::View3dLayers layers;
+  layers.revisit_bin.assign(t.size(), 2);
+  layers.recon_q.assign(t.size(), 1.5f);
+  auto at = [&](int i, int j) { return static_cast<std::size_t>(t.cell_sample[static_cast<std::size_t>(j) * 40 + i]); };
+  layers.revisit_bin[at(5, 6)] = 6;                                      // merged cell (1, 1)
+  layers.revisit_bin[at(9, 2)] = 0;                                      // merged cell (2, 0): not seen over the horizon
+  layers.recon_q[at(30, 20)] = 0.25f;                                    // merged cell (7, 5)
+  layers.recon_q[at(13, 25)] = std::numeric_limits<float>::quiet_NaN();  // merged cell (3, 6): under 2 views
+  // Unmerged: the cells' own values, two faces each.
+  const View3dSurface full = report::view3d_surface(site, t, r, nullptr, report::kView3dMaxTriangles, &layers);
+  ASSERT_EQ(full.revisit_bin.size(), full.count.size());
+  ASSERT_EQ(full.recon_q.size(), full.count.size());
+  EXPECT_EQ(full.revisit_bin[2 * at(5, 6)], 6);
+  EXPECT_EQ(full.revisit_bin[2 * at(5, 6) + 1], 6);
+  EXPECT_EQ(full.revisit_bin[2 * at(6, 6)], 2);
+  EXPECT_FLOAT_EQ(full.recon_q[2 * at(30, 20)], 0.25f);
+  EXPECT_TRUE(std::isnan(full.recon_q[2 * at(13, 25)]));
+  // Merged 4 x 4 (10 x 8 merged cells): the merged cell holding each odd cell shows it.
+  const View3dSurface m = report::view3d_surface(site, t, r, nullptr, 200, &layers);
+  ASSERT_EQ(m.count.size(), 2u * 10 * 8);
+  auto face = [](int i, int j) { return 2 * static_cast<std::size_t>(j * 10 + i); };
+  EXPECT_EQ(m.revisit_bin[face(1, 1)], 6);
+  EXPECT_EQ(m.revisit_bin[face(2, 0)], 0);
+  EXPECT_EQ(m.revisit_bin[face(0, 0)], 2);
+  EXPECT_EQ(std::count(m.revisit_bin.begin(), m.revisit_bin.end(), 2), 2 * (10 * 8 - 2));
+  EXPECT_FLOAT_EQ(m.recon_q[face(7, 5)], 0.25f);
+  EXPECT_TRUE(std::isnan(m.recon_q[face(3, 6)]));
+  EXPECT_EQ(std::count(m.recon_q.begin(), m.recon_q.end(), 1.5f), 2 * (10 * 8 - 2));
+}

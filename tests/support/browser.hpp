@@ -1,5 +1,7 @@
 #pragma once
 // Headless Chromium for the tests that render pages (skipped by them when it is absent).
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -7,6 +9,14 @@
 #include "support/cli.hpp"
 
 namespace vantage::testing {
+
+/// The JSON spec inside a view3d.html's text (null when it has none).
+inline nlohmann::json view3d_page_spec(const std::string& page) {
+  const std::string open = "<script type=\"application/json\" id=\"v3d-spec\">";
+  const auto a = page.find(open), b = page.find("</script>", a);
+  if (a == std::string::npos || b == std::string::npos) return {};
+  return nlohmann::json::parse(page.substr(a + open.size(), b - a - open.size()));
+}
 
 /// The Chromium binary, or "" when none is installed.
 inline std::string chromium() {

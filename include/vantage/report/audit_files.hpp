@@ -64,7 +64,14 @@ struct AuditFiles {
   const coverage::Reconstruction* reconstruction = nullptr;
   const coverage::SampleReconstruction* recon_samples = nullptr;
   std::string recon_dmax_source;
+  bool view3d = true;  ///< write view3d.html (--no-view3d: not)
 };
+
+/// reconstructability.png's values and scale (the 3D view's too): q per sample where it has 2+
+/// views within d_max, NaN elsewhere; the colour bar from 0 to the 99th percentile of q, at
+/// least twice the target.
+std::vector<float> reconstructability_values(const coverage::SampleReconstruction& samples);
+double reconstructability_scale_hi(const coverage::Reconstruction& rec, const std::vector<float>& values);
 
 /// Writes the audit's files into `out` (staged: nothing appears until out.commit()).
 void write_audit_files(io::StagedDirectory& out, const AuditFiles& files);
@@ -76,8 +83,9 @@ void write_audit_json(const std::string& path, const AuditFiles& files);
 /// The per-cell files of a tiled audit (coverage/tiled_audit.hpp), fed tile by tile as the
 /// trace goes: coverage.tif written by blocks (the untiled file cell for cell), and the heatmap's
 /// raster reduced to at most kTiledHeatmapCells per side — each of its cells the least count of
-/// the cells it holds, so that a hole never disappears (the PNG is 1400 px wide).
-/// Memory: 16 bytes per reduced cell and GDAL's block cache.
+/// the cells it holds, so that a hole never disappears (the PNG is 1400 px wide). view3d.html
+/// draws the same reduced cells (at most 1000 × 1000: within its budget), with the worst GSD.
+/// Memory: 20 bytes per reduced cell and GDAL's block cache.
 class TiledAuditFiles {
  public:
   static constexpr int kTiledHeatmapCells = 1000;
@@ -85,7 +93,8 @@ class TiledAuditFiles {
   ~TiledAuditFiles();
   /// The TileSink of the trace.
   void add(const coverage::Target& band, const coverage::CoverageResult& result);
-  /// Closes coverage.tif and writes coverage.png (+ coverage.map.json) and coverage.json.
+  /// Closes coverage.tif and writes coverage.png (+ coverage.map.json), view3d.html (unless
+  /// files.view3d is false) and coverage.json.
   /// `files.audit` must be a tiled audit (Audit::tiling set); files.target is ignored.
   void finish(const AuditFiles& files);
   /// Cells of the raster per side of a heatmap cell.
@@ -98,6 +107,7 @@ class TiledAuditFiles {
   std::vector<std::uint32_t> least_;  // per reduced cell: least count, UINT32_MAX = no target cell
   std::vector<double> zsum_;
   std::vector<std::uint32_t> cells_;
+  std::vector<float> gsd_;  // per reduced cell: the worst best-GSD of its seen cells (0: none), for view3d.html
   std::unique_ptr<CoverageGeoTiffWriter> tif_;
 };
 

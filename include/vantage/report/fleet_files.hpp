@@ -64,5 +64,7 @@ FleetRecord read_fleet_json(const std::string& path);
 /// Upper edges (seconds) of the revisit colour bins: 1, 2 or 5 × 10^k steps, at most 7 bins,
 /// up to `max_s`. Empty for max_s ≤ 0 or not finite.
 std::vector<double> revisit_bin_edges(double max_s);
+/// The bin (1 … edges.size()) of a revisit interval on those edges; 0 when not finite (never seen).
+std::uint32_t revisit_bin(float revisit_s, const std::vector<double>& edges);
 
 }  // namespace vantage::report

@@ -10,6 +10,9 @@
 
 namespace vantage::report {
 
+/// The colour of cells whose value is not finite (never seen; reconstructability: under 2 views), RGB.
+inline constexpr int kGsdMissingRgb[3] = {255, 0, 255};
+
 struct GsdMapInput {
   const coverage::Target* target = nullptr;  ///< must be a raster target
   std::vector<float> best_gsd_cm;            ///< per sample; inf = never seen (size = target samples)

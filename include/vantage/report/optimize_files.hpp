@@ -23,6 +23,7 @@ struct OptimizeFiles {
   bool hillshade = false;
   std::chrono::steady_clock::time_point started;
   const coverage::VisibilityOptions* visibility = nullptr;  ///< the study's camera: coverage.gpkg (none when null)
+  bool view3d = true;                                       ///< write view3d.html (--no-view3d: not)
 };
 
 /// Writes the files into `out` (staged). Returns the name of the optimized flight plan

@@ -28,6 +28,7 @@ struct WaypointsFiles {
   std::string out_plan;                       ///< a flight plan to write too (empty = none)
   std::optional<io::PlanFormat> plan_format;  ///< its format (site::out_plan_format)
   std::chrono::steady_clock::time_point started;
+  bool view3d = true;  ///< write view3d.html (--no-view3d: not)
 };
 
 /// Writes the files into `out` (staged) and returns the record written as waypoints.json.
@@ -44,6 +45,7 @@ struct FillGapsFiles {
   double target_coverage = 0.0;
   bool closed = false;
   std::chrono::steady_clock::time_point started;
+  bool view3d = true;  ///< write view3d.html (--no-view3d: not)
 };
 
 /// Writes the files into `out` (staged) and returns the record written as fill_gaps.json; the

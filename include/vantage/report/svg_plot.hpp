@@ -17,6 +17,10 @@ struct AxisRange {
 /// lo == hi (or a non-finite bound) widens to a unit range around the value. O(1).
 AxisRange nice_axis(double lo, double hi, int max_ticks = 6);
 
+/// The colour of series `k` (colour-blind safe, Okabe–Ito; repeats after 7), "#rrggbb": the charts'
+/// lines, and a fleet's aircraft in the 3D view.
+const char* series_colour(std::size_t k);
+
 /// Text safe inside SVG/HTML elements and double-quoted attributes (& < > " ' escaped).
 std::string xml_escape(const std::string& text);
 

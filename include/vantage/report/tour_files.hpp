@@ -9,6 +9,7 @@
 
 #include "vantage/coverage/audit.hpp"
 #include "vantage/coverage/path_sight.hpp"
+#include "vantage/coverage/revisit.hpp"
 #include "vantage/coverage/target.hpp"
 #include "vantage/io/staged_directory.hpp"
 #include "vantage/plan/tour/plan_tour.hpp"
@@ -44,6 +45,9 @@ struct TourFiles {
   const coverage::LineOfSight* line_of_sight = nullptr;
   const coverage::ReturnToHome* rth = nullptr;
   const std::vector<coverage::FlownPath>* flown_paths = nullptr;
+  bool view3d = true;  ///< write view3d.html (--no-view3d: not)
+  const coverage::RevisitResult* revisit =
+      nullptr;  ///< the fleet's revisit over `target` (the 3D view's revisit colours), or null
 };
 
 /// The comparison row of the planned tours of one method (one per UAV) at speed v: lengths and

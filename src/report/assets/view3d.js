@@ -1,8 +1,8 @@
 // vantage view3d.html: the audit in 3D (three.js, inline). The scene arrives as one base64 buffer
 // (report/view3d.hpp): uint16 quantised positions, uint32 faces, uint16 count and GSD (mm) per
-// face. Coordinates are the local ENU frame (x east, y north, z up) shifted to the scene's
+// face, and when measured uint16 revisit bin and reconstructability q per face. Coordinates are the local ENU frame (x east, y north, z up) shifted to the scene's
 // centre so that float32 keeps centimetres. URL hash options (for links and tests):
-// view=top|oblique|camera:K, colour=count|gsd, shade=off, frusta=off, probe=x,y,z;x,y,z… (local
+// view=top|oblique|camera:K, colour=count|gsd|revisit|recon, shade=off, frusta=off, probe=x,y,z;x,y,z… (local
 // metres: the page writes where each point lands in the view, as fractions of its width and
 // height, into body[data-probe]).
 (function () {
@@ -45,6 +45,9 @@
   var idx = new Uint32Array(bytes.buffer, spec.index_offset, 3 * F);
   var cnt = new Uint16Array(bytes.buffer, spec.count_offset, F);
   var gsdmm = new Uint16Array(bytes.buffer, spec.gsd_offset, F);
+  var RV = spec.revisit, RQ = spec.recon;
+  var revbin = RV ? new Uint16Array(bytes.buffer, RV.offset, F) : null;
+  var reconq = RQ ? new Uint16Array(bytes.buffer, RQ.offset, F) : null;
   var o = spec.origin, st = spec.step;
   var centre = [o[0] + st[0] * 32767.5, o[1] + st[1] * 32767.5, o[2] + st[2] * 32767.5];
   var half = [st[0] * 32767.5, st[1] * 32767.5, st[2] * 32767.5];
@@ -60,10 +63,24 @@
   function rgb(h) { return [parseInt(h.substr(1, 2), 16), parseInt(h.substr(3, 2), 16), parseInt(h.substr(5, 2), 16)]; }
   var C = spec.counts, countRGB = C.colours.map(rgb), neverRGB = rgb(C.never_seen), neutralRGB = rgb(C.neutral);
   var G = spec.gsd, gsdRGB = G ? G.stops.map(rgb) : [];
+  var reconRGB = RQ ? RQ.stops.map(rgb) : [], missingRGB = RQ ? rgb(RQ.missing) : null;
   function faceColour(f, mode) {
     var c = cnt[f];
     if (c === 0xffff) return neutralRGB;
     if (c === 0) return neverRGB;
+    if (mode === 'revisit') {
+      // revisit.png: bin b in the count palette's colour b; not seen over the horizon as never seen.
+      var b = revbin[f];
+      if (b === 0xffff) return neutralRGB;
+      return b === 0 ? neverRGB : countRGB[Math.min(b, countRGB.length) - 1];
+    }
+    if (mode === 'recon') {
+      // reconstructability.png: q on the 256-step ramp from lo to hi (clamped), under 2 views magenta.
+      var v = reconq[f];
+      if (v === 0xffff) return missingRGB;
+      var u = Math.min(1, Math.max(0, (v * RQ.unit - RQ.lo) / Math.max(1e-9, RQ.hi - RQ.lo)));
+      return reconRGB[Math.floor(u * 255 + 0.5)];
+    }
     if (mode === 'gsd') {
       var g = gsdmm[f];
       if (g === 0xffff) return neutralRGB;
@@ -109,7 +126,10 @@
   var flat = new THREE.MeshBasicMaterial({ vertexColors: THREE.VertexColors, side: THREE.DoubleSide });
   var surface = new THREE.Mesh(geometry, hash.shade === 'off' ? flat : lit);
   scene.add(surface);
-  var mode = hash.colour === 'gsd' && G ? 'gsd' : 'count';
+  // The colour modes this audit has, in the switch's order.
+  var modes = ['count'].concat(G ? ['gsd'] : [], RV ? ['revisit'] : [], RQ ? ['recon'] : []);
+  var modeNames = { count: 'multiplicity', gsd: 'best GSD', revisit: 'revisit', recon: 'reconstructability' };
+  var mode = modes.indexOf(hash.colour) >= 0 ? hash.colour : 'count';
   function paint() {
     for (var f = 0; f < F; ++f) {
       var c = faceColour(f, mode);
@@ -139,7 +159,12 @@
     }
     scene.add(lines(hp, 0xffffff, true));
   }
-  spec.paths.forEach(function (p) { if (p.length > 1) scene.add(lines(flatten(p), 0xff8c00, false)); });
+  // One aircraft: the path orange; a fleet: each path in its aircraft's colour (spec.aircraft).
+  function pathColour(k) {
+    if (!spec.aircraft || !spec.path_aircraft) return '#ff8c00';
+    return spec.aircraft[spec.path_aircraft[k] - 1].colour;
+  }
+  spec.paths.forEach(function (p, k) { if (p.length > 1) scene.add(lines(flatten(p), new THREE.Color(pathColour(k)), false)); });
   if (spec.sight_lost.length) {
     var lp = [];
     for (var s2 = 0; s2 < spec.sight_lost.length; s2 += 3) {
@@ -344,13 +369,24 @@
       el('span', '', r, label);
       if (share !== undefined) el('span', 'share', r, (100 * share).toFixed(1) + ' %');
     }
+    function ramp(stops, lo, hi) {
+      el('div', 'ramp', lg).style.background = 'linear-gradient(to right,' + stops.join(',') + ')';
+      var ends = el('div', 'ends', lg);
+      el('span', '', ends, lo.toFixed(2));
+      el('span', '', ends, hi.toFixed(2) + '+');
+    }
     if (mode === 'gsd') {
       el('b', '', lg, 'best GSD (cm)');
-      var ramp = el('div', 'ramp', lg);
-      ramp.style.background = 'linear-gradient(to right,' + G.stops.join(',') + ')';
-      var ends = el('div', 'ends', lg);
-      el('span', '', ends, G.lo_cm.toFixed(2));
-      el('span', '', ends, G.hi_cm.toFixed(2) + '+');
+      ramp(G.stops, G.lo_cm, G.hi_cm);
+      row(C.never_seen, 'never seen');
+    } else if (mode === 'revisit') {
+      el('b', '', lg, 'revisit interval (the worst of each face\'s samples), as revisit.png');
+      RV.rows.forEach(function (r) { row(r.colour, r.label); });
+      row(C.never_seen, RV.never);
+    } else if (mode === 'recon') {
+      el('b', '', lg, 'reconstructability q (the least of each face\'s samples; target ' + RQ.target + ')');
+      ramp(RQ.stops, RQ.lo, RQ.hi);
+      row(RQ.missing, RQ.missing_label);
       row(C.never_seen, 'never seen');
     } else {
       el('b', '', lg, spec.target === 'surface' ? 'cameras seeing each face (median over its samples); share of the target area by sample'
@@ -359,7 +395,14 @@
     }
     row(C.neutral, spec.target === 'surface' ? 'not in the target' : 'not in the target (facades, outside the area)');
     var r;
-    if (spec.paths.length) {
+    if (spec.paths.length && spec.aircraft) {
+      spec.aircraft.forEach(function (a) {
+        r = el('div', 'row', lg);
+        r.dataset.aircraft = String(a.uav);
+        el('span', 'sw', r).style.cssText = 'background:' + a.colour + ';height:3px;border:0';
+        el('span', '', r, 'aircraft ' + a.uav + ' path');
+      });
+    } else if (spec.paths.length) {
       r = el('div', 'row', lg);
       el('span', 'sw', r).style.cssText = 'background:#ff8c00;height:3px;border:0';
       el('span', '', r, 'flight path');
@@ -378,14 +421,17 @@
   }
   var buttons = $('v3d-buttons');
   function button(text, action) { var b = el('button', '', buttons, text); b.onclick = action; return b; }
-  var colourButton = G ? button('', function () { toggleColour(); }) : null;
+  var colourButton = modes.length > 1 ? button('', function () { toggleColour(); }) : null;
   function colourLabel() {
-    if (colourButton) colourButton.textContent = 'colour: ' + (mode === 'gsd' ? 'best GSD' : 'multiplicity') + ' (G)';
+    if (colourButton) colourButton.textContent = 'colour: ' + modeNames[mode] + ' (G)';
+    body.dataset.colour = mode;
   }
   colourLabel();
-  function toggleColour() {
-    if (!G) return;
-    mode = mode === 'gsd' ? 'count' : 'gsd';
+  // G steps through the modes; V and Q go to revisit and reconstructability directly.
+  function toggleColour(to) {
+    var next = to || modes[(modes.indexOf(mode) + 1) % modes.length];
+    if (modes.indexOf(next) < 0 || next === mode) return;
+    mode = next;
     colourLabel();
     paint();
     legend();
@@ -401,8 +447,10 @@
   [['drag / one finger', 'orbit'], ['right-drag, shift-drag / two fingers', 'pan'], ['wheel / pinch', 'zoom'],
    ['click a camera', 'its index, pose and what it sees'], ['R', 'reset the view'], ['T', 'top view, north up'],
    ['C', 'look through the selected camera (the first when none)'], ['N / P', 'next / previous camera view'],
-   ['Esc', 'leave the camera view'], ['G', 'colour: multiplicity or best GSD'], ['F', 'cameras on / off'],
-   ['W', 'waypoint numbers on / off'], ['L', 'lighting on / off (flat colours)'], ['H', 'this list']].forEach(function (r) {
+   ['Esc', 'leave the camera view'], ['G', 'colour: the next of ' + modes.map(function (m) { return modeNames[m]; }).join(', ')]]
+   .concat(RV ? [['V', 'colour: revisit']] : [], RQ ? [['Q', 'colour: reconstructability']] : [])
+   .concat([['F', 'cameras on / off'],
+   ['W', 'waypoint numbers on / off'], ['L', 'lighting on / off (flat colours)'], ['H', 'this list']]).forEach(function (r) {
     var tr = el('tr', '', ht);
     el('kbd', '', el('td', '', tr), r[0]);
     el('td', '', tr, r[1]);
@@ -416,6 +464,8 @@
     else if (k === 'p' && n) return lookThrough(((eye === null ? current : eye) - 1 + n) % n);
     else if (k === 'escape') { leaveEye(); oblique(); }
     else if (k === 'g') return toggleColour();
+    else if (k === 'v') return toggleColour('revisit');
+    else if (k === 'q') return toggleColour('recon');
     else if (k === 'f') frusta.visible = !frusta.visible;
     else if (k === 'w') showNumbers = !showNumbers;
     else if (k === 'l') surface.material = surface.material === lit ? flat : lit;
