@@ -360,48 +360,79 @@ void TiledAuditFiles::add(const coverage::Target& band, const coverage::Coverage
   }
 }
 
+coverage::Target TiledAuditFiles::merged_target(int k, coverage::CoverageResult& cells) const {
+  // k = 1: the reduced cells as they are; else merged k × k into local copies.
+  const int mx = (rnx_ + k - 1) / k, my = (rny_ + k - 1) / k;
+  std::vector<std::uint32_t> least, members;
+  std::vector<double> zsum;
+  std::vector<float> gsd;
+  if (k > 1) {
+    const std::size_t n = static_cast<std::size_t>(mx) * my;
+    least.assign(n, UINT32_MAX), members.assign(n, 0), zsum.assign(n, 0.0), gsd.assign(n, 0.0f);
+    for (std::size_t c = 0; c < least_.size(); ++c) {
+      if (cells_[c] == 0) continue;
+      const std::size_t m = (c / rnx_ / k) * mx + (c % rnx_) / k;
+      least[m] = std::min(least[m], least_[c]), members[m] += cells_[c], zsum[m] += zsum_[c], gsd[m] = std::max(gsd[m], gsd_[c]);
+    }
+  }
+  const auto& L = k > 1 ? least : least_;
+  const auto& N = k > 1 ? members : cells_;
+  const auto& Z = k > 1 ? zsum : zsum_;
+  const auto& G = k > 1 ? gsd : gsd_;
+  coverage::Target t;
+  t.x0 = frame_.x0, t.y0 = frame_.y0, t.resolution_m = frame_.resolution_m * factor_ * k;
+  t.nx = mx, t.ny = my;
+  t.cell_state.assign(L.size(), coverage::CellState::kNoSurface);
+  t.cell_sample.assign(L.size(), -1);
+  for (std::size_t c = 0; c < L.size(); ++c) {
+    if (N[c] == 0) continue;
+    const Vec2 p = t.cell_centre(static_cast<int>(c % mx), static_cast<int>(c / mx));
+    t.cell_state[c] = coverage::CellState::kTarget;
+    t.cell_sample[c] = static_cast<std::int32_t>(t.size());
+    t.add_sample(Vec3(p.x(), p.y(), Z[c] / N[c]), Vec3::UnitZ(), N[c] * frame_.resolution_m * frame_.resolution_m);
+    t.cell.back() = static_cast<std::int32_t>(c);
+    cells.count.push_back(L[c]);
+    cells.best_gsd_cm.push_back(L[c] > 0 && G[c] > 0.0f ? G[c] : std::numeric_limits<float>::infinity());
+  }
+  return t;
+}
+
 void TiledAuditFiles::finish(const AuditFiles& files) {
   const auto& a = *files.audit;
   if (!a.tiling) throw Error(ErrorCategory::kInternal, "TiledAuditFiles::finish needs a tiled audit");
   tif_->close();
   // The reduced raster as a target of its own: one sample per reduced cell that holds a target cell.
-  coverage::Target reduced;
-  reduced.x0 = frame_.x0, reduced.y0 = frame_.y0, reduced.resolution_m = frame_.resolution_m * factor_;
-  reduced.nx = rnx_, reduced.ny = rny_;
-  reduced.cell_state.assign(least_.size(), coverage::CellState::kNoSurface);
-  reduced.cell_sample.assign(least_.size(), -1);
-  coverage::CoverageResult cells;  // the reduced cells' counts and GSDs, for view3d.html
-  cells.camera_seen_area_m2 = a.result.camera_seen_area_m2, cells.camera_unique_area_m2 = a.result.camera_unique_area_m2;
-  for (std::size_t c = 0; c < least_.size(); ++c) {
-    if (cells_[c] == 0) continue;
-    const Vec2 p = reduced.cell_centre(static_cast<int>(c % rnx_), static_cast<int>(c / rnx_));
-    reduced.cell_state[c] = coverage::CellState::kTarget;
-    reduced.cell_sample[c] = static_cast<std::int32_t>(reduced.size());
-    reduced.add_sample(Vec3(p.x(), p.y(), zsum_[c] / cells_[c]), Vec3::UnitZ(),
-                       cells_[c] * frame_.resolution_m * frame_.resolution_m);
-    reduced.cell.back() = static_cast<std::int32_t>(c);
-    cells.count.push_back(least_[c]);
-    cells.best_gsd_cm.push_back(least_[c] > 0 && gsd_[c] > 0.0f ? gsd_[c] : std::numeric_limits<float>::infinity());
+  {  // the heatmap's target and copies go before the 3D view's: a tiled audit runs where memory is short
+    coverage::CoverageResult cells;
+    const coverage::Target reduced = merged_target(1, cells);
+    HeatmapInput hm = audit_heatmap(files, reduced, std::move(cells.count));
+    if (factor_ > 1) {
+      hm.title += fmt::format(" (map: least count of {0} x {0} cells)", factor_);
+      // The legend states the whole raster's shares, not the reduced map's.
+      const double cell = frame_.resolution_m * frame_.resolution_m;
+      for (double area : a.metrics.multiplicity_histogram_m2) hm.full_count_histogram.push_back(std::llround(area / cell));
+      hm.full_resolution_m = frame_.resolution_m, hm.full_nx = frame_.nx, hm.full_ny = frame_.ny;
+    }
+    write_coverage_heatmap(out_.path("coverage.png"), hm, out_.path("coverage.map.json"));
   }
-  HeatmapInput hm = audit_heatmap(files, reduced, cells.count);
-  if (factor_ > 1) {
-    hm.title += fmt::format(" (map: least count of {0} x {0} cells)", factor_);
-    // The legend states the whole raster's shares, not the reduced map's.
-    const double cell = frame_.resolution_m * frame_.resolution_m;
-    for (double area : a.metrics.multiplicity_histogram_m2) hm.full_count_histogram.push_back(std::llround(area / cell));
-    hm.full_resolution_m = frame_.resolution_m, hm.full_nx = frame_.nx, hm.full_ny = frame_.ny;
-  }
-  write_coverage_heatmap(out_.path("coverage.png"), hm, out_.path("coverage.map.json"));
   write_coverage_gpkg_if_georeferenced(out_, audit_gpkg(files, nullptr));  // no per-cell result: no holes layer
   std::vector<std::string> notes;
   if (files.view3d) {
+    // The reduced cells merged again to the page's budget (two triangles a cell).
+    const double budget_cells = static_cast<double>(kTiledView3dTriangles) / 2.0;
+    const int k = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(least_.size()) / budget_cells))));
+    coverage::CoverageResult cells;
+    const coverage::Target merged = merged_target(k, cells);
+    cells.camera_seen_area_m2 = a.result.camera_seen_area_m2, cells.camera_unique_area_m2 = a.result.camera_unique_area_m2;
     View3dInput v = audit_view3d(files);
-    v.target = &reduced, v.result = &cells, v.surface = nullptr;
+    v.target = &merged, v.result = &cells, v.surface = nullptr;
     for (std::uint32_t n : cells_) v.merged_from_cells += n;
-    if (factor_ > 1)
+    v.count_area_m2 = &a.metrics.multiplicity_histogram_m2;
+    v.max_triangles = kTiledView3dTriangles;
+    if (factor_ * k > 1)
       v.merged = fmt::format(
-          "tiled audit: cells merged {0} x {0} ({1:.2f} m) as the tiles were traced, each the least count of its cells", factor_,
-          reduced.resolution_m);
+          "tiled audit: cells merged {0} x {0} ({1:.2f} m) as the tiles were traced, each the least count of its cells",
+          factor_ * k, merged.resolution_m);
     if (std::string note = write_view3d_html(out_.path("view3d.html"), v); !note.empty()) notes.push_back(note);
   }
   // coverage.json: the whole raster's frame, the totals, and the kept GSDs for its histogram.

@@ -165,7 +165,7 @@ void add_cells(View3dSurface& s, const coverage::Target& t, const MergedCells& m
   };
   // Vertex numbers follow the cells' order, whatever the map's: the bytes are the same every run.
   std::unordered_map<Corner, std::uint32_t, CornerHash> corner;
-  corner.reserve(t.size() * 2);
+  corner.reserve(static_cast<std::size_t>(m.nx) * m.ny * 2);  // the merged cells', not the raster's
   auto vertex = [&](int ci, int cj, double z_cell) {
     double z = z_cell;
     if (continuous) {

@@ -50,14 +50,22 @@ std::string read_text(const std::filesystem::path& p) {
 }
 
 // The legend of the multiplicity: the heatmap's bins and colours, with the area share of each.
-json count_legend(const coverage::Target& t, const coverage::CoverageResult& r) {
+json count_legend(const coverage::Target& t, const coverage::CoverageResult& r, const std::vector<double>* count_area_m2) {
   std::uint32_t top = 0;
   for (std::uint32_t c : r.count) top = std::max(top, c);
+  if (count_area_m2)
+    for (std::size_t k = 0; k < count_area_m2->size(); ++k)
+      if ((*count_area_m2)[k] > 0.0) top = std::max(top, static_cast<std::uint32_t>(std::min<std::size_t>(k, UINT32_MAX)));
   const detail::CountBins bins = detail::make_count_bins(top);
   std::vector<double> area(static_cast<std::size_t>(bins.bins) + 1, 0.0);
   double total = 0.0;
-  for (std::size_t s = 0; s < t.size(); ++s)
-    area[static_cast<std::size_t>(bins.bin_of(r.count[s]))] += t.area_m2[s], total += t.area_m2[s];
+  if (count_area_m2)
+    for (std::size_t k = 0; k < count_area_m2->size(); ++k)
+      area[static_cast<std::size_t>(bins.bin_of(static_cast<std::uint32_t>(k)))] += (*count_area_m2)[k],
+          total += (*count_area_m2)[k];
+  else
+    for (std::size_t s = 0; s < t.size(); ++s)
+      area[static_cast<std::size_t>(bins.bin_of(r.count[s]))] += t.area_m2[s], total += t.area_m2[s];
   json rows = json::array();
   rows.push_back({{"bin", 0},
                   {"label", "never seen"},
@@ -201,7 +209,7 @@ json spec_json(const View3dInput& in, const View3dSurface& s, const View3dBuffer
       {"count_offset", b.count_offset},
       {"gsd_offset", b.gsd_offset},
       {"target", in.target->is_surface() ? "surface" : "raster"},
-      {"counts", count_legend(*in.target, *in.result)},
+      {"counts", count_legend(*in.target, *in.result, in.count_area_m2)},
       {"gsd", gsd_legend(*in.result)},
       {"revisit", revisit_legend(revisit_edges, b)},
       {"recon", recon_legend(in, recon_hi, b)},

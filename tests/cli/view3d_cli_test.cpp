@@ -92,7 +92,13 @@ TEST(View3dCli, ATiledAuditDrawsItsCellsAsTheUntiledOne) {
   // 100 × 50 cells, under the heatmap's 1000 a side: not merged, the same faces and the same legend.
   EXPECT_EQ(b["faces"], 2u * 100 * 50);
   EXPECT_EQ(b["faces"], a["faces"]);
-  EXPECT_EQ(b["counts"]["rows"], a["counts"]["rows"]);
+  ASSERT_EQ(b["counts"]["rows"].size(), a["counts"]["rows"].size());
+  for (std::size_t k = 0; k < a["counts"]["rows"].size(); ++k) {
+    const auto &ra = a["counts"]["rows"][k], &rb = b["counts"]["rows"][k];
+    EXPECT_EQ(rb["label"], ra["label"]);
+    EXPECT_EQ(rb["colour"], ra["colour"]);
+    EXPECT_NEAR(rb["share"].get<double>(), ra["share"].get<double>(), 1e-9) << ra["label"];
+  }
   EXPECT_EQ(b["cameras"].size(), 2u);
   EXPECT_EQ(b["holes"], a["holes"]);
 }

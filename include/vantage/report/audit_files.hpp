@@ -84,11 +84,14 @@ void write_audit_json(const std::string& path, const AuditFiles& files);
 /// trace goes: coverage.tif written by blocks (the untiled file cell for cell), and the heatmap's
 /// raster reduced to at most kTiledHeatmapCells per side — each of its cells the least count of
 /// the cells it holds, so that a hole never disappears (the PNG is 1400 px wide). view3d.html
-/// draws the same reduced cells (at most 1000 × 1000: within its budget), with the worst GSD.
+/// draws the same reduced cells, merged further to kTiledView3dTriangles, with the worst GSD.
 /// Memory: 20 bytes per reduced cell and GDAL's block cache.
 class TiledAuditFiles {
  public:
   static constexpr int kTiledHeatmapCells = 1000;
+  /// view3d.html's triangles: a tiled audit runs where memory is short, and the page of 2 M
+  /// triangles would take some 200 MB to build; 250 000 take a tenth (cells merged further).
+  static constexpr std::size_t kTiledView3dTriangles = 250'000;
   TiledAuditFiles(io::StagedDirectory& out, const site::Site& site, const coverage::RasterFrame& frame);
   ~TiledAuditFiles();
   /// The TileSink of the trace.
@@ -109,6 +112,9 @@ class TiledAuditFiles {
   std::vector<std::uint32_t> cells_;
   std::vector<float> gsd_;  // per reduced cell: the worst best-GSD of its seen cells (0: none), for view3d.html
   std::unique_ptr<CoverageGeoTiffWriter> tif_;
+  // The reduced cells merged k × k as a target of its own (one sample per merged cell holding a
+  // target cell) and their least counts and worst GSDs.
+  coverage::Target merged_target(int k, coverage::CoverageResult& cells) const;
 };
 
 /// The georeferencing of the result rasters (empty without a georeference).

@@ -121,6 +121,9 @@ struct View3dInput {
   /// How `target`'s cells were merged before the page saw them (a tiled audit's), said on the page.
   std::string merged;
   std::size_t merged_from_cells = 0;  ///< with `merged`: the target's cells before (the page's "decimated from")
+  /// With `merged`: the whole raster's area seen exactly k times (CoverageMetrics), for the
+  /// legend's shares and top bin, as coverage.png states them (not the merged cells' least counts).
+  const std::vector<double>* count_area_m2 = nullptr;
   std::size_t max_triangles = kView3dMaxTriangles;
   std::string three_js_dir = kThreeJsDir;
 };
