@@ -53,43 +53,23 @@ std::uint64_t samples_hash(const coverage::SampleReconstruction& r) {
   return h;
 }
 
-}  // namespace
+// The timings of the runs, each repeat's audit and reconstructability back to back.
+struct ReconTimes {
+  std::vector<double> audit, recon, ratios, sets;
+};
 
-void run_recon_bench(const ReconBenchOptions& o) {
-  if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
-  if (!(o.agl_m > 0)) throw_usage_error("--recon-agl must be positive");
-  const std::string path = o.mesh.empty() ? std::string("meshes/city_small.obj") : o.mesh;
-  const scene::Scene sc = mesh_scene(io::load_mesh(path).mesh);
-  const coverage::Target target = raster_target(sc, o.resolution_m);
-  coverage::VisibilityOptions vo;
-  vo.frustum = camera::FrustumCamera{};
-  const std::vector<camera::Pose> cams = survey(sc.bounds(), *vo.frustum, o.agl_m, 0.8, 0.7);
-  coverage::ReconstructionOptions ro;
-  ro.dmax_m = coverage::default_reconstruction_dmax(sc, cams, vo);
-  const coverage::VisibilityKernel kernel(sc, target, vo);
-  coverage::CoverageResult result;
-  coverage::Reconstruction rec;
-  coverage::SampleReconstruction per_sample;
-  std::vector<double> audit_t, recon_t, ratios, sets_t;
-  for (int r = 0; r < o.repeats; ++r) {
-    audit_t.push_back(seconds_of([&] {
-      result = kernel.accumulate(cams);
-      (void)coverage::compute_metrics(target, result);
-    }));
-    recon_t.push_back(seconds_of([&] {
-      coverage::ReconstructionAccumulator acc(cams, vo, ro);
-      per_sample = acc.add(sc, target);
-      rec = acc.finish();
-    }));
-    ratios.push_back(recon_t.back() / audit_t.back());
-    // Of which: the visible sets alone (the second trace of the cameras).
-    sets_t.push_back(seconds_of([&] { (void)kernel.visible_sets(cams); }));
-  }
+nlohmann::ordered_json recon_json(const std::string& path, const coverage::Target& target, std::size_t cams,
+                                  const ReconBenchOptions& o, const coverage::ReconstructionOptions& ro, const ReconTimes& t,
+                                  const coverage::Reconstruction& rec, const coverage::SampleReconstruction& per_sample) {
+  const auto& audit_t = t.audit;
+  const auto& recon_t = t.recon;
+  const auto& sets_t = t.sets;
+  const auto& ratios = t.ratios;
   nlohmann::ordered_json j;
   j["scene"] = path;
   j["samples"] = target.size();
   j["resolution_m"] = target.resolution_m;
-  j["cameras"] = cams.size();
+  j["cameras"] = cams;
   j["agl_m"] = o.agl_m;
   j["dmax_m"] = ro.dmax_m;
   j["audit_s_median"] = median(audit_t);
@@ -108,9 +88,18 @@ void run_recon_bench(const ReconBenchOptions& o) {
   j["samples_hash"] = fmt::format("{:016x}", samples_hash(per_sample));
   j["threads"] = max_threads();
   j["repeats"] = o.repeats;
-  if (o.json) return print_json_line(j);
+  return j;
+}
+
+void print_recon(const nlohmann::ordered_json& j, const std::string& path, const coverage::Target& target, std::size_t n_cams,
+                 const ReconBenchOptions& o, const coverage::ReconstructionOptions& ro, const ReconTimes& t,
+                 const coverage::Reconstruction& rec) {
+  const auto& audit_t = t.audit;
+  const auto& recon_t = t.recon;
+  const auto& sets_t = t.sets;
+  const auto& ratios = t.ratios;
   std::printf("%s: %zu samples at %.2f m, survey of %zu nadir frustum cameras at %.0f m (80/70 %% overlap), dmax %.0f m\n",
-              path.c_str(), target.size(), target.resolution_m, cams.size(), o.agl_m, ro.dmax_m);
+              path.c_str(), target.size(), target.resolution_m, n_cams, o.agl_m, ro.dmax_m);
   std::printf(
       "  audit %.3f s, reconstructability %.3f s (of which visible sets %.3f s; medians of %d): extra cost %.2fx the audit "
       "(median of runs %.2fx)\n",
@@ -122,6 +111,47 @@ void run_recon_bench(const ReconBenchOptions& o) {
       rec.graph.blocks.size(), rec.links, max_threads());
   std::printf("  per-sample values hash %s (p05 %.17g, parallax p50 %.17g deg)\n", j["samples_hash"].get<std::string>().c_str(),
               rec.p05, rec.parallax_p50_deg);
+}
+
+}  // namespace
+
+void run_recon_bench(const ReconBenchOptions& o) {
+  if (o.repeats < 1) throw_usage_error("--repeats must be at least 1");
+  if (!(o.agl_m > 0)) throw_usage_error("--recon-agl must be positive");
+  const std::string path = o.mesh.empty() ? std::string("meshes/city_small.obj") : o.mesh;
+  const scene::Scene sc = mesh_scene(io::load_mesh(path).mesh);
+  const coverage::Target target = raster_target(sc, o.resolution_m);
+  coverage::VisibilityOptions vo;
+  vo.frustum = camera::FrustumCamera{};
+  const std::vector<camera::Pose> cams = survey(sc.bounds(), *vo.frustum, o.agl_m, 0.8, 0.7);
+  coverage::ReconstructionOptions ro;
+  ro.dmax_m = coverage::default_reconstruction_dmax(sc, cams, vo);
+  const coverage::VisibilityKernel kernel(sc, target, vo);
+  coverage::CoverageResult result;
+  coverage::Reconstruction rec;
+  coverage::SampleReconstruction per_sample;
+  ReconTimes t;
+  auto& audit_t = t.audit;
+  auto& recon_t = t.recon;
+  auto& ratios = t.ratios;
+  auto& sets_t = t.sets;
+  for (int r = 0; r < o.repeats; ++r) {
+    audit_t.push_back(seconds_of([&] {
+      result = kernel.accumulate(cams);
+      (void)coverage::compute_metrics(target, result);
+    }));
+    recon_t.push_back(seconds_of([&] {
+      coverage::ReconstructionAccumulator acc(cams, vo, ro);
+      per_sample = acc.add(sc, target);
+      rec = acc.finish();
+    }));
+    ratios.push_back(recon_t.back() / audit_t.back());
+    // Of which: the visible sets alone (the second trace of the cameras).
+    sets_t.push_back(seconds_of([&] { (void)kernel.visible_sets(cams); }));
+  }
+  const auto j = recon_json(path, target, cams.size(), o, ro, t, rec, per_sample);
+  if (o.json) return print_json_line(j);
+  print_recon(j, path, target, cams.size(), o, ro, t, rec);
 }
 
 }  // namespace vantage::bench

@@ -262,12 +262,26 @@ void print_results(const TourOptions& o, const report::TourRecord& record, const
   if (fleet_rec) print_fleet(*fleet_rec, o.run.out);
 }
 
-void run_tour(const TourOptions& in) {
+// Each aircraft's tour as flown, sampled every `step_m`.
+std::vector<std::vector<tour::PathPoint>> densified(const std::vector<tour::PlannedTour>& aircraft, const std::vector<double>& z,
+                                                    double step_m) {
+  std::vector<std::vector<tour::PathPoint>> paths;
+  for (const auto& a : aircraft) paths.push_back(tour::densify(a.tour, z, step_m));
+  return paths;
+}
+
+// The options checked, with what they imply set (a tour is closed unless --open).
+TourOptions checked(const TourOptions& in) {
   TourOptions o = in;
   o.params.closed = !o.open;
   o.validate();
   o.plan.validate();
   o.visibility.validate();
+  return o;
+}
+
+void run_tour(const TourOptions& in) {
+  TourOptions o = checked(in);
   const bool audited = has_surface(o.site);
   check_surface_options(o, audited);
   Run run(o.run);
@@ -289,8 +303,7 @@ void run_tour(const TourOptions& in) {
     audit = audit_flown(o, site, *target, planned.aircraft, z);
   }
   const std::vector<std::optional<double>> own = own_coverages(o, site, target, audit, planned.aircraft, z);
-  std::vector<std::vector<tour::PathPoint>> paths;
-  for (const auto& a : planned.aircraft) paths.push_back(tour::densify(a.tour, z, o.step_m));
+  const auto paths = densified(planned.aircraft, z, o.step_m);
   std::vector<coverage::FlownPath> flown;
   const SightResults sight = tour_sight(o, site, plan, planned.aircraft, paths, target ? &*target : nullptr, flown);
   std::optional<report::FleetRecord> fleet_rec;
